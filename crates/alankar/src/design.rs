@@ -1,0 +1,490 @@
+//! The design file: its TOML schema, and its validation into a [`Design`] whose every
+//! value is known good, with errors that name the file, the key, the value and what is
+//! allowed.
+//!
+//! Uses [`crate::units`], [`crate::piece`], [`crate::metal`] and [`crate::geom`].
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::geom::Tolerance;
+use crate::metal::{self, Metal};
+use crate::piece::{self, Bangle};
+use crate::units::{self, Profile, UnitError, UnitSpec};
+
+/// The most motifs one design may place.
+pub const MAX_FEATURES: usize = 100_000;
+/// The most triangles a design may be estimated to need (about 0.4 GB of mesh).
+pub const MAX_TRIANGLES: usize = 8_000_000;
+
+/// A design file as written. Unknown keys are refused.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignFile {
+    /// The piece.
+    pub piece: PieceFile,
+    /// Patterns of motifs on it.
+    #[serde(default)]
+    pub pattern: Vec<PatternFile>,
+    /// Build settings.
+    #[serde(default)]
+    pub build: BuildFile,
+}
+
+/// `[piece]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PieceFile {
+    /// `"bangle"`.
+    pub kind: String,
+    /// An Indian bangle size, `"2-6"`.
+    pub size: Option<String>,
+    /// Or the inner diameter directly, mm.
+    pub inner_diameter_mm: Option<f64>,
+    /// Band width, mm.
+    pub width_mm: f64,
+    /// Wall thickness, mm.
+    pub thickness_mm: f64,
+    /// Metal key, `"22k"`; default 22k.
+    pub metal: Option<String>,
+    /// Cross-section; only `"flat"` for now.
+    pub section: Option<String>,
+}
+
+/// One `[[pattern]]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PatternFile {
+    /// The motif.
+    pub unit: UnitSpec,
+    /// `"grid"`.
+    pub layout: String,
+    /// Copies around the piece (u).
+    pub around: Option<i64>,
+    /// Rows across the piece (v).
+    pub across: Option<i64>,
+    /// `"emboss"`, `"engrave"` or `"pierce"`.
+    pub operation: String,
+    /// Emboss height, mm.
+    pub height_mm: Option<f64>,
+    /// Engrave depth, mm.
+    pub depth_mm: Option<f64>,
+    /// Motif rotation, degrees counter-clockwise from "up" across the band.
+    pub rotate_deg: Option<f64>,
+}
+
+/// `[build]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BuildFile {
+    /// Chordal tolerance, mm (default 0.01).
+    pub tolerance_mm: Option<f64>,
+}
+
+/// What a motif does to the piece.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[serde(rename_all = "lowercase", tag = "kind")]
+pub enum Operation {
+    /// Raise the motif `height_mm` above the surface (union).
+    Emboss {
+        /// mm.
+        height_mm: f64,
+    },
+    /// Cut the motif `depth_mm` into the surface (difference).
+    Engrave {
+        /// mm.
+        depth_mm: f64,
+    },
+    /// Cut the motif through the wall (jaali).
+    Pierce,
+}
+
+/// How a pattern's copies are laid out.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[serde(rename_all = "lowercase", tag = "kind")]
+pub enum Layout {
+    /// `around` × `across` over the parametric bounding box.
+    Grid {
+        /// Copies in u.
+        around: usize,
+        /// Copies in v.
+        across: usize,
+    },
+}
+
+/// A validated pattern.
+#[derive(Clone, Debug)]
+pub struct Pattern {
+    /// The unit as written.
+    pub unit: UnitSpec,
+    /// Its profile.
+    pub profile: Profile,
+    /// The layout.
+    pub layout: Layout,
+    /// The operation.
+    pub operation: Operation,
+    /// Rotation, radians.
+    pub angle: f64,
+}
+
+impl Pattern {
+    /// How many motifs the layout places.
+    pub fn count(&self) -> usize {
+        match self.layout {
+            Layout::Grid { around, across } => around * across,
+        }
+    }
+}
+
+/// A validated design: every value in range.
+#[derive(Clone, Debug)]
+pub struct Design {
+    /// The piece.
+    pub bangle: Bangle,
+    /// Its metal.
+    pub metal: Metal,
+    /// The patterns, in file order.
+    pub patterns: Vec<Pattern>,
+    /// The chordal tolerance.
+    pub tolerance: Tolerance,
+}
+
+/// Bad input: the file could not be read, parsed or validated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    /// The file could not be read.
+    #[error("{file}: cannot read the design: {message}")]
+    Read {
+        /// The file.
+        file: String,
+        /// Why.
+        message: String,
+    },
+    /// Not TOML, or a key the schema does not have, or a value of the wrong type.
+    #[error("{file}: {message}")]
+    Parse {
+        /// The file.
+        file: String,
+        /// The parser's account, with line and column.
+        message: String,
+    },
+    /// A value out of range or not allowed.
+    #[error("{file}: {key} = {value}: {allowed}")]
+    Invalid {
+        /// The file.
+        file: String,
+        /// The key, as a path (`pattern[0].unit.size_mm`).
+        key: String,
+        /// The value given.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+}
+
+/// Reads and validates the design at `path`.
+pub fn load(path: &Path) -> Result<Design, DesignError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| DesignError::Read {
+        file: file.clone(),
+        message: e.to_string(),
+    })?;
+    parse(&text, &file)
+}
+
+/// Parses and validates design text; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<Design, DesignError> {
+    let raw: DesignFile = toml::from_str(text).map_err(|e| DesignError::Parse {
+        file: file.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    validate(&raw, file)
+}
+
+struct Check<'a> {
+    file: &'a str,
+}
+
+impl Check<'_> {
+    fn bad(&self, key: &str, value: impl std::fmt::Display, allowed: &str) -> DesignError {
+        DesignError::Invalid {
+            file: self.file.to_string(),
+            key: key.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
+    }
+
+    fn in_range(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<f64, DesignError> {
+        if v.is_finite() && v >= lo && v <= hi {
+            Ok(v)
+        } else {
+            Err(self.bad(key, v, &format!("must be a number from {lo} to {hi} mm")))
+        }
+    }
+}
+
+/// Validates a parsed design file.
+pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
+    let c = Check { file };
+    let p = &raw.piece;
+    if p.kind != "bangle" {
+        return Err(c.bad("piece.kind", format!("{:?}", p.kind), "allowed: \"bangle\""));
+    }
+    if let Some(s) = &p.section {
+        if s != "flat" {
+            return Err(c.bad("piece.section", format!("{s:?}"), "allowed: \"flat\""));
+        }
+    }
+    let inner = match (&p.size, p.inner_diameter_mm) {
+        (Some(_), Some(_)) => {
+            return Err(c.bad(
+                "piece.size",
+                "given with inner_diameter_mm",
+                "give one of size or inner_diameter_mm",
+            ))
+        }
+        (None, None) => {
+            return Err(c.bad(
+                "piece.size",
+                "missing",
+                "give size (e.g. \"2-6\") or inner_diameter_mm",
+            ))
+        }
+        (Some(s), None) => piece::bangle_size_mm(s)
+            .ok_or_else(|| c.bad("piece.size", format!("{s:?}"), piece::BANGLE_SIZES))?,
+        (None, Some(d)) => c.in_range("piece.inner_diameter_mm", d, 30.0, 120.0)?,
+    };
+    let width = c.in_range("piece.width_mm", p.width_mm, 1.0, 80.0)?;
+    let thickness = c.in_range("piece.thickness_mm", p.thickness_mm, 0.3, 10.0)?;
+    let metal = match &p.metal {
+        None => metal::metal("22k").ok_or_else(|| c.bad("piece.metal", "22k", "internal"))?,
+        Some(m) => metal::metal(m).ok_or_else(|| {
+            c.bad(
+                "piece.metal",
+                format!("{m:?}"),
+                &format!("known metals: {}", metal::known_keys()),
+            )
+        })?,
+    };
+    let tolerance = match raw.build.tolerance_mm {
+        None => Tolerance::default(),
+        Some(t) => Tolerance::new(t).ok_or_else(|| {
+            c.bad(
+                "build.tolerance_mm",
+                t,
+                &format!(
+                    "must be a number from {} to {} mm",
+                    Tolerance::MIN_MM,
+                    Tolerance::MAX_MM
+                ),
+            )
+        })?,
+    };
+    let bangle = Bangle {
+        inner_diameter_mm: inner,
+        width_mm: width,
+        thickness_mm: thickness,
+    };
+    let mut patterns = Vec::new();
+    let mut features = 0usize;
+    let mut triangles = bangle.base_mesh_triangles(tolerance);
+    for (i, pf) in raw.pattern.iter().enumerate() {
+        let key = |k: &str| format!("pattern[{i}].{k}");
+        let profile = units::profile(&pf.unit).map_err(|e| match e {
+            UnitError::Unknown(n) => c.bad(
+                &key("unit.name"),
+                format!("{n:?}"),
+                &format!("known units: {}", units::KNOWN_UNITS.join(", ")),
+            ),
+            UnitError::Size(s) => c.bad(
+                &key("unit.size_mm"),
+                s,
+                &format!(
+                    "must be a number from {} to {} mm",
+                    units::SIZE_RANGE_MM.0,
+                    units::SIZE_RANGE_MM.1
+                ),
+            ),
+        })?;
+        if pf.layout != "grid" {
+            return Err(c.bad(&key("layout"), format!("{:?}", pf.layout), "allowed: \"grid\""));
+        }
+        let count = |k: &str, v: Option<i64>, max: i64| -> Result<usize, DesignError> {
+            match v {
+                None => Err(c.bad(&key(k), "missing", &format!("a whole number from 1 to {max}"))),
+                Some(n) if n < 1 || n > max => {
+                    Err(c.bad(&key(k), n, &format!("a whole number from 1 to {max}")))
+                }
+                Some(n) => Ok(n as usize),
+            }
+        };
+        let around = count("around", pf.around, MAX_FEATURES as i64)?;
+        let across = count("across", pf.across, MAX_FEATURES as i64)?;
+        let operation = match pf.operation.as_str() {
+            "emboss" => {
+                if pf.depth_mm.is_some() {
+                    return Err(c.bad(&key("depth_mm"), "given", "emboss takes height_mm, not depth_mm"));
+                }
+                let h = pf
+                    .height_mm
+                    .ok_or_else(|| c.bad(&key("height_mm"), "missing", "emboss needs height_mm"))?;
+                Operation::Emboss {
+                    height_mm: c.in_range(&key("height_mm"), h, 0.01, 10.0)?,
+                }
+            }
+            "engrave" => {
+                if pf.height_mm.is_some() {
+                    return Err(c.bad(&key("height_mm"), "given", "engrave takes depth_mm, not height_mm"));
+                }
+                let d = pf
+                    .depth_mm
+                    .ok_or_else(|| c.bad(&key("depth_mm"), "missing", "engrave needs depth_mm"))?;
+                let d = c.in_range(&key("depth_mm"), d, 0.01, thickness)?;
+                if d > thickness - 0.1 {
+                    return Err(c.bad(
+                        &key("depth_mm"),
+                        d,
+                        &format!(
+                            "must leave at least 0.1 mm of the {thickness} mm wall (use operation = \"pierce\" to cut through)"
+                        ),
+                    ));
+                }
+                Operation::Engrave { depth_mm: d }
+            }
+            "pierce" => {
+                if pf.height_mm.is_some() || pf.depth_mm.is_some() {
+                    return Err(c.bad(
+                        &key("operation"),
+                        "\"pierce\"",
+                        "pierce cuts through the wall and takes neither height_mm nor depth_mm",
+                    ));
+                }
+                Operation::Pierce
+            }
+            other => {
+                return Err(c.bad(
+                    &key("operation"),
+                    format!("{other:?}"),
+                    "allowed: \"emboss\", \"engrave\", \"pierce\"",
+                ))
+            }
+        };
+        let rotate = pf.rotate_deg.unwrap_or(0.0);
+        if !rotate.is_finite() || rotate.abs() > 360.0 {
+            return Err(c.bad(&key("rotate_deg"), rotate, "must be a number from -360 to 360 degrees"));
+        }
+        let n = around.saturating_mul(across);
+        features = features.saturating_add(n);
+        if features > MAX_FEATURES {
+            return Err(c.bad(
+                &key("around"),
+                format!("{around} × across {across} = {n} motifs"),
+                &format!("a design may place at most {MAX_FEATURES} motifs in all"),
+            ));
+        }
+        let per_motif = motif_triangles_estimate(&profile, tolerance, bangle.outer_radius());
+        triangles = triangles.saturating_add(n.saturating_mul(per_motif));
+        if triangles > MAX_TRIANGLES {
+            return Err(c.bad(
+                &key("around"),
+                format!("{around} × across {across} = {n} motifs"),
+                &format!(
+                    "the design would need about {triangles} triangles (~{:.1} GB); the limit is {MAX_TRIANGLES}: use fewer motifs or a coarser build.tolerance_mm",
+                    triangles as f64 * 60.0 / 1e9
+                ),
+            ));
+        }
+        patterns.push(Pattern {
+            unit: pf.unit.clone(),
+            profile,
+            layout: Layout::Grid { around, across },
+            operation,
+            angle: rotate.to_radians(),
+        });
+    }
+    Ok(Design {
+        bangle,
+        metal,
+        patterns,
+        tolerance,
+    })
+}
+
+/// About how many triangles one motif adds: walls along its outline, and top and bottom
+/// faces refined to the edge length the surface's curvature allows.
+fn motif_triangles_estimate(profile: &Profile, tol: Tolerance, radius: f64) -> usize {
+    let outline = profile.outline(tol);
+    let edge = tol.max_edge_on_curvature(radius);
+    let interior = outline.area() / (0.43 * edge * edge);
+    // Walls 2 per outline edge, faces ≈ 2 per vertex; the boolean adds about as much.
+    4 * (2 * outline.points.len() + 2 * interior.ceil() as usize)
+}
+
+impl Bangle {
+    /// The plain band's triangle count at `tol`.
+    pub fn base_mesh_triangles(&self, tol: Tolerance) -> usize {
+        8 * self.segments(tol)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+[piece]
+kind = "bangle"
+size = "2-6"
+width_mm = 12
+thickness_mm = 1.6
+metal = "22k"
+
+[[pattern]]
+unit = { name = "heart", size_mm = 3 }
+layout = "grid"
+around = 24
+across = 2
+operation = "emboss"
+height_mm = 0.4
+"#;
+
+    fn err(text: &str) -> String {
+        parse(text, "t.toml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn the_reference_design_validates() {
+        let d = parse(GOOD, "t.toml").unwrap();
+        assert!((d.bangle.inner_diameter_mm - 60.325).abs() < 1e-9);
+        assert_eq!(d.patterns[0].count(), 48);
+        assert_eq!(d.metal.key, "22k");
+    }
+
+    #[test]
+    fn bad_values_name_file_key_value_and_what_is_allowed() {
+        let e = err(&GOOD.replace("width_mm = 12", "widht_mm = 12"));
+        assert!(e.contains("t.toml") && e.contains("widht_mm"), "{e}");
+        let e = err(&GOOD.replace("\"heart\"", "\"lotus\""));
+        assert!(e.contains("pattern[0].unit.name = \"lotus\"") && e.contains("heart, circle"), "{e}");
+        let e = err(&GOOD.replace("thickness_mm = 1.6", "thickness_mm = -1.6"));
+        assert!(e.contains("piece.thickness_mm = -1.6") && e.contains("0.3 to 10"), "{e}");
+        let e = err(&GOOD.replace("size_mm = 3", "size_mm = nan"));
+        assert!(e.contains("pattern[0].unit.size_mm = NaN"), "{e}");
+        let e = err(&GOOD.replace("around = 24", "around = 0"));
+        assert!(e.contains("pattern[0].around = 0"), "{e}");
+        let e = err(&GOOD.replace("around = 24", "around = 90000"));
+        assert!(e.contains("motifs") && e.contains("at most 100000"), "{e}");
+        let e = err(&GOOD.replace("around = 24\nacross = 2", "around = 20000\nacross = 4"));
+        assert!(e.contains("triangles") && e.contains("limit"), "{e}");
+        let e = err(&GOOD.replace("\"2-6\"", "\"2-17\""));
+        assert!(e.contains("piece.size = \"2-17\""), "{e}");
+        let e = err(&GOOD.replace("metal = \"22k\"", "metal = \"brass\""));
+        assert!(e.contains("known metals") && e.contains("silver-925"), "{e}");
+        let e = err("not toml at all [");
+        assert!(e.starts_with("t.toml: "), "{e}");
+        let e = err(&GOOD.replace("height_mm = 0.4", "depth_mm = 0.4"));
+        assert!(e.contains("depth_mm"), "{e}");
+    }
+}

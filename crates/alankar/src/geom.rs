@@ -1,0 +1,219 @@
+//! Plane geometry shared by every stage: the [`Tolerance`] newtype, closed outlines
+//! ([`Outline`]) and the small predicates on them.
+//!
+//! Owns nothing of the pipeline; every other module may use it. Lengths are millimetres.
+
+use glam::DVec2;
+
+/// A chordal tolerance in millimetres: the largest distance a faceted curve or surface
+/// may stray from the exact one. Always finite and strictly positive.
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+pub struct Tolerance(f64);
+
+impl Tolerance {
+    /// The default chordal deviation, 0.01 mm: below what a resin printer resolves.
+    pub const DEFAULT_MM: f64 = 0.01;
+    /// The smallest tolerance accepted (below it, f32 output would not hold it).
+    pub const MIN_MM: f64 = 1e-4;
+    /// The largest tolerance accepted.
+    pub const MAX_MM: f64 = 0.5;
+
+    /// A tolerance of `mm`, or `None` when it is not finite or outside
+    /// [`Self::MIN_MM`]..=[`Self::MAX_MM`].
+    pub fn new(mm: f64) -> Option<Self> {
+        (mm.is_finite() && (Self::MIN_MM..=Self::MAX_MM).contains(&mm)).then_some(Self(mm))
+    }
+
+    /// The tolerance in millimetres.
+    pub fn mm(self) -> f64 {
+        self.0
+    }
+
+    /// The number of equal segments that keep a circular arc of `radius` mm spanning
+    /// `sweep` radians within this tolerance when the chords are inscribed.
+    pub fn arc_segments(self, radius: f64, sweep: f64) -> usize {
+        let sweep = sweep.abs();
+        if radius <= self.0 {
+            return 3.max((sweep / (std::f64::consts::PI / 2.0)).ceil() as usize);
+        }
+        // A chord spanning angle a sags r(1 - cos(a/2)) from its arc.
+        let max_step = 2.0 * (1.0 - self.0 / radius).acos();
+        ((sweep / max_step).ceil() as usize).max(1)
+    }
+
+    /// The longest straight edge whose midpoint stays within this tolerance of a surface
+    /// whose smallest radius of curvature is `radius` mm (sagitta L²/8r).
+    pub fn max_edge_on_curvature(self, radius: f64) -> f64 {
+        (8.0 * radius * self.0).sqrt()
+    }
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Self(Self::DEFAULT_MM)
+    }
+}
+
+/// A closed polygonal outline in the plane, counter-clockwise, without the first point
+/// repeated at the end.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outline {
+    /// The vertices, counter-clockwise.
+    pub points: Vec<DVec2>,
+}
+
+impl Outline {
+    /// Wraps `points`, reversing them when they run clockwise.
+    pub fn new(mut points: Vec<DVec2>) -> Self {
+        if signed_area(&points) < 0.0 {
+            points.reverse();
+        }
+        Self { points }
+    }
+
+    /// The enclosed area in mm².
+    pub fn area(&self) -> f64 {
+        signed_area(&self.points).abs()
+    }
+
+    /// Axis-aligned bounds as (min, max).
+    pub fn bounds(&self) -> (DVec2, DVec2) {
+        bounds(&self.points)
+    }
+
+    /// The outline moved by `offset` after rotating by `angle` radians about the origin.
+    pub fn placed(&self, angle: f64, offset: DVec2) -> Self {
+        let rot = DVec2::from_angle(angle);
+        Self {
+            points: self.points.iter().map(|p| rot.rotate(*p) + offset).collect(),
+        }
+    }
+
+    /// Whether no two non-adjacent edges meet (a simple polygon).
+    pub fn is_simple(&self) -> bool {
+        let p = &self.points;
+        let n = p.len();
+        if n < 3 {
+            return false;
+        }
+        for i in 0..n {
+            let (a, b) = (p[i], p[(i + 1) % n]);
+            for j in (i + 2)..n {
+                if i == 0 && j == n - 1 {
+                    continue;
+                }
+                let (c, d) = (p[j], p[(j + 1) % n]);
+                if segments_cross(a, b, c, d) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
+/// Signed area of a closed polygon (positive when counter-clockwise).
+pub fn signed_area(points: &[DVec2]) -> f64 {
+    let n = points.len();
+    (0..n)
+        .map(|i| points[i].perp_dot(points[(i + 1) % n]))
+        .sum::<f64>()
+        / 2.0
+}
+
+/// Axis-aligned bounds of a point set as (min, max).
+pub fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
+    points.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    )
+}
+
+/// Whether segments ab and cd share any point.
+pub fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    let o = |p: DVec2, q: DVec2, r: DVec2| {
+        robust::orient2d(
+            robust::Coord { x: p.x, y: p.y },
+            robust::Coord { x: q.x, y: q.y },
+            robust::Coord { x: r.x, y: r.y },
+        )
+    };
+    let (d1, d2, d3, d4) = (o(c, d, a), o(c, d, b), o(a, b, c), o(a, b, d));
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    let on = |p: DVec2, q: DVec2, r: DVec2| {
+        r.x >= p.x.min(q.x) && r.x <= p.x.max(q.x) && r.y >= p.y.min(q.y) && r.y <= p.y.max(q.y)
+    };
+    (d1 == 0.0 && on(c, d, a))
+        || (d2 == 0.0 && on(c, d, b))
+        || (d3 == 0.0 && on(a, b, c))
+        || (d4 == 0.0 && on(a, b, d))
+}
+
+/// Whether `p` lies inside the region bounded by `loops` (even-odd rule).
+pub fn inside_loops(p: DVec2, loops: &[Vec<DVec2>]) -> bool {
+    let mut inside = false;
+    for ring in loops {
+        let n = ring.len();
+        for i in 0..n {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            if (a.y > p.y) != (b.y > p.y) {
+                let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+                if x > p.x {
+                    inside = !inside;
+                }
+            }
+        }
+    }
+    inside
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arc_segments_hold_the_tolerance() {
+        let tol = Tolerance::default();
+        for r in [0.5, 3.0, 30.0] {
+            let n = tol.arc_segments(r, std::f64::consts::TAU);
+            let sag = r * (1.0 - (std::f64::consts::PI / n as f64).cos());
+            assert!(sag <= tol.mm() + 1e-12, "r {r}: {n} segments sag {sag}");
+            let fewer = r * (1.0 - (std::f64::consts::PI / (n - 1) as f64).cos());
+            assert!(fewer > tol.mm(), "r {r}: {n} is not the fewest");
+        }
+    }
+
+    #[test]
+    fn tolerance_rejects_nonsense() {
+        assert!(Tolerance::new(0.0).is_none());
+        assert!(Tolerance::new(f64::NAN).is_none());
+        assert!(Tolerance::new(-0.01).is_none());
+        assert!(Tolerance::new(0.01).is_some());
+    }
+
+    #[test]
+    fn square_area_orientation_and_simplicity() {
+        let sq = Outline::new(vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(0.0, 2.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(2.0, 0.0),
+        ]);
+        assert!(signed_area(&sq.points) > 0.0);
+        assert_eq!(sq.area(), 4.0);
+        assert!(sq.is_simple());
+        let bow = Outline::new(vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(2.0, 0.0),
+            DVec2::new(0.0, 2.0),
+        ]);
+        assert!(!bow.is_simple());
+        assert!(inside_loops(DVec2::new(1.0, 1.0), &[sq.points.clone()]));
+        assert!(!inside_loops(DVec2::new(3.0, 1.0), &[sq.points]));
+    }
+}

@@ -1,0 +1,196 @@
+//! Pieces of jewellery: their sizes, their base solid and the surface motifs lie on.
+//!
+//! Uses [`crate::geom`], [`crate::surface`] and [`crate::solid`]. For now: the bangle
+//! with a flat cross-section.
+
+use std::f64::consts::{PI, TAU};
+
+use glam::DVec3;
+
+use crate::geom::Tolerance;
+use crate::solid::Mesh;
+use crate::surface::Cylinder;
+
+/// The relative error in volume (and so weight) the faceting of a piece's base may
+/// add, beside the chordal tolerance: a jeweller prices by the gram.
+pub const VOLUME_REL_TOL: f64 = 2.5e-4;
+
+/// How far outside the nominal bore the faceted bore's flats sit, mm: the bore's
+/// facets are tangent to a circle this much larger than nominal, so f32 rounding in
+/// the file cannot make the bore undersized.
+pub const BORE_MARGIN_MM: f64 = 1e-4;
+
+/// The inner diameter in mm of an Indian bangle size "a-b": a + b/16 inches.
+///
+/// ```
+/// assert!((alankar::piece::bangle_size_mm("2-6").unwrap() - 60.325).abs() < 1e-9);
+/// ```
+pub fn bangle_size_mm(size: &str) -> Option<f64> {
+    let (a, b) = size.trim().split_once('-')?;
+    let (a, b): (u32, u32) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
+    if !(1..=3).contains(&a) || b > 15 {
+        return None;
+    }
+    Some((a as f64 + b as f64 / 16.0) * 25.4)
+}
+
+/// The Indian bangle sizes accepted, for error messages.
+pub const BANGLE_SIZES: &str = "\"a-b\" with a = 1..3 and b = 0..15 sixteenths of an inch, e.g. \"2-6\" (60.3 mm)";
+
+/// A bangle: a straight band with a flat (rectangular) cross-section.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Bangle {
+    /// Nominal inner diameter, mm; the faceted bore is never smaller.
+    pub inner_diameter_mm: f64,
+    /// Width along the wrist (z), mm.
+    pub width_mm: f64,
+    /// Wall thickness (radial), mm.
+    pub thickness_mm: f64,
+}
+
+impl Bangle {
+    /// Nominal inner radius, mm.
+    pub fn inner_radius(&self) -> f64 {
+        self.inner_diameter_mm / 2.0
+    }
+
+    /// Outer radius, mm.
+    pub fn outer_radius(&self) -> f64 {
+        self.inner_radius() + self.thickness_mm
+    }
+
+    /// The outer face, on which motifs lie.
+    pub fn surface(&self) -> Cylinder {
+        Cylinder {
+            radius: self.outer_radius(),
+            height: self.width_mm,
+        }
+    }
+
+    /// The exact volume of the plain band, mm³.
+    pub fn exact_volume(&self) -> f64 {
+        let (r, rr) = (self.inner_radius(), self.outer_radius());
+        PI * (rr * rr - r * r) * self.width_mm
+    }
+
+    /// The number of facets around: enough that the outer face (inscribed) and the bore
+    /// (circumscribed about the nominal circle) stay within `tol`, and the volume within
+    /// [`VOLUME_REL_TOL`]; a multiple of 4 so the band is symmetric about both axes.
+    pub fn segments(&self, tol: Tolerance) -> usize {
+        let (r, rr) = (self.inner_radius() + BORE_MARGIN_MM, self.outer_radius());
+        let chordal = tol.arc_segments(rr, TAU).max({
+            // Circumscribed: the corners stand r(1/cos(π/n) − 1) proud.
+            let step = 2.0 * (r / (r + tol.mm())).acos();
+            (TAU / step).ceil() as usize
+        });
+        let exact = PI * (rr * rr - self.inner_radius().powi(2));
+        let area = |n: f64| 0.5 * n * rr * rr * (TAU / n).sin() - n * r * r * (PI / n).tan();
+        let mut n = chordal.div_ceil(4) * 4;
+        while ((area(n as f64) - exact) / exact).abs() > VOLUME_REL_TOL && n < 1 << 16 {
+            n += 4;
+        }
+        n
+    }
+
+    /// The plain band as a closed mesh, its axis along z from z = 0 to z = width.
+    pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
+        let n = self.segments(tol);
+        let (rr, w) = (self.outer_radius(), self.width_mm);
+        let r_corner = (self.inner_radius() + BORE_MARGIN_MM) / (PI / n as f64).cos();
+        let ring = |radius: f64, z: f64| {
+            (0..n).map(move |i| {
+                let (s, c) = (TAU * i as f64 / n as f64).sin_cos();
+                DVec3::new(radius * c, radius * s, z)
+            })
+        };
+        // Bore corners sit between the outer ones so each flat faces an outer vertex.
+        let bore = |z: f64| {
+            (0..n).map(move |i| {
+                let (s, c) = (TAU * (i as f64 + 0.5) / n as f64).sin_cos();
+                DVec3::new(r_corner * c, r_corner * s, z)
+            })
+        };
+        let vertices: Vec<DVec3> = ring(rr, 0.0)
+            .chain(ring(rr, w))
+            .chain(bore(0.0))
+            .chain(bore(w))
+            .collect();
+        let n32 = n as u32;
+        let (ob, ot, ib, it) = (0, n32, 2 * n32, 3 * n32);
+        let mut triangles = Vec::with_capacity(8 * n);
+        for i in 0..n32 {
+            let j = (i + 1) % n32;
+            triangles.push([ob + i, ob + j, ot + j]);
+            triangles.push([ob + i, ot + j, ot + i]);
+            triangles.push([ib + i, it + j, ib + j]);
+            triangles.push([ib + i, it + i, it + j]);
+            triangles.push([ot + i, ot + j, it + j]);
+            triangles.push([ot + i, it + j, it + i]);
+            triangles.push([ob + i, ib + j, ob + j]);
+            triangles.push([ob + i, ib + i, ib + j]);
+        }
+        Mesh {
+            vertices,
+            triangles,
+        }
+    }
+}
+
+/// The diameter of the largest cylinder about the z axis that fits the bore of `mesh`:
+/// what a bangle mandrel measures. Twice the least distance from the axis to any
+/// triangle seen from above.
+pub fn measured_inner_diameter(mesh: &Mesh) -> f64 {
+    let dist = |a: glam::DVec2, b: glam::DVec2| {
+        let ab = b - a;
+        let t = (-a.dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+        (a + t * ab).length()
+    };
+    (0..mesh.triangles.len())
+        .map(|t| {
+            let [a, b, c] = mesh.corners(t).map(|p| p.truncate());
+            dist(a, b).min(dist(b, c)).min(dist(c, a))
+        })
+        .fold(f64::INFINITY, f64::min)
+        * 2.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solid::check;
+
+    fn band() -> Bangle {
+        Bangle {
+            inner_diameter_mm: bangle_size_mm("2-6").unwrap(),
+            width_mm: 12.0,
+            thickness_mm: 1.6,
+        }
+    }
+
+    #[test]
+    fn bangle_sizes_follow_sixteenths_of_an_inch() {
+        for (s, mm) in [("2-2", 54.0), ("2-4", 57.2), ("2-6", 60.3), ("2-8", 63.5), ("2-10", 66.7), ("2-12", 69.9), ("2-14", 73.0), ("3-0", 76.2)] {
+            assert!((bangle_size_mm(s).unwrap() - mm).abs() < 0.06, "{s}");
+        }
+        for bad in ["2", "2-16", "4-0", "x-2", "-2-6", ""] {
+            assert!(bangle_size_mm(bad).is_none(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn plain_band_volume_and_bore_are_exact_enough() {
+        let b = band();
+        let m = b.base_mesh(Tolerance::default());
+        let c = check(&m.as_written());
+        assert!(c.is_valid(), "{}", c.problems());
+        let rel = (m.volume() - b.exact_volume()).abs() / b.exact_volume();
+        assert!(rel < 1e-3, "volume off by {rel}");
+        let d = measured_inner_diameter(&m.as_written());
+        assert!(d >= 60.325, "bore {d} undersized");
+        assert!(d <= 60.325 + 0.02, "bore {d} oversized");
+        // No bore corner stands more than the tolerance beyond nominal.
+        let far = m.vertices.iter().map(|p| p.truncate().length()).filter(|r| *r < 31.0).fold(0.0, f64::max);
+        assert!(far - b.inner_radius() <= 0.01 + BORE_MARGIN_MM + 1e-9, "{far}");
+        assert_eq!(b.segments(Tolerance::default()) % 4, 0);
+    }
+}

@@ -1,0 +1,123 @@
+//! The build report: what was made, measured on the mesh that is written.
+
+use std::collections::BTreeMap;
+
+use crate::design::{Design, Operation};
+use crate::metal::METALS;
+use crate::piece::measured_inner_diameter;
+use crate::solid::{Mesh, MeshChecks};
+
+/// Wall-clock time of each stage, ms.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Timings {
+    /// Laying motifs out on the sheet.
+    pub layout_ms: f64,
+    /// 2D unions on the sheet.
+    pub union_2d_ms: f64,
+    /// Triangulating and lifting motif bodies onto the surface.
+    pub relief_ms: f64,
+    /// 3D booleans.
+    pub boolean_ms: f64,
+    /// The mesh checker.
+    pub check_ms: f64,
+    /// Everything in the library, from validated design to checked mesh.
+    pub total_ms: f64,
+    /// Writing the output files (filled in by the caller that writes them).
+    pub write_ms: f64,
+}
+
+/// A feature count by operation.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Features {
+    /// Motifs placed in all.
+    pub placed: usize,
+    /// Embossed.
+    pub emboss: usize,
+    /// Engraved.
+    pub engrave: usize,
+    /// Pierced.
+    pub pierce: usize,
+}
+
+/// The JSON report.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Report {
+    /// The piece kind.
+    pub piece: &'static str,
+    /// The design's metal key.
+    pub metal: &'static str,
+    /// The design metal's weight, g.
+    pub weight_g: f64,
+    /// Weight in every metal, g, by key.
+    pub weight_g_by_metal: BTreeMap<&'static str, f64>,
+    /// Enclosed volume, mm³.
+    pub volume_mm3: f64,
+    /// Surface area, mm².
+    pub surface_mm2: f64,
+    /// Bounding box as [min, max], mm.
+    pub bbox_mm: [[f64; 3]; 2],
+    /// Size of the bounding box, mm.
+    pub size_mm: [f64; 3],
+    /// Nominal inner diameter, mm.
+    pub inner_diameter_nominal_mm: f64,
+    /// Inner diameter measured on the faceted bore (largest inscribed cylinder), mm.
+    pub inner_diameter_mm: f64,
+    /// Triangles in the mesh.
+    pub triangles: usize,
+    /// Motifs placed.
+    pub features: Features,
+    /// The checker's findings on the mesh as written.
+    pub checks: MeshChecks,
+    /// Chordal tolerance used, mm.
+    pub tolerance_mm: f64,
+    /// Manufacturing warnings.
+    pub warnings: Vec<String>,
+    /// Stage timings.
+    pub timings_ms: Timings,
+}
+
+impl Report {
+    /// Measures `mesh`, built from `design`.
+    pub fn new(
+        design: &Design,
+        mesh: &Mesh,
+        checks: MeshChecks,
+        placed: usize,
+        warnings: Vec<String>,
+        timings: Timings,
+    ) -> Self {
+        let written = mesh.as_written();
+        let volume = written.volume();
+        let (lo, hi) = written.bounds().unwrap_or_default();
+        let mut features = Features {
+            placed,
+            ..Default::default()
+        };
+        for p in &design.patterns {
+            let n = p.count();
+            match p.operation {
+                Operation::Emboss { .. } => features.emboss += n,
+                Operation::Engrave { .. } => features.engrave += n,
+                Operation::Pierce => features.pierce += n,
+            }
+        }
+        Self {
+            piece: "bangle",
+            metal: design.metal.key,
+            weight_g: design.metal.weight_g(volume),
+            weight_g_by_metal: METALS.iter().map(|m| (m.key, m.weight_g(volume))).collect(),
+            volume_mm3: volume,
+            surface_mm2: written.area(),
+            bbox_mm: [lo.to_array(), hi.to_array()],
+            size_mm: (hi - lo).to_array(),
+            inner_diameter_nominal_mm: design.bangle.inner_diameter_mm,
+            inner_diameter_mm: measured_inner_diameter(&written),
+            triangles: written.triangles.len(),
+            features,
+            checks,
+            tolerance_mm: design.tolerance.mm(),
+            warnings,
+            timings_ms: timings,
+        }
+    }
+}

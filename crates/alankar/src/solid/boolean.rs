@@ -1,0 +1,122 @@
+//! Mesh booleans through `manifold-rust`, and the balanced union tree for many operands.
+
+use manifold_rust::manifold::Manifold;
+use manifold_rust::types::{Error as ManifoldError, MeshGLP};
+
+use super::mesh::Mesh;
+use super::SolidError;
+
+/// A solid held by the boolean kernel.
+#[derive(Clone)]
+pub struct Kernel(Manifold);
+
+impl Kernel {
+    /// Imports `mesh`, which must be closed and manifold by index (the kernel's rule).
+    pub fn import(mesh: &Mesh, what: &str) -> Result<Self, SolidError> {
+        let gl = MeshGLP::<f64, u32> {
+            num_prop: 3,
+            vert_properties: mesh.vertices.iter().flat_map(|p| [p.x, p.y, p.z]).collect(),
+            tri_verts: mesh.triangles.iter().flatten().copied().collect(),
+            ..Default::default()
+        };
+        let m = Manifold::from_mesh_glp(&gl);
+        status(&m, what)?;
+        Ok(Self(m))
+    }
+
+    /// This solid's mesh.
+    pub fn mesh(&self) -> Mesh {
+        let gl: MeshGLP<f64, u32> = self.0.get_mesh_glp(-1);
+        let np = gl.num_prop as usize;
+        Mesh {
+            vertices: gl
+                .vert_properties
+                .chunks_exact(np)
+                .map(|p| glam::DVec3::new(p[0], p[1], p[2]))
+                .collect(),
+            triangles: gl
+                .tri_verts
+                .chunks_exact(3)
+                .map(|t| [t[0], t[1], t[2]])
+                .collect(),
+        }
+    }
+
+    /// self ∪ other.
+    pub fn union(&self, other: &Self) -> Result<Self, SolidError> {
+        let m = self.0.union(&other.0);
+        status(&m, "union")?;
+        Ok(Self(m))
+    }
+
+    /// self − other.
+    pub fn difference(&self, other: &Self) -> Result<Self, SolidError> {
+        let m = self.0.difference(&other.0);
+        status(&m, "difference")?;
+        Ok(Self(m))
+    }
+
+    /// The union of all `parts` by a balanced binary tree: each level halves the count,
+    /// so every boolean works on operands of similar size.
+    pub fn union_all(mut parts: Vec<Self>) -> Result<Option<Self>, SolidError> {
+        while parts.len() > 1 {
+            let mut next = Vec::with_capacity(parts.len().div_ceil(2));
+            let mut it = parts.into_iter();
+            while let Some(a) = it.next() {
+                match it.next() {
+                    Some(b) => next.push(a.union(&b)?),
+                    None => next.push(a),
+                }
+            }
+            parts = next;
+        }
+        Ok(parts.pop())
+    }
+}
+
+fn status(m: &Manifold, what: &str) -> Result<(), SolidError> {
+    match m.status() {
+        ManifoldError::NoError => Ok(()),
+        e => Err(SolidError::Kernel {
+            what: what.to_string(),
+            status: format!("{e:?}"),
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::mesh::tests::cuboid;
+    use super::*;
+    use glam::DVec3;
+
+    #[test]
+    fn union_and_difference_of_boxes_have_exact_volumes() {
+        let a = Kernel::import(&cuboid(DVec3::ZERO, DVec3::splat(2.0)), "a").unwrap();
+        let b = Kernel::import(&cuboid(DVec3::ONE, DVec3::splat(3.0)), "b").unwrap();
+        let u = a.union(&b).unwrap().mesh();
+        assert!((u.volume() - 15.0).abs() < 1e-9, "{}", u.volume());
+        let d = a.difference(&b).unwrap().mesh();
+        assert!((d.volume() - 7.0).abs() < 1e-9, "{}", d.volume());
+        let tree = Kernel::union_all(
+            (0..5)
+                .map(|i| {
+                    let lo = DVec3::new(i as f64 * 1.5, 0.0, 0.0);
+                    Kernel::import(&cuboid(lo, lo + DVec3::splat(2.0)), "part").unwrap()
+                })
+                .collect(),
+        )
+        .unwrap()
+        .unwrap()
+        .mesh();
+        // Five 2³ boxes overlapping by 0.5 × 2 × 2 four times.
+        assert!((tree.volume() - (40.0 - 8.0)).abs() < 1e-9, "{}", tree.volume());
+    }
+
+    #[test]
+    fn an_open_mesh_is_refused_by_the_kernel() {
+        let mut m = cuboid(DVec3::ZERO, DVec3::ONE);
+        m.triangles.pop();
+        assert!(Kernel::import(&m, "open box").is_err());
+    }
+}

@@ -1,0 +1,528 @@
+//! The mesh checker: the promise that every mesh handed out is a closed, oriented,
+//! 2-manifold solid with no degenerate triangles and no self-intersections.
+//!
+//! Decisions on geometry use exact orientation predicates (`robust`), so "touching" is
+//! decided exactly on the coordinates given; run it on [`Mesh::as_written`] to check
+//! what a file will hold.
+
+use std::collections::HashMap;
+
+use glam::DVec3;
+use robust::{orient3d, Coord3D};
+
+use super::mesh::Mesh;
+
+/// What the checker found; every count is zero for a valid solid.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct MeshChecks {
+    /// Triangles checked.
+    pub triangles: usize,
+    /// Every edge has exactly two triangles.
+    pub closed: bool,
+    /// Every edge is traversed once in each direction.
+    pub oriented: bool,
+    /// Closed, oriented, and every vertex's triangles form one fan.
+    pub manifold: bool,
+    /// Edges with a single triangle.
+    pub open_edges: usize,
+    /// Edges with more than two triangles.
+    pub non_manifold_edges: usize,
+    /// Edges whose two triangles run the same way along them.
+    pub misoriented_edges: usize,
+    /// Vertices whose triangles form more than one fan (pinched).
+    pub non_manifold_vertices: usize,
+    /// Triangles with a repeated vertex or zero area.
+    pub degenerate_triangles: usize,
+    /// Vertices with a NaN or infinite coordinate.
+    pub non_finite_vertices: usize,
+    /// Pairs of triangles that meet other than along their shared edges and vertices.
+    pub self_intersections: usize,
+    /// Connected pieces (shells).
+    pub shells: usize,
+    /// Enclosed volume, mm³.
+    pub volume_mm3: f64,
+}
+
+impl MeshChecks {
+    /// Whether the mesh is a valid solid: closed, oriented, manifold, no degenerate
+    /// triangles, finite, free of self-intersections, with positive volume.
+    pub fn is_valid(&self) -> bool {
+        self.manifold
+            && self.degenerate_triangles == 0
+            && self.non_finite_vertices == 0
+            && self.self_intersections == 0
+            && self.volume_mm3 > 0.0
+            && self.triangles > 0
+    }
+
+    /// A one-line account of what is wrong, for error messages.
+    pub fn problems(&self) -> String {
+        let mut p = Vec::new();
+        let mut add = |n: usize, what: &str| {
+            if n > 0 {
+                p.push(format!("{n} {what}"));
+            }
+        };
+        add(self.open_edges, "open edges");
+        add(self.non_manifold_edges, "non-manifold edges");
+        add(self.misoriented_edges, "misoriented edges");
+        add(self.non_manifold_vertices, "pinched vertices");
+        add(self.degenerate_triangles, "degenerate triangles");
+        add(self.non_finite_vertices, "non-finite vertices");
+        add(self.self_intersections, "self-intersecting triangle pairs");
+        if self.triangles == 0 {
+            p.push("no triangles".into());
+        } else if self.volume_mm3 <= 0.0 {
+            p.push(format!("volume {:.4} mm³ is not positive", self.volume_mm3));
+        }
+        if p.is_empty() {
+            "none".into()
+        } else {
+            p.join(", ")
+        }
+    }
+}
+
+/// Checks `mesh` as a solid. Linear in the triangles but for the self-intersection scan,
+/// which tests only triangles whose boxes share a grid cell.
+pub fn check(mesh: &Mesh) -> MeshChecks {
+    let mut r = MeshChecks {
+        triangles: mesh.triangles.len(),
+        non_finite_vertices: mesh.vertices.iter().filter(|p| !p.is_finite()).count(),
+        volume_mm3: mesh.volume(),
+        ..Default::default()
+    };
+    let nv = mesh.vertices.len() as u32;
+    if mesh.triangles.iter().flatten().any(|&i| i >= nv) {
+        r.degenerate_triangles = mesh.triangles.len();
+        return r;
+    }
+    edge_checks(mesh, &mut r);
+    r.non_manifold_vertices = pinched_vertices(mesh);
+    r.manifold = r.closed && r.oriented && r.non_manifold_vertices == 0;
+    r.degenerate_triangles = (0..mesh.triangles.len())
+        .filter(|&t| is_degenerate(mesh, t))
+        .count();
+    r.shells = shells(mesh);
+    if r.non_finite_vertices == 0 {
+        r.self_intersections = self_intersections(mesh);
+    }
+    r
+}
+
+fn edge_checks(mesh: &Mesh, r: &mut MeshChecks) {
+    // undirected edge → (forward uses, backward uses), forward meaning low → high index.
+    let mut edges: HashMap<(u32, u32), (u32, u32)> =
+        HashMap::with_capacity(mesh.triangles.len() * 3 / 2);
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            if a == b {
+                continue;
+            }
+            let e = edges.entry((a.min(b), a.max(b))).or_default();
+            if a < b {
+                e.0 += 1;
+            } else {
+                e.1 += 1;
+            }
+        }
+    }
+    for &(f, b) in edges.values() {
+        match f + b {
+            1 => r.open_edges += 1,
+            2 if f != 1 => r.misoriented_edges += 1,
+            2 => {}
+            _ => r.non_manifold_edges += 1,
+        }
+    }
+    r.closed = r.open_edges == 0 && r.non_manifold_edges == 0;
+    r.oriented = r.misoriented_edges == 0;
+}
+
+/// Vertices whose incident triangles do not form a single cycle around them.
+fn pinched_vertices(mesh: &Mesh) -> usize {
+    // (vertex, next, after): the link edge opposite the vertex in each corner.
+    let mut corners: Vec<(u32, u32, u32)> = mesh
+        .triangles
+        .iter()
+        .flat_map(|&[a, b, c]| [(a, b, c), (b, c, a), (c, a, b)])
+        .collect();
+    corners.sort_unstable();
+    let mut pinched = 0;
+    let mut start = 0;
+    while start < corners.len() {
+        let v = corners[start].0;
+        let mut end = start;
+        while end < corners.len() && corners[end].0 == v {
+            end += 1;
+        }
+        let link = &corners[start..end];
+        // Walk next → after; a single fan visits every corner once before returning.
+        let find = |from: u32| link.binary_search_by(|c| c.1.cmp(&from)).ok();
+        let mut steps = 0;
+        let mut at = link[0].1;
+        let first = at;
+        loop {
+            match find(at) {
+                Some(i) => {
+                    at = link[i].2;
+                    steps += 1;
+                }
+                None => break,
+            }
+            if at == first || steps > link.len() {
+                break;
+            }
+        }
+        if steps != link.len() || at != first {
+            pinched += 1;
+        }
+        start = end;
+    }
+    pinched
+}
+
+fn is_degenerate(mesh: &Mesh, t: usize) -> bool {
+    let [i, j, k] = mesh.triangles[t];
+    if i == j || j == k || k == i {
+        return true;
+    }
+    let [a, b, c] = mesh.corners(t);
+    // Collinear corners, decided exactly: zero area in all three projections.
+    let zero = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
+        robust::orient2d(
+            robust::Coord { x: p[0], y: p[1] },
+            robust::Coord { x: q[0], y: q[1] },
+            robust::Coord { x: r[0], y: r[1] },
+        ) == 0.0
+    };
+    zero([a.x, a.y], [b.x, b.y], [c.x, c.y])
+        && zero([a.y, a.z], [b.y, b.z], [c.y, c.z])
+        && zero([a.z, a.x], [b.z, b.x], [c.z, c.x])
+}
+
+fn shells(mesh: &Mesh) -> usize {
+    let n = mesh.vertices.len();
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn root(p: &mut [u32], mut x: u32) -> u32 {
+        while p[x as usize] != x {
+            p[x as usize] = p[p[x as usize] as usize];
+            x = p[x as usize];
+        }
+        x
+    }
+    for t in &mesh.triangles {
+        for k in 1..3 {
+            let (a, b) = (root(&mut parent, t[0]), root(&mut parent, t[k]));
+            if a != b {
+                parent[a as usize] = b;
+            }
+        }
+    }
+    let mut used = vec![false; n];
+    for t in &mesh.triangles {
+        for &i in t {
+            used[i as usize] = true;
+        }
+    }
+    (0..n as u32)
+        .filter(|&i| used[i as usize] && root(&mut parent, i) == i)
+        .count()
+}
+
+fn c3(p: DVec3) -> Coord3D<f64> {
+    Coord3D {
+        x: p.x,
+        y: p.y,
+        z: p.z,
+    }
+}
+
+fn o3(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
+    orient3d(c3(a), c3(b), c3(c), c3(d))
+}
+
+/// Counts pairs of triangles that intersect other than along shared edges and vertices.
+fn self_intersections(mesh: &Mesh) -> usize {
+    let n = mesh.triangles.len();
+    if n < 2 {
+        return 0;
+    }
+    let boxes: Vec<(DVec3, DVec3)> = (0..n)
+        .map(|t| {
+            let [a, b, c] = mesh.corners(t);
+            (a.min(b).min(c), a.max(b).max(c))
+        })
+        .collect();
+    let (lo, hi) = boxes.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(l, h), b| (l.min(b.0), h.max(b.1)),
+    );
+    // Cells about twice the mean box size, capped so the grid stays small.
+    let mean = boxes.iter().map(|b| (b.1 - b.0).max_element()).sum::<f64>() / n as f64;
+    let extent = (hi - lo).max(DVec3::splat(1e-9));
+    let max_cells_axis = (4.0 * (n as f64).cbrt()).max(1.0);
+    let cell = (2.0 * mean).max(extent.max_element() / max_cells_axis);
+    let dims = (extent / cell).ceil().as_uvec3().max(glam::UVec3::ONE);
+    let key = |p: DVec3| {
+        let q = ((p - lo) / cell).floor().as_uvec3().min(dims - 1);
+        q
+    };
+    let mut grid: HashMap<glam::UVec3, Vec<u32>> = HashMap::new();
+    for (t, b) in boxes.iter().enumerate() {
+        let (k0, k1) = (key(b.0), key(b.1));
+        for x in k0.x..=k1.x {
+            for y in k0.y..=k1.y {
+                for z in k0.z..=k1.z {
+                    grid.entry(glam::UVec3::new(x, y, z))
+                        .or_default()
+                        .push(t as u32);
+                }
+            }
+        }
+    }
+    let mut count = 0;
+    for (cell_key, list) in &grid {
+        for (i, &s) in list.iter().enumerate() {
+            for &t in &list[i + 1..] {
+                let (bs, bt) = (boxes[s as usize], boxes[t as usize]);
+                let ilo = bs.0.max(bt.0);
+                let ihi = bs.1.min(bt.1);
+                if ilo.cmpgt(ihi).any() {
+                    continue;
+                }
+                // Test each pair once: in the cell holding the low corner of the overlap.
+                if key(ilo) != *cell_key {
+                    continue;
+                }
+                if triangles_clash(mesh, s as usize, t as usize) {
+                    count += 1;
+                }
+            }
+        }
+    }
+    count
+}
+
+/// Whether triangles s and t meet anywhere but their shared vertices and edge.
+fn triangles_clash(mesh: &Mesh, s: usize, t: usize) -> bool {
+    let (ts, tt) = (mesh.triangles[s], mesh.triangles[t]);
+    let shared: Vec<u32> = ts.iter().copied().filter(|i| tt.contains(i)).collect();
+    let p = mesh.corners(s);
+    let q = mesh.corners(t);
+    match shared.len() {
+        0 => triangles_meet(p, q),
+        1 => {
+            // Rotate both so the shared vertex comes first.
+            let v = shared[0];
+            let rs = ts.iter().position(|&i| i == v).unwrap_or(0);
+            let rt = tt.iter().position(|&i| i == v).unwrap_or(0);
+            let p = [p[rs], p[(rs + 1) % 3], p[(rs + 2) % 3]];
+            let q = [q[rt], q[(rt + 1) % 3], q[(rt + 2) % 3]];
+            if coplanar(p, q) {
+                coplanar_fans_overlap(p, q)
+            } else {
+                segment_meets_triangle(p[1], p[2], q) || segment_meets_triangle(q[1], q[2], p)
+            }
+        }
+        2 => {
+            // Sharing an edge: they clash only when folded onto each other.
+            let a = mesh.vertices[shared[0] as usize];
+            let b = mesh.vertices[shared[1] as usize];
+            let ps = *p.iter().find(|x| **x != a && **x != b).unwrap_or(&p[0]);
+            let qs = *q.iter().find(|x| **x != a && **x != b).unwrap_or(&q[0]);
+            if o3(a, b, ps, qs) != 0.0 {
+                return false;
+            }
+            same_side_in_plane(a, b, ps, qs)
+        }
+        _ => true, // the same three vertices twice
+    }
+}
+
+fn coplanar(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
+    q.iter().all(|&x| o3(p[0], p[1], p[2], x) == 0.0)
+}
+
+/// Whether segment ab shares a point with triangle t (non-coplanar case, or touching).
+fn segment_meets_triangle(a: DVec3, b: DVec3, t: [DVec3; 3]) -> bool {
+    let da = o3(t[0], t[1], t[2], a);
+    let db = o3(t[0], t[1], t[2], b);
+    if (da > 0.0 && db > 0.0) || (da < 0.0 && db < 0.0) {
+        return false;
+    }
+    if da == 0.0 && db == 0.0 {
+        // In the plane: a 2D question.
+        let (ax, ay) = drop_axis(t);
+        let f = |p: DVec3| glam::DVec2::new(p[ax], p[ay]);
+        let tri = [f(t[0]), f(t[1]), f(t[2])];
+        return (0..3).any(|k| crate::geom::segments_cross(f(a), f(b), tri[k], tri[(k + 1) % 3]))
+            || point_in_triangle_2d(f(a), tri);
+    }
+    let s0 = o3(a, b, t[0], t[1]);
+    let s1 = o3(a, b, t[1], t[2]);
+    let s2 = o3(a, b, t[2], t[0]);
+    (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0)
+}
+
+fn triangles_meet(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
+    if coplanar(p, q) {
+        let (ax, ay) = drop_axis(p);
+        let f = |x: DVec3| glam::DVec2::new(x[ax], x[ay]);
+        let a = p.map(f);
+        let b = q.map(f);
+        for i in 0..3 {
+            for j in 0..3 {
+                if crate::geom::segments_cross(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3]) {
+                    return true;
+                }
+            }
+        }
+        return point_in_triangle_2d(a[0], b) || point_in_triangle_2d(b[0], a);
+    }
+    (0..3).any(|k| segment_meets_triangle(p[k], p[(k + 1) % 3], q))
+        || (0..3).any(|k| segment_meets_triangle(q[k], q[(k + 1) % 3], p))
+}
+
+/// Two coplanar triangles sharing vertex 0: do they overlap beyond it?
+fn coplanar_fans_overlap(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
+    let (ax, ay) = drop_axis(p);
+    let f = |x: DVec3| glam::DVec2::new(x[ax], x[ay]);
+    let a = p.map(f);
+    let b = q.map(f);
+    // Overlap beyond the apex shows as an edge of one crossing the interior of the
+    // other: test the far edges against each other and the spokes strictly.
+    let o = |u: glam::DVec2, v: glam::DVec2, w: glam::DVec2| {
+        robust::orient2d(
+            robust::Coord { x: u.x, y: u.y },
+            robust::Coord { x: v.x, y: v.y },
+            robust::Coord { x: w.x, y: w.y },
+        )
+    };
+    let strictly_inside = |x: glam::DVec2, t: [glam::DVec2; 3]| {
+        let s = o(t[0], t[1], t[2]).signum();
+        s != 0.0
+            && o(t[0], t[1], x) * s > 0.0
+            && o(t[1], t[2], x) * s > 0.0
+            && o(t[2], t[0], x) * s > 0.0
+    };
+    // A spoke direction of one strictly inside the other's wedge means overlap.
+    let in_wedge = |d: glam::DVec2, t: [glam::DVec2; 3]| {
+        let s = o(t[0], t[1], t[2]).signum();
+        s != 0.0 && o(t[0], t[1], d) * s > 0.0 && o(t[2], t[0], d) * s > 0.0
+    };
+    if in_wedge(b[1], a) || in_wedge(b[2], a) || in_wedge(a[1], b) || in_wedge(a[2], b) {
+        return true;
+    }
+    // Identical wedges (spokes coincide) also overlap.
+    let mid_b = (b[1] + b[2]) * 0.5;
+    let mid_a = (a[1] + a[2]) * 0.5;
+    strictly_inside(mid_b, a)
+        || strictly_inside(mid_a, b)
+        || crate::geom::segments_cross(a[1], a[2], b[1], b[2])
+}
+
+fn same_side_in_plane(a: DVec3, b: DVec3, p: DVec3, q: DVec3) -> bool {
+    let (ax, ay) = drop_axis([a, b, p]);
+    let f = |x: DVec3| robust::Coord {
+        x: x[ax],
+        y: x[ay],
+    };
+    let sp = robust::orient2d(f(a), f(b), f(p));
+    let sq = robust::orient2d(f(a), f(b), f(q));
+    sp * sq > 0.0
+}
+
+/// The two coordinates to keep when projecting triangle t to a plane without collapsing it.
+fn drop_axis(t: [DVec3; 3]) -> (usize, usize) {
+    let n = (t[1] - t[0]).cross(t[2] - t[0]).abs();
+    if n.x >= n.y && n.x >= n.z {
+        (1, 2)
+    } else if n.y >= n.z {
+        (2, 0)
+    } else {
+        (0, 1)
+    }
+}
+
+fn point_in_triangle_2d(x: glam::DVec2, t: [glam::DVec2; 3]) -> bool {
+    let o = |u: glam::DVec2, v: glam::DVec2| {
+        robust::orient2d(
+            robust::Coord { x: u.x, y: u.y },
+            robust::Coord { x: v.x, y: v.y },
+            robust::Coord { x: x.x, y: x.y },
+        )
+    };
+    let (d0, d1, d2) = (o(t[0], t[1]), o(t[1], t[2]), o(t[2], t[0]));
+    (d0 >= 0.0 && d1 >= 0.0 && d2 >= 0.0) || (d0 <= 0.0 && d1 <= 0.0 && d2 <= 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::mesh::tests::cuboid;
+    use super::*;
+
+    #[test]
+    fn a_box_is_a_valid_solid() {
+        let m = cuboid(DVec3::ZERO, DVec3::ONE);
+        let c = check(&m);
+        assert!(c.is_valid(), "{}", c.problems());
+        assert_eq!(c.shells, 1);
+        assert!((c.volume_mm3 - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_missing_triangle_is_open() {
+        let mut m = cuboid(DVec3::ZERO, DVec3::ONE);
+        m.triangles.pop();
+        let c = check(&m);
+        assert!(!c.closed && !c.is_valid());
+        assert_eq!(c.open_edges, 3);
+    }
+
+    #[test]
+    fn a_flipped_triangle_is_misoriented() {
+        let mut m = cuboid(DVec3::ZERO, DVec3::ONE);
+        m.triangles[0].swap(1, 2);
+        let c = check(&m);
+        assert!(!c.oriented && !c.is_valid());
+        assert_eq!(c.misoriented_edges, 3);
+    }
+
+    #[test]
+    fn overlapping_boxes_self_intersect() {
+        let mut m = cuboid(DVec3::ZERO, DVec3::ONE);
+        m.append(&cuboid(DVec3::splat(0.5), DVec3::splat(1.5)));
+        let c = check(&m);
+        assert!(c.manifold, "each box alone is manifold");
+        assert!(c.self_intersections > 0);
+        assert!(!c.is_valid());
+        // Apart, they are two valid shells.
+        let mut apart = cuboid(DVec3::ZERO, DVec3::ONE);
+        apart.append(&cuboid(DVec3::splat(2.0), DVec3::splat(3.0)));
+        let c = check(&apart);
+        assert!(c.is_valid(), "{}", c.problems());
+        assert_eq!(c.shells, 2);
+    }
+
+    #[test]
+    fn boxes_sharing_a_corner_vertex_are_pinched() {
+        let mut m = cuboid(DVec3::ZERO, DVec3::ONE);
+        m.append(&cuboid(DVec3::ONE, DVec3::splat(2.0)));
+        let w = m.as_written();
+        let c = check(&w);
+        assert_eq!(c.non_manifold_vertices, 1);
+        assert!(!c.is_valid());
+    }
+
+    #[test]
+    fn nan_and_degenerate_are_caught() {
+        let mut m = cuboid(DVec3::ZERO, DVec3::ONE);
+        m.vertices[0].x = f64::NAN;
+        assert_eq!(check(&m).non_finite_vertices, 1);
+        let mut m = cuboid(DVec3::ZERO, DVec3::ONE);
+        m.triangles[0] = [0, 0, 1];
+        assert!(check(&m).degenerate_triangles >= 1);
+    }
+}

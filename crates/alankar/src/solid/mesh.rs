@@ -1,0 +1,145 @@
+//! The triangle mesh every solid is handed around as.
+
+use std::collections::HashMap;
+
+use glam::DVec3;
+
+/// An indexed triangle mesh in millimetres; triangles counter-clockwise seen from outside.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// Vertex positions, mm.
+    pub vertices: Vec<DVec3>,
+    /// Triangles as indices into `vertices`.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl Mesh {
+    /// The corner positions of triangle `t`.
+    pub fn corners(&self, t: usize) -> [DVec3; 3] {
+        let [a, b, c] = self.triangles[t];
+        [
+            self.vertices[a as usize],
+            self.vertices[b as usize],
+            self.vertices[c as usize],
+        ]
+    }
+
+    /// Enclosed volume, mm³ (divergence theorem; positive for an outward-oriented solid).
+    pub fn volume(&self) -> f64 {
+        (0..self.triangles.len())
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                a.dot(b.cross(c))
+            })
+            .sum::<f64>()
+            / 6.0
+    }
+
+    /// Total surface area, mm².
+    pub fn area(&self) -> f64 {
+        (0..self.triangles.len())
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                0.5 * (b - a).cross(c - a).length()
+            })
+            .sum()
+    }
+
+    /// Axis-aligned bounds as (min, max); `None` for an empty mesh.
+    pub fn bounds(&self) -> Option<(DVec3, DVec3)> {
+        if self.vertices.is_empty() {
+            return None;
+        }
+        Some(self.vertices.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        ))
+    }
+
+    /// Appends `other`'s triangles and vertices (a disjoint union when they do not meet).
+    pub fn append(&mut self, other: &Mesh) {
+        let base = self.vertices.len() as u32;
+        self.vertices.extend_from_slice(&other.vertices);
+        self.triangles
+            .extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
+    }
+
+    /// The mesh as a file holds it: every coordinate rounded to f32, and vertices at the
+    /// same rounded position merged (as STL readers do), unused vertices dropped.
+    pub fn as_written(&self) -> Mesh {
+        let mut index: HashMap<[u32; 3], u32> = HashMap::with_capacity(self.vertices.len());
+        let mut vertices = Vec::with_capacity(self.vertices.len());
+        let mut remap = vec![u32::MAX; self.vertices.len()];
+        for t in &self.triangles {
+            for &i in t {
+                if remap[i as usize] != u32::MAX {
+                    continue;
+                }
+                let p = self.vertices[i as usize];
+                let q = [p.x as f32, p.y as f32, p.z as f32];
+                let key = q.map(f32::to_bits);
+                let next = vertices.len() as u32;
+                let id = *index.entry(key).or_insert_with(|| {
+                    vertices.push(DVec3::new(q[0] as f64, q[1] as f64, q[2] as f64));
+                    next
+                });
+                remap[i as usize] = id;
+            }
+        }
+        let triangles = self
+            .triangles
+            .iter()
+            .map(|t| t.map(|i| remap[i as usize]))
+            .collect();
+        Mesh {
+            vertices,
+            triangles,
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// An axis-aligned box from `lo` to `hi`, outward-oriented.
+    pub(crate) fn cuboid(lo: DVec3, hi: DVec3) -> Mesh {
+        let v = (0..8)
+            .map(|i| {
+                DVec3::new(
+                    if i & 1 == 0 { lo.x } else { hi.x },
+                    if i & 2 == 0 { lo.y } else { hi.y },
+                    if i & 4 == 0 { lo.z } else { hi.z },
+                )
+            })
+            .collect();
+        let quads = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
+        let triangles = quads
+            .iter()
+            .flat_map(|[a, b, c, d]| [[*a, *b, *c], [*a, *c, *d]])
+            .collect();
+        Mesh {
+            vertices: v,
+            triangles,
+        }
+    }
+
+    #[test]
+    fn cuboid_volume_area_bounds() {
+        let m = cuboid(DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0));
+        assert!((m.volume() - 6.0).abs() < 1e-12);
+        assert!((m.area() - 22.0).abs() < 1e-12);
+        assert_eq!(m.bounds(), Some((DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0))));
+        let mut two = m.clone();
+        two.append(&cuboid(DVec3::splat(5.0), DVec3::splat(6.0)));
+        assert!((two.volume() - 7.0).abs() < 1e-12);
+        assert_eq!(two.as_written().vertices.len(), 16);
+    }
+}

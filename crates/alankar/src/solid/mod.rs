@@ -1,0 +1,44 @@
+//! Solids: the triangle mesh, motif bodies laid on a surface, booleans, and the checker
+//! that every mesh handed out must pass.
+//!
+//! Uses [`crate::geom`] and [`crate::surface`]; the boolean kernel is `manifold-rust`.
+
+mod boolean;
+mod check;
+mod mesh;
+mod relief;
+
+pub use boolean::Kernel;
+pub use check::{check, MeshChecks};
+pub use mesh::Mesh;
+pub use relief::{extrude_on_surface, triangulate, Shape};
+
+/// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an
+/// internal failure, not the user's doing.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolidError {
+    /// The boolean kernel refused an operand or failed.
+    #[error("the boolean kernel failed on {what}: {status}")]
+    Kernel {
+        /// Which operation or operand.
+        what: String,
+        /// The kernel's status.
+        status: String,
+    },
+    /// The finished mesh failed the checker.
+    #[error("the solid failed the mesh check: {0}")]
+    Invalid(String),
+    /// Any other internal failure.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+/// Checks `mesh` as it will be written, and turns any problem into an error.
+pub fn ensure_valid(mesh: &Mesh) -> Result<MeshChecks, SolidError> {
+    let c = check(&mesh.as_written());
+    if c.is_valid() {
+        Ok(c)
+    } else {
+        Err(SolidError::Invalid(c.problems()))
+    }
+}

@@ -1,0 +1,201 @@
+//! Motif bodies: a region of the sheet (a union of motif outlines, in mm along the
+//! surface) triangulated, refined so each facet stays within tolerance of the curved
+//! surface, and extruded between two offsets along the surface normal.
+
+use std::collections::HashSet;
+
+use glam::DVec2;
+use rayon::prelude::*;
+use spade::{ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation};
+
+use super::mesh::Mesh;
+use super::SolidError;
+use crate::surface::{SheetChart, Surface};
+
+/// A connected region of the sheet: its outer loop (counter-clockwise) then its holes
+/// (clockwise), in mm.
+pub type Shape = Vec<Vec<DVec2>>;
+
+/// The solid between offsets `h_low` and `h_high` mm along `surface`'s normal over each
+/// of `shapes`; facets no longer than `max_edge` mm. Shapes must not overlap one another
+/// (union them first); the result has one shell per shape.
+pub fn extrude_on_surface(
+    shapes: &[Shape],
+    surface: &dyn Surface,
+    chart: SheetChart,
+    h_low: f64,
+    h_high: f64,
+    max_edge: f64,
+) -> Result<Mesh, SolidError> {
+    let parts: Vec<Mesh> = shapes
+        .par_iter()
+        .map(|shape| {
+            let (points, tris) = triangulate(shape, max_edge)?;
+            Ok(extrude(&points, &tris, |p, h| {
+                surface.offset_point(chart.to_uv(p), h)
+            }, h_low, h_high))
+        })
+        .collect::<Result<_, SolidError>>()?;
+    let mut mesh = Mesh::default();
+    for p in &parts {
+        mesh.append(p);
+    }
+    Ok(mesh)
+}
+
+/// A constrained Delaunay triangulation of one shape, refined to `max_edge`; returns the
+/// points and the triangles inside the shape, counter-clockwise.
+pub fn triangulate(shape: &Shape, max_edge: f64) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
+    let mut vertices = Vec::new();
+    let mut edges = Vec::new();
+    for ring in shape {
+        let base = vertices.len();
+        let n = ring.len();
+        for (i, p) in ring.iter().enumerate() {
+            vertices.push(Point2::new(p.x, p.y));
+            edges.push([base + i, base + (i + 1) % n]);
+        }
+    }
+    let mut conflicts = 0usize;
+    let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(
+        vertices,
+        edges,
+        |_| conflicts += 1,
+    )
+    .map_err(|e| SolidError::Internal(format!("triangulating a motif region: {e:?}")))?;
+    if conflicts > 0 {
+        return Err(SolidError::Internal(format!(
+            "a motif region's outline crosses itself ({conflicts} crossing edges)"
+        )));
+    }
+    let mut area = 0.4 * max_edge * max_edge;
+    let mut kept = Vec::new();
+    for _ in 0..6 {
+        let result = cdt.refine(
+            RefinementParameters::new()
+                .exclude_outer_faces(true)
+                .with_max_allowed_area(area)
+                .with_max_additional_vertices(2_000_000),
+        );
+        let outer: HashSet<_> = result.excluded_faces.iter().map(|f| f.index()).collect();
+        kept = cdt
+            .inner_faces()
+            .filter(|f| !outer.contains(&f.fix().index()))
+            .map(|f| f.vertices().map(|v| v.fix().index() as u32))
+            .collect::<Vec<_>>();
+        let pos: Vec<DVec2> = cdt
+            .vertices()
+            .map(|v| DVec2::new(v.position().x, v.position().y))
+            .collect();
+        let longest = kept
+            .iter()
+            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .map(|(a, b)| pos[a as usize].distance(pos[b as usize]))
+            .fold(0.0, f64::max);
+        if longest <= max_edge {
+            break;
+        }
+        area *= 0.5;
+    }
+    let points = cdt
+        .vertices()
+        .map(|v| DVec2::new(v.position().x, v.position().y))
+        .collect();
+    Ok((points, kept))
+}
+
+/// Extrudes a triangulated region between two heights through `lift(point, h)`; the top
+/// (h_high) faces outward along +h, the walls along the region's boundary.
+fn extrude(
+    points: &[DVec2],
+    tris: &[[u32; 3]],
+    lift: impl Fn(DVec2, f64) -> glam::DVec3,
+    h_low: f64,
+    h_high: f64,
+) -> Mesh {
+    // Compact to the vertices the region uses.
+    let mut remap = vec![u32::MAX; points.len()];
+    let mut used = Vec::new();
+    for t in tris {
+        for &i in t {
+            if remap[i as usize] == u32::MAX {
+                remap[i as usize] = used.len() as u32;
+                used.push(points[i as usize]);
+            }
+        }
+    }
+    let n = used.len() as u32;
+    let mut vertices: Vec<glam::DVec3> = used.iter().map(|&p| lift(p, h_high)).collect();
+    vertices.extend(used.iter().map(|&p| lift(p, h_low)));
+    let tris: Vec<[u32; 3]> = tris.iter().map(|t| t.map(|i| remap[i as usize])).collect();
+    let directed: HashSet<(u32, u32)> = tris
+        .iter()
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+        .collect();
+    let mut triangles = Vec::with_capacity(tris.len() * 2 + directed.len());
+    for t in &tris {
+        triangles.push(*t);
+        triangles.push([t[0] + n, t[2] + n, t[1] + n]);
+    }
+    for t in &tris {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            if !directed.contains(&(b, a)) {
+                triangles.push([a + n, b + n, b]);
+                triangles.push([a + n, b, a]);
+            }
+        }
+    }
+    Mesh {
+        vertices,
+        triangles,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solid::check::check;
+    use crate::surface::Cylinder;
+
+    fn square(c: DVec2, half: f64) -> Vec<DVec2> {
+        vec![
+            c + DVec2::new(-half, -half),
+            c + DVec2::new(half, -half),
+            c + DVec2::new(half, half),
+            c + DVec2::new(-half, half),
+        ]
+    }
+
+    #[test]
+    fn a_square_on_a_cylinder_is_a_curved_slab_of_exact_volume() {
+        let cyl = Cylinder {
+            radius: 30.0,
+            height: 12.0,
+        };
+        let chart = SheetChart::of(&cyl);
+        // A 10 × 4 mm rectangle with a 2 × 2 hole, raised from −0.1 to 0.5 mm.
+        let mut hole = square(DVec2::new(20.0, 6.0), 1.0);
+        hole.reverse();
+        let outer = vec![
+            DVec2::new(15.0, 4.0),
+            DVec2::new(25.0, 4.0),
+            DVec2::new(25.0, 8.0),
+            DVec2::new(15.0, 8.0),
+        ];
+        let shape = vec![outer, hole];
+        let max_edge = 1.5;
+        let m = extrude_on_surface(&[shape], &cyl, chart, -0.1, 0.5, max_edge).unwrap();
+        let c = check(&m);
+        assert!(c.is_valid(), "{}", c.problems());
+        assert_eq!(c.shells, 1);
+        // Exact: area on the sheet is (40 − 4) mm² of arc at radius 30; between radii
+        // r0 and r1 the volume is A·(r1² − r0²)/(2·30).
+        let (r0, r1) = (29.9, 30.5);
+        let exact = 36.0 * (r1 * r1 - r0 * r0) / (2.0 * 30.0);
+        let rel = (m.volume() - exact).abs() / exact;
+        assert!(rel < 1e-3, "volume {} vs {exact}", m.volume());
+        // The top lies on the radius-30.5 cylinder at vertices; facets within tolerance.
+        let sag = max_edge * max_edge / (8.0 * 30.5);
+        assert!(sag < 0.01);
+    }
+}

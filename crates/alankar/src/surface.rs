@@ -1,0 +1,146 @@
+//! Parametric surfaces S(u,v) → R³ on which motifs are laid, with their normals, partial
+//! derivatives, parametric bounding box and periodicity.
+//!
+//! Uses [`crate::geom`]. A motif is laid at its true size by the surface's local metric:
+//! a point `(x, y)` mm of a motif placed at `(u, v)` maps to
+//! `(u + x/|S_u|, v + y/|S_v|)` — exact on a developable surface such as a bangle's band,
+//! first order elsewhere — and is lifted `h` mm along the normal.
+
+use std::f64::consts::TAU;
+
+use glam::{DVec2, DVec3};
+
+/// The parametric bounding box of a surface, and which directions close on themselves.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Domain {
+    /// u range.
+    pub u: (f64, f64),
+    /// v range.
+    pub v: (f64, f64),
+    /// Whether u wraps (S(u0, v) = S(u1, v)).
+    pub periodic_u: bool,
+    /// Whether v wraps.
+    pub periodic_v: bool,
+}
+
+/// A smooth parametric surface with an outward normal.
+pub trait Surface: Sync {
+    /// The point S(u, v), mm.
+    fn point(&self, uv: DVec2) -> DVec3;
+    /// The unit outward normal at (u, v).
+    fn normal(&self, uv: DVec2) -> DVec3;
+    /// The partial derivatives (S_u, S_v), mm per unit parameter.
+    fn partials(&self, uv: DVec2) -> (DVec3, DVec3);
+    /// The parametric bounding box.
+    fn domain(&self) -> Domain;
+    /// The smallest radius of normal curvature anywhere on the surface, mm (∞ for a plane).
+    fn min_curvature_radius(&self) -> f64;
+
+    /// The point `h` mm along the normal from S(u, v).
+    fn offset_point(&self, uv: DVec2, h: f64) -> DVec3 {
+        self.point(uv) + h * self.normal(uv)
+    }
+}
+
+/// The outer face of a straight band: a cylinder of `radius` about the z axis from z = 0
+/// to z = `height`. u ∈ [0, 1) runs once around (periodic), v ∈ [0, 1] across.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cylinder {
+    /// Radius, mm.
+    pub radius: f64,
+    /// Height along z, mm.
+    pub height: f64,
+}
+
+impl Surface for Cylinder {
+    fn point(&self, uv: DVec2) -> DVec3 {
+        let (s, c) = (TAU * uv.x).sin_cos();
+        DVec3::new(self.radius * c, self.radius * s, self.height * uv.y)
+    }
+
+    fn normal(&self, uv: DVec2) -> DVec3 {
+        let (s, c) = (TAU * uv.x).sin_cos();
+        DVec3::new(c, s, 0.0)
+    }
+
+    fn partials(&self, uv: DVec2) -> (DVec3, DVec3) {
+        let (s, c) = (TAU * uv.x).sin_cos();
+        let k = TAU * self.radius;
+        (
+            DVec3::new(-k * s, k * c, 0.0),
+            DVec3::new(0.0, 0.0, self.height),
+        )
+    }
+
+    fn domain(&self) -> Domain {
+        Domain {
+            u: (0.0, 1.0),
+            v: (0.0, 1.0),
+            periodic_u: true,
+            periodic_v: false,
+        }
+    }
+
+    fn min_curvature_radius(&self) -> f64 {
+        self.radius
+    }
+}
+
+/// A chart of a surface that is (near) developable: millimetre coordinates along the
+/// surface, `x` along u and `y` along v, taken from the metric at a reference point.
+/// On a cylinder it is an isometry, so shapes unioned in it keep their true size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SheetChart {
+    /// mm per unit u.
+    pub mm_per_u: f64,
+    /// mm per unit v.
+    pub mm_per_v: f64,
+}
+
+impl SheetChart {
+    /// The chart at the middle of `surface`'s domain.
+    pub fn of(surface: &dyn Surface) -> Self {
+        let d = surface.domain();
+        let mid = DVec2::new(0.5 * (d.u.0 + d.u.1), 0.5 * (d.v.0 + d.v.1));
+        let (su, sv) = surface.partials(mid);
+        Self {
+            mm_per_u: su.length(),
+            mm_per_v: sv.length(),
+        }
+    }
+
+    /// Sheet millimetres of a parameter point.
+    pub fn to_sheet(&self, uv: DVec2) -> DVec2 {
+        DVec2::new(uv.x * self.mm_per_u, uv.y * self.mm_per_v)
+    }
+
+    /// Parameter point of sheet millimetres.
+    pub fn to_uv(&self, p: DVec2) -> DVec2 {
+        DVec2::new(p.x / self.mm_per_u, p.y / self.mm_per_v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cylinder_chart_is_an_isometry() {
+        let c = Cylinder {
+            radius: 31.0,
+            height: 12.0,
+        };
+        let chart = SheetChart::of(&c);
+        assert!((chart.mm_per_u - TAU * 31.0).abs() < 1e-9);
+        assert!((chart.mm_per_v - 12.0).abs() < 1e-12);
+        // A 1 mm step along the sheet is a 1 mm arc on the surface.
+        let a = chart.to_uv(DVec2::new(10.0, 3.0));
+        let b = chart.to_uv(DVec2::new(10.001, 3.0));
+        let d = c.point(a).distance(c.point(b));
+        assert!((d - 0.001).abs() < 1e-9, "{d}");
+        let n = c.normal(a);
+        let (su, sv) = c.partials(a);
+        assert!(n.dot(su).abs() < 1e-9 && n.dot(sv).abs() < 1e-9);
+        assert!((su.cross(sv).normalize() - n).length() < 1e-12);
+    }
+}
