@@ -1,0 +1,190 @@
+//! The `alankar` binary end to end: a good build writes a valid STL and report; every
+//! kind of bad input exits 2 with a message naming file, key, value and what is
+//! allowed, and leaves no output file (and an existing one untouched).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const REFERENCE: &str = r#"
+[piece]
+kind = "bangle"
+size = "2-6"
+width_mm = 12
+thickness_mm = 1.6
+metal = "22k"
+
+[[pattern]]
+unit = { name = "heart", size_mm = 3 }
+layout = "grid"
+around = 24
+across = 2
+operation = "emboss"
+height_mm = 0.4
+"#;
+
+/// A scratch directory for one test, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("alankar-cli-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Self(dir)
+    }
+    fn path(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+    fn files(&self) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(&self.0)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn alankar(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_alankar"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn build_writes_a_valid_stl_and_a_full_report() {
+    let s = Scratch::new("good");
+    std::fs::write(s.path("ref.toml"), REFERENCE).unwrap();
+    let out = alankar(&["build", "ref.toml", "-o", "ref.stl", "--report", "ref.json"], &s.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(s.files(), ["ref.json", "ref.stl", "ref.toml"]);
+    let mut f = std::fs::File::open(s.path("ref.stl")).unwrap();
+    let stl = stl_io::read_stl(&mut f).unwrap();
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(s.path("ref.json")).unwrap()).unwrap();
+    assert_eq!(report["triangles"].as_u64().unwrap() as usize, stl.faces.len());
+    // The STL's own volume agrees with the report.
+    let v: f64 = stl
+        .faces
+        .iter()
+        .map(|f| {
+            let p = f.vertices.map(|i| { let v = stl.vertices[i]; [v[0] as f64, v[1] as f64, v[2] as f64] });
+            let cross = [
+                p[1][1] * p[2][2] - p[1][2] * p[2][1],
+                p[1][2] * p[2][0] - p[1][0] * p[2][2],
+                p[1][0] * p[2][1] - p[1][1] * p[2][0],
+            ];
+            (p[0][0] * cross[0] + p[0][1] * cross[1] + p[0][2] * cross[2]) / 6.0
+        })
+        .sum();
+    let rv = report["volume_mm3"].as_f64().unwrap();
+    assert!((v - rv).abs() < 1e-6 * rv, "{v} vs {rv}");
+    for key in [
+        "volume_mm3", "surface_mm2", "weight_g", "weight_g_by_metal", "bbox_mm", "inner_diameter_mm",
+        "triangles", "features", "checks", "warnings", "timings_ms",
+    ] {
+        assert!(!report[key].is_null(), "report lacks {key}");
+    }
+    assert_eq!(report["features"]["placed"], 48);
+    assert_eq!(report["checks"]["manifold"], true);
+    assert_eq!(report["checks"]["self_intersections"], 0);
+    let metals = report["weight_g_by_metal"].as_object().unwrap();
+    assert_eq!(metals.len(), 12);
+    let w22 = metals["22k"].as_f64().unwrap();
+    assert!((w22 - rv / 1000.0 * 17.8).abs() < 1e-9);
+    assert!(report["inner_diameter_mm"].as_f64().unwrap() >= 60.325);
+}
+
+/// Runs a build of `design` in a fresh scratch dir holding an older `out.stl`, and
+/// returns stderr after checking the exit code is 2 and nothing was written.
+fn refused(name: &str, design: &str) -> String {
+    let s = Scratch::new(name);
+    std::fs::write(s.path("d.toml"), design).unwrap();
+    std::fs::write(s.path("out.stl"), b"the user's earlier file").unwrap();
+    let out = alankar(&["build", "d.toml", "-o", "out.stl", "--report", "r.json"], &s.0);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+    assert_eq!(s.files(), ["d.toml", "out.stl"], "{name}: a file was left behind");
+    assert_eq!(std::fs::read(s.path("out.stl")).unwrap(), b"the user's earlier file");
+    assert!(err.contains("d.toml"), "{name}: the message does not name the file: {err}");
+    assert!(!err.contains("panicked"), "{name}: {err}");
+    err
+}
+
+#[test]
+fn unknown_key_is_named_with_the_keys_allowed() {
+    let e = refused("key", &REFERENCE.replace("width_mm", "widht_mm"));
+    assert!(e.contains("widht_mm") && e.contains("width_mm"), "{e}");
+}
+
+#[test]
+fn unknown_unit_lists_the_known_ones() {
+    let e = refused("unit", &REFERENCE.replace("\"heart\"", "\"hart\""));
+    assert!(e.contains("pattern[0].unit.name = \"hart\"") && e.contains("known units: heart, circle"), "{e}");
+}
+
+#[test]
+fn negative_and_zero_sizes_are_refused() {
+    let e = refused("neg", &REFERENCE.replace("thickness_mm = 1.6", "thickness_mm = -1.6"));
+    assert!(e.contains("piece.thickness_mm = -1.6") && e.contains("from 0.3 to 10 mm"), "{e}");
+    let e = refused("zero", &REFERENCE.replace("size_mm = 3", "size_mm = 0"));
+    assert!(e.contains("pattern[0].unit.size_mm = 0") && e.contains("0.2 to 100 mm"), "{e}");
+    let e = refused("width0", &REFERENCE.replace("width_mm = 12", "width_mm = 0"));
+    assert!(e.contains("piece.width_mm = 0"), "{e}");
+    let e = refused("id", &REFERENCE.replace("size = \"2-6\"", "inner_diameter_mm = -60"));
+    assert!(e.contains("piece.inner_diameter_mm = -60"), "{e}");
+}
+
+#[test]
+fn nan_and_infinity_are_refused() {
+    let e = refused("nan", &REFERENCE.replace("height_mm = 0.4", "height_mm = nan"));
+    assert!(e.contains("pattern[0].height_mm = NaN"), "{e}");
+    let e = refused("inf", &REFERENCE.replace("width_mm = 12", "width_mm = inf"));
+    assert!(e.contains("piece.width_mm = inf"), "{e}");
+}
+
+#[test]
+fn absurd_counts_are_refused_before_work_with_the_estimate() {
+    let e = refused("many", &REFERENCE.replace("around = 24\nacross = 2", "around = 40000\nacross = 2"));
+    assert!(e.contains("80000 motifs") && e.contains("triangles") && e.contains("GB"), "{e}");
+    let e = refused("huge", &REFERENCE.replace("around = 24", "around = 5000000000"));
+    assert!(e.contains("pattern[0].around = 5000000000"), "{e}");
+    let e = refused("neg-count", &REFERENCE.replace("across = 2", "across = -2"));
+    assert!(e.contains("pattern[0].across = -2") && e.contains("whole number"), "{e}");
+}
+
+#[test]
+fn malformed_files_and_impossible_designs_are_refused() {
+    let e = refused("toml", "[piece\nkind = ");
+    assert!(e.contains("line 1") || e.contains("TOML"), "{e}");
+    let e = refused("size", &REFERENCE.replace("\"2-6\"", "\"XL\""));
+    assert!(e.contains("piece.size = \"XL\"") && e.contains("sixteenths"), "{e}");
+    let e = refused("op", &REFERENCE.replace("\"emboss\"", "\"etch\""));
+    assert!(e.contains("\"emboss\", \"engrave\", \"pierce\""), "{e}");
+    let e = refused("deep", &REFERENCE.replace("\"emboss\"", "\"engrave\"").replace("height_mm = 0.4", "depth_mm = 1.6"));
+    assert!(e.contains("pattern[0].depth_mm = 1.6"), "{e}");
+    // Three rows of 5 mm hearts do not fit a 12 mm band.
+    let e = refused("fit", &REFERENCE.replace("size_mm = 3", "size_mm = 5").replace("across = 2", "across = 3"));
+    assert!(e.contains("runs off its edge"), "{e}");
+}
+
+#[test]
+fn missing_file_and_unknown_format_are_refused() {
+    let s = Scratch::new("missing");
+    let out = alankar(&["build", "nowhere.toml", "-o", "x.stl"], &s.0);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("nowhere.toml"));
+    std::fs::write(s.path("d.toml"), REFERENCE).unwrap();
+    let out = alankar(&["build", "d.toml", "-o", "x.step"], &s.0);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("allowed: .stl"));
+    assert_eq!(s.files(), ["d.toml"]);
+}

@@ -1,0 +1,139 @@
+//! Every design in `designs/` built end to end, and the reference bangle's figures
+//! checked against closed forms.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use alankar::design::{self, Operation};
+use alankar::geom::Tolerance;
+use alankar::pipeline::{self, Built};
+use alankar::units;
+
+fn designs_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs")
+}
+
+fn build(name: &str) -> (design::Design, Built) {
+    let d = design::load(&designs_dir().join(name)).unwrap_or_else(|e| panic!("{e}"));
+    let b = pipeline::build(&d).unwrap_or_else(|e| panic!("{name}: {e}"));
+    (d, b)
+}
+
+#[test]
+fn every_bundled_design_builds_into_one_valid_solid() {
+    let mut n = 0;
+    for entry in std::fs::read_dir(designs_dir()).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            let (d, b) = build(&name);
+            let c = &b.report.checks;
+            assert!(c.is_valid(), "{name}: {}", c.problems());
+            assert_eq!(c.shells, 1, "{name}");
+            // The report measures the mesh that is written.
+            let w = b.mesh.as_written();
+            assert_eq!(b.report.triangles, w.triangles.len());
+            assert!((b.report.volume_mm3 - w.volume()).abs() < 1e-9);
+            assert!(b.report.inner_diameter_mm >= d.bangle.inner_diameter_mm, "{name}: bore undersized");
+            let placed: usize = d.patterns.iter().map(|p| p.count()).sum();
+            assert_eq!(b.report.features.placed, placed);
+            n += 1;
+        }
+    }
+    assert!(n >= 5, "only {n} designs");
+}
+
+fn exact_band_volume(d: &design::Design) -> f64 {
+    let (r, rr) = (d.bangle.inner_radius(), d.bangle.outer_radius());
+    PI * (rr * rr - r * r) * d.bangle.width_mm
+}
+
+#[test]
+fn plain_band_has_the_closed_form_volume_and_a_true_bore() {
+    let (d, b) = build("bangle-plain.toml");
+    let exact = exact_band_volume(&d);
+    let rel = (b.report.volume_mm3 - exact).abs() / exact;
+    assert!(rel < 1e-3, "volume {} vs {exact}: {rel}", b.report.volume_mm3);
+    let id = b.report.inner_diameter_mm;
+    assert!(id >= 60.325, "bore {id}");
+    assert!(id <= 60.325 + 0.02, "bore {id}");
+    let size = b.report.size_mm;
+    assert!((size[2] - 12.0).abs() < 1e-5);
+    // Outer diameter within the tolerance of 2·(30.1625 + 1.6).
+    assert!(size[0] <= 63.525 + 1e-5 && size[0] >= 63.525 - 0.02, "{size:?}");
+}
+
+/// The volume a motif of sheet area `a` adds or removes when extruded radially from
+/// radius r0 to r1 on a band of outer radius `r`: a·(r1² − r0²)/(2r).
+fn radial_prism(a: f64, r: f64, r0: f64, r1: f64) -> f64 {
+    a * (r1 * r1 - r0 * r0) / (2.0 * r)
+}
+
+#[test]
+fn reference_pattern_changes_volume_by_the_right_sign_and_amount() {
+    let (plain_d, plain) = build("bangle-plain.toml");
+    let r = plain_d.bangle.outer_radius();
+    let t = plain_d.bangle.thickness_mm;
+    let heart = units::profile(&units::UnitSpec { name: "heart".into(), size_mm: 3.0 })
+        .unwrap()
+        .outline(Tolerance::default())
+        .area();
+    let base = plain.report.volume_mm3;
+    for (name, expect) in [
+        ("bangle-hearts.toml", radial_prism(48.0 * heart, r, r, r + 0.4)),
+        ("bangle-hearts-engraved.toml", -radial_prism(48.0 * heart, r, r - 0.3, r)),
+        ("bangle-hearts-pierced.toml", -radial_prism(48.0 * heart, r, r - t, r)),
+    ] {
+        let (d, b) = build(name);
+        assert_eq!(d.patterns[0].count(), 48);
+        let change = b.report.volume_mm3 - base;
+        assert_eq!(change.signum(), expect.signum(), "{name}: {change}");
+        assert!(
+            (change - expect).abs() < 0.01 * expect.abs(),
+            "{name}: volume changed by {change:.2} mm³, expected {expect:.2}"
+        );
+        match d.patterns[0].operation {
+            Operation::Emboss { height_mm } => {
+                let top = b.mesh.vertices.iter().map(|p| p.truncate().length()).fold(0.0, f64::max);
+                assert!((top - (r + height_mm)).abs() < 0.011, "{name}: relief top at {top}");
+            }
+            _ => assert!((b.report.size_mm[0] - plain.report.size_mm[0]).abs() < 0.02),
+        }
+    }
+}
+
+#[test]
+fn motifs_are_true_size_on_the_curved_surface() {
+    // A single engraved circle: its rim on the outer surface measures its diameter along
+    // the arc, not along the chord.
+    let text = r#"
+[piece]
+kind = "bangle"
+size = "2-0"
+width_mm = 10
+thickness_mm = 2
+[[pattern]]
+unit = { name = "circle", size_mm = 8 }
+layout = "grid"
+around = 1
+across = 1
+operation = "engrave"
+depth_mm = 0.5
+"#;
+    let d = design::parse(text, "inline").unwrap();
+    let b = pipeline::build(&d).unwrap();
+    let r = d.bangle.outer_radius();
+    // Where the recess's wall meets the outer face (within a facet's sag of radius r):
+    // the rim. Its farthest point along the band lies 4 mm of arc from the centre
+    // (at angle π); a flat 8 mm disc stuck on the cylinder would reach r·asin(4/r).
+    let half_arc = b
+        .mesh
+        .vertices
+        .iter()
+        .filter(|p| (p.truncate().length() - r).abs() < 0.011 && (p.z - 5.0).abs() < 4.01)
+        .map(|p| (-p.y).atan2(-p.x).abs() * r)
+        .fold(0.0, f64::max);
+    assert!((half_arc - 4.0).abs() < 0.002, "rim reaches {half_arc} mm of arc");
+    let flat = r * (4.0 / r).asin();
+    assert!(flat - 4.0 > 0.01, "the test tells the two apart ({flat})");
+}

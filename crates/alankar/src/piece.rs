@@ -20,6 +20,11 @@ pub const VOLUME_REL_TOL: f64 = 2.5e-4;
 /// the file cannot make the bore undersized.
 pub const BORE_MARGIN_MM: f64 = 1e-4;
 
+/// Where the band's facet corners start, as a fraction of one facet step: an irrational
+/// phase, so no motif laid on a regular grid has a vertex exactly on a facet edge (exact
+/// coincidences make the boolean emit edges far below what f32 coordinates resolve).
+const FACET_PHASE: f64 = 0.381_966_011_250_105;
+
 /// The inner diameter in mm of an Indian bangle size "a-b": a + b/16 inches.
 ///
 /// ```
@@ -99,14 +104,14 @@ impl Bangle {
         let r_corner = (self.inner_radius() + BORE_MARGIN_MM) / (PI / n as f64).cos();
         let ring = |radius: f64, z: f64| {
             (0..n).map(move |i| {
-                let (s, c) = (TAU * i as f64 / n as f64).sin_cos();
+                let (s, c) = (TAU * (i as f64 + FACET_PHASE) / n as f64).sin_cos();
                 DVec3::new(radius * c, radius * s, z)
             })
         };
         // Bore corners sit between the outer ones so each flat faces an outer vertex.
         let bore = |z: f64| {
             (0..n).map(move |i| {
-                let (s, c) = (TAU * (i as f64 + 0.5) / n as f64).sin_cos();
+                let (s, c) = (TAU * (i as f64 + 0.5 + FACET_PHASE) / n as f64).sin_cos();
                 DVec3::new(r_corner * c, r_corner * s, z)
             })
         };

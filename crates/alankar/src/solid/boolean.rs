@@ -56,6 +56,14 @@ impl Kernel {
         Ok(Self(m))
     }
 
+    /// This solid with edges shorter than `tolerance` mm collapsed and faces within it of
+    /// coplanar merged, so no feature is finer than what a file's f32 coordinates hold.
+    pub fn simplify(&self, tolerance: f64) -> Result<Self, SolidError> {
+        let m = self.0.simplify(tolerance);
+        status(&m, "simplify")?;
+        Ok(Self(m))
+    }
+
     /// The union of all `parts` by a balanced binary tree: each level halves the count,
     /// so every boolean works on operands of similar size.
     pub fn union_all(mut parts: Vec<Self>) -> Result<Option<Self>, SolidError> {

@@ -8,6 +8,7 @@
 use std::collections::HashMap;
 
 use glam::DVec3;
+use rayon::prelude::*;
 use robust::{orient3d, Coord3D};
 
 use super::mesh::Mesh;
@@ -265,10 +266,7 @@ fn self_intersections(mesh: &Mesh) -> usize {
     let max_cells_axis = (4.0 * (n as f64).cbrt()).max(1.0);
     let cell = (2.0 * mean).max(extent.max_element() / max_cells_axis);
     let dims = (extent / cell).ceil().as_uvec3().max(glam::UVec3::ONE);
-    let key = |p: DVec3| {
-        let q = ((p - lo) / cell).floor().as_uvec3().min(dims - 1);
-        q
-    };
+    let key = |p: DVec3| ((p - lo) / cell).floor().as_uvec3().min(dims - 1);
     let mut grid: HashMap<glam::UVec3, Vec<u32>> = HashMap::new();
     for (t, b) in boxes.iter().enumerate() {
         let (k0, k1) = (key(b.0), key(b.1));
@@ -282,27 +280,31 @@ fn self_intersections(mesh: &Mesh) -> usize {
             }
         }
     }
-    let mut count = 0;
-    for (cell_key, list) in &grid {
-        for (i, &s) in list.iter().enumerate() {
-            for &t in &list[i + 1..] {
-                let (bs, bt) = (boxes[s as usize], boxes[t as usize]);
-                let ilo = bs.0.max(bt.0);
-                let ihi = bs.1.min(bt.1);
-                if ilo.cmpgt(ihi).any() {
-                    continue;
-                }
-                // Test each pair once: in the cell holding the low corner of the overlap.
-                if key(ilo) != *cell_key {
-                    continue;
-                }
-                if triangles_clash(mesh, s as usize, t as usize) {
-                    count += 1;
+    let cells: Vec<(&glam::UVec3, &Vec<u32>)> = grid.iter().collect();
+    cells
+        .par_iter()
+        .map(|&(cell_key, list)| {
+            let mut count = 0;
+            for (i, &s) in list.iter().enumerate() {
+                for &t in &list[i + 1..] {
+                    let (bs, bt) = (boxes[s as usize], boxes[t as usize]);
+                    let ilo = bs.0.max(bt.0);
+                    let ihi = bs.1.min(bt.1);
+                    if ilo.cmpgt(ihi).any() {
+                        continue;
+                    }
+                    // Test each pair once: in the cell holding the low corner of the overlap.
+                    if key(ilo) != *cell_key {
+                        continue;
+                    }
+                    if triangles_clash(mesh, s as usize, t as usize) {
+                        count += 1;
+                    }
                 }
             }
-        }
-    }
-    count
+            count
+        })
+        .sum()
 }
 
 /// Whether triangles s and t meet anywhere but their shared vertices and edge.
