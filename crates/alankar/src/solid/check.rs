@@ -260,41 +260,49 @@ fn self_intersections(mesh: &Mesh) -> usize {
         (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
         |(l, h), b| (l.min(b.0), h.max(b.1)),
     );
-    // Cells about twice the mean box size, capped so the grid stays small.
-    let mean = boxes.iter().map(|b| (b.1 - b.0).max_element()).sum::<f64>() / n as f64;
+    // Cells about twice the median box size (long slivers then span several cells
+    // rather than making every cell crowded), capped so the grid stays small.
+    let mut sizes: Vec<f64> = boxes.iter().map(|b| (b.1 - b.0).max_element()).collect();
+    let mid = sizes.len() / 2;
+    let median = *sizes.select_nth_unstable_by(mid, f64::total_cmp).1;
     let extent = (hi - lo).max(DVec3::splat(1e-9));
-    let max_cells_axis = (4.0 * (n as f64).cbrt()).max(1.0);
-    let cell = (2.0 * mean).max(extent.max_element() / max_cells_axis);
+    let max_cells_axis = (8.0 * (n as f64).cbrt()).max(1.0);
+    let cell = (2.0 * median).max(extent.max_element() / max_cells_axis);
     let dims = (extent / cell).ceil().as_uvec3().max(glam::UVec3::ONE);
     let key = |p: DVec3| ((p - lo) / cell).floor().as_uvec3().min(dims - 1);
-    let mut grid: HashMap<glam::UVec3, Vec<u32>> = HashMap::new();
-    for (t, b) in boxes.iter().enumerate() {
-        let (k0, k1) = (key(b.0), key(b.1));
-        for x in k0.x..=k1.x {
-            for y in k0.y..=k1.y {
-                for z in k0.z..=k1.z {
-                    grid.entry(glam::UVec3::new(x, y, z))
-                        .or_default()
-                        .push(t as u32);
-                }
-            }
-        }
-    }
-    let cells: Vec<(&glam::UVec3, &Vec<u32>)> = grid.iter().collect();
+    let cell_id = |k: glam::UVec3| (k.z as u64 * dims.y as u64 + k.y as u64) * dims.x as u64 + k.x as u64;
+    // (cell, triangle) for every cell a triangle's box covers, sorted by cell.
+    let mut entries: Vec<(u64, u32)> = boxes
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(t, b)| {
+            let (k0, k1) = (key(b.0), key(b.1));
+            (k0.z..=k1.z).flat_map(move |z| {
+                (k0.y..=k1.y).flat_map(move |y| {
+                    (k0.x..=k1.x).map(move |x| (cell_id(glam::UVec3::new(x, y, z)), t as u32))
+                })
+            })
+        })
+        .collect();
+    entries.par_sort_unstable();
+    let mut cells: Vec<&[(u64, u32)]> = entries.chunk_by(|a, b| a.0 == b.0).collect();
+    // Crowded cells first, so the threads finish together.
+    cells.sort_unstable_by_key(|c| std::cmp::Reverse(c.len()));
     cells
         .par_iter()
-        .map(|&(cell_key, list)| {
+        .map(|list| {
+            let here = list[0].0;
             let mut count = 0;
-            for (i, &s) in list.iter().enumerate() {
-                for &t in &list[i + 1..] {
-                    let (bs, bt) = (boxes[s as usize], boxes[t as usize]);
+            for (i, &(_, s)) in list.iter().enumerate() {
+                let bs = boxes[s as usize];
+                for &(_, t) in &list[i + 1..] {
+                    let bt = boxes[t as usize];
                     let ilo = bs.0.max(bt.0);
-                    let ihi = bs.1.min(bt.1);
-                    if ilo.cmpgt(ihi).any() {
+                    if ilo.cmpgt(bs.1.min(bt.1)).any() {
                         continue;
                     }
                     // Test each pair once: in the cell holding the low corner of the overlap.
-                    if key(ilo) != *cell_key {
+                    if cell_id(key(ilo)) != here {
                         continue;
                     }
                     if triangles_clash(mesh, s as usize, t as usize) {
@@ -310,10 +318,17 @@ fn self_intersections(mesh: &Mesh) -> usize {
 /// Whether triangles s and t meet anywhere but their shared vertices and edge.
 fn triangles_clash(mesh: &Mesh, s: usize, t: usize) -> bool {
     let (ts, tt) = (mesh.triangles[s], mesh.triangles[t]);
-    let shared: Vec<u32> = ts.iter().copied().filter(|i| tt.contains(i)).collect();
+    let mut shared = [0u32; 3];
+    let mut n_shared = 0;
+    for i in ts {
+        if tt.contains(&i) {
+            shared[n_shared] = i;
+            n_shared += 1;
+        }
+    }
     let p = mesh.corners(s);
     let q = mesh.corners(t);
-    match shared.len() {
+    match n_shared {
         0 => triangles_meet(p, q),
         1 => {
             // Rotate both so the shared vertex comes first.
@@ -322,7 +337,17 @@ fn triangles_clash(mesh: &Mesh, s: usize, t: usize) -> bool {
             let rt = tt.iter().position(|&i| i == v).unwrap_or(0);
             let p = [p[rs], p[(rs + 1) % 3], p[(rs + 2) % 3]];
             let q = [q[rt], q[(rt + 1) % 3], q[(rt + 2) % 3]];
-            if coplanar(p, q) {
+            // q's far corners strictly on one side of p's plane (or the reverse): they
+            // meet at the shared vertex alone.
+            let (d1, d2) = (o3(p[0], p[1], p[2], q[1]), o3(p[0], p[1], p[2], q[2]));
+            if d1 * d2 > 0.0 {
+                return false;
+            }
+            let (e1, e2) = (o3(q[0], q[1], q[2], p[1]), o3(q[0], q[1], q[2], p[2]));
+            if e1 * e2 > 0.0 {
+                return false;
+            }
+            if d1 == 0.0 && d2 == 0.0 {
                 coplanar_fans_overlap(p, q)
             } else {
                 segment_meets_triangle(p[1], p[2], q) || segment_meets_triangle(q[1], q[2], p)
@@ -341,10 +366,6 @@ fn triangles_clash(mesh: &Mesh, s: usize, t: usize) -> bool {
         }
         _ => true, // the same three vertices twice
     }
-}
-
-fn coplanar(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
-    q.iter().all(|&x| o3(p[0], p[1], p[2], x) == 0.0)
 }
 
 /// Whether segment ab shares a point with triangle t (non-coplanar case, or touching).
@@ -369,7 +390,17 @@ fn segment_meets_triangle(a: DVec3, b: DVec3, t: [DVec3; 3]) -> bool {
 }
 
 fn triangles_meet(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
-    if coplanar(p, q) {
+    // One triangle strictly on one side of the other's plane: apart.
+    let side = |t: [DVec3; 3], x: [DVec3; 3]| x.map(|v| o3(t[0], t[1], t[2], v));
+    let dq = side(p, q);
+    if dq.iter().all(|&d| d > 0.0) || dq.iter().all(|&d| d < 0.0) {
+        return false;
+    }
+    let dp = side(q, p);
+    if dp.iter().all(|&d| d > 0.0) || dp.iter().all(|&d| d < 0.0) {
+        return false;
+    }
+    if dq.iter().all(|&d| d == 0.0) {
         let (ax, ay) = drop_axis(p);
         let f = |x: DVec3| glam::DVec2::new(x[ax], x[ay]);
         let a = p.map(f);
