@@ -15,7 +15,10 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(if quick { 3 } else { 15 });
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
-    println!("reference bangle, {runs} runs each, {} threads", rayon::current_num_threads());
+    println!(
+        "reference bangle, {runs} runs each, {} threads",
+        rayon::current_num_threads()
+    );
     println!(
         "{:<30} {:>9} {:>9} {:>9} {:>10} {:>12}  stages (median ms)",
         "design", "min ms", "median", "max", "triangles", "volume mm³"

@@ -2,6 +2,8 @@
 //! kind of bad input exits 2 with a message naming file, key, value and what is
 //! allowed, and leaves no output file (and an existing one untouched).
 
+#![allow(clippy::unwrap_used)]
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -63,20 +65,33 @@ fn alankar(args: &[&str], cwd: &Path) -> Output {
 fn build_writes_a_valid_stl_and_a_full_report() {
     let s = Scratch::new("good");
     std::fs::write(s.path("ref.toml"), REFERENCE).unwrap();
-    let out = alankar(&["build", "ref.toml", "-o", "ref.stl", "--report", "ref.json"], &s.0);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = alankar(
+        &["build", "ref.toml", "-o", "ref.stl", "--report", "ref.json"],
+        &s.0,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert_eq!(s.files(), ["ref.json", "ref.stl", "ref.toml"]);
     let mut f = std::fs::File::open(s.path("ref.stl")).unwrap();
     let stl = stl_io::read_stl(&mut f).unwrap();
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(s.path("ref.json")).unwrap()).unwrap();
-    assert_eq!(report["triangles"].as_u64().unwrap() as usize, stl.faces.len());
+    assert_eq!(
+        report["triangles"].as_u64().unwrap() as usize,
+        stl.faces.len()
+    );
     // The STL's own volume agrees with the report.
     let v: f64 = stl
         .faces
         .iter()
         .map(|f| {
-            let p = f.vertices.map(|i| { let v = stl.vertices[i]; [v[0] as f64, v[1] as f64, v[2] as f64] });
+            let p = f.vertices.map(|i| {
+                let v = stl.vertices[i];
+                [v[0] as f64, v[1] as f64, v[2] as f64]
+            });
             let cross = [
                 p[1][1] * p[2][2] - p[1][2] * p[2][1],
                 p[1][2] * p[2][0] - p[1][0] * p[2][2],
@@ -88,8 +103,17 @@ fn build_writes_a_valid_stl_and_a_full_report() {
     let rv = report["volume_mm3"].as_f64().unwrap();
     assert!((v - rv).abs() < 1e-6 * rv, "{v} vs {rv}");
     for key in [
-        "volume_mm3", "surface_mm2", "weight_g", "weight_g_by_metal", "bbox_mm", "inner_diameter_mm",
-        "triangles", "features", "checks", "warnings", "timings_ms",
+        "volume_mm3",
+        "surface_mm2",
+        "weight_g",
+        "weight_g_by_metal",
+        "bbox_mm",
+        "inner_diameter_mm",
+        "triangles",
+        "features",
+        "checks",
+        "warnings",
+        "timings_ms",
     ] {
         assert!(!report[key].is_null(), "report lacks {key}");
     }
@@ -109,12 +133,25 @@ fn refused(name: &str, design: &str) -> String {
     let s = Scratch::new(name);
     std::fs::write(s.path("d.toml"), design).unwrap();
     std::fs::write(s.path("out.stl"), b"the user's earlier file").unwrap();
-    let out = alankar(&["build", "d.toml", "-o", "out.stl", "--report", "r.json"], &s.0);
+    let out = alankar(
+        &["build", "d.toml", "-o", "out.stl", "--report", "r.json"],
+        &s.0,
+    );
     let err = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(2), "{name}: {err}");
-    assert_eq!(s.files(), ["d.toml", "out.stl"], "{name}: a file was left behind");
-    assert_eq!(std::fs::read(s.path("out.stl")).unwrap(), b"the user's earlier file");
-    assert!(err.contains("d.toml"), "{name}: the message does not name the file: {err}");
+    assert_eq!(
+        s.files(),
+        ["d.toml", "out.stl"],
+        "{name}: a file was left behind"
+    );
+    assert_eq!(
+        std::fs::read(s.path("out.stl")).unwrap(),
+        b"the user's earlier file"
+    );
+    assert!(
+        err.contains("d.toml"),
+        "{name}: the message does not name the file: {err}"
+    );
     assert!(!err.contains("panicked"), "{name}: {err}");
     err
 }
@@ -128,24 +165,45 @@ fn unknown_key_is_named_with_the_keys_allowed() {
 #[test]
 fn unknown_unit_lists_the_known_ones() {
     let e = refused("unit", &REFERENCE.replace("\"heart\"", "\"hart\""));
-    assert!(e.contains("pattern[0].unit.name = \"hart\"") && e.contains("known units: heart, circle"), "{e}");
+    assert!(
+        e.contains("pattern[0].unit.name = \"hart\"") && e.contains("known units: heart, circle"),
+        "{e}"
+    );
 }
 
 #[test]
 fn negative_and_zero_sizes_are_refused() {
-    let e = refused("neg", &REFERENCE.replace("thickness_mm = 1.6", "thickness_mm = -1.6"));
-    assert!(e.contains("piece.thickness_mm = -1.6") && e.contains("from 0.3 to 10 mm"), "{e}");
+    let e = refused(
+        "neg",
+        &REFERENCE.replace("thickness_mm = 1.6", "thickness_mm = -1.6"),
+    );
+    assert!(
+        e.contains("piece.thickness_mm = -1.6") && e.contains("from 0.3 to 10 mm"),
+        "{e}"
+    );
     let e = refused("zero", &REFERENCE.replace("size_mm = 3", "size_mm = 0"));
-    assert!(e.contains("pattern[0].unit.size_mm = 0") && e.contains("0.2 to 100 mm"), "{e}");
-    let e = refused("width0", &REFERENCE.replace("width_mm = 12", "width_mm = 0"));
+    assert!(
+        e.contains("pattern[0].unit.size_mm = 0") && e.contains("0.2 to 100 mm"),
+        "{e}"
+    );
+    let e = refused(
+        "width0",
+        &REFERENCE.replace("width_mm = 12", "width_mm = 0"),
+    );
     assert!(e.contains("piece.width_mm = 0"), "{e}");
-    let e = refused("id", &REFERENCE.replace("size = \"2-6\"", "inner_diameter_mm = -60"));
+    let e = refused(
+        "id",
+        &REFERENCE.replace("size = \"2-6\"", "inner_diameter_mm = -60"),
+    );
     assert!(e.contains("piece.inner_diameter_mm = -60"), "{e}");
 }
 
 #[test]
 fn nan_and_infinity_are_refused() {
-    let e = refused("nan", &REFERENCE.replace("height_mm = 0.4", "height_mm = nan"));
+    let e = refused(
+        "nan",
+        &REFERENCE.replace("height_mm = 0.4", "height_mm = nan"),
+    );
     assert!(e.contains("pattern[0].height_mm = NaN"), "{e}");
     let e = refused("inf", &REFERENCE.replace("width_mm = 12", "width_mm = inf"));
     assert!(e.contains("piece.width_mm = inf"), "{e}");
@@ -153,12 +211,24 @@ fn nan_and_infinity_are_refused() {
 
 #[test]
 fn absurd_counts_are_refused_before_work_with_the_estimate() {
-    let e = refused("many", &REFERENCE.replace("around = 24\nacross = 2", "around = 40000\nacross = 2"));
-    assert!(e.contains("80000 motifs") && e.contains("triangles") && e.contains("GB"), "{e}");
-    let e = refused("huge", &REFERENCE.replace("around = 24", "around = 5000000000"));
+    let e = refused(
+        "many",
+        &REFERENCE.replace("around = 24\nacross = 2", "around = 40000\nacross = 2"),
+    );
+    assert!(
+        e.contains("80000 motifs") && e.contains("triangles") && e.contains("GB"),
+        "{e}"
+    );
+    let e = refused(
+        "huge",
+        &REFERENCE.replace("around = 24", "around = 5000000000"),
+    );
     assert!(e.contains("pattern[0].around = 5000000000"), "{e}");
     let e = refused("neg-count", &REFERENCE.replace("across = 2", "across = -2"));
-    assert!(e.contains("pattern[0].across = -2") && e.contains("whole number"), "{e}");
+    assert!(
+        e.contains("pattern[0].across = -2") && e.contains("whole number"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -166,13 +236,26 @@ fn malformed_files_and_impossible_designs_are_refused() {
     let e = refused("toml", "[piece\nkind = ");
     assert!(e.contains("line 1") || e.contains("TOML"), "{e}");
     let e = refused("size", &REFERENCE.replace("\"2-6\"", "\"XL\""));
-    assert!(e.contains("piece.size = \"XL\"") && e.contains("sixteenths"), "{e}");
+    assert!(
+        e.contains("piece.size = \"XL\"") && e.contains("sixteenths"),
+        "{e}"
+    );
     let e = refused("op", &REFERENCE.replace("\"emboss\"", "\"etch\""));
     assert!(e.contains("\"emboss\", \"engrave\", \"pierce\""), "{e}");
-    let e = refused("deep", &REFERENCE.replace("\"emboss\"", "\"engrave\"").replace("height_mm = 0.4", "depth_mm = 1.6"));
+    let e = refused(
+        "deep",
+        &REFERENCE
+            .replace("\"emboss\"", "\"engrave\"")
+            .replace("height_mm = 0.4", "depth_mm = 1.6"),
+    );
     assert!(e.contains("pattern[0].depth_mm = 1.6"), "{e}");
     // Three rows of 5 mm hearts do not fit a 12 mm band.
-    let e = refused("fit", &REFERENCE.replace("size_mm = 3", "size_mm = 5").replace("across = 2", "across = 3"));
+    let e = refused(
+        "fit",
+        &REFERENCE
+            .replace("size_mm = 3", "size_mm = 5")
+            .replace("across = 2", "across = 3"),
+    );
     assert!(e.contains("runs off its edge"), "{e}");
 }
 

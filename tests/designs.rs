@@ -1,6 +1,8 @@
 //! Every design in `designs/` built end to end, and the reference bangle's figures
 //! checked against closed forms.
 
+#![allow(clippy::unwrap_used)]
+
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -34,7 +36,10 @@ fn every_bundled_design_builds_into_one_valid_solid() {
             let w = b.mesh.as_written();
             assert_eq!(b.report.triangles, w.triangles.len());
             assert!((b.report.volume_mm3 - w.volume()).abs() < 1e-9);
-            assert!(b.report.inner_diameter_mm >= d.bangle.inner_diameter_mm, "{name}: bore undersized");
+            assert!(
+                b.report.inner_diameter_mm >= d.bangle.inner_diameter_mm,
+                "{name}: bore undersized"
+            );
             let placed: usize = d.patterns.iter().map(|p| p.count()).sum();
             assert_eq!(b.report.features.placed, placed);
             n += 1;
@@ -53,14 +58,21 @@ fn plain_band_has_the_closed_form_volume_and_a_true_bore() {
     let (d, b) = build("bangle-plain.toml");
     let exact = exact_band_volume(&d);
     let rel = (b.report.volume_mm3 - exact).abs() / exact;
-    assert!(rel < 1e-3, "volume {} vs {exact}: {rel}", b.report.volume_mm3);
+    assert!(
+        rel < 1e-3,
+        "volume {} vs {exact}: {rel}",
+        b.report.volume_mm3
+    );
     let id = b.report.inner_diameter_mm;
     assert!(id >= 60.325, "bore {id}");
     assert!(id <= 60.325 + 0.02, "bore {id}");
     let size = b.report.size_mm;
     assert!((size[2] - 12.0).abs() < 1e-5);
     // Outer diameter within the tolerance of 2·(30.1625 + 1.6).
-    assert!(size[0] <= 63.525 + 1e-5 && size[0] >= 63.525 - 0.02, "{size:?}");
+    assert!(
+        size[0] <= 63.525 + 1e-5 && size[0] >= 63.525 - 0.02,
+        "{size:?}"
+    );
 }
 
 /// The volume a motif of sheet area `a` adds or removes when extruded radially from
@@ -74,15 +86,27 @@ fn reference_pattern_changes_volume_by_the_right_sign_and_amount() {
     let (plain_d, plain) = build("bangle-plain.toml");
     let r = plain_d.bangle.outer_radius();
     let t = plain_d.bangle.thickness_mm;
-    let heart = units::profile(&units::UnitSpec { name: "heart".into(), size_mm: 3.0 })
-        .unwrap()
-        .outline(Tolerance::default())
-        .area();
+    let heart = units::profile(&units::UnitSpec {
+        name: "heart".into(),
+        size_mm: 3.0,
+    })
+    .unwrap()
+    .outline(Tolerance::default())
+    .area();
     let base = plain.report.volume_mm3;
     for (name, expect) in [
-        ("bangle-hearts.toml", radial_prism(48.0 * heart, r, r, r + 0.4)),
-        ("bangle-hearts-engraved.toml", -radial_prism(48.0 * heart, r, r - 0.3, r)),
-        ("bangle-hearts-pierced.toml", -radial_prism(48.0 * heart, r, r - t, r)),
+        (
+            "bangle-hearts.toml",
+            radial_prism(48.0 * heart, r, r, r + 0.4),
+        ),
+        (
+            "bangle-hearts-engraved.toml",
+            -radial_prism(48.0 * heart, r, r - 0.3, r),
+        ),
+        (
+            "bangle-hearts-pierced.toml",
+            -radial_prism(48.0 * heart, r, r - t, r),
+        ),
     ] {
         let (d, b) = build(name);
         assert_eq!(d.patterns[0].count(), 48);
@@ -94,8 +118,16 @@ fn reference_pattern_changes_volume_by_the_right_sign_and_amount() {
         );
         match d.patterns[0].operation {
             Operation::Emboss { height_mm } => {
-                let top = b.mesh.vertices.iter().map(|p| p.truncate().length()).fold(0.0, f64::max);
-                assert!((top - (r + height_mm)).abs() < 0.011, "{name}: relief top at {top}");
+                let top = b
+                    .mesh
+                    .vertices
+                    .iter()
+                    .map(|p| p.truncate().length())
+                    .fold(0.0, f64::max);
+                assert!(
+                    (top - (r + height_mm)).abs() < 0.011,
+                    "{name}: relief top at {top}"
+                );
             }
             _ => assert!((b.report.size_mm[0] - plain.report.size_mm[0]).abs() < 0.02),
         }
@@ -133,7 +165,10 @@ depth_mm = 0.5
         .filter(|p| (p.truncate().length() - r).abs() < 0.011 && (p.z - 5.0).abs() < 4.01)
         .map(|p| (-p.y).atan2(-p.x).abs() * r)
         .fold(0.0, f64::max);
-    assert!((half_arc - 4.0).abs() < 0.002, "rim reaches {half_arc} mm of arc");
+    assert!(
+        (half_arc - 4.0).abs() < 0.002,
+        "rim reaches {half_arc} mm of arc"
+    );
     let flat = r * (4.0 / r).asin();
     assert!(flat - 4.0 > 0.01, "the test tells the two apart ({flat})");
 }

@@ -309,11 +309,19 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             ),
         })?;
         if pf.layout != "grid" {
-            return Err(c.bad(&key("layout"), format!("{:?}", pf.layout), "allowed: \"grid\""));
+            return Err(c.bad(
+                &key("layout"),
+                format!("{:?}", pf.layout),
+                "allowed: \"grid\"",
+            ));
         }
         let count = |k: &str, v: Option<i64>, max: i64| -> Result<usize, DesignError> {
             match v {
-                None => Err(c.bad(&key(k), "missing", &format!("a whole number from 1 to {max}"))),
+                None => Err(c.bad(
+                    &key(k),
+                    "missing",
+                    &format!("a whole number from 1 to {max}"),
+                )),
                 Some(n) if n < 1 || n > max => {
                     Err(c.bad(&key(k), n, &format!("a whole number from 1 to {max}")))
                 }
@@ -325,7 +333,11 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
         let operation = match pf.operation.as_str() {
             "emboss" => {
                 if pf.depth_mm.is_some() {
-                    return Err(c.bad(&key("depth_mm"), "given", "emboss takes height_mm, not depth_mm"));
+                    return Err(c.bad(
+                        &key("depth_mm"),
+                        "given",
+                        "emboss takes height_mm, not depth_mm",
+                    ));
                 }
                 let h = pf
                     .height_mm
@@ -336,7 +348,11 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             }
             "engrave" => {
                 if pf.height_mm.is_some() {
-                    return Err(c.bad(&key("height_mm"), "given", "engrave takes depth_mm, not height_mm"));
+                    return Err(c.bad(
+                        &key("height_mm"),
+                        "given",
+                        "engrave takes depth_mm, not height_mm",
+                    ));
                 }
                 let d = pf
                     .depth_mm
@@ -373,7 +389,11 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
         };
         let rotate = pf.rotate_deg.unwrap_or(0.0);
         if !rotate.is_finite() || rotate.abs() > 360.0 {
-            return Err(c.bad(&key("rotate_deg"), rotate, "must be a number from -360 to 360 degrees"));
+            return Err(c.bad(
+                &key("rotate_deg"),
+                rotate,
+                "must be a number from -360 to 360 degrees",
+            ));
         }
         let n = around.saturating_mul(across);
         features = features.saturating_add(n);
@@ -467,9 +487,15 @@ height_mm = 0.4
         let e = err(&GOOD.replace("width_mm = 12", "widht_mm = 12"));
         assert!(e.contains("t.toml") && e.contains("widht_mm"), "{e}");
         let e = err(&GOOD.replace("\"heart\"", "\"lotus\""));
-        assert!(e.contains("pattern[0].unit.name = \"lotus\"") && e.contains("heart, circle"), "{e}");
+        assert!(
+            e.contains("pattern[0].unit.name = \"lotus\"") && e.contains("heart, circle"),
+            "{e}"
+        );
         let e = err(&GOOD.replace("thickness_mm = 1.6", "thickness_mm = -1.6"));
-        assert!(e.contains("piece.thickness_mm = -1.6") && e.contains("0.3 to 10"), "{e}");
+        assert!(
+            e.contains("piece.thickness_mm = -1.6") && e.contains("0.3 to 10"),
+            "{e}"
+        );
         let e = err(&GOOD.replace("size_mm = 3", "size_mm = nan"));
         assert!(e.contains("pattern[0].unit.size_mm = NaN"), "{e}");
         let e = err(&GOOD.replace("around = 24", "around = 0"));
@@ -481,7 +507,10 @@ height_mm = 0.4
         let e = err(&GOOD.replace("\"2-6\"", "\"2-17\""));
         assert!(e.contains("piece.size = \"2-17\""), "{e}");
         let e = err(&GOOD.replace("metal = \"22k\"", "metal = \"brass\""));
-        assert!(e.contains("known metals") && e.contains("silver-925"), "{e}");
+        assert!(
+            e.contains("known metals") && e.contains("silver-925"),
+            "{e}"
+        );
         let e = err("not toml at all [");
         assert!(e.starts_with("t.toml: "), "{e}");
         let e = err(&GOOD.replace("height_mm = 0.4", "depth_mm = 0.4"));

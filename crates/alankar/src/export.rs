@@ -114,24 +114,47 @@ mod tests {
         let path = dir.join("box.stl");
         let mesh = crate::solid::Mesh {
             vertices: (0..8)
-                .map(|i| glam::DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64))
+                .map(|i| {
+                    glam::DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64)
+                })
                 .collect(),
             triangles: vec![
-                [0, 2, 3], [0, 3, 1], [4, 5, 7], [4, 7, 6], [0, 1, 5], [0, 5, 4],
-                [2, 6, 7], [2, 7, 3], [0, 4, 6], [0, 6, 2], [1, 3, 7], [1, 7, 5],
+                [0, 2, 3],
+                [0, 3, 1],
+                [4, 5, 7],
+                [4, 7, 6],
+                [0, 1, 5],
+                [0, 5, 4],
+                [2, 6, 7],
+                [2, 7, 3],
+                [0, 4, 6],
+                [0, 6, 2],
+                [1, 3, 7],
+                [1, 7, 5],
             ],
         };
         write_mesh(&path, &mesh).unwrap();
         let mut f = File::open(&path).unwrap();
         let read = stl_io::read_stl(&mut f).unwrap();
         let back = crate::solid::Mesh {
-            vertices: read.vertices.iter().map(|v| glam::DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64)).collect(),
-            triangles: read.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect(),
+            vertices: read
+                .vertices
+                .iter()
+                .map(|v| glam::DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
+                .collect(),
+            triangles: read
+                .faces
+                .iter()
+                .map(|f| f.vertices.map(|i| i as u32))
+                .collect(),
         };
         assert!(check(&back).is_valid());
         assert!((back.volume() - 1.0).abs() < 1e-6);
         assert!(write_mesh(&dir.join("box.obj"), &mesh).is_err());
-        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(left.len(), 1, "{left:?}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

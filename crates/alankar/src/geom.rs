@@ -85,7 +85,11 @@ impl Outline {
     pub fn placed(&self, angle: f64, offset: DVec2) -> Self {
         let rot = DVec2::from_angle(angle);
         Self {
-            points: self.points.iter().map(|p| rot.rotate(*p) + offset).collect(),
+            points: self
+                .points
+                .iter()
+                .map(|p| rot.rotate(*p) + offset)
+                .collect(),
         }
     }
 
@@ -213,7 +217,10 @@ mod tests {
             DVec2::new(0.0, 2.0),
         ]);
         assert!(!bow.is_simple());
-        assert!(inside_loops(DVec2::new(1.0, 1.0), &[sq.points.clone()]));
+        assert!(inside_loops(
+            DVec2::new(1.0, 1.0),
+            std::slice::from_ref(&sq.points)
+        ));
         assert!(!inside_loops(DVec2::new(3.0, 1.0), &[sq.points]));
     }
 }

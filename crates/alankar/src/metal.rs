@@ -13,18 +13,66 @@ pub struct Metal {
 
 /// Every metal, in the order reports list them.
 pub const METALS: &[Metal] = &[
-    Metal { key: "24k", name: "24k gold", density_g_cm3: 19.32 },
-    Metal { key: "22k", name: "22k gold", density_g_cm3: 17.8 },
-    Metal { key: "18k-yellow", name: "18k yellow gold", density_g_cm3: 15.6 },
-    Metal { key: "18k-white", name: "18k white gold", density_g_cm3: 14.6 },
-    Metal { key: "18k-rose", name: "18k rose gold", density_g_cm3: 15.2 },
-    Metal { key: "14k-yellow", name: "14k yellow gold", density_g_cm3: 13.1 },
-    Metal { key: "14k-white", name: "14k white gold", density_g_cm3: 12.6 },
-    Metal { key: "14k-rose", name: "14k rose gold", density_g_cm3: 13.3 },
-    Metal { key: "silver-925", name: "sterling silver 925", density_g_cm3: 10.40 },
-    Metal { key: "silver-999", name: "fine silver", density_g_cm3: 10.49 },
-    Metal { key: "platinum-950", name: "platinum 950", density_g_cm3: 20.1 },
-    Metal { key: "wax", name: "casting wax", density_g_cm3: 1.0 },
+    Metal {
+        key: "24k",
+        name: "24k gold",
+        density_g_cm3: 19.32,
+    },
+    Metal {
+        key: "22k",
+        name: "22k gold",
+        density_g_cm3: 17.8,
+    },
+    Metal {
+        key: "18k-yellow",
+        name: "18k yellow gold",
+        density_g_cm3: 15.6,
+    },
+    Metal {
+        key: "18k-white",
+        name: "18k white gold",
+        density_g_cm3: 14.6,
+    },
+    Metal {
+        key: "18k-rose",
+        name: "18k rose gold",
+        density_g_cm3: 15.2,
+    },
+    Metal {
+        key: "14k-yellow",
+        name: "14k yellow gold",
+        density_g_cm3: 13.1,
+    },
+    Metal {
+        key: "14k-white",
+        name: "14k white gold",
+        density_g_cm3: 12.6,
+    },
+    Metal {
+        key: "14k-rose",
+        name: "14k rose gold",
+        density_g_cm3: 13.3,
+    },
+    Metal {
+        key: "silver-925",
+        name: "sterling silver 925",
+        density_g_cm3: 10.40,
+    },
+    Metal {
+        key: "silver-999",
+        name: "fine silver",
+        density_g_cm3: 10.49,
+    },
+    Metal {
+        key: "platinum-950",
+        name: "platinum 950",
+        density_g_cm3: 20.1,
+    },
+    Metal {
+        key: "wax",
+        name: "casting wax",
+        density_g_cm3: 1.0,
+    },
 ];
 
 /// Other spellings accepted for a key.

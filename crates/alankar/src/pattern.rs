@@ -51,7 +51,11 @@ mod tests {
         };
         let g = grid(&d, 24, 2, 0.0);
         assert_eq!(g.len(), 48);
-        let row: Vec<f64> = g.iter().filter(|p| p.uv.y == 0.25).map(|p| p.uv.x).collect();
+        let row: Vec<f64> = g
+            .iter()
+            .filter(|p| p.uv.y == 0.25)
+            .map(|p| p.uv.x)
+            .collect();
         assert_eq!(row.len(), 24);
         for k in 0..24 {
             let next = if k + 1 < 24 { row[k + 1] } else { row[0] + 1.0 };

@@ -40,7 +40,8 @@ pub fn bangle_size_mm(size: &str) -> Option<f64> {
 }
 
 /// The Indian bangle sizes accepted, for error messages.
-pub const BANGLE_SIZES: &str = "\"a-b\" with a = 1..3 and b = 0..15 sixteenths of an inch, e.g. \"2-6\" (60.3 mm)";
+pub const BANGLE_SIZES: &str =
+    "\"a-b\" with a = 1..3 and b = 0..15 sixteenths of an inch, e.g. \"2-6\" (60.3 mm)";
 
 /// A bangle: a straight band with a flat (rectangular) cross-section.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -174,7 +175,16 @@ mod tests {
 
     #[test]
     fn bangle_sizes_follow_sixteenths_of_an_inch() {
-        for (s, mm) in [("2-2", 54.0), ("2-4", 57.2), ("2-6", 60.3), ("2-8", 63.5), ("2-10", 66.7), ("2-12", 69.9), ("2-14", 73.0), ("3-0", 76.2)] {
+        for (s, mm) in [
+            ("2-2", 54.0),
+            ("2-4", 57.2),
+            ("2-6", 60.3),
+            ("2-8", 63.5),
+            ("2-10", 66.7),
+            ("2-12", 69.9),
+            ("2-14", 73.0),
+            ("3-0", 76.2),
+        ] {
             assert!((bangle_size_mm(s).unwrap() - mm).abs() < 0.06, "{s}");
         }
         for bad in ["2", "2-16", "4-0", "x-2", "-2-6", ""] {
@@ -194,8 +204,16 @@ mod tests {
         assert!(d >= 60.325, "bore {d} undersized");
         assert!(d <= 60.325 + 0.02, "bore {d} oversized");
         // No bore corner stands more than the tolerance beyond nominal.
-        let far = m.vertices.iter().map(|p| p.truncate().length()).filter(|r| *r < 31.0).fold(0.0, f64::max);
-        assert!(far - b.inner_radius() <= 0.01 + BORE_MARGIN_MM + 1e-9, "{far}");
+        let far = m
+            .vertices
+            .iter()
+            .map(|p| p.truncate().length())
+            .filter(|r| *r < 31.0)
+            .fold(0.0, f64::max);
+        assert!(
+            far - b.inner_radius() <= 0.01 + BORE_MARGIN_MM + 1e-9,
+            "{far}"
+        );
         assert_eq!(b.segments(Tolerance::default()) % 4, 0);
     }
 }

@@ -85,7 +85,11 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             Operation::Pierce => (1, -bangle.thickness_mm - OVERLAP_MM, top_cut),
         };
         let group = groups
-            .entry((kind, (h_low * 1e6).round() as i64, (h_high * 1e6).round() as i64))
+            .entry((
+                kind,
+                (h_low * 1e6).round() as i64,
+                (h_high * 1e6).round() as i64,
+            ))
             .or_default();
         for pl in &placements {
             let centre = chart.to_sheet(pl.uv);
@@ -124,9 +128,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
 
     // Each group: 2D union on the sheet, extruded onto the surface.
     let t = Instant::now();
-    let max_edge = |h_low: f64| {
-        tol.max_edge_on_curvature((surface.min_curvature_radius() + h_low).max(1.0))
-    };
+    let max_edge =
+        |h_low: f64| tol.max_edge_on_curvature((surface.min_curvature_radius() + h_low).max(1.0));
     let mut embossed = Vec::new();
     let mut cutters = Vec::new();
     let mut union_2d_ms = 0.0;
@@ -137,7 +140,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             let t2 = Instant::now();
             let shapes = union_on_sheet(&batch);
             union_2d_ms += ms(t2);
-            let body = extrude_on_surface(&shapes, &surface, chart, h_low, h_high, max_edge(h_low))?;
+            let body =
+                extrude_on_surface(&shapes, &surface, chart, h_low, h_high, max_edge(h_low))?;
             bodies.push(Kernel::import(&body, "a motif body")?);
         }
         let body = Kernel::union_all(bodies)?;
@@ -199,8 +203,10 @@ fn seam_batches(outlines: &[Outline], period: f64) -> Vec<Vec<Outline>> {
                 let (lo, hi) = o.bounds();
                 (0.5 * (lo.x + hi.x)).rem_euclid(period)
             };
-            let (a, b): (Vec<Outline>, Vec<Outline>) =
-                outlines.iter().cloned().partition(|o| mid(o) < period / 2.0);
+            let (a, b): (Vec<Outline>, Vec<Outline>) = outlines
+                .iter()
+                .cloned()
+                .partition(|o| mid(o) < period / 2.0);
             [a, b]
                 .into_iter()
                 .filter(|h| !h.is_empty())
@@ -316,9 +322,16 @@ mod tests {
 
     #[test]
     fn overlapping_squares_union_to_one_shape() {
-        let shapes = union_on_sheet(&[square_at(0.0, 2.0), square_at(1.0, 2.0), square_at(5.0, 1.0)]);
+        let shapes = union_on_sheet(&[
+            square_at(0.0, 2.0),
+            square_at(1.0, 2.0),
+            square_at(5.0, 1.0),
+        ]);
         assert_eq!(shapes.len(), 2);
-        let areas: Vec<f64> = shapes.iter().map(|s| crate::geom::signed_area(&s[0])).collect();
+        let areas: Vec<f64> = shapes
+            .iter()
+            .map(|s| crate::geom::signed_area(&s[0]))
+            .collect();
         assert!(areas.iter().any(|a| (a - 3.0).abs() < 1e-6), "{areas:?}");
     }
 }

@@ -87,11 +87,9 @@ impl Segment {
                 sweep,
             } => {
                 let n = tol.arc_segments(*radius, *sweep);
-                out.extend(
-                    (0..n).map(|i| {
-                        *centre + *radius * DVec2::from_angle(start + sweep * i as f64 / n as f64)
-                    }),
-                );
+                out.extend((0..n).map(|i| {
+                    *centre + *radius * DVec2::from_angle(start + sweep * i as f64 / n as f64)
+                }));
             }
             Segment::Curve { f, t0, t1, spans } => {
                 let spans = (*spans).max(1);
@@ -341,7 +339,11 @@ mod tests {
         assert!(h.closure_gap() < 1e-12);
         let o = h.outline(tol);
         let (lo, hi) = o.bounds();
-        assert!(((hi.y - lo.y) - 3.0).abs() < tol.mm(), "height {}", hi.y - lo.y);
+        assert!(
+            ((hi.y - lo.y) - 3.0).abs() < tol.mm(),
+            "height {}",
+            hi.y - lo.y
+        );
         // Centred on its bounds.
         assert!((hi.y + lo.y).abs() < tol.mm());
         assert!((hi.x + lo.x).abs() < 1e-9);
@@ -391,7 +393,10 @@ mod tests {
             let d = (0..n)
                 .map(|k| distance_to_segment(p, o.points[k], o.points[(k + 1) % n]))
                 .fold(f64::INFINITY, f64::min);
-            assert!(d <= tol.mm() * 1.01, "curve point {p} is {d} from the polygon");
+            assert!(
+                d <= tol.mm() * 1.01,
+                "curve point {p} is {d} from the polygon"
+            );
         }
     }
 

@@ -94,11 +94,18 @@ fn build(path: &Path, output: Option<PathBuf>, report: Option<&Path>) -> Result<
         r.metal,
         r.inner_diameter_mm,
         r.features.placed,
-        if r.checks.is_valid() { "closed, oriented, manifold, no self-intersections" } else { "FAILED" },
+        if r.checks.is_valid() {
+            "closed, oriented, manifold, no self-intersections"
+        } else {
+            "FAILED"
+        },
     );
     for w in &r.warnings {
         println!("warning: {w}");
     }
-    println!("built in {:.0} ms (+{:.0} ms writing)", r.timings_ms.total_ms, r.timings_ms.write_ms);
+    println!(
+        "built in {:.0} ms (+{:.0} ms writing)",
+        r.timings_ms.total_ms, r.timings_ms.write_ms
+    );
     Ok(())
 }

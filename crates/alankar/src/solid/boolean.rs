@@ -118,7 +118,11 @@ mod tests {
         .unwrap()
         .mesh();
         // Five 2³ boxes overlapping by 0.5 × 2 × 2 four times.
-        assert!((tree.volume() - (40.0 - 8.0)).abs() < 1e-9, "{}", tree.volume());
+        assert!(
+            (tree.volume() - (40.0 - 8.0)).abs() < 1e-9,
+            "{}",
+            tree.volume()
+        );
     }
 
     #[test]

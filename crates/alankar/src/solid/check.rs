@@ -164,14 +164,9 @@ fn pinched_vertices(mesh: &Mesh) -> usize {
         let mut steps = 0;
         let mut at = link[0].1;
         let first = at;
-        loop {
-            match find(at) {
-                Some(i) => {
-                    at = link[i].2;
-                    steps += 1;
-                }
-                None => break,
-            }
+        while let Some(i) = find(at) {
+            at = link[i].2;
+            steps += 1;
             if at == first || steps > link.len() {
                 break;
             }
@@ -270,7 +265,8 @@ fn self_intersections(mesh: &Mesh) -> usize {
     let cell = (2.0 * median).max(extent.max_element() / max_cells_axis);
     let dims = (extent / cell).ceil().as_uvec3().max(glam::UVec3::ONE);
     let key = |p: DVec3| ((p - lo) / cell).floor().as_uvec3().min(dims - 1);
-    let cell_id = |k: glam::UVec3| (k.z as u64 * dims.y as u64 + k.y as u64) * dims.x as u64 + k.x as u64;
+    let cell_id =
+        |k: glam::UVec3| (k.z as u64 * dims.y as u64 + k.y as u64) * dims.x as u64 + k.x as u64;
     // (cell, triangle) for every cell a triangle's box covers, sorted by cell.
     let mut entries: Vec<(u64, u32)> = boxes
         .par_iter()
@@ -458,10 +454,7 @@ fn coplanar_fans_overlap(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
 
 fn same_side_in_plane(a: DVec3, b: DVec3, p: DVec3, q: DVec3) -> bool {
     let (ax, ay) = drop_axis([a, b, p]);
-    let f = |x: DVec3| robust::Coord {
-        x: x[ax],
-        y: x[ay],
-    };
+    let f = |x: DVec3| robust::Coord { x: x[ax], y: x[ay] };
     let sp = robust::orient2d(f(a), f(b), f(p));
     let sq = robust::orient2d(f(a), f(b), f(q));
     sp * sq > 0.0

@@ -31,9 +31,13 @@ pub fn extrude_on_surface(
         .par_iter()
         .map(|shape| {
             let (points, tris) = triangulate(shape, max_edge)?;
-            Ok(extrude(&points, &tris, |p, h| {
-                surface.offset_point(chart.to_uv(p), h)
-            }, h_low, h_high))
+            Ok(extrude(
+                &points,
+                &tris,
+                |p, h| surface.offset_point(chart.to_uv(p), h),
+                h_low,
+                h_high,
+            ))
         })
         .collect::<Result<_, SolidError>>()?;
     let mut mesh = Mesh::default();
@@ -45,7 +49,10 @@ pub fn extrude_on_surface(
 
 /// A constrained Delaunay triangulation of one shape, refined to `max_edge`; returns the
 /// points and the triangles inside the shape, counter-clockwise.
-pub fn triangulate(shape: &Shape, max_edge: f64) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
+pub fn triangulate(
+    shape: &Shape,
+    max_edge: f64,
+) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
     let mut vertices = Vec::new();
     let mut edges = Vec::new();
     for ring in shape {
@@ -57,12 +64,11 @@ pub fn triangulate(shape: &Shape, max_edge: f64) -> Result<(Vec<DVec2>, Vec<[u32
         }
     }
     let mut conflicts = 0usize;
-    let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(
-        vertices,
-        edges,
-        |_| conflicts += 1,
-    )
-    .map_err(|e| SolidError::Internal(format!("triangulating a motif region: {e:?}")))?;
+    let mut cdt =
+        ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(vertices, edges, |_| {
+            conflicts += 1
+        })
+        .map_err(|e| SolidError::Internal(format!("triangulating a motif region: {e:?}")))?;
     if conflicts > 0 {
         return Err(SolidError::Internal(format!(
             "a motif region's outline crosses itself ({conflicts} crossing edges)"

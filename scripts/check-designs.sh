@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Builds every design in designs/ with the release binary and checks each STL with two
+# independent tools, reading their output (their exit codes say nothing about a mesh):
+#   prusa-slicer --info : "manifold = yes" and "number_of_parts =  1"
+#   admesh --exact      : "Total disconnected facets : 0" and no degenerate facets
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${OUT_DIR:-target/designs}
+mkdir -p "$out"
+cargo build --release --quiet
+# check_stl FILE: prints one line; returns 0 when both tools call FILE one closed,
+# manifold part.
+check_stl() {
+  local stl=$1 info ad manifold parts open disconnected degenerate volume
+  info=$(prusa-slicer --info "$stl" 2>/dev/null || true)
+  ad=$(admesh --exact "$stl" 2>&1 || true)
+  manifold=$(grep -c '^manifold = yes' <<<"$info" || true)
+  parts=$(sed -n 's/^number_of_parts = *//p' <<<"$info")
+  open=$(grep -ci 'open_edges' <<<"$info" || true)
+  disconnected=$(sed -n 's/^Total disconnected facets *: *\([0-9]*\).*/\1/p' <<<"$ad")
+  degenerate=$(sed -n 's/^Degenerate facets *: *\([0-9]*\).*/\1/p' <<<"$ad")
+  volume=$(sed -n 's/^volume = //p' <<<"$info")
+  if [[ $manifold == 1 && $parts == 1 && $open == 0 && $disconnected == 0 && $degenerate == 0 ]]; then
+    echo "prusa-slicer manifold = yes, parts = $parts, volume = $volume; admesh disconnected facets = $disconnected, degenerate = $degenerate"
+  else
+    echo "prusa-slicer manifold lines = $manifold, parts = '$parts', open_edges lines = $open; admesh disconnected = '$disconnected', degenerate = '$degenerate'"
+    return 1
+  fi
+}
+
+fail=0
+for design in designs/*.toml; do
+  name=$(basename "$design" .toml)
+  stl="$out/$name.stl"
+  ./target/release/alankar build "$design" -o "$stl" --report "$out/$name.json"
+  if line=$(check_stl "$stl"); then
+    echo "ok   $name: $line"
+  else
+    echo "FAIL $name: $line"
+    fail=1
+  fi
+done
+
+# The checks must be able to fail: a band with one facet removed is refused.
+python3 - "$out/bangle-plain.stl" "$out/broken.stl" <<'PY'
+import struct, sys
+data = open(sys.argv[1], "rb").read()
+n = struct.unpack_from("<I", data, 80)[0]
+open(sys.argv[2], "wb").write(data[:80] + struct.pack("<I", n - 1) + data[84:84 + 50 * (n - 1)])
+PY
+if line=$(check_stl "$out/broken.stl"); then
+  echo "FAIL the checks passed a band with a facet missing: $line"
+  fail=1
+else
+  echo "ok   a band with a facet missing is refused: $line"
+fi
+exit $fail
