@@ -7,22 +7,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const REFERENCE: &str = r#"
-[piece]
-kind = "bangle"
-size = "2-6"
-width_mm = 12
-thickness_mm = 1.6
-metal = "22k"
-
-[[pattern]]
-unit = { name = "heart", size_mm = 3 }
-layout = "grid"
-around = 24
-across = 2
-operation = "emboss"
-height_mm = 0.4
-"#;
+/// The reference design, as bundled.
+const REFERENCE: &str = include_str!("../designs/bangle-hearts.toml");
 
 /// A scratch directory for one test, removed when dropped.
 struct Scratch(PathBuf);
@@ -118,6 +104,7 @@ fn build_writes_a_valid_stl_and_a_full_report() {
         assert!(!report[key].is_null(), "report lacks {key}");
     }
     assert_eq!(report["features"]["placed"], 48);
+    assert_eq!(report["features_placed"], 48);
     assert_eq!(report["checks"]["manifold"], true);
     assert_eq!(report["checks"]["self_intersections"], 0);
     let metals = report["weight_g_by_metal"].as_object().unwrap();

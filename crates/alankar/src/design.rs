@@ -453,22 +453,7 @@ impl Bangle {
 mod tests {
     use super::*;
 
-    const GOOD: &str = r#"
-[piece]
-kind = "bangle"
-size = "2-6"
-width_mm = 12
-thickness_mm = 1.6
-metal = "22k"
-
-[[pattern]]
-unit = { name = "heart", size_mm = 3 }
-layout = "grid"
-around = 24
-across = 2
-operation = "emboss"
-height_mm = 0.4
-"#;
+    const GOOD: &str = include_str!("../../../designs/bangle-hearts.toml");
 
     fn err(text: &str) -> String {
         parse(text, "t.toml").unwrap_err().to_string()

@@ -64,7 +64,9 @@ pub struct Report {
     pub inner_diameter_mm: f64,
     /// Triangles in the mesh.
     pub triangles: usize,
-    /// Motifs placed.
+    /// Motifs placed in all.
+    pub features_placed: usize,
+    /// Motifs placed, by operation.
     pub features: Features,
     /// The checker's findings on the mesh as written.
     pub checks: MeshChecks,
@@ -113,6 +115,7 @@ impl Report {
             inner_diameter_nominal_mm: design.bangle.inner_diameter_mm,
             inner_diameter_mm: measured_inner_diameter(&written),
             triangles: written.triangles.len(),
+            features_placed: placed,
             features,
             checks,
             tolerance_mm: design.tolerance.mm(),
