@@ -244,6 +244,14 @@ fn malformed_files_and_impossible_designs_are_refused() {
             .replace("across = 2", "across = 3"),
     );
     assert!(e.contains("runs off its edge"), "{e}");
+    // Overlapping pierced circles all round would cut the band in two.
+    let ring = REFERENCE
+        .replace("\"heart\", size_mm = 3", "\"circle\", size_mm = 3")
+        .replace("around = 24\nacross = 2", "around = 70\nacross = 1")
+        .replace("\"emboss\"", "\"pierce\"")
+        .replace("height_mm = 0.4\n", "");
+    let e = refused("apart", &ring);
+    assert!(e.contains("falls apart into 2 pieces"), "{e}");
 }
 
 #[test]
