@@ -153,7 +153,8 @@ fn unknown_key_is_named_with_the_keys_allowed() {
 fn unknown_unit_lists_the_known_ones() {
     let e = refused("unit", &REFERENCE.replace("\"heart\"", "\"hart\""));
     assert!(
-        e.contains("pattern[0].unit.name = \"hart\"") && e.contains("known units: heart, circle"),
+        e.contains("pattern[0].unit.name = \"hart\"")
+            && e.contains("known units: heart, circle, jau, bund, chand"),
         "{e}"
     );
 }

@@ -172,3 +172,27 @@ depth_mm = 0.5
     let flat = r * (4.0 / r).asin();
     assert!(flat - 4.0 > 0.01, "the test tells the two apart ({flat})");
 }
+
+#[test]
+fn every_unit_builds_embossed_and_pierced_into_one_valid_solid() {
+    for name in units::KNOWN_UNITS {
+        for op in [
+            "operation = \"emboss\"\nheight_mm = 0.4",
+            "operation = \"pierce\"",
+        ] {
+            let text = format!(
+                "[piece]\nkind = \"bangle\"\nsize = \"2-6\"\nwidth_mm = 12\nthickness_mm = 1.6\n\
+                 [[pattern]]\nunit = {{ name = \"{name}\", size_mm = 3 }}\nlayout = \"grid\"\n\
+                 around = 24\nacross = 2\n{op}\n"
+            );
+            let d = design::parse(&text, name).unwrap();
+            let b = pipeline::build(&d).unwrap_or_else(|e| panic!("{name}, {op}: {e}"));
+            let c = &b.report.checks;
+            assert!(
+                c.is_valid() && c.shells == 1,
+                "{name}, {op}: {}",
+                c.problems()
+            );
+        }
+    }
+}

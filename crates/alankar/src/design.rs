@@ -473,7 +473,7 @@ mod tests {
         assert!(e.contains("t.toml") && e.contains("widht_mm"), "{e}");
         let e = err(&GOOD.replace("\"heart\"", "\"lotus\""));
         assert!(
-            e.contains("pattern[0].unit.name = \"lotus\"") && e.contains("heart, circle"),
+            e.contains("pattern[0].unit.name = \"lotus\"") && e.contains("heart, circle, jau"),
             "{e}"
         );
         let e = err(&GOOD.replace("thickness_mm = 1.6", "thickness_mm = -1.6"));

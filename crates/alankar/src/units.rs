@@ -146,6 +146,8 @@ pub enum Symmetry {
     OneAxis,
     /// Mirror-symmetric about both axes.
     TwoAxes,
+    /// Mirror-symmetric about the x axis only: the C-shaped sphenoid (chand).
+    MirrorX,
     /// n-fold rotational symmetry.
     Rotational(u32),
     /// Every rotation and reflection (a circle).
@@ -216,7 +218,7 @@ pub struct UnitSpec {
 }
 
 /// The names of the units this build knows, as written in a design.
-pub const KNOWN_UNITS: &[&str] = &["heart", "circle"];
+pub const KNOWN_UNITS: &[&str] = &["heart", "circle", "jau", "bund", "chand"];
 
 /// Smallest and largest `size_mm` of any unit.
 pub const SIZE_RANGE_MM: (f64, f64) = (0.2, 100.0);
@@ -249,6 +251,9 @@ pub fn profile(spec: &UnitSpec) -> Result<Profile, UnitError> {
     match spec.name.as_str() {
         "heart" => Ok(heart(size)),
         "circle" => Ok(circle(size)),
+        "jau" => Ok(jau(size, 0.45)),
+        "bund" => Ok(bund(size, 0.32)),
+        "chand" => Ok(chand(size, 0.8, 0.45)),
         other => Err(UnitError::Unknown(other.to_string())),
     }
 }
@@ -305,6 +310,102 @@ pub fn circle(size: f64) -> Profile {
             sweep: TAU,
         }],
         symmetry: Symmetry::Circular,
+    }
+}
+
+/// Jau, the barley grain: a pointed lens of two circular arcs meeting at its tips,
+/// `size` mm tall and `aspect`·size wide (0 < aspect < 1). Symmetric about both axes.
+pub fn jau(size: f64, aspect: f64) -> Profile {
+    let (h, w) = (size / 2.0, aspect * size / 2.0);
+    // Each arc passes through both tips (0, ±h) and the side (±w, 0): its centre sits
+    // c = (h² − w²)/(2w) beyond the opposite side of the axis.
+    let c = (h * h - w * w) / (2.0 * w);
+    let radius = c + w;
+    let half = h.atan2(c);
+    Profile {
+        name: "jau",
+        segments: vec![
+            Segment::Arc {
+                centre: DVec2::new(-c, 0.0),
+                radius,
+                start: -half,
+                sweep: 2.0 * half,
+            },
+            Segment::Arc {
+                centre: DVec2::new(c, 0.0),
+                radius,
+                start: PI - half,
+                sweep: 2.0 * half,
+            },
+        ],
+        symmetry: Symmetry::TwoAxes,
+    }
+}
+
+/// Bund, the drop: a round bottom of radius `round`·size and two straight sides tangent
+/// to it meeting in a point at the top, `size` mm tall. Symmetric about its axis.
+pub fn bund(size: f64, round: f64) -> Profile {
+    let rho = round * size;
+    let d = size - 2.0 * rho; // from the circle's centre to the tip
+    let centre = DVec2::new(0.0, -size / 2.0 + rho);
+    let tip = centre + DVec2::new(0.0, d + rho);
+    let dist = d + rho;
+    // The tangent points lie at angle β from the vertical, cos β = ρ / dist.
+    let beta = (rho / dist).acos();
+    let left = centre + rho * DVec2::new(-beta.sin(), beta.cos());
+    let right = centre + rho * DVec2::new(beta.sin(), beta.cos());
+    Profile {
+        name: "bund",
+        segments: vec![
+            Segment::Line {
+                from: tip,
+                to: left,
+            },
+            Segment::Arc {
+                centre,
+                radius: rho,
+                start: PI / 2.0 + beta,
+                sweep: TAU - 2.0 * beta,
+            },
+            Segment::Line {
+                from: right,
+                to: tip,
+            },
+        ],
+        symmetry: Symmetry::OneAxis,
+    }
+}
+
+/// Chand, the crescent moon: a disc of diameter `size` less a disc of radius
+/// `inner`·R shifted `offset`·R towards +x, R = size/2; the horns open to +x.
+/// Its outline is two arcs; mirror-symmetric about the x axis (a C-shaped sphenoid).
+pub fn chand(size: f64, inner: f64, offset: f64) -> Profile {
+    let big = size / 2.0;
+    let (small, delta) = (inner * big, offset * big);
+    // Where the circles cross.
+    let x = (big * big - small * small + delta * delta) / (2.0 * delta);
+    let y = (big * big - x * x).sqrt();
+    let outer_at = y.atan2(x);
+    let inner_at = y.atan2(x - delta);
+    // Centre the crescent on its bounds: x spans −R..x (the horn tips), y spans ±R.
+    let shift = DVec2::new(-(x - big) / 2.0, 0.0);
+    Profile {
+        name: "chand",
+        segments: vec![
+            Segment::Arc {
+                centre: shift,
+                radius: big,
+                start: outer_at,
+                sweep: TAU - 2.0 * outer_at,
+            },
+            Segment::Arc {
+                centre: shift + DVec2::new(delta, 0.0),
+                radius: small,
+                start: -inner_at,
+                sweep: -(TAU - 2.0 * inner_at),
+            },
+        ],
+        symmetry: Symmetry::MirrorX,
     }
 }
 
@@ -403,7 +504,10 @@ mod tests {
     #[test]
     fn bad_units_are_refused_with_the_list() {
         let e = profile(&spec("lotus", 3.0)).unwrap_err();
-        assert!(e.to_string().contains("heart, circle"), "{e}");
+        assert!(
+            e.to_string().contains("heart, circle, jau, bund, chand"),
+            "{e}"
+        );
         assert_eq!(
             profile(&spec("heart", -1.0)).unwrap_err(),
             UnitError::Size(-1.0)
@@ -412,5 +516,106 @@ mod tests {
             profile(&spec("heart", f64::NAN)),
             Err(UnitError::Size(_))
         ));
+    }
+
+    /// Largest distance from a mirrored vertex of `o` to the outline `o`.
+    fn mirror_residual(o: &Outline, mirror: impl Fn(DVec2) -> DVec2) -> f64 {
+        let n = o.points.len();
+        o.points
+            .iter()
+            .map(|p| {
+                let m = mirror(*p);
+                (0..n)
+                    .map(|k| distance_to_segment(m, o.points[k], o.points[(k + 1) % n]))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn every_unit_is_closed_simple_centred_sized_and_symmetric() {
+        let tol = Tolerance::new(1e-4).unwrap();
+        for name in KNOWN_UNITS {
+            let p = profile(&spec(name, 4.0)).unwrap();
+            assert!(p.closure_gap() < 1e-9, "{name}: gap {}", p.closure_gap());
+            let o = p.outline(tol);
+            assert!(o.is_simple(), "{name} crosses itself");
+            assert!(crate::geom::signed_area(&o.points) > 0.0, "{name}");
+            let (lo, hi) = o.bounds();
+            assert!(
+                ((hi.y - lo.y) - 4.0).abs() < 2.0 * tol.mm(),
+                "{name}: height {}",
+                hi.y - lo.y
+            );
+            assert!(
+                (lo + hi).length() < 2.0 * tol.mm(),
+                "{name}: not centred {lo} {hi}"
+            );
+            let about_y = mirror_residual(&o, |q| DVec2::new(-q.x, q.y));
+            let about_x = mirror_residual(&o, |q| DVec2::new(q.x, -q.y));
+            let (need_y, need_x) = match p.symmetry {
+                Symmetry::OneAxis => (true, false),
+                Symmetry::MirrorX => (false, true),
+                Symmetry::TwoAxes | Symmetry::Circular => (true, true),
+                Symmetry::Rotational(_) => (false, false),
+            };
+            if need_y {
+                assert!(
+                    about_y < 2.0 * tol.mm(),
+                    "{name}: y-mirror residual {about_y}"
+                );
+            } else {
+                assert!(
+                    about_y > 0.05,
+                    "{name} is symmetric about y but not classed so"
+                );
+            }
+            if need_x {
+                assert!(
+                    about_x < 2.0 * tol.mm(),
+                    "{name}: x-mirror residual {about_x}"
+                );
+            } else {
+                assert!(
+                    about_x > 0.05,
+                    "{name} is symmetric about x but not classed so"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn arc_units_have_their_closed_form_areas() {
+        let tol = Tolerance::new(1e-4).unwrap();
+        let area = |name: &str| profile(&spec(name, 4.0)).unwrap().outline(tol).area();
+        let close = |got: f64, exact: f64| (got - exact).abs() < 1e-3 * exact;
+        // Jau: a lens of two arcs of radius ρ and half-angle α: ρ²(2α − sin 2α).
+        let (h, w) = (2.0, 0.45 * 2.0);
+        let c: f64 = (h * h - w * w) / (2.0 * w);
+        let rho = c + w;
+        let alpha = h.atan2(c);
+        let lens = rho * rho * (2.0 * alpha - (2.0 * alpha).sin());
+        assert!(close(area("jau"), lens), "jau {} vs {lens}", area("jau"));
+        // Bund: sector of 2π − 2β plus the kite of its two tangents, ρ²(π − β) + ρ·L.
+        let rho = 0.32 * 4.0;
+        let dist: f64 = 4.0 - rho;
+        let beta = (rho / dist).acos();
+        let drop = rho * rho * (PI - beta) + rho * (dist * dist - rho * rho).sqrt();
+        assert!(close(area("bund"), drop), "bund {} vs {drop}", area("bund"));
+        // Chand: disc minus its overlap with the inner disc (the two-circle lens).
+        let (big, small, d): (f64, f64, f64) = (2.0, 1.6, 0.9);
+        let overlap = small
+            * small
+            * ((d * d + small * small - big * big) / (2.0 * d * small)).acos()
+            + big * big * ((d * d + big * big - small * small) / (2.0 * d * big)).acos()
+            - 0.5
+                * ((-d + small + big) * (d + small - big) * (d - small + big) * (d + small + big))
+                    .sqrt();
+        let crescent = PI * big * big - overlap;
+        assert!(
+            close(area("chand"), crescent),
+            "chand {} vs {crescent}",
+            area("chand")
+        );
     }
 }
