@@ -442,13 +442,6 @@ fn motif_triangles_estimate(profile: &Profile, tol: Tolerance, radius: f64) -> u
     4 * (2 * outline.points.len() + 2 * interior.ceil() as usize)
 }
 
-impl Bangle {
-    /// The plain band's triangle count at `tol`.
-    pub fn base_mesh_triangles(&self, tol: Tolerance) -> usize {
-        8 * self.segments(tol)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

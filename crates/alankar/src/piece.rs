@@ -98,6 +98,11 @@ impl Bangle {
         n
     }
 
+    /// The plain band's triangle count at `tol`, without building it.
+    pub fn base_mesh_triangles(&self, tol: Tolerance) -> usize {
+        8 * self.segments(tol)
+    }
+
     /// The plain band as a closed mesh, its axis along z from z = 0 to z = width.
     pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
         let n = self.segments(tol);
@@ -215,5 +220,9 @@ mod tests {
             "{far}"
         );
         assert_eq!(b.segments(Tolerance::default()) % 4, 0);
+        assert_eq!(
+            b.base_mesh_triangles(Tolerance::default()),
+            m.triangles.len()
+        );
     }
 }
