@@ -133,15 +133,16 @@ pub fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
     )
 }
 
+/// Twice the signed area of triangle abc, exactly signed (positive when
+/// counter-clockwise, zero only when the points are collinear).
+pub fn orient2d(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+    let k = |p: DVec2| robust::Coord { x: p.x, y: p.y };
+    robust::orient2d(k(a), k(b), k(c))
+}
+
 /// Whether segments ab and cd share any point.
 pub fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
-    let o = |p: DVec2, q: DVec2, r: DVec2| {
-        robust::orient2d(
-            robust::Coord { x: p.x, y: p.y },
-            robust::Coord { x: q.x, y: q.y },
-            robust::Coord { x: r.x, y: r.y },
-        )
-    };
+    let o = orient2d;
     let (d1, d2, d3, d4) = (o(c, d, a), o(c, d, b), o(a, b, c), o(a, b, d));
     if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
         && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))

@@ -7,11 +7,12 @@
 
 use std::collections::HashMap;
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use robust::{orient3d, Coord3D};
 
 use super::mesh::Mesh;
+use crate::geom::{orient2d, segments_cross};
 
 /// What the checker found; every count is zero for a valid solid.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -186,16 +187,10 @@ fn is_degenerate(mesh: &Mesh, t: usize) -> bool {
     }
     let [a, b, c] = mesh.corners(t);
     // Collinear corners, decided exactly: zero area in all three projections.
-    let zero = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
-        robust::orient2d(
-            robust::Coord { x: p[0], y: p[1] },
-            robust::Coord { x: q[0], y: q[1] },
-            robust::Coord { x: r[0], y: r[1] },
-        ) == 0.0
-    };
-    zero([a.x, a.y], [b.x, b.y], [c.x, c.y])
-        && zero([a.y, a.z], [b.y, b.z], [c.y, c.z])
-        && zero([a.z, a.x], [b.z, b.x], [c.z, c.x])
+    let zero = |f: fn(DVec3) -> DVec2| orient2d(f(a), f(b), f(c)) == 0.0;
+    zero(|p| DVec2::new(p.x, p.y))
+        && zero(|p| DVec2::new(p.y, p.z))
+        && zero(|p| DVec2::new(p.z, p.x))
 }
 
 fn shells(mesh: &Mesh) -> usize {
@@ -374,9 +369,9 @@ fn segment_meets_triangle(a: DVec3, b: DVec3, t: [DVec3; 3]) -> bool {
     if da == 0.0 && db == 0.0 {
         // In the plane: a 2D question.
         let (ax, ay) = drop_axis(t);
-        let f = |p: DVec3| glam::DVec2::new(p[ax], p[ay]);
+        let f = |p: DVec3| DVec2::new(p[ax], p[ay]);
         let tri = [f(t[0]), f(t[1]), f(t[2])];
-        return (0..3).any(|k| crate::geom::segments_cross(f(a), f(b), tri[k], tri[(k + 1) % 3]))
+        return (0..3).any(|k| segments_cross(f(a), f(b), tri[k], tri[(k + 1) % 3]))
             || point_in_triangle_2d(f(a), tri);
     }
     let s0 = o3(a, b, t[0], t[1]);
@@ -398,12 +393,12 @@ fn triangles_meet(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
     }
     if dq.iter().all(|&d| d == 0.0) {
         let (ax, ay) = drop_axis(p);
-        let f = |x: DVec3| glam::DVec2::new(x[ax], x[ay]);
+        let f = |x: DVec3| DVec2::new(x[ax], x[ay]);
         let a = p.map(f);
         let b = q.map(f);
         for i in 0..3 {
             for j in 0..3 {
-                if crate::geom::segments_cross(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3]) {
+                if segments_cross(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3]) {
                     return true;
                 }
             }
@@ -417,19 +412,13 @@ fn triangles_meet(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
 /// Two coplanar triangles sharing vertex 0: do they overlap beyond it?
 fn coplanar_fans_overlap(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
     let (ax, ay) = drop_axis(p);
-    let f = |x: DVec3| glam::DVec2::new(x[ax], x[ay]);
+    let f = |x: DVec3| DVec2::new(x[ax], x[ay]);
     let a = p.map(f);
     let b = q.map(f);
     // Overlap beyond the apex shows as an edge of one crossing the interior of the
     // other: test the far edges against each other and the spokes strictly.
-    let o = |u: glam::DVec2, v: glam::DVec2, w: glam::DVec2| {
-        robust::orient2d(
-            robust::Coord { x: u.x, y: u.y },
-            robust::Coord { x: v.x, y: v.y },
-            robust::Coord { x: w.x, y: w.y },
-        )
-    };
-    let strictly_inside = |x: glam::DVec2, t: [glam::DVec2; 3]| {
+    let o = orient2d;
+    let strictly_inside = |x: DVec2, t: [DVec2; 3]| {
         let s = o(t[0], t[1], t[2]).signum();
         s != 0.0
             && o(t[0], t[1], x) * s > 0.0
@@ -437,7 +426,7 @@ fn coplanar_fans_overlap(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
             && o(t[2], t[0], x) * s > 0.0
     };
     // A spoke direction of one strictly inside the other's wedge means overlap.
-    let in_wedge = |d: glam::DVec2, t: [glam::DVec2; 3]| {
+    let in_wedge = |d: DVec2, t: [DVec2; 3]| {
         let s = o(t[0], t[1], t[2]).signum();
         s != 0.0 && o(t[0], t[1], d) * s > 0.0 && o(t[2], t[0], d) * s > 0.0
     };
@@ -447,16 +436,14 @@ fn coplanar_fans_overlap(p: [DVec3; 3], q: [DVec3; 3]) -> bool {
     // Identical wedges (spokes coincide) also overlap.
     let mid_b = (b[1] + b[2]) * 0.5;
     let mid_a = (a[1] + a[2]) * 0.5;
-    strictly_inside(mid_b, a)
-        || strictly_inside(mid_a, b)
-        || crate::geom::segments_cross(a[1], a[2], b[1], b[2])
+    strictly_inside(mid_b, a) || strictly_inside(mid_a, b) || segments_cross(a[1], a[2], b[1], b[2])
 }
 
 fn same_side_in_plane(a: DVec3, b: DVec3, p: DVec3, q: DVec3) -> bool {
     let (ax, ay) = drop_axis([a, b, p]);
-    let f = |x: DVec3| robust::Coord { x: x[ax], y: x[ay] };
-    let sp = robust::orient2d(f(a), f(b), f(p));
-    let sq = robust::orient2d(f(a), f(b), f(q));
+    let f = |x: DVec3| DVec2::new(x[ax], x[ay]);
+    let sp = orient2d(f(a), f(b), f(p));
+    let sq = orient2d(f(a), f(b), f(q));
     sp * sq > 0.0
 }
 
@@ -472,14 +459,8 @@ fn drop_axis(t: [DVec3; 3]) -> (usize, usize) {
     }
 }
 
-fn point_in_triangle_2d(x: glam::DVec2, t: [glam::DVec2; 3]) -> bool {
-    let o = |u: glam::DVec2, v: glam::DVec2| {
-        robust::orient2d(
-            robust::Coord { x: u.x, y: u.y },
-            robust::Coord { x: v.x, y: v.y },
-            robust::Coord { x: x.x, y: x.y },
-        )
-    };
+fn point_in_triangle_2d(x: DVec2, t: [DVec2; 3]) -> bool {
+    let o = |u: DVec2, v: DVec2| orient2d(u, v, x);
     let (d0, d1, d2) = (o(t[0], t[1]), o(t[1], t[2]), o(t[2], t[0]));
     (d0 >= 0.0 && d1 >= 0.0 && d2 >= 0.0) || (d0 <= 0.0 && d1 <= 0.0 && d2 <= 0.0)
 }
