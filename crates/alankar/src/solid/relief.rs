@@ -75,8 +75,9 @@ pub fn triangulate(
         )));
     }
     let mut area = 0.4 * max_edge * max_edge;
-    let mut kept = Vec::new();
-    for _ in 0..6 {
+    // Refine until no kept edge is longer than max_edge (or six halvings of the area).
+    let mut pass = 0;
+    loop {
         let result = cdt.refine(
             RefinementParameters::new()
                 .exclude_outer_faces(true)
@@ -84,30 +85,26 @@ pub fn triangulate(
                 .with_max_additional_vertices(2_000_000),
         );
         let outer: HashSet<_> = result.excluded_faces.iter().map(|f| f.index()).collect();
-        kept = cdt
+        let kept: Vec<[u32; 3]> = cdt
             .inner_faces()
             .filter(|f| !outer.contains(&f.fix().index()))
             .map(|f| f.vertices().map(|v| v.fix().index() as u32))
-            .collect::<Vec<_>>();
-        let pos: Vec<DVec2> = cdt
+            .collect();
+        let points: Vec<DVec2> = cdt
             .vertices()
             .map(|v| DVec2::new(v.position().x, v.position().y))
             .collect();
         let longest = kept
             .iter()
             .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
-            .map(|(a, b)| pos[a as usize].distance(pos[b as usize]))
+            .map(|(a, b)| points[a as usize].distance(points[b as usize]))
             .fold(0.0, f64::max);
-        if longest <= max_edge {
-            break;
+        pass += 1;
+        if longest <= max_edge || pass == 6 {
+            return Ok((points, kept));
         }
         area *= 0.5;
     }
-    let points = cdt
-        .vertices()
-        .map(|v| DVec2::new(v.position().x, v.position().y))
-        .collect();
-    Ok((points, kept))
 }
 
 /// Extrudes a triangulated region between two heights through `lift(point, h)`; the top
