@@ -157,9 +157,9 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     timings.relief_ms = ms(t) - union_2d_ms;
 
     let t = Instant::now();
-    let mut solid = Kernel::import(&base, "the plain band")?;
-    embossed.insert(0, solid);
-    solid = Kernel::union_all(embossed)?.ok_or_else(|| SolidError::Internal("no base".into()))?;
+    embossed.insert(0, Kernel::import(&base, "the plain band")?);
+    let mut solid =
+        Kernel::union_all(embossed)?.ok_or_else(|| SolidError::Internal("no base".into()))?;
     if let Some(c) = Kernel::union_all(cutters)? {
         solid = solid.difference(&c)?;
     }
@@ -167,7 +167,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     timings.boolean_ms = ms(t);
 
     let t = Instant::now();
-    let checks = solid::ensure_valid(&mesh)?;
+    let written = mesh.as_written();
+    let checks = solid::ensure_valid(&written)?;
     timings.check_ms = ms(t);
     if checks.shells != 1 {
         return Err(BuildError::Design(format!(
@@ -176,7 +177,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         )));
     }
     timings.total_ms = ms(t0);
-    let report = Report::new(design, &mesh, checks, features, warnings, timings);
+    let report = Report::new(design, &written, checks, features, warnings, timings);
     Ok(Built { mesh, report })
 }
 

@@ -79,16 +79,15 @@ pub struct Report {
 }
 
 impl Report {
-    /// Measures `mesh`, built from `design`.
+    /// Measures `written` (the built mesh as the file holds it), built from `design`.
     pub fn new(
         design: &Design,
-        mesh: &Mesh,
+        written: &Mesh,
         checks: MeshChecks,
         placed: usize,
         warnings: Vec<String>,
         timings: Timings,
     ) -> Self {
-        let written = mesh.as_written();
         let volume = written.volume();
         let (lo, hi) = written.bounds().unwrap_or_default();
         let mut features = Features {
@@ -113,7 +112,7 @@ impl Report {
             bbox_mm: [lo.to_array(), hi.to_array()],
             size_mm: (hi - lo).to_array(),
             inner_diameter_nominal_mm: design.bangle.inner_diameter_mm,
-            inner_diameter_mm: measured_inner_diameter(&written),
+            inner_diameter_mm: measured_inner_diameter(written),
             triangles: written.triangles.len(),
             features_placed: placed,
             features,

@@ -33,9 +33,10 @@ pub enum SolidError {
     Internal(String),
 }
 
-/// Checks `mesh` as it will be written, and turns any problem into an error.
-pub fn ensure_valid(mesh: &Mesh) -> Result<MeshChecks, SolidError> {
-    let c = check(&mesh.as_written());
+/// Checks `written` — a mesh as a file will hold it ([`Mesh::as_written`]) — and turns
+/// any problem into an error.
+pub fn ensure_valid(written: &Mesh) -> Result<MeshChecks, SolidError> {
+    let c = check(written);
     if c.is_valid() {
         Ok(c)
     } else {
