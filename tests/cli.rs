@@ -154,7 +154,7 @@ fn unknown_unit_lists_the_known_ones() {
     let e = refused("unit", &REFERENCE.replace("\"heart\"", "\"hart\""));
     assert!(
         e.contains("pattern[0].unit.name = \"hart\"")
-            && e.contains("known units: heart, circle, jau, bund, chand"),
+            && e.contains("known units: heart, tikha-pyala, tikhi-choki"),
         "{e}"
     );
 }
@@ -266,4 +266,113 @@ fn missing_file_and_unknown_format_are_refused() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("allowed: .stl"));
     assert_eq!(s.files(), ["d.toml"]);
+}
+
+#[test]
+fn bad_unit_parameters_in_a_design_are_refused_with_the_range() {
+    let jau = REFERENCE.replace(
+        "unit = { name = \"heart\", size_mm = 3 }",
+        "unit = { name = \"jau\", size_mm = 3, aspect = 0 }",
+    );
+    assert_ne!(jau, REFERENCE, "the reference design's unit line moved");
+    let e = refused("aspect", &jau);
+    assert!(
+        e.contains("pattern[0].unit.aspect = 0") && e.contains("from 0.1 to 0.95"),
+        "{e}"
+    );
+    let e = refused("lobe", &jau.replace("aspect = 0", "lobe = 2"));
+    assert!(
+        e.contains("pattern[0].unit.lobe = 2")
+            && e.contains(
+                "jau has no such parameter; its parameters: aspect (0.1..=0.95, default 0.45)"
+            ),
+        "{e}"
+    );
+}
+
+#[test]
+fn units_lists_and_draws_every_unit() {
+    let s = Scratch::new("units");
+    let out = alankar(&["units"], &s.0);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for name in alankar::units::names() {
+        assert!(text.contains(&format!("{name} ")), "{name} missing: {text}");
+    }
+    assert!(text.contains("khanch-koyali — N-shape sphenoid"), "{text}");
+    assert!(
+        text.contains("aspect       width ÷ height (default 0.45, 0.1..=0.95)"),
+        "{text}"
+    );
+    let out = alankar(&["units", "--svg", "cat.svg", "--size-mm", "8"], &s.0);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(s.path("cat.svg")).unwrap();
+    // One filled path per unit, each label, and the sheet in millimetres.
+    assert_eq!(
+        svg.matches("fill=\"#d9a520\"").count(),
+        alankar::units::LIBRARY.len()
+    );
+    assert!(svg.contains(">gole-trikon</text>") && svg.contains(">rotational 3-fold</text>"));
+    assert!(svg.starts_with("<svg") && svg.contains("mm\" height=\""));
+}
+
+#[test]
+fn unit_draws_one_with_parameters_and_refuses_bad_ones() {
+    let s = Scratch::new("unit");
+    let out = alankar(
+        &[
+            "unit",
+            "jau",
+            "--param",
+            "aspect=0.3",
+            "--size-mm",
+            "4",
+            "--svg",
+            "jau.svg",
+        ],
+        &s.0,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("jau: two axes, 1.200 × 4.000 mm"), "{text}");
+    let svg = std::fs::read_to_string(s.path("jau.svg")).unwrap();
+    // The lens is two exact SVG arcs, not a polyline.
+    assert_eq!(svg.matches(" A ").count(), 2, "{svg}");
+    for (args, want) in [
+        (vec!["unit", "rose"], "known units: heart, tikha-pyala"),
+        (
+            vec!["unit", "jau", "--param", "aspect=0"],
+            "jau.aspect = 0 is outside 0.1..=0.95",
+        ),
+        (
+            vec!["unit", "jau", "--param", "lobe=1"],
+            "its parameters: aspect",
+        ),
+        (
+            vec!["unit", "jau", "--param", "aspect"],
+            "write it as key=value",
+        ),
+        (
+            vec!["unit", "jau", "--size-mm", "-3"],
+            "size_mm = -3 is outside 0.2..=100 mm",
+        ),
+        (
+            vec!["unit", "jau", "--svg", "jau.png"],
+            "must be an .svg file",
+        ),
+    ] {
+        let out = alankar(&args, &s.0);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    assert_eq!(s.files(), ["jau.svg"]);
 }

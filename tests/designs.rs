@@ -86,13 +86,10 @@ fn reference_pattern_changes_volume_by_the_right_sign_and_amount() {
     let (plain_d, plain) = build("bangle-plain.toml");
     let r = plain_d.bangle.outer_radius();
     let t = plain_d.bangle.thickness_mm;
-    let heart = units::profile(&units::UnitSpec {
-        name: "heart".into(),
-        size_mm: 3.0,
-    })
-    .unwrap()
-    .outline(Tolerance::default())
-    .area();
+    let heart = units::profile(&units::UnitSpec::new("heart", 3.0))
+        .unwrap()
+        .outline(Tolerance::default())
+        .area();
     let base = plain.report.volume_mm3;
     for (name, expect) in [
         (
@@ -175,10 +172,23 @@ depth_mm = 0.5
 
 #[test]
 fn every_unit_builds_embossed_and_pierced_into_one_valid_solid() {
-    for name in units::KNOWN_UNITS {
-        for op in [
-            "operation = \"emboss\"\nheight_mm = 0.4",
-            "operation = \"pierce\"",
+    let (plain_d, plain) = build("bangle-plain.toml");
+    let (r, t) = (plain_d.bangle.outer_radius(), plain_d.bangle.thickness_mm);
+    for def in units::LIBRARY {
+        let name = def.name;
+        let area = units::profile(&units::UnitSpec::new(name, 3.0))
+            .unwrap()
+            .outline(Tolerance::default())
+            .area();
+        for (op, expect) in [
+            (
+                "operation = \"emboss\"\nheight_mm = 0.4",
+                radial_prism(48.0 * area, r, r, r + 0.4),
+            ),
+            (
+                "operation = \"pierce\"",
+                -radial_prism(48.0 * area, r, r - t, r),
+            ),
         ] {
             let text = format!(
                 "[piece]\nkind = \"bangle\"\nsize = \"2-6\"\nwidth_mm = 12\nthickness_mm = 1.6\n\
@@ -193,6 +203,31 @@ fn every_unit_builds_embossed_and_pierced_into_one_valid_solid() {
                 "{name}, {op}: {}",
                 c.problems()
             );
+            // 48 separate motifs: the volume moves by 48 radial prisms of the unit's area.
+            let change = b.report.volume_mm3 - plain.report.volume_mm3;
+            assert!(
+                (change - expect).abs() < 0.015 * expect.abs(),
+                "{name}, {op}: volume changed by {change:.3} mm³, expected {expect:.3}"
+            );
         }
     }
+}
+
+#[test]
+fn unit_parameters_in_a_design_reach_the_solid() {
+    let with = |aspect: f64| {
+        let text = format!(
+            "[piece]\nkind = \"bangle\"\nsize = \"2-6\"\nwidth_mm = 12\nthickness_mm = 1.6\n\
+             [[pattern]]\nunit = {{ name = \"jau\", size_mm = 4, aspect = {aspect} }}\n\
+             layout = \"grid\"\naround = 24\nacross = 2\noperation = \"pierce\"\n"
+        );
+        let d = design::parse(&text, "jau.toml").unwrap();
+        pipeline::build(&d).unwrap().report.volume_mm3
+    };
+    let (slim, wide) = (with(0.3), with(0.6));
+    // A lens's area grows about linearly with its width: twice as wide cuts about twice
+    // as much away.
+    let (_, plain) = build("bangle-plain.toml");
+    let ratio = (plain.report.volume_mm3 - wide) / (plain.report.volume_mm3 - slim);
+    assert!((1.8..2.2).contains(&ratio), "ratio {ratio}");
 }

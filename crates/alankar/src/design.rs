@@ -296,7 +296,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             UnitError::Unknown(n) => c.bad(
                 &key("unit.name"),
                 format!("{n:?}"),
-                &format!("known units: {}", units::KNOWN_UNITS.join(", ")),
+                &format!("known units: {}", units::names().join(", ")),
             ),
             UnitError::Size(s) => c.bad(
                 &key("unit.size_mm"),
@@ -307,6 +307,30 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
                     units::SIZE_RANGE_MM.1
                 ),
             ),
+            UnitError::UnknownParam {
+                param,
+                allowed,
+                unit,
+            } => c.bad(
+                &key(&format!("unit.{param}")),
+                pf.unit.params.get(&param).copied().unwrap_or(f64::NAN),
+                &format!("{unit} has no such parameter; {allowed}"),
+            ),
+            UnitError::Range {
+                param,
+                value,
+                min,
+                max,
+                meaning,
+                ..
+            } => c.bad(
+                &key(&format!("unit.{param}")),
+                value,
+                &format!("must be a number from {min} to {max} ({meaning})"),
+            ),
+            UnitError::Shape { unit, reason } => {
+                c.bad(&key("unit"), &pf.unit.name, &format!("{unit}: {reason}"))
+            }
         })?;
         if pf.layout != "grid" {
             return Err(c.bad(
@@ -466,7 +490,8 @@ mod tests {
         assert!(e.contains("t.toml") && e.contains("widht_mm"), "{e}");
         let e = err(&GOOD.replace("\"heart\"", "\"lotus\""));
         assert!(
-            e.contains("pattern[0].unit.name = \"lotus\"") && e.contains("heart, circle, jau"),
+            e.contains("pattern[0].unit.name = \"lotus\"")
+                && e.contains("heart, tikha-pyala, tikhi-choki"),
             "{e}"
         );
         let e = err(&GOOD.replace("thickness_mm = 1.6", "thickness_mm = -1.6"));

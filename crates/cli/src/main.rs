@@ -7,6 +7,7 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 
+use alankar::units::{self, svg, UnitSpec};
 use alankar::{design, export, pipeline};
 
 /// Alankar designs traditional Indian jewellery and makes it manufacturable.
@@ -32,6 +33,44 @@ enum Command {
         #[arg(long)]
         report: Option<PathBuf>,
     },
+    /// List every semantic unit with its symmetry class and parameters, or draw them all.
+    ///
+    /// Example: alankar units --svg catalogue.svg
+    Units {
+        /// Draw the catalogue, labelled, at true scale, to this SVG file.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// The size_mm every unit is drawn at.
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        size_mm: f64,
+        /// Print only the names, one per line.
+        #[arg(long)]
+        names: bool,
+    },
+    /// Draw one unit with chosen parameters.
+    ///
+    /// Example: alankar unit jau --param aspect=0.3 --size-mm 4 --svg jau.svg
+    Unit {
+        /// The unit's name (see `alankar units`).
+        name: String,
+        /// A parameter as key=value; repeat for several.
+        #[arg(long = "param", value_name = "KEY=VALUE")]
+        params: Vec<String>,
+        /// The unit's size_mm.
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        size_mm: f64,
+        /// Draw it to this SVG file.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+    },
+}
+
+/// Prints a line to stdout; a closed pipe (`alankar units | head`) is not an error.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
 }
 
 /// Bad input exits 2; internal failures 1.
@@ -48,6 +87,17 @@ fn main() -> ExitCode {
             output,
             report,
         } => build(&design, output, report.as_deref()),
+        Command::Units {
+            svg,
+            size_mm,
+            names,
+        } => list_units(svg.as_deref(), size_mm, names),
+        Command::Unit {
+            name,
+            params,
+            size_mm,
+            svg,
+        } => draw_unit(&name, &params, size_mm, svg.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -85,7 +135,7 @@ fn build(path: &Path, output: Option<PathBuf>, report: Option<&Path>) -> Result<
             .map_err(Failure::Internal)?;
         export::write_bytes(rp, json.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
     }
-    println!(
+    say!(
         "{}: {} triangles, {:.1} mm³, {:.2} g of {}, inner Ø {:.3} mm, {} motifs; checks: {}",
         output.display(),
         r.triangles,
@@ -101,11 +151,126 @@ fn build(path: &Path, output: Option<PathBuf>, report: Option<&Path>) -> Result<
         },
     );
     for w in &r.warnings {
-        println!("warning: {w}");
+        say!("warning: {w}");
     }
-    println!(
+    say!(
         "built in {:.0} ms (+{:.0} ms writing)",
-        r.timings_ms.total_ms, r.timings_ms.write_ms
+        r.timings_ms.total_ms,
+        r.timings_ms.write_ms
     );
+    Ok(())
+}
+
+fn input(e: impl Into<anyhow::Error>) -> Failure {
+    Failure::Input(e.into())
+}
+
+fn check_svg_path(path: &Path) -> Result<(), Failure> {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if ext.eq_ignore_ascii_case("svg") {
+        Ok(())
+    } else {
+        Err(input(anyhow::anyhow!(
+            "{}: the drawing must be an .svg file",
+            path.display()
+        )))
+    }
+}
+
+fn list_units(svg_path: Option<&Path>, size_mm: f64, names: bool) -> Result<(), Failure> {
+    if names {
+        for def in units::LIBRARY {
+            say!("{}", def.name);
+        }
+        return Ok(());
+    }
+    let mut entries = Vec::new();
+    for def in units::LIBRARY {
+        let p = units::profile(&UnitSpec::new(def.name, size_mm)).map_err(input)?;
+        if svg_path.is_none() {
+            let aliases = if def.aliases.is_empty() {
+                String::new()
+            } else {
+                format!(" (also: {})", def.aliases.join(", "))
+            };
+            say!("{}{aliases} — {}", def.name, p.symmetry);
+            say!("    {}", def.looks);
+            say!(
+                "    {:<12} {} ({}..={} mm)",
+                "size_mm",
+                def.size_is,
+                units::SIZE_RANGE_MM.0,
+                units::SIZE_RANGE_MM.1
+            );
+            for q in def.params {
+                say!(
+                    "    {:<12} {} (default {}, {}..={})",
+                    q.name,
+                    q.meaning,
+                    q.default,
+                    q.min,
+                    q.max
+                );
+            }
+        }
+        entries.push(svg::Entry {
+            label: vec![def.name.to_string(), p.symmetry.to_string()],
+            profile: p,
+        });
+    }
+    if let Some(path) = svg_path {
+        check_svg_path(path)?;
+        let title = format!("Alankar semantic units, size_mm = {size_mm}, true scale (defaults)");
+        let doc = svg::sheet(&entries, 6, &title);
+        export::write_bytes(path, doc.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        say!("{}: {} units drawn", path.display(), entries.len());
+    }
+    Ok(())
+}
+
+fn draw_unit(
+    name: &str,
+    params: &[String],
+    size_mm: f64,
+    svg_path: Option<&Path>,
+) -> Result<(), Failure> {
+    let mut spec = UnitSpec::new(name, size_mm);
+    for kv in params {
+        let (k, v) = kv.split_once('=').ok_or_else(|| {
+            input(anyhow::anyhow!(
+                "--param {kv:?}: write it as key=value, e.g. aspect=0.4"
+            ))
+        })?;
+        let value: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| input(anyhow::anyhow!("--param {kv:?}: {v:?} is not a number")))?;
+        spec = spec.with(k.trim(), value);
+    }
+    if let Some(path) = svg_path {
+        check_svg_path(path)?;
+    }
+    let p = units::profile(&spec).map_err(input)?;
+    let (lo, hi) = p.bounds();
+    say!(
+        "{}: {}, {:.3} × {:.3} mm, area {:.4} mm², symmetry residual {:.1e} mm",
+        p.name,
+        p.symmetry,
+        hi.x - lo.x,
+        hi.y - lo.y,
+        p.area(),
+        p.symmetry_residual()
+    );
+    if let Some(path) = svg_path {
+        let mut label = vec![p.name.to_string(), p.symmetry.to_string()];
+        label.extend(spec.params.iter().map(|(k, v)| format!("{k} = {v}")));
+        let doc = svg::sheet(
+            &[svg::Entry { profile: p, label }],
+            1,
+            &format!("size_mm = {size_mm}"),
+        );
+        export::write_bytes(path, doc.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        say!("{}: drawn", path.display());
+    }
     Ok(())
 }
