@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Builds every design in designs/ with the release binary and checks each STL with two
-# independent tools, reading their output (their exit codes say nothing about a mesh):
+# Builds every design in designs/, and every unit of the library embossed and pierced,
+# with the release binary and checks each STL with two independent tools, reading their output (their exit codes say nothing about a mesh):
 #   prusa-slicer --info : "manifold = yes" and "number_of_parts =  1"
 #   admesh --exact      : "Total disconnected facets : 0" and no degenerate facets
 set -euo pipefail
@@ -39,6 +39,27 @@ for design in designs/*.toml; do
     echo "FAIL $name: $line"
     fail=1
   fi
+done
+
+# Every unit of the library, embossed and pierced (24 × 2 motifs of 3 mm on a 2-6 band).
+mkdir -p "$out/units"
+for unit in $(./target/release/alankar units --names); do
+  for op in emboss pierce; do
+    design="$out/units/$unit-$op.toml"
+    extra=""
+    [[ $op == emboss ]] && extra="height_mm = 0.4"
+    printf '%s\n' "[piece]" 'kind = "bangle"' 'size = "2-6"' "width_mm = 12" "thickness_mm = 1.6" \
+      "[[pattern]]" "unit = { name = \"$unit\", size_mm = 3 }" 'layout = "grid"' \
+      "around = 24" "across = 2" "operation = \"$op\"" "$extra" >"$design"
+    stl="$out/units/$unit-$op.stl"
+    ./target/release/alankar build "$design" -o "$stl" >/dev/null
+    if line=$(check_stl "$stl"); then
+      echo "ok   unit $unit, $op: $line"
+    else
+      echo "FAIL unit $unit, $op: $line"
+      fail=1
+    fi
+  done
 done
 
 # The checks must be able to fail: a band with one facet removed is refused.

@@ -376,3 +376,45 @@ fn unit_draws_one_with_parameters_and_refuses_bad_ones() {
     }
     assert_eq!(s.files(), ["jau.svg"]);
 }
+
+/// Splits SVG text into words and numbers, so two drawings compare with a tolerance.
+fn svg_tokens(text: &str) -> Vec<Result<f64, String>> {
+    let mut out = Vec::new();
+    let mut word = String::new();
+    let flush = |w: &mut String, out: &mut Vec<Result<f64, String>>| {
+        if !w.is_empty() {
+            out.push(w.parse::<f64>().map_err(|_| w.clone()));
+            w.clear();
+        }
+    };
+    for c in text.chars() {
+        if c.is_whitespace() || "\"=<>/,".contains(c) {
+            flush(&mut word, &mut out);
+        } else {
+            word.push(c);
+        }
+    }
+    flush(&mut word, &mut out);
+    out
+}
+
+#[test]
+fn the_readme_catalogue_is_what_alankar_draws_today() {
+    let s = Scratch::new("catalogue");
+    let out = alankar(&["units", "--svg", "cat.svg"], &s.0);
+    assert!(out.status.success());
+    let fresh = svg_tokens(&std::fs::read_to_string(s.path("cat.svg")).unwrap());
+    let committed = svg_tokens(include_str!("../docs/catalogue.svg"));
+    assert_eq!(
+        fresh.len(),
+        committed.len(),
+        "docs/catalogue.svg is stale: run `alankar units --svg docs/catalogue.svg` and \
+         rsvg-convert it to docs/catalogue.png"
+    );
+    for (a, b) in fresh.iter().zip(&committed) {
+        match (a, b) {
+            (Ok(x), Ok(y)) => assert!((x - y).abs() < 1e-4, "{x} vs {y}: catalogue is stale"),
+            _ => assert_eq!(a, b, "docs/catalogue.svg is stale"),
+        }
+    }
+}
