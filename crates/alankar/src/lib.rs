@@ -14,6 +14,7 @@
 //! assert!(built.report.checks.manifold);
 //! ```
 
+pub mod cluster;
 pub mod design;
 pub mod export;
 pub mod geom;
@@ -22,6 +23,7 @@ pub mod pattern;
 pub mod piece;
 pub mod pipeline;
 pub mod report;
+pub mod sheet;
 pub mod solid;
 pub mod surface;
 pub mod units;

@@ -1,35 +1,55 @@
-//! Patterns: where the copies of a motif go in a surface's parametric domain.
+//! Patterns: where the copies of a motif (a unit or a cluster) go on a piece's sheet — its
+//! surface unrolled, x along the surface's u (around a bangle), y along v (across it), in
+//! mm. Layouts: the paper's rectangular `grid` over the parametric bounding box, `circular`
+//! about a point, and `curve`-driven along a line, arc, wave, spline or border, spaced by
+//! arc length measured on the surface.
 //!
-//! Uses [`crate::surface`] only for the domain. The paper's parametric feature-based
-//! technique: `around` × `across` instances over the face's parametric bounding box.
+//! Uses [`crate::geom`] only; the caller supplies the surface's metric as a function.
+
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 use glam::DVec2;
 
-use crate::surface::Domain;
-
-/// One motif's place: its parameter point and its rotation (radians, counter-clockwise
-/// from the surface's v direction as the motif's "up").
+/// One motif's place on the sheet: its centre (mm) and its rotation (radians,
+/// counter-clockwise, 0 = the motif's up along +y, across the band).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Placement {
-    /// Parameter point (u, v).
-    pub uv: DVec2,
+    /// Centre on the sheet, mm.
+    pub at: DVec2,
     /// Rotation in the tangent plane, radians.
     pub angle: f64,
 }
 
-/// A grid of `around` × `across` placements over `domain`, each in the middle of its
-/// cell; on a periodic direction the cells tile the whole period, so the spacing across
-/// the seam equals every other spacing.
-pub fn grid(domain: &Domain, around: usize, across: usize, angle: f64) -> Vec<Placement> {
-    let (u0, u1) = domain.u;
-    let (v0, v1) = domain.v;
+/// The sheet a pattern is laid on: `size` mm, closed on itself along x when `periodic_x`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sheet {
+    /// Length (x) and width (y), mm.
+    pub size: DVec2,
+    /// Whether x wraps (a bangle's circumference).
+    pub periodic_x: bool,
+}
+
+/// An `around` × `across` grid, each copy in the middle of its cell, rows kept `margin_mm`
+/// from the sheet's long edges; odd rows shifted half a cell when `stagger`. On a
+/// periodic sheet the cells tile the whole period, so the spacing across the seam equals
+/// every other spacing.
+pub fn grid(
+    sheet: &Sheet,
+    around: usize,
+    across: usize,
+    margin_mm: f64,
+    stagger: bool,
+    angle: f64,
+) -> Vec<Placement> {
+    let pitch_x = sheet.size.x / around as f64;
+    let pitch_y = (sheet.size.y - 2.0 * margin_mm) / across as f64;
     let mut out = Vec::with_capacity(around * across);
     for j in 0..across {
-        let v = v0 + (v1 - v0) * (j as f64 + 0.5) / across as f64;
+        let y = margin_mm + (j as f64 + 0.5) * pitch_y;
+        let shift = if stagger && j % 2 == 1 { 0.5 } else { 0.0 };
         for i in 0..around {
-            let u = u0 + (u1 - u0) * (i as f64 + 0.5) / around as f64;
             out.push(Placement {
-                uv: DVec2::new(u, v),
+                at: DVec2::new((i as f64 + 0.5 + shift) * pitch_x, y),
                 angle,
             });
         }
@@ -37,30 +57,347 @@ pub fn grid(domain: &Domain, around: usize, across: usize, angle: f64) -> Vec<Pl
     out
 }
 
+/// `count` copies on a circle of `radius_mm` about `centre`, the first at polar angle
+/// `start`; each turned to face out from the centre when `face_out`, then by `angle`.
+pub fn circular(
+    centre: DVec2,
+    count: usize,
+    radius_mm: f64,
+    start: f64,
+    face_out: bool,
+    angle: f64,
+) -> Vec<Placement> {
+    (0..count)
+        .map(|k| {
+            let theta = start + TAU * k as f64 / count as f64;
+            let facing = if face_out { theta - FRAC_PI_2 } else { 0.0 };
+            Placement {
+                at: centre + radius_mm * DVec2::from_angle(theta),
+                angle: facing + angle,
+            }
+        })
+        .collect()
+}
+
+/// A curve drawn on the sheet, mm.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Path {
+    /// A straight line.
+    Line {
+        /// Start.
+        from: DVec2,
+        /// End.
+        to: DVec2,
+    },
+    /// A circular arc about `centre` from polar angle `start` to `end`, radians.
+    Arc {
+        /// Centre.
+        centre: DVec2,
+        /// Radius, mm.
+        radius: f64,
+        /// Start angle.
+        start: f64,
+        /// End angle (less than start runs clockwise).
+        end: f64,
+    },
+    /// A sine wave round the whole sheet: `waves` whole periods about the line y = `y`.
+    Wave {
+        /// The centre line's y, mm.
+        y: f64,
+        /// Amplitude, mm.
+        amplitude: f64,
+        /// Whole periods over the sheet's length.
+        waves: u32,
+        /// Phase, radians.
+        phase: f64,
+        /// The sheet's length, mm.
+        length: f64,
+    },
+    /// A smooth curve through points (Catmull–Rom, passing through every point).
+    Spline {
+        /// The points, at least two.
+        points: Vec<DVec2>,
+    },
+    /// A line parallel to a long edge of the sheet, `y` mm from its lower edge, round the
+    /// whole sheet.
+    Border {
+        /// Its y, mm.
+        y: f64,
+        /// The sheet's length, mm.
+        length: f64,
+    },
+}
+
+impl Path {
+    /// Whether the path closes round a periodic sheet (its end is its start, one period on).
+    pub fn wraps(&self) -> bool {
+        matches!(self, Path::Wave { .. } | Path::Border { .. })
+    }
+
+    /// The point at parameter `t` in 0..=1.
+    pub fn point(&self, t: f64) -> DVec2 {
+        match self {
+            Path::Line { from, to } => from.lerp(*to, t),
+            Path::Arc {
+                centre,
+                radius,
+                start,
+                end,
+            } => *centre + *radius * DVec2::from_angle(start + (end - start) * t),
+            Path::Wave {
+                y,
+                amplitude,
+                waves,
+                phase,
+                length,
+            } => DVec2::new(
+                t * length,
+                y + amplitude * (TAU * f64::from(*waves) * t + phase).sin(),
+            ),
+            Path::Spline { points } => catmull_rom(points, t),
+            Path::Border { y, length } => DVec2::new(t * length, *y),
+        }
+    }
+}
+
+/// Uniform Catmull–Rom through `points` (ends doubled), t over the whole chain.
+fn catmull_rom(points: &[DVec2], t: f64) -> DVec2 {
+    let n = points.len();
+    if n < 2 {
+        return points.first().copied().unwrap_or(DVec2::ZERO);
+    }
+    let spans = (n - 1) as f64;
+    let s = (t.clamp(0.0, 1.0) * spans).min(spans - 1e-12);
+    let i = s.floor() as usize;
+    let u = s - i as f64;
+    let p = |k: isize| points[k.clamp(0, n as isize - 1) as usize];
+    let i = i as isize;
+    let (p0, p1, p2, p3) = (p(i - 1), p(i), p(i + 1), p(i + 2));
+    let (u2, u3) = (u * u, u * u * u);
+    0.5 * ((2.0 * p1)
+        + (p2 - p0) * u
+        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * u2
+        + (3.0 * p1 - p0 - 3.0 * p2 + p3) * u3)
+}
+
+/// How many copies go along a curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Spacing {
+    /// This many, evenly by arc length.
+    Count(usize),
+    /// As many as fit at this arc-length pitch, mm (on a wrapping curve, the pitch is
+    /// adjusted so they close up evenly).
+    Pitch(f64),
+}
+
+/// The samples of a path with their arc length along it, measured by `metric` (the
+/// distance on the surface between two nearby sheet points).
+fn arc_table(path: &Path, metric: &dyn Fn(DVec2, DVec2) -> f64) -> Vec<(f64, f64)> {
+    const N: usize = 4096;
+    let mut table = Vec::with_capacity(N + 1);
+    let mut s = 0.0;
+    let mut prev = path.point(0.0);
+    table.push((0.0, 0.0));
+    for i in 1..=N {
+        let t = i as f64 / N as f64;
+        let p = path.point(t);
+        s += metric(prev, p);
+        table.push((t, s));
+        prev = p;
+    }
+    table
+}
+
+/// The length of `path` on the surface, mm.
+pub fn path_length(path: &Path, metric: &dyn Fn(DVec2, DVec2) -> f64) -> f64 {
+    arc_table(path, metric).last().map_or(0.0, |&(_, s)| s)
+}
+
+/// Copies along `path`, spaced by arc length on the surface (each in the middle of its
+/// share of the length); with `tangent`, each turned so its up follows the curve's
+/// direction, then by `angle`.
+pub fn along(
+    path: &Path,
+    spacing: Spacing,
+    tangent: bool,
+    angle: f64,
+    metric: &dyn Fn(DVec2, DVec2) -> f64,
+) -> Vec<Placement> {
+    let table = arc_table(path, metric);
+    let length = table.last().map_or(0.0, |&(_, s)| s);
+    let stations: Vec<f64> = match spacing {
+        Spacing::Count(n) => (0..n)
+            .map(|k| (k as f64 + 0.5) * length / n as f64)
+            .collect(),
+        Spacing::Pitch(p) if path.wraps() => {
+            let n = ((length / p).round() as usize).max(1);
+            (0..n)
+                .map(|k| (k as f64 + 0.5) * length / n as f64)
+                .collect()
+        }
+        Spacing::Pitch(p) => {
+            let n = ((length / p).floor() as usize).max(1);
+            (0..n)
+                .map(|k| length / 2.0 + (k as f64 - (n as f64 - 1.0) / 2.0) * p)
+                .collect()
+        }
+    };
+    stations
+        .into_iter()
+        .map(|s| {
+            let t = t_at(&table, s);
+            let h = 1e-6;
+            let dir = path.point((t + h).min(1.0)) - path.point((t - h).max(0.0));
+            let facing = if tangent {
+                dir.to_angle() - FRAC_PI_2
+            } else {
+                0.0
+            };
+            Placement {
+                at: path.point(t),
+                angle: facing + angle,
+            }
+        })
+        .collect()
+}
+
+/// The parameter where the arc length reaches `s`, by interpolating the table.
+fn t_at(table: &[(f64, f64)], s: f64) -> f64 {
+    let k = table
+        .partition_point(|&(_, len)| len < s)
+        .clamp(1, table.len() - 1);
+    let ((t0, s0), (t1, s1)) = (table[k - 1], table[k]);
+    if s1 > s0 {
+        t0 + (t1 - t0) * (s - s0) / (s1 - s0)
+    } else {
+        t0
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    use std::f64::consts::PI;
+
     use super::*;
+
+    fn flat(a: DVec2, b: DVec2) -> f64 {
+        a.distance(b)
+    }
 
     #[test]
     fn grid_is_even_including_across_the_seam() {
-        let d = Domain {
-            u: (0.0, 1.0),
-            v: (0.0, 1.0),
-            periodic_u: true,
-            periodic_v: false,
+        let sheet = Sheet {
+            size: DVec2::new(189.5, 12.0),
+            periodic_x: true,
         };
-        let g = grid(&d, 24, 2, 0.0);
+        let g = grid(&sheet, 24, 2, 0.0, false, 0.0);
         assert_eq!(g.len(), 48);
-        let row: Vec<f64> = g
-            .iter()
-            .filter(|p| p.uv.y == 0.25)
-            .map(|p| p.uv.x)
-            .collect();
+        let row: Vec<f64> = g.iter().filter(|p| p.at.y == 3.0).map(|p| p.at.x).collect();
         assert_eq!(row.len(), 24);
         for k in 0..24 {
-            let next = if k + 1 < 24 { row[k + 1] } else { row[0] + 1.0 };
-            assert!((next - row[k] - 1.0 / 24.0).abs() < 1e-12);
+            let next = if k + 1 < 24 {
+                row[k + 1]
+            } else {
+                row[0] + 189.5
+            };
+            assert!((next - row[k] - 189.5 / 24.0).abs() < 1e-12);
         }
-        assert!(g.iter().all(|p| p.uv.y == 0.25 || p.uv.y == 0.75));
+        assert!(g.iter().all(|p| p.at.y == 3.0 || p.at.y == 9.0));
+        // Margins pull the rows in; stagger shifts odd rows half a pitch.
+        let m = grid(&sheet, 4, 2, 2.0, true, 0.0);
+        assert_eq!((m[0].at.y, m[4].at.y), (4.0, 8.0));
+        assert!((m[4].at.x - m[0].at.x - 189.5 / 8.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn circular_copies_on_their_circle_facing_out() {
+        let c = circular(DVec2::new(10.0, 6.0), 6, 3.0, FRAC_PI_2, true, 0.0);
+        for (k, p) in c.iter().enumerate() {
+            let d = p.at - DVec2::new(10.0, 6.0);
+            assert!((d.length() - 3.0).abs() < 1e-12);
+            let theta = FRAC_PI_2 + TAU * k as f64 / 6.0;
+            assert!((d.normalize() - DVec2::from_angle(theta)).length() < 1e-12);
+            let up = DVec2::from_angle(p.angle).rotate(DVec2::Y);
+            assert!((up - d.normalize()).length() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn curve_spacing_is_even_by_arc_length() {
+        // A wave round a 200 mm sheet: 40 copies, equal arc-length steps.
+        let wave = Path::Wave {
+            y: 6.0,
+            amplitude: 2.0,
+            waves: 5,
+            phase: 0.0,
+            length: 200.0,
+        };
+        let p = along(&wave, Spacing::Count(40), true, 0.0, &flat);
+        let len = path_length(&wave, &flat);
+        // The arc length of a sine: more than its run.
+        assert!(len > 200.0 + 1.0);
+        let dense: Vec<DVec2> = (0..=200_000)
+            .map(|i| wave.point(i as f64 / 200_000.0))
+            .collect();
+        let s_of = |q: DVec2| -> f64 {
+            let mut s = 0.0;
+            for w in dense.windows(2) {
+                if w[0].distance(q) < 1e-3 && w[0].x <= q.x {
+                    return s + w[0].distance(q);
+                }
+                s += w[0].distance(w[1]);
+            }
+            s
+        };
+        let s: Vec<f64> = p.iter().map(|q| s_of(q.at)).collect();
+        for k in 1..40 {
+            let step = s[k] - s[k - 1];
+            assert!(
+                (step - len / 40.0).abs() < 0.01 * len / 40.0,
+                "step {k}: {step}"
+            );
+        }
+        // Tangent-oriented: the copy's up is along the curve.
+        let a = &p[3];
+        let t = a.at.x / 200.0;
+        let slope = 2.0 * TAU * 5.0 / 200.0 * (TAU * 5.0 * t).cos();
+        let up = DVec2::from_angle(a.angle).rotate(DVec2::Y);
+        assert!((up - DVec2::new(1.0, slope).normalize()).length() < 1e-4);
+    }
+
+    #[test]
+    fn arc_line_spline_and_border() {
+        let arc = Path::Arc {
+            centre: DVec2::ZERO,
+            radius: 10.0,
+            start: 0.0,
+            end: PI,
+        };
+        assert!((path_length(&arc, &flat) - 10.0 * PI).abs() < 1e-4);
+        let line = Path::Line {
+            from: DVec2::ZERO,
+            to: DVec2::new(30.0, 0.0),
+        };
+        let p = along(&line, Spacing::Pitch(4.0), false, 0.0, &flat);
+        assert_eq!(p.len(), 7);
+        assert!((p[1].at.x - p[0].at.x - 4.0).abs() < 1e-9 && (p[3].at.x - 15.0).abs() < 1e-9);
+        let spline = Path::Spline {
+            points: vec![DVec2::ZERO, DVec2::new(5.0, 2.0), DVec2::new(10.0, 0.0)],
+        };
+        for (t, q) in [
+            (0.0, DVec2::ZERO),
+            (0.5, DVec2::new(5.0, 2.0)),
+            (1.0, DVec2::new(10.0, 0.0)),
+        ] {
+            assert!(spline.point(t).distance(q) < 1e-9, "{t}");
+        }
+        let border = Path::Border {
+            y: 1.5,
+            length: 100.0,
+        };
+        let b = along(&border, Spacing::Pitch(3.0), true, 0.0, &flat);
+        // 100/3 rounds to 33 copies that close up evenly round the period.
+        assert_eq!(b.len(), 33);
+        assert!((b[1].at.x - b[0].at.x - 100.0 / 33.0).abs() < 1e-6);
     }
 }

@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::design::{Design, Operation};
+use crate::design::Design;
 use crate::metal::METALS;
 use crate::piece::measured_inner_diameter;
 use crate::solid::{Mesh, MeshChecks};
@@ -26,10 +26,11 @@ pub struct Timings {
     pub write_ms: f64,
 }
 
-/// A feature count by operation.
+/// What was placed: motifs (units) by operation, clusters, and the motifs clipped to the
+/// piece, dropped off it, or merged with others by the 2D union.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct Features {
-    /// Motifs placed in all.
+    /// Motifs placed in all (clipped ones included, dropped ones not).
     pub placed: usize,
     /// Embossed.
     pub emboss: usize,
@@ -37,6 +38,14 @@ pub struct Features {
     pub engrave: usize,
     /// Pierced.
     pub pierce: usize,
+    /// Copies of clusters placed.
+    pub clusters: usize,
+    /// Motifs cut to the piece's edge.
+    pub clipped: usize,
+    /// Motifs left out because they ran off the piece.
+    pub dropped: usize,
+    /// Motifs that merged into others (motif outlines less the shapes their union left).
+    pub merged: usize,
 }
 
 /// The JSON report.
@@ -84,24 +93,12 @@ impl Report {
         design: &Design,
         written: &Mesh,
         checks: MeshChecks,
-        placed: usize,
+        features: Features,
         warnings: Vec<String>,
         timings: Timings,
     ) -> Self {
         let volume = written.volume();
         let (lo, hi) = written.bounds().unwrap_or_default();
-        let mut features = Features {
-            placed,
-            ..Default::default()
-        };
-        for p in &design.patterns {
-            let n = p.count();
-            match p.operation {
-                Operation::Emboss { .. } => features.emboss += n,
-                Operation::Engrave { .. } => features.engrave += n,
-                Operation::Pierce => features.pierce += n,
-            }
-        }
         Self {
             piece: "bangle",
             metal: design.metal.key,
@@ -114,7 +111,7 @@ impl Report {
             inner_diameter_nominal_mm: design.bangle.inner_diameter_mm,
             inner_diameter_mm: measured_inner_diameter(written),
             triangles: written.triangles.len(),
-            features_placed: placed,
+            features_placed: features.placed,
             features,
             checks,
             tolerance_mm: design.tolerance.mm(),

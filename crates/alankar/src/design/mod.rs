@@ -11,7 +11,13 @@ use serde::Deserialize;
 use crate::geom::Tolerance;
 use crate::metal::{self, Metal};
 use crate::piece::{self, Bangle};
-use crate::units::{self, Profile, UnitError, UnitSpec};
+mod patterns;
+
+pub use patterns::{ClusterFile, CurveFile, Layout, OffEdge, Pattern, PatternFile, RingFile};
+
+use crate::cluster::Item;
+use crate::pattern::Sheet;
+use crate::units::Profile;
 
 /// The most motifs one design may place.
 pub const MAX_FEATURES: usize = 100_000;
@@ -24,6 +30,9 @@ pub const MAX_TRIANGLES: usize = 8_000_000;
 pub struct DesignFile {
     /// The piece.
     pub piece: PieceFile,
+    /// Named clusters of units.
+    #[serde(default)]
+    pub cluster: Vec<ClusterFile>,
     /// Patterns of motifs on it.
     #[serde(default)]
     pub pattern: Vec<PatternFile>,
@@ -52,28 +61,6 @@ pub struct PieceFile {
     pub section: Option<String>,
 }
 
-/// One `[[pattern]]`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PatternFile {
-    /// The motif.
-    pub unit: UnitSpec,
-    /// `"grid"`.
-    pub layout: String,
-    /// Copies around the piece (u).
-    pub around: Option<i64>,
-    /// Rows across the piece (v).
-    pub across: Option<i64>,
-    /// `"emboss"`, `"engrave"` or `"pierce"`.
-    pub operation: String,
-    /// Emboss height, mm.
-    pub height_mm: Option<f64>,
-    /// Engrave depth, mm.
-    pub depth_mm: Option<f64>,
-    /// Motif rotation, degrees counter-clockwise from "up" across the band.
-    pub rotate_deg: Option<f64>,
-}
-
 /// `[build]`.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -100,43 +87,6 @@ pub enum Operation {
     Pierce,
 }
 
-/// How a pattern's copies are laid out.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-#[serde(rename_all = "lowercase", tag = "kind")]
-pub enum Layout {
-    /// `around` × `across` over the parametric bounding box.
-    Grid {
-        /// Copies in u.
-        around: usize,
-        /// Copies in v.
-        across: usize,
-    },
-}
-
-/// A validated pattern.
-#[derive(Clone, Debug)]
-pub struct Pattern {
-    /// The unit as written.
-    pub unit: UnitSpec,
-    /// Its profile.
-    pub profile: Profile,
-    /// The layout.
-    pub layout: Layout,
-    /// The operation.
-    pub operation: Operation,
-    /// Rotation, radians.
-    pub angle: f64,
-}
-
-impl Pattern {
-    /// How many motifs the layout places.
-    pub fn count(&self) -> usize {
-        match self.layout {
-            Layout::Grid { around, across } => around * across,
-        }
-    }
-}
-
 /// A validated design: every value in range.
 #[derive(Clone, Debug)]
 pub struct Design {
@@ -146,8 +96,28 @@ pub struct Design {
     pub metal: Metal,
     /// The patterns, in file order.
     pub patterns: Vec<Pattern>,
+    /// How many `[[cluster]]`s the file defines.
+    pub clusters_defined: usize,
     /// The chordal tolerance.
     pub tolerance: Tolerance,
+}
+
+impl Design {
+    /// The sheet patterns are laid on: the outer face unrolled, its circumference by its
+    /// width, closed round the circumference.
+    pub fn sheet(&self) -> Sheet {
+        sheet_of(&self.bangle)
+    }
+}
+
+fn sheet_of(bangle: &Bangle) -> Sheet {
+    Sheet {
+        size: glam::DVec2::new(
+            std::f64::consts::TAU * bangle.outer_radius(),
+            bangle.width_mm,
+        ),
+        periodic_x: true,
+    }
 }
 
 /// Bad input: the file could not be read, parsed or validated.
@@ -290,70 +260,10 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     let mut patterns = Vec::new();
     let mut features = 0usize;
     let mut triangles = bangle.base_mesh_triangles(tolerance);
+    let clusters = patterns::clusters(&c, &raw.cluster)?;
+    let sheet = sheet_of(&bangle);
     for (i, pf) in raw.pattern.iter().enumerate() {
         let key = |k: &str| format!("pattern[{i}].{k}");
-        let profile = units::profile(&pf.unit).map_err(|e| match e {
-            UnitError::Unknown(n) => c.bad(
-                &key("unit.name"),
-                format!("{n:?}"),
-                &format!("known units: {}", units::names().join(", ")),
-            ),
-            UnitError::Size(s) => c.bad(
-                &key("unit.size_mm"),
-                s,
-                &format!(
-                    "must be a number from {} to {} mm",
-                    units::SIZE_RANGE_MM.0,
-                    units::SIZE_RANGE_MM.1
-                ),
-            ),
-            UnitError::UnknownParam {
-                param,
-                allowed,
-                unit,
-            } => c.bad(
-                &key(&format!("unit.{param}")),
-                pf.unit.params.get(&param).copied().unwrap_or(f64::NAN),
-                &format!("{unit} has no such parameter; {allowed}"),
-            ),
-            UnitError::Range {
-                param,
-                value,
-                min,
-                max,
-                meaning,
-                ..
-            } => c.bad(
-                &key(&format!("unit.{param}")),
-                value,
-                &format!("must be a number from {min} to {max} ({meaning})"),
-            ),
-            UnitError::Shape { unit, reason } => {
-                c.bad(&key("unit"), &pf.unit.name, &format!("{unit}: {reason}"))
-            }
-        })?;
-        if pf.layout != "grid" {
-            return Err(c.bad(
-                &key("layout"),
-                format!("{:?}", pf.layout),
-                "allowed: \"grid\"",
-            ));
-        }
-        let count = |k: &str, v: Option<i64>, max: i64| -> Result<usize, DesignError> {
-            match v {
-                None => Err(c.bad(
-                    &key(k),
-                    "missing",
-                    &format!("a whole number from 1 to {max}"),
-                )),
-                Some(n) if n < 1 || n > max => {
-                    Err(c.bad(&key(k), n, &format!("a whole number from 1 to {max}")))
-                }
-                Some(n) => Ok(n as usize),
-            }
-        };
-        let around = count("around", pf.around, MAX_FEATURES as i64)?;
-        let across = count("across", pf.across, MAX_FEATURES as i64)?;
         let operation = match pf.operation.as_str() {
             "emboss" => {
                 if pf.depth_mm.is_some() {
@@ -411,49 +321,54 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
                 ))
             }
         };
-        let rotate = pf.rotate_deg.unwrap_or(0.0);
-        if !rotate.is_finite() || rotate.abs() > 360.0 {
-            return Err(c.bad(
-                &key("rotate_deg"),
-                rotate,
-                "must be a number from -360 to 360 degrees",
-            ));
-        }
-        let n = around.saturating_mul(across);
+        let pattern = patterns::pattern(&c, i, pf, &clusters, &sheet, operation)?;
+        let n = pattern.count();
         features = features.saturating_add(n);
         if features > MAX_FEATURES {
             return Err(c.bad(
-                &key("around"),
-                format!("{around} × across {across} = {n} motifs"),
+                &format!("pattern[{i}]"),
+                format!("{} × {} copies = {n} motifs", pattern.what, pattern.copies),
                 &format!("a design may place at most {MAX_FEATURES} motifs in all"),
             ));
         }
-        let per_motif = motif_triangles_estimate(&profile, tolerance, bangle.outer_radius());
-        triangles = triangles.saturating_add(n.saturating_mul(per_motif));
+        let per_copy = item_triangles_estimate(&pattern.item, tolerance, bangle.outer_radius());
+        triangles = triangles.saturating_add(pattern.copies.saturating_mul(per_copy));
         if triangles > MAX_TRIANGLES {
             return Err(c.bad(
-                &key("around"),
-                format!("{around} × across {across} = {n} motifs"),
+                &format!("pattern[{i}]"),
+                format!("{} × {} copies = {n} motifs", pattern.what, pattern.copies),
                 &format!(
                     "the design would need about {triangles} triangles (~{:.1} GB); the limit is {MAX_TRIANGLES}: use fewer motifs or a coarser build.tolerance_mm",
                     triangles as f64 * 60.0 / 1e9
                 ),
             ));
         }
-        patterns.push(Pattern {
-            unit: pf.unit.clone(),
-            profile,
-            layout: Layout::Grid { around, across },
-            operation,
-            angle: rotate.to_radians(),
-        });
+        patterns.push(pattern);
     }
     Ok(Design {
         bangle,
         metal,
         patterns,
+        clusters_defined: raw.cluster.len(),
         tolerance,
     })
+}
+
+/// About how many triangles one copy of `item` adds.
+fn item_triangles_estimate(item: &Item, tol: Tolerance, radius: f64) -> usize {
+    let mut seen: Vec<(*const Profile, usize)> = Vec::new();
+    item.elements()
+        .iter()
+        .map(|(p, _)| {
+            let key = std::sync::Arc::as_ptr(p);
+            if let Some(&(_, n)) = seen.iter().find(|(k, _)| *k == key) {
+                return n;
+            }
+            let n = motif_triangles_estimate(p, tol, radius);
+            seen.push((key, n));
+            n
+        })
+        .fold(0usize, usize::saturating_add)
 }
 
 /// About how many triangles one motif adds: walls along its outline, and top and bottom
@@ -470,7 +385,7 @@ fn motif_triangles_estimate(profile: &Profile, tol: Tolerance, radius: f64) -> u
 mod tests {
     use super::*;
 
-    const GOOD: &str = include_str!("../../../designs/bangle-hearts.toml");
+    const GOOD: &str = include_str!("../../../../designs/bangle-hearts.toml");
 
     fn err(text: &str) -> String {
         parse(text, "t.toml").unwrap_err().to_string()

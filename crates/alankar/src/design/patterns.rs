@@ -1,0 +1,929 @@
+//! The `[[cluster]]` and `[[pattern]]` tables: their schema and their validation into
+//! [`Cluster`]s and [`Pattern`]s, every key checked, every error naming it.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use glam::DVec2;
+use serde::Deserialize;
+
+use super::{Check, DesignError, Operation, MAX_FEATURES};
+use crate::cluster::{Arrangement, Cluster, Item, Ring};
+use crate::pattern::{self, Path, Placement, Sheet, Spacing};
+use crate::units::{self, UnitError, UnitSpec};
+
+/// One `[[cluster]]`: a named group of units (or of other clusters).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClusterFile {
+    /// Its name, for patterns and other clusters.
+    pub name: String,
+    /// `"circular"` or `"rectangular"`.
+    pub arrangement: String,
+    /// The item: one unit …
+    pub unit: Option<UnitSpec>,
+    /// … or units placed in turn …
+    pub units: Option<Vec<UnitSpec>>,
+    /// … or another cluster, by name.
+    pub cluster: Option<String>,
+    /// Circular: positions on the first ring.
+    pub count: Option<i64>,
+    /// Circular: the first ring's radius, mm.
+    pub radius_mm: Option<f64>,
+    /// Circular: polar angle of the first position, degrees (default 90, straight up).
+    pub start_deg: Option<f64>,
+    /// Circular: `"out"` (default; each item's up points away from the centre) or `"up"`.
+    pub face: Option<String>,
+    /// Circular: a unit at the centre.
+    pub centre: Option<UnitSpec>,
+    /// Circular: a cluster at the centre, by name.
+    pub centre_cluster: Option<String>,
+    /// Circular: further rings.
+    #[serde(default)]
+    pub ring: Vec<RingFile>,
+    /// Rectangular: rows.
+    pub rows: Option<i64>,
+    /// Rectangular: columns.
+    pub columns: Option<i64>,
+    /// Rectangular: column and row pitch, mm.
+    pub pitch_mm: Option<[f64; 2]>,
+    /// Rectangular: odd rows shifted half a pitch.
+    pub stagger: Option<bool>,
+    /// Rectangular: odd columns mirrored.
+    pub mirror_columns: Option<bool>,
+    /// Extra turn of every item, degrees.
+    pub rotate_deg: Option<f64>,
+}
+
+/// One `[[cluster.ring]]`: a further ring of a circular cluster.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RingFile {
+    /// Positions.
+    pub count: i64,
+    /// Radius, mm.
+    pub radius_mm: f64,
+    /// Its item (default: the cluster's).
+    pub unit: Option<UnitSpec>,
+    /// Its units in turn.
+    pub units: Option<Vec<UnitSpec>>,
+    /// Its cluster.
+    pub cluster: Option<String>,
+    /// First position's polar angle, degrees.
+    pub start_deg: Option<f64>,
+    /// `"out"` or `"up"`.
+    pub face: Option<String>,
+    /// Extra turn, degrees.
+    pub rotate_deg: Option<f64>,
+}
+
+/// A curve of a `layout = "curve"` pattern, on the sheet (x around, y across, mm).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum CurveFile {
+    /// A straight line.
+    Line {
+        /// Start, mm.
+        from_mm: [f64; 2],
+        /// End, mm.
+        to_mm: [f64; 2],
+    },
+    /// A circular arc.
+    Arc {
+        /// Centre, mm.
+        centre_mm: [f64; 2],
+        /// Radius, mm.
+        radius_mm: f64,
+        /// Start angle, degrees.
+        start_deg: f64,
+        /// End angle, degrees.
+        end_deg: f64,
+    },
+    /// A sine wave round the whole piece.
+    Wave {
+        /// Amplitude, mm.
+        amplitude_mm: f64,
+        /// Whole waves round the piece.
+        waves: i64,
+        /// Phase, degrees.
+        phase_deg: Option<f64>,
+        /// The centre line's distance from the lower edge, mm (default: the middle).
+        y_mm: Option<f64>,
+    },
+    /// A smooth curve through points.
+    Spline {
+        /// The points, mm.
+        points_mm: Vec<[f64; 2]>,
+    },
+    /// A border parallel to an edge, round the whole piece.
+    Border {
+        /// `"lower"` or `"upper"`.
+        edge: String,
+        /// Distance from that edge, mm.
+        offset_mm: f64,
+    },
+}
+
+/// One `[[pattern]]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PatternFile {
+    /// The motif: a unit …
+    pub unit: Option<UnitSpec>,
+    /// … or a cluster, by name.
+    pub cluster: Option<String>,
+    /// `"grid"`, `"circular"` or `"curve"`.
+    pub layout: String,
+    /// Grid: copies around the piece (u).
+    pub around: Option<i64>,
+    /// Grid: rows across the piece (v).
+    pub across: Option<i64>,
+    /// Grid: distance kept from the long edges, mm.
+    pub margin_mm: Option<f64>,
+    /// Grid: odd rows shifted half a pitch.
+    pub stagger: Option<bool>,
+    /// Circular: the centre on the sheet, mm (x around from the seam, y across).
+    pub centre_mm: Option<[f64; 2]>,
+    /// Circular or curve: how many copies.
+    pub count: Option<i64>,
+    /// Circular: radius, mm.
+    pub radius_mm: Option<f64>,
+    /// Circular: polar angle of the first copy, degrees.
+    pub start_deg: Option<f64>,
+    /// Circular: `"out"` or `"up"`.
+    pub face: Option<String>,
+    /// Curve: the curve.
+    pub curve: Option<CurveFile>,
+    /// Curve: arc-length pitch on the surface, mm (instead of count).
+    pub spacing_mm: Option<f64>,
+    /// Curve: `"tangent"` (default; each copy's up along the curve) or `"up"`.
+    pub orient: Option<String>,
+    /// What to do with copies that run off the piece: `"error"` (default), `"clip"` or
+    /// `"drop"`.
+    pub off_edge: Option<String>,
+    /// `"emboss"`, `"engrave"` or `"pierce"`.
+    pub operation: String,
+    /// Emboss height, mm.
+    pub height_mm: Option<f64>,
+    /// Engrave depth, mm.
+    pub depth_mm: Option<f64>,
+    /// Rotation of every copy, degrees counter-clockwise.
+    pub rotate_deg: Option<f64>,
+}
+
+/// How a pattern's copies are laid out on the sheet.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Layout {
+    /// `around` × `across` over the parametric bounding box.
+    Grid {
+        /// Copies in u.
+        around: usize,
+        /// Copies in v.
+        across: usize,
+        /// Kept from the long edges, mm.
+        margin_mm: f64,
+        /// Odd rows shifted half a pitch.
+        stagger: bool,
+    },
+    /// On a circle about a point.
+    Circular {
+        /// Centre on the sheet, mm.
+        centre: DVec2,
+        /// Copies.
+        count: usize,
+        /// Radius, mm.
+        radius_mm: f64,
+        /// First copy's polar angle, radians.
+        start: f64,
+        /// Facing out from the centre.
+        face_out: bool,
+    },
+    /// Along a curve.
+    Curve {
+        /// The curve.
+        path: Path,
+        /// How many.
+        spacing: Spacing,
+        /// Turned to the tangent.
+        tangent: bool,
+    },
+}
+
+/// What happens to copies that would run off the piece.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OffEdge {
+    /// The design is refused, saying which copy.
+    Error,
+    /// The copy is cut to the piece.
+    Clip,
+    /// The copy is left out.
+    Drop,
+}
+
+/// A validated pattern.
+#[derive(Clone, Debug)]
+pub struct Pattern {
+    /// What it repeats: a unit or a cluster.
+    pub item: Item,
+    /// How it is named in messages: `heart 3 mm`, `cluster "rosette"`.
+    pub what: String,
+    /// The unit as written, when the item is a unit.
+    pub unit: Option<UnitSpec>,
+    /// The layout.
+    pub layout: Layout,
+    /// The operation.
+    pub operation: Operation,
+    /// Rotation of every copy, radians.
+    pub angle: f64,
+    /// Copies that run off the piece.
+    pub off_edge: OffEdge,
+    /// How many copies the layout makes (each one item).
+    pub copies: usize,
+}
+
+impl Pattern {
+    /// How many units the pattern places (copies × units per item).
+    pub fn count(&self) -> usize {
+        self.copies.saturating_mul(self.item.count())
+    }
+
+    /// The copies' places on `sheet`, arc lengths by `metric`.
+    pub fn placements(
+        &self,
+        sheet: &Sheet,
+        metric: &dyn Fn(DVec2, DVec2) -> f64,
+    ) -> Vec<Placement> {
+        match &self.layout {
+            Layout::Grid {
+                around,
+                across,
+                margin_mm,
+                stagger,
+            } => pattern::grid(sheet, *around, *across, *margin_mm, *stagger, self.angle),
+            Layout::Circular {
+                centre,
+                count,
+                radius_mm,
+                start,
+                face_out,
+            } => pattern::circular(*centre, *count, *radius_mm, *start, *face_out, self.angle),
+            Layout::Curve {
+                path,
+                spacing,
+                tangent,
+            } => pattern::along(path, *spacing, *tangent, self.angle, metric),
+        }
+    }
+}
+
+/// Maps a unit's error to the key it came from.
+pub(super) fn unit_error(c: &Check, key: &str, spec: &UnitSpec, e: UnitError) -> DesignError {
+    match e {
+        UnitError::Unknown(n) => c.bad(
+            &format!("{key}.name"),
+            format!("{n:?}"),
+            &format!("known units: {}", units::names().join(", ")),
+        ),
+        UnitError::Size(s) => c.bad(
+            &format!("{key}.size_mm"),
+            s,
+            &format!(
+                "must be a number from {} to {} mm",
+                units::SIZE_RANGE_MM.0,
+                units::SIZE_RANGE_MM.1
+            ),
+        ),
+        UnitError::UnknownParam {
+            param,
+            allowed,
+            unit,
+        } => c.bad(
+            &format!("{key}.{param}"),
+            spec.params.get(&param).copied().unwrap_or(f64::NAN),
+            &format!("{unit} has no such parameter; {allowed}"),
+        ),
+        UnitError::Range {
+            param,
+            value,
+            min,
+            max,
+            meaning,
+            ..
+        } => c.bad(
+            &format!("{key}.{param}"),
+            value,
+            &format!("must be a number from {min} to {max} ({meaning})"),
+        ),
+        UnitError::Shape { unit, reason } => c.bad(key, &spec.name, &format!("{unit}: {reason}")),
+    }
+}
+
+fn unit_item(c: &Check, key: &str, spec: &UnitSpec) -> Result<Item, DesignError> {
+    let p = units::profile(spec).map_err(|e| unit_error(c, key, spec, e))?;
+    Ok(Item::Unit(Arc::new(p)))
+}
+
+fn whole(c: &Check, key: &str, v: Option<i64>, max: usize) -> Result<usize, DesignError> {
+    match v {
+        None => Err(c.bad(key, "missing", &format!("a whole number from 1 to {max}"))),
+        Some(n) if n < 1 || n as u64 > max as u64 => {
+            Err(c.bad(key, n, &format!("a whole number from 1 to {max}")))
+        }
+        Some(n) => Ok(n as usize),
+    }
+}
+
+fn degrees(c: &Check, key: &str, v: Option<f64>, default: f64) -> Result<f64, DesignError> {
+    let d = v.unwrap_or(default);
+    if d.is_finite() && d.abs() <= 360.0 {
+        Ok(d.to_radians())
+    } else {
+        Err(c.bad(key, d, "must be a number from -360 to 360 degrees"))
+    }
+}
+
+fn face(c: &Check, key: &str, v: &Option<String>) -> Result<bool, DesignError> {
+    match v.as_deref() {
+        None | Some("out") => Ok(true),
+        Some("up") => Ok(false),
+        Some(o) => Err(c.bad(key, format!("{o:?}"), "allowed: \"out\", \"up\"")),
+    }
+}
+
+fn point(c: &Check, key: &str, p: [f64; 2], limit: f64) -> Result<DVec2, DesignError> {
+    if p.iter().all(|v| v.is_finite() && v.abs() <= limit) {
+        Ok(DVec2::new(p[0], p[1]))
+    } else {
+        Err(c.bad(
+            key,
+            format!("[{}, {}]", p[0], p[1]),
+            &format!("two numbers, each from -{limit} to {limit} mm"),
+        ))
+    }
+}
+
+/// Keys that only one layout or arrangement takes, refused elsewhere.
+fn only_for(
+    c: &Check,
+    prefix: &str,
+    given: &[(&str, bool)],
+    allowed: &[&str],
+    what: &str,
+) -> Result<(), DesignError> {
+    for (k, is) in given {
+        if *is && !allowed.contains(k) {
+            return Err(c.bad(
+                &format!("{prefix}.{k}"),
+                "given",
+                &format!("{what} takes {}", allowed.join(", ")),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Resolves every `[[cluster]]` (in any order, nesting allowed, cycles refused).
+pub(super) fn clusters(
+    c: &Check,
+    files: &[ClusterFile],
+) -> Result<BTreeMap<String, Arc<Cluster>>, DesignError> {
+    let mut index = BTreeMap::new();
+    for (i, f) in files.iter().enumerate() {
+        if f.name.trim().is_empty() {
+            return Err(c.bad(&format!("cluster[{i}].name"), "\"\"", "a name"));
+        }
+        if index.insert(f.name.clone(), i).is_some() {
+            return Err(c.bad(
+                &format!("cluster[{i}].name"),
+                format!("{:?}", f.name),
+                "each cluster needs its own name",
+            ));
+        }
+    }
+    let mut done: BTreeMap<String, Arc<Cluster>> = BTreeMap::new();
+    for i in 0..files.len() {
+        resolve(c, files, &index, i, &mut Vec::new(), &mut done)?;
+    }
+    Ok(done)
+}
+
+fn resolve(
+    c: &Check,
+    files: &[ClusterFile],
+    index: &BTreeMap<String, usize>,
+    i: usize,
+    stack: &mut Vec<usize>,
+    done: &mut BTreeMap<String, Arc<Cluster>>,
+) -> Result<Arc<Cluster>, DesignError> {
+    let f = &files[i];
+    if let Some(d) = done.get(&f.name) {
+        return Ok(d.clone());
+    }
+    if stack.contains(&i) {
+        let chain: Vec<&str> = stack.iter().map(|&k| files[k].name.as_str()).collect();
+        return Err(c.bad(
+            &format!("cluster[{i}]"),
+            format!("{:?}", f.name),
+            &format!(
+                "a cluster cannot contain itself ({} → {})",
+                chain.join(" → "),
+                f.name
+            ),
+        ));
+    }
+    stack.push(i);
+    let key = format!("cluster[{i}]");
+    let mut by_name = |k: &str, name: &str| -> Result<Item, DesignError> {
+        let j = *index.get(name).ok_or_else(|| {
+            c.bad(
+                k,
+                format!("{name:?}"),
+                &format!(
+                    "known clusters: {}",
+                    index.keys().cloned().collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })?;
+        Ok(Item::Cluster(resolve(c, files, index, j, stack, done)?))
+    };
+    let mut items = |k: &str,
+                     unit: &Option<UnitSpec>,
+                     units: &Option<Vec<UnitSpec>>,
+                     cluster: &Option<String>,
+                     needed: bool|
+     -> Result<Vec<Item>, DesignError> {
+        match (unit, units, cluster) {
+            (Some(u), None, None) => Ok(vec![unit_item(c, &format!("{k}.unit"), u)?]),
+            (None, Some(list), None) if !list.is_empty() && list.len() <= 64 => list
+                .iter()
+                .enumerate()
+                .map(|(j, u)| unit_item(c, &format!("{k}.units[{j}]"), u))
+                .collect(),
+            (None, None, Some(name)) => Ok(vec![by_name(&format!("{k}.cluster"), name)?]),
+            (None, None, None) if !needed => Ok(vec![]),
+            _ => Err(c.bad(
+                k,
+                "its items",
+                "give exactly one of unit, units (a list of 1 to 64 units, placed in turn) or cluster",
+            )),
+        }
+    };
+    let rotate = degrees(c, &format!("{key}.rotate_deg"), f.rotate_deg, 0.0)?;
+    let arrangement = match f.arrangement.as_str() {
+        "circular" => {
+            only_for(
+                c,
+                &key,
+                &[
+                    ("rows", f.rows.is_some()),
+                    ("columns", f.columns.is_some()),
+                    ("pitch_mm", f.pitch_mm.is_some()),
+                    ("stagger", f.stagger.is_some()),
+                    ("mirror_columns", f.mirror_columns.is_some()),
+                ],
+                &[],
+                "a circular cluster takes count, radius_mm, start_deg, face, centre, ring; not",
+            )?;
+            let base = items(&key, &f.unit, &f.units, &f.cluster, false)?;
+            let mut rings = Vec::new();
+            if f.count.is_some() || f.radius_mm.is_some() {
+                if base.is_empty() {
+                    return Err(c.bad(&key, "no unit", "a ring needs unit, units or cluster"));
+                }
+                rings.push(Ring {
+                    count: whole(c, &format!("{key}.count"), f.count, 360)?,
+                    radius_mm: c.in_range(
+                        &format!("{key}.radius_mm"),
+                        f.radius_mm.unwrap_or(f64::NAN),
+                        0.0,
+                        500.0,
+                    )?,
+                    items: base.clone(),
+                    start: degrees(c, &format!("{key}.start_deg"), f.start_deg, 90.0)?,
+                    face_out: face(c, &format!("{key}.face"), &f.face)?,
+                    rotate,
+                });
+            }
+            for (r, rf) in f.ring.iter().enumerate() {
+                let k = format!("{key}.ring[{r}]");
+                let mut its = items(&k, &rf.unit, &rf.units, &rf.cluster, false)?;
+                if its.is_empty() {
+                    its = base.clone();
+                }
+                if its.is_empty() {
+                    return Err(c.bad(&k, "no unit", "a ring needs unit, units or cluster"));
+                }
+                rings.push(Ring {
+                    count: whole(c, &format!("{k}.count"), Some(rf.count), 360)?,
+                    radius_mm: c.in_range(&format!("{k}.radius_mm"), rf.radius_mm, 0.0, 500.0)?,
+                    items: its,
+                    start: degrees(c, &format!("{k}.start_deg"), rf.start_deg, 90.0)?,
+                    face_out: face(c, &format!("{k}.face"), &rf.face)?,
+                    rotate: degrees(c, &format!("{k}.rotate_deg"), rf.rotate_deg, 0.0)?,
+                });
+            }
+            let centre = match (&f.centre, &f.centre_cluster) {
+                (Some(u), None) => Some(unit_item(c, &format!("{key}.centre"), u)?),
+                (None, Some(n)) => Some(by_name(&format!("{key}.centre_cluster"), n)?),
+                (None, None) => None,
+                _ => {
+                    return Err(c.bad(
+                        &format!("{key}.centre"),
+                        "given with centre_cluster",
+                        "give one of centre or centre_cluster",
+                    ))
+                }
+            };
+            if rings.is_empty() {
+                return Err(c.bad(
+                    &format!("{key}.count"),
+                    "missing",
+                    "a circular cluster needs count and radius_mm, or [[cluster.ring]] tables",
+                ));
+            }
+            Arrangement::Circular { rings, centre }
+        }
+        "rectangular" => {
+            only_for(
+                c,
+                &key,
+                &[
+                    ("count", f.count.is_some()),
+                    ("radius_mm", f.radius_mm.is_some()),
+                    ("start_deg", f.start_deg.is_some()),
+                    ("face", f.face.is_some()),
+                    ("centre", f.centre.is_some()),
+                    ("centre_cluster", f.centre_cluster.is_some()),
+                    ("ring", !f.ring.is_empty()),
+                ],
+                &[],
+                "a rectangular cluster takes rows, columns, pitch_mm, stagger, mirror_columns; not",
+            )?;
+            let pitch = f.pitch_mm.ok_or_else(|| {
+                c.bad(
+                    &format!("{key}.pitch_mm"),
+                    "missing",
+                    "[column pitch, row pitch] in mm",
+                )
+            })?;
+            if !pitch
+                .iter()
+                .all(|p| p.is_finite() && (0.0..=500.0).contains(p))
+            {
+                return Err(c.bad(
+                    &format!("{key}.pitch_mm"),
+                    format!("[{}, {}]", pitch[0], pitch[1]),
+                    "two numbers from 0 to 500 mm",
+                ));
+            }
+            Arrangement::Rectangular {
+                rows: whole(c, &format!("{key}.rows"), f.rows, 1000)?,
+                columns: whole(c, &format!("{key}.columns"), f.columns, 1000)?,
+                pitch_mm: DVec2::new(pitch[0], pitch[1]),
+                stagger: f.stagger.unwrap_or(false),
+                mirror_columns: f.mirror_columns.unwrap_or(false),
+                items: items(&key, &f.unit, &f.units, &f.cluster, true)?,
+                rotate,
+            }
+        }
+        other => {
+            return Err(c.bad(
+                &format!("{key}.arrangement"),
+                format!("{other:?}"),
+                "allowed: \"circular\", \"rectangular\"",
+            ))
+        }
+    };
+    stack.pop();
+    let cluster = Arc::new(Cluster {
+        name: f.name.clone(),
+        arrangement,
+    });
+    if cluster.count() > MAX_FEATURES {
+        return Err(c.bad(
+            &key,
+            format!("{:?} with {} units", f.name, cluster.count()),
+            &format!("a design may place at most {MAX_FEATURES} motifs in all"),
+        ));
+    }
+    done.insert(f.name.clone(), cluster.clone());
+    Ok(cluster)
+}
+
+/// Validates one `[[pattern]]` (all but its operation) on `sheet`.
+pub(super) fn pattern(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    clusters: &BTreeMap<String, Arc<Cluster>>,
+    sheet: &Sheet,
+    operation: Operation,
+) -> Result<Pattern, DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    let (item, what) = match (&pf.unit, &pf.cluster) {
+        (Some(u), None) => (
+            unit_item(c, &key("unit"), u)?,
+            format!("{} {} mm", u.name, u.size_mm),
+        ),
+        (None, Some(name)) => {
+            let cl = clusters.get(name).ok_or_else(|| {
+                c.bad(
+                    &key("cluster"),
+                    format!("{name:?}"),
+                    &if clusters.is_empty() {
+                        "no [[cluster]] is defined".to_string()
+                    } else {
+                        format!(
+                            "known clusters: {}",
+                            clusters.keys().cloned().collect::<Vec<_>>().join(", ")
+                        )
+                    },
+                )
+            })?;
+            (Item::Cluster(cl.clone()), format!("cluster {name:?}"))
+        }
+        (Some(_), Some(_)) => {
+            return Err(c.bad(
+                &key("unit"),
+                "given with cluster",
+                "give one of unit or cluster",
+            ))
+        }
+        (None, None) => {
+            return Err(c.bad(
+                &key("unit"),
+                "missing",
+                "give unit = { name = …, size_mm = … } or cluster = \"name\"",
+            ))
+        }
+    };
+    let given = [
+        ("around", pf.around.is_some()),
+        ("across", pf.across.is_some()),
+        ("margin_mm", pf.margin_mm.is_some()),
+        ("stagger", pf.stagger.is_some()),
+        ("centre_mm", pf.centre_mm.is_some()),
+        ("count", pf.count.is_some()),
+        ("radius_mm", pf.radius_mm.is_some()),
+        ("start_deg", pf.start_deg.is_some()),
+        ("face", pf.face.is_some()),
+        ("curve", pf.curve.is_some()),
+        ("spacing_mm", pf.spacing_mm.is_some()),
+        ("orient", pf.orient.is_some()),
+    ];
+    let prefix = format!("pattern[{i}]");
+    let flat = |a: DVec2, b: DVec2| a.distance(b);
+    let (layout, copies) = match pf.layout.as_str() {
+        "grid" => {
+            only_for(
+                c,
+                &prefix,
+                &given,
+                &["around", "across", "margin_mm", "stagger"],
+                "layout = \"grid\"",
+            )?;
+            let around = whole(c, &key("around"), pf.around, MAX_FEATURES)?;
+            let across = whole(c, &key("across"), pf.across, MAX_FEATURES)?;
+            let margin = c.in_range(
+                &key("margin_mm"),
+                pf.margin_mm.unwrap_or(0.0),
+                0.0,
+                sheet.size.y / 2.0 - 0.01,
+            )?;
+            let copies = around.saturating_mul(across);
+            (
+                Layout::Grid {
+                    around,
+                    across,
+                    margin_mm: margin,
+                    stagger: pf.stagger.unwrap_or(false),
+                },
+                copies,
+            )
+        }
+        "circular" => {
+            only_for(
+                c,
+                &prefix,
+                &given,
+                &["centre_mm", "count", "radius_mm", "start_deg", "face"],
+                "layout = \"circular\"",
+            )?;
+            let centre = point(
+                c,
+                &key("centre_mm"),
+                pf.centre_mm.unwrap_or([0.0, sheet.size.y / 2.0]),
+                10_000.0,
+            )?;
+            let count = whole(c, &key("count"), pf.count, MAX_FEATURES)?;
+            let radius = c.in_range(
+                &key("radius_mm"),
+                pf.radius_mm.unwrap_or(f64::NAN),
+                0.0,
+                1000.0,
+            )?;
+            (
+                Layout::Circular {
+                    centre,
+                    count,
+                    radius_mm: radius,
+                    start: degrees(c, &key("start_deg"), pf.start_deg, 90.0)?,
+                    face_out: face(c, &key("face"), &pf.face)?,
+                },
+                count,
+            )
+        }
+        "curve" => {
+            only_for(
+                c,
+                &prefix,
+                &given,
+                &["curve", "count", "spacing_mm", "orient"],
+                "layout = \"curve\"",
+            )?;
+            let cf = pf.curve.as_ref().ok_or_else(|| {
+                c.bad(
+                    &key("curve"),
+                    "missing",
+                    "curve = { kind = \"line\" | \"arc\" | \"wave\" | \"spline\" | \"border\", … }",
+                )
+            })?;
+            let path = curve(c, &key("curve"), cf, sheet)?;
+            let spacing = match (pf.count, pf.spacing_mm) {
+                (Some(_), None) => Spacing::Count(whole(c, &key("count"), pf.count, MAX_FEATURES)?),
+                (None, Some(s)) => {
+                    Spacing::Pitch(c.in_range(&key("spacing_mm"), s, 0.05, 10_000.0)?)
+                }
+                _ => {
+                    return Err(c.bad(
+                        &key("count"),
+                        "count and spacing_mm",
+                        "give one of count or spacing_mm",
+                    ))
+                }
+            };
+            let tangent = match pf.orient.as_deref() {
+                None | Some("tangent") => true,
+                Some("up") => false,
+                Some(o) => {
+                    return Err(c.bad(
+                        &key("orient"),
+                        format!("{o:?}"),
+                        "allowed: \"tangent\", \"up\"",
+                    ))
+                }
+            };
+            let copies = match spacing {
+                Spacing::Count(n) => n,
+                Spacing::Pitch(p) => {
+                    let length = pattern::path_length(&path, &flat);
+                    let n = length / p;
+                    if n > MAX_FEATURES as f64 {
+                        return Err(c.bad(
+                            &key("spacing_mm"),
+                            p,
+                            &format!("the curve is {length:.1} mm long: that would be {n:.0} copies, more than {MAX_FEATURES}"),
+                        ));
+                    }
+                    (if path.wraps() { n.round() } else { n.floor() }).max(1.0) as usize
+                }
+            };
+            (
+                Layout::Curve {
+                    path,
+                    spacing,
+                    tangent,
+                },
+                copies,
+            )
+        }
+        other => {
+            return Err(c.bad(
+                &key("layout"),
+                format!("{other:?}"),
+                "allowed: \"grid\", \"circular\", \"curve\"",
+            ))
+        }
+    };
+    let off_edge = match pf.off_edge.as_deref() {
+        None | Some("error") => OffEdge::Error,
+        Some("clip") => OffEdge::Clip,
+        Some("drop") => OffEdge::Drop,
+        Some(o) => {
+            return Err(c.bad(
+                &key("off_edge"),
+                format!("{o:?}"),
+                "allowed: \"error\", \"clip\", \"drop\"",
+            ))
+        }
+    };
+    Ok(Pattern {
+        unit: pf.unit.clone(),
+        item,
+        what,
+        layout,
+        operation,
+        angle: degrees(c, &key("rotate_deg"), pf.rotate_deg, 0.0)?,
+        off_edge,
+        copies,
+    })
+}
+
+fn curve(c: &Check, key: &str, cf: &CurveFile, sheet: &Sheet) -> Result<Path, DesignError> {
+    const FAR: f64 = 10_000.0;
+    let width = sheet.size.y;
+    Ok(match cf {
+        CurveFile::Line { from_mm, to_mm } => {
+            let (from, to) = (
+                point(c, &format!("{key}.from_mm"), *from_mm, FAR)?,
+                point(c, &format!("{key}.to_mm"), *to_mm, FAR)?,
+            );
+            if from.distance(to) < 0.01 {
+                return Err(c.bad(
+                    &format!("{key}.to_mm"),
+                    format!("[{}, {}]", to.x, to.y),
+                    "the line needs two distinct ends",
+                ));
+            }
+            Path::Line { from, to }
+        }
+        CurveFile::Arc {
+            centre_mm,
+            radius_mm,
+            start_deg,
+            end_deg,
+        } => Path::Arc {
+            centre: point(c, &format!("{key}.centre_mm"), *centre_mm, FAR)?,
+            radius: c.in_range(&format!("{key}.radius_mm"), *radius_mm, 0.01, FAR)?,
+            start: degrees(c, &format!("{key}.start_deg"), Some(*start_deg), 0.0)?,
+            end: degrees(c, &format!("{key}.end_deg"), Some(*end_deg), 0.0)?,
+        },
+        CurveFile::Wave {
+            amplitude_mm,
+            waves,
+            phase_deg,
+            y_mm,
+        } => {
+            if !sheet.periodic_x {
+                return Err(c.bad(
+                    key,
+                    "\"wave\"",
+                    "a wave runs round a piece that closes on itself (a bangle)",
+                ));
+            }
+            Path::Wave {
+                y: c.in_range(
+                    &format!("{key}.y_mm"),
+                    y_mm.unwrap_or(width / 2.0),
+                    0.0,
+                    width,
+                )?,
+                amplitude: c.in_range(&format!("{key}.amplitude_mm"), *amplitude_mm, 0.0, width)?,
+                waves: whole(c, &format!("{key}.waves"), Some(*waves), 1000)? as u32,
+                phase: degrees(c, &format!("{key}.phase_deg"), *phase_deg, 0.0)?,
+                length: sheet.size.x,
+            }
+        }
+        CurveFile::Spline { points_mm } => {
+            if !(2..=1000).contains(&points_mm.len()) {
+                return Err(c.bad(
+                    &format!("{key}.points_mm"),
+                    format!("{} points", points_mm.len()),
+                    "from 2 to 1000 points",
+                ));
+            }
+            let points = points_mm
+                .iter()
+                .enumerate()
+                .map(|(j, p)| point(c, &format!("{key}.points_mm[{j}]"), *p, FAR))
+                .collect::<Result<Vec<_>, _>>()?;
+            Path::Spline { points }
+        }
+        CurveFile::Border { edge, offset_mm } => {
+            if !sheet.periodic_x {
+                return Err(c.bad(
+                    key,
+                    "\"border\"",
+                    "a border runs round a piece that closes on itself (a bangle)",
+                ));
+            }
+            let off = c.in_range(&format!("{key}.offset_mm"), *offset_mm, 0.0, width)?;
+            let y = match edge.as_str() {
+                "lower" => off,
+                "upper" => width - off,
+                o => {
+                    return Err(c.bad(
+                        &format!("{key}.edge"),
+                        format!("{o:?}"),
+                        "allowed: \"lower\", \"upper\"",
+                    ))
+                }
+            };
+            Path::Border {
+                y,
+                length: sheet.size.x,
+            }
+        }
+    })
+}

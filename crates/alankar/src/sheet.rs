@@ -1,0 +1,451 @@
+//! The sheet stage: every motif of every pattern laid on the piece's sheet (its surface
+//! unrolled, mm), checked against the piece's edges (refused, clipped or dropped as each
+//! pattern says), grouped by what it does to the solid, and unioned in 2D.
+//!
+//! Uses [`crate::design`], [`crate::cluster`], [`crate::pattern`] and [`crate::geom`];
+//! both the 3D build ([`crate::pipeline`]) and the flat drawings ([`crate::flat`]) start here.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use glam::DVec2;
+use manifold_rust::cross_section::CrossSection;
+use manifold_rust::linalg::Vec2 as MVec2;
+
+use crate::cluster::Pose;
+use crate::design::{Design, OffEdge, Operation};
+use crate::geom::{Outline, Tolerance};
+use crate::report::Features;
+use crate::units::Profile;
+
+/// How deep a motif body reaches past the surface it joins or leaves, mm, so the boolean
+/// never meets coplanar faces. Larger than any facet's sag.
+pub const OVERLAP_MM: f64 = 0.05;
+
+/// How far inside the piece's edge a clipped embossed motif stops, mm (so its wall never
+/// lies in the plane of the piece's edge face).
+pub const CLIP_INSET_MM: f64 = 0.01;
+
+/// What a group of motifs does, and between which offsets from the surface its bodies
+/// run (µm, as keys).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct GroupKey {
+    /// Cuts the solid (engrave, pierce) rather than adds to it.
+    pub cuts: bool,
+    /// Lower offset, µm.
+    pub low_um: i64,
+    /// Upper offset, µm.
+    pub high_um: i64,
+}
+
+impl GroupKey {
+    /// The offsets, mm.
+    pub fn offsets_mm(&self) -> (f64, f64) {
+        (self.low_um as f64 / 1e6, self.high_um as f64 / 1e6)
+    }
+}
+
+/// Motifs that are built together: one operation, one pair of offsets.
+#[derive(Clone, Debug)]
+pub struct Group {
+    /// The operation (of the first pattern in the group; all share its kind and depth).
+    pub operation: Operation,
+    /// The motifs' outlines on the sheet.
+    pub outlines: Vec<Outline>,
+}
+
+/// Every motif on the sheet.
+#[derive(Clone, Debug)]
+pub struct Laid {
+    /// The groups, emboss first.
+    pub groups: BTreeMap<GroupKey, Group>,
+    /// Motifs counted: placed, by operation, clusters, clipped, dropped.
+    pub features: Features,
+    /// Warnings about the layout.
+    pub warnings: Vec<String>,
+    /// The sheet's length (its period) and width, mm.
+    pub size: DVec2,
+}
+
+/// Lays out every pattern of `design` on its sheet, outlines tessellated to `tol`.
+/// A copy off the piece under `off_edge = "error"` is a design error (the message).
+pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
+    let sheet = design.sheet();
+    let (length, width) = (sheet.size.x, sheet.size.y);
+    let thickness = design.bangle.thickness_mm;
+    let max_emboss = design
+        .patterns
+        .iter()
+        .filter_map(|p| match p.operation {
+            Operation::Emboss { height_mm } => Some(height_mm),
+            _ => None,
+        })
+        .fold(0.0, f64::max);
+    // Cutters rise above any embossing so they cut it too.
+    let top_cut = max_emboss + OVERLAP_MM;
+    let flat = |a: DVec2, b: DVec2| a.distance(b);
+
+    let mut groups: BTreeMap<GroupKey, Group> = BTreeMap::new();
+    let mut features = Features::default();
+    let mut warnings = Vec::new();
+    // Each distinct profile is tessellated once.
+    let mut outlines: Vec<(*const Profile, Outline)> = Vec::new();
+    for (i, p) in design.patterns.iter().enumerate() {
+        let (cuts, low, high) = match p.operation {
+            Operation::Emboss { height_mm } => (false, -OVERLAP_MM, height_mm),
+            Operation::Engrave { depth_mm } => (true, -depth_mm, top_cut),
+            Operation::Pierce => (true, -thickness - OVERLAP_MM, top_cut),
+        };
+        let key = GroupKey {
+            cuts,
+            low_um: (low * 1e6).round() as i64,
+            high_um: (high * 1e6).round() as i64,
+        };
+        let group = groups.entry(key).or_insert_with(|| Group {
+            operation: p.operation,
+            outlines: Vec::new(),
+        });
+        // Clipped motifs stop just inside an edge when they add metal, and run out past
+        // it when they cut (a notch in the edge).
+        let (clip_lo, clip_hi) = if cuts {
+            (-OVERLAP_MM, width + OVERLAP_MM)
+        } else {
+            (CLIP_INSET_MM, width - CLIP_INSET_MM)
+        };
+        let elements: Vec<(Arc<Profile>, Pose)> = p.item.elements();
+        if matches!(p.item, crate::cluster::Item::Cluster(_)) {
+            features.clusters += p.copies;
+        }
+        let mut placed = 0usize;
+        let mut widest = 0.0f64;
+        for pl in p.placements(&sheet, &flat) {
+            let copy = Pose::at(pl.at, pl.angle);
+            for (profile, pose) in &elements {
+                let key = Arc::as_ptr(profile);
+                let local = match outlines.iter().find(|(k, _)| *k == key) {
+                    Some((_, o)) => o,
+                    None => {
+                        outlines.push((key, profile.outline(tol)));
+                        &outlines[outlines.len() - 1].1
+                    }
+                };
+                let o = pose.then(&copy).place(local);
+                let (lo, hi) = o.bounds();
+                widest = widest.max(hi.x - lo.x);
+                if lo.y > 0.0 && hi.y < width {
+                    group.outlines.push(o);
+                    placed += 1;
+                    continue;
+                }
+                match p.off_edge {
+                    OffEdge::Error => {
+                        return Err(format!(
+                            "pattern[{i}]: a {} ({}) placed at {:.3} mm around, {:.3} mm across the {width} mm band spans {:.3}..{:.3} mm across and runs off its edge; use fewer rows, a smaller motif or a wider band, or off_edge = \"clip\" or \"drop\"",
+                            profile.name, p.what, pl.at.x, pl.at.y, lo.y, hi.y
+                        ));
+                    }
+                    OffEdge::Drop => features.dropped += 1,
+                    OffEdge::Clip => {
+                        let pieces = clip_band(&o, clip_lo, clip_hi);
+                        if pieces.is_empty() {
+                            features.dropped += 1;
+                        } else {
+                            features.clipped += 1;
+                            placed += 1;
+                            group.outlines.extend(pieces);
+                        }
+                    }
+                }
+            }
+        }
+        if p.copies > 0 && widest >= length / p.copies as f64 && elements.len() == 1 {
+            if let crate::design::Layout::Grid { .. } = p.layout {
+                warnings.push(format!(
+                    "pattern[{i}]: motifs {widest:.2} mm wide at a pitch of {:.2} mm overlap and merge",
+                    length / p.copies as f64
+                ));
+            }
+        }
+        if let Operation::Emboss { height_mm } = p.operation {
+            if height_mm < 0.1 {
+                warnings.push(format!(
+                    "pattern[{i}]: embossed detail {height_mm} mm high is below the 0.1 mm a resin print resolves"
+                ));
+            }
+        }
+        features.placed += placed;
+        match p.operation {
+            Operation::Emboss { .. } => features.emboss += placed,
+            Operation::Engrave { .. } => features.engrave += placed,
+            Operation::Pierce => features.pierce += placed,
+        }
+    }
+    groups.retain(|_, g| !g.outlines.is_empty());
+    Ok(Laid {
+        groups,
+        features,
+        warnings,
+        size: sheet.size,
+    })
+}
+
+/// `outline` cut to the strip `lo < y < hi` of the sheet: the pieces inside it.
+fn clip_band(outline: &Outline, lo: f64, hi: f64) -> Vec<Outline> {
+    let (a, b) = outline.bounds();
+    let strip = CrossSection::new(vec![vec![
+        MVec2::new(a.x - 1.0, lo),
+        MVec2::new(b.x + 1.0, lo),
+        MVec2::new(b.x + 1.0, hi),
+        MVec2::new(a.x - 1.0, hi),
+    ]]);
+    let shape = CrossSection::new(vec![outline
+        .points
+        .iter()
+        .map(|p| MVec2::new(p.x, p.y))
+        .collect()]);
+    shape
+        .intersection(&strip)
+        .to_polygons()
+        .into_iter()
+        .map(|ring| Outline::new(ring.iter().map(|p| DVec2::new(p.x, p.y)).collect()))
+        .filter(|o| o.points.len() >= 3 && o.area() > 1e-9)
+        .collect()
+}
+
+/// One shape on the sheet: its outer loop first, then its holes.
+pub type Shape = Vec<Vec<DVec2>>;
+
+/// Splits outlines on a periodic sheet of `period` mm into batches that can each be
+/// unioned in one plane: every outline is moved by whole periods to lie in one window
+/// that starts in a gap no outline covers. With no gap (a continuous border), the
+/// outlines are split into two halves, each with a gap of its own, to be unioned in 3D.
+pub fn seam_batches(outlines: &[Outline], period: f64) -> Vec<Vec<Outline>> {
+    match seam_gap(outlines, period) {
+        Some(start) => vec![outlines
+            .iter()
+            .map(|o| {
+                let (lo, _) = o.bounds();
+                let shift = ((lo.x - start) / period).floor() * period;
+                o.placed(0.0, DVec2::new(-shift, 0.0))
+            })
+            .collect()],
+        None if outlines.len() > 1 => {
+            let mid = |o: &Outline| {
+                let (lo, hi) = o.bounds();
+                (0.5 * (lo.x + hi.x)).rem_euclid(period)
+            };
+            let (a, b): (Vec<Outline>, Vec<Outline>) = outlines
+                .iter()
+                .cloned()
+                .partition(|o| mid(o) < period / 2.0);
+            [a, b]
+                .into_iter()
+                .filter(|h| !h.is_empty())
+                .flat_map(|h| seam_batches(&h, period))
+                .collect()
+        }
+        None => vec![outlines.to_vec()],
+    }
+}
+
+/// A sheet x (mod `period`) that no outline's x-extent covers: the middle of the widest
+/// gap, or `None`.
+pub fn seam_gap(outlines: &[Outline], period: f64) -> Option<f64> {
+    let mut spans: Vec<(f64, f64)> = Vec::new();
+    for o in outlines {
+        let (lo, hi) = o.bounds();
+        if hi.x - lo.x >= period {
+            return None;
+        }
+        let a = lo.x.rem_euclid(period);
+        let b = a + (hi.x - lo.x);
+        if b > period {
+            spans.push((a, period));
+            spans.push((0.0, b - period));
+        } else {
+            spans.push((a, b));
+        }
+    }
+    spans.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut best: Option<(f64, f64)> = None;
+    let mut reach = 0.0f64;
+    let mut first = None;
+    for &(a, b) in &spans {
+        if first.is_none() {
+            first = Some(a);
+        } else if a > reach && best.is_none_or(|(g, _)| a - reach > g) {
+            best = Some((a - reach, 0.5 * (a + reach)));
+        }
+        reach = reach.max(b);
+    }
+    let first = first?;
+    // The gap that wraps from the last span's end round to the first span's start.
+    let wrap = first + period - reach;
+    if wrap > 0.0 && best.is_none_or(|(g, _)| wrap > g) {
+        best = Some((wrap, (0.5 * (reach + first + period)).rem_euclid(period)));
+    }
+    best.filter(|(g, _)| *g > 1e-6).map(|(_, at)| at)
+}
+
+/// The union of `outlines` on the sheet, as separate shapes (outer loop, then holes).
+pub fn union_on_sheet(outlines: &[Outline]) -> Vec<Shape> {
+    let polys: Vec<Vec<MVec2>> = outlines
+        .iter()
+        .map(|o| o.points.iter().map(|p| MVec2::new(p.x, p.y)).collect())
+        .collect();
+    let union = CrossSection::new(polys);
+    union
+        .decompose()
+        .iter()
+        .map(|part| {
+            let mut loops: Vec<Vec<DVec2>> = part
+                .to_polygons()
+                .into_iter()
+                .map(|ring| ring.iter().map(|p| DVec2::new(p.x, p.y)).collect())
+                .collect();
+            // Outer loop (positive area) first.
+            loops.sort_by(|a, b| {
+                crate::geom::signed_area(b).total_cmp(&crate::geom::signed_area(a))
+            });
+            loops
+        })
+        .collect()
+}
+
+/// The union of `outlines` on a periodic sheet, cut to one period starting at `start`:
+/// every shape lies in `start..start + period`, pieces across the window's ends split
+/// there. This is the flat pattern a maker cuts.
+pub fn union_in_window(outlines: &[Outline], period: f64, start: f64) -> Vec<Shape> {
+    let mut copies = Vec::with_capacity(outlines.len() * 2);
+    for o in outlines {
+        let (lo, hi) = o.bounds();
+        let k = ((lo.x - start) / period).floor();
+        let base = o.placed(0.0, DVec2::new(-k * period, 0.0));
+        copies.push(base.clone());
+        if hi.x - k * period > start + period {
+            copies.push(base.placed(0.0, DVec2::new(-period, 0.0)));
+        }
+    }
+    let (lo, hi) = copies
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), o| {
+            let (l, h) = o.bounds();
+            (a.min(l.y), b.max(h.y))
+        });
+    if copies.is_empty() {
+        return Vec::new();
+    }
+    let window = Outline::new(vec![
+        DVec2::new(start, lo - 1.0),
+        DVec2::new(start + period, lo - 1.0),
+        DVec2::new(start + period, hi + 1.0),
+        DVec2::new(start, hi + 1.0),
+    ]);
+    let to_cs = |os: &[Outline]| {
+        CrossSection::new(
+            os.iter()
+                .map(|o| o.points.iter().map(|p| MVec2::new(p.x, p.y)).collect())
+                .collect(),
+        )
+    };
+    let cut = to_cs(&copies).intersection(&to_cs(&[window]));
+    cut.decompose()
+        .iter()
+        .map(|part| {
+            let mut loops: Vec<Vec<DVec2>> = part
+                .to_polygons()
+                .into_iter()
+                .map(|ring| ring.iter().map(|p| DVec2::new(p.x, p.y)).collect())
+                .collect();
+            loops.sort_by(|a, b| {
+                crate::geom::signed_area(b).total_cmp(&crate::geom::signed_area(a))
+            });
+            loops
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square_at(x: f64, w: f64) -> Outline {
+        Outline::new(vec![
+            DVec2::new(x, 0.0),
+            DVec2::new(x + w, 0.0),
+            DVec2::new(x + w, 1.0),
+            DVec2::new(x, 1.0),
+        ])
+    }
+
+    #[test]
+    fn the_seam_goes_in_the_widest_gap() {
+        let sq = vec![square_at(1.0, 1.0), square_at(5.0, 1.0)];
+        // Gaps: 2..5 (3 wide) and 6..11 wrapping to 1 (5 wide): seam at 8.5.
+        let at = seam_gap(&sq, 10.0).unwrap();
+        assert!((at - 8.5).abs() < 1e-12, "{at}");
+        // A square across the seam is moved whole into the window.
+        let across = vec![square_at(-0.5, 1.0), square_at(4.0, 1.0)];
+        let b = seam_batches(&across, 10.0);
+        assert_eq!(b.len(), 1);
+        let start = seam_gap(&across, 10.0).unwrap();
+        for o in &b[0] {
+            let (lo, hi) = o.bounds();
+            assert!(lo.x >= start && hi.x <= start + 10.0, "{lo} {hi} {start}");
+        }
+    }
+
+    #[test]
+    fn a_continuous_border_is_split_in_two() {
+        let ring: Vec<Outline> = (0..10).map(|i| square_at(i as f64, 1.5)).collect();
+        assert!(seam_gap(&ring, 10.0).is_none());
+        let b = seam_batches(&ring, 10.0);
+        assert_eq!(b.len(), 2);
+        assert_eq!(b.iter().map(Vec::len).sum::<usize>(), 10);
+    }
+
+    #[test]
+    fn overlapping_squares_union_to_one_shape() {
+        let shapes = union_on_sheet(&[
+            square_at(0.0, 2.0),
+            square_at(1.0, 2.0),
+            square_at(5.0, 1.0),
+        ]);
+        assert_eq!(shapes.len(), 2);
+        let areas: Vec<f64> = shapes
+            .iter()
+            .map(|s| crate::geom::signed_area(&s[0]))
+            .collect();
+        assert!(areas.iter().any(|a| (a - 3.0).abs() < 1e-6), "{areas:?}");
+    }
+
+    #[test]
+    fn a_window_cuts_a_continuous_border_at_its_ends_keeping_the_area() {
+        // Ten overlapping squares round a 10 mm period: one strip 10 mm long.
+        let ring: Vec<Outline> = (0..10).map(|i| square_at(i as f64 + 0.3, 1.5)).collect();
+        let shapes = union_in_window(&ring, 10.0, 2.0);
+        assert_eq!(shapes.len(), 1);
+        let area = crate::geom::signed_area(&shapes[0][0]);
+        assert!((area - 10.0).abs() < 1e-6, "{area}");
+        let (lo, hi) = crate::geom::bounds(&shapes[0][0]);
+        assert!((lo.x - 2.0).abs() < 1e-9 && (hi.x - 12.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn clipping_keeps_the_part_inside_the_band() {
+        let sq = Outline::new(vec![
+            DVec2::new(0.0, -1.0),
+            DVec2::new(2.0, -1.0),
+            DVec2::new(2.0, 1.0),
+            DVec2::new(0.0, 1.0),
+        ]);
+        let pieces = clip_band(&sq, 0.01, 10.0);
+        assert_eq!(pieces.len(), 1);
+        // Clipper rounds to its integer grid (~1e-8 mm).
+        assert!(
+            (pieces[0].area() - 2.0 * 0.99).abs() < 1e-7,
+            "{:?}",
+            pieces[0]
+        );
+    }
+}
