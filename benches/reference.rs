@@ -1,5 +1,6 @@
 //! The reference bangle (2-6, 12 × 1.6 mm, 24 × 2 hearts 3 mm tall) embossed, engraved
-//! and pierced: whole build (validated design → checked mesh → STL bytes), timed over
+//! and pierced, the Fig. 3 rosettes (432 motifs), the Fig. 4 bracelet and the 1,200-jau
+//! rope: whole build (validated design → checked mesh → STL bytes), timed over
 //! repeated runs. `cargo bench` prints the figures; nothing here asserts a time.
 
 use std::path::Path;
@@ -28,6 +29,9 @@ fn main() {
         "bangle-hearts.toml",
         "bangle-hearts-engraved.toml",
         "bangle-hearts-pierced.toml",
+        "fig3-koyali-rosettes.toml",
+        "fig4-bracelet.toml",
+        "bangle-jau-lattice.toml",
     ] {
         let d = design::load(&dir.join(name)).expect("bundled design");
         let mut times = Vec::with_capacity(runs);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds every design in designs/, and every unit of the library embossed and pierced,
+# Builds every design in designs/ (and lays each flat, the DXF read back by ezdxf), and every unit of the library embossed and pierced,
 # with the release binary and checks each STL with two independent tools, reading their output (their exit codes say nothing about a mesh):
 #   prusa-slicer --info : "manifold = yes" and "number_of_parts =  1"
 #   admesh --exact      : "Total disconnected facets : 0" and no degenerate facets
@@ -37,6 +37,15 @@ for design in designs/*.toml; do
     echo "ok   $name: $line"
   else
     echo "FAIL $name: $line"
+    fail=1
+  fi
+  # The flat pattern, read back by ezdxf: as many closed loops as alankar drew.
+  said=$(./target/release/alankar flat "$design" --dxf "$out/$name.dxf")
+  loops=$(sed -n 's/.* \([0-9]*\) closed loops.*/\1/p' <<<"$said")
+  if line=$(python3 scripts/check-dxf.py "$out/$name.dxf" "$loops"); then
+    echo "ok   $name flat: $loops loops; $line"
+  else
+    echo "FAIL $name flat: alankar drew '$loops' loops; $line"
     fail=1
   fi
 done

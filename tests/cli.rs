@@ -418,3 +418,140 @@ fn the_readme_catalogue_is_what_alankar_draws_today() {
         }
     }
 }
+
+/// The closed POLYLINEs of an ASCII DXF, by layer, each with its vertex count: our own
+/// reader of the group-code/value pairs.
+fn dxf_loops(text: &str) -> Vec<(String, usize, bool)> {
+    let lines: Vec<&str> = text.lines().map(str::trim).collect();
+    assert!(lines.len() % 2 == 0, "DXF pairs are code, value");
+    let pairs: Vec<(i32, &str)> = lines
+        .chunks(2)
+        .map(|c| (c[0].parse().unwrap(), c[1]))
+        .collect();
+    assert_eq!(pairs.last(), Some(&(0, "EOF")));
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < pairs.len() {
+        if pairs[i] == (0, "POLYLINE") {
+            let (mut layer, mut closed, mut vertices) = (String::new(), false, 0);
+            i += 1;
+            while pairs[i].0 != 0 {
+                match pairs[i].0 {
+                    8 => layer = pairs[i].1.to_string(),
+                    70 => closed = pairs[i].1.parse::<i32>().unwrap() & 1 == 1,
+                    _ => {}
+                }
+                i += 1;
+            }
+            while pairs[i] == (0, "VERTEX") {
+                vertices += 1;
+                i += 1;
+                while pairs[i].0 != 0 {
+                    i += 1;
+                }
+            }
+            assert_eq!(pairs[i], (0, "SEQEND"));
+            out.push((layer, vertices, closed));
+        }
+        i += 1;
+    }
+    out
+}
+
+#[test]
+fn flat_draws_svg_and_dxf_that_read_back_with_every_loop() {
+    let s = Scratch::new("flat");
+    let bracelet = include_str!("../designs/fig4-bracelet.toml");
+    std::fs::write(s.path("b.toml"), bracelet).unwrap();
+    let out = alankar(
+        &["flat", "b.toml", "--svg", "b.svg", "--dxf", "b.dxf"],
+        &s.0,
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("248 closed loops; shapes: emboss 224, pierce 24"),
+        "{text}"
+    );
+    let loops = dxf_loops(&std::fs::read_to_string(s.path("b.dxf")).unwrap());
+    let count = |layer: &str| loops.iter().filter(|(l, _, _)| l == layer).count();
+    assert_eq!(
+        (count("SHEET"), count("EMBOSS"), count("PIERCE")),
+        (1, 224, 24)
+    );
+    assert!(loops.iter().all(|(_, n, closed)| *closed && *n >= 3));
+    let svg = std::fs::read_to_string(s.path("b.svg")).unwrap();
+    let rings = |class: &str| -> usize {
+        svg.lines()
+            .filter(|l| l.contains(&format!("class=\"{class}\"")))
+            .map(|l| l.matches("M ").count())
+            .sum()
+    };
+    assert_eq!((rings("emboss"), rings("pierce")), (224, 24));
+    // True scale: the sheet is the outer face unrolled, 2π·(31 + 2.2) by 20 mm.
+    let length = std::f64::consts::TAU * 33.2;
+    assert!(
+        svg.contains(&format!("width=\"{:.4}\" height=\"20.0000\"", length)),
+        "{svg:.400}"
+    );
+    for (args, want) in [
+        (
+            vec!["flat", "b.toml"],
+            "--svg FILE.svg and/or --dxf FILE.dxf",
+        ),
+        (
+            vec!["flat", "b.toml", "--dxf", "b.txt"],
+            "must be a .dxf file",
+        ),
+        (
+            vec!["flat", "missing.toml", "--svg", "m.svg"],
+            "missing.toml",
+        ),
+    ] {
+        let out = alankar(&args, &s.0);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn bad_clusters_and_layouts_are_refused_naming_the_key() {
+    let with = |tables: &str| {
+        format!(
+            "{}\n{tables}",
+            REFERENCE.split("[[pattern]]").next().unwrap()
+        )
+    };
+    let ring = "[[cluster]]\nname = \"r\"\narrangement = \"circular\"\ncount = 6\nradius_mm = 2\nunit = { name = \"jau\", size_mm = 1 }\n";
+    let use_r = "[[pattern]]\ncluster = \"r\"\nlayout = \"grid\"\naround = 12\nacross = 1\noperation = \"pierce\"\n";
+    for (name, design, want) in [
+        ("unknown-cluster", with(&format!("{ring}{}", use_r.replace("\"r\"", "\"s\"")))
+            , "pattern[0].cluster = \"s\": known clusters: r"),
+        ("cycle", with(&format!("{}{use_r}", ring.replace("unit = { name = \"jau\", size_mm = 1 }", "cluster = \"r\""))),
+            "a cluster cannot contain itself (r → r)"),
+        ("arrangement", with(&format!("{}{use_r}", ring.replace("circular", "hexagonal"))),
+            "cluster[0].arrangement = \"hexagonal\": allowed: \"circular\", \"rectangular\""),
+        ("rows-on-ring", with(&format!("{}rows = 2\n{use_r}", ring)),
+            "cluster[0].rows = given"),
+        ("wrong-layout-key", with(&format!("{ring}{}", use_r.replace("across = 1", "across = 1\ncount = 3"))),
+            "pattern[0].count = given: layout = \"grid\" takes around, across"),
+        ("layout", with(&format!("{ring}{}", use_r.replace("\"grid\"", "\"spiral\""))),
+            "pattern[0].layout = \"spiral\": allowed: \"grid\", \"circular\", \"curve\""),
+        ("curve-kind", with("[[pattern]]\nunit = { name = \"jau\", size_mm = 1 }\nlayout = \"curve\"\ncurve = { kind = \"zigzag\" }\ncount = 3\noperation = \"pierce\"\n"),
+            "zigzag"),
+        ("off-edge", with(&format!("{ring}{}", use_r.replace("across = 1", "across = 1\noff_edge = \"wrap\""))),
+            "pattern[0].off_edge = \"wrap\": allowed: \"error\", \"clip\", \"drop\""),
+        ("ring-unit", with(&format!("{}{use_r}", ring.replace("size_mm = 1", "size_mm = -1"))),
+            "cluster[0].unit.size_mm = -1"),
+        ("too-many", with(&format!("{ring}[[cluster.ring]]\ncount = 300\nradius_mm = 4\n{}", use_r.replace("around = 12", "around = 400"))),
+            "at most 100000 motifs"),
+    ] {
+        let e = refused(name, &design);
+        assert!(e.contains(want), "{name}: {e}");
+    }
+}

@@ -231,3 +231,176 @@ fn unit_parameters_in_a_design_reach_the_solid() {
     let ratio = (plain.report.volume_mm3 - wide) / (plain.report.volume_mm3 - slim);
     assert!((1.8..2.2).contains(&ratio), "ratio {ratio}");
 }
+
+fn inline(text: &str) -> design::Design {
+    design::parse(text, "inline.toml").unwrap_or_else(|e| panic!("{e}"))
+}
+
+const BAND: &str =
+    "[piece]\nkind = \"bangle\"\nsize = \"2-6\"\nwidth_mm = 12\nthickness_mm = 1.6\n";
+
+/// The angle round the bangle's axis of a sheet point, through the surface.
+fn azimuth(d: &design::Design, p: glam::DVec2) -> f64 {
+    use alankar::surface::{SheetChart, Surface};
+    let s = d.bangle.surface();
+    let q = s.point(SheetChart::of(&s).to_uv(p));
+    q.y.atan2(q.x)
+}
+
+#[test]
+fn grid_pitch_round_a_2_6_bangle_is_pi_d_over_n_on_the_surface() {
+    let d = inline(&format!(
+        "{BAND}[[pattern]]\nunit = {{ name = \"bund\", size_mm = 2 }}\nlayout = \"grid\"\naround = 36\nacross = 1\noperation = \"pierce\"\n"
+    ));
+    let outer_d = 2.0 * d.bangle.outer_radius();
+    let sheet = d.sheet();
+    let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
+    let pl = d.patterns[0].placements(&sheet, &flat);
+    assert_eq!(pl.len(), 36);
+    for k in 0..36 {
+        let (a, b) = (pl[k].at, pl[(k + 1) % 36].at);
+        let turn = (azimuth(&d, b) - azimuth(&d, a)).rem_euclid(std::f64::consts::TAU);
+        // The arc on the outer face between neighbours, across the seam too.
+        let arc = turn * outer_d / 2.0;
+        assert!((arc - PI * outer_d / 36.0).abs() < 1e-9, "{k}: {arc}");
+    }
+}
+
+#[test]
+fn curve_spacing_is_even_by_arc_length_on_the_surface() {
+    use alankar::surface::{SheetChart, Surface};
+    let d = inline(&format!(
+        "{BAND}[[pattern]]\nunit = {{ name = \"circle\", size_mm = 1 }}\nlayout = \"curve\"\n\
+         curve = {{ kind = \"wave\", amplitude_mm = 3, waves = 6 }}\ncount = 60\n\
+         operation = \"emboss\"\nheight_mm = 0.3\n"
+    ));
+    let s = d.bangle.surface();
+    let chart = SheetChart::of(&s);
+    let sheet = d.sheet();
+    let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
+    let pl = d.patterns[0].placements(&sheet, &flat);
+    let design::Layout::Curve { path, .. } = &d.patterns[0].layout else {
+        panic!("a curve layout")
+    };
+    // Walk the wave's image on the surface in fine chords, noting the arc length at each
+    // placement.
+    let n = 400_000;
+    let mut at = Vec::new();
+    let (mut s_len, mut prev) = (0.0, s.point(chart.to_uv(path.point(0.0))));
+    let mut next = 0;
+    for i in 1..=n {
+        let p = path.point(i as f64 / n as f64);
+        let q = s.point(chart.to_uv(p));
+        s_len += q.distance(prev);
+        prev = q;
+        if next < pl.len() && p.distance(pl[next].at) < 2e-3 {
+            at.push(s_len);
+            next += 1;
+        }
+    }
+    assert_eq!(
+        at.len(),
+        60,
+        "found {} of the placements on the curve",
+        at.len()
+    );
+    let pitch = s_len / 60.0;
+    for k in 1..60 {
+        let step = at[k] - at[k - 1];
+        assert!(
+            (step - pitch).abs() < 0.01 * pitch,
+            "step {k}: {step} vs {pitch}"
+        );
+    }
+    let b = pipeline::build(&d).unwrap();
+    assert!(b.report.checks.is_valid() && b.report.features.placed == 60);
+}
+
+#[test]
+fn the_papers_fig_3_rosettes_count_clusters_and_motifs() {
+    let (d, b) = build("fig3-koyali-rosettes.toml");
+    assert_eq!(d.patterns[0].count(), 48 * 9);
+    let f = &b.report.features;
+    assert_eq!(
+        (f.clusters, f.placed, f.emboss, f.clipped, f.dropped),
+        (48, 432, 432, 0, 0)
+    );
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+}
+
+#[test]
+fn twelve_hundred_overlapping_motifs_merge_and_add_their_unions_volume() {
+    let (d, b) = build("bangle-jau-lattice.toml");
+    let (_, plain) = build("bangle-plain.toml");
+    assert_eq!(b.report.features.placed, 1200);
+    assert!(b.report.features.merged > 1000, "{:?}", b.report.features);
+    // The union's area on the sheet, raised 0.3 mm: a radial prism of that area.
+    let flat = alankar::flat::Flat::of(&d).unwrap();
+    let area: f64 = flat.layers[0]
+        .shapes
+        .iter()
+        .flatten()
+        .map(|ring| alankar::geom::signed_area(ring))
+        .sum();
+    let r = d.bangle.outer_radius();
+    let expect = radial_prism(area, r, r, r + 0.3);
+    let change = b.report.volume_mm3 - plain.report.volume_mm3;
+    assert!(
+        (change - expect).abs() < 0.01 * expect,
+        "{change} vs {expect}"
+    );
+    // Far less than 1,200 separate jau would add: they overlap.
+    let jau = units::profile(&units::UnitSpec::new("jau", 2.6).with("aspect", 0.35))
+        .unwrap()
+        .area();
+    assert!(area < 0.9 * 1200.0 * jau, "{area} vs {}", 1200.0 * jau);
+}
+
+#[test]
+fn motifs_off_the_edge_are_refused_clipped_or_dropped_as_asked() {
+    let text = |policy: &str, op: &str| {
+        format!(
+            "{BAND}[[pattern]]\nunit = {{ name = \"circle\", size_mm = 3 }}\nlayout = \"curve\"\n\
+             curve = {{ kind = \"border\", edge = \"lower\", offset_mm = 0.5 }}\ncount = 30\n{policy}{op}\n"
+        )
+    };
+    let emboss = "operation = \"emboss\"\nheight_mm = 0.4";
+    let e = pipeline::build(&inline(&text("", emboss)))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("runs off its edge") && e.contains("off_edge = \"clip\""),
+        "{e}"
+    );
+    let (_, plain) = build("bangle-plain.toml");
+    let r = plain_radius();
+    for (op, sign) in [(emboss, 1.0), ("operation = \"pierce\"", -1.0)] {
+        let b = pipeline::build(&inline(&text("off_edge = \"clip\"\n", op))).unwrap();
+        let f = &b.report.features;
+        assert_eq!((f.placed, f.clipped, f.dropped), (30, 30, 0));
+        assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+        // A circle of radius 1.5 centred 0.5 mm from the edge keeps what lies above the
+        // line it is cut at: 0.01 mm inside the edge when embossed; the edge itself when
+        // pierced (the cutter runs out past it, through no metal).
+        let rho: f64 = 1.5;
+        let below = |d: f64| rho * rho * (d / rho).acos() - d * (rho * rho - d * d).sqrt();
+        let kept = PI * rho * rho - below(if sign > 0.0 { 0.49 } else { 0.5 });
+        let change = b.report.volume_mm3 - plain.report.volume_mm3;
+        let expect = if sign > 0.0 {
+            radial_prism(30.0 * kept, r, r, r + 0.4)
+        } else {
+            -radial_prism(30.0 * kept, r, r - 1.6, r)
+        };
+        assert!(
+            (change - expect).abs() < 0.02 * expect.abs(),
+            "{op}: {change} vs {expect}"
+        );
+    }
+    let b = pipeline::build(&inline(&text("off_edge = \"drop\"\n", emboss))).unwrap();
+    let f = &b.report.features;
+    assert_eq!((f.placed, f.dropped), (0, 30));
+}
+
+fn plain_radius() -> f64 {
+    inline(BAND).bangle.outer_radius()
+}

@@ -17,6 +17,7 @@
 pub mod cluster;
 pub mod design;
 pub mod export;
+pub mod flat;
 pub mod geom;
 pub mod metal;
 pub mod pattern;

@@ -30,7 +30,8 @@ pub struct Sheet {
 }
 
 /// An `around` × `across` grid, each copy in the middle of its cell, rows kept `margin_mm`
-/// from the sheet's long edges; odd rows shifted half a cell when `stagger`. On a
+/// from the sheet's long edges, every copy moved `shift` of a cell around, odd rows a
+/// further half cell when `stagger`. On a
 /// periodic sheet the cells tile the whole period, so the spacing across the seam equals
 /// every other spacing.
 pub fn grid(
@@ -38,6 +39,7 @@ pub fn grid(
     around: usize,
     across: usize,
     margin_mm: f64,
+    shift: f64,
     stagger: bool,
     angle: f64,
 ) -> Vec<Placement> {
@@ -46,7 +48,7 @@ pub fn grid(
     let mut out = Vec::with_capacity(around * across);
     for j in 0..across {
         let y = margin_mm + (j as f64 + 0.5) * pitch_y;
-        let shift = if stagger && j % 2 == 1 { 0.5 } else { 0.0 };
+        let shift = shift + if stagger && j % 2 == 1 { 0.5 } else { 0.0 };
         for i in 0..around {
             out.push(Placement {
                 at: DVec2::new((i as f64 + 0.5 + shift) * pitch_x, y),
@@ -290,7 +292,7 @@ mod tests {
             size: DVec2::new(189.5, 12.0),
             periodic_x: true,
         };
-        let g = grid(&sheet, 24, 2, 0.0, false, 0.0);
+        let g = grid(&sheet, 24, 2, 0.0, 0.0, false, 0.0);
         assert_eq!(g.len(), 48);
         let row: Vec<f64> = g.iter().filter(|p| p.at.y == 3.0).map(|p| p.at.x).collect();
         assert_eq!(row.len(), 24);
@@ -304,7 +306,7 @@ mod tests {
         }
         assert!(g.iter().all(|p| p.at.y == 3.0 || p.at.y == 9.0));
         // Margins pull the rows in; stagger shifts odd rows half a pitch.
-        let m = grid(&sheet, 4, 2, 2.0, true, 0.0);
+        let m = grid(&sheet, 4, 2, 2.0, 0.0, true, 0.0);
         assert_eq!((m[0].at.y, m[4].at.y), (4.0, 8.0));
         assert!((m[4].at.x - m[0].at.x - 189.5 / 8.0).abs() < 1e-12);
     }

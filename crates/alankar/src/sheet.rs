@@ -158,11 +158,11 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
                 }
             }
         }
-        if p.copies > 0 && widest >= length / p.copies as f64 && elements.len() == 1 {
-            if let crate::design::Layout::Grid { .. } = p.layout {
+        if let crate::design::Layout::Grid { around, .. } = p.layout {
+            let pitch = length / around as f64;
+            if elements.len() == 1 && widest >= pitch {
                 warnings.push(format!(
-                    "pattern[{i}]: motifs {widest:.2} mm wide at a pitch of {:.2} mm overlap and merge",
-                    length / p.copies as f64
+                    "pattern[{i}]: motifs {widest:.2} mm wide at a pitch of {pitch:.2} mm overlap and merge"
                 ));
             }
         }

@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 
 use alankar::units::{self, svg, UnitSpec};
-use alankar::{design, export, pipeline};
+use alankar::{design, export, flat, pipeline};
 
 /// Alankar designs traditional Indian jewellery and makes it manufacturable.
 #[derive(Parser)]
@@ -32,6 +32,20 @@ enum Command {
         /// Also write the JSON report here.
         #[arg(long)]
         report: Option<PathBuf>,
+    },
+    /// Lay a design's pattern flat at true scale (a bangle unrolled), for piercing,
+    /// cutting or etching.
+    ///
+    /// Example: alankar flat designs/bangle-hearts-pierced.toml --svg flat.svg --dxf flat.dxf
+    Flat {
+        /// The design file (TOML).
+        design: PathBuf,
+        /// Write the drawing as SVG here.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// Write the drawing as DXF (closed polylines, a layer per operation) here.
+        #[arg(long)]
+        dxf: Option<PathBuf>,
     },
     /// List every semantic unit with its symmetry class and parameters, or draw them all.
     ///
@@ -87,6 +101,7 @@ fn main() -> ExitCode {
             output,
             report,
         } => build(&design, output, report.as_deref()),
+        Command::Flat { design, svg, dxf } => lay_flat(&design, svg.as_deref(), dxf.as_deref()),
         Command::Units {
             svg,
             size_mm,
@@ -272,5 +287,52 @@ fn draw_unit(
         export::write_bytes(path, doc.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
         say!("{}: drawn", path.display());
     }
+    Ok(())
+}
+
+fn lay_flat(path: &Path, svg_path: Option<&Path>, dxf_path: Option<&Path>) -> Result<(), Failure> {
+    if svg_path.is_none() && dxf_path.is_none() {
+        return Err(input(anyhow::anyhow!(
+            "say where to draw it: --svg FILE.svg and/or --dxf FILE.dxf"
+        )));
+    }
+    if let Some(p) = svg_path {
+        check_svg_path(p)?;
+    }
+    if let Some(p) = dxf_path {
+        let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if !ext.eq_ignore_ascii_case("dxf") {
+            return Err(input(anyhow::anyhow!(
+                "{}: the drawing must be a .dxf file",
+                p.display()
+            )));
+        }
+    }
+    let design = design::load(path).map_err(input)?;
+    let flat =
+        flat::Flat::of(&design).map_err(|m| input(anyhow::anyhow!("{}: {m}", path.display())))?;
+    let write = |p: &Path, text: String| {
+        export::write_bytes(p, text.as_bytes()).map_err(|e| Failure::Internal(e.into()))
+    };
+    if let Some(p) = svg_path {
+        write(p, flat.svg())?;
+    }
+    if let Some(p) = dxf_path {
+        write(p, flat.dxf())?;
+    }
+    let layers: Vec<String> = flat
+        .layers
+        .iter()
+        .map(|l| format!("{} {}", l.name.to_ascii_lowercase(), l.shapes.len()))
+        .collect();
+    say!(
+        "{}: {:.2} × {:.2} mm unrolled (cut at {:.2} mm), {} closed loops; shapes: {}",
+        path.display(),
+        flat.size.x,
+        flat.size.y,
+        flat.seam,
+        flat.loops(),
+        layers.join(", ")
+    );
     Ok(())
 }

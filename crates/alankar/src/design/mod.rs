@@ -186,6 +186,18 @@ impl Check<'_> {
         }
     }
 
+    fn fraction(&self, key: &str, v: f64) -> Result<f64, DesignError> {
+        if v.is_finite() && (0.0..=1.0).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.bad(
+                key,
+                v,
+                "must be a number from 0 to 1 (a fraction of the pitch)",
+            ))
+        }
+    }
+
     fn in_range(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<f64, DesignError> {
         if v.is_finite() && v >= lo && v <= hi {
             Ok(v)

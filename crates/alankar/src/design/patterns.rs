@@ -142,6 +142,8 @@ pub struct PatternFile {
     pub margin_mm: Option<f64>,
     /// Grid: odd rows shifted half a pitch.
     pub stagger: Option<bool>,
+    /// Grid: every copy moved this fraction of a pitch around (0..1).
+    pub shift_around: Option<f64>,
     /// Circular: the centre on the sheet, mm (x around from the seam, y across).
     pub centre_mm: Option<[f64; 2]>,
     /// Circular or curve: how many copies.
@@ -182,6 +184,8 @@ pub enum Layout {
         across: usize,
         /// Kept from the long edges, mm.
         margin_mm: f64,
+        /// Every copy moved this fraction of a pitch around.
+        shift: f64,
         /// Odd rows shifted half a pitch.
         stagger: bool,
     },
@@ -259,8 +263,11 @@ impl Pattern {
                 around,
                 across,
                 margin_mm,
+                shift,
                 stagger,
-            } => pattern::grid(sheet, *around, *across, *margin_mm, *stagger, self.angle),
+            } => pattern::grid(
+                sheet, *around, *across, *margin_mm, *shift, *stagger, self.angle,
+            ),
             Layout::Circular {
                 centre,
                 count,
@@ -663,6 +670,7 @@ pub(super) fn pattern(
         ("across", pf.across.is_some()),
         ("margin_mm", pf.margin_mm.is_some()),
         ("stagger", pf.stagger.is_some()),
+        ("shift_around", pf.shift_around.is_some()),
         ("centre_mm", pf.centre_mm.is_some()),
         ("count", pf.count.is_some()),
         ("radius_mm", pf.radius_mm.is_some()),
@@ -680,7 +688,7 @@ pub(super) fn pattern(
                 c,
                 &prefix,
                 &given,
-                &["around", "across", "margin_mm", "stagger"],
+                &["around", "across", "margin_mm", "shift_around", "stagger"],
                 "layout = \"grid\"",
             )?;
             let around = whole(c, &key("around"), pf.around, MAX_FEATURES)?;
@@ -697,6 +705,7 @@ pub(super) fn pattern(
                     around,
                     across,
                     margin_mm: margin,
+                    shift: c.fraction(&key("shift_around"), pf.shift_around.unwrap_or(0.0))?,
                     stagger: pf.stagger.unwrap_or(false),
                 },
                 copies,

@@ -1,0 +1,216 @@
+//! The flat pattern: a design's motifs laid flat at true scale on its sheet (a bangle's
+//! outer face unrolled, cut at a seam no motif crosses where there is one), merged per
+//! operation, for makers who saw-pierce, laser-cut or photo-etch. Drawn as SVG and as DXF
+//! (closed polylines on a layer per operation, millimetres).
+//!
+//! Uses [`crate::sheet`] (the same layout the 3D build uses) and [`crate::design`].
+
+use std::fmt::Write;
+
+use glam::DVec2;
+
+use crate::design::{Design, Operation};
+use crate::geom::Outline;
+use crate::sheet::{self, Shape};
+
+/// One operation's shapes.
+#[derive(Clone, Debug)]
+pub struct Layer {
+    /// `EMBOSS`, `ENGRAVE` or `PIERCE`.
+    pub name: &'static str,
+    /// The merged shapes, x measured from the seam, mm.
+    pub shapes: Vec<Shape>,
+}
+
+/// A design laid flat.
+#[derive(Clone, Debug)]
+pub struct Flat {
+    /// The unrolled sheet: length (round the piece) and width, mm.
+    pub size: DVec2,
+    /// Where the sheet is cut, mm round from the pattern's origin.
+    pub seam: f64,
+    /// The layers, emboss first.
+    pub layers: Vec<Layer>,
+}
+
+fn layer_name(op: Operation) -> &'static str {
+    match op {
+        Operation::Emboss { .. } => "EMBOSS",
+        Operation::Engrave { .. } => "ENGRAVE",
+        Operation::Pierce => "PIERCE",
+    }
+}
+
+impl Flat {
+    /// Lays `design` flat. A design error (a motif off the piece) is the message.
+    pub fn of(design: &Design) -> Result<Flat, String> {
+        let laid = sheet::lay_out(design, design.tolerance)?;
+        let period = laid.size.x;
+        let all: Vec<Outline> = laid
+            .groups
+            .values()
+            .flat_map(|g| g.outlines.iter().cloned())
+            .collect();
+        let seam = sheet::seam_gap(&all, period).unwrap_or(0.0);
+        let mut layers: Vec<Layer> = Vec::new();
+        for group in laid.groups.values() {
+            let name = layer_name(group.operation);
+            let shapes: Vec<Shape> = sheet::union_in_window(&group.outlines, period, seam)
+                .into_iter()
+                .map(|s| {
+                    s.into_iter()
+                        .map(|ring| {
+                            ring.into_iter()
+                                .map(|p| p - DVec2::new(seam, 0.0))
+                                .collect()
+                        })
+                        .collect()
+                })
+                .collect();
+            match layers.iter_mut().find(|l| l.name == name) {
+                Some(l) => l.shapes.extend(shapes),
+                None => layers.push(Layer { name, shapes }),
+            }
+        }
+        Ok(Flat {
+            size: laid.size,
+            seam,
+            layers,
+        })
+    }
+
+    /// Closed loops in all layers (outer loops and holes).
+    pub fn loops(&self) -> usize {
+        self.layers
+            .iter()
+            .flat_map(|l| l.shapes.iter())
+            .map(Vec::len)
+            .sum()
+    }
+
+    /// The drawing as SVG, true scale (mm), y up, the sheet's outline in grey.
+    pub fn svg(&self) -> String {
+        let margin = 2.0;
+        let (w, h) = (self.size.x + 2.0 * margin, self.size.y + 2.0 * margin);
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.3}mm" height="{h:.3}mm" viewBox="0 0 {w:.4} {h:.4}">"#
+        );
+        let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+        let pt = |p: DVec2| format!("{:.5} {:.5}", p.x + margin, margin + self.size.y - p.y);
+        let _ = writeln!(
+            s,
+            r##"<rect class="sheet" x="{margin}" y="{margin}" width="{:.4}" height="{:.4}" fill="none" stroke="#999" stroke-width="0.1"/>"##,
+            self.size.x, self.size.y
+        );
+        for layer in &self.layers {
+            let colour = match layer.name {
+                "EMBOSS" => "#c8961e",
+                "ENGRAVE" => "#4a6fa5",
+                _ => "#000000",
+            };
+            for shape in &layer.shapes {
+                let mut d = String::new();
+                for ring in shape {
+                    let Some(first) = ring.first() else { continue };
+                    let _ = write!(d, "M {}", pt(*first));
+                    for p in &ring[1..] {
+                        let _ = write!(d, " L {}", pt(*p));
+                    }
+                    d.push_str(" Z ");
+                }
+                let _ = writeln!(
+                    s,
+                    r#"<path class="{}" d="{}" fill="{colour}" fill-rule="evenodd" stroke="none"/>"#,
+                    layer.name.to_ascii_lowercase(),
+                    d.trim_end()
+                );
+            }
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// The drawing as ASCII DXF (R12): a layer per operation plus `SHEET` for the sheet's
+    /// outline, each loop a closed POLYLINE, millimetres.
+    pub fn dxf(&self) -> String {
+        let mut s = String::new();
+        let mut pair = |code: i32, value: &str| {
+            let _ = writeln!(s, "{code}\n{value}");
+        };
+        pair(0, "SECTION");
+        pair(2, "HEADER");
+        pair(9, "$ACADVER");
+        pair(1, "AC1009");
+        pair(9, "$INSUNITS");
+        pair(70, "4");
+        pair(0, "ENDSEC");
+        pair(0, "SECTION");
+        pair(2, "TABLES");
+        pair(0, "TABLE");
+        pair(2, "LTYPE");
+        pair(70, "1");
+        pair(0, "LTYPE");
+        pair(2, "CONTINUOUS");
+        pair(70, "0");
+        pair(3, "Solid line");
+        pair(72, "65");
+        pair(73, "0");
+        pair(40, "0.0");
+        pair(0, "ENDTAB");
+        pair(0, "TABLE");
+        pair(2, "LAYER");
+        pair(70, &(self.layers.len() + 1).to_string());
+        let names: Vec<&str> = std::iter::once("SHEET")
+            .chain(self.layers.iter().map(|l| l.name))
+            .collect();
+        for (k, name) in names.iter().enumerate() {
+            pair(0, "LAYER");
+            pair(2, name);
+            pair(70, "0");
+            pair(62, &(k + 1).to_string());
+            pair(6, "CONTINUOUS");
+        }
+        pair(0, "ENDTAB");
+        pair(0, "ENDSEC");
+        pair(0, "SECTION");
+        pair(2, "ENTITIES");
+        let (l, w) = (self.size.x, self.size.y);
+        let sheet = vec![
+            DVec2::ZERO,
+            DVec2::new(l, 0.0),
+            DVec2::new(l, w),
+            DVec2::new(0.0, w),
+        ];
+        let mut polyline = |layer: &str, ring: &[DVec2]| {
+            pair(0, "POLYLINE");
+            pair(8, layer);
+            pair(66, "1");
+            pair(70, "1");
+            pair(10, "0.0");
+            pair(20, "0.0");
+            pair(30, "0.0");
+            for p in ring {
+                pair(0, "VERTEX");
+                pair(8, layer);
+                pair(10, &format!("{:.6}", p.x));
+                pair(20, &format!("{:.6}", p.y));
+                pair(30, "0.0");
+            }
+            pair(0, "SEQEND");
+            pair(8, layer);
+        };
+        polyline("SHEET", &sheet);
+        for layer in &self.layers {
+            for shape in &layer.shapes {
+                for ring in shape {
+                    polyline(layer.name, ring);
+                }
+            }
+        }
+        pair(0, "ENDSEC");
+        pair(0, "EOF");
+        s
+    }
+}
