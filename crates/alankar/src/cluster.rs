@@ -352,10 +352,23 @@ mod tests {
             .all(|(_, p)| (p.offset.y.abs() - 1.5).abs() < 1e-12));
         let mirrored: Vec<bool> = e.iter().map(|(_, p)| p.mirror).collect();
         assert_eq!(mirrored, [false, true, false, false, true, false]);
-        // A mirrored keri is the mirror image: its outline's x flips, area kept.
+        // A mirrored keri is the mirror image: its bounds flip about its centre, its area
+        // stays, and it still runs counter-clockwise.
         let o = e[1].0.outline(crate::geom::Tolerance::default());
         let m = e[1].1.place(&o);
+        let ((lo, hi), (mlo, mhi)) = (o.bounds(), m.bounds());
+        let c = e[1].1.offset;
+        assert!((mlo.x - (c.x - hi.x)).abs() < 1e-12 && (mhi.x - (c.x - lo.x)).abs() < 1e-12);
+        assert!((mlo.y - (c.y + lo.y)).abs() < 1e-12);
         assert!((m.area() - o.area()).abs() < 1e-9);
+        assert!(crate::geom::signed_area(&m.points) > 0.0);
+        // The keri is asymmetric, so the mirror is a different shape, not the same one.
+        let unmirrored = Pose::at(c, 0.0).place(&o);
+        assert!(unmirrored
+            .points
+            .iter()
+            .zip(&m.points)
+            .any(|(a, b)| a.distance(*b) > 0.1));
     }
 
     #[test]

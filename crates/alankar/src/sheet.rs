@@ -16,6 +16,7 @@ use crate::cluster::Pose;
 use crate::design::{Design, OffEdge, Operation};
 use crate::geom::{Outline, Tolerance};
 use crate::report::Features;
+use crate::surface::{SheetChart, Surface};
 use crate::units::Profile;
 
 /// How deep a motif body reaches past the surface it joins or leaves, mm, so the boolean
@@ -83,7 +84,14 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
         .fold(0.0, f64::max);
     // Cutters rise above any embossing so they cut it too.
     let top_cut = max_emboss + OVERLAP_MM;
-    let flat = |a: DVec2, b: DVec2| a.distance(b);
+    // Arc lengths along curves are measured on the surface itself.
+    let surface = design.bangle.surface();
+    let chart = SheetChart::of(&surface);
+    let on_surface = |a: DVec2, b: DVec2| {
+        surface
+            .point(chart.to_uv(a))
+            .distance(surface.point(chart.to_uv(b)))
+    };
 
     let mut groups: BTreeMap<GroupKey, Group> = BTreeMap::new();
     let mut features = Features::default();
@@ -113,12 +121,13 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
             (CLIP_INSET_MM, width - CLIP_INSET_MM)
         };
         let elements: Vec<(Arc<Profile>, Pose)> = p.item.elements();
+        let placements = p.placements(&sheet, &on_surface);
         if matches!(p.item, crate::cluster::Item::Cluster(_)) {
-            features.clusters += p.copies;
+            features.clusters += placements.len();
         }
         let mut placed = 0usize;
         let mut widest = 0.0f64;
-        for pl in p.placements(&sheet, &flat) {
+        for pl in placements {
             let copy = Pose::at(pl.at, pl.angle);
             for (profile, pose) in &elements {
                 let key = Arc::as_ptr(profile);
