@@ -404,3 +404,23 @@ fn motifs_off_the_edge_are_refused_clipped_or_dropped_as_asked() {
 fn plain_radius() -> f64 {
     inline(BAND).bangle.outer_radius()
 }
+
+#[test]
+fn grid_by_pitch_closes_up_round_the_band_and_keeps_the_row_pitch() {
+    let d = inline(&format!(
+        "{BAND}[[pattern]]\nunit = {{ name = \"circle\", size_mm = 1.5 }}\nlayout = \"grid\"\n\
+         pitch_around_mm = 5\npitch_across_mm = 2.5\noperation = \"pierce\"\n"
+    ));
+    let sheet = d.sheet();
+    let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
+    let pl = d.patterns[0].placements(&sheet, &flat);
+    let around = (sheet.size.x / 5.0).round() as usize;
+    // 12 mm at 2.5 mm: four rows, centred.
+    assert_eq!(pl.len(), around * 4);
+    let ys: Vec<f64> = (0..4).map(|j| pl[j * around].at.y).collect();
+    for (y, want) in ys.iter().zip([2.25, 4.75, 7.25, 9.75]) {
+        assert!((y - want).abs() < 1e-12, "{ys:?}");
+    }
+    assert!((pl[1].at.x - pl[0].at.x - sheet.size.x / around as f64).abs() < 1e-12);
+    assert!(pipeline::build(&d).unwrap().report.checks.is_valid());
+}

@@ -140,6 +140,12 @@ pub struct PatternFile {
     pub across: Option<i64>,
     /// Grid: distance kept from the long edges, mm.
     pub margin_mm: Option<f64>,
+    /// Grid: pitch round the piece on the surface, mm (instead of `around`; the count is
+    /// rounded so the copies close up evenly).
+    pub pitch_around_mm: Option<f64>,
+    /// Grid: pitch between rows, mm (rows centred across the piece at exactly this pitch;
+    /// `across` defaults to as many as fit inside the margins).
+    pub pitch_across_mm: Option<f64>,
     /// Grid: odd rows shifted half a pitch.
     pub stagger: Option<bool>,
     /// Grid: every copy moved this fraction of a pitch around (0..1).
@@ -669,6 +675,8 @@ pub(super) fn pattern(
         ("around", pf.around.is_some()),
         ("across", pf.across.is_some()),
         ("margin_mm", pf.margin_mm.is_some()),
+        ("pitch_around_mm", pf.pitch_around_mm.is_some()),
+        ("pitch_across_mm", pf.pitch_across_mm.is_some()),
         ("stagger", pf.stagger.is_some()),
         ("shift_around", pf.shift_around.is_some()),
         ("centre_mm", pf.centre_mm.is_some()),
@@ -688,17 +696,52 @@ pub(super) fn pattern(
                 c,
                 &prefix,
                 &given,
-                &["around", "across", "margin_mm", "shift_around", "stagger"],
+                &[
+                    "around",
+                    "across",
+                    "margin_mm",
+                    "pitch_around_mm",
+                    "pitch_across_mm",
+                    "shift_around",
+                    "stagger",
+                ],
                 "layout = \"grid\"",
             )?;
-            let around = whole(c, &key("around"), pf.around, MAX_FEATURES)?;
-            let across = whole(c, &key("across"), pf.across, MAX_FEATURES)?;
-            let margin = c.in_range(
+            let (length, width) = (sheet.size.x, sheet.size.y);
+            let around = match (pf.around, pf.pitch_around_mm) {
+                (_, None) => whole(c, &key("around"), pf.around, MAX_FEATURES)?,
+                (None, Some(p)) => {
+                    let p = c.in_range(&key("pitch_around_mm"), p, 0.05, length)?;
+                    ((length / p).round() as usize).clamp(1, MAX_FEATURES)
+                }
+                (Some(_), Some(_)) => {
+                    return Err(c.bad(
+                        &key("around"),
+                        "given with pitch_around_mm",
+                        "give one of around or pitch_around_mm",
+                    ))
+                }
+            };
+            let mut margin = c.in_range(
                 &key("margin_mm"),
                 pf.margin_mm.unwrap_or(0.0),
                 0.0,
-                sheet.size.y / 2.0 - 0.01,
+                width / 2.0 - 0.01,
             )?;
+            let across = match pf.pitch_across_mm {
+                None => whole(c, &key("across"), pf.across, MAX_FEATURES)?,
+                Some(p) => {
+                    let p = c.in_range(&key("pitch_across_mm"), p, 0.05, width)?;
+                    let fit = (((width - 2.0 * margin) / p).floor() as usize).max(1);
+                    let n = match pf.across {
+                        None => fit,
+                        Some(_) => whole(c, &key("across"), pf.across, fit)?,
+                    };
+                    // Rows at exactly the pitch, centred: the margin that gives it.
+                    margin = (width - n as f64 * p) / 2.0;
+                    n
+                }
+            };
             let copies = around.saturating_mul(across);
             (
                 Layout::Grid {
