@@ -555,3 +555,64 @@ fn bad_clusters_and_layouts_are_refused_naming_the_key() {
         assert!(e.contains(want), "{name}: {e}");
     }
 }
+
+#[test]
+fn sketch_solves_draws_and_reports_and_refuses_conflicts() {
+    let s = Scratch::new("sketch");
+    let out = alankar(
+        &[
+            "sketch",
+            "gole-trikon",
+            "--param",
+            "round=0.6",
+            "--svg",
+            "t.svg",
+            "--report",
+            "t.json",
+        ],
+        &s.0,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains(
+            "gole-trikon: well-constrained, 0 degrees of freedom (23 unknowns, 23 equations)"
+        ),
+        "{text}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(s.path("t.json")).unwrap()).unwrap();
+    assert_eq!(report["dof"], 0);
+    assert!(report["residual"].as_f64().unwrap() < 1e-10);
+    assert!(report["iterations"].as_u64().unwrap() >= 1);
+    let svg = std::fs::read_to_string(s.path("t.svg")).unwrap();
+    // Every constraint is marked: six tangencies among them.
+    assert_eq!(svg.matches("class=\"constraint\"").count(), 16);
+    assert_eq!(svg.matches(">T</text>").count(), 6);
+    // A user's sketch file, and one made inconsistent: exit 2, conflicts named, and the
+    // report still written.
+    let arch = include_str!("../designs/sketches/arch-window.toml");
+    std::fs::write(s.path("a.toml"), arch).unwrap();
+    let out = alankar(&["sketch", "a.toml", "--param", "size_mm=8"], &s.0);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("outline 3.600 × 8.000 mm"));
+    let bad = format!("{arch}\n[[constraint]]\nkind = \"length\"\non = [\"sill\"]\nvalue = 1\n");
+    std::fs::write(s.path("bad.toml"), bad).unwrap();
+    let out = alankar(&["sketch", "bad.toml", "--report", "bad.json"], &s.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("cannot all hold")
+            && err.contains("constraint[5] length sill = width_ratio * size_mm")
+            && err.contains("constraint[7] length sill = 1"),
+        "{err}"
+    );
+    let report = std::fs::read_to_string(s.path("bad.json")).unwrap();
+    assert!(report.contains("\"status\": \"inconsistent\""), "{report}");
+    let out = alankar(&["sketch", "nothing-here"], &s.0);
+    assert!(String::from_utf8_lossy(&out.stderr)
+        .contains("library sketches: jau, gole-trikon, tikhi-choki, khanch-koyali"));
+}

@@ -424,3 +424,30 @@ fn grid_by_pitch_closes_up_round_the_band_and_keeps_the_row_pitch() {
     assert!((pl[1].at.x - pl[0].at.x - sheet.size.x / around as f64).abs() < 1e-12);
     assert!(pipeline::build(&d).unwrap().report.checks.is_valid());
 }
+
+#[test]
+fn a_users_sketch_is_a_unit_and_pierces_its_exact_area() {
+    let (d, b) = build("bangle-arch-windows.toml");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    let alankar::cluster::Item::Unit(p) = &d.patterns[0].item else {
+        panic!("a unit")
+    };
+    assert_eq!(p.name, "arch-window");
+    let (lo, hi) = p.bounds();
+    assert!(((hi.y - lo.y) - 5.5).abs() < 1e-9 && ((hi.x - lo.x) - 0.42 * 5.5).abs() < 1e-9);
+    // Sill × jamb height plus the equilateral arch: w·h_j + w²(π/3 − √3/4).
+    let w: f64 = 0.42 * 5.5;
+    let jamb = 5.5 - w * 3f64.sqrt() / 2.0;
+    let area = w * jamb + w * w * (PI / 3.0 - 3f64.sqrt() / 4.0);
+    assert!((p.area() - area).abs() < 1e-9, "{} vs {area}", p.area());
+    // The bangle is a different size from the plain one: compare with its own band.
+    let r = d.bangle.outer_radius();
+    let band = PI * (r * r - (r - 1.5).powi(2)) * 10.0;
+    let removed = radial_prism(20.0 * area, r, r - 1.5, r);
+    assert!(
+        (b.report.volume_mm3 - (band - removed)).abs() < 0.005 * band,
+        "{} vs {}",
+        b.report.volume_mm3,
+        band - removed
+    );
+}

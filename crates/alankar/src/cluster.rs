@@ -319,7 +319,7 @@ mod tests {
         };
         let e = c.elements();
         assert_eq!((e.len(), c.count()), (18, 18));
-        let names: Vec<&str> = e[..6].iter().map(|(p, _)| p.name).collect();
+        let names: Vec<&str> = e[..6].iter().map(|(p, _)| p.name.as_str()).collect();
         assert_eq!(names, ["jau", "bund", "jau", "bund", "jau", "bund"]);
         assert!(e[6..]
             .iter()

@@ -25,6 +25,7 @@ pub mod piece;
 pub mod pipeline;
 pub mod report;
 pub mod sheet;
+pub mod sketch;
 pub mod solid;
 pub mod surface;
 pub mod units;

@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 
 use alankar::units::{self, svg, UnitSpec};
-use alankar::{design, export, flat, pipeline};
+use alankar::{design, export, flat, pipeline, sketch};
 
 /// Alankar designs traditional Indian jewellery and makes it manufacturable.
 #[derive(Parser)]
@@ -46,6 +46,23 @@ enum Command {
         /// Write the drawing as DXF (closed polylines, a layer per operation) here.
         #[arg(long)]
         dxf: Option<PathBuf>,
+    },
+    /// Solve a constrained sketch and draw it with its constraints marked.
+    ///
+    /// Example: alankar sketch designs/sketches/lotus-window.toml --param size_mm=5 --svg s.svg
+    Sketch {
+        /// The sketch file (TOML), or the name of a library sketch (jau, gole-trikon,
+        /// tikhi-choki, khanch-koyali).
+        sketch: String,
+        /// A parameter as key=value; repeat for several.
+        #[arg(long = "param", value_name = "KEY=VALUE")]
+        params: Vec<String>,
+        /// Draw the solved sketch here (.svg).
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// Write the solve report (DOF, residual, iterations, diagnostics) here (.json).
+        #[arg(long)]
+        report: Option<PathBuf>,
     },
     /// List every semantic unit with its symmetry class and parameters, or draw them all.
     ///
@@ -101,6 +118,12 @@ fn main() -> ExitCode {
             output,
             report,
         } => build(&design, output, report.as_deref()),
+        Command::Sketch {
+            sketch,
+            params,
+            svg,
+            report,
+        } => solve_sketch(&sketch, &params, svg.as_deref(), report.as_deref()),
         Command::Flat { design, svg, dxf } => lay_flat(&design, svg.as_deref(), dxf.as_deref()),
         Command::Units {
             svg,
@@ -250,17 +273,8 @@ fn draw_unit(
     svg_path: Option<&Path>,
 ) -> Result<(), Failure> {
     let mut spec = UnitSpec::new(name, size_mm);
-    for kv in params {
-        let (k, v) = kv.split_once('=').ok_or_else(|| {
-            input(anyhow::anyhow!(
-                "--param {kv:?}: write it as key=value, e.g. aspect=0.4"
-            ))
-        })?;
-        let value: f64 = v
-            .trim()
-            .parse()
-            .map_err(|_| input(anyhow::anyhow!("--param {kv:?}: {v:?} is not a number")))?;
-        spec = spec.with(k.trim(), value);
+    for (k, v) in parse_params(params)? {
+        spec = spec.with(&k, v);
     }
     if let Some(path) = svg_path {
         check_svg_path(path)?;
@@ -334,5 +348,96 @@ fn lay_flat(path: &Path, svg_path: Option<&Path>, dxf_path: Option<&Path>) -> Re
         flat.loops(),
         layers.join(", ")
     );
+    Ok(())
+}
+
+/// `--param key=value` flags as a map.
+fn parse_params(params: &[String]) -> Result<std::collections::BTreeMap<String, f64>, Failure> {
+    let mut out = std::collections::BTreeMap::new();
+    for kv in params {
+        let (k, v) = kv.split_once('=').ok_or_else(|| {
+            input(anyhow::anyhow!(
+                "--param {kv:?}: write it as key=value, e.g. aspect=0.4"
+            ))
+        })?;
+        let value: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| input(anyhow::anyhow!("--param {kv:?}: {v:?} is not a number")))?;
+        out.insert(k.trim().to_string(), value);
+    }
+    Ok(out)
+}
+
+fn solve_sketch(
+    what: &str,
+    params: &[String],
+    svg_path: Option<&Path>,
+    report_path: Option<&Path>,
+) -> Result<(), Failure> {
+    if let Some(p) = svg_path {
+        check_svg_path(p)?;
+    }
+    let overrides = parse_params(params)?;
+    let s = match sketch::library(what) {
+        Some(s) if !Path::new(what).exists() => s,
+        _ => {
+            let text = std::fs::read_to_string(what).map_err(|e| {
+                input(anyhow::anyhow!(
+                    "{what}: cannot read the sketch ({e}); library sketches: {}",
+                    sketch::LIBRARY
+                        .iter()
+                        .map(|(n, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))
+            })?;
+            sketch::Sketch::parse(&text, what).map_err(input)?
+        }
+    };
+    let write_report = |r: &sketch::SolveReport| -> Result<(), Failure> {
+        if let Some(p) = report_path {
+            let json = serde_json::to_string_pretty(r)
+                .context("serialising the report")
+                .map_err(Failure::Internal)?;
+            export::write_bytes(p, json.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        }
+        Ok(())
+    };
+    let solved = match s.solve(&overrides) {
+        Ok(solved) => solved,
+        Err(e) => {
+            if let sketch::SketchError::Unsolvable { report, .. } = &e {
+                write_report(report)?;
+            }
+            return Err(input(e));
+        }
+    };
+    let r = &solved.report;
+    let (lo, hi) = solved.profile.bounds();
+    say!(
+        "{what}: {}, {} degrees of freedom ({} unknowns, {} equations), residual {:.1e} mm in {} iterations; outline {:.3} × {:.3} mm, area {:.4} mm²",
+        r.status,
+        r.dof,
+        r.unknowns,
+        r.equations,
+        r.residual,
+        r.iterations,
+        hi.x - lo.x,
+        hi.y - lo.y,
+        solved.profile.area()
+    );
+    if !r.movable.is_empty() {
+        say!("can still move: {}", r.movable.join(", "));
+    }
+    for d in &r.redundant {
+        say!("redundant: {d}");
+    }
+    write_report(r)?;
+    if let Some(p) = svg_path {
+        let doc = sketch::svg::draw(&solved, &format!("{what}: {}, DOF {}", r.status, r.dof));
+        export::write_bytes(p, doc.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        say!("{}: drawn", p.display());
+    }
     Ok(())
 }

@@ -39,6 +39,9 @@ pub struct DesignFile {
     /// Build settings.
     #[serde(default)]
     pub build: BuildFile,
+    /// User sketches, each usable as a unit by its name.
+    #[serde(default)]
+    pub sketch: Vec<SketchRef>,
 }
 
 /// `[piece]`.
@@ -59,6 +62,17 @@ pub struct PieceFile {
     pub metal: Option<String>,
     /// Cross-section; only `"flat"` for now.
     pub section: Option<String>,
+}
+
+/// One `[[sketch]]`: a sketch file that becomes a unit called `name`; its parameters
+/// are the unit's (`size_mm` is passed to the sketch's own `size_mm` when it has one).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SketchRef {
+    /// The unit name it is used by.
+    pub name: String,
+    /// The sketch file, relative to the design file.
+    pub file: String,
 }
 
 /// `[build]`.
@@ -174,6 +188,8 @@ pub fn parse(text: &str, file: &str) -> Result<Design, DesignError> {
 
 struct Check<'a> {
     file: &'a str,
+    /// The design's own sketches, by unit name.
+    sketches: std::collections::BTreeMap<String, crate::sketch::Sketch>,
 }
 
 impl Check<'_> {
@@ -209,7 +225,45 @@ impl Check<'_> {
 
 /// Validates a parsed design file.
 pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
-    let c = Check { file };
+    let mut c = Check {
+        file,
+        sketches: Default::default(),
+    };
+    let base = Path::new(file).parent().unwrap_or(Path::new(""));
+    for (i, r) in raw.sketch.iter().enumerate() {
+        let key = format!("sketch[{i}]");
+        if crate::units::lookup(&r.name).is_some() {
+            return Err(c.bad(
+                &format!("{key}.name"),
+                format!("{:?}", r.name),
+                "is a library unit's name; give the sketch a name of its own",
+            ));
+        }
+        let path = base.join(&r.file);
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            c.bad(
+                &format!("{key}.file"),
+                format!("{:?}", r.file),
+                &format!("cannot read {}: {e}", path.display()),
+            )
+        })?;
+        let sketch =
+            crate::sketch::Sketch::parse(&text, &path.display().to_string()).map_err(|e| {
+                c.bad(
+                    &format!("{key}.file"),
+                    format!("{:?}", r.file),
+                    &e.to_string(),
+                )
+            })?;
+        if c.sketches.insert(r.name.clone(), sketch).is_some() {
+            return Err(c.bad(
+                &format!("{key}.name"),
+                format!("{:?}", r.name),
+                "each sketch needs its own name",
+            ));
+        }
+    }
+    let c = c;
     let p = &raw.piece;
     if p.kind != "bangle" {
         return Err(c.bad("piece.kind", format!("{:?}", p.kind), "allowed: \"bangle\""));

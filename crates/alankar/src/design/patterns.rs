@@ -290,6 +290,41 @@ impl Pattern {
     }
 }
 
+/// A user sketch solved with the unit's parameters, as a unit.
+fn sketch_item(
+    c: &Check,
+    key: &str,
+    spec: &UnitSpec,
+    sketch: &crate::sketch::Sketch,
+) -> Result<Item, DesignError> {
+    let size = spec.size_mm;
+    if !(size.is_finite() && (units::SIZE_RANGE_MM.0..=units::SIZE_RANGE_MM.1).contains(&size)) {
+        return Err(c.bad(
+            &format!("{key}.size_mm"),
+            size,
+            &format!(
+                "must be a number from {} to {} mm",
+                units::SIZE_RANGE_MM.0,
+                units::SIZE_RANGE_MM.1
+            ),
+        ));
+    }
+    let mut params = spec.params.clone();
+    if sketch.parameters().contains_key("size_mm") {
+        params.insert("size_mm".into(), size);
+    }
+    let solved = sketch.solve(&params).map_err(|e| {
+        c.bad(
+            key,
+            format!("{:?}", spec.name),
+            &format!("the sketch does not solve: {e}"),
+        )
+    })?;
+    let mut profile = solved.profile;
+    profile.name = spec.name.clone();
+    Ok(Item::Unit(Arc::new(profile)))
+}
+
 /// Maps a unit's error to the key it came from.
 pub(super) fn unit_error(c: &Check, key: &str, spec: &UnitSpec, e: UnitError) -> DesignError {
     match e {
@@ -333,6 +368,9 @@ pub(super) fn unit_error(c: &Check, key: &str, spec: &UnitSpec, e: UnitError) ->
 }
 
 fn unit_item(c: &Check, key: &str, spec: &UnitSpec) -> Result<Item, DesignError> {
+    if let Some(sketch) = c.sketches.get(&spec.name) {
+        return sketch_item(c, key, spec, sketch);
+    }
     let p = units::profile(spec).map_err(|e| unit_error(c, key, spec, e))?;
     Ok(Item::Unit(Arc::new(p)))
 }

@@ -344,7 +344,7 @@ fn finish(
     centre_on_bounds: bool,
 ) -> Result<Profile, String> {
     let raw = Profile {
-        name,
+        name: name.into(),
         segments,
         symmetry,
     };
@@ -391,7 +391,7 @@ fn heart(size: f64, v: &Values) -> Result<Profile, String> {
 
 fn circle(size: f64, _: &Values) -> Result<Profile, String> {
     Ok(Profile {
-        name: "circle",
+        name: "circle".into(),
         segments: vec![full_circle(DVec2::ZERO, size / 2.0)],
         symmetry: Symmetry::Circular,
     })

@@ -429,8 +429,8 @@ impl Symmetry {
 /// A closed profile: the exact boundary of one semantic unit, in mm.
 #[derive(Clone, Debug)]
 pub struct Profile {
-    /// The unit's name, as written in a design.
-    pub name: &'static str,
+    /// The unit's name, as written in a design (or the sketch's).
+    pub name: String,
     /// The boundary, counter-clockwise, each segment starting where the previous ended.
     pub segments: Vec<Segment>,
     /// Its symmetry class.
@@ -541,7 +541,7 @@ impl Profile {
             s => s,
         };
         Profile {
-            name: self.name,
+            name: self.name.clone(),
             segments: self.segments.iter().map(|s| s.transformed(m)).collect(),
             symmetry,
         }

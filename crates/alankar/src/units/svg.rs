@@ -32,7 +32,7 @@ pub fn path_data(profile: &Profile, dx: f64, dy: f64, tol: Tolerance) -> String 
             }
             Segment::Curve { .. } => {
                 let one = Profile {
-                    name: profile.name,
+                    name: profile.name.clone(),
                     segments: vec![s.clone()],
                     symmetry: profile.symmetry,
                 };
