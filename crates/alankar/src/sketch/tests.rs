@@ -422,3 +422,161 @@ fn two_hundred_constraints_solve() {
         assert!((t.y - 3f64.sqrt()).abs() < 1e-9 && (t.x - (2 * i + 1) as f64).abs() < 1e-9);
     }
 }
+
+#[test]
+fn every_constraint_kind_holds_at_the_solution() {
+    let text = r#"
+[points]
+a = [0, 0]
+b = [4.1, 0.2]
+c = [4.2, 2.9]
+d = [1.3, 3.1]
+m = [2.1, 0.1]
+p = [2.2, 3.2]
+e1 = [5, 3.1]
+e2 = [6, 2.8]
+q = [2.3, 0.3]
+s1 = [1.4, 1.6]
+s2 = [2.6, 1.4]
+z = [6.4, 2.9]
+[[line]]
+name = "ab"
+from = "a"
+to = "b"
+[[line]]
+name = "bc"
+from = "b"
+to = "c"
+[[line]]
+name = "cd"
+from = "c"
+to = "d"
+[[line]]
+name = "da"
+from = "d"
+to = "a"
+[[line]]
+name = "ad"
+from = "a"
+to = "d"
+construction = true
+[[line]]
+name = "ext"
+from = "e1"
+to = "e2"
+construction = true
+[[line]]
+name = "axis"
+from = "m"
+to = "p"
+construction = true
+[[circle]]
+name = "k1"
+centre = "m"
+radius = 0.5
+construction = true
+[[circle]]
+name = "k2"
+centre = "q"
+radius = 0.2
+construction = true
+[[constraint]]
+kind = "fix"
+on = ["a"]
+at = [0, 0]
+[[constraint]]
+kind = "horizontal"
+on = ["ab"]
+[[constraint]]
+kind = "length"
+on = ["ab"]
+value = 4
+[[constraint]]
+kind = "perpendicular"
+on = ["ab", "bc"]
+[[constraint]]
+kind = "length"
+on = ["bc"]
+value = 3
+[[constraint]]
+kind = "parallel"
+on = ["cd", "ab"]
+[[constraint]]
+kind = "angle"
+on = ["ab", "ad"]
+value = 70
+[[constraint]]
+kind = "midpoint"
+on = ["m", "ab"]
+[[constraint]]
+kind = "point_on_line"
+on = ["p", "cd"]
+[[constraint]]
+kind = "vertical"
+on = ["m", "p"]
+[[constraint]]
+kind = "collinear"
+on = ["cd", "ext"]
+[[constraint]]
+kind = "distance"
+on = ["c", "e1"]
+value = 1
+[[constraint]]
+kind = "length"
+on = ["ext"]
+value = 1.5
+[[constraint]]
+kind = "diameter"
+on = ["k1"]
+value = 1.2
+[[constraint]]
+kind = "concentric"
+on = ["k1", "k2"]
+[[constraint]]
+kind = "radius"
+on = ["k2"]
+value = 0.3
+[[constraint]]
+kind = "point_on_circle"
+on = ["s1", "k1"]
+[[constraint]]
+kind = "horizontal"
+on = ["m", "s1"]
+[[constraint]]
+kind = "symmetric"
+on = ["s1", "s2", "axis"]
+[[constraint]]
+kind = "coincident"
+on = ["z", "e2"]
+"#;
+    let solved = sketch(text).solve(&BTreeMap::new()).unwrap();
+    let r = &solved.report;
+    assert_eq!(r.status, "well-constrained", "{r:?}");
+    let p = &solved.points;
+    let near = |a: DVec2, b: (f64, f64)| (a - DVec2::new(b.0, b.1)).length() < 1e-9;
+    let d_x = 3.0 / 70f64.to_radians().tan();
+    for (name, want) in [
+        ("b", (4.0, 0.0)),
+        ("c", (4.0, 3.0)),
+        ("d", (d_x, 3.0)),
+        ("m", (2.0, 0.0)),
+        ("p", (2.0, 3.0)),
+        ("e1", (5.0, 3.0)),
+        ("e2", (6.5, 3.0)),
+        ("q", (2.0, 0.0)),
+        ("s1", (1.4, 0.0)),
+        ("s2", (2.6, 0.0)),
+        ("z", (6.5, 3.0)),
+    ] {
+        assert!(near(p[name], want), "{name} at {}, want {want:?}", p[name]);
+    }
+    let radius = |n: &str| solved.arcs.iter().find(|a| a.0 == n).map(|a| a.2).unwrap();
+    assert!((radius("k1") - 0.6).abs() < 1e-12 && (radius("k2") - 0.3).abs() < 1e-12);
+    // The outline is the quadrilateral: a trapezium of parallel sides 4 and 4 − d_x, height 3.
+    let area = 0.5 * (4.0 + (4.0 - d_x)) * 3.0;
+    assert!(
+        (solved.profile.area() - area).abs() < 1e-9,
+        "{}",
+        solved.profile.area()
+    );
+}
