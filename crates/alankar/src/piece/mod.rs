@@ -11,6 +11,12 @@ use crate::geom::Tolerance;
 use crate::solid::Mesh;
 use crate::surface::Cylinder;
 
+mod ring;
+mod sizes;
+
+pub use ring::Ring;
+pub use sizes::{ring_size_mm, RING_SIZES};
+
 /// The relative error in volume (and so weight) the faceting of a piece's base may
 /// add, beside the chordal tolerance: a jeweller prices by the gram.
 pub const VOLUME_REL_TOL: f64 = 2.5e-4;
@@ -23,7 +29,7 @@ pub const BORE_MARGIN_MM: f64 = 1e-4;
 /// Where the band's facet corners start, as a fraction of one facet step: an irrational
 /// phase, so no motif laid on a regular grid has a vertex exactly on a facet edge (exact
 /// coincidences make the boolean emit edges far below what f32 coordinates resolve).
-const FACET_PHASE: f64 = 0.381_966_011_250_105;
+pub(crate) const FACET_PHASE: f64 = 0.381_966_011_250_105;
 
 /// The inner diameter in mm of an Indian bangle size "a-b": a + b/16 inches.
 ///

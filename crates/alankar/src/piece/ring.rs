@@ -1,0 +1,410 @@
+//! The finger ring: a comfort-fit band, its cross-section two circular arcs (a gently
+//! domed bore and a domed outer face) joined by flat edges, revolved about the finger's
+//! axis (z). Motifs lie on the outer face, a doubly curved surface of revolution.
+
+use std::f64::consts::{PI, TAU};
+
+use glam::{DVec2, DVec3};
+
+use crate::geom::Tolerance;
+use crate::solid::Mesh;
+use crate::surface::{Domain, Surface};
+
+use super::{BORE_MARGIN_MM, FACET_PHASE};
+
+/// How far outside the nominal bore a ring's bore flats stand, mm: the charts print a US 7
+/// (17.3196 mm by the formula) as 17.32 mm, and a ring must not measure under its chart.
+pub const RING_BORE_MARGIN_MM: f64 = 5e-4;
+
+/// The relative volume error a ring's faceting may add (0.1%, half the 0.2% a caster's
+/// weight estimate allows); finer than the bangle's, which has no curved section.
+pub const RING_VOLUME_REL_TOL: f64 = 1e-3;
+
+/// A comfort-fit ring band.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Ring {
+    /// Nominal inner diameter (at the bore's narrowest, mid-width), mm.
+    pub inner_diameter_mm: f64,
+    /// Width along the finger, mm.
+    pub width_mm: f64,
+    /// Wall thickness at mid-width, mm.
+    pub thickness_mm: f64,
+    /// Wall thickness at the edges (the outer face's dome), mm; ≤ thickness.
+    pub edge_mm: f64,
+    /// How far the bore's edges stand off the finger (the comfort fit), mm.
+    pub comfort_mm: f64,
+}
+
+/// A circular arc in the (r, z) half-plane: centre, radius, angles from φ0 to φ1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProfileArc {
+    /// Centre (r, z), mm.
+    pub centre: DVec2,
+    /// Radius, mm.
+    pub radius: f64,
+    /// Start angle, radians.
+    pub from: f64,
+    /// End angle, radians.
+    pub to: f64,
+}
+
+impl ProfileArc {
+    /// The arc through `a` and `b` bulging to `apex` (its middle point), as three points
+    /// symmetric about the line z = (a.z + b.z)/2; a straight line when it does not bulge.
+    fn through(a: DVec2, apex: DVec2, b: DVec2) -> Option<Self> {
+        let half = 0.5 * (b.y - a.y);
+        let sag = apex.x - a.x;
+        if sag.abs() < 1e-12 {
+            return None;
+        }
+        let radius = (half * half + sag * sag) / (2.0 * sag.abs());
+        let centre = DVec2::new(apex.x - sag.signum() * radius, 0.5 * (a.y + b.y));
+        let from = (a - centre).to_angle();
+        // Through the apex, which lies midway (the arc is symmetric about its height).
+        let to_apex = ((apex - centre).to_angle() - from + PI).rem_euclid(TAU) - PI;
+        let sweep = 2.0 * to_apex;
+        Some(Self {
+            centre,
+            radius,
+            from,
+            to: from + sweep,
+        })
+    }
+
+    /// The point at fraction `s`.
+    pub fn point(&self, s: f64) -> DVec2 {
+        self.centre + self.radius * DVec2::from_angle(self.from + (self.to - self.from) * s)
+    }
+
+    /// π∫r² dz along the arc (its share of the revolved volume, by Green and Pappus).
+    fn volume_term(&self) -> f64 {
+        let (a, rho) = (self.centre.x, self.radius);
+        let f = |p: f64| {
+            rho * (a * a * p.sin()
+                + a * rho * (p + p.sin() * p.cos())
+                + rho * rho * (p.sin() - p.sin().powi(3) / 3.0))
+        };
+        PI * (f(self.to) - f(self.from))
+    }
+}
+
+fn line_volume(a: DVec2, b: DVec2) -> f64 {
+    PI * (b.y - a.y) * (a.x * a.x + a.x * b.x + b.x * b.x) / 3.0
+}
+
+impl Ring {
+    /// Nominal inner radius, mm.
+    pub fn inner_radius(&self) -> f64 {
+        self.inner_diameter_mm / 2.0
+    }
+
+    fn corners(&self) -> [DVec2; 6] {
+        let (r, w) = (self.inner_radius(), self.width_mm);
+        let c = self.comfort_mm;
+        [
+            DVec2::new(r + c, 0.0),
+            DVec2::new(r, w / 2.0),
+            DVec2::new(r + c, w),
+            DVec2::new(r + self.edge_mm, w),
+            DVec2::new(r + self.thickness_mm, w / 2.0),
+            DVec2::new(r + self.edge_mm, 0.0),
+        ]
+    }
+
+    /// The bore's arc (bottom edge to top edge), or None for a straight bore.
+    pub fn bore_arc(&self) -> Option<ProfileArc> {
+        let [a, m, b, ..] = self.corners();
+        ProfileArc::through(a, m, b)
+    }
+
+    /// The outer face's arc, from the bottom edge (z = 0) to the top (z = width).
+    pub fn outer_arc(&self) -> Option<ProfileArc> {
+        let [.., top, apex, bottom] = self.corners();
+        ProfileArc::through(bottom, apex, top)
+    }
+
+    /// The exact volume of the plain band, mm³: π∮r² dz round the cross-section.
+    pub fn exact_volume(&self) -> f64 {
+        let [i0, im, i1, o1, om, o0] = self.corners();
+        let bore = self
+            .bore_arc()
+            .map_or(line_volume(i0, i1), |a| a.volume_term());
+        let outer = self
+            .outer_arc()
+            .map_or(line_volume(o0, o1), |a| a.volume_term());
+        let _ = (im, om);
+        // The cross-section runs up the bore, out along the top, down the outer face and
+        // back along the bottom: clockwise in (r, z), so the integral is negative.
+        -(bore + line_volume(i1, o1) - outer + line_volume(o0, i0))
+    }
+
+    /// The outer face, on which motifs lie.
+    pub fn surface(&self) -> RingFace {
+        RingFace {
+            arc: self.outer_arc(),
+            bottom: self.corners()[5],
+            top: self.corners()[3],
+        }
+    }
+
+    /// Facets round the ring: the outer face inscribed within `tol`, a multiple of 4.
+    pub fn segments(&self, tol: Tolerance) -> usize {
+        let outer = self.inner_radius() + self.thickness_mm;
+        let r = self.inner_radius() + BORE_MARGIN_MM.max(RING_BORE_MARGIN_MM);
+        let around = tol.arc_segments(outer, TAU).max({
+            let step = 2.0 * (r / (r + tol.mm())).acos();
+            (TAU / step).ceil() as usize
+        });
+        around.div_ceil(4) * 4
+    }
+
+    /// The cross-section as a polygon, each arc faceted within `tol`, the bore's
+    /// narrowest point a vertex: (points, how many of them are the bore's).
+    fn section(&self, tol: Tolerance) -> (Vec<DVec2>, usize) {
+        let [i0, im, i1, o1, _, o0] = self.corners();
+        let mut pts = Vec::new();
+        match self.bore_arc() {
+            Some(a) => {
+                let half = tol.arc_segments(a.radius, 0.5 * (a.to - a.from)).max(1);
+                for k in 0..=2 * half {
+                    pts.push(a.point(k as f64 / (2 * half) as f64));
+                }
+            }
+            None => pts.extend([i0, im, i1]),
+        }
+        let bore = pts.len();
+        match self.outer_arc() {
+            Some(a) => {
+                let n = tol.arc_segments(a.radius, a.to - a.from).max(2);
+                for k in (0..=n).rev() {
+                    pts.push(a.point(k as f64 / n as f64));
+                }
+            }
+            None => pts.extend([o1, o0]),
+        }
+        (pts, bore)
+    }
+
+    /// The plain band's triangle count at `tol`.
+    pub fn base_mesh_triangles(&self, tol: Tolerance) -> usize {
+        self.base_mesh(tol).triangles.len()
+    }
+
+    /// The plain band: the cross-section revolved, the bore's facets tangent to a circle
+    /// a hair larger than nominal at every height (so the bore is never undersized).
+    pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
+        // Facet finer than the tolerance until the volume (the weight) is within
+        // RING_VOLUME_REL_TOL of the exact band too: a ring's doubly curved faces lose
+        // volume linearly in the chordal tolerance.
+        let exact = self.exact_volume();
+        let mut fine = tol;
+        for _ in 0..8 {
+            let m = self.mesh_at(fine);
+            if ((m.volume() - exact) / exact).abs() <= RING_VOLUME_REL_TOL {
+                return m;
+            }
+            fine = Tolerance::new(fine.mm() / 2.0).unwrap_or(fine);
+        }
+        self.mesh_at(fine)
+    }
+
+    fn mesh_at(&self, tol: Tolerance) -> Mesh {
+        let n = self.segments(tol);
+        let margin = RING_BORE_MARGIN_MM;
+        let (section, bore) = self.section(tol);
+        let m = section.len();
+        let mut vertices = Vec::with_capacity(n * m);
+        for i in 0..n {
+            for (k, p) in section.iter().enumerate() {
+                let (phase, r) = if k < bore {
+                    (0.5, (p.x + margin) / (PI / n as f64).cos())
+                } else {
+                    (0.0, p.x)
+                };
+                let (s, c) = (TAU * (i as f64 + phase + FACET_PHASE) / n as f64).sin_cos();
+                vertices.push(DVec3::new(r * c, r * s, p.y));
+            }
+        }
+        let at = |i: usize, k: usize| ((i % n) * m + k % m) as u32;
+        let mut triangles = Vec::with_capacity(2 * n * m);
+        for i in 0..n {
+            for k in 0..m {
+                triangles.push([at(i, k), at(i + 1, k), at(i + 1, k + 1)]);
+                triangles.push([at(i, k), at(i + 1, k + 1), at(i, k + 1)]);
+            }
+        }
+        let mut mesh = Mesh {
+            vertices,
+            triangles,
+        };
+        if mesh.volume() < 0.0 {
+            for t in &mut mesh.triangles {
+                t.swap(1, 2);
+            }
+        }
+        mesh
+    }
+}
+
+/// The ring's outer face: the outer arc revolved. u round the axis (periodic), v from
+/// the bottom edge to the top along the arc; both orthogonal, |S_v| constant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RingFace {
+    arc: Option<ProfileArc>,
+    bottom: DVec2,
+    top: DVec2,
+}
+
+impl RingFace {
+    fn at(&self, v: f64) -> (DVec2, DVec2, f64) {
+        // (point (r, z), unit outward normal in (r, z), |d/dv|)
+        match self.arc {
+            Some(a) => {
+                let phi = a.from + (a.to - a.from) * v;
+                let dir = DVec2::from_angle(phi);
+                (
+                    a.centre + a.radius * dir,
+                    dir,
+                    a.radius * (a.to - a.from).abs(),
+                )
+            }
+            None => (
+                self.bottom.lerp(self.top, v),
+                DVec2::X,
+                self.bottom.distance(self.top),
+            ),
+        }
+    }
+}
+
+impl Surface for RingFace {
+    fn point(&self, uv: DVec2) -> DVec3 {
+        let (p, _, _) = self.at(uv.y);
+        let (s, c) = (TAU * uv.x).sin_cos();
+        DVec3::new(p.x * c, p.x * s, p.y)
+    }
+
+    fn normal(&self, uv: DVec2) -> DVec3 {
+        let (_, n, _) = self.at(uv.y);
+        let (s, c) = (TAU * uv.x).sin_cos();
+        DVec3::new(n.x * c, n.x * s, n.y)
+    }
+
+    fn partials(&self, uv: DVec2) -> (DVec3, DVec3) {
+        let (p, n, speed) = self.at(uv.y);
+        let (s, c) = (TAU * uv.x).sin_cos();
+        // Along v the point moves along the arc's tangent, a quarter turn from the normal
+        // (towards increasing z: the arc runs bottom to top).
+        let t = DVec2::new(-n.y, n.x)
+            * if self.arc.is_some_and(|a| a.to < a.from) {
+                -1.0
+            } else {
+                1.0
+            };
+        let t = if t.y < 0.0 { -t } else { t };
+        (
+            DVec3::new(-TAU * p.x * s, TAU * p.x * c, 0.0),
+            speed * DVec3::new(t.x * c, t.x * s, t.y),
+        )
+    }
+
+    fn domain(&self) -> Domain {
+        Domain {
+            u: (0.0, 1.0),
+            v: (0.0, 1.0),
+            periodic_u: true,
+            periodic_v: false,
+        }
+    }
+
+    fn min_curvature_radius(&self) -> f64 {
+        let r = self.bottom.x.min(self.top.x);
+        self.arc.map_or(r, |a| a.radius.min(r))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::piece::{measured_inner_diameter, ring_size_mm};
+    use crate::solid::check;
+
+    fn us7() -> Ring {
+        Ring {
+            inner_diameter_mm: ring_size_mm("US 7").unwrap(),
+            width_mm: 4.0,
+            thickness_mm: 1.8,
+            edge_mm: 1.1,
+            comfort_mm: 0.25,
+        }
+    }
+
+    #[test]
+    fn a_us_7_ring_is_a_valid_solid_with_a_true_bore_and_volume() {
+        let r = us7();
+        let m = r.base_mesh(Tolerance::default());
+        let c = check(&m.as_written());
+        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+        let d = measured_inner_diameter(&m.as_written());
+        assert!((17.32..=17.34).contains(&d), "bore {d}");
+        assert!(d >= r.inner_diameter_mm, "bore {d} undersized");
+        let rel = (m.volume() - r.exact_volume()) / r.exact_volume();
+        assert!(rel.abs() <= RING_VOLUME_REL_TOL, "volume off by {rel}");
+        assert_eq!(
+            r.base_mesh_triangles(Tolerance::default()),
+            m.triangles.len()
+        );
+    }
+
+    #[test]
+    fn the_exact_volume_is_pappus_for_a_rectangle_and_a_half_disc() {
+        // No dome, no comfort: an annulus, π(R² − r²)w.
+        let flat = Ring {
+            edge_mm: 1.8,
+            comfort_mm: 0.0,
+            ..us7()
+        };
+        let (r, rr) = (flat.inner_radius(), flat.inner_radius() + 1.8);
+        let annulus = PI * (rr * rr - r * r) * 4.0;
+        assert!((flat.exact_volume() - annulus).abs() < 1e-9 * annulus);
+        // Outer face a half circle of radius 2 on a flat bore (edge 0): the annulus of the
+        // bore plus a half disc revolved, πρ²/2 · 2π(R + 4ρ/3π).
+        let half = Ring {
+            width_mm: 4.0,
+            thickness_mm: 2.0,
+            edge_mm: 0.0,
+            comfort_mm: 0.0,
+            ..us7()
+        };
+        let rho = 2.0;
+        let v = PI * rho * rho / 2.0 * TAU * (half.inner_radius() + 4.0 * rho / (3.0 * PI));
+        assert!(
+            (half.exact_volume() - v).abs() < 1e-9 * v,
+            "{} vs {v}",
+            half.exact_volume()
+        );
+    }
+
+    #[test]
+    fn the_face_is_orthogonal_unit_normal_and_its_partials_agree_with_its_points() {
+        let f = us7().surface();
+        for &(u, v) in &[(0.1, 0.2), (0.6, 0.5), (0.9, 0.95)] {
+            let uv = DVec2::new(u, v);
+            let (su, sv) = f.partials(uv);
+            let n = f.normal(uv);
+            assert!(su.dot(sv).abs() < 1e-9 && n.dot(su).abs() < 1e-9 && n.dot(sv).abs() < 1e-9);
+            assert!((n.length() - 1.0).abs() < 1e-12 && su.cross(sv).dot(n) > 0.0);
+            let h = 1e-6;
+            let du =
+                (f.point(uv + DVec2::new(h, 0.0)) - f.point(uv - DVec2::new(h, 0.0))) / (2.0 * h);
+            let dv =
+                (f.point(uv + DVec2::new(0.0, h)) - f.point(uv - DVec2::new(0.0, h))) / (2.0 * h);
+            assert!(
+                (du - su).length() < 1e-5 * su.length() && (dv - sv).length() < 1e-5 * sv.length()
+            );
+        }
+        // Outward: the normal points away from the finger at mid-width.
+        let p = f.point(DVec2::new(0.0, 0.5));
+        assert!(f.normal(DVec2::new(0.0, 0.5)).dot(p.truncate().extend(0.0)) > 0.0);
+    }
+}
