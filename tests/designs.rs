@@ -37,7 +37,7 @@ fn every_bundled_design_builds_into_one_valid_solid() {
             assert_eq!(b.report.triangles, w.triangles.len());
             assert!((b.report.volume_mm3 - w.volume()).abs() < 1e-9);
             assert!(
-                b.report.inner_diameter_mm >= d.bangle.inner_diameter_mm,
+                b.report.inner_diameter_mm >= d.piece.inner_diameter_mm(),
                 "{name}: bore undersized"
             );
             let placed: usize = d.patterns.iter().map(|p| p.count()).sum();
@@ -49,8 +49,11 @@ fn every_bundled_design_builds_into_one_valid_solid() {
 }
 
 fn exact_band_volume(d: &design::Design) -> f64 {
-    let (r, rr) = (d.bangle.inner_radius(), d.bangle.outer_radius());
-    PI * (rr * rr - r * r) * d.bangle.width_mm
+    let (r, rr) = (
+        d.piece.bangle().unwrap().inner_radius(),
+        d.piece.bangle().unwrap().outer_radius(),
+    );
+    PI * (rr * rr - r * r) * d.piece.bangle().unwrap().width_mm
 }
 
 #[test]
@@ -84,8 +87,8 @@ fn radial_prism(a: f64, r: f64, r0: f64, r1: f64) -> f64 {
 #[test]
 fn reference_pattern_changes_volume_by_the_right_sign_and_amount() {
     let (plain_d, plain) = build("bangle-plain.toml");
-    let r = plain_d.bangle.outer_radius();
-    let t = plain_d.bangle.thickness_mm;
+    let r = plain_d.piece.bangle().unwrap().outer_radius();
+    let t = plain_d.piece.bangle().unwrap().thickness_mm;
     let heart = units::profile(&units::UnitSpec::new("heart", 3.0))
         .unwrap()
         .outline(Tolerance::default())
@@ -151,7 +154,7 @@ depth_mm = 0.5
 "#;
     let d = design::parse(text, "inline").unwrap();
     let b = pipeline::build(&d).unwrap();
-    let r = d.bangle.outer_radius();
+    let r = d.piece.bangle().unwrap().outer_radius();
     // Where the recess's wall meets the outer face (within a facet's sag of radius r):
     // the rim. Its farthest point along the band lies 4 mm of arc from the centre
     // (at angle π); a flat 8 mm disc stuck on the cylinder would reach r·asin(4/r).
@@ -173,7 +176,10 @@ depth_mm = 0.5
 #[test]
 fn every_unit_builds_embossed_and_pierced_into_one_valid_solid() {
     let (plain_d, plain) = build("bangle-plain.toml");
-    let (r, t) = (plain_d.bangle.outer_radius(), plain_d.bangle.thickness_mm);
+    let (r, t) = (
+        plain_d.piece.bangle().unwrap().outer_radius(),
+        plain_d.piece.bangle().unwrap().thickness_mm,
+    );
     for def in units::LIBRARY {
         let name = def.name;
         let area = units::profile(&units::UnitSpec::new(name, 3.0))
@@ -242,7 +248,7 @@ const BAND: &str =
 /// The angle round the bangle's axis of a sheet point, through the surface.
 fn azimuth(d: &design::Design, p: glam::DVec2) -> f64 {
     use alankar::surface::{SheetChart, Surface};
-    let s = d.bangle.surface();
+    let s = d.piece.bangle().unwrap().surface();
     let q = s.point(SheetChart::of(&s).to_uv(p));
     q.y.atan2(q.x)
 }
@@ -252,7 +258,7 @@ fn grid_pitch_round_a_2_6_bangle_is_pi_d_over_n_on_the_surface() {
     let d = inline(&format!(
         "{BAND}[[pattern]]\nunit = {{ name = \"bund\", size_mm = 2 }}\nlayout = \"grid\"\naround = 36\nacross = 1\noperation = \"pierce\"\n"
     ));
-    let outer_d = 2.0 * d.bangle.outer_radius();
+    let outer_d = 2.0 * d.piece.bangle().unwrap().outer_radius();
     let sheet = d.sheet();
     let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
     let pl = d.patterns[0].placements(&sheet, &flat);
@@ -274,7 +280,7 @@ fn curve_spacing_is_even_by_arc_length_on_the_surface() {
          curve = {{ kind = \"wave\", amplitude_mm = 3, waves = 6 }}\ncount = 60\n\
          operation = \"emboss\"\nheight_mm = 0.3\n"
     ));
-    let s = d.bangle.surface();
+    let s = d.piece.bangle().unwrap().surface();
     let chart = SheetChart::of(&s);
     let sheet = d.sheet();
     let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
@@ -342,7 +348,7 @@ fn twelve_hundred_overlapping_motifs_merge_and_add_their_unions_volume() {
         .flatten()
         .map(|ring| alankar::geom::signed_area(ring))
         .sum();
-    let r = d.bangle.outer_radius();
+    let r = d.piece.bangle().unwrap().outer_radius();
     let expect = radial_prism(area, r, r, r + 0.3);
     let change = b.report.volume_mm3 - plain.report.volume_mm3;
     assert!(
@@ -402,7 +408,7 @@ fn motifs_off_the_edge_are_refused_clipped_or_dropped_as_asked() {
 }
 
 fn plain_radius() -> f64 {
-    inline(BAND).bangle.outer_radius()
+    inline(BAND).piece.bangle().unwrap().outer_radius()
 }
 
 #[test]
@@ -441,7 +447,7 @@ fn a_users_sketch_is_a_unit_and_pierces_its_exact_area() {
     let area = w * jamb + w * w * (PI / 3.0 - 3f64.sqrt() / 4.0);
     assert!((p.area() - area).abs() < 1e-9, "{} vs {area}", p.area());
     // The bangle is a different size from the plain one: compare with its own band.
-    let r = d.bangle.outer_radius();
+    let r = d.piece.bangle().unwrap().outer_radius();
     let band = PI * (r * r - (r - 1.5).powi(2)) * 10.0;
     let removed = radial_prism(20.0 * area, r, r - 1.5, r);
     assert!(
@@ -450,4 +456,51 @@ fn a_users_sketch_is_a_unit_and_pierces_its_exact_area() {
         b.report.volume_mm3,
         band - removed
     );
+}
+
+#[test]
+fn a_3_mm_motif_keeps_its_true_size_on_the_rings_doubly_curved_face() {
+    let d = inline(
+        "[piece]\nkind = \"ring\"\nsize = \"US 7\"\nwidth_mm = 5\nthickness_mm = 1.8\n\
+         [[pattern]]\nunit = { name = \"circle\", size_mm = 3 }\nlayout = \"grid\"\naround = 1\n\
+         across = 1\noperation = \"emboss\"\nheight_mm = 0.02\n",
+    );
+    let ring = *d.piece.ring().unwrap();
+    let arc = ring.outer_arc().unwrap();
+    let b = pipeline::build(&d).unwrap();
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    // The motif's top: triangles whose corners all stand 0.02 mm off the outer face.
+    let off = |p: glam::DVec3| {
+        glam::DVec2::new(p.truncate().length(), p.z).distance(arc.centre) - arc.radius
+    };
+    let mut area = 0.0;
+    let (mut around, mut along) = (
+        (f64::INFINITY, f64::NEG_INFINITY),
+        (f64::INFINITY, f64::NEG_INFINITY),
+    );
+    for t in &b.mesh.triangles {
+        let [p, q, r] = t.map(|i| b.mesh.vertices[i as usize]);
+        if [p, q, r].iter().all(|v| (off(*v) - 0.02).abs() < 2e-3) {
+            area += 0.5 * (q - p).cross(r - p).length();
+            for v in [p, q, r] {
+                // Surface coordinates: arc length round the axis at this height, and
+                // along the dome's arc.
+                let rr = glam::DVec2::new(v.truncate().length(), v.z);
+                let phi = (rr - arc.centre).to_angle();
+                // The motif sits at u = 0.5 (θ = π): measure θ from there.
+                let theta = (-v.y).atan2(-v.x);
+                let s_around = theta * (arc.centre.x + arc.radius * phi.cos());
+                let s_along = phi * arc.radius;
+                around = (around.0.min(s_around), around.1.max(s_around));
+                along = (along.0.min(s_along), along.1.max(s_along));
+            }
+        }
+    }
+    // The flat circle's area, scaled to the offset of 0.02 mm (about 0.8%).
+    let flat = PI * 1.5 * 1.5;
+    assert!((area - flat).abs() < 0.02 * flat, "area {area} vs {flat}");
+    for (name, (lo, hi)) in [("around", around), ("along", along)] {
+        let w = hi - lo;
+        assert!((w - 3.0).abs() < 0.02 * 3.0, "{name}: width {w}");
+    }
 }

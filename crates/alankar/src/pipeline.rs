@@ -38,19 +38,19 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let t0 = Instant::now();
     let mut timings = Timings::default();
     let tol = design.tolerance;
-    let bangle = design.bangle;
-    let surface = bangle.surface();
+    let piece = design.piece;
+    let surface = piece.surface();
     let chart = SheetChart::of(&surface);
-    let base = bangle.base_mesh(tol);
+    let base = piece.base_mesh(tol);
     let circumference = chart.mm_per_u;
 
     let laid = sheet::lay_out(design, tol).map_err(BuildError::Design)?;
     let mut features = laid.features;
     let mut warnings = laid.warnings;
-    if bangle.thickness_mm < 0.8 {
+    if piece.wall_mm() < 0.8 {
         warnings.push(format!(
-            "piece.thickness_mm = {}: below the 0.8 mm silver and 1.0 mm gold casting walls",
-            bangle.thickness_mm
+            "the piece's thinnest wall is {:.2} mm: below the 0.8 mm silver and 1.0 mm gold casting walls",
+            piece.wall_mm()
         ));
     }
     timings.layout_ms = ms(t0);
@@ -65,14 +65,22 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let mut shapes_made = 0;
     for (key, group) in &laid.groups {
         let (h_low, h_high) = key.offsets_mm();
+        let through = matches!(group.operation, crate::design::Operation::Pierce);
         let mut bodies = Vec::new();
         for batch in seam_batches(&group.outlines, circumference) {
             let t2 = Instant::now();
             let shapes = union_on_sheet(&batch);
             union_2d_ms += ms(t2);
             shapes_made += shapes.len();
-            let body =
-                extrude_on_surface(&shapes, &surface, chart, h_low, h_high, max_edge(h_low))?;
+            let body = extrude_on_surface(
+                &shapes,
+                &surface,
+                chart,
+                h_low,
+                h_high,
+                max_edge(h_low),
+                through,
+            )?;
             bodies.push(Kernel::import(&body, "a motif body")?);
         }
         let body = Kernel::union_all(bodies)?;
@@ -91,7 +99,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     timings.relief_ms = ms(t) - union_2d_ms;
 
     let t = Instant::now();
-    embossed.insert(0, Kernel::import(&base, "the plain band")?);
+    embossed.insert(0, Kernel::import(&base, "the plain piece")?);
     let mut solid =
         Kernel::union_all(embossed)?.ok_or_else(|| SolidError::Internal("no base".into()))?;
     if let Some(c) = Kernel::union_all(cutters)? {

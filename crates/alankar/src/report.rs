@@ -100,7 +100,7 @@ impl Report {
         let volume = written.volume();
         let (lo, hi) = written.bounds().unwrap_or_default();
         Self {
-            piece: "bangle",
+            piece: design.piece.kind(),
             metal: design.metal.key,
             weight_g: design.metal.weight_g(volume),
             weight_g_by_metal: METALS.iter().map(|m| (m.key, m.weight_g(volume))).collect(),
@@ -108,7 +108,7 @@ impl Report {
             surface_mm2: written.area(),
             bbox_mm: [lo.to_array(), hi.to_array()],
             size_mm: (hi - lo).to_array(),
-            inner_diameter_nominal_mm: design.bangle.inner_diameter_mm,
+            inner_diameter_nominal_mm: design.piece.inner_diameter_mm(),
             inner_diameter_mm: measured_inner_diameter(written),
             triangles: written.triangles.len(),
             features_placed: features.placed,

@@ -73,7 +73,7 @@ pub struct Laid {
 pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
     let sheet = design.sheet();
     let (length, width) = (sheet.size.x, sheet.size.y);
-    let thickness = design.bangle.thickness_mm;
+    let depth = design.piece.pierce_depth_mm();
     let max_emboss = design
         .patterns
         .iter()
@@ -85,7 +85,7 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
     // Cutters rise above any embossing so they cut it too.
     let top_cut = max_emboss + OVERLAP_MM;
     // Arc lengths along curves are measured on the surface itself.
-    let surface = design.bangle.surface();
+    let surface = design.piece.surface();
     let chart = SheetChart::of(&surface);
     let on_surface = |a: DVec2, b: DVec2| {
         surface
@@ -102,7 +102,7 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
         let (cuts, low, high) = match p.operation {
             Operation::Emboss { height_mm } => (false, -OVERLAP_MM, height_mm),
             Operation::Engrave { depth_mm } => (true, -depth_mm, top_cut),
-            Operation::Pierce => (true, -thickness - OVERLAP_MM, top_cut),
+            Operation::Pierce => (true, -depth - OVERLAP_MM, top_cut),
         };
         let key = GroupKey {
             cuts,
@@ -129,6 +129,10 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
         let mut widest = 0.0f64;
         for pl in placements {
             let copy = Pose::at(pl.at, pl.angle);
+            // True size on a surface whose metric varies (a ring's dome): the copy's
+            // millimetres become sheet units by the surface's stretch at its centre.
+            let (su, sv) = surface.partials(chart.to_uv(pl.at));
+            let stretch = DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length());
             for (profile, pose) in &elements {
                 let key = Arc::as_ptr(profile);
                 let local = match outlines.iter().find(|(k, _)| *k == key) {
@@ -138,7 +142,14 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
                         &outlines[outlines.len() - 1].1
                     }
                 };
-                let o = pose.then(&copy).place(local);
+                let at = pose.then(&copy);
+                let o = Outline::new(
+                    local
+                        .points
+                        .iter()
+                        .map(|q| pl.at + stretch * (at.apply(*q) - pl.at))
+                        .collect(),
+                );
                 let (lo, hi) = o.bounds();
                 widest = widest.max(hi.x - lo.x);
                 if lo.y > 0.0 && hi.y < width {

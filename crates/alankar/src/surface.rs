@@ -40,6 +40,13 @@ pub trait Surface: Sync {
     fn offset_point(&self, uv: DVec2, h: f64) -> DVec3 {
         self.point(uv) + h * self.normal(uv)
     }
+
+    /// The point `h` mm from S(u, v) along the direction a piercing is cut through the
+    /// wall: the normal, unless the piece's walls are better cut another way (a ring is
+    /// drilled towards its axis, not towards its dome's centre of curvature).
+    fn through_point(&self, uv: DVec2, h: f64) -> DVec3 {
+        self.offset_point(uv, h)
+    }
 }
 
 /// The outer face of a straight band: a cylinder of `radius` about the z axis from z = 0

@@ -10,7 +10,8 @@ use serde::Deserialize;
 
 use crate::geom::Tolerance;
 use crate::metal::{self, Metal};
-use crate::piece::{self, Bangle};
+use crate::piece::{self, Bangle, Piece};
+use crate::surface::Surface;
 mod patterns;
 
 pub use patterns::{ClusterFile, CurveFile, Layout, OffEdge, Pattern, PatternFile, RingFile};
@@ -48,9 +49,10 @@ pub struct DesignFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PieceFile {
-    /// `"bangle"`.
+    /// `"bangle"` (or `"kada"`) or `"ring"`.
     pub kind: String,
-    /// An Indian bangle size, `"2-6"`.
+    /// An Indian bangle size, `"2-6"`; a ring size, `"US 7"`, `"UK N1/2"`, `"IN 14"`,
+    /// `"ISO 54"`.
     pub size: Option<String>,
     /// Or the inner diameter directly, mm.
     pub inner_diameter_mm: Option<f64>,
@@ -62,6 +64,10 @@ pub struct PieceFile {
     pub metal: Option<String>,
     /// Cross-section; only `"flat"` for now.
     pub section: Option<String>,
+    /// Ring: wall thickness at the edges, mm (default 0.6 × thickness).
+    pub edge_mm: Option<f64>,
+    /// Ring: how far the bore's edges stand off the finger, mm (default 0.15 × thickness).
+    pub comfort_mm: Option<f64>,
 }
 
 /// One `[[sketch]]`: a sketch file that becomes a unit called `name`; its parameters
@@ -105,7 +111,7 @@ pub enum Operation {
 #[derive(Clone, Debug)]
 pub struct Design {
     /// The piece.
-    pub bangle: Bangle,
+    pub piece: Piece,
     /// Its metal.
     pub metal: Metal,
     /// The patterns, in file order.
@@ -120,16 +126,14 @@ impl Design {
     /// The sheet patterns are laid on: the outer face unrolled, its circumference by its
     /// width, closed round the circumference.
     pub fn sheet(&self) -> Sheet {
-        sheet_of(&self.bangle)
+        sheet_of(&self.piece)
     }
 }
 
-fn sheet_of(bangle: &Bangle) -> Sheet {
+fn sheet_of(piece: &Piece) -> Sheet {
+    let chart = crate::surface::SheetChart::of(&piece.surface());
     Sheet {
-        size: glam::DVec2::new(
-            std::f64::consts::TAU * bangle.outer_radius(),
-            bangle.width_mm,
-        ),
+        size: glam::DVec2::new(chart.mm_per_u, chart.mm_per_v),
         periodic_x: true,
     }
 }
@@ -265,8 +269,27 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     }
     let c = c;
     let p = &raw.piece;
-    if p.kind != "bangle" {
-        return Err(c.bad("piece.kind", format!("{:?}", p.kind), "allowed: \"bangle\""));
+    let is_ring = match p.kind.as_str() {
+        "bangle" | "kada" => false,
+        "ring" => true,
+        other => {
+            return Err(c.bad(
+                "piece.kind",
+                format!("{other:?}"),
+                "allowed: \"bangle\", \"kada\", \"ring\"",
+            ))
+        }
+    };
+    if !is_ring && (p.edge_mm.is_some() || p.comfort_mm.is_some()) {
+        return Err(c.bad(
+            if p.edge_mm.is_some() {
+                "piece.edge_mm"
+            } else {
+                "piece.comfort_mm"
+            },
+            "given",
+            "edge_mm and comfort_mm shape a ring's band; a bangle takes width_mm and thickness_mm",
+        ));
     }
     if let Some(s) = &p.section {
         if s != "flat" {
@@ -288,12 +311,16 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
                 "give size (e.g. \"2-6\") or inner_diameter_mm",
             ))
         }
+        (Some(s), None) if is_ring => piece::ring_size_mm(s)
+            .ok_or_else(|| c.bad("piece.size", format!("{s:?}"), piece::RING_SIZES))?,
         (Some(s), None) => piece::bangle_size_mm(s)
             .ok_or_else(|| c.bad("piece.size", format!("{s:?}"), piece::BANGLE_SIZES))?,
+        (None, Some(d)) if is_ring => c.in_range("piece.inner_diameter_mm", d, 10.0, 30.0)?,
         (None, Some(d)) => c.in_range("piece.inner_diameter_mm", d, 30.0, 120.0)?,
     };
-    let width = c.in_range("piece.width_mm", p.width_mm, 1.0, 80.0)?;
-    let thickness = c.in_range("piece.thickness_mm", p.thickness_mm, 0.3, 10.0)?;
+    let (max_width, max_thickness) = if is_ring { (30.0, 5.0) } else { (80.0, 10.0) };
+    let width = c.in_range("piece.width_mm", p.width_mm, 1.0, max_width)?;
+    let thickness = c.in_range("piece.thickness_mm", p.thickness_mm, 0.3, max_thickness)?;
     let metal = match &p.metal {
         None => metal::metal("22k").ok_or_else(|| c.bad("piece.metal", "22k", "internal"))?,
         Some(m) => metal::metal(m).ok_or_else(|| {
@@ -318,16 +345,39 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             )
         })?,
     };
-    let bangle = Bangle {
-        inner_diameter_mm: inner,
-        width_mm: width,
-        thickness_mm: thickness,
+    let piece = if is_ring {
+        let edge = c.in_range(
+            "piece.edge_mm",
+            p.edge_mm.unwrap_or(0.6 * thickness),
+            0.2,
+            thickness,
+        )?;
+        let comfort = c.in_range(
+            "piece.comfort_mm",
+            p.comfort_mm.unwrap_or(0.15 * thickness),
+            0.0,
+            (edge - 0.1).max(0.0).min(width / 4.0),
+        )?;
+        Piece::Ring(piece::Ring {
+            inner_diameter_mm: inner,
+            width_mm: width,
+            thickness_mm: thickness,
+            edge_mm: edge,
+            comfort_mm: comfort,
+        })
+    } else {
+        Piece::Bangle(Bangle {
+            inner_diameter_mm: inner,
+            width_mm: width,
+            thickness_mm: thickness,
+        })
     };
     let mut patterns = Vec::new();
     let mut features = 0usize;
-    let mut triangles = bangle.base_mesh_triangles(tolerance);
+    let mut triangles = piece.base_mesh_triangles(tolerance);
     let clusters = patterns::clusters(&c, &raw.cluster)?;
-    let sheet = sheet_of(&bangle);
+    let sheet = sheet_of(&piece);
+    let curvature = piece.surface().min_curvature_radius();
     for (i, pf) in raw.pattern.iter().enumerate() {
         let key = |k: &str| format!("pattern[{i}].{k}");
         let operation = match pf.operation.as_str() {
@@ -397,7 +447,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
                 &format!("a design may place at most {MAX_FEATURES} motifs in all"),
             ));
         }
-        let per_copy = item_triangles_estimate(&pattern.item, tolerance, bangle.outer_radius());
+        let per_copy = item_triangles_estimate(&pattern.item, tolerance, curvature);
         triangles = triangles.saturating_add(pattern.copies.saturating_mul(per_copy));
         if triangles > MAX_TRIANGLES {
             return Err(c.bad(
@@ -412,7 +462,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
         patterns.push(pattern);
     }
     Ok(Design {
-        bangle,
+        piece,
         metal,
         patterns,
         clusters_defined: raw.cluster.len(),
@@ -460,7 +510,7 @@ mod tests {
     #[test]
     fn the_reference_design_validates() {
         let d = parse(GOOD, "t.toml").unwrap();
-        assert!((d.bangle.inner_diameter_mm - 60.325).abs() < 1e-9);
+        assert!((d.piece.inner_diameter_mm() - 60.325).abs() < 1e-9);
         assert_eq!(d.patterns[0].count(), 48);
         assert_eq!(d.metal.key, "22k");
     }

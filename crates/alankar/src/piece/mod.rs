@@ -14,7 +14,7 @@ use crate::surface::Cylinder;
 mod ring;
 mod sizes;
 
-pub use ring::Ring;
+pub use ring::{Ring, RingFace};
 pub use sizes::{ring_size_mm, RING_SIZES};
 
 /// The relative error in volume (and so weight) the faceting of a piece's base may
@@ -149,6 +149,148 @@ impl Bangle {
         Mesh {
             vertices,
             triangles,
+        }
+    }
+}
+
+/// Any piece the tool makes.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Piece {
+    /// A bangle or kada: a straight band.
+    Bangle(Bangle),
+    /// A finger ring: a comfort-fit band.
+    Ring(Ring),
+}
+
+/// The decorated face of a piece.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PieceSurface {
+    /// A bangle's outer cylinder.
+    Band(Cylinder),
+    /// A ring's doubly curved outer face.
+    Ring(RingFace),
+}
+
+impl crate::surface::Surface for PieceSurface {
+    fn point(&self, uv: glam::DVec2) -> DVec3 {
+        match self {
+            PieceSurface::Band(s) => s.point(uv),
+            PieceSurface::Ring(s) => s.point(uv),
+        }
+    }
+    fn normal(&self, uv: glam::DVec2) -> DVec3 {
+        match self {
+            PieceSurface::Band(s) => s.normal(uv),
+            PieceSurface::Ring(s) => s.normal(uv),
+        }
+    }
+    fn partials(&self, uv: glam::DVec2) -> (DVec3, DVec3) {
+        match self {
+            PieceSurface::Band(s) => s.partials(uv),
+            PieceSurface::Ring(s) => s.partials(uv),
+        }
+    }
+    fn domain(&self) -> crate::surface::Domain {
+        match self {
+            PieceSurface::Band(s) => s.domain(),
+            PieceSurface::Ring(s) => s.domain(),
+        }
+    }
+    fn min_curvature_radius(&self) -> f64 {
+        match self {
+            PieceSurface::Band(s) => s.min_curvature_radius(),
+            PieceSurface::Ring(s) => s.min_curvature_radius(),
+        }
+    }
+    fn through_point(&self, uv: glam::DVec2, h: f64) -> DVec3 {
+        match self {
+            PieceSurface::Band(s) => s.through_point(uv, h),
+            PieceSurface::Ring(s) => s.through_point(uv, h),
+        }
+    }
+}
+
+impl Piece {
+    /// `"bangle"` or `"ring"`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Piece::Bangle(_) => "bangle",
+            Piece::Ring(_) => "ring",
+        }
+    }
+
+    /// The bangle, when the piece is one.
+    pub fn bangle(&self) -> Option<&Bangle> {
+        match self {
+            Piece::Bangle(b) => Some(b),
+            Piece::Ring(_) => None,
+        }
+    }
+
+    /// The ring, when the piece is one.
+    pub fn ring(&self) -> Option<&Ring> {
+        match self {
+            Piece::Ring(r) => Some(r),
+            Piece::Bangle(_) => None,
+        }
+    }
+
+    /// The face motifs lie on.
+    pub fn surface(&self) -> PieceSurface {
+        match self {
+            Piece::Bangle(b) => PieceSurface::Band(b.surface()),
+            Piece::Ring(r) => PieceSurface::Ring(r.surface()),
+        }
+    }
+
+    /// The plain piece.
+    pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
+        match self {
+            Piece::Bangle(b) => b.base_mesh(tol),
+            Piece::Ring(r) => r.base_mesh(tol),
+        }
+    }
+
+    /// The plain piece's triangles.
+    pub fn base_mesh_triangles(&self, tol: Tolerance) -> usize {
+        match self {
+            Piece::Bangle(b) => b.base_mesh_triangles(tol),
+            Piece::Ring(r) => r.base_mesh_triangles(tol),
+        }
+    }
+
+    /// The plain piece's exact volume, mm³.
+    pub fn exact_volume(&self) -> f64 {
+        match self {
+            Piece::Bangle(b) => b.exact_volume(),
+            Piece::Ring(r) => r.exact_volume(),
+        }
+    }
+
+    /// Nominal inner diameter, mm.
+    pub fn inner_diameter_mm(&self) -> f64 {
+        match self {
+            Piece::Bangle(b) => b.inner_diameter_mm,
+            Piece::Ring(r) => r.inner_diameter_mm,
+        }
+    }
+
+    /// The thinnest wall of the plain piece, mm.
+    pub fn wall_mm(&self) -> f64 {
+        match self {
+            Piece::Bangle(b) => b.thickness_mm,
+            Piece::Ring(r) => r.edge_mm.min(r.thickness_mm - r.comfort_mm),
+        }
+    }
+
+    /// How deep a piercing cutter reaches below the face to pass through the wall, mm.
+    pub fn pierce_depth_mm(&self) -> f64 {
+        match self {
+            Piece::Bangle(b) => b.thickness_mm,
+            // Drilled towards the axis, through the wall at mid-width and well past the
+            // bore wherever the dome and the comfort curve bring them closer.
+            Piece::Ring(r) => r.thickness_mm + r.comfort_mm + 0.3,
         }
     }
 }

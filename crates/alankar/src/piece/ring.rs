@@ -158,28 +158,31 @@ impl Ring {
         around.div_ceil(4) * 4
     }
 
-    /// The cross-section as a polygon, each arc faceted within `tol`, the bore's
-    /// narrowest point a vertex: (points, how many of them are the bore's).
+    /// The cross-section as a polygon, each arc faceted within `tol`: (points, how many
+    /// of them are the bore's). Interior points sit at an irrational phase along each arc
+    /// so no motif centred on the band (at mid-width) meets a facet row exactly; the
+    /// bore's narrowest chord then lies a hair outside its arc, never inside.
     fn section(&self, tol: Tolerance) -> (Vec<DVec2>, usize) {
         let [i0, im, i1, o1, _, o0] = self.corners();
+        let along = |a: ProfileArc, out: &mut Vec<DVec2>, reverse: bool| {
+            let n = tol.arc_segments(a.radius, a.to - a.from).max(2);
+            let mut s: Vec<f64> = std::iter::once(0.0)
+                .chain((0..n).map(|k| (k as f64 + FACET_PHASE) / n as f64))
+                .chain(std::iter::once(1.0))
+                .collect();
+            if reverse {
+                s.reverse();
+            }
+            out.extend(s.into_iter().map(|t| a.point(t)));
+        };
         let mut pts = Vec::new();
         match self.bore_arc() {
-            Some(a) => {
-                let half = tol.arc_segments(a.radius, 0.5 * (a.to - a.from)).max(1);
-                for k in 0..=2 * half {
-                    pts.push(a.point(k as f64 / (2 * half) as f64));
-                }
-            }
+            Some(a) => along(a, &mut pts, false),
             None => pts.extend([i0, im, i1]),
         }
         let bore = pts.len();
         match self.outer_arc() {
-            Some(a) => {
-                let n = tol.arc_segments(a.radius, a.to - a.from).max(2);
-                for k in (0..=n).rev() {
-                    pts.push(a.point(k as f64 / n as f64));
-                }
-            }
+            Some(a) => along(a, &mut pts, true),
             None => pts.extend([o1, o0]),
         }
         (pts, bore)
@@ -320,6 +323,11 @@ impl Surface for RingFace {
     fn min_curvature_radius(&self) -> f64 {
         let r = self.bottom.x.min(self.top.x);
         self.arc.map_or(r, |a| a.radius.min(r))
+    }
+
+    fn through_point(&self, uv: DVec2, h: f64) -> DVec3 {
+        let (s, c) = (TAU * uv.x).sin_cos();
+        self.point(uv) + h * DVec3::new(c, s, 0.0)
     }
 }
 

@@ -26,11 +26,11 @@ pub fn ring_size_mm(size: &str) -> Option<f64> {
             let v: f64 = value.parse().ok()?;
             let quarters = v * 4.0;
             ((0.0..=16.0).contains(&v) && (quarters - quarters.round()).abs() < 1e-9)
-                .then(|| 11.63 + 0.8128 * v)
+                .then_some(11.63 + 0.8128 * v)
         }
         "ISO" => {
             let c: f64 = value.parse().ok()?;
-            (40.0..=76.0).contains(&c).then(|| c / PI)
+            (40.0..=76.0).contains(&c).then_some(c / PI)
         }
         "UK" => {
             let mut chars = value.chars();
@@ -45,7 +45,7 @@ pub fn ring_size_mm(size: &str) -> Option<f64> {
                 _ => return None,
             };
             let index = f64::from(letter as u8 - b'A') + half;
-            (index <= 25.0).then(|| (37.8 + 1.25 * index) / PI)
+            (index <= 25.0).then_some((37.8 + 1.25 * index) / PI)
         }
         "IN" => {
             let n: u32 = value.parse().ok()?;

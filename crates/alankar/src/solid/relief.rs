@@ -18,7 +18,8 @@ pub type Shape = Vec<Vec<DVec2>>;
 
 /// The solid between offsets `h_low` and `h_high` mm along `surface`'s normal over each
 /// of `shapes`; facets no longer than `max_edge` mm. Shapes must not overlap one another
-/// (union them first); the result has one shell per shape.
+/// (union them first); the result has one shell per shape. With `through`, the offsets
+/// run along the surface's piercing direction ([`Surface::through_point`]).
 pub fn extrude_on_surface(
     shapes: &[Shape],
     surface: &dyn Surface,
@@ -26,6 +27,7 @@ pub fn extrude_on_surface(
     h_low: f64,
     h_high: f64,
     max_edge: f64,
+    through: bool,
 ) -> Result<Mesh, SolidError> {
     let parts: Vec<Mesh> = shapes
         .par_iter()
@@ -34,7 +36,14 @@ pub fn extrude_on_surface(
             Ok(extrude(
                 &points,
                 &tris,
-                |p, h| surface.offset_point(chart.to_uv(p), h),
+                |p, h| {
+                    let uv = chart.to_uv(p);
+                    if through {
+                        surface.through_point(uv, h)
+                    } else {
+                        surface.offset_point(uv, h)
+                    }
+                },
                 h_low,
                 h_high,
             ))
@@ -187,7 +196,7 @@ mod tests {
         ];
         let shape = vec![outer, hole];
         let max_edge = 1.5;
-        let m = extrude_on_surface(&[shape], &cyl, chart, -0.1, 0.5, max_edge).unwrap();
+        let m = extrude_on_surface(&[shape], &cyl, chart, -0.1, 0.5, max_edge, false).unwrap();
         let c = check(&m);
         assert!(c.is_valid(), "{}", c.problems());
         assert_eq!(c.shells, 1);
