@@ -62,7 +62,7 @@ pub struct PieceFile {
     pub thickness_mm: f64,
     /// Metal key, `"22k"`; default 22k.
     pub metal: Option<String>,
-    /// Cross-section; only `"flat"` for now.
+    /// A bangle's cross-section: `"flat"` (default), `"comfort"`, `"d"` or `"round"`.
     pub section: Option<String>,
     /// Ring: wall thickness at the edges, mm (default 0.6 × thickness).
     pub edge_mm: Option<f64>,
@@ -291,10 +291,20 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             "edge_mm and comfort_mm shape a ring's band; a bangle takes width_mm and thickness_mm",
         ));
     }
-    if let Some(s) = &p.section {
-        if s != "flat" {
-            return Err(c.bad("piece.section", format!("{s:?}"), "allowed: \"flat\""));
-        }
+    let section = p.section.as_deref().unwrap_or("flat");
+    if is_ring && p.section.is_some() {
+        return Err(c.bad(
+            "piece.section",
+            format!("{section:?}"),
+            "a ring's section is comfort-fit, shaped by edge_mm and comfort_mm",
+        ));
+    }
+    if !["flat", "comfort", "d", "round"].contains(&section) {
+        return Err(c.bad(
+            "piece.section",
+            format!("{section:?}"),
+            "allowed: \"flat\", \"comfort\", \"d\", \"round\"",
+        ));
     }
     let inner = match (&p.size, p.inner_diameter_mm) {
         (Some(_), Some(_)) => {
@@ -345,7 +355,12 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             )
         })?,
     };
-    let piece = if is_ring {
+    let piece = if is_ring || section == "comfort" || section == "d" {
+        let default_comfort = if section == "d" {
+            0.0
+        } else {
+            0.15 * thickness
+        };
         let edge = c.in_range(
             "piece.edge_mm",
             p.edge_mm.unwrap_or(0.6 * thickness),
@@ -354,16 +369,36 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
         )?;
         let comfort = c.in_range(
             "piece.comfort_mm",
-            p.comfort_mm.unwrap_or(0.15 * thickness),
+            p.comfort_mm.unwrap_or(default_comfort),
             0.0,
             (edge - 0.1).max(0.0).min(width / 4.0),
         )?;
-        Piece::Ring(piece::Ring {
+        let band = piece::Ring {
             inner_diameter_mm: inner,
             width_mm: width,
             thickness_mm: thickness,
             edge_mm: edge,
             comfort_mm: comfort,
+        };
+        if is_ring {
+            Piece::Ring(band)
+        } else {
+            Piece::ShapedBangle(band)
+        }
+    } else if section == "round" {
+        if (thickness - width).abs() > 1e-9 || p.edge_mm.is_some() || p.comfort_mm.is_some() {
+            return Err(c.bad(
+                "piece.thickness_mm",
+                thickness,
+                &format!("a round section is a circle: its thickness is its width ({width} mm), with no edge_mm or comfort_mm"),
+            ));
+        }
+        Piece::ShapedBangle(piece::Ring {
+            inner_diameter_mm: inner,
+            width_mm: width,
+            thickness_mm: thickness,
+            edge_mm: thickness / 2.0,
+            comfort_mm: thickness / 2.0,
         })
     } else {
         Piece::Bangle(Bangle {

@@ -161,6 +161,8 @@ pub enum Piece {
     Bangle(Bangle),
     /// A finger ring: a comfort-fit band.
     Ring(Ring),
+    /// A bangle or kada with a comfort, D-shape or round section: a shaped band.
+    ShapedBangle(Ring),
 }
 
 /// The decorated face of a piece.
@@ -215,7 +217,7 @@ impl Piece {
     /// `"bangle"` or `"ring"`.
     pub fn kind(&self) -> &'static str {
         match self {
-            Piece::Bangle(_) => "bangle",
+            Piece::Bangle(_) | Piece::ShapedBangle(_) => "bangle",
             Piece::Ring(_) => "ring",
         }
     }
@@ -224,14 +226,14 @@ impl Piece {
     pub fn bangle(&self) -> Option<&Bangle> {
         match self {
             Piece::Bangle(b) => Some(b),
-            Piece::Ring(_) => None,
+            _ => None,
         }
     }
 
     /// The ring, when the piece is one.
     pub fn ring(&self) -> Option<&Ring> {
         match self {
-            Piece::Ring(r) => Some(r),
+            Piece::Ring(r) | Piece::ShapedBangle(r) => Some(r),
             Piece::Bangle(_) => None,
         }
     }
@@ -240,7 +242,7 @@ impl Piece {
     pub fn surface(&self) -> PieceSurface {
         match self {
             Piece::Bangle(b) => PieceSurface::Band(b.surface()),
-            Piece::Ring(r) => PieceSurface::Ring(r.surface()),
+            Piece::Ring(r) | Piece::ShapedBangle(r) => PieceSurface::Ring(r.surface()),
         }
     }
 
@@ -248,7 +250,7 @@ impl Piece {
     pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
         match self {
             Piece::Bangle(b) => b.base_mesh(tol),
-            Piece::Ring(r) => r.base_mesh(tol),
+            Piece::Ring(r) | Piece::ShapedBangle(r) => r.base_mesh(tol),
         }
     }
 
@@ -256,7 +258,7 @@ impl Piece {
     pub fn base_mesh_triangles(&self, tol: Tolerance) -> usize {
         match self {
             Piece::Bangle(b) => b.base_mesh_triangles(tol),
-            Piece::Ring(r) => r.base_mesh_triangles(tol),
+            Piece::Ring(r) | Piece::ShapedBangle(r) => r.base_mesh_triangles(tol),
         }
     }
 
@@ -264,7 +266,7 @@ impl Piece {
     pub fn exact_volume(&self) -> f64 {
         match self {
             Piece::Bangle(b) => b.exact_volume(),
-            Piece::Ring(r) => r.exact_volume(),
+            Piece::Ring(r) | Piece::ShapedBangle(r) => r.exact_volume(),
         }
     }
 
@@ -272,7 +274,7 @@ impl Piece {
     pub fn inner_diameter_mm(&self) -> f64 {
         match self {
             Piece::Bangle(b) => b.inner_diameter_mm,
-            Piece::Ring(r) => r.inner_diameter_mm,
+            Piece::Ring(r) | Piece::ShapedBangle(r) => r.inner_diameter_mm,
         }
     }
 
@@ -280,7 +282,13 @@ impl Piece {
     pub fn wall_mm(&self) -> f64 {
         match self {
             Piece::Bangle(b) => b.thickness_mm,
-            Piece::Ring(r) => r.edge_mm.min(r.thickness_mm - r.comfort_mm),
+            Piece::Ring(r) | Piece::ShapedBangle(r) => {
+                if r.edge_mm > 0.0 {
+                    r.edge_mm.min(r.thickness_mm - r.comfort_mm)
+                } else {
+                    r.thickness_mm - r.comfort_mm
+                }
+            }
         }
     }
 
@@ -290,7 +298,7 @@ impl Piece {
             Piece::Bangle(b) => b.thickness_mm,
             // Drilled towards the axis, through the wall at mid-width and well past the
             // bore wherever the dome and the comfort curve bring them closer.
-            Piece::Ring(r) => r.thickness_mm + r.comfort_mm + 0.3,
+            Piece::Ring(r) | Piece::ShapedBangle(r) => r.thickness_mm + r.comfort_mm + 0.3,
         }
     }
 }
@@ -372,5 +380,63 @@ mod tests {
             b.base_mesh_triangles(Tolerance::default()),
             m.triangles.len()
         );
+    }
+}
+
+#[cfg(test)]
+mod section_tests {
+    use super::*;
+
+    fn shaped(edge: f64, comfort: f64, width: f64, thickness: f64) -> Ring {
+        Ring {
+            inner_diameter_mm: bangle_size_mm("2-8").unwrap_or(63.5),
+            width_mm: width,
+            thickness_mm: thickness,
+            edge_mm: edge,
+            comfort_mm: comfort,
+        }
+    }
+
+    #[test]
+    fn shaped_bangles_have_their_closed_form_volumes_and_a_true_bore() {
+        let tol = Tolerance::default();
+        // Round: a torus of tube radius t/2 about R + t/2: 2π²·(R + t/2)·(t/2)².
+        let round = shaped(3.0, 3.0, 6.0, 6.0);
+        let torus = 2.0 * PI * PI * (round.inner_radius() + 3.0) * 9.0;
+        assert!((round.exact_volume() - torus).abs() < 1e-9 * torus);
+        for (name, r) in [
+            ("round", round),
+            ("comfort", shaped(1.3, 0.33, 8.0, 2.2)),
+            ("d", shaped(1.3, 0.0, 8.0, 2.2)),
+        ] {
+            let m = r.base_mesh(tol);
+            let c = crate::solid::check(&m.as_written());
+            assert!(c.is_valid() && c.shells == 1, "{name}: {}", c.problems());
+            let rel = (m.volume() - r.exact_volume()) / r.exact_volume();
+            assert!(rel.abs() < 2e-3, "{name}: volume off by {rel}");
+            let d = measured_inner_diameter(&m.as_written());
+            assert!(
+                d >= r.inner_diameter_mm && d <= r.inner_diameter_mm + 0.02,
+                "{name}: bore {d}"
+            );
+        }
+    }
+
+    #[test]
+    fn every_indian_bangle_size_measures_at_least_its_nominal_bore() {
+        for a in 1..=3u32 {
+            for b in 0..16u32 {
+                let size = format!("{a}-{b}");
+                let d = bangle_size_mm(&size).unwrap_or(f64::NAN);
+                let band = Bangle {
+                    inner_diameter_mm: d,
+                    width_mm: 8.0,
+                    thickness_mm: 1.5,
+                };
+                let m = band.base_mesh(Tolerance::default()).as_written();
+                let bore = measured_inner_diameter(&m);
+                assert!(bore >= d && bore <= d + 0.02, "{size}: bore {bore} for {d}");
+            }
+        }
     }
 }

@@ -1,6 +1,7 @@
-//! The finger ring: a comfort-fit band, its cross-section two circular arcs (a gently
-//! domed bore and a domed outer face) joined by flat edges, revolved about the finger's
-//! axis (z). Motifs lie on the outer face, a doubly curved surface of revolution.
+//! Shaped bands: a cross-section of two circular arcs (a gently domed bore and a domed
+//! outer face) joined by flat edges, revolved about the axis (z) — the comfort-fit finger
+//! ring, and the comfort, D-shape and round sections of a bangle. Motifs lie on the outer
+//! face, a doubly curved surface of revolution.
 
 use std::f64::consts::{PI, TAU};
 
@@ -181,9 +182,19 @@ impl Ring {
             None => pts.extend([i0, im, i1]),
         }
         let bore = pts.len();
+        let mut outer = Vec::new();
         match self.outer_arc() {
-            Some(a) => along(a, &mut pts, true),
-            None => pts.extend([o1, o0]),
+            Some(a) => along(a, &mut outer, true),
+            None => outer.extend([o1, o0]),
+        }
+        // A round section has no flat edges: its arcs meet, so drop the repeated corners.
+        for p in outer {
+            if pts.last().is_none_or(|q| q.distance(p) > 1e-9) {
+                pts.push(p);
+            }
+        }
+        if pts.len() > 1 && pts[0].distance(pts[pts.len() - 1]) <= 1e-9 {
+            pts.pop();
         }
         (pts, bore)
     }
