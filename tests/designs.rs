@@ -504,3 +504,57 @@ fn a_3_mm_motif_keeps_its_true_size_on_the_rings_doubly_curved_face() {
         assert!((w - 3.0).abs() < 0.02 * 3.0, "{name}: width {w}");
     }
 }
+
+#[test]
+fn thin_walls_and_small_openings_are_warned_with_their_measurements() {
+    let with = |piece: &str, build: &str| {
+        let d = inline(&format!(
+            "[piece]\nkind = \"bangle\"\nsize = \"2-6\"\nwidth_mm = 10\n{piece}\n\
+             [[pattern]]\nunit = {{ name = \"jau\", size_mm = 1.2 }}\nlayout = \"grid\"\naround = 40\n\
+             across = 1\noperation = \"pierce\"\n{build}"
+        ));
+        pipeline::build(&d).unwrap().report.warnings.join("\n")
+    };
+    let w = with("thickness_mm = 0.6\nmetal = \"22k\"", "");
+    assert!(
+        w.contains("the piece's thinnest wall is 0.60 mm; gold-cast needs at least 1.00 mm"),
+        "{w}"
+    );
+    // A 1.2 mm jau of aspect 0.45 is 0.54 mm wide (0.53 faceted): enough for casting.
+    assert!(!w.contains("opens only"), "{w}");
+    let w = with("thickness_mm = 0.6\nmetal = \"silver-925\"", "");
+    assert!(
+        w.contains("0.60 mm; silver-cast needs at least 0.80 mm"),
+        "{w}"
+    );
+    let w = with(
+        "thickness_mm = 0.6\nmetal = \"22k\"",
+        "[build]\nprocess = \"resin\"\n",
+    );
+    assert!(!w.contains("thinnest wall"), "{w}");
+    let w = with(
+        "thickness_mm = 1.6\nmetal = \"22k\"",
+        "[build]\nmin_feature_mm = 0.6\n",
+    );
+    assert!(
+        w.contains("the pierced jau opens only 0.53 mm across")
+            && w.contains("needs at least 0.60 mm"),
+        "{w}"
+    );
+}
+
+#[test]
+fn shrinkage_scales_the_file_and_keeps_the_cast_weight() {
+    let (_, plain) = build("bangle-plain.toml");
+    let text = std::fs::read_to_string(designs_dir().join("bangle-plain.toml")).unwrap();
+    let scaled = inline(&format!("{text}\n[build]\nshrinkage = 1.02\n"));
+    let b = pipeline::build(&scaled).unwrap();
+    let s3 = 1.02f64.powi(3);
+    assert!(
+        (b.report.volume_mm3 - plain.report.volume_mm3 * s3).abs() < 1e-6 * b.report.volume_mm3
+    );
+    // Equal to the f32 rounding of the coordinates the file holds.
+    assert!((b.report.weight_g - plain.report.weight_g).abs() < 1e-6 * plain.report.weight_g);
+    assert!((b.report.size_mm[2] - 1.02 * plain.report.size_mm[2]).abs() < 1e-5);
+    assert!(b.report.checks.is_valid());
+}

@@ -19,6 +19,7 @@ pub mod design;
 pub mod export;
 pub mod flat;
 pub mod geom;
+pub mod manufacture;
 pub mod metal;
 pub mod pattern;
 pub mod piece;

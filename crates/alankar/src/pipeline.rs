@@ -47,12 +47,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let laid = sheet::lay_out(design, tol).map_err(BuildError::Design)?;
     let mut features = laid.features;
     let mut warnings = laid.warnings;
-    if piece.wall_mm() < 0.8 {
-        warnings.push(format!(
-            "the piece's thinnest wall is {:.2} mm: below the 0.8 mm silver and 1.0 mm gold casting walls",
-            piece.wall_mm()
-        ));
-    }
+    warnings.extend(crate::manufacture::warnings(design, &design.process));
     timings.layout_ms = ms(t0);
 
     // Each group: 2D union on the sheet, extruded onto the surface.
@@ -105,7 +100,12 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     if let Some(c) = Kernel::union_all(cutters)? {
         solid = solid.difference(&c)?;
     }
-    let mesh = solid.mesh();
+    let mut mesh = solid.mesh();
+    if design.shrinkage != 1.0 {
+        for v in &mut mesh.vertices {
+            *v *= design.shrinkage;
+        }
+    }
     timings.boolean_ms = ms(t);
 
     let t = Instant::now();

@@ -81,6 +81,10 @@ pub struct Report {
     pub checks: MeshChecks,
     /// Chordal tolerance used, mm.
     pub tolerance_mm: f64,
+    /// The process the piece was checked against.
+    pub process: crate::manufacture::Process,
+    /// The scale the file carries for casting shrinkage (weights are of the cast metal).
+    pub shrinkage_scale: f64,
     /// Manufacturing warnings.
     pub warnings: Vec<String>,
     /// Stage timings.
@@ -98,12 +102,14 @@ impl Report {
         timings: Timings,
     ) -> Self {
         let volume = written.volume();
+        // The file is the pattern, scaled up; the metal shrinks back to nominal.
+        let cast = volume / design.shrinkage.powi(3);
         let (lo, hi) = written.bounds().unwrap_or_default();
         Self {
             piece: design.piece.kind(),
             metal: design.metal.key,
-            weight_g: design.metal.weight_g(volume),
-            weight_g_by_metal: METALS.iter().map(|m| (m.key, m.weight_g(volume))).collect(),
+            weight_g: design.metal.weight_g(cast),
+            weight_g_by_metal: METALS.iter().map(|m| (m.key, m.weight_g(cast))).collect(),
             volume_mm3: volume,
             surface_mm2: written.area(),
             bbox_mm: [lo.to_array(), hi.to_array()],
@@ -115,6 +121,8 @@ impl Report {
             features,
             checks,
             tolerance_mm: design.tolerance.mm(),
+            process: design.process,
+            shrinkage_scale: design.shrinkage,
             warnings,
             timings_ms: timings,
         }

@@ -186,13 +186,6 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
                 ));
             }
         }
-        if let Operation::Emboss { height_mm } = p.operation {
-            if height_mm < 0.1 {
-                warnings.push(format!(
-                    "pattern[{i}]: embossed detail {height_mm} mm high is below the 0.1 mm a resin print resolves"
-                ));
-            }
-        }
         features.placed += placed;
         match p.operation {
             Operation::Emboss { .. } => features.emboss += placed,

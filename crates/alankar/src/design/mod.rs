@@ -87,6 +87,17 @@ pub struct SketchRef {
 pub struct BuildFile {
     /// Chordal tolerance, mm (default 0.01).
     pub tolerance_mm: Option<f64>,
+    /// How the piece will be made: `"resin"`, `"gold-cast"`, `"silver-cast"` (default:
+    /// by the metal).
+    pub process: Option<String>,
+    /// Override the process's thinnest wall, mm.
+    pub min_wall_mm: Option<f64>,
+    /// Override the process's narrowest opening, mm.
+    pub min_feature_mm: Option<f64>,
+    /// Override the process's lowest embossed detail, mm.
+    pub min_relief_mm: Option<f64>,
+    /// Casting shrinkage allowance: the file is scaled up by this (1.00–1.03).
+    pub shrinkage: Option<f64>,
 }
 
 /// What a motif does to the piece.
@@ -118,6 +129,10 @@ pub struct Design {
     pub patterns: Vec<Pattern>,
     /// How many `[[cluster]]`s the file defines.
     pub clusters_defined: usize,
+    /// The process the piece is checked against.
+    pub process: crate::manufacture::Process,
+    /// The scale the written file gets for casting shrinkage (1 = none).
+    pub shrinkage: f64,
     /// The chordal tolerance.
     pub tolerance: Tolerance,
 }
@@ -496,7 +511,44 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
         }
         patterns.push(pattern);
     }
+    let b = &raw.build;
+    let mut process = match &b.process {
+        None => crate::manufacture::default_for(metal.key),
+        Some(name) => crate::manufacture::PROCESSES
+            .iter()
+            .copied()
+            .find(|p| p.name == name)
+            .ok_or_else(|| {
+                c.bad(
+                    "build.process",
+                    format!("{name:?}"),
+                    "allowed: \"resin\", \"gold-cast\", \"silver-cast\"",
+                )
+            })?,
+    };
+    if let Some(v) = b.min_wall_mm {
+        process.min_wall_mm = c.in_range("build.min_wall_mm", v, 0.05, 10.0)?;
+    }
+    if let Some(v) = b.min_feature_mm {
+        process.min_feature_mm = c.in_range("build.min_feature_mm", v, 0.05, 10.0)?;
+    }
+    if let Some(v) = b.min_relief_mm {
+        process.min_relief_mm = c.in_range("build.min_relief_mm", v, 0.01, 10.0)?;
+    }
+    let shrinkage = match b.shrinkage {
+        None => 1.0,
+        Some(v) if v.is_finite() && (1.0..=1.03).contains(&v) => v,
+        Some(v) => {
+            return Err(c.bad(
+                "build.shrinkage",
+                v,
+                "a scale from 1.00 to 1.03 (1.015 adds 1.5% for the casting to shrink back)",
+            ))
+        }
+    };
     Ok(Design {
+        process,
+        shrinkage,
         piece,
         metal,
         patterns,
