@@ -558,3 +558,61 @@ fn shrinkage_scales_the_file_and_keeps_the_cast_weight() {
     assert!((b.report.size_mm[2] - 1.02 * plain.report.size_mm[2]).abs() < 1e-5);
     assert!(b.report.checks.is_valid());
 }
+
+#[test]
+fn a_3_mm_motif_keeps_its_true_size_on_a_pendant_dome() {
+    // A 24 mm domed pendant (dome 2 mm); the motif 6 mm off centre, where the dome slopes
+    // one in six.
+    let d = inline(
+        "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 24 }\nthickness_mm = 1.2\n\
+         dome_mm = 2\nbail_mm = 0\n[[pattern]]\nunit = { name = \"circle\", size_mm = 3 }\n\
+         layout = \"circular\"\ncentre_mm = [18, 12]\ncount = 1\nradius_mm = 0\n\
+         operation = \"emboss\"\nheight_mm = 0.02\n",
+    );
+    let alankar::piece::Piece::Pendant(p) = &d.piece else {
+        panic!("a pendant")
+    };
+    let b = pipeline::build(&d).unwrap();
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    let f = |x: f64, y: f64| p.height_at(glam::DVec2::new(x, y));
+    let slope = |x: f64, y: f64| {
+        let h = 1e-5;
+        glam::DVec2::new(
+            (f(x + h, y) - f(x - h, y)) / (2.0 * h),
+            (f(x, y + h) - f(x, y - h)) / (2.0 * h),
+        )
+    };
+    let off =
+        |v: glam::DVec3| (v.z - f(v.x, v.y)) / (1.0 + slope(v.x, v.y).length_squared()).sqrt();
+    let (mut area, mut xs, mut ys) = (
+        0.0,
+        (f64::INFINITY, f64::NEG_INFINITY),
+        (f64::INFINITY, f64::NEG_INFINITY),
+    );
+    for t in &b.mesh.triangles {
+        let [a, q, r] = t.map(|i| b.mesh.vertices[i as usize]);
+        if [a, q, r].iter().all(|v| (off(*v) - 0.02).abs() < 3e-3) {
+            area += 0.5 * (q - a).cross(r - a).length();
+            for v in [a, q, r] {
+                xs = (xs.0.min(v.x), xs.1.max(v.x));
+                ys = (ys.0.min(v.y), ys.1.max(v.y));
+            }
+        }
+    }
+    let flat = PI * 1.5 * 1.5;
+    assert!((area - flat).abs() < 0.02 * flat, "area {area} vs {flat}");
+    // Across the slope the width runs along the surface: dx·√(1 + f_x²).
+    let sx = slope(6.0, 0.0).x;
+    let along = (xs.1 - xs.0) * (1.0 + sx * sx).sqrt();
+    assert!(
+        (along - 3.0).abs() < 0.02 * 3.0,
+        "across the slope {along} ({sx})"
+    );
+    assert!(
+        ((ys.1 - ys.0) - 3.0).abs() < 0.02 * 3.0,
+        "along the contour {}",
+        ys.1 - ys.0
+    );
+    // Without the surface's stretch the motif would come out short across the slope.
+    assert!(xs.1 - xs.0 < 2.97, "{}", xs.1 - xs.0);
+}

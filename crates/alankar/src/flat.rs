@@ -31,6 +31,8 @@ pub struct Flat {
     pub seam: f64,
     /// The layers, emboss first.
     pub layers: Vec<Layer>,
+    /// The piece's own outline on the sheet when it is not the whole sheet (a pendant).
+    pub outline: Option<Vec<DVec2>>,
 }
 
 fn layer_name(op: Operation) -> &'static str {
@@ -45,13 +47,18 @@ impl Flat {
     /// Lays `design` flat. A design error (a motif off the piece) is the message.
     pub fn of(design: &Design) -> Result<Flat, String> {
         let laid = sheet::lay_out(design, design.tolerance)?;
-        let period = laid.size.x;
+        let periodic = design.sheet().periodic_x;
+        let period = if periodic { laid.size.x } else { f64::INFINITY };
         let all: Vec<Outline> = laid
             .groups
             .values()
             .flat_map(|g| g.outlines.iter().cloned())
             .collect();
-        let seam = sheet::seam_gap(&all, period).unwrap_or(0.0);
+        let seam = if periodic {
+            sheet::seam_gap(&all, period).unwrap_or(0.0)
+        } else {
+            0.0
+        };
         let mut layers: Vec<Layer> = Vec::new();
         for group in laid.groups.values() {
             let name = layer_name(group.operation);
@@ -72,10 +79,18 @@ impl Flat {
                 None => layers.push(Layer { name, shapes }),
             }
         }
+        let outline = match &design.piece {
+            crate::piece::Piece::Pendant(p) => {
+                let (lo, _) = p.bounds();
+                Some(p.outline.points.iter().map(|q| *q - lo).collect())
+            }
+            _ => None,
+        };
         Ok(Flat {
             size: laid.size,
             seam,
             layers,
+            outline,
         })
     }
 
@@ -99,11 +114,25 @@ impl Flat {
         );
         let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
         let pt = |p: DVec2| format!("{:.5} {:.5}", p.x + margin, margin + self.size.y - p.y);
-        let _ = writeln!(
-            s,
-            r##"<rect class="sheet" x="{margin}" y="{margin}" width="{:.4}" height="{:.4}" fill="none" stroke="#999" stroke-width="0.1"/>"##,
-            self.size.x, self.size.y
-        );
+        match &self.outline {
+            Some(ring) => {
+                let mut d = String::new();
+                for (k, p) in ring.iter().enumerate() {
+                    let _ = write!(d, "{} {}", if k == 0 { "M" } else { " L" }, pt(*p));
+                }
+                let _ = writeln!(
+                    s,
+                    r##"<path class="sheet" d="{d} Z" fill="none" stroke="#999" stroke-width="0.1"/>"##
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    s,
+                    r##"<rect class="sheet" x="{margin}" y="{margin}" width="{:.4}" height="{:.4}" fill="none" stroke="#999" stroke-width="0.1"/>"##,
+                    self.size.x, self.size.y
+                );
+            }
+        }
         for layer in &self.layers {
             let colour = match layer.name {
                 "EMBOSS" => "#c8961e",
@@ -177,12 +206,14 @@ impl Flat {
         pair(0, "SECTION");
         pair(2, "ENTITIES");
         let (l, w) = (self.size.x, self.size.y);
-        let sheet = vec![
-            DVec2::ZERO,
-            DVec2::new(l, 0.0),
-            DVec2::new(l, w),
-            DVec2::new(0.0, w),
-        ];
+        let sheet = self.outline.clone().unwrap_or_else(|| {
+            vec![
+                DVec2::ZERO,
+                DVec2::new(l, 0.0),
+                DVec2::new(l, w),
+                DVec2::new(0.0, w),
+            ]
+        });
         let mut polyline = |layer: &str, ring: &[DVec2]| {
             pair(0, "POLYLINE");
             pair(8, layer);

@@ -38,10 +38,11 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let t0 = Instant::now();
     let mut timings = Timings::default();
     let tol = design.tolerance;
-    let piece = design.piece;
+    let piece = &design.piece;
     let surface = piece.surface();
     let chart = SheetChart::of(&surface);
-    let base = piece.base_mesh(tol);
+    let periodic = surface.domain().periodic_u;
+    let base = piece.base_meshes(tol)?;
     let circumference = chart.mm_per_u;
 
     let laid = sheet::lay_out(design, tol).map_err(BuildError::Design)?;
@@ -62,7 +63,12 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         let (h_low, h_high) = key.offsets_mm();
         let through = matches!(group.operation, crate::design::Operation::Pierce);
         let mut bodies = Vec::new();
-        for batch in seam_batches(&group.outlines, circumference) {
+        let batches = if periodic {
+            seam_batches(&group.outlines, circumference)
+        } else {
+            vec![group.outlines.clone()]
+        };
+        for batch in batches {
             let t2 = Instant::now();
             let shapes = union_on_sheet(&batch);
             union_2d_ms += ms(t2);
@@ -94,7 +100,9 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     timings.relief_ms = ms(t) - union_2d_ms;
 
     let t = Instant::now();
-    embossed.insert(0, Kernel::import(&base, "the plain piece")?);
+    for (k, part) in base.iter().enumerate() {
+        embossed.insert(k, Kernel::import(part, "the plain piece")?);
+    }
     let mut solid =
         Kernel::union_all(embossed)?.ok_or_else(|| SolidError::Internal("no base".into()))?;
     if let Some(c) = Kernel::union_all(cutters)? {

@@ -67,7 +67,7 @@ pub struct Report {
     pub bbox_mm: [[f64; 3]; 2],
     /// Size of the bounding box, mm.
     pub size_mm: [f64; 3],
-    /// Nominal inner diameter, mm.
+    /// Nominal inner diameter, mm (0 for a piece without a bore).
     pub inner_diameter_nominal_mm: f64,
     /// Inner diameter measured on the faceted bore (largest inscribed cylinder), mm.
     pub inner_diameter_mm: f64,
@@ -115,7 +115,11 @@ impl Report {
             bbox_mm: [lo.to_array(), hi.to_array()],
             size_mm: (hi - lo).to_array(),
             inner_diameter_nominal_mm: design.piece.inner_diameter_mm(),
-            inner_diameter_mm: measured_inner_diameter(written),
+            inner_diameter_mm: if design.piece.inner_diameter_mm() > 0.0 {
+                measured_inner_diameter(written)
+            } else {
+                0.0
+            },
             triangles: written.triangles.len(),
             features_placed: features.placed,
             features,

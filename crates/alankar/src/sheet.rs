@@ -93,6 +93,8 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
             .distance(surface.point(chart.to_uv(b)))
     };
 
+    // Where motifs may lie, when the piece is not a band (a pendant's outline).
+    let domain = design.piece.sheet_domain();
     let mut groups: BTreeMap<GroupKey, Group> = BTreeMap::new();
     let mut features = Features::default();
     let mut warnings = Vec::new();
@@ -152,7 +154,18 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
                 );
                 let (lo, hi) = o.bounds();
                 widest = widest.max(hi.x - lo.x);
-                if lo.y > 0.0 && hi.y < width {
+                let fits = match &domain {
+                    Some(d) => {
+                        o.points
+                            .iter()
+                            .all(|q| crate::geom::inside_loops(*q, std::slice::from_ref(d)))
+                            && !d.iter().any(|q| {
+                                crate::geom::inside_loops(*q, std::slice::from_ref(&o.points))
+                            })
+                    }
+                    None => lo.y > 0.0 && hi.y < width,
+                };
+                if fits {
                     group.outlines.push(o);
                     placed += 1;
                     continue;
@@ -166,7 +179,10 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
                     }
                     OffEdge::Drop => features.dropped += 1,
                     OffEdge::Clip => {
-                        let pieces = clip_band(&o, clip_lo, clip_hi);
+                        let pieces = match &domain {
+                            Some(d) => clip_to(&o, d),
+                            None => clip_band(&o, clip_lo, clip_hi),
+                        };
                         if pieces.is_empty() {
                             features.dropped += 1;
                         } else {
@@ -218,6 +234,19 @@ fn clip_band(outline: &Outline, lo: f64, hi: f64) -> Vec<Outline> {
         .collect()]);
     shape
         .intersection(&strip)
+        .to_polygons()
+        .into_iter()
+        .map(|ring| Outline::new(ring.iter().map(|p| DVec2::new(p.x, p.y)).collect()))
+        .filter(|o| o.points.len() >= 3 && o.area() > 1e-9)
+        .collect()
+}
+
+/// `outline` cut to the polygon `domain`: the pieces inside it.
+fn clip_to(outline: &Outline, domain: &[DVec2]) -> Vec<Outline> {
+    let cs =
+        |pts: &[DVec2]| CrossSection::new(vec![pts.iter().map(|p| MVec2::new(p.x, p.y)).collect()]);
+    cs(&outline.points)
+        .intersection(&cs(domain))
         .to_polygons()
         .into_iter()
         .map(|ring| Outline::new(ring.iter().map(|p| DVec2::new(p.x, p.y)).collect()))
@@ -329,6 +358,9 @@ pub fn union_on_sheet(outlines: &[Outline]) -> Vec<Shape> {
 /// every shape lies in `start..start + period`, pieces across the window's ends split
 /// there. This is the flat pattern a maker cuts.
 pub fn union_in_window(outlines: &[Outline], period: f64, start: f64) -> Vec<Shape> {
+    if !period.is_finite() {
+        return union_on_sheet(outlines);
+    }
     let mut copies = Vec::with_capacity(outlines.len() * 2);
     for o in outlines {
         let (lo, hi) = o.bounds();

@@ -173,14 +173,21 @@ fn build(path: &Path, output: Option<PathBuf>, report: Option<&Path>) -> Result<
             .map_err(Failure::Internal)?;
         export::write_bytes(rp, json.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
     }
+    let size = if r.inner_diameter_nominal_mm > 0.0 {
+        format!("inner Ø {:.3} mm", r.inner_diameter_mm)
+    } else {
+        format!(
+            "{:.2} × {:.2} × {:.2} mm",
+            r.size_mm[0], r.size_mm[1], r.size_mm[2]
+        )
+    };
     say!(
-        "{}: {} triangles, {:.1} mm³, {:.2} g of {}, inner Ø {:.3} mm, {} motifs; checks: {}",
+        "{}: {} triangles, {:.1} mm³, {:.2} g of {}, {size}, {} motifs; checks: {}",
         output.display(),
         r.triangles,
         r.volume_mm3,
         r.weight_g,
         r.metal,
-        r.inner_diameter_mm,
         r.features.placed,
         if r.checks.is_valid() {
             "closed, oriented, manifold, no self-intersections"

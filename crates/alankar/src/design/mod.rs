@@ -18,7 +18,7 @@ pub use patterns::{ClusterFile, CurveFile, Layout, OffEdge, Pattern, PatternFile
 
 use crate::cluster::Item;
 use crate::pattern::Sheet;
-use crate::units::Profile;
+use crate::units::{self, Profile, UnitSpec};
 
 /// The most motifs one design may place.
 pub const MAX_FEATURES: usize = 100_000;
@@ -56,14 +56,20 @@ pub struct PieceFile {
     pub size: Option<String>,
     /// Or the inner diameter directly, mm.
     pub inner_diameter_mm: Option<f64>,
-    /// Band width, mm.
-    pub width_mm: f64,
+    /// Band width, mm (bangles and rings).
+    pub width_mm: Option<f64>,
     /// Wall thickness, mm.
     pub thickness_mm: f64,
     /// Metal key, `"22k"`; default 22k.
     pub metal: Option<String>,
     /// A bangle's cross-section: `"flat"` (default), `"comfort"`, `"d"` or `"round"`.
     pub section: Option<String>,
+    /// Pendant: the plate's outline, a unit (`{ name = "bund", size_mm = 24 }`).
+    pub outline: Option<UnitSpec>,
+    /// Pendant: how far the face rises at its centre above the rim, mm.
+    pub dome_mm: Option<f64>,
+    /// Pendant: the bail's inner diameter, mm (0 for none; default 2.5).
+    pub bail_mm: Option<f64>,
     /// Ring: wall thickness at the edges, mm (default 0.6 × thickness).
     pub edge_mm: Option<f64>,
     /// Ring: how far the bore's edges stand off the finger, mm (default 0.15 × thickness).
@@ -146,10 +152,11 @@ impl Design {
 }
 
 fn sheet_of(piece: &Piece) -> Sheet {
-    let chart = crate::surface::SheetChart::of(&piece.surface());
+    let surface = piece.surface();
+    let chart = crate::surface::SheetChart::of(&surface);
     Sheet {
         size: glam::DVec2::new(chart.mm_per_u, chart.mm_per_v),
-        periodic_x: true,
+        periodic_x: surface.domain().periodic_u,
     }
 }
 
@@ -284,6 +291,22 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     }
     let c = c;
     let p = &raw.piece;
+    if matches!(p.kind.as_str(), "pendant" | "tikka") {
+        return validate_rest(&c, raw, pendant(&c, p)?);
+    }
+    for (key, given) in [
+        ("outline", p.outline.is_some()),
+        ("dome_mm", p.dome_mm.is_some()),
+        ("bail_mm", p.bail_mm.is_some()),
+    ] {
+        if given {
+            return Err(c.bad(
+                &format!("piece.{key}"),
+                "given",
+                "outline, dome_mm and bail_mm shape a pendant or tikka",
+            ));
+        }
+    }
     let is_ring = match p.kind.as_str() {
         "bangle" | "kada" => false,
         "ring" => true,
@@ -291,7 +314,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             return Err(c.bad(
                 "piece.kind",
                 format!("{other:?}"),
-                "allowed: \"bangle\", \"kada\", \"ring\"",
+                "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\"",
             ))
         }
     };
@@ -344,32 +367,14 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
         (None, Some(d)) => c.in_range("piece.inner_diameter_mm", d, 30.0, 120.0)?,
     };
     let (max_width, max_thickness) = if is_ring { (30.0, 5.0) } else { (80.0, 10.0) };
-    let width = c.in_range("piece.width_mm", p.width_mm, 1.0, max_width)?;
+    let width = c.in_range(
+        "piece.width_mm",
+        p.width_mm
+            .ok_or_else(|| c.bad("piece.width_mm", "missing", "the band's width in mm"))?,
+        1.0,
+        max_width,
+    )?;
     let thickness = c.in_range("piece.thickness_mm", p.thickness_mm, 0.3, max_thickness)?;
-    let metal = match &p.metal {
-        None => metal::metal("22k").ok_or_else(|| c.bad("piece.metal", "22k", "internal"))?,
-        Some(m) => metal::metal(m).ok_or_else(|| {
-            c.bad(
-                "piece.metal",
-                format!("{m:?}"),
-                &format!("known metals: {}", metal::known_keys()),
-            )
-        })?,
-    };
-    let tolerance = match raw.build.tolerance_mm {
-        None => Tolerance::default(),
-        Some(t) => Tolerance::new(t).ok_or_else(|| {
-            c.bad(
-                "build.tolerance_mm",
-                t,
-                &format!(
-                    "must be a number from {} to {} mm",
-                    Tolerance::MIN_MM,
-                    Tolerance::MAX_MM
-                ),
-            )
-        })?,
-    };
     let piece = if is_ring || section == "comfort" || section == "d" {
         let default_comfort = if section == "d" {
             0.0
@@ -422,10 +427,103 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             thickness_mm: thickness,
         })
     };
+    validate_rest(&c, raw, piece)
+}
+
+/// A pendant's or tikka's piece.
+fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
+    for (key, given) in [
+        ("size", p.size.is_some()),
+        ("inner_diameter_mm", p.inner_diameter_mm.is_some()),
+        ("width_mm", p.width_mm.is_some()),
+        ("section", p.section.is_some()),
+        ("edge_mm", p.edge_mm.is_some()),
+        ("comfort_mm", p.comfort_mm.is_some()),
+    ] {
+        if given {
+            return Err(c.bad(
+                &format!("piece.{key}"),
+                "given",
+                "a pendant takes outline (a unit and its size_mm), thickness_mm, dome_mm and bail_mm",
+            ));
+        }
+    }
+    let spec = p
+        .outline
+        .clone()
+        .unwrap_or_else(|| UnitSpec::new("circle", 20.0));
+    let profile =
+        units::profile(&spec).map_err(|e| patterns::unit_error(c, "piece.outline", &spec, e))?;
+    let size = spec.size_mm;
+    if size < 5.0 {
+        return Err(c.bad("piece.outline.size_mm", size, "a pendant from 5 to 100 mm"));
+    }
+    let outline = profile.outline(Tolerance::default());
+    if !piece::Pendant::is_star_shaped(&outline) {
+        return Err(c.bad(
+            "piece.outline.name",
+            format!("{:?}", spec.name),
+            "the dome rises along rays from the outline's centre, so every ray must cross the outline once: use a convex or star-shaped unit (circle, bund, jau, heart, kamal, champakali, gole-trikon, …)",
+        ));
+    }
+    let thickness = c.in_range("piece.thickness_mm", p.thickness_mm, 0.3, 5.0)?;
+    let dome = c.in_range(
+        "piece.dome_mm",
+        p.dome_mm.unwrap_or(0.08 * size),
+        0.0,
+        size / 3.0,
+    )?;
+    let bail = p.bail_mm.unwrap_or(2.5);
+    if !(bail == 0.0 || (1.0..=8.0).contains(&bail)) {
+        return Err(c.bad(
+            "piece.bail_mm",
+            bail,
+            "0 (no bail) or an inner diameter from 1 to 8 mm",
+        ));
+    }
+    Ok(Piece::Pendant(piece::Pendant {
+        outline,
+        thickness_mm: thickness,
+        dome_mm: dome,
+        bail_mm: bail,
+        bail_wire_mm: 0.9,
+    }))
+}
+
+/// Validates everything after `[piece]`: metal, build settings, sketches' use, clusters
+/// and patterns.
+fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, DesignError> {
+    let p = &raw.piece;
+    // Engraving may go no deeper than the wall less 0.1 mm.
+    let thickness = piece.wall_mm();
+    let metal = match &p.metal {
+        None => metal::metal("22k").ok_or_else(|| c.bad("piece.metal", "22k", "internal"))?,
+        Some(m) => metal::metal(m).ok_or_else(|| {
+            c.bad(
+                "piece.metal",
+                format!("{m:?}"),
+                &format!("known metals: {}", metal::known_keys()),
+            )
+        })?,
+    };
+    let tolerance = match raw.build.tolerance_mm {
+        None => Tolerance::default(),
+        Some(t) => Tolerance::new(t).ok_or_else(|| {
+            c.bad(
+                "build.tolerance_mm",
+                t,
+                &format!(
+                    "must be a number from {} to {} mm",
+                    Tolerance::MIN_MM,
+                    Tolerance::MAX_MM
+                ),
+            )
+        })?,
+    };
     let mut patterns = Vec::new();
     let mut features = 0usize;
     let mut triangles = piece.base_mesh_triangles(tolerance);
-    let clusters = patterns::clusters(&c, &raw.cluster)?;
+    let clusters = patterns::clusters(c, &raw.cluster)?;
     let sheet = sheet_of(&piece);
     let curvature = piece.surface().min_curvature_radius();
     for (i, pf) in raw.pattern.iter().enumerate() {
@@ -487,7 +585,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
                 ))
             }
         };
-        let pattern = patterns::pattern(&c, i, pf, &clusters, &sheet, operation)?;
+        let pattern = patterns::pattern(c, i, pf, &clusters, &sheet, operation)?;
         let n = pattern.count();
         features = features.saturating_add(n);
         if features > MAX_FEATURES {

@@ -11,9 +11,11 @@ use crate::geom::Tolerance;
 use crate::solid::Mesh;
 use crate::surface::Cylinder;
 
+mod pendant;
 mod ring;
 mod sizes;
 
+pub use pendant::{DomeFace, Pendant};
 pub use ring::{Ring, RingFace};
 pub use sizes::{ring_size_mm, RING_SIZES};
 
@@ -154,8 +156,7 @@ impl Bangle {
 }
 
 /// Any piece the tool makes.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-#[serde(tag = "kind", rename_all = "lowercase")]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Piece {
     /// A bangle or kada: a straight band.
     Bangle(Bangle),
@@ -163,15 +164,19 @@ pub enum Piece {
     Ring(Ring),
     /// A bangle or kada with a comfort, D-shape or round section: a shaped band.
     ShapedBangle(Ring),
+    /// A pendant or tikka: a domed plate with a bail.
+    Pendant(Pendant),
 }
 
 /// The decorated face of a piece.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum PieceSurface {
     /// A bangle's outer cylinder.
     Band(Cylinder),
     /// A ring's doubly curved outer face.
     Ring(RingFace),
+    /// A pendant's domed face.
+    Dome(DomeFace),
 }
 
 impl crate::surface::Surface for PieceSurface {
@@ -179,36 +184,42 @@ impl crate::surface::Surface for PieceSurface {
         match self {
             PieceSurface::Band(s) => s.point(uv),
             PieceSurface::Ring(s) => s.point(uv),
+            PieceSurface::Dome(s) => s.point(uv),
         }
     }
     fn normal(&self, uv: glam::DVec2) -> DVec3 {
         match self {
             PieceSurface::Band(s) => s.normal(uv),
             PieceSurface::Ring(s) => s.normal(uv),
+            PieceSurface::Dome(s) => s.normal(uv),
         }
     }
     fn partials(&self, uv: glam::DVec2) -> (DVec3, DVec3) {
         match self {
             PieceSurface::Band(s) => s.partials(uv),
             PieceSurface::Ring(s) => s.partials(uv),
+            PieceSurface::Dome(s) => s.partials(uv),
         }
     }
     fn domain(&self) -> crate::surface::Domain {
         match self {
             PieceSurface::Band(s) => s.domain(),
             PieceSurface::Ring(s) => s.domain(),
+            PieceSurface::Dome(s) => s.domain(),
         }
     }
     fn min_curvature_radius(&self) -> f64 {
         match self {
             PieceSurface::Band(s) => s.min_curvature_radius(),
             PieceSurface::Ring(s) => s.min_curvature_radius(),
+            PieceSurface::Dome(s) => s.min_curvature_radius(),
         }
     }
     fn through_point(&self, uv: glam::DVec2, h: f64) -> DVec3 {
         match self {
             PieceSurface::Band(s) => s.through_point(uv, h),
             PieceSurface::Ring(s) => s.through_point(uv, h),
+            PieceSurface::Dome(s) => s.through_point(uv, h),
         }
     }
 }
@@ -219,6 +230,7 @@ impl Piece {
         match self {
             Piece::Bangle(_) | Piece::ShapedBangle(_) => "bangle",
             Piece::Ring(_) => "ring",
+            Piece::Pendant(_) => "pendant",
         }
     }
 
@@ -234,7 +246,7 @@ impl Piece {
     pub fn ring(&self) -> Option<&Ring> {
         match self {
             Piece::Ring(r) | Piece::ShapedBangle(r) => Some(r),
-            Piece::Bangle(_) => None,
+            _ => None,
         }
     }
 
@@ -243,14 +255,53 @@ impl Piece {
         match self {
             Piece::Bangle(b) => PieceSurface::Band(b.surface()),
             Piece::Ring(r) | Piece::ShapedBangle(r) => PieceSurface::Ring(r.surface()),
+            Piece::Pendant(p) => PieceSurface::Dome(p.surface()),
         }
     }
 
-    /// The plain piece.
+    /// The plain piece, as the solids to union (a pendant's plate and its bail).
+    pub fn base_meshes(&self, tol: Tolerance) -> Result<Vec<Mesh>, crate::solid::SolidError> {
+        Ok(match self {
+            Piece::Bangle(b) => vec![b.base_mesh(tol)],
+            Piece::Ring(r) | Piece::ShapedBangle(r) => vec![r.base_mesh(tol)],
+            Piece::Pendant(p) => {
+                let mut v = vec![p.plate_mesh(tol)?];
+                v.extend(p.bail_mesh(tol));
+                v
+            }
+        })
+    }
+
+    /// The plain piece as one mesh (for pieces that are one solid to start with).
     pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
+        let mut m = Mesh::default();
+        for part in self.base_meshes(tol).unwrap_or_default() {
+            m.append(&part);
+        }
+        m
+    }
+
+    /// Where motifs may lie on the sheet, when that is not the whole sheet: a pendant's
+    /// outline (less a rim), in sheet millimetres.
+    pub fn sheet_domain(&self) -> Option<Vec<glam::DVec2>> {
         match self {
-            Piece::Bangle(b) => b.base_mesh(tol),
-            Piece::Ring(r) | Piece::ShapedBangle(r) => r.base_mesh(tol),
+            Piece::Pendant(p) => {
+                let (lo, _) = p.bounds();
+                // A 0.3 mm rim stays clear of motifs.
+                let rim = 0.3;
+                Some(
+                    p.outline
+                        .points
+                        .iter()
+                        .map(|q| {
+                            let r = q.length();
+                            let k = if r > rim { (r - rim) / r } else { 0.0 };
+                            *q * k - lo
+                        })
+                        .collect(),
+                )
+            }
+            _ => None,
         }
     }
 
@@ -259,6 +310,7 @@ impl Piece {
         match self {
             Piece::Bangle(b) => b.base_mesh_triangles(tol),
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.base_mesh_triangles(tol),
+            Piece::Pendant(_) => self.base_mesh(tol).triangles.len(),
         }
     }
 
@@ -267,6 +319,7 @@ impl Piece {
         match self {
             Piece::Bangle(b) => b.exact_volume(),
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.exact_volume(),
+            Piece::Pendant(p) => p.outline.area() * (p.thickness_mm + p.dome_mm / 2.0),
         }
     }
 
@@ -275,6 +328,7 @@ impl Piece {
         match self {
             Piece::Bangle(b) => b.inner_diameter_mm,
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.inner_diameter_mm,
+            Piece::Pendant(_) => 0.0,
         }
     }
 
@@ -282,6 +336,7 @@ impl Piece {
     pub fn wall_mm(&self) -> f64 {
         match self {
             Piece::Bangle(b) => b.thickness_mm,
+            Piece::Pendant(p) => p.thickness_mm,
             Piece::Ring(r) | Piece::ShapedBangle(r) => {
                 if r.edge_mm > 0.0 {
                     r.edge_mm.min(r.thickness_mm - r.comfort_mm)
@@ -299,6 +354,7 @@ impl Piece {
             // Drilled towards the axis, through the wall at mid-width and well past the
             // bore wherever the dome and the comfort curve bring them closer.
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.thickness_mm + r.comfort_mm + 0.3,
+            Piece::Pendant(p) => p.thickness_mm + p.dome_mm + 0.1,
         }
     }
 }

@@ -11,7 +11,7 @@ mod relief;
 pub use boolean::Kernel;
 pub use check::{check, MeshChecks};
 pub use mesh::Mesh;
-pub use relief::{extrude_on_surface, triangulate, Shape};
+pub use relief::{extrude, extrude_on_surface, triangulate, Shape};
 
 /// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an
 /// internal failure, not the user's doing.

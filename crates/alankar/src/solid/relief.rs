@@ -118,7 +118,7 @@ pub fn triangulate(
 
 /// Extrudes a triangulated region between two heights through `lift(point, h)`; the top
 /// (h_high) faces outward along +h, the walls along the region's boundary.
-fn extrude(
+pub fn extrude(
     points: &[DVec2],
     tris: &[[u32; 3]],
     lift: impl Fn(DVec2, f64) -> glam::DVec3,
