@@ -616,3 +616,61 @@ fn a_3_mm_motif_keeps_its_true_size_on_a_pendant_dome() {
     // Without the surface's stretch the motif would come out short across the slope.
     assert!(xs.1 - xs.0 < 2.97, "{}", xs.1 - xs.0);
 }
+
+#[test]
+fn a_3_mm_motif_keeps_its_true_size_on_the_jhumka_bell() {
+    let d = inline(
+        "[piece]\nkind = \"earring\"\nthickness_mm = 1\nbail_mm = 0\n\
+         [[pattern]]\nunit = { name = \"circle\", size_mm = 3 }\nlayout = \"grid\"\naround = 1\n\
+         across = 1\noperation = \"emboss\"\nheight_mm = 0.02\n",
+    );
+    let alankar::piece::Piece::Jhumka(bell) = &d.piece else {
+        panic!("a jhumka")
+    };
+    let b = pipeline::build(&d).unwrap();
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    // The outer profile, finely, with its arc length.
+    let n = 20_000;
+    let prof: Vec<glam::DVec2> = (0..=n).map(|k| bell.outer(k as f64 / n as f64)).collect();
+    let mut s = vec![0.0];
+    for w in prof.windows(2) {
+        s.push(s[s.len() - 1] + w[0].distance(w[1]));
+    }
+    let nearest = |q: glam::DVec2| {
+        let (k, dist) = prof
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (k, p.distance(q)))
+            .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+        (s[k], dist)
+    };
+    let (mut area, mut around, mut along) = (
+        0.0,
+        (f64::INFINITY, f64::NEG_INFINITY),
+        (f64::INFINITY, f64::NEG_INFINITY),
+    );
+    for t in &b.mesh.triangles {
+        let [p, q, r] = t.map(|i| b.mesh.vertices[i as usize]);
+        let rz = |v: glam::DVec3| glam::DVec2::new(v.truncate().length(), v.z);
+        let on = [p, q, r].map(|v| nearest(rz(v)));
+        if on.iter().all(|(_, dist)| (dist - 0.02).abs() < 3e-3) {
+            area += 0.5 * (q - p).cross(r - p).length();
+            for (v, (sv, _)) in [p, q, r].iter().zip(on) {
+                // The motif sits at u = 0.5 (θ = π).
+                let theta = (-v.y).atan2(-v.x);
+                let a = theta * v.truncate().length();
+                around = (around.0.min(a), around.1.max(a));
+                along = (along.0.min(sv), along.1.max(sv));
+            }
+        }
+    }
+    let flat = PI * 1.5 * 1.5;
+    assert!((area - flat).abs() < 0.02 * flat, "area {area} vs {flat}");
+    for (name, (lo, hi)) in [("around", around), ("along", along)] {
+        assert!(
+            ((hi - lo) - 3.0).abs() < 0.02 * 3.0,
+            "{name}: width {}",
+            hi - lo
+        );
+    }
+}

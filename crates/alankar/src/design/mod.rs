@@ -68,8 +68,13 @@ pub struct PieceFile {
     pub outline: Option<UnitSpec>,
     /// Pendant: how far the face rises at its centre above the rim, mm.
     pub dome_mm: Option<f64>,
-    /// Pendant: the bail's inner diameter, mm (0 for none; default 2.5).
+    /// Pendant: the bail's inner diameter, mm (0 for none; default 2.5); earring: its loop.
     pub bail_mm: Option<f64>,
+    /// Earring: `"jhumka"` (the bell; default).
+    pub style: Option<String>,
+    /// Earring: the bell's outer profile, points [r, z] in mm from the top (r = 0) to the
+    /// rim.
+    pub profile_mm: Option<Vec<[f64; 2]>>,
     /// Ring: wall thickness at the edges, mm (default 0.6 × thickness).
     pub edge_mm: Option<f64>,
     /// Ring: how far the bore's edges stand off the finger, mm (default 0.15 × thickness).
@@ -294,6 +299,9 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     if matches!(p.kind.as_str(), "pendant" | "tikka") {
         return validate_rest(&c, raw, pendant(&c, p)?);
     }
+    if matches!(p.kind.as_str(), "earring" | "jhumka") {
+        return validate_rest(&c, raw, earring(&c, p)?);
+    }
     for (key, given) in [
         ("outline", p.outline.is_some()),
         ("dome_mm", p.dome_mm.is_some()),
@@ -314,7 +322,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             return Err(c.bad(
                 "piece.kind",
                 format!("{other:?}"),
-                "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\"",
+                "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\", \"earring\"",
             ))
         }
     };
@@ -430,6 +438,76 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     validate_rest(&c, raw, piece)
 }
 
+/// An earring: the jhumka bell.
+fn earring(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
+    if let Some(style) = &p.style {
+        if style != "jhumka" {
+            return Err(c.bad("piece.style", format!("{style:?}"), "allowed: \"jhumka\""));
+        }
+    }
+    for (key, given) in [
+        ("size", p.size.is_some()),
+        ("inner_diameter_mm", p.inner_diameter_mm.is_some()),
+        ("width_mm", p.width_mm.is_some()),
+        ("outline", p.outline.is_some()),
+        ("dome_mm", p.dome_mm.is_some()),
+    ] {
+        if given {
+            return Err(c.bad(
+                &format!("piece.{key}"),
+                "given",
+                "a jhumka takes profile_mm (its bell's outline), thickness_mm (its wall) and bail_mm (its loop)",
+            ));
+        }
+    }
+    let pts = p.profile_mm.clone().unwrap_or_else(|| {
+        vec![
+            [0.0, 14.0],
+            [2.5, 13.0],
+            [4.0, 10.0],
+            [5.5, 5.0],
+            [7.5, 1.0],
+            [8.0, 0.0],
+        ]
+    });
+    let ok = (3..=200).contains(&pts.len())
+        && pts.iter().all(|q| {
+            q.iter().all(|v| v.is_finite()) && q[0] >= 0.0 && q[0] <= 60.0 && q[1].abs() <= 100.0
+        })
+        && pts[0][0] == 0.0
+        && pts[1..].iter().all(|q| q[0] > 0.0);
+    if !ok {
+        return Err(c.bad(
+            "piece.profile_mm",
+            format!("{} points", pts.len()),
+            "3 to 200 points [r, z] in mm, the first on the axis (r = 0), the rest off it (0 < r ≤ 60)",
+        ));
+    }
+    let thickness = c.in_range("piece.thickness_mm", p.thickness_mm, 0.3, 5.0)?;
+    let bail = p.bail_mm.unwrap_or(2.0);
+    if !(bail == 0.0 || (1.0..=8.0).contains(&bail)) {
+        return Err(c.bad(
+            "piece.bail_mm",
+            bail,
+            "0 (no loop) or an inner diameter from 1 to 8 mm",
+        ));
+    }
+    let bell = piece::Jhumka {
+        profile: pts.iter().map(|q| glam::DVec2::new(q[0], q[1])).collect(),
+        thickness_mm: thickness,
+        loop_mm: bail,
+        wire_mm: 0.9,
+    };
+    if bell.section(Tolerance::default()).is_none() {
+        return Err(c.bad(
+            "piece.thickness_mm",
+            thickness,
+            "the bell's wall folds over itself: the profile bends tighter than the wall is thick; use a thinner wall or a gentler profile",
+        ));
+    }
+    Ok(Piece::Jhumka(bell))
+}
+
 /// A pendant's or tikka's piece.
 fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
     for (key, given) in [
@@ -439,6 +517,8 @@ fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         ("section", p.section.is_some()),
         ("edge_mm", p.edge_mm.is_some()),
         ("comfort_mm", p.comfort_mm.is_some()),
+        ("profile_mm", p.profile_mm.is_some()),
+        ("style", p.style.is_some()),
     ] {
         if given {
             return Err(c.bad(

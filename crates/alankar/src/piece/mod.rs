@@ -11,10 +11,12 @@ use crate::geom::Tolerance;
 use crate::solid::Mesh;
 use crate::surface::Cylinder;
 
+mod jhumka;
 mod pendant;
 mod ring;
 mod sizes;
 
+pub use jhumka::{revolve, torus, BellFace, Jhumka};
 pub use pendant::{DomeFace, Pendant};
 pub use ring::{Ring, RingFace};
 pub use sizes::{ring_size_mm, RING_SIZES};
@@ -166,6 +168,8 @@ pub enum Piece {
     ShapedBangle(Ring),
     /// A pendant or tikka: a domed plate with a bail.
     Pendant(Pendant),
+    /// An earring drop: a jhumka bell with its loop.
+    Jhumka(Jhumka),
 }
 
 /// The decorated face of a piece.
@@ -177,6 +181,8 @@ pub enum PieceSurface {
     Ring(RingFace),
     /// A pendant's domed face.
     Dome(DomeFace),
+    /// A jhumka's bell.
+    Bell(BellFace),
 }
 
 impl crate::surface::Surface for PieceSurface {
@@ -185,6 +191,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Band(s) => s.point(uv),
             PieceSurface::Ring(s) => s.point(uv),
             PieceSurface::Dome(s) => s.point(uv),
+            PieceSurface::Bell(s) => s.point(uv),
         }
     }
     fn normal(&self, uv: glam::DVec2) -> DVec3 {
@@ -192,6 +199,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Band(s) => s.normal(uv),
             PieceSurface::Ring(s) => s.normal(uv),
             PieceSurface::Dome(s) => s.normal(uv),
+            PieceSurface::Bell(s) => s.normal(uv),
         }
     }
     fn partials(&self, uv: glam::DVec2) -> (DVec3, DVec3) {
@@ -199,6 +207,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Band(s) => s.partials(uv),
             PieceSurface::Ring(s) => s.partials(uv),
             PieceSurface::Dome(s) => s.partials(uv),
+            PieceSurface::Bell(s) => s.partials(uv),
         }
     }
     fn domain(&self) -> crate::surface::Domain {
@@ -206,6 +215,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Band(s) => s.domain(),
             PieceSurface::Ring(s) => s.domain(),
             PieceSurface::Dome(s) => s.domain(),
+            PieceSurface::Bell(s) => s.domain(),
         }
     }
     fn min_curvature_radius(&self) -> f64 {
@@ -213,6 +223,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Band(s) => s.min_curvature_radius(),
             PieceSurface::Ring(s) => s.min_curvature_radius(),
             PieceSurface::Dome(s) => s.min_curvature_radius(),
+            PieceSurface::Bell(s) => s.min_curvature_radius(),
         }
     }
     fn through_point(&self, uv: glam::DVec2, h: f64) -> DVec3 {
@@ -220,6 +231,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Band(s) => s.through_point(uv, h),
             PieceSurface::Ring(s) => s.through_point(uv, h),
             PieceSurface::Dome(s) => s.through_point(uv, h),
+            PieceSurface::Bell(s) => s.through_point(uv, h),
         }
     }
 }
@@ -231,6 +243,7 @@ impl Piece {
             Piece::Bangle(_) | Piece::ShapedBangle(_) => "bangle",
             Piece::Ring(_) => "ring",
             Piece::Pendant(_) => "pendant",
+            Piece::Jhumka(_) => "earring",
         }
     }
 
@@ -256,6 +269,7 @@ impl Piece {
             Piece::Bangle(b) => PieceSurface::Band(b.surface()),
             Piece::Ring(r) | Piece::ShapedBangle(r) => PieceSurface::Ring(r.surface()),
             Piece::Pendant(p) => PieceSurface::Dome(p.surface()),
+            Piece::Jhumka(j) => PieceSurface::Bell(j.surface()),
         }
     }
 
@@ -267,6 +281,14 @@ impl Piece {
             Piece::Pendant(p) => {
                 let mut v = vec![p.plate_mesh(tol)?];
                 v.extend(p.bail_mesh(tol));
+                v
+            }
+            Piece::Jhumka(j) => {
+                let bell = j.bell_mesh(tol).ok_or_else(|| {
+                    crate::solid::SolidError::Internal("the bell's wall folds over itself".into())
+                })?;
+                let mut v = vec![bell];
+                v.extend(j.loop_mesh(tol));
                 v
             }
         })
@@ -310,7 +332,7 @@ impl Piece {
         match self {
             Piece::Bangle(b) => b.base_mesh_triangles(tol),
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.base_mesh_triangles(tol),
-            Piece::Pendant(_) => self.base_mesh(tol).triangles.len(),
+            Piece::Pendant(_) | Piece::Jhumka(_) => self.base_mesh(tol).triangles.len(),
         }
     }
 
@@ -320,6 +342,9 @@ impl Piece {
             Piece::Bangle(b) => b.exact_volume(),
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.exact_volume(),
             Piece::Pendant(p) => p.outline.area() * (p.thickness_mm + p.dome_mm / 2.0),
+            Piece::Jhumka(j) => j
+                .section(Tolerance::default())
+                .map_or(0.0, |s| Jhumka::volume_of(&s)),
         }
     }
 
@@ -328,7 +353,7 @@ impl Piece {
         match self {
             Piece::Bangle(b) => b.inner_diameter_mm,
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.inner_diameter_mm,
-            Piece::Pendant(_) => 0.0,
+            Piece::Pendant(_) | Piece::Jhumka(_) => 0.0,
         }
     }
 
@@ -337,6 +362,7 @@ impl Piece {
         match self {
             Piece::Bangle(b) => b.thickness_mm,
             Piece::Pendant(p) => p.thickness_mm,
+            Piece::Jhumka(j) => j.thickness_mm,
             Piece::Ring(r) | Piece::ShapedBangle(r) => {
                 if r.edge_mm > 0.0 {
                     r.edge_mm.min(r.thickness_mm - r.comfort_mm)
@@ -355,6 +381,7 @@ impl Piece {
             // bore wherever the dome and the comfort curve bring them closer.
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.thickness_mm + r.comfort_mm + 0.3,
             Piece::Pendant(p) => p.thickness_mm + p.dome_mm + 0.1,
+            Piece::Jhumka(j) => j.thickness_mm + 0.1,
         }
     }
 }
