@@ -66,6 +66,8 @@ pub struct PieceFile {
     pub section: Option<String>,
     /// Pendant: the plate's outline, a unit (`{ name = "bund", size_mm = 24 }`).
     pub outline: Option<UnitSpec>,
+    /// Plate: its height, mm (its width is width_mm).
+    pub height_mm: Option<f64>,
     /// Pendant: how far the face rises at its centre above the rim, mm.
     pub dome_mm: Option<f64>,
     /// Pendant: the bail's inner diameter, mm (0 for none; default 2.5); earring: its loop.
@@ -296,6 +298,9 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     }
     let c = c;
     let p = &raw.piece;
+    if matches!(p.kind.as_str(), "plate" | "necklace-segment") {
+        return validate_rest(&c, raw, plate(&c, p)?);
+    }
     if matches!(p.kind.as_str(), "pendant" | "tikka") {
         return validate_rest(&c, raw, pendant(&c, p)?);
     }
@@ -306,12 +311,15 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
         ("outline", p.outline.is_some()),
         ("dome_mm", p.dome_mm.is_some()),
         ("bail_mm", p.bail_mm.is_some()),
+        ("profile_mm", p.profile_mm.is_some()),
+        ("style", p.style.is_some()),
+        ("height_mm", p.height_mm.is_some()),
     ] {
         if given {
             return Err(c.bad(
                 &format!("piece.{key}"),
                 "given",
-                "outline, dome_mm and bail_mm shape a pendant or tikka",
+                "outline, dome_mm, bail_mm, profile_mm, style and height_mm shape pendants, plates and earrings, not bands",
             ));
         }
     }
@@ -322,7 +330,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             return Err(c.bad(
                 "piece.kind",
                 format!("{other:?}"),
-                "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\", \"earring\"",
+                "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\", \"earring\", \"plate\"",
             ))
         }
     };
@@ -438,6 +446,67 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     validate_rest(&c, raw, piece)
 }
 
+/// A plate or necklace segment: a flat (or gently domed) panel with a loop at each end.
+fn plate(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
+    for (key, given) in [
+        ("size", p.size.is_some()),
+        ("inner_diameter_mm", p.inner_diameter_mm.is_some()),
+        ("outline", p.outline.is_some()),
+        ("section", p.section.is_some()),
+        ("edge_mm", p.edge_mm.is_some()),
+        ("comfort_mm", p.comfort_mm.is_some()),
+        ("profile_mm", p.profile_mm.is_some()),
+        ("style", p.style.is_some()),
+    ] {
+        if given {
+            return Err(c.bad(
+                &format!("piece.{key}"),
+                "given",
+                "a plate takes width_mm, height_mm, thickness_mm, dome_mm and bail_mm (its end loops)",
+            ));
+        }
+    }
+    let w = c.in_range(
+        "piece.width_mm",
+        p.width_mm
+            .ok_or_else(|| c.bad("piece.width_mm", "missing", "the plate's width in mm"))?,
+        5.0,
+        150.0,
+    )?;
+    let h = c.in_range(
+        "piece.height_mm",
+        p.height_mm
+            .ok_or_else(|| c.bad("piece.height_mm", "missing", "the plate's height in mm"))?,
+        3.0,
+        100.0,
+    )?;
+    let thickness = c.in_range("piece.thickness_mm", p.thickness_mm, 0.3, 5.0)?;
+    let dome = c.in_range("piece.dome_mm", p.dome_mm.unwrap_or(0.0), 0.0, h / 4.0)?;
+    let bail = p.bail_mm.unwrap_or(2.0);
+    if !(bail == 0.0 || (1.0..=8.0).contains(&bail)) {
+        return Err(c.bad(
+            "piece.bail_mm",
+            bail,
+            "0 (no loops) or an inner diameter from 1 to 8 mm",
+        ));
+    }
+    let (x, y) = (w / 2.0, h / 2.0);
+    let outline = crate::geom::Outline::new(vec![
+        glam::DVec2::new(-x, -y),
+        glam::DVec2::new(x, -y),
+        glam::DVec2::new(x, y),
+        glam::DVec2::new(-x, y),
+    ]);
+    Ok(Piece::Pendant(piece::Pendant {
+        outline,
+        thickness_mm: thickness,
+        dome_mm: dome,
+        bail_mm: bail,
+        bail_wire_mm: 0.9,
+        loops_at_ends: true,
+    }))
+}
+
 /// An earring: the jhumka bell.
 fn earring(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
     if let Some(style) = &p.style {
@@ -451,6 +520,7 @@ fn earring(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         ("width_mm", p.width_mm.is_some()),
         ("outline", p.outline.is_some()),
         ("dome_mm", p.dome_mm.is_some()),
+        ("height_mm", p.height_mm.is_some()),
     ] {
         if given {
             return Err(c.bad(
@@ -519,6 +589,7 @@ fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         ("comfort_mm", p.comfort_mm.is_some()),
         ("profile_mm", p.profile_mm.is_some()),
         ("style", p.style.is_some()),
+        ("height_mm", p.height_mm.is_some()),
     ] {
         if given {
             return Err(c.bad(
@@ -567,6 +638,7 @@ fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         dome_mm: dome,
         bail_mm: bail,
         bail_wire_mm: 0.9,
+        loops_at_ends: false,
     }))
 }
 

@@ -242,6 +242,7 @@ impl Piece {
         match self {
             Piece::Bangle(_) | Piece::ShapedBangle(_) => "bangle",
             Piece::Ring(_) => "ring",
+            Piece::Pendant(p) if p.loops_at_ends => "plate",
             Piece::Pendant(_) => "pendant",
             Piece::Jhumka(_) => "earring",
         }
@@ -280,7 +281,7 @@ impl Piece {
             Piece::Ring(r) | Piece::ShapedBangle(r) => vec![r.base_mesh(tol)],
             Piece::Pendant(p) => {
                 let mut v = vec![p.plate_mesh(tol)?];
-                v.extend(p.bail_mesh(tol));
+                v.extend(p.loop_meshes(tol));
                 v
             }
             Piece::Jhumka(j) => {

@@ -2,7 +2,7 @@
 //! outline — a unit, a circle, a drop — whose face rises in a dome, with a jump-ring bail
 //! at its top. Motifs lie on the domed face.
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 
 use glam::{DVec2, DVec3};
 
@@ -24,6 +24,9 @@ pub struct Pendant {
     pub bail_mm: f64,
     /// The bail's wire thickness, mm.
     pub bail_wire_mm: f64,
+    /// Loops at both ends (left and right: a plate or necklace segment) instead of one at
+    /// the top.
+    pub loops_at_ends: bool,
 }
 
 impl Pendant {
@@ -102,54 +105,36 @@ impl Pendant {
         ))
     }
 
-    /// The bail: a torus in the plane x = 0 (its hole along x, for a chain running across
-    /// the pendant), sunk a wire's width into the top of the plate.
-    pub fn bail_mesh(&self, tol: Tolerance) -> Option<Mesh> {
+    /// The loops: one at the top (its hole along x, for a chain running across the
+    /// pendant), or one at each end of a plate (holes along y, for the next link); each
+    /// sunk a wire's width into the plate's edge.
+    pub fn loop_meshes(&self, tol: Tolerance) -> Vec<Mesh> {
         if self.bail_mm <= 0.0 {
-            return None;
+            return Vec::new();
         }
-        let (_, hi) = self.bounds();
         let tube = self.bail_wire_mm / 2.0;
         let major = self.bail_mm / 2.0 + tube;
-        let centre = DVec3::new(
-            0.0,
-            self.radius_at(PI / 2.0).min(hi.y) + major - tube,
-            self.thickness_mm / 2.0,
-        );
-        let n = tol.arc_segments(major + tube, TAU).max(32).div_ceil(4) * 4;
-        let m = tol.arc_segments(tube, TAU).max(8).div_ceil(4) * 4;
-        // The wire's section as a polygon of the circle's own area (vertices a hair
-        // outside, edges a hair inside, both within tol): the bail weighs what it should.
-        let step = TAU / m as f64;
-        let tube = tube * (step / step.sin()).sqrt();
-        let mut vertices = Vec::with_capacity(n * m);
-        for i in 0..n {
-            let a = TAU * (i as f64 + 0.25) / n as f64;
-            for j in 0..m {
-                let b = TAU * (j as f64 + 0.25) / m as f64;
-                let rr = major + tube * b.cos();
-                // The ring lies in the y–z plane.
-                vertices.push(centre + DVec3::new(tube * b.sin(), rr * a.cos(), rr * a.sin()));
-            }
+        let z = self.thickness_mm / 2.0;
+        let out = major - tube;
+        if self.loops_at_ends {
+            [0.0, PI]
+                .iter()
+                .map(|&a| {
+                    let dir = DVec2::from_angle(a);
+                    let at = dir * (self.radius_at(a) + out);
+                    super::torus(DVec3::new(at.x, at.y, z), DVec3::Y, major, tube, tol)
+                })
+                .collect()
+        } else {
+            let at = self.radius_at(PI / 2.0) + out;
+            vec![super::torus(
+                DVec3::new(0.0, at, z),
+                DVec3::X,
+                major,
+                tube,
+                tol,
+            )]
         }
-        let at = |i: usize, j: usize| ((i % n) * m + j % m) as u32;
-        let mut triangles = Vec::with_capacity(2 * n * m);
-        for i in 0..n {
-            for j in 0..m {
-                triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
-                triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
-            }
-        }
-        let mut mesh = Mesh {
-            vertices,
-            triangles,
-        };
-        if mesh.volume() < 0.0 {
-            for t in &mut mesh.triangles {
-                t.swap(1, 2);
-            }
-        }
-        Some(mesh)
     }
 
     /// The domed face.
@@ -222,6 +207,8 @@ impl Surface for DomeFace {
 
 #[cfg(test)]
 mod tests {
+    use std::f64::consts::TAU;
+
     use super::*;
     use crate::solid::check;
 
@@ -252,7 +239,7 @@ mod tests {
         assert!((p.height_at(DVec2::ZERO) - 3.2).abs() < 1e-12);
         assert!((p.height_at(DVec2::new(10.0, 0.0)) - 1.2).abs() < 1e-9);
         let b = Pendant { bail_mm: 2.5, ..p };
-        let bail = b.bail_mesh(Tolerance::default()).unwrap();
+        let bail = b.loop_meshes(Tolerance::default()).remove(0);
         let (tube, major) = (0.4, 1.25 + 0.4);
         let torus = 2.0 * PI * PI * major * tube * tube;
         // The ring's path is a polygon of n ≥ 32 sides: within 1%.
