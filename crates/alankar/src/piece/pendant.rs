@@ -228,6 +228,7 @@ mod tests {
             dome_mm: 2.0,
             bail_mm: 0.0,
             bail_wire_mm: 0.8,
+            loops_at_ends: false,
         };
         let m = p.plate_mesh(Tolerance::default()).unwrap();
         let c = check(&m.as_written());
