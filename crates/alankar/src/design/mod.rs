@@ -504,14 +504,38 @@ fn plate(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         bail_mm: bail,
         bail_wire_mm: 0.9,
         loops_at_ends: true,
+        post_mm: 0.0,
     }))
 }
 
 /// An earring: the jhumka bell.
 fn earring(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
-    if let Some(style) = &p.style {
-        if style != "jhumka" {
-            return Err(c.bad("piece.style", format!("{style:?}"), "allowed: \"jhumka\""));
+    match p.style.as_deref() {
+        None | Some("jhumka") => {}
+        Some("stud") => {
+            // A stud: a small domed plate of any star-shaped outline, and a post behind.
+            let mut stud = PieceFile {
+                bail_mm: Some(p.bail_mm.unwrap_or(0.0)),
+                style: None,
+                ..p.clone()
+            };
+            stud.outline = Some(
+                p.outline
+                    .clone()
+                    .unwrap_or_else(|| UnitSpec::new("circle", 8.0)),
+            );
+            let Piece::Pendant(mut plate) = pendant(c, &stud)? else {
+                return Err(c.bad("piece.style", "\"stud\"", "internal: a stud is a plate"));
+            };
+            plate.post_mm = 10.0;
+            return Ok(Piece::Pendant(plate));
+        }
+        Some(other) => {
+            return Err(c.bad(
+                "piece.style",
+                format!("{other:?}"),
+                "allowed: \"jhumka\", \"stud\"",
+            ))
         }
     }
     for (key, given) in [
@@ -639,6 +663,7 @@ fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         bail_mm: bail,
         bail_wire_mm: 0.9,
         loops_at_ends: false,
+        post_mm: 0.0,
     }))
 }
 

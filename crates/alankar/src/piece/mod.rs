@@ -243,6 +243,7 @@ impl Piece {
             Piece::Bangle(_) | Piece::ShapedBangle(_) => "bangle",
             Piece::Ring(_) => "ring",
             Piece::Pendant(p) if p.loops_at_ends => "plate",
+            Piece::Pendant(p) if p.post_mm > 0.0 => "earring",
             Piece::Pendant(_) => "pendant",
             Piece::Jhumka(_) => "earring",
         }
@@ -282,6 +283,7 @@ impl Piece {
             Piece::Pendant(p) => {
                 let mut v = vec![p.plate_mesh(tol)?];
                 v.extend(p.loop_meshes(tol));
+                v.extend(p.post_mesh(tol));
                 v
             }
             Piece::Jhumka(j) => {

@@ -27,6 +27,8 @@ pub struct Pendant {
     /// Loops at both ends (left and right: a plate or necklace segment) instead of one at
     /// the top.
     pub loops_at_ends: bool,
+    /// A stud earring's post behind the plate's centre: its length, mm (0 for none).
+    pub post_mm: f64,
 }
 
 impl Pendant {
@@ -137,6 +139,24 @@ impl Pendant {
         }
     }
 
+    /// A stud's post: a 0.8 mm wire standing `post_mm` behind the plate, sunk 0.3 mm into it.
+    pub fn post_mesh(&self, tol: Tolerance) -> Option<Mesh> {
+        if self.post_mm <= 0.0 {
+            return None;
+        }
+        let r = 0.4;
+        let section = [
+            DVec2::new(0.0, -self.post_mm),
+            DVec2::new(r, -self.post_mm),
+            DVec2::new(r, 0.3),
+            DVec2::new(0.0, 0.3),
+        ];
+        Some(super::revolve(
+            &section,
+            tol.arc_segments(r, std::f64::consts::TAU).max(12),
+        ))
+    }
+
     /// The domed face.
     pub fn surface(&self) -> DomeFace {
         let (lo, hi) = self.bounds();
@@ -229,6 +249,7 @@ mod tests {
             bail_mm: 0.0,
             bail_wire_mm: 0.8,
             loops_at_ends: false,
+            post_mm: 0.0,
         };
         let m = p.plate_mesh(Tolerance::default()).unwrap();
         let c = check(&m.as_written());
