@@ -304,7 +304,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     if matches!(p.kind.as_str(), "pendant" | "tikka") {
         return validate_rest(&c, raw, pendant(&c, p)?);
     }
-    if matches!(p.kind.as_str(), "earring" | "jhumka") {
+    if matches!(p.kind.as_str(), "earring" | "jhumka" | "revolved") {
         return validate_rest(&c, raw, earring(&c, p)?);
     }
     for (key, given) in [
@@ -330,7 +330,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             return Err(c.bad(
                 "piece.kind",
                 format!("{other:?}"),
-                "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\", \"earring\", \"plate\"",
+                "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\", \"earring\", \"plate\", \"revolved\"",
             ))
         }
     };
@@ -578,12 +578,22 @@ fn earring(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         ));
     }
     let thickness = c.in_range("piece.thickness_mm", p.thickness_mm, 0.3, 5.0)?;
-    let bail = p.bail_mm.unwrap_or(2.0);
+    // A user's own surface of revolution has no loop unless asked; a jhumka has one.
+    let bail = p
+        .bail_mm
+        .unwrap_or(if p.kind == "revolved" { 0.0 } else { 2.0 });
     if !(bail == 0.0 || (1.0..=8.0).contains(&bail)) {
         return Err(c.bad(
             "piece.bail_mm",
             bail,
             "0 (no loop) or an inner diameter from 1 to 8 mm",
+        ));
+    }
+    if p.kind == "revolved" && p.profile_mm.is_none() {
+        return Err(c.bad(
+            "piece.profile_mm",
+            "missing",
+            "a surface of revolution needs its profile: points [r, z] in mm from the axis outwards",
         ));
     }
     let bell = piece::Jhumka {

@@ -245,7 +245,8 @@ impl Piece {
             Piece::Pendant(p) if p.loops_at_ends => "plate",
             Piece::Pendant(p) if p.post_mm > 0.0 => "earring",
             Piece::Pendant(_) => "pendant",
-            Piece::Jhumka(_) => "earring",
+            Piece::Jhumka(j) if j.loop_mm > 0.0 => "earring",
+            Piece::Jhumka(_) => "revolved",
         }
     }
 
