@@ -346,12 +346,16 @@ fn lay_flat(path: &Path, svg_path: Option<&Path>, dxf_path: Option<&Path>) -> Re
         .iter()
         .map(|l| format!("{} {}", l.name.to_ascii_lowercase(), l.shapes.len()))
         .collect();
+    let how = if flat.outline.is_some() {
+        "laid flat".to_string()
+    } else {
+        format!("unrolled (cut at {:.2} mm)", flat.seam)
+    };
     say!(
-        "{}: {:.2} × {:.2} mm unrolled (cut at {:.2} mm), {} closed loops; shapes: {}",
+        "{}: {:.2} × {:.2} mm {how}, {} closed loops; shapes: {}",
         path.display(),
         flat.size.x,
         flat.size.y,
-        flat.seam,
         flat.loops(),
         layers.join(", ")
     );
