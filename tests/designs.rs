@@ -674,3 +674,53 @@ fn a_3_mm_motif_keeps_its_true_size_on_the_jhumka_bell() {
         );
     }
 }
+
+#[test]
+fn tapered_walls_draw_in_by_the_draft_angle() {
+    let with = |taper: &str, op: &str| {
+        let d = inline(&format!(
+            "{BAND}[[pattern]]\nunit = {{ name = \"circle\", size_mm = 4 }}\nlayout = \"grid\"\naround = 1\n\
+             across = 1\n{op}\n{taper}"
+        ));
+        let b = pipeline::build(&d).unwrap();
+        assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+        b.report.volume_mm3
+    };
+    let (_, plain) = build("bangle-plain.toml");
+    let base = plain.report.volume_mm3;
+    let emboss = "operation = \"emboss\"\nheight_mm = 1";
+    let (straight, drafted) = (
+        with("", emboss) - base,
+        with("taper_deg = 10", emboss) - base,
+    );
+    // The body rises from 0.05 mm below the face, so at the face it is in by 0.05/1.05 of
+    // the top's 1·tan 10°: a frustum from r0 to r1 against a cylinder of r = 2.
+    let top = 10f64.to_radians().tan();
+    let (r0, r1) = (2.0 - 0.05 / 1.05 * top, 2.0 - top);
+    let frustum = (r0 * r0 + r0 * r1 + r1 * r1) / (3.0 * 4.0);
+    assert!(
+        (drafted / straight - frustum).abs() < 0.01,
+        "{} vs {frustum}",
+        drafted / straight
+    );
+    // An engraving narrows towards its floor: it removes less.
+    let engrave = "operation = \"engrave\"\ndepth_mm = 0.8";
+    let (cut, cut_drafted) = (
+        base - with("", engrave),
+        base - with("taper_deg = 15", engrave),
+    );
+    assert!(
+        cut_drafted < cut * 0.95 && cut_drafted > cut * 0.8,
+        "{cut_drafted} vs {cut}"
+    );
+    // Too steep for the motif: refused, saying why.
+    let d = inline(&format!(
+        "{BAND}[[pattern]]\nunit = {{ name = \"circle\", size_mm = 1 }}\nlayout = \"grid\"\naround = 1\n\
+         across = 1\noperation = \"emboss\"\nheight_mm = 3\ntaper_deg = 30\n"
+    ));
+    let e = pipeline::build(&d).unwrap_err().to_string();
+    assert!(
+        e.contains("folds the motif over") && e.contains("taper_deg"),
+        "{e}"
+    );
+}

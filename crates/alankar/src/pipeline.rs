@@ -73,15 +73,18 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             let shapes = union_on_sheet(&batch);
             union_2d_ms += ms(t2);
             shapes_made += shapes.len();
-            let body = extrude_on_surface(
-                &shapes,
-                &surface,
-                chart,
+            let spec = solid::Body {
                 h_low,
                 h_high,
-                max_edge(h_low),
+                max_edge: max_edge(h_low),
                 through,
-            )?;
+                inset: key.insets_mm(),
+            };
+            let body =
+                extrude_on_surface(&shapes, &surface, chart, &spec).map_err(|e| match e {
+                    SolidError::Refused(m) => BuildError::Design(m),
+                    other => BuildError::Solid(other),
+                })?;
             bodies.push(Kernel::import(&body, "a motif body")?);
         }
         let body = Kernel::union_all(bodies)?;

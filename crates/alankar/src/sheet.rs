@@ -37,12 +37,26 @@ pub struct GroupKey {
     pub low_um: i64,
     /// Upper offset, µm.
     pub high_um: i64,
+    /// Taper (draft) of the walls, micro-degrees.
+    pub taper_udeg: i64,
 }
 
 impl GroupKey {
     /// The offsets, mm.
     pub fn offsets_mm(&self) -> (f64, f64) {
         (self.low_um as f64 / 1e6, self.high_um as f64 / 1e6)
+    }
+
+    /// How far the walls draw in at the body's top and bottom, mm: a raised motif
+    /// narrows towards its top, a recess towards its floor (both draw out of a mould).
+    pub fn insets_mm(&self) -> (f64, f64) {
+        let t = (self.taper_udeg as f64 / 1e6).to_radians().tan();
+        let (low, high) = self.offsets_mm();
+        if self.cuts {
+            (0.0, -low * t)
+        } else {
+            (high * t, 0.0)
+        }
     }
 }
 
@@ -110,6 +124,7 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
             cuts,
             low_um: (low * 1e6).round() as i64,
             high_um: (high * 1e6).round() as i64,
+            taper_udeg: (p.taper.to_degrees() * 1e6).round() as i64,
         };
         let group = groups.entry(key).or_insert_with(|| Group {
             operation: p.operation,

@@ -177,6 +177,9 @@ pub struct PatternFile {
     pub depth_mm: Option<f64>,
     /// Rotation of every copy, degrees counter-clockwise.
     pub rotate_deg: Option<f64>,
+    /// Draft of the motif walls, degrees (0 to 30): raised motifs narrow towards their
+    /// top, recesses towards their floor.
+    pub taper_deg: Option<f64>,
 }
 
 /// How a pattern's copies are laid out on the sheet.
@@ -248,6 +251,8 @@ pub struct Pattern {
     pub angle: f64,
     /// Copies that run off the piece.
     pub off_edge: OffEdge,
+    /// Draft of the walls, radians.
+    pub taper: f64,
     /// How many copies the layout makes (each one item).
     pub copies: usize,
 }
@@ -917,6 +922,11 @@ pub(super) fn pattern(
         angle: degrees(c, &key("rotate_deg"), pf.rotate_deg, 0.0)?,
         off_edge,
         copies,
+        taper: match pf.taper_deg {
+            None => 0.0,
+            Some(t) if t.is_finite() && (0.0..=30.0).contains(&t) => t.to_radians(),
+            Some(t) => return Err(c.bad(&key("taper_deg"), t, "a draft from 0 to 30 degrees")),
+        },
     })
 }
 

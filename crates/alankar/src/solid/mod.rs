@@ -11,7 +11,7 @@ mod relief;
 pub use boolean::Kernel;
 pub use check::{check, MeshChecks};
 pub use mesh::Mesh;
-pub use relief::{extrude, extrude_on_surface, triangulate, Shape};
+pub use relief::{extrude, extrude_on_surface, extrude_tapered, triangulate, Body, Shape};
 
 /// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an
 /// internal failure, not the user's doing.
@@ -28,6 +28,9 @@ pub enum SolidError {
     /// The finished mesh failed the checker.
     #[error("the solid failed the mesh check: {0}")]
     Invalid(String),
+    /// The design asks for a shape that cannot be made (the user's to change).
+    #[error("{0}")]
+    Refused(String),
     /// Any other internal failure.
     #[error("internal error: {0}")]
     Internal(String),

@@ -16,7 +16,22 @@ use crate::surface::{SheetChart, Surface};
 /// (clockwise), in mm.
 pub type Shape = Vec<Vec<DVec2>>;
 
-/// The solid between offsets `h_low` and `h_high` mm along `surface`'s normal over each
+/// How a motif body stands on its surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Body {
+    /// Lower offset from the surface, mm.
+    pub h_low: f64,
+    /// Upper offset, mm.
+    pub h_high: f64,
+    /// Longest facet edge, mm.
+    pub max_edge: f64,
+    /// Offsets along the piercing direction rather than the normal.
+    pub through: bool,
+    /// How far the walls draw in at the top and at the bottom, mm.
+    pub inset: (f64, f64),
+}
+
+/// The solid between offsets `body.h_low` and `body.h_high` mm along `surface`'s normal over each
 /// of `shapes`; facets no longer than `max_edge` mm. Shapes must not overlap one another
 /// (union them first); the result has one shell per shape. With `through`, the offsets
 /// run along the surface's piercing direction ([`Surface::through_point`]).
@@ -24,29 +39,28 @@ pub fn extrude_on_surface(
     shapes: &[Shape],
     surface: &dyn Surface,
     chart: SheetChart,
-    h_low: f64,
-    h_high: f64,
-    max_edge: f64,
-    through: bool,
+    body: &Body,
 ) -> Result<Mesh, SolidError> {
     let parts: Vec<Mesh> = shapes
         .par_iter()
         .map(|shape| {
-            let (points, tris) = triangulate(shape, max_edge)?;
-            Ok(extrude(
+            let (points, tris) = triangulate(shape, body.max_edge)?;
+            extrude_tapered(
                 &points,
                 &tris,
                 |p, h| {
                     let uv = chart.to_uv(p);
-                    if through {
+                    if body.through {
                         surface.through_point(uv, h)
                     } else {
                         surface.offset_point(uv, h)
                     }
                 },
-                h_low,
-                h_high,
-            ))
+                body.h_low,
+                body.h_high,
+                body.inset,
+            )
+            .map_err(SolidError::Refused)
         })
         .collect::<Result<_, SolidError>>()?;
     let mut mesh = Mesh::default();
@@ -125,6 +139,22 @@ pub fn extrude(
     h_low: f64,
     h_high: f64,
 ) -> Mesh {
+    // Without an inset nothing can fold.
+    extrude_tapered(points, tris, lift, h_low, h_high, (0.0, 0.0)).unwrap_or_default()
+}
+
+/// As [`extrude`], with the region's boundary drawn in by `inset.0` mm at the top and
+/// `inset.1` mm at the bottom (a draft, or taper, of the walls): each boundary point moves
+/// along the bisector of its edges' inward normals. Refused (with the reason) when an inset
+/// would fold a triangle over: the taper is too steep for the motif's narrowest part.
+pub fn extrude_tapered(
+    points: &[DVec2],
+    tris: &[[u32; 3]],
+    lift: impl Fn(DVec2, f64) -> glam::DVec3,
+    h_low: f64,
+    h_high: f64,
+    inset: (f64, f64),
+) -> Result<Mesh, String> {
     // Compact to the vertices the region uses.
     let mut remap = vec![u32::MAX; points.len()];
     let mut used = Vec::new();
@@ -137,13 +167,49 @@ pub fn extrude(
         }
     }
     let n = used.len() as u32;
-    let mut vertices: Vec<glam::DVec3> = used.iter().map(|&p| lift(p, h_high)).collect();
-    vertices.extend(used.iter().map(|&p| lift(p, h_low)));
     let tris: Vec<[u32; 3]> = tris.iter().map(|t| t.map(|i| remap[i as usize])).collect();
     let directed: HashSet<(u32, u32)> = tris
         .iter()
         .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
         .collect();
+    // Each boundary point's inward bisector, scaled so the walls move in by the inset.
+    let mut shift = vec![DVec2::ZERO; used.len()];
+    if inset.0 != 0.0 || inset.1 != 0.0 {
+        let mut normals: Vec<Vec<DVec2>> = vec![Vec::new(); used.len()];
+        for t in &tris {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                if !directed.contains(&(b, a)) {
+                    let d = (used[b as usize] - used[a as usize]).normalize_or_zero();
+                    let inward = d.perp();
+                    normals[a as usize].push(inward);
+                    normals[b as usize].push(inward);
+                }
+            }
+        }
+        for (k, ns) in normals.iter().enumerate() {
+            if ns.len() == 2 {
+                let bis = (ns[0] + ns[1]).normalize_or_zero();
+                let along = bis.dot(ns[0]).max(0.3);
+                shift[k] = bis / along;
+            }
+        }
+    }
+    let moved =
+        |h: f64| -> Vec<DVec2> { used.iter().zip(&shift).map(|(p, s)| *p + h * *s).collect() };
+    let (top, bottom) = (moved(inset.0), moved(inset.1));
+    for pts in [&top, &bottom] {
+        if tris.iter().any(|t| {
+            let [a, b, c] = t.map(|i| pts[i as usize]);
+            (b - a).perp_dot(c - a) <= 0.0
+        }) {
+            return Err(format!(
+                "a taper of {:.3} mm folds the motif over where it is narrowest (sharp points and cusps cannot take a draft yet); use a smaller taper_deg or a rounder unit",
+                inset.0.max(inset.1)
+            ));
+        }
+    }
+    let mut vertices: Vec<glam::DVec3> = top.iter().map(|&p| lift(p, h_high)).collect();
+    vertices.extend(bottom.iter().map(|&p| lift(p, h_low)));
     let mut triangles = Vec::with_capacity(tris.len() * 2 + directed.len());
     for t in &tris {
         triangles.push(*t);
@@ -157,10 +223,10 @@ pub fn extrude(
             }
         }
     }
-    Mesh {
+    Ok(Mesh {
         vertices,
         triangles,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -196,7 +262,14 @@ mod tests {
         ];
         let shape = vec![outer, hole];
         let max_edge = 1.5;
-        let m = extrude_on_surface(&[shape], &cyl, chart, -0.1, 0.5, max_edge, false).unwrap();
+        let body = Body {
+            h_low: -0.1,
+            h_high: 0.5,
+            max_edge,
+            through: false,
+            inset: (0.0, 0.0),
+        };
+        let m = extrude_on_surface(&[shape], &cyl, chart, &body).unwrap();
         let c = check(&m);
         assert!(c.is_valid(), "{}", c.problems());
         assert_eq!(c.shells, 1);
