@@ -233,22 +233,20 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
     })
 }
 
-/// `outline` cut to the strip `lo < y < hi` of the sheet: the pieces inside it.
-fn clip_band(outline: &Outline, lo: f64, hi: f64) -> Vec<Outline> {
-    let (a, b) = outline.bounds();
-    let strip = CrossSection::new(vec![vec![
-        MVec2::new(a.x - 1.0, lo),
-        MVec2::new(b.x + 1.0, lo),
-        MVec2::new(b.x + 1.0, hi),
-        MVec2::new(a.x - 1.0, hi),
-    ]]);
-    let shape = CrossSection::new(vec![outline
-        .points
-        .iter()
-        .map(|p| MVec2::new(p.x, p.y))
-        .collect()]);
-    shape
-        .intersection(&strip)
+/// Outlines as one clipper region (their union, by the non-zero rule).
+fn region(outlines: &[&[DVec2]]) -> CrossSection {
+    CrossSection::new(
+        outlines
+            .iter()
+            .map(|pts| pts.iter().map(|p| MVec2::new(p.x, p.y)).collect())
+            .collect(),
+    )
+}
+
+/// `outline` cut to the polygon `domain`: the pieces inside it.
+fn clip_to(outline: &Outline, domain: &[DVec2]) -> Vec<Outline> {
+    region(&[&outline.points])
+        .intersection(&region(&[domain]))
         .to_polygons()
         .into_iter()
         .map(|ring| Outline::new(ring.iter().map(|p| DVec2::new(p.x, p.y)).collect()))
@@ -256,16 +254,35 @@ fn clip_band(outline: &Outline, lo: f64, hi: f64) -> Vec<Outline> {
         .collect()
 }
 
-/// `outline` cut to the polygon `domain`: the pieces inside it.
-fn clip_to(outline: &Outline, domain: &[DVec2]) -> Vec<Outline> {
-    let cs =
-        |pts: &[DVec2]| CrossSection::new(vec![pts.iter().map(|p| MVec2::new(p.x, p.y)).collect()]);
-    cs(&outline.points)
-        .intersection(&cs(domain))
-        .to_polygons()
-        .into_iter()
-        .map(|ring| Outline::new(ring.iter().map(|p| DVec2::new(p.x, p.y)).collect()))
-        .filter(|o| o.points.len() >= 3 && o.area() > 1e-9)
+/// `outline` cut to the strip `lo < y < hi` of the sheet: the pieces inside it.
+fn clip_band(outline: &Outline, lo: f64, hi: f64) -> Vec<Outline> {
+    let (a, b) = outline.bounds();
+    let strip = [
+        DVec2::new(a.x - 1.0, lo),
+        DVec2::new(b.x + 1.0, lo),
+        DVec2::new(b.x + 1.0, hi),
+        DVec2::new(a.x - 1.0, hi),
+    ];
+    clip_to(outline, &strip)
+}
+
+/// A clipper region as separate shapes, each its outer loop first, then its holes.
+fn shapes_of(region: &CrossSection) -> Vec<Shape> {
+    region
+        .decompose()
+        .iter()
+        .map(|part| {
+            let mut loops: Vec<Vec<DVec2>> = part
+                .to_polygons()
+                .into_iter()
+                .map(|ring| ring.iter().map(|p| DVec2::new(p.x, p.y)).collect())
+                .collect();
+            // Outer loop (positive area) first.
+            loops.sort_by(|a, b| {
+                crate::geom::signed_area(b).total_cmp(&crate::geom::signed_area(a))
+            });
+            loops
+        })
         .collect()
 }
 
@@ -346,27 +363,8 @@ pub fn seam_gap(outlines: &[Outline], period: f64) -> Option<f64> {
 
 /// The union of `outlines` on the sheet, as separate shapes (outer loop, then holes).
 pub fn union_on_sheet(outlines: &[Outline]) -> Vec<Shape> {
-    let polys: Vec<Vec<MVec2>> = outlines
-        .iter()
-        .map(|o| o.points.iter().map(|p| MVec2::new(p.x, p.y)).collect())
-        .collect();
-    let union = CrossSection::new(polys);
-    union
-        .decompose()
-        .iter()
-        .map(|part| {
-            let mut loops: Vec<Vec<DVec2>> = part
-                .to_polygons()
-                .into_iter()
-                .map(|ring| ring.iter().map(|p| DVec2::new(p.x, p.y)).collect())
-                .collect();
-            // Outer loop (positive area) first.
-            loops.sort_by(|a, b| {
-                crate::geom::signed_area(b).total_cmp(&crate::geom::signed_area(a))
-            });
-            loops
-        })
-        .collect()
+    let loops: Vec<&[DVec2]> = outlines.iter().map(|o| o.points.as_slice()).collect();
+    shapes_of(&region(&loops))
 }
 
 /// The union of `outlines` on a periodic sheet, cut to one period starting at `start`:
@@ -401,28 +399,8 @@ pub fn union_in_window(outlines: &[Outline], period: f64, start: f64) -> Vec<Sha
         DVec2::new(start + period, hi + 1.0),
         DVec2::new(start, hi + 1.0),
     ]);
-    let to_cs = |os: &[Outline]| {
-        CrossSection::new(
-            os.iter()
-                .map(|o| o.points.iter().map(|p| MVec2::new(p.x, p.y)).collect())
-                .collect(),
-        )
-    };
-    let cut = to_cs(&copies).intersection(&to_cs(&[window]));
-    cut.decompose()
-        .iter()
-        .map(|part| {
-            let mut loops: Vec<Vec<DVec2>> = part
-                .to_polygons()
-                .into_iter()
-                .map(|ring| ring.iter().map(|p| DVec2::new(p.x, p.y)).collect())
-                .collect();
-            loops.sort_by(|a, b| {
-                crate::geom::signed_area(b).total_cmp(&crate::geom::signed_area(a))
-            });
-            loops
-        })
-        .collect()
+    let loops: Vec<&[DVec2]> = copies.iter().map(|o| o.points.as_slice()).collect();
+    shapes_of(&region(&loops).intersection(&region(&[&window.points])))
 }
 
 #[cfg(test)]
