@@ -156,24 +156,27 @@ impl Path {
                 t * length,
                 y + amplitude * (TAU * f64::from(*waves) * t + phase).sin(),
             ),
-            Path::Spline { points } => catmull_rom(points, t),
+            Path::Spline { points } => catmull_rom(points, None, t),
             Path::Border { y, length } => DVec2::new(t * length, *y),
         }
     }
 }
 
-/// Uniform Catmull–Rom through `points` (ends doubled), t over the whole chain.
-fn catmull_rom(points: &[DVec2], t: f64) -> DVec2 {
+/// Uniform Catmull–Rom through `points`, t over the whole chain. The ends are doubled,
+/// unless `before` gives the point to lead in from ahead of the first.
+pub(crate) fn catmull_rom(points: &[DVec2], before: Option<DVec2>, t: f64) -> DVec2 {
     let n = points.len();
     if n < 2 {
         return points.first().copied().unwrap_or(DVec2::ZERO);
     }
     let spans = (n - 1) as f64;
     let s = (t.clamp(0.0, 1.0) * spans).min(spans - 1e-12);
-    let i = s.floor() as usize;
+    let i = s.floor() as isize;
     let u = s - i as f64;
-    let p = |k: isize| points[k.clamp(0, n as isize - 1) as usize];
-    let i = i as isize;
+    let p = |k: isize| match before {
+        Some(b) if k < 0 => b,
+        _ => points[k.clamp(0, n as isize - 1) as usize],
+    };
     let (p0, p1, p2, p3) = (p(i - 1), p(i), p(i + 1), p(i + 2));
     let (u2, u3) = (u * u, u * u * u);
     0.5 * ((2.0 * p1)

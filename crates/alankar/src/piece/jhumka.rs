@@ -24,28 +24,13 @@ pub struct Jhumka {
     pub wire_mm: f64,
 }
 
-/// A uniform Catmull–Rom curve through `points`, t over 0..=1. A first point on the axis
-/// gets the mirror of the second before it, so the curve crosses the axis square (a
+/// The profile curve: Catmull–Rom through `points`, t over 0..=1. A first point on the
+/// axis leads in from the mirror of the second, so the curve crosses the axis square (a
 /// smooth crown, not a cone's point).
 fn spline(points: &[DVec2], t: f64) -> DVec2 {
-    let n = points.len();
-    let spans = (n - 1) as f64;
-    let s = (t.clamp(0.0, 1.0) * spans).min(spans - 1e-12);
-    let i = s.floor() as isize;
-    let u = s - i as f64;
-    let p = |k: isize| {
-        if k < 0 && points[0].x.abs() < 1e-12 && n > 1 {
-            DVec2::new(-points[1].x, points[1].y)
-        } else {
-            points[k.clamp(0, n as isize - 1) as usize]
-        }
-    };
-    let (p0, p1, p2, p3) = (p(i - 1), p(i), p(i + 1), p(i + 2));
-    let (u2, u3) = (u * u, u * u * u);
-    0.5 * ((2.0 * p1)
-        + (p2 - p0) * u
-        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * u2
-        + (3.0 * p1 - p0 - 3.0 * p2 + p3) * u3)
+    let before = (points.len() > 1 && points[0].x.abs() < 1e-12)
+        .then(|| DVec2::new(-points[1].x, points[1].y));
+    crate::pattern::catmull_rom(points, before, t)
 }
 
 /// A closed mesh of `section` (a closed polygon in (r, z), r ≥ 0) revolved about z in `n`
@@ -90,16 +75,11 @@ pub fn revolve(section: &[DVec2], n: usize) -> Mesh {
             }),
         }
     }
-    let mut mesh = Mesh {
+    Mesh {
         vertices,
         triangles,
-    };
-    if mesh.volume() < 0.0 {
-        for t in &mut mesh.triangles {
-            t.swap(1, 2);
-        }
     }
-    mesh
+    .outward()
 }
 
 /// A torus (a jump ring) about `centre`, its hole along `axis` (a unit vector), ring
@@ -129,16 +109,11 @@ pub fn torus(centre: DVec3, axis: DVec3, major: f64, tube: f64, tol: Tolerance) 
             triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
         }
     }
-    let mut mesh = Mesh {
+    Mesh {
         vertices,
         triangles,
-    };
-    if mesh.volume() < 0.0 {
-        for t in &mut mesh.triangles {
-            t.swap(1, 2);
-        }
     }
-    mesh
+    .outward()
 }
 
 impl Jhumka {

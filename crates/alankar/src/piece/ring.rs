@@ -247,16 +247,11 @@ impl Ring {
                 triangles.push([at(i, k), at(i + 1, k + 1), at(i, k + 1)]);
             }
         }
-        let mut mesh = Mesh {
+        Mesh {
             vertices,
             triangles,
-        };
-        if mesh.volume() < 0.0 {
-            for t in &mut mesh.triangles {
-                t.swap(1, 2);
-            }
         }
-        mesh
+        .outward()
     }
 }
 

@@ -56,6 +56,17 @@ impl Mesh {
         ))
     }
 
+    /// The mesh with its triangles wound so its normals point out (positive volume): for
+    /// builders whose winding depends on the way their profile runs.
+    pub fn outward(mut self) -> Mesh {
+        if self.volume() < 0.0 {
+            for t in &mut self.triangles {
+                t.swap(1, 2);
+            }
+        }
+        self
+    }
+
     /// Appends `other`'s triangles and vertices (a disjoint union when they do not meet).
     pub fn append(&mut self, other: &Mesh) {
         let base = self.vertices.len() as u32;
