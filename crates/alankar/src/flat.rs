@@ -107,12 +107,7 @@ impl Flat {
     pub fn svg(&self) -> String {
         let margin = 2.0;
         let (w, h) = (self.size.x + 2.0 * margin, self.size.y + 2.0 * margin);
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.3}mm" height="{h:.3}mm" viewBox="0 0 {w:.4} {h:.4}">"#
-        );
-        let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+        let mut s = crate::units::svg::document(w, h);
         let pt = |p: DVec2| format!("{:.5} {:.5}", p.x + margin, margin + self.size.y - p.y);
         match &self.outline {
             Some(ring) => {

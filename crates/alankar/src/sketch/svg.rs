@@ -8,13 +8,7 @@ use glam::DVec2;
 
 use super::Solved;
 use crate::geom::Tolerance;
-use crate::units::svg::path_data;
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
+use crate::units::svg::{document, escape, path_data};
 
 /// The solved sketch as SVG, true scale, with a title line.
 pub fn draw(solved: &Solved, title: &str) -> String {
@@ -35,12 +29,7 @@ pub fn draw(solved: &Solved, title: &str) -> String {
     let (dx, dy) = (margin - lo.x, -(hi.y + margin + text * 2.0));
     let pt = |p: DVec2| format!("{:.5} {:.5}", p.x + dx, -(p.y + dy));
     let stroke = extent * 0.004;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.3}mm" height="{h:.3}mm" viewBox="0 0 {w:.4} {h:.4}">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut s = document(w, h);
     let _ = writeln!(
         s,
         r#"<text x="{:.3}" y="{:.3}" font-family="sans-serif" font-size="{:.3}" font-weight="bold">{}</text>"#,

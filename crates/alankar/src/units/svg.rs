@@ -55,7 +55,15 @@ pub struct Entry {
     pub label: Vec<String>,
 }
 
-fn escape(s: &str) -> String {
+/// A new SVG document of `w` × `h` mm (user units are millimetres), on white.
+pub fn document(w: f64, h: f64) -> String {
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.3}mm\" height=\"{h:.3}mm\" viewBox=\"0 0 {w:.4} {h:.4}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    )
+}
+
+/// `s` with the characters XML gives meaning to escaped.
+pub fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -80,12 +88,7 @@ pub fn sheet(entries: &[Entry], columns: usize, title: &str) -> String {
     let height = top + rows as f64 * (cell + label_h) + text * 4.0;
     let tol = Tolerance::new((extent * 1e-4).clamp(Tolerance::MIN_MM, Tolerance::MAX_MM))
         .unwrap_or_default();
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.2}mm" height="{height:.2}mm" viewBox="0 0 {width:.3} {height:.3}">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut s = document(width, height);
     let _ = writeln!(
         s,
         r#"<text x="{:.3}" y="{:.3}" font-family="sans-serif" font-size="{:.3}" font-weight="bold">{}</text>"#,
