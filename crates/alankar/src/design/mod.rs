@@ -307,22 +307,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     if matches!(p.kind.as_str(), "earring" | "jhumka" | "revolved") {
         return validate_rest(&c, raw, earring(&c, p)?);
     }
-    for (key, given) in [
-        ("outline", p.outline.is_some()),
-        ("dome_mm", p.dome_mm.is_some()),
-        ("bail_mm", p.bail_mm.is_some()),
-        ("profile_mm", p.profile_mm.is_some()),
-        ("style", p.style.is_some()),
-        ("height_mm", p.height_mm.is_some()),
-    ] {
-        if given {
-            return Err(c.bad(
-                &format!("piece.{key}"),
-                "given",
-                "outline, dome_mm, bail_mm, profile_mm, style and height_mm shape pendants, plates and earrings, not bands",
-            ));
-        }
-    }
+    takes_only(&c, p, &["size", "inner_diameter_mm", "width_mm", "section", "edge_mm", "comfort_mm"], "outline, dome_mm, bail_mm, profile_mm, style and height_mm shape pendants, plates and earrings, not bands")?;
     let is_ring = match p.kind.as_str() {
         "bangle" | "kada" => false,
         "ring" => true,
@@ -446,26 +431,37 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     validate_rest(&c, raw, piece)
 }
 
-/// A plate or necklace segment: a flat (or gently domed) panel with a loop at each end.
-fn plate(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
-    for (key, given) in [
+/// Refuses the first optional `[piece]` key given that is not in `takes`, with `what`
+/// (the kind's own account of the keys it takes).
+fn takes_only(c: &Check, p: &PieceFile, takes: &[&str], what: &str) -> Result<(), DesignError> {
+    let given = [
         ("size", p.size.is_some()),
         ("inner_diameter_mm", p.inner_diameter_mm.is_some()),
-        ("outline", p.outline.is_some()),
+        ("width_mm", p.width_mm.is_some()),
+        ("height_mm", p.height_mm.is_some()),
         ("section", p.section.is_some()),
         ("edge_mm", p.edge_mm.is_some()),
         ("comfort_mm", p.comfort_mm.is_some()),
-        ("profile_mm", p.profile_mm.is_some()),
+        ("outline", p.outline.is_some()),
+        ("dome_mm", p.dome_mm.is_some()),
+        ("bail_mm", p.bail_mm.is_some()),
         ("style", p.style.is_some()),
-    ] {
-        if given {
-            return Err(c.bad(
-                &format!("piece.{key}"),
-                "given",
-                "a plate takes width_mm, height_mm, thickness_mm, dome_mm and bail_mm (its end loops)",
-            ));
-        }
+        ("profile_mm", p.profile_mm.is_some()),
+    ];
+    match given.iter().find(|(k, g)| *g && !takes.contains(k)) {
+        Some((key, _)) => Err(c.bad(&format!("piece.{key}"), "given", what)),
+        None => Ok(()),
     }
+}
+
+/// A plate or necklace segment: a flat (or gently domed) panel with a loop at each end.
+fn plate(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
+    takes_only(
+        c,
+        p,
+        &["width_mm", "height_mm", "dome_mm", "bail_mm"],
+        "a plate takes width_mm, height_mm, thickness_mm, dome_mm and bail_mm (its end loops)",
+    )?;
     let w = c.in_range(
         "piece.width_mm",
         p.width_mm
@@ -538,22 +534,7 @@ fn earring(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
             ))
         }
     }
-    for (key, given) in [
-        ("size", p.size.is_some()),
-        ("inner_diameter_mm", p.inner_diameter_mm.is_some()),
-        ("width_mm", p.width_mm.is_some()),
-        ("outline", p.outline.is_some()),
-        ("dome_mm", p.dome_mm.is_some()),
-        ("height_mm", p.height_mm.is_some()),
-    ] {
-        if given {
-            return Err(c.bad(
-                &format!("piece.{key}"),
-                "given",
-                "a jhumka takes profile_mm (its bell's outline), thickness_mm (its wall) and bail_mm (its loop)",
-            ));
-        }
-    }
+    takes_only(c, p, &["profile_mm", "style", "bail_mm"], "a jhumka takes profile_mm (its bell's outline), thickness_mm (its wall) and bail_mm (its loop)")?;
     let pts = p.profile_mm.clone().unwrap_or_else(|| {
         vec![
             [0.0, 14.0],
@@ -614,25 +595,12 @@ fn earring(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
 
 /// A pendant's or tikka's piece.
 fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
-    for (key, given) in [
-        ("size", p.size.is_some()),
-        ("inner_diameter_mm", p.inner_diameter_mm.is_some()),
-        ("width_mm", p.width_mm.is_some()),
-        ("section", p.section.is_some()),
-        ("edge_mm", p.edge_mm.is_some()),
-        ("comfort_mm", p.comfort_mm.is_some()),
-        ("profile_mm", p.profile_mm.is_some()),
-        ("style", p.style.is_some()),
-        ("height_mm", p.height_mm.is_some()),
-    ] {
-        if given {
-            return Err(c.bad(
-                &format!("piece.{key}"),
-                "given",
-                "a pendant takes outline (a unit and its size_mm), thickness_mm, dome_mm and bail_mm",
-            ));
-        }
-    }
+    takes_only(
+        c,
+        p,
+        &["outline", "dome_mm", "bail_mm"],
+        "a pendant takes outline (a unit and its size_mm), thickness_mm, dome_mm and bail_mm",
+    )?;
     let spec = p
         .outline
         .clone()
