@@ -724,3 +724,71 @@ fn tapered_walls_draw_in_by_the_draft_angle() {
         "{e}"
     );
 }
+
+#[test]
+fn a_3_mm_motif_keeps_its_true_size_on_a_nurbs_patch() {
+    use alankar::surface::{SheetChart, Surface};
+    // The bajuband's net, a motif 8 mm from one end, where the net's own parameter runs
+    // at a different speed from the middle's.
+    let text = std::fs::read_to_string(designs_dir().join("bajuband-nurbs-panel.toml")).unwrap();
+    let piece = &text[..text.find("[[pattern]]").unwrap()];
+    let d = inline(&format!(
+        "{piece}[[pattern]]\nunit = {{ name = \"circle\", size_mm = 3 }}\nlayout = \"circular\"\n\
+         centre_mm = [8, 9]\ncount = 1\nradius_mm = 0\noperation = \"emboss\"\nheight_mm = 0.02\n"
+    ));
+    let alankar::piece::Piece::Patch(p) = &d.piece else {
+        panic!("a patch")
+    };
+    let face = &p.face;
+    let chart = SheetChart::of(face);
+    let b = pipeline::build(&d).unwrap();
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    // Each vertex's foot on the face by Gauss–Newton from the motif's centre.
+    let centre = chart.to_uv(glam::DVec2::new(8.0, 9.0));
+    let foot = |q: glam::DVec3| {
+        let mut uv = centre;
+        for _ in 0..30 {
+            let (su, sv) = face.partials(uv);
+            let r = q - face.point(uv);
+            let (a, bb, c) = (su.dot(su), su.dot(sv), sv.dot(sv));
+            let (x, y) = (su.dot(r), sv.dot(r));
+            let det = a * c - bb * bb;
+            uv += glam::DVec2::new((c * x - bb * y) / det, (a * y - bb * x) / det);
+        }
+        (uv, (q - face.point(uv)).dot(face.normal(uv)))
+    };
+    let (mut area, mut lo, mut hi) = (0.0, glam::DVec2::INFINITY, glam::DVec2::NEG_INFINITY);
+    for t in &b.mesh.triangles {
+        let [a, q, r] = t.map(|i| b.mesh.vertices[i as usize]);
+        let feet = [a, q, r].map(foot);
+        if feet
+            .iter()
+            .all(|(uv, h)| (h - 0.02).abs() < 3e-3 && uv.distance(centre) < 0.2)
+        {
+            area += 0.5 * (q - a).cross(r - a).length();
+            for (uv, _) in feet {
+                lo = lo.min(uv);
+                hi = hi.max(uv);
+            }
+        }
+    }
+    let flat = PI * 1.5 * 1.5;
+    assert!((area - flat).abs() < 0.02 * flat, "area {area} vs {flat}");
+    let (su, sv) = face.partials(centre);
+    for (name, w) in [
+        ("along u", (hi.x - lo.x) * su.length()),
+        ("along v", (hi.y - lo.y) * sv.length()),
+    ] {
+        assert!((w - 3.0).abs() < 0.02 * 3.0, "{name}: width {w}");
+    }
+    // The sheet runs by arc length: 10 mm steps along the middle line are 10 mm on it.
+    let mid = |x: f64| face.point(chart.to_uv(glam::DVec2::new(x, chart.mm_per_v / 2.0)));
+    for x in [0.0, 10.0, 20.0, 30.0, 40.0] {
+        let mut len = 0.0;
+        for k in 0..1000 {
+            let (a, c) = (x + k as f64 * 0.01, x + (k + 1) as f64 * 0.01);
+            len += mid(a).distance(mid(c));
+        }
+        assert!((len - 10.0).abs() < 1e-3, "from {x}: {len}");
+    }
+}

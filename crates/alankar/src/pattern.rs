@@ -31,9 +31,9 @@ pub struct Sheet {
 
 /// An `around` × `across` grid, each copy in the middle of its cell, rows kept `margin_mm`
 /// from the sheet's long edges, every copy moved `shift` of a cell around, odd rows a
-/// further half cell when `stagger`. On a
-/// periodic sheet the cells tile the whole period, so the spacing across the seam equals
-/// every other spacing.
+/// further half cell when `stagger`. On a periodic sheet the cells tile the whole period,
+/// so the spacing across the seam equals every other spacing; on a sheet with ends the
+/// margin holds at the ends too and the staggered rows hold one copy fewer (a brick bond).
 pub fn grid(
     sheet: &Sheet,
     around: usize,
@@ -43,15 +43,28 @@ pub fn grid(
     stagger: bool,
     angle: f64,
 ) -> Vec<Placement> {
-    let pitch_x = sheet.size.x / around as f64;
+    // A band closes on itself, so copies space evenly right round it; a sheet with
+    // ends keeps the margin at them too, and its staggered rows (a brick bond) hold one
+    // copy fewer, each between two of the row before.
+    let (x0, pitch_x) = if sheet.periodic_x {
+        (0.0, sheet.size.x / around as f64)
+    } else {
+        (margin_mm, (sheet.size.x - 2.0 * margin_mm) / around as f64)
+    };
     let pitch_y = (sheet.size.y - 2.0 * margin_mm) / across as f64;
     let mut out = Vec::with_capacity(around * across);
     for j in 0..across {
         let y = margin_mm + (j as f64 + 0.5) * pitch_y;
-        let shift = shift + if stagger && j % 2 == 1 { 0.5 } else { 0.0 };
-        for i in 0..around {
+        let staggered = stagger && j % 2 == 1;
+        let shift = shift + if staggered { 0.5 } else { 0.0 };
+        let count = if staggered && !sheet.periodic_x {
+            around.saturating_sub(1)
+        } else {
+            around
+        };
+        for i in 0..count {
             out.push(Placement {
-                at: DVec2::new((i as f64 + 0.5 + shift) * pitch_x, y),
+                at: DVec2::new(x0 + (i as f64 + 0.5 + shift) * pitch_x, y),
                 angle,
             });
         }

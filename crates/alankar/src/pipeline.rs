@@ -33,6 +33,10 @@ pub enum BuildError {
     Solid(#[from] SolidError),
 }
 
+/// Edges shorter than this, and vertices this close to collinear, are collapsed in the
+/// finished solid, mm: below what f32 coordinates resolve across a piece (4 µm at 50 mm).
+pub const SLIVER_MM: f64 = 1e-5;
+
 /// Builds `design`.
 pub fn build(design: &Design) -> Result<Built, BuildError> {
     let t0 = Instant::now();
@@ -111,7 +115,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     if let Some(c) = Kernel::union_all(cutters)? {
         solid = solid.difference(&c)?;
     }
-    let mut mesh = solid.mesh();
+    // Slivers finer than a file's f32 coordinates hold would fold over when written.
+    let mut mesh = solid.simplify(SLIVER_MM)?.mesh();
     if design.shrinkage != 1.0 {
         for v in &mut mesh.vertices {
             *v *= design.shrinkage;

@@ -81,6 +81,12 @@ pub struct PieceFile {
     pub edge_mm: Option<f64>,
     /// Ring: how far the bore's edges stand off the finger, mm (default 0.15 × thickness).
     pub comfort_mm: Option<f64>,
+    /// NURBS patch: the control net, rows (along u) of points [x, y, z] in mm (along v).
+    pub control_mm: Option<Vec<Vec<[f64; 3]>>>,
+    /// NURBS patch: a weight per control point (default all 1).
+    pub weights: Option<Vec<Vec<f64>>>,
+    /// NURBS patch: the degree [u, v] (default 3, or one less than the points along it).
+    pub degree: Option<[usize; 2]>,
 }
 
 /// One `[[sketch]]`: a sketch file that becomes a unit called `name`; its parameters
@@ -307,6 +313,9 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     if matches!(p.kind.as_str(), "earring" | "jhumka" | "revolved") {
         return validate_rest(&c, raw, earring(&c, p)?);
     }
+    if p.kind == "nurbs" {
+        return validate_rest(&c, raw, patch(&c, p)?);
+    }
     takes_only(&c, p, &["size", "inner_diameter_mm", "width_mm", "section", "edge_mm", "comfort_mm"], "outline, dome_mm, bail_mm, profile_mm, style and height_mm shape pendants, plates and earrings, not bands")?;
     let is_ring = match p.kind.as_str() {
         "bangle" | "kada" => false,
@@ -315,7 +324,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             return Err(c.bad(
                 "piece.kind",
                 format!("{other:?}"),
-                "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\", \"earring\", \"plate\", \"revolved\"",
+                "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\", \"earring\", \"plate\", \"revolved\", \"nurbs\"",
             ))
         }
     };
@@ -447,6 +456,9 @@ fn takes_only(c: &Check, p: &PieceFile, takes: &[&str], what: &str) -> Result<()
         ("bail_mm", p.bail_mm.is_some()),
         ("style", p.style.is_some()),
         ("profile_mm", p.profile_mm.is_some()),
+        ("control_mm", p.control_mm.is_some()),
+        ("weights", p.weights.is_some()),
+        ("degree", p.degree.is_some()),
     ];
     match given.iter().find(|(k, g)| *g && !takes.contains(k)) {
         Some((key, _)) => Err(c.bad(&format!("piece.{key}"), "given", what)),
@@ -591,6 +603,70 @@ fn earring(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         ));
     }
     Ok(Piece::Jhumka(bell))
+}
+
+/// A user's NURBS patch, thickened.
+fn patch(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
+    takes_only(
+        c,
+        p,
+        &["control_mm", "weights", "degree"],
+        "a NURBS patch takes control_mm (its net), weights, degree and thickness_mm",
+    )?;
+    let net: Vec<Vec<glam::DVec3>> = p
+        .control_mm
+        .as_ref()
+        .ok_or_else(|| {
+            c.bad(
+                "piece.control_mm",
+                "missing",
+                "the control net: rows of points [x, y, z] in mm",
+            )
+        })?
+        .iter()
+        .map(|row| row.iter().map(|q| glam::DVec3::from_array(*q)).collect())
+        .collect();
+    let (rows, cols) = (net.len(), net.first().map_or(0, Vec::len));
+    if net
+        .iter()
+        .flatten()
+        .any(|q| !q.is_finite() || q.abs().max_element() > 500.0)
+    {
+        return Err(c.bad(
+            "piece.control_mm",
+            format!("{rows} × {cols} points"),
+            "every coordinate a finite number within ±500 mm",
+        ));
+    }
+    let [du, dv] = p
+        .degree
+        .unwrap_or([3.min(rows.max(2) - 1), 3.min(cols.max(2) - 1)]);
+    let face = piece::PatchFace::new(&net, p.weights.as_deref(), (du, dv)).map_err(|why| {
+        let key = if why.starts_with("degree") {
+            "piece.degree"
+        } else if why.contains("weight") {
+            "piece.weights"
+        } else {
+            "piece.control_mm"
+        };
+        c.bad(key, format!("{rows} × {cols} points"), &why)
+    })?;
+    let max_wall = face.max_wall_mm().min(10.0);
+    let thickness = c.in_range("piece.thickness_mm", p.thickness_mm, 0.3, 10.0)?;
+    if thickness > max_wall {
+        return Err(c.bad(
+            "piece.thickness_mm",
+            thickness,
+            &format!(
+                "at most {max_wall:.2} mm: the patch bends to a {:.2} mm radius, and a thicker wall's back would fold over itself",
+                face.min_convex_radius()
+            ),
+        ));
+    }
+    Ok(Piece::Patch(piece::Patch {
+        face,
+        thickness_mm: thickness,
+    }))
 }
 
 /// A pendant's or tikka's piece.
@@ -889,5 +965,33 @@ mod tests {
         assert!(e.starts_with("t.toml: "), "{e}");
         let e = err(&GOOD.replace("height_mm = 0.4", "depth_mm = 0.4"));
         assert!(e.contains("depth_mm"), "{e}");
+    }
+
+    #[test]
+    fn a_nurbs_net_is_checked_for_shape_degree_and_a_wall_its_bend_allows() {
+        // A quarter cylinder of radius 5 mm (rational quadratic by 1, √½, 1) 10 mm long.
+        let net = "control_mm = [[[5, 0, 0], [5, 0, 10]], [[5, 5, 0], [5, 5, 10]], [[0, 5, 0], [0, 5, 10]]]\n\
+                   weights = [[1, 1], [0.7071067811865476, 0.7071067811865476], [1, 1]]\n";
+        let piece = |extra: &str| format!("[piece]\nkind = \"nurbs\"\n{net}{extra}");
+        let d = parse(&piece("thickness_mm = 1\n"), "t.toml").unwrap();
+        assert_eq!(d.piece.kind(), "nurbs");
+        // Default degree: one less than the points along each direction (2, 1).
+        let closed = std::f64::consts::PI / 4.0 * (25.0 - 16.0) * 10.0;
+        assert!((d.piece.exact_volume() - closed).abs() < 1e-9 * closed);
+        let e = err(&piece("thickness_mm = 4.5\n"));
+        assert!(
+            e.contains("piece.thickness_mm = 4.5") && e.contains("at most 4.00 mm") && e.contains("5.00 mm radius"),
+            "{e}"
+        );
+        let e = err(&piece("thickness_mm = 1\ndegree = [3, 1]\n"));
+        assert!(e.contains("piece.degree") && e.contains("from 1 to one less"), "{e}");
+        let e = err(&piece("thickness_mm = 1\nweights = [[1, 1]]\n").replace("weights = [[1, 1], [0.7071067811865476, 0.7071067811865476], [1, 1]]\n", ""));
+        assert!(e.contains("piece.weights") && e.contains("match the net"), "{e}");
+        let e = err("[piece]\nkind = \"nurbs\"\nthickness_mm = 1\n");
+        assert!(e.contains("piece.control_mm = missing"), "{e}");
+        let e = err(&piece("thickness_mm = 1\nsize = \"2-6\"\n"));
+        assert!(e.contains("piece.size = given") && e.contains("NURBS patch takes"), "{e}");
+        let e = err(&piece("thickness_mm = 1\n").replace("[5, 0, 0]", "[5, 0, 1e9]"));
+        assert!(e.contains("piece.control_mm") && e.contains("500 mm"), "{e}");
     }
 }

@@ -785,14 +785,21 @@ pub(super) fn pattern(
                     n
                 }
             };
-            let copies = around.saturating_mul(across);
+            let stagger = pf.stagger.unwrap_or(false);
+            // A sheet with ends lays its staggered (odd) rows one copy short.
+            let short_rows = if stagger && !sheet.periodic_x {
+                across / 2
+            } else {
+                0
+            };
+            let copies = around.saturating_mul(across) - short_rows.min(around * across);
             (
                 Layout::Grid {
                     around,
                     across,
                     margin_mm: margin,
                     shift: c.fraction(&key("shift_around"), pf.shift_around.unwrap_or(0.0))?,
-                    stagger: pf.stagger.unwrap_or(false),
+                    stagger,
                 },
                 copies,
             )

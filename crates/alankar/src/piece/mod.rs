@@ -12,11 +12,13 @@ use crate::solid::Mesh;
 use crate::surface::Cylinder;
 
 mod jhumka;
+mod patch;
 mod pendant;
 mod ring;
 mod sizes;
 
 pub use jhumka::{revolve, torus, BellFace, Jhumka};
+pub use patch::{Patch, PatchFace};
 pub use pendant::{DomeFace, Pendant};
 pub use ring::{Ring, RingFace};
 pub use sizes::{ring_size_mm, RING_SIZES};
@@ -170,6 +172,8 @@ pub enum Piece {
     Pendant(Pendant),
     /// An earring drop: a jhumka bell with its loop.
     Jhumka(Jhumka),
+    /// A user's NURBS patch, thickened.
+    Patch(Patch),
 }
 
 /// The decorated face of a piece.
@@ -183,6 +187,8 @@ pub enum PieceSurface {
     Dome(DomeFace),
     /// A jhumka's bell.
     Bell(BellFace),
+    /// A NURBS patch.
+    Patch(PatchFace),
 }
 
 impl crate::surface::Surface for PieceSurface {
@@ -192,6 +198,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Ring(s) => s.point(uv),
             PieceSurface::Dome(s) => s.point(uv),
             PieceSurface::Bell(s) => s.point(uv),
+            PieceSurface::Patch(s) => s.point(uv),
         }
     }
     fn normal(&self, uv: glam::DVec2) -> DVec3 {
@@ -200,6 +207,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Ring(s) => s.normal(uv),
             PieceSurface::Dome(s) => s.normal(uv),
             PieceSurface::Bell(s) => s.normal(uv),
+            PieceSurface::Patch(s) => s.normal(uv),
         }
     }
     fn partials(&self, uv: glam::DVec2) -> (DVec3, DVec3) {
@@ -208,6 +216,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Ring(s) => s.partials(uv),
             PieceSurface::Dome(s) => s.partials(uv),
             PieceSurface::Bell(s) => s.partials(uv),
+            PieceSurface::Patch(s) => s.partials(uv),
         }
     }
     fn domain(&self) -> crate::surface::Domain {
@@ -216,6 +225,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Ring(s) => s.domain(),
             PieceSurface::Dome(s) => s.domain(),
             PieceSurface::Bell(s) => s.domain(),
+            PieceSurface::Patch(s) => s.domain(),
         }
     }
     fn min_curvature_radius(&self) -> f64 {
@@ -224,6 +234,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Ring(s) => s.min_curvature_radius(),
             PieceSurface::Dome(s) => s.min_curvature_radius(),
             PieceSurface::Bell(s) => s.min_curvature_radius(),
+            PieceSurface::Patch(s) => s.min_curvature_radius(),
         }
     }
     fn through_point(&self, uv: glam::DVec2, h: f64) -> DVec3 {
@@ -232,6 +243,7 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Ring(s) => s.through_point(uv, h),
             PieceSurface::Dome(s) => s.through_point(uv, h),
             PieceSurface::Bell(s) => s.through_point(uv, h),
+            PieceSurface::Patch(s) => s.through_point(uv, h),
         }
     }
 }
@@ -247,6 +259,7 @@ impl Piece {
             Piece::Pendant(_) => "pendant",
             Piece::Jhumka(j) if j.loop_mm > 0.0 => "earring",
             Piece::Jhumka(_) => "revolved",
+            Piece::Patch(_) => "nurbs",
         }
     }
 
@@ -273,6 +286,7 @@ impl Piece {
             Piece::Ring(r) | Piece::ShapedBangle(r) => PieceSurface::Ring(r.surface()),
             Piece::Pendant(p) => PieceSurface::Dome(p.surface()),
             Piece::Jhumka(j) => PieceSurface::Bell(j.surface()),
+            Piece::Patch(p) => PieceSurface::Patch(p.face.clone()),
         }
     }
 
@@ -295,6 +309,7 @@ impl Piece {
                 v.extend(j.loop_mesh(tol));
                 v
             }
+            Piece::Patch(p) => vec![p.base_mesh(tol)],
         })
     }
 
@@ -308,7 +323,7 @@ impl Piece {
     }
 
     /// Where motifs may lie on the sheet, when that is not the whole sheet: a pendant's
-    /// outline (less a rim), in sheet millimetres.
+    /// outline or a patch's sheet (less a rim), in sheet millimetres.
     pub fn sheet_domain(&self) -> Option<Vec<glam::DVec2>> {
         match self {
             Piece::Pendant(p) => {
@@ -327,6 +342,17 @@ impl Piece {
                         .collect(),
                 )
             }
+            Piece::Patch(_) => {
+                // The whole sheet, less the same rim: a patch has edges all round.
+                let c = crate::surface::SheetChart::of(&self.surface());
+                let (lo, hi) = (0.3, glam::DVec2::new(c.mm_per_u - 0.3, c.mm_per_v - 0.3));
+                Some(vec![
+                    glam::DVec2::splat(lo),
+                    glam::DVec2::new(hi.x, lo),
+                    hi,
+                    glam::DVec2::new(lo, hi.y),
+                ])
+            }
             _ => None,
         }
     }
@@ -336,6 +362,7 @@ impl Piece {
         match self {
             Piece::Bangle(b) => b.base_mesh_triangles(tol),
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.base_mesh_triangles(tol),
+            Piece::Patch(p) => p.base_mesh_triangles(tol),
             Piece::Pendant(_) | Piece::Jhumka(_) => self.base_mesh(tol).triangles.len(),
         }
     }
@@ -349,6 +376,7 @@ impl Piece {
             Piece::Jhumka(j) => j
                 .section(Tolerance::default())
                 .map_or(0.0, |s| Jhumka::volume_of(&s)),
+            Piece::Patch(p) => p.exact_volume(),
         }
     }
 
@@ -357,7 +385,7 @@ impl Piece {
         match self {
             Piece::Bangle(b) => b.inner_diameter_mm,
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.inner_diameter_mm,
-            Piece::Pendant(_) | Piece::Jhumka(_) => 0.0,
+            Piece::Pendant(_) | Piece::Jhumka(_) | Piece::Patch(_) => 0.0,
         }
     }
 
@@ -367,6 +395,7 @@ impl Piece {
             Piece::Bangle(b) => b.thickness_mm,
             Piece::Pendant(p) => p.thickness_mm,
             Piece::Jhumka(j) => j.thickness_mm,
+            Piece::Patch(p) => p.thickness_mm,
             Piece::Ring(r) | Piece::ShapedBangle(r) => {
                 if r.edge_mm > 0.0 {
                     r.edge_mm.min(r.thickness_mm - r.comfort_mm)
@@ -386,6 +415,7 @@ impl Piece {
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.thickness_mm + r.comfort_mm + 0.3,
             Piece::Pendant(p) => p.thickness_mm + p.dome_mm + 0.1,
             Piece::Jhumka(j) => j.thickness_mm + 0.1,
+            Piece::Patch(p) => p.thickness_mm + 0.1,
         }
     }
 }

@@ -236,9 +236,15 @@ fn o3(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
 
 /// Counts pairs of triangles that intersect other than along shared edges and vertices.
 fn self_intersections(mesh: &Mesh) -> usize {
+    clashes(mesh).len()
+}
+
+/// The pairs of triangles of `mesh` that meet other than along shared edges and
+/// vertices (for saying where a solid is broken).
+pub fn clashes(mesh: &Mesh) -> Vec<(u32, u32)> {
     let n = mesh.triangles.len();
     if n < 2 {
-        return 0;
+        return Vec::new();
     }
     let boxes: Vec<(DVec3, DVec3)> = (0..n)
         .map(|t| {
@@ -281,9 +287,9 @@ fn self_intersections(mesh: &Mesh) -> usize {
     cells.sort_unstable_by_key(|c| std::cmp::Reverse(c.len()));
     cells
         .par_iter()
-        .map(|list| {
+        .flat_map_iter(|list| {
             let here = list[0].0;
-            let mut count = 0;
+            let mut found = Vec::new();
             for (i, &(_, s)) in list.iter().enumerate() {
                 let bs = boxes[s as usize];
                 for &(_, t) in &list[i + 1..] {
@@ -297,13 +303,13 @@ fn self_intersections(mesh: &Mesh) -> usize {
                         continue;
                     }
                     if triangles_clash(mesh, s as usize, t as usize) {
-                        count += 1;
+                        found.push((s, t));
                     }
                 }
             }
-            count
+            found
         })
-        .sum()
+        .collect()
 }
 
 /// Whether triangles s and t meet anywhere but their shared vertices and edge.

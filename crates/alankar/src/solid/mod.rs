@@ -9,7 +9,7 @@ mod mesh;
 mod relief;
 
 pub use boolean::Kernel;
-pub use check::{check, MeshChecks};
+pub use check::{check, clashes, MeshChecks};
 pub use mesh::Mesh;
 pub use relief::{extrude, extrude_on_surface, extrude_tapered, triangulate, Body, Shape};
 
