@@ -81,6 +81,10 @@ pub struct PieceFile {
     pub edge_mm: Option<f64>,
     /// Ring: how far the bore's edges stand off the finger, mm (default 0.15 × thickness).
     pub comfort_mm: Option<f64>,
+    /// Ring: how far a raised top's crown stands above the band, mm (default none).
+    pub top_mm: Option<f64>,
+    /// Ring: the raised top's width round the band at half its rise, mm (default 8).
+    pub top_width_mm: Option<f64>,
     /// NURBS patch: the control net, rows (along u) of points [x, y, z] in mm (along v).
     pub control_mm: Option<Vec<Vec<[f64; 3]>>>,
     /// NURBS patch: a weight per control point (default all 1).
@@ -316,7 +320,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     if p.kind == "nurbs" {
         return validate_rest(&c, raw, patch(&c, p)?);
     }
-    takes_only(&c, p, &["size", "inner_diameter_mm", "width_mm", "section", "edge_mm", "comfort_mm"], "outline, dome_mm, bail_mm, profile_mm, style and height_mm shape pendants, plates and earrings, not bands")?;
+    takes_only(&c, p, &["size", "inner_diameter_mm", "width_mm", "section", "edge_mm", "comfort_mm", "top_mm", "top_width_mm"], "outline, dome_mm, bail_mm, profile_mm, style and height_mm shape pendants, plates and earrings, not bands")?;
     let is_ring = match p.kind.as_str() {
         "bangle" | "kada" => false,
         "ring" => true,
@@ -337,6 +341,13 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             },
             "given",
             "edge_mm and comfort_mm shape a ring's band; a bangle takes width_mm and thickness_mm",
+        ));
+    }
+    if !is_ring && (p.top_mm.is_some() || p.top_width_mm.is_some()) {
+        return Err(c.bad(
+            "piece.top_mm",
+            "given",
+            "a raised top (top_mm, top_width_mm) is a ring's; a bangle's band is even all round",
         ));
     }
     let section = p.section.as_deref().unwrap_or("flat");
@@ -403,13 +414,34 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             0.0,
             (edge - 0.1).max(0.0).min(width / 4.0),
         )?;
-        let band = piece::Ring {
+        let mut band = piece::Ring {
             inner_diameter_mm: inner,
             width_mm: width,
             thickness_mm: thickness,
             edge_mm: edge,
             comfort_mm: comfort,
+            top: piece::RaisedTop::default(),
         };
+        if let Some(rise) = p.top_mm {
+            let rise = c.in_range("piece.top_mm", rise, 0.2, (2.0 * thickness).min(4.0))?;
+            let outer = inner / 2.0 + thickness;
+            let wide = c.in_range(
+                "piece.top_width_mm",
+                p.top_width_mm.unwrap_or(8.0),
+                2.0,
+                std::f64::consts::PI * outer,
+            )?;
+            band.top = piece::RaisedTop {
+                rise_mm: rise,
+                power: piece::RaisedTop::power_for_width(wide, outer),
+            };
+        } else if p.top_width_mm.is_some() {
+            return Err(c.bad(
+                "piece.top_width_mm",
+                "given without top_mm",
+                "a raised top needs top_mm, how far its crown rises",
+            ));
+        }
         if is_ring {
             Piece::Ring(band)
         } else {
@@ -429,6 +461,7 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
             thickness_mm: thickness,
             edge_mm: thickness / 2.0,
             comfort_mm: thickness / 2.0,
+            top: piece::RaisedTop::default(),
         })
     } else {
         Piece::Bangle(Bangle {
@@ -456,6 +489,8 @@ fn takes_only(c: &Check, p: &PieceFile, takes: &[&str], what: &str) -> Result<()
         ("bail_mm", p.bail_mm.is_some()),
         ("style", p.style.is_some()),
         ("profile_mm", p.profile_mm.is_some()),
+        ("top_mm", p.top_mm.is_some()),
+        ("top_width_mm", p.top_width_mm.is_some()),
         ("control_mm", p.control_mm.is_some()),
         ("weights", p.weights.is_some()),
         ("degree", p.degree.is_some()),
@@ -980,18 +1015,56 @@ mod tests {
         assert!((d.piece.exact_volume() - closed).abs() < 1e-9 * closed);
         let e = err(&piece("thickness_mm = 4.5\n"));
         assert!(
-            e.contains("piece.thickness_mm = 4.5") && e.contains("at most 4.00 mm") && e.contains("5.00 mm radius"),
+            e.contains("piece.thickness_mm = 4.5")
+                && e.contains("at most 4.00 mm")
+                && e.contains("5.00 mm radius"),
             "{e}"
         );
         let e = err(&piece("thickness_mm = 1\ndegree = [3, 1]\n"));
-        assert!(e.contains("piece.degree") && e.contains("from 1 to one less"), "{e}");
-        let e = err(&piece("thickness_mm = 1\nweights = [[1, 1]]\n").replace("weights = [[1, 1], [0.7071067811865476, 0.7071067811865476], [1, 1]]\n", ""));
-        assert!(e.contains("piece.weights") && e.contains("match the net"), "{e}");
+        assert!(
+            e.contains("piece.degree") && e.contains("from 1 to one less"),
+            "{e}"
+        );
+        let e = err(&piece("thickness_mm = 1\nweights = [[1, 1]]\n").replace(
+            "weights = [[1, 1], [0.7071067811865476, 0.7071067811865476], [1, 1]]\n",
+            "",
+        ));
+        assert!(
+            e.contains("piece.weights") && e.contains("match the net"),
+            "{e}"
+        );
         let e = err("[piece]\nkind = \"nurbs\"\nthickness_mm = 1\n");
         assert!(e.contains("piece.control_mm = missing"), "{e}");
         let e = err(&piece("thickness_mm = 1\nsize = \"2-6\"\n"));
-        assert!(e.contains("piece.size = given") && e.contains("NURBS patch takes"), "{e}");
+        assert!(
+            e.contains("piece.size = given") && e.contains("NURBS patch takes"),
+            "{e}"
+        );
         let e = err(&piece("thickness_mm = 1\n").replace("[5, 0, 0]", "[5, 0, 1e9]"));
-        assert!(e.contains("piece.control_mm") && e.contains("500 mm"), "{e}");
+        assert!(
+            e.contains("piece.control_mm") && e.contains("500 mm"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_raised_top_is_a_rings_and_needs_its_rise() {
+        let ring = "[piece]\nkind = \"ring\"\nsize = \"US 8\"\nwidth_mm = 6\nthickness_mm = 1.8\n";
+        let d = parse(&format!("{ring}top_mm = 1.4\ntop_width_mm = 9\n"), "t.toml").unwrap();
+        let r = d.piece.ring().copied().unwrap();
+        assert!(r.top.rise_mm == 1.4 && r.top.power > 1);
+        assert!((r.top.width_mm(r.inner_radius() + 1.8) - 9.0).abs() < 0.5);
+        let e = err(&format!("{ring}top_width_mm = 9\n"));
+        assert!(
+            e.contains("piece.top_width_mm = given without top_mm"),
+            "{e}"
+        );
+        let e = err(&format!("{ring}top_mm = 9\n"));
+        assert!(e.contains("piece.top_mm = 9") && e.contains("3.6"), "{e}");
+        let e = err("[piece]\nkind = \"bangle\"\nsize = \"2-6\"\nwidth_mm = 8\nthickness_mm = 1.5\ntop_mm = 1\n");
+        assert!(
+            e.contains("piece.top_mm = given") && e.contains("a ring's"),
+            "{e}"
+        );
     }
 }

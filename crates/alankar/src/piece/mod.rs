@@ -20,7 +20,7 @@ mod sizes;
 pub use jhumka::{revolve, torus, BellFace, Jhumka};
 pub use patch::{Patch, PatchFace};
 pub use pendant::{DomeFace, Pendant};
-pub use ring::{Ring, RingFace};
+pub use ring::{RaisedTop, Ring, RingFace};
 pub use sizes::{ring_size_mm, RING_SIZES};
 
 /// The relative error in volume (and so weight) the faceting of a piece's base may
@@ -412,7 +412,9 @@ impl Piece {
             Piece::Bangle(b) => b.thickness_mm,
             // Drilled towards the axis, through the wall at mid-width and well past the
             // bore wherever the dome and the comfort curve bring them closer.
-            Piece::Ring(r) | Piece::ShapedBangle(r) => r.thickness_mm + r.comfort_mm + 0.3,
+            Piece::Ring(r) | Piece::ShapedBangle(r) => {
+                r.thickness_mm + r.top.rise_mm + r.comfort_mm + 0.3
+            }
             Piece::Pendant(p) => p.thickness_mm + p.dome_mm + 0.1,
             Piece::Jhumka(j) => j.thickness_mm + 0.1,
             Piece::Patch(p) => p.thickness_mm + 0.1,
@@ -511,6 +513,7 @@ mod section_tests {
             thickness_mm: thickness,
             edge_mm: edge,
             comfort_mm: comfort,
+            top: RaisedTop::default(),
         }
     }
 

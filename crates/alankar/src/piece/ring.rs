@@ -34,6 +34,75 @@ pub struct Ring {
     pub edge_mm: f64,
     /// How far the bore's edges stand off the finger (the comfort fit), mm.
     pub comfort_mm: f64,
+    /// A raised top (none when its rise is 0).
+    pub top: RaisedTop,
+}
+
+/// A ring's raised top: the outer face lifted radially by rise · cos²ᵖ(φ/2), φ the angle
+/// round the axis from the top (+y), so the band swells smoothly to a crown at the top
+/// and is untouched opposite it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct RaisedTop {
+    /// How far the crown stands above the band's face, mm.
+    pub rise_mm: f64,
+    /// The exponent p: larger is narrower.
+    pub power: u32,
+}
+
+/// ∫₀^{2π} cos²ᵏ(φ/2) dφ = 2π · (1·3·…·(2k−1)) / (2·4·…·2k).
+fn cos_power_integral(k: u32) -> f64 {
+    (1..=k).fold(TAU, |acc, j| acc * (2 * j - 1) as f64 / (2 * j) as f64)
+}
+
+impl RaisedTop {
+    /// Where the crown is: the angle round the axis from +x.
+    pub const AT: f64 = PI / 2.0;
+
+    /// The exponent whose swell is `width_mm` across at half its rise on a face of
+    /// `radius` mm (the nearest whole one, at least 1).
+    pub fn power_for_width(width_mm: f64, radius: f64) -> u32 {
+        let half_angle = (width_mm / (2.0 * radius)).min(PI * 0.999);
+        let c = (half_angle / 2.0).cos().powi(2);
+        ((0.5f64.ln() / c.ln()).round() as u32).max(1)
+    }
+
+    /// The swell's width at half its rise on a face of `radius` mm.
+    pub fn width_mm(&self, radius: f64) -> f64 {
+        let c = 0.5f64.powf(1.0 / self.power.max(1) as f64);
+        2.0 * radius * 2.0 * c.sqrt().acos()
+    }
+
+    /// The lift at angle `theta` round the axis, and its first two derivatives in theta.
+    pub fn lift(&self, theta: f64) -> (f64, f64, f64) {
+        if self.rise_mm <= 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let phi = theta - Self::AT;
+        let (p, a) = (self.power as f64, self.rise_mm);
+        let c = 0.5 * (1.0 + phi.cos());
+        let (dc, ddc) = (-0.5 * phi.sin(), -0.5 * phi.cos());
+        let b = a * c.powf(p);
+        let db = a * p * c.powf(p - 1.0) * dc;
+        let bend = if self.power > 1 {
+            (p - 1.0) * c.powf(p - 2.0) * dc * dc
+        } else {
+            0.0
+        };
+        let ddb = a * p * (bend + c.powf(p - 1.0) * ddc);
+        (b, db, ddb)
+    }
+
+    /// ∫ lift dθ round the ring, and ∫ lift² dθ.
+    fn integrals(&self) -> (f64, f64) {
+        if self.rise_mm <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let a = self.rise_mm;
+        (
+            a * cos_power_integral(self.power),
+            a * a * cos_power_integral(2 * self.power),
+        )
+    }
 }
 
 /// A circular arc in the (r, z) half-plane: centre, radius, angles from φ0 to φ1.
@@ -136,7 +205,26 @@ impl Ring {
         let _ = (im, om);
         // The cross-section runs up the bore, out along the top, down the outer face and
         // back along the bottom: clockwise in (r, z), so the integral is negative.
-        -(bore + line_volume(i1, o1) - outer + line_volume(o0, i0))
+        let plain = -(bore + line_volume(i1, o1) - outer + line_volume(o0, i0));
+        // A raised top moves the outer face out by b(θ): each section gains
+        // ∫(R + b)²/2 − R²/2 dz = b·∫R dz + b²·w/2, integrated round the ring.
+        let (ib, ib2) = self.top.integrals();
+        plain + ib * self.outer_z_integral() + ib2 * self.width_mm / 2.0
+    }
+
+    /// ∫ R dz along the outer face from z = 0 to the width: the edge's radius times the
+    /// width, plus the dome's circular segment.
+    fn outer_z_integral(&self) -> f64 {
+        let (r, w) = (self.inner_radius(), self.width_mm);
+        let base = (r + self.edge_mm) * w;
+        match self.outer_arc() {
+            Some(a) => {
+                let (rho, sag) = (a.radius, self.thickness_mm - self.edge_mm);
+                base + rho * rho * ((rho - sag) / rho).clamp(-1.0, 1.0).acos()
+                    - (rho - sag) * (2.0 * rho * sag - sag * sag).max(0.0).sqrt()
+            }
+            None => (r + self.thickness_mm) * w,
+        }
     }
 
     /// The outer face, on which motifs lie.
@@ -145,6 +233,7 @@ impl Ring {
             arc: self.outer_arc(),
             bottom: self.corners()[5],
             top: self.corners()[3],
+            crown: self.top,
         }
     }
 
@@ -156,7 +245,15 @@ impl Ring {
             let step = 2.0 * (r / (r + tol.mm())).acos();
             (TAU / step).ceil() as usize
         });
-        around.div_ceil(4) * 4
+        // The raised top bends the face round the axis by |R + b − b''| per radian².
+        let crown = (0..720)
+            .map(|k| {
+                let (b, _, ddb) = self.top.lift(TAU * k as f64 / 720.0);
+                (outer + b - ddb).abs()
+            })
+            .fold(0.0, f64::max);
+        let swell = (TAU / (8.0 * tol.mm() / crown).sqrt()).ceil() as usize;
+        around.max(swell).div_ceil(4) * 4
     }
 
     /// The cross-section as a polygon, each arc faceted within `tol`: (points, how many
@@ -230,12 +327,14 @@ impl Ring {
         let mut vertices = Vec::with_capacity(n * m);
         for i in 0..n {
             for (k, p) in section.iter().enumerate() {
-                let (phase, r) = if k < bore {
-                    (0.5, (p.x + margin) / (PI / n as f64).cos())
+                let phase = if k < bore { 0.5 } else { 0.0 };
+                let theta = TAU * (i as f64 + phase + FACET_PHASE) / n as f64;
+                let r = if k < bore {
+                    (p.x + margin) / (PI / n as f64).cos()
                 } else {
-                    (0.0, p.x)
+                    p.x + self.top.lift(theta).0
                 };
-                let (s, c) = (TAU * (i as f64 + phase + FACET_PHASE) / n as f64).sin_cos();
+                let (s, c) = theta.sin_cos();
                 vertices.push(DVec3::new(r * c, r * s, p.y));
             }
         }
@@ -262,6 +361,7 @@ pub struct RingFace {
     arc: Option<ProfileArc>,
     bottom: DVec2,
     top: DVec2,
+    crown: RaisedTop,
 }
 
 impl RingFace {
@@ -289,18 +389,30 @@ impl RingFace {
 impl Surface for RingFace {
     fn point(&self, uv: DVec2) -> DVec3 {
         let (p, _, _) = self.at(uv.y);
+        let r = p.x + self.crown.lift(TAU * uv.x).0;
         let (s, c) = (TAU * uv.x).sin_cos();
-        DVec3::new(p.x * c, p.x * s, p.y)
+        DVec3::new(r * c, r * s, p.y)
     }
 
     fn normal(&self, uv: DVec2) -> DVec3 {
         let (_, n, _) = self.at(uv.y);
         let (s, c) = (TAU * uv.x).sin_cos();
-        DVec3::new(n.x * c, n.x * s, n.y)
+        let plain = DVec3::new(n.x * c, n.x * s, n.y);
+        if self.crown.rise_mm <= 0.0 {
+            return plain;
+        }
+        let (su, sv) = self.partials(uv);
+        let m = su.cross(sv).normalize_or_zero();
+        if m.dot(plain) < 0.0 {
+            -m
+        } else {
+            m
+        }
     }
 
     fn partials(&self, uv: DVec2) -> (DVec3, DVec3) {
         let (p, n, speed) = self.at(uv.y);
+        let (b, db, _) = self.crown.lift(TAU * uv.x);
         let (s, c) = (TAU * uv.x).sin_cos();
         // Along v the point moves along the arc's tangent, a quarter turn from the normal
         // (towards increasing z: the arc runs bottom to top).
@@ -311,8 +423,9 @@ impl Surface for RingFace {
                 1.0
             };
         let t = if t.y < 0.0 { -t } else { t };
+        let r = p.x + b;
         (
-            DVec3::new(-TAU * p.x * s, TAU * p.x * c, 0.0),
+            TAU * DVec3::new(db * c - r * s, db * s + r * c, 0.0),
             speed * DVec3::new(t.x * c, t.x * s, t.y),
         )
     }
@@ -328,7 +441,16 @@ impl Surface for RingFace {
 
     fn min_curvature_radius(&self) -> f64 {
         let r = self.bottom.x.min(self.top.x);
-        self.arc.map_or(r, |a| a.radius.min(r))
+        // Round the axis the raised top bends the face to (R² + R'²)^{3/2} / |R² + 2R'² − RR''|.
+        let crown = (0..720)
+            .map(|k| {
+                let (b, db, ddb) = self.crown.lift(TAU * k as f64 / 720.0);
+                let rr = r + b;
+                (rr * rr + db * db).powf(1.5)
+                    / (rr * rr + 2.0 * db * db - rr * ddb).abs().max(1e-12)
+            })
+            .fold(f64::INFINITY, f64::min);
+        self.arc.map_or(r, |a| a.radius.min(r)).min(crown)
     }
 
     fn through_point(&self, uv: DVec2, h: f64) -> DVec3 {
@@ -350,6 +472,7 @@ mod tests {
             thickness_mm: 1.8,
             edge_mm: 1.1,
             comfort_mm: 0.25,
+            top: RaisedTop::default(),
         }
     }
 
@@ -420,5 +543,85 @@ mod tests {
         // Outward: the normal points away from the finger at mid-width.
         let p = f.point(DVec2::new(0.0, 0.5));
         assert!(f.normal(DVec2::new(0.0, 0.5)).dot(p.truncate().extend(0.0)) > 0.0);
+    }
+
+    #[test]
+    fn a_raised_top_swells_to_its_crown_and_keeps_the_bore_and_an_exact_volume() {
+        let outer = us7().inner_radius() + 1.8;
+        let power = RaisedTop::power_for_width(8.0, outer);
+        let top = RaisedTop {
+            rise_mm: 1.5,
+            power,
+        };
+        // The width at half rise is the asked 8 mm to within the whole exponent's step.
+        assert!(
+            (top.width_mm(outer) - 8.0).abs() < 0.5,
+            "{}",
+            top.width_mm(outer)
+        );
+        let r = Ring { top, ..us7() };
+        // The lift's derivatives agree with its values.
+        for th in [0.3, 1.2, PI / 2.0, 2.0, 4.0] {
+            let h = 1e-5;
+            let (b, db, ddb) = top.lift(th);
+            let (bp, bm) = (top.lift(th + h).0, top.lift(th - h).0);
+            assert!((db - (bp - bm) / (2.0 * h)).abs() < 1e-6);
+            assert!((ddb - (bp - 2.0 * b + bm) / (h * h)).abs() < 1e-3);
+        }
+        let tol = Tolerance::default();
+        let m = r.base_mesh(tol);
+        let c = check(&m.as_written());
+        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+        let d = measured_inner_diameter(&m.as_written());
+        assert!((17.32..=17.34).contains(&d), "bore {d}");
+        // The exact volume: the plain band plus ∫ b·∫R dz + b²w/2 dθ; the mesh within
+        // the ring's 0.1%, and more than the plain band by the top's share.
+        let rel = (m.volume() - r.exact_volume()) / r.exact_volume();
+        assert!(rel.abs() <= RING_VOLUME_REL_TOL, "volume off by {rel}");
+        let gain = r.exact_volume() - us7().exact_volume();
+        // Bounds: the swell over the outer face's area, between its edge and crown radii.
+        let (ib, _) = top.integrals();
+        assert!(gain > ib * (us7().inner_radius() + 1.1) * 4.0 && gain < ib * (outer + 1.5) * 4.0);
+        // The crown stands the rise above the plain face at the top, nowhere else.
+        let crown = m
+            .vertices
+            .iter()
+            .map(|p| p.truncate().length())
+            .fold(0.0, f64::max);
+        assert!((crown - (outer + 1.5)).abs() < 0.01, "crown {crown}");
+        let f = r.surface();
+        let at_top = f.point(DVec2::new(0.25, 0.5));
+        assert!((at_top.y - (outer + 1.5)).abs() < 1e-9 && at_top.x.abs() < 1e-9);
+        let opposite = f.point(DVec2::new(0.75, 0.5)).truncate().length();
+        assert!((opposite - outer).abs() < 1e-9, "{opposite}");
+        // The face's partials agree with its points and the normal is square to them.
+        for &(u, v) in &[(0.2, 0.3), (0.25, 0.5), (0.31, 0.8)] {
+            let uv = DVec2::new(u, v);
+            let (su, sv) = f.partials(uv);
+            let n = f.normal(uv);
+            assert!(n.dot(su).abs() < 1e-9 * su.length() && n.dot(sv).abs() < 1e-9 * sv.length());
+            let h = 1e-6;
+            let du =
+                (f.point(uv + DVec2::new(h, 0.0)) - f.point(uv - DVec2::new(h, 0.0))) / (2.0 * h);
+            assert!((du - su).length() < 1e-5 * su.length());
+        }
+        // A narrow crown bends tighter round the axis than the band's dome across it:
+        // (R + b)²/(R + b − b'') at the crown, b'' = −rise·p/2.
+        let narrow = RaisedTop {
+            rise_mm: 1.5,
+            power: RaisedTop::power_for_width(3.0, outer),
+        };
+        let rr = outer + 1.5;
+        let expect = rr * rr / (rr + 1.5 * narrow.power as f64 / 2.0);
+        let got = Ring {
+            top: narrow,
+            ..us7()
+        }
+        .surface()
+        .min_curvature_radius();
+        assert!(
+            got <= expect + 1e-9 && got < us7().surface().min_curvature_radius(),
+            "{got} vs {expect}"
+        );
     }
 }
