@@ -720,7 +720,7 @@ fn tapered_walls_draw_in_by_the_draft_angle() {
     ));
     let e = pipeline::build(&d).unwrap_err().to_string();
     assert!(
-        e.contains("folds the motif over") && e.contains("taper_deg"),
+        e.contains("meets itself before the top") && e.contains("taper_deg"),
         "{e}"
     );
 }

@@ -83,6 +83,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
                 max_edge: max_edge(h_low),
                 through,
                 inset: key.insets_mm(),
+                tolerance: tol.mm(),
             };
             let body =
                 extrude_on_surface(&shapes, &surface, chart, &spec).map_err(|e| match e {

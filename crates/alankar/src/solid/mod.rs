@@ -11,7 +11,9 @@ mod relief;
 pub use boolean::Kernel;
 pub use check::{check, clashes, MeshChecks};
 pub use mesh::Mesh;
-pub use relief::{extrude, extrude_on_surface, extrude_tapered, triangulate, Body, Shape};
+pub use relief::{
+    drafted, extrude, extrude_heights, extrude_on_surface, triangulate, Body, Drafted, Shape,
+};
 
 /// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an
 /// internal failure, not the user's doing.

@@ -27,40 +27,53 @@ pub struct Body {
     pub max_edge: f64,
     /// Offsets along the piercing direction rather than the normal.
     pub through: bool,
-    /// How far the walls draw in at the top and at the bottom, mm.
+    /// How far the walls draw in at the top and at the bottom, mm (one of them).
     pub inset: (f64, f64),
+    /// How far a drafted wall may stray from its true slope, mm.
+    pub tolerance: f64,
 }
 
 /// The solid between offsets `body.h_low` and `body.h_high` mm along `surface`'s normal over each
 /// of `shapes`; facets no longer than `max_edge` mm. Shapes must not overlap one another
 /// (union them first); the result has one shell per shape. With `through`, the offsets
-/// run along the surface's piercing direction ([`Surface::through_point`]).
+/// run along the surface's piercing direction ([`Surface::through_point`]). With an
+/// inset, the walls are drafted ([`drafted`]).
 pub fn extrude_on_surface(
     shapes: &[Shape],
     surface: &dyn Surface,
     chart: SheetChart,
     body: &Body,
 ) -> Result<Mesh, SolidError> {
+    let lift = |p: DVec2, h: f64| {
+        let uv = chart.to_uv(p);
+        if body.through {
+            surface.through_point(uv, h)
+        } else {
+            surface.offset_point(uv, h)
+        }
+    };
     let parts: Vec<Mesh> = shapes
         .par_iter()
         .map(|shape| {
-            let (points, tris) = triangulate(shape, body.max_edge)?;
-            extrude_tapered(
-                &points,
-                &tris,
-                |p, h| {
-                    let uv = chart.to_uv(p);
-                    if body.through {
-                        surface.through_point(uv, h)
-                    } else {
-                        surface.offset_point(uv, h)
-                    }
-                },
-                body.h_low,
-                body.h_high,
-                body.inset,
-            )
-            .map_err(SolidError::Refused)
+            let (points, tris) = match body.inset {
+                // The draft runs the body's whole height, from the outline at the
+                // buried (or, for a cutter, the raised) end to the inset face at the
+                // other, so the rim never lies on the piece's face.
+                (top, _) if top > 0.0 => {
+                    let span = (body.h_low, body.h_high);
+                    let d = drafted(shape, top, span, body.max_edge, body.tolerance)?;
+                    let low = vec![body.h_low; d.points.len()];
+                    return Ok(extrude_heights(&d.points, &d.triangles, lift, &low, &d.z));
+                }
+                (_, bottom) if bottom > 0.0 => {
+                    let span = (body.h_high, body.h_low);
+                    let d = drafted(shape, bottom, span, body.max_edge, body.tolerance)?;
+                    let high = vec![body.h_high; d.points.len()];
+                    return Ok(extrude_heights(&d.points, &d.triangles, lift, &d.z, &high));
+                }
+                _ => triangulate(shape, body.max_edge)?,
+            };
+            Ok(extrude(&points, &tris, lift, body.h_low, body.h_high))
         })
         .collect::<Result<_, SolidError>>()?;
     let mut mesh = Mesh::default();
@@ -76,21 +89,38 @@ pub fn triangulate(
     shape: &Shape,
     max_edge: f64,
 ) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
+    let (cdt, kept) = refined(shape, max_edge)?;
+    Ok((positions(&cdt), kept))
+}
+
+type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
+
+/// A point for the triangulation: coordinates below what it accepts (1e-43) are zero.
+fn pt(p: DVec2) -> Point2<f64> {
+    let snap = |x: f64| if x.abs() < 1e-30 { 0.0 } else { x };
+    Point2::new(snap(p.x), snap(p.y))
+}
+
+fn positions(cdt: &Cdt) -> Vec<DVec2> {
+    cdt.vertices()
+        .map(|v| DVec2::new(v.position().x, v.position().y))
+        .collect()
+}
+
+/// The shape's triangulation refined to `max_edge`, and its triangles inside the shape.
+fn refined(shape: &Shape, max_edge: f64) -> Result<(Cdt, Vec<[u32; 3]>), SolidError> {
     let mut vertices = Vec::new();
     let mut edges = Vec::new();
     for ring in shape {
         let base = vertices.len();
         let n = ring.len();
         for (i, p) in ring.iter().enumerate() {
-            vertices.push(Point2::new(p.x, p.y));
+            vertices.push(pt(*p));
             edges.push([base + i, base + (i + 1) % n]);
         }
     }
     let mut conflicts = 0usize;
-    let mut cdt =
-        ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(vertices, edges, |_| {
-            conflicts += 1
-        })
+    let mut cdt = Cdt::try_bulk_load_cdt(vertices, edges, |_| conflicts += 1)
         .map_err(|e| SolidError::Internal(format!("triangulating a motif region: {e:?}")))?;
     if conflicts > 0 {
         return Err(SolidError::Internal(format!(
@@ -113,10 +143,7 @@ pub fn triangulate(
             .filter(|f| !outer.contains(&f.fix().index()))
             .map(|f| f.vertices().map(|v| v.fix().index() as u32))
             .collect();
-        let points: Vec<DVec2> = cdt
-            .vertices()
-            .map(|v| DVec2::new(v.position().x, v.position().y))
-            .collect();
+        let points = positions(&cdt);
         let longest = kept
             .iter()
             .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
@@ -124,9 +151,136 @@ pub fn triangulate(
             .fold(0.0, f64::max);
         pass += 1;
         if longest <= max_edge || pass == 6 {
-            return Ok((points, kept));
+            return Ok((cdt, kept));
         }
         area *= 0.5;
+    }
+}
+
+/// A drafted region's triangulation: its points, triangles (counter-clockwise) and each
+/// point's height.
+#[derive(Clone, Debug, Default)]
+pub struct Drafted {
+    /// Points on the sheet, mm.
+    pub points: Vec<DVec2>,
+    /// Triangles inside the region.
+    pub triangles: Vec<[u32; 3]>,
+    /// Each point's offset from the surface, mm.
+    pub z: Vec<f64>,
+}
+
+/// The most points a drafted motif region may take.
+const MAX_DRAFT_POINTS: usize = 400_000;
+
+/// A drafted region: `shape` triangulated so that the height field
+/// z(p) = z₀ + (z₁ − z₀) · min(1, dist(p, boundary) / `inset`), `(z₀, z₁)` = `span` — the
+/// wall sloping at the draft from the outline (at z₀) to the face `inset` mm in (at z₁) —
+/// is within `tol` mm of linear on every triangle. The erosion of the shape by `inset` (round at its reflex corners) is
+/// a constraint, so the flat face is exact; where the shape is narrower than twice the
+/// inset (sharp points, cusps) the wall rises to a ridge, and triangles there are split
+/// until the ridge is within `tol`.
+pub fn drafted(
+    shape: &Shape,
+    inset: f64,
+    span: (f64, f64),
+    max_edge: f64,
+    tol: f64,
+) -> Result<Drafted, SolidError> {
+    let (z0, z1) = span;
+    use manifold_rust::cross_section::CrossSection;
+    use manifold_rust::linalg::Vec2 as MVec2;
+    let (mut cdt, _) = refined(shape, max_edge)?;
+    let region = CrossSection::new(
+        shape
+            .iter()
+            .map(|ring| ring.iter().map(|p| MVec2::new(p.x, p.y)).collect())
+            .collect(),
+    );
+    // Round joins of 32 segments a turn sag inset·(1 − cos(π/32)) < 0.5% of the inset.
+    let face = region.offset_with_params(-inset, 1, 2.0, 32);
+    if face.is_empty() {
+        return Err(SolidError::Refused(format!(
+            "a taper that draws the walls in {inset:.3} mm meets itself before the top: the motif region is nowhere wider than {:.3} mm, so it would come to a ridge below the {:.3} mm asked; use a smaller taper_deg, a lower relief or a larger motif",
+            2.0 * inset,
+            (z1 - z0).abs()
+        )));
+    }
+    let fail = |e| SolidError::Internal(format!("drafting a motif region: {e:?}"));
+    for ring in face.to_polygons() {
+        let pts: Vec<Point2<f64>> = ring.iter().map(|p| pt(DVec2::new(p.x, p.y))).collect();
+        cdt.add_constraint_edges(pts, true).map_err(fail)?;
+    }
+    let segments: Vec<(DVec2, DVec2)> = shape
+        .iter()
+        .flat_map(|ring| (0..ring.len()).map(move |i| (ring[i], ring[(i + 1) % ring.len()])))
+        .collect();
+    let dist = |p: DVec2| {
+        segments
+            .iter()
+            .map(|&(a, b)| {
+                let ab = b - a;
+                let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+                p.distance_squared(a + t * ab)
+            })
+            .fold(f64::INFINITY, f64::min)
+            .sqrt()
+    };
+    let height = |p: DVec2| z0 + (z1 - z0) * (dist(p) / inset).min(1.0);
+    let inside = |p: DVec2| crate::geom::inside_loops(p, shape);
+    let mut z: Vec<f64> = Vec::new();
+    loop {
+        let points = positions(&cdt);
+        for &p in &points[z.len()..] {
+            z.push(height(p));
+        }
+        let faces: Vec<[u32; 3]> = cdt
+            .inner_faces()
+            .map(|f| f.vertices().map(|v| v.fix().index() as u32))
+            .filter(|t| {
+                inside(
+                    (points[t[0] as usize] + points[t[1] as usize] + points[t[2] as usize]) / 3.0,
+                )
+            })
+            .collect();
+        // Where the linear interpolation strays from the height field (at the centroid or
+        // an edge's middle), the triangle is split at its centroid: never on an outline.
+        let mut splits: Vec<DVec2> = Vec::new();
+        for t in &faces {
+            let [a, b, c] = t.map(|i| points[i as usize]);
+            let [za, zb, zc] = t.map(|i| z[i as usize]);
+            if za == z1 && zb == z1 && zc == z1 && dist((a + b + c) / 3.0) >= inset {
+                continue;
+            }
+            let samples = [
+                ((a + b + c) / 3.0, (za + zb + zc) / 3.0),
+                ((a + b) / 2.0, (za + zb) / 2.0),
+                ((b + c) / 2.0, (zb + zc) / 2.0),
+                ((c + a) / 2.0, (zc + za) / 2.0),
+            ];
+            let err = samples
+                .iter()
+                .map(|&(q, lin)| (height(q) - lin).abs())
+                .fold(0.0, f64::max);
+            // Half the tolerance at the samples keeps the whole triangle within it.
+            if err > 0.5 * tol {
+                splits.push(samples[0].0);
+            }
+        }
+        if splits.is_empty() {
+            return Ok(Drafted {
+                points,
+                triangles: faces,
+                z,
+            });
+        }
+        if points.len() + splits.len() > MAX_DRAFT_POINTS {
+            return Err(SolidError::Refused(format!(
+                "drafting a motif needs more than {MAX_DRAFT_POINTS} points; use a smaller taper_deg or a coarser tolerance"
+            )));
+        }
+        for q in splits {
+            cdt.insert(pt(q)).map_err(fail)?;
+        }
     }
 }
 
@@ -139,22 +293,21 @@ pub fn extrude(
     h_low: f64,
     h_high: f64,
 ) -> Mesh {
-    // Without an inset nothing can fold.
-    extrude_tapered(points, tris, lift, h_low, h_high, (0.0, 0.0)).unwrap_or_default()
+    let (low, high) = (vec![h_low; points.len()], vec![h_high; points.len()]);
+    extrude_heights(points, tris, lift, &low, &high)
 }
 
-/// As [`extrude`], with the region's boundary drawn in by `inset.0` mm at the top and
-/// `inset.1` mm at the bottom (a draft, or taper, of the walls): each boundary point moves
-/// along the bisector of its edges' inward normals. Refused (with the reason) when an inset
-/// would fold a triangle over: the taper is too steep for the motif's narrowest part.
-pub fn extrude_tapered(
+/// As [`extrude`], with a height of its own at each point for the bottom (`low`) and
+/// the top (`high`): a drafted wall's height field. The walls join the boundary's
+/// bottom and top points; where the two heights are equal (a drafted wall's foot) the
+/// top and bottom share the point and meet in an edge.
+pub fn extrude_heights(
     points: &[DVec2],
     tris: &[[u32; 3]],
     lift: impl Fn(DVec2, f64) -> glam::DVec3,
-    h_low: f64,
-    h_high: f64,
-    inset: (f64, f64),
-) -> Result<Mesh, String> {
+    low: &[f64],
+    high: &[f64],
+) -> Mesh {
     // Compact to the vertices the region uses.
     let mut remap = vec![u32::MAX; points.len()];
     let mut used = Vec::new();
@@ -162,71 +315,53 @@ pub fn extrude_tapered(
         for &i in t {
             if remap[i as usize] == u32::MAX {
                 remap[i as usize] = used.len() as u32;
-                used.push(points[i as usize]);
+                used.push(i as usize);
             }
         }
     }
-    let n = used.len() as u32;
     let tris: Vec<[u32; 3]> = tris.iter().map(|t| t.map(|i| remap[i as usize])).collect();
     let directed: HashSet<(u32, u32)> = tris
         .iter()
         .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
         .collect();
-    // Each boundary point's inward bisector, scaled so the walls move in by the inset.
-    let mut shift = vec![DVec2::ZERO; used.len()];
-    if inset.0 != 0.0 || inset.1 != 0.0 {
-        let mut normals: Vec<Vec<DVec2>> = vec![Vec::new(); used.len()];
-        for t in &tris {
-            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                if !directed.contains(&(b, a)) {
-                    let d = (used[b as usize] - used[a as usize]).normalize_or_zero();
-                    let inward = d.perp();
-                    normals[a as usize].push(inward);
-                    normals[b as usize].push(inward);
-                }
-            }
-        }
-        for (k, ns) in normals.iter().enumerate() {
-            if ns.len() == 2 {
-                let bis = (ns[0] + ns[1]).normalize_or_zero();
-                let along = bis.dot(ns[0]).max(0.3);
-                shift[k] = bis / along;
-            }
-        }
+    let mut vertices: Vec<glam::DVec3> = used.iter().map(|&i| lift(points[i], high[i])).collect();
+    // Each point's bottom vertex: its own, or the top's where the heights meet.
+    let mut below = vec![0u32; used.len()];
+    for (k, &i) in used.iter().enumerate() {
+        below[k] = if low[i] == high[i] {
+            k as u32
+        } else {
+            vertices.push(lift(points[i], low[i]));
+            vertices.len() as u32 - 1
+        };
     }
-    let moved =
-        |h: f64| -> Vec<DVec2> { used.iter().zip(&shift).map(|(p, s)| *p + h * *s).collect() };
-    let (top, bottom) = (moved(inset.0), moved(inset.1));
-    for pts in [&top, &bottom] {
-        if tris.iter().any(|t| {
-            let [a, b, c] = t.map(|i| pts[i as usize]);
-            (b - a).perp_dot(c - a) <= 0.0
-        }) {
-            return Err(format!(
-                "a taper of {:.3} mm folds the motif over where it is narrowest (sharp points and cusps cannot take a draft yet); use a smaller taper_deg or a rounder unit",
-                inset.0.max(inset.1)
-            ));
-        }
-    }
-    let mut vertices: Vec<glam::DVec3> = top.iter().map(|&p| lift(p, h_high)).collect();
-    vertices.extend(bottom.iter().map(|&p| lift(p, h_low)));
     let mut triangles = Vec::with_capacity(tris.len() * 2 + directed.len());
     for t in &tris {
         triangles.push(*t);
-        triangles.push([t[0] + n, t[2] + n, t[1] + n]);
+        triangles.push([
+            below[t[0] as usize],
+            below[t[2] as usize],
+            below[t[1] as usize],
+        ]);
     }
+    let mut wall = |t: [u32; 3]| {
+        if t[0] != t[1] && t[1] != t[2] && t[2] != t[0] {
+            triangles.push(t);
+        }
+    };
     for t in &tris {
         for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
             if !directed.contains(&(b, a)) {
-                triangles.push([a + n, b + n, b]);
-                triangles.push([a + n, b, a]);
+                let (la, lb) = (below[a as usize], below[b as usize]);
+                wall([la, lb, b]);
+                wall([la, b, a]);
             }
         }
     }
-    Ok(Mesh {
+    Mesh {
         vertices,
         triangles,
-    })
+    }
 }
 
 #[cfg(test)]
@@ -268,6 +403,7 @@ mod tests {
             max_edge,
             through: false,
             inset: (0.0, 0.0),
+            tolerance: 0.01,
         };
         let m = extrude_on_surface(&[shape], &cyl, chart, &body).unwrap();
         let c = check(&m);
@@ -282,5 +418,134 @@ mod tests {
         // The top lies on the radius-30.5 cylinder at vertices; facets within tolerance.
         let sag = max_edge * max_edge / (8.0 * 30.5);
         assert!(sag < 0.01);
+    }
+
+    fn flat(p: DVec2, h: f64) -> glam::DVec3 {
+        glam::DVec3::new(p.x, p.y, h)
+    }
+
+    /// The linear interpolation of the triangulated height field at `q`, if inside.
+    fn interpolate(points: &[DVec2], tris: &[[u32; 3]], z: &[f64], q: DVec2) -> Option<f64> {
+        tris.iter().find_map(|t| {
+            let [a, b, c] = t.map(|i| points[i as usize]);
+            let area = (b - a).perp_dot(c - a);
+            let (wa, wb) = (
+                (b - q).perp_dot(c - q) / area,
+                (c - q).perp_dot(a - q) / area,
+            );
+            let wc = 1.0 - wa - wb;
+            (wa >= -1e-12 && wb >= -1e-12 && wc >= -1e-12)
+                .then(|| wa * z[t[0] as usize] + wb * z[t[1] as usize] + wc * z[t[2] as usize])
+        })
+    }
+
+    #[test]
+    fn a_drafted_square_is_a_frustum_of_exact_volume() {
+        let (a, d, h, low) = (4.0, 0.3, 1.0, -0.1);
+        let shape = vec![square(DVec2::ZERO, a / 2.0)];
+        let Drafted {
+            points,
+            triangles: tris,
+            z,
+        } = drafted(&shape, d, (low, h), 1.0, 1e-4).unwrap();
+        let m = extrude_heights(&points, &tris, flat, &vec![low; points.len()], &z);
+        let c = check(&m);
+        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+        // The frustum from the outline at `low` to the square in by d at h:
+        // (h − low)·(a² − 2ad + 4d²/3).
+        let exact = (h - low) * (a * a - 2.0 * a * d + 4.0 * d * d / 3.0);
+        assert!(
+            (m.volume() - exact).abs() < 1e-9 * exact,
+            "{} vs {exact}",
+            m.volume()
+        );
+        // The top face is the square in by d, at h; the wall meets the outline at `low`.
+        let top = m.vertices.iter().filter(|p| (p.z - h).abs() < 1e-12);
+        assert!(top
+            .clone()
+            .all(|p| p.x.abs() <= a / 2.0 - d + 1e-9 && p.y.abs() <= a / 2.0 - d + 1e-9));
+        assert!(top.count() >= 4);
+    }
+
+    #[test]
+    fn every_unit_takes_a_draft_even_at_its_points_and_cusps() {
+        use crate::units::{names, profile, UnitSpec};
+        let (d, h, tol) = (0.12, 0.4, 0.005);
+        for name in names() {
+            let outline = profile(&UnitSpec::new(name, 3.0))
+                .unwrap()
+                .outline(crate::geom::Tolerance::default());
+            let shape = vec![outline.points.clone()];
+            let Drafted {
+                points,
+                triangles: tris,
+                z,
+            } = drafted(&shape, d, (-0.05, h), 0.5, tol).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let m = extrude_heights(&points, &tris, flat, &vec![-0.05; points.len()], &z);
+            let c = check(&m);
+            assert!(c.is_valid() && c.shells == 1, "{name}: {}", c.problems());
+            // The volume is ∫ area(S ⊖ d·s) over the height, s from 0 at the foot to 1
+            // at the top, the eroded areas by the 2D kernel.
+            let region = manifold_rust::cross_section::CrossSection::new(vec![outline
+                .points
+                .iter()
+                .map(|p| manifold_rust::linalg::Vec2::new(p.x, p.y))
+                .collect()]);
+            let eroded = |r: f64| {
+                if r == 0.0 {
+                    outline.area()
+                } else {
+                    region.offset_with_params(-r, 1, 2.0, 256).area()
+                }
+            };
+            let k = 40;
+            let simpson: f64 = (0..=k)
+                .map(|i| {
+                    let w = if i == 0 || i == k {
+                        1.0
+                    } else if i % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    w * eroded(d * i as f64 / k as f64)
+                })
+                .sum::<f64>()
+                * (h + 0.05)
+                / (3.0 * k as f64);
+            let expect = simpson;
+            let rel = (m.volume() - expect) / expect;
+            assert!(
+                rel.abs() < 5e-3,
+                "{name}: volume {} vs {expect} ({rel})",
+                m.volume()
+            );
+            // The faceted wall stays within the tolerance of the true draft.
+            let (lo, hi) = outline.bounds();
+            let mut worst = 0.0f64;
+            for i in 0..40 {
+                for j in 0..40 {
+                    let q = lo
+                        + (hi - lo) * DVec2::new((i as f64 + 0.5) / 40.0, (j as f64 + 0.5) / 40.0);
+                    if !crate::geom::inside_loops(q, &shape) {
+                        continue;
+                    }
+                    let dist = shape[0]
+                        .iter()
+                        .zip(shape[0].iter().cycle().skip(1))
+                        .map(|(&a, &b)| {
+                            let ab = b - a;
+                            let t = ((q - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+                            q.distance(a + t * ab)
+                        })
+                        .fold(f64::INFINITY, f64::min);
+                    if let Some(lin) = interpolate(&points, &tris, &z, q) {
+                        let truth = -0.05 + (h + 0.05) * (dist / d).min(1.0);
+                        worst = worst.max((lin - truth).abs());
+                    }
+                }
+            }
+            assert!(worst <= tol, "{name}: the wall strays {worst} mm");
+        }
     }
 }
