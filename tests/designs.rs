@@ -792,3 +792,72 @@ fn a_3_mm_motif_keeps_its_true_size_on_a_nurbs_patch() {
         assert!((len - 10.0).abs() < 1e-3, "from {x}: {len}");
     }
 }
+
+#[test]
+fn every_layout_and_operation_works_on_every_piece() {
+    let text = std::fs::read_to_string(designs_dir().join("bajuband-nurbs-panel.toml")).unwrap();
+    let nurbs = text[..text.find("[[pattern]]").unwrap()].to_string();
+    let pieces = [
+        ("bangle", BAND.to_string()),
+        ("round kada", "[piece]\nkind = \"kada\"\nsize = \"2-8\"\nsection = \"round\"\nwidth_mm = 6\nthickness_mm = 6\n".into()),
+        ("ring", "[piece]\nkind = \"ring\"\nsize = \"US 7\"\nwidth_mm = 5\nthickness_mm = 1.8\n".into()),
+        ("raised ring", "[piece]\nkind = \"ring\"\nsize = \"US 8\"\nwidth_mm = 6\nthickness_mm = 1.8\ntop_mm = 1.2\n".into()),
+        ("pendant", "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 24 }\nthickness_mm = 1.2\ndome_mm = 2\n".into()),
+        ("tikka", "[piece]\nkind = \"tikka\"\noutline = { name = \"bund\", size_mm = 22 }\nthickness_mm = 1.2\n".into()),
+        ("plate", "[piece]\nkind = \"plate\"\nwidth_mm = 30\nheight_mm = 14\nthickness_mm = 1.2\ndome_mm = 0.8\n".into()),
+        ("jhumka", "[piece]\nkind = \"earring\"\nthickness_mm = 1\n".into()),
+        ("stud", "[piece]\nkind = \"earring\"\nstyle = \"stud\"\noutline = { name = \"circle\", size_mm = 12 }\nthickness_mm = 1.2\n".into()),
+        ("revolved", "[piece]\nkind = \"revolved\"\nprofile_mm = [[0, 12], [4, 11], [7, 6], [6, 1], [4, 0]]\nthickness_mm = 1\n".into()),
+        ("nurbs", nurbs),
+    ];
+    for (name, piece) in &pieces {
+        let plain = pipeline::build(&inline(piece)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let sheet = inline(piece).sheet();
+        let (w, h) = (sheet.size.x, sheet.size.y);
+        let unit = "unit = { name = \"jau\", size_mm = 1.6 }\n";
+        let cases = [
+            (
+                "grid, emboss",
+                "layout = \"grid\"\naround = 3\nacross = 1\noperation = \"emboss\"\nheight_mm = 0.3\n".to_string(),
+                3,
+                1.0,
+            ),
+            (
+                "circular, engrave",
+                format!(
+                    "layout = \"circular\"\ncentre_mm = [{}, {}]\ncount = 4\nradius_mm = {}\noperation = \"engrave\"\ndepth_mm = 0.2\n",
+                    w / 2.0,
+                    h / 2.0,
+                    (0.15 * w.min(h)).min(4.0)
+                ),
+                4,
+                -1.0,
+            ),
+            (
+                "curve, pierce",
+                format!(
+                    "layout = \"curve\"\ncurve = {{ kind = \"line\", from_mm = [{}, {}], to_mm = [{}, {}] }}\ncount = 3\noperation = \"pierce\"\n",
+                    0.3 * w,
+                    h / 2.0,
+                    0.7 * w,
+                    h / 2.0
+                ),
+                3,
+                -1.0,
+            ),
+        ];
+        for (what, pattern, count, sign) in cases {
+            let d = inline(&format!("{piece}[[pattern]]\n{unit}{pattern}"));
+            let b = pipeline::build(&d).unwrap_or_else(|e| panic!("{name}, {what}: {e}"));
+            let c = &b.report.checks;
+            assert!(
+                c.is_valid() && c.shells == 1,
+                "{name}, {what}: {}",
+                c.problems()
+            );
+            assert_eq!(b.report.features.placed, count, "{name}, {what}");
+            let change = b.report.volume_mm3 - plain.report.volume_mm3;
+            assert!(change * sign > 0.0, "{name}, {what}: volume moved {change}");
+        }
+    }
+}
