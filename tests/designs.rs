@@ -40,8 +40,10 @@ fn every_bundled_design_builds_into_one_valid_solid() {
                 b.report.inner_diameter_mm >= d.piece.inner_diameter_mm(),
                 "{name}: bore undersized"
             );
-            let placed: usize = d.patterns.iter().map(|p| p.count()).sum();
-            assert_eq!(b.report.features.placed, placed);
+            // Every copy is placed, or dropped off the edge where the design says so.
+            let laid: usize = d.patterns.iter().map(|p| p.count()).sum();
+            let f = &b.report.features;
+            assert_eq!(f.placed + f.dropped, laid, "{name}");
             n += 1;
         }
     }
@@ -860,4 +862,41 @@ fn every_layout_and_operation_works_on_every_piece() {
             assert!(change * sign > 0.0, "{name}, {what}: volume moved {change}");
         }
     }
+}
+
+#[test]
+fn a_pendant_takes_any_outline_a_sketch_or_a_crescent() {
+    // A user's sketch as the outline, centred, with the bail above it.
+    let sketch = designs_dir().join("sketches/arch-window.toml");
+    let d = inline(&format!(
+        "[[sketch]]\nname = \"arch\"\nfile = {:?}\n[piece]\nkind = \"pendant\"\n\
+         outline = {{ name = \"arch\", size_mm = 20 }}\nthickness_mm = 1.2\n",
+        sketch.display().to_string()
+    ));
+    let alankar::piece::Piece::Pendant(p) = &d.piece else {
+        panic!("a pendant")
+    };
+    let (lo, hi) = p.outline.bounds();
+    assert!((lo + hi).length() < 1e-9, "not centred: {lo} {hi}");
+    let b = pipeline::build(&d).unwrap();
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    // A crescent stud (not star-shaped): its post behind the crescent's body, not its
+    // empty centre.
+    let d = inline(
+        "[piece]\nkind = \"earring\"\nstyle = \"stud\"\noutline = { name = \"chand\", size_mm = 12 }\n\
+         thickness_mm = 1.2\n[[pattern]]\nunit = { name = \"bund\", size_mm = 1 }\nlayout = \"grid\"\n\
+         around = 5\nacross = 5\noperation = \"emboss\"\nheight_mm = 0.2\noff_edge = \"drop\"\n",
+    );
+    let alankar::piece::Piece::Pendant(p) = &d.piece else {
+        panic!("a stud")
+    };
+    let (c, depth) = p.pole.expect("a crescent is not star-shaped");
+    assert!(alankar::geom::inside_loops(c, std::slice::from_ref(&p.outline.points)) && depth > 0.5);
+    let b = pipeline::build(&d).unwrap();
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    assert!(b.report.features.placed > 0 && b.report.features.dropped > 0);
+    let rel = (b.report.volume_mm3 - pipeline::build(&inline(
+        "[piece]\nkind = \"earring\"\nstyle = \"stud\"\noutline = { name = \"chand\", size_mm = 12 }\nthickness_mm = 1.2\n",
+    )).unwrap().report.volume_mm3) / b.report.volume_mm3;
+    assert!(rel > 0.0, "the bund added no metal");
 }

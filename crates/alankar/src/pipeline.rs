@@ -130,9 +130,25 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let checks = solid::ensure_valid(&written)?;
     timings.check_ms = ms(t);
     if checks.shells != 1 {
+        let parts = solid::shell_bounds(&written);
+        let loose: Vec<String> = parts[1..]
+            .iter()
+            .take(3)
+            .map(|(_, lo, hi)| {
+                let c = 0.5 * (*lo + *hi);
+                format!(
+                    "{:.2} mm across at ({:.2}, {:.2}, {:.2})",
+                    (*hi - *lo).max_element(),
+                    c.x,
+                    c.y,
+                    c.z
+                )
+            })
+            .collect();
         return Err(BuildError::Design(format!(
-            "the solid falls apart into {} pieces (a pierced pattern cuts the band through); use smaller or fewer pierced motifs",
-            checks.shells
+            "the solid falls apart into {} pieces (a pierced pattern cuts the piece through, or a motif or loop does not meet it); loose: {}; use smaller or fewer pierced motifs, or move them onto the piece",
+            checks.shells,
+            loose.join("; ")
         )));
     }
     timings.total_ms = ms(t0);

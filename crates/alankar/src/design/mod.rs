@@ -18,7 +18,7 @@ pub use patterns::{ClusterFile, CurveFile, Layout, OffEdge, Pattern, PatternFile
 
 use crate::cluster::Item;
 use crate::pattern::Sheet;
-use crate::units::{self, Profile, UnitSpec};
+use crate::units::{Profile, UnitSpec};
 
 /// The most motifs one design may place.
 pub const MAX_FEATURES: usize = 100_000;
@@ -548,6 +548,7 @@ fn plate(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         bail_wire_mm: 0.9,
         loops_at_ends: true,
         post_mm: 0.0,
+        pole: None,
     }))
 }
 
@@ -716,26 +717,38 @@ fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         .outline
         .clone()
         .unwrap_or_else(|| UnitSpec::new("circle", 20.0));
-    let profile =
-        units::profile(&spec).map_err(|e| patterns::unit_error(c, "piece.outline", &spec, e))?;
+    // A library unit or one of the design's own sketches.
+    let crate::cluster::Item::Unit(profile) = patterns::unit_item(c, "piece.outline", &spec)?
+    else {
+        return Err(c.bad(
+            "piece.outline",
+            &spec.name,
+            "internal: an outline is one unit",
+        ));
+    };
     let size = spec.size_mm;
     if size < 5.0 {
         return Err(c.bad("piece.outline.size_mm", size, "a pendant from 5 to 100 mm"));
     }
-    let outline = profile.outline(Tolerance::default());
-    if !piece::Pendant::is_star_shaped(&outline) {
-        return Err(c.bad(
-            "piece.outline.name",
-            format!("{:?}", spec.name),
-            "the dome rises along rays from the outline's centre, so every ray must cross the outline once: use a convex or star-shaped unit (circle, bund, jau, heart, kamal, champakali, gole-trikon, …)",
-        ));
-    }
+    // Centred on its bounding box (a sketch may be drawn anywhere).
+    let drawn = profile.outline(Tolerance::default());
+    let (lo, hi) = drawn.bounds();
+    let outline =
+        crate::geom::Outline::new(drawn.points.iter().map(|q| *q - 0.5 * (lo + hi)).collect());
+    // Star-shaped outlines dome along rays; others (a crescent, a bird) by their depth
+    // inside the outline.
+    let pole =
+        (!piece::Pendant::is_star_shaped(&outline)).then(|| piece::Pendant::pole_of(&outline));
     let thickness = c.in_range("piece.thickness_mm", p.thickness_mm, 0.3, 5.0)?;
+    let (default_dome, max_dome) = match pole {
+        None => (0.08 * size, size / 3.0),
+        Some((_, inradius)) => ((0.08 * size).min(0.5 * inradius), inradius),
+    };
     let dome = c.in_range(
         "piece.dome_mm",
-        p.dome_mm.unwrap_or(0.08 * size),
+        p.dome_mm.unwrap_or(default_dome),
         0.0,
-        size / 3.0,
+        max_dome,
     )?;
     let bail = p.bail_mm.unwrap_or(2.5);
     if !(bail == 0.0 || (1.0..=8.0).contains(&bail)) {
@@ -753,6 +766,7 @@ fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         bail_wire_mm: 0.9,
         loops_at_ends: false,
         post_mm: 0.0,
+        pole,
     }))
 }
 

@@ -372,7 +372,8 @@ pub(super) fn unit_error(c: &Check, key: &str, spec: &UnitSpec, e: UnitError) ->
     }
 }
 
-fn unit_item(c: &Check, key: &str, spec: &UnitSpec) -> Result<Item, DesignError> {
+/// A unit of the library or of the design's sketches, by its spec.
+pub(super) fn unit_item(c: &Check, key: &str, spec: &UnitSpec) -> Result<Item, DesignError> {
     if let Some(sketch) = c.sketches.get(&spec.name) {
         return sketch_item(c, key, spec, sketch);
     }

@@ -326,22 +326,8 @@ impl Piece {
     /// outline or a patch's sheet (less a rim), in sheet millimetres.
     pub fn sheet_domain(&self) -> Option<Vec<glam::DVec2>> {
         match self {
-            Piece::Pendant(p) => {
-                let (lo, _) = p.bounds();
-                // A 0.3 mm rim stays clear of motifs.
-                let rim = 0.3;
-                Some(
-                    p.outline
-                        .points
-                        .iter()
-                        .map(|q| {
-                            let r = q.length();
-                            let k = if r > rim { (r - rim) / r } else { 0.0 };
-                            *q * k - lo
-                        })
-                        .collect(),
-                )
-            }
+            // A 0.3 mm rim stays clear of motifs.
+            Piece::Pendant(p) => Some(p.face_domain(0.3)),
             Piece::Patch(_) => {
                 // The whole sheet, less the same rim: a patch has edges all round.
                 let c = crate::surface::SheetChart::of(&self.surface());
@@ -372,7 +358,7 @@ impl Piece {
         match self {
             Piece::Bangle(b) => b.exact_volume(),
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.exact_volume(),
-            Piece::Pendant(p) => p.outline.area() * (p.thickness_mm + p.dome_mm / 2.0),
+            Piece::Pendant(p) => p.plate_volume(),
             Piece::Jhumka(j) => j
                 .section(Tolerance::default())
                 .map_or(0.0, |s| Jhumka::volume_of(&s)),

@@ -29,6 +29,10 @@ pub struct Pendant {
     pub loops_at_ends: bool,
     /// A stud earring's post behind the plate's centre: its length, mm (0 for none).
     pub post_mm: f64,
+    /// For an outline that is not star-shaped about its centre (a crescent, a bird), its
+    /// deepest point and depth ([`Pendant::pole_of`]): the face then rises with the depth
+    /// inside the outline instead of along rays. None for a star-shaped outline.
+    pub pole: Option<(DVec2, f64)>,
 }
 
 impl Pendant {
@@ -37,6 +41,23 @@ impl Pendant {
     pub fn is_star_shaped(outline: &Outline) -> bool {
         let p = &outline.points;
         (0..p.len()).all(|i| p[i].perp_dot(p[(i + 1) % p.len()]) > 0.0)
+    }
+
+    /// How far straight up from `from` the outline is first met, mm.
+    fn exit_up(&self, from: DVec2) -> f64 {
+        let p = &self.outline.points;
+        let n = p.len();
+        (0..n)
+            .filter_map(|i| {
+                let (a, b) = (p[i] - from, p[(i + 1) % n] - from);
+                // Where the edge crosses x = 0, above the start.
+                if (a.x <= 0.0) == (b.x <= 0.0) {
+                    return None;
+                }
+                let y = a.y + (b.y - a.y) * (-a.x) / (b.x - a.x);
+                (y > 0.0).then_some(y)
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The outline's radius along direction `theta`: where the ray meets the outline.
@@ -62,9 +83,110 @@ impl Pendant {
         best
     }
 
-    /// The face's height above the back at `p`: the rim's thickness plus a paraboloid
-    /// dome in the outline's own radial measure.
+    /// A smooth measure of how far `p` lies inside the outline, mm: with
+    /// F = ∮ |p − q|⁻³ dq round the outline (in closed form on each edge), √(2/F), which
+    /// is the distance near any straight stretch of outline, zero on it, and smooth
+    /// everywhere inside — where the plain distance creases along the shape's spine.
+    pub fn depth_at(&self, p: DVec2) -> f64 {
+        let q = &self.outline.points;
+        let mut f = 0.0;
+        for i in 0..q.len() {
+            let (a, b) = (q[i] - p, q[(i + 1) % q.len()] - p);
+            let len = a.distance(b);
+            if len == 0.0 {
+                continue;
+            }
+            let t = (b - a) / len;
+            let d = a.perp_dot(t).abs();
+            let (x0, x1) = (a.dot(t), b.dot(t));
+            if d < 1e-12 {
+                if x0 <= 0.0 && x1 >= 0.0 {
+                    return 0.0;
+                }
+                f += (1.0 / (x0 * x0) - 1.0 / (x1 * x1)).abs() / 2.0;
+                continue;
+            }
+            // ∫ dx/(d² + x²)^{3/2} = x/(d²r); x/(d²r) = sign(x)(1/d² − 1/(r(r + |x|))),
+            // the 1/d² parts cancelling when both ends lie on one side of the foot.
+            let tail = |x: f64| {
+                let r = (d * d + x * x).sqrt();
+                x.signum() / (r * (r + x.abs()))
+            };
+            let ends = if (x0 >= 0.0) == (x1 >= 0.0) {
+                0.0
+            } else {
+                2.0 / (d * d)
+            };
+            f += ends - tail(x1) + tail(x0);
+        }
+        if f <= 0.0 {
+            return 0.0;
+        }
+        (2.0 / f).sqrt()
+    }
+
+    /// The deepest point inside `outline` by [`Pendant::depth_at`], and its depth: found
+    /// on a 96 × 96 grid and refined by a pattern search (within 0.1% of the size).
+    pub fn pole_of(outline: &Outline) -> (DVec2, f64) {
+        let probe = Pendant {
+            outline: outline.clone(),
+            thickness_mm: 0.0,
+            dome_mm: 0.0,
+            bail_mm: 0.0,
+            bail_wire_mm: 0.0,
+            loops_at_ends: false,
+            post_mm: 0.0,
+            pole: None,
+        };
+        let loops = std::slice::from_ref(&outline.points);
+        let (lo, hi) = outline.bounds();
+        let size = hi - lo;
+        let depth = |p: DVec2| {
+            if crate::geom::inside_loops(p, loops) {
+                probe.depth_at(p)
+            } else {
+                -1.0
+            }
+        };
+        let n = 96;
+        let mut best = (lo + 0.5 * size, -1.0);
+        for i in 0..n {
+            for j in 0..n {
+                let p = lo
+                    + size * DVec2::new((i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64);
+                let d = depth(p);
+                if d > best.1 {
+                    best = (p, d);
+                }
+            }
+        }
+        let mut step = size.max_element() / n as f64;
+        while step > 1e-3 * size.max_element() {
+            let mut moved = false;
+            for dir in [DVec2::X, DVec2::NEG_X, DVec2::Y, DVec2::NEG_Y] {
+                let p = best.0 + step * dir;
+                let d = depth(p);
+                if d > best.1 {
+                    best = (p, d);
+                    moved = true;
+                }
+            }
+            if !moved {
+                step /= 2.0;
+            }
+        }
+        best
+    }
+
+    /// The face's height above the back at `p`: the rim's thickness plus a dome — a
+    /// paraboloid in the outline's own radial measure, or, for an outline that is not
+    /// star-shaped, the profile s(2 − s) of its smooth depth s (as a fraction of the
+    /// deepest), a pillow.
     pub fn height_at(&self, p: DVec2) -> f64 {
+        if let Some((_, deepest)) = self.pole {
+            let s = (self.depth_at(p) / deepest).min(1.0);
+            return self.thickness_mm + self.dome_mm * s * (2.0 - s);
+        }
         let r = p.length();
         if r == 0.0 {
             return self.thickness_mm + self.dome_mm;
@@ -78,6 +200,67 @@ impl Pendant {
         self.outline.bounds()
     }
 
+    /// The plate's volume, mm³: exact for a star-shaped outline (the rim's prism and half
+    /// the dome's prism, as for a paraboloid), by quadrature of the height over a fine
+    /// triangulation otherwise.
+    pub fn plate_volume(&self) -> f64 {
+        let area = self.outline.area();
+        if self.pole.is_none() {
+            return area * (self.thickness_mm + self.dome_mm / 2.0);
+        }
+        let (lo, hi) = self.bounds();
+        let shape = vec![self.outline.points.clone()];
+        let Ok((points, tris)) = triangulate(&shape, (hi - lo).max_element() / 150.0) else {
+            return f64::NAN;
+        };
+        // Edge-midpoint rule: exact for quadratics on each triangle.
+        tris.iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| points[i as usize]);
+                let mid = [(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0];
+                0.5 * (b - a).perp_dot(c - a) * mid.iter().map(|&m| self.height_at(m)).sum::<f64>()
+                    / 3.0
+            })
+            .sum()
+    }
+
+    /// Where motifs may lie: the outline drawn in by `rim` mm (along rays for a
+    /// star-shaped outline, by a true offset otherwise), less `lo`.
+    pub fn face_domain(&self, rim: f64) -> Vec<DVec2> {
+        let (lo, _) = self.bounds();
+        if self.pole.is_none() {
+            return self
+                .outline
+                .points
+                .iter()
+                .map(|q| {
+                    let r = q.length();
+                    let k = if r > rim { (r - rim) / r } else { 0.0 };
+                    *q * k - lo
+                })
+                .collect();
+        }
+        use manifold_rust::cross_section::CrossSection;
+        use manifold_rust::linalg::Vec2 as MVec2;
+        let region = CrossSection::new(vec![self
+            .outline
+            .points
+            .iter()
+            .map(|p| MVec2::new(p.x, p.y))
+            .collect()]);
+        region
+            .offset_with_params(-rim, 1, 2.0, 32)
+            .to_polygons()
+            .into_iter()
+            .map(|ring| {
+                ring.iter()
+                    .map(|p| DVec2::new(p.x, p.y) - lo)
+                    .collect::<Vec<_>>()
+            })
+            .max_by(|a, b| crate::geom::signed_area(a).total_cmp(&crate::geom::signed_area(b)))
+            .unwrap_or_default()
+    }
+
     /// The exact volume of a circular plate: πR²t + πR²d/2 (cylinder and paraboloid), and
     /// the bail's torus 2π²·R·r² (less the part inside the plate).
     pub fn exact_disc_volume(radius: f64, thickness: f64, dome: f64) -> f64 {
@@ -88,13 +271,9 @@ impl Pendant {
     pub fn plate_mesh(&self, tol: Tolerance) -> Result<Mesh, SolidError> {
         let (lo, hi) = self.bounds();
         let span = (hi - lo).max_element();
-        // The dome's curvature radius is about R²/2d at its crown.
-        let r = 0.5 * span;
-        let crown = if self.dome_mm > 0.0 {
-            r * r / (2.0 * self.dome_mm)
-        } else {
-            1e3
-        };
+        // The dome's curvature radius is about R²/2d at its crown (R the inscribed radius
+        // for a distance dome).
+        let crown = self.surface().min_curvature_radius();
         let max_edge = tol.max_edge_on_curvature(crown).min(span / 8.0);
         let shape = vec![self.outline.points.clone()];
         let (points, tris) = triangulate(&shape, max_edge)?;
@@ -128,9 +307,12 @@ impl Pendant {
                 })
                 .collect()
         } else {
-            let at = self.radius_at(PI / 2.0) + out;
+            // Straight above the centre (for an outline that is not star-shaped, above
+            // the centre of its largest inscribed circle): where the ray up leaves it.
+            let c = self.pole.map_or(DVec2::ZERO, |(c, _)| c);
+            let (x, at) = (c.x, c.y + self.exit_up(c) + out);
             vec![super::torus(
-                DVec3::new(0.0, at, z),
+                DVec3::new(x, at, z),
                 DVec3::X,
                 major,
                 tube,
@@ -151,10 +333,14 @@ impl Pendant {
             DVec2::new(r, 0.3),
             DVec2::new(0.0, 0.3),
         ];
-        Some(super::revolve(
-            &section,
-            tol.arc_segments(r, std::f64::consts::TAU).max(12),
-        ))
+        let mut post = super::revolve(&section, tol.arc_segments(r, std::f64::consts::TAU).max(12));
+        // Behind the centre, or the deepest point of an outline that is not star-shaped.
+        if let Some((c, _)) = self.pole {
+            for v in &mut post.vertices {
+                *v += c.extend(0.0);
+            }
+        }
+        Some(post)
     }
 
     /// The domed face.
@@ -212,7 +398,10 @@ impl Surface for DomeFace {
     }
 
     fn min_curvature_radius(&self) -> f64 {
-        let r = 0.5 * self.size.max_element();
+        let r = self
+            .pendant
+            .pole
+            .map_or(0.5 * self.size.max_element(), |(_, r)| r);
         if self.pendant.dome_mm > 0.0 {
             (r * r / (2.0 * self.pendant.dome_mm)).min(1e3)
         } else {
@@ -250,6 +439,7 @@ mod tests {
             bail_wire_mm: 0.8,
             loops_at_ends: false,
             post_mm: 0.0,
+            pole: None,
         };
         let m = p.plate_mesh(Tolerance::default()).unwrap();
         let c = check(&m.as_written());
@@ -271,5 +461,78 @@ mod tests {
             bail.volume()
         );
         assert!(check(&bail.as_written()).is_valid());
+    }
+
+    #[test]
+    fn the_smooth_depth_is_the_distance_near_a_straight_edge_and_zero_on_it() {
+        let sq = Outline::new(vec![
+            DVec2::new(-10.0, -10.0),
+            DVec2::new(10.0, -10.0),
+            DVec2::new(10.0, 10.0),
+            DVec2::new(-10.0, 10.0),
+        ]);
+        let p = Pendant {
+            outline: sq,
+            thickness_mm: 1.0,
+            dome_mm: 1.0,
+            bail_mm: 0.0,
+            bail_wire_mm: 0.8,
+            loops_at_ends: false,
+            post_mm: 0.0,
+            pole: None,
+        };
+        for d in [0.01, 0.1, 0.3] {
+            let got = p.depth_at(DVec2::new(0.0, -10.0 + d));
+            assert!((got - d).abs() < 0.02 * d, "{d}: {got}");
+        }
+        assert_eq!(p.depth_at(DVec2::new(3.0, -10.0)), 0.0);
+        // Smooth across the square's diagonal, where the plain distance creases.
+        let f = |x: f64| p.depth_at(DVec2::new(x, x + 4.0));
+        let slope = |x: f64| (f(x + 1e-4) - f(x - 1e-4)) / 2e-4;
+        assert!((slope(-3.0 + 1e-3) - slope(-3.0 - 1e-3)).abs() < 1e-3);
+    }
+
+    #[test]
+    fn an_outline_that_is_not_star_shaped_domes_as_a_pillow_of_true_volume() {
+        let spec = crate::units::UnitSpec::new("khanch-koyali", 30.0);
+        let outline = crate::units::profile(&spec)
+            .unwrap()
+            .outline(Tolerance::default());
+        assert!(!Pendant::is_star_shaped(&outline));
+        let pole = Pendant::pole_of(&outline);
+        let p = Pendant {
+            outline,
+            thickness_mm: 1.2,
+            dome_mm: 1.2,
+            bail_mm: 2.5,
+            bail_wire_mm: 0.9,
+            loops_at_ends: false,
+            post_mm: 8.0,
+            pole: Some(pole),
+        };
+        // The rim is the plate's thickness, the deepest point the dome's top.
+        for q in p.outline.points.iter().step_by(17) {
+            assert!((p.height_at(*q) - 1.2).abs() < 1e-9);
+        }
+        assert!((p.height_at(pole.0) - 2.4).abs() < 1e-9);
+        assert!(crate::geom::inside_loops(
+            pole.0,
+            std::slice::from_ref(&p.outline.points)
+        ));
+        let m = p.plate_mesh(Tolerance::default()).unwrap();
+        let c = check(&m.as_written());
+        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+        let rel = (m.volume() - p.plate_volume()) / p.plate_volume();
+        assert!(rel.abs() < 2e-3, "volume off by {rel}");
+        // More than the flat plate, less than the plate with its whole dome.
+        let a = p.outline.area();
+        assert!(p.plate_volume() > 1.2 * a && p.plate_volume() < 2.4 * a);
+        // The post stands behind the deepest point, inside the outline.
+        let post = p.post_mesh(Tolerance::default()).unwrap();
+        let (lo, hi) = post.bounds().unwrap();
+        assert!(((lo + hi) / 2.0).truncate().distance(pole.0) < 0.05);
+        // Motifs lie on a face that is the outline drawn in by the rim.
+        let dom = p.face_domain(0.3);
+        assert!(crate::geom::signed_area(&dom) < a && crate::geom::signed_area(&dom) > 0.8 * a);
     }
 }

@@ -194,6 +194,12 @@ fn is_degenerate(mesh: &Mesh, t: usize) -> bool {
 }
 
 fn shells(mesh: &Mesh) -> usize {
+    shell_bounds(mesh).len()
+}
+
+/// Each connected piece of `mesh`: its triangles and bounding box, the largest first
+/// (for saying where a loose piece is).
+pub fn shell_bounds(mesh: &Mesh) -> Vec<(usize, glam::DVec3, glam::DVec3)> {
     let n = mesh.vertices.len();
     let mut parent: Vec<u32> = (0..n as u32).collect();
     fn root(p: &mut [u32], mut x: u32) -> u32 {
@@ -211,15 +217,22 @@ fn shells(mesh: &Mesh) -> usize {
             }
         }
     }
-    let mut used = vec![false; n];
-    for t in &mesh.triangles {
-        for &i in t {
-            used[i as usize] = true;
+    let mut parts: std::collections::BTreeMap<u32, (usize, glam::DVec3, glam::DVec3)> =
+        Default::default();
+    for t in 0..mesh.triangles.len() {
+        let r = root(&mut parent, mesh.triangles[t][0]);
+        let e = parts
+            .entry(r)
+            .or_insert((0, glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY));
+        e.0 += 1;
+        for p in mesh.corners(t) {
+            e.1 = e.1.min(p);
+            e.2 = e.2.max(p);
         }
     }
-    (0..n as u32)
-        .filter(|&i| used[i as usize] && root(&mut parent, i) == i)
-        .count()
+    let mut v: Vec<_> = parts.into_values().collect();
+    v.sort_by_key(|p| std::cmp::Reverse(p.0));
+    v
 }
 
 fn c3(p: DVec3) -> Coord3D<f64> {
