@@ -21,6 +21,7 @@ pub mod flat;
 pub mod geom;
 pub mod manufacture;
 pub mod metal;
+pub mod pack;
 pub mod pattern;
 pub mod piece;
 pub mod pipeline;

@@ -78,6 +78,44 @@ enum Command {
         #[arg(long)]
         names: bool,
     },
+    /// Pack bubbles on a test surface and report the triangulated centres' quality.
+    ///
+    /// Example: alankar pack --surface disk --spacing 0.019 --report metrics.json --mesh disk.obj
+    Pack {
+        /// The test surface: disk, square, cylinder, sphere or torus.
+        #[arg(long, default_value = "disk")]
+        surface: String,
+        /// The centre-to-centre spacing h (the bubble diameter), mm.
+        #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
+        spacing: f64,
+        /// Size bubbles by curvature (small where it bends), between --min and --max.
+        #[arg(long)]
+        adaptive: bool,
+        /// Grade the spacing as h·(0.2 + |x|) (smallest along x = 0), between --min and --max.
+        #[arg(long)]
+        graded: bool,
+        /// The smallest spacing for --adaptive or --graded, mm (default spacing/4).
+        #[arg(long, allow_negative_numbers = true)]
+        min: Option<f64>,
+        /// The largest, mm (default the spacing).
+        #[arg(long, allow_negative_numbers = true)]
+        max: Option<f64>,
+        /// Start from random positions instead of the quadtree.
+        #[arg(long)]
+        random: bool,
+        /// The seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Write the metrics here (.json).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Write the triangulated centres here (.obj).
+        #[arg(long)]
+        mesh: Option<PathBuf>,
+        /// Draw the triangulation here (.svg): the chart, or the front of a closed surface.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+    },
     /// Draw one unit with chosen parameters.
     ///
     /// Example: alankar unit jau --param aspect=0.3 --size-mm 4 --svg jau.svg
@@ -136,6 +174,31 @@ fn main() -> ExitCode {
             size_mm,
             svg,
         } => draw_unit(&name, &params, size_mm, svg.as_deref()),
+        Command::Pack {
+            surface,
+            spacing,
+            adaptive,
+            graded,
+            min,
+            max,
+            random,
+            seed,
+            report,
+            mesh,
+            svg,
+        } => pack(&PackArgs {
+            surface,
+            spacing,
+            adaptive,
+            graded,
+            min,
+            max,
+            random,
+            seed,
+            report,
+            mesh,
+            svg,
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -449,6 +512,119 @@ fn solve_sketch(
         let doc = sketch::svg::draw(&solved, &format!("{what}: {}, DOF {}", r.status, r.dof));
         export::write_bytes(p, doc.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
         say!("{}: drawn", p.display());
+    }
+    Ok(())
+}
+
+struct PackArgs {
+    surface: String,
+    spacing: f64,
+    adaptive: bool,
+    graded: bool,
+    min: Option<f64>,
+    max: Option<f64>,
+    random: bool,
+    seed: u64,
+    report: Option<PathBuf>,
+    mesh: Option<PathBuf>,
+    svg: Option<PathBuf>,
+}
+
+fn pack(a: &PackArgs) -> Result<(), Failure> {
+    use alankar::pack::{self, SizeField, Start};
+    let domain = pack::test_domain(&a.surface).ok_or_else(|| {
+        input(anyhow::anyhow!(
+            "--surface {:?}: allowed: {}",
+            a.surface,
+            pack::TEST_DOMAINS.join(", ")
+        ))
+    })?;
+    let positive = |name: &str, v: f64| {
+        if v.is_finite() && v > 0.0 && v <= 10.0 {
+            Ok(v)
+        } else {
+            Err(input(anyhow::anyhow!(
+                "--{name} {v}: a spacing from 0 to 10 mm (the test surfaces are about 1 mm across)"
+            )))
+        }
+    };
+    let h = positive("spacing", a.spacing)?;
+    let lo = positive("min", a.min.unwrap_or(h / 4.0))?;
+    let hi = positive("max", a.max.unwrap_or(h))?;
+    if lo > hi {
+        return Err(input(anyhow::anyhow!("--min {lo} is more than --max {hi}")));
+    }
+    let field = if a.adaptive && a.graded {
+        return Err(input(anyhow::anyhow!("give one of --adaptive and --graded")));
+    } else if a.adaptive {
+        SizeField::Curvature {
+            angle: h * 2.0,
+            min: lo,
+            max: hi,
+            gradation: 0.3,
+        }
+    } else if a.graded {
+        SizeField::Attractor {
+            points: vec![glam::DVec3::new(0.0, -2.0, 0.0), glam::DVec3::new(0.0, 2.0, 0.0)],
+            near: 0.2 * h,
+            far: 1.2 * h,
+            falloff: 1.0,
+        }
+    } else {
+        SizeField::Uniform(h)
+    };
+    let options = pack::Options {
+        field,
+        seed: a.seed,
+        start: if a.random { Start::Random } else { Start::Quadtree },
+        ..pack::Options::uniform(h)
+    };
+    let t = Instant::now();
+    let packing = pack::pack(&domain, &options).map_err(input)?;
+    let tri = pack::mesh::triangulate(&domain, &packing.bubbles);
+    let wall_ms = t.elapsed().as_secs_f64() * 1e3;
+    let m = tri.metrics();
+    let report = serde_json::json!({
+        "surface": domain.name,
+        "spacing_mm": h,
+        "field": format!("{:?}", options.field),
+        "start": if a.random { "random" } else { "quadtree" },
+        "seed": a.seed,
+        "expected_uniform": pack::expected_count(domain.area, h),
+        "metrics": m,
+        "iterations": packing.iterations,
+        "converged": packing.converged,
+        "residual": packing.residual,
+        "added": packing.added,
+        "removed": packing.removed,
+        "wall_ms": wall_ms,
+    });
+    say!(
+        "{}: {} bubbles, {:.1}% valence 6, min angle {:.1}°, mean min angle {:.1}°, {:.1}% ≥ 50°, radius ratio {:.4}, edge/h {:.3} ± {:.3}, {} iterations{}, {:.0} ms",
+        domain.name,
+        m.bubbles,
+        m.valence6_percent,
+        m.min_angle_deg,
+        m.mean_min_angle_deg,
+        m.min_angle_50_percent,
+        m.mean_radius_ratio,
+        m.edge_over_h_mean,
+        m.edge_over_h_cv,
+        packing.iterations,
+        if packing.converged { " (converged)" } else { " (cap)" },
+        wall_ms
+    );
+    if let Some(p) = &a.report {
+        let json = serde_json::to_string_pretty(&report)
+            .context("serialising the metrics")
+            .map_err(Failure::Internal)?;
+        export::write_bytes(p, json.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+    }
+    if let Some(p) = &a.mesh {
+        export::write_bytes(p, tri.obj().as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+    }
+    if let Some(p) = &a.svg {
+        export::write_bytes(p, tri.svg().as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
     }
     Ok(())
 }

@@ -1,0 +1,415 @@
+//! The bubbles' centres joined by a Delaunay triangulation, and its quality.
+//!
+//! The centres are triangulated in the face's chart (constrained by the boundary
+//! bubbles' chains; with copies across periodic seams; capped at the sphere's poles), then
+//! edges are flipped until every interior edge is Delaunay in 3D (its two opposite angles,
+//! measured on the surface's triangles, sum to at most π) — the metric taken into account.
+
+use std::collections::HashMap;
+
+use glam::{DVec2, DVec3};
+use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation as _};
+
+use super::{Bubble, Domain, Entity};
+
+/// A triangulation of the bubbles' centres.
+#[derive(Clone, Debug, Default)]
+pub struct Triangulation {
+    /// The centres, mm.
+    pub points: Vec<DVec3>,
+    /// Triangles, wound with the face's normal.
+    pub triangles: Vec<[u32; 3]>,
+    /// Whether each point is on the domain's boundary (a vertex or a curve).
+    pub boundary: Vec<bool>,
+    /// Each point's bubble diameter, mm.
+    pub diameter: Vec<f64>,
+}
+
+/// The triangulation's quality figures.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Metrics {
+    /// Bubbles.
+    pub bubbles: usize,
+    /// Triangles.
+    pub triangles: usize,
+    /// Interior points by valence: `valence[k]` points have k neighbours.
+    pub valence: Vec<usize>,
+    /// Interior points with six neighbours, %.
+    pub valence6_percent: f64,
+    /// The smallest angle of any triangle, degrees.
+    pub min_angle_deg: f64,
+    /// The mean of each triangle's smallest angle, degrees.
+    pub mean_min_angle_deg: f64,
+    /// Triangles whose smallest angle is at least 50°, %.
+    pub min_angle_50_percent: f64,
+    /// The mean radius ratio 2r/R (1 for an equilateral triangle).
+    pub mean_radius_ratio: f64,
+    /// Edge length over the local spacing (the mean of its ends' diameters): mean.
+    pub edge_over_h_mean: f64,
+    /// Its coefficient of variation.
+    pub edge_over_h_cv: f64,
+}
+
+/// The circle through three points in space: centre and radius.
+pub fn circumcircle(a: DVec3, b: DVec3, c: DVec3) -> (DVec3, f64) {
+    let (ab, ac) = (b - a, c - a);
+    let n = ab.cross(ac);
+    let den = 2.0 * n.length_squared();
+    if den <= 0.0 {
+        return ((a + b + c) / 3.0, f64::INFINITY);
+    }
+    let centre = a + (ac.length_squared() * n.cross(ab) + ab.length_squared() * ac.cross(n)) / den;
+    (centre, centre.distance(a))
+}
+
+fn angle(at: DVec3, p: DVec3, q: DVec3) -> f64 {
+    let (u, v) = (p - at, q - at);
+    u.cross(v).length().atan2(u.dot(v))
+}
+
+impl Triangulation {
+    /// Each undirected edge once (low index first).
+    pub fn edges(&self) -> Vec<(u32, u32)> {
+        let mut e: Vec<(u32, u32)> = self
+            .triangles
+            .iter()
+            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .map(|(a, b)| (a.min(b), a.max(b)))
+            .collect();
+        e.sort_unstable();
+        e.dedup();
+        e
+    }
+
+    /// The quality figures.
+    pub fn metrics(&self) -> Metrics {
+        let n = self.points.len();
+        let edges = self.edges();
+        let mut degree = vec![0usize; n];
+        let mut ratios = Vec::with_capacity(edges.len());
+        for &(a, b) in &edges {
+            degree[a as usize] += 1;
+            degree[b as usize] += 1;
+            let h = 0.5 * (self.diameter[a as usize] + self.diameter[b as usize]);
+            ratios.push(self.points[a as usize].distance(self.points[b as usize]) / h);
+        }
+        let mut valence = vec![0usize; 13];
+        let mut interior = 0usize;
+        for i in 0..n {
+            if !self.boundary[i] {
+                interior += 1;
+                valence[degree[i].min(12)] += 1;
+            }
+        }
+        let mut min_angle = f64::INFINITY;
+        let (mut sum_min, mut good, mut sum_ratio) = (0.0, 0usize, 0.0);
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.points[i as usize]);
+            let m = angle(a, b, c).min(angle(b, c, a)).min(angle(c, a, b)).to_degrees();
+            min_angle = min_angle.min(m);
+            sum_min += m;
+            if m >= 50.0 {
+                good += 1;
+            }
+            let (la, lb, lc) = (b.distance(c), c.distance(a), a.distance(b));
+            let area = 0.5 * (b - a).cross(c - a).length();
+            let r_in = 2.0 * area / (la + lb + lc);
+            let r_out = la * lb * lc / (4.0 * area).max(1e-300);
+            sum_ratio += 2.0 * r_in / r_out;
+        }
+        let nt = self.triangles.len().max(1) as f64;
+        let mean = ratios.iter().sum::<f64>() / ratios.len().max(1) as f64;
+        let var = ratios.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / ratios.len().max(1) as f64;
+        Metrics {
+            bubbles: n,
+            triangles: self.triangles.len(),
+            valence6_percent: 100.0 * valence[6] as f64 / interior.max(1) as f64,
+            valence,
+            min_angle_deg: min_angle,
+            mean_min_angle_deg: sum_min / nt,
+            min_angle_50_percent: 100.0 * good as f64 / nt,
+            mean_radius_ratio: sum_ratio / nt,
+            edge_over_h_mean: mean,
+            edge_over_h_cv: var.sqrt() / mean.max(1e-300),
+        }
+    }
+
+    /// The triangulation drawn from the face's normal side (+z), its interior points of
+    /// valence 5 and 7 marked, as SVG.
+    pub fn svg(&self) -> String {
+        let (lo, hi) = self
+            .points
+            .iter()
+            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(l, h), p| {
+                (l.min(p.truncate()), h.max(p.truncate()))
+            });
+        let size = (hi - lo).max(DVec2::splat(1e-9));
+        let scale = 800.0 / size.max_element();
+        let at = |p: DVec3| {
+            let q = (p.truncate() - lo) * scale;
+            DVec2::new(q.x + 10.0, size.y * scale - q.y + 10.0)
+        };
+        let (w, h) = (size.x * scale + 20.0, size.y * scale + 20.0);
+        let mut s = crate::units::svg::document(w, h);
+        s.push_str("<g fill=\"none\" stroke=\"#555\" stroke-width=\"0.4\">\n");
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.points[i as usize]);
+            // Only the side facing +z, for a closed surface.
+            if (b - a).cross(c - a).z <= 0.0 {
+                continue;
+            }
+            let [a, b, c] = [a, b, c].map(at);
+            s.push_str(&format!(
+                "<path d=\"M{:.2} {:.2}L{:.2} {:.2}L{:.2} {:.2}Z\"/>\n",
+                a.x, a.y, b.x, b.y, c.x, c.y
+            ));
+        }
+        s.push_str("</g>\n");
+        let mut degree = vec![0usize; self.points.len()];
+        for (a, b) in self.edges() {
+            degree[a as usize] += 1;
+            degree[b as usize] += 1;
+        }
+        let mut facing = vec![false; self.points.len()];
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.points[i as usize]);
+            if (b - a).cross(c - a).z > 0.0 {
+                for &i in t {
+                    facing[i as usize] = true;
+                }
+            }
+        }
+        for (i, p) in self.points.iter().enumerate() {
+            if self.boundary[i] || !facing[i] || degree[i] == 6 {
+                continue;
+            }
+            let colour = if degree[i] < 6 { "#c0392b" } else { "#2471a3" };
+            let q = at(*p);
+            s.push_str(&format!(
+                "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"2.2\" fill=\"{colour}\"/>\n",
+                q.x, q.y
+            ));
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// The triangulation as a Wavefront OBJ.
+    pub fn obj(&self) -> String {
+        let mut s = String::from("# alankar pack: bubble centres, Delaunay triangulated\n");
+        for p in &self.points {
+            s.push_str(&format!("v {} {} {}\n", p.x, p.y, p.z));
+        }
+        for t in &self.triangles {
+            s.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
+        }
+        s
+    }
+}
+
+/// Triangulates the bubbles' centres on `domain`'s face.
+pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
+    let face = domain.face.as_ref();
+    let (lo, hi) = face.chart_box();
+    let (px, py) = face.periods();
+    let chart: Vec<DVec2> = bubbles.iter().map(|b| face.to_chart(b.state)).collect();
+    let hmax = bubbles.iter().map(|b| b.diameter).fold(0.0, f64::max);
+    let margin = 4.0 * hmax;
+    // Copies across periodic seams, each remembering its original.
+    let mut pts: Vec<(DVec2, u32)> = chart.iter().enumerate().map(|(i, &c)| (c, i as u32)).collect();
+    let shifts_x: Vec<f64> = px.map_or(vec![0.0], |p| vec![0.0, -p, p]);
+    let shifts_y: Vec<f64> = py.map_or(vec![0.0], |p| vec![0.0, -p, p]);
+    for (i, &c) in chart.iter().enumerate() {
+        for &sx in &shifts_x {
+            for &sy in &shifts_y {
+                if sx == 0.0 && sy == 0.0 {
+                    continue;
+                }
+                let q = c + DVec2::new(sx, sy);
+                if q.x > lo.x - margin && q.x < hi.x + margin && q.y > lo.y - margin && q.y < hi.y + margin {
+                    pts.push((q, i as u32));
+                }
+            }
+        }
+    }
+    let periodic = px.is_some() || py.is_some();
+    let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
+    let mut handle_of = Vec::with_capacity(pts.len());
+    let mut original = Vec::with_capacity(pts.len());
+    for (q, i) in &pts {
+        match cdt.insert(Point2::new(q.x, q.y)) {
+            Ok(h) => {
+                if h.index() == original.len() {
+                    original.push(*i);
+                }
+                handle_of.push(Some(h));
+            }
+            Err(_) => handle_of.push(None),
+        }
+    }
+    // Boundary chains as constraints (a domain without seams: a disk, a square, an
+    // outline), so no triangle crosses the boundary.
+    if !periodic {
+        let mut k = domain.vertices.len();
+        for (e, edge) in domain.edges.iter().enumerate() {
+            let start = k;
+            while k < bubbles.len() && bubbles[k].entity == Entity::Edge(e) {
+                k += 1;
+            }
+            let mut chain: Vec<usize> = (start..k).collect();
+            if let Some((a, b)) = edge.ends {
+                chain.insert(0, a);
+                chain.push(b);
+            } else if let Some(&first) = chain.first() {
+                chain.push(first);
+            }
+            for w in chain.windows(2) {
+                if let (Some(a), Some(b)) = (handle_of[w[0]], handle_of[w[1]]) {
+                    if a != b && cdt.can_add_constraint(a, b) {
+                        cdt.add_constraint(a, b);
+                    }
+                }
+            }
+        }
+    }
+    let inside_box = |c: DVec2| {
+        px.is_none_or(|p| c.x >= lo.x && c.x < lo.x + p) && py.is_none_or(|p| c.y >= lo.y && c.y < lo.y + p)
+    };
+    let mut triangles: Vec<[u32; 3]> = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    for f in cdt.inner_faces() {
+        let v = f.vertices();
+        let cs = v.map(|h| {
+            let p = h.position();
+            DVec2::new(p.x, p.y)
+        });
+        let centroid = (cs[0] + cs[1] + cs[2]) / 3.0;
+        if !inside_box(centroid) || face.from_chart(centroid).is_none() {
+            continue;
+        }
+        let t = v.map(|h| original[h.fix().index()]);
+        if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
+            continue;
+        }
+        let mut key = t;
+        key.sort_unstable();
+        if seen.insert(key) {
+            triangles.push(t);
+        }
+    }
+    let points: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
+    // Wind with the face's normal (the chart may mirror it).
+    for t in &mut triangles {
+        let [a, b, c] = t.map(|i| points[i as usize]);
+        let n = face.normal(bubbles[t[0] as usize].state);
+        if (b - a).cross(c - a).dot(n) < 0.0 {
+            t.swap(1, 2);
+        }
+    }
+    if face.closes_at_chart_ends() {
+        cap_holes(&mut triangles, &points);
+    }
+    flip_to_delaunay(&mut triangles, &points);
+    Triangulation {
+        points,
+        triangles,
+        boundary: bubbles.iter().map(|b| b.entity != Entity::Face).collect(),
+        diameter: bubbles.iter().map(|b| b.diameter).collect(),
+    }
+}
+
+/// Closes each loop of boundary edges (the chart's ends at the sphere's poles) with a
+/// fan from its first vertex; the flips then make it Delaunay.
+fn cap_holes(triangles: &mut Vec<[u32; 3]>, points: &[DVec3]) {
+    let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+    for t in triangles.iter() {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            *directed.entry((a, b)).or_default() += 1;
+        }
+    }
+    // Boundary edges run a → b with no b → a; the hole's loop runs b → a.
+    let mut next: HashMap<u32, u32> = HashMap::new();
+    for &(a, b) in directed.keys() {
+        if !directed.contains_key(&(b, a)) {
+            next.insert(b, a);
+        }
+    }
+    let mut done = std::collections::HashSet::new();
+    let starts: Vec<u32> = next.keys().copied().collect();
+    for start in starts {
+        if done.contains(&start) {
+            continue;
+        }
+        let mut ring = vec![start];
+        done.insert(start);
+        let mut at = start;
+        while let Some(&n) = next.get(&at) {
+            if n == start || ring.len() > next.len() {
+                break;
+            }
+            ring.push(n);
+            done.insert(n);
+            at = n;
+        }
+        for k in 1..ring.len().saturating_sub(1) {
+            triangles.push([ring[0], ring[k], ring[k + 1]]);
+        }
+    }
+    let _ = points;
+}
+
+/// Flips interior edges until each is Delaunay in 3D: the angles opposite it in its two
+/// triangles sum to at most π.
+fn flip_to_delaunay(triangles: &mut [[u32; 3]], points: &[DVec3]) {
+    for _pass in 0..100 {
+        let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::with_capacity(triangles.len() * 2);
+        for (k, t) in triangles.iter().enumerate() {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                by_edge.entry((a.min(b), a.max(b))).or_default().push(k);
+            }
+        }
+        let mut touched = vec![false; triangles.len()];
+        let mut flips = 0;
+        let keys: Vec<(u32, u32)> = by_edge.keys().copied().collect();
+        for (a, b) in keys {
+            let Some(ts) = by_edge.get(&(a, b)) else { continue };
+            if ts.len() != 2 || touched[ts[0]] || touched[ts[1]] {
+                continue;
+            }
+            let (t1, t2) = (ts[0], ts[1]);
+            // Rotate t1 so it runs a → b (then t2 runs b → a).
+            let rot = |t: [u32; 3], from: u32, to: u32| -> Option<u32> {
+                (0..3).find_map(|k| (t[k] == from && t[(k + 1) % 3] == to).then_some(t[(k + 2) % 3]))
+            };
+            let (p, q, c) = match rot(triangles[t1], a, b) {
+                Some(c) => (a, b, c),
+                None => match rot(triangles[t1], b, a) {
+                    Some(c) => (b, a, c),
+                    None => continue,
+                },
+            };
+            let Some(d) = rot(triangles[t2], q, p) else { continue };
+            if c == d || by_edge.contains_key(&(c.min(d), c.max(d))) {
+                continue;
+            }
+            let [pp, qp, cp, dp] = [p, q, c, d].map(|i| points[i as usize]);
+            if angle(cp, pp, qp) + angle(dp, qp, pp) <= std::f64::consts::PI + 1e-12 {
+                continue;
+            }
+            // The new triangles must keep the old ones' side (no fold).
+            let n_old = (qp - pp).cross(cp - pp) + (pp - qp).cross(dp - qp);
+            let (n1, n2) = ((dp - pp).cross(cp - pp), (qp - dp).cross(cp - dp));
+            if n1.dot(n_old) <= 0.0 || n2.dot(n_old) <= 0.0 {
+                continue;
+            }
+            triangles[t1] = [p, d, c];
+            triangles[t2] = [d, q, c];
+            touched[t1] = true;
+            touched[t2] = true;
+            flips += 1;
+        }
+        if flips == 0 {
+            return;
+        }
+    }
+}
