@@ -555,7 +555,9 @@ fn pack(a: &PackArgs) -> Result<(), Failure> {
         return Err(input(anyhow::anyhow!("--min {lo} is more than --max {hi}")));
     }
     let field = if a.adaptive && a.graded {
-        return Err(input(anyhow::anyhow!("give one of --adaptive and --graded")));
+        return Err(input(anyhow::anyhow!(
+            "give one of --adaptive and --graded"
+        )));
     } else if a.adaptive {
         SizeField::Curvature {
             angle: h * 2.0,
@@ -565,7 +567,10 @@ fn pack(a: &PackArgs) -> Result<(), Failure> {
         }
     } else if a.graded {
         SizeField::Attractor {
-            points: vec![glam::DVec3::new(0.0, -2.0, 0.0), glam::DVec3::new(0.0, 2.0, 0.0)],
+            points: vec![
+                glam::DVec3::new(0.0, -2.0, 0.0),
+                glam::DVec3::new(0.0, 2.0, 0.0),
+            ],
             near: 0.2 * h,
             far: 1.2 * h,
             falloff: 1.0,
@@ -576,7 +581,11 @@ fn pack(a: &PackArgs) -> Result<(), Failure> {
     let options = pack::Options {
         field,
         seed: a.seed,
-        start: if a.random { Start::Random } else { Start::Quadtree },
+        start: if a.random {
+            Start::Random
+        } else {
+            Start::Quadtree
+        },
         ..pack::Options::uniform(h)
     };
     let t = Instant::now();

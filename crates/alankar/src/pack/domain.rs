@@ -21,13 +21,19 @@ pub trait Face: Sync {
     /// area.
     fn to_chart(&self, s: DVec3) -> DVec2;
     /// The state at chart point `c`, when it lies on the face.
-    fn from_chart(&self, c: DVec2) -> Option<DVec3>;
+    fn chart_to_state(&self, c: DVec2) -> Option<DVec3>;
     /// The chart's rectangle.
     fn chart_box(&self) -> (DVec2, DVec2);
     /// Chart periods along x and y, where the face closes on itself.
     fn periods(&self) -> (Option<f64>, Option<f64>);
     /// Face area per unit chart area at `c`.
-    fn area_density(&self, c: DVec2) -> f64;
+    fn area_density(&self, c: DVec2) -> f64 {
+        let m = self.chart_stretch(c);
+        m.x * m.y
+    }
+    /// Face millimetres per chart unit along the chart's x and y at `c` (the chart's axes
+    /// are square to each other on the face).
+    fn chart_stretch(&self, c: DVec2) -> DVec2;
     /// The largest principal curvature's magnitude at a state, 1/mm.
     fn curvature(&self, s: DVec3) -> f64;
     /// The face's unit normal at a state.
@@ -98,7 +104,7 @@ impl<S: Surface> Face for ParamFace<S> {
         let (a, b, c) = (su.dot(su), su.dot(sv), sv.dot(sv));
         let (p, q) = (su.dot(dx), sv.dot(dx));
         let det = a * c - b * b;
-        if !(det > 0.0) {
+        if det.is_nan() || det <= 0.0 {
             return None;
         }
         let delta = DVec2::new(c * p - b * q, a * q - b * p) / det;
@@ -109,7 +115,7 @@ impl<S: Surface> Face for ParamFace<S> {
         s.truncate() * self.scale
     }
 
-    fn from_chart(&self, c: DVec2) -> Option<DVec3> {
+    fn chart_to_state(&self, c: DVec2) -> Option<DVec3> {
         self.settle(c / self.scale).map(|w| w.extend(0.0))
     }
 
@@ -124,14 +130,19 @@ impl<S: Surface> Face for ParamFace<S> {
     fn periods(&self) -> (Option<f64>, Option<f64>) {
         let d = self.bounds();
         (
-            d.periodic_u.then(|| (d.u.1 - d.u.0) * self.scale.x),
-            d.periodic_v.then(|| (d.v.1 - d.v.0) * self.scale.y),
+            d.periodic_u.then_some((d.u.1 - d.u.0) * self.scale.x),
+            d.periodic_v.then_some((d.v.1 - d.v.0) * self.scale.y),
         )
     }
 
     fn area_density(&self, c: DVec2) -> f64 {
         let (su, sv) = self.surface.partials(c / self.scale);
         su.cross(sv).length() / (self.scale.x * self.scale.y)
+    }
+
+    fn chart_stretch(&self, c: DVec2) -> DVec2 {
+        let (su, sv) = self.surface.partials(c / self.scale);
+        DVec2::new(su.length(), sv.length()) / self.scale
     }
 
     fn curvature(&self, s: DVec3) -> f64 {
@@ -181,7 +192,7 @@ impl Face for SphereFace {
         DVec2::new(s.y.atan2(s.x).rem_euclid(TAU), s.z) * self.radius
     }
 
-    fn from_chart(&self, c: DVec2) -> Option<DVec3> {
+    fn chart_to_state(&self, c: DVec2) -> Option<DVec3> {
         let (phi, z) = (c.x / self.radius, (c.y / self.radius).clamp(-1.0, 1.0));
         let rho = (1.0 - z * z).max(0.0).sqrt();
         Some(DVec3::new(rho * phi.cos(), rho * phi.sin(), z))
@@ -200,6 +211,12 @@ impl Face for SphereFace {
 
     fn area_density(&self, _c: DVec2) -> f64 {
         1.0
+    }
+
+    fn chart_stretch(&self, c: DVec2) -> DVec2 {
+        let z = (c.y / self.radius).clamp(-1.0, 1.0);
+        let rho = (1.0 - z * z).max(1e-12).sqrt();
+        DVec2::new(rho, 1.0 / rho)
     }
 
     fn curvature(&self, _s: DVec3) -> f64 {
@@ -375,7 +392,8 @@ pub fn test_domain(name: &str) -> Option<Domain> {
             edges: [0.0, 1.0]
                 .iter()
                 .map(|&v| Edge {
-                    at: Box::new(move |t| DVec3::new(t, v, 0.0)) as Box<dyn Fn(f64) -> DVec3 + Sync>,
+                    at: Box::new(move |t| DVec3::new(t, v, 0.0))
+                        as Box<dyn Fn(f64) -> DVec3 + Sync>,
                     closed: true,
                     ends: None,
                 })

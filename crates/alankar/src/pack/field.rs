@@ -63,12 +63,13 @@ impl SizeField {
                 let (lo, hi) = face.chart_box();
                 let n = (96usize, 96usize);
                 let cell = (hi - lo) / DVec2::new(n.0 as f64, n.1 as f64);
-                let at = |i: usize, j: usize| lo + cell * DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
+                let at =
+                    |i: usize, j: usize| lo + cell * DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
                 let mut pts = vec![None; n.0 * n.1];
                 let mut h = vec![max; n.0 * n.1];
                 for j in 0..n.1 {
                     for i in 0..n.0 {
-                        if let Some(s) = face.from_chart(at(i, j)) {
+                        if let Some(s) = face.chart_to_state(at(i, j)) {
                             let k = face.curvature(s);
                             h[j * n.0 + i] = (angle / k.max(1e-12)).clamp(min, max);
                             pts[j * n.0 + i] = Some(face.point(s));
@@ -82,7 +83,16 @@ impl SizeField {
                     for j in 0..n.1 {
                         for i in 0..n.0 {
                             let Some(p) = pts[j * n.0 + i] else { continue };
-                            for (di, dj) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1), (1, 1), (-1, -1), (1, -1), (-1, 1)] {
+                            for (di, dj) in [
+                                (-1i64, 0i64),
+                                (1, 0),
+                                (0, -1),
+                                (0, 1),
+                                (1, 1),
+                                (-1, -1),
+                                (1, -1),
+                                (-1, 1),
+                            ] {
                                 let (mut a, mut b) = (i as i64 + di, j as i64 + dj);
                                 if px.is_some() {
                                     a = a.rem_euclid(n.0 as i64);

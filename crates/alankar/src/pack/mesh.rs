@@ -105,7 +105,10 @@ impl Triangulation {
         let (mut sum_min, mut good, mut sum_ratio) = (0.0, 0usize, 0.0);
         for t in &self.triangles {
             let [a, b, c] = t.map(|i| self.points[i as usize]);
-            let m = angle(a, b, c).min(angle(b, c, a)).min(angle(c, a, b)).to_degrees();
+            let m = angle(a, b, c)
+                .min(angle(b, c, a))
+                .min(angle(c, a, b))
+                .to_degrees();
             min_angle = min_angle.min(m);
             sum_min += m;
             if m >= 50.0 {
@@ -119,7 +122,8 @@ impl Triangulation {
         }
         let nt = self.triangles.len().max(1) as f64;
         let mean = ratios.iter().sum::<f64>() / ratios.len().max(1) as f64;
-        let var = ratios.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / ratios.len().max(1) as f64;
+        let var =
+            ratios.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / ratios.len().max(1) as f64;
         Metrics {
             bubbles: n,
             triangles: self.triangles.len(),
@@ -216,7 +220,11 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
     let hmax = bubbles.iter().map(|b| b.diameter).fold(0.0, f64::max);
     let margin = 4.0 * hmax;
     // Copies across periodic seams, each remembering its original.
-    let mut pts: Vec<(DVec2, u32)> = chart.iter().enumerate().map(|(i, &c)| (c, i as u32)).collect();
+    let mut pts: Vec<(DVec2, u32)> = chart
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| (c, i as u32))
+        .collect();
     let shifts_x: Vec<f64> = px.map_or(vec![0.0], |p| vec![0.0, -p, p]);
     let shifts_y: Vec<f64> = py.map_or(vec![0.0], |p| vec![0.0, -p, p]);
     for (i, &c) in chart.iter().enumerate() {
@@ -226,7 +234,11 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
                     continue;
                 }
                 let q = c + DVec2::new(sx, sy);
-                if q.x > lo.x - margin && q.x < hi.x + margin && q.y > lo.y - margin && q.y < hi.y + margin {
+                if q.x > lo.x - margin
+                    && q.x < hi.x + margin
+                    && q.y > lo.y - margin
+                    && q.y < hi.y + margin
+                {
                     pts.push((q, i as u32));
                 }
             }
@@ -273,7 +285,8 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
         }
     }
     let inside_box = |c: DVec2| {
-        px.is_none_or(|p| c.x >= lo.x && c.x < lo.x + p) && py.is_none_or(|p| c.y >= lo.y && c.y < lo.y + p)
+        px.is_none_or(|p| c.x >= lo.x && c.x < lo.x + p)
+            && py.is_none_or(|p| c.y >= lo.y && c.y < lo.y + p)
     };
     let mut triangles: Vec<[u32; 3]> = Vec::new();
     let mut seen = std::collections::HashSet::new();
@@ -284,7 +297,7 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
             DVec2::new(p.x, p.y)
         });
         let centroid = (cs[0] + cs[1] + cs[2]) / 3.0;
-        if !inside_box(centroid) || face.from_chart(centroid).is_none() {
+        if !inside_box(centroid) || face.chart_to_state(centroid).is_none() {
             continue;
         }
         let t = v.map(|h| original[h.fix().index()]);
@@ -362,7 +375,8 @@ fn cap_holes(triangles: &mut Vec<[u32; 3]>, points: &[DVec3]) {
 /// triangles sum to at most π.
 fn flip_to_delaunay(triangles: &mut [[u32; 3]], points: &[DVec3]) {
     for _pass in 0..100 {
-        let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::with_capacity(triangles.len() * 2);
+        let mut by_edge: HashMap<(u32, u32), Vec<usize>> =
+            HashMap::with_capacity(triangles.len() * 2);
         for (k, t) in triangles.iter().enumerate() {
             for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
                 by_edge.entry((a.min(b), a.max(b))).or_default().push(k);
@@ -372,14 +386,17 @@ fn flip_to_delaunay(triangles: &mut [[u32; 3]], points: &[DVec3]) {
         let mut flips = 0;
         let keys: Vec<(u32, u32)> = by_edge.keys().copied().collect();
         for (a, b) in keys {
-            let Some(ts) = by_edge.get(&(a, b)) else { continue };
+            let Some(ts) = by_edge.get(&(a, b)) else {
+                continue;
+            };
             if ts.len() != 2 || touched[ts[0]] || touched[ts[1]] {
                 continue;
             }
             let (t1, t2) = (ts[0], ts[1]);
             // Rotate t1 so it runs a → b (then t2 runs b → a).
             let rot = |t: [u32; 3], from: u32, to: u32| -> Option<u32> {
-                (0..3).find_map(|k| (t[k] == from && t[(k + 1) % 3] == to).then_some(t[(k + 2) % 3]))
+                (0..3)
+                    .find_map(|k| (t[k] == from && t[(k + 1) % 3] == to).then_some(t[(k + 2) % 3]))
             };
             let (p, q, c) = match rot(triangles[t1], a, b) {
                 Some(c) => (a, b, c),
@@ -388,7 +405,9 @@ fn flip_to_delaunay(triangles: &mut [[u32; 3]], points: &[DVec3]) {
                     None => continue,
                 },
             };
-            let Some(d) = rot(triangles[t2], q, p) else { continue };
+            let Some(d) = rot(triangles[t2], q, p) else {
+                continue;
+            };
             if c == d || by_edge.contains_key(&(c.min(d), c.max(d))) {
                 continue;
             }

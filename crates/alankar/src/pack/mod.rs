@@ -68,7 +68,8 @@ pub struct Options {
     pub start: Start,
     /// The most relaxation steps in all.
     pub max_iterations: usize,
-    /// Converged when no bubble moves more than this fraction of its diameter in a step.
+    /// Converged when the root-mean-square step is below this fraction of the bubbles'
+    /// diameters, and no step ten times it.
     pub tolerance: f64,
 }
 
@@ -80,7 +81,7 @@ impl Options {
             seed: 1,
             start: Start::Quadtree,
             max_iterations: 2000,
-            tolerance: 2e-4,
+            tolerance: 1e-3,
         }
     }
 }
@@ -163,7 +164,7 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
         return Err(PackError::Spacing(hmin));
     }
     let estimate = expected_count(domain.area, hmin);
-    if !(estimate <= MAX_BUBBLES as f64) {
+    if estimate.is_nan() || estimate > MAX_BUBBLES as f64 {
         return Err(PackError::TooMany {
             estimate: estimate.min(1e18) as usize,
         });
@@ -187,7 +188,9 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
     // with these forces converges to; the ends are the vertices.
     for (e, edge) in domain.edges.iter().enumerate() {
         let n = 2000;
-        let pts: Vec<DVec3> = (0..=n).map(|k| face.point((edge.at)(k as f64 / n as f64))).collect();
+        let pts: Vec<DVec3> = (0..=n)
+            .map(|k| face.point((edge.at)(k as f64 / n as f64)))
+            .collect();
         let mut cum = vec![0.0];
         for k in 0..n {
             let st = (edge.at)((k as f64 + 0.5) / n as f64);
@@ -196,11 +199,7 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
         }
         let total = cum[n];
         let count = total.round().max(1.0) as usize;
-        let (first, last) = if edge.closed {
-            (0, count)
-        } else {
-            (1, count)
-        };
+        let (first, last) = if edge.closed { (0, count) } else { (1, count) };
         for k in first..last {
             let target = total * k as f64 / count as f64;
             let j = cum.partition_point(|&c| c < target).clamp(1, n);
@@ -230,17 +229,27 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
             diameter: size_on_face(s),
         });
     }
-    // Face bubbles too close to a fixed one go.
-    let near_fixed = Neighbours::new(&bubbles[..fixed]);
-    let mut keep: Vec<Bubble> = bubbles[..fixed].to_vec();
-    for b in &bubbles[fixed..] {
-        let crowded = near_fixed
-            .within(&bubbles[..fixed], b.point, b.diameter)
-            .any(|j| bubbles[j].point.distance(b.point) < 0.6 * 0.5 * (b.diameter + bubbles[j].diameter));
-        if !crowded {
-            keep.push(*b);
-        }
+    // Face bubbles closer than 0.6 of the stable distance to a fixed one, or to a face
+    // bubble kept before them (where two leaves' lattices meet), go.
+    let points: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
+    let dmax = bubbles.iter().map(|b| b.diameter).fold(1e-12, f64::max);
+    let grid = Grid::new(&points, dmax);
+    let mut kept = vec![false; bubbles.len()];
+    kept[..fixed].iter_mut().for_each(|k| *k = true);
+    for i in fixed..bubbles.len() {
+        let b = bubbles[i];
+        let mut crowded = false;
+        grid.near(b.point, dmax, |j| {
+            let o = bubbles[j];
+            crowded |= kept[j] && o.point.distance(b.point) < 0.6 * 0.5 * (b.diameter + o.diameter);
+        });
+        kept[i] = !crowded;
     }
+    let keep: Vec<Bubble> = bubbles
+        .iter()
+        .zip(&kept)
+        .filter_map(|(b, k)| k.then_some(*b))
+        .collect();
     let mut bubbles = keep;
     let mut packing = Packing {
         bubbles: Vec::new(),
@@ -252,23 +261,49 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
         wall_ms: 0.0,
     };
     // Relax, then control the population, until it settles.
-    for round in 0..8 {
-        let budget = options.max_iterations.saturating_sub(packing.iterations);
+    // The first relaxation may take three quarters of the steps; each after a change of
+    // population a share of what is left, so every change is relaxed.
+    const ROUNDS: usize = 6;
+    for round in 0..ROUNDS {
+        let left = options.max_iterations.saturating_sub(packing.iterations);
+        let budget = if round == 0 {
+            left * 3 / 4
+        } else {
+            left / (ROUNDS - round)
+        };
         if budget == 0 {
             break;
         }
-        let (steps, converged, residual) =
-            relax(face, &mut bubbles, fixed, &size_on_face, budget, options.tolerance);
+        let tr = Instant::now();
+        let (steps, converged, residual) = relax(
+            face,
+            &mut bubbles,
+            fixed,
+            &size_on_face,
+            budget,
+            options.tolerance,
+        );
+        let relax_ms = tr.elapsed().as_secs_f64() * 1e3;
         packing.iterations += steps;
         packing.converged = converged;
         packing.residual = residual;
-        if round == 7 {
+        if round == ROUNDS - 1 {
             break;
         }
+        let tt = Instant::now();
         let tri = mesh::triangulate(domain, &bubbles);
+        let tri_ms = tt.elapsed().as_secs_f64() * 1e3;
         let (added, removed) = control(face, &mut bubbles, fixed, &tri, &size_on_face);
         packing.added += added;
         packing.removed += removed;
+        if std::env::var_os("ALANKAR_PACK_DEBUG").is_some() {
+            let m = tri.metrics();
+            eprintln!(
+                "round {round}: relax {relax_ms:.0} ms, triangulate {tri_ms:.0} ms, start {:.0} ms",
+                t0.elapsed().as_secs_f64() * 1e3 - relax_ms - tri_ms
+            );
+            eprintln!("round {round}: {steps} steps, residual {residual:.2e}, +{added} −{removed}, {} bubbles; before control {:.2}% v6, min angle {:.1}", bubbles.len(), m.valence6_percent, m.min_angle_deg);
+        }
         if added + removed == 0 {
             break;
         }
@@ -278,47 +313,119 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
     Ok(packing)
 }
 
-/// A uniform grid over the bubbles' centres for neighbour queries.
-struct Neighbours {
+/// A dense grid over points (cells `cell` mm wide) by counting sort, for neighbour
+/// candidates.
+struct Grid {
+    lo: DVec3,
     cell: f64,
-    map: std::collections::HashMap<(i64, i64, i64), Vec<u32>>,
+    dims: [usize; 3],
+    start: Vec<u32>,
+    items: Vec<u32>,
 }
 
-impl Neighbours {
-    fn new(bubbles: &[Bubble]) -> Self {
-        let cell = 1.5 * bubbles.iter().map(|b| b.diameter).fold(1e-12, f64::max);
-        let mut map: std::collections::HashMap<(i64, i64, i64), Vec<u32>> =
-            std::collections::HashMap::with_capacity(bubbles.len());
-        for (i, b) in bubbles.iter().enumerate() {
-            map.entry(Self::key(b.point, cell)).or_default().push(i as u32);
+impl Grid {
+    fn new(points: &[DVec3], cell: f64) -> Self {
+        let (lo, hi) = points
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), p| {
+                (l.min(*p), h.max(*p))
+            });
+        let lo = if points.is_empty() { DVec3::ZERO } else { lo };
+        let span = if points.is_empty() {
+            DVec3::ZERO
+        } else {
+            hi - lo
+        };
+        let mut cell = cell.max(1e-12);
+        // Keep the grid within a few million cells.
+        while (span / cell).element_product() > 8e6 {
+            cell *= 1.5;
         }
-        Self { cell, map }
+        let dims = [0, 1, 2].map(|k| ((span[k] / cell).floor() as usize + 1).max(1));
+        let key = |p: DVec3| {
+            let k = ((p - lo) / cell).floor();
+            let c = |x: f64, n: usize| (x.max(0.0) as usize).min(n - 1);
+            (c(k.z, dims[2]) * dims[1] + c(k.y, dims[1])) * dims[0] + c(k.x, dims[0])
+        };
+        let n_cells = dims[0] * dims[1] * dims[2];
+        let mut start = vec![0u32; n_cells + 1];
+        let keys: Vec<usize> = points.iter().map(|p| key(*p)).collect();
+        for &k in &keys {
+            start[k + 1] += 1;
+        }
+        for k in 0..n_cells {
+            start[k + 1] += start[k];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; points.len()];
+        for (i, &k) in keys.iter().enumerate() {
+            items[fill[k] as usize] = i as u32;
+            fill[k] += 1;
+        }
+        Self {
+            lo,
+            cell,
+            dims,
+            start,
+            items,
+        }
     }
 
-    fn key(p: DVec3, cell: f64) -> (i64, i64, i64) {
-        let k = (p / cell).floor();
-        (k.x as i64, k.y as i64, k.z as i64)
+    /// Every point in the cells within `radius` of `p`.
+    fn near(&self, p: DVec3, radius: f64, mut visit: impl FnMut(usize)) {
+        let a = ((p - radius - self.lo) / self.cell).floor();
+        let b = ((p + radius - self.lo) / self.cell).floor();
+        let clamp = |x: f64, n: usize| (x.max(0.0) as usize).min(n - 1);
+        for z in clamp(a.z, self.dims[2])..=clamp(b.z, self.dims[2]) {
+            for y in clamp(a.y, self.dims[1])..=clamp(b.y, self.dims[1]) {
+                let row = (z * self.dims[1] + y) * self.dims[0];
+                let (x0, x1) = (clamp(a.x, self.dims[0]), clamp(b.x, self.dims[0]));
+                let (s, e) = (
+                    self.start[row + x0] as usize,
+                    self.start[row + x1 + 1] as usize,
+                );
+                for &j in &self.items[s..e] {
+                    visit(j as usize);
+                }
+            }
+        }
     }
+}
 
-    /// Bubbles whose centres may lie within 1.5 × the larger diameter of `p`.
-    fn within<'a>(&'a self, _all: &'a [Bubble], p: DVec3, _d: f64) -> impl Iterator<Item = usize> + 'a {
-        let (x, y, z) = Self::key(p, self.cell);
-        (-1..=1).flat_map(move |dx| {
-            (-1..=1).flat_map(move |dy| {
-                (-1..=1).flat_map(move |dz| {
-                    self.map
-                        .get(&(x + dx, y + dy, z + dz))
-                        .into_iter()
-                        .flatten()
-                        .map(|&j| j as usize)
-                })
-            })
+/// For each of `bubbles[from..]`, the bubbles within 1.5 stable distances plus `skin`.
+fn neighbour_lists(bubbles: &[Bubble], from: usize, skin: f64) -> (Vec<u32>, Vec<u32>) {
+    let points: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
+    let dmax = bubbles.iter().map(|b| b.diameter).fold(1e-12, f64::max);
+    let grid = Grid::new(&points, 1.5 * dmax + skin);
+    let lists: Vec<Vec<u32>> = (from..bubbles.len())
+        .into_par_iter()
+        .map(|i| {
+            let b = bubbles[i];
+            let mut out = Vec::with_capacity(16);
+            grid.near(b.point, 0.75 * (b.diameter + dmax) + skin, |j| {
+                if j != i {
+                    let reach = 0.75 * (b.diameter + bubbles[j].diameter) + skin;
+                    if b.point.distance_squared(bubbles[j].point) < reach * reach {
+                        out.push(j as u32);
+                    }
+                }
+            });
+            out
         })
+        .collect();
+    let mut offsets = Vec::with_capacity(lists.len() + 1);
+    offsets.push(0u32);
+    let mut flat = Vec::with_capacity(lists.iter().map(Vec::len).sum());
+    for l in lists {
+        flat.extend_from_slice(&l);
+        offsets.push(flat.len() as u32);
     }
+    (offsets, flat)
 }
 
 /// Damped relaxation m·x'' + c·x' = Σ f of the face's bubbles (those from `fixed` on);
 /// returns the steps taken, whether it converged and the last largest step / diameter.
+/// Neighbours come from lists with a skin, rebuilt once any bubble has moved half of it.
 fn relax(
     face: &dyn Face,
     bubbles: &mut [Bubble],
@@ -328,57 +435,109 @@ fn relax(
     tolerance: f64,
 ) -> (usize, bool, f64) {
     // Unit mass and stiffness; near-critical damping for a bubble among six neighbours.
-    let (dt, damping) = (0.3, 1.4);
-    let mut velocity = vec![DVec3::ZERO; bubbles.len()];
+    let env = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let (dt, damping) = (env("PK_DT", 0.7), env("PK_C", 0.7));
+    let n = bubbles.len();
+    let mut velocity = vec![DVec3::ZERO; n];
     let mut residual = f64::INFINITY;
+    let hmin = bubbles
+        .iter()
+        .map(|b| b.diameter)
+        .fold(f64::INFINITY, f64::min);
+    let skin = 0.3 * hmin;
+    let mut lists = neighbour_lists(bubbles, fixed, skin);
+    let mut since: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
+    let mut rebuilds = 0;
     for step in 0..budget {
-        let grid = Neighbours::new(bubbles);
         let all: &[Bubble] = bubbles;
-        let forces: Vec<DVec3> = (fixed..all.len())
+        let (offsets, flat) = (&lists.0, &lists.1);
+        let moved: Vec<(DVec3, DVec3, f64)> = (fixed..n)
             .into_par_iter()
             .map(|i| {
                 let b = all[i];
+                let k = i - fixed;
                 let mut f = DVec3::ZERO;
-                for j in grid.within(all, b.point, b.diameter) {
-                    if j == i {
-                        continue;
-                    }
-                    let o = all[j];
+                for &j in &flat[offsets[k] as usize..offsets[k + 1] as usize] {
+                    let o = all[j as usize];
                     let d = b.point - o.point;
-                    let len = d.length();
+                    let len2 = d.length_squared();
                     let l0 = 0.5 * (b.diameter + o.diameter);
-                    if len < 1.5 * l0 && len > 0.0 {
+                    if len2 < 2.25 * l0 * l0 && len2 > 0.0 {
+                        let len = len2.sqrt();
                         f += force(len / l0) * d / len;
                     }
                 }
+                // Only the tangential parts act (a normal part carried into the next step
+                // would turn into a push along the face: a spurious drift).
+                let normal = face.normal(b.state);
+                let tangent = |x: DVec3| x - x.dot(normal) * normal;
                 // Displacements in proportion to the bubble's own size.
-                f * b.diameter
-            })
-            .collect();
-        let moved: Vec<(DVec3, DVec3, f64)> = (fixed..bubbles.len())
-            .into_par_iter()
-            .map(|i| {
-                let v = (velocity[i] + dt * forces[i - fixed]) / (1.0 + dt * damping);
+                let mut v =
+                    (tangent(velocity[i]) + dt * tangent(f) * b.diameter) / (1.0 + dt * damping);
+                // No step longer than a tenth of the bubble: crowded bubbles (stiffer than
+                // the step is stable for) settle instead of ringing.
+                let cap = 0.1 * b.diameter / dt;
+                if v.length() > cap {
+                    v *= cap / v.length();
+                }
                 let dx = dt * v;
-                match face.moved(bubbles[i].state, dx) {
-                    Some(s) => (s, v, dx.length() / bubbles[i].diameter),
-                    None => (bubbles[i].state, DVec3::ZERO, 0.0),
+                match face.moved(b.state, dx) {
+                    Some(s) => (s, v, dx.length() / b.diameter),
+                    None => (b.state, DVec3::ZERO, 0.0),
                 }
             })
             .collect();
         residual = 0.0;
+        let mut sum_sq = 0.0;
         for (k, (s, v, r)) in moved.into_iter().enumerate() {
             let i = fixed + k;
             velocity[i] = v;
             bubbles[i].state = s;
             residual = f64::max(residual, r);
+            sum_sq += r * r;
+        }
+        let rms = (sum_sq / (n - fixed).max(1) as f64).sqrt();
+        if std::env::var_os("ALANKAR_PACK_DEBUG").is_some() && step % 100 == 0 {
+            eprintln!("  step {step}: max {residual:.2e} rms {rms:.2e}");
         }
         bubbles[fixed..].par_iter_mut().for_each(|b| {
             b.point = face.point(b.state);
             b.diameter = size(b.state);
         });
-        if residual < tolerance {
+        // Converged when the typical step is below the tolerance and none is ten times it.
+        if rms < tolerance && residual < 10.0 * tolerance {
+            if std::env::var_os("ALANKAR_PACK_DEBUG").is_some() {
+                eprintln!("  {rebuilds} neighbour rebuilds");
+            }
             return (step + 1, true, residual);
+        }
+        let drift = bubbles[fixed..]
+            .iter()
+            .zip(&since[fixed..])
+            .map(|(b, p)| b.point.distance_squared(*p))
+            .fold(0.0, f64::max)
+            .sqrt();
+        if drift > 0.5 * skin {
+            rebuilds += 1;
+            lists = neighbour_lists(bubbles, fixed, skin);
+            since = bubbles.iter().map(|b| b.point).collect();
+        }
+    }
+    if std::env::var_os("ALANKAR_PACK_DEBUG").is_some() {
+        let worst =
+            (fixed..n).max_by(|&a, &b| velocity[a].length().total_cmp(&velocity[b].length()));
+        if let Some(w) = worst {
+            eprintln!(
+                "  worst {:?} v {:.3e} h {:.4}",
+                bubbles[w].point,
+                velocity[w].length(),
+                bubbles[w].diameter
+            );
         }
     }
     (budget, false, residual)
@@ -475,16 +634,16 @@ fn quadtree_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64) -> Vec<DVec3> {
         let span = b - a;
         // The cell's size on the face, and the spacing wanted there (the smallest at its
         // centre and corners).
-        let stretch = face.area_density(mid).sqrt();
+        let stretch = face.chart_stretch(mid);
         let h = [mid, a, b, DVec2::new(a.x, b.y), DVec2::new(b.x, a.y)]
             .iter()
-            .filter_map(|&c| face.from_chart(c))
+            .filter_map(|&c| face.chart_to_state(c))
             .map(size)
             .fold(f64::INFINITY, f64::min);
         if !h.is_finite() && depth > 6 {
             continue;
         }
-        let on_face = span.max_element() * stretch;
+        let on_face = (span * stretch).max_element();
         if (h.is_finite() && on_face > 2.0 * h || !h.is_finite()) && depth < 20 {
             for (x, y) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
                 let c0 = a + span * DVec2::new(x, y) * 0.5;
@@ -492,13 +651,14 @@ fn quadtree_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64) -> Vec<DVec3> {
             }
             continue;
         }
-        // Lattice steps in the chart: the spacing over the stretch, fitted to periods.
-        let step = h / stretch;
+        // Lattice steps in the chart: the spacing over the stretch along each axis,
+        // fitted to periods.
         let fit = |period: Option<f64>, s: f64| match period {
             Some(p) => p / (p / s).round().max(1.0),
             None => s,
         };
-        let sx = fit(px, step);
+        let sx = fit(px, h / stretch.x);
+        let step = h / stretch.y;
         // Rows: an even count round a periodic axis so the stagger closes up.
         let sy = match py {
             Some(p) => {
@@ -507,9 +667,14 @@ fn quadtree_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64) -> Vec<DVec3> {
             }
             None => step * 0.5 * 3f64.sqrt(),
         };
-        let (j0, j1) = (((a.y - lo.y) / sy).ceil() as i64, ((b.y - lo.y) / sy).ceil() as i64);
+        // Rows half a step in from the chart's edge (where the sphere's chart meets its
+        // poles, a whole row would be one point).
+        let (j0, j1) = (
+            ((a.y - lo.y) / sy - 0.5).ceil() as i64,
+            ((b.y - lo.y) / sy - 0.5).ceil() as i64,
+        );
         for j in j0..j1 {
-            let y = lo.y + j as f64 * sy;
+            let y = lo.y + (j as f64 + 0.5) * sy;
             let shift = if j.rem_euclid(2) == 1 { 0.5 * sx } else { 0.0 };
             let (i0, i1) = (
                 ((a.x - lo.x - shift) / sx).ceil() as i64,
@@ -518,7 +683,7 @@ fn quadtree_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64) -> Vec<DVec3> {
             for i in i0..i1 {
                 let c = DVec2::new(lo.x + shift + i as f64 * sx, y);
                 if c.x >= a.x && c.x < b.x && c.y >= a.y && c.y < b.y {
-                    if let Some(s) = face.from_chart(c) {
+                    if let Some(s) = face.chart_to_state(c) {
                         out.push(s);
                     }
                 }
@@ -530,7 +695,12 @@ fn quadtree_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64) -> Vec<DVec3> {
 
 /// The random start: as many points as a hexagonal packing holds, placed uniformly by
 /// area (rejection on the chart's area density).
-fn random_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64, area: f64, rng: &mut Rng) -> Vec<DVec3> {
+fn random_start(
+    face: &dyn Face,
+    size: &dyn Fn(DVec3) -> f64,
+    area: f64,
+    rng: &mut Rng,
+) -> Vec<DVec3> {
     let (lo, hi) = face.chart_box();
     // The count: ∫ dA / (√3/2 h²), estimated on samples.
     let mut samples = Vec::new();
@@ -538,7 +708,7 @@ fn random_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64, area: f64, rng: &m
     let per_chart = |c: DVec2, s: DVec3| face.area_density(c) / size(s).powi(2);
     for _ in 0..4000 {
         let c = lo + (hi - lo) * DVec2::new(rng.next_f64(), rng.next_f64());
-        if let Some(s) = face.from_chart(c) {
+        if let Some(s) = face.chart_to_state(c) {
             let dens = face.area_density(c);
             max_density = max_density.max(per_chart(c, s));
             samples.push((s, dens));
@@ -555,7 +725,7 @@ fn random_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64, area: f64, rng: &m
     while out.len() < count && tries < 100 * count + 1000 {
         tries += 1;
         let c = lo + (hi - lo) * DVec2::new(rng.next_f64(), rng.next_f64());
-        if let Some(s) = face.from_chart(c) {
+        if let Some(s) = face.chart_to_state(c) {
             // Area-weighted, and denser where the spacing is smaller.
             let accept = per_chart(c, s) / max_density.max(1e-300);
             if rng.next_f64() < accept {
