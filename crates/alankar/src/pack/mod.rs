@@ -597,7 +597,9 @@ fn control(
             let from = t[0] as usize;
             if let Some(s) = face.moved(bubbles[from].state, centre - a) {
                 let p = face.point(s);
-                if p.distance(centre) < 0.25 * h {
+                // One per gap: a vacancy's triangles share about one circumcentre.
+                let taken = added.iter().any(|o: &Bubble| o.point.distance(p) < 0.5 * h);
+                if p.distance(centre) < 0.25 * h && !taken {
                     added.push(Bubble {
                         entity: Entity::Face,
                         state: s,
@@ -651,30 +653,49 @@ fn quadtree_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64) -> Vec<DVec3> {
             }
             continue;
         }
-        // Lattice steps in the chart: the spacing over the stretch along each axis,
-        // fitted to periods.
+        // Rows of the lattice at whole multiples of (√3/2)·h of arc length up the chart
+        // (at this leaf's middle x), so leaves of one spacing share their rows however
+        // the chart stretches; along each row, steps of h over the stretch there, fitted
+        // to a period. Rows start half a step in from the chart's edge (where the
+        // sphere's chart meets a pole, a whole row would be one point).
+        let samples = 256;
+        let dy = (hi.y - lo.y) / samples as f64;
+        let mut arc = vec![0.0];
+        for k in 0..samples {
+            let y = lo.y + (k as f64 + 0.5) * dy;
+            arc.push(arc[k] + dy * face.chart_stretch(DVec2::new(mid.x, y)).y);
+        }
+        let total = arc[samples];
+        let rise = 0.5 * 3f64.sqrt() * h;
+        // An even count of rows round a periodic axis so the stagger closes up.
+        let row = match py {
+            Some(_) => total / ((total / rise / 2.0).round().max(1.0) * 2.0),
+            None => rise,
+        };
+        let y_at = |s: f64| {
+            let k = arc.partition_point(|&x| x < s).clamp(1, samples);
+            let f = (s - arc[k - 1]) / (arc[k] - arc[k - 1]).max(1e-300);
+            lo.y + (k as f64 - 1.0 + f) * dy
+        };
+        let arc_at = |y: f64| {
+            let t = ((y - lo.y) / dy).clamp(0.0, samples as f64);
+            let k = (t.floor() as usize).min(samples - 1);
+            arc[k] + (t - k as f64) * (arc[k + 1] - arc[k])
+        };
+        let (j0, j1) = (
+            (arc_at(a.y) / row - 0.5).ceil() as i64,
+            (arc_at(b.y) / row - 0.5).ceil() as i64,
+        );
         let fit = |period: Option<f64>, s: f64| match period {
             Some(p) => p / (p / s).round().max(1.0),
             None => s,
         };
-        let sx = fit(px, h / stretch.x);
-        let step = h / stretch.y;
-        // Rows: an even count round a periodic axis so the stagger closes up.
-        let sy = match py {
-            Some(p) => {
-                let rows = ((p / (step * 0.5 * 3f64.sqrt())) / 2.0).round().max(1.0) * 2.0;
-                p / rows
-            }
-            None => step * 0.5 * 3f64.sqrt(),
-        };
-        // Rows half a step in from the chart's edge (where the sphere's chart meets its
-        // poles, a whole row would be one point).
-        let (j0, j1) = (
-            ((a.y - lo.y) / sy - 0.5).ceil() as i64,
-            ((b.y - lo.y) / sy - 0.5).ceil() as i64,
-        );
         for j in j0..j1 {
-            let y = lo.y + (j as f64 + 0.5) * sy;
+            let y = y_at((j as f64 + 0.5) * row);
+            let sx = fit(
+                px,
+                h / face.chart_stretch(DVec2::new(mid.x, y)).x.max(1e-12),
+            );
             let shift = if j.rem_euclid(2) == 1 { 0.5 * sx } else { 0.0 };
             let (i0, i1) = (
                 ((a.x - lo.x - shift) / sx).ceil() as i64,
@@ -734,4 +755,226 @@ fn random_start(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn packed(name: &str, h: f64, start: Start) -> (Domain, Packing, Triangulation) {
+        let d = test_domain(name).unwrap();
+        let o = Options {
+            start,
+            ..Options::uniform(h)
+        };
+        let p = pack(&d, &o).unwrap();
+        let t = mesh::triangulate(&d, &p.bubbles);
+        (d, p, t)
+    }
+
+    /// How far a point is from the test surface it should lie on.
+    fn off_surface(name: &str, p: DVec3) -> f64 {
+        match name {
+            "disk" | "square" => p.z.abs(),
+            "cylinder" => (p.truncate().length() - 0.5).abs(),
+            "sphere" => (p.length() - 1.0).abs(),
+            "torus" => ((p.truncate().length() - 1.0).hypot(p.z) - 0.3).abs(),
+            _ => f64::NAN,
+        }
+    }
+
+    #[test]
+    fn bubbles_stay_on_their_entity_inside_the_domain_and_apart() {
+        for (name, h) in [
+            ("disk", 0.06),
+            ("square", 0.04),
+            ("cylinder", 0.08),
+            ("sphere", 0.12),
+            ("torus", 0.07),
+        ] {
+            let (d, p, _) = packed(name, h, Start::Quadtree);
+            for b in &p.bubbles {
+                assert!(
+                    off_surface(name, b.point) < 1e-9,
+                    "{name}: {:?} off the surface",
+                    b.point
+                );
+                assert!(b.point.distance(d.face.point(b.state)) < 1e-12);
+                match (name, b.entity) {
+                    ("disk", Entity::Face) => assert!(b.point.length() <= 1.0 + 1e-9),
+                    ("disk", Entity::Edge(_)) => assert!((b.point.length() - 1.0).abs() < 1e-9),
+                    ("square", Entity::Face) => {
+                        assert!(
+                            b.point.x >= 0.0
+                                && b.point.x <= 1.0
+                                && b.point.y >= 0.0
+                                && b.point.y <= 1.0
+                        )
+                    }
+                    ("square", _) => {
+                        let q = b.point.truncate();
+                        let edge = q.x.min(q.y).min(1.0 - q.x).min(1.0 - q.y);
+                        assert!(edge.abs() < 1e-9, "{q} not on the square's boundary");
+                    }
+                    ("cylinder", Entity::Face) => assert!(b.point.z >= 0.0 && b.point.z <= 2.0),
+                    ("cylinder", _) => {
+                        assert!(b.point.z.abs() < 1e-12 || (b.point.z - 2.0).abs() < 1e-12)
+                    }
+                    _ => assert_eq!(b.entity, Entity::Face),
+                }
+            }
+            // No two centres closer than half their stable distance.
+            let pts: Vec<DVec3> = p.bubbles.iter().map(|b| b.point).collect();
+            let grid = Grid::new(&pts, h);
+            for (i, b) in p.bubbles.iter().enumerate() {
+                grid.near(b.point, h, |j| {
+                    if j != i {
+                        let l0 = 0.5 * (b.diameter + p.bubbles[j].diameter);
+                        let dist = b.point.distance(p.bubbles[j].point);
+                        assert!(
+                            dist >= 0.5 * l0,
+                            "{name}: {i} and {j} {dist} apart, l0 {l0}"
+                        );
+                    }
+                });
+            }
+        }
+    }
+
+    #[test]
+    fn counts_match_hexagonal_packing_of_the_area() {
+        for (name, h) in [
+            ("disk", 0.04),
+            ("square", 0.03),
+            ("cylinder", 0.05),
+            ("sphere", 0.08),
+            ("torus", 0.05),
+        ] {
+            let (d, p, _) = packed(name, h, Start::Quadtree);
+            let expect = expected_count(d.area, h);
+            let got = p.bubbles.len() as f64;
+            assert!(
+                (got - expect).abs() < 0.05 * expect,
+                "{name}: {got} bubbles, expected {expect:.0}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_triangulation_is_a_surface_of_the_right_topology_and_near_hexagonal() {
+        for (name, h, euler, v6) in [
+            ("disk", 0.04, 1, 94.0),
+            ("square", 0.03, 1, 94.0),
+            ("cylinder", 0.05, 0, 97.0),
+            ("sphere", 0.08, 2, 88.0),
+            ("torus", 0.05, 0, 90.0),
+        ] {
+            let (_, p, t) = packed(name, h, Start::Quadtree);
+            // Every edge in one or two triangles (two unless on the boundary), each
+            // direction once: an oriented surface.
+            let mut uses: std::collections::HashMap<(u32, u32), i32> = Default::default();
+            for tr in &t.triangles {
+                for (a, b) in [(tr[0], tr[1]), (tr[1], tr[2]), (tr[2], tr[0])] {
+                    *uses.entry((a, b)).or_default() += 1;
+                }
+            }
+            assert!(
+                uses.values().all(|&n| n == 1),
+                "{name}: an edge used twice the same way"
+            );
+            for (&(a, b), _) in &uses {
+                if !uses.contains_key(&(b, a)) {
+                    assert!(
+                        t.boundary[a as usize] && t.boundary[b as usize],
+                        "{name}: an open interior edge"
+                    );
+                }
+            }
+            let (v, e, f) = (
+                p.bubbles.len() as i64,
+                t.edges().len() as i64,
+                t.triangles.len() as i64,
+            );
+            assert_eq!(v - e + f, euler, "{name}: Euler characteristic");
+            let m = t.metrics();
+            assert!(
+                m.valence6_percent >= v6,
+                "{name}: {:.1}% valence 6",
+                m.valence6_percent
+            );
+            assert!(
+                m.min_angle_deg >= 25.0,
+                "{name}: min angle {:.1}°",
+                m.min_angle_deg
+            );
+            assert!(
+                (m.edge_over_h_mean - 1.0).abs() < 0.03,
+                "{name}: edge/h {}",
+                m.edge_over_h_mean
+            );
+        }
+    }
+
+    #[test]
+    fn a_random_start_settles_near_hexagonal_and_a_graded_field_keeps_its_spacing() {
+        let (_, _, t) = packed("disk", 0.04, Start::Random);
+        let m = t.metrics();
+        assert!(
+            m.valence6_percent >= 82.0,
+            "random start: {:.1}%",
+            m.valence6_percent
+        );
+        let d = test_domain("disk").unwrap();
+        let o = Options {
+            field: SizeField::Attractor {
+                points: vec![DVec3::new(0.0, -2.0, 0.0), DVec3::new(0.0, 2.0, 0.0)],
+                near: 0.02,
+                far: 0.12,
+                falloff: 1.0,
+            },
+            ..Options::uniform(0.1)
+        };
+        let p = pack(&d, &o).unwrap();
+        let m = mesh::triangulate(&d, &p.bubbles).metrics();
+        assert!(
+            (m.edge_over_h_mean - 1.0).abs() < 0.05 && m.edge_over_h_cv < 0.08,
+            "{m:?}"
+        );
+        assert!(
+            m.valence6_percent >= 80.0,
+            "graded: {:.1}%",
+            m.valence6_percent
+        );
+        // Small bubbles near x = 0, large near the rim at x = ±1.
+        let near: Vec<f64> = p
+            .bubbles
+            .iter()
+            .filter(|b| b.point.x.abs() < 0.05)
+            .map(|b| b.diameter)
+            .collect();
+        let far: Vec<f64> = p
+            .bubbles
+            .iter()
+            .filter(|b| b.point.x.abs() > 0.9)
+            .map(|b| b.diameter)
+            .collect();
+        assert!(near.iter().all(|&x| x < 0.03) && far.iter().all(|&x| x > 0.1));
+    }
+
+    #[test]
+    fn too_many_bubbles_or_a_bad_spacing_are_refused() {
+        let d = test_domain("disk").unwrap();
+        assert!(matches!(
+            pack(&d, &Options::uniform(1e-5)),
+            Err(PackError::TooMany { .. })
+        ));
+        assert!(matches!(
+            pack(&d, &Options::uniform(-1.0)),
+            Err(PackError::Spacing(_))
+        ));
+        assert!(matches!(
+            pack(&d, &Options::uniform(f64::NAN)),
+            Err(PackError::Spacing(_))
+        ));
+    }
 }
