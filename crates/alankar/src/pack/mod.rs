@@ -882,7 +882,7 @@ mod tests {
                 uses.values().all(|&n| n == 1),
                 "{name}: an edge used twice the same way"
             );
-            for (&(a, b), _) in &uses {
+            for &(a, b) in uses.keys() {
                 if !uses.contains_key(&(b, a)) {
                     assert!(
                         t.boundary[a as usize] && t.boundary[b as usize],
