@@ -138,6 +138,63 @@ impl Triangulation {
         }
     }
 
+    /// A triangulation made elsewhere (a peer mesher's), its boundary the points on
+    /// edges only one triangle uses, each point's spacing by `diameter`.
+    pub fn from_mesh(
+        points: Vec<DVec3>,
+        triangles: Vec<[u32; 3]>,
+        diameter: impl Fn(DVec3) -> f64,
+    ) -> Self {
+        let mut uses: HashMap<(u32, u32), u32> = HashMap::new();
+        for t in &triangles {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                *uses.entry((a.min(b), a.max(b))).or_default() += 1;
+            }
+        }
+        let mut boundary = vec![false; points.len()];
+        for (&(a, b), &n) in &uses {
+            if n == 1 {
+                boundary[a as usize] = true;
+                boundary[b as usize] = true;
+            }
+        }
+        Self {
+            diameter: points.iter().map(|&p| diameter(p)).collect(),
+            points,
+            triangles,
+            boundary,
+        }
+    }
+
+    /// Reads a Wavefront OBJ's vertices and triangles.
+    pub fn read_obj(text: &str) -> Option<(Vec<DVec3>, Vec<[u32; 3]>)> {
+        let (mut v, mut f) = (Vec::new(), Vec::new());
+        for line in text.lines() {
+            let mut it = line.split_whitespace();
+            match it.next() {
+                Some("v") => {
+                    let c: Vec<f64> = it.take(3).filter_map(|x| x.parse().ok()).collect();
+                    if c.len() != 3 {
+                        return None;
+                    }
+                    v.push(DVec3::new(c[0], c[1], c[2]));
+                }
+                Some("f") => {
+                    let c: Vec<u32> = it
+                        .take(3)
+                        .filter_map(|x| x.split('/').next()?.parse::<u32>().ok())
+                        .collect();
+                    if c.len() != 3 || c.iter().any(|&i| i == 0 || i as usize > v.len()) {
+                        return None;
+                    }
+                    f.push([c[0] - 1, c[1] - 1, c[2] - 1]);
+                }
+                _ => {}
+            }
+        }
+        Some((v, f))
+    }
+
     /// The triangulation drawn from the face's normal side (+z), its interior points of
     /// valence 5 and 7 marked, as SVG.
     pub fn svg(&self) -> String {
@@ -348,7 +405,8 @@ fn cap_holes(triangles: &mut Vec<[u32; 3]>, points: &[DVec3]) {
         }
     }
     let mut done = std::collections::HashSet::new();
-    let starts: Vec<u32> = next.keys().copied().collect();
+    let mut starts: Vec<u32> = next.keys().copied().collect();
+    starts.sort_unstable();
     for start in starts {
         if done.contains(&start) {
             continue;
@@ -384,7 +442,9 @@ fn flip_to_delaunay(triangles: &mut [[u32; 3]], points: &[DVec3]) {
         }
         let mut touched = vec![false; triangles.len()];
         let mut flips = 0;
-        let keys: Vec<(u32, u32)> = by_edge.keys().copied().collect();
+        // In a fixed order, so a packing is the same every run.
+        let mut keys: Vec<(u32, u32)> = by_edge.keys().copied().collect();
+        keys.sort_unstable();
         for (a, b) in keys {
             let Some(ts) = by_edge.get(&(a, b)) else {
                 continue;

@@ -171,7 +171,15 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
     }
     let face = domain.face.as_ref();
     let field = options.field.prepare(face);
-    let size_on_face = |s: DVec3| field.at(face.point(s), face.to_chart(s));
+    // A uniform field needs no point or chart position (the sphere's chart costs an atan2).
+    let uniform = match options.field {
+        SizeField::Uniform(h) => Some(h),
+        _ => None,
+    };
+    let size_on_face = |s: DVec3| match uniform {
+        Some(h) => h,
+        None => field.at(face.point(s), face.to_chart(s)),
+    };
     let mut rng = Rng::new(options.seed);
     let mut bubbles: Vec<Bubble> = domain
         .vertices
