@@ -900,3 +900,69 @@ fn a_pendant_takes_any_outline_a_sketch_or_a_crescent() {
     )).unwrap().report.volume_mm3) / b.report.volume_mm3;
     assert!(rel > 0.0, "the bund added no metal");
 }
+
+#[test]
+fn bubble_layout_packs_the_face_and_scales_motifs_to_their_bubbles() {
+    // Uniform bubbles on a band: a near-hexagonal count over the face between margins,
+    // plus half a row's worth along each margin row the boundary bubbles sit on:
+    // A/(√3/2·h²) + P/(2h).
+    let d = inline(&format!(
+        "{BAND}[[pattern]]\nunit = {{ name = \"bund\", size_mm = 1.5 }}\nlayout = \"bubbles\"\n\
+         spacing_mm = 2\nmargin_mm = 1\noperation = \"emboss\"\nheight_mm = 0.2\n"
+    ));
+    let sheet = d.sheet();
+    let p = &d.patterns[0];
+    let expect = alankar::pack::expected_count(sheet.size.x * (sheet.size.y - 2.0), 2.0)
+        + 2.0 * sheet.size.x / (2.0 * 2.0);
+    let got = p.count() as f64;
+    assert!(
+        (got - expect).abs() < 0.05 * expect,
+        "{got} bubbles, {expect:.0} expected"
+    );
+    let placed = p.placements(&sheet, &|a, b| a.distance(b));
+    assert!(placed
+        .iter()
+        .all(|q| q.scale == 1.0 && q.at.y >= 1.0 - 1e-9 && q.at.y <= sheet.size.y - 1.0 + 1e-9));
+    let b = pipeline::build(&d).unwrap();
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    assert_eq!(b.report.features.placed, p.count());
+    // Curvature-adaptive on the jhumka: the quarter of dots where the bell bends most
+    // are smaller than the quarter where it bends least.
+    let (d, b) = build("earring-jhumka-bubbles.toml");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    let sheet = d.sheet();
+    let placed = d.patterns[0].placements(&sheet, &|a, b| a.distance(b));
+    use alankar::pack::Face;
+    let face = alankar::pack::domain::ParamFace::whole(d.piece.surface());
+    let chart = alankar::surface::SheetChart::of(&d.piece.surface());
+    let mut by_bend: Vec<(f64, f64)> = placed
+        .iter()
+        .map(|q| (face.curvature(chart.to_uv(q.at).extend(0.0)), q.scale))
+        .collect();
+    by_bend.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let quarter = by_bend.len() / 4;
+    let mean = |s: &[(f64, f64)]| s.iter().map(|x| x.1).sum::<f64>() / s.len() as f64;
+    let (flat, bent) = (
+        mean(&by_bend[..quarter]),
+        mean(&by_bend[by_bend.len() - quarter..]),
+    );
+    assert!(bent < 0.9 * flat, "most bent {bent:.3} vs least {flat:.3}");
+    assert!(placed
+        .iter()
+        .all(|q| q.scale > 0.0 && q.scale <= 1.0 + 1e-9));
+    // Bad input names the key.
+    let bad = |extra: &str| {
+        design::parse(
+            &format!("{BAND}[[pattern]]\nunit = {{ name = \"bund\", size_mm = 1.5 }}\nlayout = \"bubbles\"\noperation = \"emboss\"\nheight_mm = 0.2\n{extra}"),
+            "t.toml",
+        )
+        .unwrap_err()
+        .to_string()
+    };
+    assert!(bad("").contains("pattern[0].spacing_mm = missing"));
+    assert!(bad("spacing_mm = 2\nbubble_field = \"golden\"\n")
+        .contains("allowed: \"uniform\", \"curvature\""));
+    assert!(bad("spacing_mm = 2\nmin_mm = 1\n").contains("pattern[0].min_mm = given"));
+    assert!(bad("spacing_mm = 0.01\n").contains("pattern[0].spacing_mm = 0.01"));
+    assert!(bad("spacing_mm = 2\naround = 4\n").contains("around"));
+}

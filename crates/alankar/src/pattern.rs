@@ -18,6 +18,9 @@ pub struct Placement {
     pub at: DVec2,
     /// Rotation in the tangent plane, radians.
     pub angle: f64,
+    /// Scale of the motif (1 but for bubble packing, where each motif takes its bubble's
+    /// size).
+    pub scale: f64,
 }
 
 /// The sheet a pattern is laid on: `size` mm, closed on itself along x when `periodic_x`.
@@ -66,6 +69,7 @@ pub fn grid(
             out.push(Placement {
                 at: DVec2::new(x0 + (i as f64 + 0.5 + shift) * pitch_x, y),
                 angle,
+                scale: 1.0,
             });
         }
     }
@@ -89,6 +93,7 @@ pub fn circular(
             Placement {
                 at: centre + radius_mm * DVec2::from_angle(theta),
                 angle: facing + angle,
+                scale: 1.0,
             }
         })
         .collect()
@@ -274,6 +279,7 @@ pub fn along(
             Placement {
                 at: path.point(t),
                 angle: facing + angle,
+                scale: 1.0,
             }
         })
         .collect()

@@ -164,7 +164,7 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
                     local
                         .points
                         .iter()
-                        .map(|q| pl.at + stretch * (at.apply(*q) - pl.at))
+                        .map(|q| pl.at + stretch * pl.scale * (at.apply(*q) - pl.at))
                         .collect(),
                 );
                 let (lo, hi) = o.bounds();

@@ -865,7 +865,7 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
                 ))
             }
         };
-        let pattern = patterns::pattern(c, i, pf, &clusters, &sheet, operation)?;
+        let pattern = patterns::pattern(c, i, pf, &clusters, &sheet, operation, &piece)?;
         let n = pattern.count();
         features = features.saturating_add(n);
         if features > MAX_FEATURES {

@@ -166,6 +166,14 @@ pub struct PatternFile {
     pub spacing_mm: Option<f64>,
     /// Curve: `"tangent"` (default; each copy's up along the curve) or `"up"`.
     pub orient: Option<String>,
+    /// Bubbles: `"uniform"` (default) or `"curvature"` (smaller bubbles, and motifs, where
+    /// the face bends most).
+    pub bubble_field: Option<String>,
+    /// Bubbles: the smallest spacing for `bubble_field = "curvature"`, mm (default half
+    /// of spacing_mm).
+    pub min_mm: Option<f64>,
+    /// Bubbles: the seed (default 1).
+    pub seed: Option<i64>,
     /// What to do with copies that run off the piece: `"error"` (default), `"clip"` or
     /// `"drop"`.
     pub off_edge: Option<String>,
@@ -219,6 +227,18 @@ pub enum Layout {
         spacing: Spacing,
         /// Turned to the tangent.
         tangent: bool,
+    },
+    /// At the centres of bubbles packed on the face, each motif scaled to its bubble
+    /// (packed when the design is read, so the count is known).
+    Bubbles {
+        /// What was asked.
+        ask: crate::pack::piece::PieceBubbles,
+        /// The centres on the sheet, with their scales.
+        placements: Vec<Placement>,
+        /// Relaxation steps, and whether they converged.
+        iterations: usize,
+        /// Converged.
+        converged: bool,
     },
 }
 
@@ -291,6 +311,13 @@ impl Pattern {
                 spacing,
                 tangent,
             } => pattern::along(path, *spacing, *tangent, self.angle, metric),
+            Layout::Bubbles { placements, .. } => placements
+                .iter()
+                .map(|p| Placement {
+                    angle: p.angle + self.angle,
+                    ..*p
+                })
+                .collect(),
         }
     }
 }
@@ -676,6 +703,7 @@ pub(super) fn pattern(
     clusters: &BTreeMap<String, Arc<Cluster>>,
     sheet: &Sheet,
     operation: Operation,
+    piece: &crate::piece::Piece,
 ) -> Result<Pattern, DesignError> {
     let key = |k: &str| format!("pattern[{i}].{k}");
     let (item, what) = match (&pf.unit, &pf.cluster) {
@@ -731,6 +759,9 @@ pub(super) fn pattern(
         ("curve", pf.curve.is_some()),
         ("spacing_mm", pf.spacing_mm.is_some()),
         ("orient", pf.orient.is_some()),
+        ("bubble_field", pf.bubble_field.is_some()),
+        ("min_mm", pf.min_mm.is_some()),
+        ("seed", pf.seed.is_some()),
     ];
     let prefix = format!("pattern[{i}]");
     let flat = |a: DVec2, b: DVec2| a.distance(b);
@@ -901,11 +932,100 @@ pub(super) fn pattern(
                 copies,
             )
         }
+        "bubbles" => {
+            only_for(
+                c,
+                &prefix,
+                &given,
+                &["spacing_mm", "margin_mm", "bubble_field", "min_mm", "seed"],
+                "layout = \"bubbles\"",
+            )?;
+            let short = sheet.size.x.min(sheet.size.y);
+            let spacing = c.in_range(
+                &key("spacing_mm"),
+                pf.spacing_mm.ok_or_else(|| {
+                    c.bad(
+                        &key("spacing_mm"),
+                        "missing",
+                        "the bubbles' centre-to-centre spacing in mm",
+                    )
+                })?,
+                0.3,
+                short / 2.0,
+            )?;
+            let adaptive = match pf.bubble_field.as_deref() {
+                None | Some("uniform") => false,
+                Some("curvature") => true,
+                Some(other) => {
+                    return Err(c.bad(
+                        &key("bubble_field"),
+                        format!("{other:?}"),
+                        "allowed: \"uniform\", \"curvature\"",
+                    ))
+                }
+            };
+            if pf.min_mm.is_some() && !adaptive {
+                return Err(c.bad(
+                    &key("min_mm"),
+                    "given",
+                    "min_mm is for bubble_field = \"curvature\"",
+                ));
+            }
+            let min_mm = c.in_range(
+                &key("min_mm"),
+                pf.min_mm.unwrap_or(spacing / 2.0),
+                0.2,
+                spacing,
+            )?;
+            let margin_mm = c.in_range(
+                &key("margin_mm"),
+                pf.margin_mm.unwrap_or(0.6 * spacing),
+                0.0,
+                short / 2.0 - 0.01,
+            )?;
+            let seed = match pf.seed {
+                None => 1,
+                Some(s) if s >= 0 => s as u64,
+                Some(s) => return Err(c.bad(&key("seed"), s, "a whole number ≥ 0")),
+            };
+            // The count before the work: the face's area over a hexagon of the smallest
+            // spacing.
+            let estimate = crate::pack::expected_count(
+                sheet.size.x * sheet.size.y,
+                if adaptive { min_mm } else { spacing },
+            );
+            if estimate > MAX_FEATURES as f64 {
+                return Err(c.bad(
+                    &key("spacing_mm"),
+                    spacing,
+                    &format!("about {estimate:.0} bubbles, more than {MAX_FEATURES} motifs; use a larger spacing"),
+                ));
+            }
+            let ask = crate::pack::piece::PieceBubbles {
+                spacing_mm: spacing,
+                adaptive,
+                min_mm,
+                margin_mm,
+                seed,
+            };
+            let (placements, packing) = crate::pack::piece::on_piece(piece, &ask)
+                .map_err(|why| c.bad(&key("spacing_mm"), spacing, &why))?;
+            let copies = placements.len();
+            (
+                Layout::Bubbles {
+                    ask,
+                    placements,
+                    iterations: packing.iterations,
+                    converged: packing.converged,
+                },
+                copies,
+            )
+        }
         other => {
             return Err(c.bad(
                 &key("layout"),
                 format!("{other:?}"),
-                "allowed: \"grid\", \"circular\", \"curve\"",
+                "allowed: \"grid\", \"circular\", \"curve\", \"bubbles\"",
             ))
         }
     };

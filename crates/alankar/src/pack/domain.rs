@@ -147,9 +147,12 @@ impl<S: Surface> Face for ParamFace<S> {
 
     fn curvature(&self, s: DVec3) -> f64 {
         // Second differences along u, v and the diagonals, their normal parts over the
-        // squared step lengths.
+        // squared step lengths; the step, 1/100 of the parameter range (about the size
+        // field's grid), smooths over the facet-scale kinks of a face built on a polygon
+        // (a star-shaped pendant's dome creases faintly along each vertex's ray).
         let uv = s.truncate();
-        let h = 1e-4;
+        let d = self.surface.domain();
+        let h = 1e-2 * (d.u.1 - d.u.0).max(d.v.1 - d.v.0);
         let n = self.normal(s);
         let p0 = self.surface.point(uv);
         [DVec2::X, DVec2::Y, DVec2::ONE, DVec2::new(1.0, -1.0)]

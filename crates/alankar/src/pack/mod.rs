@@ -14,6 +14,7 @@ use rayon::prelude::*;
 pub mod domain;
 pub mod field;
 pub mod mesh;
+pub mod piece;
 
 pub use domain::{test_domain, Domain, Face, TEST_DOMAINS};
 pub use field::SizeField;

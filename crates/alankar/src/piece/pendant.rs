@@ -184,6 +184,11 @@ impl Pendant {
     /// deepest), a pillow.
     pub fn height_at(&self, p: DVec2) -> f64 {
         if let Some((_, deepest)) = self.pole {
+            // Flat outside the outline (the face's chart is measured at the bounding
+            // box's middle, which a crescent leaves outside).
+            if !crate::geom::inside_loops(p, std::slice::from_ref(&self.outline.points)) {
+                return self.thickness_mm;
+            }
             let s = (self.depth_at(p) / deepest).min(1.0);
             return self.thickness_mm + self.dome_mm * s * (2.0 - s);
         }

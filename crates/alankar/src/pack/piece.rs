@@ -1,0 +1,185 @@
+//! Bubble packing on a piece's decorated face: the domain is the face (a band's width
+//! less its margins, a pendant's outline drawn in by the margin), the centres are given
+//! back on the pattern sheet in millimetres, each with its bubble's scale.
+
+use glam::{DVec2, DVec3};
+
+use super::domain::{Domain, Edge, ParamFace};
+use super::{pack, Options, Packing, SizeField, Start};
+use crate::pattern::Placement;
+use crate::piece::Piece;
+use crate::surface::{SheetChart, Surface};
+
+/// What a `layout = "bubbles"` pattern asks for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PieceBubbles {
+    /// The nominal spacing, mm: a motif's size_mm is its size at this spacing.
+    pub spacing_mm: f64,
+    /// Size by curvature (small where the face bends most) between `min_mm` and the
+    /// spacing, instead of uniform.
+    pub adaptive: bool,
+    /// The smallest spacing for `adaptive`, mm.
+    pub min_mm: f64,
+    /// Kept clear of the face's edges, mm (boundary bubbles sit this far in).
+    pub margin_mm: f64,
+    /// The seed.
+    pub seed: u64,
+}
+
+/// The bubbles' centres on the sheet, each with its scale (its diameter over the
+/// nominal spacing), and the packing.
+pub fn on_piece(piece: &Piece, ask: &PieceBubbles) -> Result<(Vec<Placement>, Packing), String> {
+    let surface = piece.surface();
+    let chart = SheetChart::of(&surface);
+    let d = surface.domain();
+    let sheet = DVec2::new(chart.mm_per_u, chart.mm_per_v);
+    let m = ask.margin_mm;
+    type Inside = Box<dyn Fn(DVec2) -> bool + Sync>;
+    let (edges, inside, area): (Vec<Edge>, Inside, f64) = match piece.sheet_domain() {
+        // A band or bell: the face between two rows `margin` in from its edges.
+        None if d.periodic_u => {
+            let (v0, v1) = (m / sheet.y, 1.0 - m / sheet.y);
+            if v1 <= v0 {
+                return Err(format!(
+                    "a margin of {m} mm leaves nothing of the {:.2} mm wide face",
+                    sheet.y
+                ));
+            }
+            let rows = [v0, v1]
+                .iter()
+                .map(|&v| Edge {
+                    at: Box::new(move |t| DVec3::new(t, v, 0.0))
+                        as Box<dyn Fn(f64) -> DVec3 + Sync>,
+                    closed: true,
+                    ends: None,
+                })
+                .collect();
+            (
+                rows,
+                Box::new(move |uv: DVec2| uv.y >= v0 - 1e-12 && uv.y <= v1 + 1e-12),
+                sheet.x * (sheet.y - 2.0 * m),
+            )
+        }
+        // A pendant, plate or patch: its domain on the sheet, drawn in by the margin.
+        domain => {
+            let outline = match domain {
+                Some(p) => p,
+                None => vec![
+                    DVec2::ZERO,
+                    DVec2::new(sheet.x, 0.0),
+                    sheet,
+                    DVec2::new(0.0, sheet.y),
+                ],
+            };
+            let inset = inset_polygon(&outline, m);
+            if inset.len() < 3 {
+                return Err(format!("a margin of {m} mm leaves nothing of the face"));
+            }
+            let area = crate::geom::signed_area(&inset).abs();
+            // The boundary by arc length along the polygon, in parameters.
+            let mut cum = vec![0.0];
+            for k in 0..inset.len() {
+                let (a, b) = (inset[k], inset[(k + 1) % inset.len()]);
+                cum.push(cum[k] + a.distance(b));
+            }
+            let poly = inset.clone();
+            let at = move |t: f64| {
+                let total = cum[cum.len() - 1];
+                let s = t.rem_euclid(1.0) * total;
+                let k = cum.partition_point(|&c| c <= s).clamp(1, poly.len()) - 1;
+                let f = (s - cum[k]) / (cum[k + 1] - cum[k]).max(1e-300);
+                let p = poly[k].lerp(poly[(k + 1) % poly.len()], f);
+                chart.to_uv(p).extend(0.0)
+            };
+            let loops = vec![inset];
+            (
+                vec![Edge {
+                    at: Box::new(at),
+                    closed: true,
+                    ends: None,
+                }],
+                Box::new(move |uv: DVec2| {
+                    crate::geom::inside_loops(chart.to_sheet(uv), &loops)
+                        || near_loop(chart.to_sheet(uv), &loops[0], 1e-9)
+                }),
+                area,
+            )
+        }
+    };
+    let face = ParamFace {
+        surface,
+        inside,
+        scale: sheet,
+    };
+    let domain = Domain {
+        name: piece.kind().to_string(),
+        vertices: Vec::new(),
+        edges,
+        face: Box::new(face),
+        area,
+    };
+    let h = ask.spacing_mm;
+    let field = if ask.adaptive {
+        SizeField::Curvature {
+            // Each bubble spans about a fifth of a radian where the face bends most.
+            angle: 0.2,
+            min: ask.min_mm,
+            max: h,
+            gradation: 0.25,
+        }
+    } else {
+        SizeField::Uniform(h)
+    };
+    let options = Options {
+        field,
+        seed: ask.seed,
+        start: Start::Quadtree,
+        ..Options::uniform(h)
+    };
+    let packing = pack(&domain, &options).map_err(|e| e.to_string())?;
+    let placements = packing
+        .bubbles
+        .iter()
+        .map(|b| {
+            let mut at = domain.face.to_chart(b.state);
+            if d.periodic_u {
+                at.x = at.x.rem_euclid(sheet.x);
+            }
+            Placement {
+                at,
+                angle: 0.0,
+                scale: b.diameter / h,
+            }
+        })
+        .collect();
+    Ok((placements, packing))
+}
+
+/// The polygon drawn in by `by` mm (its largest piece).
+fn inset_polygon(outline: &[DVec2], by: f64) -> Vec<DVec2> {
+    use manifold_rust::cross_section::CrossSection;
+    use manifold_rust::linalg::Vec2 as MVec2;
+    if by <= 0.0 {
+        return outline.to_vec();
+    }
+    CrossSection::new(vec![outline.iter().map(|p| MVec2::new(p.x, p.y)).collect()])
+        .offset_with_params(-by, 1, 2.0, 32)
+        .to_polygons()
+        .into_iter()
+        .map(|ring| {
+            ring.iter()
+                .map(|p| DVec2::new(p.x, p.y))
+                .collect::<Vec<_>>()
+        })
+        .max_by(|a, b| crate::geom::signed_area(a).total_cmp(&crate::geom::signed_area(b)))
+        .unwrap_or_default()
+}
+
+fn near_loop(p: DVec2, ring: &[DVec2], tol: f64) -> bool {
+    (0..ring.len()).any(|i| {
+        let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+        let ab = b - a;
+        let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+        p.distance(a + t * ab) <= tol
+    })
+}
