@@ -616,3 +616,64 @@ fn sketch_solves_draws_and_reports_and_refuses_conflicts() {
     assert!(String::from_utf8_lossy(&out.stderr)
         .contains("library sketches: jau, gole-trikon, tikhi-choki, khanch-koyali"));
 }
+
+#[test]
+fn pack_reports_its_metrics_and_writes_the_triangulated_centres() {
+    let s = Scratch::new("pack");
+    let out = alankar(
+        &[
+            "pack",
+            "--surface",
+            "sphere",
+            "--spacing",
+            "0.15",
+            "--report",
+            "m.json",
+            "--mesh",
+            "m.obj",
+            "--svg",
+            "m.svg",
+        ],
+        &s.0,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(s.path("m.json")).unwrap()).unwrap();
+    let m = &json["metrics"];
+    let bubbles = m["bubbles"].as_u64().unwrap() as f64;
+    let expect = json["expected_uniform"].as_f64().unwrap();
+    assert!(
+        (bubbles - expect).abs() < 0.05 * expect,
+        "{bubbles} vs {expect}"
+    );
+    assert!(m["valence6_percent"].as_f64().unwrap() > 85.0);
+    assert!(json["iterations"].as_u64().unwrap() > 0 && json["wall_ms"].as_f64().unwrap() > 0.0);
+    // The OBJ is a closed surface: V − E + F = 2 for the sphere.
+    let obj = std::fs::read_to_string(s.path("m.obj")).unwrap();
+    let v = obj.lines().filter(|l| l.starts_with("v ")).count() as i64;
+    let f = obj.lines().filter(|l| l.starts_with("f ")).count() as i64;
+    assert_eq!(v as f64, bubbles);
+    assert_eq!(v - 3 * f / 2 + f, 2, "Euler characteristic");
+    assert!(std::fs::read_to_string(s.path("m.svg"))
+        .unwrap()
+        .starts_with("<svg"));
+    // Bad input exits 2 naming the flag.
+    for (args, says) in [
+        (vec!["pack", "--surface", "cube"], "allowed: disk, square"),
+        (vec!["pack", "--spacing", "-1"], "--spacing -1"),
+        (vec!["pack", "--spacing", "1e-6"], "bubbles"),
+        (
+            vec!["pack", "--adaptive", "--graded"],
+            "one of --adaptive and --graded",
+        ),
+    ] {
+        let out = alankar(&args, &s.0);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}

@@ -85,6 +85,10 @@ enum Command {
         /// The test surface: disk, square, cylinder, sphere or torus.
         #[arg(long, default_value = "disk")]
         surface: String,
+        /// Pack a design's piece instead, with its first `layout = "bubbles"` pattern's
+        /// settings (the spacing and field flags are then ignored).
+        #[arg(long)]
+        design: Option<PathBuf>,
         /// The centre-to-centre spacing h (the bubble diameter), mm.
         #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
         spacing: f64,
@@ -176,6 +180,7 @@ fn main() -> ExitCode {
         } => draw_unit(&name, &params, size_mm, svg.as_deref()),
         Command::Pack {
             surface,
+            design,
             spacing,
             adaptive,
             graded,
@@ -188,6 +193,7 @@ fn main() -> ExitCode {
             svg,
         } => pack(&PackArgs {
             surface,
+            design,
             spacing,
             adaptive,
             graded,
@@ -518,6 +524,7 @@ fn solve_sketch(
 
 struct PackArgs {
     surface: String,
+    design: Option<PathBuf>,
     spacing: f64,
     adaptive: bool,
     graded: bool,
@@ -532,6 +539,9 @@ struct PackArgs {
 
 fn pack(a: &PackArgs) -> Result<(), Failure> {
     use alankar::pack::{self, SizeField, Start};
+    if let Some(path) = &a.design {
+        return pack_design(path, a);
+    }
     let domain = pack::test_domain(&a.surface).ok_or_else(|| {
         input(anyhow::anyhow!(
             "--surface {:?}: allowed: {}",
@@ -588,17 +598,51 @@ fn pack(a: &PackArgs) -> Result<(), Failure> {
         },
         ..pack::Options::uniform(h)
     };
+    let start = if a.random { "random" } else { "quadtree" };
+    pack_and_report(&domain, &options, start, a)
+}
+
+/// Packs a design's piece with its first bubbles pattern's settings.
+fn pack_design(path: &Path, a: &PackArgs) -> Result<(), Failure> {
+    use alankar::design::Layout;
+    let d = design::load(path).map_err(input)?;
+    let ask = d
+        .patterns
+        .iter()
+        .find_map(|p| match &p.layout {
+            Layout::Bubbles { ask, .. } => Some(ask.clone()),
+            _ => None,
+        })
+        .ok_or_else(|| {
+            input(anyhow::anyhow!(
+                "{}: no [[pattern]] with layout = \"bubbles\" to pack",
+                path.display()
+            ))
+        })?;
+    let (domain, options) =
+        alankar::pack::piece::domain_of(&d.piece, &ask).map_err(|e| input(anyhow::anyhow!(e)))?;
+    pack_and_report(&domain, &options, "quadtree", a)
+}
+
+fn pack_and_report(
+    domain: &alankar::pack::Domain,
+    options: &alankar::pack::Options,
+    start: &str,
+    a: &PackArgs,
+) -> Result<(), Failure> {
+    use alankar::pack;
+    let h = options.field.max_spacing();
     let t = Instant::now();
-    let packing = pack::pack(&domain, &options).map_err(input)?;
-    let tri = pack::mesh::triangulate(&domain, &packing.bubbles);
+    let packing = pack::pack(domain, options).map_err(input)?;
+    let tri = pack::mesh::triangulate(domain, &packing.bubbles);
     let wall_ms = t.elapsed().as_secs_f64() * 1e3;
     let m = tri.metrics();
     let report = serde_json::json!({
         "surface": domain.name,
         "spacing_mm": h,
         "field": format!("{:?}", options.field),
-        "start": if a.random { "random" } else { "quadtree" },
-        "seed": a.seed,
+        "start": start,
+        "seed": options.seed,
         "expected_uniform": pack::expected_count(domain.area, h),
         "metrics": m,
         "iterations": packing.iterations,

@@ -29,6 +29,30 @@ pub struct PieceBubbles {
 /// The bubbles' centres on the sheet, each with its scale (its diameter over the
 /// nominal spacing), and the packing.
 pub fn on_piece(piece: &Piece, ask: &PieceBubbles) -> Result<(Vec<Placement>, Packing), String> {
+    let (domain, options) = domain_of(piece, ask)?;
+    let periodic = piece.surface().domain().periodic_u;
+    let sheet_x = SheetChart::of(&piece.surface()).mm_per_u;
+    let packing = pack(&domain, &options).map_err(|e| e.to_string())?;
+    let placements = packing
+        .bubbles
+        .iter()
+        .map(|b| {
+            let mut at = domain.face.to_chart(b.state);
+            if periodic {
+                at.x = at.x.rem_euclid(sheet_x);
+            }
+            Placement {
+                at,
+                angle: 0.0,
+                scale: b.diameter / ask.spacing_mm,
+            }
+        })
+        .collect();
+    Ok((placements, packing))
+}
+
+/// The piece's face as a packing domain, and the options `ask` gives.
+pub fn domain_of(piece: &Piece, ask: &PieceBubbles) -> Result<(Domain, Options), String> {
     let surface = piece.surface();
     let chart = SheetChart::of(&surface);
     let d = surface.domain();
@@ -136,23 +160,7 @@ pub fn on_piece(piece: &Piece, ask: &PieceBubbles) -> Result<(Vec<Placement>, Pa
         start: Start::Quadtree,
         ..Options::uniform(h)
     };
-    let packing = pack(&domain, &options).map_err(|e| e.to_string())?;
-    let placements = packing
-        .bubbles
-        .iter()
-        .map(|b| {
-            let mut at = domain.face.to_chart(b.state);
-            if d.periodic_u {
-                at.x = at.x.rem_euclid(sheet.x);
-            }
-            Placement {
-                at,
-                angle: 0.0,
-                scale: b.diameter / h,
-            }
-        })
-        .collect();
-    Ok((placements, packing))
+    Ok((domain, options))
 }
 
 /// The polygon drawn in by `by` mm (its largest piece).
