@@ -39,7 +39,7 @@ pub trait Face: Sync {
     /// The face's unit normal at a state.
     fn normal(&self, s: DVec3) -> DVec3;
     /// Whether the chart's bottom and top edges are single points on the face (the
-    /// sphere's poles), so a triangulation in the chart needs capping there.
+    /// sphere's poles): such a face is triangulated by stereographic projection instead.
     fn closes_at_chart_ends(&self) -> bool {
         false
     }

@@ -1,7 +1,8 @@
 //! The bubbles' centres joined by a Delaunay triangulation, and its quality.
 //!
 //! The centres are triangulated in the face's chart (constrained by the boundary
-//! bubbles' chains; with copies across periodic seams; capped at the sphere's poles), then
+//! bubbles' chains; with copies across periodic seams) — the sphere's by stereographic
+//! projection, its one hole fanned shut — then
 //! edges are flipped until every interior edge is Delaunay in 3D (its two opposite angles,
 //! measured on the surface's triangles, sum to at most π) — the metric taken into account.
 
@@ -271,6 +272,9 @@ impl Triangulation {
 /// Triangulates the bubbles' centres on `domain`'s face.
 pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
     let face = domain.face.as_ref();
+    if face.closes_at_chart_ends() {
+        return triangulate_sphere(bubbles, face);
+    }
     let (lo, hi) = face.chart_box();
     let (px, py) = face.periods();
     let chart: Vec<DVec2> = bubbles.iter().map(|b| face.to_chart(b.state)).collect();
@@ -376,9 +380,67 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
             t.swap(1, 2);
         }
     }
-    if face.closes_at_chart_ends() {
-        cap_holes(&mut triangles, &points);
+    flip_to_delaunay(&mut triangles, &points);
+    Triangulation {
+        points,
+        triangles,
+        boundary: bubbles.iter().map(|b| b.entity != Entity::Face).collect(),
+        diameter: bubbles.iter().map(|b| b.diameter).collect(),
     }
+}
+
+/// The sphere: its centres projected stereographically from a direction no bubble sits
+/// on (circles stay circles, so the plane's Delaunay triangulation is the sphere's), the
+/// one hole round that direction fanned shut, then flipped Delaunay in 3D.
+fn triangulate_sphere(bubbles: &[Bubble], face: &dyn super::Face) -> Triangulation {
+    let points: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
+    let centre = points.iter().fold(DVec3::ZERO, |a, p| a + *p) / points.len().max(1) as f64;
+    let radius =
+        points.iter().map(|p| p.distance(centre)).sum::<f64>() / points.len().max(1) as f64;
+    // The direction farthest from every centre among a few candidates.
+    let pole = [
+        DVec3::new(0.1234, 0.5678, 0.8139),
+        DVec3::new(-0.6, 0.3, -0.742),
+        DVec3::new(0.7, -0.7, 0.141),
+    ]
+    .iter()
+    .map(|d| d.normalize())
+    .max_by(|a, b| {
+        let near = |d: &DVec3| {
+            points
+                .iter()
+                .map(|p| ((*p - centre) / radius).distance(*d))
+                .fold(f64::INFINITY, f64::min)
+        };
+        near(a).total_cmp(&near(b))
+    })
+    .unwrap_or(DVec3::Z);
+    let e1 = pole.any_orthonormal_vector();
+    let e2 = pole.cross(e1);
+    let mut dt = spade::DelaunayTriangulation::<Point2<f64>>::new();
+    let mut original = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        let q = (*p - centre) / radius;
+        let (x, y, z) = (q.dot(e1), q.dot(e2), q.dot(pole));
+        let s = 1.0 / (1.0 - z).max(1e-12);
+        if let Ok(h) = dt.insert(Point2::new(x * s, y * s)) {
+            if h.index() == original.len() {
+                original.push(i as u32);
+            }
+        }
+    }
+    let mut triangles: Vec<[u32; 3]> = dt
+        .inner_faces()
+        .map(|f| f.vertices().map(|v| original[v.fix().index()]))
+        .collect();
+    for t in &mut triangles {
+        let [a, b, c] = t.map(|i| points[i as usize]);
+        let n = face.normal(bubbles[t[0] as usize].state);
+        if (b - a).cross(c - a).dot(n) < 0.0 {
+            t.swap(1, 2);
+        }
+    }
+    cap_holes(&mut triangles, &points);
     flip_to_delaunay(&mut triangles, &points);
     Triangulation {
         points,
@@ -430,65 +492,93 @@ fn cap_holes(triangles: &mut Vec<[u32; 3]>, points: &[DVec3]) {
 }
 
 /// Flips interior edges until each is Delaunay in 3D: the angles opposite it in its two
-/// triangles sum to at most π.
+/// triangles sum to at most π. Lawson's algorithm: a stack of edges to check, each flip
+/// pushing the four edges round it (a flip that would fold or duplicate an edge is
+/// skipped).
 fn flip_to_delaunay(triangles: &mut [[u32; 3]], points: &[DVec3]) {
-    for _pass in 0..100 {
-        let mut by_edge: HashMap<(u32, u32), Vec<usize>> =
-            HashMap::with_capacity(triangles.len() * 2);
-        for (k, t) in triangles.iter().enumerate() {
-            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                by_edge.entry((a.min(b), a.max(b))).or_default().push(k);
+    let key = |a: u32, b: u32| (a.min(b), a.max(b));
+    let mut by_edge: HashMap<(u32, u32), [u32; 2]> = HashMap::with_capacity(triangles.len() * 2);
+    // Edges in more than two triangles (where a cap or a seam met badly) are never flipped.
+    let mut crowded = std::collections::HashSet::new();
+    for (k, t) in triangles.iter().enumerate() {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            let e = by_edge.entry(key(a, b)).or_insert([u32::MAX; 2]);
+            if e[0] == u32::MAX {
+                e[0] = k as u32;
+            } else if e[1] == u32::MAX {
+                e[1] = k as u32;
+            } else {
+                crowded.insert(key(a, b));
             }
         }
-        let mut touched = vec![false; triangles.len()];
-        let mut flips = 0;
-        // In a fixed order, so a packing is the same every run.
-        let mut keys: Vec<(u32, u32)> = by_edge.keys().copied().collect();
-        keys.sort_unstable();
-        for (a, b) in keys {
-            let Some(ts) = by_edge.get(&(a, b)) else {
-                continue;
-            };
-            if ts.len() != 2 || touched[ts[0]] || touched[ts[1]] {
-                continue;
-            }
-            let (t1, t2) = (ts[0], ts[1]);
-            // Rotate t1 so it runs a → b (then t2 runs b → a).
-            let rot = |t: [u32; 3], from: u32, to: u32| -> Option<u32> {
-                (0..3)
-                    .find_map(|k| (t[k] == from && t[(k + 1) % 3] == to).then_some(t[(k + 2) % 3]))
-            };
-            let (p, q, c) = match rot(triangles[t1], a, b) {
-                Some(c) => (a, b, c),
-                None => match rot(triangles[t1], b, a) {
-                    Some(c) => (b, a, c),
-                    None => continue,
-                },
-            };
-            let Some(d) = rot(triangles[t2], q, p) else {
-                continue;
-            };
-            if c == d || by_edge.contains_key(&(c.min(d), c.max(d))) {
-                continue;
-            }
-            let [pp, qp, cp, dp] = [p, q, c, d].map(|i| points[i as usize]);
-            if angle(cp, pp, qp) + angle(dp, qp, pp) <= std::f64::consts::PI + 1e-12 {
-                continue;
-            }
-            // The new triangles must keep the old ones' side (no fold).
-            let n_old = (qp - pp).cross(cp - pp) + (pp - qp).cross(dp - qp);
-            let (n1, n2) = ((dp - pp).cross(cp - pp), (qp - dp).cross(cp - dp));
-            if n1.dot(n_old) <= 0.0 || n2.dot(n_old) <= 0.0 {
-                continue;
-            }
-            triangles[t1] = [p, d, c];
-            triangles[t2] = [d, q, c];
-            touched[t1] = true;
-            touched[t2] = true;
-            flips += 1;
-        }
-        if flips == 0 {
+    }
+    // In a fixed order, so a packing is the same every run.
+    let mut stack: Vec<(u32, u32)> = by_edge.keys().copied().collect();
+    stack.sort_unstable_by(|a, b| b.cmp(a));
+    let third = |t: [u32; 3], from: u32, to: u32| -> Option<u32> {
+        (0..3).find_map(|k| (t[k] == from && t[(k + 1) % 3] == to).then_some(t[(k + 2) % 3]))
+    };
+    let mut budget = 50 * triangles.len() + 1000;
+    while let Some((a, b)) = stack.pop() {
+        budget -= 1;
+        if budget == 0 {
             return;
+        }
+        let Some(&[t1, t2]) = by_edge.get(&(a, b)) else {
+            continue;
+        };
+        if t2 == u32::MAX || crowded.contains(&(a, b)) {
+            continue;
+        }
+        let (t1, t2) = (t1 as usize, t2 as usize);
+        let (p, q, c) = match third(triangles[t1], a, b) {
+            Some(c) => (a, b, c),
+            None => match third(triangles[t1], b, a) {
+                Some(c) => (b, a, c),
+                None => continue,
+            },
+        };
+        let Some(d) = third(triangles[t2], q, p) else {
+            continue;
+        };
+        if c == d || by_edge.contains_key(&key(c, d)) {
+            continue;
+        }
+        // Every edge round the quad must be an ordinary one (two triangles at most).
+        if [key(p, d), key(d, q), key(q, c), key(c, p)]
+            .iter()
+            .any(|e| crowded.contains(e))
+        {
+            continue;
+        }
+        let [pp, qp, cp, dp] = [p, q, c, d].map(|i| points[i as usize]);
+        if angle(cp, pp, qp) + angle(dp, qp, pp) <= std::f64::consts::PI + 1e-12 {
+            continue;
+        }
+        // The new triangles must keep the old ones' side (no fold).
+        let n_old = (qp - pp).cross(cp - pp) + (pp - qp).cross(dp - qp);
+        let (n1, n2) = ((dp - pp).cross(cp - pp), (qp - dp).cross(cp - dp));
+        if n1.dot(n_old) <= 0.0 || n2.dot(n_old) <= 0.0 {
+            continue;
+        }
+        triangles[t1] = [p, d, c];
+        triangles[t2] = [d, q, c];
+        by_edge.remove(&key(p, q));
+        by_edge.insert(key(c, d), [t1 as u32, t2 as u32]);
+        // p–d moved from t2 to t1; q–c from t1 to t2.
+        let mut swap = |e: (u32, u32), from: usize, to: usize| {
+            if let Some(v) = by_edge.get_mut(&e) {
+                for x in v.iter_mut() {
+                    if *x == from as u32 {
+                        *x = to as u32;
+                    }
+                }
+            }
+        };
+        swap(key(p, d), t2, t1);
+        swap(key(q, c), t1, t2);
+        for e in [key(p, d), key(d, q), key(q, c), key(c, p)] {
+            stack.push(e);
         }
     }
 }

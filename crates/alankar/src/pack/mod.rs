@@ -639,6 +639,7 @@ fn quadtree_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64) -> Vec<DVec3> {
     let (lo, hi) = face.chart_box();
     let (px, py) = face.periods();
     let mut out = Vec::new();
+    let mut arcs: std::collections::HashMap<u64, Vec<f64>> = std::collections::HashMap::new();
     let mut stack = vec![(lo, hi, 0u32)];
     while let Some((a, b, depth)) = stack.pop() {
         let mid = 0.5 * (a + b);
@@ -669,11 +670,16 @@ fn quadtree_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64) -> Vec<DVec3> {
         // sphere's chart meets a pole, a whole row would be one point).
         let samples = 256;
         let dy = (hi.y - lo.y) / samples as f64;
-        let mut arc = vec![0.0];
-        for k in 0..samples {
-            let y = lo.y + (k as f64 + 0.5) * dy;
-            arc.push(arc[k] + dy * face.chart_stretch(DVec2::new(mid.x, y)).y);
-        }
+        // One table per column of leaves (they share their middle x).
+        let arc = arcs.entry(mid.x.to_bits()).or_insert_with(|| {
+            let mut arc = vec![0.0];
+            for k in 0..samples {
+                let y = lo.y + (k as f64 + 0.5) * dy;
+                arc.push(arc[k] + dy * face.chart_stretch(DVec2::new(mid.x, y)).y);
+            }
+            arc
+        });
+        let arc = &*arc;
         let total = arc[samples];
         let rise = 0.5 * 3f64.sqrt() * h;
         // An even count of rows round a periodic axis so the stagger closes up.
