@@ -401,19 +401,21 @@ impl Grid {
     }
 }
 
-/// For each of `bubbles[from..]`, the bubbles within 1.5 stable distances plus `skin`.
+/// For each of `bubbles[from..]`, the bubbles within 1.5 stable distances plus a skin
+/// of `skin` × the pair's mean diameter (a skin in proportion, so a graded packing's large
+/// bubbles do not force rebuilds at the small ones' pace).
 fn neighbour_lists(bubbles: &[Bubble], from: usize, skin: f64) -> (Vec<u32>, Vec<u32>) {
     let points: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
     let dmax = bubbles.iter().map(|b| b.diameter).fold(1e-12, f64::max);
-    let grid = Grid::new(&points, 1.5 * dmax + skin);
+    let grid = Grid::new(&points, (1.5 + skin) * dmax);
     let lists: Vec<Vec<u32>> = (from..bubbles.len())
         .into_par_iter()
         .map(|i| {
             let b = bubbles[i];
             let mut out = Vec::with_capacity(16);
-            grid.near(b.point, 0.75 * (b.diameter + dmax) + skin, |j| {
+            grid.near(b.point, 0.5 * (1.5 + skin) * (b.diameter + dmax), |j| {
                 if j != i {
-                    let reach = 0.75 * (b.diameter + bubbles[j].diameter) + skin;
+                    let reach = 0.5 * (1.5 + skin) * (b.diameter + bubbles[j].diameter);
                     if b.point.distance_squared(bubbles[j].point) < reach * reach {
                         out.push(j as u32);
                     }
@@ -454,11 +456,10 @@ fn relax(
     let n = bubbles.len();
     let mut velocity = vec![DVec3::ZERO; n];
     let mut residual = f64::INFINITY;
-    let hmin = bubbles
-        .iter()
-        .map(|b| b.diameter)
-        .fold(f64::INFINITY, f64::min);
-    let skin = 0.3 * hmin;
+    // Pairs listed out to 1.5 + 0.3 stable distances; rebuilt once any bubble has moved
+    // half that skin of its own diameter (two such moves close the gap at most to 1.5,
+    // where the force is nil).
+    let skin = 0.3;
     let mut lists = neighbour_lists(bubbles, fixed, skin);
     let mut since: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
     let mut rebuilds = 0;
@@ -528,9 +529,8 @@ fn relax(
         let drift = bubbles[fixed..]
             .iter()
             .zip(&since[fixed..])
-            .map(|(b, p)| b.point.distance_squared(*p))
-            .fold(0.0, f64::max)
-            .sqrt();
+            .map(|(b, p)| b.point.distance(*p) / b.diameter)
+            .fold(0.0, f64::max);
         if drift > 0.5 * skin {
             rebuilds += 1;
             lists = neighbour_lists(bubbles, fixed, skin);
