@@ -119,6 +119,9 @@ enum Command {
         /// Draw the triangulation here (.svg): the chart, or the front of a closed surface.
         #[arg(long)]
         svg: Option<PathBuf>,
+        /// The same picture as a PNG, 1200 pixels wide.
+        #[arg(long)]
+        png: Option<PathBuf>,
     },
     /// Draw one unit with chosen parameters.
     ///
@@ -191,6 +194,7 @@ fn main() -> ExitCode {
             report,
             mesh,
             svg,
+            png,
         } => pack(&PackArgs {
             surface,
             design,
@@ -204,6 +208,7 @@ fn main() -> ExitCode {
             report,
             mesh,
             svg,
+            png,
         }),
     };
     match result {
@@ -535,6 +540,7 @@ struct PackArgs {
     report: Option<PathBuf>,
     mesh: Option<PathBuf>,
     svg: Option<PathBuf>,
+    png: Option<PathBuf>,
 }
 
 fn pack(a: &PackArgs) -> Result<(), Failure> {
@@ -678,6 +684,12 @@ fn pack_and_report(
     }
     if let Some(p) = &a.svg {
         export::write_bytes(p, tri.svg().as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+    }
+    if let Some(p) = &a.png {
+        let bytes = tri
+            .png(1200)
+            .map_err(|e| Failure::Internal(anyhow::anyhow!(e)))?;
+        export::write_bytes(p, &bytes).map_err(|e| Failure::Internal(e.into()))?;
     }
     Ok(())
 }

@@ -256,6 +256,79 @@ impl Triangulation {
         s
     }
 
+    /// The triangulation drawn as [`Triangulation::svg`] draws it, as a PNG `width` pixels
+    /// wide.
+    pub fn png(&self, width: u32) -> Result<Vec<u8>, String> {
+        use tiny_skia::{Color, Paint, PathBuilder, Pixmap, Stroke, Transform};
+        let (lo, hi) = self
+            .points
+            .iter()
+            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(l, h), p| {
+                (l.min(p.truncate()), h.max(p.truncate()))
+            });
+        let size = (hi - lo).max(DVec2::splat(1e-9));
+        let scale = (width as f64 - 20.0) / size.x.max(size.y);
+        let height = (size.y * scale + 20.0).ceil() as u32;
+        let mut pix = Pixmap::new(width, height).ok_or("a picture of no size")?;
+        pix.fill(Color::WHITE);
+        let at = |p: DVec3| {
+            let q = (p.truncate() - lo) * scale;
+            ((q.x + 10.0) as f32, (size.y * scale - q.y + 10.0) as f32)
+        };
+        let mut pb = PathBuilder::new();
+        let mut facing = vec![false; self.points.len()];
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.points[i as usize]);
+            if (b - a).cross(c - a).z <= 0.0 {
+                continue;
+            }
+            for &i in t {
+                facing[i as usize] = true;
+            }
+            let [a, b, c] = [a, b, c].map(at);
+            pb.move_to(a.0, a.1);
+            pb.line_to(b.0, b.1);
+            pb.line_to(c.0, c.1);
+            pb.close();
+        }
+        let mut paint = Paint::default();
+        paint.set_color_rgba8(85, 85, 85, 255);
+        paint.anti_alias = true;
+        if let Some(path) = pb.finish() {
+            let stroke = Stroke {
+                width: 0.6,
+                ..Stroke::default()
+            };
+            pix.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
+        }
+        let mut degree = vec![0usize; self.points.len()];
+        for (a, b) in self.edges() {
+            degree[a as usize] += 1;
+            degree[b as usize] += 1;
+        }
+        for (i, p) in self.points.iter().enumerate() {
+            if self.boundary[i] || !facing[i] || degree[i] == 6 {
+                continue;
+            }
+            let (x, y) = at(*p);
+            if let Some(dot) = PathBuilder::from_circle(x, y, 2.5) {
+                if degree[i] < 6 {
+                    paint.set_color_rgba8(192, 57, 43, 255);
+                } else {
+                    paint.set_color_rgba8(36, 113, 163, 255);
+                }
+                pix.fill_path(
+                    &dot,
+                    &paint,
+                    tiny_skia::FillRule::Winding,
+                    Transform::identity(),
+                    None,
+                );
+            }
+        }
+        pix.encode_png().map_err(|e| e.to_string())
+    }
+
     /// The triangulation as a Wavefront OBJ.
     pub fn obj(&self) -> String {
         let mut s = String::from("# alankar pack: bubble centres, Delaunay triangulated\n");
