@@ -28,18 +28,6 @@ fn row(name: &str, tool: &str, m: &Metrics, iterations: &str, ms: f64) {
     );
 }
 
-fn graded(h: f64) -> SizeField {
-    SizeField::Attractor {
-        points: vec![
-            glam::DVec3::new(0.0, -2.0, 0.0),
-            glam::DVec3::new(0.0, 2.0, 0.0),
-        ],
-        near: 0.2 * h,
-        far: 1.2 * h,
-        falloff: 1.0,
-    }
-}
-
 /// Ours: pack and triangulate, timed together.
 fn ours(surface: &str, field: SizeField, start: Start) -> (Metrics, usize, bool, f64) {
     let d = pack::test_domain(surface).expect("a test surface");
@@ -115,7 +103,11 @@ fn main() {
         ("disk, random", "disk", 0.019, false, Start::Random),
     ];
     for (name, surface, h, g, start) in cases {
-        let field = if g { graded(h) } else { SizeField::Uniform(h) };
+        let field = if g {
+            SizeField::graded_across_x(h)
+        } else {
+            SizeField::Uniform(h)
+        };
         let (m, it, conv, ms) = ours(surface, field, start);
         row(
             name,

@@ -81,48 +81,7 @@ enum Command {
     /// Pack bubbles on a test surface and report the triangulated centres' quality.
     ///
     /// Example: alankar pack --surface disk --spacing 0.019 --report metrics.json --mesh disk.obj
-    Pack {
-        /// The test surface: disk, square, cylinder, sphere or torus.
-        #[arg(long, default_value = "disk")]
-        surface: String,
-        /// Pack a design's piece instead, with its first `layout = "bubbles"` pattern's
-        /// settings (the spacing and field flags are then ignored).
-        #[arg(long)]
-        design: Option<PathBuf>,
-        /// The centre-to-centre spacing h (the bubble diameter), mm.
-        #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
-        spacing: f64,
-        /// Size bubbles by curvature (small where it bends), between --min and --max.
-        #[arg(long)]
-        adaptive: bool,
-        /// Grade the spacing as h·(0.2 + |x|) (smallest along x = 0), between --min and --max.
-        #[arg(long)]
-        graded: bool,
-        /// The smallest spacing for --adaptive or --graded, mm (default spacing/4).
-        #[arg(long, allow_negative_numbers = true)]
-        min: Option<f64>,
-        /// The largest, mm (default the spacing).
-        #[arg(long, allow_negative_numbers = true)]
-        max: Option<f64>,
-        /// Start from random positions instead of the quadtree.
-        #[arg(long)]
-        random: bool,
-        /// The seed.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Write the metrics here (.json).
-        #[arg(long)]
-        report: Option<PathBuf>,
-        /// Write the triangulated centres here (.obj).
-        #[arg(long)]
-        mesh: Option<PathBuf>,
-        /// Draw the triangulation here (.svg): the chart, or the front of a closed surface.
-        #[arg(long)]
-        svg: Option<PathBuf>,
-        /// The same picture as a PNG, 1200 pixels wide.
-        #[arg(long)]
-        png: Option<PathBuf>,
-    },
+    Pack(PackArgs),
     /// Draw one unit with chosen parameters.
     ///
     /// Example: alankar unit jau --param aspect=0.3 --size-mm 4 --svg jau.svg
@@ -181,35 +140,7 @@ fn main() -> ExitCode {
             size_mm,
             svg,
         } => draw_unit(&name, &params, size_mm, svg.as_deref()),
-        Command::Pack {
-            surface,
-            design,
-            spacing,
-            adaptive,
-            graded,
-            min,
-            max,
-            random,
-            seed,
-            report,
-            mesh,
-            svg,
-            png,
-        } => pack(&PackArgs {
-            surface,
-            design,
-            spacing,
-            adaptive,
-            graded,
-            min,
-            max,
-            random,
-            seed,
-            report,
-            mesh,
-            svg,
-            png,
-        }),
+        Command::Pack(args) => pack(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -527,19 +458,48 @@ fn solve_sketch(
     Ok(())
 }
 
+/// `alankar pack`'s flags.
+#[derive(clap::Args)]
 struct PackArgs {
+    /// The test surface: disk, square, cylinder, sphere or torus.
+    #[arg(long, default_value = "disk")]
     surface: String,
+    /// Pack a design's piece instead, with its first `layout = "bubbles"` pattern's
+    /// settings (the spacing and field flags are then ignored).
+    #[arg(long)]
     design: Option<PathBuf>,
+    /// The centre-to-centre spacing h (the bubble diameter), mm.
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
     spacing: f64,
+    /// Size bubbles by curvature (small where it bends), between --min and --max.
+    #[arg(long)]
     adaptive: bool,
+    /// Grade the spacing as h·(0.2 + |x|) (smallest along x = 0), between --min and --max.
+    #[arg(long)]
     graded: bool,
+    /// The smallest spacing for --adaptive or --graded, mm (default spacing/4).
+    #[arg(long, allow_negative_numbers = true)]
     min: Option<f64>,
+    /// The largest, mm (default the spacing).
+    #[arg(long, allow_negative_numbers = true)]
     max: Option<f64>,
+    /// Start from random positions instead of the quadtree.
+    #[arg(long)]
     random: bool,
+    /// The seed.
+    #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Write the metrics here (.json).
+    #[arg(long)]
     report: Option<PathBuf>,
+    /// Write the triangulated centres here (.obj).
+    #[arg(long)]
     mesh: Option<PathBuf>,
+    /// Draw the triangulation here (.svg): the chart, or the front of a closed surface.
+    #[arg(long)]
     svg: Option<PathBuf>,
+    /// The same picture as a PNG, 1200 pixels wide.
+    #[arg(long)]
     png: Option<PathBuf>,
 }
 
@@ -582,15 +542,7 @@ fn pack(a: &PackArgs) -> Result<(), Failure> {
             gradation: 0.3,
         }
     } else if a.graded {
-        SizeField::Attractor {
-            points: vec![
-                glam::DVec3::new(0.0, -2.0, 0.0),
-                glam::DVec3::new(0.0, 2.0, 0.0),
-            ],
-            near: 0.2 * h,
-            far: 1.2 * h,
-            falloff: 1.0,
-        }
+        SizeField::graded_across_x(h)
     } else {
         SizeField::Uniform(h)
     };

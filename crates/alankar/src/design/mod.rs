@@ -583,16 +583,10 @@ fn earring(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         }
     }
     takes_only(c, p, &["profile_mm", "style", "bail_mm"], "a jhumka takes profile_mm (its bell's outline), thickness_mm (its wall) and bail_mm (its loop)")?;
-    let pts = p.profile_mm.clone().unwrap_or_else(|| {
-        vec![
-            [0.0, 14.0],
-            [2.5, 13.0],
-            [4.0, 10.0],
-            [5.5, 5.0],
-            [7.5, 1.0],
-            [8.0, 0.0],
-        ]
-    });
+    let pts = p
+        .profile_mm
+        .clone()
+        .unwrap_or_else(|| piece::Jhumka::DEFAULT_PROFILE.to_vec());
     let ok = (3..=200).contains(&pts.len())
         && pts.iter().all(|q| {
             q.iter().all(|v| v.is_finite()) && q[0] >= 0.0 && q[0] <= 60.0 && q[1].abs() <= 100.0

@@ -246,6 +246,17 @@ pub struct Edge {
     pub ends: Option<(usize, usize)>,
 }
 
+impl Edge {
+    /// The closed row v = `v` of a face periodic in u (a band's or cylinder's edge).
+    pub fn row(v: f64) -> Self {
+        Self {
+            at: Box::new(move |t| DVec3::new(t, v, 0.0)),
+            closed: true,
+            ends: None,
+        }
+    }
+}
+
 /// A domain: vertices, boundary curves and a face, packed in that order.
 pub struct Domain {
     /// What the domain is, for reports.
@@ -392,15 +403,7 @@ pub fn test_domain(name: &str) -> Option<Domain> {
         "cylinder" => Domain {
             name: "open cylinder r 0.5, h 2".into(),
             vertices: Vec::new(),
-            edges: [0.0, 1.0]
-                .iter()
-                .map(|&v| Edge {
-                    at: Box::new(move |t| DVec3::new(t, v, 0.0))
-                        as Box<dyn Fn(f64) -> DVec3 + Sync>,
-                    closed: true,
-                    ends: None,
-                })
-                .collect(),
+            edges: vec![Edge::row(0.0), Edge::row(1.0)],
             face: Box::new(ParamFace::whole(crate::surface::Cylinder {
                 radius: 0.5,
                 height: 2.0,

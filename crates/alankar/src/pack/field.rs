@@ -51,6 +51,17 @@ struct Grid {
 }
 
 impl SizeField {
+    /// The graded field of the test disk: h·(0.2 + |x|), smallest along x = 0, reaching
+    /// 1.2 h at |x| = 1 (the attractor the line x = 0, from y = −2 to 2).
+    pub fn graded_across_x(h: f64) -> Self {
+        SizeField::Attractor {
+            points: vec![DVec3::new(0.0, -2.0, 0.0), DVec3::new(0.0, 2.0, 0.0)],
+            near: 0.2 * h,
+            far: 1.2 * h,
+            falloff: 1.0,
+        }
+    }
+
     /// The field ready to evaluate on `face`.
     pub fn prepare(&self, face: &dyn Face) -> Prepared {
         let grid = match *self {

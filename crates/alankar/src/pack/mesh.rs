@@ -51,6 +51,15 @@ pub struct Metrics {
     pub edge_over_h_cv: f64,
 }
 
+/// A drawing of a triangulation in picture units (y down).
+struct Picture {
+    width: f64,
+    height: f64,
+    front: Vec<[DVec2; 3]>,
+    /// Interior points of valence other than 6, and whether each is a 5 (or fewer).
+    defects: Vec<(DVec2, bool)>,
+}
+
 /// The circle through three points in space: centre and radius.
 pub fn circumcircle(a: DVec3, b: DVec3, c: DVec3) -> (DVec3, f64) {
     let (ab, ac) = (b - a, c - a);
@@ -196,9 +205,11 @@ impl Triangulation {
         Some((v, f))
     }
 
-    /// The triangulation drawn from the face's normal side (+z), its interior points of
-    /// valence 5 and 7 marked, as SVG.
-    pub fn svg(&self) -> String {
+    /// The drawing both pictures share, seen from +z (the face's normal side) and
+    /// `across` units wide with a 10-unit border: its height, the triangles facing the
+    /// viewer, and the interior points of valence other than 6 with whether each is
+    /// under-connected (a 5).
+    fn picture(&self, across: f64) -> Picture {
         let (lo, hi) = self
             .points
             .iter()
@@ -206,47 +217,55 @@ impl Triangulation {
                 (l.min(p.truncate()), h.max(p.truncate()))
             });
         let size = (hi - lo).max(DVec2::splat(1e-9));
-        let scale = 800.0 / size.max_element();
+        let scale = (across - 20.0) / size.max_element();
         let at = |p: DVec3| {
             let q = (p.truncate() - lo) * scale;
             DVec2::new(q.x + 10.0, size.y * scale - q.y + 10.0)
         };
-        let (w, h) = (size.x * scale + 20.0, size.y * scale + 20.0);
-        let mut s = crate::units::svg::document(w, h);
-        s.push_str("<g fill=\"none\" stroke=\"#555\" stroke-width=\"0.4\">\n");
+        let mut facing = vec![false; self.points.len()];
+        let mut front = Vec::new();
         for t in &self.triangles {
             let [a, b, c] = t.map(|i| self.points[i as usize]);
             // Only the side facing +z, for a closed surface.
-            if (b - a).cross(c - a).z <= 0.0 {
-                continue;
+            if (b - a).cross(c - a).z > 0.0 {
+                for &i in t {
+                    facing[i as usize] = true;
+                }
+                front.push([a, b, c].map(at));
             }
-            let [a, b, c] = [a, b, c].map(at);
+        }
+        let mut degree = vec![0usize; self.points.len()];
+        for (a, b) in self.edges() {
+            degree[a as usize] += 1;
+            degree[b as usize] += 1;
+        }
+        let defects = (0..self.points.len())
+            .filter(|&i| !self.boundary[i] && facing[i] && degree[i] != 6)
+            .map(|i| (at(self.points[i]), degree[i] < 6))
+            .collect();
+        Picture {
+            width: size.x * scale + 20.0,
+            height: size.y * scale + 20.0,
+            front,
+            defects,
+        }
+    }
+
+    /// The triangulation drawn from the face's normal side (+z), its interior points of
+    /// valence 5 (red) and 7 (blue) marked, as SVG.
+    pub fn svg(&self) -> String {
+        let pic = self.picture(820.0);
+        let mut s = crate::units::svg::document(pic.width, pic.height);
+        s.push_str("<g fill=\"none\" stroke=\"#555\" stroke-width=\"0.4\">\n");
+        for [a, b, c] in &pic.front {
             s.push_str(&format!(
                 "<path d=\"M{:.2} {:.2}L{:.2} {:.2}L{:.2} {:.2}Z\"/>\n",
                 a.x, a.y, b.x, b.y, c.x, c.y
             ));
         }
         s.push_str("</g>\n");
-        let mut degree = vec![0usize; self.points.len()];
-        for (a, b) in self.edges() {
-            degree[a as usize] += 1;
-            degree[b as usize] += 1;
-        }
-        let mut facing = vec![false; self.points.len()];
-        for t in &self.triangles {
-            let [a, b, c] = t.map(|i| self.points[i as usize]);
-            if (b - a).cross(c - a).z > 0.0 {
-                for &i in t {
-                    facing[i as usize] = true;
-                }
-            }
-        }
-        for (i, p) in self.points.iter().enumerate() {
-            if self.boundary[i] || !facing[i] || degree[i] == 6 {
-                continue;
-            }
-            let colour = if degree[i] < 6 { "#c0392b" } else { "#2471a3" };
-            let q = at(*p);
+        for (q, five) in &pic.defects {
+            let colour = if *five { "#c0392b" } else { "#2471a3" };
             s.push_str(&format!(
                 "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"2.2\" fill=\"{colour}\"/>\n",
                 q.x, q.y
@@ -259,36 +278,15 @@ impl Triangulation {
     /// The triangulation drawn as [`Triangulation::svg`] draws it, as a PNG `width` pixels
     /// wide.
     pub fn png(&self, width: u32) -> Result<Vec<u8>, String> {
-        use tiny_skia::{Color, Paint, PathBuilder, Pixmap, Stroke, Transform};
-        let (lo, hi) = self
-            .points
-            .iter()
-            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(l, h), p| {
-                (l.min(p.truncate()), h.max(p.truncate()))
-            });
-        let size = (hi - lo).max(DVec2::splat(1e-9));
-        let scale = (width as f64 - 20.0) / size.x.max(size.y);
-        let height = (size.y * scale + 20.0).ceil() as u32;
-        let mut pix = Pixmap::new(width, height).ok_or("a picture of no size")?;
+        use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
+        let pic = self.picture(width as f64);
+        let mut pix = Pixmap::new(width, pic.height.ceil() as u32).ok_or("a picture of no size")?;
         pix.fill(Color::WHITE);
-        let at = |p: DVec3| {
-            let q = (p.truncate() - lo) * scale;
-            ((q.x + 10.0) as f32, (size.y * scale - q.y + 10.0) as f32)
-        };
         let mut pb = PathBuilder::new();
-        let mut facing = vec![false; self.points.len()];
-        for t in &self.triangles {
-            let [a, b, c] = t.map(|i| self.points[i as usize]);
-            if (b - a).cross(c - a).z <= 0.0 {
-                continue;
-            }
-            for &i in t {
-                facing[i as usize] = true;
-            }
-            let [a, b, c] = [a, b, c].map(at);
-            pb.move_to(a.0, a.1);
-            pb.line_to(b.0, b.1);
-            pb.line_to(c.0, c.1);
+        for [a, b, c] in &pic.front {
+            pb.move_to(a.x as f32, a.y as f32);
+            pb.line_to(b.x as f32, b.y as f32);
+            pb.line_to(c.x as f32, c.y as f32);
             pb.close();
         }
         let mut paint = Paint::default();
@@ -301,29 +299,14 @@ impl Triangulation {
             };
             pix.stroke_path(&path, &paint, &stroke, Transform::identity(), None);
         }
-        let mut degree = vec![0usize; self.points.len()];
-        for (a, b) in self.edges() {
-            degree[a as usize] += 1;
-            degree[b as usize] += 1;
-        }
-        for (i, p) in self.points.iter().enumerate() {
-            if self.boundary[i] || !facing[i] || degree[i] == 6 {
-                continue;
-            }
-            let (x, y) = at(*p);
-            if let Some(dot) = PathBuilder::from_circle(x, y, 2.5) {
-                if degree[i] < 6 {
+        for (q, five) in &pic.defects {
+            if let Some(dot) = PathBuilder::from_circle(q.x as f32, q.y as f32, 2.5) {
+                if *five {
                     paint.set_color_rgba8(192, 57, 43, 255);
                 } else {
                     paint.set_color_rgba8(36, 113, 163, 255);
                 }
-                pix.fill_path(
-                    &dot,
-                    &paint,
-                    tiny_skia::FillRule::Winding,
-                    Transform::identity(),
-                    None,
-                );
+                pix.fill_path(&dot, &paint, FillRule::Winding, Transform::identity(), None);
             }
         }
         pix.encode_png().map_err(|e| e.to_string())
@@ -444,14 +427,27 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
             triangles.push(t);
         }
     }
+    finish(triangles, bubbles, face, false)
+}
+
+/// Wound with the face's normal (a chart may mirror it), the hole round the sphere's
+/// projection centre fanned shut when `cap`, flipped Delaunay in 3D.
+fn finish(
+    mut triangles: Vec<[u32; 3]>,
+    bubbles: &[Bubble],
+    face: &dyn super::Face,
+    cap: bool,
+) -> Triangulation {
     let points: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
-    // Wind with the face's normal (the chart may mirror it).
     for t in &mut triangles {
         let [a, b, c] = t.map(|i| points[i as usize]);
         let n = face.normal(bubbles[t[0] as usize].state);
         if (b - a).cross(c - a).dot(n) < 0.0 {
             t.swap(1, 2);
         }
+    }
+    if cap {
+        cap_holes(&mut triangles);
     }
     flip_to_delaunay(&mut triangles, &points);
     Triangulation {
@@ -502,30 +498,16 @@ fn triangulate_sphere(bubbles: &[Bubble], face: &dyn super::Face) -> Triangulati
             }
         }
     }
-    let mut triangles: Vec<[u32; 3]> = dt
+    let triangles: Vec<[u32; 3]> = dt
         .inner_faces()
         .map(|f| f.vertices().map(|v| original[v.fix().index()]))
         .collect();
-    for t in &mut triangles {
-        let [a, b, c] = t.map(|i| points[i as usize]);
-        let n = face.normal(bubbles[t[0] as usize].state);
-        if (b - a).cross(c - a).dot(n) < 0.0 {
-            t.swap(1, 2);
-        }
-    }
-    cap_holes(&mut triangles, &points);
-    flip_to_delaunay(&mut triangles, &points);
-    Triangulation {
-        points,
-        triangles,
-        boundary: bubbles.iter().map(|b| b.entity != Entity::Face).collect(),
-        diameter: bubbles.iter().map(|b| b.diameter).collect(),
-    }
+    finish(triangles, bubbles, face, true)
 }
 
-/// Closes each loop of boundary edges (the chart's ends at the sphere's poles) with a
-/// fan from its first vertex; the flips then make it Delaunay.
-fn cap_holes(triangles: &mut Vec<[u32; 3]>, points: &[DVec3]) {
+/// Closes each loop of boundary edges (the hole round the sphere's projection centre)
+/// with a fan from its first vertex; the flips then make it Delaunay.
+fn cap_holes(triangles: &mut Vec<[u32; 3]>) {
     let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
     for t in triangles.iter() {
         for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
@@ -561,7 +543,6 @@ fn cap_holes(triangles: &mut Vec<[u32; 3]>, points: &[DVec3]) {
             triangles.push([ring[0], ring[k], ring[k + 1]]);
         }
     }
-    let _ = points;
 }
 
 /// Flips interior edges until each is Delaunay in 3D: the angles opposite it in its two

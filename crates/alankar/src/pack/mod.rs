@@ -283,7 +283,6 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
         if budget == 0 {
             break;
         }
-        let tr = Instant::now();
         let (steps, converged, residual) = relax(
             face,
             &mut bubbles,
@@ -292,27 +291,16 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
             budget,
             options.tolerance,
         );
-        let relax_ms = tr.elapsed().as_secs_f64() * 1e3;
         packing.iterations += steps;
         packing.converged = converged;
         packing.residual = residual;
         if round == ROUNDS - 1 {
             break;
         }
-        let tt = Instant::now();
         let tri = mesh::triangulate(domain, &bubbles);
-        let tri_ms = tt.elapsed().as_secs_f64() * 1e3;
         let (added, removed) = control(face, &mut bubbles, fixed, &tri, &size_on_face);
         packing.added += added;
         packing.removed += removed;
-        if std::env::var_os("ALANKAR_PACK_DEBUG").is_some() {
-            let m = tri.metrics();
-            eprintln!(
-                "round {round}: relax {relax_ms:.0} ms, triangulate {tri_ms:.0} ms, start {:.0} ms",
-                t0.elapsed().as_secs_f64() * 1e3 - relax_ms - tri_ms
-            );
-            eprintln!("round {round}: {steps} steps, residual {residual:.2e}, +{added} −{removed}, {} bubbles; before control {:.2}% v6, min angle {:.1}", bubbles.len(), m.valence6_percent, m.min_angle_deg);
-        }
         if added + removed == 0 {
             break;
         }
@@ -446,13 +434,7 @@ fn relax(
     tolerance: f64,
 ) -> (usize, bool, f64) {
     // Unit mass and stiffness; near-critical damping for a bubble among six neighbours.
-    let env = |k: &str, d: f64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(d)
-    };
-    let (dt, damping) = (env("PK_DT", 0.7), env("PK_C", 0.7));
+    let (dt, damping) = (0.7, 0.7);
     let n = bubbles.len();
     let mut velocity = vec![DVec3::ZERO; n];
     let mut residual = f64::INFINITY;
@@ -462,7 +444,6 @@ fn relax(
     let skin = 0.3;
     let mut lists = neighbour_lists(bubbles, fixed, skin);
     let mut since: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
-    let mut rebuilds = 0;
     for step in 0..budget {
         let all: &[Bubble] = bubbles;
         let (offsets, flat) = (&lists.0, &lists.1);
@@ -512,18 +493,12 @@ fn relax(
             sum_sq += r * r;
         }
         let rms = (sum_sq / (n - fixed).max(1) as f64).sqrt();
-        if std::env::var_os("ALANKAR_PACK_DEBUG").is_some() && step % 100 == 0 {
-            eprintln!("  step {step}: max {residual:.2e} rms {rms:.2e}");
-        }
         bubbles[fixed..].par_iter_mut().for_each(|b| {
             b.point = face.point(b.state);
             b.diameter = size(b.state);
         });
         // Converged when the typical step is below the tolerance and none is ten times it.
         if rms < tolerance && residual < 10.0 * tolerance {
-            if std::env::var_os("ALANKAR_PACK_DEBUG").is_some() {
-                eprintln!("  {rebuilds} neighbour rebuilds");
-            }
             return (step + 1, true, residual);
         }
         let drift = bubbles[fixed..]
@@ -532,21 +507,8 @@ fn relax(
             .map(|(b, p)| b.point.distance(*p) / b.diameter)
             .fold(0.0, f64::max);
         if drift > 0.5 * skin {
-            rebuilds += 1;
             lists = neighbour_lists(bubbles, fixed, skin);
             since = bubbles.iter().map(|b| b.point).collect();
-        }
-    }
-    if std::env::var_os("ALANKAR_PACK_DEBUG").is_some() {
-        let worst =
-            (fixed..n).max_by(|&a, &b| velocity[a].length().total_cmp(&velocity[b].length()));
-        if let Some(w) = worst {
-            eprintln!(
-                "  worst {:?} v {:.3e} h {:.4}",
-                bubbles[w].point,
-                velocity[w].length(),
-                bubbles[w].diameter
-            );
         }
     }
     (budget, false, residual)
@@ -941,12 +903,7 @@ mod tests {
         );
         let d = test_domain("disk").unwrap();
         let o = Options {
-            field: SizeField::Attractor {
-                points: vec![DVec3::new(0.0, -2.0, 0.0), DVec3::new(0.0, 2.0, 0.0)],
-                near: 0.02,
-                far: 0.12,
-                falloff: 1.0,
-            },
+            field: SizeField::graded_across_x(0.1),
             ..Options::uniform(0.1)
         };
         let p = pack(&d, &o).unwrap();

@@ -2,7 +2,7 @@
 //! less its margins, a pendant's outline drawn in by the margin), the centres are given
 //! back on the pattern sheet in millimetres, each with its bubble's scale.
 
-use glam::{DVec2, DVec3};
+use glam::DVec2;
 
 use super::domain::{Domain, Edge, ParamFace};
 use super::{pack, Options, Packing, SizeField, Start};
@@ -69,15 +69,7 @@ pub fn domain_of(piece: &Piece, ask: &PieceBubbles) -> Result<(Domain, Options),
                     sheet.y
                 ));
             }
-            let rows = [v0, v1]
-                .iter()
-                .map(|&v| Edge {
-                    at: Box::new(move |t| DVec3::new(t, v, 0.0))
-                        as Box<dyn Fn(f64) -> DVec3 + Sync>,
-                    closed: true,
-                    ends: None,
-                })
-                .collect();
+            let rows = vec![Edge::row(v0), Edge::row(v1)];
             (
                 rows,
                 Box::new(move |uv: DVec2| uv.y >= v0 - 1e-12 && uv.y <= v1 + 1e-12),
@@ -184,10 +176,6 @@ fn inset_polygon(outline: &[DVec2], by: f64) -> Vec<DVec2> {
 }
 
 fn near_loop(p: DVec2, ring: &[DVec2], tol: f64) -> bool {
-    (0..ring.len()).any(|i| {
-        let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
-        let ab = b - a;
-        let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-        p.distance(a + t * ab) <= tol
-    })
+    (0..ring.len())
+        .any(|i| crate::units::distance_to_segment(p, ring[i], ring[(i + 1) % ring.len()]) <= tol)
 }

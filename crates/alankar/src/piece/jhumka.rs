@@ -101,22 +101,25 @@ pub fn torus(centre: DVec3, axis: DVec3, major: f64, tube: f64, tol: Tolerance) 
             vertices.push(centre + (major + tube * b.cos()) * radial + tube * b.sin() * axis);
         }
     }
-    let at = |i: usize, j: usize| ((i % n) * m + j % m) as u32;
-    let mut triangles = Vec::with_capacity(2 * n * m);
-    for i in 0..n {
-        for j in 0..m {
-            triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
-            triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
-        }
-    }
     Mesh {
         vertices,
-        triangles,
+        triangles: super::closed_grid_triangles(n, m),
     }
     .outward()
 }
 
 impl Jhumka {
+    /// The bell a jhumka takes when its design gives no profile: points [r, z] in mm from
+    /// the top, on the axis, to the 8 mm rim.
+    pub const DEFAULT_PROFILE: [[f64; 2]; 6] = [
+        [0.0, 14.0],
+        [2.5, 13.0],
+        [4.0, 10.0],
+        [5.5, 5.0],
+        [7.5, 1.0],
+        [8.0, 0.0],
+    ];
+
     /// The outer profile at `t` (0 = the crown on the axis, 1 = the rim), (r, z) mm.
     pub fn outer(&self, t: f64) -> DVec2 {
         spline(&self.profile, t)
@@ -280,17 +283,10 @@ mod tests {
 
     pub(crate) fn bell() -> Jhumka {
         Jhumka {
-            profile: [
-                [0.0, 14.0],
-                [2.5, 13.0],
-                [4.0, 10.0],
-                [5.5, 5.0],
-                [7.5, 1.0],
-                [8.0, 0.0],
-            ]
-            .iter()
-            .map(|p| DVec2::new(p[0], p[1]))
-            .collect(),
+            profile: Jhumka::DEFAULT_PROFILE
+                .iter()
+                .map(|p| DVec2::new(p[0], p[1]))
+                .collect(),
             thickness_mm: 0.8,
             loop_mm: 2.0,
             wire_mm: 0.9,

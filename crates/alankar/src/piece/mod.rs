@@ -37,6 +37,20 @@ pub const BORE_MARGIN_MM: f64 = 1e-4;
 /// coincidences make the boolean emit edges far below what f32 coordinates resolve).
 pub(crate) const FACET_PHASE: f64 = 0.381_966_011_250_105;
 
+/// The triangles of a grid of `n` × `m` vertices closed on itself both ways (vertex
+/// (i, j) at index i·m + j): a torus, or a section revolved round the axis.
+pub(crate) fn closed_grid_triangles(n: usize, m: usize) -> Vec<[u32; 3]> {
+    let at = |i: usize, j: usize| ((i % n) * m + j % m) as u32;
+    let mut triangles = Vec::with_capacity(2 * n * m);
+    for i in 0..n {
+        for j in 0..m {
+            triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    triangles
+}
+
 /// The inner diameter in mm of an Indian bangle size "a-b": a + b/16 inches.
 ///
 /// ```
@@ -412,11 +426,7 @@ impl Piece {
 /// what a bangle mandrel measures. Twice the least distance from the axis to any
 /// triangle seen from above.
 pub fn measured_inner_diameter(mesh: &Mesh) -> f64 {
-    let dist = |a: glam::DVec2, b: glam::DVec2| {
-        let ab = b - a;
-        let t = (-a.dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-        (a + t * ab).length()
-    };
+    let dist = |a, b| crate::units::distance_to_segment(glam::DVec2::ZERO, a, b);
     (0..mesh.triangles.len())
         .map(|t| {
             let [a, b, c] = mesh.corners(t).map(|p| p.truncate());

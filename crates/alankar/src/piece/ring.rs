@@ -338,17 +338,9 @@ impl Ring {
                 vertices.push(DVec3::new(r * c, r * s, p.y));
             }
         }
-        let at = |i: usize, k: usize| ((i % n) * m + k % m) as u32;
-        let mut triangles = Vec::with_capacity(2 * n * m);
-        for i in 0..n {
-            for k in 0..m {
-                triangles.push([at(i, k), at(i + 1, k), at(i + 1, k + 1)]);
-                triangles.push([at(i, k), at(i + 1, k + 1), at(i, k + 1)]);
-            }
-        }
         Mesh {
             vertices,
-            triangles,
+            triangles: super::closed_grid_triangles(n, m),
         }
         .outward()
     }

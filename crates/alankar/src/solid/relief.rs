@@ -217,13 +217,8 @@ pub fn drafted(
     let dist = |p: DVec2| {
         segments
             .iter()
-            .map(|&(a, b)| {
-                let ab = b - a;
-                let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-                p.distance_squared(a + t * ab)
-            })
+            .map(|&(a, b)| crate::units::distance_to_segment(p, a, b))
             .fold(f64::INFINITY, f64::min)
-            .sqrt()
     };
     let height = |p: DVec2| z0 + (z1 - z0) * (dist(p) / inset).min(1.0);
     let inside = |p: DVec2| crate::geom::inside_loops(p, shape);
@@ -533,11 +528,7 @@ mod tests {
                     let dist = shape[0]
                         .iter()
                         .zip(shape[0].iter().cycle().skip(1))
-                        .map(|(&a, &b)| {
-                            let ab = b - a;
-                            let t = ((q - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
-                            q.distance(a + t * ab)
-                        })
+                        .map(|(&a, &b)| crate::units::distance_to_segment(q, a, b))
                         .fold(f64::INFINITY, f64::min);
                     if let Some(lin) = interpolate(&points, &tris, &z, q) {
                         let truth = -0.05 + (h + 0.05) * (dist / d).min(1.0);
