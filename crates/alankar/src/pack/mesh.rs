@@ -333,7 +333,30 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
     }
     let (lo, hi) = face.chart_box();
     let (px, py) = face.periods();
-    let chart: Vec<DVec2> = bubbles.iter().map(|b| face.to_chart(b.state)).collect();
+    let periodic = px.is_some() || py.is_some();
+    // Across a seam the triangles kept come from two copies of the points (those whose
+    // centroid falls in the period): the copies must be triangulated alike. A regular
+    // packing is full of cocircular quads, whose diagonal the two copies (shifted by a
+    // rounded period) may choose differently, leaving a hole and an overlap at the seam;
+    // a fixed tiny offset of each face point, the same in every copy, decides every tie
+    // the same way (the flips in 3D that follow make the mesh Delaunay again).
+    let tie = if periodic {
+        let span = hi - lo;
+        1e-7 * (span.x * span.y / bubbles.len().max(1) as f64).sqrt()
+    } else {
+        0.0
+    };
+    let mut rng = super::Rng::new(0x5EA7);
+    let chart: Vec<DVec2> = bubbles
+        .iter()
+        .map(|b| {
+            let jitter = DVec2::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5);
+            // Face bubbles only: a boundary row stays straight in the chart (jittered it
+            // would close slivers along the rim).
+            let tie = if b.entity == Entity::Face { tie } else { 0.0 };
+            face.to_chart(b.state) + tie * jitter
+        })
+        .collect();
     let hmax = bubbles.iter().map(|b| b.diameter).fold(0.0, f64::max);
     let margin = 4.0 * hmax;
     // Copies across periodic seams, each remembering its original.
@@ -361,7 +384,6 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
             }
         }
     }
-    let periodic = px.is_some() || py.is_some();
     let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
     let mut handle_of = Vec::with_capacity(pts.len());
     let mut original = Vec::with_capacity(pts.len());

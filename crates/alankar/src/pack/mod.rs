@@ -82,7 +82,10 @@ impl Options {
             seed: 1,
             start: Start::Quadtree,
             max_iterations: 2000,
-            tolerance: 1e-3,
+            // A typical step of 0.2% of the diameter: the quality measures stop moving
+            // well before (at 1e-3 the bench's figures agree within 0.1% after 50-100%
+            // more steps).
+            tolerance: 2e-3,
         }
     }
 }
@@ -389,35 +392,67 @@ impl Grid {
     }
 }
 
-/// For each of `bubbles[from..]`, the bubbles within 1.5 stable distances plus a skin
-/// of `skin` × the pair's mean diameter (a skin in proportion, so a graded packing's large
-/// bubbles do not force rebuilds at the small ones' pace).
-fn neighbour_lists(bubbles: &[Bubble], from: usize, skin: f64) -> (Vec<u32>, Vec<u32>) {
-    let points: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
-    let dmax = bubbles.iter().map(|b| b.diameter).fold(1e-12, f64::max);
-    let grid = Grid::new(&points, (1.5 + skin) * dmax);
-    let lists: Vec<Vec<u32>> = (from..bubbles.len())
-        .into_par_iter()
-        .map(|i| {
-            let b = bubbles[i];
-            let mut out = Vec::with_capacity(16);
-            grid.near(b.point, 0.5 * (1.5 + skin) * (b.diameter + dmax), |j| {
-                if j != i {
-                    let reach = 0.5 * (1.5 + skin) * (b.diameter + bubbles[j].diameter);
-                    if b.point.distance_squared(bubbles[j].point) < reach * reach {
-                        out.push(j as u32);
+/// For each of the bubbles from `from` on, the bubbles within 1.5 stable distances plus a
+/// skin of `skin` × the pair's mean diameter (a skin in proportion, so a graded packing's
+/// large bubbles do not force rebuilds at the small ones' pace), as offsets into one flat
+/// list. Each pair is found once, by the larger bubble's search (its reach covers every
+/// smaller partner), on a grid sized by the small bubbles: a small bubble's search meets
+/// few candidates however large the largest, a large one's crosses more cells, mostly
+/// empty. Searched in chunks in parallel, then sorted into the lists by counting.
+fn neighbour_lists(
+    points: &[DVec3],
+    diameters: &[f64],
+    from: usize,
+    skin: f64,
+) -> (Vec<u32>, Vec<u32>) {
+    let reach = 0.5 * (1.5 + skin);
+    let mut sorted = diameters.to_vec();
+    let low = if sorted.is_empty() {
+        1.0
+    } else {
+        let k = sorted.len() / 10;
+        *sorted.select_nth_unstable_by(k, f64::total_cmp).1
+    };
+    let grid = Grid::new(points, 2.0 * reach * low);
+    let all: Vec<usize> = (0..points.len()).collect();
+    let pairs: Vec<Vec<(u32, u32)>> = all
+        .par_chunks(512)
+        .map(|chunk| {
+            let mut out = Vec::with_capacity(chunk.len() * 8);
+            for &i in chunk {
+                let (p, d) = (points[i], diameters[i]);
+                grid.near(p, 2.0 * reach * d, |j| {
+                    let smaller = diameters[j] < d || (diameters[j] == d && j < i);
+                    let r = reach * (d + diameters[j]);
+                    if smaller && (i >= from || j >= from) && p.distance_squared(points[j]) < r * r
+                    {
+                        out.push((i as u32, j as u32));
                     }
-                }
-            });
+                });
+            }
             out
         })
         .collect();
-    let mut offsets = Vec::with_capacity(lists.len() + 1);
-    offsets.push(0u32);
-    let mut flat = Vec::with_capacity(lists.iter().map(Vec::len).sum());
-    for l in lists {
-        flat.extend_from_slice(&l);
-        offsets.push(flat.len() as u32);
+    let moving = points.len() - from;
+    let mut offsets = vec![0u32; moving + 1];
+    let slot = |i: u32| (i as usize).checked_sub(from);
+    for &(i, j) in pairs.iter().flatten() {
+        for k in [slot(i), slot(j)].into_iter().flatten() {
+            offsets[k + 1] += 1;
+        }
+    }
+    for k in 0..moving {
+        offsets[k + 1] += offsets[k];
+    }
+    let mut fill = offsets.clone();
+    let mut flat = vec![0u32; offsets[moving] as usize];
+    for &(i, j) in pairs.iter().flatten() {
+        for (at, other) in [(slot(i), j), (slot(j), i)] {
+            if let Some(k) = at {
+                flat[fill[k] as usize] = other;
+                fill[k] += 1;
+            }
+        }
     }
     (offsets, flat)
 }
@@ -425,6 +460,8 @@ fn neighbour_lists(bubbles: &[Bubble], from: usize, skin: f64) -> (Vec<u32>, Vec
 /// Damped relaxation m·x'' + c·x' = Σ f of the face's bubbles (those from `fixed` on);
 /// returns the steps taken, whether it converged and the last largest step / diameter.
 /// Neighbours come from lists with a skin, rebuilt once any bubble has moved half of it.
+/// Positions and sizes are kept in their own arrays, read from one and written to the
+/// other each step (every bubble moves by the forces of the same instant).
 fn relax(
     face: &dyn Face,
     bubbles: &mut [Bubble],
@@ -433,85 +470,103 @@ fn relax(
     budget: usize,
     tolerance: f64,
 ) -> (usize, bool, f64) {
-    // Unit mass and stiffness; near-critical damping for a bubble among six neighbours.
-    let (dt, damping) = (0.7, 0.7);
+    // Unit mass and stiffness; damping a little under critical for a bubble among six
+    // neighbours (the long, soft modes a curved face's start leaves settle sooner).
+    let (dt, damping) = (0.7, 0.5);
     let n = bubbles.len();
-    let mut velocity = vec![DVec3::ZERO; n];
-    let mut residual = f64::INFINITY;
-    // Pairs listed out to 1.5 + 0.3 stable distances; rebuilt once any bubble has moved
+    let moving = n - fixed;
+    let mut points: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
+    let mut diameters: Vec<f64> = bubbles.iter().map(|b| b.diameter).collect();
+    let (mut next_points, mut next_diameters) = (points.clone(), diameters.clone());
+    let mut states: Vec<DVec3> = bubbles[fixed..].iter().map(|b| b.state).collect();
+    let mut velocity = vec![DVec3::ZERO; moving];
+    // Pairs listed out to 1.5 + 0.4 stable distances; rebuilt once any bubble has moved
     // half that skin of its own diameter (two such moves close the gap at most to 1.5,
     // where the force is nil).
-    let skin = 0.3;
-    let mut lists = neighbour_lists(bubbles, fixed, skin);
-    let mut since: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
+    let skin = 0.4;
+    let mut lists = neighbour_lists(&points, &diameters, fixed, skin);
+    let mut since = points[fixed..].to_vec();
+    let mut outcome = (budget, false, f64::INFINITY);
     for step in 0..budget {
-        let all: &[Bubble] = bubbles;
         let (offsets, flat) = (&lists.0, &lists.1);
-        let moved: Vec<(DVec3, DVec3, f64)> = (fixed..n)
-            .into_par_iter()
-            .map(|i| {
-                let b = all[i];
-                let k = i - fixed;
+        let (p_old, d_old) = (&points, &diameters);
+        let (largest, sum_sq) = states
+            .par_iter_mut()
+            .zip(velocity.par_iter_mut())
+            .zip(next_points[fixed..].par_iter_mut())
+            .zip(next_diameters[fixed..].par_iter_mut())
+            .enumerate()
+            .with_min_len(256)
+            .map(|(k, (((state, vel), p_new), d_new))| {
+                let i = fixed + k;
+                let (p, d) = (p_old[i], d_old[i]);
                 let mut f = DVec3::ZERO;
                 for &j in &flat[offsets[k] as usize..offsets[k + 1] as usize] {
-                    let o = all[j as usize];
-                    let d = b.point - o.point;
-                    let len2 = d.length_squared();
-                    let l0 = 0.5 * (b.diameter + o.diameter);
+                    let j = j as usize;
+                    let delta = p - p_old[j];
+                    let len2 = delta.length_squared();
+                    let l0 = 0.5 * (d + d_old[j]);
                     if len2 < 2.25 * l0 * l0 && len2 > 0.0 {
                         let len = len2.sqrt();
-                        f += force(len / l0) * d / len;
+                        f += force(len / l0) * delta / len;
                     }
                 }
                 // Only the tangential parts act (a normal part carried into the next step
                 // would turn into a push along the face: a spurious drift).
-                let normal = face.normal(b.state);
+                let normal = face.normal(*state);
                 let tangent = |x: DVec3| x - x.dot(normal) * normal;
                 // Displacements in proportion to the bubble's own size.
-                let mut v =
-                    (tangent(velocity[i]) + dt * tangent(f) * b.diameter) / (1.0 + dt * damping);
+                let mut v = (tangent(*vel) + dt * tangent(f) * d) / (1.0 + dt * damping);
                 // No step longer than a tenth of the bubble: crowded bubbles (stiffer than
                 // the step is stable for) settle instead of ringing.
-                let cap = 0.1 * b.diameter / dt;
+                let cap = 0.1 * d / dt;
                 if v.length() > cap {
                     v *= cap / v.length();
                 }
                 let dx = dt * v;
-                match face.moved(b.state, dx) {
-                    Some(s) => (s, v, dx.length() / b.diameter),
-                    None => (b.state, DVec3::ZERO, 0.0),
+                match face.moved(*state, dx) {
+                    Some(s) => {
+                        *state = s;
+                        *vel = v;
+                        *p_new = face.point(s);
+                        *d_new = size(s);
+                        let r = dx.length() / d;
+                        (r, r * r)
+                    }
+                    None => {
+                        *vel = DVec3::ZERO;
+                        (*p_new, *d_new) = (p, d);
+                        (0.0, 0.0)
+                    }
                 }
             })
-            .collect();
-        residual = 0.0;
-        let mut sum_sq = 0.0;
-        for (k, (s, v, r)) in moved.into_iter().enumerate() {
-            let i = fixed + k;
-            velocity[i] = v;
-            bubbles[i].state = s;
-            residual = f64::max(residual, r);
-            sum_sq += r * r;
-        }
-        let rms = (sum_sq / (n - fixed).max(1) as f64).sqrt();
-        bubbles[fixed..].par_iter_mut().for_each(|b| {
-            b.point = face.point(b.state);
-            b.diameter = size(b.state);
-        });
+            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1 + b.1));
+        std::mem::swap(&mut points, &mut next_points);
+        std::mem::swap(&mut diameters, &mut next_diameters);
+        let rms = (sum_sq / moving.max(1) as f64).sqrt();
         // Converged when the typical step is below the tolerance and none is ten times it.
-        if rms < tolerance && residual < 10.0 * tolerance {
-            return (step + 1, true, residual);
+        if rms < tolerance && largest < 10.0 * tolerance {
+            outcome = (step + 1, true, largest);
+            break;
         }
-        let drift = bubbles[fixed..]
-            .iter()
-            .zip(&since[fixed..])
-            .map(|(b, p)| b.point.distance(*p) / b.diameter)
-            .fold(0.0, f64::max);
+        outcome.2 = largest;
+        let drift = points[fixed..]
+            .par_iter()
+            .zip(&since)
+            .zip(&diameters[fixed..])
+            .map(|((p, q), d)| p.distance(*q) / d)
+            .reduce(|| 0.0, f64::max);
         if drift > 0.5 * skin {
-            lists = neighbour_lists(bubbles, fixed, skin);
-            since = bubbles.iter().map(|b| b.point).collect();
+            lists = neighbour_lists(&points, &diameters, fixed, skin);
+            since.copy_from_slice(&points[fixed..]);
         }
     }
-    (budget, false, residual)
+    for (k, b) in bubbles[fixed..].iter_mut().enumerate() {
+        b.state = states[k];
+        b.point = points[fixed + k];
+        b.diameter = diameters[fixed + k];
+    }
+    outcome
 }
 
 /// Population control on the triangulated packing: a bubble closer than 0.6 of the
@@ -749,6 +804,36 @@ mod tests {
         (d, p, t)
     }
 
+    /// Every edge in one or two triangles (two unless on the boundary), each direction
+    /// once, and the Euler characteristic of the surface: an oriented surface of the
+    /// right topology.
+    fn assert_surface(name: &str, p: &Packing, t: &Triangulation, euler: i64) {
+        let mut uses: std::collections::HashMap<(u32, u32), i32> = Default::default();
+        for tr in &t.triangles {
+            for (a, b) in [(tr[0], tr[1]), (tr[1], tr[2]), (tr[2], tr[0])] {
+                *uses.entry((a, b)).or_default() += 1;
+            }
+        }
+        assert!(
+            uses.values().all(|&n| n == 1),
+            "{name}: an edge used twice the same way"
+        );
+        for &(a, b) in uses.keys() {
+            if !uses.contains_key(&(b, a)) {
+                assert!(
+                    t.boundary[a as usize] && t.boundary[b as usize],
+                    "{name}: an open interior edge"
+                );
+            }
+        }
+        let (v, e, f) = (
+            p.bubbles.len() as i64,
+            t.edges().len() as i64,
+            t.triangles.len() as i64,
+        );
+        assert_eq!(v - e + f, euler, "{name}: Euler characteristic");
+    }
+
     /// How far a point is from the test surface it should lie on.
     fn off_surface(name: &str, p: DVec3) -> f64 {
         match name {
@@ -847,32 +932,7 @@ mod tests {
             ("torus", 0.05, 0, 90.0),
         ] {
             let (_, p, t) = packed(name, h, Start::Quadtree);
-            // Every edge in one or two triangles (two unless on the boundary), each
-            // direction once: an oriented surface.
-            let mut uses: std::collections::HashMap<(u32, u32), i32> = Default::default();
-            for tr in &t.triangles {
-                for (a, b) in [(tr[0], tr[1]), (tr[1], tr[2]), (tr[2], tr[0])] {
-                    *uses.entry((a, b)).or_default() += 1;
-                }
-            }
-            assert!(
-                uses.values().all(|&n| n == 1),
-                "{name}: an edge used twice the same way"
-            );
-            for &(a, b) in uses.keys() {
-                if !uses.contains_key(&(b, a)) {
-                    assert!(
-                        t.boundary[a as usize] && t.boundary[b as usize],
-                        "{name}: an open interior edge"
-                    );
-                }
-            }
-            let (v, e, f) = (
-                p.bubbles.len() as i64,
-                t.edges().len() as i64,
-                t.triangles.len() as i64,
-            );
-            assert_eq!(v - e + f, euler, "{name}: Euler characteristic");
+            assert_surface(name, &p, &t, euler);
             let m = t.metrics();
             assert!(
                 m.valence6_percent >= v6,
@@ -889,6 +949,20 @@ mod tests {
                 "{name}: edge/h {}",
                 m.edge_over_h_mean
             );
+        }
+    }
+
+    #[test]
+    fn seams_close_at_every_spacing() {
+        // A regular packing across a seam is full of cocircular quads (the cylinder at
+        // 0.05 once left a hole and an overlap there): a sweep of spacings on the
+        // periodic surfaces.
+        for k in 0..8 {
+            let h = 0.045 + 0.0025 * k as f64;
+            for (name, euler) in [("cylinder", 0), ("torus", 0)] {
+                let (_, p, t) = packed(name, h, Start::Quadtree);
+                assert_surface(&format!("{name} at {h}"), &p, &t, euler);
+            }
         }
     }
 
