@@ -965,4 +965,59 @@ fn bubble_layout_packs_the_face_and_scales_motifs_to_their_bubbles() {
     assert!(bad("spacing_mm = 2\nmin_mm = 1\n").contains("pattern[0].min_mm = given"));
     assert!(bad("spacing_mm = 0.01\n").contains("pattern[0].spacing_mm = 0.01"));
     assert!(bad("spacing_mm = 2\naround = 4\n").contains("around"));
+    assert!(bad("spacing_mm = 2\norient = \"tangent\"\n").contains("allowed for bubbles"));
+    assert!(bad("spacing_mm = 2\ncentre_mm = [1, 1]\n").contains("pattern[0].centre_mm = given"));
+}
+
+#[test]
+fn bubble_motifs_follow_their_direction_field() {
+    // The sunburst pendant: every grain's up points away from the centre.
+    let (d, b) = build("pendant-bubbles-sunburst.toml");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    let sheet = d.sheet();
+    let centre = sheet.size / 2.0;
+    let up =
+        |q: &alankar::pattern::Placement| glam::DVec2::from_angle(q.angle).rotate(glam::DVec2::Y);
+    let placed = d.patterns[0].placements(&sheet, &|a, b| a.distance(b));
+    assert!(placed.len() > 50);
+    for q in placed.iter().filter(|q| q.at.distance(centre) > 1.0) {
+        let out = (q.at - centre).normalize();
+        assert!(up(q).dot(out) > 1.0 - 1e-9, "{:?} points {:?}", q.at, up(q));
+    }
+    // Round a point on a band, taken the short way round the seam; along; upright.
+    for (orient, want) in [
+        ("around", None),
+        ("along", Some(glam::DVec2::X)),
+        ("up", Some(glam::DVec2::Y)),
+    ] {
+        let centre_key = if orient == "around" {
+            "centre_mm = [2, 6]\n"
+        } else {
+            ""
+        };
+        let d = inline(&format!(
+            "{BAND}[[pattern]]\nunit = {{ name = \"jau\", size_mm = 1.5 }}\nlayout = \"bubbles\"\n\
+             spacing_mm = 2\norient = \"{orient}\"\n{centre_key}operation = \"emboss\"\nheight_mm = 0.2\n"
+        ));
+        let sheet = d.sheet();
+        let (length, c) = (sheet.size.x, glam::DVec2::new(2.0, 6.0));
+        for q in d.patterns[0].placements(&sheet, &|a, b| a.distance(b)) {
+            let u = up(&q).normalize();
+            match want {
+                Some(w) => assert!(u.dot(w) > 1.0 - 1e-9, "{orient}: {u:?}"),
+                None => {
+                    let mut r = q.at - c;
+                    r.x -= length * (r.x / length).round();
+                    if r.length() > 1e-6 {
+                        // Counter-clockwise tangent: perpendicular to the radius.
+                        assert!(
+                            u.dot(r.normalize()).abs() < 1e-9 && r.perp_dot(u) > 0.0,
+                            "{:?}",
+                            q.at
+                        );
+                    }
+                }
+            }
+        }
+    }
 }

@@ -2,6 +2,7 @@
 //! [`Cluster`]s and [`Pattern`]s, every key checked, every error naming it.
 
 use std::collections::BTreeMap;
+use std::f64::consts::FRAC_PI_2;
 use std::sync::Arc;
 
 use glam::DVec2;
@@ -150,7 +151,8 @@ pub struct PatternFile {
     pub stagger: Option<bool>,
     /// Grid: every copy moved this fraction of a pitch around (0..1).
     pub shift_around: Option<f64>,
-    /// Circular: the centre on the sheet, mm (x around from the seam, y across).
+    /// Circular: the centre on the sheet, mm (x around from the seam, y across). Bubbles:
+    /// the centre of `orient = "out"` or `"around"` (default the sheet's middle).
     pub centre_mm: Option<[f64; 2]>,
     /// Circular or curve: how many copies.
     pub count: Option<i64>,
@@ -164,7 +166,8 @@ pub struct PatternFile {
     pub curve: Option<CurveFile>,
     /// Curve: arc-length pitch on the surface, mm (instead of count).
     pub spacing_mm: Option<f64>,
-    /// Curve: `"tangent"` (default; each copy's up along the curve) or `"up"`.
+    /// Curve: `"tangent"` (default; each copy's up along the curve) or `"up"`. Bubbles:
+    /// `"up"` (default), `"along"`, `"out"` from `centre_mm` or `"around"` it.
     pub orient: Option<String>,
     /// Bubbles: `"uniform"` (default) or `"curvature"` (smaller bubbles, and motifs, where
     /// the face bends most).
@@ -188,6 +191,50 @@ pub struct PatternFile {
     /// Draft of the motif walls, degrees (0 to 30): raised motifs narrow towards their
     /// top, recesses towards their floor.
     pub taper_deg: Option<f64>,
+}
+
+/// Which way bubble-packed motifs face: a direction field over the sheet, the motif's
+/// up along it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Direction {
+    /// Upright on the face (its up across a band, up a pendant).
+    Up,
+    /// A quarter turn: up along the band.
+    Along,
+    /// Away from a point on the sheet, mm (a sunburst).
+    Out(DVec2),
+    /// Round a point, counter-clockwise (a wreath).
+    Around(DVec2),
+}
+
+impl Direction {
+    /// The motif's rotation at sheet point `at`, radians counter-clockwise from upright;
+    /// on a closed band (`period` round it, mm) the point is taken the short way round.
+    pub fn angle_at(self, at: DVec2, period: Option<f64>) -> f64 {
+        let from = |centre: DVec2| {
+            let mut d = at - centre;
+            if let Some(p) = period {
+                d.x -= p * (d.x / p).round();
+            }
+            d
+        };
+        match self {
+            Direction::Up => 0.0,
+            Direction::Along => -FRAC_PI_2,
+            Direction::Out(c) | Direction::Around(c) => {
+                let d = from(c);
+                if d.length() < 1e-9 {
+                    return 0.0;
+                }
+                let theta = d.y.atan2(d.x);
+                if matches!(self, Direction::Out(_)) {
+                    theta - FRAC_PI_2
+                } else {
+                    theta
+                }
+            }
+        }
+    }
 }
 
 /// How a pattern's copies are laid out on the sheet.
@@ -937,7 +984,15 @@ pub(super) fn pattern(
                 c,
                 &prefix,
                 &given,
-                &["spacing_mm", "margin_mm", "bubble_field", "min_mm", "seed"],
+                &[
+                    "spacing_mm",
+                    "margin_mm",
+                    "bubble_field",
+                    "min_mm",
+                    "seed",
+                    "orient",
+                    "centre_mm",
+                ],
                 "layout = \"bubbles\"",
             )?;
             let short = sheet.size.x.min(sheet.size.y);
@@ -1008,8 +1063,49 @@ pub(super) fn pattern(
                 margin_mm,
                 seed,
             };
-            let (placements, packing) = crate::pack::piece::on_piece(piece, &ask)
+            let direction = match pf.orient.as_deref() {
+                None | Some("up") => Direction::Up,
+                Some("along") => Direction::Along,
+                Some(o @ ("out" | "around")) => {
+                    let centre = point(
+                        c,
+                        &key("centre_mm"),
+                        pf.centre_mm
+                            .unwrap_or([sheet.size.x / 2.0, sheet.size.y / 2.0]),
+                        10_000.0,
+                    )?;
+                    if o == "out" {
+                        Direction::Out(centre)
+                    } else {
+                        Direction::Around(centre)
+                    }
+                }
+                Some(o) => {
+                    return Err(c.bad(
+                        &key("orient"),
+                        format!("{o:?}"),
+                        "allowed for bubbles: \"up\", \"along\", \"out\", \"around\"",
+                    ))
+                }
+            };
+            if pf.centre_mm.is_some()
+                && !matches!(direction, Direction::Out(_) | Direction::Around(_))
+            {
+                return Err(c.bad(
+                    &key("centre_mm"),
+                    "given",
+                    "centre_mm is for orient = \"out\" or \"around\"",
+                ));
+            }
+            let (mut placements, packing) = crate::pack::piece::on_piece(piece, &ask)
                 .map_err(|why| c.bad(&key("spacing_mm"), spacing, &why))?;
+            let period = {
+                use crate::surface::Surface;
+                piece.surface().domain().periodic_u.then_some(sheet.size.x)
+            };
+            for p in &mut placements {
+                p.angle = direction.angle_at(p.at, period);
+            }
             let copies = placements.len();
             (
                 Layout::Bubbles {
