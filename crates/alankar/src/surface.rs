@@ -127,6 +127,62 @@ impl SheetChart {
     }
 }
 
+/// A reparametrisation by arc length: a curve's own parameter t ∈ [0, 1] as a smooth
+/// (cubic Hermite) function of the arc fraction, from the curve's speed |dC/dt|, so
+/// whatever is laid evenly on a sheet is evenly spaced on the piece.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArcMap {
+    /// Arc fractions at parameters k/N.
+    s: Vec<f64>,
+    /// dt/ds at them.
+    slope: Vec<f64>,
+}
+
+impl ArcMap {
+    /// The map of a curve of speed `speed(t)` over t ∈ [0, 1] (integrated by
+    /// Gauss–Legendre over 128 spans).
+    pub fn new(speed: impl Fn(f64) -> f64) -> Self {
+        const N: usize = 128;
+        let rule = crate::geom::gauss_legendre(6);
+        let mut s = vec![0.0];
+        for k in 0..N {
+            let (a, h) = (k as f64 / N as f64, 1.0 / N as f64);
+            let piece: f64 = rule.iter().map(|&(x, w)| w * h * speed(a + h * x)).sum();
+            s.push(s[k] + piece);
+        }
+        let total = s[N];
+        let slope = (0..=N)
+            .map(|k| total / speed(k as f64 / N as f64).max(1e-12 * total))
+            .collect();
+        Self {
+            s: s.iter().map(|x| x / total).collect(),
+            slope,
+        }
+    }
+    /// The curve's parameter at arc fraction `u`, and its derivative: cubic Hermite between
+    /// the samples.
+    pub fn at(&self, u: f64) -> (f64, f64) {
+        let n = self.s.len() - 1;
+        let k = self.s.partition_point(|&x| x <= u).clamp(1, n) - 1;
+        let (s0, s1) = (self.s[k], self.s[k + 1]);
+        let h = s1 - s0;
+        let x = ((u - s0) / h).clamp(0.0, 1.0);
+        let (t0, t1) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+        let (m0, m1) = (self.slope[k] * h, self.slope[k + 1] * h);
+        let (x2, x3) = (x * x, x * x * x);
+        let t = (2.0 * x3 - 3.0 * x2 + 1.0) * t0
+            + (x3 - 2.0 * x2 + x) * m0
+            + (-2.0 * x3 + 3.0 * x2) * t1
+            + (x3 - x2) * m1;
+        let dt = ((6.0 * x2 - 6.0 * x) * t0
+            + (3.0 * x2 - 4.0 * x + 1.0) * m0
+            + (-6.0 * x2 + 6.0 * x) * t1
+            + (3.0 * x2 - 2.0 * x) * m1)
+            / h;
+        (t.clamp(0.0, 1.0), dt)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -9,7 +9,7 @@ use glam::{DVec2, DVec3};
 
 use crate::geom::Tolerance;
 use crate::solid::Mesh;
-use crate::surface::{Domain, Surface};
+use crate::surface::{ArcMap, Domain, Surface};
 
 /// A jhumka bell.
 #[derive(Clone, Debug, PartialEq)]
@@ -202,24 +202,37 @@ impl Jhumka {
         while t0 < 0.5 && self.outer(t0).x < 0.25 * r_max {
             t0 += 1e-3;
         }
+        // v by arc length up the profile from the rim: the profile's spline parameter
+        // crowds near its control points (at the rim a sheet millimetre was a tenth of
+        // one on the bell), so a motif sized at the middle would not fit at the rim.
+        let span = 1.0 - t0;
+        let arc = ArcMap::new(|x| {
+            let t = 1.0 - x * span;
+            let h = 1e-6;
+            let (a, b) = ((t - h).max(0.0), (t + h).min(1.0));
+            self.outer(b).distance(self.outer(a)) / (b - a) * span
+        });
         BellFace {
             bell: self.clone(),
             t0,
+            arc,
         }
     }
 }
 
-/// The bell's outer face: S(u, v) = the outer profile at t(v) turned by 2πu.
+/// The bell's outer face: S(u, v) = the outer profile at t(v) turned by 2πu, v the
+/// arc fraction up the profile.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BellFace {
     bell: Jhumka,
     t0: f64,
+    arc: ArcMap,
 }
 
 impl BellFace {
     fn t(&self, v: f64) -> f64 {
         // v runs from the rim (0) up to the crown (1), so "up" on a motif points up.
-        1.0 - v * (1.0 - self.t0)
+        1.0 - self.arc.at(v.clamp(0.0, 1.0)).0 * (1.0 - self.t0)
     }
 }
 
@@ -338,5 +351,29 @@ mod tests {
             check(&m.as_written()).problems()
         );
         assert!(((m.volume() - 4.0 * PI) / (4.0 * PI)).abs() < 1e-4);
+    }
+
+    #[test]
+    fn the_bell_sheet_runs_by_arc_length_up_the_profile() {
+        // Equal steps of v are equal lengths along the profile (the spline's own
+        // parameter gave steps from a tenth to twice the mean), and the sheet's height
+        // is the profile's length from the rim to the face's top.
+        let face = bell().surface();
+        let chart = crate::surface::SheetChart::of(&face);
+        let n = 400;
+        let p = |k: usize| face.point(DVec2::new(0.0, k as f64 / n as f64));
+        let steps: Vec<f64> = (0..n).map(|k| p(k).distance(p(k + 1))).collect();
+        let length: f64 = steps.iter().sum();
+        let mean = length / n as f64;
+        let worst = steps
+            .iter()
+            .map(|s| (s / mean - 1.0).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 2e-3, "steps vary by {worst:.4}");
+        assert!(
+            (chart.mm_per_v - length).abs() < 1e-3 * length,
+            "{} vs {length}",
+            chart.mm_per_v
+        );
     }
 }

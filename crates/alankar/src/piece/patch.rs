@@ -10,9 +10,10 @@ use curvo::prelude::{KnotVector, NurbsSurface3D};
 use glam::{DVec2, DVec3};
 use nalgebra::Point4;
 
+use crate::geom::gauss_legendre;
 use crate::geom::Tolerance;
 use crate::solid::Mesh;
-use crate::surface::{Domain, Surface};
+use crate::surface::{ArcMap, Domain, Surface};
 
 use super::FACET_PHASE;
 
@@ -23,68 +24,18 @@ pub const MAX_CONTROL: usize = 64;
 /// would fold over itself at 100%.
 const WALL_OF_RADIUS: f64 = 0.8;
 
-/// A reparametrisation of one direction of the net by arc length along the face's
-/// middle line: the net's parameter t as a smooth function of the arc fraction s, so a
-/// grid laid evenly on the sheet is evenly spaced on the piece.
-#[derive(Clone, Debug, PartialEq)]
-struct ArcMap {
-    /// Arc fractions at net parameters k/N.
-    s: Vec<f64>,
-    /// dt/ds at them.
-    slope: Vec<f64>,
-}
-
-impl ArcMap {
-    /// The map along u (`along_u`) or v at the middle of the other direction.
-    fn of(nurbs: &NurbsSurface3D<f64>, along_u: bool) -> Self {
-        const N: usize = 128;
-        let speed = |t: f64| {
-            let d = if along_u {
-                nurbs.rational_derivatives(t, 0.5, 1)
-            } else {
-                nurbs.rational_derivatives(0.5, t, 1)
-            };
-            v3(if along_u { &d[1][0] } else { &d[0][1] }).length()
+/// The arc-length map along u (`along_u`) or v at the middle of the other direction:
+/// the net's parameter as a smooth function of the arc fraction, so a grid laid evenly
+/// on the sheet is evenly spaced on the piece.
+fn arc_map(nurbs: &NurbsSurface3D<f64>, along_u: bool) -> ArcMap {
+    ArcMap::new(|t| {
+        let d = if along_u {
+            nurbs.rational_derivatives(t, 0.5, 1)
+        } else {
+            nurbs.rational_derivatives(0.5, t, 1)
         };
-        let rule = gauss_legendre(6);
-        let mut s = vec![0.0];
-        for k in 0..N {
-            let (a, h) = (k as f64 / N as f64, 1.0 / N as f64);
-            let piece: f64 = rule.iter().map(|&(x, w)| w * h * speed(a + h * x)).sum();
-            s.push(s[k] + piece);
-        }
-        let total = s[N];
-        let slope = (0..=N)
-            .map(|k| total / speed(k as f64 / N as f64).max(1e-12 * total))
-            .collect();
-        Self {
-            s: s.iter().map(|x| x / total).collect(),
-            slope,
-        }
-    }
-
-    /// The net parameter at arc fraction `u`, and its derivative: cubic Hermite between
-    /// the samples.
-    fn at(&self, u: f64) -> (f64, f64) {
-        let n = self.s.len() - 1;
-        let k = self.s.partition_point(|&x| x <= u).clamp(1, n) - 1;
-        let (s0, s1) = (self.s[k], self.s[k + 1]);
-        let h = s1 - s0;
-        let x = ((u - s0) / h).clamp(0.0, 1.0);
-        let (t0, t1) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
-        let (m0, m1) = (self.slope[k] * h, self.slope[k + 1] * h);
-        let (x2, x3) = (x * x, x * x * x);
-        let t = (2.0 * x3 - 3.0 * x2 + 1.0) * t0
-            + (x3 - 2.0 * x2 + x) * m0
-            + (-2.0 * x3 + 3.0 * x2) * t1
-            + (x3 - x2) * m1;
-        let dt = ((6.0 * x2 - 6.0 * x) * t0
-            + (3.0 * x2 - 4.0 * x + 1.0) * m0
-            + (-6.0 * x2 + 6.0 * x) * t1
-            + (3.0 * x2 - 2.0 * x) * m1)
-            / h;
-        (t.clamp(0.0, 1.0), dt)
-    }
+        v3(if along_u { &d[1][0] } else { &d[0][1] }).length()
+    })
 }
 
 /// The patch's face as S(u, v) on [0, 1]², u and v the arc fractions along its middle
@@ -181,7 +132,7 @@ impl PatchFace {
             net,
         );
         nurbs.remap_knots(0.0, 1.0, 0.0, 1.0);
-        let arc = (ArcMap::of(&nurbs, true), ArcMap::of(&nurbs, false));
+        let arc = (arc_map(&nurbs, true), arc_map(&nurbs, false));
         let mut face = Self {
             nurbs,
             arc,
@@ -330,31 +281,6 @@ fn stations(n: usize) -> Vec<f64> {
     std::iter::once(0.0)
         .chain((0..n).map(|k| (k as f64 + FACET_PHASE) / n as f64))
         .chain(std::iter::once(1.0))
-        .collect()
-}
-
-/// Gauss–Legendre nodes and weights on [0, 1], `n` of them (Newton on P_n).
-fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=n {
-                    let k = k as f64;
-                    (p0, p1) = (p1, ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k);
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let step = p1 / dp;
-                x -= step;
-                if step.abs() < 1e-15 {
-                    break;
-                }
-            }
-            let w = 2.0 / ((1.0 - x * x) * dp * dp);
-            (0.5 * (1.0 - x), 0.5 * w)
-        })
         .collect()
 }
 
