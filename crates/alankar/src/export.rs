@@ -5,18 +5,28 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use crate::solid::Mesh;
+use glam::DVec3;
+
+use crate::solid::{Mesh, MeshChecks};
 
 /// Why a file could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum ExportError {
     /// The output's extension names no format we write.
-    #[error("{path}: cannot write .{ext} files; allowed: .stl")]
+    #[error("{path}: cannot write .{ext} files; allowed: .stl (binary, or ASCII on request), .3mf, .obj")]
     Format {
         /// The path.
         path: String,
         /// Its extension.
         ext: String,
+    },
+    /// The mesh did not pass the checker: nothing is written.
+    #[error("{path}: not written: the mesh is not a valid solid ({problems})")]
+    Invalid {
+        /// The path.
+        path: String,
+        /// What the checker found.
+        problems: String,
     },
     /// The file system refused.
     #[error("{path}: {source}")]
@@ -28,27 +38,123 @@ pub enum ExportError {
     },
 }
 
-/// Checks that `path` names a format we write, before any work is done.
-pub fn check_mesh_path(path: &Path) -> Result<(), ExportError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    if ext == "stl" {
-        Ok(())
-    } else {
-        Err(ExportError::Format {
-            path: path.display().to_string(),
-            ext,
-        })
+/// The mesh file formats written, chosen by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Binary STL (millimetres, f32).
+    Stl,
+    /// ASCII STL.
+    StlAscii,
+    /// 3MF: millimetres, the part's name, its metal as a material, metadata.
+    ThreeMf,
+    /// Wavefront OBJ (millimetres, full precision).
+    Obj,
+}
+
+impl Format {
+    /// The format `path`'s extension names (`ascii` asks for ASCII STL), before any
+    /// work is done.
+    pub fn of(path: &Path, ascii: bool) -> Result<Format, ExportError> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        match ext.as_str() {
+            "stl" if ascii => Ok(Format::StlAscii),
+            "stl" => Ok(Format::Stl),
+            "3mf" => Ok(Format::ThreeMf),
+            "obj" => Ok(Format::Obj),
+            _ => Err(ExportError::Format {
+                path: path.display().to_string(),
+                ext,
+            }),
+        }
     }
 }
 
-/// Writes `mesh` to `path` in the format its extension names.
+/// What a file says about its solid besides the triangles.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Meta {
+    /// The part's name (the design's).
+    pub name: String,
+    /// The metal's readable name ("22k gold").
+    pub metal: String,
+    /// Its display colour, sRGB.
+    pub colour: [u8; 3],
+    /// A line of description (size, weight).
+    pub description: String,
+}
+
+impl Meta {
+    /// A part of this name in `metal_key`'s metal.
+    pub fn new(name: &str, metal_key: &str, description: &str) -> Meta {
+        let metal = crate::metal::metal(metal_key)
+            .map_or_else(|| metal_key.to_string(), |m| m.name.to_string());
+        Meta {
+            name: name.to_string(),
+            metal,
+            colour: crate::render::Finish::of_metal(metal_key).display_colour(),
+            description: description.to_string(),
+        }
+    }
+}
+
+/// Checks that `path` names a format we write, before any work is done.
+pub fn check_mesh_path(path: &Path) -> Result<(), ExportError> {
+    Format::of(path, false).map(|_| ())
+}
+
+/// Writes the checked solid `mesh` to `path` in `format`, atomically; refused, writing
+/// nothing, unless `checks` (the checker's verdict on this mesh as written) is a valid
+/// solid of its triangles.
+pub fn write_solid(
+    path: &Path,
+    format: Format,
+    mesh: &Mesh,
+    checks: &MeshChecks,
+    meta: &Meta,
+) -> Result<(), ExportError> {
+    if !checks.is_valid() || checks.triangles != mesh.triangles.len() {
+        return Err(ExportError::Invalid {
+            path: path.display().to_string(),
+            problems: if checks.triangles != mesh.triangles.len() {
+                format!(
+                    "checked {} triangles, not these {}",
+                    checks.triangles,
+                    mesh.triangles.len()
+                )
+            } else {
+                checks.problems()
+            },
+        });
+    }
+    match format {
+        Format::Stl => write_atomically(path, |w| write_stl(w, mesh)),
+        Format::StlAscii => write_atomically(path, |w| write_stl_ascii(w, mesh, &meta.name)),
+        Format::Obj => write_atomically(path, |w| write_obj(w, mesh, meta)),
+        Format::ThreeMf => {
+            let bytes = three_mf(mesh, meta).map_err(|e| ExportError::Io {
+                path: path.display().to_string(),
+                source: std::io::Error::other(e),
+            })?;
+            write_bytes(path, &bytes)
+        }
+    }
+}
+
+/// Writes `mesh` to `path` as binary STL after checking it (for meshes not already
+/// checked).
 pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<(), ExportError> {
-    check_mesh_path(path)?;
-    write_atomically(path, |w| write_stl(w, mesh))
+    let format = Format::of(path, false)?;
+    let checks = crate::solid::check(&mesh.as_written());
+    write_solid(
+        path,
+        format,
+        mesh,
+        &checks,
+        &Meta::new("alankar", "22k", ""),
+    )
 }
 
 /// Writes `bytes` to `path` atomically.
@@ -56,12 +162,16 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
     write_atomically(path, |w| w.write_all(bytes))
 }
 
+fn facet_normal(mesh: &Mesh, t: &[u32; 3]) -> (DVec3, [DVec3; 3]) {
+    let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
+    ((b - a).cross(c - a).normalize_or_zero(), [a, b, c])
+}
+
 /// A binary STL of `mesh`, millimetres, facet normals from the corners.
 pub fn write_stl(w: &mut dyn Write, mesh: &Mesh) -> std::io::Result<()> {
     let triangles = mesh.triangles.iter().map(|t| {
-        let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
-        let n = (b - a).cross(c - a).normalize_or_zero();
-        let v = |p: glam::DVec3| stl_io::Vertex::new([p.x as f32, p.y as f32, p.z as f32]);
+        let (n, [a, b, c]) = facet_normal(mesh, t);
+        let v = |p: DVec3| stl_io::Vertex::new([p.x as f32, p.y as f32, p.z as f32]);
         stl_io::Triangle {
             normal: stl_io::Normal::new([n.x as f32, n.y as f32, n.z as f32]),
             vertices: [v(a), v(b), v(c)],
@@ -69,6 +179,130 @@ pub fn write_stl(w: &mut dyn Write, mesh: &Mesh) -> std::io::Result<()> {
     });
     let mut w = w;
     stl_io::write_stl(&mut w, triangles)
+}
+
+/// An ASCII STL of `mesh`: the same f32 coordinates a binary STL holds, each written
+/// with enough digits to read back exactly.
+pub fn write_stl_ascii(w: &mut dyn Write, mesh: &Mesh, name: &str) -> std::io::Result<()> {
+    let name: String = name.chars().filter(|c| c.is_ascii_graphic()).collect();
+    writeln!(w, "solid {name}")?;
+    for t in &mesh.triangles {
+        let (n, corners) = facet_normal(mesh, t);
+        writeln!(
+            w,
+            "  facet normal {:e} {:e} {:e}",
+            n.x as f32, n.y as f32, n.z as f32
+        )?;
+        writeln!(w, "    outer loop")?;
+        for p in corners {
+            writeln!(
+                w,
+                "      vertex {:e} {:e} {:e}",
+                p.x as f32, p.y as f32, p.z as f32
+            )?;
+        }
+        writeln!(w, "    endloop")?;
+        writeln!(w, "  endfacet")?;
+    }
+    writeln!(w, "endsolid {name}")
+}
+
+/// A Wavefront OBJ of `mesh`: millimetres, every coordinate written to read back exactly.
+pub fn write_obj(w: &mut dyn Write, mesh: &Mesh, meta: &Meta) -> std::io::Result<()> {
+    writeln!(
+        w,
+        "# {} — {} — written by Alankar {}",
+        meta.name,
+        meta.metal,
+        env!("CARGO_PKG_VERSION")
+    )?;
+    if !meta.description.is_empty() {
+        writeln!(w, "# {}", meta.description)?;
+    }
+    writeln!(w, "# units: millimetres")?;
+    let object: String = meta
+        .name
+        .chars()
+        .map(|c| if c.is_whitespace() { '_' } else { c })
+        .collect();
+    writeln!(w, "o {object}")?;
+    for p in &mesh.vertices {
+        writeln!(w, "v {} {} {}", p.x, p.y, p.z)?;
+    }
+    for t in &mesh.triangles {
+        writeln!(w, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1)?;
+    }
+    Ok(())
+}
+
+/// A 3MF package of `mesh`: its metal as a base material (with a display colour), then
+/// one object named for the part made of it, in millimetres, with title, application
+/// and description metadata. Written directly (resources must come before what uses
+/// them, and a million triangles stream faster than they serialise).
+pub fn three_mf(mesh: &Mesh, meta: &Meta) -> Result<Vec<u8>, String> {
+    use std::fmt::Write as _;
+    use zip::write::SimpleFileOptions;
+    let esc = |s: &str| {
+        s.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+            .replace('"', "&quot;")
+    };
+    let [r, g, b] = meta.colour;
+    let mut xml =
+        String::with_capacity(64 * mesh.vertices.len() + 48 * mesh.triangles.len() + 1024);
+    xml.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    xml.push_str("<model unit=\"millimeter\" xml:lang=\"en-US\" xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\" xmlns:m=\"http://schemas.microsoft.com/3dmanufacturing/material/2015/02\">\n");
+    for (k, v) in [
+        ("Title", meta.name.as_str()),
+        (
+            "Application",
+            &format!("Alankar {}", env!("CARGO_PKG_VERSION")),
+        ),
+        ("Description", meta.description.as_str()),
+    ] {
+        let _ = writeln!(xml, " <metadata name=\"{k}\">{}</metadata>", esc(v));
+    }
+    xml.push_str(" <resources>\n");
+    let _ = writeln!(
+        xml,
+        "  <m:basematerials id=\"1\"><m:base name=\"{}\" displaycolor=\"#{r:02X}{g:02X}{b:02X}FF\"/></m:basematerials>",
+        esc(&meta.metal)
+    );
+    let _ = writeln!(
+        xml,
+        "  <object id=\"2\" type=\"model\" name=\"{}\" pid=\"1\" pindex=\"0\">\n   <mesh>\n    <vertices>",
+        esc(&meta.name)
+    );
+    for p in &mesh.vertices {
+        let _ = writeln!(
+            xml,
+            "     <vertex x=\"{}\" y=\"{}\" z=\"{}\"/>",
+            p.x, p.y, p.z
+        );
+    }
+    xml.push_str("    </vertices>\n    <triangles>\n");
+    for t in &mesh.triangles {
+        let _ = writeln!(
+            xml,
+            "     <triangle v1=\"{}\" v2=\"{}\" v3=\"{}\"/>",
+            t[0], t[1], t[2]
+        );
+    }
+    xml.push_str("    </triangles>\n   </mesh>\n  </object>\n </resources>\n <build>\n  <item objectid=\"2\"/>\n </build>\n</model>\n");
+    let types = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<Types xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\"><Default Extension=\"rels\" ContentType=\"application/vnd.openxmlformats-package.relationships+xml\"/><Default Extension=\"model\" ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/></Types>\n";
+    let rels = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<Relationships xmlns=\"http://schemas.openxmlformats.org/package/2006/relationships\"><Relationship Target=\"/3D/3dmodel.model\" Id=\"rel0\" Type=\"http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel\"/></Relationships>\n";
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    for (name, body) in [
+        ("[Content_Types].xml", types),
+        ("_rels/.rels", rels),
+        ("3D/3dmodel.model", xml.as_str()),
+    ] {
+        zip.start_file(name, options).map_err(|e| e.to_string())?;
+        zip.write_all(body.as_bytes()).map_err(|e| e.to_string())?;
+    }
+    Ok(zip.finish().map_err(|e| e.to_string())?.into_inner())
 }
 
 fn write_atomically(
@@ -107,15 +341,13 @@ mod tests {
     use super::*;
     use crate::solid::check;
 
-    #[test]
-    fn stl_round_trips_and_writes_atomically() {
-        let dir = std::env::temp_dir().join(format!("alankar-export-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("box.stl");
-        let mesh = crate::solid::Mesh {
+    fn unit_box() -> Mesh {
+        Mesh {
             vertices: (0..8)
                 .map(|i| {
-                    glam::DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64)
+                    // Coordinates f32 cannot hold exactly, so a round trip shows its rounding.
+                    DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 10.1
+                        + DVec3::splat(0.3)
                 })
                 .collect(),
             triangles: vec![
@@ -132,30 +364,98 @@ mod tests {
                 [1, 3, 7],
                 [1, 7, 5],
             ],
-        };
-        write_mesh(&path, &mesh).unwrap();
-        let mut f = File::open(&path).unwrap();
-        let read = stl_io::read_stl(&mut f).unwrap();
-        let back = crate::solid::Mesh {
-            vertices: read
-                .vertices
-                .iter()
-                .map(|v| glam::DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64))
-                .collect(),
-            triangles: read
-                .faces
-                .iter()
-                .map(|f| f.vertices.map(|i| i as u32))
-                .collect(),
-        };
-        assert!(check(&back).is_valid());
-        assert!((back.volume() - 1.0).abs() < 1e-6);
-        assert!(write_mesh(&dir.join("box.obj"), &mesh).is_err());
-        let left: Vec<_> = std::fs::read_dir(&dir)
+        }
+    }
+
+    fn same_solid(a: &Mesh, b: &Mesh) -> f64 {
+        // The largest distance from a vertex of `a` to the nearest of `b`.
+        a.vertices
+            .iter()
+            .map(|p| {
+                b.vertices
+                    .iter()
+                    .map(|q| p.distance(*q))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn every_format_round_trips_and_writes_atomically() {
+        let dir = std::env::temp_dir().join(format!("alankar-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mesh = unit_box();
+        let written = mesh.as_written();
+        let checks = check(&written);
+        let meta = Meta::new("box", "22k", "a test box");
+        for (file, ascii, exact) in [
+            ("box.stl", false, &written),
+            ("box-text.stl", true, &written),
+            ("box.obj", false, &mesh),
+            ("box.3mf", false, &mesh),
+        ] {
+            let path = dir.join(file);
+            write_solid(
+                &path,
+                Format::of(&path, ascii).unwrap(),
+                &mesh,
+                &checks,
+                &meta,
+            )
+            .unwrap();
+            let back = crate::import::read_mesh(&path).unwrap();
+            assert!(check(&back).is_valid(), "{file}");
+            assert_eq!(back.triangles.len(), 12, "{file}");
+            // STL holds f32: it reads back exactly what the checker checked; OBJ and 3MF
+            // hold the f64 coordinates exactly.
+            assert_eq!(same_solid(exact, &back), 0.0, "{file}");
+            assert!((back.volume() - exact.volume()).abs() < 1e-9, "{file}");
+        }
+        let text = std::fs::read_to_string(dir.join("box-text.stl")).unwrap();
+        assert!(text.starts_with("solid box") && text.contains("facet normal"));
+        // An invalid mesh, or checks of another mesh, write nothing.
+        let mut open = mesh.clone();
+        open.triangles.pop();
+        let bad = dir.join("open.stl");
+        let e = write_solid(&bad, Format::Stl, &open, &check(&open), &meta).unwrap_err();
+        assert!(e.to_string().contains("open edges"), "{e}");
+        assert!(write_solid(&bad, Format::Stl, &open, &checks, &meta).is_err());
+        assert!(!bad.exists());
+        assert!(Format::of(&dir.join("box.step"), false).is_err());
+        let mut left: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()
-            .map(|e| e.unwrap().file_name())
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
-        assert_eq!(left.len(), 1, "{left:?}");
+        left.sort();
+        assert_eq!(left, ["box-text.stl", "box.3mf", "box.obj", "box.stl"]);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_3mf_names_the_part_its_metal_and_millimetres() {
+        let bytes = three_mf(
+            &unit_box(),
+            &Meta::new("bangle-hearts", "18k-rose", "a <test>"),
+        )
+        .unwrap();
+        let models = threemf::read(std::io::Cursor::new(&bytes[..])).unwrap();
+        let m = &models[0];
+        assert!(matches!(m.unit, threemf::model::Unit::Millimeter));
+        assert_eq!(m.resources.object[0].name.as_deref(), Some("bangle-hearts"));
+        assert_eq!(m.resources.object[0].pid, Some(1));
+        assert!(m
+            .metadata
+            .iter()
+            .any(|d| d.name == "Title" && d.value.as_deref() == Some("bangle-hearts")));
+        // The material, defined before the object that uses it.
+        let mut zip = zip::ZipArchive::new(std::io::Cursor::new(&bytes[..])).unwrap();
+        let mut xml = String::new();
+        std::io::Read::read_to_string(&mut zip.by_name("3D/3dmodel.model").unwrap(), &mut xml)
+            .unwrap();
+        let base = xml
+            .find("<m:base name=\"18k rose gold\" displaycolor=\"#")
+            .unwrap();
+        assert!(base < xml.find("<object").unwrap());
+        assert!(xml.contains("a &lt;test&gt;"));
     }
 }

@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 
 use alankar::units::{self, svg, UnitSpec};
-use alankar::{design, export, flat, pipeline, sketch};
+use alankar::{design, export, flat, pipeline, render, sketch};
 
 /// Alankar designs traditional Indian jewellery and makes it manufacturable.
 #[derive(Parser)]
@@ -26,12 +26,57 @@ enum Command {
     Build {
         /// The design file (TOML).
         design: PathBuf,
-        /// The solid to write (.stl). Default: the design's name with .stl, here.
+        /// The solid to write: .stl (binary; --ascii for text), .3mf or .obj. Default:
+        /// the design's name with .stl, here.
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// Also write the JSON report here.
         #[arg(long)]
         report: Option<PathBuf>,
+        /// Also draw the solid, shaded in its metal, to this PNG.
+        #[arg(long)]
+        preview: Option<PathBuf>,
+        /// The preview's view: front, top, iso, back, side or AZ,EL degrees (default: the
+        /// piece's own).
+        #[arg(long)]
+        view: Option<String>,
+        /// Write the STL as text instead of binary.
+        #[arg(long)]
+        ascii: bool,
+    },
+    /// Draw a design or a mesh file, shaded in metal, to PNG.
+    ///
+    /// Example: alankar render designs/bangle-hearts.toml --png bangle.png --view iso --size 1024
+    Render {
+        /// A design (.toml) or a mesh (.stl, .3mf, .obj).
+        input: PathBuf,
+        /// The picture to write (.png).
+        #[arg(long)]
+        png: PathBuf,
+        /// front, top, iso, back, side or AZ,EL degrees (default: a design's piece's own,
+        /// iso for a mesh).
+        #[arg(long)]
+        view: Option<String>,
+        /// Picture side, pixels (a turntable's cell).
+        #[arg(long, default_value_t = 1024)]
+        size: u32,
+        /// The metal to show (default: the design's, 22k for a mesh).
+        #[arg(long)]
+        metal: Option<String>,
+        /// A contact sheet of this many views round the piece instead of one.
+        #[arg(long)]
+        turntable: Option<u32>,
+    },
+    /// Check a mesh file as a solid: closed, oriented, manifold, self-intersections,
+    /// shells; its volume, area, size and weight in every metal.
+    ///
+    /// Example: alankar check bangle.stl --json checks.json
+    Check {
+        /// The mesh (.stl, .3mf, .obj).
+        mesh: PathBuf,
+        /// Also write the findings as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
     },
     /// Lay a design's pattern flat at true scale (a bangle unrolled), for piercing,
     /// cutting or etching.
@@ -108,10 +153,12 @@ macro_rules! say {
     }};
 }
 
-/// Bad input exits 2; internal failures 1.
+/// Bad input exits 2; internal failures 1; a mesh read that is not a valid solid 3
+/// (its defects already printed).
 enum Failure {
     Input(anyhow::Error),
     Internal(anyhow::Error),
+    Invalid,
 }
 
 fn main() -> ExitCode {
@@ -121,7 +168,33 @@ fn main() -> ExitCode {
             design,
             output,
             report,
-        } => build(&design, output, report.as_deref()),
+            preview,
+            view,
+            ascii,
+        } => build(
+            &design,
+            output,
+            report.as_deref(),
+            preview.as_deref(),
+            view.as_deref(),
+            ascii,
+        ),
+        Command::Render {
+            input,
+            png,
+            view,
+            size,
+            metal,
+            turntable,
+        } => render(
+            &input,
+            &png,
+            view.as_deref(),
+            size,
+            metal.as_deref(),
+            turntable,
+        ),
+        Command::Check { mesh, json } => check_file(&mesh, json.as_deref()),
         Command::Sketch {
             sketch,
             params,
@@ -152,15 +225,30 @@ fn main() -> ExitCode {
             eprintln!("internal error: {e:#}");
             ExitCode::from(1)
         }
+        Err(Failure::Invalid) => ExitCode::from(3),
     }
 }
 
-fn build(path: &Path, output: Option<PathBuf>, report: Option<&Path>) -> Result<(), Failure> {
+fn build(
+    path: &Path,
+    output: Option<PathBuf>,
+    report: Option<&Path>,
+    preview: Option<&Path>,
+    view: Option<&str>,
+    ascii: bool,
+) -> Result<(), Failure> {
     let output = output.unwrap_or_else(|| {
         let stem = path.file_stem().unwrap_or_default().to_string_lossy();
         PathBuf::from(format!("{stem}.stl"))
     });
-    export::check_mesh_path(&output).map_err(|e| Failure::Input(e.into()))?;
+    let format = export::Format::of(&output, ascii).map_err(|e| Failure::Input(e.into()))?;
+    if let Some(p) = preview {
+        check_png_path(p)?;
+    }
+    let view = view
+        .map(render::View::parse)
+        .transpose()
+        .map_err(|e| input(anyhow::anyhow!(e)))?;
     let design = design::load(path).map_err(|e| Failure::Input(e.into()))?;
     let built = pipeline::build(&design).map_err(|e| match e {
         pipeline::BuildError::Design(m) => {
@@ -169,7 +257,28 @@ fn build(path: &Path, output: Option<PathBuf>, report: Option<&Path>) -> Result<
         other => Failure::Internal(anyhow::Error::new(other).context(path.display().to_string())),
     })?;
     let t = Instant::now();
-    export::write_mesh(&output, &built.mesh).map_err(|e| Failure::Internal(e.into()))?;
+    let name = path
+        .file_stem()
+        .unwrap_or_default()
+        .to_string_lossy()
+        .into_owned();
+    let r = &built.report;
+    let meta = export::Meta::new(
+        &name,
+        r.metal,
+        &format!(
+            "{} of {:.2} g in {}, {:.2} × {:.2} × {:.2} mm, {} motifs",
+            r.piece,
+            r.weight_g,
+            r.metal,
+            r.size_mm[0],
+            r.size_mm[1],
+            r.size_mm[2],
+            r.features.placed
+        ),
+    );
+    export::write_solid(&output, format, &built.mesh, &built.report.checks, &meta)
+        .map_err(|e| Failure::Internal(e.into()))?;
     let mut r = built.report;
     r.timings_ms.write_ms = t.elapsed().as_secs_f64() * 1e3;
     if let Some(rp) = report {
@@ -208,7 +317,254 @@ fn build(path: &Path, output: Option<PathBuf>, report: Option<&Path>) -> Result<
         r.timings_ms.total_ms,
         r.timings_ms.write_ms
     );
+    if let Some(p) = preview {
+        let t = Instant::now();
+        let o = render::Options {
+            view: view.unwrap_or_else(|| piece_view(&design)),
+            finish: render::Finish::of_metal(r.metal),
+            ..render::Options::square(1024)
+        };
+        let pic = render::render(&built.mesh, &o).map_err(|e| Failure::Internal(e.into()))?;
+        write_png(p, &pic)?;
+        say!(
+            "{}: drawn in {:.0} ms",
+            p.display(),
+            t.elapsed().as_secs_f64() * 1e3
+        );
+    }
     Ok(())
+}
+
+/// The view a piece is best seen from: a pendant, plate or stud face-on from a little
+/// below its top, a band from above one side, a bell from a little above.
+fn piece_view(design: &design::Design) -> render::View {
+    let (azimuth_deg, elevation_deg) = match design.piece.kind() {
+        "bangle" | "ring" => (30.0, 38.0),
+        "revolved" => (20.0, 15.0),
+        "earring" if matches!(design.piece, alankar::piece::Piece::Jhumka(_)) => (20.0, 15.0),
+        "nurbs" => (20.0, 50.0),
+        _ => (0.0, 62.0),
+    };
+    render::View {
+        azimuth_deg,
+        elevation_deg,
+    }
+}
+
+fn check_png_path(path: &Path) -> Result<(), Failure> {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if ext.eq_ignore_ascii_case("png") {
+        Ok(())
+    } else {
+        Err(input(anyhow::anyhow!(
+            "{}: the picture must be a .png file",
+            path.display()
+        )))
+    }
+}
+
+fn write_png(path: &Path, pic: &render::Image) -> Result<(), Failure> {
+    let bytes = pic
+        .png()
+        .map_err(|e| Failure::Internal(anyhow::anyhow!(e)))?;
+    export::write_bytes(path, &bytes).map_err(|e| Failure::Internal(e.into()))
+}
+
+fn render(
+    path: &Path,
+    png: &Path,
+    view: Option<&str>,
+    size: u32,
+    metal: Option<&str>,
+    turntable: Option<u32>,
+) -> Result<(), Failure> {
+    check_png_path(png)?;
+    let view = view
+        .map(render::View::parse)
+        .transpose()
+        .map_err(|e| input(anyhow::anyhow!(e)))?;
+    if let Some(m) = metal {
+        if alankar::metal::metal(m).is_none() {
+            return Err(input(anyhow::anyhow!(
+                "metal {m:?}: allowed: {}",
+                alankar::metal::known_keys()
+            )));
+        }
+    }
+    if let Some(n) = turntable {
+        if !(1..=72).contains(&n) {
+            return Err(input(anyhow::anyhow!(
+                "--turntable {n}: allowed 1 to 72 views"
+            )));
+        }
+    }
+    let is_design = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    let (mesh, metal_key, view) = if is_design {
+        let design = design::load(path).map_err(|e| Failure::Input(e.into()))?;
+        let built = pipeline::build(&design).map_err(|e| match e {
+            pipeline::BuildError::Design(m) => {
+                Failure::Input(anyhow::anyhow!("{}: {m}", path.display()))
+            }
+            other => Failure::Internal(anyhow::Error::new(other)),
+        })?;
+        let v = view.unwrap_or_else(|| piece_view(&design));
+        (built.mesh, built.report.metal.to_string(), v)
+    } else {
+        let mesh = alankar::import::read_mesh(path).map_err(input)?;
+        (mesh, "22k".to_string(), view.unwrap_or(render::View::ISO))
+    };
+    let finish = render::Finish::of_metal(metal.unwrap_or(&metal_key));
+    let t = Instant::now();
+    let closed = alankar::solid::edges_closed_and_oriented(&mesh);
+    let pic = match turntable {
+        Some(n) => render::turntable(&mesh, finish, n, view.elevation_deg, size.clamp(16, 2048)),
+        None => render::render(
+            &mesh,
+            &render::Options {
+                width: size,
+                height: size,
+                view,
+                finish,
+                supersample: 2,
+                two_sided: !closed,
+            },
+        ),
+    }
+    .map_err(input)?;
+    write_png(png, &pic)?;
+    say!(
+        "{}: {} × {} drawn from {} triangles in {:.0} ms",
+        png.display(),
+        pic.width,
+        pic.height,
+        mesh.triangles.len(),
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(())
+}
+
+fn check_file(path: &Path, json: Option<&Path>) -> Result<(), Failure> {
+    let t = Instant::now();
+    let mesh = alankar::import::read_mesh(path).map_err(input)?;
+    let c = alankar::solid::check(&mesh);
+    let area = mesh.area();
+    let (lo, hi) = mesh.bounds().unwrap_or_default();
+    let size = hi - lo;
+    let yes = |b: bool| if b { "yes" } else { "NO" };
+    say!(
+        "{}: {} triangles, {} vertices",
+        path.display(),
+        mesh.triangles.len(),
+        mesh.vertices.len()
+    );
+    say!(
+        "  closed:     {} ({} open edges)",
+        yes(c.closed),
+        c.open_edges
+    );
+    if c.open_edges > 0 {
+        let open = alankar::solid::open_edges(&mesh);
+        for (a, b) in open.iter().take(3) {
+            let (p, q) = (mesh.vertices[*a as usize], mesh.vertices[*b as usize]);
+            say!(
+                "    open edge ({:.3}, {:.3}, {:.3}) to ({:.3}, {:.3}, {:.3}) mm",
+                p.x,
+                p.y,
+                p.z,
+                q.x,
+                q.y,
+                q.z
+            );
+        }
+        if open.len() > 3 {
+            say!("    … and {} more", open.len() - 3);
+        }
+    }
+    say!(
+        "  oriented:   {} ({} misoriented edges)",
+        yes(c.oriented),
+        c.misoriented_edges
+    );
+    say!(
+        "  manifold:   {} ({} non-manifold edges, {} pinched vertices)",
+        yes(c.manifold),
+        c.non_manifold_edges,
+        c.non_manifold_vertices
+    );
+    say!("  degenerate triangles:   {}", c.degenerate_triangles);
+    say!("  non-finite vertices:    {}", c.non_finite_vertices);
+    say!("  self-intersecting pairs: {}", c.self_intersections);
+    say!("  shells:     {}", c.shells);
+    if c.shells > 1 {
+        for (k, (n, lo, hi)) in alankar::solid::shell_bounds(&mesh).iter().enumerate() {
+            say!(
+                "    shell {}: {n} triangles, ({:.3}, {:.3}, {:.3}) to ({:.3}, {:.3}, {:.3}) mm",
+                k + 1,
+                lo.x,
+                lo.y,
+                lo.z,
+                hi.x,
+                hi.y,
+                hi.z
+            );
+        }
+    }
+    say!("  volume:     {:.4} mm³", c.volume_mm3);
+    say!("  area:       {:.4} mm²", area);
+    say!(
+        "  size:       {:.3} × {:.3} × {:.3} mm",
+        size.x,
+        size.y,
+        size.z
+    );
+    let mut weights = std::collections::BTreeMap::new();
+    for m in alankar::metal::METALS {
+        weights.insert(m.key, m.weight_g(c.volume_mm3));
+    }
+    say!(
+        "  weight:     {}",
+        alankar::metal::METALS
+            .iter()
+            .map(|m| format!("{} {:.2} g", m.key, m.weight_g(c.volume_mm3)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let valid = c.is_valid() && c.shells == 1;
+    say!(
+        "  verdict:    {} (checked in {:.0} ms)",
+        if valid {
+            "a valid solid".to_string()
+        } else if c.is_valid() {
+            format!("valid, but {} separate shells", c.shells)
+        } else if c.shells > 1 {
+            format!("NOT a valid solid: {}; {} shells", c.problems(), c.shells)
+        } else {
+            format!("NOT a valid solid: {}", c.problems())
+        },
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    if let Some(p) = json {
+        let doc = serde_json::json!({
+            "file": path.display().to_string(),
+            "checks": c,
+            "valid": valid,
+            "area_mm2": area,
+            "size_mm": [size.x, size.y, size.z],
+            "weight_g_by_metal": weights,
+        });
+        let text = serde_json::to_string_pretty(&doc)
+            .context("serialising the findings")
+            .map_err(Failure::Internal)?;
+        export::write_bytes(p, text.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+    }
+    if valid {
+        Ok(())
+    } else {
+        Err(Failure::Invalid)
+    }
 }
 
 fn input(e: impl Into<anyhow::Error>) -> Failure {

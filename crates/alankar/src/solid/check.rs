@@ -85,6 +85,41 @@ impl MeshChecks {
     }
 }
 
+/// The edges of `mesh` with a single triangle (the rims of its holes), as vertex pairs.
+pub fn open_edges(mesh: &Mesh) -> Vec<(u32, u32)> {
+    let mut count: HashMap<(u32, u32), (u32, (u32, u32))> = HashMap::new();
+    for t in &mesh.triangles {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            count.entry((a.min(b), a.max(b))).or_insert((0, (a, b))).0 += 1;
+        }
+    }
+    let mut open: Vec<(u32, u32)> = count
+        .values()
+        .filter(|(n, _)| *n == 1)
+        .map(|(_, e)| *e)
+        .collect();
+    open.sort_unstable();
+    open
+}
+
+/// Whether every edge of `mesh` has exactly two triangles running opposite ways along
+/// it (closed and oriented, the cheap part of [`check`]): a picture of such a mesh may
+/// leave its back faces out.
+pub fn edges_closed_and_oriented(mesh: &Mesh) -> bool {
+    let mut directed: Vec<(u32, u32)> = mesh
+        .triangles
+        .iter()
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+        .collect();
+    directed.par_sort_unstable();
+    if directed.windows(2).any(|w| w[0] == w[1]) {
+        return false;
+    }
+    directed
+        .par_iter()
+        .all(|&(a, b)| directed.binary_search(&(b, a)).is_ok())
+}
+
 /// Checks `mesh` as a solid. Linear in the triangles but for the self-intersection scan,
 /// which tests only triangles whose boxes share a grid cell.
 pub fn check(mesh: &Mesh) -> MeshChecks {

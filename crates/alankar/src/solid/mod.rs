@@ -9,7 +9,7 @@ mod mesh;
 mod relief;
 
 pub use boolean::Kernel;
-pub use check::{check, clashes, shell_bounds, MeshChecks};
+pub use check::{check, clashes, edges_closed_and_oriented, open_edges, shell_bounds, MeshChecks};
 pub use mesh::Mesh;
 pub use relief::{
     drafted, extrude, extrude_heights, extrude_on_surface, triangulate, Body, Drafted, Shape,

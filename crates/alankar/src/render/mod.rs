@@ -1,0 +1,652 @@
+//! Pictures of solids without a GPU: a z-buffered rasteriser over a supersampled grid,
+//! metal shaded by a studio environment seen in reflection, averaged down to the picture.
+//!
+//! Triangles are snapped to a fixed-point grid and filled by exact integer edge functions
+//! with a top-left rule, so two triangles that share an edge share every sample along it
+//! exactly once: no cracks, no double hits. Normals are per corner, averaged over the
+//! neighbouring faces within a crease angle, so curved faces read smooth and motif walls
+//! stay crisp. The lights are fixed to the camera, so every view is lit alike.
+
+pub mod font;
+
+use glam::{DVec3, Vec3};
+use rayon::prelude::*;
+
+use crate::solid::Mesh;
+
+/// The surface finish a picture shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Finish {
+    /// Yellow gold, by its carat (24, 22, 18, 14).
+    Gold(u32),
+    /// Rose gold.
+    Rose,
+    /// White gold, silver.
+    Silver,
+    /// Platinum.
+    Platinum,
+    /// Casting wax (not a metal: a matt blue-green).
+    Wax,
+}
+
+impl Finish {
+    /// The finish of a metal key (`"22k"`, `"18k-rose"`, `"silver-925"`, …); yellow gold
+    /// for one it does not know.
+    pub fn of_metal(key: &str) -> Finish {
+        let k = key.to_ascii_lowercase();
+        if k.contains("rose") {
+            Finish::Rose
+        } else if k.contains("white") || k.contains("silver") || k.contains("925") {
+            Finish::Silver
+        } else if k.contains("platinum") {
+            Finish::Platinum
+        } else if k.contains("wax") {
+            Finish::Wax
+        } else if k.starts_with("24") {
+            Finish::Gold(24)
+        } else if k.starts_with("18") {
+            Finish::Gold(18)
+        } else if k.starts_with("14") {
+            Finish::Gold(14)
+        } else {
+            Finish::Gold(22)
+        }
+    }
+
+    /// A flat colour standing for the finish (a file's display colour), sRGB.
+    pub fn display_colour(self) -> [u8; 3] {
+        let (c, _) = self.base();
+        let lit = if matches!(self, Finish::Wax) {
+            c * 2.0
+        } else {
+            c * 0.85
+        };
+        tone_flat(lit)
+    }
+
+    /// Reflectance at normal incidence, linear RGB, and whether it is a metal.
+    fn base(self) -> (Vec3, bool) {
+        match self {
+            Finish::Gold(24) => (Vec3::new(1.0, 0.60, 0.14), true),
+            Finish::Gold(22) => (Vec3::new(1.0, 0.64, 0.19), true),
+            Finish::Gold(18) => (Vec3::new(0.98, 0.70, 0.30), true),
+            Finish::Gold(_) => (Vec3::new(0.95, 0.74, 0.40), true),
+            Finish::Rose => (Vec3::new(0.97, 0.56, 0.42), true),
+            Finish::Silver => (Vec3::new(0.95, 0.94, 0.91), true),
+            Finish::Platinum => (Vec3::new(0.80, 0.78, 0.75), true),
+            Finish::Wax => (Vec3::new(0.10, 0.32, 0.36), false),
+        }
+    }
+}
+
+/// Where the camera looks from: an azimuth round the vertical (z) axis, 0 in front
+/// (looking along +y), and an elevation above the horizontal, degrees.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    /// Degrees round z, counter-clockwise seen from above; 0 looks along +y.
+    pub azimuth_deg: f64,
+    /// Degrees above the horizontal; 90 looks straight down.
+    pub elevation_deg: f64,
+}
+
+impl View {
+    /// From the front (looking along +y, z up).
+    pub const FRONT: View = View {
+        azimuth_deg: 0.0,
+        elevation_deg: 0.0,
+    };
+    /// From above (looking down z, y up in the picture).
+    pub const TOP: View = View {
+        azimuth_deg: 0.0,
+        elevation_deg: 90.0,
+    };
+    /// Isometric: from front-right and above.
+    pub const ISO: View = View {
+        azimuth_deg: 45.0,
+        elevation_deg: 35.264,
+    };
+
+    /// `front`, `top`, `iso`, `back`, `side` or `AZ,EL` in degrees.
+    pub fn parse(s: &str) -> Result<View, String> {
+        let named = match s.trim().to_ascii_lowercase().as_str() {
+            "front" => Some(View::FRONT),
+            "top" => Some(View::TOP),
+            "iso" => Some(View::ISO),
+            "back" => Some(View {
+                azimuth_deg: 180.0,
+                elevation_deg: 0.0,
+            }),
+            "side" => Some(View {
+                azimuth_deg: 90.0,
+                elevation_deg: 0.0,
+            }),
+            _ => None,
+        };
+        if let Some(v) = named {
+            return Ok(v);
+        }
+        let bad = || {
+            format!("view {s:?}: allowed: front, top, iso, back, side, or AZ,EL in degrees (elevation -90 to 90)")
+        };
+        let (a, e) = s.split_once(',').ok_or_else(bad)?;
+        let (a, e): (f64, f64) = (
+            a.trim().parse().map_err(|_| bad())?,
+            e.trim().parse().map_err(|_| bad())?,
+        );
+        if !(a.is_finite() && e.is_finite() && (-90.0..=90.0).contains(&e)) {
+            return Err(bad());
+        }
+        Ok(View {
+            azimuth_deg: a,
+            elevation_deg: e,
+        })
+    }
+
+    /// The camera's right, up and back (towards the viewer) directions.
+    fn basis(self) -> (DVec3, DVec3, DVec3) {
+        let (a, e) = (
+            self.azimuth_deg.to_radians(),
+            self.elevation_deg.to_radians(),
+        );
+        let back = DVec3::new(-e.cos() * a.sin(), -e.cos() * a.cos(), e.sin());
+        // Picture-up is +z, or +y looking straight down or up.
+        let world_up = if e.cos() < 1e-6 {
+            DVec3::new(a.sin(), a.cos(), 0.0) * e.signum()
+        } else {
+            DVec3::Z
+        };
+        let right = world_up.cross(back).normalize();
+        let up = back.cross(right);
+        (right, up, back)
+    }
+}
+
+/// What to draw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Picture width, pixels.
+    pub width: u32,
+    /// Picture height, pixels.
+    pub height: u32,
+    /// The view.
+    pub view: View,
+    /// The finish.
+    pub finish: Finish,
+    /// Samples per pixel along each axis (2 = four samples a pixel).
+    pub supersample: u32,
+    /// Draw back faces too (for meshes that are not closed and oriented).
+    pub two_sided: bool,
+}
+
+impl Options {
+    /// A square picture of `size` pixels, iso view, 22k gold, four samples a pixel.
+    pub fn square(size: u32) -> Self {
+        Options {
+            width: size,
+            height: size,
+            view: View::ISO,
+            finish: Finish::Gold(22),
+            supersample: 2,
+            two_sided: false,
+        }
+    }
+}
+
+/// The largest picture side, pixels.
+pub const MAX_SIDE: u32 = 8192;
+
+/// An RGBA picture, 8 bits a channel, rows top to bottom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
+    /// RGBA bytes, premultiplied (opaque everywhere but where asked).
+    pub rgba: Vec<u8>,
+}
+
+impl Image {
+    /// A picture of one colour.
+    pub fn filled(width: u32, height: u32, rgb: [u8; 3]) -> Image {
+        let mut rgba = Vec::with_capacity((width * height * 4) as usize);
+        for _ in 0..width * height {
+            rgba.extend_from_slice(&[rgb[0], rgb[1], rgb[2], 255]);
+        }
+        Image {
+            width,
+            height,
+            rgba,
+        }
+    }
+
+    /// `other` copied in with its top-left corner at (x, y), clipped to this picture.
+    pub fn paste(&mut self, other: &Image, x: u32, y: u32) {
+        for row in 0..other.height.min(self.height.saturating_sub(y)) {
+            let w = other.width.min(self.width.saturating_sub(x)) as usize;
+            let from = (row * other.width * 4) as usize;
+            let to = (((y + row) * self.width + x) * 4) as usize;
+            self.rgba[to..to + 4 * w].copy_from_slice(&other.rgba[from..from + 4 * w]);
+        }
+    }
+
+    /// The picture as PNG bytes.
+    pub fn png(&self) -> Result<Vec<u8>, String> {
+        let size =
+            tiny_skia::IntSize::from_wh(self.width, self.height).ok_or("a picture of no size")?;
+        let pix =
+            tiny_skia::Pixmap::from_vec(self.rgba.clone(), size).ok_or("a picture of no size")?;
+        pix.encode_png().map_err(|e| e.to_string())
+    }
+}
+
+/// Why a picture could not be drawn.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RenderError {
+    /// Nothing to draw.
+    #[error("the mesh has no triangles to draw")]
+    Empty,
+    /// A size out of range.
+    #[error("picture size {0} × {1}: each side must be 16 to {MAX_SIDE} pixels")]
+    Size(u32, u32),
+    /// Supersampling out of range.
+    #[error("supersample {0}: allowed 1 to 4")]
+    Supersample(u32),
+    /// A vertex that is not a finite number.
+    #[error("the mesh has a vertex that is not a finite number")]
+    NotFinite,
+}
+
+/// Sub-sample precision of the fixed-point grid: 1/256 of a sample.
+const SUB: f64 = 256.0;
+/// No triangle at a sample.
+const NONE: u32 = u32::MAX;
+/// Normals of faces within this angle are averaged at a shared corner.
+const CREASE_DEG: f64 = 38.0;
+
+/// Draws `mesh`.
+pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
+    if !(16..=MAX_SIDE).contains(&o.width) || !(16..=MAX_SIDE).contains(&o.height) {
+        return Err(RenderError::Size(o.width, o.height));
+    }
+    if !(1..=4).contains(&o.supersample) {
+        return Err(RenderError::Supersample(o.supersample));
+    }
+    if mesh.triangles.is_empty() {
+        return Err(RenderError::Empty);
+    }
+    if mesh.vertices.iter().any(|p| !p.is_finite()) {
+        return Err(RenderError::NotFinite);
+    }
+    let s = o.supersample as usize;
+    let (sw, sh) = (o.width as usize * s, o.height as usize * s);
+    let (right, up, back) = o.view.basis();
+    // The camera: the mesh's projected box fitted to the picture with a margin.
+    let (lo, hi) = mesh.bounds().ok_or(RenderError::Empty)?;
+    let centre = 0.5 * (lo + hi);
+    let cam: Vec<DVec3> = mesh
+        .vertices
+        .par_iter()
+        .map(|p| {
+            let d = *p - centre;
+            DVec3::new(d.dot(right), d.dot(up), d.dot(back))
+        })
+        .collect();
+    let (clo, chi) = cam.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(l, h), p| (l.min(*p), h.max(*p)),
+    );
+    let span = (chi - clo).truncate().max(glam::DVec2::splat(1e-9));
+    let scale = 0.9 * (sw as f64 / span.x).min(sh as f64 / span.y);
+    let mid = 0.5 * (clo + chi);
+    // Fixed-point sample coordinates (x right, y down) and depth (larger is nearer).
+    let screen: Vec<(i64, i64, f32)> = cam
+        .par_iter()
+        .map(|p| {
+            let x = (p.x - mid.x) * scale + 0.5 * sw as f64;
+            let y = 0.5 * sh as f64 - (p.y - mid.y) * scale;
+            (
+                (x * SUB).round() as i64,
+                (y * SUB).round() as i64,
+                ((p.z - clo.z) * scale) as f32,
+            )
+        })
+        .collect();
+    let normals = corner_normals(mesh, right, up, back);
+    // Bin triangles into bands of rows, one band per task.
+    const BAND: usize = 16;
+    let bands = sh.div_ceil(BAND);
+    let spans: Vec<Option<(u32, u32)>> = mesh
+        .triangles
+        .par_iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| screen[i as usize]);
+            let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+            // Counter-clockwise from outside is clockwise on a y-down screen: negative.
+            if area == 0 || (area > 0 && !o.two_sided) {
+                return None;
+            }
+            let y0 = a.1.min(b.1).min(c.1);
+            let y1 = a.1.max(b.1).max(c.1);
+            let r0 = (((y0 as f64 / SUB) - 0.5).ceil().max(0.0)) as usize;
+            let r1 = (((y1 as f64 / SUB) - 0.5).floor()) as i64;
+            if r1 < 0 || r0 >= sh || (r1 as usize) < r0 {
+                return None;
+            }
+            let r1 = (r1 as usize).min(sh - 1);
+            Some(((r0 / BAND) as u32, (r1 / BAND) as u32))
+        })
+        .collect();
+    let mut counts = vec![0u32; bands + 1];
+    for (b0, b1) in spans.iter().flatten() {
+        for b in *b0..=*b1 {
+            counts[b as usize + 1] += 1;
+        }
+    }
+    for b in 0..bands {
+        counts[b + 1] += counts[b];
+    }
+    let mut fill = counts.clone();
+    let mut binned = vec![0u32; counts[bands] as usize];
+    for (t, span) in spans.iter().enumerate() {
+        if let Some((b0, b1)) = span {
+            for b in *b0..=*b1 {
+                binned[fill[b as usize] as usize] = t as u32;
+                fill[b as usize] += 1;
+            }
+        }
+    }
+    // Rasterise: each band owns its rows of depth and triangle ids.
+    let mut depth = vec![f32::NEG_INFINITY; sw * sh];
+    let mut ids = vec![NONE; sw * sh];
+    depth
+        .par_chunks_mut(BAND * sw)
+        .zip(ids.par_chunks_mut(BAND * sw))
+        .enumerate()
+        .for_each(|(band, (depth, ids))| {
+            let row0 = band * BAND;
+            let rows = depth.len() / sw;
+            for &t in &binned[counts[band] as usize..counts[band + 1] as usize] {
+                let tri = mesh.triangles[t as usize];
+                let [a, mut b, mut c] = tri.map(|i| screen[i as usize]);
+                let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+                if area > 0 {
+                    std::mem::swap(&mut b, &mut c);
+                }
+                raster(a, b, c, row0, rows, sw, |x, y, z| {
+                    let k = y * sw + x;
+                    if z > depth[k] {
+                        depth[k] = z;
+                        ids[k] = t;
+                    }
+                });
+            }
+        });
+    // Shade each sample, then average each pixel's samples.
+    let (f0, metal) = o.finish.base();
+    let shade_sample = |x: usize, y: usize| -> Vec3 {
+        let t = ids[y * sw + x];
+        if t == NONE {
+            return background(y as f32 / sh as f32);
+        }
+        let tri = mesh.triangles[t as usize];
+        let p = |i: u32| {
+            let q = screen[i as usize];
+            (q.0 as f64 / SUB, q.1 as f64 / SUB)
+        };
+        let (a, b, c) = (p(tri[0]), p(tri[1]), p(tri[2]));
+        let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+        let det = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+        let wb = ((px - a.0) * (c.1 - a.1) - (py - a.1) * (c.0 - a.0)) / det;
+        let wc = ((b.0 - a.0) * (py - a.1) - (b.1 - a.1) * (px - a.0)) / det;
+        let wa = 1.0 - wb - wc;
+        let k = t as usize * 3;
+        let n = (normals[k] * wa as f32 + normals[k + 1] * wb as f32 + normals[k + 2] * wc as f32)
+            .normalize_or_zero();
+        let n = if n.z < 0.0 && o.two_sided { -n } else { n };
+        shade(n, f0, metal)
+    };
+    let (w, h) = (o.width as usize, o.height as usize);
+    let mut rgba = vec![0u8; w * h * 4];
+    rgba.par_chunks_mut(w * 4)
+        .enumerate()
+        .for_each(|(py, row)| {
+            for px in 0..w {
+                let mut sum = Vec3::ZERO;
+                for dy in 0..s {
+                    for dx in 0..s {
+                        sum += shade_sample(px * s + dx, py * s + dy);
+                    }
+                }
+                let c = tone(sum / (s * s) as f32);
+                row[px * 4..px * 4 + 4].copy_from_slice(&[c[0], c[1], c[2], 255]);
+            }
+        });
+    Ok(Image {
+        width: o.width,
+        height: o.height,
+        rgba,
+    })
+}
+
+/// Fills the samples of the triangle (a, b, c) — fixed point, clockwise on the y-down
+/// screen — that fall in rows `row0..row0 + rows`, calling `hit(x, y − row0, depth)`.
+/// A sample on an edge belongs to the triangle only if the edge is a top or left one,
+/// so triangles sharing an edge share its samples exactly once.
+fn raster(
+    a: (i64, i64, f32),
+    b: (i64, i64, f32),
+    c: (i64, i64, f32),
+    row0: usize,
+    rows: usize,
+    width: usize,
+    mut hit: impl FnMut(usize, usize, f32),
+) {
+    let s = SUB as i64;
+    let half = s / 2;
+    let xmin = a.0.min(b.0).min(c.0);
+    let xmax = a.0.max(b.0).max(c.0);
+    let ymin = a.1.min(b.1).min(c.1);
+    let ymax = a.1.max(b.1).max(c.1);
+    // Sample centres at (k + ½) in sample units.
+    let first = |v: i64| (v - half + s - 1).div_euclid(s);
+    let last = |v: i64| (v - half).div_euclid(s);
+    let x0 = first(xmin).max(0);
+    let x1 = last(xmax).min(width as i64 - 1);
+    let y0 = first(ymin).max(row0 as i64);
+    let y1 = last(ymax).min((row0 + rows) as i64 - 1);
+    if x0 > x1 || y0 > y1 {
+        return;
+    }
+    // Edge function of p against edge (p0 → p1): positive inside for a clockwise
+    // triangle on a y-down screen.
+    let edge = |p0: (i64, i64, f32), p1: (i64, i64, f32)| {
+        let (dx, dy) = (p1.0 - p0.0, p1.1 - p0.1);
+        // Top edge: horizontal, going right; left edge: going up (y decreasing).
+        let top_left = (dy == 0 && dx > 0) || dy < 0;
+        (p0, dx, dy, if top_left { 0 } else { -1 })
+    };
+    let edges = [edge(b, c), edge(c, a), edge(a, b)];
+    let area = ((b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)) as f64;
+    let (za, zb, zc) = (a.2 as f64, b.2 as f64, c.2 as f64);
+    for y in y0..=y1 {
+        let py = y * s + half;
+        for x in x0..=x1 {
+            let px = x * s + half;
+            let mut w = [0i64; 3];
+            let mut inside = true;
+            for (k, (p0, dx, dy, bias)) in edges.iter().enumerate() {
+                // (p − p0) × d, sign chosen so inside is ≥ 0.
+                let e = dx * (py - p0.1) - dy * (px - p0.0);
+                let e = -e;
+                if e + bias < 0 {
+                    inside = false;
+                    break;
+                }
+                w[k] = e;
+            }
+            if inside {
+                let z = (w[0] as f64 * za + w[1] as f64 * zb + w[2] as f64 * zc) / -area;
+                hit(x as usize, (y as usize) - row0, z as f32);
+            }
+        }
+    }
+}
+
+/// Per-corner unit normals in camera space (right, up, back), three a triangle: the
+/// area-weighted mean of the faces round the corner's vertex within the crease angle.
+fn corner_normals(mesh: &Mesh, right: DVec3, up: DVec3, back: DVec3) -> Vec<Vec3> {
+    let faces: Vec<(DVec3, f64)> = mesh
+        .triangles
+        .par_iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
+            let n = (b - a).cross(c - a);
+            let len = n.length();
+            (if len > 0.0 { n / len } else { DVec3::ZERO }, len)
+        })
+        .collect();
+    let nv = mesh.vertices.len();
+    let mut start = vec![0u32; nv + 1];
+    for t in &mesh.triangles {
+        for &v in t {
+            start[v as usize + 1] += 1;
+        }
+    }
+    for v in 0..nv {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut around = vec![0u32; start[nv] as usize];
+    for (k, t) in mesh.triangles.iter().enumerate() {
+        for &v in t {
+            around[fill[v as usize] as usize] = k as u32;
+            fill[v as usize] += 1;
+        }
+    }
+    let cos_crease = CREASE_DEG.to_radians().cos();
+    let to_cam = |n: DVec3| Vec3::new(n.dot(right) as f32, n.dot(up) as f32, n.dot(back) as f32);
+    let mut out = vec![Vec3::ZERO; mesh.triangles.len() * 3];
+    out.par_chunks_mut(3).enumerate().for_each(|(t, corners)| {
+        let own = faces[t].0;
+        for (k, &v) in mesh.triangles[t].iter().enumerate() {
+            let v = v as usize;
+            let mut sum = DVec3::ZERO;
+            for &f in &around[start[v] as usize..start[v + 1] as usize] {
+                let (n, w) = faces[f as usize];
+                if n.dot(own) >= cos_crease {
+                    sum += n * w;
+                }
+            }
+            let n = if sum.length_squared() > 0.0 {
+                sum.normalize()
+            } else {
+                own
+            };
+            corners[k] = to_cam(n);
+        }
+    });
+    out
+}
+
+/// The backdrop: a soft grey gradient, lighter at the top.
+fn background(y: f32) -> Vec3 {
+    let top = Vec3::new(0.86, 0.86, 0.87);
+    let bottom = Vec3::new(0.62, 0.62, 0.64);
+    top.lerp(bottom, y.clamp(0.0, 1.0))
+}
+
+fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// The studio seen in direction `d` (camera space, y up, z towards the viewer): a bright
+/// ceiling falling to a dark floor, two soft boxes in front and a strip light behind.
+fn studio(d: Vec3) -> f32 {
+    let sky = 0.015 + 0.22 * smoothstep(-0.25, 0.9, d.y);
+    let soft = |dir: Vec3, inner: f32, outer: f32, power: f32| {
+        power
+            * smoothstep(
+                outer.to_radians().cos(),
+                inner.to_radians().cos(),
+                d.dot(dir.normalize()),
+            )
+    };
+    sky + soft(Vec3::new(-0.5, 0.7, 0.5), 12.0, 26.0, 5.0)
+        + soft(Vec3::new(0.8, 0.2, 0.55), 9.0, 22.0, 2.4)
+        + soft(Vec3::new(0.15, 0.45, -1.0), 16.0, 36.0, 3.0)
+        + soft(Vec3::new(0.0, -0.3, 1.0), 20.0, 60.0, 0.35)
+}
+
+/// The colour of a surface of normal `n` (camera space) seen along +z.
+fn shade(n: Vec3, f0: Vec3, metal: bool) -> Vec3 {
+    let cos = n.z.max(0.0);
+    // Reflection of the view direction (0, 0, 1).
+    let r = Vec3::new(2.0 * cos * n.x, 2.0 * cos * n.y, 2.0 * cos * n.z - 1.0);
+    let fresnel = |f: Vec3| f + (Vec3::ONE - f) * (1.0 - cos).powi(5);
+    let spec_env = studio(r);
+    // The studio seen by the surface round its normal (a broad, soft term).
+    let diffuse_env = 0.5 * studio(n) + 0.25 * studio(Vec3::new(n.x, n.y.abs(), n.z));
+    if metal {
+        fresnel(f0) * spec_env + 0.12 * f0 * diffuse_env
+    } else {
+        f0 * diffuse_env * 1.6 + fresnel(Vec3::splat(0.04)) * spec_env
+    }
+}
+
+/// Linear light to 8-bit sRGB, no shoulder.
+fn tone_flat(c: Vec3) -> [u8; 3] {
+    let map = |x: f32| {
+        let x = x.clamp(0.0, 1.0);
+        let s = if x <= 0.003_130_8 {
+            12.92 * x
+        } else {
+            1.055 * x.powf(1.0 / 2.4) - 0.055
+        };
+        (s * 255.0 + 0.5) as u8
+    };
+    [map(c.x), map(c.y), map(c.z)]
+}
+
+/// Linear light to 8-bit sRGB, with a soft shoulder so highlights do not clip hard.
+fn tone(c: Vec3) -> [u8; 3] {
+    let map = |x: f32| {
+        let x = 1.0 - (-1.3 * x.max(0.0)).exp();
+        let s = if x <= 0.003_130_8 {
+            12.92 * x
+        } else {
+            1.055 * x.powf(1.0 / 2.4) - 0.055
+        };
+        (s.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+    };
+    [map(c.x), map(c.y), map(c.z)]
+}
+
+/// A contact sheet of the mesh turned round its vertical axis: `frames` views at equal
+/// steps of azimuth from `elevation_deg`, in a grid of cells `cell` pixels square.
+pub fn turntable(
+    mesh: &Mesh,
+    finish: Finish,
+    frames: u32,
+    elevation_deg: f64,
+    cell: u32,
+) -> Result<Image, RenderError> {
+    let frames = frames.clamp(1, 72);
+    let cols = (frames as f64).sqrt().ceil() as u32;
+    let rows = frames.div_ceil(cols);
+    let mut sheet = Image::filled(cols * cell, rows * cell, [255, 255, 255]);
+    for k in 0..frames {
+        let o = Options {
+            view: View {
+                azimuth_deg: 360.0 * k as f64 / frames as f64,
+                elevation_deg,
+            },
+            finish,
+            ..Options::square(cell)
+        };
+        let pic = render(mesh, &o)?;
+        sheet.paste(&pic, (k % cols) * cell, (k / cols) * cell);
+    }
+    Ok(sheet)
+}
