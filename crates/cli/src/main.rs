@@ -339,7 +339,9 @@ fn build(
 /// below its top, a band from above one side, a bell from a little above.
 fn piece_view(design: &design::Design) -> render::View {
     let (azimuth_deg, elevation_deg) = match design.piece.kind() {
-        "bangle" | "ring" => (30.0, 38.0),
+        "bangle" => (30.0, 38.0),
+        // From behind the crown, so a raised top shows.
+        "ring" => (200.0, 35.0),
         "revolved" => (20.0, 15.0),
         "earring" if matches!(design.piece, alankar::piece::Piece::Jhumka(_)) => (20.0, 15.0),
         "nurbs" => (20.0, 50.0),

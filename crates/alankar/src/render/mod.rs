@@ -384,10 +384,11 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
         });
     // Shade each sample, then average each pixel's samples.
     let (f0, metal) = o.finish.base();
-    let shade_sample = |x: usize, y: usize| -> Vec3 {
+    let studio = Studio::new();
+    let normal_at = |x: usize, y: usize| -> Option<Vec3> {
         let t = ids[y * sw + x];
         if t == NONE {
-            return background(y as f32 / sh as f32);
+            return None;
         }
         let tri = mesh.triangles[t as usize];
         let p = |i: u32| {
@@ -403,22 +404,89 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
         let k = t as usize * 3;
         let n = (normals[k] * wa as f32 + normals[k + 1] * wb as f32 + normals[k + 2] * wc as f32)
             .normalize_or_zero();
-        let n = if n.z < 0.0 && o.two_sided { -n } else { n };
-        shade(n, f0, metal)
+        Some(if n.z < 0.0 && o.two_sided { -n } else { n })
     };
+    // Ambient occlusion from the depth buffer: how far the surface round a point rises
+    // above the point's own tangent plane, within about half a millimetre (so the ground
+    // beside a raised motif and the floor of an engraving darken, and flat or curved
+    // faces do not).
+    let reach = (0.5 * scale).clamp(4.0, 48.0);
+    // Offsets of the probes: eight directions at two distances, the directions turned
+    // half a step on alternate pixels (so the pattern does not band).
+    let probes: Vec<Vec<(isize, isize, f32)>> = (0..2)
+        .map(|turn| {
+            (0..8)
+                .flat_map(|k| {
+                    let angle = (k as f64 + 0.5 * turn as f64) * std::f64::consts::FRAC_PI_4;
+                    [0.35 * reach, reach].map(|r| {
+                        let (dx, dy) = ((r * angle.cos()).round(), (r * angle.sin()).round());
+                        (dx as isize, dy as isize, r as f32)
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    let occlusion = |x: usize, y: usize, n: Vec3| -> f32 {
+        let d0 = depth[y * sw + x];
+        let nz = n.z.max(0.25);
+        let mut occ = 0.0f32;
+        let mut count = 0.0f32;
+        for &(dx, dy, r) in &probes[(x ^ y) & 1] {
+            let (qx, qy) = (x as isize + dx, y as isize + dy);
+            if qx < 0 || qy < 0 || qx >= sw as isize || qy >= sh as isize {
+                continue;
+            }
+            count += 1.0;
+            let q = qy as usize * sw + qx as usize;
+            if ids[q] == NONE {
+                continue;
+            }
+            let expected = -(n.x * dx as f32 - n.y * dy as f32) / nz;
+            let excess = depth[q] - d0 - expected;
+            if excess > 0.04 * r && excess < 3.0 * r {
+                occ += (excess / r).min(1.0);
+            }
+        }
+        if count > 0.0 {
+            1.0 - 0.8 * (occ / count).min(1.0)
+        } else {
+            1.0
+        }
+    };
+    let tone = Tone::new();
     let (w, h) = (o.width as usize, o.height as usize);
     let mut rgba = vec![0u8; w * h * 4];
     rgba.par_chunks_mut(w * 4)
         .enumerate()
         .for_each(|(py, row)| {
             for px in 0..w {
+                let (x0, y0) = (px * s, py * s);
+                let ao = normal_at(x0, y0).map_or(1.0, |n| occlusion(x0, y0, n));
+                // One shade per triangle a pixel's samples hit (most pixels: one).
                 let mut sum = Vec3::ZERO;
+                let mut seen: [(u32, Vec3); 16] = [(NONE, Vec3::ZERO); 16];
+                let mut kinds = 0;
                 for dy in 0..s {
                     for dx in 0..s {
-                        sum += shade_sample(px * s + dx, py * s + dy);
+                        let (x, y) = (x0 + dx, y0 + dy);
+                        let t = ids[y * sw + x];
+                        if t == NONE {
+                            sum += background(y as f32 / sh as f32);
+                            continue;
+                        }
+                        match seen[..kinds].iter().find(|(u, _)| *u == t) {
+                            Some((_, c)) => sum += *c,
+                            None => {
+                                let c = normal_at(x, y)
+                                    .map_or(Vec3::ZERO, |n| studio.shade(n, f0, metal) * ao);
+                                seen[kinds] = (t, c);
+                                kinds += 1;
+                                sum += c;
+                            }
+                        }
                     }
                 }
-                let c = tone(sum / (s * s) as f32);
+                let c = tone.map(sum / (s * s) as f32);
                 row[px * 4..px * 4 + 4].copy_from_slice(&[c[0], c[1], c[2], 255]);
             }
         });
@@ -561,37 +629,59 @@ fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     t * t * (3.0 - 2.0 * t)
 }
 
-/// The studio seen in direction `d` (camera space, y up, z towards the viewer): a bright
-/// ceiling falling to a dark floor, two soft boxes in front and a strip light behind.
-fn studio(d: Vec3) -> f32 {
-    let sky = 0.015 + 0.22 * smoothstep(-0.25, 0.9, d.y);
-    let soft = |dir: Vec3, inner: f32, outer: f32, power: f32| {
-        power
-            * smoothstep(
-                outer.to_radians().cos(),
-                inner.to_radians().cos(),
-                d.dot(dir.normalize()),
-            )
-    };
-    sky + soft(Vec3::new(-0.5, 0.7, 0.5), 12.0, 26.0, 5.0)
-        + soft(Vec3::new(0.8, 0.2, 0.55), 9.0, 22.0, 2.4)
-        + soft(Vec3::new(0.15, 0.45, -1.0), 16.0, 36.0, 3.0)
-        + soft(Vec3::new(0.0, -0.3, 1.0), 20.0, 60.0, 0.35)
+/// The studio, seen in direction `d` (camera space, y up, z towards the viewer): a bright
+/// ceiling falling to a dark floor, a key and a fill soft box in front, a strip light
+/// behind and a faint bounce from below.
+struct Studio {
+    /// Each light: direction, cosines of its full and zero edges, power.
+    lights: [(Vec3, f32, f32, f32); 4],
 }
 
-/// The colour of a surface of normal `n` (camera space) seen along +z.
-fn shade(n: Vec3, f0: Vec3, metal: bool) -> Vec3 {
-    let cos = n.z.max(0.0);
-    // Reflection of the view direction (0, 0, 1).
-    let r = Vec3::new(2.0 * cos * n.x, 2.0 * cos * n.y, 2.0 * cos * n.z - 1.0);
-    let fresnel = |f: Vec3| f + (Vec3::ONE - f) * (1.0 - cos).powi(5);
-    let spec_env = studio(r);
-    // The studio seen by the surface round its normal (a broad, soft term).
-    let diffuse_env = 0.5 * studio(n) + 0.25 * studio(Vec3::new(n.x, n.y.abs(), n.z));
-    if metal {
-        fresnel(f0) * spec_env + 0.12 * f0 * diffuse_env
-    } else {
-        f0 * diffuse_env * 1.6 + fresnel(Vec3::splat(0.04)) * spec_env
+impl Studio {
+    fn new() -> Studio {
+        let light = |d: Vec3, inner: f32, outer: f32, power: f32| {
+            (
+                d.normalize(),
+                inner.to_radians().cos(),
+                outer.to_radians().cos(),
+                power,
+            )
+        };
+        Studio {
+            lights: [
+                light(Vec3::new(-0.5, 0.7, 0.5), 12.0, 26.0, 5.0),
+                light(Vec3::new(0.8, 0.2, 0.55), 9.0, 22.0, 2.4),
+                light(Vec3::new(0.15, 0.45, -1.0), 16.0, 36.0, 3.0),
+                light(Vec3::new(0.0, -0.3, 1.0), 20.0, 60.0, 0.35),
+            ],
+        }
+    }
+
+    fn at(&self, d: Vec3) -> f32 {
+        let mut l = 0.015 + 0.22 * smoothstep(-0.25, 0.9, d.y);
+        for &(dir, inner, outer, power) in &self.lights {
+            let c = d.dot(dir);
+            if c > outer {
+                l += power * smoothstep(outer, inner, c);
+            }
+        }
+        l
+    }
+
+    /// The colour of a surface of normal `n` (camera space) seen along +z.
+    fn shade(&self, n: Vec3, f0: Vec3, metal: bool) -> Vec3 {
+        let cos = n.z.max(0.0);
+        // Reflection of the view direction (0, 0, 1).
+        let r = Vec3::new(2.0 * cos * n.x, 2.0 * cos * n.y, 2.0 * cos * n.z - 1.0);
+        let fresnel = |f: Vec3| f + (Vec3::ONE - f) * (1.0 - cos).powi(5);
+        let spec = self.at(r);
+        // The studio seen by the surface round its normal (a broad, soft term).
+        let diffuse = 0.5 * self.at(n) + 0.25 * self.at(Vec3::new(n.x, n.y.abs(), n.z));
+        if metal {
+            fresnel(f0) * spec + 0.12 * f0 * diffuse
+        } else {
+            f0 * diffuse * 1.6 + fresnel(Vec3::splat(0.04)) * spec
+        }
     }
 }
 
@@ -609,18 +699,37 @@ fn tone_flat(c: Vec3) -> [u8; 3] {
     [map(c.x), map(c.y), map(c.z)]
 }
 
-/// Linear light to 8-bit sRGB, with a soft shoulder so highlights do not clip hard.
-fn tone(c: Vec3) -> [u8; 3] {
-    let map = |x: f32| {
-        let x = 1.0 - (-1.3 * x.max(0.0)).exp();
-        let s = if x <= 0.003_130_8 {
-            12.92 * x
-        } else {
-            1.055 * x.powf(1.0 / 2.4) - 0.055
+/// Linear light to 8-bit sRGB with a soft shoulder, so highlights do not clip hard: a
+/// table over [0, 4) in steps of 1/1024 (above, white).
+struct Tone {
+    table: Vec<u8>,
+}
+
+impl Tone {
+    const STEPS: f32 = 1024.0;
+
+    fn new() -> Tone {
+        let table = (0..4 * Self::STEPS as usize)
+            .map(|k| {
+                let x = 1.0 - (-1.3 * (k as f32 + 0.5) / Self::STEPS).exp();
+                let s = if x <= 0.003_130_8 {
+                    12.92 * x
+                } else {
+                    1.055 * x.powf(1.0 / 2.4) - 0.055
+                };
+                (s.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+            })
+            .collect();
+        Tone { table }
+    }
+
+    fn map(&self, c: Vec3) -> [u8; 3] {
+        let at = |x: f32| {
+            let k = (x.max(0.0) * Self::STEPS) as usize;
+            self.table.get(k).copied().unwrap_or(255)
         };
-        (s.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
-    };
-    [map(c.x), map(c.y), map(c.z)]
+        [at(c.x), at(c.y), at(c.z)]
+    }
 }
 
 /// A contact sheet of the mesh turned round its vertical axis: `frames` views at equal
@@ -649,4 +758,149 @@ pub fn turntable(
         sheet.paste(&pic, (k % cols) * cell, (k / cols) * cell);
     }
     Ok(sheet)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn triangles_sharing_edges_cover_every_sample_once() {
+        // A 40 × 40 sample square cut into jittered cells, two triangles each, in both
+        // windings: every sample inside is hit exactly once (no cracks, no double hits).
+        let (n, size) = (9, 40.0 * SUB);
+        let mut rng = crate::pack::Rng::new(7);
+        let mut grid = vec![(0i64, 0i64); (n + 1) * (n + 1)];
+        for j in 0..=n {
+            for i in 0..=n {
+                let jitter = |k: usize, r: &mut crate::pack::Rng| {
+                    if k == 0 || k == n {
+                        0.0
+                    } else {
+                        (r.next_f64() - 0.5) * 0.6 * size / n as f64
+                    }
+                };
+                let (jx, jy) = (jitter(i, &mut rng), jitter(j, &mut rng));
+                grid[j * (n + 1) + i] = (
+                    (i as f64 * size / n as f64 + jx + 3.3 * SUB).round() as i64,
+                    (j as f64 * size / n as f64 + jy + 2.7 * SUB).round() as i64,
+                );
+            }
+        }
+        let mut hits = vec![0u32; 64 * 64];
+        for j in 0..n {
+            for i in 0..n {
+                let at = |a: usize, b: usize| {
+                    let p = grid[b * (n + 1) + a];
+                    (p.0, p.1, 0.0f32)
+                };
+                let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+                for (p, q, r) in [(a, b, c), (a, c, d)] {
+                    // Clockwise on the y-down screen, as the renderer hands them over.
+                    let area = (q.0 - p.0) * (r.1 - p.1) - (q.1 - p.1) * (r.0 - p.0);
+                    let (q, r) = if area > 0 { (r, q) } else { (q, r) };
+                    raster(p, q, r, 0, 64, 64, |x, y, _| hits[y * 64 + x] += 1);
+                }
+            }
+        }
+        for y in 4..42 {
+            for x in 4..43 {
+                assert_eq!(hits[y * 64 + x], 1, "sample ({x}, {y})");
+            }
+        }
+        assert_eq!(hits[0], 0);
+    }
+
+    fn sphere(n: usize) -> Mesh {
+        // A UV sphere of radius 10, closed and outward.
+        let mut m = Mesh::default();
+        m.vertices.push(DVec3::new(0.0, 0.0, -10.0));
+        for j in 1..n {
+            let phi = std::f64::consts::PI * j as f64 / n as f64 - std::f64::consts::FRAC_PI_2;
+            for i in 0..2 * n {
+                let th = std::f64::consts::PI * i as f64 / n as f64;
+                m.vertices
+                    .push(10.0 * DVec3::new(phi.cos() * th.cos(), phi.cos() * th.sin(), phi.sin()));
+            }
+        }
+        m.vertices.push(DVec3::new(0.0, 0.0, 10.0));
+        let ring = |j: usize, i: usize| (1 + (j - 1) * 2 * n + i % (2 * n)) as u32;
+        let top = (m.vertices.len() - 1) as u32;
+        for i in 0..2 * n {
+            m.triangles.push([0, ring(1, i + 1), ring(1, i)]);
+            m.triangles.push([top, ring(n - 1, i), ring(n - 1, i + 1)]);
+            for j in 1..n - 1 {
+                let (a, b, c, d) = (
+                    ring(j, i),
+                    ring(j, i + 1),
+                    ring(j + 1, i + 1),
+                    ring(j + 1, i),
+                );
+                m.triangles.push([a, b, c]);
+                m.triangles.push([a, c, d]);
+            }
+        }
+        m
+    }
+
+    #[test]
+    fn a_sphere_is_drawn_whole_lit_and_alike_from_every_side() {
+        let m = sphere(48);
+        assert!(crate::solid::check(&m).is_valid());
+        let mut o = Options::square(128);
+        o.supersample = 1;
+        let tone = Tone::new();
+        for view in ["front", "top", "iso", "back", "30,-60"] {
+            o.view = View::parse(view).unwrap();
+            let pic = render(&m, &o).unwrap();
+            // Inside 0.95 of the silhouette's radius (0.9 × 64 px) no background shows.
+            let bg = |x: u32, y: u32| {
+                let p = &pic.rgba[((y * 128 + x) * 4) as usize..][..3];
+                let t = tone.map(background((y as f32 + 0.5) / 128.0));
+                p.iter()
+                    .zip(t)
+                    .all(|(a, b)| (*a as i32 - b as i32).abs() <= 3)
+            };
+            let mut inside = 0;
+            for y in 0..128 {
+                for x in 0..128 {
+                    let r =
+                        ((x as f64 + 0.5 - 64.0).powi(2) + (y as f64 + 0.5 - 64.0).powi(2)).sqrt();
+                    if r < 0.95 * 0.9 * 64.0 {
+                        inside += 1;
+                        assert!(!bg(x, y), "{view}: a crack at ({x}, {y})");
+                    }
+                    if r > 1.05 * 0.9 * 64.0 {
+                        assert!(bg(x, y), "{view}: ink outside the sphere at ({x}, {y})");
+                    }
+                }
+            }
+            assert!(inside > 9000);
+        }
+        // Every finish draws, differently; bad sizes are refused.
+        let pics: Vec<Vec<u8>> = ["22k", "18k-rose", "silver-925", "wax"]
+            .iter()
+            .map(|k| {
+                render(
+                    &m,
+                    &Options {
+                        finish: Finish::of_metal(k),
+                        ..Options::square(32)
+                    },
+                )
+                .unwrap()
+                .rgba
+            })
+            .collect();
+        for i in 0..pics.len() {
+            for j in i + 1..pics.len() {
+                assert_ne!(pics[i], pics[j]);
+            }
+        }
+        assert!(render(&m, &Options::square(8)).is_err());
+        assert!(render(&Mesh::default(), &Options::square(64)).is_err());
+        assert!(View::parse("sideways").is_err() && View::parse("10,95").is_err());
+        let sheet = turntable(&m, Finish::Silver, 8, 20.0, 64).unwrap();
+        assert_eq!((sheet.width, sheet.height), (3 * 64, 3 * 64));
+    }
 }
