@@ -39,6 +39,19 @@ for design in designs/*.toml; do
     echo "FAIL $name: $line"
     fail=1
   fi
+  # The same solid as 3MF and OBJ: trimesh reads all three with the report's volume,
+  # prusa-slicer reads the 3MF as one manifold part, and `alankar check` agrees.
+  ./target/release/alankar build "$design" -o "$out/$name.3mf" >/dev/null
+  ./target/release/alankar build "$design" -o "$out/$name.obj" >/dev/null
+  info=$(prusa-slicer --info "$out/$name.3mf" 2>/dev/null || true)
+  if line=$(python3 scripts/check-exports.py "$out/$name.json" "$out/$name.3mf" "$out/$name.obj" "$stl") \
+    && grep -q '^manifold = yes' <<<"$info" && grep -q '^number_of_parts = *1$' <<<"$info" \
+    && ./target/release/alankar check "$stl" >/dev/null; then
+    echo "ok   $name exports: $line; prusa-slicer 3mf manifold = yes, parts = 1"
+  else
+    echo "FAIL $name exports: $line; prusa-slicer 3mf: $(grep -E '^(manifold|number_of_parts)' <<<"$info" | tr '\n' ' ')"
+    fail=1
+  fi
   # The flat pattern, read back by ezdxf: as many closed loops as alankar drew.
   said=$(./target/release/alankar flat "$design" --dxf "$out/$name.dxf")
   loops=$(sed -n 's/.* \([0-9]*\) closed loops.*/\1/p' <<<"$said")
@@ -83,5 +96,12 @@ if line=$(check_stl "$out/broken.stl"); then
   fail=1
 else
   echo "ok   a band with a facet missing is refused: $line"
+fi
+said=$(./target/release/alankar check "$out/broken.stl" || true)
+if grep -q 'closed:     NO' <<<"$said" && ! ./target/release/alankar check "$out/broken.stl" >/dev/null; then
+  echo "ok   alankar check refuses it too: $(grep verdict <<<"$said")"
+else
+  echo "FAIL alankar check passed the band with a facet missing"
+  fail=1
 fi
 exit $fail

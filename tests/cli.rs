@@ -677,3 +677,205 @@ fn pack_reports_its_metrics_and_writes_the_triangulated_centres() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+/// A PNG's width and height, from its header.
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let be = |k: usize| u32::from_be_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
+    (be(16), be(20))
+}
+
+/// The volume `alankar check` prints.
+fn checked_volume(stdout: &str) -> f64 {
+    let line = stdout
+        .lines()
+        .find(|l| l.trim_start().starts_with("volume:"))
+        .unwrap();
+    line.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+#[test]
+fn every_export_checks_back_and_defects_are_each_reported() {
+    let s = Scratch::new("exports");
+    std::fs::write(s.path("ref.toml"), REFERENCE).unwrap();
+    let out = alankar(
+        &[
+            "build",
+            "ref.toml",
+            "-o",
+            "ref.stl",
+            "--report",
+            "ref.json",
+            "--preview",
+            "ref.png",
+            "--view",
+            "iso",
+        ],
+        &s.0,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        png_size(&std::fs::read(s.path("ref.png")).unwrap()),
+        (1024, 1024)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(s.path("ref.json")).unwrap()).unwrap();
+    let volume = report["volume_mm3"].as_f64().unwrap();
+    for (file, extra) in [
+        ("ref.3mf", None),
+        ("ref.obj", None),
+        ("text.stl", Some("--ascii")),
+    ] {
+        let mut args = vec!["build", "ref.toml", "-o", file];
+        args.extend(extra);
+        let out = alankar(&args, &s.0);
+        assert!(
+            out.status.success(),
+            "{file}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    assert!(std::fs::read_to_string(s.path("text.stl"))
+        .unwrap()
+        .starts_with("solid ref"));
+    for file in ["ref.stl", "text.stl", "ref.3mf", "ref.obj"] {
+        let out = alankar(&["check", file], &s.0);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "{file}: {text}");
+        assert!(text.contains("verdict:    a valid solid"), "{text}");
+        // The report's volume, to the 4 decimals printed (STL's f32 coordinates within
+        // 1e-6 of it relatively).
+        let v = checked_volume(&text);
+        assert!(
+            ((v - volume) / volume).abs() < 1e-6,
+            "{file}: {v} vs {volume}"
+        );
+    }
+    // A missing triangle and an overlapping second shell, each reported.
+    let stl = std::fs::read(s.path("ref.stl")).unwrap();
+    let n = u32::from_le_bytes([stl[80], stl[81], stl[82], stl[83]]) as usize;
+    let mut missing = stl[..80].to_vec();
+    missing.extend(((n - 1) as u32).to_le_bytes());
+    missing.extend(&stl[84 + 50..]);
+    std::fs::write(s.path("missing.stl"), &missing).unwrap();
+    let mut twice = stl[..80].to_vec();
+    twice.extend(((2 * n) as u32).to_le_bytes());
+    twice.extend(&stl[84..]);
+    for k in 0..n {
+        let mut t = stl[84 + 50 * k..84 + 50 * (k + 1)].to_vec();
+        for corner in 0..3 {
+            let at = 12 + 12 * corner;
+            let x = f32::from_le_bytes([t[at], t[at + 1], t[at + 2], t[at + 3]]) + 1.0;
+            t[at..at + 4].copy_from_slice(&x.to_le_bytes());
+        }
+        twice.extend(t);
+    }
+    std::fs::write(s.path("twice.stl"), &twice).unwrap();
+    let out = alankar(&["check", "missing.stl", "--json", "missing.json"], &s.0);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(3), "{text}");
+    assert!(
+        text.contains("closed:     NO (3 open edges)") && text.contains("open edge ("),
+        "{text}"
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(s.path("missing.json")).unwrap()).unwrap();
+    assert_eq!(j["checks"]["open_edges"], 3);
+    assert_eq!(j["valid"], false);
+    let out = alankar(&["check", "twice.stl"], &s.0);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(3), "{text}");
+    assert!(
+        text.contains("shells:     2") && text.contains("shell 2: "),
+        "{text}"
+    );
+    assert!(!text.contains("self-intersecting pairs: 0"), "{text}");
+    // Not a mesh, or not there: exit 2.
+    std::fs::write(s.path("junk.stl"), b"hello").unwrap();
+    let out = alankar(&["check", "junk.stl"], &s.0);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not an STL"));
+    assert_eq!(
+        alankar(&["check", "nowhere.obj"], &s.0).status.code(),
+        Some(2)
+    );
+}
+
+#[test]
+fn render_draws_designs_and_meshes_and_refuses_bad_views() {
+    let s = Scratch::new("render");
+    std::fs::write(s.path("ref.toml"), REFERENCE).unwrap();
+    let out = alankar(
+        &[
+            "render",
+            "ref.toml",
+            "--png",
+            "a.png",
+            "--size",
+            "256",
+            "--metal",
+            "silver-925",
+        ],
+        &s.0,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        png_size(&std::fs::read(s.path("a.png")).unwrap()),
+        (256, 256)
+    );
+    assert!(alankar(&["build", "ref.toml", "-o", "ref.obj"], &s.0)
+        .status
+        .success());
+    let out = alankar(
+        &[
+            "render",
+            "ref.obj",
+            "--png",
+            "t.png",
+            "--size",
+            "128",
+            "--turntable",
+            "6",
+            "--view",
+            "0,25",
+        ],
+        &s.0,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        png_size(&std::fs::read(s.path("t.png")).unwrap()),
+        (3 * 128, 2 * 128)
+    );
+    for bad in [
+        vec!["render", "ref.obj", "--png", "x.png", "--view", "sideways"],
+        vec!["render", "ref.obj", "--png", "x.png", "--size", "5"],
+        vec!["render", "ref.obj", "--png", "x.jpg"],
+        vec!["render", "ref.obj", "--png", "x.png", "--metal", "brass"],
+        vec![
+            "build",
+            "ref.toml",
+            "-o",
+            "x.stl",
+            "--preview",
+            "x.png",
+            "--view",
+            "1,2,3",
+        ],
+    ] {
+        let out = alankar(&bad, &s.0);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+    }
+    assert_eq!(s.files(), ["a.png", "ref.obj", "ref.toml", "t.png"]);
+}
