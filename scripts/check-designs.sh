@@ -45,8 +45,7 @@ for design in designs/*.toml; do
   ./target/release/alankar build "$design" -o "$out/$name.obj" >/dev/null
   info=$(prusa-slicer --info "$out/$name.3mf" 2>/dev/null || true)
   if line=$(python3 scripts/check-exports.py "$out/$name.json" "$out/$name.3mf" "$out/$name.obj" "$stl") \
-    && grep -q '^manifold = yes' <<<"$info" && grep -q '^number_of_parts = *1$' <<<"$info" \
-    && ./target/release/alankar check "$stl" >/dev/null; then
+    && grep -q '^manifold = yes' <<<"$info" && grep -q '^number_of_parts = *1$' <<<"$info"; then
     echo "ok   $name exports: $line; prusa-slicer 3mf manifold = yes, parts = 1"
   else
     echo "FAIL $name exports: $line; prusa-slicer 3mf: $(grep -E '^(manifold|number_of_parts)' <<<"$info" | tr '\n' ' ')"

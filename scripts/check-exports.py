@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """Reads a design's 3MF, OBJ and STL with trimesh (an independent reader) and compares
 each with what Alankar reported: one watertight, consistently wound body whose volume
-agrees with the report within 0.01%. Prints one line; exits 1 on any disagreement.
+agrees with the report within 0.01%; and `alankar check` of the STL with trimesh's
+volume of it, within 0.01%. Prints one line; exits 1 on any disagreement.
 
 usage: check-exports.py REPORT.json FILE.3mf FILE.obj FILE.stl
 """
 import json
+import subprocess
 import sys
 
 import trimesh
@@ -14,6 +16,13 @@ report = json.load(open(sys.argv[1]))
 want = report["volume_mm3"]
 ok = True
 parts = []
+# What `alankar check` says of the STL, against trimesh's volume of the same file.
+said = subprocess.run(["./target/release/alankar", "check", sys.argv[4]], capture_output=True, text=True)
+checked = float(next(l for l in said.stdout.splitlines() if l.strip().startswith("volume:")).split()[1])
+stl_volume = trimesh.load(sys.argv[4], force="mesh").volume
+check_rel = abs(checked - stl_volume) / stl_volume
+ok &= said.returncode == 0 and "a valid solid" in said.stdout and check_rel < 1e-4
+parts.append(f"alankar check volume {checked:.4f} ({check_rel:.1e} off trimesh)")
 for path in sys.argv[2:]:
     mesh = trimesh.load(path, force="mesh")
     bodies = len(mesh.split(only_watertight=False))

@@ -879,3 +879,80 @@ fn render_draws_designs_and_meshes_and_refuses_bad_views() {
     }
     assert_eq!(s.files(), ["a.png", "ref.obj", "ref.toml", "t.png"]);
 }
+
+#[test]
+fn gallery_makes_distinct_valid_variations_the_same_for_the_same_seed() {
+    let s = Scratch::new("gallery");
+    std::fs::write(s.path("ref.toml"), REFERENCE).unwrap();
+    let run = |dir: &str, seed: &str, threads: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_alankar"))
+            .args([
+                "gallery", "ref.toml", "--count", "6", "--seed", seed, "--out", dir, "--size",
+                "128",
+            ])
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(&s.0)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let index: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(s.path(dir).join("ref-gallery.json")).unwrap(),
+        )
+        .unwrap();
+        let texts: Vec<String> = (1..=6)
+            .map(|k| std::fs::read_to_string(s.path(dir).join(format!("ref-{k:02}.toml"))).unwrap())
+            .collect();
+        (index, texts)
+    };
+    let (a, ta) = run("a", "3", "2");
+    let (b, tb) = run("b", "3", "1");
+    let (_, tc) = run("c", "4", "2");
+    assert_eq!(ta, tb, "the same seed on one thread or two");
+    assert_ne!(ta, tc, "another seed");
+    assert_eq!(a["variations"], b["variations"]);
+    let shapes: std::collections::HashSet<String> = a["variations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| {
+            assert_eq!(v["valid"], true);
+            format!("{} {}", v["triangles"], v["volume_mm3"])
+        })
+        .collect();
+    assert_eq!(shapes.len(), 6, "no two alike");
+    // Each is a design that builds again to its solid, and its STL checks.
+    for k in 1..=6 {
+        let toml = format!("a/ref-{k:02}.toml");
+        let out = alankar(&["build", &toml, "-o", "again.stl"], &s.0);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let out = alankar(&["check", &format!("a/ref-{k:02}.stl")], &s.0);
+        assert_eq!(out.status.code(), Some(0));
+        assert_eq!(
+            png_size(&std::fs::read(s.path(&format!("a/ref-{k:02}.png"))).unwrap()),
+            (128, 128)
+        );
+    }
+    assert_eq!(
+        png_size(&std::fs::read(s.path("a/ref-gallery.png")).unwrap()).0,
+        3 * 64
+    );
+    // A directory with something in it is refused, untouched.
+    let out = alankar(&["gallery", "ref.toml", "--count", "2", "--out", "a"], &s.0);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not an empty directory"));
+    assert_eq!(
+        alankar(&["gallery", "ref.toml", "--count", "0", "--out", "z"], &s.0)
+            .status
+            .code(),
+        Some(2)
+    );
+    assert!(!s.path("z").exists());
+}

@@ -18,6 +18,7 @@ pub mod cluster;
 pub mod design;
 pub mod export;
 pub mod flat;
+pub mod gallery;
 pub mod geom;
 pub mod import;
 pub mod manufacture;
