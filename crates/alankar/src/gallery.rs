@@ -1,7 +1,7 @@
 //! Variations of a design that stay traditional: units swapped only within their symmetry
 //! class (a one-axis heart for a one-axis kamal, never for a round dot), counts, sizes and
-//! radii moved within a band of their own value, operations and layouts changed, the metal
-//! changed — each variation a design file that validates, builds into a valid solid with
+//! radii moved within a band of their own value, operations, layouts (grid ↔ bubbles) and
+//! arrangements (stagger, clusters facing out or upright) changed, the metal changed — each variation a design file that validates, builds into a valid solid with
 //! no manufacturing warnings beyond the original's, and differs in shape from every other.
 //!
 //! Each variation draws its changes from its own seeded stream, so the same seed gives
@@ -148,10 +148,10 @@ const METALS: &[&str] = &[
 
 /// One change drawn at random that applies to `doc`, applied; its description, or None
 /// when the drawn kind does not apply.
-fn change(doc: &mut Value, rng: &mut Rng) -> Option<(String, bool)> {
+fn change(doc: &mut Value, sheet: glam::DVec2, rng: &mut Rng) -> Option<(String, bool)> {
     let pick =
         |rng: &mut Rng, n: usize| ((rng.next_f64() * n as f64) as usize).min(n.saturating_sub(1));
-    let kind = pick(rng, 8);
+    let kind = pick(rng, 10);
     let is_unit = |t: &Table| t.get("name").is_some_and(Value::is_str) && t.contains_key("size_mm");
     match kind {
         // A unit for another of its symmetry class.
@@ -270,6 +270,72 @@ fn change(doc: &mut Value, rng: &mut Rng) -> Option<(String, bool)> {
             t.insert("operation".into(), Value::String(new.into()));
             Some((new.to_string(), true))
         }
+        // The layout: a grid's motifs bubble-packed at the grid's pitch, or bubbles laid
+        // in a grid of their spacing.
+        8 => {
+            let spots = find(doc, &|t: &Table| {
+                matches!(
+                    t.get("layout").and_then(Value::as_str),
+                    Some("grid" | "bubbles")
+                )
+            });
+            let at = spots.get(pick(rng, spots.len()))?.clone();
+            let t = get_mut(doc, &at)?.as_table_mut()?;
+            let (length, width) = (sheet.x, sheet.y);
+            if t.get("layout").and_then(Value::as_str) == Some("grid") {
+                let around = match number(t, "around") {
+                    Some(n) => n,
+                    None => length / number(t, "pitch_around_mm")?,
+                };
+                let across = number(t, "across").unwrap_or(1.0).max(1.0);
+                let spacing = tenth(0.95 * (length / around).min(width / (across + 1.0)));
+                for k in [
+                    "around",
+                    "across",
+                    "pitch_around_mm",
+                    "pitch_across_mm",
+                    "stagger",
+                    "shift_around",
+                    "margin_mm",
+                ] {
+                    t.remove(k);
+                }
+                t.insert("layout".into(), Value::String("bubbles".into()));
+                t.insert("spacing_mm".into(), Value::Float(spacing.max(0.3)));
+                Some((format!("bubbles {spacing} mm"), true))
+            } else {
+                let spacing = number(t, "spacing_mm")?;
+                let around = (length / spacing).round().max(3.0) as i64;
+                let across = ((width / spacing).floor() as i64 - 1).max(1);
+                for k in [
+                    "spacing_mm",
+                    "bubble_field",
+                    "min_mm",
+                    "seed",
+                    "orient",
+                    "centre_mm",
+                    "margin_mm",
+                ] {
+                    t.remove(k);
+                }
+                t.insert("layout".into(), Value::String("grid".into()));
+                t.insert("around".into(), Value::Integer(around));
+                t.insert("across".into(), Value::Integer(across));
+                Some((format!("grid {around} × {across}"), true))
+            }
+        }
+        // A circular cluster's motifs facing out, or upright.
+        9 => {
+            let spots = find(doc, &|t: &Table| {
+                t.get("arrangement").and_then(Value::as_str) == Some("circular")
+            });
+            let at = spots.get(pick(rng, spots.len()))?.clone();
+            let t = get_mut(doc, &at)?.as_table_mut()?;
+            let up = t.get("face").and_then(Value::as_str) == Some("up");
+            let new = if up { "out" } else { "up" };
+            t.insert("face".into(), Value::String(new.into()));
+            Some((format!("facing {new}"), true))
+        }
         // The metal (never the only change: the solid would be the same).
         _ => {
             let piece = doc.as_table_mut()?.get_mut("piece")?.as_table_mut()?;
@@ -317,6 +383,7 @@ pub fn variations(
                 })?,
         );
     let allowed_warnings = base.report.warnings.len();
+    let sheet = original.sheet().size;
     // The k-th draw of variation i: one to three changes, at least one of shape.
     let draw = |i: usize, k: usize| -> Option<(Vec<String>, String)> {
         let mut rng = Rng::new(seed ^ (i as u64).wrapping_mul(0x9E37_79B9) ^ ((k as u64) << 40));
@@ -328,7 +395,7 @@ pub fn variations(
             if changes.len() >= wanted {
                 break;
             }
-            if let Some((what, shapes)) = change(&mut d, &mut rng) {
+            if let Some((what, shapes)) = change(&mut d, sheet, &mut rng) {
                 changes.push(what);
                 shaped |= shapes;
             }
