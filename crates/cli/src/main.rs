@@ -10,6 +10,8 @@ use clap::{Parser, Subcommand};
 use alankar::units::{self, svg, UnitSpec};
 use alankar::{design, export, flat, pipeline, render, sketch};
 
+mod studio;
+
 /// Alankar designs traditional Indian jewellery and makes it manufacturable.
 #[derive(Parser)]
 #[command(name = "alankar", version, about, long_about = None)]
@@ -87,6 +89,17 @@ enum Command {
         /// Each variation's picture side, pixels (the contact sheet's cells are half).
         #[arg(long, default_value_t = 512)]
         size: u32,
+    },
+    /// Serve the studio: design in the browser, see the piece live, download the files.
+    ///
+    /// Example: alankar studio --port 8780   (then open the URL it prints)
+    Studio {
+        /// The port (0 picks a free one).
+        #[arg(long, default_value_t = 8780)]
+        port: u16,
+        /// The address to listen on; anything but 127.0.0.1 lets other machines in.
+        #[arg(long, default_value = "127.0.0.1")]
+        host: std::net::IpAddr,
     },
     /// Check a mesh file as a solid: closed, oriented, manifold, self-intersections,
     /// shells; its volume, area, size and weight in every metal.
@@ -216,6 +229,9 @@ fn main() -> ExitCode {
             turntable,
         ),
         Command::Check { mesh, json } => check_file(&mesh, json.as_deref()),
+        Command::Studio { port, host } => {
+            studio::serve(std::net::SocketAddr::new(host, port)).map_err(Failure::Internal)
+        }
         Command::Gallery {
             design,
             count,
