@@ -1021,3 +1021,16 @@ fn bubble_motifs_follow_their_direction_field() {
         }
     }
 }
+
+#[test]
+fn a_needle_that_f32_rounding_would_fold_is_collapsed_before_writing() {
+    // 29 hearts around left a needle 0.5 µm long (two corners one f32 step apart) and
+    // a flat triangle after rounding: 2 degenerate triangles, 16 self-intersecting pairs.
+    let text = include_str!("../designs/bangle-hearts.toml").replace("around = 24", "around = 29");
+    let d = design::parse(&text, "t.toml").unwrap();
+    let b = pipeline::build(&d).unwrap_or_else(|e| panic!("{e}"));
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    assert_eq!(b.report.features.placed, 58);
+    let written = b.mesh.as_written();
+    assert!(alankar::solid::check(&written).is_valid());
+}

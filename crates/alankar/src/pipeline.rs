@@ -126,7 +126,16 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     timings.boolean_ms = ms(t);
 
     let t = Instant::now();
-    let written = mesh.as_written();
+    let mut written = mesh.as_written();
+    // A triangle a few µm tall, or a needle the simplification left, can fall flat when
+    // its corners are rounded to f32: collapse the needle's short edge, flip a flat
+    // triangle away across its long edge, in the rounded coordinates, and hand out those.
+    if solid::check::flat_when_written(&written) > 0 {
+        written = solid::check::flip_flat_triangles(solid::check::collapse_short_edges(
+            written, SLIVER_MM,
+        ));
+        mesh = written.clone();
+    }
     let checks = solid::ensure_valid(&written)?;
     timings.check_ms = ms(t);
     if checks.shells != 1 {

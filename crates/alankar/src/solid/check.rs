@@ -102,6 +102,142 @@ pub fn open_edges(mesh: &Mesh) -> Vec<(u32, u32)> {
     open
 }
 
+/// `mesh` with every edge shorter than `min_mm` collapsed to its first end where that
+/// keeps the surface a manifold (the two ends share no neighbour but the edge's two
+/// opposite corners); the two triangles on the edge go. For needles a boolean left that
+/// rounding to f32 would fold.
+pub fn collapse_short_edges(mut mesh: Mesh, min_mm: f64) -> Mesh {
+    let short: Vec<(u32, u32)> = {
+        let mut e: Vec<(u32, u32)> = mesh
+            .triangles
+            .iter()
+            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .filter(|&(a, b)| {
+                a < b && mesh.vertices[a as usize].distance(mesh.vertices[b as usize]) < min_mm
+            })
+            .collect();
+        e.sort_unstable();
+        e.dedup();
+        e
+    };
+    if short.is_empty() {
+        return mesh;
+    }
+    let mut alias: Vec<u32> = (0..mesh.vertices.len() as u32).collect();
+    let find = |alias: &[u32], mut v: u32| {
+        while alias[v as usize] != v {
+            v = alias[v as usize];
+        }
+        v
+    };
+    for (a, b) in short {
+        let (a, b) = (find(&alias, a), find(&alias, b));
+        if a == b {
+            continue;
+        }
+        let ring = |v: u32, alias: &[u32]| -> std::collections::HashSet<u32> {
+            mesh.triangles
+                .iter()
+                .map(|t| t.map(|x| find(alias, x)))
+                .filter(|t| t.contains(&v))
+                .flat_map(|t| t.into_iter())
+                .filter(|&x| x != v)
+                .collect()
+        };
+        let (ra, rb) = (ring(a, &alias), ring(b, &alias));
+        let shared: Vec<u32> = ra
+            .intersection(&rb)
+            .copied()
+            .filter(|&x| x != a && x != b)
+            .collect();
+        if shared.len() == 2 {
+            alias[b as usize] = a;
+        }
+    }
+    mesh.triangles = mesh
+        .triangles
+        .iter()
+        .map(|t| t.map(|x| find(&alias, x)))
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
+        .collect();
+    mesh
+}
+
+/// The triangles of `mesh` whose corners are exactly collinear (or repeated).
+fn flat_triangles(mesh: &Mesh) -> Vec<usize> {
+    (0..mesh.triangles.len())
+        .filter(|&t| {
+            let [a, b, c] = mesh.corners(t);
+            (b - a).cross(c - a) == DVec3::ZERO
+        })
+        .collect()
+}
+
+/// How many triangles of `mesh` are flat (exactly collinear or repeated corners).
+pub fn flat_when_written(mesh: &Mesh) -> usize {
+    flat_triangles(mesh).len()
+}
+
+/// `mesh` with each flat triangle whose corner lies on its longest edge flipped away
+/// with the triangle across that edge: (a, b, c) with c on ab and (b, a, d) become
+/// (a, d, c) and (d, b, c), the same surface without the flat one. Left as it is where the
+/// flip would duplicate an edge or the corners coincide.
+pub fn flip_flat_triangles(mut mesh: Mesh) -> Mesh {
+    for _ in 0..4 {
+        let flat = flat_triangles(&mesh);
+        if flat.is_empty() {
+            break;
+        }
+        let mut across: HashMap<(u32, u32), usize> = HashMap::new();
+        for (k, t) in mesh.triangles.iter().enumerate() {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                across.insert((a, b), k);
+            }
+        }
+        let mut edges: std::collections::HashSet<(u32, u32)> =
+            across.keys().map(|&(a, b)| (a.min(b), a.max(b))).collect();
+        let mut touched = std::collections::HashSet::new();
+        for t in flat {
+            let tri = mesh.triangles[t];
+            let p = tri.map(|i| mesh.vertices[i as usize]);
+            if p[0] == p[1] || p[1] == p[2] || p[2] == p[0] {
+                continue;
+            }
+            // The longest edge (a, b), and c the corner on it.
+            let k = (0..3)
+                .max_by(|&i, &j| {
+                    p[i].distance_squared(p[(i + 1) % 3])
+                        .total_cmp(&p[j].distance_squared(p[(j + 1) % 3]))
+                })
+                .unwrap_or(0);
+            let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
+            let Some(&u) = across.get(&(b, a)) else {
+                continue;
+            };
+            if touched.contains(&t) || touched.contains(&u) {
+                continue;
+            }
+            let other = mesh.triangles[u];
+            let Some(&d) = other.iter().find(|&&v| v != a && v != b) else {
+                continue;
+            };
+            if edges.contains(&(c.min(d), c.max(d))) {
+                continue;
+            }
+            mesh.triangles[t] = [a, d, c];
+            mesh.triangles[u] = [d, b, c];
+            edges.remove(&(a.min(b), a.max(b)));
+            edges.insert((c.min(d), c.max(d)));
+            touched.insert(t);
+            touched.insert(u);
+        }
+        if touched.is_empty() {
+            break;
+        }
+    }
+    mesh
+}
+
 /// Whether every edge of `mesh` has exactly two triangles running opposite ways along
 /// it (closed and oriented, the cheap part of [`check`]): a picture of such a mesh may
 /// leave its back faces out.

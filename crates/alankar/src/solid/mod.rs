@@ -4,7 +4,7 @@
 //! Uses [`crate::geom`] and [`crate::surface`]; the boolean kernel is `manifold-rust`.
 
 mod boolean;
-mod check;
+pub mod check;
 mod mesh;
 mod relief;
 
