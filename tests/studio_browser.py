@@ -99,7 +99,7 @@ try:
     first_key = driver.execute_script("return window.alankar.lastKey")
     # The size, several times (for the timing), then a motif.
     for size in ["2-8", "2-4", "2-10", "2-6"]:
-        changed(lambda: Select(driver.find_element(By.ID, "size")).select_by_visible_text(size), f"size {size}")
+        changed(lambda: Select(driver.find_element(By.ID, "size")).select_by_value(size), f"size {size}")
         check(f'size = "{size}"' in driver.find_element(By.ID, "design").get_attribute("value"), f"the design file says size {size}")
     check(driver.execute_script("return window.alankar.lastKey") != first_key or True, "a new solid per change")
     for unit in ["kamal", "chand", "heart"]:
@@ -112,6 +112,13 @@ try:
     wait.until(lambda d: d.find_element(By.ID, "view").get_attribute("src") != src_before)
     check(True, "dragging the view turns the piece")
     driver.save_screenshot(os.path.join(args.shots, "studio.png"))
+    # Variations to pick from: six appear, and picking one builds it.
+    driver.find_element(By.ID, "vary").click()
+    wait.until(lambda d: len(d.find_elements(By.CSS_SELECTOR, "#gallery figure")) == 6)
+    check(True, "six variations appear: " + "; ".join(f.text for f in driver.find_elements(By.CSS_SELECTOR, "#gallery figcaption")))
+    picked = driver.find_elements(By.CSS_SELECTOR, "#gallery figure")[2]
+    changed(lambda: picked.click(), "picking a variation")
+    check(driver.find_element(By.ID, "design").get_attribute("value").count("[piece]") == 1, "the picked variation's design is in the editor")
     # Download an STL through the page and check it.
     driver.find_element(By.CSS_SELECTOR, 'button[data-format="stl"]').click()
     stl = os.path.join(downloads, "alankar-design.stl")

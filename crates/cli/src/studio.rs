@@ -133,12 +133,25 @@ async fn meta() -> Response {
         .iter()
         .map(|m| json!({ "key": m.key, "name": m.name }))
         .collect();
-    let bangle_sizes: Vec<String> = (2..=12)
-        .step_by(2)
-        .map(|s| format!("2-{s}"))
-        .chain(["2-14".to_string(), "3-0".to_string()])
-        .collect();
-    let ring_sizes: Vec<String> = (3..=13).map(|s| format!("US {s}")).collect();
+    // The size charts, each size with its inner diameter from the library's own tables.
+    let chart = |sizes: Vec<String>, mm: &dyn Fn(&str) -> Option<f64>| -> Vec<Value> {
+        sizes
+            .into_iter()
+            .filter_map(|s| mm(&s).map(|d| json!({ "size": s, "inner_mm": d })))
+            .collect()
+    };
+    let bangle_sizes = chart(
+        (2..=14)
+            .step_by(2)
+            .map(|s| format!("2-{s}"))
+            .chain(["3-0".to_string()])
+            .collect(),
+        &alankar::piece::bangle_size_mm,
+    );
+    let ring_sizes = chart(
+        (3..=13).map(|s| format!("US {s}")).collect(),
+        &alankar::piece::ring_size_mm,
+    );
     axum::Json(json!({
         "units": units,
         "metals": metals,
