@@ -39,6 +39,15 @@ impl Drop for Scratch {
     }
 }
 
+/// Asserts the run succeeded, showing what it printed to stderr when not.
+fn succeeded(out: &Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 fn alankar(args: &[&str], cwd: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_alankar"))
         .args(args)
@@ -55,11 +64,7 @@ fn build_writes_a_valid_stl_and_a_full_report() {
         &["build", "ref.toml", "-o", "ref.stl", "--report", "ref.json"],
         &s.0,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     assert_eq!(s.files(), ["ref.json", "ref.stl", "ref.toml"]);
     let mut f = std::fs::File::open(s.path("ref.stl")).unwrap();
     let stl = stl_io::read_stl(&mut f).unwrap();
@@ -305,11 +310,7 @@ fn units_lists_and_draws_every_unit() {
         "{text}"
     );
     let out = alankar(&["units", "--svg", "cat.svg", "--size-mm", "8"], &s.0);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let svg = std::fs::read_to_string(s.path("cat.svg")).unwrap();
     // One filled path per unit, each label, and the sheet in millimetres.
     assert_eq!(
@@ -336,11 +337,7 @@ fn unit_draws_one_with_parameters_and_refuses_bad_ones() {
         ],
         &s.0,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("jau: two axes, 1.200 × 4.000 mm"), "{text}");
     let svg = std::fs::read_to_string(s.path("jau.svg")).unwrap();
@@ -468,11 +465,7 @@ fn flat_draws_svg_and_dxf_that_read_back_with_every_loop() {
         &s.0,
     );
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     assert!(
         text.contains("248 closed loops; shapes: emboss 224, pierce 24"),
         "{text}"
@@ -572,11 +565,7 @@ fn sketch_solves_draws_and_reports_and_refuses_conflicts() {
         ],
         &s.0,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains(
@@ -636,11 +625,7 @@ fn pack_reports_its_metrics_and_writes_the_triangulated_centres() {
         ],
         &s.0,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(s.path("m.json")).unwrap()).unwrap();
     let m = &json["metrics"];
@@ -713,11 +698,7 @@ fn every_export_checks_back_and_defects_are_each_reported() {
         ],
         &s.0,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     assert_eq!(
         png_size(&std::fs::read(s.path("ref.png")).unwrap()),
         (1024, 1024)
@@ -822,11 +803,7 @@ fn render_draws_designs_and_meshes_and_refuses_bad_views() {
         ],
         &s.0,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     assert_eq!(
         png_size(&std::fs::read(s.path("a.png")).unwrap()),
         (256, 256)
@@ -849,11 +826,7 @@ fn render_draws_designs_and_meshes_and_refuses_bad_views() {
         ],
         &s.0,
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     assert_eq!(
         png_size(&std::fs::read(s.path("t.png")).unwrap()),
         (3 * 128, 2 * 128)
@@ -894,11 +867,7 @@ fn gallery_makes_distinct_valid_variations_the_same_for_the_same_seed() {
             .current_dir(&s.0)
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        succeeded(&out);
         let index: serde_json::Value = serde_json::from_str(
             &std::fs::read_to_string(s.path(dir).join("ref-gallery.json")).unwrap(),
         )
@@ -928,11 +897,7 @@ fn gallery_makes_distinct_valid_variations_the_same_for_the_same_seed() {
     for k in 1..=6 {
         let toml = format!("a/ref-{k:02}.toml");
         let out = alankar(&["build", &toml, "-o", "again.stl"], &s.0);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        succeeded(&out);
         let out = alankar(&["check", &format!("a/ref-{k:02}.stl")], &s.0);
         assert_eq!(out.status.code(), Some(0));
         assert_eq!(

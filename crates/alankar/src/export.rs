@@ -115,9 +115,22 @@ pub fn write_solid(
     checks: &MeshChecks,
     meta: &Meta,
 ) -> Result<(), ExportError> {
+    let bytes = solid_bytes(&path.display().to_string(), format, mesh, checks, meta)?;
+    write_bytes(path, &bytes)
+}
+
+/// The file `name` of the checked solid `mesh` in `format`, as bytes (for a file, or a
+/// download); refused unless `checks` is the checker's verdict of a valid solid on it.
+pub fn solid_bytes(
+    name: &str,
+    format: Format,
+    mesh: &Mesh,
+    checks: &MeshChecks,
+    meta: &Meta,
+) -> Result<Vec<u8>, ExportError> {
     if !checks.is_valid() || checks.triangles != mesh.triangles.len() {
         return Err(ExportError::Invalid {
-            path: path.display().to_string(),
+            path: name.to_string(),
             problems: if checks.triangles != mesh.triangles.len() {
                 format!(
                     "checked {} triangles, not these {}",
@@ -129,32 +142,18 @@ pub fn write_solid(
             },
         });
     }
+    let io = |source: std::io::Error| ExportError::Io {
+        path: name.to_string(),
+        source,
+    };
+    let mut out = Vec::new();
     match format {
-        Format::Stl => write_atomically(path, |w| write_stl(w, mesh)),
-        Format::StlAscii => write_atomically(path, |w| write_stl_ascii(w, mesh, &meta.name)),
-        Format::Obj => write_atomically(path, |w| write_obj(w, mesh, meta)),
-        Format::ThreeMf => {
-            let bytes = three_mf(mesh, meta).map_err(|e| ExportError::Io {
-                path: path.display().to_string(),
-                source: std::io::Error::other(e),
-            })?;
-            write_bytes(path, &bytes)
-        }
+        Format::Stl => write_stl(&mut out, mesh).map_err(io)?,
+        Format::StlAscii => write_stl_ascii(&mut out, mesh, &meta.name).map_err(io)?,
+        Format::Obj => write_obj(&mut out, mesh, meta).map_err(io)?,
+        Format::ThreeMf => out = three_mf(mesh, meta).map_err(|e| io(std::io::Error::other(e)))?,
     }
-}
-
-/// Writes `mesh` to `path` as binary STL after checking it (for meshes not already
-/// checked).
-pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<(), ExportError> {
-    let format = Format::of(path, false)?;
-    let checks = crate::solid::check(&mesh.as_written());
-    write_solid(
-        path,
-        format,
-        mesh,
-        &checks,
-        &Meta::new("alankar", "22k", ""),
-    )
+    Ok(out)
 }
 
 /// Writes `bytes` to `path` atomically.

@@ -294,12 +294,7 @@ fn build(
         .transpose()
         .map_err(|e| input(anyhow::anyhow!(e)))?;
     let design = design::load(path).map_err(|e| Failure::Input(e.into()))?;
-    let built = pipeline::build(&design).map_err(|e| match e {
-        pipeline::BuildError::Design(m) => {
-            Failure::Input(anyhow::anyhow!("{}: {m}", path.display()))
-        }
-        other => Failure::Internal(anyhow::Error::new(other).context(path.display().to_string())),
-    })?;
+    let built = build_or_fail(path, &design)?;
     let t = Instant::now();
     let name = path
         .file_stem()
@@ -397,16 +392,19 @@ fn piece_view(design: &design::Design) -> render::View {
     }
 }
 
+/// Builds `design` (read from `path`): what it asks that cannot be made is bad input,
+/// anything else an internal failure.
+fn build_or_fail(path: &Path, design: &design::Design) -> Result<pipeline::Built, Failure> {
+    pipeline::build(design).map_err(|e| match e {
+        pipeline::BuildError::Design(m) => {
+            Failure::Input(anyhow::anyhow!("{}: {m}", path.display()))
+        }
+        other => Failure::Internal(anyhow::Error::new(other).context(path.display().to_string())),
+    })
+}
+
 fn check_png_path(path: &Path) -> Result<(), Failure> {
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if ext.eq_ignore_ascii_case("png") {
-        Ok(())
-    } else {
-        Err(input(anyhow::anyhow!(
-            "{}: the picture must be a .png file",
-            path.display()
-        )))
-    }
+    check_extension(path, "png", "the picture must be a .png file")
 }
 
 fn write_png(path: &Path, pic: &render::Image) -> Result<(), Failure> {
@@ -450,12 +448,7 @@ fn render(
         .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
     let (mesh, metal_key, view) = if is_design {
         let design = design::load(path).map_err(|e| Failure::Input(e.into()))?;
-        let built = pipeline::build(&design).map_err(|e| match e {
-            pipeline::BuildError::Design(m) => {
-                Failure::Input(anyhow::anyhow!("{}: {m}", path.display()))
-            }
-            other => Failure::Internal(anyhow::Error::new(other)),
-        })?;
+        let built = build_or_fail(path, &design)?;
         let v = view.unwrap_or_else(|| piece_view(&design));
         (built.mesh, built.report.metal.to_string(), v)
     } else {
@@ -574,7 +567,7 @@ fn check_file(path: &Path, json: Option<&Path>) -> Result<(), Failure> {
         "  weight:     {}",
         alankar::metal::METALS
             .iter()
-            .map(|m| format!("{} {:.2} g", m.key, m.weight_g(c.volume_mm3)))
+            .map(|m| format!("{} {:.2} g", m.key, weights[m.key]))
             .collect::<Vec<_>>()
             .join(", ")
     );
@@ -618,14 +611,16 @@ fn input(e: impl Into<anyhow::Error>) -> Failure {
 }
 
 fn check_svg_path(path: &Path) -> Result<(), Failure> {
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if ext.eq_ignore_ascii_case("svg") {
+    check_extension(path, "svg", "the drawing must be an .svg file")
+}
+
+/// Refuses `path` unless its extension is `ext` (any case), saying `what`.
+fn check_extension(path: &Path, ext: &str, what: &str) -> Result<(), Failure> {
+    let has = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if has.eq_ignore_ascii_case(ext) {
         Ok(())
     } else {
-        Err(input(anyhow::anyhow!(
-            "{}: the drawing must be an .svg file",
-            path.display()
-        )))
+        Err(input(anyhow::anyhow!("{}: {what}", path.display())))
     }
 }
 
@@ -728,13 +723,7 @@ fn lay_flat(path: &Path, svg_path: Option<&Path>, dxf_path: Option<&Path>) -> Re
         check_svg_path(p)?;
     }
     if let Some(p) = dxf_path {
-        let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
-        if !ext.eq_ignore_ascii_case("dxf") {
-            return Err(input(anyhow::anyhow!(
-                "{}: the drawing must be a .dxf file",
-                p.display()
-            )));
-        }
+        check_extension(p, "dxf", "the drawing must be a .dxf file")?;
     }
     let design = design::load(path).map_err(input)?;
     let flat =

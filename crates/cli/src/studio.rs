@@ -252,17 +252,13 @@ fn remember(app: &App, key: u64, solid: Solid) {
     }
 }
 
-fn view_of(d: &design::Design) -> render::View {
-    crate::piece_view(d)
-}
-
 async fn build(State(app): State<App>, body: Bytes) -> Result<Response, Refusal> {
     let t = Instant::now();
     let (text, v) = body_design(&body)?;
     let preview = v.get("preview").and_then(Value::as_bool).unwrap_or(true);
     let key = key_of(&text, preview);
     let (d, b) = build_design(&app, text, preview).await?;
-    let view = view_of(&d);
+    let view = crate::piece_view(&d);
     let r = &b.report;
     let answer = json!({
         "key": format!("{key:016x}"),
@@ -426,7 +422,7 @@ async fn download(State(app): State<App>, body: Bytes) -> Result<Response, Refus
         let r = &b.report;
         if ext == "png" {
             let o = render::Options {
-                view: view_of(&d),
+                view: crate::piece_view(&d),
                 finish: render::Finish::of_metal(r.metal),
                 ..render::Options::square(1024)
             };
@@ -439,18 +435,13 @@ async fn download(State(app): State<App>, body: Bytes) -> Result<Response, Refus
             r.metal,
             &format!("{} of {:.2} g in {}", r.piece, r.weight_g, r.metal),
         );
-        let mut out = Vec::new();
-        match ext {
-            "stl" if r.checks.is_valid() => {
-                export::write_stl(&mut out, &b.mesh).map_err(|e| e.to_string())?
-            }
-            "obj" if r.checks.is_valid() => {
-                export::write_obj(&mut out, &b.mesh, &meta).map_err(|e| e.to_string())?
-            }
-            "3mf" if r.checks.is_valid() => out = export::three_mf(&b.mesh, &meta)?,
-            _ => return Err(format!("not a valid solid: {}", r.checks.problems())),
-        }
-        Ok(out)
+        let format = match ext {
+            "3mf" => export::Format::ThreeMf,
+            "obj" => export::Format::Obj,
+            _ => export::Format::Stl,
+        };
+        export::solid_bytes(&format!("{name}.{ext}"), format, &b.mesh, &r.checks, &meta)
+            .map_err(|e| e.to_string())
     })
     .await
     .map_err(|_| Refusal(StatusCode::INTERNAL_SERVER_ERROR, "export failed".into()))?
@@ -484,10 +475,9 @@ async fn gallery(State(app): State<App>, body: Bytes) -> Result<Response, Refusa
         .acquire()
         .await
         .map_err(|_| Refusal(StatusCode::SERVICE_UNAVAILABLE, "shutting down".into()))?;
-    // Variations at the preview tolerance.
-    let previewed = format!("{text}\n");
+    // Variations at the design's own tolerance: each is a file the page may download.
     let job = tokio::task::spawn_blocking(move || {
-        alankar::gallery::variations(&previewed, "studio.toml", count as usize, seed, &|| {})
+        alankar::gallery::variations(&text, "studio.toml", count as usize, seed, &|| {})
             .map_err(|e| unprocessable(e.to_string()))
     });
     let found = match tokio::time::timeout(4 * BUILD_LIMIT, job).await {
@@ -510,7 +500,7 @@ async fn gallery(State(app): State<App>, body: Bytes) -> Result<Response, Refusa
             "weight_g": var.built.report.weight_g,
             "metal": var.built.report.metal,
         }));
-        let view = view_of(&var.design);
+        let view = crate::piece_view(&var.design);
         remember(
             &app,
             key,

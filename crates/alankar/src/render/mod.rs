@@ -461,11 +461,17 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
         .for_each(|(py, row)| {
             for px in 0..w {
                 let (x0, y0) = (px * s, py * s);
-                let ao = normal_at(x0, y0).map_or(1.0, |n| occlusion(x0, y0, n));
-                // One shade per triangle a pixel's samples hit (most pixels: one).
+                // One shade per triangle a pixel's samples hit (most pixels: one); the
+                // first sample's normal serves its occlusion and its shade.
                 let mut sum = Vec3::ZERO;
                 let mut seen: [(u32, Vec3); 16] = [(NONE, Vec3::ZERO); 16];
                 let mut kinds = 0;
+                let first = normal_at(x0, y0);
+                let ao = first.map_or(1.0, |n| occlusion(x0, y0, n));
+                if let Some(n) = first {
+                    seen[0] = (ids[y0 * sw + x0], studio.shade(n, f0, metal) * ao);
+                    kinds = 1;
+                }
                 for dy in 0..s {
                     for dx in 0..s {
                         let (x, y) = (x0 + dx, y0 + dy);
@@ -687,16 +693,18 @@ impl Studio {
 
 /// Linear light to 8-bit sRGB, no shoulder.
 fn tone_flat(c: Vec3) -> [u8; 3] {
-    let map = |x: f32| {
-        let x = x.clamp(0.0, 1.0);
-        let s = if x <= 0.003_130_8 {
-            12.92 * x
-        } else {
-            1.055 * x.powf(1.0 / 2.4) - 0.055
-        };
-        (s * 255.0 + 0.5) as u8
-    };
+    let map = |x: f32| (srgb(x) * 255.0 + 0.5) as u8;
     [map(c.x), map(c.y), map(c.z)]
+}
+
+/// The sRGB encoding of linear `x` in [0, 1] (clamped).
+fn srgb(x: f32) -> f32 {
+    let x = x.clamp(0.0, 1.0);
+    if x <= 0.003_130_8 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 /// Linear light to 8-bit sRGB with a soft shoulder, so highlights do not clip hard: a
@@ -712,12 +720,7 @@ impl Tone {
         let table = (0..4 * Self::STEPS as usize)
             .map(|k| {
                 let x = 1.0 - (-1.3 * (k as f32 + 0.5) / Self::STEPS).exp();
-                let s = if x <= 0.003_130_8 {
-                    12.92 * x
-                } else {
-                    1.055 * x.powf(1.0 / 2.4) - 0.055
-                };
-                (s.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+                (srgb(x).clamp(0.0, 1.0) * 255.0 + 0.5) as u8
             })
             .collect();
         Tone { table }
