@@ -209,7 +209,7 @@ fn absurd_counts_are_refused_before_work_with_the_estimate() {
         &REFERENCE.replace("around = 24\nacross = 2", "around = 40000\nacross = 2"),
     );
     assert!(
-        e.contains("80000 motifs") && e.contains("triangles") && e.contains("GB"),
+        e.contains("80000 motifs") && e.contains("triangles") && e.contains("MB"),
         "{e}"
     );
     let e = refused(
@@ -542,7 +542,7 @@ fn bad_clusters_and_layouts_are_refused_naming_the_key() {
         ("ring-unit", with(&format!("{}{use_r}", ring.replace("size_mm = 1", "size_mm = -1"))),
             "cluster[0].unit.size_mm = -1"),
         ("too-many", with(&format!("{ring}[[cluster.ring]]\ncount = 300\nradius_mm = 4\n{}", use_r.replace("around = 12", "around = 400"))),
-            "at most 100000 motifs"),
+            "the limit is 100000 (raise it with --max-motifs)"),
     ] {
         let e = refused(name, &design);
         assert!(e.contains(want), "{name}: {e}");

@@ -1,9 +1,12 @@
 //! Writing solids to files, atomically: a temporary file beside the target, renamed
-//! over it only when complete, so a failed build leaves what was there untouched.
+//! over it only when complete, so a failed build leaves what was there untouched. An
+//! interrupted process calls [`abandon_writes`] before it exits: the temporary files go,
+//! and no write in flight is renamed into place.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use glam::DVec3;
 
@@ -28,13 +31,14 @@ pub enum ExportError {
         /// What the checker found.
         problems: String,
     },
-    /// The file system refused.
-    #[error("{path}: {source}")]
+    /// The file system refused (a missing or read-only directory, a full disk), or the
+    /// process is being interrupted.
+    #[error("cannot write {path}: {cause}")]
     Io {
         /// The path.
         path: String,
         /// The cause.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
 }
 
@@ -142,9 +146,9 @@ pub fn solid_bytes(
             },
         });
     }
-    let io = |source: std::io::Error| ExportError::Io {
+    let io = |cause: std::io::Error| ExportError::Io {
         path: name.to_string(),
-        source,
+        cause,
     };
     let mut out = Vec::new();
     match format {
@@ -304,23 +308,72 @@ pub fn three_mf(mesh: &Mesh, meta: &Meta) -> Result<Vec<u8>, String> {
     Ok(zip.finish().map_err(|e| e.to_string())?.into_inner())
 }
 
+/// The temporary files being written, and whether the process is being interrupted.
+static PENDING: Mutex<Pending> = Mutex::new(Pending {
+    abandoned: false,
+    files: Vec::new(),
+});
+
+struct Pending {
+    abandoned: bool,
+    files: Vec<PathBuf>,
+}
+
+fn pending() -> std::sync::MutexGuard<'static, Pending> {
+    PENDING.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// For an interrupted process (SIGINT, SIGTERM), just before it exits: removes every
+/// temporary file a write in flight has made and lets none of them be renamed into place,
+/// so each output is either complete or as it was. Returns how many were removed.
+pub fn abandon_writes() -> usize {
+    let mut p = pending();
+    p.abandoned = true;
+    let files = std::mem::take(&mut p.files);
+    for f in &files {
+        let _ = std::fs::remove_file(f);
+    }
+    files.len()
+}
+
+fn interrupted() -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::Interrupted,
+        "interrupted; nothing written",
+    )
+}
+
 fn write_atomically(
     path: &Path,
     body: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<(), ExportError> {
-    let io = |source| ExportError::Io {
+    let io = |cause| ExportError::Io {
         path: path.display().to_string(),
-        source,
+        cause,
     };
     let tmp = temp_beside(path);
-    let result = (|| {
+    {
+        let mut p = pending();
+        if p.abandoned {
+            return Err(io(interrupted()));
+        }
+        p.files.push(tmp.clone());
+    }
+    let written = (|| {
         let f = File::create(&tmp)?;
         let mut w = BufWriter::new(f);
         body(&mut w)?;
         let f = w.into_inner().map_err(|e| e.into_error())?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        f.sync_all()
     })();
+    // The rename, under the lock: an interruption comes wholly before it or after it.
+    let mut p = pending();
+    p.files.retain(|f| f != &tmp);
+    let result = match written {
+        Ok(()) if p.abandoned => Err(interrupted()),
+        Ok(()) => std::fs::rename(&tmp, path),
+        Err(e) => Err(e),
+    };
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }

@@ -89,6 +89,8 @@ pub struct Report {
     pub warnings: Vec<String>,
     /// Stage timings.
     pub timings_ms: Timings,
+    /// What validation estimated before the build, checked against the limits.
+    pub estimate: crate::design::Estimate,
 }
 
 impl Report {
@@ -129,6 +131,7 @@ impl Report {
             shrinkage_scale: design.shrinkage,
             warnings,
             timings_ms: timings,
+            estimate: design.estimate,
         }
     }
 }

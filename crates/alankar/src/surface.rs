@@ -47,6 +47,16 @@ pub trait Surface: Sync {
     fn through_point(&self, uv: DVec2, h: f64) -> DVec3 {
         self.offset_point(uv, h)
     }
+
+    /// The point a region centred at (u, v) is pierced from: every cut runs along a ray
+    /// from it, so the walls between neighbouring outline points lie flat (two rays from
+    /// one point span a plane), where per-point directions would twist each wall facet and
+    /// let the two sides of a sharp tip cross. A surface round an axis gives the axis
+    /// point level with S(u, v); `None` (the default) cuts the region along one direction,
+    /// its centre's [`Surface::through_point`] direction.
+    fn through_apex(&self, _uv: DVec2) -> Option<DVec3> {
+        None
+    }
 }
 
 /// The outer face of a straight band: a cylinder of `radius` about the z axis from z = 0
@@ -90,6 +100,10 @@ impl Surface for Cylinder {
 
     fn min_curvature_radius(&self) -> f64 {
         self.radius
+    }
+
+    fn through_apex(&self, uv: DVec2) -> Option<DVec3> {
+        Some(DVec3::new(0.0, 0.0, self.point(uv).z))
     }
 }
 

@@ -18,6 +18,33 @@ mod studio;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    limits: LimitArgs,
+}
+
+/// The work a design may ask for, checked before a build starts; raise a limit
+/// deliberately for a design that needs more.
+#[derive(clap::Args)]
+struct LimitArgs {
+    /// The most motifs a design may place (bubbles included).
+    #[arg(long, global = true, value_name = "N", default_value_t = design::MAX_FEATURES)]
+    max_motifs: usize,
+    /// The most triangles a design may be estimated to need.
+    #[arg(long, global = true, value_name = "N", default_value_t = design::MAX_TRIANGLES)]
+    max_triangles: usize,
+    /// The most memory a build may be estimated to need, MB.
+    #[arg(long, global = true, value_name = "MB", default_value_t = design::MAX_MEMORY_MB)]
+    max_memory_mb: usize,
+}
+
+impl LimitArgs {
+    fn limits(&self) -> design::Limits {
+        design::Limits {
+            motifs: self.max_motifs,
+            triangles: self.max_triangles,
+            memory_mb: self.max_memory_mb,
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -188,15 +215,77 @@ macro_rules! say {
 }
 
 /// Bad input exits 2; internal failures 1; a mesh read that is not a valid solid 3
-/// (its defects already printed).
+/// (its defects already printed); an output the file system would not take 4;
+/// an interruption (SIGINT, SIGTERM) 130.
 enum Failure {
     Input(anyhow::Error),
     Internal(anyhow::Error),
     Invalid,
+    Output(anyhow::Error),
+}
+
+/// A write that failed: the file system's refusal (a missing or read-only directory, a
+/// full disk) is the user's to fix; a refused mesh is ours.
+fn unwritten(e: export::ExportError) -> Failure {
+    match e {
+        export::ExportError::Io { .. } => Failure::Output(e.into()),
+        other => Failure::Internal(other.into()),
+    }
+}
+
+/// Refuses, before any work, an output whose directory is missing or will not take a
+/// file (read-only, full): the same error the write would give, without the wait.
+fn check_writable(path: &Path) -> Result<(), Failure> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let refuse =
+        |why: String| Failure::Output(anyhow::anyhow!("cannot write {}: {why}", path.display()));
+    if !dir.is_dir() {
+        return Err(refuse(format!(
+            "the directory {} does not exist",
+            dir.display()
+        )));
+    }
+    if path.is_dir() {
+        return Err(refuse("it is a directory".into()));
+    }
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let probe = dir.join(format!(".{name}.probe{}", std::process::id()));
+    let made = std::fs::File::create(&probe).and_then(|mut f| {
+        use std::io::Write as _;
+        f.write_all(&[0; 4096])?;
+        f.sync_all()
+    });
+    let _ = std::fs::remove_file(&probe);
+    made.map_err(|e| refuse(e.to_string()))
+}
+
+/// On SIGINT or SIGTERM: removes what is half written, leaves every output as it was
+/// or complete, and exits 130.
+fn stop_cleanly_when_interrupted() {
+    let _ = ctrlc::set_handler(|| {
+        let removed = export::abandon_writes();
+        eprintln!(
+            "interrupted: stopped{}; every output is complete or as it was",
+            if removed > 0 {
+                format!(" ({removed} half-written file(s) removed)")
+            } else {
+                String::new()
+            }
+        );
+        std::process::exit(130);
+    });
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let limits = cli.limits.limits();
+    // The studio stops on Ctrl-C by itself, finishing the requests in flight.
+    if !matches!(cli.command, Command::Studio { .. }) {
+        stop_cleanly_when_interrupted();
+    }
     let result = match cli.command {
         Command::Build {
             design,
@@ -212,6 +301,7 @@ fn main() -> ExitCode {
             preview.as_deref(),
             view.as_deref(),
             ascii,
+            limits,
         ),
         Command::Render {
             input,
@@ -227,6 +317,7 @@ fn main() -> ExitCode {
             size,
             metal.as_deref(),
             turntable,
+            limits,
         ),
         Command::Check { mesh, json } => check_file(&mesh, json.as_deref()),
         Command::Studio { port, host } => {
@@ -245,7 +336,9 @@ fn main() -> ExitCode {
             svg,
             report,
         } => solve_sketch(&sketch, &params, svg.as_deref(), report.as_deref()),
-        Command::Flat { design, svg, dxf } => lay_flat(&design, svg.as_deref(), dxf.as_deref()),
+        Command::Flat { design, svg, dxf } => {
+            lay_flat(&design, svg.as_deref(), dxf.as_deref(), limits)
+        }
         Command::Units {
             svg,
             size_mm,
@@ -270,6 +363,10 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
         Err(Failure::Invalid) => ExitCode::from(3),
+        Err(Failure::Output(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(4)
+        }
     }
 }
 
@@ -280,6 +377,7 @@ fn build(
     preview: Option<&Path>,
     view: Option<&str>,
     ascii: bool,
+    limits: design::Limits,
 ) -> Result<(), Failure> {
     let output = output.unwrap_or_else(|| {
         let stem = path.file_stem().unwrap_or_default().to_string_lossy();
@@ -293,7 +391,13 @@ fn build(
         .map(render::View::parse)
         .transpose()
         .map_err(|e| input(anyhow::anyhow!(e)))?;
-    let design = design::load(path).map_err(|e| Failure::Input(e.into()))?;
+    let design = design::load_within(path, limits).map_err(|e| Failure::Input(e.into()))?;
+    for p in std::iter::once(output.as_path())
+        .chain(report)
+        .chain(preview)
+    {
+        check_writable(p)?;
+    }
     let built = build_or_fail(path, &design)?;
     let t = Instant::now();
     let name = path
@@ -317,14 +421,14 @@ fn build(
         ),
     );
     export::write_solid(&output, format, &built.mesh, &built.report.checks, &meta)
-        .map_err(|e| Failure::Internal(e.into()))?;
+        .map_err(unwritten)?;
     let mut r = built.report;
     r.timings_ms.write_ms = t.elapsed().as_secs_f64() * 1e3;
     if let Some(rp) = report {
         let json = serde_json::to_string_pretty(&r)
             .context("serialising the report")
             .map_err(Failure::Internal)?;
-        export::write_bytes(rp, json.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        export::write_bytes(rp, json.as_bytes()).map_err(unwritten)?;
     }
     let size = if r.inner_diameter_nominal_mm > 0.0 {
         format!("inner Ø {:.3} mm", r.inner_diameter_mm)
@@ -411,7 +515,7 @@ fn write_png(path: &Path, pic: &render::Image) -> Result<(), Failure> {
     let bytes = pic
         .png()
         .map_err(|e| Failure::Internal(anyhow::anyhow!(e)))?;
-    export::write_bytes(path, &bytes).map_err(|e| Failure::Internal(e.into()))
+    export::write_bytes(path, &bytes).map_err(unwritten)
 }
 
 fn render(
@@ -421,8 +525,10 @@ fn render(
     size: u32,
     metal: Option<&str>,
     turntable: Option<u32>,
+    limits: design::Limits,
 ) -> Result<(), Failure> {
     check_png_path(png)?;
+    check_writable(png)?;
     let view = view
         .map(render::View::parse)
         .transpose()
@@ -447,7 +553,7 @@ fn render(
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
     let (mesh, metal_key, view) = if is_design {
-        let design = design::load(path).map_err(|e| Failure::Input(e.into()))?;
+        let design = design::load_within(path, limits).map_err(|e| Failure::Input(e.into()))?;
         let built = build_or_fail(path, &design)?;
         let v = view.unwrap_or_else(|| piece_view(&design));
         (built.mesh, built.report.metal.to_string(), v)
@@ -597,7 +703,7 @@ fn check_file(path: &Path, json: Option<&Path>) -> Result<(), Failure> {
         let text = serde_json::to_string_pretty(&doc)
             .context("serialising the findings")
             .map_err(Failure::Internal)?;
-        export::write_bytes(p, text.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        export::write_bytes(p, text.as_bytes()).map_err(unwritten)?;
     }
     if valid {
         Ok(())
@@ -669,7 +775,7 @@ fn list_units(svg_path: Option<&Path>, size_mm: f64, names: bool) -> Result<(), 
         check_svg_path(path)?;
         let title = format!("Alankar semantic units, size_mm = {size_mm}, true scale (defaults)");
         let doc = svg::sheet(&entries, 6, &title);
-        export::write_bytes(path, doc.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        export::write_bytes(path, doc.as_bytes()).map_err(unwritten)?;
         say!("{}: {} units drawn", path.display(), entries.len());
     }
     Ok(())
@@ -707,13 +813,18 @@ fn draw_unit(
             1,
             &format!("size_mm = {size_mm}"),
         );
-        export::write_bytes(path, doc.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        export::write_bytes(path, doc.as_bytes()).map_err(unwritten)?;
         say!("{}: drawn", path.display());
     }
     Ok(())
 }
 
-fn lay_flat(path: &Path, svg_path: Option<&Path>, dxf_path: Option<&Path>) -> Result<(), Failure> {
+fn lay_flat(
+    path: &Path,
+    svg_path: Option<&Path>,
+    dxf_path: Option<&Path>,
+    limits: design::Limits,
+) -> Result<(), Failure> {
     if svg_path.is_none() && dxf_path.is_none() {
         return Err(input(anyhow::anyhow!(
             "say where to draw it: --svg FILE.svg and/or --dxf FILE.dxf"
@@ -725,12 +836,10 @@ fn lay_flat(path: &Path, svg_path: Option<&Path>, dxf_path: Option<&Path>) -> Re
     if let Some(p) = dxf_path {
         check_extension(p, "dxf", "the drawing must be a .dxf file")?;
     }
-    let design = design::load(path).map_err(input)?;
+    let design = design::load_within(path, limits).map_err(input)?;
     let flat =
         flat::Flat::of(&design).map_err(|m| input(anyhow::anyhow!("{}: {m}", path.display())))?;
-    let write = |p: &Path, text: String| {
-        export::write_bytes(p, text.as_bytes()).map_err(|e| Failure::Internal(e.into()))
-    };
+    let write = |p: &Path, text: String| export::write_bytes(p, text.as_bytes()).map_err(unwritten);
     if let Some(p) = svg_path {
         write(p, flat.svg())?;
     }
@@ -807,7 +916,7 @@ fn solve_sketch(
             let json = serde_json::to_string_pretty(r)
                 .context("serialising the report")
                 .map_err(Failure::Internal)?;
-            export::write_bytes(p, json.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+            export::write_bytes(p, json.as_bytes()).map_err(unwritten)?;
         }
         Ok(())
     };
@@ -843,7 +952,7 @@ fn solve_sketch(
     write_report(r)?;
     if let Some(p) = svg_path {
         let doc = sketch::svg::draw(&solved, &format!("{what}: {}, DOF {}", r.status, r.dof));
-        export::write_bytes(p, doc.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        export::write_bytes(p, doc.as_bytes()).map_err(unwritten)?;
         say!("{}: drawn", p.display());
     }
     Ok(())
@@ -1020,19 +1129,19 @@ fn pack_and_report(
         let json = serde_json::to_string_pretty(&report)
             .context("serialising the metrics")
             .map_err(Failure::Internal)?;
-        export::write_bytes(p, json.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        export::write_bytes(p, json.as_bytes()).map_err(unwritten)?;
     }
     if let Some(p) = &a.mesh {
-        export::write_bytes(p, tri.obj().as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        export::write_bytes(p, tri.obj().as_bytes()).map_err(unwritten)?;
     }
     if let Some(p) = &a.svg {
-        export::write_bytes(p, tri.svg().as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+        export::write_bytes(p, tri.svg().as_bytes()).map_err(unwritten)?;
     }
     if let Some(p) = &a.png {
         let bytes = tri
             .png(1200)
             .map_err(|e| Failure::Internal(anyhow::anyhow!(e)))?;
-        export::write_bytes(p, &bytes).map_err(|e| Failure::Internal(e.into()))?;
+        export::write_bytes(p, &bytes).map_err(unwritten)?;
     }
     Ok(())
 }
@@ -1130,8 +1239,7 @@ fn gallery(path: &Path, count: usize, seed: u64, out: &Path, size: u32) -> Resul
                     v.changes.join("; ")
                 );
                 let write = |file: String, bytes: &[u8]| {
-                    export::write_bytes(&out.join(file), bytes)
-                        .map_err(|e| Failure::Internal(e.into()))
+                    export::write_bytes(&out.join(file), bytes).map_err(unwritten)
                 };
                 write(
                     format!("{name}.toml"),
@@ -1145,7 +1253,7 @@ fn gallery(path: &Path, count: usize, seed: u64, out: &Path, size: u32) -> Resul
                     &report.checks,
                     &meta,
                 )
-                .map_err(|e| Failure::Internal(e.into()))?;
+                .map_err(unwritten)?;
                 write(
                     format!("{name}.png"),
                     &pic.png()
@@ -1210,7 +1318,7 @@ fn gallery(path: &Path, count: usize, seed: u64, out: &Path, size: u32) -> Resul
         .context("serialising the index")
         .map_err(Failure::Internal)?;
     export::write_bytes(&out.join(format!("{stem}-gallery.json")), json.as_bytes())
-        .map_err(|e| Failure::Internal(e.into()))?;
+        .map_err(unwritten)?;
     say!(
         "{}: {} variations of {} (seed {seed}), each a valid solid, in {:.1} s; contact sheet {}",
         out.display(),

@@ -20,10 +20,54 @@ use crate::cluster::Item;
 use crate::pattern::Sheet;
 use crate::units::{Profile, UnitSpec};
 
-/// The most motifs one design may place.
+/// The most motifs one design may place, unless raised ([`Limits`]).
 pub const MAX_FEATURES: usize = 100_000;
-/// The most triangles a design may be estimated to need (about 0.4 GB of mesh).
+/// The most triangles a design may be estimated to need, unless raised ([`Limits`]).
 pub const MAX_TRIANGLES: usize = 8_000_000;
+/// The most memory a build may be estimated to need, MB, unless raised ([`Limits`]).
+pub const MAX_MEMORY_MB: usize = 8_000;
+/// Peak memory per estimated triangle, bytes, over a fixed [`BASE_MEMORY_MB`]: measured
+/// with `/usr/bin/time -v` on the bundled designs (the 432-motif Fig. 3 bangle peaks at
+/// 160 MB for 81 k estimated triangles, ~2 KB each; the 48-heart bangle 37 MB for 26 k;
+/// the US 7 ring 65 MB for 74 k), rounded up.
+pub const BYTES_PER_TRIANGLE: usize = 2_500;
+/// Memory any build needs, MB (the program, the plain piece's tables).
+pub const BASE_MEMORY_MB: usize = 16;
+
+/// How much work a design may ask for, checked before any is done. The defaults keep a
+/// build within a workstation's memory; a caller raises them deliberately (the CLI's
+/// `--max-motifs`, `--max-triangles`, `--max-memory-mb`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// Motifs placed in all, bubbles included.
+    pub motifs: usize,
+    /// Triangles the finished solid is estimated to need.
+    pub triangles: usize,
+    /// Memory the build is estimated to need, MB.
+    pub memory_mb: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            motifs: MAX_FEATURES,
+            triangles: MAX_TRIANGLES,
+            memory_mb: MAX_MEMORY_MB,
+        }
+    }
+}
+
+/// What validation estimated a design will need, for the limits and the report.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Estimate {
+    /// Motifs placed.
+    pub motifs: usize,
+    /// Triangles of the motifs and the plain piece, roughly (the finished solid has up to
+    /// ~2.5× as many, where booleans split them).
+    pub triangles: usize,
+    /// Peak memory of the build, MB.
+    pub memory_mb: usize,
+}
 
 /// A design file as written. Unknown keys are refused.
 #[derive(Debug, Clone, Deserialize)]
@@ -158,6 +202,8 @@ pub struct Design {
     pub shrinkage: f64,
     /// The chordal tolerance.
     pub tolerance: Tolerance,
+    /// The work validation estimated, within the limits it was given.
+    pub estimate: Estimate,
 }
 
 impl Design {
@@ -210,27 +256,39 @@ pub enum DesignError {
     },
 }
 
-/// Reads and validates the design at `path`.
+/// Reads and validates the design at `path`, within the default [`Limits`].
 pub fn load(path: &Path) -> Result<Design, DesignError> {
+    load_within(path, Limits::default())
+}
+
+/// Reads and validates the design at `path` within `limits`.
+pub fn load_within(path: &Path, limits: Limits) -> Result<Design, DesignError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| DesignError::Read {
         file: file.clone(),
         message: e.to_string(),
     })?;
-    parse(&text, &file)
+    parse_within(&text, &file, limits)
 }
 
-/// Parses and validates design text; `file` names it in errors.
+/// Parses and validates design text within the default [`Limits`]; `file` names it in
+/// errors.
 pub fn parse(text: &str, file: &str) -> Result<Design, DesignError> {
+    parse_within(text, file, Limits::default())
+}
+
+/// Parses and validates design text within `limits`.
+pub fn parse_within(text: &str, file: &str, limits: Limits) -> Result<Design, DesignError> {
     let raw: DesignFile = toml::from_str(text).map_err(|e| DesignError::Parse {
         file: file.to_string(),
         message: e.to_string().trim_end().to_string(),
     })?;
-    validate(&raw, file)
+    validate_within(&raw, file, limits)
 }
 
 struct Check<'a> {
     file: &'a str,
+    limits: Limits,
     /// The design's own sketches, by unit name.
     sketches: std::collections::BTreeMap<String, crate::sketch::Sketch>,
 }
@@ -257,6 +315,33 @@ impl Check<'_> {
         }
     }
 
+    /// Refuses a design whose estimated triangles, or the memory they need, pass the
+    /// limits; `key` and `value` name what brought it there.
+    fn within_work(&self, key: &str, value: &str, triangles: usize) -> Result<(), DesignError> {
+        let memory = memory_mb(triangles);
+        if triangles > self.limits.triangles {
+            return Err(self.bad(
+                key,
+                value,
+                &format!(
+                    "the design would need about {triangles} triangles (~{memory} MB); the limit is {} (raise it with --max-triangles): use fewer motifs or a coarser build.tolerance_mm",
+                    self.limits.triangles
+                ),
+            ));
+        }
+        if memory > self.limits.memory_mb {
+            return Err(self.bad(
+                key,
+                value,
+                &format!(
+                    "the build would need about {memory} MB of memory ({triangles} triangles); the limit is {} MB (raise it with --max-memory-mb): use fewer motifs or a coarser build.tolerance_mm",
+                    self.limits.memory_mb
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     fn in_range(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<f64, DesignError> {
         if v.is_finite() && v >= lo && v <= hi {
             Ok(v)
@@ -266,10 +351,20 @@ impl Check<'_> {
     }
 }
 
-/// Validates a parsed design file.
+/// Validates a parsed design file within the default [`Limits`].
 pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
+    validate_within(raw, file, Limits::default())
+}
+
+/// Validates a parsed design file within `limits`.
+pub fn validate_within(
+    raw: &DesignFile,
+    file: &str,
+    limits: Limits,
+) -> Result<Design, DesignError> {
     let mut c = Check {
         file,
+        limits,
         sketches: Default::default(),
     };
     let base = Path::new(file).parent().unwrap_or(Path::new(""));
@@ -797,6 +892,7 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
     let mut patterns = Vec::new();
     let mut features = 0usize;
     let mut triangles = piece.base_mesh_triangles(tolerance);
+    c.within_work("build.tolerance_mm", &tolerance.mm().to_string(), triangles)?;
     let clusters = patterns::clusters(c, &raw.cluster)?;
     let sheet = sheet_of(&piece);
     let curvature = piece.surface().min_curvature_radius();
@@ -862,25 +958,23 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
         let pattern = patterns::pattern(c, i, pf, &clusters, &sheet, operation, &piece)?;
         let n = pattern.count();
         features = features.saturating_add(n);
-        if features > MAX_FEATURES {
-            return Err(c.bad(
-                &format!("pattern[{i}]"),
-                format!("{} × {} copies = {n} motifs", pattern.what, pattern.copies),
-                &format!("a design may place at most {MAX_FEATURES} motifs in all"),
-            ));
-        }
-        let per_copy = item_triangles_estimate(&pattern.item, tolerance, curvature);
-        triangles = triangles.saturating_add(pattern.copies.saturating_mul(per_copy));
-        if triangles > MAX_TRIANGLES {
+        if features > c.limits.motifs {
             return Err(c.bad(
                 &format!("pattern[{i}]"),
                 format!("{} × {} copies = {n} motifs", pattern.what, pattern.copies),
                 &format!(
-                    "the design would need about {triangles} triangles (~{:.1} GB); the limit is {MAX_TRIANGLES}: use fewer motifs or a coarser build.tolerance_mm",
-                    triangles as f64 * 60.0 / 1e9
+                    "the design would place {features} motifs in all; the limit is {} (raise it with --max-motifs)",
+                    c.limits.motifs
                 ),
             ));
         }
+        let per_copy = item_triangles_estimate(&pattern.item, tolerance, curvature);
+        triangles = triangles.saturating_add(pattern.copies.saturating_mul(per_copy));
+        c.within_work(
+            &format!("pattern[{i}]"),
+            &format!("{} × {} copies = {n} motifs", pattern.what, pattern.copies),
+            triangles,
+        )?;
         patterns.push(pattern);
     }
     let b = &raw.build;
@@ -926,7 +1020,20 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
         patterns,
         clusters_defined: raw.cluster.len(),
         tolerance,
+        estimate: Estimate {
+            motifs: features,
+            triangles,
+            memory_mb: memory_mb(triangles),
+        },
     })
+}
+
+/// The peak memory, MB, of a build estimated to need `triangles`.
+fn memory_mb(triangles: usize) -> usize {
+    BASE_MEMORY_MB
+        + triangles
+            .saturating_mul(BYTES_PER_TRIANGLE)
+            .div_ceil(1 << 20)
 }
 
 /// About how many triangles one copy of `item` adds.
@@ -975,6 +1082,67 @@ mod tests {
     }
 
     #[test]
+    fn limits_are_checked_before_work_and_can_be_raised() {
+        let d = parse(GOOD, "t.toml").unwrap();
+        // The estimate: 48 motifs, and the triangles and memory they need.
+        assert_eq!(d.estimate.motifs, 48);
+        assert!(d.estimate.triangles > 10_000, "{:?}", d.estimate);
+        assert_eq!(
+            d.estimate.memory_mb,
+            BASE_MEMORY_MB + (d.estimate.triangles * BYTES_PER_TRIANGLE).div_ceil(1 << 20)
+        );
+        let tight = |f: fn(&mut Limits, &Estimate)| {
+            let mut l = Limits::default();
+            f(&mut l, &d.estimate);
+            parse_within(GOOD, "t.toml", l)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        };
+        // Each limit one below the estimate refuses, naming the estimate, the limit and
+        // the flag; at the estimate it passes.
+        let e = tight(|l, e| l.motifs = e.motifs - 1).unwrap_err();
+        assert!(
+            e.contains("48 motifs") && e.contains("limit is 47") && e.contains("--max-motifs"),
+            "{e}"
+        );
+        let e = tight(|l, e| l.triangles = e.triangles - 1).unwrap_err();
+        assert!(
+            e.contains(&format!("limit is {}", d.estimate.triangles - 1))
+                && e.contains("--max-triangles"),
+            "{e}"
+        );
+        let e = tight(|l, e| l.memory_mb = e.memory_mb - 1).unwrap_err();
+        assert!(
+            e.contains(&format!("about {} MB", d.estimate.memory_mb))
+                && e.contains("--max-memory-mb"),
+            "{e}"
+        );
+        tight(|l, e| {
+            *l = Limits {
+                motifs: e.motifs,
+                triangles: e.triangles,
+                memory_mb: e.memory_mb,
+            }
+        })
+        .unwrap();
+        // A design past the default limit builds once the limit is raised.
+        let big = GOOD.replace("around = 24", "around = 60000");
+        assert!(parse(&big, "t.toml").is_err());
+        let raised = Limits {
+            motifs: 200_000,
+            triangles: usize::MAX,
+            memory_mb: usize::MAX,
+        };
+        assert_eq!(
+            parse_within(&big, "t.toml", raised)
+                .unwrap()
+                .estimate
+                .motifs,
+            120_000
+        );
+    }
+
+    #[test]
     fn bad_values_name_file_key_value_and_what_is_allowed() {
         let e = err(&GOOD.replace("width_mm = 12", "widht_mm = 12"));
         assert!(e.contains("t.toml") && e.contains("widht_mm"), "{e}");
@@ -994,9 +1162,17 @@ mod tests {
         let e = err(&GOOD.replace("around = 24", "around = 0"));
         assert!(e.contains("pattern[0].around = 0"), "{e}");
         let e = err(&GOOD.replace("around = 24", "around = 90000"));
-        assert!(e.contains("motifs") && e.contains("at most 100000"), "{e}");
+        assert!(
+            e.contains("180000 motifs")
+                && e.contains("the limit is 100000")
+                && e.contains("--max-motifs"),
+            "{e}"
+        );
         let e = err(&GOOD.replace("around = 24\nacross = 2", "around = 20000\nacross = 4"));
-        assert!(e.contains("triangles") && e.contains("limit"), "{e}");
+        assert!(
+            e.contains("triangles") && e.contains("limit") && e.contains("MB"),
+            "{e}"
+        );
         let e = err(&GOOD.replace("\"2-6\"", "\"2-17\""));
         assert!(e.contains("piece.size = \"2-17\""), "{e}");
         let e = err(&GOOD.replace("metal = \"22k\"", "metal = \"brass\""));

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use glam::DVec2;
 use serde::Deserialize;
 
-use super::{Check, DesignError, Operation, MAX_FEATURES};
+use super::{Check, DesignError, Operation};
 use crate::cluster::{Arrangement, Cluster, Item, Ring};
 use crate::pattern::{self, Path, Placement, Sheet, Spacing};
 use crate::units::{self, UnitError, UnitSpec};
@@ -731,11 +731,14 @@ fn resolve(
         name: f.name.clone(),
         arrangement,
     });
-    if cluster.count() > MAX_FEATURES {
+    if cluster.count() > c.limits.motifs {
         return Err(c.bad(
             &key,
             format!("{:?} with {} units", f.name, cluster.count()),
-            &format!("a design may place at most {MAX_FEATURES} motifs in all"),
+            &format!(
+                "a design may place at most {} motifs in all (raise it with --max-motifs)",
+                c.limits.motifs
+            ),
         ));
     }
     done.insert(f.name.clone(), cluster.clone());
@@ -831,10 +834,10 @@ pub(super) fn pattern(
             )?;
             let (length, width) = (sheet.size.x, sheet.size.y);
             let around = match (pf.around, pf.pitch_around_mm) {
-                (_, None) => whole(c, &key("around"), pf.around, MAX_FEATURES)?,
+                (_, None) => whole(c, &key("around"), pf.around, c.limits.motifs)?,
                 (None, Some(p)) => {
                     let p = c.in_range(&key("pitch_around_mm"), p, 0.05, length)?;
-                    ((length / p).round() as usize).clamp(1, MAX_FEATURES)
+                    ((length / p).round() as usize).clamp(1, c.limits.motifs)
                 }
                 (Some(_), Some(_)) => {
                     return Err(c.bad(
@@ -851,7 +854,7 @@ pub(super) fn pattern(
                 width / 2.0 - 0.01,
             )?;
             let across = match pf.pitch_across_mm {
-                None => whole(c, &key("across"), pf.across, MAX_FEATURES)?,
+                None => whole(c, &key("across"), pf.across, c.limits.motifs)?,
                 Some(p) => {
                     let p = c.in_range(&key("pitch_across_mm"), p, 0.05, width)?;
                     let fit = (((width - 2.0 * margin) / p).floor() as usize).max(1);
@@ -897,7 +900,7 @@ pub(super) fn pattern(
                 pf.centre_mm.unwrap_or([0.0, sheet.size.y / 2.0]),
                 10_000.0,
             )?;
-            let count = whole(c, &key("count"), pf.count, MAX_FEATURES)?;
+            let count = whole(c, &key("count"), pf.count, c.limits.motifs)?;
             let radius = c.in_range(
                 &key("radius_mm"),
                 pf.radius_mm.unwrap_or(f64::NAN),
@@ -932,7 +935,9 @@ pub(super) fn pattern(
             })?;
             let path = curve(c, &key("curve"), cf, sheet)?;
             let spacing = match (pf.count, pf.spacing_mm) {
-                (Some(_), None) => Spacing::Count(whole(c, &key("count"), pf.count, MAX_FEATURES)?),
+                (Some(_), None) => {
+                    Spacing::Count(whole(c, &key("count"), pf.count, c.limits.motifs)?)
+                }
                 (None, Some(s)) => {
                     Spacing::Pitch(c.in_range(&key("spacing_mm"), s, 0.05, 10_000.0)?)
                 }
@@ -960,11 +965,11 @@ pub(super) fn pattern(
                 Spacing::Pitch(p) => {
                     let length = pattern::path_length(&path, &flat);
                     let n = length / p;
-                    if n > MAX_FEATURES as f64 {
+                    if n > c.limits.motifs as f64 {
                         return Err(c.bad(
                             &key("spacing_mm"),
                             p,
-                            &format!("the curve is {length:.1} mm long: that would be {n:.0} copies, more than {MAX_FEATURES}"),
+                            &format!("the curve is {length:.1} mm long: that would be {n:.0} copies, more than the limit of {} (raise it with --max-motifs)", c.limits.motifs),
                         ));
                     }
                     (if path.wraps() { n.round() } else { n.floor() }).max(1.0) as usize
@@ -1049,11 +1054,11 @@ pub(super) fn pattern(
                 sheet.size.x * sheet.size.y,
                 if adaptive { min_mm } else { spacing },
             );
-            if estimate > MAX_FEATURES as f64 {
+            if estimate > c.limits.motifs as f64 {
                 return Err(c.bad(
                     &key("spacing_mm"),
                     spacing,
-                    &format!("about {estimate:.0} bubbles, more than {MAX_FEATURES} motifs; use a larger spacing"),
+                    &format!("about {estimate:.0} bubbles, more than the limit of {} motifs: use a larger spacing (or raise the limit with --max-motifs)", c.limits.motifs),
                 ));
             }
             let ask = crate::pack::piece::PieceBubbles {

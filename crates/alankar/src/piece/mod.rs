@@ -260,6 +260,15 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Patch(s) => s.through_point(uv, h),
         }
     }
+    fn through_apex(&self, uv: glam::DVec2) -> Option<DVec3> {
+        match self {
+            PieceSurface::Band(s) => s.through_apex(uv),
+            PieceSurface::Ring(s) => s.through_apex(uv),
+            PieceSurface::Dome(s) => s.through_apex(uv),
+            PieceSurface::Bell(s) => s.through_apex(uv),
+            PieceSurface::Patch(s) => s.through_apex(uv),
+        }
+    }
 }
 
 impl Piece {

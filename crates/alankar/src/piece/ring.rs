@@ -449,6 +449,10 @@ impl Surface for RingFace {
         let (s, c) = (TAU * uv.x).sin_cos();
         self.point(uv) + h * DVec3::new(c, s, 0.0)
     }
+
+    fn through_apex(&self, uv: DVec2) -> Option<DVec3> {
+        Some(DVec3::new(0.0, 0.0, self.point(uv).z))
+    }
 }
 
 #[cfg(test)]

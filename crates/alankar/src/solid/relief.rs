@@ -4,7 +4,7 @@
 
 use std::collections::HashSet;
 
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use spade::{ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation};
 
@@ -44,17 +44,17 @@ pub fn extrude_on_surface(
     chart: SheetChart,
     body: &Body,
 ) -> Result<Mesh, SolidError> {
-    let lift = |p: DVec2, h: f64| {
-        let uv = chart.to_uv(p);
-        if body.through {
-            surface.through_point(uv, h)
-        } else {
-            surface.offset_point(uv, h)
-        }
-    };
     let parts: Vec<Mesh> = shapes
         .par_iter()
         .map(|shape| {
+            let through = body.through.then(|| Through::of(shape, surface, chart));
+            let lift = |p: DVec2, h: f64| {
+                let uv = chart.to_uv(p);
+                match &through {
+                    Some(t) => t.point(surface, uv, h),
+                    None => surface.offset_point(uv, h),
+                }
+            };
             let (points, tris) = match body.inset {
                 // The draft runs the body's whole height, from the outline at the
                 // buried (or, for a cutter, the raised) end to the inset face at the
@@ -81,6 +81,43 @@ pub fn extrude_on_surface(
         mesh.append(p);
     }
     Ok(mesh)
+}
+
+/// How one shape is pierced: along rays from one point, or along one direction.
+enum Through {
+    Apex(DVec3),
+    Along(DVec3),
+}
+
+impl Through {
+    /// The piercing of `shape`, from its centre's apex or direction.
+    fn of(shape: &Shape, surface: &dyn Surface, chart: SheetChart) -> Self {
+        let (lo, hi) = shape[0]
+            .iter()
+            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), p| {
+                (a.min(*p), b.max(*p))
+            });
+        let uv = chart.to_uv(0.5 * (lo + hi));
+        match surface.through_apex(uv) {
+            Some(o) => Through::Apex(o),
+            None => Through::Along(
+                (surface.through_point(uv, 1.0) - surface.point(uv)).normalize_or(DVec3::Z),
+            ),
+        }
+    }
+
+    /// The point `h` mm through the wall from S(u, v): along this piercing's ray, the
+    /// distance stretched by how far the ray leans from the surface's own through
+    /// direction there, so the cut reaches as deep as a straight one would.
+    fn point(&self, surface: &dyn Surface, uv: DVec2, h: f64) -> DVec3 {
+        let p = surface.point(uv);
+        let own = (surface.through_point(uv, 1.0) - p).normalize_or(DVec3::Z);
+        let ray = match self {
+            Through::Apex(o) => (p - *o).normalize_or(own),
+            Through::Along(d) => *d,
+        };
+        p + h / ray.dot(own).max(0.5) * ray
+    }
 }
 
 /// A constrained Delaunay triangulation of one shape, refined to `max_edge`; returns the

@@ -1,0 +1,83 @@
+//! Numbered regressions (issue 10): every design in `tests/regressions/` once broke the
+//! build (a panic, an internal failure, an invalid solid) — found by the property tests
+//! or the fuzzers, and fixed. Each file says what it broke and what it must give now:
+//! `# expect = "valid"` (a valid one-shell solid) or `# expect = "refused"` (a design
+//! error, exit 2), checked here through the library and the binary.
+
+#![allow(clippy::unwrap_used)]
+
+use std::path::Path;
+
+use alankar::{design, pipeline};
+
+fn expected(text: &str) -> &str {
+    text.lines()
+        .find_map(|l| l.strip_prefix("# expect = "))
+        .map(|v| v.trim().trim_matches('"'))
+        .unwrap_or_else(|| panic!("no `# expect = ` line"))
+}
+
+#[test]
+fn every_numbered_regression_gives_what_it_should() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/regressions");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(!files.is_empty());
+    for (k, path) in files.iter().enumerate() {
+        let name = path.file_name().unwrap().to_string_lossy();
+        // Numbered from 001, in order, none missing.
+        assert!(
+            name.starts_with(&format!("{:03}-", k + 1)),
+            "{name} out of sequence"
+        );
+        let text = std::fs::read_to_string(path).unwrap();
+        let want = expected(&text);
+        let outcome = std::panic::catch_unwind(|| {
+            design::parse(&text, &name)
+                .map_err(|e| e.to_string())
+                .and_then(|d| {
+                    pipeline::build(&d)
+                        .map_err(|e| (e.to_string(), e))
+                        .map_err(|(m, e)| match e {
+                            pipeline::BuildError::Design(_) => format!("refused: {m}"),
+                            _ => format!("INTERNAL: {m}"),
+                        })
+                })
+        });
+        let outcome = outcome.unwrap_or_else(|_| panic!("{name}: panicked"));
+        match (want, outcome) {
+            ("valid", Ok(b)) => {
+                let c = alankar::solid::check(&b.mesh.as_written());
+                assert!(c.is_valid() && c.shells == 1, "{name}: {}", c.problems());
+            }
+            ("refused", Err(m)) => assert!(!m.contains("INTERNAL"), "{name}: {m}"),
+            (w, o) => panic!(
+                "{name}: expected {w}, got {:?}",
+                o.map(|b| b.report.triangles)
+            ),
+        }
+        // The binary agrees: exit 0 with a written solid, or 2.
+        let out_dir = std::env::temp_dir().join(format!("alankar-regr-{}", std::process::id()));
+        std::fs::create_dir_all(&out_dir).unwrap();
+        let stl = out_dir.join("r.stl");
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_alankar"))
+            .arg("build")
+            .arg(path)
+            .arg("-o")
+            .arg(&stl)
+            .output()
+            .unwrap();
+        let code = run.status.code();
+        assert_eq!(
+            code,
+            Some(if want == "valid" { 0 } else { 2 }),
+            "{name}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let _ = std::fs::remove_dir_all(&out_dir);
+    }
+}
