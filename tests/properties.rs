@@ -1,13 +1,12 @@
-//! Property tests over generated designs (issue 10, started): every piece kind, every unit,
-//! grid and bubble layouts, every operation, sizes across their ranges. The result is a
-//! valid solid whose volume moves the way the operation says, or an input error naming a
-//! key — never a panic, never an internal failure. Cases: PROPTEST_CASES (default 12 here;
-//! run more by hand).
+//! Property tests over generated designs (issue 10): every piece kind, every unit, grid
+//! and bubble layouts, every operation, sizes across their ranges. The result is a valid
+//! solid whose volume moves the way the operation says, or an input error naming a key —
+//! never a panic, never an internal failure. Cases: PROPTEST_CASES (default 12; run more
+//! by hand). What it found is kept in `tests/regressions/` (001, 003).
 //!
-//! Ignored until the failures it finds are fixed (issue 10): run it with
-//! `cargo test --release --test properties -- --ignored`. The first it found: a US 4 ring,
-//! 3 mm wide, 4 × 3 khanch-koyali of 2.15 mm pierced (off_edge = "drop") fails the mesh
-//! check with 76 self-intersecting pairs — an internal failure, not an input error.
+//! With PROPERTY_MESHES=DIR, every solid made is written there as `case-N.stl` with its
+//! design beside it, for `scripts/check-property-meshes.py` to compare `alankar check`
+//! with trimesh (CI does).
 
 #![allow(clippy::unwrap_used)]
 
@@ -22,6 +21,7 @@ struct Case {
     size: f64,
     layout: String,
     operation: String,
+    build: String,
 }
 
 fn piece() -> impl Strategy<Value = String> {
@@ -55,18 +55,22 @@ fn case() -> impl Strategy<Value = Case> {
             (0.15f64..0.6).prop_map(|d| format!("operation = \"engrave\"\ndepth_mm = {d:.2}\n")),
             Just("operation = \"pierce\"\n".to_string()),
         ],
+        prop_oneof![
+            Just(String::new()),
+            (0.003f64..0.05).prop_map(|t| format!("\n[build]\ntolerance_mm = {t:.4}\n")),
+        ],
     )
-        .prop_map(|(piece, unit, size, layout, operation)| Case {
+        .prop_map(|(piece, unit, size, layout, operation, build)| Case {
             piece,
             unit,
             size,
             layout,
             operation,
+            build,
         })
 }
 
 #[test]
-#[ignore = "finds internal failures still to fix (issue 10); run with --ignored"]
 fn every_generated_design_gives_a_valid_solid_or_an_input_error() {
     let cases: u32 = std::env::var("PROPTEST_CASES")
         .ok()
@@ -77,14 +81,19 @@ fn every_generated_design_gives_a_valid_solid_or_an_input_error() {
         failure_persistence: None,
         ..Config::default()
     };
+    let meshes = std::env::var_os("PROPERTY_MESHES").map(std::path::PathBuf::from);
+    if let Some(d) = &meshes {
+        std::fs::create_dir_all(d).unwrap();
+    }
+    let made = std::sync::atomic::AtomicUsize::new(0);
     let mut runner =
         TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha));
     let result = runner.run(&case(), |c| {
         let text = format!(
-            "[piece]\n{}metal = \"22k\"\n\n[[pattern]]\nunit = {{ name = \"{}\", size_mm = {:.2} }}\n{}{}off_edge = \"drop\"\n",
-            c.piece, c.unit, c.size, c.layout, c.operation
+            "[piece]\n{}metal = \"22k\"\n\n[[pattern]]\nunit = {{ name = \"{}\", size_mm = {:.2} }}\n{}{}off_edge = \"drop\"\n{}",
+            c.piece, c.unit, c.size, c.layout, c.operation, c.build
         );
-        let plain = format!("[piece]\n{}metal = \"22k\"\n", c.piece);
+        let plain = format!("[piece]\n{}metal = \"22k\"\n{}", c.piece, c.build);
         let outcome = std::panic::catch_unwind(|| {
             let d = match design::parse(&text, "case.toml") {
                 Ok(d) => d,
@@ -94,6 +103,14 @@ fn every_generated_design_gives_a_valid_solid_or_an_input_error() {
                 Ok(b) => {
                     if !b.report.checks.is_valid() || b.report.checks.shells != 1 {
                         return Err(format!("an invalid solid was handed out: {}", b.report.checks.problems()));
+                    }
+                    if let Some(dir) = &meshes {
+                        let k = made.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let stl = dir.join(format!("case-{k:03}.stl"));
+                        let meta = alankar::export::Meta::new("case", "22k", "");
+                        alankar::export::write_solid(&stl, alankar::export::Format::Stl, &b.mesh, &b.report.checks, &meta).unwrap();
+                        std::fs::write(stl.with_extension("toml"), &text).unwrap();
+                        std::fs::write(stl.with_extension("json"), format!("{{\"volume_mm3\": {}}}", b.report.volume_mm3)).unwrap();
                     }
                     let base = pipeline::build(&design::parse(&plain, "plain.toml").unwrap()).unwrap();
                     let (v, v0) = (b.report.volume_mm3, base.report.volume_mm3);

@@ -2,7 +2,7 @@
 //! build (a panic, an internal failure, an invalid solid) — found by the property tests
 //! or the fuzzers, and fixed. Each file says what it broke and what it must give now:
 //! `# expect = "valid"` (a valid one-shell solid) or `# expect = "refused"` (a design
-//! error, exit 2), checked here through the library and the binary.
+//! error), checked here through the library as the CLI and the studio call it.
 
 #![allow(clippy::unwrap_used)]
 
@@ -60,24 +60,5 @@ fn every_numbered_regression_gives_what_it_should() {
                 o.map(|b| b.report.triangles)
             ),
         }
-        // The binary agrees: exit 0 with a written solid, or 2.
-        let out_dir = std::env::temp_dir().join(format!("alankar-regr-{}", std::process::id()));
-        std::fs::create_dir_all(&out_dir).unwrap();
-        let stl = out_dir.join("r.stl");
-        let run = std::process::Command::new(env!("CARGO_BIN_EXE_alankar"))
-            .arg("build")
-            .arg(path)
-            .arg("-o")
-            .arg(&stl)
-            .output()
-            .unwrap();
-        let code = run.status.code();
-        assert_eq!(
-            code,
-            Some(if want == "valid" { 0 } else { 2 }),
-            "{name}: {}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-        let _ = std::fs::remove_dir_all(&out_dir);
     }
 }

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use crate::design::Design;
 use crate::report::{Report, Timings};
-use crate::sheet::{self, seam_batches, union_on_sheet};
+use crate::sheet::{self, seam_batches, union_on_sheet, union_on_sheet_less};
 use crate::solid::{self, extrude_on_surface, Kernel, Mesh, SolidError};
 use crate::surface::{SheetChart, Surface};
 
@@ -34,8 +34,14 @@ pub enum BuildError {
 }
 
 /// Edges shorter than this, and vertices this close to collinear, are collapsed in the
-/// finished solid, mm: below what f32 coordinates resolve across a piece (4 µm at 50 mm).
+/// finished solid, mm: a few times what f32 coordinates resolve across a piece (4 nm at
+/// 50 mm).
 pub const SLIVER_MM: f64 = 1e-5;
+
+/// How thin a sliver that rounding to f32 tilted through a neighbour may be to be mended
+/// (its short edge collapsed, or its long edge flipped), mm: far below what any printer
+/// or casting resolves (25 µm, 10 µm).
+pub const NEEDLE_MM: f64 = 5e-3;
 
 /// Builds `design`.
 pub fn build(design: &Design) -> Result<Built, BuildError> {
@@ -61,6 +67,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         |h_low: f64| tol.max_edge_on_curvature((surface.min_curvature_radius() + h_low).max(1.0));
     let mut embossed = Vec::new();
     let mut cutters = Vec::new();
+    // Relief stops an overlap short of where a cutter takes the wall away.
+    let cut = sheet::cut_away(&laid.groups, periodic.then_some(circumference), OVERLAP_MM);
     let mut union_2d_ms = 0.0;
     let mut shapes_made = 0;
     for (key, group) in &laid.groups {
@@ -74,7 +82,11 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         };
         for batch in batches {
             let t2 = Instant::now();
-            let shapes = union_on_sheet(&batch);
+            let shapes = if key.cuts {
+                union_on_sheet(&batch)
+            } else {
+                union_on_sheet_less(&batch, cut.as_ref())
+            };
             union_2d_ms += ms(t2);
             shapes_made += shapes.len();
             let spec = solid::Body {
@@ -126,6 +138,10 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     timings.boolean_ms = ms(t);
 
     let t = Instant::now();
+    // Edges the kernel's simplification left shorter than a sliver (it keeps a collapse
+    // it judges unsafe) would be merged by rounding without regard to the surface: collapse
+    // them first, where that keeps it manifold.
+    mesh = solid::check::collapse_short_edges(mesh, SLIVER_MM);
     let mut written = mesh.as_written();
     // A triangle a few µm tall, or a needle the simplification left, can fall flat when
     // its corners are rounded to f32: collapse the needle's short edge, flip a flat
@@ -136,7 +152,19 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         ));
         mesh = written.clone();
     }
-    let checks = solid::ensure_valid(&written)?;
+    let mut checks = solid::check(&written);
+    // A sliver a few µm thin that rounding tilted through its neighbour: mend it.
+    for _ in 0..4 {
+        if checks.self_intersections == 0 || !checks.manifold {
+            break;
+        }
+        written = solid::check::mend_clashing_slivers(written, NEEDLE_MM);
+        mesh = written.clone();
+        checks = solid::check(&written);
+    }
+    if !checks.is_valid() {
+        return Err(SolidError::Invalid(checks.problems()).into());
+    }
     timings.check_ms = ms(t);
     if checks.shells != 1 {
         let parts = solid::shell_bounds(&written);

@@ -367,6 +367,42 @@ pub fn union_on_sheet(outlines: &[Outline]) -> Vec<Shape> {
     shapes_of(&region(&loops))
 }
 
+/// Where the cutting groups (engrave, pierce) of `groups` take the solid away, grown by
+/// `margin` mm; on a sheet closed round `period` mm, with copies a period either way so
+/// it covers any window. None when nothing cuts.
+pub fn cut_away(
+    groups: &BTreeMap<GroupKey, Group>,
+    period: Option<f64>,
+    margin: f64,
+) -> Option<CrossSection> {
+    let shifts: &[f64] = match period {
+        Some(p) => &[-p, 0.0, p],
+        None => &[0.0],
+    };
+    let copies: Vec<Outline> = groups
+        .iter()
+        .filter(|(k, _)| k.cuts)
+        .flat_map(|(_, g)| g.outlines.iter())
+        .flat_map(|o| shifts.iter().map(|&dx| o.placed(0.0, DVec2::new(dx, 0.0))))
+        .collect();
+    if copies.is_empty() {
+        return None;
+    }
+    let loops: Vec<&[DVec2]> = copies.iter().map(|o| o.points.as_slice()).collect();
+    Some(region(&loops).offset(margin))
+}
+
+/// As [`union_on_sheet`], less `cut` (see [`cut_away`]): the relief a cutter would take
+/// away anyway is left out in 2D, so no relief wall runs along (or a hair from) a cutter's,
+/// the near-coincidence the 3D boolean is weakest at.
+pub fn union_on_sheet_less(outlines: &[Outline], cut: Option<&CrossSection>) -> Vec<Shape> {
+    let loops: Vec<&[DVec2]> = outlines.iter().map(|o| o.points.as_slice()).collect();
+    match cut {
+        Some(c) => shapes_of(&region(&loops).difference(c)),
+        None => shapes_of(&region(&loops)),
+    }
+}
+
 /// The union of `outlines` on a periodic sheet, cut to one period starting at `start`:
 /// every shape lies in `start..start + period`, pieces across the window's ends split
 /// there. This is the flat pattern a maker cuts.

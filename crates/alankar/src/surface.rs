@@ -48,12 +48,14 @@ pub trait Surface: Sync {
         self.offset_point(uv, h)
     }
 
-    /// The point a region centred at (u, v) is pierced from: every cut runs along a ray
-    /// from it, so the walls between neighbouring outline points lie flat (two rays from
-    /// one point span a plane), where per-point directions would twist each wall facet and
-    /// let the two sides of a sharp tip cross. A surface round an axis gives the axis
-    /// point level with S(u, v); `None` (the default) cuts the region along one direction,
-    /// its centre's [`Surface::through_point`] direction.
+    /// The point a region centred at (u, v) is pierced from, where its own piercing
+    /// directions turn fast (a ring's, round an axis a few mm away): every cut then runs
+    /// along a ray from it, so the walls between neighbouring outline points lie flat (two
+    /// rays from one point span a plane), where per-point directions would twist each wall
+    /// facet and let the two sides of a sharp tip cross. `None` (the default): cut along
+    /// [`Surface::through_point`] at each point, which turns slowly enough (a bangle's
+    /// radius, 30 mm; a pendant's one direction) and keeps a piercing's walls on an
+    /// embossed motif's where they share an outline.
     fn through_apex(&self, _uv: DVec2) -> Option<DVec3> {
         None
     }
@@ -100,10 +102,6 @@ impl Surface for Cylinder {
 
     fn min_curvature_radius(&self) -> f64 {
         self.radius
-    }
-
-    fn through_apex(&self, uv: DVec2) -> Option<DVec3> {
-        Some(DVec3::new(0.0, 0.0, self.point(uv).z))
     }
 }
 

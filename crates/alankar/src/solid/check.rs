@@ -5,7 +5,7 @@
 //! decided exactly on the coordinates given; run it on [`Mesh::as_written`] to check
 //! what a file will hold.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
@@ -106,52 +106,61 @@ pub fn open_edges(mesh: &Mesh) -> Vec<(u32, u32)> {
 /// keeps the surface a manifold (the two ends share no neighbour but the edge's two
 /// opposite corners); the two triangles on the edge go. For needles a boolean left that
 /// rounding to f32 would fold.
-pub fn collapse_short_edges(mut mesh: Mesh, min_mm: f64) -> Mesh {
-    let short: Vec<(u32, u32)> = {
-        let mut e: Vec<(u32, u32)> = mesh
-            .triangles
-            .iter()
-            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
-            .filter(|&(a, b)| {
-                a < b && mesh.vertices[a as usize].distance(mesh.vertices[b as usize]) < min_mm
-            })
-            .collect();
-        e.sort_unstable();
-        e.dedup();
-        e
-    };
-    if short.is_empty() {
+pub fn collapse_short_edges(mesh: Mesh, min_mm: f64) -> Mesh {
+    let short: Vec<(u32, u32)> = mesh
+        .triangles
+        .iter()
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+        .filter(|&(a, b)| {
+            a < b && mesh.vertices[a as usize].distance(mesh.vertices[b as usize]) < min_mm
+        })
+        .collect();
+    collapse_edges(mesh, short)
+}
+
+/// `mesh` with each of `edges` collapsed to its first end where that keeps the surface a
+/// manifold, as [`collapse_short_edges`]; each vertex's triangles are kept in a list, so
+/// the cost is the edges' neighbourhoods, not the mesh.
+fn collapse_edges(mut mesh: Mesh, mut edges: Vec<(u32, u32)>) -> Mesh {
+    edges.sort_unstable();
+    edges.dedup();
+    if edges.is_empty() {
         return mesh;
     }
-    let mut alias: Vec<u32> = (0..mesh.vertices.len() as u32).collect();
+    let n = mesh.vertices.len();
+    let mut around: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for &v in tri {
+            around[v as usize].push(t as u32);
+        }
+    }
+    let mut alias: Vec<u32> = (0..n as u32).collect();
     let find = |alias: &[u32], mut v: u32| {
         while alias[v as usize] != v {
             v = alias[v as usize];
         }
         v
     };
-    for (a, b) in short {
+    for (a, b) in edges {
         let (a, b) = (find(&alias, a), find(&alias, b));
         if a == b {
             continue;
         }
-        let ring = |v: u32, alias: &[u32]| -> std::collections::HashSet<u32> {
-            mesh.triangles
+        let ring = |v: u32, alias: &[u32], around: &[Vec<u32>]| -> HashSet<u32> {
+            around[v as usize]
                 .iter()
-                .map(|t| t.map(|x| find(alias, x)))
-                .filter(|t| t.contains(&v))
+                .map(|&t| mesh.triangles[t as usize].map(|x| find(alias, x)))
+                .filter(|t| t.contains(&v) && t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
                 .flat_map(|t| t.into_iter())
                 .filter(|&x| x != v)
                 .collect()
         };
-        let (ra, rb) = (ring(a, &alias), ring(b, &alias));
-        let shared: Vec<u32> = ra
-            .intersection(&rb)
-            .copied()
-            .filter(|&x| x != a && x != b)
-            .collect();
-        if shared.len() == 2 {
+        let (ra, rb) = (ring(a, &alias, &around), ring(b, &alias, &around));
+        let shared = ra.intersection(&rb).filter(|&&x| x != a && x != b).count();
+        if rb.contains(&a) && shared == 2 {
             alias[b as usize] = a;
+            let moved = std::mem::take(&mut around[b as usize]);
+            around[a as usize].extend(moved);
         }
     }
     mesh.triangles = mesh
@@ -160,7 +169,41 @@ pub fn collapse_short_edges(mut mesh: Mesh, min_mm: f64) -> Mesh {
         .map(|t| t.map(|x| find(&alias, x)))
         .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
         .collect();
-    mesh
+    mesh.compacted()
+}
+
+/// `mesh` (as written) with the slivers that cross others mended. Rounding to f32 can
+/// tilt a sliver a few µm (or nm) thin through its neighbour: of the triangles in
+/// self-intersecting pairs, a needle (an edge shorter than `max_mm`) has that edge
+/// collapsed; failing any, a cap (a corner within `max_mm` of its long edge) has the
+/// long edge flipped. Either moves the surface by less than `max_mm`; call again (and
+/// check) until no pair is left.
+pub fn mend_clashing_slivers(mesh: Mesh, max_mm: f64) -> Mesh {
+    let mut needles = Vec::new();
+    let mut caps = Vec::new();
+    for t in clashes(&mesh).into_iter().flat_map(|(p, q)| [p, q]) {
+        let tri = mesh.triangles[t as usize];
+        let p = tri.map(|i| mesh.vertices[i as usize]);
+        let mut longest: f64 = 0.0;
+        for k in 0..3 {
+            let e = p[k].distance(p[(k + 1) % 3]);
+            longest = longest.max(e);
+            if e < max_mm {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                needles.push((a.min(b), a.max(b)));
+            }
+        }
+        let height = (p[1] - p[0]).cross(p[2] - p[0]).length() / longest.max(f64::MIN_POSITIVE);
+        if height < max_mm {
+            caps.push(t as usize);
+        }
+    }
+    if !needles.is_empty() {
+        return collapse_edges(mesh, needles);
+    }
+    caps.sort_unstable();
+    caps.dedup();
+    flip_long_edges(mesh, caps).0
 }
 
 /// The triangles of `mesh` whose corners are exactly collinear (or repeated).
@@ -188,54 +231,65 @@ pub fn flip_flat_triangles(mut mesh: Mesh) -> Mesh {
         if flat.is_empty() {
             break;
         }
-        let mut across: HashMap<(u32, u32), usize> = HashMap::new();
-        for (k, t) in mesh.triangles.iter().enumerate() {
-            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                across.insert((a, b), k);
-            }
-        }
-        let mut edges: std::collections::HashSet<(u32, u32)> =
-            across.keys().map(|&(a, b)| (a.min(b), a.max(b))).collect();
-        let mut touched = std::collections::HashSet::new();
-        for t in flat {
-            let tri = mesh.triangles[t];
-            let p = tri.map(|i| mesh.vertices[i as usize]);
-            if p[0] == p[1] || p[1] == p[2] || p[2] == p[0] {
-                continue;
-            }
-            // The longest edge (a, b), and c the corner on it.
-            let k = (0..3)
-                .max_by(|&i, &j| {
-                    p[i].distance_squared(p[(i + 1) % 3])
-                        .total_cmp(&p[j].distance_squared(p[(j + 1) % 3]))
-                })
-                .unwrap_or(0);
-            let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
-            let Some(&u) = across.get(&(b, a)) else {
-                continue;
-            };
-            if touched.contains(&t) || touched.contains(&u) {
-                continue;
-            }
-            let other = mesh.triangles[u];
-            let Some(&d) = other.iter().find(|&&v| v != a && v != b) else {
-                continue;
-            };
-            if edges.contains(&(c.min(d), c.max(d))) {
-                continue;
-            }
-            mesh.triangles[t] = [a, d, c];
-            mesh.triangles[u] = [d, b, c];
-            edges.remove(&(a.min(b), a.max(b)));
-            edges.insert((c.min(d), c.max(d)));
-            touched.insert(t);
-            touched.insert(u);
-        }
-        if touched.is_empty() {
+        let flipped;
+        (mesh, flipped) = flip_long_edges(mesh, flat);
+        if flipped == 0 {
             break;
         }
     }
     mesh
+}
+
+/// `mesh` with the longest edge of each of `triangles` flipped (to join the triangle's
+/// third corner and the far corner of its neighbour across it), where the new edge is
+/// not already one; returns the mesh and how many were flipped. Each triangle and its
+/// neighbour are flipped at most once.
+fn flip_long_edges(mut mesh: Mesh, triangles: Vec<usize>) -> (Mesh, usize) {
+    let mut across: HashMap<(u32, u32), usize> = HashMap::new();
+    for (k, t) in mesh.triangles.iter().enumerate() {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            across.insert((a, b), k);
+        }
+    }
+    let mut edges: HashSet<(u32, u32)> =
+        across.keys().map(|&(a, b)| (a.min(b), a.max(b))).collect();
+    let mut touched = HashSet::new();
+    for t in triangles {
+        let tri = mesh.triangles[t];
+        let p = tri.map(|i| mesh.vertices[i as usize]);
+        if p[0] == p[1] || p[1] == p[2] || p[2] == p[0] {
+            continue;
+        }
+        // The longest edge (a, b), and c the corner on it.
+        let k = (0..3)
+            .max_by(|&i, &j| {
+                p[i].distance_squared(p[(i + 1) % 3])
+                    .total_cmp(&p[j].distance_squared(p[(j + 1) % 3]))
+            })
+            .unwrap_or(0);
+        let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
+        let Some(&u) = across.get(&(b, a)) else {
+            continue;
+        };
+        if touched.contains(&t) || touched.contains(&u) {
+            continue;
+        }
+        let other = mesh.triangles[u];
+        let Some(&d) = other.iter().find(|&&v| v != a && v != b) else {
+            continue;
+        };
+        if edges.contains(&(c.min(d), c.max(d))) {
+            continue;
+        }
+        mesh.triangles[t] = [a, d, c];
+        mesh.triangles[u] = [d, b, c];
+        edges.remove(&(a.min(b), a.max(b)));
+        edges.insert((c.min(d), c.max(d)));
+        touched.insert(t);
+        touched.insert(u);
+    }
+    let flipped = touched.len() / 2;
+    (mesh, flipped)
 }
 
 /// Whether every edge of `mesh` has exactly two triangles running opposite ways along

@@ -75,6 +75,29 @@ impl Mesh {
             .extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
     }
 
+    /// The mesh without the vertices no triangle uses, in first-use order.
+    pub fn compacted(self) -> Mesh {
+        let mut remap = vec![u32::MAX; self.vertices.len()];
+        let mut vertices = Vec::with_capacity(self.vertices.len());
+        let triangles = self
+            .triangles
+            .iter()
+            .map(|t| {
+                t.map(|i| {
+                    if remap[i as usize] == u32::MAX {
+                        remap[i as usize] = vertices.len() as u32;
+                        vertices.push(self.vertices[i as usize]);
+                    }
+                    remap[i as usize]
+                })
+            })
+            .collect();
+        Mesh {
+            vertices,
+            triangles,
+        }
+    }
+
     /// The mesh as a file holds it: every coordinate rounded to f32, and vertices at the
     /// same rounded position merged (as STL readers do), unused vertices dropped.
     pub fn as_written(&self) -> Mesh {

@@ -47,12 +47,16 @@ pub fn extrude_on_surface(
     let parts: Vec<Mesh> = shapes
         .par_iter()
         .map(|shape| {
-            let through = body.through.then(|| Through::of(shape, surface, chart));
+            let apex = body
+                .through
+                .then(|| Through::of(shape, surface, chart))
+                .flatten();
             let lift = |p: DVec2, h: f64| {
                 let uv = chart.to_uv(p);
-                match &through {
-                    Some(t) => t.point(surface, uv, h),
-                    None => surface.offset_point(uv, h),
+                match (&apex, body.through) {
+                    (Some(t), _) => t.point(surface, uv, h),
+                    (None, true) => surface.through_point(uv, h),
+                    (None, false) => surface.offset_point(uv, h),
                 }
             };
             let (points, tris) = match body.inset {
@@ -83,27 +87,20 @@ pub fn extrude_on_surface(
     Ok(mesh)
 }
 
-/// How one shape is pierced: along rays from one point, or along one direction.
-enum Through {
-    Apex(DVec3),
-    Along(DVec3),
-}
+/// How one shape is pierced where its surface gives an apex: along rays from it.
+struct Through(DVec3);
 
 impl Through {
-    /// The piercing of `shape`, from its centre's apex or direction.
-    fn of(shape: &Shape, surface: &dyn Surface, chart: SheetChart) -> Self {
+    /// The piercing of `shape` from its centre's apex, if its surface gives one.
+    fn of(shape: &Shape, surface: &dyn Surface, chart: SheetChart) -> Option<Self> {
         let (lo, hi) = shape[0]
             .iter()
             .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), p| {
                 (a.min(*p), b.max(*p))
             });
-        let uv = chart.to_uv(0.5 * (lo + hi));
-        match surface.through_apex(uv) {
-            Some(o) => Through::Apex(o),
-            None => Through::Along(
-                (surface.through_point(uv, 1.0) - surface.point(uv)).normalize_or(DVec3::Z),
-            ),
-        }
+        surface
+            .through_apex(chart.to_uv(0.5 * (lo + hi)))
+            .map(Through)
     }
 
     /// The point `h` mm through the wall from S(u, v): along this piercing's ray, the
@@ -112,10 +109,7 @@ impl Through {
     fn point(&self, surface: &dyn Surface, uv: DVec2, h: f64) -> DVec3 {
         let p = surface.point(uv);
         let own = (surface.through_point(uv, 1.0) - p).normalize_or(DVec3::Z);
-        let ray = match self {
-            Through::Apex(o) => (p - *o).normalize_or(own),
-            Through::Along(d) => *d,
-        };
+        let ray = (p - self.0).normalize_or(own);
         p + h / ray.dot(own).max(0.5) * ray
     }
 }
