@@ -155,6 +155,41 @@ fn touching_tangent_and_coincident_motifs() {
         ),
     );
     assert!((both - cut).abs() < 1e-3 * cut, "{both} against {cut}");
+    // Other operations on the same outlines: the deeper cut, or the higher relief, wins.
+    let hearts = "layout = \"grid\"\naround = 24\nacross = 2";
+    let engrave = "operation = \"engrave\"\ndepth_mm = 0.3";
+    let (engraved, _) = valid(
+        "hearts engraved 0.3",
+        &format!("{BAND}{}", pattern("heart", 3.0, hearts, engrave)),
+    );
+    let (v, _) = valid(
+        "hearts engraved and pierced at the same places",
+        &format!(
+            "{BAND}{}{}",
+            pattern("heart", 3.0, hearts, engrave),
+            pattern("heart", 3.0, hearts, pierce)
+        ),
+    );
+    assert!((v - cut).abs() < 1e-3 * cut, "{v} against {cut}");
+    let (v, _) = valid(
+        "hearts embossed 0.4 and engraved 0.3 at the same places",
+        &format!("{BAND}{one}{}", pattern("heart", 3.0, hearts, engrave)),
+    );
+    assert!(
+        (v - engraved).abs() < 1e-3 * engraved,
+        "{v} against {engraved}"
+    );
+    let low = pattern(
+        "heart",
+        3.0,
+        hearts,
+        "operation = \"emboss\"\nheight_mm = 0.2",
+    );
+    let (v, _) = valid(
+        "hearts embossed 0.4 and 0.2 at the same places",
+        &format!("{BAND}{one}{low}"),
+    );
+    assert!((v - single).abs() < 1e-6 * single, "{v} against {single}");
     // Pierced circles tangent round the band: the band still holds together (they meet
     // at points), or the design is refused as falling apart; never an invalid solid.
     let got = run(&format!("{BAND}{}", pattern("circle", p, grid, pierce)));

@@ -283,6 +283,7 @@ fn shapes_of(region: &CrossSection) -> Vec<Shape> {
             });
             loops
         })
+        .filter(|loops| !loops.is_empty())
         .collect()
 }
 

@@ -47,16 +47,21 @@ pub fn extrude_on_surface(
     let parts: Vec<Mesh> = shapes
         .par_iter()
         .map(|shape| {
-            let apex = body
-                .through
-                .then(|| Through::of(shape, surface, chart))
-                .flatten();
+            let rays = Rays::of(shape, surface, chart, body.through);
             let lift = |p: DVec2, h: f64| {
                 let uv = chart.to_uv(p);
-                match (&apex, body.through) {
-                    (Some(t), _) => t.point(surface, uv, h),
+                match (&rays, body.through) {
                     (None, true) => surface.through_point(uv, h),
                     (None, false) => surface.offset_point(uv, h),
+                    (Some(r), through) => {
+                        let q = surface.point(uv);
+                        let own = if through {
+                            (surface.through_point(uv, 1.0) - q).normalize_or(DVec3::Z)
+                        } else {
+                            surface.normal(uv)
+                        };
+                        r.point(q, own, h)
+                    }
                 }
             };
             let (points, tris) = match body.inset {
@@ -87,31 +92,78 @@ pub fn extrude_on_surface(
     Ok(mesh)
 }
 
-/// How one shape is pierced where its surface gives an apex: along rays from it.
-struct Through(DVec3);
+/// Where one shape's walls run when per-point directions could let them cross: along
+/// rays from one point (`sign` −1 when the point lies outside, above a hollow face), or
+/// along one direction. Two rays from a point, or two parallel lines, span a plane, so
+/// every wall facet lies flat; per-point directions twist each facet a little, enough for
+/// the two sides of a sharp tip to cross.
+enum Rays {
+    From(DVec3, f64),
+    Along(DVec3),
+}
 
-impl Through {
-    /// The piercing of `shape` from its centre's apex, if its surface gives one.
-    fn of(shape: &Shape, surface: &dyn Surface, chart: SheetChart) -> Option<Self> {
-        let (lo, hi) = shape[0]
+/// A tip or notch sharper than this (radians) has its shape's walls along [`Rays`].
+const SHARP: f64 = 30.0 * std::f64::consts::PI / 180.0;
+
+impl Rays {
+    /// The rays for `shape`: a piercing from the apex its surface gives, if any; relief
+    /// with a sharp tip or notch from the centre of its surface's mean curvature at the
+    /// shape's centre (along the normal there on a flat face); otherwise none.
+    fn of(shape: &Shape, surface: &dyn Surface, chart: SheetChart, through: bool) -> Option<Self> {
+        let (lo, hi) = shape
+            .first()?
             .iter()
             .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), p| {
                 (a.min(*p), b.max(*p))
             });
-        surface
-            .through_apex(chart.to_uv(0.5 * (lo + hi)))
-            .map(Through)
+        let centre = 0.5 * (lo + hi);
+        if through {
+            return surface
+                .through_apex(chart.to_uv(centre))
+                .map(|o| Rays::From(o, 1.0));
+        }
+        if !has_sharp_corner(shape) {
+            return None;
+        }
+        let uv = chart.to_uv(centre);
+        let (p, n) = (surface.point(uv), surface.normal(uv));
+        // Normal curvature along each sheet axis, by a 0.1 mm step: positive where the
+        // normals spread outward (a convex face).
+        let bend = |step: DVec2| {
+            let q = chart.to_uv(centre + step);
+            let d = surface.point(q) - p;
+            (surface.normal(q) - n).dot(d) / d.length_squared().max(1e-18)
+        };
+        let mean = 0.5 * (bend(DVec2::new(0.1, 0.0)) + bend(DVec2::new(0.0, 0.1)));
+        Some(if mean.abs() < 1e-4 {
+            Rays::Along(n)
+        } else {
+            Rays::From(p - n / mean, mean.signum())
+        })
     }
 
-    /// The point `h` mm through the wall from S(u, v): along this piercing's ray, the
-    /// distance stretched by how far the ray leans from the surface's own through
-    /// direction there, so the cut reaches as deep as a straight one would.
-    fn point(&self, surface: &dyn Surface, uv: DVec2, h: f64) -> DVec3 {
-        let p = surface.point(uv);
-        let own = (surface.through_point(uv, 1.0) - p).normalize_or(DVec3::Z);
-        let ray = (p - self.0).normalize_or(own);
+    /// The point `h` mm from S(u, v) along this ray, the distance stretched by how far
+    /// the ray leans from `own`, the direction `h` is measured along there (the normal,
+    /// or the piercing direction), so the body reaches as far as a straight one would.
+    fn point(&self, p: DVec3, own: DVec3, h: f64) -> DVec3 {
+        let ray = match self {
+            Rays::From(o, sign) => ((p - *o) * *sign).normalize_or(own),
+            Rays::Along(d) => *d,
+        };
         p + h / ray.dot(own).max(0.5) * ray
     }
+}
+
+/// Whether any loop of `shape` turns back sharper than [`SHARP`] at a corner (a tip, or a
+/// notch between two lobes).
+fn has_sharp_corner(shape: &Shape) -> bool {
+    shape.iter().any(|ring| {
+        let n = ring.len();
+        (0..n).any(|i| {
+            let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+            (a - b).angle_to(c - b).abs() < SHARP
+        })
+    })
 }
 
 /// A constrained Delaunay triangulation of one shape, refined to `max_edge`; returns the
