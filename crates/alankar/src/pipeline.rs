@@ -8,7 +8,7 @@ use std::time::Instant;
 use crate::design::Design;
 use crate::report::{Report, Timings};
 use crate::sheet::{self, seam_batches, union_on_sheet, union_on_sheet_less};
-use crate::solid::{self, extrude_on_surface, Kernel, Mesh, SolidError};
+use crate::solid::{self, extrude_parts, Kernel, Mesh, SolidError};
 use crate::surface::{SheetChart, Surface};
 
 pub use crate::sheet::OVERLAP_MM;
@@ -97,12 +97,13 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
                 inset: key.insets_mm(),
                 tolerance: tol.mm(),
             };
-            let body =
-                extrude_on_surface(&shapes, &surface, chart, &spec).map_err(|e| match e {
-                    SolidError::Refused(m) => BuildError::Design(m),
-                    other => BuildError::Solid(other),
-                })?;
-            bodies.push(Kernel::import(&body, "a motif body")?);
+            let parts = extrude_parts(&shapes, &surface, chart, &spec).map_err(|e| match e {
+                SolidError::Refused(m) => BuildError::Design(m),
+                other => BuildError::Solid(other),
+            })?;
+            for part in &parts {
+                bodies.push(Kernel::import(part, "a motif body")?);
+            }
         }
         let body = Kernel::union_all(bodies)?;
         if let Some(b) = body {

@@ -44,10 +44,32 @@ pub fn extrude_on_surface(
     chart: SheetChart,
     body: &Body,
 ) -> Result<Mesh, SolidError> {
-    let parts: Vec<Mesh> = shapes
+    let mut mesh = Mesh::default();
+    for p in &extrude_parts(shapes, surface, chart, body)? {
+        mesh.append(p);
+    }
+    Ok(mesh)
+}
+
+/// As [`extrude_on_surface`], in parts that are each a valid solid to union: the shapes
+/// whose walls run along the surface's own directions together (one continuous field, so
+/// neighbours' walls never cross), then each shape cut or raised along its own [`Rays`]
+/// alone (its field is its own, and a neighbour's walls may lean across its gap).
+pub fn extrude_parts(
+    shapes: &[Shape],
+    surface: &dyn Surface,
+    chart: SheetChart,
+    body: &Body,
+) -> Result<Vec<Mesh>, SolidError> {
+    // Sharper than this, a tip's walls may twist into each other: the twist grows with
+    // the body's height over the surface's radius of curvature (8× that, at most 30°).
+    let sharp =
+        (8.0 * (body.h_high - body.h_low) / surface.min_curvature_radius().max(1e-3)).min(SHARP);
+    let parts: Vec<(bool, Mesh)> = shapes
         .par_iter()
         .map(|shape| {
-            let rays = Rays::of(shape, surface, chart, body.through);
+            let rays = Rays::of(shape, surface, chart, body.through, sharp);
+            let own = rays.is_some();
             let lift = |p: DVec2, h: f64| {
                 let uv = chart.to_uv(p);
                 match (&rays, body.through) {
@@ -72,24 +94,36 @@ pub fn extrude_on_surface(
                     let span = (body.h_low, body.h_high);
                     let d = drafted(shape, top, span, body.max_edge, body.tolerance)?;
                     let low = vec![body.h_low; d.points.len()];
-                    return Ok(extrude_heights(&d.points, &d.triangles, lift, &low, &d.z));
+                    let m = extrude_heights(&d.points, &d.triangles, lift, &low, &d.z);
+                    return Ok((own, m));
                 }
                 (_, bottom) if bottom > 0.0 => {
                     let span = (body.h_high, body.h_low);
                     let d = drafted(shape, bottom, span, body.max_edge, body.tolerance)?;
                     let high = vec![body.h_high; d.points.len()];
-                    return Ok(extrude_heights(&d.points, &d.triangles, lift, &d.z, &high));
+                    let m = extrude_heights(&d.points, &d.triangles, lift, &d.z, &high);
+                    return Ok((own, m));
                 }
                 _ => triangulate(shape, body.max_edge)?,
             };
-            Ok(extrude(&points, &tris, lift, body.h_low, body.h_high))
+            Ok((own, extrude(&points, &tris, lift, body.h_low, body.h_high)))
         })
         .collect::<Result<_, SolidError>>()?;
-    let mut mesh = Mesh::default();
-    for p in &parts {
-        mesh.append(p);
+    let mut together = Mesh::default();
+    let mut alone = Vec::new();
+    for (own, m) in parts {
+        if own {
+            alone.push(m);
+        } else {
+            together.append(&m);
+        }
     }
-    Ok(mesh)
+    let mut out = Vec::with_capacity(alone.len() + 1);
+    if !together.triangles.is_empty() {
+        out.push(together);
+    }
+    out.extend(alone);
+    Ok(out)
 }
 
 /// Where one shape's walls run when per-point directions could let them cross: along
@@ -102,14 +136,21 @@ enum Rays {
     Along(DVec3),
 }
 
-/// A tip or notch sharper than this (radians) has its shape's walls along [`Rays`].
+/// A tip or notch sharper than this (radians) has its shape's walls along [`Rays`], or
+/// less where the surface bends gently for the body's height ([`extrude_parts`]).
 const SHARP: f64 = 30.0 * std::f64::consts::PI / 180.0;
 
 impl Rays {
     /// The rays for `shape`: a piercing from the apex its surface gives, if any; relief
     /// with a sharp tip or notch from the centre of its surface's mean curvature at the
     /// shape's centre (along the normal there on a flat face); otherwise none.
-    fn of(shape: &Shape, surface: &dyn Surface, chart: SheetChart, through: bool) -> Option<Self> {
+    fn of(
+        shape: &Shape,
+        surface: &dyn Surface,
+        chart: SheetChart,
+        through: bool,
+        sharp: f64,
+    ) -> Option<Self> {
         let (lo, hi) = shape
             .first()?
             .iter()
@@ -122,7 +163,7 @@ impl Rays {
                 .through_apex(chart.to_uv(centre))
                 .map(|o| Rays::From(o, 1.0));
         }
-        if !has_sharp_corner(shape) {
+        if !has_sharp_corner(shape, sharp) {
             return None;
         }
         let uv = chart.to_uv(centre);
@@ -154,14 +195,14 @@ impl Rays {
     }
 }
 
-/// Whether any loop of `shape` turns back sharper than [`SHARP`] at a corner (a tip, or a
-/// notch between two lobes).
-fn has_sharp_corner(shape: &Shape) -> bool {
+/// Whether any loop of `shape` turns back sharper than `sharp` radians at a corner (a
+/// tip, or a notch between two lobes).
+fn has_sharp_corner(shape: &Shape, sharp: f64) -> bool {
     shape.iter().any(|ring| {
         let n = ring.len();
         (0..n).any(|i| {
             let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
-            (a - b).angle_to(c - b).abs() < SHARP
+            (a - b).angle_to(c - b).abs() < sharp
         })
     })
 }
