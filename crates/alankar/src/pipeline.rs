@@ -154,8 +154,9 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         mesh = written.clone();
     }
     let mut checks = solid::check(&written);
-    // A sliver a few µm thin that rounding tilted through its neighbour: mend it.
-    for _ in 0..4 {
+    // A sliver a few µm thin that rounding tilted through its neighbour: mend it (a flip
+    // can leave its neighbour the next sliver to mend, so a few rounds).
+    for _ in 0..12 {
         if checks.self_intersections == 0 || !checks.manifold {
             break;
         }
