@@ -388,10 +388,9 @@ fn zero_heights_and_sizes_at_the_ends_of_their_ranges() {
         ("US 13", 30.0, 5.0),
         ("US 3", 30.0, 5.0),
     ] {
-        let got = run(&ring(s, w, t));
-        row(
+        valid(
             &format!("ring {s}, width {w}, thickness {t} (range ends)"),
-            &got,
+            &ring(s, w, t),
         );
     }
     // The chordal tolerance at both ends of its range.

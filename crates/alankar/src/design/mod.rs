@@ -499,7 +499,9 @@ pub fn validate_within(
         };
         let edge = c.in_range(
             "piece.edge_mm",
-            p.edge_mm.unwrap_or(0.6 * thickness),
+            // The default, 0.6 of the thickness, no less than the least allowed (a band
+            // 0.3 mm thick gets 0.2 mm, not an error naming a key it never gave).
+            p.edge_mm.unwrap_or((0.6 * thickness).max(0.2)),
             0.2,
             thickness,
         )?;
