@@ -122,8 +122,35 @@ pub fn extrude_parts(
     if !together.triangles.is_empty() {
         out.push(together);
     }
-    out.extend(alone);
+    out.extend(apart(alone, 0.1));
     Ok(out)
+}
+
+/// `bodies` gathered into as few meshes as keep every two bodies in one mesh more than
+/// `gap` mm apart by their boxes: such bodies cannot touch, so each mesh is still a valid
+/// solid, and the kernel unions a handful of meshes rather than one per shape.
+fn apart(bodies: Vec<Mesh>, gap: f64) -> Vec<Mesh> {
+    type Box3 = (DVec3, DVec3);
+    let mut groups: Vec<(Mesh, Vec<Box3>)> = Vec::new();
+    for body in bodies {
+        let Some((lo, hi)) = body.bounds() else {
+            continue;
+        };
+        let (lo, hi) = (lo - DVec3::splat(gap), hi + DVec3::splat(gap));
+        let clear = |boxes: &[Box3]| {
+            boxes
+                .iter()
+                .all(|(a, b)| hi.cmplt(*a).any() || lo.cmpgt(*b).any())
+        };
+        match groups.iter_mut().find(|(_, boxes)| clear(boxes)) {
+            Some((mesh, boxes)) => {
+                mesh.append(&body);
+                boxes.push((lo, hi));
+            }
+            None => groups.push((body, vec![(lo, hi)])),
+        }
+    }
+    groups.into_iter().map(|(m, _)| m).collect()
 }
 
 /// Where one shape's walls run when per-point directions could let them cross: along
