@@ -52,6 +52,11 @@ fn pattern(unit: &str, size: f64, layout: &str, op: &str) -> String {
     format!("\n[[pattern]]\nunit = {{ name = \"{unit}\", size_mm = {size} }}\n{layout}\n{op}\n")
 }
 
+/// `BAND` with one pattern of `unit` (see [`pattern`]).
+fn on_band(unit: &str, size: f64, layout: &str, op: &str) -> String {
+    format!("{BAND}{}", pattern(unit, size, layout, op))
+}
+
 /// The pitch round the band's outer face (r = 31.6 mm) for `n` copies.
 fn pitch(n: u32) -> f64 {
     std::f64::consts::TAU * 31.6 / n as f64
@@ -93,16 +98,16 @@ fn touching_tangent_and_coincident_motifs() {
     // Circles exactly tangent round the band, overlapping by 1 µm, and 1 µm apart.
     let (tangent, n) = valid(
         "40 circles exactly tangent",
-        &format!("{BAND}{}", pattern("circle", p, grid, emboss)),
+        &on_band("circle", p, grid, emboss),
     );
     assert_eq!(n, 40);
     let (over, _) = valid(
         "40 circles overlapping by 1 µm",
-        &format!("{BAND}{}", pattern("circle", p + 1e-3, grid, emboss)),
+        &on_band("circle", p + 1e-3, grid, emboss),
     );
     let (apart, _) = valid(
         "40 circles 1 µm apart",
-        &format!("{BAND}{}", pattern("circle", p - 1e-3, grid, emboss)),
+        &on_band("circle", p - 1e-3, grid, emboss),
     );
     // A µm of size changes the relief by about its rim: far under 0.1%.
     for v in [over, apart] {
@@ -132,14 +137,11 @@ fn touching_tangent_and_coincident_motifs() {
     let pierce = "operation = \"pierce\"";
     let (cut, _) = valid(
         "hearts pierced",
-        &format!(
-            "{BAND}{}",
-            pattern(
-                "heart",
-                3.0,
-                "layout = \"grid\"\naround = 24\nacross = 2",
-                pierce
-            )
+        &on_band(
+            "heart",
+            3.0,
+            "layout = \"grid\"\naround = 24\nacross = 2",
+            pierce,
         ),
     );
     let (both, _) = valid(
@@ -160,7 +162,7 @@ fn touching_tangent_and_coincident_motifs() {
     let engrave = "operation = \"engrave\"\ndepth_mm = 0.3";
     let (engraved, _) = valid(
         "hearts engraved 0.3",
-        &format!("{BAND}{}", pattern("heart", 3.0, hearts, engrave)),
+        &on_band("heart", 3.0, hearts, engrave),
     );
     let (v, _) = valid(
         "hearts engraved and pierced at the same places",
@@ -192,19 +194,16 @@ fn touching_tangent_and_coincident_motifs() {
     assert!((v - single).abs() < 1e-6 * single, "{v} against {single}");
     // Pierced circles tangent round the band: the band still holds together (they meet
     // at points), or the design is refused as falling apart; never an invalid solid.
-    let got = run(&format!("{BAND}{}", pattern("circle", p, grid, pierce)));
+    let got = run(&on_band("circle", p, grid, pierce));
     row("40 pierced circles exactly tangent", &got);
     // Pierced circles that overlap cut the band in two.
     refused(
         "40 pierced circles overlapping by 0.5 mm across the full width",
-        &format!(
-            "{BAND}{}",
-            pattern(
-                "circle",
-                12.0,
-                "layout = \"grid\"\naround = 17\nacross = 1",
-                pierce
-            )
+        &on_band(
+            "circle",
+            12.0,
+            "layout = \"grid\"\naround = 17\nacross = 1",
+            pierce,
         ),
         "falls apart",
     );
@@ -272,80 +271,59 @@ fn zero_heights_and_sizes_at_the_ends_of_their_ranges() {
     let grid = "layout = \"grid\"\naround = 24\nacross = 1";
     refused(
         "emboss height 0",
-        &format!(
-            "{BAND}{}",
-            pattern("heart", 3.0, grid, "operation = \"emboss\"\nheight_mm = 0")
-        ),
+        &on_band("heart", 3.0, grid, "operation = \"emboss\"\nheight_mm = 0"),
         "height_mm = 0",
     );
     refused(
         "engrave depth 0",
-        &format!(
-            "{BAND}{}",
-            pattern("heart", 3.0, grid, "operation = \"engrave\"\ndepth_mm = 0")
-        ),
+        &on_band("heart", 3.0, grid, "operation = \"engrave\"\ndepth_mm = 0"),
         "depth_mm = 0",
     );
     valid(
         "emboss height 0.01 mm (the least)",
-        &format!(
-            "{BAND}{}",
-            pattern(
-                "heart",
-                3.0,
-                grid,
-                "operation = \"emboss\"\nheight_mm = 0.01"
-            )
+        &on_band(
+            "heart",
+            3.0,
+            grid,
+            "operation = \"emboss\"\nheight_mm = 0.01",
         ),
     );
     valid(
         "engrave 1.5 mm into 1.6 (0.1 mm left)",
-        &format!(
-            "{BAND}{}",
-            pattern(
-                "heart",
-                3.0,
-                grid,
-                "operation = \"engrave\"\ndepth_mm = 1.5"
-            )
+        &on_band(
+            "heart",
+            3.0,
+            grid,
+            "operation = \"engrave\"\ndepth_mm = 1.5",
         ),
     );
     refused(
         "engrave 1.55 mm into 1.6",
-        &format!(
-            "{BAND}{}",
-            pattern(
-                "heart",
-                3.0,
-                grid,
-                "operation = \"engrave\"\ndepth_mm = 1.55"
-            )
+        &on_band(
+            "heart",
+            3.0,
+            grid,
+            "operation = \"engrave\"\ndepth_mm = 1.55",
         ),
         "depth_mm",
     );
     refused(
         "unit size 0.1 mm (least 0.2)",
-        &format!(
-            "{BAND}{}",
-            pattern(
-                "heart",
-                0.1,
-                grid,
-                "operation = \"emboss\"\nheight_mm = 0.1"
-            )
+        &on_band(
+            "heart",
+            0.1,
+            grid,
+            "operation = \"emboss\"\nheight_mm = 0.1",
         ),
         "size_mm = 0.1",
     );
     valid(
         "unit size 0.2 mm (the least)",
-        &format!(
-            "{BAND}{}",
-            pattern(
-                "circle",
-                0.2,
-                grid,
-                "operation = \"emboss\"\nheight_mm = 0.1"
-            )
+        &on_band(
+            "circle",
+            0.2,
+            grid,
+            "operation = \"emboss\"\nheight_mm = 0.1",
         ),
     );
     let piece = |d: f64, w: f64, t: f64| {

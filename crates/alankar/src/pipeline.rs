@@ -67,8 +67,14 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         |h_low: f64| tol.max_edge_on_curvature((surface.min_curvature_radius() + h_low).max(1.0));
     let mut embossed = Vec::new();
     let mut cutters = Vec::new();
-    // Relief stops an overlap short of where a cutter takes the wall away.
-    let cut = sheet::cut_away(&laid.groups, periodic.then_some(circumference), OVERLAP_MM);
+    // Relief stops an overlap short of where a cutter takes the wall away (nothing to
+    // cut back without relief).
+    let cut = laid
+        .groups
+        .keys()
+        .any(|k| !k.cuts)
+        .then(|| sheet::cut_away(&laid.groups, periodic.then_some(circumference), OVERLAP_MM))
+        .flatten();
     let mut union_2d_ms = 0.0;
     let mut shapes_made = 0;
     for (key, group) in &laid.groups {
@@ -164,9 +170,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         mesh = written.clone();
         checks = solid::check(&written);
     }
-    if !checks.is_valid() {
-        return Err(SolidError::Invalid(checks.problems()).into());
-    }
+    let checks = solid::ensure_valid(checks)?;
     timings.check_ms = ms(t);
     if checks.shells != 1 {
         let parts = solid::shell_bounds(&written);

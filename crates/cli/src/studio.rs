@@ -56,6 +56,16 @@ struct App {
     builds: Arc<tokio::sync::Semaphore>,
 }
 
+impl App {
+    /// One of the few build slots, waited for; refused once the server is shutting down.
+    async fn build_slot(&self) -> Result<tokio::sync::SemaphorePermit<'_>, Refusal> {
+        self.builds
+            .acquire()
+            .await
+            .map_err(|_| Refusal(StatusCode::SERVICE_UNAVAILABLE, "shutting down".into()))
+    }
+}
+
 /// A 4xx or 5xx answer with a message.
 struct Refusal(StatusCode, String);
 
@@ -211,11 +221,7 @@ async fn build_design(
     text: String,
     preview: bool,
 ) -> Result<(design::Design, pipeline::Built), Refusal> {
-    let _permit = app
-        .builds
-        .acquire()
-        .await
-        .map_err(|_| Refusal(StatusCode::SERVICE_UNAVAILABLE, "shutting down".into()))?;
+    let _permit = app.build_slot().await?;
     let job = tokio::task::spawn_blocking(move || {
         let mut d =
             design::parse(&text, "studio.toml").map_err(|e| unprocessable(e.to_string()))?;
@@ -470,11 +476,7 @@ async fn gallery(State(app): State<App>, body: Bytes) -> Result<Response, Refusa
         return Err(bad(format!("count {count}: allowed 1 to 12 in the studio")));
     }
     let seed = v.get("seed").and_then(Value::as_u64).unwrap_or(1);
-    let _permit = app
-        .builds
-        .acquire()
-        .await
-        .map_err(|_| Refusal(StatusCode::SERVICE_UNAVAILABLE, "shutting down".into()))?;
+    let _permit = app.build_slot().await?;
     // Variations at the design's own tolerance: each is a file the page may download.
     let job = tokio::task::spawn_blocking(move || {
         alankar::gallery::variations(&text, "studio.toml", count as usize, seed, &|| {})

@@ -39,10 +39,9 @@ pub enum SolidError {
     Internal(String),
 }
 
-/// Checks `written` — a mesh as a file will hold it ([`Mesh::as_written`]) — and turns
-/// any problem into an error.
-pub fn ensure_valid(written: &Mesh) -> Result<MeshChecks, SolidError> {
-    let c = check(written);
+/// The checks of a mesh as a file will hold it ([`Mesh::as_written`]), any problem turned
+/// into an error.
+pub fn ensure_valid(c: MeshChecks) -> Result<MeshChecks, SolidError> {
     if c.is_valid() {
         Ok(c)
     } else {
