@@ -201,6 +201,44 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// A coordinate (mod `period`) that none of the `(low, high)` extents covers: the middle
+/// of the widest gap between them round the period, or `None`.
+pub fn periodic_gap(extents: impl IntoIterator<Item = (f64, f64)>, period: f64) -> Option<f64> {
+    let mut spans: Vec<(f64, f64)> = Vec::new();
+    for (lo, hi) in extents {
+        if hi - lo >= period {
+            return None;
+        }
+        let a = lo.rem_euclid(period);
+        let b = a + (hi - lo);
+        if b > period {
+            spans.push((a, period));
+            spans.push((0.0, b - period));
+        } else {
+            spans.push((a, b));
+        }
+    }
+    spans.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut best: Option<(f64, f64)> = None;
+    let mut reach = 0.0f64;
+    let mut first = None;
+    for &(a, b) in &spans {
+        if first.is_none() {
+            first = Some(a);
+        } else if a > reach && best.is_none_or(|(g, _)| a - reach > g) {
+            best = Some((a - reach, 0.5 * (a + reach)));
+        }
+        reach = reach.max(b);
+    }
+    let first = first?;
+    // The gap that wraps from the last span's end round to the first span's start.
+    let wrap = first + period - reach;
+    if wrap > 0.0 && best.is_none_or(|(g, _)| wrap > g) {
+        best = Some((wrap, (0.5 * (reach + first + period)).rem_euclid(period)));
+    }
+    best.filter(|(g, _)| *g > 1e-6).map(|(_, at)| at)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

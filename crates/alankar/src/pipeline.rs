@@ -9,6 +9,7 @@ use crate::design::Design;
 use crate::report::{Report, Timings};
 use crate::sheet::{self, seam_batches, union_on_sheet, union_on_sheet_less};
 use crate::solid::{self, extrude_parts, Kernel, Mesh, SolidError};
+use crate::solid::{Band, Region, Rise};
 use crate::surface::{SheetChart, Surface};
 
 pub use crate::sheet::OVERLAP_MM;
@@ -48,19 +49,139 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let t0 = Instant::now();
     let mut timings = Timings::default();
     let tol = design.tolerance;
-    let piece = &design.piece;
-    let surface = piece.surface();
-    let chart = SheetChart::of(&surface);
-    let periodic = surface.domain().periodic_u;
-    let base = piece.base_meshes(tol)?;
-    let circumference = chart.mm_per_u;
-
     let laid = sheet::lay_out(design, tol).map_err(BuildError::Design)?;
-    let mut features = laid.features;
-    let mut warnings = laid.warnings;
+    let mut features = laid.features.clone();
+    let mut warnings = laid.warnings.clone();
     warnings.extend(crate::manufacture::warnings(design, &design.process));
     timings.layout_ms = ms(t0);
 
+    // A straight band's relief is built directly on its face where it can be (one
+    // triangulation, no boolean), by the booleans where not, or where that fails the
+    // check.
+    let t = Instant::now();
+    let mut construction = Construction::Booleans;
+    let mut done = None;
+    if let Some((mesh, shapes)) = on_band(design, &laid, &mut timings) {
+        timings.relief_ms = ms(t) - timings.union_2d_ms;
+        let t = Instant::now();
+        let d = finished(mesh, design.shrinkage);
+        timings.check_ms = ms(t);
+        if d.2.is_valid() {
+            construction = Construction::Face;
+            features.merged = laid_outlines(&laid).saturating_sub(shapes);
+            done = Some(d);
+        }
+    }
+    let (mesh, written, checks) = match done {
+        Some(d) => d,
+        None => {
+            let (mesh, shapes) = by_booleans(design, &laid, &mut timings)?;
+            features.merged = laid_outlines(&laid).saturating_sub(shapes);
+            let t = Instant::now();
+            let d = finished(mesh, design.shrinkage);
+            timings.check_ms += ms(t);
+            d
+        }
+    };
+    let checks = solid::ensure_valid(checks)?;
+    if checks.shells != 1 {
+        let parts = solid::shell_bounds(&written);
+        let loose: Vec<String> = parts[1..]
+            .iter()
+            .take(3)
+            .map(|(_, lo, hi)| {
+                let c = 0.5 * (*lo + *hi);
+                format!(
+                    "{:.2} mm across at ({:.2}, {:.2}, {:.2})",
+                    (*hi - *lo).max_element(),
+                    c.x,
+                    c.y,
+                    c.z
+                )
+            })
+            .collect();
+        return Err(BuildError::Design(format!(
+            "the solid falls apart into {} pieces (a pierced pattern cuts the piece through, or a motif or loop does not meet it); loose: {}; use smaller or fewer pierced motifs, or move them onto the piece",
+            checks.shells,
+            loose.join("; ")
+        )));
+    }
+    timings.total_ms = ms(t0);
+    let mut report = Report::new(design, &written, checks, features, warnings, timings);
+    report.construction = construction;
+    Ok(Built { mesh, report })
+}
+
+/// How the solid was made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Construction {
+    /// The piece's face triangulated once with every outline, walls and edges joined
+    /// ([`solid::band_relief`]).
+    Face,
+    /// Motif bodies unioned with, or cut from, the plain piece by the boolean kernel.
+    Booleans,
+}
+
+fn laid_outlines(laid: &sheet::Laid) -> usize {
+    laid.groups.values().map(|g| g.outlines.len()).sum()
+}
+
+/// A straight band's relief built on its face ([`solid::band_relief`]), with the shapes
+/// the 2D unions left; `None` for any other piece, a drafted group, a group that runs all
+/// round the seam, or what the face cannot take (see [`solid::band_relief`]).
+fn on_band(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option<(Mesh, usize)> {
+    let crate::piece::Piece::Bangle(band) = &design.piece else {
+        return None;
+    };
+    let surface = band.surface();
+    let chart = SheetChart::of(&surface);
+    let t = Instant::now();
+    let mut regions = Vec::new();
+    for (key, group) in &laid.groups {
+        if key.insets_mm() != (0.0, 0.0) {
+            return None;
+        }
+        let [batch] = seam_batches(&group.outlines, chart.mm_per_u)
+            .try_into()
+            .ok()?;
+        let (low, high) = key.offsets_mm();
+        let rise = match group.operation {
+            crate::design::Operation::Pierce => Rise::Through,
+            _ if key.cuts => Rise::By(low),
+            _ => Rise::By(high),
+        };
+        regions.extend(
+            union_on_sheet(&batch)
+                .into_iter()
+                .map(|shape| Region { shape, rise }),
+        );
+    }
+    timings.union_2d_ms = ms(t);
+    let n = band.segments(design.tolerance);
+    let spec = Band {
+        outer_radius: band.outer_radius(),
+        bore_corner_radius: band.bore_corner_radius(n),
+        segments: n,
+    };
+    let mesh = solid::band_relief(&spec, &surface, chart, &regions)?;
+    Some((mesh, regions.len()))
+}
+
+/// The relief made by the boolean kernel: each group unioned in 2D on the sheet,
+/// extruded onto the surface, unioned with the plain piece or cut from it; with the
+/// shapes the 2D unions left.
+fn by_booleans(
+    design: &Design,
+    laid: &sheet::Laid,
+    timings: &mut Timings,
+) -> Result<(Mesh, usize), BuildError> {
+    let tol = design.tolerance;
+    let base = design.piece.base_meshes(tol)?;
+    let surface = design.piece.surface();
+    let chart = SheetChart::of(&surface);
+    let periodic = surface.domain().periodic_u;
+    let circumference = chart.mm_per_u;
     // Each group: 2D union on the sheet, extruded onto the surface.
     let t = Instant::now();
     let max_edge =
@@ -121,9 +242,6 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         }
     }
     timings.union_2d_ms = union_2d_ms;
-    // Motifs that ran into others: the outlines laid, less the shapes their unions left.
-    let laid_outlines: usize = laid.groups.values().map(|g| g.outlines.len()).sum();
-    features.merged = laid_outlines.saturating_sub(shapes_made);
     timings.relief_ms = ms(t) - union_2d_ms;
 
     let t = Instant::now();
@@ -136,15 +254,20 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         solid = solid.difference(&c)?;
     }
     // Slivers finer than a file's f32 coordinates hold would fold over when written.
-    let mut mesh = solid.simplify(SLIVER_MM)?.mesh();
-    if design.shrinkage != 1.0 {
-        for v in &mut mesh.vertices {
-            *v *= design.shrinkage;
-        }
-    }
+    let mesh = solid.simplify(SLIVER_MM)?.mesh();
     timings.boolean_ms = ms(t);
 
-    let t = Instant::now();
+    Ok((mesh, shapes_made))
+}
+
+/// The solid as a file will hold it, mended where rounding to f32 folds a sliver, and
+/// its checks: (the mesh to hand out, the same as written, the checks of that).
+fn finished(mut mesh: Mesh, shrinkage: f64) -> (Mesh, Mesh, solid::MeshChecks) {
+    if shrinkage != 1.0 {
+        for v in &mut mesh.vertices {
+            *v *= shrinkage;
+        }
+    }
     // Edges the kernel's simplification left shorter than a sliver (it keeps a collapse
     // it judges unsafe) would be merged by rounding without regard to the surface: collapse
     // them first, where that keeps it manifold.
@@ -170,33 +293,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         mesh = written.clone();
         checks = solid::check(&written);
     }
-    let checks = solid::ensure_valid(checks)?;
-    timings.check_ms = ms(t);
-    if checks.shells != 1 {
-        let parts = solid::shell_bounds(&written);
-        let loose: Vec<String> = parts[1..]
-            .iter()
-            .take(3)
-            .map(|(_, lo, hi)| {
-                let c = 0.5 * (*lo + *hi);
-                format!(
-                    "{:.2} mm across at ({:.2}, {:.2}, {:.2})",
-                    (*hi - *lo).max_element(),
-                    c.x,
-                    c.y,
-                    c.z
-                )
-            })
-            .collect();
-        return Err(BuildError::Design(format!(
-            "the solid falls apart into {} pieces (a pierced pattern cuts the piece through, or a motif or loop does not meet it); loose: {}; use smaller or fewer pierced motifs, or move them onto the piece",
-            checks.shells,
-            loose.join("; ")
-        )));
-    }
-    timings.total_ms = ms(t0);
-    let report = Report::new(design, &written, checks, features, warnings, timings);
-    Ok(Built { mesh, report })
+    (mesh, written, checks)
 }
 
 fn ms(t: Instant) -> f64 {

@@ -87,6 +87,8 @@ pub struct Report {
     pub shrinkage_scale: f64,
     /// Manufacturing warnings.
     pub warnings: Vec<String>,
+    /// How the solid was made.
+    pub construction: crate::pipeline::Construction,
     /// Stage timings.
     pub timings_ms: Timings,
     /// What validation estimated before the build, checked against the limits.
@@ -130,6 +132,7 @@ impl Report {
             process: design.process,
             shrinkage_scale: design.shrinkage,
             warnings,
+            construction: crate::pipeline::Construction::Booleans,
             timings_ms: timings,
             estimate: design.estimate,
         }

@@ -326,40 +326,13 @@ pub fn seam_batches(outlines: &[Outline], period: f64) -> Vec<Vec<Outline>> {
 /// A sheet x (mod `period`) that no outline's x-extent covers: the middle of the widest
 /// gap, or `None`.
 pub fn seam_gap(outlines: &[Outline], period: f64) -> Option<f64> {
-    let mut spans: Vec<(f64, f64)> = Vec::new();
-    for o in outlines {
-        let (lo, hi) = o.bounds();
-        if hi.x - lo.x >= period {
-            return None;
-        }
-        let a = lo.x.rem_euclid(period);
-        let b = a + (hi.x - lo.x);
-        if b > period {
-            spans.push((a, period));
-            spans.push((0.0, b - period));
-        } else {
-            spans.push((a, b));
-        }
-    }
-    spans.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let mut best: Option<(f64, f64)> = None;
-    let mut reach = 0.0f64;
-    let mut first = None;
-    for &(a, b) in &spans {
-        if first.is_none() {
-            first = Some(a);
-        } else if a > reach && best.is_none_or(|(g, _)| a - reach > g) {
-            best = Some((a - reach, 0.5 * (a + reach)));
-        }
-        reach = reach.max(b);
-    }
-    let first = first?;
-    // The gap that wraps from the last span's end round to the first span's start.
-    let wrap = first + period - reach;
-    if wrap > 0.0 && best.is_none_or(|(g, _)| wrap > g) {
-        best = Some((wrap, (0.5 * (reach + first + period)).rem_euclid(period)));
-    }
-    best.filter(|(g, _)| *g > 1e-6).map(|(_, at)| at)
+    crate::geom::periodic_gap(
+        outlines.iter().map(|o| {
+            let (lo, hi) = o.bounds();
+            (lo.x, hi.x)
+        }),
+        period,
+    )
 }
 
 /// The union of `outlines` on the sheet, as separate shapes (outer loop, then holes).

@@ -129,11 +129,17 @@ impl Bangle {
         8 * self.segments(tol)
     }
 
+    /// The radius of the corners of a bore of `n` facets whose flats stand just clear of
+    /// the nominal bore.
+    pub fn bore_corner_radius(&self, n: usize) -> f64 {
+        (self.inner_radius() + BORE_MARGIN_MM) / (PI / n as f64).cos()
+    }
+
     /// The plain band as a closed mesh, its axis along z from z = 0 to z = width.
     pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
         let n = self.segments(tol);
         let (rr, w) = (self.outer_radius(), self.width_mm);
-        let r_corner = (self.inner_radius() + BORE_MARGIN_MM) / (PI / n as f64).cos();
+        let r_corner = self.bore_corner_radius(n);
         let ring = |radius: f64, z: f64| {
             (0..n).map(move |i| {
                 let (s, c) = (TAU * (i as f64 + FACET_PHASE) / n as f64).sin_cos();

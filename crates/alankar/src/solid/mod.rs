@@ -3,11 +3,13 @@
 //!
 //! Uses [`crate::geom`] and [`crate::surface`]; the boolean kernel is `manifold-rust`.
 
+mod band;
 mod boolean;
 pub mod check;
 mod mesh;
 mod relief;
 
+pub use band::{band_relief, Band, Region, Rise};
 pub use boolean::Kernel;
 pub use check::{check, clashes, edges_closed_and_oriented, open_edges, shell_bounds, MeshChecks};
 pub use mesh::Mesh;

@@ -61,31 +61,13 @@ pub fn extrude_parts(
     chart: SheetChart,
     body: &Body,
 ) -> Result<Vec<Mesh>, SolidError> {
-    // Sharper than this, a tip's walls may twist into each other: the twist grows with
-    // the body's height over the surface's radius of curvature (8× that, at most 30°).
-    let sharp =
-        (8.0 * (body.h_high - body.h_low) / surface.min_curvature_radius().max(1e-3)).min(SHARP);
+    let sharp = sharp_angle(surface, body.h_high - body.h_low);
     let parts: Vec<(bool, Mesh)> = shapes
         .par_iter()
         .map(|shape| {
-            let rays = Rays::of(shape, surface, chart, body.through, sharp);
-            let own = rays.is_some();
-            let lift = |p: DVec2, h: f64| {
-                let uv = chart.to_uv(p);
-                match (&rays, body.through) {
-                    (None, true) => surface.through_point(uv, h),
-                    (None, false) => surface.offset_point(uv, h),
-                    (Some(r), through) => {
-                        let q = surface.point(uv);
-                        let own = if through {
-                            (surface.through_point(uv, 1.0) - q).normalize_or(DVec3::Z)
-                        } else {
-                            surface.normal(uv)
-                        };
-                        r.point(q, own, h)
-                    }
-                }
-            };
+            let way = Lift::of(shape, surface, chart, body.through, sharp);
+            let own = way.own_rays();
+            let lift = |p: DVec2, h: f64| way.point(surface, chart, p, h);
             let (points, tris) = match body.inset {
                 // The draft runs the body's whole height, from the outline at the
                 // buried (or, for a cutter, the raised) end to the inset face at the
@@ -124,6 +106,65 @@ pub fn extrude_parts(
     }
     out.extend(apart(alone, 0.1));
     Ok(out)
+}
+
+/// A tip or notch sharper than this many radians has its walls along its own [`Rays`]
+/// on `surface` for a body `height` mm tall: the twist of per-point directions grows
+/// with the height over the surface's radius of curvature (8× that, at most 30°).
+pub(super) fn sharp_angle(surface: &dyn Surface, height: f64) -> f64 {
+    (8.0 * height / surface.min_curvature_radius().max(1e-3)).min(SHARP)
+}
+
+/// How one shape's points are lifted off the surface: along the surface's own normals
+/// (or piercing directions), or along the shape's own [`Rays`].
+pub(super) struct Lift {
+    rays: Option<Rays>,
+    through: bool,
+}
+
+impl Lift {
+    /// The lift for `shape` (see [`Rays::of`]).
+    pub(super) fn of(
+        shape: &Shape,
+        surface: &dyn Surface,
+        chart: SheetChart,
+        through: bool,
+        sharp: f64,
+    ) -> Self {
+        Lift {
+            rays: Rays::of(shape, surface, chart, through, sharp),
+            through,
+        }
+    }
+
+    /// Whether the shape's walls run along rays of its own.
+    pub(super) fn own_rays(&self) -> bool {
+        self.rays.is_some()
+    }
+
+    /// Sheet point `p` (mm) lifted `h` mm off `surface`.
+    pub(super) fn point(
+        &self,
+        surface: &dyn Surface,
+        chart: SheetChart,
+        p: DVec2,
+        h: f64,
+    ) -> DVec3 {
+        let uv = chart.to_uv(p);
+        match (&self.rays, self.through) {
+            (None, true) => surface.through_point(uv, h),
+            (None, false) => surface.offset_point(uv, h),
+            (Some(r), through) => {
+                let q = surface.point(uv);
+                let own = if through {
+                    (surface.through_point(uv, 1.0) - q).normalize_or(DVec3::Z)
+                } else {
+                    surface.normal(uv)
+                };
+                r.point(q, own, h)
+            }
+        }
+    }
 }
 
 /// `bodies` gathered into as few meshes as keep every two bodies in one mesh more than
