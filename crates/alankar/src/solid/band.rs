@@ -251,6 +251,8 @@ impl Sheet {
             }
         }
         let mut edges = Vec::new();
+        // Outline edges in order (the mesh is the same on every run), and as a set.
+        let mut outline_edges = Vec::new();
         let mut outline = std::collections::HashSet::new();
         for (shape, _, _) in regions {
             for ring in shape.iter() {
@@ -295,6 +297,7 @@ impl Sheet {
                 for i in first..last {
                     let j = if i + 1 == last { first } else { i + 1 };
                     edges.push([i, j]);
+                    outline_edges.push((i as u32, j as u32));
                     outline.insert((i.min(j) as u32, i.max(j) as u32));
                 }
             }
@@ -329,7 +332,7 @@ impl Sheet {
         }
         let mut walls = Vec::new();
         let handles: Vec<_> = cdt.vertices().map(|v| v.fix()).collect();
-        for &(i, j) in &outline {
+        for &(i, j) in &outline_edges {
             let d = cdt.get_edge_from_neighbors(handles[i as usize], handles[j as usize])?;
             let side = |h: spade::handles::DirectedEdgeHandle<'_, _, _, _, _>| {
                 h.face().as_inner().map(|f| labels_by_face[f.fix().index()])
@@ -494,4 +497,147 @@ fn loop_bounds(ring: &[DVec2]) -> (DVec2, DVec2) {
         .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
             (lo.min(*p), hi.max(*p))
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::Tolerance;
+    use crate::piece::Bangle;
+    use crate::solid::check::check;
+
+    /// The reference bangle's band (2-6, 12 × 1.6 mm).
+    fn reference() -> (Bangle, Band) {
+        let b = Bangle {
+            inner_diameter_mm: 60.325,
+            width_mm: 12.0,
+            thickness_mm: 1.6,
+        };
+        let n = b.segments(Tolerance::default());
+        let band = Band {
+            outer_radius: b.outer_radius(),
+            bore_corner_radius: b.bore_corner_radius(n),
+            segments: n,
+        };
+        (b, band)
+    }
+
+    fn square(c: DVec2, half: f64) -> Vec<DVec2> {
+        [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+            .iter()
+            .map(|&(x, y)| c + half * DVec2::new(x, y))
+            .collect()
+    }
+
+    fn built(regions: &[Region]) -> (Mesh, f64) {
+        let (b, band) = reference();
+        let surface = b.surface();
+        let mesh = band_relief(&band, &surface, SheetChart::of(&surface), regions)
+            .expect("builds on the face");
+        let c = check(&mesh);
+        assert!(c.is_valid(), "{}", c.problems());
+        assert_eq!(c.shells, 1);
+        (mesh, b.base_mesh(Tolerance::default()).volume())
+    }
+
+    #[test]
+    fn a_plain_band_is_the_plain_bands_facets() {
+        let (mesh, plain) = built(&[]);
+        assert!(((mesh.volume() - plain) / plain).abs() < 1e-9);
+        let (_, band) = reference();
+        // Each facet of the face and of the bore one quad; each edge one quad per facet.
+        assert_eq!(mesh.triangles.len(), 8 * band.segments);
+    }
+
+    #[test]
+    fn raised_sunk_and_pierced_squares_change_the_volume_by_their_slabs() {
+        let (_, band) = reference();
+        let (rr, r) = (
+            band.outer_radius,
+            band.bore_corner_radius * (std::f64::consts::PI / band.segments as f64).cos(),
+        );
+        // A 4 × 4 mm square with a 2 × 2 hole, on the sheet: 12 mm² of face (pierced
+        // without its hole, which would fall out: 16 mm²).
+        let mut hole = square(DVec2::new(50.0, 6.0), 1.0);
+        hole.reverse();
+        let outer = square(DVec2::new(50.0, 6.0), 2.0);
+        // Between radii a and b over sheet area A of a cylinder of radius R: A(b² − a²)/2R.
+        let slab = |area: f64, a: f64, b: f64| area * (b * b - a * a) / (2.0 * rr);
+        for (shape, rise, change) in [
+            (
+                vec![outer.clone(), hole.clone()],
+                Rise::By(0.5),
+                slab(12.0, rr, rr + 0.5),
+            ),
+            (
+                vec![outer.clone(), hole],
+                Rise::By(-0.4),
+                -slab(12.0, rr - 0.4, rr),
+            ),
+            (vec![outer], Rise::Through, -slab(16.0, r, rr)),
+        ] {
+            let (mesh, plain) = built(&[Region { shape, rise }]);
+            let got = mesh.volume() - plain;
+            assert!(
+                ((got - change) / change).abs() < 2e-3,
+                "{rise:?}: volume changed by {got:.4} mm³, the slab is {change:.4} mm³"
+            );
+        }
+    }
+
+    #[test]
+    fn many_squares_each_add_the_same_and_wrap_round_the_seam() {
+        let (_, band) = reference();
+        let period = std::f64::consts::TAU * band.outer_radius;
+        // 24 squares round the band, one across x = 0 (it wraps to the far end).
+        let regions: Vec<Region> = (0..24)
+            .map(|k| Region {
+                shape: vec![square(DVec2::new(k as f64 * period / 24.0, 4.0), 1.5)],
+                rise: Rise::By(0.3),
+            })
+            .collect();
+        let (one, plain) = built(&regions[1..2]);
+        let (all, _) = built(&regions);
+        let each = one.volume() - plain;
+        let got = (all.volume() - plain) / 24.0;
+        assert!(((got - each) / each).abs() < 1e-3, "{got} vs {each}");
+    }
+
+    #[test]
+    fn what_the_face_cannot_take_is_left_to_the_booleans() {
+        let (b, band) = reference();
+        let surface = b.surface();
+        let chart = SheetChart::of(&surface);
+        let raised = |shape: Vec<DVec2>| Region {
+            shape: vec![shape],
+            rise: Rise::By(0.3),
+        };
+        let cases = [
+            // Over the band's edge.
+            vec![raised(square(DVec2::new(30.0, 0.5), 1.0))],
+            // Two regions overlapping.
+            vec![
+                raised(square(DVec2::new(30.0, 6.0), 1.0)),
+                raised(square(DVec2::new(31.0, 6.5), 1.0)),
+            ],
+            // One inside another.
+            vec![
+                raised(square(DVec2::new(30.0, 6.0), 2.0)),
+                raised(square(DVec2::new(30.0, 6.0), 1.0)),
+            ],
+            // A border all round: no seam to start from.
+            vec![raised(vec![
+                DVec2::new(-1.0, 5.0),
+                DVec2::new(chart.mm_per_u + 1.0, 5.0),
+                DVec2::new(chart.mm_per_u + 1.0, 6.0),
+                DVec2::new(-1.0, 6.0),
+            ])],
+        ];
+        for (i, regions) in cases.iter().enumerate() {
+            assert!(
+                band_relief(&band, &surface, chart, regions).is_none(),
+                "case {i} was built"
+            );
+        }
+    }
 }
