@@ -484,70 +484,264 @@ pub fn clashes(mesh: &Mesh) -> Vec<(u32, u32)> {
     if n < 2 {
         return Vec::new();
     }
-    let boxes: Vec<(DVec3, DVec3)> = (0..n)
+    let boxes: Vec<Box3> = (0..n)
         .map(|t| {
             let [a, b, c] = mesh.corners(t);
             (a.min(b).min(c), a.max(b).max(c))
         })
         .collect();
-    let (lo, hi) = boxes.iter().fold(
-        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-        |(l, h), b| (l.min(b.0), h.max(b.1)),
-    );
-    // Cells about twice the median box size (long slivers then span several cells
-    // rather than making every cell crowded), capped so the grid stays small.
-    let mut sizes: Vec<f64> = boxes.iter().map(|b| (b.1 - b.0).max_element()).collect();
-    let mid = sizes.len() / 2;
-    let median = *sizes.select_nth_unstable_by(mid, f64::total_cmp).1;
-    let extent = (hi - lo).max(DVec3::splat(1e-9));
-    let max_cells_axis = (8.0 * (n as f64).cbrt()).max(1.0);
-    let cell = (2.0 * median).max(extent.max_element() / max_cells_axis);
-    let dims = (extent / cell).ceil().as_uvec3().max(glam::UVec3::ONE);
-    let key = |p: DVec3| ((p - lo) / cell).floor().as_uvec3().min(dims - 1);
-    let cell_id =
-        |k: glam::UVec3| (k.z as u64 * dims.y as u64 + k.y as u64) * dims.x as u64 + k.x as u64;
-    // (cell, triangle) for every cell a triangle's box covers, sorted by cell.
-    let mut entries: Vec<(u64, u32)> = boxes
-        .par_iter()
-        .enumerate()
-        .flat_map_iter(|(t, b)| {
-            let (k0, k1) = (key(b.0), key(b.1));
-            (k0.z..=k1.z).flat_map(move |z| {
-                (k0.y..=k1.y).flat_map(move |y| {
-                    (k0.x..=k1.x).map(move |x| (cell_id(glam::UVec3::new(x, y, z)), t as u32))
-                })
-            })
-        })
+    let tree = Bvh::new(&boxes);
+    let clean = embedded_fans(mesh);
+    let found = std::sync::Mutex::new(Vec::new());
+    tree.pairs(&|s, t| {
+        let (ts, tt) = (&mesh.triangles[s as usize], &mesh.triangles[t as usize]);
+        // Neighbours round a vertex whose fan lies flat, each wedge in its place, meet
+        // only where they share.
+        if ts.iter().any(|v| clean[*v as usize] && tt.contains(v)) {
+            return;
+        }
+        if triangles_clash(mesh, s as usize, t as usize) {
+            if let Ok(mut f) = found.lock() {
+                f.push((s.min(t), s.max(t)));
+            }
+        }
+    });
+    let mut found = found.into_inner().unwrap_or_default();
+    found.sort_unstable();
+    found
+}
+
+/// Whether each vertex's fan is embedded: seen along the sum of its triangles' normals,
+/// every triangle's wedge at the vertex turns the same way by more than rounding could
+/// account for, the wedges follow one another edge to edge once round, and their angles
+/// add up to one turn. The wedges then tile the plane once round the vertex, so no two
+/// triangles of the fan meet but at the vertex and the edges they share.
+fn embedded_fans(mesh: &Mesh) -> Vec<bool> {
+    let mut corners: Vec<(u32, u32, u32)> = mesh
+        .triangles
+        .iter()
+        .flat_map(|&[a, b, c]| [(a, b, c), (b, c, a), (c, a, b)])
         .collect();
-    entries.par_sort_unstable();
-    let mut cells: Vec<&[(u64, u32)]> = entries.chunk_by(|a, b| a.0 == b.0).collect();
-    // Crowded cells first, so the threads finish together.
-    cells.sort_unstable_by_key(|c| std::cmp::Reverse(c.len()));
-    cells
+    corners.par_sort_unstable();
+    let mut clean = vec![false; mesh.vertices.len()];
+    let fans: Vec<&[(u32, u32, u32)]> = corners.chunk_by(|x, y| x.0 == y.0).collect();
+    let verdicts: Vec<(u32, bool)> = fans
         .par_iter()
-        .flat_map_iter(|list| {
-            let here = list[0].0;
-            let mut found = Vec::new();
-            for (i, &(_, s)) in list.iter().enumerate() {
-                let bs = boxes[s as usize];
-                for &(_, t) in &list[i + 1..] {
-                    let bt = boxes[t as usize];
-                    let ilo = bs.0.max(bt.0);
-                    if ilo.cmpgt(bs.1.min(bt.1)).any() {
-                        continue;
-                    }
-                    // Test each pair once: in the cell holding the low corner of the overlap.
-                    if cell_id(key(ilo)) != here {
-                        continue;
-                    }
-                    if triangles_clash(mesh, s as usize, t as usize) {
-                        found.push((s, t));
+        .map(|fan| (fan[0].0, fan_is_embedded(mesh, fan)))
+        .collect();
+    for (v, ok) in verdicts {
+        clean[v as usize] = ok;
+    }
+    clean
+}
+
+fn fan_is_embedded(mesh: &Mesh, fan: &[(u32, u32, u32)]) -> bool {
+    const M: f64 = 1e-9;
+    let at = |i: u32| mesh.vertices[i as usize];
+    let v = at(fan[0].0);
+    // One cycle: next → after, round every corner once.
+    let find = |from: u32| fan.binary_search_by(|c| c.1.cmp(&from)).ok();
+    let (mut here, mut steps) = (fan[0].1, 0);
+    while let Some(i) = find(here) {
+        here = fan[i].2;
+        steps += 1;
+        if here == fan[0].1 || steps > fan.len() {
+            break;
+        }
+    }
+    if steps != fan.len() || here != fan[0].1 {
+        return false;
+    }
+    let view = fan
+        .iter()
+        .map(|c| (at(c.1) - v).cross(at(c.2) - v))
+        .sum::<DVec3>()
+        .try_normalize();
+    let Some(view) = view else {
+        return false;
+    };
+    let (e1, e2) = view.any_orthonormal_pair();
+    let f = |x: DVec3| DVec2::new((x - v).dot(e1), (x - v).dot(e2));
+    let mut turn = 0.0;
+    for c in fan {
+        let (a, b) = (f(at(c.1)), f(at(c.2)));
+        let cross = a.perp_dot(b);
+        if cross <= M * a.length() * b.length() {
+            return false;
+        }
+        turn += cross.atan2(a.dot(b));
+    }
+    (turn - std::f64::consts::TAU).abs() < 1e-7
+}
+
+type Box3 = (DVec3, DVec3);
+
+fn boxes_overlap(a: &Box3, b: &Box3) -> bool {
+    a.0.cmple(b.1).all() && b.0.cmple(a.1).all()
+}
+
+/// A bounding-volume hierarchy over triangle boxes, for finding every pair whose boxes
+/// overlap: nodes split at the median of their longest axis down to a few triangles.
+struct Bvh {
+    /// Triangles, in leaf order.
+    order: Vec<u32>,
+    /// Their boxes, in the same order.
+    boxes: Vec<Box3>,
+    nodes: Vec<BvhNode>,
+}
+
+struct BvhNode {
+    bounds: Box3,
+    /// Leaf: its range of `order`; inner: its two children.
+    first: u32,
+    count: u32,
+    children: Option<(u32, u32)>,
+}
+
+/// Triangles in a leaf.
+const LEAF: usize = 8;
+
+impl Bvh {
+    fn new(boxes: &[Box3]) -> Self {
+        let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
+        let mut nodes = Vec::with_capacity(2 * boxes.len() / LEAF + 1);
+        let centres: Vec<DVec3> = boxes.iter().map(|b| b.0 + b.1).collect();
+        Self::build(boxes, &centres, &mut order, 0, &mut nodes);
+        let boxes = order.iter().map(|&t| boxes[t as usize]).collect();
+        Bvh {
+            order,
+            boxes,
+            nodes,
+        }
+    }
+
+    fn build(
+        boxes: &[Box3],
+        centres: &[DVec3],
+        items: &mut [u32],
+        first: usize,
+        nodes: &mut Vec<BvhNode>,
+    ) -> u32 {
+        let bounds = items
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &t| {
+                (lo.min(boxes[t as usize].0), hi.max(boxes[t as usize].1))
+            });
+        let at = nodes.len() as u32;
+        nodes.push(BvhNode {
+            bounds,
+            first: first as u32,
+            count: items.len() as u32,
+            children: None,
+        });
+        if items.len() > LEAF {
+            let centre = |t: u32| centres[t as usize];
+            let extent = bounds.1 - bounds.0;
+            let axis = if extent.x >= extent.y && extent.x >= extent.z {
+                0
+            } else if extent.y >= extent.z {
+                1
+            } else {
+                2
+            };
+            let mid = items.len() / 2;
+            items.select_nth_unstable_by(mid, |a, b| centre(*a)[axis].total_cmp(&centre(*b)[axis]));
+            let (left, right) = items.split_at_mut(mid);
+            let l = Self::build(boxes, centres, left, first, nodes);
+            let r = Self::build(boxes, centres, right, first + mid, nodes);
+            nodes[at as usize].children = Some((l, r));
+        }
+        at
+    }
+
+    /// Calls `f(s, t)` once for every pair of distinct triangles whose boxes overlap.
+    fn pairs(&self, f: &(dyn Fn(u32, u32) + Sync)) {
+        self.within(0, f, 0);
+    }
+
+    fn leaf(&self, n: &BvhNode) -> std::ops::Range<usize> {
+        n.first as usize..(n.first + n.count) as usize
+    }
+
+    /// Pairs inside node `a`.
+    fn within(&self, a: u32, f: &(dyn Fn(u32, u32) + Sync), depth: u32) {
+        let node = &self.nodes[a as usize];
+        let boxes = &self.boxes;
+        match node.children {
+            None => {
+                let items = self.leaf(node);
+                for i in items.clone() {
+                    for j in i + 1..items.end {
+                        if boxes_overlap(&boxes[i], &boxes[j]) {
+                            f(self.order[i], self.order[j]);
+                        }
                     }
                 }
             }
-            found
-        })
-        .collect()
+            Some((l, r)) if depth < 8 => {
+                rayon::join(
+                    || {
+                        rayon::join(
+                            || self.within(l, f, depth + 1),
+                            || self.within(r, f, depth + 1),
+                        )
+                    },
+                    || self.across(l, r, f, depth + 1),
+                );
+            }
+            Some((l, r)) => {
+                self.within(l, f, depth + 1);
+                self.within(r, f, depth + 1);
+                self.across(l, r, f, depth + 1);
+            }
+        }
+    }
+
+    /// Pairs with one triangle under `a` and the other under `b`.
+    fn across(&self, a: u32, b: u32, f: &(dyn Fn(u32, u32) + Sync), depth: u32) {
+        let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        if !boxes_overlap(&na.bounds, &nb.bounds) {
+            return;
+        }
+        match (na.children, nb.children) {
+            (None, None) => {
+                let boxes = &self.boxes;
+                for i in self.leaf(na) {
+                    let bs = &boxes[i];
+                    if !boxes_overlap(bs, &nb.bounds) {
+                        continue;
+                    }
+                    for j in self.leaf(nb) {
+                        if boxes_overlap(bs, &boxes[j]) {
+                            f(self.order[i], self.order[j]);
+                        }
+                    }
+                }
+            }
+            // Split the larger node (or the one that can be split).
+            (ca, cb) => {
+                let (keep, (l, r), split_first) = match (ca, cb) {
+                    (Some(c), Some(_)) if na.count >= nb.count => (b, c, true),
+                    (Some(c), None) => (b, c, true),
+                    (_, Some(c)) => (a, c, false),
+                    (None, None) => return,
+                };
+                let go = |child: u32| {
+                    if split_first {
+                        self.across(child, keep, f, depth + 1)
+                    } else {
+                        self.across(keep, child, f, depth + 1)
+                    }
+                };
+                if depth < 8 {
+                    rayon::join(|| go(l), || go(r));
+                } else {
+                    go(l);
+                    go(r);
+                }
+            }
+        }
+    }
 }
 
 /// Whether triangles s and t meet anywhere but their shared vertices and edge.
@@ -563,6 +757,9 @@ fn triangles_clash(mesh: &Mesh, s: usize, t: usize) -> bool {
     }
     let p = mesh.corners(s);
     let q = mesh.corners(t);
+    if apart_in_projection(p, q, &ts, &tt, n_shared) {
+        return false;
+    }
     match n_shared {
         0 => triangles_meet(p, q),
         1 => {
@@ -600,6 +797,116 @@ fn triangles_clash(mesh: &Mesh, s: usize, t: usize) -> bool {
             same_side_in_plane(a, b, ps, qs)
         }
         _ => true, // the same three vertices twice
+    }
+}
+
+/// A quick, conservative answer that triangles `p` and `q` (vertex indices `ip`, `iq`,
+/// `shared` in common) meet only where they share: their shadows
+/// on a plane are apart by more than rounding could account for — across a line through a shared
+/// edge, on either side of a shared corner, or by a separating edge — so the triangles
+/// are too. `false` means undecided (the exact tests decide). Most pairs a solid's
+/// check meets are neighbours, nearly coplanar (one facet) or at an edge's angle, where
+/// the exact predicates are slowest; this settles them.
+fn apart_in_projection(
+    p: [DVec3; 3],
+    q: [DVec3; 3],
+    ip: &[u32; 3],
+    iq: &[u32; 3],
+    shared: usize,
+) -> bool {
+    // Seen along the sum of their normals, both face the viewer: neither shadow is
+    // edge-on, whatever the angle between them (short of folded back).
+    let (np, nq) = (
+        (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero(),
+        (q[1] - q[0]).cross(q[2] - q[0]).normalize_or_zero(),
+    );
+    let view = (np + nq).try_normalize().unwrap_or(np);
+    if view == DVec3::ZERO {
+        return false;
+    }
+    let (e1, e2) = view.any_orthonormal_pair();
+    let f = |x: DVec3| {
+        let x = x - p[0];
+        DVec2::new(x.dot(e1), x.dot(e2))
+    };
+    let (a, b) = (p.map(f), q.map(f));
+    // Far below any sliver the checker passes (the margins are relative).
+    const M: f64 = 1e-9;
+    let cross = |u: DVec2, v: DVec2| u.perp_dot(v);
+    let clear = |u: DVec2, v: DVec2, sign: f64| {
+        let c = cross(u, v) * sign;
+        c > M * u.length() * v.length()
+    };
+    match shared {
+        0 => {
+            // A separating edge of either triangle's shadow.
+            let scale = a
+                .iter()
+                .chain(&b)
+                .map(|x| x.abs().max_element())
+                .fold(1.0, f64::max);
+            let separates = |t: &[DVec2; 3], o: &[DVec2; 3]| {
+                let sign = cross(t[1] - t[0], t[2] - t[0]).signum();
+                (0..3).any(|k| {
+                    let (e0, e1) = (t[k], t[(k + 1) % 3]);
+                    let n = -(e1 - e0).perp() * sign; // points out of t
+                    let margin = M * (e1 - e0).length() * scale;
+                    let inner = n.dot(t[(k + 2) % 3] - e0);
+                    inner < -margin && o.iter().all(|x| n.dot(*x - e0) > margin)
+                })
+            };
+            separates(&a, &b) || separates(&b, &a)
+        }
+        1 => {
+            let i = ip.iter().position(|v| iq.contains(v)).unwrap_or(0);
+            let j = iq.iter().position(|v| *v == ip[i]).unwrap_or(0);
+            let v = a[i];
+            let (p1, p2) = (a[(i + 1) % 3] - v, a[(i + 2) % 3] - v);
+            let (q1, q2) = (b[(j + 1) % 3] - v, b[(j + 2) % 3] - v);
+            // Each shadow a wedge at the shared corner: apart if a line through the corner
+            // along one of the four sides has one wedge on each side of it (and no side
+            // of one runs along a side of the other).
+            let (sp, sq) = (cross(p1, p2), cross(q1, q2));
+            if !clear(p1, p2, sp.signum()) || !clear(q1, q2, sq.signum()) {
+                return false;
+            }
+            let side = |d: DVec2, x: DVec2| {
+                let c = cross(d, x);
+                if c.abs() > M * d.length() * x.length() {
+                    c.signum()
+                } else if d.dot(x) > 0.0 {
+                    0.0
+                } else {
+                    f64::NAN // on the line, the other way: either side will do
+                }
+            };
+            [p1, p2, q1, q2].iter().any(|&d| {
+                let (mine, theirs) = ([side(d, p1), side(d, p2)], [side(d, q1), side(d, q2)]);
+                // Along d itself both ways is a shared ray: not apart.
+                if mine.contains(&0.0) && theirs.contains(&0.0) {
+                    return false;
+                }
+                if mine.iter().any(|x| x.is_nan()) && theirs.iter().any(|x| x.is_nan()) {
+                    return false;
+                }
+                let Some(&s) = mine.iter().find(|x| x.abs() == 1.0) else {
+                    return false;
+                };
+                mine.iter().all(|&x| x != -s) && theirs.iter().all(|&x| x != s)
+            })
+        }
+        2 => {
+            let far_p = (0..3).find(|&k| !iq.contains(&ip[k])).unwrap_or(0);
+            let far_q = (0..3).find(|&k| !ip.contains(&iq[k])).unwrap_or(0);
+            let (e0, e1) = (a[(far_p + 1) % 3], a[(far_p + 2) % 3]);
+            let (u, x, y) = (e1 - e0, a[far_p] - e0, b[far_q] - e0);
+            // The two far corners clearly on either side of the shared edge's line.
+            let (cx, cy) = (cross(u, x), cross(u, y));
+            cx * cy < 0.0
+                && cx.abs() > M * u.length() * x.length()
+                && cy.abs() > M * u.length() * y.length()
+        }
+        _ => false,
     }
 }
 
