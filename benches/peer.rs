@@ -41,17 +41,73 @@ fn job(d: &design::Design) -> serde_json::Value {
     })
 }
 
+/// A kada 2-8 (65.1 mm bore), 40 mm wide: `around` × `across` hearts of `size` mm
+/// embossed 0.3 mm — the scaling series, one band for every count.
+fn kada(around: usize, across: usize, size: f64) -> String {
+    format!(
+        "[piece]\nkind = \"bangle\"\nsize = \"2-8\"\nwidth_mm = 40\nthickness_mm = 2\nmetal = \"22k\"\n\n[[pattern]]\nunit = {{ name = \"heart\", size_mm = {size} }}\nlayout = \"grid\"\naround = {around}\nacross = {across}\noperation = \"emboss\"\nheight_mm = 0.3\n"
+    )
+}
+
+/// Ours, median of `runs` whole processes, with the last build.
+fn ours(
+    text: &str,
+    name: &str,
+    runs: usize,
+    preview: bool,
+) -> (f64, design::Design, pipeline::Built) {
+    let mut times = Vec::new();
+    let mut last = None;
+    for _ in 0..runs {
+        let t = Instant::now();
+        let mut d = design::parse(text, name).expect("valid");
+        if preview {
+            d = pipeline::for_preview(d);
+        }
+        let b = pipeline::build(&d).expect("builds");
+        let mut bytes = Vec::new();
+        export::write_stl(&mut bytes, &b.mesh).expect("in memory");
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        last = Some((d, b));
+    }
+    times.sort_by(f64::total_cmp);
+    let (d, b) = last.expect("ran");
+    (times[runs / 2], d, b)
+}
+
+/// The peer's geometry-only time on `d`'s job: (ms, triangles, volume), if it ran.
+fn peer(d: &design::Design, name: &str, runs: usize) -> Option<(f64, u64, f64)> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benches/peer_manifold.py");
+    let path = std::env::temp_dir().join(format!("alankar-peer-{name}.json"));
+    std::fs::write(&path, job(d).to_string()).expect("temp file");
+    let out = Command::new("python3")
+        .arg(&script)
+        .arg(&path)
+        .arg(runs.to_string())
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .and_then(|o| serde_json::from_slice::<serde_json::Value>(&o.stdout).ok());
+    let _ = std::fs::remove_file(&path);
+    out.map(|p| {
+        (
+            p["ms"].as_f64().unwrap_or(f64::NAN),
+            p["triangles"].as_u64().unwrap_or(0),
+            p["volume_mm3"].as_f64().unwrap_or(f64::NAN),
+        )
+    })
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let runs = if quick { 3 } else { 9 };
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benches/peer_manifold.py");
     println!(
         "whole process (ours: design → checked STL bytes) vs manifold3d geometry only, median of {runs}, {} threads",
         rayon::current_num_threads()
     );
     println!(
-        "{:<30} {:>8} {:>9} {:>9} {:>7} {:>10} {:>10} {:>12} {:>12} {:>8}",
+        "{:<34} {:>7} {:>9} {:>9} {:>7} {:>10} {:>10} {:>12} {:>12} {:>8}  built by",
         "design",
         "motifs",
         "ours ms",
@@ -63,62 +119,62 @@ fn main() {
         "peer mm³",
         "Δvol"
     );
-    for name in [
+    let bundled = |name: &str| std::fs::read_to_string(dir.join(name)).expect("bundled");
+    let mut jobs: Vec<(String, String, bool)> = [
         "bangle-hearts.toml",
         "bangle-hearts-engraved.toml",
         "bangle-hearts-pierced.toml",
         "fig3-koyali-rosettes.toml",
-    ] {
-        let text = std::fs::read_to_string(dir.join(name)).expect("bundled");
-        let mut times = Vec::new();
-        let mut last = None;
-        for _ in 0..runs {
-            let t = Instant::now();
-            let d = design::parse(&text, name).expect("valid");
-            let b = pipeline::build(&d).expect("builds");
-            let mut bytes = Vec::new();
-            export::write_stl(&mut bytes, &b.mesh).expect("in memory");
-            times.push(t.elapsed().as_secs_f64() * 1e3);
-            last = Some((d, b));
-        }
-        times.sort_by(f64::total_cmp);
-        let ours = times[runs / 2];
-        let (d, b) = last.expect("ran");
-        let path = std::env::temp_dir().join(format!("alankar-peer-{name}.json"));
-        std::fs::write(&path, job(&d).to_string()).expect("temp file");
-        let peer = Command::new("python3")
-            .arg(&script)
-            .arg(&path)
-            .arg(runs.to_string())
-            .output()
+    ]
+    .iter()
+    .map(|n| (n.to_string(), bundled(n), false))
+    .collect();
+    jobs.push((
+        "bangle-hearts.toml (preview)".into(),
+        bundled("bangle-hearts.toml"),
+        true,
+    ));
+    // The scaling series: one band, 48 to 10,000 hearts.
+    for (around, across, size) in [(24, 2, 3.0), (72, 6, 2.0), (200, 20, 0.9), (400, 25, 0.45)] {
+        jobs.push((
+            format!("kada {} hearts {size} mm", around * across),
+            kada(around, across, size),
+            false,
+        ));
+    }
+    for (name, text, preview) in &jobs {
+        let (ms, d, b) = ours(text, name, runs, *preview);
+        let construction = serde_json::to_value(b.report.construction)
             .ok()
-            .filter(|o| o.status.success())
-            .and_then(|o| serde_json::from_slice::<serde_json::Value>(&o.stdout).ok());
-        let _ = std::fs::remove_file(&path);
-        match peer {
-            Some(p) => {
-                let (pms, ptris, pvol) = (
-                    p["ms"].as_f64().unwrap_or(f64::NAN),
-                    p["triangles"].as_u64().unwrap_or(0),
-                    p["volume_mm3"].as_f64().unwrap_or(f64::NAN),
-                );
-                println!(
-                    "{:<30} {:>8} {:>9.0} {:>9.0} {:>7.2} {:>10} {:>10} {:>12.2} {:>12.2} {:>7.3}%",
-                    name,
-                    b.report.features.placed,
-                    ours,
-                    pms,
-                    ours / pms,
-                    b.report.triangles,
-                    ptris,
-                    b.report.volume_mm3,
-                    pvol,
-                    100.0 * (b.report.volume_mm3 - pvol) / pvol
-                );
-            }
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default();
+        let p = if *preview { None } else { peer(&d, name, runs) };
+        match p {
+            Some((pms, ptris, pvol)) => println!(
+                "{:<34} {:>7} {:>9.1} {:>9.1} {:>7.2} {:>10} {:>10} {:>12.2} {:>12.2} {:>7.3}%  {construction}",
+                name,
+                b.report.features.placed,
+                ms,
+                pms,
+                ms / pms,
+                b.report.triangles,
+                ptris,
+                b.report.volume_mm3,
+                pvol,
+                100.0 * (b.report.volume_mm3 - pvol) / pvol
+            ),
             None => println!(
-                "{name:<30} {:>9.0} (peer unavailable: pip install manifold3d numpy)",
-                ours
+                "{:<34} {:>7} {:>9.1} {:>9} {:>7} {:>10} {:>10} {:>12.2} {:>12} {:>8}  {construction}",
+                name,
+                b.report.features.placed,
+                ms,
+                "-",
+                "-",
+                b.report.triangles,
+                "-",
+                b.report.volume_mm3,
+                "-",
+                "-"
             ),
         }
     }

@@ -44,8 +44,33 @@ pub const SLIVER_MM: f64 = 1e-5;
 /// or casting resolves (25 µm, 10 µm).
 pub const NEEDLE_MM: f64 = 5e-3;
 
+/// The chordal tolerance of a preview build, mm: coarser than a file's, fine enough to
+/// judge a design by (the studio rebuilds at it on every edit).
+pub const PREVIEW_TOLERANCE_MM: f64 = 0.03;
+
+/// `design` to be built as a preview: at [`PREVIEW_TOLERANCE_MM`] where its own is finer.
+/// The solid has the same motifs, pieces and holes; only its facets are coarser.
+pub fn for_preview(mut design: Design) -> Design {
+    if design.tolerance.mm() < PREVIEW_TOLERANCE_MM {
+        if let Some(t) = crate::geom::Tolerance::new(PREVIEW_TOLERANCE_MM) {
+            design.tolerance = t;
+        }
+    }
+    design
+}
+
 /// Builds `design`.
 pub fn build(design: &Design) -> Result<Built, BuildError> {
+    build_with(design, true)
+}
+
+/// Builds `design` by the booleans alone, never on a band's face directly (to compare
+/// the two constructions).
+pub fn build_by_booleans(design: &Design) -> Result<Built, BuildError> {
+    build_with(design, false)
+}
+
+fn build_with(design: &Design, on_face: bool) -> Result<Built, BuildError> {
     let t0 = Instant::now();
     let mut timings = Timings::default();
     let tol = design.tolerance;
@@ -61,7 +86,10 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let t = Instant::now();
     let mut construction = Construction::Booleans;
     let mut done = None;
-    if let Some((mesh, shapes)) = on_band(design, &laid, &mut timings) {
+    if let Some((mesh, shapes)) = on_face
+        .then(|| on_band(design, &laid, &mut timings))
+        .flatten()
+    {
         timings.relief_ms = ms(t) - timings.union_2d_ms;
         let t = Instant::now();
         let d = finished(mesh, design.shrinkage);
@@ -298,4 +326,76 @@ fn finished(mut mesh: Mesh, shrinkage: f64) -> (Mesh, Mesh, solid::MeshChecks) {
 
 fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bundled(name: &str) -> Design {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
+        crate::design::load(&dir.join(name)).expect("a bundled design")
+    }
+
+    /// V − E + F: 2 for a sphere, less 2 for every hole through the solid.
+    fn euler(mesh: &Mesh) -> i64 {
+        let edges: std::collections::HashSet<(u32, u32)> = mesh
+            .triangles
+            .iter()
+            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .map(|(a, b)| (a.min(b), a.max(b)))
+            .collect();
+        mesh.vertices.len() as i64 - edges.len() as i64 + mesh.triangles.len() as i64
+    }
+
+    #[test]
+    fn a_band_built_on_its_face_agrees_with_the_booleans() {
+        for name in [
+            "bangle-hearts.toml",
+            "bangle-hearts-engraved.toml",
+            "bangle-hearts-pierced.toml",
+            "fig3-koyali-rosettes.toml",
+        ] {
+            let d = bundled(name);
+            let face = build(&d).expect("builds");
+            let booleans = build_by_booleans(&d).expect("builds");
+            assert_eq!(face.report.construction, Construction::Face, "{name}");
+            assert_eq!(booleans.report.construction, Construction::Booleans);
+            let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
+            assert!(((a - b) / b).abs() < 1e-4, "{name}: {a} against {b} mm³");
+            assert_eq!(euler(&face.mesh), euler(&booleans.mesh), "{name}");
+            assert_eq!(face.report.checks.shells, 1);
+            let (fa, fb) = (face.report.size_mm, booleans.report.size_mm);
+            for k in 0..3 {
+                assert!(
+                    (fa[k] - fb[k]).abs() < 1e-3,
+                    "{name}: size {fa:?} against {fb:?}"
+                );
+            }
+            assert!(face.report.inner_diameter_mm >= face.report.inner_diameter_nominal_mm);
+        }
+    }
+
+    #[test]
+    fn a_preview_has_the_same_solid_in_coarser_facets() {
+        for name in [
+            "bangle-hearts.toml",
+            "bangle-hearts-pierced.toml",
+            "fig3-koyali-rosettes.toml",
+            "ring-us7-jau.toml",
+        ] {
+            let d = bundled(name);
+            let full = build(&d).expect("builds");
+            let preview = build(&for_preview(d)).expect("builds");
+            assert_eq!(preview.report.features, full.report.features, "{name}");
+            assert_eq!(preview.report.checks.shells, full.report.checks.shells);
+            // The same holes through it: one through the bore, one per piercing.
+            assert_eq!(euler(&preview.mesh), euler(&full.mesh), "{name}");
+            if name.starts_with("bangle") || name.starts_with("fig3") {
+                assert!(preview.report.triangles < full.report.triangles, "{name}");
+            }
+            let (a, b) = (preview.report.volume_mm3, full.report.volume_mm3);
+            assert!(((a - b) / b).abs() < 5e-3, "{name}: {a} against {b} mm³");
+        }
+    }
 }

@@ -35,7 +35,7 @@ const BUILD_LIMIT: Duration = Duration::from_secs(60);
 /// Solids kept for drawing.
 const CACHE: usize = 32;
 /// The chordal tolerance while editing, mm (downloads use the design's own).
-const PREVIEW_MM: f64 = 0.03;
+const PREVIEW_MM: f64 = pipeline::PREVIEW_TOLERANCE_MM;
 
 /// A built solid the page may draw.
 struct Solid {
@@ -225,10 +225,8 @@ async fn build_design(
     let job = tokio::task::spawn_blocking(move || {
         let mut d =
             design::parse(&text, "studio.toml").map_err(|e| unprocessable(e.to_string()))?;
-        if preview && d.tolerance.mm() < PREVIEW_MM {
-            if let Some(t) = alankar::geom::Tolerance::new(PREVIEW_MM) {
-                d.tolerance = t;
-            }
+        if preview {
+            d = pipeline::for_preview(d);
         }
         let b = pipeline::build(&d).map_err(|e| unprocessable(e.to_string()))?;
         Ok::<_, Refusal>((d, b))
