@@ -217,6 +217,10 @@ pub fn band_relief(
     Some(mesh.compacted())
 }
 
+/// How near a column an outline point is moved onto it, mm: far below the tolerance,
+/// far above what rounding to f32 merges.
+const SNAP_MM: f64 = 1e-4;
+
 /// Labels a face outside every region.
 const OUTSIDE: u32 = u32::MAX;
 
@@ -257,6 +261,19 @@ impl Sheet {
         for (shape, _, _) in regions {
             for ring in shape.iter() {
                 let first = vertices.len();
+                // A point a hair from a column is moved onto it: a crossing there would
+                // leave an edge too short to survive rounding.
+                let ring: Vec<DVec2> = ring
+                    .iter()
+                    .map(|&p| {
+                        let k = columns.partition_point(|&x| x < p.x);
+                        let near = [k.saturating_sub(1), k.min(columns.len() - 1)]
+                            .into_iter()
+                            .map(|k| columns[k])
+                            .find(|&x| (x - p.x).abs() < SNAP_MM);
+                        DVec2::new(near.unwrap_or(p.x), p.y)
+                    })
+                    .collect();
                 let m = ring.len();
                 for i in 0..m {
                     let (a, b) = (ring[i], ring[(i + 1) % m]);

@@ -325,14 +325,15 @@ pub fn check(mesh: &Mesh) -> MeshChecks {
         return r;
     }
     edge_checks(mesh, &mut r);
-    r.non_manifold_vertices = pinched_vertices(mesh);
+    let fans = fans(mesh);
+    r.non_manifold_vertices = fans.iter().filter(|f| **f == Fan::Pinched).count();
     r.manifold = r.closed && r.oriented && r.non_manifold_vertices == 0;
     r.degenerate_triangles = (0..mesh.triangles.len())
         .filter(|&t| is_degenerate(mesh, t))
         .count();
     r.shells = shells(mesh);
     if r.non_finite_vertices == 0 {
-        r.self_intersections = self_intersections(mesh);
+        r.self_intersections = clashes_with(mesh, &fans).len();
     }
     r
 }
@@ -365,44 +366,6 @@ fn edge_checks(mesh: &Mesh, r: &mut MeshChecks) {
     }
     r.closed = r.open_edges == 0 && r.non_manifold_edges == 0;
     r.oriented = r.misoriented_edges == 0;
-}
-
-/// Vertices whose incident triangles do not form a single cycle around them.
-fn pinched_vertices(mesh: &Mesh) -> usize {
-    // (vertex, next, after): the link edge opposite the vertex in each corner.
-    let mut corners: Vec<(u32, u32, u32)> = mesh
-        .triangles
-        .iter()
-        .flat_map(|&[a, b, c]| [(a, b, c), (b, c, a), (c, a, b)])
-        .collect();
-    corners.sort_unstable();
-    let mut pinched = 0;
-    let mut start = 0;
-    while start < corners.len() {
-        let v = corners[start].0;
-        let mut end = start;
-        while end < corners.len() && corners[end].0 == v {
-            end += 1;
-        }
-        let link = &corners[start..end];
-        // Walk next → after; a single fan visits every corner once before returning.
-        let find = |from: u32| link.binary_search_by(|c| c.1.cmp(&from)).ok();
-        let mut steps = 0;
-        let mut at = link[0].1;
-        let first = at;
-        while let Some(i) = find(at) {
-            at = link[i].2;
-            steps += 1;
-            if at == first || steps > link.len() {
-                break;
-            }
-        }
-        if steps != link.len() || at != first {
-            pinched += 1;
-        }
-        start = end;
-    }
-    pinched
 }
 
 fn is_degenerate(mesh: &Mesh, t: usize) -> bool {
@@ -472,14 +435,14 @@ fn o3(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
     orient3d(c3(a), c3(b), c3(c), c3(d))
 }
 
-/// Counts pairs of triangles that intersect other than along shared edges and vertices.
-fn self_intersections(mesh: &Mesh) -> usize {
-    clashes(mesh).len()
-}
-
 /// The pairs of triangles of `mesh` that meet other than along shared edges and
 /// vertices (for saying where a solid is broken).
 pub fn clashes(mesh: &Mesh) -> Vec<(u32, u32)> {
+    clashes_with(mesh, &fans(mesh))
+}
+
+/// As [`clashes`], with each vertex's fan known.
+fn clashes_with(mesh: &Mesh, fans: &[Fan]) -> Vec<(u32, u32)> {
     let n = mesh.triangles.len();
     if n < 2 {
         return Vec::new();
@@ -491,13 +454,15 @@ pub fn clashes(mesh: &Mesh) -> Vec<(u32, u32)> {
         })
         .collect();
     let tree = Bvh::new(&boxes);
-    let clean = embedded_fans(mesh);
     let found = std::sync::Mutex::new(Vec::new());
     tree.pairs(&|s, t| {
         let (ts, tt) = (&mesh.triangles[s as usize], &mesh.triangles[t as usize]);
         // Neighbours round a vertex whose fan lies flat, each wedge in its place, meet
         // only where they share.
-        if ts.iter().any(|v| clean[*v as usize] && tt.contains(v)) {
+        if ts
+            .iter()
+            .any(|v| fans[*v as usize] == Fan::Embedded && tt.contains(v))
+        {
             return;
         }
         if triangles_clash(mesh, s as usize, t as usize) {
@@ -511,31 +476,44 @@ pub fn clashes(mesh: &Mesh) -> Vec<(u32, u32)> {
     found
 }
 
-/// Whether each vertex's fan is embedded: seen along the sum of its triangles' normals,
-/// every triangle's wedge at the vertex turns the same way by more than rounding could
-/// account for, the wedges follow one another edge to edge once round, and their angles
-/// add up to one turn. The wedges then tile the plane once round the vertex, so no two
-/// triangles of the fan meet but at the vertex and the edges they share.
-fn embedded_fans(mesh: &Mesh) -> Vec<bool> {
+/// The triangles round a vertex.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Fan {
+    /// No triangle uses the vertex.
+    Unused,
+    /// Not one cycle round it: the surface is pinched there.
+    Pinched,
+    /// One cycle, which may fold over itself.
+    Cycle,
+    /// One cycle, embedded: seen along the sum of its triangles' normals, every wedge at
+    /// the vertex turns the same way by more than rounding could account for and the
+    /// wedges add up to one turn, so they tile the plane once round the vertex and no two
+    /// triangles of the fan meet but at the vertex and the edges they share.
+    Embedded,
+}
+
+/// Each vertex's fan.
+fn fans(mesh: &Mesh) -> Vec<Fan> {
     let mut corners: Vec<(u32, u32, u32)> = mesh
         .triangles
         .iter()
         .flat_map(|&[a, b, c]| [(a, b, c), (b, c, a), (c, a, b)])
         .collect();
     corners.par_sort_unstable();
-    let mut clean = vec![false; mesh.vertices.len()];
-    let fans: Vec<&[(u32, u32, u32)]> = corners.chunk_by(|x, y| x.0 == y.0).collect();
-    let verdicts: Vec<(u32, bool)> = fans
-        .par_iter()
-        .map(|fan| (fan[0].0, fan_is_embedded(mesh, fan)))
+    let mut fans = vec![Fan::Unused; mesh.vertices.len()];
+    let found: Vec<(u32, Fan)> = corners
+        .par_chunk_by(|x, y| x.0 == y.0)
+        .map(|fan| (fan[0].0, fan_kind(mesh, fan)))
         .collect();
-    for (v, ok) in verdicts {
-        clean[v as usize] = ok;
+    for (v, kind) in found {
+        if let Some(f) = fans.get_mut(v as usize) {
+            *f = kind;
+        }
     }
-    clean
+    fans
 }
 
-fn fan_is_embedded(mesh: &Mesh, fan: &[(u32, u32, u32)]) -> bool {
+fn fan_kind(mesh: &Mesh, fan: &[(u32, u32, u32)]) -> Fan {
     const M: f64 = 1e-9;
     let at = |i: u32| mesh.vertices[i as usize];
     let v = at(fan[0].0);
@@ -550,7 +528,7 @@ fn fan_is_embedded(mesh: &Mesh, fan: &[(u32, u32, u32)]) -> bool {
         }
     }
     if steps != fan.len() || here != fan[0].1 {
-        return false;
+        return Fan::Pinched;
     }
     let view = fan
         .iter()
@@ -558,7 +536,7 @@ fn fan_is_embedded(mesh: &Mesh, fan: &[(u32, u32, u32)]) -> bool {
         .sum::<DVec3>()
         .try_normalize();
     let Some(view) = view else {
-        return false;
+        return Fan::Cycle;
     };
     let (e1, e2) = view.any_orthonormal_pair();
     let f = |x: DVec3| DVec2::new((x - v).dot(e1), (x - v).dot(e2));
@@ -567,11 +545,15 @@ fn fan_is_embedded(mesh: &Mesh, fan: &[(u32, u32, u32)]) -> bool {
         let (a, b) = (f(at(c.1)), f(at(c.2)));
         let cross = a.perp_dot(b);
         if cross <= M * a.length() * b.length() {
-            return false;
+            return Fan::Cycle;
         }
         turn += cross.atan2(a.dot(b));
     }
-    (turn - std::f64::consts::TAU).abs() < 1e-7
+    if (turn - std::f64::consts::TAU).abs() < 1e-7 {
+        Fan::Embedded
+    } else {
+        Fan::Cycle
+    }
 }
 
 type Box3 = (DVec3, DVec3);

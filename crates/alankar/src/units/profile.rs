@@ -236,7 +236,9 @@ impl Segment {
                     0.236_926_885_056_189,
                     0.236_926_885_056_189,
                 ];
-                let n = 4096;
+                // The sum is converged to rounding long before this many sub-spans; the
+                // central difference's own error (~1e-9 of the area) dominates.
+                let n = 1024;
                 let mut sum = 0.0;
                 for k in 0..n {
                     let (a, b) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
@@ -276,14 +278,11 @@ impl Segment {
             }
             Segment::Curve { spans, .. } => {
                 let n = 512 * (*spans).max(1);
+                let s = |i: usize| i as f64 / n as f64;
+                let samples: Vec<DVec2> = (0..=n).map(|i| self.point_at(s(i))).collect();
                 for dir in [DVec2::X, DVec2::Y, -DVec2::X, -DVec2::Y] {
-                    let s = |i: usize| i as f64 / n as f64;
                     let best = (0..=n)
-                        .max_by(|&i, &j| {
-                            self.point_at(s(i))
-                                .dot(dir)
-                                .total_cmp(&self.point_at(s(j)).dot(dir))
-                        })
+                        .max_by(|&i, &j| samples[i].dot(dir).total_cmp(&samples[j].dot(dir)))
                         .unwrap_or(0);
                     let (l, h) = (s(best.saturating_sub(1)), s((best + 1).min(n)));
                     let t = golden_min(|u| -self.point_at(u).dot(dir), l, h);
