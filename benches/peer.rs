@@ -1,9 +1,11 @@
 //! Ours beside the strongest peer for this job, in one run: the same bangles hand-scripted
 //! on the C++ Manifold library (`manifold3d` from PyPI, `benches/peer_manifold.py`: each
 //! motif extruded, refined, warped onto the band, batch-unioned, added or cut). Ours is the
-//! whole process — design text parsed, laid out, built, checked, STL bytes written — the
-//! peer's is geometry only. Prints both times, their ratio, triangles and volumes. `cargo
-//! bench --bench peer` (`-- --quick` for fewer runs); nothing here asserts a time.
+//! whole process — design text parsed, laid out, built, checked, the STL written to a
+//! file — the peer's is geometry only. Also the preview build, and a scaling series of
+//! 48 to 10,000 hearts on one kada. Prints both times, their ratio, triangles and
+//! volumes. `cargo bench --bench peer` (`-- --quick` for fewer runs); nothing here
+//! asserts a time.
 
 use std::path::Path;
 use std::process::Command;
@@ -58,6 +60,7 @@ fn ours(
 ) -> (f64, design::Design, pipeline::Built) {
     let mut times = Vec::new();
     let mut last = None;
+    let out = std::env::temp_dir().join("alankar-peer-bench.stl");
     for _ in 0..runs {
         let t = Instant::now();
         let mut d = design::parse(text, name).expect("valid");
@@ -67,9 +70,11 @@ fn ours(
         let b = pipeline::build(&d).expect("builds");
         let mut bytes = Vec::new();
         export::write_stl(&mut bytes, &b.mesh).expect("in memory");
+        std::fs::write(&out, &bytes).expect("a temporary file");
         times.push(t.elapsed().as_secs_f64() * 1e3);
         last = Some((d, b));
     }
+    let _ = std::fs::remove_file(&out);
     times.sort_by(f64::total_cmp);
     let (d, b) = last.expect("ran");
     (times[runs / 2], d, b)
@@ -103,7 +108,7 @@ fn main() {
     let runs = if quick { 3 } else { 9 };
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
     println!(
-        "whole process (ours: design → checked STL bytes) vs manifold3d geometry only, median of {runs}, {} threads",
+        "whole process (ours: design → checked STL file) vs manifold3d geometry only, median of {runs}, {} threads",
         rayon::current_num_threads()
     );
     println!(

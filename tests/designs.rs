@@ -73,9 +73,10 @@ fn plain_band_has_the_closed_form_volume_and_a_true_bore() {
     assert!(id <= 60.325 + 0.02, "bore {id}");
     let size = b.report.size_mm;
     assert!((size[2] - 12.0).abs() < 1e-5);
-    // Outer diameter within the tolerance of 2·(30.1625 + 1.6).
+    // Outer diameter within the tolerance of 2·(30.1625 + 1.6): the facets' corners may
+    // stand proud and their flats lie in, each by less than the tolerance.
     assert!(
-        size[0] <= 63.525 + 1e-5 && size[0] >= 63.525 - 0.02,
+        size[0] <= 63.525 + 0.02 && size[0] >= 63.525 - 0.02,
         "{size:?}"
     );
 }
@@ -688,12 +689,18 @@ fn tapered_walls_draw_in_by_the_draft_angle() {
         assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
         b.report.volume_mm3
     };
-    let (_, plain) = build("bangle-plain.toml");
+    let (plain_design, plain) = build("bangle-plain.toml");
+    // A straight motif is built on the band's face, a drafted one by the booleans: each
+    // against the plain band its own construction makes (their facets differ).
     let base = plain.report.volume_mm3;
+    let base_drafted = pipeline::build_by_booleans(&plain_design)
+        .unwrap()
+        .report
+        .volume_mm3;
     let emboss = "operation = \"emboss\"\nheight_mm = 1";
     let (straight, drafted) = (
         with("", emboss) - base,
-        with("taper_deg = 10", emboss) - base,
+        with("taper_deg = 10", emboss) - base_drafted,
     );
     // The body rises from 0.05 mm below the face, so at the face it is in by 0.05/1.05 of
     // the top's 1·tan 10°: a frustum from r0 to r1 against a cylinder of r = 2.
@@ -709,7 +716,7 @@ fn tapered_walls_draw_in_by_the_draft_angle() {
     let engrave = "operation = \"engrave\"\ndepth_mm = 0.8";
     let (cut, cut_drafted) = (
         base - with("", engrave),
-        base - with("taper_deg = 15", engrave),
+        base_drafted - with("taper_deg = 15", engrave),
     );
     assert!(
         cut_drafted < cut * 0.95 && cut_drafted > cut * 0.8,

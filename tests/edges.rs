@@ -192,8 +192,8 @@ fn touching_tangent_and_coincident_motifs() {
         &format!("{BAND}{one}{low}"),
     );
     // The single heights are built on the band's face, the overlapping two by the
-    // booleans: their facets differ by a few parts per million of the volume.
-    assert!((v - single).abs() < 1e-4 * single, "{v} against {single}");
+    // booleans: their facets differ, each within the tolerance (1e-3 of the volume).
+    assert!((v - single).abs() < 1e-3 * single, "{v} against {single}");
     // Pierced circles tangent round the band: the band still holds together (they meet
     // at points), or the design is refused as falling apart; never an invalid solid.
     let got = run(&on_band("circle", p, grid, pierce));

@@ -9,7 +9,7 @@ use crate::design::Design;
 use crate::report::{Report, Timings};
 use crate::sheet::{self, seam_batches, union_on_sheet, union_on_sheet_less};
 use crate::solid::{self, extrude_parts, Kernel, Mesh, SolidError};
-use crate::solid::{Band, Region, Rise};
+use crate::solid::{Region, Rise};
 use crate::surface::{SheetChart, Surface};
 
 pub use crate::sheet::OVERLAP_MM;
@@ -186,12 +186,7 @@ fn on_band(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         );
     }
     timings.union_2d_ms = ms(t);
-    let n = band.segments(design.tolerance);
-    let spec = Band {
-        outer_radius: band.outer_radius(),
-        bore_corner_radius: band.bore_corner_radius(n),
-        segments: n,
-    };
+    let spec = band.face_band(design.tolerance);
     let mesh = solid::band_relief(&spec, &surface, chart, &regions)?;
     Some((mesh, regions.len()))
 }
@@ -362,13 +357,16 @@ mod tests {
             assert_eq!(face.report.construction, Construction::Face, "{name}");
             assert_eq!(booleans.report.construction, Construction::Booleans);
             let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
-            assert!(((a - b) / b).abs() < 1e-4, "{name}: {a} against {b} mm³");
+            // Each within the weight tolerance on the plain band and the chordal
+            // tolerance over the motifs' tops (their facets differ): 1e-3 between them.
+            assert!(((a - b) / b).abs() < 1e-3, "{name}: {a} against {b} mm³");
             assert_eq!(euler(&face.mesh), euler(&booleans.mesh), "{name}");
             assert_eq!(face.report.checks.shells, 1);
             let (fa, fb) = (face.report.size_mm, booleans.report.size_mm);
             for k in 0..3 {
+                // Corners of the fewer facets stand up to a third of a sag proud, each side.
                 assert!(
-                    (fa[k] - fb[k]).abs() < 1e-3,
+                    (fa[k] - fb[k]).abs() < 2.0 * d.tolerance.mm(),
                     "{name}: size {fa:?} against {fb:?}"
                 );
             }

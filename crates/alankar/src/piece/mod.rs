@@ -135,6 +135,43 @@ impl Bangle {
         (self.inner_radius() + BORE_MARGIN_MM) / (PI / n as f64).cos()
     }
 
+    /// The faceting of the band built on its face ([`crate::solid::band_relief`]): the
+    /// face in as few facets as the tolerance allows, its polygon enclosing the true
+    /// face's area (its corners about a third of a sag outside, its flats two thirds
+    /// inside, every point within the tolerance), so the weight is true without the many
+    /// facets [`Bangle::segments`] needs; the bore, whose corners must stand clear of the
+    /// nominal bore, in a whole multiple of the face's facets, enough to keep the weight
+    /// within [`VOLUME_REL_TOL`].
+    pub fn face_band(&self, tol: Tolerance) -> crate::solid::Band {
+        let (r, rr) = (self.inner_radius(), self.outer_radius());
+        let area_scale = |n: usize| (TAU / (n as f64 * (TAU / n as f64).sin())).sqrt();
+        let mut n = tol.arc_segments(rr, TAU).div_ceil(4) * 4;
+        while n < 1 << 16 {
+            let rf = rr * area_scale(n);
+            if rf - rr <= tol.mm() && rr - rf * (PI / n as f64).cos() <= tol.mm() {
+                break;
+            }
+            n += 4;
+        }
+        let section = PI * (rr * rr - r * r);
+        let mut m = 1;
+        while m * n < 1 << 16 {
+            let nb = m * n;
+            let rc = self.bore_corner_radius(nb);
+            let excess = 0.5 * nb as f64 * rc * rc * (TAU / nb as f64).sin() - PI * r * r;
+            if excess <= VOLUME_REL_TOL * section && rc - r <= tol.mm() {
+                break;
+            }
+            m += 1;
+        }
+        crate::solid::Band {
+            face_corner_radius: rr * area_scale(n),
+            bore_corner_radius: self.bore_corner_radius(m * n),
+            segments: n,
+            bore_segments: m * n,
+        }
+    }
+
     /// The plain band as a closed mesh, its axis along z from z = 0 to z = width.
     pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
         let n = self.segments(tol);

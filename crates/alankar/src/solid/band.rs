@@ -23,13 +23,16 @@ use crate::surface::{SheetChart, Surface};
 /// The plain band a relief stands on.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Band {
-    /// Radius of the outer face, mm.
-    pub outer_radius: f64,
+    /// Radius of the corners of the face's facets, mm (the plain face is this polygon).
+    pub face_corner_radius: f64,
     /// Radius of the bore's corners, mm: no facet of the bore comes closer to the axis
     /// than this times cos(π / `segments`).
     pub bore_corner_radius: f64,
-    /// Facets round the band, on its face and in its bore alike.
+    /// Facets round the face.
     pub segments: usize,
+    /// Facets round the bore: a whole multiple of `segments` (a circumscribed bore needs
+    /// more facets than the face to keep the weight true).
+    pub bore_segments: usize,
 }
 
 /// What a region of the sheet does to the band.
@@ -66,7 +69,6 @@ pub fn band_relief(
     let period = chart.mm_per_u;
     let width = chart.mm_per_v;
     let n = band.segments.max(3);
-    let step = period / n as f64;
     let bounds: Vec<(DVec2, DVec2)> = regions
         .iter()
         .map(|r| loop_bounds(r.shape.first().map_or(&[][..], |l| l.as_slice())))
@@ -98,19 +100,35 @@ pub fn band_relief(
     let through: Vec<usize> = (0..placed.len())
         .filter(|&i| placed[i].1 == Rise::Through)
         .collect();
-    // Columns a facet apart round the band, the first and last on the seam.
-    let mut columns: Vec<f64> = (0..n).map(|k| x0 + k as f64 * step).collect();
-    columns.push(x_end);
+    // Columns a facet apart round the bore and the face, the first and last on the seam;
+    // the face's are every m-th of the bore's.
+    let nb = band.bore_segments.max(n);
+    let m = (nb / n).max(1);
+    let nb = n * m;
+    let mut fine: Vec<f64> = (0..nb)
+        .map(|k| x0 + k as f64 * (period / nb as f64))
+        .collect();
+    fine.push(x_end);
+    let columns: Vec<f64> = fine.iter().step_by(m).copied().collect();
     let all: Vec<usize> = (0..placed.len()).collect();
-    let regions_of = |which: &[usize]| -> Vec<(&Shape, DVec2, DVec2)> {
+    // A piercing's outline is split at the bore's columns on both sheets (its walls join
+    // the two point for point); the others at the face's.
+    let regions_of = |which: &[usize]| -> Vec<(&Shape, DVec2, DVec2, &[f64])> {
         which
             .iter()
-            .map(|&i| (&placed[i].0, placed[i].2, placed[i].3))
+            .map(|&i| {
+                let splits = if placed[i].1 == Rise::Through {
+                    &fine[..]
+                } else {
+                    &columns[..]
+                };
+                (&placed[i].0, placed[i].2, placed[i].3, splits)
+            })
             .collect()
     };
     let (outer, bore) = rayon::join(
         || Sheet::triangulated(&columns, width, &regions_of(&all)),
-        || Sheet::triangulated(&columns, width, &regions_of(&through)),
+        || Sheet::triangulated(&fine, width, &regions_of(&through)),
     );
     let (outer, bore) = (outer?, bore?);
     // Bore labels count among the piercings only: map them back to region indices.
@@ -123,27 +141,18 @@ pub fn band_relief(
     };
 
     let mut mesh = Mesh::default();
-    // Each point on the chord between the columns either side of it, on a polygon of
-    // `radius` (the face's, or the bore's corners').
-    let columns = &columns;
-    let on_facets = |radius: f64| {
-        move |p: DVec2| {
-            let k = ((p.x - x0) / step).floor().clamp(0.0, n as f64 - 1.0);
-            let z = surface.point(chart.to_uv(p)).z;
-            let at = |x: f64| {
-                let (s, c) = (std::f64::consts::TAU * chart.to_uv(DVec2::new(x, 0.0)).x).sin_cos();
-                DVec3::new(radius * c, radius * s, z)
-            };
-            let (a, b) = (columns[k as usize], columns[k as usize + 1]);
-            if p.x == a {
-                at(a)
-            } else {
-                at(a).lerp(at(b), (p.x - a) / (b - a))
-            }
-        }
+    let facets = |radius: f64, columns| Facets {
+        radius,
+        columns,
+        surface,
+        chart,
     };
-    let foot = outer.vertices(&mut mesh, x_end, on_facets(band.outer_radius));
-    let inner = bore.vertices(&mut mesh, x_end, on_facets(band.bore_corner_radius));
+    let foot = outer.vertices(&mut mesh, x_end, |p| {
+        facets(band.face_corner_radius, &columns).point(p)
+    });
+    let inner = bore.vertices(&mut mesh, x_end, |p| {
+        facets(band.bore_corner_radius, &fine).point(p)
+    });
     // Each raised or sunk region's own lift, and its top vertices made as faces need them.
     let lifts: Vec<Option<(Lift, f64)>> = placed
         .iter()
@@ -159,8 +168,12 @@ pub fn band_relief(
     let mut top_of = |mesh: &mut Mesh, v: u32, region: u32| -> Option<u32> {
         let (lift, h) = lifts[region as usize].as_ref()?;
         if top[v as usize] == u32::MAX {
-            mesh.vertices
-                .push(lift.point(surface, chart, outer.points[v as usize], *h));
+            // The lift's own offset from the true face, from the point on the facets: every
+            // top and floor stands its height off the faceted face.
+            let p = outer.points[v as usize];
+            let offset = lift.point(surface, chart, p, *h) - surface.point(chart.to_uv(p));
+            let at = mesh.vertices[foot[v as usize] as usize] + offset;
+            mesh.vertices.push(at);
             top[v as usize] = mesh.vertices.len() as u32 - 1;
         }
         Some(top[v as usize])
@@ -217,6 +230,34 @@ pub fn band_relief(
     Some(mesh.compacted())
 }
 
+/// A polygon round the band: corners of `radius` at `columns` (sheet x, seam to seam).
+struct Facets<'a> {
+    radius: f64,
+    columns: &'a [f64],
+    surface: &'a dyn Surface,
+    chart: SheetChart,
+}
+
+impl Facets<'_> {
+    /// Sheet point `p` on the chord between the columns either side of it.
+    fn point(&self, p: DVec2) -> DVec3 {
+        let c = self.columns;
+        let k = c.partition_point(|&x| x <= p.x).clamp(1, c.len() - 1) - 1;
+        let z = self.surface.point(self.chart.to_uv(p)).z;
+        let at = |x: f64| {
+            let u = self.chart.to_uv(DVec2::new(x, 0.0)).x;
+            let (s, co) = (std::f64::consts::TAU * u).sin_cos();
+            DVec3::new(self.radius * co, self.radius * s, z)
+        };
+        let (a, b) = (c[k], c[k + 1]);
+        if p.x == a {
+            at(a)
+        } else {
+            at(a).lerp(at(b), (p.x - a) / (b - a))
+        }
+    }
+}
+
 /// How near a column an outline point is moved onto it, mm: far below the tolerance,
 /// far above what rounding to f32 merges.
 const SNAP_MM: f64 = 1e-4;
@@ -243,7 +284,7 @@ impl Sheet {
     fn triangulated(
         columns: &[f64],
         width: f64,
-        regions: &[(&Shape, DVec2, DVec2)],
+        regions: &[(&Shape, DVec2, DVec2, &[f64])],
     ) -> Option<Sheet> {
         let mut vertices: Vec<Point2<f64>> = Vec::new();
         // The points on each column, by height.
@@ -258,7 +299,12 @@ impl Sheet {
         // Outline edges in order (the mesh is the same on every run), and as a set.
         let mut outline_edges = Vec::new();
         let mut outline = std::collections::HashSet::new();
-        for (shape, _, _) in regions {
+        // The column a point lies on, if any.
+        let column_at = |x: f64| {
+            let k = columns.partition_point(|&c| c < x);
+            (columns.get(k) == Some(&x)).then_some(k)
+        };
+        for &(shape, _, _, splits) in regions {
             for ring in shape.iter() {
                 let first = vertices.len();
                 // A point a hair from a column is moved onto it: a crossing there would
@@ -266,10 +312,10 @@ impl Sheet {
                 let ring: Vec<DVec2> = ring
                     .iter()
                     .map(|&p| {
-                        let k = columns.partition_point(|&x| x < p.x);
-                        let near = [k.saturating_sub(1), k.min(columns.len() - 1)]
+                        let k = splits.partition_point(|&x| x < p.x);
+                        let near = [k.saturating_sub(1), k.min(splits.len() - 1)]
                             .into_iter()
-                            .map(|k| columns[k])
+                            .map(|k| splits[k])
                             .find(|&x| (x - p.x).abs() < SNAP_MM);
                         DVec2::new(near.unwrap_or(p.x), p.y)
                     })
@@ -277,34 +323,33 @@ impl Sheet {
                 let m = ring.len();
                 for i in 0..m {
                     let (a, b) = (ring[i], ring[(i + 1) % m]);
-                    let k = columns.partition_point(|&x| x < a.x);
-                    if columns.get(k) == Some(&a.x) {
-                        if b.x == a.x {
-                            // Along a facet line: the booleans' to resolve.
-                            return None;
-                        }
-                        on_column[k].push((a.y, vertices.len()));
+                    let k = splits.partition_point(|&x| x < a.x);
+                    if splits.get(k) == Some(&a.x) && b.x == a.x {
+                        // Along a facet line: the booleans' to resolve.
+                        return None;
+                    }
+                    if let Some(c) = column_at(a.x) {
+                        on_column[c].push((a.y, vertices.len()));
                     }
                     vertices.push(Point2::new(a.x, a.y));
-                    // Where a→b crosses a column strictly between its ends, in order.
-                    let crossing = |k: usize| {
-                        let x = columns[k];
-                        (x, a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x))
-                    };
+                    // Where a→b crosses a split column strictly between its ends, in order.
                     let mut cross = |k: usize, vertices: &mut Vec<Point2<f64>>| {
-                        let (x, y) = crossing(k);
-                        on_column[k].push((y, vertices.len()));
+                        let x = splits[k];
+                        let y = a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x);
+                        if let Some(c) = column_at(x) {
+                            on_column[c].push((y, vertices.len()));
+                        }
                         vertices.push(Point2::new(x, y));
                     };
                     if b.x > a.x {
-                        let mut k = columns.partition_point(|&x| x <= a.x);
-                        while k < columns.len() && columns[k] < b.x {
+                        let mut k = splits.partition_point(|&x| x <= a.x);
+                        while k < splits.len() && splits[k] < b.x {
                             cross(k, &mut vertices);
                             k += 1;
                         }
                     } else {
-                        let mut k = columns.partition_point(|&x| x < a.x);
-                        while k > 0 && columns[k - 1] > b.x {
+                        let mut k = splits.partition_point(|&x| x < a.x);
+                        while k > 0 && splits[k - 1] > b.x {
                             cross(k - 1, &mut vertices);
                             k -= 1;
                         }
@@ -423,7 +468,7 @@ impl Sheet {
 /// the region its first face's centre lies in.
 fn label_faces(
     cdt: &Cdt,
-    regions: &[(&Shape, DVec2, DVec2)],
+    regions: &[(&Shape, DVec2, DVec2, &[f64])],
     outline: &std::collections::HashSet<(u32, u32)>,
 ) -> Vec<u32> {
     const UNSET: u32 = u32::MAX - 1;
@@ -436,7 +481,7 @@ fn label_faces(
         .fold(0.0, f64::max)
         .max(1e-6);
     let mut columns: HashMap<i64, Vec<u32>> = HashMap::new();
-    for (i, (_, lo, hi)) in regions.iter().enumerate() {
+    for (i, (_, lo, hi, _)) in regions.iter().enumerate() {
         let (c0, c1) = (
             ((lo.x - x0) / span).floor() as i64,
             ((hi.x - x0) / span).floor() as i64,
@@ -451,7 +496,7 @@ fn label_faces(
             .get(&c)
             .and_then(|list| {
                 list.iter().copied().find(|&i| {
-                    let (shape, lo, hi) = regions[i as usize];
+                    let (shape, lo, hi, _) = regions[i as usize];
                     p.cmpge(lo).all() && p.cmple(hi).all() && crate::geom::inside_loops(p, shape)
                 })
             })
@@ -530,12 +575,7 @@ mod tests {
             width_mm: 12.0,
             thickness_mm: 1.6,
         };
-        let n = b.segments(Tolerance::default());
-        let band = Band {
-            outer_radius: b.outer_radius(),
-            bore_corner_radius: b.bore_corner_radius(n),
-            segments: n,
-        };
+        let band = b.face_band(Tolerance::default());
         (b, band)
     }
 
@@ -554,25 +594,50 @@ mod tests {
         let c = check(&mesh);
         assert!(c.is_valid(), "{}", c.problems());
         assert_eq!(c.shells, 1);
-        (mesh, b.base_mesh(Tolerance::default()).volume())
+        let plain = if regions.is_empty() {
+            b.exact_volume()
+        } else {
+            built(&[]).0.volume()
+        };
+        (mesh, plain)
     }
 
     #[test]
-    fn a_plain_band_is_the_plain_bands_facets() {
+    fn a_plain_band_has_the_true_volume_in_few_facets() {
         let (mesh, plain) = built(&[]);
-        assert!(((mesh.volume() - plain) / plain).abs() < 1e-9);
-        let (_, band) = reference();
-        // Each facet of the face and of the bore one quad; each edge one quad per facet.
-        assert_eq!(mesh.triangles.len(), 8 * band.segments);
+        let rel = (mesh.volume() - plain) / plain;
+        assert!(
+            rel.abs() <= crate::piece::VOLUME_REL_TOL,
+            "volume off by {rel}"
+        );
+        let (b, band) = reference();
+        // Every corner and every flat within the tolerance of the true faces; the bore
+        // never smaller than nominal.
+        let tol = Tolerance::default().mm();
+        let half = std::f64::consts::PI / band.segments as f64;
+        assert!(band.face_corner_radius - b.outer_radius() <= tol);
+        assert!(b.outer_radius() - band.face_corner_radius * half.cos() <= tol);
+        let bore_half = std::f64::consts::PI / band.bore_segments as f64;
+        assert!(band.bore_corner_radius * bore_half.cos() >= b.inner_radius());
+        assert_eq!(band.bore_segments % band.segments, 0);
+        assert!(band.segments < b.segments(Tolerance::default()));
+        // The face's and the bore's facets one quad each; each edge a zip of the two.
+        let (n, nb) = (band.segments, band.bore_segments);
+        assert_eq!(mesh.triangles.len(), 2 * n + 2 * nb + 2 * (n + nb));
     }
 
     #[test]
     fn raised_sunk_and_pierced_squares_change_the_volume_by_their_slabs() {
         let (_, band) = reference();
-        let (rr, r) = (
-            band.outer_radius,
-            band.bore_corner_radius * (std::f64::consts::PI / band.segments as f64).cos(),
-        );
+        // The radius of a circle of the bore polygon's area (the face's polygon has the
+        // true face's).
+        let (b, _) = reference();
+        let ratio = |n: usize| {
+            let n = n as f64;
+            (n * (std::f64::consts::TAU / n).sin() / std::f64::consts::TAU).sqrt()
+        };
+        let r = band.bore_corner_radius * ratio(band.bore_segments);
+        let rr = b.outer_radius();
         // A 4 × 4 mm square with a 2 × 2 hole, on the sheet: 12 mm² of face (pierced
         // without its hole, which would fall out: 16 mm²).
         let mut hole = square(DVec2::new(50.0, 6.0), 1.0);
@@ -595,8 +660,10 @@ mod tests {
         ] {
             let (mesh, plain) = built(&[Region { shape, rise }]);
             let got = mesh.volume() - plain;
+            // Facets within the tolerance of the true faces over the square's area.
+            let allowance = 16.0 * Tolerance::default().mm();
             assert!(
-                ((got - change) / change).abs() < 2e-3,
+                (got - change).abs() < allowance,
                 "{rise:?}: volume changed by {got:.4} mm³, the slab is {change:.4} mm³"
             );
         }
@@ -604,8 +671,7 @@ mod tests {
 
     #[test]
     fn many_squares_each_add_the_same_and_wrap_round_the_seam() {
-        let (_, band) = reference();
-        let period = std::f64::consts::TAU * band.outer_radius;
+        let period = std::f64::consts::TAU * reference().0.outer_radius();
         // 24 squares round the band, one across x = 0 (it wraps to the far end).
         let regions: Vec<Region> = (0..24)
             .map(|k| Region {
@@ -617,7 +683,9 @@ mod tests {
         let (all, _) = built(&regions);
         let each = one.volume() - plain;
         let got = (all.volume() - plain) / 24.0;
-        assert!(((got - each) / each).abs() < 1e-3, "{got} vs {each}");
+        // Each square sits differently on the facets: within the tolerance over its area.
+        let allowance = 9.0 * Tolerance::default().mm();
+        assert!((got - each).abs() < allowance, "{got} vs {each}");
     }
 
     #[test]
