@@ -170,18 +170,35 @@ fn facet_normal(mesh: &Mesh, t: &[u32; 3]) -> (DVec3, [DVec3; 3]) {
     ((b - a).cross(c - a).normalize_or_zero(), [a, b, c])
 }
 
-/// A binary STL of `mesh`, millimetres, facet normals from the corners.
+/// A binary STL of `mesh`, millimetres, facet normals from the corners: an 80-byte
+/// header of zeros, the triangle count, then 50 bytes a triangle (normal, three corners,
+/// all little-endian f32, and a zero attribute count), laid out in parallel and handed to
+/// `w` in one write.
 pub fn write_stl(w: &mut dyn Write, mesh: &Mesh) -> std::io::Result<()> {
-    let triangles = mesh.triangles.iter().map(|t| {
-        let (n, [a, b, c]) = facet_normal(mesh, t);
-        let v = |p: DVec3| stl_io::Vertex::new([p.x as f32, p.y as f32, p.z as f32]);
-        stl_io::Triangle {
-            normal: stl_io::Normal::new([n.x as f32, n.y as f32, n.z as f32]),
-            vertices: [v(a), v(b), v(c)],
-        }
-    });
-    let mut w = w;
-    stl_io::write_stl(&mut w, triangles)
+    use rayon::prelude::*;
+    const FACET: usize = 50;
+    let count = u32::try_from(mesh.triangles.len()).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "a binary STL holds at most 4,294,967,295 triangles",
+        )
+    })?;
+    let mut bytes = vec![0u8; 84 + FACET * mesh.triangles.len()];
+    bytes[80..84].copy_from_slice(&count.to_le_bytes());
+    bytes[84..]
+        .par_chunks_mut(FACET)
+        .zip(mesh.triangles.par_iter())
+        .for_each(|(out, t)| {
+            let (n, [a, b, c]) = facet_normal(mesh, t);
+            for (k, x) in [n, a, b, c]
+                .iter()
+                .flat_map(|v| [v.x, v.y, v.z])
+                .enumerate()
+            {
+                out[4 * k..4 * k + 4].copy_from_slice(&(x as f32).to_le_bytes());
+            }
+        });
+    w.write_all(&bytes)
 }
 
 /// An ASCII STL of `mesh`: the same f32 coordinates a binary STL holds, each written
