@@ -172,22 +172,62 @@ fn facet_normal(mesh: &Mesh, t: &[u32; 3]) -> (DVec3, [DVec3; 3]) {
 
 /// A binary STL of `mesh`, millimetres, facet normals from the corners: an 80-byte
 /// header of zeros, the triangle count, then 50 bytes a triangle (normal, three corners,
-/// all little-endian f32, and a zero attribute count), laid out in parallel and handed to
-/// `w` in one write.
+/// all little-endian f32, and a zero attribute count). Facets are laid out in parallel a
+/// block at a time, the next block while `w` takes the last, so the file streams at what
+/// `w` can take.
 pub fn write_stl(w: &mut dyn Write, mesh: &Mesh) -> std::io::Result<()> {
-    use rayon::prelude::*;
-    const FACET: usize = 50;
-    let count = u32::try_from(mesh.triangles.len()).map_err(|_| {
+    let n = mesh.triangles.len();
+    let count = u32::try_from(n).map_err(|_| {
         std::io::Error::new(
             std::io::ErrorKind::InvalidInput,
             "a binary STL holds at most 4,294,967,295 triangles",
         )
     })?;
-    let mut bytes = vec![0u8; 84 + FACET * mesh.triangles.len()];
-    bytes[80..84].copy_from_slice(&count.to_le_bytes());
-    bytes[84..]
-        .par_chunks_mut(FACET)
-        .zip(mesh.triangles.par_iter())
+    let mut header = [0u8; 84];
+    header[80..84].copy_from_slice(&count.to_le_bytes());
+    w.write_all(&header)?;
+    let block = |k: usize| k * STL_BLOCK..((k + 1) * STL_BLOCK).min(n);
+    let blocks = n.div_ceil(STL_BLOCK);
+    let mut current = Vec::new();
+    let mut spare = Vec::new();
+    if blocks > 0 {
+        stl_facets(mesh, block(0), &mut current);
+    }
+    for k in 1..=blocks {
+        let (written, next) = std::thread::scope(|s| {
+            let laying = (k < blocks).then(|| {
+                let mut buf = std::mem::take(&mut spare);
+                s.spawn(move || {
+                    stl_facets(mesh, block(k), &mut buf);
+                    buf
+                })
+            });
+            let written = w.write_all(&current);
+            (written, laying.map(|h| h.join()))
+        });
+        written?;
+        match next {
+            Some(Ok(buf)) => spare = std::mem::replace(&mut current, buf),
+            Some(Err(_)) => {
+                return Err(std::io::Error::other("laying out the STL's facets failed"));
+            }
+            None => {}
+        }
+    }
+    Ok(())
+}
+
+/// Triangles laid out a block at a time while the last is written.
+const STL_BLOCK: usize = 1 << 16;
+
+/// The 50-byte STL facets of `mesh`'s triangles in `range`, into `out`, in parallel.
+fn stl_facets(mesh: &Mesh, range: std::ops::Range<usize>, out: &mut Vec<u8>) {
+    use rayon::prelude::*;
+    const FACET: usize = 50;
+    out.clear();
+    out.resize(FACET * range.len(), 0);
+    out.par_chunks_mut(FACET)
+        .zip(mesh.triangles[range].par_iter())
         .for_each(|(out, t)| {
             let (n, [a, b, c]) = facet_normal(mesh, t);
             for (k, x) in [n, a, b, c]
@@ -198,7 +238,6 @@ pub fn write_stl(w: &mut dyn Write, mesh: &Mesh) -> std::io::Result<()> {
                 out[4 * k..4 * k + 4].copy_from_slice(&(x as f32).to_le_bytes());
             }
         });
-    w.write_all(&bytes)
 }
 
 /// An ASCII STL of `mesh`: the same f32 coordinates a binary STL holds, each written
