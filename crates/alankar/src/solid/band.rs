@@ -71,7 +71,7 @@ pub fn band_relief(
     let n = band.segments.max(3);
     let bounds: Vec<(DVec2, DVec2)> = regions
         .iter()
-        .map(|r| loop_bounds(r.shape.first().map_or(&[][..], |l| l.as_slice())))
+        .map(|r| crate::geom::bounds(r.shape.first().map_or(&[][..], |l| l.as_slice())))
         .collect();
     let x0 = if regions.is_empty() {
         0.0
@@ -131,14 +131,6 @@ pub fn band_relief(
         || Sheet::triangulated(&fine, width, &regions_of(&through)),
     );
     let (outer, bore) = (outer?, bore?);
-    // Bore labels count among the piercings only: map them back to region indices.
-    let bore_region = |l: u32| {
-        if l == OUTSIDE {
-            OUTSIDE
-        } else {
-            through[l as usize] as u32
-        }
-    };
 
     let mut mesh = Mesh::default();
     let facets = |radius: f64, columns| Facets {
@@ -192,7 +184,7 @@ pub fn band_relief(
     }
     // The bore, facing the axis, outside the piercings.
     for (t, &label) in bore.triangles.iter().zip(&bore.labels) {
-        if bore_region(label) == OUTSIDE {
+        if label == OUTSIDE {
             mesh.triangles.push([
                 inner[t[0] as usize],
                 inner[t[2] as usize],
@@ -552,13 +544,6 @@ fn zip_rings(outer: &[(f64, u32)], inner: &[(f64, u32)], upper: bool, out: &mut 
         };
         out.push(if upper { [t[0], t[2], t[1]] } else { t });
     }
-}
-
-fn loop_bounds(ring: &[DVec2]) -> (DVec2, DVec2) {
-    ring.iter()
-        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(*p), hi.max(*p))
-        })
 }
 
 #[cfg(test)]
