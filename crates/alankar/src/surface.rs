@@ -59,6 +59,15 @@ pub trait Surface: Sync {
     fn through_apex(&self, _uv: DVec2) -> Option<DVec3> {
         None
     }
+
+    /// A point that every ray from it meets the face once, close to square to it (a
+    /// dome's centre of curvature below its crown): relief is raised and sunk along rays
+    /// from it, so every wall facet lies flat, and bodies over regions apart on the face
+    /// stay apart however sharp their tips. `None` (the default): along the normals, or
+    /// a sharp shape's own rays (see `solid::extrude_parts`).
+    fn relief_centre(&self) -> Option<DVec3> {
+        None
+    }
 }
 
 /// The outer face of a straight band: a cylinder of `radius` about the z axis from z = 0

@@ -312,6 +312,15 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Patch(s) => s.through_apex(uv),
         }
     }
+    fn relief_centre(&self) -> Option<DVec3> {
+        match self {
+            PieceSurface::Band(s) => s.relief_centre(),
+            PieceSurface::Ring(s) => s.relief_centre(),
+            PieceSurface::Dome(s) => s.relief_centre(),
+            PieceSurface::Bell(s) => s.relief_centre(),
+            PieceSurface::Patch(s) => s.relief_centre(),
+        }
+    }
 }
 
 impl Piece {

@@ -2,7 +2,7 @@
 //! outline — a unit, a circle, a drop — whose face rises in a dome, with a jump-ring bail
 //! at its top. Motifs lie on the domed face.
 
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
 use glam::{DVec2, DVec3};
 
@@ -351,11 +351,105 @@ impl Pendant {
     /// The domed face.
     pub fn surface(&self) -> DomeFace {
         let (lo, hi) = self.bounds();
+        let smooth = (self.pole.is_none() && self.dome_mm > 0.0).then(|| SmoothRadius::of(self));
         DomeFace {
             pendant: self.clone(),
             lo,
             size: hi - lo,
+            smooth,
         }
+    }
+}
+
+/// The outline's radius as a smooth (C¹) function of the angle: a cubic through the
+/// radius at its corners' angles (and between them, no more than [`SmoothRadius::GAP`]
+/// apart). A star-shaped face's height follows the polygon's own radius, which turns a
+/// corner at every vertex: its normals jump across the ray through each one, and a
+/// cutter's floor offset inward along them folds over itself. The face's normals are
+/// taken from this radius instead, so they turn smoothly across those rays.
+#[derive(Clone, Debug, PartialEq)]
+struct SmoothRadius {
+    /// Sample angles in [0, 2π), increasing.
+    theta: Vec<f64>,
+    /// The outline's radius at each.
+    r: Vec<f64>,
+    /// dr/dθ at each, from its two neighbours.
+    slope: Vec<f64>,
+}
+
+impl SmoothRadius {
+    /// The widest step between samples, radians.
+    const GAP: f64 = TAU / 64.0;
+    /// The narrowest: corners closer in angle than this share one sample, so the normal
+    /// turns over at least this much of the angle.
+    const CLOSEST: f64 = TAU / 360.0;
+
+    fn of(pendant: &Pendant) -> Self {
+        let mut corners: Vec<f64> = pendant
+            .outline
+            .points
+            .iter()
+            .map(|p| p.y.atan2(p.x).rem_euclid(TAU))
+            .collect();
+        corners.sort_by(f64::total_cmp);
+        let mut kept: Vec<f64> = Vec::with_capacity(corners.len());
+        for a in corners {
+            if kept.last().is_none_or(|&b| a - b >= Self::CLOSEST) {
+                kept.push(a);
+            }
+        }
+        if kept.len() > 1 && kept[0] + TAU - kept[kept.len() - 1] < Self::CLOSEST {
+            kept.pop();
+        }
+        let mut theta = Vec::new();
+        for (i, &a) in kept.iter().enumerate() {
+            let b = kept.get(i + 1).copied().unwrap_or(kept[0] + TAU);
+            let steps = ((b - a) / Self::GAP).ceil().max(1.0) as usize;
+            theta.extend((0..steps).map(|k| a + (b - a) * k as f64 / steps as f64));
+        }
+        let mut theta: Vec<f64> = theta.into_iter().map(|a| a.rem_euclid(TAU)).collect();
+        theta.sort_by(f64::total_cmp);
+        theta.dedup_by(|a, b| *a - *b < 1e-12);
+        let r: Vec<f64> = theta.iter().map(|&a| pendant.radius_at(a)).collect();
+        let n = theta.len();
+        let slope = (0..n)
+            .map(|i| {
+                let (p, q) = ((i + n - 1) % n, (i + 1) % n);
+                let h0 = (theta[i] - theta[p]).rem_euclid(TAU);
+                let h1 = (theta[q] - theta[i]).rem_euclid(TAU);
+                let (d0, d1) = ((r[i] - r[p]) / h0, (r[q] - r[i]) / h1);
+                (d0 * h1 + d1 * h0) / (h0 + h1)
+            })
+            .collect();
+        SmoothRadius { theta, r, slope }
+    }
+
+    /// The radius and its derivative along direction `angle`.
+    fn at(&self, angle: f64) -> (f64, f64) {
+        let a = angle.rem_euclid(TAU);
+        let n = self.theta.len();
+        // The sample at or before `a` (the last, across 2π, before the first).
+        let i = self
+            .theta
+            .partition_point(|&t| t <= a)
+            .checked_sub(1)
+            .unwrap_or(n - 1);
+        let j = (i + 1) % n;
+        let h = (self.theta[j] - self.theta[i]).rem_euclid(TAU);
+        let s = (a - self.theta[i]).rem_euclid(TAU) / h;
+        let (r0, r1) = (self.r[i], self.r[j]);
+        let (m0, m1) = (self.slope[i] * h, self.slope[j] * h);
+        // Cubic Hermite on s ∈ [0, 1].
+        let (s2, s3) = (s * s, s * s * s);
+        let r = (2.0 * s3 - 3.0 * s2 + 1.0) * r0
+            + (s3 - 2.0 * s2 + s) * m0
+            + (-2.0 * s3 + 3.0 * s2) * r1
+            + (s3 - s2) * m1;
+        let dr = (6.0 * s2 - 6.0 * s) * r0
+            + (3.0 * s2 - 4.0 * s + 1.0) * m0
+            + (-6.0 * s2 + 6.0 * s) * r1
+            + (3.0 * s2 - 2.0 * s) * m1;
+        (r, dr / h)
     }
 }
 
@@ -365,6 +459,8 @@ pub struct DomeFace {
     pendant: Pendant,
     lo: DVec2,
     size: DVec2,
+    /// For a star-shaped dome, the radius its normals are taken from.
+    smooth: Option<SmoothRadius>,
 }
 
 impl DomeFace {
@@ -379,9 +475,18 @@ impl Surface for DomeFace {
         DVec3::new(p.x, p.y, self.pendant.height_at(p))
     }
 
+    /// For a star-shaped dome, the normal of the dome t + d(1 − r²/R(θ)²) over the
+    /// [`SmoothRadius`] R: within a sag's slope of the faceted face's own, and continuous.
     fn normal(&self, uv: DVec2) -> DVec3 {
-        let (su, sv) = self.partials(uv);
-        su.cross(sv).normalize_or_zero()
+        let Some(smooth) = &self.smooth else {
+            let (su, sv) = self.partials(uv);
+            return su.cross(sv).normalize_or_zero();
+        };
+        let p = self.xy(uv);
+        let (r, dr) = smooth.at(p.y.atan2(p.x));
+        // ∇(r²/R²) = 2p/R² − 2R′/R³ · (−y, x).
+        let grad = -self.pendant.dome_mm * (2.0 * p / (r * r) - 2.0 * dr / (r * r * r) * p.perp());
+        DVec3::new(-grad.x, -grad.y, 1.0).normalize()
     }
 
     fn partials(&self, uv: DVec2) -> (DVec3, DVec3) {
@@ -416,6 +521,15 @@ impl Surface for DomeFace {
 
     fn through_point(&self, uv: DVec2, h: f64) -> DVec3 {
         self.point(uv) + h * DVec3::Z
+    }
+
+    /// For a star-shaped dome, the crown's centre of curvature: the face is the graph of
+    /// a height falling away from the crown, below it, so every ray up from the point
+    /// meets the face once, within the dome's slope of its normal.
+    fn relief_centre(&self) -> Option<DVec3> {
+        self.smooth.as_ref()?;
+        let top = self.pendant.thickness_mm + self.pendant.dome_mm;
+        Some(DVec3::new(0.0, 0.0, top - self.min_curvature_radius()))
     }
 }
 
@@ -495,6 +609,72 @@ mod tests {
         let f = |x: f64| p.depth_at(DVec2::new(x, x + 4.0));
         let slope = |x: f64| (f(x + 1e-4) - f(x - 1e-4)) / 2e-4;
         assert!((slope(-3.0 + 1e-3) - slope(-3.0 - 1e-3)).abs() < 1e-3);
+    }
+
+    /// The normal of the faceted face itself, from its partials.
+    fn faceted_normal(f: &DomeFace, p: DVec2) -> DVec3 {
+        let (su, sv) = f.partials((p - f.lo) / f.size);
+        su.cross(sv).normalize()
+    }
+
+    #[test]
+    fn a_domed_polygons_normals_turn_smoothly_across_its_corners_and_a_floor_cut_along_them_never_folds(
+    ) {
+        // A coarse 48-gon: the face creases along the ray through each corner.
+        let outline = Outline::new(
+            (0..48)
+                .map(|i| 10.0 * DVec2::from_angle(TAU * (i as f64 + 0.5) / 48.0))
+                .collect(),
+        );
+        let p = Pendant {
+            outline,
+            thickness_mm: 1.2,
+            dome_mm: 2.0,
+            bail_mm: 0.0,
+            bail_wire_mm: 0.8,
+            loops_at_ends: false,
+            post_mm: 0.0,
+            pole: None,
+        };
+        let f = p.surface();
+        let corner = TAU * 5.5 / 48.0;
+        let at = |a: f64| 6.0 * DVec2::from_angle(a);
+        let uv = |q: DVec2| (q - f.lo) / f.size;
+        // The faceted face's own normal jumps across the ray (its slope round the dome
+        // changes by ~2·d·r·(2π/n)/R² = 0.031 rad there); the face's normal does not.
+        // (60 nm either side: the partials' differences reach 20 nm.)
+        let (a, b) = (at(corner - 1e-5), at(corner + 1e-5));
+        let jump = faceted_normal(&f, a).angle_between(faceted_normal(&f, b));
+        assert!(jump > 0.02, "the faceted face creases by {jump} rad");
+        let turn = f.normal(uv(a)).angle_between(f.normal(uv(b)));
+        assert!(turn < 1e-4, "the normal turns {turn} rad");
+        // Within half the crease of the face's own normal everywhere round the dome.
+        for k in 0..960 {
+            let q = at(TAU * k as f64 / 960.0);
+            let off = f.normal(uv(q)).angle_between(faceted_normal(&f, q));
+            assert!(off < 0.6 * jump, "{off} rad off the face's normal at {q}");
+        }
+        // Points 0.6 µm apart across the crease, cut 0.6 mm in along the normals, stay
+        // in order round the dome (the faceted normals fold them over by ~19 µm).
+        let angles: Vec<f64> = (-50..=50)
+            .map(|k| {
+                let q = at(corner + 1e-4 * k as f64);
+                let floor = f.offset_point(uv(q), -0.6);
+                floor.y.atan2(floor.x)
+            })
+            .collect();
+        assert!(angles.windows(2).all(|w| w[1] > w[0]), "the floor folds");
+        // A circle's dome (a fine polygon) has the paraboloid's normal.
+        let d = p.dome_mm;
+        let q = at(0.3);
+        let want = DVec3::new(2.0 * d * q.x / 100.0, 2.0 * d * q.y / 100.0, 1.0).normalize();
+        let disc = Pendant {
+            outline: disc(10.0),
+            ..p
+        }
+        .surface();
+        let off = disc.normal((q - disc.lo) / disc.size).angle_between(want);
+        assert!(off < 1e-4, "{off} rad off the paraboloid's normal");
     }
 
     #[test]

@@ -52,9 +52,10 @@ pub fn extrude_on_surface(
 }
 
 /// As [`extrude_on_surface`], in parts that are each a valid solid to union: the shapes
-/// whose walls run along the surface's own directions together (one continuous field, so
-/// neighbours' walls never cross), then each shape cut or raised along its own [`Rays`]
-/// alone (its field is its own, and a neighbour's walls may lean across its gap).
+/// whose walls run along the surface's own directions — its normals, or rays from its
+/// [`Surface::relief_centre`] — together (one continuous field, so neighbours' walls
+/// never cross), then each shape cut or raised along its own [`Rays`] alone (its field
+/// is its own, and a neighbour's walls may lean across its gap).
 pub fn extrude_parts(
     shapes: &[Shape],
     surface: &dyn Surface,
@@ -120,6 +121,8 @@ pub(super) fn sharp_angle(surface: &dyn Surface, height: f64) -> f64 {
 pub(super) struct Lift {
     rays: Option<Rays>,
     through: bool,
+    /// The rays are the surface's own ([`Surface::relief_centre`]), shared by every shape.
+    shared: bool,
 }
 
 impl Lift {
@@ -131,15 +134,23 @@ impl Lift {
         through: bool,
         sharp: f64,
     ) -> Self {
+        if let Some(o) = surface.relief_centre().filter(|_| !through) {
+            return Lift {
+                rays: Some(Rays::From(o, 1.0)),
+                through,
+                shared: true,
+            };
+        }
         Lift {
             rays: Rays::of(shape, surface, chart, through, sharp),
             through,
+            shared: false,
         }
     }
 
     /// Whether the shape's walls run along rays of its own.
     pub(super) fn own_rays(&self) -> bool {
-        self.rays.is_some()
+        self.rays.is_some() && !self.shared
     }
 
     /// Sheet point `p` (mm) lifted `h` mm off `surface`.
