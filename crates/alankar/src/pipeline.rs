@@ -225,35 +225,49 @@ fn by_booleans(
         let (h_low, h_high) = key.offsets_mm();
         let through = matches!(group.operation, crate::design::Operation::Pierce);
         let mut bodies = Vec::new();
-        let batches = if periodic {
-            seam_batches(&group.outlines, circumference)
-        } else {
-            vec![group.outlines.clone()]
+        let less = if key.cuts { None } else { cut.as_ref() };
+        let spec = solid::Body {
+            h_low,
+            h_high,
+            max_edge: max_edge(h_low),
+            through,
+            inset: key.insets_mm(),
+            tolerance: tol.mm(),
         };
-        for batch in batches {
+        let refused = |e| match e {
+            SolidError::Refused(m) => BuildError::Design(m),
+            other => BuildError::Solid(other),
+        };
+        let mut parts = Vec::new();
+        // A pattern all round a closed sheet (no gap for the seam) is unioned in two
+        // halves that meet edge to edge and are joined before the kernel sees them (a
+        // drafted wall cannot be cut so: it keeps two overlapping halves, below).
+        let wraps = periodic
+            && key.insets_mm() == (0.0, 0.0)
+            && sheet::seam_gap(&group.outlines, circumference).is_none();
+        if wraps {
             let t2 = Instant::now();
-            let shapes = if key.cuts {
-                union_on_sheet(&batch)
-            } else {
-                union_on_sheet_less(&batch, cut.as_ref())
-            };
+            let halves = sheet::wrapped_halves(&group.outlines, circumference, less);
             union_2d_ms += ms(t2);
-            shapes_made += shapes.len();
-            let spec = solid::Body {
-                h_low,
-                h_high,
-                max_edge: max_edge(h_low),
-                through,
-                inset: key.insets_mm(),
-                tolerance: tol.mm(),
+            shapes_made += halves[0].len() + halves[1].len();
+            parts = solid::extrude_wrapped(&halves, 0.5 * circumference, &surface, chart, &spec)
+                .map_err(refused)?;
+        } else {
+            let batches = if periodic {
+                seam_batches(&group.outlines, circumference)
+            } else {
+                vec![group.outlines.clone()]
             };
-            let parts = extrude_parts(&shapes, &surface, chart, &spec).map_err(|e| match e {
-                SolidError::Refused(m) => BuildError::Design(m),
-                other => BuildError::Solid(other),
-            })?;
-            for part in &parts {
-                bodies.push(Kernel::import(part, "a motif body")?);
+            for batch in batches {
+                let t2 = Instant::now();
+                let shapes = union_on_sheet_less(&batch, less);
+                union_2d_ms += ms(t2);
+                shapes_made += shapes.len();
+                parts.extend(extrude_parts(&shapes, &surface, chart, &spec).map_err(refused)?);
             }
+        }
+        for part in &parts {
+            bodies.push(Kernel::import(part, "a motif body")?);
         }
         let body = Kernel::union_all(bodies)?;
         if let Some(b) = body {

@@ -323,6 +323,116 @@ pub fn seam_batches(outlines: &[Outline], period: f64) -> Vec<Vec<Outline>> {
     }
 }
 
+/// The union of `outlines` on a sheet closed round `period` mm that no gap crosses (a
+/// border all round, an all-over packing), less `cut` (see [`union_on_sheet_less`]), as
+/// two halves that meet edge to edge instead of overlapping: the region cut along
+/// x = 0 and x = ±period/2, its pieces in [0, period/2] and in [−period/2, 0]. Every
+/// point of a cut lies exactly on its line, at the same y on both sides of it (x = period/2
+/// and x = −period/2 being one line round the piece), so the two halves' cut walls
+/// coincide and the 3D union meets no overlapping faces.
+pub fn wrapped_halves(
+    outlines: &[Outline],
+    period: f64,
+    cut: Option<&CrossSection>,
+) -> [Vec<Shape>; 2] {
+    let half = 0.5 * period;
+    let copies: Vec<Outline> = outlines
+        .iter()
+        .flat_map(|o| {
+            let (lo, hi) = o.bounds();
+            let home = -(0.5 * (lo.x + hi.x) / period).round() * period;
+            [-period, 0.0, period].map(|dx| o.placed(0.0, DVec2::new(home + dx, 0.0)))
+        })
+        .collect();
+    let loops: Vec<&[DVec2]> = copies.iter().map(|o| o.points.as_slice()).collect();
+    let mut all = region(&loops);
+    if let Some(c) = cut {
+        all = all.difference(c);
+    }
+    let (lo, hi) = copies
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), o| {
+            let (l, h) = o.bounds();
+            (a.min(l.y), b.max(h.y))
+        });
+    let window = |x0: f64, x1: f64| {
+        let rect = [
+            DVec2::new(x0, lo - 1.0),
+            DVec2::new(x1, lo - 1.0),
+            DVec2::new(x1, hi + 1.0),
+            DVec2::new(x0, hi + 1.0),
+        ];
+        shapes_of(&all.intersection(&region(&[&rect])))
+    };
+    let mut halves = [window(0.0, half), window(-half, 0.0)];
+    // The clip rounds to its own grid: put each cut point back on its line, and where the
+    // two sides' points differ by that rounding, at one y.
+    let snap = 1e-6;
+    let mut ys: Vec<(f64, f64)> = Vec::new(); // (line x, y) on the first half's cuts
+    for ring in halves[0].iter_mut().flatten() {
+        for p in ring.iter_mut() {
+            for line in [0.0, half] {
+                if (p.x - line).abs() < snap {
+                    p.x = line;
+                    ys.push((line, p.y));
+                }
+            }
+        }
+    }
+    for ring in halves[1].iter_mut().flatten() {
+        for p in ring.iter_mut() {
+            for (line, same) in [(0.0, 0.0), (-half, half)] {
+                if (p.x - line).abs() < snap {
+                    p.x = line;
+                    if let Some(&(_, y)) = ys
+                        .iter()
+                        .filter(|(l, y)| *l == same && (y - p.y).abs() < snap)
+                        .min_by(|a, b| (a.1 - p.y).abs().total_cmp(&(b.1 - p.y).abs()))
+                    {
+                        p.y = y;
+                    }
+                }
+            }
+        }
+    }
+    // Points the snap made one: once; a spike the clip left along a cut, now flat: gone.
+    for shapes in &mut halves {
+        for shape in shapes.iter_mut() {
+            for ring in shape.iter_mut() {
+                drop_spikes(ring);
+            }
+            shape.retain(|ring| ring.len() >= 3);
+        }
+        shapes.retain(|shape| !shape.is_empty());
+    }
+    halves
+}
+
+/// `ring` without repeated points, and without any point where it turns straight back
+/// along the line it came (a spike of no width), until none is left.
+fn drop_spikes(ring: &mut Vec<DVec2>) {
+    loop {
+        ring.dedup();
+        while ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        let n = ring.len();
+        if n < 3 {
+            return;
+        }
+        let back = (0..n).find(|&i| {
+            let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+            (b - a).perp_dot(c - b) == 0.0 && (b - a).dot(c - b) < 0.0
+        });
+        match back {
+            Some(i) => {
+                ring.remove(i);
+            }
+            None => return,
+        }
+    }
+}
+
 /// A sheet x (mod `period`) that no outline's x-extent covers: the middle of the widest
 /// gap, or `None`.
 pub fn seam_gap(outlines: &[Outline], period: f64) -> Option<f64> {

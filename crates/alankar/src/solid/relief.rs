@@ -109,6 +109,144 @@ pub fn extrude_parts(
     Ok(out)
 }
 
+/// As [`extrude_parts`], for a region that wraps round a closed sheet, cut into two
+/// halves that meet edge to edge ([`crate::sheet::wrapped_halves`], `half` being half the
+/// sheet's period): the shapes that touch a cut are triangulated with the same points on
+/// both sides of it (every cut edge split at both sides' points, no edge split by the
+/// refinement), joined there into one triangulation of the wrapped region, and raised
+/// along the surface's own directions in one body with no wall at the cuts. The other
+/// shapes are extruded as [`extrude_parts`] does.
+pub fn extrude_wrapped(
+    halves: &[Vec<Shape>; 2],
+    half: f64,
+    surface: &dyn Surface,
+    chart: SheetChart,
+    body: &Body,
+) -> Result<Vec<Mesh>, SolidError> {
+    // Which cut a point lies on: 0 for x = 0, 1 for x = ±half (one line round the piece).
+    let line = |p: DVec2| {
+        if p.x == 0.0 {
+            Some(0)
+        } else if p.x.abs() == half {
+            Some(1)
+        } else {
+            None
+        }
+    };
+    let (cut, rest): (Vec<&Shape>, Vec<&Shape>) = halves
+        .iter()
+        .flatten()
+        .partition(|s| s.iter().flatten().any(|p| line(*p).is_some()));
+    let rest: Vec<Shape> = rest.into_iter().cloned().collect();
+    let mut out = extrude_parts(&rest, surface, chart, body)?;
+    if cut.is_empty() {
+        return Ok(out);
+    }
+    // Every y either side has on each cut.
+    let mut ys: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    for p in cut.iter().copied().flatten().flatten() {
+        if let Some(k) = line(*p) {
+            ys[k].push(p.y);
+        }
+    }
+    for y in &mut ys {
+        y.sort_by(f64::total_cmp);
+        y.dedup();
+    }
+    let max_edge = body.max_edge;
+    // A segment's points after its start, no more than max_edge apart, taken from its
+    // lower end so both sides of a cut compute the same ones.
+    let split = |a: DVec2, b: DVec2, out: &mut Vec<DVec2>| {
+        let (lo, hi) = if a.y <= b.y { (a, b) } else { (b, a) };
+        let n = (lo.distance(hi) / max_edge).ceil().max(1.0) as usize;
+        let mut pts: Vec<DVec2> = (1..n)
+            .map(|k| lo + (hi - lo) * (k as f64 / n as f64))
+            .collect();
+        if a.y > b.y {
+            pts.reverse();
+        }
+        out.extend(pts);
+        out.push(b);
+    };
+    let mut points: Vec<DVec2> = Vec::new();
+    let mut triangles: Vec<[u32; 3]> = Vec::new();
+    let mut on_cut: std::collections::HashMap<(usize, u64), u32> = Default::default();
+    for shape in cut {
+        let rings: Shape = shape
+            .iter()
+            .map(|ring| {
+                let mut r = Vec::with_capacity(ring.len());
+                for (i, &a) in ring.iter().enumerate() {
+                    let b = ring[(i + 1) % ring.len()];
+                    r.push(a);
+                    let along = line(a).filter(|&k| line(b) == Some(k) && a.x == b.x);
+                    let Some(k) = along else {
+                        split(a, b, &mut r);
+                        r.pop();
+                        continue;
+                    };
+                    // Along a cut: through every point either side has on it.
+                    let (lo, hi) = (a.y.min(b.y), a.y.max(b.y));
+                    let mut stops: Vec<DVec2> = ys[k]
+                        .iter()
+                        .filter(|&&y| y > lo && y < hi)
+                        .map(|&y| DVec2::new(a.x, y))
+                        .collect();
+                    if a.y > b.y {
+                        stops.reverse();
+                    }
+                    stops.push(b);
+                    let mut from = a;
+                    for s in stops {
+                        split(from, s, &mut r);
+                        from = s;
+                    }
+                    r.pop();
+                }
+                r
+            })
+            .collect();
+        let (cdt, tris) = refined(&rings, max_edge, true)?;
+        let local = positions(&cdt);
+        let index: Vec<u32> = local
+            .iter()
+            .map(|&p| {
+                let mut add = || {
+                    points.push(p);
+                    points.len() as u32 - 1
+                };
+                match line(p) {
+                    Some(k) => *on_cut.entry((k, p.y.to_bits())).or_insert_with(add),
+                    None => add(),
+                }
+            })
+            .collect();
+        triangles.extend(tris.iter().map(|t| t.map(|i| index[i as usize])));
+    }
+    // A piercing from the one apex at the region's middle (a ring's axis: every ray from
+    // it lies in its point's meridian plane, so the cut walls still meet); relief along
+    // the normals.
+    let (lo, hi) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.y), b.max(p.y))
+        });
+    let middle = chart.to_uv(DVec2::new(0.0, 0.5 * (lo + hi)));
+    let way = match surface.through_apex(middle).filter(|_| body.through) {
+        Some(o) => Lift {
+            rays: Some(Rays::From(o, 1.0)),
+            through: true,
+            shared: true,
+        },
+        None => Lift::plain(body.through),
+    };
+    let period = 2.0 * half;
+    let lift =
+        |p: DVec2, h: f64| way.point(surface, chart, DVec2::new(p.x.rem_euclid(period), p.y), h);
+    out.push(extrude(&points, &triangles, lift, body.h_low, body.h_high));
+    Ok(out)
+}
+
 /// A tip or notch sharper than this many radians has its walls along its own [`Rays`]
 /// on `surface` for a body `height` mm tall: the twist of per-point directions grows
 /// with the height over the surface's radius of curvature (8× that, at most 30°).
@@ -143,6 +281,15 @@ impl Lift {
         }
         Lift {
             rays: Rays::of(shape, surface, chart, through, sharp),
+            through,
+            shared: false,
+        }
+    }
+
+    /// Along the surface's own normals (or piercing directions), whatever the shape.
+    fn plain(through: bool) -> Self {
+        Lift {
+            rays: None,
             through,
             shared: false,
         }
@@ -292,7 +439,7 @@ pub fn triangulate(
     shape: &Shape,
     max_edge: f64,
 ) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
-    let (cdt, kept) = refined(shape, max_edge)?;
+    let (cdt, kept) = refined(shape, max_edge, false)?;
     Ok((positions(&cdt), kept))
 }
 
@@ -311,7 +458,11 @@ fn positions(cdt: &Cdt) -> Vec<DVec2> {
 }
 
 /// The shape's triangulation refined to `max_edge`, and its triangles inside the shape.
-fn refined(shape: &Shape, max_edge: f64) -> Result<(Cdt, Vec<[u32; 3]>), SolidError> {
+fn refined(
+    shape: &Shape,
+    max_edge: f64,
+    keep_outline: bool,
+) -> Result<(Cdt, Vec<[u32; 3]>), SolidError> {
     let mut vertices = Vec::new();
     let mut edges = Vec::new();
     for ring in shape {
@@ -334,12 +485,14 @@ fn refined(shape: &Shape, max_edge: f64) -> Result<(Cdt, Vec<[u32; 3]>), SolidEr
     // Refine until no kept edge is longer than max_edge (or six halvings of the area).
     let mut pass = 0;
     loop {
-        let result = cdt.refine(
-            RefinementParameters::new()
-                .exclude_outer_faces(true)
-                .with_max_allowed_area(area)
-                .with_max_additional_vertices(2_000_000),
-        );
+        let mut params = RefinementParameters::new()
+            .exclude_outer_faces(true)
+            .with_max_allowed_area(area)
+            .with_max_additional_vertices(2_000_000);
+        if keep_outline {
+            params = params.keep_constraint_edges();
+        }
+        let result = cdt.refine(params);
         let outer: HashSet<_> = result.excluded_faces.iter().map(|f| f.index()).collect();
         let kept: Vec<[u32; 3]> = cdt
             .inner_faces()
@@ -392,7 +545,7 @@ pub fn drafted(
     let (z0, z1) = span;
     use manifold_rust::cross_section::CrossSection;
     use manifold_rust::linalg::Vec2 as MVec2;
-    let (mut cdt, _) = refined(shape, max_edge)?;
+    let (mut cdt, _) = refined(shape, max_edge, false)?;
     let region = CrossSection::new(
         shape
             .iter()
@@ -616,6 +769,88 @@ mod tests {
         // The top lies on the radius-30.5 cylinder at vertices; facets within tolerance.
         let sag = max_edge * max_edge / (8.0 * 30.5);
         assert!(sag < 0.01);
+    }
+
+    /// V − E + F of `m`.
+    fn euler(m: &Mesh) -> i64 {
+        let edges: HashSet<(u32, u32)> = m
+            .triangles
+            .iter()
+            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .map(|(a, b)| (a.min(b), a.max(b)))
+            .collect();
+        m.vertices.len() as i64 - edges.len() as i64 + m.triangles.len() as i64
+    }
+
+    #[test]
+    fn a_strip_all_round_a_cylinder_is_one_ring_shaped_body_of_exact_volume() {
+        let cyl = Cylinder {
+            radius: 30.0,
+            height: 12.0,
+        };
+        let chart = SheetChart::of(&cyl);
+        let period = chart.mm_per_u;
+        // Overlapping 4 mm squares all round (no gap for a seam), and one 1 mm square
+        // apart from them: a strip 4 mm wide round the whole cylinder, and an island.
+        let n = (period / 3.0).ceil() as usize;
+        let mut outlines: Vec<crate::geom::Outline> = (0..n)
+            .map(|k| {
+                let c = DVec2::new(period * k as f64 / n as f64 + 0.37, 5.0);
+                crate::geom::Outline::new(square(c, 2.0))
+            })
+            .collect();
+        outlines.push(crate::geom::Outline::new(square(
+            DVec2::new(40.0, 10.0),
+            0.5,
+        )));
+        let halves = crate::sheet::wrapped_halves(&outlines, period, None);
+        // Every cut point lies on its line, at the same y on both sides.
+        let on = |shapes: &Vec<Shape>, x: f64| {
+            let mut ys: Vec<f64> = shapes
+                .iter()
+                .flatten()
+                .flatten()
+                .filter(|p| p.x == x)
+                .map(|p| p.y)
+                .collect();
+            ys.sort_by(f64::total_cmp);
+            ys
+        };
+        let half = 0.5 * period;
+        assert_eq!(on(&halves[0], 0.0), on(&halves[1], 0.0));
+        assert_eq!(on(&halves[0], half), on(&halves[1], -half));
+        assert_eq!(on(&halves[0], 0.0), vec![3.0, 7.0]);
+        let body = Body {
+            h_low: -0.1,
+            h_high: 0.5,
+            max_edge: 1.5,
+            through: false,
+            inset: (0.0, 0.0),
+            tolerance: 0.01,
+        };
+        let parts = extrude_wrapped(&halves, half, &cyl, chart, &body).unwrap();
+        let mut all = Mesh::default();
+        for p in &parts {
+            let c = check(p);
+            assert!(c.is_valid(), "{}", c.problems());
+            all.append(p);
+        }
+        let c = check(&all);
+        assert!(c.is_valid(), "{}", c.problems());
+        // The strip is one body round the cylinder (a solid ring: V − E + F = 0), joined
+        // at both cuts with no wall left there; the island a body of its own (2).
+        assert_eq!(c.shells, 2);
+        assert_eq!(euler(&all), 2);
+        // Exact: sheet area A between radii r0 and r1 holds A·(r1² − r0²)/(2·30); the
+        // facets are chords, short of the arc by (2π/N)²/6 at most.
+        let (r0, r1) = (29.9, 30.5);
+        let exact = (period * 4.0 + 1.0) * (r1 * r1 - r0 * r0) / (2.0 * 30.0);
+        let rel = (all.volume() - exact) / exact;
+        assert!(
+            rel < 1e-9 && rel > -1e-3,
+            "volume {} vs {exact}",
+            all.volume()
+        );
     }
 
     fn flat(p: DVec2, h: f64) -> glam::DVec3 {
