@@ -68,6 +68,12 @@ pub trait Surface: Sync {
     fn relief_centre(&self) -> Option<DVec3> {
         None
     }
+
+    /// For a surface of revolution, the point on its axis level with S(u, v): rays from
+    /// it lie in that point's meridian plane, whatever the region's extent round the axis.
+    fn axis_point(&self, _uv: DVec2) -> Option<DVec3> {
+        None
+    }
 }
 
 /// The outer face of a straight band: a cylinder of `radius` about the z axis from z = 0
@@ -89,6 +95,10 @@ impl Surface for Cylinder {
     fn normal(&self, uv: DVec2) -> DVec3 {
         let (s, c) = (TAU * uv.x).sin_cos();
         DVec3::new(c, s, 0.0)
+    }
+
+    fn axis_point(&self, uv: DVec2) -> Option<DVec3> {
+        Some(DVec3::new(0.0, 0.0, self.height * uv.y))
     }
 
     fn partials(&self, uv: DVec2) -> (DVec3, DVec3) {

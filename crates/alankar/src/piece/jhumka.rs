@@ -249,6 +249,10 @@ impl Surface for BellFace {
         DVec3::new(n.x * c, n.x * s, n.y)
     }
 
+    fn axis_point(&self, uv: DVec2) -> Option<DVec3> {
+        Some(DVec3::new(0.0, 0.0, self.point(uv).z))
+    }
+
     fn partials(&self, uv: DVec2) -> (DVec3, DVec3) {
         let h = 1e-6;
         let du =

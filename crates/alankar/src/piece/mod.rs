@@ -312,6 +312,15 @@ impl crate::surface::Surface for PieceSurface {
             PieceSurface::Patch(s) => s.through_apex(uv),
         }
     }
+    fn axis_point(&self, uv: glam::DVec2) -> Option<DVec3> {
+        match self {
+            PieceSurface::Band(s) => s.axis_point(uv),
+            PieceSurface::Ring(s) => s.axis_point(uv),
+            PieceSurface::Dome(s) => s.axis_point(uv),
+            PieceSurface::Bell(s) => s.axis_point(uv),
+            PieceSurface::Patch(s) => s.axis_point(uv),
+        }
+    }
     fn relief_centre(&self) -> Option<DVec3> {
         match self {
             PieceSurface::Band(s) => s.relief_centre(),

@@ -451,6 +451,10 @@ impl Surface for RingFace {
     }
 
     fn through_apex(&self, uv: DVec2) -> Option<DVec3> {
+        self.axis_point(uv)
+    }
+
+    fn axis_point(&self, uv: DVec2) -> Option<DVec3> {
         Some(DVec3::new(0.0, 0.0, self.point(uv).z))
     }
 }

@@ -362,6 +362,11 @@ enum Rays {
     Along(DVec3),
 }
 
+/// How wide a shape may be for its own [`Rays`] from its centre of mean curvature, as its
+/// half-diagonal over that centre's distance; wider shapes take rays from the surface's
+/// axis ([`Surface::axis_point`]) where it has one.
+const WIDE: f64 = 0.1;
+
 /// A tip or notch sharper than this (radians) has its shape's walls along [`Rays`], or
 /// less where the surface bends gently for the body's height ([`extrude_parts`]).
 const SHARP: f64 = 30.0 * std::f64::consts::PI / 180.0;
@@ -402,6 +407,13 @@ impl Rays {
             (surface.normal(q) - n).dot(d) / d.length_squared().max(1e-18)
         };
         let mean = 0.5 * (bend(DVec2::new(0.1, 0.0)) + bend(DVec2::new(0.0, 0.1)));
+        // A shape wide for that centre's distance (a union of motifs far round a band)
+        // would lean far off the normals at its ends: from the axis, where there is one.
+        if 0.5 * (hi - lo).length() * mean.abs() > WIDE {
+            if let Some(o) = surface.axis_point(uv) {
+                return Some(Rays::From(o, 1.0));
+            }
+        }
         Some(if mean.abs() < 1e-4 {
             Rays::Along(n)
         } else {
