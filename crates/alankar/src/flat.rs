@@ -62,18 +62,19 @@ impl Flat {
         let mut layers: Vec<Layer> = Vec::new();
         for group in laid.groups.values() {
             let name = layer_name(group.operation);
-            let shapes: Vec<Shape> = sheet::union_in_window(&group.outlines, period, seam)
-                .into_iter()
-                .map(|s| {
-                    s.into_iter()
-                        .map(|ring| {
-                            ring.into_iter()
-                                .map(|p| p - DVec2::new(seam, 0.0))
-                                .collect()
-                        })
-                        .collect()
-                })
-                .collect();
+            let shapes: Vec<Shape> =
+                sheet::union_in_window(&group.outlines, period, seam, design.tolerance.mm())
+                    .into_iter()
+                    .map(|s| {
+                        s.into_iter()
+                            .map(|ring| {
+                                ring.into_iter()
+                                    .map(|p| p - DVec2::new(seam, 0.0))
+                                    .collect()
+                            })
+                            .collect()
+                    })
+                    .collect();
             match layers.iter_mut().find(|l| l.name == name) {
                 Some(l) => l.shapes.extend(shapes),
                 None => layers.push(Layer { name, shapes }),

@@ -158,6 +158,104 @@ pub fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
         || (d4 == 0.0 && on(a, b, d))
 }
 
+/// The distance between segments ab and cd (zero where they share a point).
+pub fn segment_distance(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
+    if segments_cross(a, b, c, d) {
+        return 0.0;
+    }
+    let to = |p: DVec2, q: DVec2, r: DVec2| {
+        let e = r - q;
+        let t = ((p - q).dot(e) / e.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+        p.distance(q + t * e)
+    };
+    to(a, c, d)
+        .min(to(b, c, d))
+        .min(to(c, a, b))
+        .min(to(d, a, b))
+}
+
+/// Whether the region bounded by `loops` has a hairline: two edges closer than `gap` mm
+/// that are not neighbours round a corner — on different loops, or on one loop but more
+/// than `turn` times that distance apart along it (a slit, a neck, a pinch, or a tip or
+/// notch sharper than about 1/`turn` radians). Edges are swept in order of their left
+/// ends, so the cost is that of sorting them while edges are short next to the region.
+pub fn has_hairline(loops: &[Vec<DVec2>], gap: f64, turn: f64) -> bool {
+    struct Edge {
+        ring: usize,
+        index: usize,
+        lo: DVec2,
+        hi: DVec2,
+    }
+    // Each loop's length up to each of its points, and in all.
+    let along: Vec<Vec<f64>> = loops
+        .iter()
+        .map(|ring| {
+            let mut acc = vec![0.0];
+            for i in 0..ring.len() {
+                let next = ring[(i + 1) % ring.len()];
+                acc.push(acc[i] + ring[i].distance(next));
+            }
+            acc
+        })
+        .collect();
+    let mut edges: Vec<Edge> = loops
+        .iter()
+        .enumerate()
+        .flat_map(|(ring, pts)| {
+            (0..pts.len()).map(move |index| {
+                let (a, b) = (pts[index], pts[(index + 1) % pts.len()]);
+                Edge {
+                    ring,
+                    index,
+                    lo: a.min(b) - DVec2::splat(0.5 * gap),
+                    hi: a.max(b) + DVec2::splat(0.5 * gap),
+                }
+            })
+        })
+        .collect();
+    edges.sort_by(|e, f| e.lo.x.total_cmp(&f.lo.x));
+    let ends = |e: &Edge| {
+        let ring = &loops[e.ring];
+        (ring[e.index], ring[(e.index + 1) % ring.len()])
+    };
+    // How far apart along their loop edges i and j are (between their nearer ends).
+    let apart = |ring: usize, i: usize, j: usize| {
+        let (i, j) = (i.min(j), i.max(j));
+        let acc = &along[ring];
+        let total = acc[acc.len() - 1];
+        let forward = acc[j] - acc[i + 1];
+        let back = total - (acc[j + 1] - acc[i]);
+        forward.min(back)
+    };
+    let mut active: Vec<usize> = Vec::new();
+    for k in 0..edges.len() {
+        let e = &edges[k];
+        active.retain(|&m| edges[m].hi.x >= e.lo.x);
+        for &m in &active {
+            let f = &edges[m];
+            if f.lo.y > e.hi.y || e.lo.y > f.hi.y {
+                continue;
+            }
+            let n = loops[e.ring].len();
+            let same = e.ring == f.ring;
+            if same
+                && (e.index == f.index
+                    || (e.index + 1) % n == f.index
+                    || (f.index + 1) % n == e.index)
+            {
+                continue;
+            }
+            let ((a, b), (c, d)) = (ends(e), ends(f));
+            let dist = segment_distance(a, b, c, d);
+            if dist < gap && (!same || apart(e.ring, e.index, f.index) > turn * dist) {
+                return true;
+            }
+        }
+        active.push(k);
+    }
+    false
+}
+
 /// Whether `p` lies inside the region bounded by `loops` (even-odd rule).
 pub fn inside_loops(p: DVec2, loops: &[Vec<DVec2>]) -> bool {
     let mut inside = false;
@@ -253,6 +351,51 @@ mod tests {
             let fewer = r * (1.0 - (std::f64::consts::PI / (n - 1) as f64).cos());
             assert!(fewer > tol.mm(), "r {r}: {n} is not the fewest");
         }
+    }
+
+    #[test]
+    fn a_hairline_is_a_near_approach_that_is_not_a_corner() {
+        let circle = |c: DVec2, r: f64, n: usize| -> Vec<DVec2> {
+            (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / n as f64;
+                    c + r * DVec2::new(a.cos(), a.sin())
+                })
+                .collect()
+        };
+        // A tip of `deg` degrees, its sides 3 mm long in ten edges each.
+        let tip = |deg: f64| -> Vec<DVec2> {
+            let h = (0.5 * deg).to_radians();
+            let side = |s: f64, k: usize| 0.3 * k as f64 * DVec2::new(-h.cos(), s * h.sin());
+            let mut pts: Vec<DVec2> = (0..=10).map(|k| side(-1.0, k)).collect();
+            pts.extend((1..=10).rev().map(|k| side(1.0, k)));
+            pts
+        };
+        // Two discs 1 µm apart, then 0.1 mm apart, with a 0.02 mm gap allowed.
+        let c1 = circle(DVec2::ZERO, 1.0, 200);
+        let near = vec![c1.clone(), circle(DVec2::new(2.001, 0.0), 1.0, 200)];
+        let far = vec![c1.clone(), circle(DVec2::new(2.1, 0.0), 1.0, 200)];
+        assert!(has_hairline(&near, 0.02, 50.0));
+        assert!(!has_hairline(&far, 0.02, 50.0));
+        // A finely faceted disc, with one edge 6 µm long among its 0.03 mm ones: no hairline.
+        let mut fine = circle(DVec2::ZERO, 1.0, 200);
+        fine.insert(1, fine[0].lerp(fine[1], 0.0002));
+        assert!(!has_hairline(&[fine], 0.02, 50.0));
+        // A 36° tip is a corner; a 0.5° one (sharper than 1/50 rad) is a hairline.
+        assert!(!has_hairline(&[tip(36.0)], 0.02, 50.0));
+        assert!(has_hairline(&[tip(0.5)], 0.02, 50.0));
+        // A slit into a square, 1 µm wide.
+        let slit = vec![
+            DVec2::new(0.0, 0.0),
+            DVec2::new(2.0, 0.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(1.0005, 2.0),
+            DVec2::new(1.0005, 0.5),
+            DVec2::new(0.9995, 0.5),
+            DVec2::new(0.9995, 2.0),
+            DVec2::new(0.0, 2.0),
+        ];
+        assert!(has_hairline(&[slit], 0.02, 50.0));
     }
 
     #[test]

@@ -180,7 +180,7 @@ fn on_band(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             _ => Rise::By(high),
         };
         regions.extend(
-            union_on_sheet(&batch)
+            union_on_sheet(&batch, design.tolerance.mm())
                 .into_iter()
                 .map(|shape| Region { shape, rise }),
         );
@@ -247,7 +247,7 @@ fn by_booleans(
             && sheet::seam_gap(&group.outlines, circumference).is_none();
         if wraps {
             let t2 = Instant::now();
-            let halves = sheet::wrapped_halves(&group.outlines, circumference, less);
+            let halves = sheet::wrapped_halves(&group.outlines, circumference, less, tol.mm());
             union_2d_ms += ms(t2);
             shapes_made += halves[0].len() + halves[1].len();
             parts = solid::extrude_wrapped(&halves, 0.5 * circumference, &surface, chart, &spec)
@@ -260,7 +260,7 @@ fn by_booleans(
             };
             for batch in batches {
                 let t2 = Instant::now();
-                let shapes = union_on_sheet_less(&batch, less);
+                let shapes = union_on_sheet_less(&batch, less, tol.mm());
                 union_2d_ms += ms(t2);
                 shapes_made += shapes.len();
                 parts.extend(extrude_parts(&shapes, &surface, chart, &spec).map_err(refused)?);

@@ -266,6 +266,31 @@ fn clip_band(outline: &Outline, lo: f64, hi: f64) -> Vec<Outline> {
     clip_to(outline, &strip)
 }
 
+/// How far a corner may reach in a mitred offset ([`without_hairlines`]), in multiples
+/// of the offset: tips finer than about 2° are squared off.
+const MITER_LIMIT: f64 = 50.0;
+
+/// `region` with every gap and every neck narrower than twice `hair` mm closed or cut
+/// through: grown by `hair`, shrunk by twice that and grown back (a closing, then an
+/// opening), with mitred corners, so every corner and every edge comes back where it
+/// was. A slit a fraction of a µm wide between two motifs that nearly touch, or a neck
+/// as thin, is finer than the build's tolerance (`hair`): on the surface the facets on
+/// its two sides sag by up to that and would cross. A region with no such place
+/// ([`crate::geom::has_hairline`]) is returned as it is.
+pub fn without_hairlines(region: &CrossSection, hair: f64) -> CrossSection {
+    let loops: Vec<Vec<DVec2>> = region
+        .to_polygons()
+        .iter()
+        .map(|ring| ring.iter().map(|p| DVec2::new(p.x, p.y)).collect())
+        .collect();
+    // Most regions have none: looking is far cheaper than the offsets.
+    if hair <= 0.0 || !crate::geom::has_hairline(&loops, 2.0 * hair, MITER_LIMIT) {
+        return region.clone();
+    }
+    let mitred = |r: &CrossSection, d: f64| r.offset_with_params(d, 2, MITER_LIMIT, 0);
+    mitred(&mitred(&mitred(region, hair), -2.0 * hair), hair)
+}
+
 /// A clipper region as separate shapes, each its outer loop first, then its holes.
 fn shapes_of(region: &CrossSection) -> Vec<Shape> {
     region
@@ -334,6 +359,7 @@ pub fn wrapped_halves(
     outlines: &[Outline],
     period: f64,
     cut: Option<&CrossSection>,
+    hair: f64,
 ) -> [Vec<Shape>; 2] {
     let half = 0.5 * period;
     let copies: Vec<Outline> = outlines
@@ -349,6 +375,7 @@ pub fn wrapped_halves(
     if let Some(c) = cut {
         all = all.difference(c);
     }
+    let all = without_hairlines(&all, hair);
     let (lo, hi) = copies
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), o| {
@@ -445,10 +472,10 @@ pub fn seam_gap(outlines: &[Outline], period: f64) -> Option<f64> {
     )
 }
 
-/// The union of `outlines` on the sheet, as separate shapes (outer loop, then holes).
-pub fn union_on_sheet(outlines: &[Outline]) -> Vec<Shape> {
-    let loops: Vec<&[DVec2]> = outlines.iter().map(|o| o.points.as_slice()).collect();
-    shapes_of(&region(&loops))
+/// The union of `outlines` on the sheet, as separate shapes (outer loop, then holes),
+/// without gaps or necks finer than twice `hair` mm ([`without_hairlines`]).
+pub fn union_on_sheet(outlines: &[Outline], hair: f64) -> Vec<Shape> {
+    union_on_sheet_less(outlines, None, hair)
 }
 
 /// Where the cutting groups (engrave, pierce) of `groups` take the solid away, grown by
@@ -479,20 +506,25 @@ pub fn cut_away(
 /// As [`union_on_sheet`], less `cut` (see [`cut_away`]): the relief a cutter would take
 /// away anyway is left out in 2D, so no relief wall runs along (or a hair from) a cutter's,
 /// the near-coincidence the 3D boolean is weakest at.
-pub fn union_on_sheet_less(outlines: &[Outline], cut: Option<&CrossSection>) -> Vec<Shape> {
+pub fn union_on_sheet_less(
+    outlines: &[Outline],
+    cut: Option<&CrossSection>,
+    hair: f64,
+) -> Vec<Shape> {
     let loops: Vec<&[DVec2]> = outlines.iter().map(|o| o.points.as_slice()).collect();
-    match cut {
-        Some(c) => shapes_of(&region(&loops).difference(c)),
-        None => shapes_of(&region(&loops)),
-    }
+    let all = match cut {
+        Some(c) => region(&loops).difference(c),
+        None => region(&loops),
+    };
+    shapes_of(&without_hairlines(&all, hair))
 }
 
 /// The union of `outlines` on a periodic sheet, cut to one period starting at `start`:
 /// every shape lies in `start..start + period`, pieces across the window's ends split
 /// there. This is the flat pattern a maker cuts.
-pub fn union_in_window(outlines: &[Outline], period: f64, start: f64) -> Vec<Shape> {
+pub fn union_in_window(outlines: &[Outline], period: f64, start: f64, hair: f64) -> Vec<Shape> {
     if !period.is_finite() {
-        return union_on_sheet(outlines);
+        return union_on_sheet(outlines, hair);
     }
     let mut copies = Vec::with_capacity(outlines.len() * 2);
     for o in outlines {
@@ -520,7 +552,8 @@ pub fn union_in_window(outlines: &[Outline], period: f64, start: f64) -> Vec<Sha
         DVec2::new(start, hi + 1.0),
     ]);
     let loops: Vec<&[DVec2]> = copies.iter().map(|o| o.points.as_slice()).collect();
-    shapes_of(&region(&loops).intersection(&region(&[&window.points])))
+    let all = without_hairlines(&region(&loops), hair);
+    shapes_of(&all.intersection(&region(&[&window.points])))
 }
 
 #[cfg(test)]
@@ -564,11 +597,14 @@ mod tests {
 
     #[test]
     fn overlapping_squares_union_to_one_shape() {
-        let shapes = union_on_sheet(&[
-            square_at(0.0, 2.0),
-            square_at(1.0, 2.0),
-            square_at(5.0, 1.0),
-        ]);
+        let shapes = union_on_sheet(
+            &[
+                square_at(0.0, 2.0),
+                square_at(1.0, 2.0),
+                square_at(5.0, 1.0),
+            ],
+            0.01,
+        );
         assert_eq!(shapes.len(), 2);
         let areas: Vec<f64> = shapes
             .iter()
@@ -578,10 +614,66 @@ mod tests {
     }
 
     #[test]
+    fn a_slit_or_a_neck_finer_than_the_tolerance_goes_and_every_corner_stays() {
+        let area = |shapes: &[Shape]| -> f64 {
+            shapes
+                .iter()
+                .flatten()
+                .map(|r| crate::geom::signed_area(r))
+                .sum()
+        };
+        // Two unit-high strips 0.1 µm apart close into one 4 × 1 strip; one 0.3 mm
+        // further on keeps its gap.
+        let shapes = union_on_sheet(
+            &[
+                square_at(0.0, 2.0),
+                square_at(2.0 + 1e-7, 2.0),
+                square_at(4.3, 1.0),
+            ],
+            0.01,
+        );
+        assert_eq!(shapes.len(), 2, "{shapes:?}");
+        assert!((area(&shapes) - 5.0).abs() < 1e-5, "{}", area(&shapes));
+        // Two unit squares joined by a strip 1 mm long and 0.1 µm wide part, each whole.
+        let strip = Outline::new(vec![
+            DVec2::new(0.5, 0.5),
+            DVec2::new(2.5, 0.5),
+            DVec2::new(2.5, 0.5 + 1e-7),
+            DVec2::new(0.5, 0.5 + 1e-7),
+        ]);
+        let shapes = union_on_sheet(&[square_at(0.0, 1.0), strip, square_at(2.0, 1.0)], 0.01);
+        assert_eq!(shapes.len(), 2, "{shapes:?}");
+        assert!((area(&shapes) - 2.0).abs() < 1e-5, "{}", area(&shapes));
+        // A five-pointed star (36° tips, sharp notches) beside the slit keeps its area and
+        // its points through the offsets.
+        let star: Vec<DVec2> = (0..10)
+            .map(|k| {
+                let a = std::f64::consts::PI * k as f64 / 5.0;
+                let r = if k % 2 == 0 { 3.0 } else { 1.2 };
+                DVec2::new(r * a.cos(), r * a.sin())
+            })
+            .collect();
+        let before = crate::geom::signed_area(&star);
+        let slit = [square_at(10.0, 2.0), square_at(12.0 + 1e-7, 2.0)];
+        let shapes = union_on_sheet(&[&slit[..], &[Outline::new(star.clone())]].concat(), 0.01);
+        assert_eq!(shapes.len(), 2);
+        let star_shape = shapes.iter().find(|s| s[0][0].x < 5.0).unwrap();
+        let after = crate::geom::signed_area(&star_shape[0]);
+        assert!((after - before).abs() < 1e-7 * before, "{after} {before}");
+        for p in &star {
+            let near = star_shape[0]
+                .iter()
+                .map(|q| q.distance(*p))
+                .fold(f64::MAX, f64::min);
+            assert!(near < 1e-7, "corner {p} moved {near} mm");
+        }
+    }
+
+    #[test]
     fn a_window_cuts_a_continuous_border_at_its_ends_keeping_the_area() {
         // Ten overlapping squares round a 10 mm period: one strip 10 mm long.
         let ring: Vec<Outline> = (0..10).map(|i| square_at(i as f64 + 0.3, 1.5)).collect();
-        let shapes = union_in_window(&ring, 10.0, 2.0);
+        let shapes = union_in_window(&ring, 10.0, 2.0, 0.01);
         assert_eq!(shapes.len(), 1);
         let area = crate::geom::signed_area(&shapes[0][0]);
         assert!((area - 10.0).abs() < 1e-6, "{area}");

@@ -815,7 +815,7 @@ mod tests {
             DVec2::new(40.0, 10.0),
             0.5,
         )));
-        let halves = crate::sheet::wrapped_halves(&outlines, period, None);
+        let halves = crate::sheet::wrapped_halves(&outlines, period, None, 0.01);
         // Every cut point lies on its line, at the same y on both sides.
         let on = |shapes: &Vec<Shape>, x: f64| {
             let mut ys: Vec<f64> = shapes
