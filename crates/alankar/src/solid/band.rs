@@ -150,7 +150,14 @@ pub fn band_relief(
         .iter()
         .map(|(shape, rise, _, _)| match rise {
             Rise::By(h) => Some((
-                Lift::of(shape, surface, chart, false, sharp_angle(surface, h.abs())),
+                Lift::of(
+                    shape,
+                    surface,
+                    chart,
+                    false,
+                    sharp_angle(surface, h.abs()),
+                    (h.min(0.0), h.max(0.0)),
+                ),
                 *h,
             )),
             Rise::Through => None,

@@ -66,7 +66,8 @@ pub fn extrude_parts(
     let parts: Vec<(bool, Mesh)> = shapes
         .par_iter()
         .map(|shape| {
-            let way = Lift::of(shape, surface, chart, body.through, sharp);
+            let span = (body.h_low, body.h_high);
+            let way = Lift::of(shape, surface, chart, body.through, sharp, span);
             let own = way.own_rays();
             let lift = |p: DVec2, h: f64| way.point(surface, chart, p, h);
             let (points, tris) = match body.inset {
@@ -264,13 +265,14 @@ pub(super) struct Lift {
 }
 
 impl Lift {
-    /// The lift for `shape` (see [`Rays::of`]).
+    /// The lift for `shape` between offsets `span` (see [`Rays::of`]).
     pub(super) fn of(
         shape: &Shape,
         surface: &dyn Surface,
         chart: SheetChart,
         through: bool,
         sharp: f64,
+        span: (f64, f64),
     ) -> Self {
         if let Some(o) = surface.relief_centre().filter(|_| !through) {
             return Lift {
@@ -280,7 +282,7 @@ impl Lift {
             };
         }
         Lift {
-            rays: Rays::of(shape, surface, chart, through, sharp),
+            rays: Rays::of(shape, surface, chart, through, sharp, span),
             through,
             shared: false,
         }
@@ -367,20 +369,29 @@ enum Rays {
 /// axis ([`Surface::axis_point`]) where it has one.
 const WIDE: f64 = 0.1;
 
+/// How deep a body may reach towards where its surface's normals meet, as a share of
+/// that distance (the radius of curvature), before its walls run parallel ([`Rays`]):
+/// normals that nearly meet inside the body would bring its walls together, and cross.
+const FOCUS: f64 = 0.5;
+
 /// A tip or notch sharper than this (radians) has its shape's walls along [`Rays`], or
 /// less where the surface bends gently for the body's height ([`extrude_parts`]).
 const SHARP: f64 = 30.0 * std::f64::consts::PI / 180.0;
 
 impl Rays {
-    /// The rays for `shape`: a piercing from the apex its surface gives, if any; relief
-    /// with a sharp tip or notch from the centre of its surface's mean curvature at the
-    /// shape's centre (along the normal there on a flat face); otherwise none.
+    /// The rays for `shape` between offsets `span`: a piercing from the apex its surface
+    /// gives, if any; a body that reaches near where the normals at its centre meet
+    /// ([`FOCUS`]: a cut through a bell's top, thick for its bend) along the direction
+    /// there, as a drill goes; a shape with a sharp tip or notch from the centre of its
+    /// surface's mean curvature at the shape's centre (along the normal there on a flat
+    /// face); otherwise none.
     fn of(
         shape: &Shape,
         surface: &dyn Surface,
         chart: SheetChart,
         through: bool,
         sharp: f64,
+        span: (f64, f64),
     ) -> Option<Self> {
         let (lo, hi) = shape
             .first()?
@@ -389,15 +400,10 @@ impl Rays {
                 (a.min(*p), b.max(*p))
             });
         let centre = 0.5 * (lo + hi);
-        if through {
-            return surface
-                .through_apex(chart.to_uv(centre))
-                .map(|o| Rays::From(o, 1.0));
-        }
-        if !has_sharp_corner(shape, sharp) {
-            return None;
-        }
         let uv = chart.to_uv(centre);
+        if let Some(o) = surface.through_apex(uv).filter(|_| through) {
+            return Some(Rays::From(o, 1.0));
+        }
         let (p, n) = (surface.point(uv), surface.normal(uv));
         // Normal curvature along each sheet axis, by a 0.1 mm step: positive where the
         // normals spread outward (a convex face).
@@ -406,7 +412,21 @@ impl Rays {
             let d = surface.point(q) - p;
             (surface.normal(q) - n).dot(d) / d.length_squared().max(1e-18)
         };
-        let mean = 0.5 * (bend(DVec2::new(0.1, 0.0)) + bend(DVec2::new(0.0, 0.1)));
+        let (across, along) = (bend(DVec2::new(0.1, 0.0)), bend(DVec2::new(0.0, 0.1)));
+        // Normals meet inside a convex face (below it) and outside a hollow one.
+        let (inward, outward) = ((-span.0).max(0.0), span.1.max(0.0));
+        if inward * across.max(along) > FOCUS || outward * -across.min(along) > FOCUS {
+            let d = if through {
+                (surface.through_point(uv, 1.0) - p).normalize_or(n)
+            } else {
+                n
+            };
+            return Some(Rays::Along(d));
+        }
+        if !has_sharp_corner(shape, sharp) {
+            return None;
+        }
+        let mean = 0.5 * (across + along);
         // A shape wide for that centre's distance (a union of motifs far round a band)
         // would lean far off the normals at its ends: from the axis, where there is one.
         if 0.5 * (hi - lo).length() * mean.abs() > WIDE {
