@@ -245,14 +245,25 @@ fn by_booleans(
         let wraps = periodic
             && key.insets_mm() == (0.0, 0.0)
             && sheet::seam_gap(&group.outlines, circumference).is_none();
+        let mut wrapped = false;
         if wraps {
             let t2 = Instant::now();
             let halves = sheet::wrapped_halves(&group.outlines, circumference, less, tol.mm());
             union_2d_ms += ms(t2);
-            shapes_made += halves[0].len() + halves[1].len();
             parts = solid::extrude_wrapped(&halves, 0.5 * circumference, &surface, chart, &spec)
                 .map_err(refused)?;
-        } else {
+            // The joined body runs along the normals all round, so where it reaches near
+            // where they meet (a cut through a bell's top) its walls may cross: then the
+            // halves go to the kernel as shapes of their own, each cut as it can be.
+            wrapped = !solid::near_focus(&surface, (h_low, h_high))
+                || parts.iter().all(|p| solid::clashes(p).is_empty());
+            if wrapped {
+                shapes_made += halves[0].len() + halves[1].len();
+            } else {
+                parts.clear();
+            }
+        }
+        if !wrapped {
             let batches = if periodic {
                 seam_batches(&group.outlines, circumference)
             } else {

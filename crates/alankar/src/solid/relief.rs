@@ -248,6 +248,12 @@ pub fn extrude_wrapped(
     Ok(out)
 }
 
+/// Whether a body between offsets `span` mm may reach near where `surface`'s normals
+/// meet somewhere ([`FOCUS`] of its tightest radius of curvature).
+pub fn near_focus(surface: &dyn Surface, span: (f64, f64)) -> bool {
+    (-span.0).max(span.1) > FOCUS * surface.min_curvature_radius()
+}
+
 /// A tip or notch sharper than this many radians has its walls along its own [`Rays`]
 /// on `surface` for a body `height` mm tall: the twist of per-point directions grows
 /// with the height over the surface's radius of curvature (8× that, at most 30°).
