@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Seeds the fuzz corpora: design files and sketches from designs/, and small meshes
+"""Seeds the fuzz corpora: design files and sketches from designs/ (and the numbered
+regressions from tests/regressions/), and small meshes
 (a tetrahedron and a cube, closed and broken) in binary STL, ASCII STL, 3MF and OBJ.
 Each mesh input starts with one byte that picks its reader (0 STL, 1 3MF, 2 OBJ)."""
 import io, pathlib, struct, zipfile
@@ -14,6 +15,10 @@ def put(target, name, data):
     (d / name).write_bytes(data if isinstance(data, bytes) else data.encode())
 
 for f in sorted(designs.glob("*.toml")):
+    put("design", f.name, f.read_text())
+    put("pipeline", f.name, f.read_text())
+# The numbered regressions: each once broke the build.
+for f in sorted((here.parent / "tests" / "regressions").glob("*.toml")):
     put("design", f.name, f.read_text())
     put("pipeline", f.name, f.read_text())
 for f in sorted((designs / "sketches").glob("*.toml")):

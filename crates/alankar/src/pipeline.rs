@@ -245,6 +245,13 @@ fn by_booleans(
         let wraps = periodic
             && key.insets_mm() == (0.0, 0.0)
             && sheet::seam_gap(&group.outlines, circumference).is_none();
+        // Hairlines are closed and cut for straight walls; a drafted wall insets its
+        // shape on its own terms, and the offsets' corners made it pinch.
+        let hair = if key.insets_mm() == (0.0, 0.0) {
+            tol.mm()
+        } else {
+            0.0
+        };
         let mut wrapped = false;
         if wraps {
             let t2 = Instant::now();
@@ -271,7 +278,7 @@ fn by_booleans(
             };
             for batch in batches {
                 let t2 = Instant::now();
-                let shapes = union_on_sheet_less(&batch, less, tol.mm());
+                let shapes = union_on_sheet_less(&batch, less, hair);
                 union_2d_ms += ms(t2);
                 shapes_made += shapes.len();
                 parts.extend(extrude_parts(&shapes, &surface, chart, &spec).map_err(refused)?);
