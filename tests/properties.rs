@@ -171,6 +171,10 @@ fn every_generated_design_gives_a_valid_solid_or_an_input_error() {
             c.piece, c.cluster, c.motif, c.layout, c.operation, c.build
         );
         let plain = format!("[piece]\n{}metal = \"22k\"\n{}", c.piece, c.build);
+        // The case being built, for one that takes long.
+        if let Some(d) = &meshes {
+            std::fs::write(d.join("running.toml"), &text).unwrap();
+        }
         let outcome = std::panic::catch_unwind(|| {
             let d = match design::parse(&text, "case.toml") {
                 Ok(d) => d,
