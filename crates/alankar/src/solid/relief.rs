@@ -608,11 +608,25 @@ pub fn drafted(
         .iter()
         .flat_map(|ring| (0..ring.len()).map(move |i| (ring[i], ring[(i + 1) % ring.len()])))
         .collect();
+    // Only the segments nearer than the inset change a height: each is listed in every
+    // cell of that size its box, grown by the inset, covers, so a point's own cell holds
+    // every segment that matters to it (none: the full height).
+    let cell = |p: DVec2| ((p.x / inset).floor() as i64, (p.y / inset).floor() as i64);
+    let mut near: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (k, &(a, b)) in segments.iter().enumerate() {
+        let (lo, hi) = (cell(a.min(b) - inset), cell(a.max(b) + inset));
+        for i in lo.0..=hi.0 {
+            for j in lo.1..=hi.1 {
+                near.entry((i, j)).or_default().push(k);
+            }
+        }
+    }
     let dist = |p: DVec2| {
-        segments
-            .iter()
-            .map(|&(a, b)| crate::units::distance_to_segment(p, a, b))
-            .fold(f64::INFINITY, f64::min)
+        near.get(&cell(p)).map_or(f64::INFINITY, |ks| {
+            ks.iter()
+                .map(|&k| crate::units::distance_to_segment(p, segments[k].0, segments[k].1))
+                .fold(f64::INFINITY, f64::min)
+        })
     };
     let height = |p: DVec2| z0 + (z1 - z0) * (dist(p) / inset).min(1.0);
     let inside = |p: DVec2| crate::geom::inside_loops(p, shape);
