@@ -163,15 +163,23 @@ pub fn segment_distance(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
     if segments_cross(a, b, c, d) {
         return 0.0;
     }
-    let to = |p: DVec2, q: DVec2, r: DVec2| {
-        let e = r - q;
-        let t = ((p - q).dot(e) / e.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
-        p.distance(q + t * e)
-    };
+    let to = distance_to_segment;
     to(a, c, d)
         .min(to(b, c, d))
         .min(to(c, a, b))
         .min(to(d, a, b))
+}
+
+/// Distance from `p` to the straight segment `a`–`b`.
+pub fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + t * ab)
 }
 
 /// Whether the region bounded by `loops` has a hairline: two edges closer than `gap` mm

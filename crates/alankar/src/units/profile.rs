@@ -334,17 +334,7 @@ fn subdivide(
     }
 }
 
-/// Distance from `p` to the straight segment `a`–`b`.
-pub fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let len2 = ab.length_squared();
-    let t = if len2 > 0.0 {
-        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(a + t * ab)
-}
+pub use crate::geom::distance_to_segment;
 
 /// The symmetry classes of the paper's Table 1, plus the circle and the free shape.
 #[derive(Clone, Copy, Debug, PartialEq)]
