@@ -270,16 +270,73 @@ pub fn inside_loops(p: DVec2, loops: &[Vec<DVec2>]) -> bool {
     for ring in loops {
         let n = ring.len();
         for i in 0..n {
-            let (a, b) = (ring[i], ring[(i + 1) % n]);
-            if (a.y > p.y) != (b.y > p.y) {
-                let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
-                if x > p.x {
-                    inside = !inside;
-                }
-            }
+            inside ^= crosses_right(p, ring[i], ring[(i + 1) % n]);
         }
     }
     inside
+}
+
+/// Whether the ray from `p` towards +x crosses the segment `a`–`b` (half-open in y, so a
+/// ray through a vertex counts it once).
+fn crosses_right(p: DVec2, a: DVec2, b: DVec2) -> bool {
+    (a.y > p.y) != (b.y > p.y) && a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) > p.x
+}
+
+/// [`inside_loops`] prepared for many queries on one region of many segments: each
+/// segment is listed in the horizontal strips its y-range covers, so a query crosses only
+/// its own strip's segments. The same answer as [`inside_loops`] at every point.
+pub struct Inside {
+    low: f64,
+    step: f64,
+    strips: Vec<Vec<(DVec2, DVec2)>>,
+}
+
+impl Inside {
+    /// Prepares `loops` for [`Inside::contains`].
+    pub fn new(loops: &[Vec<DVec2>]) -> Self {
+        let segments: Vec<(DVec2, DVec2)> = loops
+            .iter()
+            .flat_map(|ring| (0..ring.len()).map(move |i| (ring[i], ring[(i + 1) % ring.len()])))
+            .collect();
+        let (low, high) = segments
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| {
+                (l.min(s.0.y), h.max(s.0.y))
+            });
+        // About four segments a strip, but no more strips than keep the lists within five
+        // entries a segment (tall segments are listed in every strip they span); one strip
+        // for an empty or flat region.
+        let rise: f64 = segments.iter().map(|(a, b)| (a.y - b.y).abs()).sum();
+        let by_rise = 4.0 * segments.len() as f64 * (high - low) / rise.max(f64::MIN_POSITIVE);
+        let count = ((segments.len() / 4) as f64)
+            .min(by_rise)
+            .clamp(1.0, 65_536.0) as usize;
+        let step = if high > low {
+            (high - low) / count as f64
+        } else {
+            1.0
+        };
+        let mut strips = vec![Vec::new(); count];
+        let strip = |y: f64| (((y - low) / step).floor().max(0.0) as usize).min(count - 1);
+        for &(a, b) in &segments {
+            for list in &mut strips[strip(a.y.min(b.y))..=strip(a.y.max(b.y))] {
+                list.push((a, b));
+            }
+        }
+        Inside { low, step, strips }
+    }
+
+    /// Whether `p` lies inside the region (even-odd rule).
+    pub fn contains(&self, p: DVec2) -> bool {
+        let at = (p.y - self.low) / self.step;
+        // Below the strips (or NaN) no segment spans p.y; above, the last strip answers.
+        if at.is_nan() || at < 0.0 {
+            return false;
+        }
+        let list = &self.strips[(at.floor() as usize).min(self.strips.len() - 1)];
+        list.iter()
+            .fold(false, |inside, &(a, b)| inside ^ crosses_right(p, a, b))
+    }
 }
 
 /// Gauss–Legendre nodes and weights on [0, 1], `n` of them (Newton on P_n).
@@ -404,6 +461,61 @@ mod tests {
             DVec2::new(0.0, 2.0),
         ];
         assert!(has_hairline(&[slit], 0.02, 50.0));
+    }
+
+    #[test]
+    fn the_prepared_inside_test_answers_as_the_plain_one() {
+        let ring = |c: DVec2, r: f64, n: usize, wobble: f64| -> Vec<DVec2> {
+            (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / n as f64;
+                    c + r * (1.0 + wobble * (7.0 * a).sin()) * DVec2::new(a.cos(), a.sin())
+                })
+                .collect()
+        };
+        // A wavy disc with two holes, and a comb of 40 teeth each spanning the full height
+        // (tall segments in every strip).
+        let mut hole = ring(DVec2::new(-0.8, 0.3), 0.5, 90, 0.1);
+        hole.reverse();
+        let mut hole2 = ring(DVec2::new(0.9, -0.4), 0.4, 60, 0.0);
+        hole2.reverse();
+        let disc = vec![ring(DVec2::ZERO, 2.0, 700, 0.2), hole, hole2];
+        let mut comb = vec![DVec2::new(0.0, -1.0)];
+        for k in 0..40 {
+            let x = k as f64 * 0.1;
+            comb.extend([
+                DVec2::new(x + 0.05, -1.0),
+                DVec2::new(x + 0.05, 3.0),
+                DVec2::new(x + 0.1, 3.0),
+                DVec2::new(x + 0.1, -1.0),
+            ]);
+        }
+        comb.push(DVec2::new(4.0, -2.0));
+        comb.push(DVec2::new(0.0, -2.0));
+        let comb = vec![comb];
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for loops in [&disc, &comb] {
+            let fast = Inside::new(loops);
+            let (lo, hi) = bounds(&loops.concat());
+            let mut inside = 0;
+            // Random points over a box wider than the region, and every vertex's height.
+            let mut queries: Vec<DVec2> = (0..20_000)
+                .map(|_| lo - 0.5 + (hi - lo + 1.0) * DVec2::new(next(), next()))
+                .collect();
+            queries.extend(loops.iter().flatten().map(|v| DVec2::new(v.x - 0.01, v.y)));
+            queries.push(DVec2::new(0.0, f64::NAN));
+            for q in queries {
+                assert_eq!(fast.contains(q), inside_loops(q, loops), "at {q}");
+                inside += inside_loops(q, loops) as usize;
+            }
+            assert!(inside > 2000, "only {inside} points inside");
+        }
     }
 
     #[test]

@@ -629,7 +629,8 @@ pub fn drafted(
         })
     };
     let height = |p: DVec2| z0 + (z1 - z0) * (dist(p) / inset).min(1.0);
-    let inside = |p: DVec2| crate::geom::inside_loops(p, shape);
+    let region_test = crate::geom::Inside::new(shape);
+    let inside = |p: DVec2| region_test.contains(p);
     let mut z: Vec<f64> = Vec::new();
     loop {
         let points = positions(&cdt);
@@ -678,7 +679,11 @@ pub fn drafted(
         }
         if points.len() + splits.len() > MAX_DRAFT_POINTS {
             return Err(SolidError::Refused(format!(
-                "drafting a motif needs more than {MAX_DRAFT_POINTS} points; use a smaller taper_deg or a coarser tolerance"
+                "drafting the walls of a motif region ({} outline edges, {:.1} mm²) needs more than {MAX_DRAFT_POINTS} points: {} placed and {} more asked to follow the draft within {tol} mm; use fewer or more widely spaced motifs (so fewer merge into one region) or a smaller taper_deg",
+                segments.len(),
+                shape.iter().map(|r| crate::geom::signed_area(r)).sum::<f64>().abs(),
+                points.len(),
+                splits.len()
             )));
         }
         for q in splits {
