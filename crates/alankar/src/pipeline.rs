@@ -252,6 +252,9 @@ fn by_booleans(
         } else {
             0.0
         };
+        let span = (h_low, h_high);
+        // Bodies with sharp tips are checked for crossing walls before the kernel.
+        let mut sharp = false;
         let mut wrapped = false;
         if wraps {
             let t2 = Instant::now();
@@ -266,6 +269,7 @@ fn by_booleans(
                 || parts.iter().all(|p| solid::clashes(p).is_empty());
             if wrapped {
                 shapes_made += halves[0].len() + halves[1].len();
+                sharp = solid::has_sharp_tips(halves.iter().flatten(), &surface, span);
             } else {
                 parts.clear();
             }
@@ -281,7 +285,23 @@ fn by_booleans(
                 let shapes = union_on_sheet_less(&batch, less, hair);
                 union_2d_ms += ms(t2);
                 shapes_made += shapes.len();
+                sharp |= solid::has_sharp_tips(&shapes, &surface, span);
                 parts.extend(extrude_parts(&shapes, &surface, chart, &spec).map_err(refused)?);
+            }
+        }
+        // A tip too sharp for its height on a face this curved crosses its own walls
+        // (normals twist where the curvatures round and along the piece differ): a
+        // design the construction cannot follow, refused where it happens.
+        if sharp {
+            use rayon::prelude::*;
+            let crossing = parts.par_iter().find_map_any(|part| {
+                let &(t, _) = solid::clashes(part).first()?;
+                let corners = part.triangles[t as usize].map(|i| part.vertices[i as usize]);
+                Some(corners.iter().sum::<glam::DVec3>() / 3.0)
+            });
+            if let Some(at) = crossing {
+                let tapered = key.insets_mm() != (0.0, 0.0);
+                return Err(BuildError::Design(crossing_walls(group, span, tapered, at)));
             }
         }
         for part in &parts {
@@ -313,6 +333,29 @@ fn by_booleans(
     timings.boolean_ms = ms(t);
 
     Ok((mesh, shapes_made))
+}
+
+/// Why a group's body is refused where its walls cross near `at`.
+fn crossing_walls(
+    group: &sheet::Group,
+    span: (f64, f64),
+    tapered: bool,
+    at: glam::DVec3,
+) -> String {
+    use crate::design::Operation;
+    let (what, key) = match group.operation {
+        Operation::Emboss { .. } => ("relief", "height_mm"),
+        Operation::Engrave { .. } => ("engraving", "depth_mm"),
+        Operation::Pierce => ("piercing", "thickness_mm"),
+    };
+    format!(
+        "the {what}'s walls ({:.2} mm) cross each other near ({:.2}, {:.2}, {:.2}) mm, where a motif's tip or notch is too sharp for a wall that tall on a face curved this tightly; use a lower {key}{}, or larger or blunter motifs",
+        span.1.max(-span.0),
+        at.x,
+        at.y,
+        at.z,
+        if tapered { ", a smaller taper_deg" } else { "" }
+    )
 }
 
 /// The solid as a file will hold it, mended where rounding to f32 folds a sliver, and

@@ -254,6 +254,19 @@ pub fn near_focus(surface: &dyn Surface, span: (f64, f64)) -> bool {
     (-span.0).max(span.1) > FOCUS * surface.min_curvature_radius()
 }
 
+/// Whether any of `shapes` has a tip or notch sharper than per-point directions keep
+/// apart for a body between offsets `span` mm on `surface` ([`sharp_angle`]): its walls
+/// may cross where it cannot take rays of its own (joined round the piece), or where its
+/// own rays do not hold it (a draft's ridge).
+pub fn has_sharp_tips<'a>(
+    shapes: impl IntoIterator<Item = &'a Shape>,
+    surface: &dyn Surface,
+    span: (f64, f64),
+) -> bool {
+    let sharp = sharp_angle(surface, span.1 - span.0);
+    shapes.into_iter().any(|s| has_sharp_corner(s, sharp))
+}
+
 /// A tip or notch sharper than this many radians has its walls along its own [`Rays`]
 /// on `surface` for a body `height` mm tall: the twist of per-point directions grows
 /// with the height over the surface's radius of curvature (8× that, at most 30°).
