@@ -103,11 +103,18 @@ fn build_with(design: &Design, on_face: bool) -> Result<Built, BuildError> {
     let (mesh, written, checks) = match done {
         Some(d) => d,
         None => {
-            let (mesh, shapes) = by_booleans(design, &laid, &mut timings)?;
+            let (mesh, shapes, suspects) = by_booleans(design, &laid, &mut timings)?;
             features.merged = laid_outlines(&laid).saturating_sub(shapes);
             let t = Instant::now();
             let d = finished(mesh, design.shrinkage);
             timings.check_ms += ms(t);
+            // A solid that crosses itself where a body's sharp tip crossed its own walls
+            // is refused with where and why.
+            if d.2.self_intersections > 0 {
+                if let Some(why) = suspects.iter().find_map(Suspect::crossing) {
+                    return Err(BuildError::Design(why));
+                }
+            }
             d
         }
     };
@@ -198,7 +205,7 @@ fn by_booleans(
     design: &Design,
     laid: &sheet::Laid,
     timings: &mut Timings,
-) -> Result<(Mesh, usize), BuildError> {
+) -> Result<(Mesh, usize, Vec<Suspect>), BuildError> {
     let tol = design.tolerance;
     let base = design.piece.base_meshes(tol)?;
     let surface = design.piece.surface();
@@ -221,6 +228,7 @@ fn by_booleans(
         .flatten();
     let mut union_2d_ms = 0.0;
     let mut shapes_made = 0;
+    let mut suspects = Vec::new();
     for (key, group) in &laid.groups {
         let (h_low, h_high) = key.offsets_mm();
         let through = matches!(group.operation, crate::design::Operation::Pierce);
@@ -289,23 +297,16 @@ fn by_booleans(
                 parts.extend(extrude_parts(&shapes, &surface, chart, &spec).map_err(refused)?);
             }
         }
-        // A tip too sharp for its height on a face this curved crosses its own walls
-        // (normals twist where the curvatures round and along the piece differ): a
-        // design the construction cannot follow, refused where it happens.
-        if sharp {
-            use rayon::prelude::*;
-            let crossing = parts.par_iter().find_map_any(|part| {
-                let &(t, _) = solid::clashes(part).first()?;
-                let corners = part.triangles[t as usize].map(|i| part.vertices[i as usize]);
-                Some(corners.iter().sum::<glam::DVec3>() / 3.0)
-            });
-            if let Some(at) = crossing {
-                let tapered = key.insets_mm() != (0.0, 0.0);
-                return Err(BuildError::Design(crossing_walls(group, span, tapered, at)));
-            }
-        }
         for part in &parts {
             bodies.push(Kernel::import(part, "a motif body")?);
+        }
+        if sharp {
+            suspects.push(Suspect {
+                operation: group.operation,
+                span,
+                tapered: key.insets_mm() != (0.0, 0.0),
+                parts,
+            });
         }
         let body = Kernel::union_all(bodies)?;
         if let Some(b) = body {
@@ -332,30 +333,44 @@ fn by_booleans(
     let mesh = solid.simplify(SLIVER_MM)?.mesh();
     timings.boolean_ms = ms(t);
 
-    Ok((mesh, shapes_made))
+    Ok((mesh, shapes_made, suspects))
 }
 
-/// Why a group's body is refused where its walls cross near `at`.
-fn crossing_walls(
-    group: &sheet::Group,
+/// A group's bodies with tips or notches sharp for their height on their face
+/// ([`solid::has_sharp_tips`]), kept to say why, if the solid fails its check.
+struct Suspect {
+    operation: crate::design::Operation,
     span: (f64, f64),
     tapered: bool,
-    at: glam::DVec3,
-) -> String {
-    use crate::design::Operation;
-    let (what, key) = match group.operation {
-        Operation::Emboss { .. } => ("relief", "height_mm"),
-        Operation::Engrave { .. } => ("engraving", "depth_mm"),
-        Operation::Pierce => ("piercing", "thickness_mm"),
-    };
-    format!(
-        "the {what}'s walls ({:.2} mm) cross each other near ({:.2}, {:.2}, {:.2}) mm, where a motif's tip or notch is too sharp for a wall that tall on a face curved this tightly; use a lower {key}{}, or larger or blunter motifs",
-        span.1.max(-span.0),
-        at.x,
-        at.y,
-        at.z,
-        if tapered { ", a smaller taper_deg" } else { "" }
-    )
+    parts: Vec<Mesh>,
+}
+
+impl Suspect {
+    /// Where the bodies' walls cross themselves, as a refusal naming what to change: a
+    /// tip too sharp for its height on a face this curved (normals twist where the
+    /// curvatures round and along the piece differ), which the construction cannot follow.
+    fn crossing(&self) -> Option<String> {
+        use crate::design::Operation;
+        use rayon::prelude::*;
+        let at = self.parts.par_iter().find_map_any(|part| {
+            let &(t, _) = solid::clashes(part).first()?;
+            let corners = part.triangles[t as usize].map(|i| part.vertices[i as usize]);
+            Some(corners.iter().sum::<glam::DVec3>() / 3.0)
+        })?;
+        let (what, key) = match self.operation {
+            Operation::Emboss { .. } => ("relief", "height_mm"),
+            Operation::Engrave { .. } => ("engraving", "depth_mm"),
+            Operation::Pierce => ("piercing", "thickness_mm"),
+        };
+        Some(format!(
+            "the {what}'s walls ({:.2} mm) cross each other near ({:.2}, {:.2}, {:.2}) mm, where a motif's tip or notch is too sharp for a wall that tall on a face curved this tightly; use a lower {key}{}, or larger or blunter motifs",
+            self.span.1.max(-self.span.0),
+            at.x,
+            at.y,
+            at.z,
+            if self.tapered { ", a smaller taper_deg" } else { "" }
+        ))
+    }
 }
 
 /// The solid as a file will hold it, mended where rounding to f32 folds a sliver, and
