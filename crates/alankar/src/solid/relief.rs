@@ -172,7 +172,7 @@ pub fn extrude_wrapped(
     let mut points: Vec<DVec2> = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::new();
     let mut on_cut: std::collections::HashMap<(usize, u64), u32> = Default::default();
-    for &shape in &cut {
+    for shape in cut {
         let rings: Shape = shape
             .iter()
             .map(|ring| {
@@ -244,24 +244,7 @@ pub fn extrude_wrapped(
     let period = 2.0 * half;
     let lift =
         |p: DVec2, h: f64| way.point(surface, chart, DVec2::new(p.x.rem_euclid(period), p.y), h);
-    // Its walls cannot take rays of their own: with a tip sharper than they would hold
-    // apart unsplit, they are split in rows, more the sharper the tip (twice the
-    // threshold over the tip's angle, at most MAX_ROWS).
-    let sharp = sharp_angle(surface, body.h_high - body.h_low);
-    let tip = cut
-        .iter()
-        .map(|s| sharpest_corner(s))
-        .fold(f64::INFINITY, f64::min);
-    let rows = if tip < sharp {
-        (2.0 * sharp / tip.max(1e-3)).ceil().clamp(2.0, MAX_ROWS) as usize
-    } else {
-        1
-    };
-    let (low, high) = (
-        vec![body.h_low; points.len()],
-        vec![body.h_high; points.len()],
-    );
-    out.push(extrude_rows(&points, &triangles, lift, &low, &high, rows));
+    out.push(extrude(&points, &triangles, lift, body.h_low, body.h_high));
     Ok(out)
 }
 
@@ -489,27 +472,16 @@ impl Rays {
     }
 }
 
-/// The most rows a wrapped body's walls are split in at a sharp tip.
-const MAX_ROWS: f64 = 32.0;
-
-/// The sharpest corner of any loop of `shape`, radians (π for none).
-fn sharpest_corner(shape: &Shape) -> f64 {
-    shape
-        .iter()
-        .flat_map(|ring| {
-            let n = ring.len();
-            (0..n).map(move |i| {
-                let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
-                (a - b).angle_to(c - b).abs()
-            })
-        })
-        .fold(std::f64::consts::PI, f64::min)
-}
-
 /// Whether any loop of `shape` turns back sharper than `sharp` radians at a corner (a
 /// tip, or a notch between two lobes).
 fn has_sharp_corner(shape: &Shape, sharp: f64) -> bool {
-    sharpest_corner(shape) < sharp
+    shape.iter().any(|ring| {
+        let n = ring.len();
+        (0..n).any(|i| {
+            let (a, b, c) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+            (a - b).angle_to(c - b).abs() < sharp
+        })
+    })
 }
 
 /// A constrained Delaunay triangulation of one shape, refined to `max_edge`; returns the
@@ -757,21 +729,6 @@ pub fn extrude_heights(
     low: &[f64],
     high: &[f64],
 ) -> Mesh {
-    extrude_rows(points, tris, lift, low, high, 1)
-}
-
-/// As [`extrude_heights`], each wall split into `rows` rows of equal height, so its flat
-/// facets follow a wall whose directions twist up its height (a sharp tip's two walls,
-/// raised along per-point normals, stay apart).
-pub fn extrude_rows(
-    points: &[DVec2],
-    tris: &[[u32; 3]],
-    lift: impl Fn(DVec2, f64) -> glam::DVec3,
-    low: &[f64],
-    high: &[f64],
-    rows: usize,
-) -> Mesh {
-    let rows = rows.max(1);
     // Compact to the vertices the region uses.
     let mut remap = vec![u32::MAX; points.len()];
     let mut used = Vec::new();
@@ -808,54 +765,20 @@ pub fn extrude_rows(
             below[t[1] as usize],
         ]);
     }
-    // Each boundary point's column from its bottom vertex up to its top: the rows'
-    // points between, where the heights differ.
-    let mut columns: std::collections::HashMap<u32, Vec<u32>> = Default::default();
-    let mut column = |k: u32, vertices: &mut Vec<glam::DVec3>| -> Vec<u32> {
-        columns
-            .entry(k)
-            .or_insert_with(|| {
-                let i = used[k as usize];
-                if below[k as usize] == k || rows == 1 {
-                    return vec![below[k as usize], k];
-                }
-                let mut c = vec![below[k as usize]];
-                for r in 1..rows {
-                    let h = low[i] + (high[i] - low[i]) * r as f64 / rows as f64;
-                    vertices.push(lift(points[i], h));
-                    c.push(vertices.len() as u32 - 1);
-                }
-                c.push(k);
-                c
-            })
-            .clone()
+    let mut wall = |t: [u32; 3]| {
+        if t[0] != t[1] && t[1] != t[2] && t[2] != t[0] {
+            triangles.push(t);
+        }
     };
-    let mut walls = Vec::new();
     for t in &tris {
         for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
             if !directed.contains(&(b, a)) {
-                let (ca, cb) = (column(a, &mut vertices), column(b, &mut vertices));
-                // A foot where the heights meet is one point for every row.
-                let at = |c: &Vec<u32>, r: usize| {
-                    c[if c.len() == 2 {
-                        r.min(1) * (r / rows)
-                    } else {
-                        r
-                    }]
-                };
-                for r in 0..rows {
-                    let (a0, a1, b0, b1) = (at(&ca, r), at(&ca, r + 1), at(&cb, r), at(&cb, r + 1));
-                    walls.push([a0, b0, b1]);
-                    walls.push([a0, b1, a1]);
-                }
+                let (la, lb) = (below[a as usize], below[b as usize]);
+                wall([la, lb, b]);
+                wall([la, b, a]);
             }
         }
     }
-    triangles.extend(
-        walls
-            .into_iter()
-            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0]),
-    );
     Mesh {
         vertices,
         triangles,
@@ -875,33 +798,6 @@ mod tests {
             c + DVec2::new(half, half),
             c + DVec2::new(-half, half),
         ]
-    }
-
-    #[test]
-    fn walls_split_in_rows_keep_the_solid_and_its_volume() {
-        let cyl = Cylinder {
-            radius: 30.0,
-            height: 12.0,
-        };
-        let chart = SheetChart::of(&cyl);
-        let mut hole = square(DVec2::new(20.0, 6.0), 1.0);
-        hole.reverse();
-        let shape = vec![square(DVec2::new(20.0, 6.0), 3.0), hole];
-        let (points, tris) = triangulate(&shape, 1.0).unwrap();
-        let lift = |p: DVec2, h: f64| cyl.offset_point(chart.to_uv(p), h);
-        let (low, high) = (vec![-0.1; points.len()], vec![0.5; points.len()]);
-        let one = extrude_rows(&points, &tris, lift, &low, &high, 1);
-        let five = extrude_rows(&points, &tris, lift, &low, &high, 5);
-        for m in [&one, &five] {
-            let c = check(m);
-            assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
-        }
-        // Each boundary edge's two wall triangles become ten; the walls along a
-        // cylinder's normals are flat, so the volume is the same.
-        let boundary = (one.triangles.len() - 2 * tris.len()) / 2;
-        assert!(boundary >= 8, "{boundary} boundary edges");
-        assert_eq!(five.triangles.len(), 2 * tris.len() + 10 * boundary);
-        assert!((five.volume() - one.volume()).abs() < 1e-9 * one.volume());
     }
 
     #[test]
