@@ -261,7 +261,8 @@ fn by_booleans(
             0.0
         };
         let span = (h_low, h_high);
-        // Bodies with sharp tips are checked for crossing walls before the kernel.
+        // The bodies of a group with sharp tips are kept, to name where their walls
+        // cross if the solid fails its check.
         let mut sharp = false;
         let mut wrapped = false;
         if wraps {
