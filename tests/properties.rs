@@ -6,7 +6,9 @@
 //!
 //! With PROPERTY_MESHES=DIR, every solid made is written there as `case-N.stl` with its
 //! design beside it, for `scripts/check-property-meshes.py` to compare `alankar check`
-//! with trimesh (CI does).
+//! with trimesh (CI does). Each case's outcome and time go to `log.txt` there. With
+//! PROPERTY_KEEP_GOING=1 as well, a failing case is written as `failed-N.toml` (its reason
+//! at the top) and the stream goes on; the test fails at the end if any case failed.
 
 #![allow(clippy::unwrap_used)]
 
@@ -163,6 +165,9 @@ fn every_generated_design_gives_a_valid_solid_or_an_input_error() {
         std::fs::create_dir_all(d).unwrap();
     }
     let made = std::sync::atomic::AtomicUsize::new(0);
+    let keep_going = meshes.is_some() && std::env::var_os("PROPERTY_KEEP_GOING").is_some();
+    let failed = std::sync::atomic::AtomicUsize::new(0);
+    let seen = std::sync::atomic::AtomicUsize::new(0);
     let mut runner =
         TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha));
     let result = runner.run(&case(), |c| {
@@ -175,6 +180,7 @@ fn every_generated_design_gives_a_valid_solid_or_an_input_error() {
         if let Some(d) = &meshes {
             std::fs::write(d.join("running.toml"), &text).unwrap();
         }
+        let started = std::time::Instant::now();
         let outcome = std::panic::catch_unwind(|| {
             let d = match design::parse(&text, "case.toml") {
                 Ok(d) => d,
@@ -220,13 +226,35 @@ fn every_generated_design_gives_a_valid_solid_or_an_input_error() {
                 Err(e) => Err(format!("internal failure: {e}")),
             }
         });
-        match outcome {
-            Ok(Ok(_)) => Ok(()),
-            Ok(Err(why)) => Err(TestCaseError::fail(format!("{why}\n{text}"))),
-            Err(_) => Err(TestCaseError::fail(format!("a panic\n{text}"))),
+        let outcome = match outcome {
+            Ok(r) => r,
+            Err(_) => Err("a panic".to_string()),
+        };
+        if let Some(d) = &meshes {
+            let n = seen.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let said = match &outcome {
+                Ok(s) | Err(s) => s.lines().next().unwrap_or("").chars().take(160).collect::<String>(),
+            };
+            let mark = if outcome.is_ok() { "ok" } else { "FAILED" };
+            let line = format!("{n:04} {:7.1} s {mark}: {said}\n", started.elapsed().as_secs_f64());
+            use std::io::Write;
+            let mut log = std::fs::OpenOptions::new().create(true).append(true).open(d.join("log.txt")).unwrap();
+            log.write_all(line.as_bytes()).unwrap();
+            if let (Err(why), true) = (&outcome, keep_going) {
+                let k = failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let head: String = why.lines().map(|l| format!("# {l}\n")).collect();
+                std::fs::write(d.join(format!("failed-{k:03}.toml")), format!("{head}{text}")).unwrap();
+                return Ok(());
+            }
         }
+        outcome.map(|_| ()).map_err(|why| TestCaseError::fail(format!("{why}\n{text}")))
     });
     if let Err(e) = result {
         panic!("{e}");
     }
+    let failed = failed.into_inner();
+    assert_eq!(
+        failed, 0,
+        "{failed} generated designs failed; see failed-*.toml in PROPERTY_MESHES"
+    );
 }
