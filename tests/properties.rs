@@ -2,7 +2,8 @@
 //! and bubble layouts, every operation, sizes across their ranges. The result is a valid
 //! solid whose volume moves the way the operation says, or an input error naming a key —
 //! never a panic, never an internal failure. Cases: PROPTEST_CASES (default 12; CI runs
-//! 200; 3000 run clean by hand). What it found is kept in `tests/regressions/`.
+//! 200; 1000 by hand, with PROPERTY_KEEP_GOING). What it found is kept in
+//! `tests/regressions/`.
 //!
 //! With PROPERTY_MESHES=DIR, every solid made is written there as `case-N.stl` with its
 //! design beside it, for `scripts/check-property-meshes.py` to compare `alankar check`

@@ -103,10 +103,10 @@ fn build_with(design: &Design, on_face: bool) -> Result<Built, BuildError> {
     let (mesh, written, checks) = match done {
         Some(d) => d,
         None => {
-            let (mesh, shapes, suspects) = by_booleans(design, &laid, &mut timings)?;
+            let (solid, shapes, suspects) = by_booleans(design, &laid, &mut timings)?;
             features.merged = laid_outlines(&laid).saturating_sub(shapes);
             let t = Instant::now();
-            let d = finished(mesh, design.shrinkage);
+            let d = finished_kernel(&solid, design.shrinkage)?;
             timings.check_ms += ms(t);
             // A solid that crosses itself where a body's sharp tip crossed its own walls
             // is refused with where and why.
@@ -205,7 +205,7 @@ fn by_booleans(
     design: &Design,
     laid: &sheet::Laid,
     timings: &mut Timings,
-) -> Result<(Mesh, usize, Vec<Suspect>), BuildError> {
+) -> Result<(Kernel, usize, Vec<Suspect>), BuildError> {
     let tol = design.tolerance;
     let base = design.piece.base_meshes(tol)?;
     let surface = design.piece.surface();
@@ -330,11 +330,27 @@ fn by_booleans(
     if let Some(c) = Kernel::union_all(cutters)? {
         solid = solid.difference(&c)?;
     }
-    // Slivers finer than a file's f32 coordinates hold would fold over when written.
-    let mesh = solid.simplify(SLIVER_MM)?.mesh();
     timings.boolean_ms = ms(t);
 
-    Ok((mesh, shapes_made, suspects))
+    Ok((solid, shapes_made, suspects))
+}
+
+/// The kernel's solid [`finished`], its sealed cavities filled first
+/// ([`solid::check::fill_cavities`]): simplified to [`SLIVER_MM`] (slivers finer than a
+/// file's f32 coordinates hold would fold over when written), or, where that fails the
+/// check, as the kernel made it (its simplification can fold the surface where it
+/// collapses an edge; the mending in [`finished`] then does the sliver's work).
+fn finished_kernel(
+    solid: &Kernel,
+    shrinkage: f64,
+) -> Result<(Mesh, Mesh, solid::MeshChecks), SolidError> {
+    let simplified = solid.simplify(SLIVER_MM)?.mesh();
+    let d = finished(solid::check::fill_cavities(simplified).0, shrinkage);
+    if d.2.is_valid() {
+        return Ok(d);
+    }
+    let plain = finished(solid::check::fill_cavities(solid.mesh()).0, shrinkage);
+    Ok(if plain.2.is_valid() { plain } else { d })
 }
 
 /// A group's bodies with tips or notches sharp for their height on their face

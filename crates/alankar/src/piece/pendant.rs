@@ -7,7 +7,7 @@ use std::f64::consts::{PI, TAU};
 use glam::{DVec2, DVec3};
 
 use crate::geom::{Outline, Tolerance};
-use crate::solid::{extrude, triangulate, Mesh, SolidError};
+use crate::solid::{extrude, triangulate, triangulate_following, Mesh, SolidError};
 use crate::surface::{Domain, Surface};
 
 /// A domed pendant plate.
@@ -281,7 +281,12 @@ impl Pendant {
         let crown = self.surface().min_curvature_radius();
         let max_edge = tol.max_edge_on_curvature(crown).min(span / 8.0);
         let shape = vec![self.outline.points.clone()];
-        let (points, tris) = triangulate(&shape, max_edge)?;
+        // The dome's height turns a crease along the ray through every corner of the
+        // outline (its radial measure turns a corner there): followed to the tolerance,
+        // or a motif's foot, sunk a little into the true face, floats over the facets'
+        // chord across it.
+        let (points, tris) =
+            triangulate_following(&shape, max_edge, tol.mm(), |p| self.height_at(p))?;
         Ok(extrude(
             &points,
             &tris,

@@ -385,6 +385,58 @@ fn shells(mesh: &Mesh) -> usize {
     shell_bounds(mesh).len()
 }
 
+/// `mesh` with every sealed cavity filled: a connected piece whose signed volume is
+/// negative (turned inside out, so it bounds a void in the piece around it) is dropped,
+/// with the vertices only it used. Returns the mesh and the volume filled, mm³. (Where a
+/// motif's foot spans a valley of the face, the kernel can seal a pocket a few µm deep
+/// under it; a cast cannot hold a sealed void, and the solid must be one shell.)
+pub fn fill_cavities(mesh: Mesh) -> (Mesh, f64) {
+    let n = mesh.vertices.len();
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn root(p: &mut [u32], mut x: u32) -> u32 {
+        while p[x as usize] != x {
+            p[x as usize] = p[p[x as usize] as usize];
+            x = p[x as usize];
+        }
+        x
+    }
+    for t in &mesh.triangles {
+        for k in 1..3 {
+            let (a, b) = (root(&mut parent, t[0]), root(&mut parent, t[k]));
+            if a != b {
+                parent[a as usize] = b;
+            }
+        }
+    }
+    let mut volume: std::collections::HashMap<u32, f64> = Default::default();
+    for t in 0..mesh.triangles.len() {
+        let [a, b, c] = mesh.corners(t);
+        *volume
+            .entry(root(&mut parent, mesh.triangles[t][0]))
+            .or_default() += a.dot(b.cross(c)) / 6.0;
+    }
+    if volume.len() < 2 || volume.values().all(|&v| v >= 0.0) {
+        return (mesh, 0.0);
+    }
+    let filled: f64 = volume.values().filter(|&&v| v < 0.0).sum();
+    let mut keep = vec![u32::MAX; n];
+    let mut out = Mesh::default();
+    for t in &mesh.triangles {
+        if volume[&root(&mut parent, t[0])] < 0.0 {
+            continue;
+        }
+        let t = t.map(|i| {
+            if keep[i as usize] == u32::MAX {
+                keep[i as usize] = out.vertices.len() as u32;
+                out.vertices.push(mesh.vertices[i as usize]);
+            }
+            keep[i as usize]
+        });
+        out.triangles.push(t);
+    }
+    (out, -filled)
+}
+
 /// Each connected piece of `mesh`: its triangles and bounding box, the largest first
 /// (for saying where a loose piece is).
 pub fn shell_bounds(mesh: &Mesh) -> Vec<(usize, glam::DVec3, glam::DVec3)> {
@@ -1010,6 +1062,34 @@ mod tests {
         assert!(c.is_valid(), "{}", c.problems());
         assert_eq!(c.shells, 1);
         assert!((c.volume_mm3 - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_sealed_cavity_is_filled_and_a_loose_piece_kept() {
+        // A 4 mm cube with a 1 mm void inside (the inner cube turned inside out).
+        let mut m = cuboid(DVec3::ZERO, DVec3::splat(4.0));
+        let mut void = cuboid(DVec3::splat(1.5), DVec3::splat(2.5));
+        for t in &mut void.triangles {
+            t.swap(1, 2);
+        }
+        m.append(&void);
+        let c = check(&m);
+        assert_eq!(c.shells, 2);
+        assert!((c.volume_mm3 - 63.0).abs() < 1e-12);
+        let (filled, volume) = fill_cavities(m);
+        assert!((volume - 1.0).abs() < 1e-12, "{volume}");
+        let c = check(&filled);
+        assert!(c.is_valid(), "{}", c.problems());
+        assert_eq!(
+            (c.shells, filled.vertices.len(), filled.triangles.len()),
+            (1, 8, 12)
+        );
+        assert!((c.volume_mm3 - 64.0).abs() < 1e-12);
+        // A loose piece outside is the design's to answer for: kept.
+        let mut apart = cuboid(DVec3::ZERO, DVec3::ONE);
+        apart.append(&cuboid(DVec3::splat(2.0), DVec3::splat(3.0)));
+        let (kept, volume) = fill_cavities(apart);
+        assert_eq!((volume, check(&kept).shells), (0.0, 2));
     }
 
     #[test]

@@ -15,7 +15,7 @@ pub use check::{check, clashes, edges_closed_and_oriented, open_edges, shell_bou
 pub use mesh::Mesh;
 pub use relief::{
     drafted, extrude, extrude_heights, extrude_on_surface, extrude_parts, extrude_wrapped,
-    has_sharp_tips, near_focus, triangulate, Body, Drafted, Shape,
+    has_sharp_tips, near_focus, triangulate, triangulate_following, Body, Drafted, Shape,
 };
 
 /// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an

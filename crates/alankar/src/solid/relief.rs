@@ -603,8 +603,17 @@ pub fn drafted(
             .map(|ring| ring.iter().map(|p| MVec2::new(p.x, p.y)).collect())
             .collect(),
     );
-    // Round joins of 32 segments a turn sag inset·(1 − cos(π/32)) < 0.5% of the inset.
-    let face = region.offset_with_params(-inset, 1, 2.0, 32);
+    // The face's round joins are chords of the arc where the wall meets the face, so the
+    // height there sags by the rise times (1 − cos(π/n)) ≈ rise·(π/n)²/2 below the face;
+    // with n segments a turn that keeps it within a quarter of the tolerance (at least
+    // 32), it is within the tolerance the refinement asks of every triangle. (A chord it
+    // strays from by more cannot be split, since the refinement never splits a
+    // constraint: triangles along it would be split towards it without end.)
+    let rise = (z1 - z0).abs();
+    let turn = (std::f64::consts::PI * (2.0 * rise / (0.25 * tol)).sqrt())
+        .ceil()
+        .clamp(32.0, 4096.0) as i32;
+    let face = region.offset_with_params(-inset, 1, 2.0, turn);
     if face.is_empty() {
         return Err(SolidError::Refused(format!(
             "a taper that draws the walls in {inset:.3} mm meets itself before the top: the motif region is nowhere wider than {:.3} mm, so it would come to a ridge below the {:.3} mm asked; use a smaller taper_deg, a lower relief or a larger motif",
@@ -613,8 +622,16 @@ pub fn drafted(
         )));
     }
     let fail = |e| SolidError::Internal(format!("drafting a motif region: {e:?}"));
+    // The top's outline split to max_edge like the region's, so no edge added after the
+    // refinement cuts a chord across the surface.
     for ring in face.to_polygons() {
-        let pts: Vec<Point2<f64>> = ring.iter().map(|p| pt(DVec2::new(p.x, p.y))).collect();
+        let ring: Vec<DVec2> = ring.iter().map(|p| DVec2::new(p.x, p.y)).collect();
+        let mut pts: Vec<Point2<f64>> = Vec::with_capacity(ring.len());
+        for (i, &a) in ring.iter().enumerate() {
+            let b = ring[(i + 1) % ring.len()];
+            let pieces = (a.distance(b) / max_edge).ceil().max(1.0) as usize;
+            pts.extend((0..pieces).map(|k| pt(a.lerp(b, k as f64 / pieces as f64))));
+        }
         cdt.add_constraint_edges(pts, true).map_err(fail)?;
     }
     let segments: Vec<(DVec2, DVec2)> = shape
@@ -642,9 +659,39 @@ pub fn drafted(
         })
     };
     let height = |p: DVec2| z0 + (z1 - z0) * (dist(p) / inset).min(1.0);
+    // The flat face needs no splitting.
+    let flat = |t: [DVec2; 3], z: [f64; 3]| {
+        z.iter().all(|&h| h == z1) && dist((t[0] + t[1] + t[2]) / 3.0) >= inset
+    };
+    follow(cdt, shape, height, tol, flat, |placed, asked| {
+        format!(
+            "drafting the walls of a motif region ({} outline edges, {:.1} mm²) needs more than {MAX_DRAFT_POINTS} points: {placed} placed and {asked} more asked to follow the draft within {tol} mm; use fewer or more widely spaced motifs (so fewer merge into one region) or a smaller taper_deg",
+            segments.len(),
+            shape.iter().map(|r| crate::geom::signed_area(r)).sum::<f64>().abs(),
+        )
+    })
+}
+
+/// `shape` triangulated so that `height` is within `tol` mm of linear on every triangle:
+/// `cdt` (a triangulation of the shape, perhaps with more points and constraints) split
+/// at the centroid of every triangle where the linear interpolation strays from `height`
+/// by more than half `tol` at its centroid or an edge's middle — never on an outline —
+/// until none does. `done` says a triangle needs no test; past [`MAX_DRAFT_POINTS`],
+/// refused with `too_many(placed, asked)`.
+fn follow(
+    mut cdt: Cdt,
+    shape: &Shape,
+    height: impl Fn(DVec2) -> f64,
+    tol: f64,
+    done: impl Fn([DVec2; 3], [f64; 3]) -> bool,
+    too_many: impl Fn(usize, usize) -> String,
+) -> Result<Drafted, SolidError> {
+    let fail = |e| SolidError::Internal(format!("refining a triangulation: {e:?}"));
     let region_test = crate::geom::Inside::new(shape);
-    let inside = |p: DVec2| region_test.contains(p);
     let mut z: Vec<f64> = Vec::new();
+    // Triangles already found within the tolerance: an insertion changes only the
+    // triangles round it, so each pass tests only the new ones.
+    let mut good: HashSet<[u32; 3]> = HashSet::new();
     loop {
         let points = positions(&cdt);
         for &p in &points[z.len()..] {
@@ -654,18 +701,25 @@ pub fn drafted(
             .inner_faces()
             .map(|f| f.vertices().map(|v| v.fix().index() as u32))
             .filter(|t| {
-                inside(
+                region_test.contains(
                     (points[t[0] as usize] + points[t[1] as usize] + points[t[2] as usize]) / 3.0,
                 )
             })
             .collect();
-        // Where the linear interpolation strays from the height field (at the centroid or
-        // an edge's middle), the triangle is split at its centroid: never on an outline.
-        let mut splits: Vec<DVec2> = Vec::new();
+        let mut splits: Vec<(DVec2, [u32; 3])> = Vec::new();
         for t in &faces {
+            let key = {
+                let mut k = *t;
+                k.sort_unstable();
+                k
+            };
+            if good.contains(&key) {
+                continue;
+            }
             let [a, b, c] = t.map(|i| points[i as usize]);
             let [za, zb, zc] = t.map(|i| z[i as usize]);
-            if za == z1 && zb == z1 && zc == z1 && dist((a + b + c) / 3.0) >= inset {
+            if done([a, b, c], [za, zb, zc]) {
+                good.insert(key);
                 continue;
             }
             let samples = [
@@ -680,7 +734,9 @@ pub fn drafted(
                 .fold(0.0, f64::max);
             // Half the tolerance at the samples keeps the whole triangle within it.
             if err > 0.5 * tol {
-                splits.push(samples[0].0);
+                splits.push((samples[0].0, key));
+            } else {
+                good.insert(key);
             }
         }
         if splits.is_empty() {
@@ -691,18 +747,40 @@ pub fn drafted(
             });
         }
         if points.len() + splits.len() > MAX_DRAFT_POINTS {
-            return Err(SolidError::Refused(format!(
-                "drafting the walls of a motif region ({} outline edges, {:.1} mm²) needs more than {MAX_DRAFT_POINTS} points: {} placed and {} more asked to follow the draft within {tol} mm; use fewer or more widely spaced motifs (so fewer merge into one region) or a smaller taper_deg",
-                segments.len(),
-                shape.iter().map(|r| crate::geom::signed_area(r)).sum::<f64>().abs(),
-                points.len(),
-                splits.len()
-            )));
+            return Err(SolidError::Refused(too_many(points.len(), splits.len())));
         }
-        for q in splits {
-            cdt.insert(pt(q)).map_err(fail)?;
+        // A split that lands on a point already there (a sliver's centroid, which
+        // rounds onto its middle corner) cannot refine its triangle: it is kept as it is.
+        let before = cdt.num_vertices();
+        for (q, key) in splits {
+            if cdt.insert(pt(q)).map_err(fail)?.index() < before {
+                good.insert(key);
+            }
         }
     }
+}
+
+/// `shape` triangulated to `max_edge` and then until `height` is within `tol` mm of
+/// linear on every triangle ([`follow`]): for a face whose height turns a crease that
+/// edges on the curvature alone would cut across.
+pub fn triangulate_following(
+    shape: &Shape,
+    max_edge: f64,
+    tol: f64,
+    height: impl Fn(DVec2) -> f64,
+) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
+    let (cdt, _) = refined(shape, max_edge, false)?;
+    let d = follow(
+        cdt,
+        shape,
+        height,
+        tol,
+        |_, _| false,
+        |placed, asked| {
+            format!("the face needs more than {MAX_DRAFT_POINTS} points to follow its dome within {tol} mm ({placed} placed, {asked} more asked); use a coarser build.tolerance_mm or a lower dome_mm")
+        },
+    )?;
+    Ok((d.points, d.triangles))
 }
 
 /// Extrudes a triangulated region between two heights through `lift(point, h)`; the top
@@ -746,10 +824,12 @@ pub fn extrude_heights(
         .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
         .collect();
     let mut vertices: Vec<glam::DVec3> = used.iter().map(|&i| lift(points[i], high[i])).collect();
-    // Each point's bottom vertex: its own, or the top's where the heights meet.
+    // Each point's bottom vertex: its own, or the top's where the heights meet (to a
+    // nanometre: a point the refinement put on the outline is a rounding off it, and a
+    // wall that low is only degenerate triangles).
     let mut below = vec![0u32; used.len()];
     for (k, &i) in used.iter().enumerate() {
-        below[k] = if low[i] == high[i] {
+        below[k] = if (low[i] - high[i]).abs() <= 1e-9 {
             k as u32
         } else {
             vertices.push(lift(points[i], low[i]));
@@ -940,6 +1020,45 @@ mod tests {
             (wa >= -1e-12 && wb >= -1e-12 && wc >= -1e-12)
                 .then(|| wa * z[t[0] as usize] + wb * z[t[1] as usize] + wc * z[t[2] as usize])
         })
+    }
+
+    #[test]
+    fn a_face_with_creases_is_followed_to_the_tolerance() {
+        // A pyramid roof over a 2 mm square: creases across it off its middle, which edges sized on
+        // a length alone cut across.
+        let height = |p: DVec2| 0.3 * (p.x - 0.37).abs() + 0.2 * (p.y + 0.21).abs();
+        let shape = vec![square(DVec2::ZERO, 1.0)];
+        let worst = |points: &[DVec2], tris: &[[u32; 3]]| {
+            let mut worst: f64 = 0.0;
+            for t in tris {
+                let [a, b, c] = t.map(|i| points[i as usize]);
+                for (u, v) in [(0.2, 0.3), (0.5, 0.5), (0.1, 0.8), (0.33, 0.33), (0.7, 0.2)] {
+                    let w = 1.0 - u - v;
+                    let q = a * w + b * u + c * v;
+                    let lin = height(a) * w + height(b) * u + height(c) * v;
+                    worst = worst.max((height(q) - lin).abs());
+                }
+            }
+            worst
+        };
+        let tol = 0.01;
+        let (points, tris) = triangulate(&shape, 1.0).unwrap();
+        let plain = worst(&points, &tris);
+        assert!(
+            plain > 2.0 * tol,
+            "the plain triangulation cuts the creases: {plain}"
+        );
+        let (points, tris) = triangulate_following(&shape, 1.0, tol, height).unwrap();
+        assert!(worst(&points, &tris) <= tol, "{}", worst(&points, &tris));
+        // The triangles still tile the square exactly.
+        let area: f64 = tris
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| points[i as usize]);
+                0.5 * (b - a).perp_dot(c - a)
+            })
+            .sum();
+        assert!((area - 4.0).abs() < 1e-12, "{area}");
     }
 
     #[test]
