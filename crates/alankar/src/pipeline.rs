@@ -106,7 +106,10 @@ fn build_with(design: &Design, on_face: bool) -> Result<Built, BuildError> {
             let (solid, shapes, suspects) = by_booleans(design, &laid, &mut timings)?;
             features.merged = laid_outlines(&laid).saturating_sub(shapes);
             let t = Instant::now();
-            let d = finished_kernel(&solid, design.shrinkage)?;
+            let d = finished_kernel(&solid, design.shrinkage).map_err(|e| match e {
+                SolidError::Refused(m) => BuildError::Design(m),
+                other => BuildError::Solid(other),
+            })?;
             timings.check_ms += ms(t);
             // A solid that crosses itself where a body's sharp tip crossed its own walls
             // is refused with where and why.
@@ -339,7 +342,8 @@ fn by_booleans(
 /// ([`solid::check::fill_cavities`]): simplified to [`SLIVER_MM`] (slivers finer than a
 /// file's f32 coordinates hold would fold over when written), or, where that fails the
 /// check, as the kernel made it (its simplification can fold the surface where it
-/// collapses an edge; the mending in [`finished`] then does the sliver's work).
+/// collapses an edge; the mending in [`finished`] then does the sliver's work). Refused
+/// where the kernel's solid is valid but neither holds once rounded to f32.
 fn finished_kernel(
     solid: &Kernel,
     shrinkage: f64,
@@ -349,8 +353,28 @@ fn finished_kernel(
     if d.2.is_valid() {
         return Ok(d);
     }
-    let plain = finished(solid::check::fill_cavities(solid.mesh()).0, shrinkage);
-    Ok(if plain.2.is_valid() { plain } else { d })
+    let unsimplified = solid.mesh();
+    let plain = finished(
+        solid::check::fill_cavities(unsimplified.clone()).0,
+        shrinkage,
+    );
+    if plain.2.is_valid() {
+        return Ok(plain);
+    }
+    // Valid as the kernel made it, in f64, but not in the f32 a file holds.
+    if solid::check(&unsimplified).is_valid() {
+        let at = solid::clashes(&plain.1)
+            .first()
+            .map_or(String::new(), |&(t, _)| {
+                let c = plain.1.corners(t as usize).iter().sum::<glam::DVec3>() / 3.0;
+                format!(" near ({:.2}, {:.2}, {:.2}) mm", c.x, c.y, c.z)
+            });
+        return Err(SolidError::Refused(format!(
+            "the solid is valid as built, but its finest facets fold over{at} when rounded to the 32-bit coordinates an STL or 3MF file holds ({}); use a coarser build.tolerance_mm",
+            plain.2.problems()
+        )));
+    }
+    Ok(d)
 }
 
 /// A group's bodies with tips or notches sharp for their height on their face
