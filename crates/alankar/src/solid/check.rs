@@ -385,12 +385,9 @@ fn shells(mesh: &Mesh) -> usize {
     shell_bounds(mesh).len()
 }
 
-/// `mesh` with every sealed cavity filled: a connected piece whose signed volume is
-/// negative (turned inside out, so it bounds a void in the piece around it) is dropped,
-/// with the vertices only it used. Returns the mesh and the volume filled, mm³. (Where a
-/// motif's foot spans a valley of the face, the kernel can seal a pocket a few µm deep
-/// under it; a cast cannot hold a sealed void, and the solid must be one shell.)
-pub fn fill_cavities(mesh: Mesh) -> (Mesh, f64) {
+/// For each vertex of `mesh`, a label shared by every vertex of its connected piece
+/// (triangles joined by a vertex).
+fn pieces(mesh: &Mesh) -> Vec<u32> {
     let n = mesh.vertices.len();
     let mut parent: Vec<u32> = (0..n as u32).collect();
     fn root(p: &mut [u32], mut x: u32) -> u32 {
@@ -408,11 +405,22 @@ pub fn fill_cavities(mesh: Mesh) -> (Mesh, f64) {
             }
         }
     }
+    (0..n as u32).map(|v| root(&mut parent, v)).collect()
+}
+
+/// `mesh` with every sealed cavity filled: a connected piece whose signed volume is
+/// negative (turned inside out, so it bounds a void in the piece around it) is dropped,
+/// with the vertices only it used. Returns the mesh and the volume filled, mm³. (Where a
+/// motif's foot spans a valley of the face, the kernel can seal a pocket a few µm deep
+/// under it; a cast cannot hold a sealed void, and the solid must be one shell.)
+pub fn fill_cavities(mesh: Mesh) -> (Mesh, f64) {
+    let n = mesh.vertices.len();
+    let piece = pieces(&mesh);
     let mut volume: std::collections::HashMap<u32, f64> = Default::default();
     for t in 0..mesh.triangles.len() {
         let [a, b, c] = mesh.corners(t);
         *volume
-            .entry(root(&mut parent, mesh.triangles[t][0]))
+            .entry(piece[mesh.triangles[t][0] as usize])
             .or_default() += a.dot(b.cross(c)) / 6.0;
     }
     if volume.len() < 2 || volume.values().all(|&v| v >= 0.0) {
@@ -422,7 +430,7 @@ pub fn fill_cavities(mesh: Mesh) -> (Mesh, f64) {
     let mut keep = vec![u32::MAX; n];
     let mut out = Mesh::default();
     for t in &mesh.triangles {
-        if volume[&root(&mut parent, t[0])] < 0.0 {
+        if volume[&piece[t[0] as usize]] < 0.0 {
             continue;
         }
         let t = t.map(|i| {
@@ -440,27 +448,11 @@ pub fn fill_cavities(mesh: Mesh) -> (Mesh, f64) {
 /// Each connected piece of `mesh`: its triangles and bounding box, the largest first
 /// (for saying where a loose piece is).
 pub fn shell_bounds(mesh: &Mesh) -> Vec<(usize, glam::DVec3, glam::DVec3)> {
-    let n = mesh.vertices.len();
-    let mut parent: Vec<u32> = (0..n as u32).collect();
-    fn root(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            p[x as usize] = p[p[x as usize] as usize];
-            x = p[x as usize];
-        }
-        x
-    }
-    for t in &mesh.triangles {
-        for k in 1..3 {
-            let (a, b) = (root(&mut parent, t[0]), root(&mut parent, t[k]));
-            if a != b {
-                parent[a as usize] = b;
-            }
-        }
-    }
+    let piece = pieces(mesh);
     let mut parts: std::collections::BTreeMap<u32, (usize, glam::DVec3, glam::DVec3)> =
         Default::default();
     for t in 0..mesh.triangles.len() {
-        let r = root(&mut parent, mesh.triangles[t][0]);
+        let r = piece[mesh.triangles[t][0] as usize];
         let e = parts
             .entry(r)
             .or_insert((0, glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY));
