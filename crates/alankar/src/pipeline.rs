@@ -363,12 +363,9 @@ fn finished_kernel(
     }
     // Valid as the kernel made it, in f64, but not in the f32 a file holds.
     if solid::check(&unsimplified).is_valid() {
-        let at = solid::clashes(&plain.1)
-            .first()
-            .map_or(String::new(), |&(t, _)| {
-                let c = plain.1.corners(t as usize).iter().sum::<glam::DVec3>() / 3.0;
-                format!(" near ({:.2}, {:.2}, {:.2}) mm", c.x, c.y, c.z)
-            });
+        let at = solid::first_clash(&plain.1).map_or(String::new(), |c| {
+            format!(" near ({:.2}, {:.2}, {:.2}) mm", c.x, c.y, c.z)
+        });
         return Err(SolidError::Refused(format!(
             "the solid is valid as built, but its finest facets fold over{at} when rounded to the 32-bit coordinates an STL or 3MF file holds ({}); use a coarser build.tolerance_mm",
             plain.2.problems()
@@ -393,11 +390,7 @@ impl Suspect {
     fn crossing(&self) -> Option<String> {
         use crate::design::Operation;
         use rayon::prelude::*;
-        let at = self.parts.par_iter().find_map_any(|part| {
-            let &(t, _) = solid::clashes(part).first()?;
-            let corners = part.triangles[t as usize].map(|i| part.vertices[i as usize]);
-            Some(corners.iter().sum::<glam::DVec3>() / 3.0)
-        })?;
+        let at = self.parts.par_iter().find_map_any(solid::first_clash)?;
         let (what, key) = match self.operation {
             Operation::Emboss { .. } => ("relief", "height_mm"),
             Operation::Engrave { .. } => ("engraving", "depth_mm"),

@@ -416,21 +416,24 @@ fn pieces(mesh: &Mesh) -> Vec<u32> {
 pub fn fill_cavities(mesh: Mesh) -> (Mesh, f64) {
     let n = mesh.vertices.len();
     let piece = pieces(&mesh);
-    let mut volume: std::collections::HashMap<u32, f64> = Default::default();
+    // Each piece's signed volume, under its label (a vertex index).
+    let mut volume = vec![0.0; n];
+    let mut seen = vec![false; n];
+    let mut count = 0;
     for t in 0..mesh.triangles.len() {
         let [a, b, c] = mesh.corners(t);
-        *volume
-            .entry(piece[mesh.triangles[t][0] as usize])
-            .or_default() += a.dot(b.cross(c)) / 6.0;
+        let k = piece[mesh.triangles[t][0] as usize] as usize;
+        count += usize::from(!std::mem::replace(&mut seen[k], true));
+        volume[k] += a.dot(b.cross(c)) / 6.0;
     }
-    if volume.len() < 2 || volume.values().all(|&v| v >= 0.0) {
+    let filled: f64 = volume.iter().filter(|&&v| v < 0.0).sum();
+    if count < 2 || filled == 0.0 {
         return (mesh, 0.0);
     }
-    let filled: f64 = volume.values().filter(|&&v| v < 0.0).sum();
     let mut keep = vec![u32::MAX; n];
     let mut out = Mesh::default();
     for t in &mesh.triangles {
-        if volume[&piece[t[0] as usize]] < 0.0 {
+        if volume[piece[t[0] as usize] as usize] < 0.0 {
             continue;
         }
         let t = t.map(|i| {
@@ -477,6 +480,13 @@ fn c3(p: DVec3) -> Coord3D<f64> {
 
 fn o3(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
     orient3d(c3(a), c3(b), c3(c), c3(d))
+}
+
+/// The middle of the first triangle of `mesh` that meets another other than along
+/// shared edges and vertices ([`clashes`]), for saying where a solid is broken.
+pub fn first_clash(mesh: &Mesh) -> Option<DVec3> {
+    let &(t, _) = clashes(mesh).first()?;
+    Some(mesh.corners(t as usize).iter().sum::<DVec3>() / 3.0)
 }
 
 /// The pairs of triangles of `mesh` that meet other than along shared edges and

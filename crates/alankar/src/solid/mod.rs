@@ -11,7 +11,9 @@ mod relief;
 
 pub use band::{band_relief, Band, Region, Rise};
 pub use boolean::Kernel;
-pub use check::{check, clashes, edges_closed_and_oriented, open_edges, shell_bounds, MeshChecks};
+pub use check::{
+    check, clashes, edges_closed_and_oriented, first_clash, open_edges, shell_bounds, MeshChecks,
+};
 pub use mesh::Mesh;
 pub use relief::{
     drafted, extrude, extrude_heights, extrude_on_surface, extrude_parts, extrude_wrapped,

@@ -576,7 +576,8 @@ pub struct Drafted {
     pub z: Vec<f64>,
 }
 
-/// The most points a drafted motif region may take.
+/// The most points a drafted motif region, or a face followed to the tolerance
+/// ([`triangulate_following`]), may take.
 const MAX_DRAFT_POINTS: usize = 400_000;
 
 /// A drafted region: `shape` triangulated so that the height field
