@@ -61,6 +61,20 @@ pub enum GalleryError {
         "variation {0}: no change of this design among {ATTEMPTS} tried gave a new valid solid"
     )]
     Exhausted(usize),
+    /// Stopped on request ([`pipeline::Cancel`]).
+    #[error("the gallery was stopped before it was done")]
+    Cancelled,
+}
+
+/// What a gallery's designs are read and built within: where their sketches come from,
+/// how much work each may ask for, and the request to stop.
+pub struct Within<'a> {
+    /// The sketches the design may name.
+    pub files: &'a design::SketchFiles,
+    /// The work each variation may ask for.
+    pub limits: design::Limits,
+    /// Stops the gallery early when asked.
+    pub cancel: &'a pipeline::Cancel,
 }
 
 /// A step along a path into a TOML document.
@@ -360,8 +374,8 @@ fn shape(b: &Built) -> (usize, i64) {
     )
 }
 
-/// `count` variations of the design in `text` (named `file` in messages), from `seed`;
-/// `done` is called as each is finished.
+/// `count` variations of the design in `text` (named `file` in messages, its sketches
+/// read beside it), from `seed`; `done` is called as each is finished.
 pub fn variations(
     text: &str,
     file: &str,
@@ -369,11 +383,34 @@ pub fn variations(
     seed: u64,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<Variation>, GalleryError> {
+    let within = Within {
+        files: &design::SketchFiles::beside(std::path::Path::new(file)),
+        limits: design::Limits::default(),
+        cancel: &pipeline::Cancel::new(),
+    };
+    variations_within(text, file, count, seed, done, &within)
+}
+
+/// [`variations`], the designs read and built `within` the given sources, limits and
+/// request to stop.
+pub fn variations_within(
+    text: &str,
+    file: &str,
+    count: usize,
+    seed: u64,
+    done: &(dyn Fn() + Sync),
+    within: &Within,
+) -> Result<Vec<Variation>, GalleryError> {
     if !(1..=MAX_COUNT).contains(&count) {
         return Err(GalleryError::Count(count));
     }
-    let original = design::parse(text, file)?;
-    let base = pipeline::build(&original).map_err(|e| GalleryError::Build(e.to_string()))?;
+    let parse = |text: &str| design::parse_with(text, file, within.limits, within.files);
+    let build = |d: &design::Design| pipeline::build_until(d, within.cancel);
+    let original = parse(text)?;
+    let base = build(&original).map_err(|e| match e {
+        pipeline::BuildError::Cancelled => GalleryError::Cancelled,
+        other => GalleryError::Build(other.to_string()),
+    })?;
     let doc: Value =
         Value::Table(
             text.parse::<Table>()
@@ -410,9 +447,12 @@ pub fn variations(
     // within the original's warnings and differs in shape from the original.
     let first_good = |i: usize, from: usize| -> Option<Found> {
         (from..ATTEMPTS).find_map(|k| {
+            if within.cancel.is_cancelled() {
+                return None;
+            }
             let (changes, text) = draw(i, k)?;
-            let design = design::parse(&text, file).ok()?;
-            let built = pipeline::build(&design).ok()?;
+            let design = parse(&text).ok()?;
+            let built = build(&design).ok()?;
             (built.report.checks.is_valid()
                 && built.report.warnings.len() <= allowed_warnings
                 && shape(&built) != shape(&base))
@@ -433,12 +473,14 @@ pub fn variations(
             r
         })
         .collect();
+    within.cancel.check().map_err(|_| GalleryError::Cancelled)?;
     // No two alike: a later variation that repeats an earlier one's shape draws again.
     let mut seen = std::collections::HashSet::new();
     seen.insert(shape(&base));
     for (i, slot) in found.iter_mut().enumerate() {
         loop {
             let Some(f) = slot else {
+                within.cancel.check().map_err(|_| GalleryError::Cancelled)?;
                 return Err(GalleryError::Exhausted(i + 1));
             };
             if seen.insert(shape(&f.built)) {

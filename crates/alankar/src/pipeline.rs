@@ -3,6 +3,8 @@
 //! Uses every stage. Motifs that share an operation and a height are unioned in 2D on
 //! the sheet (the unrolled surface) first, so each operation costs one 3D boolean.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 use crate::design::Design;
@@ -32,6 +34,42 @@ pub enum BuildError {
     /// An internal failure.
     #[error(transparent)]
     Solid(#[from] SolidError),
+    /// Stopped on request ([`Cancel`]) before it was done.
+    #[error("the build was stopped before it was done")]
+    Cancelled,
+}
+
+/// A request to stop a build early, shared between the build and whoever may no longer
+/// want it (a server whose client went away, or whose time limit passed). The build looks
+/// at it between stages and between the bodies of its groups; a boolean already handed to
+/// the kernel runs to its end.
+#[derive(Clone, Debug, Default)]
+pub struct Cancel(Arc<AtomicBool>);
+
+impl Cancel {
+    /// A request not yet made.
+    pub fn new() -> Self {
+        Cancel::default()
+    }
+
+    /// Asks every build holding this (or a clone of it) to stop.
+    pub fn cancel(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether a stop was asked for.
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+
+    /// `Err(Cancelled)` once a stop was asked for.
+    pub fn check(&self) -> Result<(), BuildError> {
+        if self.is_cancelled() {
+            Err(BuildError::Cancelled)
+        } else {
+            Ok(())
+        }
+    }
 }
 
 /// Edges shorter than this, and vertices this close to collinear, are collapsed in the
@@ -61,20 +99,27 @@ pub fn for_preview(mut design: Design) -> Design {
 
 /// Builds `design`.
 pub fn build(design: &Design) -> Result<Built, BuildError> {
-    build_with(design, true)
+    build_with(design, true, &Cancel::new())
+}
+
+/// Builds `design`, or stops with [`BuildError::Cancelled`] soon after `cancel` asks.
+pub fn build_until(design: &Design, cancel: &Cancel) -> Result<Built, BuildError> {
+    build_with(design, true, cancel)
 }
 
 /// Builds `design` by the booleans alone, never on a band's face directly (to compare
 /// the two constructions).
 pub fn build_by_booleans(design: &Design) -> Result<Built, BuildError> {
-    build_with(design, false)
+    build_with(design, false, &Cancel::new())
 }
 
-fn build_with(design: &Design, on_face: bool) -> Result<Built, BuildError> {
+fn build_with(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, BuildError> {
     let t0 = Instant::now();
     let mut timings = Timings::default();
     let tol = design.tolerance;
+    cancel.check()?;
     let laid = sheet::lay_out(design, tol).map_err(BuildError::Design)?;
+    cancel.check()?;
     let mut features = laid.features.clone();
     let mut warnings = laid.warnings.clone();
     warnings.extend(crate::manufacture::warnings(design, &design.process));
@@ -103,8 +148,10 @@ fn build_with(design: &Design, on_face: bool) -> Result<Built, BuildError> {
     let (mesh, written, checks) = match done {
         Some(d) => d,
         None => {
-            let (solid, shapes, suspects) = by_booleans(design, &laid, &mut timings)?;
+            cancel.check()?;
+            let (solid, shapes, suspects) = by_booleans(design, &laid, &mut timings, cancel)?;
             features.merged = laid_outlines(&laid).saturating_sub(shapes);
+            cancel.check()?;
             let t = Instant::now();
             let d = finished_kernel(&solid, design.shrinkage).map_err(|e| match e {
                 SolidError::Refused(m) => BuildError::Design(m),
@@ -208,6 +255,7 @@ fn by_booleans(
     design: &Design,
     laid: &sheet::Laid,
     timings: &mut Timings,
+    cancel: &Cancel,
 ) -> Result<(Kernel, usize, Vec<Suspect>), BuildError> {
     let tol = design.tolerance;
     let base = design.piece.base_meshes(tol)?;
@@ -233,6 +281,7 @@ fn by_booleans(
     let mut shapes_made = 0;
     let mut suspects = Vec::new();
     for (key, group) in &laid.groups {
+        cancel.check()?;
         let (h_low, h_high) = key.offsets_mm();
         let through = matches!(group.operation, crate::design::Operation::Pierce);
         let mut bodies = Vec::new();
@@ -293,6 +342,7 @@ fn by_booleans(
                 vec![group.outlines.clone()]
             };
             for batch in batches {
+                cancel.check()?;
                 let t2 = Instant::now();
                 let shapes = union_on_sheet_less(&batch, less, hair);
                 union_2d_ms += ms(t2);
@@ -301,6 +351,7 @@ fn by_booleans(
                 parts.extend(extrude_parts(&shapes, &surface, chart, &spec).map_err(refused)?);
             }
         }
+        cancel.check()?;
         for part in &parts {
             bodies.push(Kernel::import(part, "a motif body")?);
         }
@@ -328,8 +379,10 @@ fn by_booleans(
     for (k, part) in base.iter().enumerate() {
         embossed.insert(k, Kernel::import(part, "the plain piece")?);
     }
+    cancel.check()?;
     let mut solid =
         Kernel::union_all(embossed)?.ok_or_else(|| SolidError::Internal("no base".into()))?;
+    cancel.check()?;
     if let Some(c) = Kernel::union_all(cutters)? {
         solid = solid.difference(&c)?;
     }

@@ -124,9 +124,15 @@ enum Command {
         /// The port (0 picks a free one).
         #[arg(long, default_value_t = 8780)]
         port: u16,
-        /// The address to listen on; anything but 127.0.0.1 lets other machines in.
+        /// The address to listen on; anything but 127.0.0.1 lets other machines in
+        /// (0.0.0.0: every machine that can reach this one; a warning says so).
         #[arg(long, default_value = "127.0.0.1")]
         host: std::net::IpAddr,
+        /// A folder of designs whose sketch files a design may name, relative to it
+        /// (`designs`); without it the studio reads no file, and a design's sketches
+        /// come with it from the page.
+        #[arg(long)]
+        designs: Option<PathBuf>,
     },
     /// Check a mesh file as a solid: closed, oriented, manifold, self-intersections,
     /// shells; its volume, area, size and weight in every metal.
@@ -320,8 +326,17 @@ fn main() -> ExitCode {
             limits,
         ),
         Command::Check { mesh, json } => check_file(&mesh, json.as_deref()),
-        Command::Studio { port, host } => {
-            studio::serve(std::net::SocketAddr::new(host, port)).map_err(Failure::Internal)
+        Command::Studio {
+            port,
+            host,
+            designs,
+        } => {
+            let config = studio::Config {
+                addr: std::net::SocketAddr::new(host, port),
+                limits,
+                designs,
+            };
+            studio::serve(config).map_err(Failure::Internal)
         }
         Command::Gallery {
             design,

@@ -12,8 +12,10 @@ use crate::geom::Tolerance;
 use crate::metal::{self, Metal};
 use crate::piece::{self, Bangle, Piece};
 use crate::surface::Surface;
+mod files;
 mod patterns;
 
+pub use files::{read_regular, SketchFiles, SketchText, MAX_SKETCH_BYTES};
 pub use patterns::{ClusterFile, CurveFile, Layout, OffEdge, Pattern, PatternFile, RingFile};
 
 use crate::cluster::Item;
@@ -277,13 +279,24 @@ pub fn parse(text: &str, file: &str) -> Result<Design, DesignError> {
     parse_within(text, file, Limits::default())
 }
 
-/// Parses and validates design text within `limits`.
+/// Parses and validates design text within `limits`, its sketches read beside `file`.
 pub fn parse_within(text: &str, file: &str, limits: Limits) -> Result<Design, DesignError> {
+    parse_with(text, file, limits, &SketchFiles::beside(Path::new(file)))
+}
+
+/// Parses and validates design text within `limits`, its sketches taken from `files`
+/// only (a server passes what came with the request, never the paths the text names).
+pub fn parse_with(
+    text: &str,
+    file: &str,
+    limits: Limits,
+    files: &SketchFiles,
+) -> Result<Design, DesignError> {
     let raw: DesignFile = toml::from_str(text).map_err(|e| DesignError::Parse {
         file: file.to_string(),
         message: e.to_string().trim_end().to_string(),
     })?;
-    validate_within(&raw, file, limits)
+    validate_with(&raw, file, limits, files)
 }
 
 struct Check<'a> {
@@ -356,18 +369,27 @@ pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
     validate_within(raw, file, Limits::default())
 }
 
-/// Validates a parsed design file within `limits`.
+/// Validates a parsed design file within `limits`, its sketches read beside `file`.
 pub fn validate_within(
     raw: &DesignFile,
     file: &str,
     limits: Limits,
+) -> Result<Design, DesignError> {
+    validate_with(raw, file, limits, &SketchFiles::beside(Path::new(file)))
+}
+
+/// Validates a parsed design file within `limits`, its sketches taken from `files`.
+pub fn validate_with(
+    raw: &DesignFile,
+    file: &str,
+    limits: Limits,
+    files: &SketchFiles,
 ) -> Result<Design, DesignError> {
     let mut c = Check {
         file,
         limits,
         sketches: Default::default(),
     };
-    let base = Path::new(file).parent().unwrap_or(Path::new(""));
     for (i, r) in raw.sketch.iter().enumerate() {
         let key = format!("sketch[{i}]");
         if crate::units::lookup(&r.name).is_some() {
@@ -377,22 +399,16 @@ pub fn validate_within(
                 "is a library unit's name; give the sketch a name of its own",
             ));
         }
-        let path = base.join(&r.file);
-        let text = std::fs::read_to_string(&path).map_err(|e| {
+        let read = files
+            .read(&r.file)
+            .map_err(|why| c.bad(&format!("{key}.file"), format!("{:?}", r.file), &why))?;
+        let sketch = crate::sketch::Sketch::parse(&read.text, &read.shown).map_err(|e| {
             c.bad(
                 &format!("{key}.file"),
                 format!("{:?}", r.file),
-                &format!("cannot read {}: {e}", path.display()),
+                &e.to_string(),
             )
         })?;
-        let sketch =
-            crate::sketch::Sketch::parse(&text, &path.display().to_string()).map_err(|e| {
-                c.bad(
-                    &format!("{key}.file"),
-                    format!("{:?}", r.file),
-                    &e.to_string(),
-                )
-            })?;
         if c.sketches.insert(r.name.clone(), sketch).is_some() {
             return Err(c.bad(
                 &format!("{key}.name"),

@@ -1,90 +1,3 @@
-<!doctype html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<title>Alankar studio</title>
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<style>
-  body { font: 14px/1.4 system-ui, sans-serif; margin: 0; color: #2b2b2b; background: #f4f1ea; }
-  header { padding: 10px 16px; background: #3b2f1e; color: #f3e3b5; display: flex; gap: 16px; align-items: baseline; }
-  header h1 { font-size: 18px; margin: 0; }
-  main { display: grid; grid-template-columns: 330px 1fr 320px; gap: 12px; padding: 12px; }
-  fieldset { border: 1px solid #cdbf9f; border-radius: 6px; margin: 0 0 10px; padding: 8px 10px; }
-  legend { font-weight: 600; }
-  label { display: grid; grid-template-columns: 120px 1fr; align-items: center; margin: 4px 0; }
-  input, select, textarea, button { font: inherit; }
-  input[type=number] { width: 90px; }
-  #units { display: grid; grid-template-columns: repeat(6, 1fr); gap: 4px; }
-  #units button { padding: 2px; border: 1px solid #cdbf9f; background: #fff; border-radius: 4px; cursor: pointer; }
-  #units button.chosen { border: 2px solid #b07d1a; background: #fff6dd; }
-  #units img { width: 100%; height: 38px; object-fit: contain; }
-  #view { width: 100%; max-width: 640px; aspect-ratio: 1; background: #ddd; border-radius: 6px; cursor: grab; user-select: none; display: block; }
-  #status { margin: 6px 0; min-height: 1.4em; }
-  #error { color: #a1261b; white-space: pre-wrap; min-height: 1.2em; }
-  #report td { padding: 1px 6px; }
-  #flat { width: 100%; background: #fff; border: 1px solid #cdbf9f; border-radius: 6px; min-height: 80px; }
-  #flat svg { width: 100%; height: auto; }
-  textarea { width: 100%; height: 220px; font: 12px/1.3 ui-monospace, monospace; }
-  .buttons { display: flex; flex-wrap: wrap; gap: 6px; }
-  #gallery { display: grid; grid-template-columns: repeat(3, 1fr); gap: 6px; }
-  #gallery figure { margin: 0; cursor: pointer; }
-  #gallery img { width: 100%; border-radius: 4px; }
-  #gallery figcaption { font-size: 11px; }
-</style>
-</head>
-<body>
-<header><h1>Alankar studio</h1><span>traditional Indian jewellery, made manufacturable</span></header>
-<main>
-<section>
-  <fieldset><legend>Piece</legend>
-    <label>kind <select id="kind">
-      <option value="bangle">bangle</option><option value="ring">ring</option>
-      <option value="pendant">pendant</option></select></label>
-    <label>size <select id="size"></select></label>
-    <label>width / outline mm <input id="width" type="number" step="0.5" value="12"></label>
-    <label>thickness mm <input id="thickness" type="number" step="0.1" value="1.6"></label>
-    <label>metal <select id="metal"></select></label>
-  </fieldset>
-  <fieldset><legend>Motif</legend>
-    <div id="units"></div>
-    <label>size mm <input id="unit_size" type="number" step="0.1" value="3"></label>
-  </fieldset>
-  <fieldset><legend>Pattern</legend>
-    <label>layout <select id="layout">
-      <option value="grid">grid</option><option value="bubbles">bubbles</option>
-      <option value="cluster">rosette clusters on a grid</option></select></label>
-    <label>around <input id="around" type="number" value="24"></label>
-    <label>across <input id="across" type="number" value="2"></label>
-    <label>spacing mm <input id="spacing" type="number" step="0.1" value="4"></label>
-    <label>operation <select id="operation">
-      <option>emboss</option><option>engrave</option><option>pierce</option></select></label>
-    <label>height / depth mm <input id="height" type="number" step="0.05" value="0.4"></label>
-  </fieldset>
-</section>
-<section>
-  <img id="view" alt="the piece" draggable="false">
-  <div id="status">starting…</div>
-  <div id="error" role="alert"></div>
-  <div class="buttons">
-    <button data-format="stl">Download STL</button><button data-format="3mf">3MF</button>
-    <button data-format="png">PNG</button><button data-format="toml">Design TOML</button>
-    <label style="display:inline-flex;gap:4px">open a design <input id="open" type="file" accept=".toml"></label>
-  </div>
-  <h3>Flat pattern</h3>
-  <div id="flat"></div>
-</section>
-<section>
-  <h3>Report</h3>
-  <table id="report"></table>
-  <h3>Design file</h3>
-  <textarea id="design" spellcheck="false"></textarea>
-  <div class="buttons"><button id="apply">Build this file</button></div>
-  <h3>Variations</h3>
-  <div class="buttons"><button id="vary">Show 6 variations</button></div>
-  <div id="gallery"></div>
-</section>
-</main>
-<script>
 "use strict";
 const $ = (id) => document.getElementById(id);
 const state = { unit: "heart", key: null, az: 30, el: 38, seq: 0, controller: null, changedAt: 0, ownText: true };
@@ -118,6 +31,14 @@ function designText() {
   if (op === "emboss") lines.push(`height_mm = ${$("height").value}`);
   if (op === "engrave") lines.push(`depth_mm = ${$("height").value}`);
   return lines.join("\n") + "\n";
+}
+
+function showFlat(svg) {
+  const img = document.createElement("img");
+  img.alt = "the pattern laid flat";
+  img.src = URL.createObjectURL(svg);
+  img.onload = () => URL.revokeObjectURL(img.src);
+  $("flat").replaceChildren(img);
 }
 
 function showError(message) { $("error").textContent = message || ""; }
@@ -194,7 +115,7 @@ async function rebuild(text) {
     showReport(answer.report, answer.ms);
     drawView();
     const flat = await post("/api/flat", { design: text }, controller.signal);
-    if (seq === state.seq) $("flat").innerHTML = await flat.text();
+    if (seq === state.seq) showFlat(await flat.blob());
   } catch (e) {
     if (e.name === "AbortError") return;
     if (seq === state.seq) clearInterval(state.ticker);
@@ -298,6 +219,3 @@ async function start() {
   edited();
 }
 start();
-</script>
-</body>
-</html>
