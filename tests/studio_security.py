@@ -11,10 +11,11 @@ port (twice: without and with --designs) and checks, each by what comes back:
   headers    the page's Content-Security-Policy, nosniff and frame-ancestors;
   slots      a client that goes away mid-build: its build holds its slot (GET
              /api/status) until its thread ends, and ends early (cancelled);
-  sockets    1,100 idle connections, then a real request answered; a request head
-             never finished is closed by the server.
+  sockets    1,100 idle connections (the studio's open files capped at a desktop's
+             default 1024), then a real request answered; a request head never
+             finished is closed by the server.
 
-usage: studio_security.py [--binary target/release/alankar]
+usage: studio_security.py [--binary target/release/alankar] [--only files origins …]
 """
 import argparse
 import http.client
@@ -30,6 +31,8 @@ import time
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--binary", default="target/release/alankar")
+ap.add_argument("--only", nargs="*", choices=["files", "origins", "headers", "slots", "sockets", "designs", "host"],
+                help="run only these groups")
 args = ap.parse_args()
 
 failures = []
@@ -47,13 +50,19 @@ def free_port():
         return s.getsockname()[1]
 
 
-def start(*extra):
+def start(*extra, files=None):
+    """A studio on a free port; `files` caps its open files, as a desktop's default 1024 does."""
     port = free_port()
+
+    def limit():
+        if files:
+            resource.setrlimit(resource.RLIMIT_NOFILE, (files, resource.getrlimit(resource.RLIMIT_NOFILE)[1]))
+
     proc = subprocess.Popen([args.binary, "studio", "--port", str(port), *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, preexec_fn=limit)
     line = proc.stdout.readline()
     if f":{port}/" not in line:
-        print(f"the studio did not start: {line!r} {proc.stderr.read()}")
+        print(f"the studio did not start: {line!r}")
         sys.exit(1)
     return proc, port
 
@@ -70,11 +79,23 @@ def call(port, method, path, body=None, headers=None, host=None, timeout=60):
         c.putheader(k, v)
     if data is not None:
         c.putheader("Content-Length", str(len(data)))
-    c.endheaders(data)
-    r = c.getresponse()
-    text = r.read().decode(errors="replace")
-    c.close()
+    try:
+        c.endheaders(data)
+        r = c.getresponse()
+        text = r.read().decode(errors="replace")
+    except OSError as e:
+        return None, {}, f"no answer: {e}"
+    finally:
+        c.close()
     return r.status, dict(r.getheaders()), text
+
+
+def running(port):
+    """Builds running, as GET /api/status says (-1 where it says nothing)."""
+    try:
+        return json.loads(call(port, "GET", "/api/status", timeout=10)[2])["builds"]["running"]
+    except (KeyError, ValueError, TypeError):
+        return -1
 
 
 def rss_mb(pid):
@@ -100,9 +121,9 @@ def leaks(text):
     return [s for s in SECRETS if s in text]
 
 
-# ---------------------------------------------------------------- without --designs
-proc, port = start()
-try:
+
+def files(port):
+    """A design naming files it may not read."""
     fifo_dir = tempfile.mkdtemp(prefix="alankar-fifo-")
     fifo = os.path.join(fifo_dir, "sketch.toml")
     os.mkfifo(fifo)
@@ -142,10 +163,13 @@ try:
     check(status == 422 and "send the sketch" in text, f"files: the arch-window bangle without its sketch is refused: {text[:160]}")
     status, _, text = call(port, "POST", "/api/build",
                            {"design": windows, "sketches": {"sketches/arch-window.toml": arch}})
-    check(status == 200 and json.loads(text)["report"]["checks"]["manifold"],
+    check(status == 200 and json.loads(text).get("report", {}).get("checks", {}).get("manifold"),
           f"files: the arch-window bangle with its sketch sent builds: {status}")
 
-    # ------------------------------------------------------------ other sites
+
+
+def origins(port):
+    """Requests from other sites."""
     status, _, text = call(port, "POST", "/api/build", {"design": reference}, host=f"evil.example:{port}")
     check(status == 403 and "report" not in text, f"origins: a foreign Host (a rebound name): {status} {text[:100]}")
     status, _, text = call(port, "GET", "/api/meta", host=f"evil.example:{port}")
@@ -161,7 +185,10 @@ try:
                            headers={"Origin": f"http://127.0.0.1:{port}", "Sec-Fetch-Site": "same-origin"})
     check(status == 200, f"origins: the page's own request builds: {status}")
 
-    # ------------------------------------------------------------ headers
+
+
+def headers(port):
+    """The page's headers."""
     status, h, page = call(port, "GET", "/")
     h = {k.lower(): v for k, v in h.items()}
     csp = h.get("content-security-policy", "")
@@ -170,7 +197,10 @@ try:
           f"headers: the page's policy: {csp}")
     check("<script>" not in page and 'style="' not in page, "headers: the page has no inline script or style")
 
-    # ------------------------------------------------------------ slots
+
+
+def slots(port):
+    """A client that goes away mid-build."""
     # A build that takes a while: many hearts pierced through a wide kada at a fine tolerance.
     slow = (reference.replace("width_mm = 12", "width_mm = 40").replace("around = 24", "around = 120")
             .replace("across = 2", "across = 12").replace('operation = "emboss"', 'operation = "pierce"')
@@ -187,17 +217,20 @@ try:
     s.close()
     gone = time.time()
     time.sleep(0.2)
-    running = json.loads(call(port, "GET", "/api/status")[2])["builds"]["running"]
-    check(running == 1, f"slots: the gone client's build still holds its slot: {running} running")
+    busy = running(port)
+    check(busy == 1, f"slots: the gone client's build still holds its slot: {busy} running")
     while time.time() - gone < 120:
-        running = json.loads(call(port, "GET", "/api/status")[2])["builds"]["running"]
-        if running == 0:
+        busy = running(port)
+        if busy <= 0:
             break
         time.sleep(0.1)
     held = time.time() - gone
-    check(running == 0 and held < max(0.5 * alone, 5), f"slots: the slot came free {held:.1f} s after the client went (the build alone takes {alone:.1f} s): it was stopped")
+    check(busy == 0 and held < max(0.5 * alone, 5), f"slots: the slot came free {held:.1f} s after the client went (the build alone takes {alone:.1f} s): it was stopped")
 
-    # ------------------------------------------------------------ sockets
+
+
+def sockets(port):
+    """Idle and unfinished connections."""
     soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
     resource.setrlimit(resource.RLIMIT_NOFILE, (min(hard, max(soft, 4096)), hard))
     idle = []
@@ -228,31 +261,68 @@ try:
     except (ConnectionResetError, socket.timeout):
         closed = time.time() - t < 30
     check(closed and time.time() - t < 20, f"sockets: an unfinished request head is closed after {time.time() - t:.1f} s")
-finally:
-    proc.terminate()
-    proc.wait(timeout=10)
 
-# ---------------------------------------------------------------- with --designs
-folder = tempfile.mkdtemp(prefix="alankar-designs-")
-os.mkdir(os.path.join(folder, "sketches"))
-open(os.path.join(folder, "sketches", "arch-window.toml"), "w").write(open("designs/sketches/arch-window.toml").read())
-os.mkfifo(os.path.join(folder, "sketches", "fifo.toml"))
-os.symlink("/etc/passwd", os.path.join(folder, "sketches", "link.toml"))
-proc, port = start("--designs", folder)
-try:
-    windows = open("designs/bangle-arch-windows.toml").read()
-    status, _, text = call(port, "POST", "/api/build", {"design": windows})
-    check(status == 200, f"designs folder: the arch-window bangle builds from the folder: {status} {text[:100]}")
-    for what, path in [("an absolute path", "/etc/passwd"), ("..", "../../../../etc/passwd"),
-                       ("a .. inside", "sketches/../../x.toml"), ("a link out", "sketches/link.toml"),
-                       ("a FIFO in the folder", "sketches/fifo.toml"), ("not .toml", "sketches/x.txt")]:
-        t = time.time()
-        status, _, text = call(port, "POST", "/api/build", {"design": naming(path)}, timeout=20)
-        check(status == 422 and not leaks(text) and time.time() - t < 5,
-              f"designs folder: {what}: {status} in {time.time() - t:.2f} s: {text[:140]}")
-finally:
-    proc.terminate()
-    proc.wait(timeout=10)
+
+def designs_folder():
+    """A studio started with --designs: the folder's sketches, and nothing outside it."""
+    folder = tempfile.mkdtemp(prefix="alankar-designs-")
+    os.mkdir(os.path.join(folder, "sketches"))
+    open(os.path.join(folder, "sketches", "arch-window.toml"), "w").write(open("designs/sketches/arch-window.toml").read())
+    os.mkfifo(os.path.join(folder, "sketches", "fifo.toml"))
+    os.symlink("/etc/passwd", os.path.join(folder, "sketches", "link.toml"))
+    proc, port = start("--designs", folder)
+    try:
+        windows = open("designs/bangle-arch-windows.toml").read()
+        status, _, text = call(port, "POST", "/api/build", {"design": windows})
+        check(status == 200, f"designs folder: the arch-window bangle builds from the folder: {status} {text[:100]}")
+        for what, path in [("an absolute path", "/etc/passwd"), ("..", "../../../../etc/passwd"),
+                           ("a .. inside", "sketches/../../x.toml"), ("a link out", "sketches/link.toml"),
+                           ("a FIFO in the folder", "sketches/fifo.toml"), ("not .toml", "sketches/x.txt")]:
+            t = time.time()
+            status, _, text = call(port, "POST", "/api/build", {"design": naming(path)}, timeout=20)
+            check(status == 422 and not leaks(text) and time.time() - t < 5,
+                  f"designs folder: {what}: {status} in {time.time() - t:.2f} s: {text[:140]}")
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
+def every_address():
+    """--host 0.0.0.0 says the studio is open to the network, and still answers no name."""
+    port = free_port()
+    proc = subprocess.Popen([args.binary, "studio", "--host", "0.0.0.0", "--port", str(port)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        said = proc.stdout.readline() + proc.stderr.readline()
+        check("warning" in said and "every address" in said, f"host: --host 0.0.0.0 warns: {said.strip()}")
+        status = call(port, "GET", "/api/meta")[0]
+        check(status == 200, f"host: it answers at 127.0.0.1: {status}")
+        status = call(port, "GET", "/api/meta", host=f"studio.example:{port}")[0]
+        check(status == 403, f"host: and refuses a name: {status}")
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
+GROUPS = {"files": files, "origins": origins, "headers": headers, "slots": slots, "sockets": sockets}
+for name in args.only or [*GROUPS, "designs", "host"]:
+    if name == "designs":
+        designs_folder()
+        continue
+    if name == "host":
+        every_address()
+        continue
+    # Each group on a studio of its own, so one that breaks the server (as a FIFO or
+    # /dev/zero did) does not hide the others.
+    proc, port = start(files=1024 if name == "sockets" else None)
+    try:
+        GROUPS[name](port)
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
 
 print(f"{len(failures)} failed" if failures else "every check passed")
 sys.exit(1 if failures else 0)

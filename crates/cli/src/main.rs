@@ -913,16 +913,17 @@ fn solve_sketch(
     let s = match sketch::library(what) {
         Some(s) if !Path::new(what).exists() => s,
         _ => {
-            let text = std::fs::read_to_string(what).map_err(|e| {
-                input(anyhow::anyhow!(
-                    "{what}: cannot read the sketch ({e}); library sketches: {}",
-                    sketch::LIBRARY
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ))
-            })?;
+            let text =
+                design::read_regular(Path::new(what), design::MAX_SKETCH_BYTES).map_err(|e| {
+                    input(anyhow::anyhow!(
+                        "{what}: cannot read the sketch ({e}); library sketches: {}",
+                        sketch::LIBRARY
+                            .iter()
+                            .map(|(n, _)| *n)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ))
+                })?;
             sketch::Sketch::parse(&text, what).map_err(input)?
         }
     };
@@ -1185,9 +1186,12 @@ fn gallery(path: &Path, count: usize, seed: u64, out: &Path, size: u32) -> Resul
             )));
         }
     }
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read the design", path.display()))
-        .map_err(Failure::Input)?;
+    let text = design::read_regular(path, design::MAX_DESIGN_BYTES).map_err(|e| {
+        input(anyhow::anyhow!(
+            "{}: cannot read the design: {e}",
+            path.display()
+        ))
+    })?;
     let file = path.display().to_string();
     let original = design::parse(&text, &file).map_err(input)?;
     let t = Instant::now();

@@ -16,6 +16,8 @@ use std::path::{Component, Path, PathBuf};
 
 /// The largest sketch file read, bytes: a sketch of hundreds of entities is a few KB.
 pub const MAX_SKETCH_BYTES: u64 = 1 << 20;
+/// The largest design file read, bytes: the 10,000-motif kada's is under 1 KB.
+pub const MAX_DESIGN_BYTES: u64 = 16 << 20;
 
 /// The sources a design's sketch files may come from.
 #[derive(Debug, Clone, Default)]
@@ -152,9 +154,8 @@ pub fn read_regular(path: &Path, limit: u64) -> Result<String, String> {
     }
     if meta.len() > limit {
         return Err(format!(
-            "{} bytes, larger than the {} bytes a sketch may have",
-            meta.len(),
-            limit
+            "{} bytes, more than the {limit} bytes read",
+            meta.len()
         ));
     }
     let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
@@ -168,7 +169,7 @@ pub fn read_regular(path: &Path, limit: u64) -> Result<String, String> {
         .read_to_end(&mut bytes)
         .map_err(|e| e.to_string())?;
     if bytes.len() as u64 > limit {
-        return Err(format!("larger than the {limit} bytes a sketch may have"));
+        return Err(format!("more than the {limit} bytes read"));
     }
     String::from_utf8(bytes).map_err(|_| "not UTF-8 text".into())
 }
@@ -235,7 +236,9 @@ mod tests {
         let dir = folder("regular");
         let big = dir.join("big.toml");
         std::fs::write(&big, vec![b'#'; 100]).unwrap();
-        assert!(read_regular(&big, 99).unwrap_err().contains("larger"));
+        assert!(read_regular(&big, 99)
+            .unwrap_err()
+            .contains("more than the 99 bytes"));
         assert_eq!(read_regular(&big, 100).unwrap().len(), 100);
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -15,7 +15,7 @@ use crate::surface::Surface;
 mod files;
 mod patterns;
 
-pub use files::{read_regular, SketchFiles, SketchText, MAX_SKETCH_BYTES};
+pub use files::{read_regular, SketchFiles, SketchText, MAX_DESIGN_BYTES, MAX_SKETCH_BYTES};
 pub use patterns::{ClusterFile, CurveFile, Layout, OffEdge, Pattern, PatternFile, RingFile};
 
 use crate::cluster::Item;
@@ -266,9 +266,9 @@ pub fn load(path: &Path) -> Result<Design, DesignError> {
 /// Reads and validates the design at `path` within `limits`.
 pub fn load_within(path: &Path, limits: Limits) -> Result<Design, DesignError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| DesignError::Read {
+    let text = read_regular(path, MAX_DESIGN_BYTES).map_err(|message| DesignError::Read {
         file: file.clone(),
-        message: e.to_string(),
+        message,
     })?;
     parse_within(&text, &file, limits)
 }
