@@ -590,6 +590,7 @@ fn render(
                 finish,
                 supersample: 2,
                 two_sided: !closed,
+                framing: render::Framing::Fit,
             },
         ),
     }

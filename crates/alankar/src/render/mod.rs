@@ -176,6 +176,31 @@ pub struct Options {
     pub supersample: u32,
     /// Draw back faces too (for meshes that are not closed and oriented).
     pub two_sided: bool,
+    /// Where the piece sits in the picture and how large.
+    pub framing: Framing,
+}
+
+/// Where the piece sits in the picture.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Framing {
+    /// Its box, as seen, fitted to the picture with a margin.
+    Fit,
+    /// At a fixed scale, its box's centre moved by `pan_mm` (right and up in the picture):
+    /// the same scale from every side, so a ruler drawn beside it holds as it turns.
+    Scale {
+        /// Picture pixels per millimetre.
+        px_per_mm: f64,
+        /// The shift of the box's centre, mm.
+        pan_mm: [f64; 2],
+    },
+}
+
+impl Framing {
+    /// The scale at which a box of `diagonal_mm` fits a picture `side` pixels square from
+    /// any side, with the margin [`Framing::Fit`] leaves.
+    pub fn any_side(diagonal_mm: f64, side: u32) -> f64 {
+        0.9 * side as f64 / diagonal_mm.max(1e-9)
+    }
 }
 
 impl Options {
@@ -188,6 +213,7 @@ impl Options {
             finish: Finish::Gold(22),
             supersample: 2,
             two_sided: false,
+            framing: Framing::Fit,
         }
     }
 }
@@ -255,6 +281,9 @@ pub enum RenderError {
     /// A vertex that is not a finite number.
     #[error("the mesh has a vertex that is not a finite number")]
     NotFinite,
+    /// A fixed scale that is not a positive number, or a pan that is not finite.
+    #[error("a picture's scale must be a positive number of pixels per mm and its pan finite")]
+    Framing,
 }
 
 /// Sub-sample precision of the fixed-point grid: 1/256 of a sample.
@@ -297,8 +326,19 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
         |(l, h), p| (l.min(*p), h.max(*p)),
     );
     let span = (chi - clo).truncate().max(glam::DVec2::splat(1e-9));
-    let scale = 0.9 * (sw as f64 / span.x).min(sh as f64 / span.y);
-    let mid = 0.5 * (clo + chi);
+    let (scale, mid) = match o.framing {
+        Framing::Fit => (
+            0.9 * (sw as f64 / span.x).min(sh as f64 / span.y),
+            0.5 * (clo + chi),
+        ),
+        Framing::Scale { px_per_mm, pan_mm } => {
+            if !(px_per_mm.is_finite() && px_per_mm > 0.0 && pan_mm.iter().all(|x| x.is_finite())) {
+                return Err(RenderError::Framing);
+            }
+            let mid = DVec3::new(-pan_mm[0], -pan_mm[1], 0.5 * (clo.z + chi.z));
+            (px_per_mm * s as f64, mid)
+        }
+    };
     // Fixed-point sample coordinates (x right, y down) and depth (larger is nearer).
     let screen: Vec<(i64, i64, f32)> = cam
         .par_iter()
@@ -844,6 +884,63 @@ mod tests {
             }
         }
         m
+    }
+
+    #[test]
+    fn a_fixed_scale_draws_millimetres_at_that_scale_where_panned() {
+        // The radius-10 sphere at 2 px/mm: 40 px across, whatever the side; panned 10 mm
+        // right and 5 up, its centre moves 20 px right and 10 px up.
+        let m = sphere(48);
+        let mut o = Options::square(128);
+        o.supersample = 1;
+        let tone = Tone::new();
+        for (view, pan) in [
+            ("front", [0.0, 0.0]),
+            ("30,-60", [0.0, 0.0]),
+            ("iso", [10.0, 5.0]),
+        ] {
+            o.view = View::parse(view).unwrap();
+            o.framing = Framing::Scale {
+                px_per_mm: 2.0,
+                pan_mm: pan,
+            };
+            let pic = render(&m, &o).unwrap();
+            let ink = |x: u32, y: u32| {
+                let p = &pic.rgba[((y * 128 + x) * 4) as usize..][..3];
+                let t = tone.map(background((y as f32 + 0.5) / 128.0));
+                p.iter()
+                    .zip(t)
+                    .any(|(a, b)| (*a as i32 - b as i32).abs() > 3)
+            };
+            let (mut lo, mut hi, mut top, mut bottom) = (128, 0, 128, 0);
+            for y in 0..128 {
+                for x in 0..128 {
+                    if ink(x, y) {
+                        (lo, hi, top, bottom) = (lo.min(x), hi.max(x), top.min(y), bottom.max(y));
+                    }
+                }
+            }
+            let (width, mid_x, mid_y) = (
+                hi - lo + 1,
+                (lo + hi + 1) as f64 / 2.0,
+                (top + bottom + 1) as f64 / 2.0,
+            );
+            assert!((39..=41).contains(&width), "{view}: {width} px across");
+            assert!(
+                (mid_x - 64.0 - 2.0 * pan[0]).abs() <= 1.0,
+                "{view}: centre x {mid_x}"
+            );
+            assert!(
+                (mid_y - 64.0 + 2.0 * pan[1]).abs() <= 1.0,
+                "{view}: centre y {mid_y}"
+            );
+        }
+        o.framing = Framing::Scale {
+            px_per_mm: f64::NAN,
+            pan_mm: [0.0, 0.0],
+        };
+        assert_eq!(render(&m, &o), Err(RenderError::Framing));
+        assert!((Framing::any_side(20.0, 100) - 4.5).abs() < 1e-12);
     }
 
     #[test]

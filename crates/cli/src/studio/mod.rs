@@ -19,6 +19,7 @@
 //! ([`design::SketchFiles`]). No file is written: downloads are response bodies.
 
 mod connections;
+mod examples;
 mod guard;
 
 use std::collections::{BTreeMap, HashMap, VecDeque};
@@ -171,8 +172,10 @@ pub fn serve(config: Config) -> anyhow::Result<()> {
             .route("/studio.css", get(style))
             .route("/api/meta", get(meta))
             .route("/api/status", get(status))
+            .route("/api/examples", get(list_examples))
             .route("/api/unit/{name}", get(unit_svg))
             .route("/api/build", post(build))
+            .route("/api/parse", post(parse_toml))
             .route("/api/view/{key}", get(view))
             .route("/api/flat", post(flat_svg))
             .route("/api/download", post(download))
@@ -265,25 +268,49 @@ fn meta_json() -> Value {
             .filter_map(|s| mm(&s).map(|d| json!({ "size": s, "inner_mm": d })))
             .collect()
     };
+    // Indian bangle sizes from a child's 1-8 to 3-0, each sixteenth of an inch.
     let bangle_sizes = chart(
-        (2..=14)
-            .step_by(2)
-            .map(|s| format!("2-{s}"))
-            .chain(["3-0".to_string()])
+        (24..=48)
+            .map(|n| format!("{}-{}", n / 16, n % 16))
             .collect(),
         &alankar::piece::bangle_size_mm,
     );
-    let ring_sizes = chart(
-        (3..=13).map(|s| format!("US {s}")).collect(),
-        &alankar::piece::ring_size_mm,
-    );
+    let ring = |sizes: Vec<String>| chart(sizes, &alankar::piece::ring_size_mm);
+    let ring_charts = json!({
+        "US": ring((6..=28).map(|h| format!("US {}", f64::from(h) / 2.0)).collect()),
+        "UK": ring(
+            ('F'..='Z')
+                .flat_map(|c| [format!("UK {c}"), format!("UK {c}1/2")])
+                .filter(|s| s != "UK Z1/2")
+                .collect()
+        ),
+        "IN": ring((1..=36).map(|n| format!("IN {n}")).collect()),
+        "ISO": ring((40..=76).map(|n| format!("ISO {n}")).collect()),
+    });
     json!({
         "units": units,
         "metals": metals,
         "bangle_sizes": bangle_sizes,
-        "ring_sizes": ring_sizes,
+        "ring_charts": ring_charts,
         "preview_mm": PREVIEW_MM,
+        "limits": { "max_body_bytes": MAX_BODY, "max_sketches": MAX_SKETCHES },
     })
+}
+
+/// The bundled designs, each with the sketches it names.
+async fn list_examples() -> Response {
+    let list: Vec<Value> = examples::EXAMPLES
+        .iter()
+        .map(|(name, text)| {
+            let sketches: serde_json::Map<String, Value> = examples::SKETCHES
+                .iter()
+                .filter(|(file, _)| text.contains(&format!("\"{file}\"")))
+                .map(|(file, body)| (file.to_string(), Value::from(*body)))
+                .collect();
+            json!({ "name": name, "design": text, "sketches": sketches })
+        })
+        .collect();
+    axum::Json(json!({ "examples": list })).into_response()
 }
 
 /// The slots in use, for the page and for tests that a build ended.
@@ -342,6 +369,9 @@ struct Ask {
     seed: Option<u64>,
     az: Option<f64>,
     el: Option<f64>,
+    /// A picture's scale, pixels per mm at [`MAX_VIEW_PX`], and its pan, mm.
+    scale: Option<f64>,
+    pan: Option<[f64; 2]>,
 }
 
 /// The cache key of a design with its sketches, built as a preview or not.
@@ -509,6 +539,18 @@ impl App {
     }
 }
 
+/// The design's text as JSON, for the page to set its controls from: TOML's tables,
+/// arrays and values as they are written (nothing validated; a build says what is wrong).
+async fn parse_toml(request: Request) -> Result<Response, Refusal> {
+    let ask = ask(request).await?;
+    let table: toml::Table = ask
+        .design
+        .parse()
+        .map_err(|e: toml::de::Error| unprocessable(format!("{FILE}: {e}")))?;
+    let model = serde_json::to_value(&table).map_err(|e| unprocessable(e.to_string()))?;
+    Ok(axum::Json(json!({ "model": model })).into_response())
+}
+
 async fn build(State(app): State<App>, request: Request) -> Result<Response, Refusal> {
     let t = Instant::now();
     let ask = ask(request).await?;
@@ -602,12 +644,23 @@ async fn view(
         .get("metal")
         .cloned()
         .unwrap_or_else(|| solid.metal.to_string());
+    let framing = match q.get("scale") {
+        None => render::Framing::Fit,
+        Some(_) => render::Framing::Scale {
+            px_per_mm: number(&q, "scale", 1.0, 0.01, 2000.0)?,
+            pan_mm: [
+                number(&q, "pan_x", 0.0, -1000.0, 1000.0)?,
+                number(&q, "pan_y", 0.0, -1000.0, 1000.0)?,
+            ],
+        },
+    };
     let options = render::Options {
         view: render::View {
             azimuth_deg: az.unwrap_or(solid.view.azimuth_deg),
             elevation_deg: el.unwrap_or(solid.view.elevation_deg),
         },
         finish: render::Finish::of_metal(&metal),
+        framing,
         ..render::Options::square(size)
     };
     let png = app.draw(solid.mesh.clone(), options).await?;
@@ -678,6 +731,21 @@ async fn download(State(app): State<App>, request: Request) -> Result<Response, 
     };
     let az = angle(ask.az, -3600.0, 3600.0, "az")?;
     let el = angle(ask.el, -90.0, 90.0, "el")?;
+    let framing = match (ask.scale, ask.pan) {
+        (None, _) => render::Framing::Fit,
+        (Some(px_per_mm), pan) => {
+            let pan_mm = pan.unwrap_or([0.0, 0.0]);
+            let fine = px_per_mm.is_finite()
+                && (0.01..=2000.0).contains(&px_per_mm)
+                && pan_mm.iter().all(|p| p.is_finite() && p.abs() <= 1000.0);
+            if !fine {
+                return Err(bad(
+                    "scale: a number from 0.01 to 2000 pixels per mm; pan: two numbers from -1000 to 1000 mm",
+                ));
+            }
+            render::Framing::Scale { px_per_mm, pan_mm }
+        }
+    };
     let (d, b) = app.build(&ask, false).await?;
     let file = format!("{name}.{ext}");
     let r = &b.report;
@@ -690,6 +758,7 @@ async fn download(State(app): State<App>, request: Request) -> Result<Response, 
                     elevation_deg: el.unwrap_or(own.elevation_deg),
                 },
                 finish: render::Finish::of_metal(r.metal),
+                framing,
                 ..render::Options::square(MAX_VIEW_PX as u32)
             };
             app.draw(Arc::new(b.mesh), options).await?
