@@ -3,14 +3,20 @@
 (selenium + Debian's chromedriver). Starts `alankar studio` on a free port and:
 
   1. loads the page and waits for the first view of the reference bangle;
-  2. changes the size and the motif, and sees the view and the design file update,
-     timing each change from the control to the new picture (figures printed, not
-     asserted as times);
-  3. downloads an STL through the page's button and checks it with `alankar check`;
-  4. triggers a validation error (a negative thickness) and sees it in the page;
-  5. sends bad requests (malformed JSON, NaN, a huge count, path tricks, an oversized
+  2. changes the size and the motif, and sees the view, the controls and the design file
+     update, timing each change from the control to the new picture (figures printed,
+     not asserted as times); a control that does not apply is disabled; undo and redo;
+     the default rosette builds; dragging turns, the wheel zooms and the ruler follows;
+  3. a negative thickness: the error at its field, the picture greyed until it builds;
+  4. a design saved in the browser and reloaded; every design in designs/ opened as a
+     file (with its sketches) sets the controls from it and builds; a NURBS net is kept
+     when a control is touched; every kind from the kind control builds with no warning;
+     the ring and the pendant edited (timings printed); a variation picked;
+  5. STL, OBJ and PNG downloaded under the design's name, the solids checked by
+     `alankar check`; screenshots at 1400 and 800 px;
+  6. sends bad requests (malformed JSON, NaN, a huge count, path tricks, an oversized
      body) and gets 4xx with a message, the server still serving;
-  6. runs 8 concurrent clients for 30 s (--load-seconds) and checks it stays responsive.
+  7. runs 8 concurrent clients for 30 s (--load-seconds) and checks it stays responsive.
 
 usage: studio_browser.py [--binary target/release/alankar] [--shots DIR] [--load-seconds 30]
 """
@@ -76,20 +82,49 @@ options.add_experimental_option("prefs", {"download.default_directory": download
 driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
 driver.execute_cdp_cmd("Page.setDownloadBehavior", {"behavior": "allow", "downloadPath": downloads})
 wait = WebDriverWait(driver, 60)
-times = []
+times = {}
 
 
 def updates():
     return driver.execute_script("return window.alankar.updates")
 
 
-def changed(action, what):
+def changed(action, what, piece="bangle"):
     before = updates()
     action()
     wait.until(lambda d: updates() > before)
     ms = driver.execute_script("return window.alankar.lastUpdateMs")
-    times.append(ms)
+    times.setdefault(piece, []).append(ms)
     check(True, f"{what}: view updated {ms:.0f} ms after the change")
+
+
+def value(key):
+    return driver.find_element(By.CSS_SELECTOR, f'[data-key="{key}"]').get_attribute("value")
+
+
+def set_value(key, v):
+    box = driver.find_element(By.CSS_SELECTOR, f'[data-key="{key}"]')
+    driver.execute_script("arguments[0].value = arguments[1]; arguments[0].dispatchEvent(new Event('change'))", box, str(v))
+
+
+def design_text():
+    return driver.find_element(By.ID, "design").get_attribute("value")
+
+
+def built_or_failed():
+    return driver.execute_script("return window.alankar.builds + window.alankar.failures")
+
+
+def open_files(*paths):
+    before = built_or_failed()
+    driver.find_element(By.ID, "open").send_keys("\n".join(os.path.abspath(p) for p in paths))
+    wait.until(lambda d: built_or_failed() > before)
+
+
+def kind_of(piece):
+    if piece["kind"] in ("earring", "jhumka"):
+        return "stud" if piece.get("style") == "stud" else "jhumka"
+    return "plate" if piece["kind"] == "necklace-segment" else piece["kind"]
 
 
 try:
@@ -99,40 +134,156 @@ try:
     first_key = driver.execute_script("return window.alankar.lastKey")
     # The size, several times (for the timing), then a motif.
     for size in ["2-8", "2-4", "2-10", "2-6"]:
-        changed(lambda: Select(driver.find_element(By.ID, "size")).select_by_value(size), f"size {size}")
-        check(f'size = "{size}"' in driver.find_element(By.ID, "design").get_attribute("value"), f"the design file says size {size}")
-    check(driver.execute_script("return window.alankar.lastKey") != first_key or True, "a new solid per change")
+        changed(lambda: set_value("piece.size", size), f"size {size}")
+        check(f'size = "{size}"' in design_text(), f"the design file says size {size}")
+    check(driver.execute_script("return window.alankar.lastKey") != first_key, "a new solid per change")
     for unit in ["kamal", "chand", "heart"]:
         changed(lambda: driver.find_element(By.CSS_SELECTOR, f'#units button[data-unit="{unit}"]').click(), f"motif {unit}")
-        check(f'name = "{unit}"' in driver.find_element(By.ID, "design").get_attribute("value"), f"the design file names {unit}")
-    check(driver.find_element(By.ID, "flat").get_attribute("innerHTML").startswith("<svg") or "<svg" in driver.find_element(By.ID, "flat").get_attribute("innerHTML"), "the flat pattern is drawn")
-    # Turning the view by dragging draws it from another angle.
+        check(f'name = "{unit}"' in design_text() and value("pattern.0.unit.name") == unit, f"the design file and the unit control name {unit}")
+    check(len(driver.find_elements(By.CSS_SELECTOR, "#flat img")) == 1, "the flat pattern is drawn")
+    # Controls that do not apply are disabled.
+    check(driver.find_element(By.CSS_SELECTOR, '[data-key="pattern.0.spacing_mm"]').get_attribute("disabled") is not None
+          and driver.find_element(By.CSS_SELECTOR, '[data-key="pattern.0.around"]').get_attribute("disabled") is None,
+          "on a grid, spacing is disabled and around is not")
+    changed(lambda: set_value("pattern.0.layout", "bubbles"), "layout bubbles")
+    check(driver.find_element(By.CSS_SELECTOR, '[data-key="pattern.0.around"]').get_attribute("disabled") is not None,
+          "on bubbles, around is disabled")
+    changed(lambda: set_value("pattern.0.operation", "pierce"), "operation pierce")
+    check(driver.find_element(By.CSS_SELECTOR, '[data-key="pattern.0.height"]').get_attribute("disabled") is not None
+          and "height_mm" not in design_text(), "on pierce, the height is disabled and gone from the file")
+    # Undo, twice, brings the grid of embossed hearts back; redo takes one step again.
+    driver.find_element(By.ID, "undo").click()
+    driver.find_element(By.ID, "undo").click()
+    wait.until(lambda d: value("pattern.0.layout") == "grid")
+    check(value("pattern.0.operation") == "emboss" and 'layout = "grid"' in design_text() and "height_mm = 0.4" in design_text(),
+          "undo twice: the grid of embossed hearts again, in the controls and the file")
+    driver.find_element(By.ID, "redo").click()
+    wait.until(lambda d: value("pattern.0.layout") == "bubbles")
+    check(True, "redo: bubbles again")
+    driver.find_element(By.ID, "undo").click()
+    wait.until(lambda d: value("pattern.0.layout") == "grid")
+    # The default rosette fits the default bangle.
+    changed(lambda: driver.find_element(By.ID, "add-rosette").click(), "a rosette as the motif")
+    wait.until(lambda d: built_or_failed() and driver.execute_script("return window.alankar.updates") > 0)
+    time.sleep(0.5)
+    check(driver.find_element(By.ID, "error").text == "" and 'cluster = "rosette"' in design_text(),
+          f"the default rosette builds on the default bangle: {driver.find_element(By.ID, 'error').text!r}")
+    driver.find_element(By.ID, "undo").click()
+    # Turning the view by dragging, zooming by the wheel: new pictures, a ruler.
     src_before = driver.find_element(By.ID, "view").get_attribute("src")
     webdriver.ActionChains(driver).click_and_hold(driver.find_element(By.ID, "view")).move_by_offset(80, 20).release().perform()
     wait.until(lambda d: d.find_element(By.ID, "view").get_attribute("src") != src_before)
     check(True, "dragging the view turns the piece")
+    ruler = driver.execute_script("return [window.alankar.rulerMm, window.alankar.rulerPx]")
+    driver.execute_script("document.getElementById('viewbox').dispatchEvent(new WheelEvent('wheel', {deltaY: -600, bubbles: true, cancelable: true}))")
+    wait.until(lambda d: d.execute_script("return window.alankar.rulerPx") != ruler[1])
+    zoomed = driver.execute_script("return [window.alankar.rulerMm, window.alankar.rulerPx]")
+    check(zoomed[1] / zoomed[0] > 1.5 * ruler[1] / ruler[0], f"the wheel zooms in: the ruler {ruler[0]} mm = {ruler[1]:.0f} px, then {zoomed[0]} mm = {zoomed[1]:.0f} px")
+    driver.execute_script("document.getElementById('viewbox').dispatchEvent(new MouseEvent('dblclick', {bubbles: true}))")
     driver.save_screenshot(os.path.join(args.shots, "studio.png"))
-    # Variations to pick from: six appear, and picking one builds it.
+    # A validation error, at its field, the picture greyed.
+    changed_before = built_or_failed()
+    set_value("piece.thickness_mm", -1)
+    wait.until(lambda d: built_or_failed() > changed_before)
+    at_field = driver.find_elements(By.CSS_SELECTOR, "#piece .field-error")
+    check(len(at_field) == 1 and "thickness" in at_field[0].text and "-1" in at_field[0].text
+          and "invalid" in driver.find_element(By.CSS_SELECTOR, '[data-key="piece.thickness_mm"]').get_attribute("class")
+          and "stale" in driver.find_element(By.ID, "viewbox").get_attribute("class"),
+          f"a negative thickness is shown at its field, the picture greyed: {at_field[0].text if at_field else None!r}")
+    driver.save_screenshot(os.path.join(args.shots, "studio-error.png"))
+    changed(lambda: set_value("piece.thickness_mm", 1.6), "thickness back to 1.6")
+    check("stale" not in driver.find_element(By.ID, "viewbox").get_attribute("class") and not driver.find_elements(By.CSS_SELECTOR, ".field-error"),
+          "built again: the picture is no longer greyed, the error gone")
+    # Save in the browser, change, open the saved one: the controls come back.
+    name = driver.find_element(By.ID, "name")
+    name.clear()
+    name.send_keys("my-bangle")
+    driver.find_element(By.ID, "save").click()
+    changed(lambda: set_value("piece.width_mm", 16), "width 16")
+    Select(driver.find_element(By.ID, "saved")).select_by_value("my-bangle")
+    driver.find_element(By.ID, "load").click()
+    wait.until(lambda d: value("piece.width_mm") == "12")
+    check("width_mm = 12" in design_text(), "the saved design reloaded: width 12 in the controls and the file")
+    # Every bundled design opened as a file: its controls set from it, and it builds.
+    import tomllib
+    for f in sorted(os.listdir("designs")):
+        if not f.endswith(".toml"):
+            continue
+        path = os.path.join("designs", f)
+        want = tomllib.load(open(path, "rb"))
+        paths = [path] + [os.path.join("designs", s["file"]) for s in want.get("sketch", [])]
+        t = time.time()
+        open_files(*paths)
+        wait.until(lambda d: driver.execute_script("return window.alankar.updates") and (not d.find_element(By.ID, "error").text or True))
+        piece = want["piece"]
+        got = {
+            "kind": value("piece.kind"),
+            "thickness": value("piece.thickness_mm"),
+            "patterns": len(driver.find_elements(By.CSS_SELECTOR, "#patterns fieldset")),
+            "error": driver.find_element(By.ID, "error").text,
+        }
+        ok = (got["kind"] == kind_of(piece) and float(got["thickness"]) == float(piece["thickness_mm"])
+              and got["patterns"] == len(want.get("pattern", [])) and not got["error"])
+        for i, p in enumerate(want.get("pattern", [])):
+            ok &= value(f"pattern.{i}.layout") == p["layout"] and value(f"pattern.{i}.operation") == p["operation"]
+            if "unit" in p:
+                ok &= value(f"pattern.{i}.unit.name") == p["unit"]["name"]
+            if "around" in p:
+                ok &= value(f"pattern.{i}.around") == str(p["around"])
+        if "size" in piece:
+            ok &= value("piece.size") == piece["size"]
+        kept = driver.execute_script("return window.alankar.fileMode")
+        check(ok, f"opened {f}: kind {got['kind']}, thickness {got['thickness']}, {got['patterns']} patterns, in {time.time() - t:.1f} s"
+              + (f"; kept as written: {len(kept)}" if kept else "") + (f"; error {got['error']}" if got["error"] else ""))
+    # A NURBS panel keeps its net: a touch of the thickness leaves control_mm in the file.
+    open_files("designs/bajuband-nurbs-panel.toml")
+    changed(lambda: set_value("piece.thickness_mm", 1.4), "the NURBS panel's thickness")
+    check("control_mm" in design_text() and "thickness_mm = 1.4" in design_text()
+          and any("control_mm" in k for k in driver.execute_script("return window.alankar.fileMode")),
+          "the NURBS net is kept as written when a control is touched")
+    # The ring and the pendant: edit to picture (figures printed).
+    for f, key, values in [("designs/ring-us7-jau.toml", "piece.width_mm", [5.5, 6, 5]),
+                           ("designs/pendant-lotus.toml", "piece.thickness_mm", [1.3, 1.4, 1.2])]:
+        open_files(f)
+        for v in values:
+            changed(lambda: set_value(key, v), f"{os.path.basename(f)}: {key} {v}", piece=os.path.basename(f))
+    # Every kind from the kind control builds cleanly, with no warning.
+    for kind in ["ring", "kada", "pendant", "tikka", "jhumka", "stud", "plate", "bangle"]:
+        before = built_or_failed()
+        set_value("piece.kind", kind)
+        wait.until(lambda d: built_or_failed() > before and value("piece.kind") == kind)
+        report = driver.find_element(By.ID, "report").text
+        check(not driver.find_element(By.ID, "error").text and "warning" not in report, f"kind {kind}: builds with no warning")
+    # Variations to pick from: six appear, and picking one sets the controls from it.
     driver.find_element(By.ID, "vary").click()
     wait.until(lambda d: len(d.find_elements(By.CSS_SELECTOR, "#gallery figure")) == 6)
     check(True, "six variations appear: " + "; ".join(f.text for f in driver.find_elements(By.CSS_SELECTOR, "#gallery figcaption")))
     picked = driver.find_elements(By.CSS_SELECTOR, "#gallery figure")[2]
     changed(lambda: picked.click(), "picking a variation")
-    check(driver.find_element(By.ID, "design").get_attribute("value").count("[piece]") == 1, "the picked variation's design is in the editor")
-    # Download an STL through the page and check it.
-    driver.find_element(By.CSS_SELECTOR, 'button[data-format="stl"]').click()
-    stl = os.path.join(downloads, "alankar-design.stl")
-    deadline = time.time() + 60
-    while time.time() < deadline and not (os.path.exists(stl) and not os.path.exists(stl + ".crdownload")):
-        time.sleep(0.2)
-    said = subprocess.run([args.binary, "check", stl], capture_output=True, text=True)
-    check(said.returncode == 0 and "a valid solid" in said.stdout, f"the downloaded STL checks: {said.stdout.strip().splitlines()[-1] if said.stdout else said.stderr.strip()}")
-    # A validation error, shown in the page.
-    box = driver.find_element(By.ID, "thickness")
-    driver.execute_script("arguments[0].value = '-1'; arguments[0].dispatchEvent(new Event('change'))", box)
-    wait.until(lambda d: "thickness_mm" in d.find_element(By.ID, "error").text)
-    check(True, f"a negative thickness is refused in the page: {driver.find_element(By.ID, 'error').text}")
-    driver.save_screenshot(os.path.join(args.shots, "studio-error.png"))
+    check(design_text().count("[piece]") == 1 and value("piece.kind") == "bangle", "the picked variation's design is in the editor and the controls")
+    # Downloads, named for the design.
+    name = driver.find_element(By.ID, "name")
+    name.clear()
+    name.send_keys("studio-test")
+    for fmt in ["stl", "obj", "png"]:
+        driver.find_element(By.CSS_SELECTOR, f'button[data-format="{fmt}"]').click()
+        got = os.path.join(downloads, f"studio-test.{fmt}")
+        deadline = time.time() + 60
+        while time.time() < deadline and not (os.path.exists(got) and not os.path.exists(got + ".crdownload")):
+            time.sleep(0.2)
+        if fmt == "png":
+            check(os.path.exists(got) and open(got, "rb").read(8) == b"\x89PNG\r\n\x1a\n", "the PNG downloads as studio-test.png")
+            continue
+        said = subprocess.run([args.binary, "check", got], capture_output=True, text=True)
+        check(said.returncode == 0 and "a valid solid" in said.stdout,
+              f"the downloaded {fmt.upper()} studio-test.{fmt} checks: {said.stdout.strip().splitlines()[-1] if said.stdout else said.stderr.strip()}")
+    # The page at a narrow width.
+    driver.set_window_size(800, 1300)
+    time.sleep(1.0)
+    driver.save_screenshot(os.path.join(args.shots, "studio-800.png"))
+    check(driver.execute_script("return document.documentElement.scrollWidth <= document.documentElement.clientWidth + 1"),
+          "at 800 px nothing runs off the side")
+    driver.set_window_size(1400, 1000)
 finally:
     driver.quit()
 
@@ -194,9 +345,9 @@ if latencies:
           f"median {statistics.median(latencies):.0f} ms, p95 {q[18]:.0f} ms, errors {len(errors)} {sorted(set(errors))}; "
           f"then /api/meta in {after:.1f} ms")
 check(not errors and len(latencies) > 0 and status == 200 and after < 1000, "the server stays responsive under 8 concurrent clients")
-if times:
-    print(f"change → view (preview tolerance, reference bangle): median {statistics.median(times):.0f} ms, "
-          f"min {min(times):.0f}, max {max(times):.0f} over {len(times)} changes")
+for piece, ms in times.items():
+    print(f"change → view (preview tolerance, {piece}): median {statistics.median(ms):.0f} ms, "
+          f"min {min(ms):.0f}, max {max(ms):.0f} over {len(ms)} changes")
 server.terminate()
 server.wait(timeout=10)
 sys.exit(1 if failures else 0)

@@ -328,7 +328,12 @@ async fn status(State(app): State<App>) -> Response {
     .into_response()
 }
 
-async fn unit_svg(Path(name): Path<String>) -> Result<Response, Refusal> {
+/// A unit's drawing: `?tile` for the page's motif tiles (the shape alone, filled, as large
+/// as its box), else the catalogue's labelled sheet with a scale.
+async fn unit_svg(
+    Path(name): Path<String>,
+    Query(q): Query<HashMap<String, String>>,
+) -> Result<Response, Refusal> {
     let def = units::lookup(&name).ok_or_else(|| {
         Refusal(
             StatusCode::NOT_FOUND,
@@ -337,6 +342,27 @@ async fn unit_svg(Path(name): Path<String>) -> Result<Response, Refusal> {
     })?;
     let p = units::profile(&units::UnitSpec::new(def.name, 10.0))
         .map_err(|e| unprocessable(e.to_string()))?;
+    if q.contains_key("tile") {
+        let (lo, hi) = p.bounds();
+        let m = 0.06 * (hi - lo).max_element();
+        let d = units::svg::path_data(&p, 0.0, 0.0, alankar::geom::Tolerance::default());
+        let doc = format!(
+            r##"<svg xmlns="http://www.w3.org/2000/svg" viewBox="{:.4} {:.4} {:.4} {:.4}"><path d="{d}" fill="#c9a13b" stroke="#6b4e12" stroke-width="{:.4}" fill-rule="evenodd"/></svg>"##,
+            lo.x - m,
+            -hi.y - m,
+            hi.x - lo.x + 2.0 * m,
+            hi.y - lo.y + 2.0 * m,
+            0.2 * m
+        );
+        return Ok((
+            [
+                (header::CONTENT_TYPE, "image/svg+xml"),
+                (header::CACHE_CONTROL, "max-age=3600"),
+            ],
+            doc,
+        )
+            .into_response());
+    }
     let doc = units::svg::sheet(
         &[units::svg::Entry {
             profile: p,
@@ -543,11 +569,9 @@ impl App {
 /// arrays and values as they are written (nothing validated; a build says what is wrong).
 async fn parse_toml(request: Request) -> Result<Response, Refusal> {
     let ask = ask(request).await?;
-    let table: toml::Table = ask
-        .design
-        .parse()
+    // Keys come sorted; the page writes them back in the order a design file has them.
+    let model: Value = toml::from_str(&ask.design)
         .map_err(|e: toml::de::Error| unprocessable(format!("{FILE}: {e}")))?;
-    let model = serde_json::to_value(&table).map_err(|e| unprocessable(e.to_string()))?;
     Ok(axum::Json(json!({ "model": model })).into_response())
 }
 

@@ -114,12 +114,26 @@ function familyOf(kind) {
 // parse error's line names its field.
 const tomlKey = (k) => (/^[A-Za-z0-9_-]+$/.test(k) ? k : JSON.stringify(k));
 
+// The order keys are written in, as the bundled designs have them; others follow.
+const PIECE_ORDER = ["kind", "style", "size", "inner_diameter_mm", "outline", "profile_mm", "control_mm", "weights",
+  "degree", "width_mm", "height_mm", "thickness_mm", "section", "edge_mm", "comfort_mm", "top_mm", "top_width_mm",
+  "dome_mm", "bail_mm", "metal"];
+const KEY_ORDER = ["kind", "name", "file", "size_mm", "arrangement", "count", "rows", "columns", "pitch_mm", "stagger",
+  "mirror_columns", "radius_mm", "unit", "units", "cluster", "centre", "ring", "layout", "curve", "around", "across",
+  "margin_mm", "pitch_around_mm", "pitch_across_mm", "shift_around", "centre_mm", "start_deg", "face", "spacing_mm",
+  "orient", "bubble_field", "min_mm", "seed", "operation", "height_mm", "depth_mm", "rotate_deg", "taper_deg", "off_edge",
+  "tolerance_mm"];
+const ordered = (t, order = KEY_ORDER) => Object.entries(t).sort(([a], [b]) => {
+  const i = order.indexOf(a), j = order.indexOf(b);
+  return (i < 0 ? 1e9 : i) - (j < 0 ? 1e9 : j);
+});
+
 function tomlValue(v) {
   if (typeof v === "string") return JSON.stringify(v);
   if (typeof v === "boolean") return v ? "true" : "false";
   if (typeof v === "number") return String(v);
   if (Array.isArray(v)) return "[" + v.map(tomlValue).join(", ") + "]";
-  if (isTable(v)) return "{ " + Object.entries(v).map(([k, x]) => `${tomlKey(k)} = ${tomlValue(x)}`).join(", ") + " }";
+  if (isTable(v)) return "{ " + ordered(v).map(([k, x]) => `${tomlKey(k)} = ${tomlValue(x)}`).join(", ") + " }";
   return JSON.stringify(String(v));
 }
 
@@ -136,7 +150,7 @@ function toToml(model) {
     const v = model[k];
     const table = (header, t, path) => {
       put(header, path);
-      for (const [key, x] of Object.entries(t)) put(`${tomlKey(key)} = ${tomlValue(x)}`, `${path}.${key}`);
+      for (const [key, x] of ordered(t, path === "piece" ? PIECE_ORDER : KEY_ORDER)) put(`${tomlKey(key)} = ${tomlValue(x)}`, `${path}.${key}`);
       put("", "");
     };
     if (isTable(v) && Object.keys(v).length) table(`[${tomlKey(k)}]`, v, k);
@@ -788,7 +802,7 @@ async function start() {
   for (const ex of S.examples) $("example").append(el("option", { value: ex.name, text: ex.name }));
   for (const u of S.meta.units) {
     const b = el("button", { title: `${u.name} — ${u.looks} (${u.symmetry})`, "data-unit": u.name, onclick: () => pickUnit(u.name) },
-      el("img", { src: `/api/unit/${u.name}`, alt: "" }), el("span", { text: u.name }));
+      el("img", { src: `/api/unit/${u.name}?tile`, alt: "" }), el("span", { text: u.name }));
     $("units").append(b);
   }
   listSaved();
