@@ -3,6 +3,7 @@
 # with the release binary and checks each STL with two independent tools, reading their output (their exit codes say nothing about a mesh):
 #   prusa-slicer --info : "manifold = yes" and "number_of_parts =  1"
 #   admesh --exact      : "Total disconnected facets : 0" and no degenerate facets
+# and each 3MF with lib3mf in strict mode (scripts/check-3mf.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT_DIR:-target/designs}
@@ -61,6 +62,18 @@ for design in designs/*.toml; do
     fail=1
   fi
 done
+
+# Every design's 3MF read by lib3mf, the 3MF Consortium's reader, in strict mode: no
+# warning, one manifold and oriented object with the report's triangles and volume, its
+# material, metadata and thumbnail. And a 3MF lib3mf wrote (two objects, components,
+# transforms) read by `alankar check` with both volumes.
+if python3 scripts/check-3mf.py "$out"; then
+  echo "ok   every design's 3MF reads in lib3mf's strict mode"
+else
+  fail=1
+fi
+mkdir -p "$out/foreign"
+python3 scripts/check-3mf.py --foreign "$out/foreign" ./target/release/alankar | tail -1 || fail=1
 
 # Every unit of the library, embossed and pierced (24 × 2 motifs of 3 mm on a 2-6 band).
 mkdir -p "$out/units"

@@ -88,6 +88,10 @@ pub struct Meta {
     pub colour: [u8; 3],
     /// A line of description (size, weight).
     pub description: String,
+    /// How the 3MF's thumbnail is drawn: its finish and the side it is seen from.
+    pub finish: crate::render::Finish,
+    /// The thumbnail's view (the piece's own best side, where the caller knows it).
+    pub view: crate::render::View,
 }
 
 impl Meta {
@@ -95,12 +99,21 @@ impl Meta {
     pub fn new(name: &str, metal_key: &str, description: &str) -> Meta {
         let metal = crate::metal::metal(metal_key)
             .map_or_else(|| metal_key.to_string(), |m| m.name.to_string());
+        let finish = crate::render::Finish::of_metal(metal_key);
         Meta {
             name: name.to_string(),
             metal,
-            colour: crate::render::Finish::of_metal(metal_key).display_colour(),
+            colour: finish.display_colour(),
             description: description.to_string(),
+            finish,
+            view: crate::render::View::ISO,
         }
+    }
+
+    /// The same, its thumbnail seen from `view`.
+    pub fn seen_from(mut self, view: crate::render::View) -> Meta {
+        self.view = view;
+        self
     }
 }
 
@@ -294,74 +307,205 @@ pub fn write_obj(w: &mut dyn Write, mesh: &Mesh, meta: &Meta) -> std::io::Result
     Ok(())
 }
 
-/// A 3MF package of `mesh`: its metal as a base material (with a display colour), then
-/// one object named for the part made of it, in millimetres, with title, application
-/// and description metadata. Written directly (resources must come before what uses
-/// them, and a million triangles stream faster than they serialise).
+/// One body of a 3MF package: an object of one material, placed by a build item.
+pub struct Part<'a> {
+    /// The object's name.
+    pub name: &'a str,
+    /// Its mesh, mm.
+    pub mesh: &'a Mesh,
+    /// Its material's readable name ("22k gold", "ruby").
+    pub material: &'a str,
+    /// The material's display colour, sRGB.
+    pub colour: [u8; 3],
+    /// Where the build item puts it: 3MF's row-vector affine (m00 m01 m02 m10 … m32),
+    /// or `None` where it stands as it is.
+    pub transform: Option<[f64; 12]>,
+}
+
+/// The 3MF core namespace: the model, its objects, build items and base materials.
+const CORE_NS: &str = "http://schemas.microsoft.com/3dmanufacturing/core/2015/02";
+/// The package relationship of a 3MF's thumbnail.
+const THUMBNAIL_REL: &str =
+    "http://schemas.openxmlformats.org/package/2006/relationships/metadata/thumbnail";
+/// The thumbnail's side, pixels.
+const THUMBNAIL_PX: u32 = 256;
+
+/// A 3MF package of `mesh`: one object named for the part, of its metal ([`three_mf_parts`]).
 pub fn three_mf(mesh: &Mesh, meta: &Meta) -> Result<Vec<u8>, String> {
+    let part = Part {
+        name: &meta.name,
+        mesh,
+        material: &meta.metal,
+        colour: meta.colour,
+        transform: None,
+    };
+    three_mf_parts(&[part], meta)
+}
+
+/// A 3MF package as the core specification has it: millimetres; the metadata it names
+/// (Title, Description, CreationDate, Application); one group of base materials in the
+/// core namespace, a material for each part; an object per part, of its material, and a
+/// build item placing it; and a thumbnail of the whole (`Metadata/thumbnail.png`, drawn by
+/// our renderer) with its package relationship. Written directly (resources must come
+/// before what uses them, and a million triangles stream faster than they serialise).
+pub fn three_mf_parts(parts: &[Part], meta: &Meta) -> Result<Vec<u8>, String> {
     use std::fmt::Write as _;
     use zip::write::SimpleFileOptions;
+    if parts.is_empty() {
+        return Err("a 3MF needs at least one part".into());
+    }
     let esc = |s: &str| {
         s.replace('&', "&amp;")
             .replace('<', "&lt;")
             .replace('>', "&gt;")
             .replace('"', "&quot;")
     };
-    let [r, g, b] = meta.colour;
-    let mut xml =
-        String::with_capacity(64 * mesh.vertices.len() + 48 * mesh.triangles.len() + 1024);
+    let size: usize = parts
+        .iter()
+        .map(|p| 64 * p.mesh.vertices.len() + 48 * p.mesh.triangles.len())
+        .sum();
+    let mut xml = String::with_capacity(size + 2048);
     xml.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    xml.push_str("<model unit=\"millimeter\" xml:lang=\"en-US\" xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\" xmlns:m=\"http://schemas.microsoft.com/3dmanufacturing/material/2015/02\">\n");
+    let _ = writeln!(
+        xml,
+        "<model unit=\"millimeter\" xml:lang=\"en-US\" xmlns=\"{CORE_NS}\">"
+    );
     for (k, v) in [
-        ("Title", meta.name.as_str()),
+        ("Title", meta.name.clone()),
+        ("Description", meta.description.clone()),
+        ("CreationDate", creation_date()),
         (
             "Application",
-            &format!("Alankar {}", env!("CARGO_PKG_VERSION")),
+            format!("Alankar {}", env!("CARGO_PKG_VERSION")),
         ),
-        ("Description", meta.description.as_str()),
     ] {
-        let _ = writeln!(xml, " <metadata name=\"{k}\">{}</metadata>", esc(v));
+        let _ = writeln!(xml, " <metadata name=\"{k}\">{}</metadata>", esc(&v));
     }
-    xml.push_str(" <resources>\n");
-    let _ = writeln!(
-        xml,
-        "  <m:basematerials id=\"1\"><m:base name=\"{}\" displaycolor=\"#{r:02X}{g:02X}{b:02X}FF\"/></m:basematerials>",
-        esc(&meta.metal)
-    );
-    let _ = writeln!(
-        xml,
-        "  <object id=\"2\" type=\"model\" name=\"{}\" pid=\"1\" pindex=\"0\">\n   <mesh>\n    <vertices>",
-        esc(&meta.name)
-    );
-    for p in &mesh.vertices {
+    xml.push_str(" <resources>\n  <basematerials id=\"1\">\n");
+    for p in parts {
+        let [r, g, b] = p.colour;
         let _ = writeln!(
             xml,
-            "     <vertex x=\"{}\" y=\"{}\" z=\"{}\"/>",
-            p.x, p.y, p.z
+            "   <base name=\"{}\" displaycolor=\"#{r:02X}{g:02X}{b:02X}FF\"/>",
+            esc(p.material)
         );
     }
-    xml.push_str("    </vertices>\n    <triangles>\n");
-    for t in &mesh.triangles {
+    xml.push_str("  </basematerials>\n");
+    for (k, p) in parts.iter().enumerate() {
         let _ = writeln!(
             xml,
-            "     <triangle v1=\"{}\" v2=\"{}\" v3=\"{}\"/>",
-            t[0], t[1], t[2]
+            "  <object id=\"{}\" type=\"model\" name=\"{}\" pid=\"1\" pindex=\"{k}\">\n   <mesh>\n    <vertices>",
+            k + 2,
+            esc(p.name)
         );
+        for v in &p.mesh.vertices {
+            let _ = writeln!(
+                xml,
+                "     <vertex x=\"{}\" y=\"{}\" z=\"{}\"/>",
+                v.x, v.y, v.z
+            );
+        }
+        xml.push_str("    </vertices>\n    <triangles>\n");
+        for t in &p.mesh.triangles {
+            let _ = writeln!(
+                xml,
+                "     <triangle v1=\"{}\" v2=\"{}\" v3=\"{}\"/>",
+                t[0], t[1], t[2]
+            );
+        }
+        xml.push_str("    </triangles>\n   </mesh>\n  </object>\n");
     }
-    xml.push_str("    </triangles>\n   </mesh>\n  </object>\n </resources>\n <build>\n  <item objectid=\"2\"/>\n </build>\n</model>\n");
-    let types = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<Types xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\"><Default Extension=\"rels\" ContentType=\"application/vnd.openxmlformats-package.relationships+xml\"/><Default Extension=\"model\" ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/></Types>\n";
-    let rels = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<Relationships xmlns=\"http://schemas.openxmlformats.org/package/2006/relationships\"><Relationship Target=\"/3D/3dmodel.model\" Id=\"rel0\" Type=\"http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel\"/></Relationships>\n";
+    xml.push_str(" </resources>\n <build>\n");
+    for (k, p) in parts.iter().enumerate() {
+        match p.transform {
+            None => {
+                let _ = writeln!(xml, "  <item objectid=\"{}\"/>", k + 2);
+            }
+            Some(m) => {
+                let m: Vec<String> = m.iter().map(|x| x.to_string()).collect();
+                let _ = writeln!(
+                    xml,
+                    "  <item objectid=\"{}\" transform=\"{}\"/>",
+                    k + 2,
+                    m.join(" ")
+                );
+            }
+        }
+    }
+    xml.push_str(" </build>\n</model>\n");
+    let thumbnail = thumbnail(parts, meta)?;
+    let types = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<Types xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\"><Default Extension=\"rels\" ContentType=\"application/vnd.openxmlformats-package.relationships+xml\"/><Default Extension=\"model\" ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/><Default Extension=\"png\" ContentType=\"image/png\"/></Types>\n";
+    let rels = format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<Relationships xmlns=\"http://schemas.openxmlformats.org/package/2006/relationships\"><Relationship Target=\"/3D/3dmodel.model\" Id=\"rel0\" Type=\"http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel\"/><Relationship Target=\"/Metadata/thumbnail.png\" Id=\"rel1\" Type=\"{THUMBNAIL_REL}\"/></Relationships>\n"
+    );
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let options = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     for (name, body) in [
-        ("[Content_Types].xml", types),
-        ("_rels/.rels", rels),
-        ("3D/3dmodel.model", xml.as_str()),
+        ("[Content_Types].xml", types.as_bytes()),
+        ("_rels/.rels", rels.as_bytes()),
+        ("3D/3dmodel.model", xml.as_bytes()),
+        ("Metadata/thumbnail.png", &thumbnail[..]),
     ] {
         zip.start_file(name, options).map_err(|e| e.to_string())?;
-        zip.write_all(body.as_bytes()).map_err(|e| e.to_string())?;
+        zip.write_all(body).map_err(|e| e.to_string())?;
     }
     Ok(zip.finish().map_err(|e| e.to_string())?.into_inner())
+}
+
+/// The parts drawn together as `meta` says, a PNG [`THUMBNAIL_PX`] square.
+fn thumbnail(parts: &[Part], meta: &Meta) -> Result<Vec<u8>, String> {
+    let mut all = Mesh::default();
+    for p in parts {
+        let base = all.vertices.len() as u32;
+        all.vertices
+            .extend(p.mesh.vertices.iter().map(|v| match p.transform {
+                None => *v,
+                Some(m) => glam::DVec3::new(
+                    v.x * m[0] + v.y * m[3] + v.z * m[6] + m[9],
+                    v.x * m[1] + v.y * m[4] + v.z * m[7] + m[10],
+                    v.x * m[2] + v.y * m[5] + v.z * m[8] + m[11],
+                ),
+            }));
+        all.triangles
+            .extend(p.mesh.triangles.iter().map(|t| t.map(|i| i + base)));
+    }
+    let options = crate::render::Options {
+        view: meta.view,
+        finish: meta.finish,
+        ..crate::render::Options::square(THUMBNAIL_PX)
+    };
+    crate::render::render(&all, &options)
+        .map_err(|e| e.to_string())?
+        .png()
+}
+
+/// The day a file is written, `YYYY-MM-DD` in UTC: `SOURCE_DATE_EPOCH`'s where it is set
+/// (a reproducible build), else today's.
+fn creation_date() -> String {
+    let seconds = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.trim().parse::<i64>().ok())
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs() as i64)
+        });
+    let (y, m, d) = civil_from_days(seconds.div_euclid(86_400));
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// The proleptic Gregorian date `days` after 1970-01-01 (H. Hinnant's algorithm).
+fn civil_from_days(days: i64) -> (i64, u32, u32) {
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    (y, m, d)
 }
 
 /// The temporary files being written, and whether the process is being interrupted.
@@ -560,10 +704,101 @@ mod tests {
         let mut xml = String::new();
         std::io::Read::read_to_string(&mut zip.by_name("3D/3dmodel.model").unwrap(), &mut xml)
             .unwrap();
+        // The material in the core namespace (no materials-extension prefix), defined
+        // before the object that uses it; the metadata the specification names.
+        assert!(!xml.contains("m:base") && !xml.contains("xmlns:m"));
         let base = xml
-            .find("<m:base name=\"18k rose gold\" displaycolor=\"#")
+            .find("<base name=\"18k rose gold\" displaycolor=\"#")
             .unwrap();
+        assert!(xml.find("<basematerials id=\"1\">").unwrap() < base);
         assert!(base < xml.find("<object").unwrap());
         assert!(xml.contains("a &lt;test&gt;"));
+        for name in ["Title", "Description", "CreationDate", "Application"] {
+            assert!(
+                xml.contains(&format!("<metadata name=\"{name}\">")),
+                "{name}"
+            );
+        }
+        // The thumbnail: a 256-pixel PNG, with its relationship and content type.
+        let mut png = Vec::new();
+        std::io::Read::read_to_end(
+            &mut zip.by_name("Metadata/thumbnail.png").unwrap(),
+            &mut png,
+        )
+        .unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+        assert_eq!(
+            u32::from_be_bytes([png[16], png[17], png[18], png[19]]),
+            256
+        );
+        let mut rels = String::new();
+        std::io::Read::read_to_string(&mut zip.by_name("_rels/.rels").unwrap(), &mut rels).unwrap();
+        assert!(
+            rels.contains("Target=\"/Metadata/thumbnail.png\"") && rels.contains(THUMBNAIL_REL)
+        );
+        let mut types = String::new();
+        std::io::Read::read_to_string(&mut zip.by_name("[Content_Types].xml").unwrap(), &mut types)
+            .unwrap();
+        assert!(types.contains("Extension=\"png\" ContentType=\"image/png\""));
+    }
+
+    #[test]
+    fn a_3mf_of_two_parts_has_an_object_and_a_material_each_placed_by_its_item() {
+        let b = unit_box();
+        let meta = Meta::new("set", "22k", "two parts");
+        let parts = [
+            Part {
+                name: "ring",
+                mesh: &b,
+                material: "22k gold",
+                colour: [200, 160, 60],
+                transform: None,
+            },
+            Part {
+                name: "stone",
+                mesh: &b,
+                material: "ruby",
+                colour: [180, 20, 40],
+                transform: Some([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 5.0, 0.0, 0.0]),
+            },
+        ];
+        let bytes = three_mf_parts(&parts, &meta).unwrap();
+        let models = threemf::read(std::io::Cursor::new(&bytes[..])).unwrap();
+        let m = &models[0];
+        let names: Vec<_> = m
+            .resources
+            .object
+            .iter()
+            .map(|o| o.name.clone().unwrap())
+            .collect();
+        assert_eq!(names, ["ring", "stone"]);
+        assert_eq!(m.resources.object[1].pindex, Some(1));
+        assert_eq!(m.build.item.len(), 2);
+        assert_eq!(m.build.item[1].transform.unwrap()[9], 5.0);
+        assert!(three_mf_parts(&[], &meta).is_err());
+        // Read back: two bodies, the second moved 5 mm along x, each a valid solid.
+        let bodies = crate::import::three_mf_bodies(&bytes).unwrap();
+        assert_eq!(bodies.len(), 2);
+        assert_eq!(bodies[1].name, "stone");
+        let (lo0, _) = bodies[0].mesh.bounds().unwrap();
+        let (lo1, _) = bodies[1].mesh.bounds().unwrap();
+        assert!((lo1.x - lo0.x - 5.0).abs() < 1e-12);
+        for body in &bodies {
+            let c = crate::solid::check(&body.mesh);
+            assert!(c.is_valid() && c.shells == 1);
+            assert!(
+                (c.volume_mm3 - 10.1f64.powi(3)).abs() < 1e-9,
+                "{}",
+                c.volume_mm3
+            );
+        }
+    }
+
+    #[test]
+    fn creation_dates_are_civil_days() {
+        assert_eq!(civil_from_days(0), (1970, 1, 1));
+        assert_eq!(civil_from_days(11_016), (2000, 2, 29));
+        assert_eq!(civil_from_days(20_804), (2026, 12, 17));
+        assert_eq!(civil_from_days(-1), (1969, 12, 31));
     }
 }

@@ -42,8 +42,35 @@ pub enum ImportError {
     },
 }
 
-/// Reads the mesh in `path`, by its extension.
+/// One body a file holds: a 3MF build item's object (its components merged, every
+/// transform applied), or the whole of an STL or OBJ.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// Its name: the 3MF object's, or the file's.
+    pub name: String,
+    /// Its mesh, mm.
+    pub mesh: Mesh,
+}
+
+/// Reads the mesh in `path`, by its extension: every body in one mesh.
 pub fn read_mesh(path: &Path) -> Result<Mesh, ImportError> {
+    Ok(merged(&read_bodies(path)?))
+}
+
+/// Every body in one mesh.
+pub fn merged(bodies: &[Body]) -> Mesh {
+    let mut mesh = Mesh::default();
+    for b in bodies {
+        let base = mesh.vertices.len() as u32;
+        mesh.vertices.extend(&b.mesh.vertices);
+        mesh.triangles
+            .extend(b.mesh.triangles.iter().map(|t| t.map(|i| i + base)));
+    }
+    mesh
+}
+
+/// Reads the bodies in `path`, by its extension.
+pub fn read_bodies(path: &Path) -> Result<Vec<Body>, ImportError> {
     let p = path.display().to_string();
     let ext = path
         .extension()
@@ -64,18 +91,26 @@ pub fn read_mesh(path: &Path) -> Result<Mesh, ImportError> {
         path: p.clone(),
         why,
     };
-    let mesh = match ext.as_str() {
-        "stl" => stl(&bytes).map_err(bad)?,
-        "3mf" => three_mf(&bytes).map_err(bad)?,
-        _ => obj(&String::from_utf8_lossy(&bytes)).map_err(bad)?,
+    let whole = |mesh: Mesh| {
+        vec![Body {
+            name: path
+                .file_stem()
+                .map_or_else(String::new, |s| s.to_string_lossy().into_owned()),
+            mesh,
+        }]
     };
-    if mesh.triangles.is_empty() {
+    let bodies = match ext.as_str() {
+        "stl" => whole(stl(&bytes).map_err(bad)?),
+        "3mf" => three_mf_bodies(&bytes).map_err(bad)?,
+        _ => whole(obj(&String::from_utf8_lossy(&bytes)).map_err(bad)?),
+    };
+    if bodies.iter().all(|b| b.mesh.triangles.is_empty()) {
         return Err(ImportError::Malformed {
             path: p,
             why: "no triangles".into(),
         });
     }
-    Ok(mesh)
+    Ok(bodies)
 }
 
 /// An STL: binary when its length is 84 bytes plus 50 a triangle, else ASCII.
@@ -173,11 +208,57 @@ pub fn obj(text: &str) -> Result<Mesh, String> {
     Ok(mesh)
 }
 
-/// A 3MF package: every mesh object placed by a build item, with the item's transform.
+/// A 3MF package: every mesh object placed by a build item, with the item's transform,
+/// as one mesh.
 pub fn three_mf(bytes: &[u8]) -> Result<Mesh, String> {
+    Ok(merged(&three_mf_bodies(bytes)?))
+}
+
+/// An affine map in 3MF's row-vector form: p' = p·M, M's rows (m00 m01 m02), (m10 m11
+/// m12), (m20 m21 m22), then the translation (m30 m31 m32).
+type Affine = [f64; 12];
+
+const IDENTITY: Affine = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+
+fn apply(t: &Affine, v: DVec3) -> DVec3 {
+    DVec3::new(
+        v.x * t[0] + v.y * t[3] + v.z * t[6] + t[9],
+        v.x * t[1] + v.y * t[4] + v.z * t[7] + t[10],
+        v.x * t[2] + v.y * t[5] + v.z * t[8] + t[11],
+    )
+}
+
+/// `first` then `then`: p·first·then.
+fn compose(first: &Affine, then: &Affine) -> Affine {
+    let row = |r: [f64; 3]| {
+        [
+            r[0] * then[0] + r[1] * then[3] + r[2] * then[6],
+            r[0] * then[1] + r[1] * then[4] + r[2] * then[7],
+            r[0] * then[2] + r[1] * then[5] + r[2] * then[8],
+        ]
+    };
+    let [a, b, c] = [
+        row([first[0], first[1], first[2]]),
+        row([first[3], first[4], first[5]]),
+        row([first[6], first[7], first[8]]),
+    ];
+    let t = apply(then, DVec3::new(first[9], first[10], first[11]));
+    [
+        a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2], t.x, t.y, t.z,
+    ]
+}
+
+/// How deep components may nest (a file whose components refer round in a circle would
+/// otherwise never end).
+const MAX_NESTING: usize = 16;
+
+/// A 3MF package's bodies: each build item's object, its components (to any depth, each
+/// with its transform) merged into one mesh, in millimetres.
+pub fn three_mf_bodies(bytes: &[u8]) -> Result<Vec<Body>, String> {
     let models = threemf::read(std::io::Cursor::new(bytes))
         .map_err(|e| format!("not a readable 3MF: {e}"))?;
-    let mut mesh = Mesh::default();
+    let mut bodies = Vec::new();
+    let mut triangles = 0;
     for model in &models {
         let scale = match model.unit {
             threemf::model::Unit::Micron => 1e-3,
@@ -188,48 +269,98 @@ pub fn three_mf(bytes: &[u8]) -> Result<Mesh, String> {
             threemf::model::Unit::Meter => 1000.0,
         };
         for item in &model.build.item {
-            let Some(object) = model
+            let mut mesh = Mesh::default();
+            let at = item.transform.unwrap_or(IDENTITY);
+            gather(model, item.objectid, &at, 0, &mut mesh)?;
+            for v in &mut mesh.vertices {
+                *v *= scale;
+            }
+            triangles += mesh.triangles.len();
+            if triangles > MAX_TRIANGLES {
+                return Err(format!("more than {MAX_TRIANGLES} triangles"));
+            }
+            let name = model
                 .resources
                 .object
                 .iter()
                 .find(|o| o.id == item.objectid)
-            else {
-                return Err(format!(
-                    "a build item names object {} that is not there",
-                    item.objectid
-                ));
-            };
-            let Some(m) = &object.mesh else {
-                continue;
-            };
-            let t = item
-                .transform
-                .unwrap_or([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
-            let base = mesh.vertices.len() as u32;
-            let n = m.vertices.vertex.len();
-            mesh.vertices.extend(m.vertices.vertex.iter().map(|v| {
-                // 3MF's row-vector transform: x' = x·m00 + y·m10 + z·m20 + m30.
-                let p = DVec3::new(
-                    v.x * t[0] + v.y * t[3] + v.z * t[6] + t[9],
-                    v.x * t[1] + v.y * t[4] + v.z * t[7] + t[10],
-                    v.x * t[2] + v.y * t[5] + v.z * t[8] + t[11],
-                );
-                p * scale
-            }));
-            for tri in &m.triangles.triangle {
-                let c = [tri.v1, tri.v2, tri.v3];
-                if c.iter().any(|&i| i >= n) {
-                    return Err(format!(
-                        "a triangle names vertex {} of {n}",
-                        c.iter().max().unwrap_or(&0)
-                    ));
-                }
-                mesh.triangles.push(c.map(|i| base + i as u32));
-            }
-            if mesh.triangles.len() > MAX_TRIANGLES {
-                return Err(format!("more than {MAX_TRIANGLES} triangles"));
-            }
+                .and_then(|o| o.name.clone())
+                .unwrap_or_else(|| format!("object {}", item.objectid));
+            bodies.push(Body { name, mesh });
         }
     }
-    Ok(mesh)
+    Ok(bodies)
+}
+
+/// Adds object `id` of `model`, moved by `at`, to `mesh`: its own triangles and those of
+/// its components.
+fn gather(
+    model: &threemf::model::Model,
+    id: usize,
+    at: &Affine,
+    depth: usize,
+    mesh: &mut Mesh,
+) -> Result<(), String> {
+    if depth > MAX_NESTING {
+        return Err(format!(
+            "components nest deeper than {MAX_NESTING} (object {id} refers back to itself?)"
+        ));
+    }
+    let Some(object) = model.resources.object.iter().find(|o| o.id == id) else {
+        return Err(format!(
+            "an item or component names object {id} that is not there"
+        ));
+    };
+    if let Some(m) = &object.mesh {
+        let base = mesh.vertices.len() as u32;
+        let n = m.vertices.vertex.len();
+        mesh.vertices.extend(
+            m.vertices
+                .vertex
+                .iter()
+                .map(|v| apply(at, DVec3::new(v.x, v.y, v.z))),
+        );
+        for tri in &m.triangles.triangle {
+            let c = [tri.v1, tri.v2, tri.v3];
+            if c.iter().any(|&i| i >= n) {
+                return Err(format!(
+                    "object {id}: a triangle names vertex {} of {n}",
+                    c.iter().max().unwrap_or(&0)
+                ));
+            }
+            mesh.triangles.push(c.map(|i| base + i as u32));
+        }
+        if mesh.triangles.len() > MAX_TRIANGLES {
+            return Err(format!("more than {MAX_TRIANGLES} triangles"));
+        }
+    }
+    if let Some(components) = &object.components {
+        for c in &components.component {
+            let inner = compose(&c.transform.unwrap_or(IDENTITY), at);
+            gather(model, c.objectid, &inner, depth + 1, mesh)?;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn transforms_compose_first_then_then() {
+        // A turn of 90° about z (x → y), then a move by (10, 0, 0).
+        let turn: Affine = [0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+        let shift: Affine = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 10.0, 0.0, 0.0];
+        let p = DVec3::new(1.0, 0.0, 0.0);
+        assert_eq!(apply(&turn, p), DVec3::new(0.0, 1.0, 0.0));
+        assert_eq!(
+            apply(&compose(&turn, &shift), p),
+            DVec3::new(10.0, 1.0, 0.0)
+        );
+        assert_eq!(
+            apply(&compose(&shift, &turn), p),
+            DVec3::new(0.0, 11.0, 0.0)
+        );
+    }
 }

@@ -434,7 +434,8 @@ fn build(
             r.size_mm[2],
             r.features.placed
         ),
-    );
+    )
+    .seen_from(view.unwrap_or_else(|| piece_view(&design)));
     export::write_solid(&output, format, &built.mesh, &built.report.checks, &meta)
         .map_err(unwritten)?;
     let mut r = built.report;
@@ -609,7 +610,8 @@ fn render(
 
 fn check_file(path: &Path, json: Option<&Path>) -> Result<(), Failure> {
     let t = Instant::now();
-    let mesh = alankar::import::read_mesh(path).map_err(input)?;
+    let bodies = alankar::import::read_bodies(path).map_err(input)?;
+    let mesh = alankar::import::merged(&bodies);
     let c = alankar::solid::check(&mesh);
     let area = mesh.area();
     let (lo, hi) = mesh.bounds().unwrap_or_default();
@@ -693,11 +695,51 @@ fn check_file(path: &Path, json: Option<&Path>) -> Result<(), Failure> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let valid = c.is_valid() && c.shells == 1;
+    // A file of several bodies (a 3MF's objects: a setting and its stones, the parts of a
+    // set) is valid when each is a valid solid of one shell and none crosses another.
+    let each: Vec<(String, alankar::solid::MeshChecks)> = bodies
+        .iter()
+        .map(|b| (b.name.clone(), alankar::solid::check(&b.mesh)))
+        .collect();
+    if bodies.len() > 1 {
+        say!("  bodies:     {}", bodies.len());
+        for ((name, bc), b) in each.iter().zip(&bodies) {
+            say!(
+                "    {name:?}: {} triangles, volume {:.4} mm³, {}",
+                b.mesh.triangles.len(),
+                bc.volume_mm3,
+                if bc.is_valid() && bc.shells == 1 {
+                    "a valid solid".to_string()
+                } else {
+                    format!("NOT a valid solid: {}; {} shells", bc.problems(), bc.shells)
+                }
+            );
+        }
+    }
+    let apart =
+        each.iter().all(|(_, bc)| bc.is_valid() && bc.shells == 1) && c.self_intersections == 0;
+    let valid = if bodies.len() > 1 {
+        apart
+    } else {
+        c.is_valid() && c.shells == 1
+    };
     say!(
         "  verdict:    {} (checked in {:.0} ms)",
-        if valid {
+        if valid && bodies.len() > 1 {
+            format!("{} valid solids, none crossing another", bodies.len())
+        } else if valid {
             "a valid solid".to_string()
+        } else if bodies.len() > 1 && c.self_intersections > 0 {
+            format!(
+                "NOT valid: {} bodies, and they cross each other ({} self-intersecting pairs)",
+                bodies.len(),
+                c.self_intersections
+            )
+        } else if bodies.len() > 1 {
+            format!(
+                "NOT valid: {} bodies, not every one a valid solid",
+                bodies.len()
+            )
         } else if c.is_valid() {
             format!("valid, but {} separate shells", c.shells)
         } else if c.shells > 1 {
@@ -715,6 +757,12 @@ fn check_file(path: &Path, json: Option<&Path>) -> Result<(), Failure> {
             "area_mm2": area,
             "size_mm": [size.x, size.y, size.z],
             "weight_g_by_metal": weights,
+            "bodies": each.iter().zip(&bodies).map(|((name, bc), b)| serde_json::json!({
+                "name": name,
+                "triangles": b.mesh.triangles.len(),
+                "checks": bc,
+                "volume_mm3": bc.volume_mm3,
+            })).collect::<Vec<_>>(),
         });
         let text = serde_json::to_string_pretty(&doc)
             .context("serialising the findings")

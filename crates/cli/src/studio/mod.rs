@@ -792,9 +792,15 @@ async fn download(State(app): State<App>, request: Request) -> Result<Response, 
                 &name,
                 r.metal,
                 &format!("{} of {:.2} g in {}", r.piece, r.weight_g, r.metal),
-            );
-            export::solid_bytes(&file, format, &b.mesh, &r.checks, &meta)
-                .map_err(|e| failed(format!("internal error: {e}")))?
+            )
+            .seen_from(crate::piece_view(&d));
+            // Laid out (a 3MF's thumbnail drawn) on a drawing slot, not the server's thread.
+            let (file, checks, mesh) = (file.clone(), r.checks.clone(), b.mesh);
+            in_slot(&app.draws, DRAW_LIMIT, "export", move |_| {
+                export::solid_bytes(&file, format, &mesh, &checks, &meta)
+                    .map_err(|e| failed(format!("internal error: {e}")))
+            })
+            .await?
         }
     };
     Ok(attachment(&file, mime, bytes))
