@@ -3,6 +3,9 @@
 
 #![allow(clippy::unwrap_used)]
 
+#[path = "fingerprint.rs"]
+mod fingerprint;
+
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -24,6 +27,7 @@ fn build(name: &str) -> (design::Design, Built) {
 #[test]
 fn every_bundled_design_builds_into_one_valid_solid() {
     let mut n = 0;
+    let mut prints = Vec::new();
     for entry in std::fs::read_dir(designs_dir()).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
@@ -44,10 +48,15 @@ fn every_bundled_design_builds_into_one_valid_solid() {
             let laid: usize = d.patterns.iter().map(|p| p.count()).sum();
             let f = &b.report.features;
             assert_eq!(f.placed + f.dropped, laid, "{name}");
+            prints.push((
+                format!("designs/{name}"),
+                fingerprint::Print::Solid(b.report.triangles, b.report.volume_mm3),
+            ));
             n += 1;
         }
     }
     assert!(n >= 5, "only {n} designs");
+    fingerprint::compare("designs/", &prints);
 }
 
 fn exact_band_volume(d: &design::Design) -> f64 {

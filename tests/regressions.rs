@@ -10,6 +10,9 @@ use std::path::Path;
 
 use alankar::{design, pipeline};
 
+#[path = "fingerprint.rs"]
+mod fingerprint;
+
 fn expected(text: &str) -> &str {
     text.lines()
         .find_map(|l| l.strip_prefix("# expect = "))
@@ -27,6 +30,7 @@ fn every_numbered_regression_gives_what_it_should() {
         .collect();
     files.sort();
     assert!(!files.is_empty());
+    let mut prints = Vec::new();
     for (k, path) in files.iter().enumerate() {
         let name = path.file_name().unwrap().to_string_lossy();
         // Numbered from 001, in order, none missing.
@@ -49,16 +53,23 @@ fn every_numbered_regression_gives_what_it_should() {
                 })
         });
         let outcome = outcome.unwrap_or_else(|_| panic!("{name}: panicked"));
+        let file = format!("tests/regressions/{name}");
         match (want, outcome) {
             ("valid", Ok(b)) => {
                 let c = alankar::solid::check(&b.mesh.as_written());
                 assert!(c.is_valid() && c.shells == 1, "{name}: {}", c.problems());
+                let print = fingerprint::Print::Solid(b.report.triangles, b.report.volume_mm3);
+                prints.push((file, print));
             }
-            ("refused", Err(m)) => assert!(!m.contains("INTERNAL"), "{name}: {m}"),
+            ("refused", Err(m)) => {
+                assert!(!m.contains("INTERNAL"), "{name}: {m}");
+                prints.push((file, fingerprint::Print::Refused));
+            }
             (w, o) => panic!(
                 "{name}: expected {w}, got {:?}",
                 o.map(|b| b.report.triangles)
             ),
         }
     }
+    fingerprint::compare("tests/regressions/", &prints);
 }

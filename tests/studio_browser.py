@@ -133,10 +133,13 @@ try:
     check("22k" in driver.find_element(By.ID, "report").text, "the first view and report of the bangle appear")
     first_key = driver.execute_script("return window.alankar.lastKey")
     # The size, several times (for the timing), then a motif.
+    keys = []
     for size in ["2-8", "2-4", "2-10", "2-6"]:
         changed(lambda: set_value("piece.size", size), f"size {size}")
         check(f'size = "{size}"' in design_text(), f"the design file says size {size}")
-    check(driver.execute_script("return window.alankar.lastKey") != first_key, "a new solid per change")
+        keys.append(driver.execute_script("return window.alankar.lastKey"))
+    # A new solid per change; back at 2-6, the first one's again.
+    check(len(set(keys[:3] + [first_key])) == 4 and keys[3] == first_key, "a new solid per change, the same for the same design")
     for unit in ["kamal", "chand", "heart"]:
         changed(lambda: driver.find_element(By.CSS_SELECTOR, f'#units button[data-unit="{unit}"]').click(), f"motif {unit}")
         check(f'name = "{unit}"' in design_text() and value("pattern.0.unit.name") == unit, f"the design file and the unit control name {unit}")
