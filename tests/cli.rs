@@ -149,6 +149,21 @@ fn refused(name: &str, design: &str) -> String {
 }
 
 #[test]
+fn a_refusal_raised_deep_in_the_build_is_bad_input_not_an_internal_error() {
+    // A 60 mm koyali pendant domed 3 mm at 0.1 µm: its face would need a million points,
+    // refused where the face is followed (a solid's refusal), which once came out as
+    // "internal error", exit 1.
+    let err = refused(
+        "deep-refusal",
+        "[piece]\nkind = \"pendant\"\noutline = { name = \"khanch-koyali\", size_mm = 60 }\nthickness_mm = 1.2\ndome_mm = 3\nbail_mm = 2.5\n\n[build]\ntolerance_mm = 0.0001\n",
+    );
+    assert!(
+        err.contains("use a coarser build.tolerance_mm") && !err.contains("internal"),
+        "{err}"
+    );
+}
+
+#[test]
 fn unknown_key_is_named_with_the_keys_allowed() {
     let e = refused("key", &REFERENCE.replace("width_mm", "widht_mm"));
     assert!(e.contains("widht_mm") && e.contains("width_mm"), "{e}");

@@ -27,6 +27,7 @@ pub mod pack;
 pub mod pattern;
 pub mod piece;
 pub mod pipeline;
+pub mod process;
 pub mod render;
 pub mod report;
 pub mod sheet;

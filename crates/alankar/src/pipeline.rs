@@ -8,6 +8,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use crate::design::Design;
+pub use crate::report::Construction;
 use crate::report::{Report, Timings};
 use crate::sheet::{self, seam_batches, union_on_sheet, union_on_sheet_less};
 use crate::solid::{self, extrude_parts, Kernel, Mesh, SolidError};
@@ -33,10 +34,21 @@ pub enum BuildError {
     Design(String),
     /// An internal failure.
     #[error(transparent)]
-    Solid(#[from] SolidError),
+    Solid(SolidError),
     /// Stopped on request ([`Cancel`]) before it was done.
     #[error("the build was stopped before it was done")]
     Cancelled,
+}
+
+/// A solid's failure as the build's: a refusal (the design asks for what cannot be made)
+/// stays bad input wherever a `?` meets it; anything else is internal.
+impl From<SolidError> for BuildError {
+    fn from(e: SolidError) -> Self {
+        match e {
+            SolidError::Refused(m) => BuildError::Design(m),
+            other => BuildError::Solid(other),
+        }
+    }
 }
 
 /// A request to stop a build early, shared between the build and whoever may no longer
@@ -153,10 +165,7 @@ fn build_with(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, 
             features.merged = laid_outlines(&laid).saturating_sub(shapes);
             cancel.check()?;
             let t = Instant::now();
-            let d = finished_kernel(&solid, design.shrinkage).map_err(|e| match e {
-                SolidError::Refused(m) => BuildError::Design(m),
-                other => BuildError::Solid(other),
-            })?;
+            let d = finished_kernel(&solid, design.shrinkage)?;
             timings.check_ms += ms(t);
             // A solid that crosses itself where a body's sharp tip crossed its own walls
             // is refused with where and why.
@@ -195,17 +204,6 @@ fn build_with(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, 
     let mut report = Report::new(design, &written, checks, features, warnings, timings);
     report.construction = construction;
     Ok(Built { mesh, report })
-}
-
-/// How the solid was made.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Construction {
-    /// The piece's face triangulated once with every outline, walls and edges joined
-    /// ([`solid::band_relief`]).
-    Face,
-    /// Motif bodies unioned with, or cut from, the plain piece by the boolean kernel.
-    Booleans,
 }
 
 fn laid_outlines(laid: &sheet::Laid) -> usize {
@@ -294,10 +292,6 @@ fn by_booleans(
             inset: key.insets_mm(),
             tolerance: tol.mm(),
         };
-        let refused = |e| match e {
-            SolidError::Refused(m) => BuildError::Design(m),
-            other => BuildError::Solid(other),
-        };
         let mut parts = Vec::new();
         // A pattern all round a closed sheet (no gap for the seam) is unioned in two
         // halves that meet edge to edge and are joined before the kernel sees them (a
@@ -321,8 +315,7 @@ fn by_booleans(
             let t2 = Instant::now();
             let halves = sheet::wrapped_halves(&group.outlines, circumference, less, tol.mm());
             union_2d_ms += ms(t2);
-            parts = solid::extrude_wrapped(&halves, 0.5 * circumference, &surface, chart, &spec)
-                .map_err(refused)?;
+            parts = solid::extrude_wrapped(&halves, 0.5 * circumference, &surface, chart, &spec)?;
             // The joined body runs along the normals all round, so where it reaches near
             // where they meet (a cut through a bell's top) its walls may cross: then the
             // halves go to the kernel as shapes of their own, each cut as it can be.
@@ -348,7 +341,7 @@ fn by_booleans(
                 union_2d_ms += ms(t2);
                 shapes_made += shapes.len();
                 sharp |= solid::has_sharp_tips(&shapes, &surface, span);
-                parts.extend(extrude_parts(&shapes, &surface, chart, &spec).map_err(refused)?);
+                parts.extend(extrude_parts(&shapes, &surface, chart, &spec)?);
             }
         }
         cancel.check()?;
@@ -503,6 +496,27 @@ fn ms(t: Instant) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_refusal_stays_bad_input_through_any_question_mark() {
+        fn inner() -> Result<(), SolidError> {
+            Err(SolidError::Refused(
+                "use a coarser build.tolerance_mm".into(),
+            ))
+        }
+        fn outer() -> Result<(), BuildError> {
+            inner()?;
+            Ok(())
+        }
+        assert_eq!(
+            outer(),
+            Err(BuildError::Design(
+                "use a coarser build.tolerance_mm".into()
+            ))
+        );
+        let internal: BuildError = SolidError::Internal("x".into()).into();
+        assert!(matches!(internal, BuildError::Solid(_)));
+    }
 
     fn bundled(name: &str) -> Design {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use crate::design::Design;
 use crate::metal::METALS;
 use crate::piece::measured_inner_diameter;
+pub use crate::sheet::Features;
 use crate::solid::{Mesh, MeshChecks};
 
 /// Wall-clock time of each stage, ms.
@@ -26,26 +27,15 @@ pub struct Timings {
     pub write_ms: f64,
 }
 
-/// What was placed: motifs (units) by operation, clusters, and the motifs clipped to the
-/// piece, dropped off it, or merged with others by the 2D union.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
-pub struct Features {
-    /// Motifs placed in all (clipped ones included, dropped ones not).
-    pub placed: usize,
-    /// Embossed.
-    pub emboss: usize,
-    /// Engraved.
-    pub engrave: usize,
-    /// Pierced.
-    pub pierce: usize,
-    /// Copies of clusters placed.
-    pub clusters: usize,
-    /// Motifs cut to the piece's edge.
-    pub clipped: usize,
-    /// Motifs left out because they ran off the piece.
-    pub dropped: usize,
-    /// Motifs that merged into others (motif outlines less the shapes their union left).
-    pub merged: usize,
+/// How the solid was made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Construction {
+    /// The piece's face triangulated once with every outline, walls and edges joined
+    /// ([`crate::solid::band_relief`]).
+    Face,
+    /// Motif bodies unioned with, or cut from, the plain piece by the boolean kernel.
+    Booleans,
 }
 
 /// The JSON report.
@@ -82,13 +72,13 @@ pub struct Report {
     /// Chordal tolerance used, mm.
     pub tolerance_mm: f64,
     /// The process the piece was checked against.
-    pub process: crate::manufacture::Process,
+    pub process: crate::process::Process,
     /// The scale the file carries for casting shrinkage (weights are of the cast metal).
     pub shrinkage_scale: f64,
     /// Manufacturing warnings.
     pub warnings: Vec<String>,
     /// How the solid was made.
-    pub construction: crate::pipeline::Construction,
+    pub construction: Construction,
     /// Stage timings.
     pub timings_ms: Timings,
     /// What validation estimated before the build, checked against the limits.
@@ -132,7 +122,7 @@ impl Report {
             process: design.process,
             shrinkage_scale: design.shrinkage,
             warnings,
-            construction: crate::pipeline::Construction::Booleans,
+            construction: Construction::Booleans,
             timings_ms: timings,
             estimate: design.estimate,
         }

@@ -15,9 +15,30 @@ use manifold_rust::linalg::Vec2 as MVec2;
 use crate::cluster::Pose;
 use crate::design::{Design, OffEdge, Operation};
 use crate::geom::{Outline, Tolerance};
-use crate::report::Features;
 use crate::surface::{SheetChart, Surface};
 use crate::units::Profile;
+
+/// What was placed: motifs (units) by operation, clusters, and the motifs clipped to the
+/// piece, dropped off it, or merged with others by the 2D union.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Features {
+    /// Motifs placed in all (clipped ones included, dropped ones not).
+    pub placed: usize,
+    /// Embossed.
+    pub emboss: usize,
+    /// Engraved.
+    pub engrave: usize,
+    /// Pierced.
+    pub pierce: usize,
+    /// Copies of clusters placed.
+    pub clusters: usize,
+    /// Motifs cut to the piece's edge.
+    pub clipped: usize,
+    /// Motifs left out because they ran off the piece.
+    pub dropped: usize,
+    /// Motifs that merged into others (motif outlines less the shapes their union left).
+    pub merged: usize,
+}
 
 /// How deep a motif body reaches past the surface it joins or leaves, mm, so the boolean
 /// never meets coplanar faces. Larger than any facet's sag.

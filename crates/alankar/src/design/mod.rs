@@ -199,7 +199,7 @@ pub struct Design {
     /// How many `[[cluster]]`s the file defines.
     pub clusters_defined: usize,
     /// The process the piece is checked against.
-    pub process: crate::manufacture::Process,
+    pub process: crate::process::Process,
     /// The scale the written file gets for casting shrinkage (1 = none).
     pub shrinkage: f64,
     /// The chordal tolerance.
@@ -997,8 +997,8 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
     }
     let b = &raw.build;
     let mut process = match &b.process {
-        None => crate::manufacture::default_for(metal.key),
-        Some(name) => crate::manufacture::PROCESSES
+        None => crate::process::default_for(metal.key),
+        Some(name) => crate::process::PROCESSES
             .iter()
             .copied()
             .find(|p| p.name == name)
