@@ -167,9 +167,15 @@ pub fn serve(config: Config) -> anyhow::Result<()> {
         let listener = tokio::net::TcpListener::bind(config.addr).await?;
         let hosts = Arc::new(guard::Hosts::of(listener.local_addr()?));
         let router = Router::new()
-            .route("/", get(page))
-            .route("/studio.js", get(script))
-            .route("/studio.css", get(style))
+            .route("/", get(|| async { asset("text/html; charset=utf-8", PAGE) }))
+            .route(
+                "/studio.js",
+                get(|| async { asset("text/javascript; charset=utf-8", SCRIPT) }),
+            )
+            .route(
+                "/studio.css",
+                get(|| async { asset("text/css; charset=utf-8", STYLE) }),
+            )
             .route("/api/meta", get(meta))
             .route("/api/status", get(status))
             .route("/api/examples", get(list_examples))
@@ -210,35 +216,14 @@ pub fn serve(config: Config) -> anyhow::Result<()> {
     served
 }
 
-async fn page() -> Response {
+/// One of the page's own files, never cached (the binary's page is the page).
+fn asset(mime: &'static str, body: &'static str) -> Response {
     (
         [
-            (header::CONTENT_TYPE, "text/html; charset=utf-8"),
+            (header::CONTENT_TYPE, mime),
             (header::CACHE_CONTROL, "no-store"),
         ],
-        PAGE,
-    )
-        .into_response()
-}
-
-async fn script() -> Response {
-    (
-        [
-            (header::CONTENT_TYPE, "text/javascript; charset=utf-8"),
-            (header::CACHE_CONTROL, "no-store"),
-        ],
-        SCRIPT,
-    )
-        .into_response()
-}
-
-async fn style() -> Response {
-    (
-        [
-            (header::CONTENT_TYPE, "text/css; charset=utf-8"),
-            (header::CACHE_CONTROL, "no-store"),
-        ],
-        STYLE,
+        body,
     )
         .into_response()
 }
