@@ -294,9 +294,112 @@ pub fn parse_with(
 ) -> Result<Design, DesignError> {
     let raw: DesignFile = toml::from_str(text).map_err(|e| DesignError::Parse {
         file: file.to_string(),
-        message: e.to_string().trim_end().to_string(),
+        message: one_line_each(&e.to_string()),
     })?;
+    // Serde takes the first elements of a fixed-size array and drops the rest: refuse
+    // them instead (`centre_mm = [12, 12, 99]` is a mistake, not a point).
+    if let Ok(table) = text.parse::<toml::Table>() {
+        fixed_lengths(&toml::Value::Table(table), "", file)?;
+    }
     validate_with(&raw, file, limits, files)
+}
+
+/// A parser's message with each line cut to a readable length (a 10 MB key is quoted as
+/// its first few words, not whole).
+fn one_line_each(message: &str) -> String {
+    const MOST: usize = 160;
+    message
+        .trim_end()
+        .lines()
+        .map(|l| {
+            if l.chars().count() > MOST {
+                format!("{}…", l.chars().take(MOST).collect::<String>())
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The arrays whose length the schema fixes: the key, how deep in arrays its points lie,
+/// how many numbers each point has, and what they are.
+const FIXED_ARRAYS: &[(&str, usize, usize, &str)] = &[
+    ("centre_mm", 0, 2, "[x, y] in mm"),
+    ("pitch_mm", 0, 2, "[x, y] in mm"),
+    ("from_mm", 0, 2, "[x, y] in mm"),
+    ("to_mm", 0, 2, "[x, y] in mm"),
+    ("degree", 0, 2, "[along u, along v]"),
+    ("points_mm", 1, 2, "[x, y] in mm"),
+    ("profile_mm", 1, 2, "[r, z] in mm"),
+    ("control_mm", 2, 3, "[x, y, z] in mm"),
+];
+
+/// Refuses a fixed-size array of the wrong length anywhere in `v` (at `path`).
+fn fixed_lengths(v: &toml::Value, path: &str, file: &str) -> Result<(), DesignError> {
+    let at = |k: &str| {
+        if path.is_empty() {
+            k.to_string()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
+    match v {
+        toml::Value::Table(t) => {
+            for (k, x) in t {
+                match FIXED_ARRAYS.iter().find(|f| f.0 == k) {
+                    Some(&(_, depth, n, what)) => points(x, &at(k), depth, n, what, file)?,
+                    None => fixed_lengths(x, &at(k), file)?,
+                }
+            }
+        }
+        toml::Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                fixed_lengths(x, &format!("{path}[{i}]"), file)?;
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// Refuses a point of `x` (at `depth` arrays down) that has not `n` numbers.
+fn points(
+    x: &toml::Value,
+    key: &str,
+    depth: usize,
+    n: usize,
+    what: &str,
+    file: &str,
+) -> Result<(), DesignError> {
+    let Some(a) = x.as_array() else {
+        return Ok(()); // not an array at all: serde says so, with the line
+    };
+    if depth > 0 {
+        for (i, y) in a.iter().enumerate() {
+            points(y, &format!("{key}[{i}]"), depth - 1, n, what, file)?;
+        }
+        return Ok(());
+    }
+    if a.len() == n {
+        return Ok(());
+    }
+    let shown = x.to_string();
+    let shown = if shown.chars().count() > 60 {
+        format!("{}…", shown.chars().take(60).collect::<String>())
+    } else {
+        shown
+    };
+    let count = ["no", "one", "two", "three"]
+        .get(n)
+        .copied()
+        .unwrap_or("several");
+    Err(DesignError::Invalid {
+        file: file.to_string(),
+        key: key.to_string(),
+        value: shown,
+        allowed: format!("must be {count} numbers, {what} (it has {})", a.len()),
+    })
 }
 
 struct Check<'a> {
@@ -308,10 +411,17 @@ struct Check<'a> {
 
 impl Check<'_> {
     fn bad(&self, key: &str, value: impl std::fmt::Display, allowed: &str) -> DesignError {
+        // A value is quoted, not echoed: a name of a million letters shows as its start.
+        let value = value.to_string();
+        let value = if value.chars().count() > 80 {
+            format!("{}…", value.chars().take(80).collect::<String>())
+        } else {
+            value
+        };
         DesignError::Invalid {
             file: self.file.to_string(),
             key: key.to_string(),
-            value: value.to_string(),
+            value,
             allowed: allowed.to_string(),
         }
     }
@@ -1083,6 +1193,37 @@ fn motif_triangles_estimate(profile: &Profile, tol: Tolerance, radius: f64) -> u
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn fixed_size_arrays_of_another_length_are_refused_naming_the_key() {
+        let base = "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 24 }\nthickness_mm = 1.2\n\n[[pattern]]\nunit = { name = \"circle\", size_mm = 1 }\nlayout = \"circular\"\ncount = 8\nradius_mm = 6\noperation = \"pierce\"\n";
+        let with = |extra: &str| parse(&format!("{base}{extra}"), "d.toml");
+        assert!(with("centre_mm = [12, 12]\n").is_ok());
+        let e = with("centre_mm = [12, 12, \"junk\", 99]\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("pattern[0].centre_mm")
+                && e.contains("must be two numbers")
+                && e.contains("it has 4"),
+            "{e}"
+        );
+        let jhumka = "[piece]\nkind = \"earring\"\nstyle = \"jhumka\"\nprofile_mm = [[0, 10], [2.5, 13, 1], [8, 0]]\nthickness_mm = 1\n";
+        let e = parse(jhumka, "j.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("piece.profile_mm[1]") && e.contains("[r, z]"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_huge_unknown_key_is_quoted_as_a_line_not_whole() {
+        let key = "k".repeat(1_000_000);
+        let e = parse(&format!("{key} = 1\n"), "d.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.len() < 2_000, "{} bytes", e.len());
+    }
+
     use super::*;
 
     const GOOD: &str = include_str!("../../../../designs/bangle-hearts.toml");
