@@ -324,6 +324,8 @@ fn units_lists_and_draws_every_unit() {
         text.contains("aspect       width ÷ height (default 0.45, 0.1..=0.95)"),
         "{text}"
     );
+    // A rule joining two parameters is listed with them, and holds at the defaults.
+    assert!(text.contains("rule         offset > 1 − inner"), "{text}");
     let out = alankar(&["units", "--svg", "cat.svg", "--size-mm", "8"], &s.0);
     succeeded(&out);
     let svg = std::fs::read_to_string(s.path("cat.svg")).unwrap();

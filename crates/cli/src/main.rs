@@ -829,6 +829,9 @@ fn list_units(svg_path: Option<&Path>, size_mm: f64, names: bool) -> Result<(), 
                     q.max
                 );
             }
+            for rule in def.rules {
+                say!("    {:<12} {rule}", "rule");
+            }
         }
         entries.push(svg::Entry {
             label: vec![def.name.to_string(), p.symmetry.to_string()],

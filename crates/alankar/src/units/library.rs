@@ -61,6 +61,8 @@ pub struct UnitDef {
     pub params: &'static [ParamDef],
     /// What `size_mm` measures.
     pub size_is: &'static str,
+    /// Rules joining its parameters, beyond each one's range (refused when broken).
+    pub rules: &'static [&'static str],
     pub(super) build: Build,
 }
 
@@ -89,6 +91,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "heart / betel leaf: the paper's curve x = 16a sin³θ, y = a(13cosθ − 5cos2θ − 2cos3θ − cos4θ)",
         params: &[param("width_scale", 1.0, 0.6, 1.4, "width relative to the paper's heart")],
         size_is: "height, notch to point",
+        rules: &[],
         build: heart,
     },
     UnitDef {
@@ -101,6 +104,7 @@ pub const LIBRARY: &[UnitDef] = &[
             param("dip", 0.16, 0.02, 0.2, "depth of the rim's dip ÷ rim width"),
         ],
         size_is: "height, bowl bottom to rim points",
+        rules: &[],
         build: tikha_pyala,
     },
     UnitDef {
@@ -109,6 +113,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "square with four concave sides: four arcs meeting in four points (quarter arcs at tip 0°)",
         params: &[param("tip_deg", 0.0, 0.0, 60.0, "angle at each point, degrees (0 = the paper's quarter arcs, cusped)")],
         size_is: "point-to-point height",
+        rules: &[],
         build: tikhi_choki,
     },
     UnitDef {
@@ -117,6 +122,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "round four-petal floral: four round petals meeting in four notches",
         params: &[param("petal", 0.56, 0.52, 0.75, "petal radius ÷ overall radius")],
         size_is: "overall diameter",
+        rules: &[],
         build: gole_chofuliya,
     },
     UnitDef {
@@ -125,6 +131,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "rounded triangle: three arcs of 2π/3 joined by straight sides, one corner up",
         params: &[param("round", 0.4, 0.1, 0.9, "corner radius ÷ inradius (1 would be a circle)")],
         size_is: "height, top corner to base",
+        rules: &[],
         build: gole_trikon,
     },
     UnitDef {
@@ -136,6 +143,7 @@ pub const LIBRARY: &[UnitDef] = &[
             param("tilt_deg", 30.0, -90.0, 90.0, "tilt of the opening from +x, degrees"),
         ],
         size_is: "horn-to-horn height before the tilt",
+        rules: &[],
         build: teda_chand,
     },
     UnitDef {
@@ -147,6 +155,7 @@ pub const LIBRARY: &[UnitDef] = &[
             param("offset", 0.45, 0.1, 0.9, "shift of the removed disc ÷ outer radius"),
         ],
         size_is: "outer diameter",
+        rules: &["offset > 1 − inner (else the removed disc cuts nothing from the outer one)"],
         build: chand,
     },
     UnitDef {
@@ -155,6 +164,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "stylised koyal: four quarter arcs, a notch under each pointed end, turned by a half-turn",
         params: &[param("notch", 0.3, 0.2, 0.75, "notch radius ÷ body radius")],
         size_is: "tip-to-tip height",
+        rules: &[],
         build: khanch_koyali,
     },
     UnitDef {
@@ -166,6 +176,7 @@ pub const LIBRARY: &[UnitDef] = &[
             param("petal", 0.75, 0.5, 0.95, "side petal length ÷ centre petal length"),
         ],
         size_is: "height, calyx to petal tip",
+        rules: &[],
         build: ful,
     },
     UnitDef {
@@ -177,6 +188,7 @@ pub const LIBRARY: &[UnitDef] = &[
             param("stem", 0.5, 0.2, 1.0, "stem length ÷ overall lobe width"),
         ],
         size_is: "height, stem base to apex",
+        rules: &[],
         build: chidi_patti,
     },
     UnitDef {
@@ -185,6 +197,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "barley grain: a pointed lens of two arcs",
         params: &[param("aspect", 0.45, 0.1, 0.95, "width ÷ height")],
         size_is: "tip-to-tip height",
+        rules: &[],
         build: jau,
     },
     UnitDef {
@@ -193,6 +206,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "drop: a round bottom and two straight tangents to a point",
         params: &[param("round", 0.32, 0.1, 0.49, "bottom radius ÷ height")],
         size_is: "height, bottom to point",
+        rules: &[],
         build: bund,
     },
     UnitDef {
@@ -201,6 +215,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "a plain disc",
         params: &[],
         size_is: "diameter",
+        rules: &[],
         build: circle,
     },
     UnitDef {
@@ -209,6 +224,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "mango / paisley: a round body whose tail curls to a point",
         params: &[param("curl", 0.4, 0.2, 0.6, "radius of the curl's hollow ÷ body radius")],
         size_is: "height, body to tail point",
+        rules: &[],
         build: keri,
     },
     UnitDef {
@@ -217,6 +233,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "lotus petal: a round belly drawn up by two concave arcs into a flame point",
         params: &[param("aspect", 0.6, 0.3, 0.9, "width ÷ height")],
         size_is: "height, base to point",
+        rules: &[],
         build: kamal,
     },
     UnitDef {
@@ -228,6 +245,7 @@ pub const LIBRARY: &[UnitDef] = &[
             param("notch", 0.3, 0.1, 0.6, "offset of the lobes ÷ their radius (depth of the notch)"),
         ],
         size_is: "height, lobes to tip",
+        rules: &[],
         build: pipal_patti,
     },
     UnitDef {
@@ -236,6 +254,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "clove: a round head in two pointed sepals on a long tapering stem",
         params: &[param("head", 0.3, 0.2, 0.4, "head diameter ÷ height")],
         size_is: "height, stem end to head top",
+        rules: &[],
         build: laung,
     },
     UnitDef {
@@ -244,6 +263,7 @@ pub const LIBRARY: &[UnitDef] = &[
         looks: "champa bud: a slender pointed arch on a round base",
         params: &[param("aspect", 0.34, 0.2, 0.6, "width ÷ height")],
         size_is: "height, base to point",
+        rules: &[],
         build: champakali,
     },
 ];
