@@ -1216,6 +1216,38 @@ mod tests {
     }
 
     #[test]
+    fn a_circle_of_motifs_on_a_pendant_is_round_its_middle_by_default() {
+        // 16 laung at radius 10 on a 34 mm disc: round (17, 17), not the sheet's edge.
+        let text = "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 34 }\nthickness_mm = 1.2\n\n[[pattern]]\nunit = { name = \"laung\", size_mm = 3 }\nlayout = \"circular\"\ncount = 16\nradius_mm = 10\noperation = \"emboss\"\nheight_mm = 0.3\n";
+        let d = parse(text, "p.toml").unwrap();
+        let Layout::Circular { centre, .. } = d.patterns[0].layout else {
+            panic!("not circular");
+        };
+        let middle = 0.5 * d.sheet().size;
+        assert!(
+            (centre - middle).length() < 1e-9,
+            "{centre} against {middle}"
+        );
+        assert!((middle.x - 17.0).abs() < 1e-6, "{middle}");
+        // On a band, where the seam crosses the middle line, as before.
+        let d = parse(
+            &GOOD.replace(
+                "layout = \"grid\"\naround = 24\nacross = 2",
+                "layout = \"circular\"\ncount = 6\nradius_mm = 3",
+            ),
+            "b.toml",
+        )
+        .unwrap();
+        let Layout::Circular { centre, .. } = d.patterns[0].layout else {
+            panic!("not circular");
+        };
+        assert!(
+            centre.x.abs() < 1e-12 && (centre.y - 6.0).abs() < 1e-9,
+            "{centre}"
+        );
+    }
+
+    #[test]
     fn a_huge_unknown_key_is_quoted_as_a_line_not_whole() {
         let key = "k".repeat(1_000_000);
         let e = parse(&format!("{key} = 1\n"), "d.toml")

@@ -894,10 +894,17 @@ pub(super) fn pattern(
                 &["centre_mm", "count", "radius_mm", "start_deg", "face"],
                 "layout = \"circular\"",
             )?;
+            // By default round the piece's middle: a plate's centre; on a band, where the
+            // seam crosses its middle line (any point round a band is as central).
+            let middle = if sheet.periodic_x {
+                [0.0, sheet.size.y / 2.0]
+            } else {
+                [sheet.size.x / 2.0, sheet.size.y / 2.0]
+            };
             let centre = point(
                 c,
                 &key("centre_mm"),
-                pf.centre_mm.unwrap_or([0.0, sheet.size.y / 2.0]),
+                pf.centre_mm.unwrap_or(middle),
                 10_000.0,
             )?;
             let count = whole(c, &key("count"), pf.count, c.limits.motifs)?;
