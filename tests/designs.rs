@@ -1050,3 +1050,23 @@ fn a_needle_that_f32_rounding_would_fold_is_collapsed_before_writing() {
     let written = b.mesh.as_written();
     assert!(alankar::solid::check(&written).is_valid());
 }
+
+#[test]
+fn a_motif_off_a_plate_is_told_in_a_plates_words() {
+    let text = "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 20 }\nthickness_mm = 1.2\n\n[[pattern]]\nunit = { name = \"laung\", size_mm = 3 }\nlayout = \"grid\"\naround = 5\nacross = 5\noperation = \"emboss\"\nheight_mm = 0.3\n";
+    let d = inline(text);
+    let e = pipeline::build(&d).unwrap_err().to_string();
+    assert!(
+        e.contains("8.00 mm left and 8.00 mm down from the piece's centre")
+            && e.contains("runs off its outline")
+            && !e.contains("band")
+            && !e.contains("rows"),
+        "{e}"
+    );
+    // Every number in it is rounded to hundredths.
+    for word in e.split(|c: char| !(c.is_ascii_digit() || c == '.')) {
+        if let Some((_, decimals)) = word.split_once('.') {
+            assert!(decimals.len() <= 2, "{word} in {e}");
+        }
+    }
+}

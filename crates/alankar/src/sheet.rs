@@ -208,10 +208,42 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
                 }
                 match p.off_edge {
                     OffEdge::Error => {
-                        return Err(format!(
-                            "pattern[{i}]: a {} ({}) placed at {:.3} mm around, {:.3} mm across the {width} mm band spans {:.3}..{:.3} mm across and runs off its edge; use fewer rows, a smaller motif or a wider band, or off_edge = \"clip\" or \"drop\"",
-                            profile.name, p.what, pl.at.x, pl.at.y, lo.y, hi.y
-                        ));
+                        let grid = matches!(p.layout, crate::design::Layout::Grid { .. });
+                        return Err(match &domain {
+                            // A plate: where from its middle, and what fits a plate.
+                            Some(_) => {
+                                let from = pl.at - 0.5 * sheet.size;
+                                let side = if from.x < 0.0 { "left" } else { "right" };
+                                let height = if from.y < 0.0 { "down" } else { "up" };
+                                format!(
+                                    "pattern[{i}]: a {} ({}) placed {:.2} mm {side} and {:.2} mm {height} from the piece's centre runs off its outline; use {}, a larger outline, or off_edge = \"clip\" or \"drop\"",
+                                    profile.name,
+                                    p.what,
+                                    from.x.abs(),
+                                    from.y.abs(),
+                                    if grid {
+                                        "fewer or smaller motifs"
+                                    } else {
+                                        "a smaller radius or spacing, or smaller motifs"
+                                    }
+                                )
+                            }
+                            None => format!(
+                                "pattern[{i}]: a {} ({}) placed at {:.2} mm around, {:.2} mm across the {:.2} mm band spans {:.2}..{:.2} mm across and runs off its edge; use {}, a wider band, or off_edge = \"clip\" or \"drop\"",
+                                profile.name,
+                                p.what,
+                                pl.at.x,
+                                pl.at.y,
+                                width,
+                                lo.y,
+                                hi.y,
+                                if grid {
+                                    "fewer rows or a smaller motif"
+                                } else {
+                                    "a smaller motif, or move the pattern"
+                                }
+                            ),
+                        });
                     }
                     OffEdge::Drop => features.dropped += 1,
                     OffEdge::Clip => {
