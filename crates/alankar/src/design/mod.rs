@@ -469,8 +469,22 @@ impl Check<'_> {
         if v.is_finite() && v >= lo && v <= hi {
             Ok(v)
         } else {
-            Err(self.bad(key, v, &format!("must be a number from {lo} to {hi} mm")))
+            Err(self.bad(
+                key,
+                shown(v),
+                &format!("must be a number from {} to {} mm", shown(lo), shown(hi)),
+            ))
         }
+    }
+}
+
+/// A number as a message shows it: to a millionth, so a bound worked out as
+/// 0.8999999999999999 reads 0.9 (a value the user wrote reads as written).
+fn shown(x: f64) -> f64 {
+    if x.is_finite() && x.abs() < 1e9 {
+        (x * 1e6).round() / 1e6
+    } else {
+        x
     }
 }
 
@@ -631,11 +645,14 @@ pub fn validate_with(
             0.2,
             thickness,
         )?;
+        // The default stays within what the band allows (a ring 1.2 mm wide and 2.5 mm
+        // thick gets 0.3 mm, not an error naming a key it never gave).
+        let most_comfort = (edge - 0.1).max(0.0).min(width / 4.0);
         let comfort = c.in_range(
             "piece.comfort_mm",
-            p.comfort_mm.unwrap_or(default_comfort),
+            p.comfort_mm.unwrap_or(default_comfort.min(most_comfort)),
             0.0,
-            (edge - 0.1).max(0.0).min(width / 4.0),
+            most_comfort,
         )?;
         let mut band = piece::Ring {
             inner_diameter_mm: inner,
@@ -1244,6 +1261,38 @@ mod tests {
         assert!(
             centre.x.abs() < 1e-12 && (centre.y - 6.0).abs() < 1e-9,
             "{centre}"
+        );
+    }
+
+    #[test]
+    fn defaults_stay_in_their_own_ranges_and_bounds_print_rounded() {
+        // A ring 1.2 mm wide, 2.5 mm thick: its default comfort is held to what it allows.
+        let ring =
+            "[piece]\nkind = \"ring\"\nsize = \"US 7\"\nwidth_mm = 1.2\nthickness_mm = 2.5\n";
+        assert!(
+            parse(ring, "r.toml").is_ok(),
+            "{:?}",
+            parse(ring, "r.toml").err()
+        );
+        // Bubbles 0.35 mm apart in a uniform field: no smallest spacing to refuse.
+        let fine = GOOD.replace(
+            "unit = { name = \"heart\", size_mm = 3 }\nlayout = \"grid\"\naround = 24\nacross = 2",
+            "unit = { name = \"bund\", size_mm = 0.3 }\nlayout = \"bubbles\"\nspacing_mm = 0.35",
+        );
+        assert!(fine.contains("bubbles"));
+        assert!(
+            parse(&fine, "b.toml").is_ok(),
+            "{:?}",
+            parse(&fine, "b.toml").err()
+        );
+        // A worked-out bound reads as a jeweller writes it.
+        assert_eq!(shown(0.8999999999999999), 0.9);
+        assert_eq!(shown(0.0001), 0.0001);
+        let too = ring.replace("width_mm = 1.2", "width_mm = 1.2\ncomfort_mm = 5");
+        let e = parse(&too, "r.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("piece.comfort_mm = 5") && e.contains("from 0 to 0.3 mm"),
+            "{e}"
         );
     }
 

@@ -1038,12 +1038,19 @@ pub(super) fn pattern(
                     "min_mm is for bubble_field = \"curvature\"",
                 ));
             }
-            let min_mm = c.in_range(
-                &key("min_mm"),
-                pf.min_mm.unwrap_or(spacing / 2.0),
-                0.2,
-                spacing,
-            )?;
+            // Only a curvature field has a smallest spacing; its default stays within
+            // range for fine spacings (0.3 mm bubbles get 0.2, not an error about a key
+            // never given).
+            let min_mm = if adaptive {
+                c.in_range(
+                    &key("min_mm"),
+                    pf.min_mm.unwrap_or((spacing / 2.0).max(0.2).min(spacing)),
+                    0.2,
+                    spacing,
+                )?
+            } else {
+                spacing
+            };
             let margin_mm = c.in_range(
                 &key("margin_mm"),
                 pf.margin_mm.unwrap_or(0.6 * spacing),
