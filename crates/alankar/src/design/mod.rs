@@ -311,15 +311,18 @@ fn one_line_each(message: &str) -> String {
     message
         .trim_end()
         .lines()
-        .map(|l| {
-            if l.chars().count() > MOST {
-                format!("{}…", l.chars().take(MOST).collect::<String>())
-            } else {
-                l.to_string()
-            }
-        })
+        .map(|l| quoted(l, MOST))
         .collect::<Vec<_>>()
         .join("\n")
+}
+
+/// `text` cut to its first `most` characters, marked `…` where cut.
+fn quoted(text: &str, most: usize) -> String {
+    if text.chars().count() > most {
+        format!("{}…", text.chars().take(most).collect::<String>())
+    } else {
+        text.to_string()
+    }
 }
 
 /// The arrays whose length the schema fixes: the key, how deep in arrays its points lie,
@@ -384,12 +387,7 @@ fn points(
     if a.len() == n {
         return Ok(());
     }
-    let shown = x.to_string();
-    let shown = if shown.chars().count() > 60 {
-        format!("{}…", shown.chars().take(60).collect::<String>())
-    } else {
-        shown
-    };
+    let shown = quoted(&x.to_string(), 60);
     let count = ["no", "one", "two", "three"]
         .get(n)
         .copied()
@@ -412,16 +410,10 @@ struct Check<'a> {
 impl Check<'_> {
     fn bad(&self, key: &str, value: impl std::fmt::Display, allowed: &str) -> DesignError {
         // A value is quoted, not echoed: a name of a million letters shows as its start.
-        let value = value.to_string();
-        let value = if value.chars().count() > 80 {
-            format!("{}…", value.chars().take(80).collect::<String>())
-        } else {
-            value
-        };
         DesignError::Invalid {
             file: self.file.to_string(),
             key: key.to_string(),
-            value,
+            value: quoted(&value.to_string(), 80),
             allowed: allowed.to_string(),
         }
     }
