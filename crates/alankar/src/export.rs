@@ -454,21 +454,23 @@ pub fn three_mf_parts(parts: &[Part], meta: &Meta) -> Result<Vec<u8>, String> {
 
 /// The parts drawn together as `meta` says, a PNG [`THUMBNAIL_PX`] square.
 fn thumbnail(parts: &[Part], meta: &Meta) -> Result<Vec<u8>, String> {
-    let mut all = Mesh::default();
-    for p in parts {
-        let base = all.vertices.len() as u32;
-        all.vertices
-            .extend(p.mesh.vertices.iter().map(|v| match p.transform {
-                None => *v,
-                Some(m) => glam::DVec3::new(
-                    v.x * m[0] + v.y * m[3] + v.z * m[6] + m[9],
-                    v.x * m[1] + v.y * m[4] + v.z * m[7] + m[10],
-                    v.x * m[2] + v.y * m[5] + v.z * m[8] + m[11],
-                ),
-            }));
-        all.triangles
-            .extend(p.mesh.triangles.iter().map(|t| t.map(|i| i + base)));
-    }
+    // Each part where its build item puts it, read's way: the same transform, one mesh.
+    let placed: Vec<crate::import::Body> = parts
+        .iter()
+        .map(|p| {
+            let mut mesh = p.mesh.clone();
+            if let Some(m) = &p.transform {
+                for v in &mut mesh.vertices {
+                    *v = crate::import::apply(m, *v);
+                }
+            }
+            crate::import::Body {
+                name: p.name.to_string(),
+                mesh,
+            }
+        })
+        .collect();
+    let all = crate::import::merged(&placed);
     let options = crate::render::Options {
         view: meta.view,
         finish: meta.finish,

@@ -216,11 +216,11 @@ pub fn three_mf(bytes: &[u8]) -> Result<Mesh, String> {
 
 /// An affine map in 3MF's row-vector form: p' = p·M, M's rows (m00 m01 m02), (m10 m11
 /// m12), (m20 m21 m22), then the translation (m30 m31 m32).
-type Affine = [f64; 12];
+pub(crate) type Affine = [f64; 12];
 
 const IDENTITY: Affine = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
 
-fn apply(t: &Affine, v: DVec3) -> DVec3 {
+pub(crate) fn apply(t: &Affine, v: DVec3) -> DVec3 {
     DVec3::new(
         v.x * t[0] + v.y * t[3] + v.z * t[6] + t[9],
         v.x * t[1] + v.y * t[4] + v.z * t[7] + t[10],
