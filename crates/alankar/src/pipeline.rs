@@ -210,14 +210,18 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
     laid.groups.values().map(|g| g.outlines.len()).sum()
 }
 
-/// A straight band's relief built on its face ([`solid::band_relief`]), with the shapes
-/// the 2D unions left; `None` for any other piece, a drafted group, a group that runs all
-/// round the seam, or what the face cannot take (see [`solid::band_relief`]).
+/// A band's relief built on its face ([`solid::band_relief`]): a straight band, a ring or
+/// a shaped bangle with flat edges; with the shapes the 2D unions left. `None` for any
+/// other piece, a drafted group, a group that runs all round the seam, or what the face
+/// cannot take (see [`solid::band_relief`]).
 fn on_band(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option<(Mesh, usize)> {
-    let crate::piece::Piece::Bangle(band) = &design.piece else {
-        return None;
+    use crate::piece::Piece;
+    let faces: Box<dyn solid::Faces> = match &design.piece {
+        Piece::Bangle(band) => Box::new(band.face_band(design.tolerance)),
+        Piece::Ring(ring) | Piece::ShapedBangle(ring) => Box::new(ring.faces(design.tolerance)?),
+        _ => return None,
     };
-    let surface = band.surface();
+    let surface = design.piece.surface();
     let chart = SheetChart::of(&surface);
     let t = Instant::now();
     let mut regions = Vec::new();
@@ -241,8 +245,7 @@ fn on_band(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         );
     }
     timings.union_2d_ms = ms(t);
-    let spec = band.face_band(design.tolerance);
-    let mesh = solid::band_relief(&spec, &surface, chart, &regions)?;
+    let mesh = solid::band_relief(faces.as_ref(), &surface, chart, &regions)?;
     Some((mesh, regions.len()))
 }
 
@@ -541,6 +544,9 @@ mod tests {
             "bangle-hearts-engraved.toml",
             "bangle-hearts-pierced.toml",
             "fig3-koyali-rosettes.toml",
+            "ring-us7-jau.toml",
+            "ring-raised-top-kamal.toml",
+            "bangle-d-keri.toml",
         ] {
             let d = bundled(name);
             let face = build(&d).expect("builds");
@@ -549,8 +555,11 @@ mod tests {
             assert_eq!(booleans.report.construction, Construction::Booleans);
             let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
             // Each within the weight tolerance on the plain band and the chordal
-            // tolerance over the motifs' tops (their facets differ): 1e-3 between them.
-            assert!(((a - b) / b).abs() < 1e-3, "{name}: {a} against {b} mm³");
+            // tolerance over the motifs' tops (their facets differ): 1e-3 between them;
+            // a shaped band's faces are faceted as its plain band is, and a ring's
+            // piercings cut from its axis as the booleans cut them: 5e-4.
+            let within = if d.piece.ring().is_some() { 5e-4 } else { 1e-3 };
+            assert!(((a - b) / b).abs() < within, "{name}: {a} against {b} mm³");
             assert_eq!(euler(&face.mesh), euler(&booleans.mesh), "{name}");
             assert_eq!(face.report.checks.shells, 1);
             let (fa, fb) = (face.report.size_mm, booleans.report.size_mm);

@@ -263,11 +263,7 @@ impl Ring {
     fn section(&self, tol: Tolerance) -> (Vec<DVec2>, usize) {
         let [i0, im, i1, o1, _, o0] = self.corners();
         let along = |a: ProfileArc, out: &mut Vec<DVec2>, reverse: bool| {
-            let n = tol.arc_segments(a.radius, a.to - a.from).max(2);
-            let mut s: Vec<f64> = std::iter::once(0.0)
-                .chain((0..n).map(|k| (k as f64 + FACET_PHASE) / n as f64))
-                .chain(std::iter::once(1.0))
-                .collect();
+            let mut s = arc_fractions(tol, a);
             if reverse {
                 s.reverse();
             }
@@ -304,19 +300,82 @@ impl Ring {
     /// The plain band: the cross-section revolved, the bore's facets tangent to a circle
     /// a hair larger than nominal at every height (so the bore is never undersized).
     pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
-        // Facet finer than the tolerance until the volume (the weight) is within
-        // RING_VOLUME_REL_TOL of the exact band too: a ring's doubly curved faces lose
-        // volume linearly in the chordal tolerance.
+        self.faceted(tol).1
+    }
+
+    /// The faceting of the plain band at `tol`, and the band so faceted: finer than the
+    /// tolerance until the volume (the weight) is within RING_VOLUME_REL_TOL of the exact
+    /// band too, since a ring's doubly curved faces lose volume linearly in the chordal
+    /// tolerance.
+    fn faceted(&self, tol: Tolerance) -> (Tolerance, Mesh) {
         let exact = self.exact_volume();
         let mut fine = tol;
         for _ in 0..8 {
             let m = self.mesh_at(fine);
             if ((m.volume() - exact) / exact).abs() <= RING_VOLUME_REL_TOL {
-                return m;
+                return (fine, m);
             }
             fine = Tolerance::new(fine.mm() / 2.0).unwrap_or(fine);
         }
-        self.mesh_at(fine)
+        (fine, self.mesh_at(fine))
+    }
+
+    /// The band's two faces faceted as [`Ring::base_mesh`] facets them, for a relief built
+    /// on the face ([`crate::solid::band_relief`]); `None` for a round section, whose
+    /// faces meet with no flat edge between them.
+    pub fn faces(&self, tol: Tolerance) -> Option<RingFaces> {
+        if self.edge_mm - self.comfort_mm < 1e-3 {
+            return None;
+        }
+        let (fine, _) = self.faceted(tol);
+        let face = self.surface();
+        let face_v = match self.outer_arc() {
+            Some(a) => arc_fractions(fine, a),
+            None => vec![0.0, 1.0],
+        };
+        let bore: Vec<DVec2> = match self.bore_arc() {
+            Some(a) => arc_fractions(fine, a)
+                .into_iter()
+                .map(|s| a.point(s))
+                .collect(),
+            None => self.corners()[..3].to_vec(),
+        };
+        // Each bore row at the fraction of the face where the face stands at its height.
+        let z_at = |v: f64| face.point(DVec2::new(0.0, v)).z;
+        if face_v.windows(2).any(|w| z_at(w[0]) >= z_at(w[1])) {
+            return None;
+        }
+        let bore_v: Vec<f64> = bore
+            .iter()
+            .enumerate()
+            .map(|(k, p)| match k {
+                0 => 0.0,
+                _ if k + 1 == bore.len() => 1.0,
+                _ => {
+                    let (mut lo, mut hi) = (0.0, 1.0);
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        if z_at(mid) < p.y {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    0.5 * (lo + hi)
+                }
+            })
+            .collect();
+        let n = self.segments(fine);
+        Some(RingFaces {
+            segments: n,
+            face,
+            face_v,
+            bore_v,
+            bore: bore
+                .iter()
+                .map(|p| DVec2::new((p.x + RING_BORE_MARGIN_MM) / (PI / n as f64).cos(), p.y))
+                .collect(),
+        })
     }
 
     fn mesh_at(&self, tol: Tolerance) -> Mesh {
@@ -346,6 +405,87 @@ impl Ring {
     }
 }
 
+/// The fractions along `arc` at which the section is faceted within `tol`: its two ends,
+/// and between them points at an irrational phase.
+fn arc_fractions(tol: Tolerance, arc: ProfileArc) -> Vec<f64> {
+    let n = tol.arc_segments(arc.radius, arc.to - arc.from).max(2);
+    std::iter::once(0.0)
+        .chain((0..n).map(|k| (k as f64 + FACET_PHASE) / n as f64))
+        .chain(std::iter::once(1.0))
+        .collect()
+}
+
+/// A ring's faces as its plain band facets them: the face's rows at fractions of the
+/// face, the bore's at the fractions of the face level with them, the bore's corners
+/// circumscribing it.
+#[derive(Clone, Debug)]
+pub struct RingFaces {
+    segments: usize,
+    face: RingFace,
+    face_v: Vec<f64>,
+    bore_v: Vec<f64>,
+    /// The bore's corners in (r, z), r circumscribed.
+    bore: Vec<DVec2>,
+}
+
+impl crate::solid::Faces for RingFaces {
+    fn segments(&self) -> (usize, usize) {
+        (self.segments, self.segments)
+    }
+
+    fn face_rows(&self, width: f64) -> Vec<f64> {
+        rows_across(&self.face_v, width)
+    }
+
+    fn bore_rows(&self, width: f64) -> Vec<f64> {
+        rows_across(&self.bore_v, width)
+    }
+
+    fn face_corner(&self, u: f64, row: usize) -> DVec3 {
+        self.face.point(DVec2::new(u, self.face_v[row]))
+    }
+
+    fn bore_corner(&self, u: f64, row: usize) -> DVec3 {
+        let p = self.bore[row];
+        let (s, c) = (TAU * u).sin_cos();
+        DVec3::new(p.x * c, p.x * s, p.y)
+    }
+
+    /// A ring is pierced from a point on its axis level with the piercing's middle (as
+    /// the booleans cut it, [`Surface::through_apex`]): the cut from the face's point
+    /// (r, z) runs to (0, z_mid) and meets the bore where r is the bore's radius.
+    fn through_height(&self, y: f64, mid: f64, width: f64) -> f64 {
+        let (p, _, _) = self.face.at(y / width);
+        let z_mid = self.face.at(mid / width).0.y;
+        let height = |r: f64| z_mid + (p.y - z_mid) * r / p.x;
+        let mut r = self.bore_radius(p.y);
+        for _ in 0..8 {
+            r = self.bore_radius(height(r));
+        }
+        self.face.fraction_at_height(height(r)) * width
+    }
+}
+
+impl RingFaces {
+    /// The bore's radius at height `z`, between its corners.
+    fn bore_radius(&self, z: f64) -> f64 {
+        let b = &self.bore;
+        let k = b.partition_point(|p| p.y <= z).clamp(1, b.len() - 1);
+        let (p, q) = (b[k - 1], b[k]);
+        p.x + (q.x - p.x) * ((z - p.y) / (q.y - p.y)).clamp(0.0, 1.0)
+    }
+}
+
+/// Fractions across a sheet `width` mm wide as sheet heights, the last exactly `width`.
+fn rows_across(fractions: &[f64], width: f64) -> Vec<f64> {
+    let last = fractions.len() - 1;
+    fractions
+        .iter()
+        .enumerate()
+        .map(|(k, &v)| if k == last { width } else { v * width })
+        .collect()
+}
+
 /// The ring's outer face: the outer arc revolved. u round the axis (periodic), v from
 /// the bottom edge to the top along the arc; both orthogonal, |S_v| constant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -357,6 +497,17 @@ pub struct RingFace {
 }
 
 impl RingFace {
+    /// The fraction v across the face at which it stands at height `z`.
+    fn fraction_at_height(&self, z: f64) -> f64 {
+        match self.arc {
+            Some(a) => {
+                let phi = ((z - a.centre.y) / a.radius).clamp(-1.0, 1.0).asin();
+                ((phi - a.from) / (a.to - a.from)).clamp(0.0, 1.0)
+            }
+            None => ((z - self.bottom.y) / (self.top.y - self.bottom.y)).clamp(0.0, 1.0),
+        }
+    }
+
     fn at(&self, v: f64) -> (DVec2, DVec2, f64) {
         // (point (r, z), unit outward normal in (r, z), |d/dv|)
         match self.arc {

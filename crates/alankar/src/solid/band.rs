@@ -33,6 +33,59 @@ pub struct Band {
     /// Facets round the bore: a whole multiple of `segments` (a circumscribed bore needs
     /// more facets than the face to keep the weight true).
     pub bore_segments: usize,
+    /// Width along the axis, mm (the band runs from z = 0 to this).
+    pub width_mm: f64,
+}
+
+/// The facets of a band's two faces round its axis (z), on which [`band_relief`] builds:
+/// each face a polygon round the axis at each of its rows across the sheet, every facet
+/// the patch between two columns and two rows. A straight band has one row of facets
+/// across; a shaped section (a ring's domed face and comfort bore) has many.
+pub trait Faces {
+    /// Facets round the face, and round the bore: a whole multiple of the face's.
+    fn segments(&self) -> (usize, usize);
+    /// The sheet heights of the face's rows on a sheet `width` mm across: 0 first and
+    /// `width` last, increasing.
+    fn face_rows(&self, width: f64) -> Vec<f64>;
+    /// The sheet heights of the bore's rows, as [`Faces::face_rows`]: a point of the sheet
+    /// lies on the bore where a radial cut through the face at that point meets it.
+    fn bore_rows(&self, width: f64) -> Vec<f64>;
+    /// The face's facet corner at turn `u` round the axis on row `row`.
+    fn face_corner(&self, u: f64, row: usize) -> DVec3;
+    /// The bore's facet corner at turn `u` on row `row`.
+    fn bore_corner(&self, u: f64, row: usize) -> DVec3;
+    /// The sheet height (of a sheet `width` mm across) at which a piercing's cut through
+    /// the face at sheet height `y` reaches the bore, for a piercing whose middle stands
+    /// at `mid`: `y` itself where cuts run level to the axis.
+    fn through_height(&self, y: f64, _mid: f64, _width: f64) -> f64 {
+        y
+    }
+}
+
+impl Faces for Band {
+    fn segments(&self) -> (usize, usize) {
+        (self.segments, self.bore_segments)
+    }
+
+    fn face_rows(&self, width: f64) -> Vec<f64> {
+        vec![0.0, width]
+    }
+
+    fn bore_rows(&self, width: f64) -> Vec<f64> {
+        vec![0.0, width]
+    }
+
+    fn face_corner(&self, u: f64, row: usize) -> DVec3 {
+        let (s, c) = (std::f64::consts::TAU * u).sin_cos();
+        let r = self.face_corner_radius;
+        DVec3::new(r * c, r * s, [0.0, self.width_mm][row.min(1)])
+    }
+
+    fn bore_corner(&self, u: f64, row: usize) -> DVec3 {
+        let (s, c) = (std::f64::consts::TAU * u).sin_cos();
+        let r = self.bore_corner_radius;
+        DVec3::new(r * c, r * s, [0.0, self.width_mm][row.min(1)])
+    }
 }
 
 /// What a region of the sheet does to the band.
@@ -61,134 +114,42 @@ const EDGE_CLEARANCE_MM: f64 = 1e-3;
 /// or cut through, as one closed mesh; `None` where it cannot be built this way (see the
 /// module).
 pub fn band_relief(
-    band: &Band,
+    faces: &dyn Faces,
     surface: &dyn Surface,
     chart: SheetChart,
     regions: &[Region],
 ) -> Option<Mesh> {
-    let period = chart.mm_per_u;
-    let width = chart.mm_per_v;
-    let n = band.segments.max(3);
-    let bounds: Vec<(DVec2, DVec2)> = regions
+    let grid = Grid::of(faces, chart, regions)?;
+    let placed = grid.place(faces, regions)?;
+    let of = |shape: &'_ Shape, p: &Placed| (shape.clone(), p.lo, p.hi);
+    let on_face: Vec<_> = placed.iter().map(|p| of(&p.face, p)).collect();
+    let on_bore: Vec<_> = placed
         .iter()
-        .map(|r| crate::geom::bounds(r.shape.first().map_or(&[][..], |l| l.as_slice())))
+        .filter_map(|p| p.bore.as_ref().map(|b| of(b, p)))
         .collect();
-    let x0 = if regions.is_empty() {
-        0.0
-    } else {
-        crate::geom::periodic_gap(bounds.iter().map(|(lo, hi)| (lo.x, hi.x)), period)?
-    };
-    let x_end = x0 + period;
-    // Every region moved by whole turns into the window x0 .. x0 + period.
-    let mut placed = Vec::with_capacity(regions.len());
-    for (r, (lo, hi)) in regions.iter().zip(&bounds) {
-        let shift = -((lo.x - x0) / period).floor() * period;
-        let (lo, hi) = (*lo + DVec2::new(shift, 0.0), *hi + DVec2::new(shift, 0.0));
-        if !(lo.x > x0 && hi.x < x_end)
-            || lo.y < EDGE_CLEARANCE_MM
-            || hi.y > width - EDGE_CLEARANCE_MM
-        {
-            return None;
-        }
-        let shape: Shape = r
-            .shape
-            .iter()
-            .map(|ring| ring.iter().map(|p| *p + DVec2::new(shift, 0.0)).collect())
-            .collect();
-        placed.push((shape, r.rise, lo, hi));
-    }
-    let through: Vec<usize> = (0..placed.len())
-        .filter(|&i| placed[i].1 == Rise::Through)
-        .collect();
-    // Columns a facet apart round the bore and the face, the first and last on the seam;
-    // the face's are every m-th of the bore's.
-    let nb = band.bore_segments.max(n);
-    let m = (nb / n).max(1);
-    let nb = n * m;
-    let mut fine: Vec<f64> = (0..nb)
-        .map(|k| x0 + k as f64 * (period / nb as f64))
-        .collect();
-    fine.push(x_end);
-    let columns: Vec<f64> = fine.iter().step_by(m).copied().collect();
-    let all: Vec<usize> = (0..placed.len()).collect();
-    // A piercing's outline is split at the bore's columns on both sheets (its walls join
-    // the two point for point); the others at the face's.
-    let regions_of = |which: &[usize]| -> Vec<(&Shape, DVec2, DVec2, &[f64])> {
-        which
-            .iter()
-            .map(|&i| {
-                let splits = if placed[i].1 == Rise::Through {
-                    &fine[..]
-                } else {
-                    &columns[..]
-                };
-                (&placed[i].0, placed[i].2, placed[i].3, splits)
-            })
-            .collect()
-    };
     let (outer, bore) = rayon::join(
-        || Sheet::triangulated(&columns, width, &regions_of(&all)),
-        || Sheet::triangulated(&fine, width, &regions_of(&through)),
+        || Sheet::triangulated(&grid.columns, &grid.face_rows, &on_face),
+        || Sheet::triangulated(&grid.fine, &grid.bore_rows, &on_bore),
     );
     let (outer, bore) = (outer?, bore?);
 
     let mut mesh = Mesh::default();
-    let facets = |radius: f64, columns| Facets {
-        radius,
+    let face = |u: f64, row: usize| faces.face_corner(u, row);
+    let bore_corner = |u: f64, row: usize| faces.bore_corner(u, row);
+    let facets = |columns, rows, corner| Facets {
         columns,
-        surface,
+        rows,
+        corner,
         chart,
     };
-    let foot = outer.vertices(&mut mesh, x_end, |p| {
-        facets(band.face_corner_radius, &columns).point(p)
+    let foot = outer.vertices(&mut mesh, grid.x_end, |p| {
+        facets(&grid.columns, &grid.face_rows, &face).point(p)
     });
-    let inner = bore.vertices(&mut mesh, x_end, |p| {
-        facets(band.bore_corner_radius, &fine).point(p)
+    let inner = bore.vertices(&mut mesh, grid.x_end, |p| {
+        facets(&grid.fine, &grid.bore_rows, &bore_corner).point(p)
     });
-    // Each raised or sunk region's own lift, and its top vertices made as faces need them.
-    let lifts: Vec<Option<(Lift, f64)>> = placed
-        .iter()
-        .map(|(shape, rise, _, _)| match rise {
-            Rise::By(h) => Some((
-                Lift::of(
-                    shape,
-                    surface,
-                    chart,
-                    false,
-                    sharp_angle(surface, h.abs()),
-                    (h.min(0.0), h.max(0.0)),
-                ),
-                *h,
-            )),
-            Rise::Through => None,
-        })
-        .collect();
-    let mut top = vec![u32::MAX; outer.points.len()];
-    let mut top_of = |mesh: &mut Mesh, v: u32, region: u32| -> Option<u32> {
-        let (lift, h) = lifts[region as usize].as_ref()?;
-        if top[v as usize] == u32::MAX {
-            // The lift's own offset from the true face, from the point on the facets: every
-            // top and floor stands its height off the faceted face.
-            let p = outer.points[v as usize];
-            let offset = lift.point(surface, chart, p, *h) - surface.point(chart.to_uv(p));
-            let at = mesh.vertices[foot[v as usize] as usize] + offset;
-            mesh.vertices.push(at);
-            top[v as usize] = mesh.vertices.len() as u32 - 1;
-        }
-        Some(top[v as usize])
-    };
-    // The outer face: outside every region on the surface, inside a region at its height.
-    for (t, &label) in outer.triangles.iter().zip(&outer.labels) {
-        if label == OUTSIDE {
-            mesh.triangles.push(t.map(|v| foot[v as usize]));
-        } else if lifts[label as usize].is_some() {
-            let mut tri = [0; 3];
-            for k in 0..3 {
-                tri[k] = top_of(&mut mesh, t[k], label)?;
-            }
-            mesh.triangles.push(tri);
-        }
-    }
+    let raised = Raised::of(&placed, surface, chart, &outer, &foot);
+    raised.face(&outer, &foot, &mut mesh)?;
     // The bore, facing the axis, outside the piercings.
     for (t, &label) in bore.triangles.iter().zip(&bore.labels) {
         if label == OUTSIDE {
@@ -208,11 +169,14 @@ pub fn band_relief(
         .collect();
     for &(a, b, region) in &outer.walls {
         let (fa, fb) = (foot[a as usize], foot[b as usize]);
-        let (ta, tb) = if lifts[region as usize].is_some() {
-            (top_of(&mut mesh, a, region)?, top_of(&mut mesh, b, region)?)
+        let (ta, tb) = if raised.lifts[region as usize].is_some() {
+            (
+                raised.top(&mut mesh, a, region)?,
+                raised.top(&mut mesh, b, region)?,
+            )
         } else {
             let at = |v: u32| {
-                let p = outer.points[v as usize];
+                let p = grid.carried(faces, &placed[region as usize], outer.points[v as usize]);
                 bore_at.get(&(p.x.to_bits(), p.y.to_bits())).copied()
             };
             (at(a)?, at(b)?)
@@ -221,39 +185,326 @@ pub fn band_relief(
         mesh.triangles.push([fa, tb, ta]);
     }
     // The band's two edges: the face's boundary row zipped to the bore's.
-    for (y, upper) in [(0.0, false), (width, true)] {
-        let o = outer.row(y, &foot, x_end);
-        let i = bore.row(y, &inner, x_end);
+    for (y, upper) in [(0.0, false), (grid.width, true)] {
+        let o = outer.row(y, &foot, grid.x_end);
+        let i = bore.row(y, &inner, grid.x_end);
         zip_rings(&o, &i, upper, &mut mesh.triangles);
     }
     Some(mesh.compacted())
 }
 
-/// A polygon round the band: corners of `radius` at `columns` (sheet x, seam to seam).
-struct Facets<'a> {
-    radius: f64,
-    columns: &'a [f64],
+/// The facet lines of a band's two faces on its sheet: columns round (the face's every
+/// m-th of the bore's `fine`, from the seam at `x0` to `x_end`) and rows across.
+struct Grid {
+    x0: f64,
+    x_end: f64,
+    width: f64,
+    columns: Vec<f64>,
+    fine: Vec<f64>,
+    face_rows: Vec<f64>,
+    bore_rows: Vec<f64>,
+}
+
+/// A region moved by whole turns into the sheet's window and split where it crosses a
+/// facet line: on the face, and for a piercing carried onto the bore's sheet along its cut.
+struct Placed {
+    face: Shape,
+    bore: Option<Shape>,
+    rise: Rise,
+    lo: DVec2,
+    hi: DVec2,
+    /// The sheet height of its middle, from which a piercing is cut.
+    mid: f64,
+}
+
+impl Grid {
+    /// The grid of `faces` on a sheet of `chart`, its seam in a gap between `regions`;
+    /// `None` where there is no gap, or the faces' rows do not span the sheet.
+    fn of(faces: &dyn Faces, chart: SheetChart, regions: &[Region]) -> Option<Grid> {
+        let (period, width) = (chart.mm_per_u, chart.mm_per_v);
+        let x0 = if regions.is_empty() {
+            0.0
+        } else {
+            let spans = regions.iter().map(|r| {
+                let (lo, hi) = crate::geom::bounds(r.shape.first().map_or(&[][..], |l| l));
+                (lo.x, hi.x)
+            });
+            crate::geom::periodic_gap(spans, period)?
+        };
+        let x_end = x0 + period;
+        let (n, nb) = faces.segments();
+        let n = n.max(3);
+        let m = (nb.max(n) / n).max(1);
+        let nb = n * m;
+        let mut fine: Vec<f64> = (0..nb)
+            .map(|k| x0 + k as f64 * (period / nb as f64))
+            .collect();
+        fine.push(x_end);
+        let columns = fine.iter().step_by(m).copied().collect();
+        let (face_rows, bore_rows) = (faces.face_rows(width), faces.bore_rows(width));
+        let spans_sheet = |rows: &[f64]| {
+            rows.len() >= 2
+                && rows[0] == 0.0
+                && rows[rows.len() - 1] == width
+                && rows.windows(2).all(|w| w[0] < w[1])
+        };
+        (spans_sheet(&face_rows) && spans_sheet(&bore_rows)).then_some(Grid {
+            x0,
+            x_end,
+            width,
+            columns,
+            fine,
+            face_rows,
+            bore_rows,
+        })
+    }
+
+    /// Every region in the window x0 .. x_end, split at the facet lines; `None` where one
+    /// runs onto an edge, or along a facet line.
+    fn place(&self, faces: &dyn Faces, regions: &[Region]) -> Option<Vec<Placed>> {
+        let period = self.x_end - self.x0;
+        let mut placed = Vec::with_capacity(regions.len());
+        for r in regions {
+            let (lo, _) = crate::geom::bounds(r.shape.first().map_or(&[][..], |l| l));
+            let shift = DVec2::new(-((lo.x - self.x0) / period).floor() * period, 0.0);
+            let moved: Shape = r
+                .shape
+                .iter()
+                .map(|ring| ring.iter().map(|p| *p + shift).collect())
+                .collect();
+            let (lo, hi) = crate::geom::bounds(moved.first().map_or(&[][..], |l| l));
+            if !(lo.x > self.x0 && hi.x < self.x_end)
+                || lo.y < EDGE_CLEARANCE_MM
+                || hi.y > self.width - EDGE_CLEARANCE_MM
+            {
+                return None;
+            }
+            let mid = 0.5 * (lo.y + hi.y);
+            let mut p = Placed {
+                face: Vec::new(),
+                bore: None,
+                rise: r.rise,
+                lo,
+                hi,
+                mid,
+            };
+            if r.rise == Rise::Through {
+                // Split at the bore's columns, the face's rows and where the cut reaches
+                // the bore's rows, and carried point for point onto the bore's sheet.
+                let mut ys = self.face_rows.clone();
+                ys.extend(self.bore_rows.iter().filter_map(|&b| {
+                    let height = |y: f64| faces.through_height(y, mid, self.width);
+                    let (mut a, mut c) = (lo.y, hi.y);
+                    if !(height(a) < b && b < height(c)) {
+                        return None;
+                    }
+                    for _ in 0..60 {
+                        let m = 0.5 * (a + c);
+                        if height(m) < b {
+                            a = m;
+                        } else {
+                            c = m;
+                        }
+                    }
+                    Some(0.5 * (a + c))
+                }));
+                ys.sort_by(f64::total_cmp);
+                ys.dedup();
+                p.face = moved
+                    .iter()
+                    .map(|ring| split(ring, &self.fine, &ys))
+                    .collect::<Option<_>>()?;
+                let bore = p
+                    .face
+                    .iter()
+                    .map(|ring| ring.iter().map(|&q| self.carried(faces, &p, q)).collect())
+                    .collect();
+                p.bore = Some(bore);
+            } else {
+                p.face = moved
+                    .iter()
+                    .map(|ring| split(ring, &self.columns, &self.face_rows))
+                    .collect::<Option<_>>()?;
+            }
+            placed.push(p);
+        }
+        Some(placed)
+    }
+
+    /// Where the cut of piercing `p` through the face at sheet point `q` meets the bore,
+    /// as a point of the bore's sheet (on a bore row where it comes within a snap of one).
+    fn carried(&self, faces: &dyn Faces, p: &Placed, q: DVec2) -> DVec2 {
+        let y = faces.through_height(q.y, p.mid, self.width);
+        let rows = &self.bore_rows;
+        DVec2::new(q.x, if rows.len() > 2 { snap(rows, y) } else { y })
+    }
+}
+
+/// `x` moved onto the nearest of the sorted `lines` within [`SNAP_MM`] of it.
+fn snap(lines: &[f64], x: f64) -> f64 {
+    let k = lines.partition_point(|&c| c < x);
+    [k.saturating_sub(1), k.min(lines.len() - 1)]
+        .into_iter()
+        .map(|k| lines[k])
+        .find(|&c| (c - x).abs() < SNAP_MM)
+        .unwrap_or(x)
+}
+
+/// The closed `ring` with a point added wherever an edge crosses one of the sorted `xs`
+/// (columns) or `ys` (rows) strictly between its ends, each point a hair from a line
+/// first moved onto it (a crossing there would leave an edge too short to survive
+/// rounding); `None` where an edge runs along a line.
+fn split(ring: &[DVec2], xs: &[f64], ys: &[f64]) -> Option<Vec<DVec2>> {
+    let on = |lines: &[f64], x: f64| lines.binary_search_by(|c| c.total_cmp(&x)).is_ok();
+    let ring: Vec<DVec2> = ring
+        .iter()
+        .map(|&p| {
+            let y = if ys.len() > 2 { snap(ys, p.y) } else { p.y };
+            DVec2::new(snap(xs, p.x), y)
+        })
+        .collect();
+    let m = ring.len();
+    let mut out = Vec::with_capacity(2 * m);
+    let mut cuts: Vec<(f64, DVec2)> = Vec::new();
+    for i in 0..m {
+        let (a, b) = (ring[i], ring[(i + 1) % m]);
+        if (on(xs, a.x) && b.x == a.x) || (on(ys, a.y) && b.y == a.y) {
+            // Along a facet line: the booleans' to resolve.
+            return None;
+        }
+        out.push(a);
+        cuts.clear();
+        crossings(xs, a.x, b.x, &mut |k, t| {
+            let x = xs[k];
+            let y = a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x);
+            cuts.push((t, DVec2::new(x, y)));
+        });
+        crossings(ys, a.y, b.y, &mut |k, t| {
+            let y = ys[k];
+            let x = a.x + (b.x - a.x) * (y - a.y) / (b.y - a.y);
+            cuts.push((t, DVec2::new(x, y)));
+        });
+        cuts.sort_by(|p, q| p.0.total_cmp(&q.0));
+        out.extend(cuts.iter().map(|c| c.1));
+    }
+    Some(out)
+}
+
+/// The raised and sunk regions' tops: each region's own lift, and its top vertices made
+/// as faces need them.
+struct Raised<'a> {
+    lifts: Vec<Option<(Lift, f64)>>,
+    top: std::cell::RefCell<Vec<u32>>,
     surface: &'a dyn Surface,
+    chart: SheetChart,
+    points: &'a [DVec2],
+    foot: &'a [u32],
+}
+
+impl<'a> Raised<'a> {
+    fn of(
+        placed: &[Placed],
+        surface: &'a dyn Surface,
+        chart: SheetChart,
+        outer: &'a Sheet,
+        foot: &'a [u32],
+    ) -> Self {
+        let lifts = placed
+            .iter()
+            .map(|p| match p.rise {
+                Rise::By(h) => Some((
+                    Lift::of(
+                        &p.face,
+                        surface,
+                        chart,
+                        false,
+                        sharp_angle(surface, h.abs()),
+                        (h.min(0.0), h.max(0.0)),
+                    ),
+                    h,
+                )),
+                Rise::Through => None,
+            })
+            .collect();
+        Raised {
+            lifts,
+            top: std::cell::RefCell::new(vec![u32::MAX; outer.points.len()]),
+            surface,
+            chart,
+            points: &outer.points,
+            foot,
+        }
+    }
+
+    /// The top vertex over the face's point `v` in `region`, made the first time it is
+    /// asked for; `None` for a piercing.
+    fn top(&self, mesh: &mut Mesh, v: u32, region: u32) -> Option<u32> {
+        let (lift, h) = self.lifts[region as usize].as_ref()?;
+        let mut top = self.top.borrow_mut();
+        if top[v as usize] == u32::MAX {
+            // The lift's own offset from the true face, from the point on the facets: every
+            // top and floor stands its height off the faceted face.
+            let p = self.points[v as usize];
+            let offset = lift.point(self.surface, self.chart, p, *h)
+                - self.surface.point(self.chart.to_uv(p));
+            let at = mesh.vertices[self.foot[v as usize] as usize] + offset;
+            mesh.vertices.push(at);
+            top[v as usize] = mesh.vertices.len() as u32 - 1;
+        }
+        Some(top[v as usize])
+    }
+
+    /// The outer face: outside every region on the surface, inside a region at its height.
+    fn face(&self, outer: &Sheet, foot: &[u32], mesh: &mut Mesh) -> Option<()> {
+        for (t, &label) in outer.triangles.iter().zip(&outer.labels) {
+            if label == OUTSIDE {
+                mesh.triangles.push(t.map(|v| foot[v as usize]));
+            } else if self.lifts[label as usize].is_some() {
+                let mut tri = [0; 3];
+                for k in 0..3 {
+                    tri[k] = self.top(mesh, t[k], label)?;
+                }
+                mesh.triangles.push(tri);
+            }
+        }
+        Some(())
+    }
+}
+
+/// A band's face as facets: `corner(u, row)` at each of the `columns` (sheet x, seam
+/// to seam) and `rows` (sheet y, edge to edge).
+struct Facets<'a> {
+    columns: &'a [f64],
+    rows: &'a [f64],
+    corner: &'a dyn Fn(f64, usize) -> DVec3,
     chart: SheetChart,
 }
 
 impl Facets<'_> {
-    /// Sheet point `p` on the chord between the columns either side of it.
+    /// Sheet point `p` on the facet between the columns and the rows either side of it.
     fn point(&self, p: DVec2) -> DVec3 {
-        let c = self.columns;
-        let k = c.partition_point(|&x| x <= p.x).clamp(1, c.len() - 1) - 1;
-        let z = self.surface.point(self.chart.to_uv(p)).z;
-        let at = |x: f64| {
-            let u = self.chart.to_uv(DVec2::new(x, 0.0)).x;
-            let (s, co) = (std::f64::consts::TAU * u).sin_cos();
-            DVec3::new(self.radius * co, self.radius * s, z)
+        let cell = |lines: &[f64], x: f64| {
+            let k = lines.partition_point(|&c| c <= x).clamp(1, lines.len() - 1) - 1;
+            let (a, b) = (lines[k], lines[k + 1]);
+            (k, if x == a { 0.0 } else { (x - a) / (b - a) })
         };
-        let (a, b) = (c[k], c[k + 1]);
-        if p.x == a {
-            at(a)
+        let ((k, s), (j, t)) = (cell(self.columns, p.x), cell(self.rows, p.y));
+        let u = |k: usize| self.chart.to_uv(DVec2::new(self.columns[k], 0.0)).x;
+        let at = |k: usize, j: usize| (self.corner)(u(k), j);
+        let low = if s == 0.0 {
+            at(k, j)
         } else {
-            at(a).lerp(at(b), (p.x - a) / (b - a))
+            at(k, j).lerp(at(k + 1, j), s)
+        };
+        if t == 0.0 {
+            return low;
         }
+        let high = if s == 0.0 {
+            at(k, j + 1)
+        } else {
+            at(k, j + 1).lerp(at(k + 1, j + 1), s)
+        };
+        low.lerp(high, t)
     }
 }
 
@@ -278,19 +529,22 @@ struct Sheet {
 type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
 
 impl Sheet {
-    /// The face between its two edges at y = 0 and `width`, the regions' outlines and
-    /// the `columns` (each outline split where it crosses one) triangulated.
+    /// The face between its two edges at the first and last of `rows`, the regions'
+    /// outlines (each already split where it crosses a facet line: [`split`]; with its
+    /// bounds) and the facet lines (`columns` and `rows`) triangulated.
     fn triangulated(
         columns: &[f64],
-        width: f64,
-        regions: &[(&Shape, DVec2, DVec2, &[f64])],
+        rows: &[f64],
+        regions: &[(Shape, DVec2, DVec2)],
     ) -> Option<Sheet> {
         let mut vertices: Vec<Point2<f64>> = Vec::new();
-        // The points on each column, by height.
+        // The points on each column, by height, and on each row, by x.
         let mut on_column: Vec<Vec<(f64, usize)>> = vec![Vec::new(); columns.len()];
-        for y in [0.0, width] {
+        let mut on_row: Vec<Vec<(f64, usize)>> = vec![Vec::new(); rows.len()];
+        for (j, &y) in rows.iter().enumerate() {
             for (k, &x) in columns.iter().enumerate() {
                 on_column[k].push((y, vertices.len()));
+                on_row[j].push((x, vertices.len()));
                 vertices.push(Point2::new(x, y));
             }
         }
@@ -298,61 +552,22 @@ impl Sheet {
         // Outline edges in order (the mesh is the same on every run), and as a set.
         let mut outline_edges = Vec::new();
         let mut outline = std::collections::HashSet::new();
-        // The column a point lies on, if any.
-        let column_at = |x: f64| {
-            let k = columns.partition_point(|&c| c < x);
-            (columns.get(k) == Some(&x)).then_some(k)
+        // The facet line a value lies on, if any.
+        let line_at = |lines: &[f64], x: f64| {
+            let k = lines.partition_point(|&c| c < x);
+            (lines.get(k) == Some(&x)).then_some(k)
         };
-        for &(shape, _, _, splits) in regions {
-            for ring in shape.iter() {
+        for (shape, _, _) in regions {
+            for ring in shape {
                 let first = vertices.len();
-                // A point a hair from a column is moved onto it: a crossing there would
-                // leave an edge too short to survive rounding.
-                let ring: Vec<DVec2> = ring
-                    .iter()
-                    .map(|&p| {
-                        let k = splits.partition_point(|&x| x < p.x);
-                        let near = [k.saturating_sub(1), k.min(splits.len() - 1)]
-                            .into_iter()
-                            .map(|k| splits[k])
-                            .find(|&x| (x - p.x).abs() < SNAP_MM);
-                        DVec2::new(near.unwrap_or(p.x), p.y)
-                    })
-                    .collect();
-                let m = ring.len();
-                for i in 0..m {
-                    let (a, b) = (ring[i], ring[(i + 1) % m]);
-                    let k = splits.partition_point(|&x| x < a.x);
-                    if splits.get(k) == Some(&a.x) && b.x == a.x {
-                        // Along a facet line: the booleans' to resolve.
-                        return None;
+                for p in ring {
+                    if let Some(c) = line_at(columns, p.x) {
+                        on_column[c].push((p.y, vertices.len()));
                     }
-                    if let Some(c) = column_at(a.x) {
-                        on_column[c].push((a.y, vertices.len()));
+                    if let Some(r) = line_at(rows, p.y) {
+                        on_row[r].push((p.x, vertices.len()));
                     }
-                    vertices.push(Point2::new(a.x, a.y));
-                    // Where a→b crosses a split column strictly between its ends, in order.
-                    let mut cross = |k: usize, vertices: &mut Vec<Point2<f64>>| {
-                        let x = splits[k];
-                        let y = a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x);
-                        if let Some(c) = column_at(x) {
-                            on_column[c].push((y, vertices.len()));
-                        }
-                        vertices.push(Point2::new(x, y));
-                    };
-                    if b.x > a.x {
-                        let mut k = splits.partition_point(|&x| x <= a.x);
-                        while k < splits.len() && splits[k] < b.x {
-                            cross(k, &mut vertices);
-                            k += 1;
-                        }
-                    } else {
-                        let mut k = splits.partition_point(|&x| x < a.x);
-                        while k > 0 && splits[k - 1] > b.x {
-                            cross(k - 1, &mut vertices);
-                            k -= 1;
-                        }
-                    }
+                    vertices.push(Point2::new(p.x, p.y));
                 }
                 let last = vertices.len();
                 for i in first..last {
@@ -361,6 +576,15 @@ impl Sheet {
                     outline_edges.push((i as u32, j as u32));
                     outline.insert((i.min(j) as u32, i.max(j) as u32));
                 }
+            }
+        }
+        for row in &mut on_row {
+            row.sort_by(|p, q| p.0.total_cmp(&q.0));
+            for w in row.windows(2) {
+                if w[0].0 == w[1].0 {
+                    return None;
+                }
+                edges.push([w[0].1, w[1].1]);
             }
         }
         for column in &mut on_column {
@@ -467,7 +691,7 @@ impl Sheet {
 /// the region its first face's centre lies in.
 fn label_faces(
     cdt: &Cdt,
-    regions: &[(&Shape, DVec2, DVec2, &[f64])],
+    regions: &[(Shape, DVec2, DVec2)],
     outline: &std::collections::HashSet<(u32, u32)>,
 ) -> Vec<u32> {
     const UNSET: u32 = u32::MAX - 1;
@@ -480,7 +704,7 @@ fn label_faces(
         .fold(0.0, f64::max)
         .max(1e-6);
     let mut columns: HashMap<i64, Vec<u32>> = HashMap::new();
-    for (i, (_, lo, hi, _)) in regions.iter().enumerate() {
+    for (i, (_, lo, hi)) in regions.iter().enumerate() {
         let (c0, c1) = (
             ((lo.x - x0) / span).floor() as i64,
             ((hi.x - x0) / span).floor() as i64,
@@ -495,8 +719,8 @@ fn label_faces(
             .get(&c)
             .and_then(|list| {
                 list.iter().copied().find(|&i| {
-                    let (shape, lo, hi, _) = regions[i as usize];
-                    p.cmpge(lo).all() && p.cmple(hi).all() && crate::geom::inside_loops(p, shape)
+                    let (shape, lo, hi) = &regions[i as usize];
+                    p.cmpge(*lo).all() && p.cmple(*hi).all() && crate::geom::inside_loops(p, shape)
                 })
             })
             .unwrap_or(OUTSIDE)
@@ -531,6 +755,24 @@ fn label_faces(
         }
     }
     label
+}
+
+/// Calls `at(k, t)` for each of the sorted `splits[k]` strictly between `a` and `b`, in
+/// order from `a`, `t` its fraction of the way.
+fn crossings(splits: &[f64], a: f64, b: f64, at: &mut dyn FnMut(usize, f64)) {
+    if b > a {
+        let mut k = splits.partition_point(|&x| x <= a);
+        while k < splits.len() && splits[k] < b {
+            at(k, (splits[k] - a) / (b - a));
+            k += 1;
+        }
+    } else if b < a {
+        let mut k = splits.partition_point(|&x| x < a);
+        while k > 0 && splits[k - 1] > b {
+            at(k - 1, (splits[k - 1] - a) / (b - a));
+            k -= 1;
+        }
+    }
 }
 
 /// The side between two rings round the band at one edge — `outer` (the face's boundary)

@@ -9,7 +9,7 @@ pub mod check;
 mod mesh;
 mod relief;
 
-pub use band::{band_relief, Band, Region, Rise};
+pub use band::{band_relief, Band, Faces, Region, Rise};
 pub use boolean::Kernel;
 pub use check::{
     check, clashes, edges_closed_and_oriented, first_clash, open_edges, shell_bounds, MeshChecks,
