@@ -555,11 +555,11 @@ mod tests {
             assert_eq!(booleans.report.construction, Construction::Booleans);
             let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
             // Each within the weight tolerance on the plain band and the chordal
-            // tolerance over the motifs' tops (their facets differ): 1e-3 between them;
-            // a shaped band's faces are faceted as its plain band is, and a ring's
-            // piercings cut from its axis as the booleans cut them: 5e-4.
-            let within = if d.piece.ring().is_some() { 5e-4 } else { 1e-3 };
-            assert!(((a - b) / b).abs() < within, "{name}: {a} against {b} mm³");
+            // tolerance over the motifs' tops (their facets differ): 1e-3 between them.
+            // (A ring's plain band is the same in both, its piercings cut from its axis
+            // in both; its raised tops stand their height off the facets on the face and
+            // off the true face in the booleans, 0.05% apart on ring-us7-jau.)
+            assert!(((a - b) / b).abs() < 1e-3, "{name}: {a} against {b} mm³");
             assert_eq!(euler(&face.mesh), euler(&booleans.mesh), "{name}");
             assert_eq!(face.report.checks.shells, 1);
             let (fa, fb) = (face.report.size_mm, booleans.report.size_mm);

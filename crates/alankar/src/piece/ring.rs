@@ -158,6 +158,11 @@ impl ProfileArc {
     }
 }
 
+/// π∫r² dz along a polyline in (r, z).
+fn polyline_volume(points: &[DVec2]) -> f64 {
+    points.windows(2).map(|w| line_volume(w[0], w[1])).sum()
+}
+
 fn line_volume(a: DVec2, b: DVec2) -> f64 {
     PI * (b.y - a.y) * (a.x * a.x + a.x * b.x + b.x * b.x) / 3.0
 }
@@ -300,7 +305,10 @@ impl Ring {
     /// The plain band: the cross-section revolved, the bore's facets tangent to a circle
     /// a hair larger than nominal at every height (so the bore is never undersized).
     pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
-        self.faceted(tol).1
+        match self.faces(tol) {
+            Some(faces) => faces.plain.clone(),
+            None => self.faceted(tol).1,
+        }
     }
 
     /// The faceting of the plain band at `tol`, and the band so faceted: finer than the
@@ -320,62 +328,154 @@ impl Ring {
         (fine, self.mesh_at(fine))
     }
 
-    /// The band's two faces faceted as [`Ring::base_mesh`] facets them, for a relief built
-    /// on the face ([`crate::solid::band_relief`]); `None` for a round section, whose
-    /// faces meet with no flat edge between them.
+    /// The band's two faces faceted within `tol` for the plain band and a relief built on
+    /// its face ([`crate::solid::band_relief`]), the volume kept true in few facets: the
+    /// bore's corners lie on its arc and circumscribe it round the axis (it is never
+    /// undersized), and the face's corners stand proud of it by what keeps the weight, so
+    /// the plain band's volume is the exact one to rounding. `None` for a round section,
+    /// whose faces meet with no flat edge between them, or where the weight cannot be kept
+    /// within the tolerance.
     pub fn faces(&self, tol: Tolerance) -> Option<RingFaces> {
         if self.edge_mm - self.comfort_mm < 1e-3 {
             return None;
         }
-        let (fine, _) = self.faceted(tol);
+        // The coarsest faceting whose proud corners stay within the tolerance: finer rows
+        // and more facets round the bore leave less for the face's corners to make up.
+        (0..5).find_map(|level| {
+            let fine = Tolerance::new(tol.mm() / f64::from(1u32 << level))?;
+            (1..=4).find_map(|m| self.faces_at(fine, m, tol))
+        })
+    }
+
+    /// The faces faceted within `fine`, the bore with at least `m` facets for each of the
+    /// face's; `None` where a corner would stand prouder than `tol`.
+    fn faces_at(&self, fine: Tolerance, m: usize, tol: Tolerance) -> Option<RingFaces> {
+        let tol_face = tol;
+        let tol = fine;
         let face = self.surface();
-        let face_v = match self.outer_arc() {
-            Some(a) => arc_fractions(fine, a),
-            None => vec![0.0, 1.0],
-        };
+        let n = self.face_segments(tol);
+        let r = self.inner_radius();
+        // Round the axis: the face's n-gon of corners k·R has the area of the circle R;
+        // the bore's nb-gon, its facets tangent to a circle a hair outside the bore, the
+        // fewest facets within the tolerance.
+        let k = (TAU / (n as f64 * (TAU / n as f64).sin())).sqrt();
+        let mut nb = m * n;
+        while (r + RING_BORE_MARGIN_MM) * (1.0 / (PI / nb as f64).cos() - 1.0) > tol.mm()
+            && nb < 1 << 16
+        {
+            nb += n;
+        }
+        let circumscribed = 1.0 / (PI / nb as f64).cos();
         let bore: Vec<DVec2> = match self.bore_arc() {
-            Some(a) => arc_fractions(fine, a)
+            Some(a) => arc_fractions(tol, a)
                 .into_iter()
                 .map(|s| a.point(s))
                 .collect(),
             None => self.corners()[..3].to_vec(),
         };
-        // Each bore row at the fraction of the face where the face stands at its height.
-        let z_at = |v: f64| face.point(DVec2::new(0.0, v)).z;
-        if face_v.windows(2).any(|w| z_at(w[0]) >= z_at(w[1])) {
+        let bore: Vec<DVec2> = bore
+            .iter()
+            .map(|p| DVec2::new((p.x + RING_BORE_MARGIN_MM) * circumscribed, p.y))
+            .collect();
+        // The volume the bore so faceted takes out: its polygon revolved, times its nb-gon's
+        // area over its circle's.
+        let ratio = nb as f64 * (PI / nb as f64).tan() / PI / (circumscribed * circumscribed);
+        let bore_volume = ratio * polyline_volume(&bore);
+        let exact = self.exact_volume();
+        // The face's corners pushed out by s (from the arc's centre, or from the axis for a
+        // straight face), its edge corners kept on a domed face's edges.
+        let arc = self.outer_arc();
+        let face_v = arc.map_or(vec![0.0, 1.0], |a| arc_fractions(tol, a));
+        let [.., top, _, bottom] = self.corners();
+        let last = face_v.len() - 1;
+        let pushed = |s: f64| -> Vec<DVec2> {
+            let corner = |(j, &f): (usize, &f64)| match arc {
+                Some(a) if j != 0 && j != last => a.centre + s * (a.point(f) - a.centre),
+                Some(a) => a.point(f),
+                None => DVec2::new(s, 1.0) * bottom.lerp(top, f),
+            };
+            face_v.iter().enumerate().map(corner).collect()
+        };
+        // The push that makes the plain band's volume the exact one (the crown's share is
+        // the exact band's, carried by the same corners).
+        let plain = exact - self.exact_volume_of_crown();
+        let (mut lo, mut hi) = (0.9, 1.1);
+        for _ in 0..80 {
+            let s = 0.5 * (lo + hi);
+            if polyline_volume(&pushed(s)) - bore_volume < plain {
+                lo = s;
+            } else {
+                hi = s;
+            }
+        }
+        let s = 0.5 * (lo + hi);
+        // Proud corners and sunk chords stay within the tolerance.
+        let outer = r + self.thickness_mm;
+        let (reach, sag) = match arc {
+            Some(a) => {
+                let step = (a.to - a.from).abs() / (face_v.len() - 2) as f64;
+                (a.radius, a.radius * (1.0 - s * (0.5 * step).cos()))
+            }
+            None => (outer, 0.0),
+        };
+        let proud = (s - 1.0) * reach + (k - 1.0) * outer;
+        if proud > tol_face.mm() || sag > tol_face.mm() {
             return None;
         }
-        let bore_v: Vec<f64> = bore
+        let rows = pushed(s);
+        // Each bore row at the fraction of the face where the face stands at its height.
+        let z = |v: f64| face.at(v).0.y;
+        if face_v.windows(2).any(|w| z(w[0]) >= z(w[1])) {
+            return None;
+        }
+        let last = bore.len() - 1;
+        let bore_v = bore
             .iter()
             .enumerate()
-            .map(|(k, p)| match k {
+            .map(|(j, p)| match j {
                 0 => 0.0,
-                _ if k + 1 == bore.len() => 1.0,
-                _ => {
-                    let (mut lo, mut hi) = (0.0, 1.0);
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        if z_at(mid) < p.y {
-                            lo = mid;
-                        } else {
-                            hi = mid;
-                        }
-                    }
-                    0.5 * (lo + hi)
-                }
+                _ if j == last => 1.0,
+                _ => face.fraction_at_height(p.y),
             })
             .collect();
-        let n = self.segments(fine);
-        Some(RingFaces {
+        let mut faces = RingFaces {
             segments: n,
+            bore_segments: nb,
             face,
             face_v,
+            rows,
+            scale: k,
             bore_v,
-            bore: bore
-                .iter()
-                .map(|p| DVec2::new((p.x + RING_BORE_MARGIN_MM) / (PI / n as f64).cos(), p.y))
-                .collect(),
-        })
+            bore,
+            plain: Mesh::default(),
+        };
+        // The plain band so faceted, which must keep the weight (a raised top's corners
+        // carry its swell only nearly).
+        let chart = crate::surface::SheetChart::of(&face);
+        faces.plain = crate::solid::band_relief(&faces, &face, chart, &[])?;
+        let volume = faces.plain.volume();
+        (((volume - exact) / exact).abs() <= RING_VOLUME_REL_TOL).then_some(faces)
+    }
+
+    /// Facets round the face: the outer face within `tol`, and the raised top's swell,
+    /// a multiple of 4.
+    fn face_segments(&self, tol: Tolerance) -> usize {
+        let outer = self.inner_radius() + self.thickness_mm;
+        let around = tol.arc_segments(outer, TAU);
+        let crown = (0..720)
+            .map(|k| {
+                let (b, _, ddb) = self.top.lift(TAU * k as f64 / 720.0);
+                (outer + b - ddb).abs()
+            })
+            .fold(0.0, f64::max);
+        let swell = (TAU / (8.0 * tol.mm() / crown).sqrt()).ceil() as usize;
+        around.max(swell).div_ceil(4) * 4
+    }
+
+    /// The raised top's share of the exact volume, mm³.
+    fn exact_volume_of_crown(&self) -> f64 {
+        let (ib, ib2) = self.top.integrals();
+        ib * self.outer_z_integral() + ib2 * self.width_mm / 2.0
     }
 
     fn mesh_at(&self, tol: Tolerance) -> Mesh {
@@ -415,22 +515,28 @@ fn arc_fractions(tol: Tolerance, arc: ProfileArc) -> Vec<f64> {
         .collect()
 }
 
-/// A ring's faces as its plain band facets them: the face's rows at fractions of the
-/// face, the bore's at the fractions of the face level with them, the bore's corners
-/// circumscribing it.
+/// A ring's faces faceted ([`Ring::faces`]): the face's rows at fractions of the face,
+/// their corners pushed proud and scaled round the axis; the bore's rows at the fractions
+/// of the face level with them, its corners circumscribing it.
 #[derive(Clone, Debug)]
 pub struct RingFaces {
     segments: usize,
+    bore_segments: usize,
     face: RingFace,
     face_v: Vec<f64>,
+    /// The face's corners in (r, z), before the crown and the scale round the axis.
+    rows: Vec<DVec2>,
+    scale: f64,
     bore_v: Vec<f64>,
     /// The bore's corners in (r, z), r circumscribed.
     bore: Vec<DVec2>,
+    /// The plain band so faceted.
+    plain: Mesh,
 }
 
 impl crate::solid::Faces for RingFaces {
     fn segments(&self) -> (usize, usize) {
-        (self.segments, self.segments)
+        (self.segments, self.bore_segments)
     }
 
     fn face_rows(&self, width: f64) -> Vec<f64> {
@@ -442,7 +548,10 @@ impl crate::solid::Faces for RingFaces {
     }
 
     fn face_corner(&self, u: f64, row: usize) -> DVec3 {
-        self.face.point(DVec2::new(u, self.face_v[row]))
+        let p = self.rows[row];
+        let r = self.scale * (p.x + self.face.crown.lift(TAU * u).0);
+        let (s, c) = (TAU * u).sin_cos();
+        DVec3::new(r * c, r * s, p.y)
     }
 
     fn bore_corner(&self, u: f64, row: usize) -> DVec3 {
@@ -450,7 +559,6 @@ impl crate::solid::Faces for RingFaces {
         let (s, c) = (TAU * u).sin_cos();
         DVec3::new(p.x * c, p.x * s, p.y)
     }
-
     /// A ring is pierced from a point on its axis level with the piercing's middle (as
     /// the booleans cut it, [`Surface::through_apex`]): the cut from the face's point
     /// (r, z) runs to (0, z_mid) and meets the bore where r is the bore's radius.
@@ -624,6 +732,70 @@ mod tests {
             edge_mm: 1.1,
             comfort_mm: 0.25,
             top: RaisedTop::default(),
+        }
+    }
+
+    #[test]
+    fn faces_keep_the_exact_volume_in_few_facets_within_the_tolerance() {
+        let d_shape = Ring {
+            inner_diameter_mm: 60.325,
+            width_mm: 8.0,
+            thickness_mm: 2.5,
+            edge_mm: 1.2,
+            comfort_mm: 0.0,
+            top: RaisedTop::default(),
+        };
+        let flat_face = Ring {
+            edge_mm: 1.8,
+            ..us7()
+        };
+        for (name, r) in [
+            ("US 7", us7()),
+            ("D-shape", d_shape),
+            ("flat face", flat_face),
+        ] {
+            let tol = Tolerance::default();
+            let m = r.base_mesh(tol);
+            let c = check(&m.as_written());
+            assert!(c.is_valid() && c.shells == 1, "{name}: {}", c.problems());
+            // The plain band's volume is the exact one (the inscribed faceting lost
+            // up to RING_VOLUME_REL_TOL of it), in a fifth of the triangles or fewer.
+            let rel = (m.volume() - r.exact_volume()) / r.exact_volume();
+            assert!(rel.abs() < 1e-9, "{name}: volume off by {rel}");
+            let inscribed = r.faceted(tol).1;
+            assert!(
+                5 * m.triangles.len() <= inscribed.triangles.len(),
+                "{name}: {} triangles against {}",
+                m.triangles.len(),
+                inscribed.triangles.len()
+            );
+            // Every corner of the face within the tolerance of the true face, and the
+            // bore never under its nominal size.
+            // (Off the face along its normal: from the arc's centre in the section.)
+            let off = |p: DVec2| match r.outer_arc() {
+                Some(a) => p.distance(a.centre) - a.radius,
+                None => p.x - (r.inner_radius() + r.thickness_mm),
+            };
+            let mid = r.inner_radius() + 0.5 * (r.comfort_mm + r.edge_mm);
+            for v in &m.vertices {
+                let p = DVec2::new(v.truncate().length(), v.z);
+                if p.x > mid {
+                    let off = off(p);
+                    assert!(
+                        off.abs() <= tol.mm(),
+                        "{name}: a corner {off} mm off the face"
+                    );
+                }
+            }
+            let bore = measured_inner_diameter(&m.as_written());
+            assert!(
+                bore >= r.inner_diameter_mm,
+                "{name}: bore {bore} undersized"
+            );
+            assert!(
+                bore - r.inner_diameter_mm <= 2.0 * tol.mm(),
+                "{name}: bore {bore}"
+            );
         }
     }
 
