@@ -1,6 +1,7 @@
-//! Ours beside the strongest peer for this job, in one run: the same bangles hand-scripted
-//! on the C++ Manifold library (`manifold3d` from PyPI, `benches/peer_manifold.py`: each
-//! motif extruded, refined, warped onto the band, batch-unioned, added or cut). Ours is the
+//! Ours beside the strongest peer for this job, in one run: the same bangles and rings
+//! hand-scripted on the C++ Manifold library (`manifold3d` from PyPI,
+//! `benches/peer_manifold.py`: the band made, a ring's section revolved; each motif
+//! extruded, refined, warped onto the face, batch-unioned, added or cut). Ours is the
 //! whole process — design text parsed, laid out, built, checked, the STL written to a
 //! file — the peer's is geometry only. Also the preview build, and a scaling series of
 //! 48 to 10,000 hearts on one kada. Prints both times, their ratio, triangles and
@@ -13,13 +14,11 @@ use std::time::Instant;
 
 use alankar::{design, export, pipeline, sheet};
 
-/// The peer's job: the band and every laid outline with its radial extent.
+/// The peer's job: the band (a straight one, or a ring's section of two arcs) and every
+/// laid outline with its extent along the face's normals.
 fn job(d: &design::Design) -> serde_json::Value {
-    let band = d.piece.bangle().expect("a flat bangle");
     let laid = sheet::lay_out(d, d.tolerance).expect("lays out");
     let tol = d.tolerance.mm();
-    let r_out = band.outer_radius();
-    let segments = (std::f64::consts::PI / (1.0 - tol / r_out).acos()).ceil() as usize;
     let groups: Vec<serde_json::Value> = laid
         .groups
         .iter()
@@ -33,7 +32,32 @@ fn job(d: &design::Design) -> serde_json::Value {
             })
         })
         .collect();
+    if let Some(ring) = d.piece.ring() {
+        let arc = |a: Option<alankar::piece::ProfileArc>| {
+            a.map(|a| serde_json::json!({"centre": [a.centre.x, a.centre.y], "radius": a.radius, "from": a.from, "to": a.to}))
+        };
+        let surface = d.piece.surface();
+        let chart = alankar::surface::SheetChart::of(&surface);
+        return serde_json::json!({
+            "kind": "ring",
+            "inner_radius": ring.inner_radius(),
+            "width": ring.width_mm,
+            "thickness": ring.thickness_mm,
+            "edge": ring.edge_mm,
+            "comfort": ring.comfort_mm,
+            "outer_arc": arc(ring.outer_arc()),
+            "bore_arc": arc(ring.bore_arc()),
+            "mm_per_u": chart.mm_per_u,
+            "mm_per_v": chart.mm_per_v,
+            "tolerance": tol,
+            "groups": groups,
+        });
+    }
+    let band = d.piece.bangle().expect("a flat bangle or a ring");
+    let r_out = band.outer_radius();
+    let segments = (std::f64::consts::PI / (1.0 - tol / r_out).acos()).ceil() as usize;
     serde_json::json!({
+        "kind": "bangle",
         "outer_radius": r_out,
         "inner_radius": band.inner_radius(),
         "width": band.width_mm,
@@ -130,6 +154,7 @@ fn main() {
         "bangle-hearts-engraved.toml",
         "bangle-hearts-pierced.toml",
         "fig3-koyali-rosettes.toml",
+        "ring-us7-jau.toml",
     ]
     .iter()
     .map(|n| (n.to_string(), bundled(n), false))

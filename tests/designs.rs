@@ -475,8 +475,10 @@ fn a_3_mm_motif_keeps_its_true_size_on_the_rings_doubly_curved_face() {
     let d = inline(
         "[piece]\nkind = \"ring\"\nsize = \"US 7\"\nwidth_mm = 5\nthickness_mm = 1.8\n\
          [[pattern]]\nunit = { name = \"circle\", size_mm = 3 }\nlayout = \"grid\"\naround = 1\n\
-         across = 1\noperation = \"emboss\"\nheight_mm = 0.02\n",
+         across = 1\noperation = \"emboss\"\nheight_mm = 0.02\n[build]\ntolerance_mm = 0.001\n",
     );
+    // (Faceted to a micrometre: the top stands its 0.02 mm off the facets, which keep
+    // the weight by standing up to the tolerance either side of the true face.)
     let ring = *d.piece.ring().unwrap();
     let arc = ring.outer_arc().unwrap();
     let b = pipeline::build(&d).unwrap();

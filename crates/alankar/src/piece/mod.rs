@@ -20,7 +20,7 @@ mod sizes;
 pub use jhumka::{revolve, torus, BellFace, Jhumka};
 pub use patch::{Patch, PatchFace};
 pub use pendant::{DomeFace, Pendant};
-pub use ring::{RaisedTop, Ring, RingFace, RingFaces};
+pub use ring::{ProfileArc, RaisedTop, Ring, RingFace, RingFaces};
 pub use sizes::{ring_size_mm, RING_SIZES};
 
 /// The relative error in volume (and so weight) the faceting of a piece's base may

@@ -21,6 +21,11 @@ pub const RING_BORE_MARGIN_MM: f64 = 5e-4;
 /// weight estimate allows); finer than the bangle's, which has no curved section.
 pub const RING_VOLUME_REL_TOL: f64 = 1e-3;
 
+/// How far a ring's face corners may stand proud of the true face, mm, at any tolerance:
+/// under half the depth a raised motif's foot is sunk into the face (the sheet's
+/// overlap, 0.05 mm), so every foot stays in the band.
+pub const MAX_PROUD_MM: f64 = 0.02;
+
 /// A comfort-fit ring band.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Ring {
@@ -305,10 +310,9 @@ impl Ring {
     /// The plain band: the cross-section revolved, the bore's facets tangent to a circle
     /// a hair larger than nominal at every height (so the bore is never undersized).
     pub fn base_mesh(&self, tol: Tolerance) -> Mesh {
-        match self.faces(tol) {
-            Some(faces) => faces.plain.clone(),
-            None => self.faceted(tol).1,
-        }
+        self.faces(tol)
+            .and_then(|faces| faces.plain())
+            .unwrap_or_else(|| self.faceted(tol).1)
     }
 
     /// The faceting of the plain band at `tol`, and the band so faceted: finer than the
@@ -350,7 +354,7 @@ impl Ring {
     /// The faces faceted within `fine`, the bore with at least `m` facets for each of the
     /// face's; `None` where a corner would stand prouder than `tol`.
     fn faces_at(&self, fine: Tolerance, m: usize, tol: Tolerance) -> Option<RingFaces> {
-        let tol_face = tol;
+        let (within, proud_limit) = (tol.mm(), tol.mm().min(MAX_PROUD_MM));
         let tol = fine;
         let face = self.surface();
         let n = self.face_segments(tol);
@@ -419,7 +423,7 @@ impl Ring {
             None => (outer, 0.0),
         };
         let proud = (s - 1.0) * reach + (k - 1.0) * outer;
-        if proud > tol_face.mm() || sag > tol_face.mm() {
+        if proud > proud_limit || sag > within {
             return None;
         }
         let rows = pushed(s);
@@ -438,7 +442,7 @@ impl Ring {
                 _ => face.fraction_at_height(p.y),
             })
             .collect();
-        let mut faces = RingFaces {
+        let faces = RingFaces {
             segments: n,
             bore_segments: nb,
             face,
@@ -447,13 +451,13 @@ impl Ring {
             scale: k,
             bore_v,
             bore,
-            plain: Mesh::default(),
         };
-        // The plain band so faceted, which must keep the weight (a raised top's corners
-        // carry its swell only nearly).
-        let chart = crate::surface::SheetChart::of(&face);
-        faces.plain = crate::solid::band_relief(&faces, &face, chart, &[])?;
-        let volume = faces.plain.volume();
+        // Plain, the band so faceted has the exact volume by construction; a raised top's
+        // corners carry its swell only nearly, so there the band is built and weighed.
+        if self.top.rise_mm <= 0.0 {
+            return Some(faces);
+        }
+        let volume = faces.plain()?.volume();
         (((volume - exact) / exact).abs() <= RING_VOLUME_REL_TOL).then_some(faces)
     }
 
@@ -530,8 +534,14 @@ pub struct RingFaces {
     bore_v: Vec<f64>,
     /// The bore's corners in (r, z), r circumscribed.
     bore: Vec<DVec2>,
+}
+
+impl RingFaces {
     /// The plain band so faceted.
-    plain: Mesh,
+    pub fn plain(&self) -> Option<Mesh> {
+        let chart = crate::surface::SheetChart::of(&self.face);
+        crate::solid::band_relief(self, &self.face, chart, &[])
+    }
 }
 
 impl crate::solid::Faces for RingFaces {
