@@ -249,21 +249,10 @@ impl Ring {
 
     /// Facets round the ring: the outer face inscribed within `tol`, a multiple of 4.
     pub fn segments(&self, tol: Tolerance) -> usize {
-        let outer = self.inner_radius() + self.thickness_mm;
+        // The bore's facets (as many as the face's) within the tolerance of their circle.
         let r = self.inner_radius() + BORE_MARGIN_MM.max(RING_BORE_MARGIN_MM);
-        let around = tol.arc_segments(outer, TAU).max({
-            let step = 2.0 * (r / (r + tol.mm())).acos();
-            (TAU / step).ceil() as usize
-        });
-        // The raised top bends the face round the axis by |R + b − b''| per radian².
-        let crown = (0..720)
-            .map(|k| {
-                let (b, _, ddb) = self.top.lift(TAU * k as f64 / 720.0);
-                (outer + b - ddb).abs()
-            })
-            .fold(0.0, f64::max);
-        let swell = (TAU / (8.0 * tol.mm() / crown).sqrt()).ceil() as usize;
-        around.max(swell).div_ceil(4) * 4
+        let bore = (TAU / (2.0 * (r / (r + tol.mm())).acos())).ceil() as usize;
+        self.face_segments(tol).max(bore.div_ceil(4) * 4)
     }
 
     /// The cross-section as a polygon, each arc faceted within `tol`: (points, how many
@@ -461,8 +450,8 @@ impl Ring {
         (((volume - exact) / exact).abs() <= RING_VOLUME_REL_TOL).then_some(faces)
     }
 
-    /// Facets round the face: the outer face within `tol`, and the raised top's swell,
-    /// a multiple of 4.
+    /// Facets round the face: the outer face within `tol`, and the raised top's swell
+    /// (it bends the face round the axis by |R + b − b''| per radian²), a multiple of 4.
     fn face_segments(&self, tol: Tolerance) -> usize {
         let outer = self.inner_radius() + self.thickness_mm;
         let around = tol.arc_segments(outer, TAU);
