@@ -20,6 +20,28 @@ fn expected(text: &str) -> &str {
         .unwrap_or_else(|| panic!("no `# expect = ` line"))
 }
 
+/// A regression's build through the library as the CLI and the studio call it: the
+/// solid, or the error's words (`refused: …` for a design error, `INTERNAL: …` for any
+/// other); `Err` where it panicked.
+type Outcome = std::thread::Result<Result<pipeline::Built, String>>;
+
+fn outcome(path: &Path) -> Outcome {
+    let name = path.file_name().unwrap().to_string_lossy();
+    let text = std::fs::read_to_string(path).unwrap();
+    std::panic::catch_unwind(|| {
+        design::parse(&text, &name)
+            .map_err(|e| e.to_string())
+            .and_then(|d| {
+                pipeline::build(&d)
+                    .map_err(|e| (e.to_string(), e))
+                    .map_err(|(m, e)| match e {
+                        pipeline::BuildError::Design(_) => format!("refused: {m}"),
+                        _ => format!("INTERNAL: {m}"),
+                    })
+            })
+    })
+}
+
 #[test]
 fn every_numbered_regression_gives_what_it_should() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/regressions");
@@ -30,7 +52,6 @@ fn every_numbered_regression_gives_what_it_should() {
         .collect();
     files.sort();
     assert!(!files.is_empty());
-    let mut prints = Vec::new();
     for (k, path) in files.iter().enumerate() {
         let name = path.file_name().unwrap().to_string_lossy();
         // Numbered from 001, in order, none missing.
@@ -38,20 +59,28 @@ fn every_numbered_regression_gives_what_it_should() {
             name.starts_with(&format!("{:03}-", k + 1)),
             "{name} out of sequence"
         );
+    }
+    // Built on as many threads as the machine has cores, each taking the next file (the
+    // slowest take minutes, and most of a build runs on one core); checked in order.
+    let outcomes: Vec<std::sync::Mutex<Option<Outcome>>> =
+        files.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let workers = std::thread::available_parallelism().map_or(2, |n| n.get());
+    std::thread::scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(path) = files.get(k) else { break };
+                *outcomes[k].lock().unwrap() = Some(outcome(path));
+            });
+        }
+    });
+    let mut prints = Vec::new();
+    for (path, outcome) in files.iter().zip(outcomes) {
+        let name = path.file_name().unwrap().to_string_lossy();
         let text = std::fs::read_to_string(path).unwrap();
         let want = expected(&text);
-        let outcome = std::panic::catch_unwind(|| {
-            design::parse(&text, &name)
-                .map_err(|e| e.to_string())
-                .and_then(|d| {
-                    pipeline::build(&d)
-                        .map_err(|e| (e.to_string(), e))
-                        .map_err(|(m, e)| match e {
-                            pipeline::BuildError::Design(_) => format!("refused: {m}"),
-                            _ => format!("INTERNAL: {m}"),
-                        })
-                })
-        });
+        let outcome = outcome.into_inner().unwrap().expect("built");
         let outcome = outcome.unwrap_or_else(|_| panic!("{name}: panicked"));
         let file = format!("tests/regressions/{name}");
         match (want, outcome) {
