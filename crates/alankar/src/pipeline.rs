@@ -137,7 +137,7 @@ fn build_with(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, 
     warnings.extend(crate::manufacture::warnings(design, &design.process));
     timings.layout_ms = ms(t0);
 
-    // A straight band's relief is built directly on its face where it can be (one
+    // A band's relief is built directly on its face where it can be (one
     // triangulation, no boolean), by the booleans where not, or where that fails the
     // check.
     let t = Instant::now();

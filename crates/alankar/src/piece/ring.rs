@@ -216,10 +216,7 @@ impl Ring {
         // The cross-section runs up the bore, out along the top, down the outer face and
         // back along the bottom: clockwise in (r, z), so the integral is negative.
         let plain = -(bore + line_volume(i1, o1) - outer + line_volume(o0, i0));
-        // A raised top moves the outer face out by b(θ): each section gains
-        // ∫(R + b)²/2 − R²/2 dz = b·∫R dz + b²·w/2, integrated round the ring.
-        let (ib, ib2) = self.top.integrals();
-        plain + ib * self.outer_z_integral() + ib2 * self.width_mm / 2.0
+        plain + self.exact_volume_of_crown()
     }
 
     /// ∫ R dz along the outer face from z = 0 to the width: the edge's radius times the
@@ -370,15 +367,20 @@ impl Ring {
             .iter()
             .map(|p| DVec2::new((p.x + RING_BORE_MARGIN_MM) * circumscribed, p.y))
             .collect();
-        // The volume the bore so faceted takes out: its polygon revolved, times its nb-gon's
-        // area over its circle's.
-        let ratio = nb as f64 * (PI / nb as f64).tan() / PI / (circumscribed * circumscribed);
+        // The volume the bore so faceted takes out: its polygon revolved, times the area of
+        // its nb-gon of corners over their circle's.
+        let ratio = nb as f64 * (TAU / nb as f64).sin() / TAU;
         let bore_volume = ratio * polyline_volume(&bore);
         let exact = self.exact_volume();
         // The face's corners pushed out by s (from the arc's centre, or from the axis for a
         // straight face), its edge corners kept on a domed face's edges.
         let arc = self.outer_arc();
         let face_v = arc.map_or(vec![0.0, 1.0], |a| arc_fractions(tol, a));
+        // (A bore row is found by its height on the face, which must rise across it.)
+        let z = |v: f64| face.at(v).0.y;
+        if face_v.windows(2).any(|w| z(w[0]) >= z(w[1])) {
+            return None;
+        }
         let [.., top, _, bottom] = self.corners();
         let last = face_v.len() - 1;
         let pushed = |s: f64| -> Vec<DVec2> {
@@ -417,10 +419,6 @@ impl Ring {
         }
         let rows = pushed(s);
         // Each bore row at the fraction of the face where the face stands at its height.
-        let z = |v: f64| face.at(v).0.y;
-        if face_v.windows(2).any(|w| z(w[0]) >= z(w[1])) {
-            return None;
-        }
         let last = bore.len() - 1;
         let bore_v = bore
             .iter()
@@ -465,7 +463,9 @@ impl Ring {
         around.max(swell).div_ceil(4) * 4
     }
 
-    /// The raised top's share of the exact volume, mm³.
+    /// The raised top's share of the exact volume, mm³: it moves the outer face out by
+    /// b(θ), so each section gains ∫(R + b)²/2 − R²/2 dz = b·∫R dz + b²·w/2, integrated
+    /// round the ring.
     fn exact_volume_of_crown(&self) -> f64 {
         let (ib, ib2) = self.top.integrals();
         ib * self.outer_z_integral() + ib2 * self.width_mm / 2.0

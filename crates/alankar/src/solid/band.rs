@@ -1,6 +1,7 @@
-//! A straight band's relief built directly, without a boolean. The outer face is
-//! triangulated once, every motif outline and every facet line of the plain band (a
-//! column across the face) a constraint of the triangulation, so every triangle lies
+//! A band's relief built directly, without a boolean: a straight band, a ring or a shaped
+//! bangle, whatever its [`Faces`]. The outer face is triangulated once, every motif
+//! outline and every facet line of the plain band (a column across the face, a row round
+//! it) a constraint of the triangulation, so every triangle lies
 //! within one facet: the faces outside a motif lie on the plain band's facets, the faces
 //! inside it are lifted to its height (raised or sunk), and walls join the two along
 //! each outline. The bore is triangulated the
@@ -76,15 +77,20 @@ impl Faces for Band {
     }
 
     fn face_corner(&self, u: f64, row: usize) -> DVec3 {
-        let (s, c) = (std::f64::consts::TAU * u).sin_cos();
-        let r = self.face_corner_radius;
-        DVec3::new(r * c, r * s, [0.0, self.width_mm][row.min(1)])
+        self.corner(self.face_corner_radius, u, row)
     }
 
     fn bore_corner(&self, u: f64, row: usize) -> DVec3 {
+        self.corner(self.bore_corner_radius, u, row)
+    }
+}
+
+impl Band {
+    /// A facet corner `radius` from the axis at turn `u`, on the lower (row 0) or upper
+    /// edge.
+    fn corner(&self, radius: f64, u: f64, row: usize) -> DVec3 {
         let (s, c) = (std::f64::consts::TAU * u).sin_cos();
-        let r = self.bore_corner_radius;
-        DVec3::new(r * c, r * s, [0.0, self.width_mm][row.min(1)])
+        DVec3::new(radius * c, radius * s, [0.0, self.width_mm][row.min(1)])
     }
 }
 
@@ -121,11 +127,10 @@ pub fn band_relief(
 ) -> Option<Mesh> {
     let grid = Grid::of(faces, chart, regions)?;
     let placed = grid.place(faces, regions)?;
-    let of = |shape: &'_ Shape, p: &Placed| (shape.clone(), p.lo, p.hi);
-    let on_face: Vec<_> = placed.iter().map(|p| of(&p.face, p)).collect();
-    let on_bore: Vec<_> = placed
+    let on_face: Vec<Outline> = placed.iter().map(|p| (&p.face, p.lo, p.hi)).collect();
+    let on_bore: Vec<Outline> = placed
         .iter()
-        .filter_map(|p| p.bore.as_ref().map(|b| of(b, p)))
+        .filter_map(|p| p.bore.as_ref().map(|b| (b, p.lo, p.hi)))
         .collect();
     let (outer, bore) = rayon::join(
         || Sheet::triangulated(&grid.columns, &grid.face_rows, &on_face),
@@ -148,8 +153,8 @@ pub fn band_relief(
     let inner = bore.vertices(&mut mesh, grid.x_end, |p| {
         facets(&grid.fine, &grid.bore_rows, &bore_corner).point(p)
     });
-    let raised = Raised::of(&placed, surface, chart, &outer, &foot);
-    raised.face(&outer, &foot, &mut mesh)?;
+    let mut raised = Raised::of(&placed, surface, chart, &outer, &foot);
+    raised.face(&mut mesh)?;
     // The bore, facing the axis, outside the piercings.
     for (t, &label) in bore.triangles.iter().zip(&bore.labels) {
         if label == OUTSIDE {
@@ -204,6 +209,9 @@ struct Grid {
     face_rows: Vec<f64>,
     bore_rows: Vec<f64>,
 }
+
+/// A region's split outline on a sheet, with its bounds.
+type Outline<'a> = (&'a Shape, DVec2, DVec2);
 
 /// A region moved by whole turns into the sheet's window and split where it crosses a
 /// facet line: on the face, and for a piercing carried onto the bore's sheet along its cut.
@@ -291,9 +299,9 @@ impl Grid {
             if r.rise == Rise::Through {
                 // Split at the bore's columns, the face's rows and where the cut reaches
                 // the bore's rows, and carried point for point onto the bore's sheet.
+                let height = |y: f64| faces.through_height(y, mid, self.width);
                 let mut ys = self.face_rows.clone();
                 ys.extend(self.bore_rows.iter().filter_map(|&b| {
-                    let height = |y: f64| faces.through_height(y, mid, self.width);
                     let (mut a, mut c) = (lo.y, hi.y);
                     if !(height(a) < b && b < height(c)) {
                         return None;
@@ -390,14 +398,15 @@ fn split(ring: &[DVec2], xs: &[f64], ys: &[f64]) -> Option<Vec<DVec2>> {
     Some(out)
 }
 
-/// The raised and sunk regions' tops: each region's own lift, and its top vertices made
-/// as faces need them.
+/// The raised and sunk regions' tops over the face's sheet `outer` (its points made
+/// the vertices `foot`): each region's own lift, and its top vertices made as faces need
+/// them.
 struct Raised<'a> {
     lifts: Vec<Option<(Lift, f64)>>,
-    top: std::cell::RefCell<Vec<u32>>,
+    top: Vec<u32>,
     surface: &'a dyn Surface,
     chart: SheetChart,
-    points: &'a [DVec2],
+    outer: &'a Sheet,
     foot: &'a [u32],
 }
 
@@ -428,37 +437,37 @@ impl<'a> Raised<'a> {
             .collect();
         Raised {
             lifts,
-            top: std::cell::RefCell::new(vec![u32::MAX; outer.points.len()]),
+            top: vec![u32::MAX; outer.points.len()],
             surface,
             chart,
-            points: &outer.points,
+            outer,
             foot,
         }
     }
 
     /// The top vertex over the face's point `v` in `region`, made the first time it is
     /// asked for; `None` for a piercing.
-    fn top(&self, mesh: &mut Mesh, v: u32, region: u32) -> Option<u32> {
+    fn top(&mut self, mesh: &mut Mesh, v: u32, region: u32) -> Option<u32> {
         let (lift, h) = self.lifts[region as usize].as_ref()?;
-        let mut top = self.top.borrow_mut();
-        if top[v as usize] == u32::MAX {
+        if self.top[v as usize] == u32::MAX {
             // The lift's own offset from the true face, from the point on the facets: every
             // top and floor stands its height off the faceted face.
-            let p = self.points[v as usize];
+            let p = self.outer.points[v as usize];
             let offset = lift.point(self.surface, self.chart, p, *h)
                 - self.surface.point(self.chart.to_uv(p));
             let at = mesh.vertices[self.foot[v as usize] as usize] + offset;
             mesh.vertices.push(at);
-            top[v as usize] = mesh.vertices.len() as u32 - 1;
+            self.top[v as usize] = mesh.vertices.len() as u32 - 1;
         }
-        Some(top[v as usize])
+        Some(self.top[v as usize])
     }
 
     /// The outer face: outside every region on the surface, inside a region at its height.
-    fn face(&self, outer: &Sheet, foot: &[u32], mesh: &mut Mesh) -> Option<()> {
+    fn face(&mut self, mesh: &mut Mesh) -> Option<()> {
+        let outer = self.outer;
         for (t, &label) in outer.triangles.iter().zip(&outer.labels) {
             if label == OUTSIDE {
-                mesh.triangles.push(t.map(|v| foot[v as usize]));
+                mesh.triangles.push(t.map(|v| self.foot[v as usize]));
             } else if self.lifts[label as usize].is_some() {
                 let mut tri = [0; 3];
                 for k in 0..3 {
@@ -532,11 +541,7 @@ impl Sheet {
     /// The face between its two edges at the first and last of `rows`, the regions'
     /// outlines (each already split where it crosses a facet line: [`split`]; with its
     /// bounds) and the facet lines (`columns` and `rows`) triangulated.
-    fn triangulated(
-        columns: &[f64],
-        rows: &[f64],
-        regions: &[(Shape, DVec2, DVec2)],
-    ) -> Option<Sheet> {
+    fn triangulated(columns: &[f64], rows: &[f64], regions: &[Outline<'_>]) -> Option<Sheet> {
         let mut vertices: Vec<Point2<f64>> = Vec::new();
         // The points on each column, by height, and on each row, by x.
         let mut on_column: Vec<Vec<(f64, usize)>> = vec![Vec::new(); columns.len()];
@@ -558,7 +563,7 @@ impl Sheet {
             (lines.get(k) == Some(&x)).then_some(k)
         };
         for (shape, _, _) in regions {
-            for ring in shape {
+            for ring in shape.iter() {
                 let first = vertices.len();
                 for p in ring {
                     if let Some(c) = line_at(columns, p.x) {
@@ -691,7 +696,7 @@ impl Sheet {
 /// the region its first face's centre lies in.
 fn label_faces(
     cdt: &Cdt,
-    regions: &[(Shape, DVec2, DVec2)],
+    regions: &[Outline<'_>],
     outline: &std::collections::HashSet<(u32, u32)>,
 ) -> Vec<u32> {
     const UNSET: u32 = u32::MAX - 1;
@@ -719,8 +724,8 @@ fn label_faces(
             .get(&c)
             .and_then(|list| {
                 list.iter().copied().find(|&i| {
-                    let (shape, lo, hi) = &regions[i as usize];
-                    p.cmpge(*lo).all() && p.cmple(*hi).all() && crate::geom::inside_loops(p, shape)
+                    let (shape, lo, hi) = regions[i as usize];
+                    p.cmpge(lo).all() && p.cmple(hi).all() && crate::geom::inside_loops(p, shape)
                 })
             })
             .unwrap_or(OUTSIDE)
