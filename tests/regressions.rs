@@ -25,11 +25,9 @@ fn expected(text: &str) -> &str {
 /// other); `Err` where it panicked.
 type Outcome = std::thread::Result<Result<pipeline::Built, String>>;
 
-fn outcome(path: &Path) -> Outcome {
-    let name = path.file_name().unwrap().to_string_lossy();
-    let text = std::fs::read_to_string(path).unwrap();
+fn outcome(name: &str, text: &str) -> Outcome {
     std::panic::catch_unwind(|| {
-        design::parse(&text, &name)
+        design::parse(text, name)
             .map_err(|e| e.to_string())
             .and_then(|d| {
                 pipeline::build(&d)
@@ -52,16 +50,23 @@ fn every_numbered_regression_gives_what_it_should() {
         .collect();
     files.sort();
     assert!(!files.is_empty());
-    for (k, path) in files.iter().enumerate() {
-        let name = path.file_name().unwrap().to_string_lossy();
+    let names: Vec<String> = files
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    for (k, name) in names.iter().enumerate() {
         // Numbered from 001, in order, none missing.
         assert!(
             name.starts_with(&format!("{:03}-", k + 1)),
             "{name} out of sequence"
         );
     }
+    let texts: Vec<String> = files
+        .iter()
+        .map(|p| std::fs::read_to_string(p).unwrap())
+        .collect();
     // Built on as many threads as the machine has cores, each taking the next file (the
-    // slowest take minutes, and most of a build runs on one core); checked in order.
+    // builds are independent); checked in order.
     let outcomes: Vec<std::sync::Mutex<Option<Outcome>>> =
         files.iter().map(|_| std::sync::Mutex::new(None)).collect();
     let next = std::sync::atomic::AtomicUsize::new(0);
@@ -70,16 +75,16 @@ fn every_numbered_regression_gives_what_it_should() {
         for _ in 0..workers {
             scope.spawn(|| loop {
                 let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(path) = files.get(k) else { break };
-                *outcomes[k].lock().unwrap() = Some(outcome(path));
+                let (Some(name), Some(text)) = (names.get(k), texts.get(k)) else {
+                    break;
+                };
+                *outcomes[k].lock().unwrap() = Some(outcome(name, text));
             });
         }
     });
     let mut prints = Vec::new();
-    for (path, outcome) in files.iter().zip(outcomes) {
-        let name = path.file_name().unwrap().to_string_lossy();
-        let text = std::fs::read_to_string(path).unwrap();
-        let want = expected(&text);
+    for ((name, text), outcome) in names.iter().zip(&texts).zip(outcomes) {
+        let want = expected(text);
         let outcome = outcome.into_inner().unwrap().expect("built");
         let outcome = outcome.unwrap_or_else(|_| panic!("{name}: panicked"));
         let file = format!("tests/regressions/{name}");
