@@ -201,7 +201,8 @@ def headers(port):
 
 def slots(port):
     """A client that goes away mid-build."""
-    # A build that takes a while: many hearts pierced through a wide kada at a fine tolerance.
+    # A build that takes a while (and is refused at its end: the touching piercings cut the band
+    # apart): many hearts pierced through a wide kada at a fine tolerance.
     slow = (reference.replace("width_mm = 12", "width_mm = 40").replace("around = 24", "around = 120")
             .replace("across = 2", "across = 12").replace('operation = "emboss"', 'operation = "pierce"')
             .replace("height_mm = 0.4\n", "") + "\n[build]\ntolerance_mm = 0.003\n")
@@ -213,12 +214,15 @@ def slots(port):
     body = json.dumps({"design": slow.replace("around = 120", "around = 119"), "preview": False}).encode()
     s.sendall(f"POST /api/build HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nContent-Type: application/json\r\n"
               f"Content-Length: {len(body)}\r\n\r\n".encode() + body)
-    time.sleep(0.8)
+    # The build must be seen running before its client goes, or the test proves nothing.
+    started = time.time()
+    busy = running(port)
+    while busy != 1 and time.time() - started < 0.5 * alone:
+        time.sleep(0.05)
+        busy = running(port)
+    check(busy == 1, f"slots: the client's build holds a slot while it runs: {busy} running")
     s.close()
     gone = time.time()
-    time.sleep(0.2)
-    busy = running(port)
-    check(busy == 1, f"slots: the gone client's build still holds its slot: {busy} running")
     while time.time() - gone < 120:
         busy = running(port)
         if busy <= 0:
