@@ -467,13 +467,13 @@ fn finished(mut mesh: Mesh, shrinkage: f64) -> (Mesh, Mesh, solid::MeshChecks) {
     // Edges the kernel's simplification left shorter than a sliver (it keeps a collapse
     // it judges unsafe) would be merged by rounding without regard to the surface: collapse
     // them first, where that keeps it manifold.
-    mesh = solid::check::collapse_short_edges(mesh, SLIVER_MM);
+    mesh = solid::collapse_short_edges(mesh, SLIVER_MM);
     let mut written = mesh.as_written();
     // A triangle a few µm tall, or a needle the simplification left, can fall flat when
     // its corners are rounded to f32: collapse the needle's short edge, flip a flat
     // triangle away across its long edge, in the rounded coordinates, and hand out those.
-    if solid::check::flat_when_written(&written) > 0 {
-        written = solid::check::flip_flat_triangles(solid::check::collapse_short_edges(
+    if solid::flat_when_written(&written) > 0 {
+        written = solid::flip_flat_triangles(solid::collapse_short_edges(
             written, SLIVER_MM,
         ));
         mesh = written.clone();
@@ -481,13 +481,9 @@ fn finished(mut mesh: Mesh, shrinkage: f64) -> (Mesh, Mesh, solid::MeshChecks) {
     let mut checks = solid::check(&written);
     // A sliver a few µm thin that rounding tilted through its neighbour: mend it (a flip
     // can leave its neighbour the next sliver to mend, so a few rounds).
-    for _ in 0..12 {
-        if checks.self_intersections == 0 || !checks.manifold {
-            break;
-        }
-        written = solid::check::mend_clashing_slivers(written, NEEDLE_MM);
+    if let Some((mended, c)) = solid::mend_clashes(&written, &checks, NEEDLE_MM, 12) {
+        (written, checks) = (mended, c);
         mesh = written.clone();
-        checks = solid::check(&written);
     }
     (mesh, written, checks)
 }

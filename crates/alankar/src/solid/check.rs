@@ -5,7 +5,7 @@
 //! decided exactly on the coordinates given; run it on [`Mesh::as_written`] to check
 //! what a file will hold.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
@@ -102,195 +102,6 @@ pub fn open_edges(mesh: &Mesh) -> Vec<(u32, u32)> {
     open
 }
 
-/// `mesh` with every edge shorter than `min_mm` collapsed to its first end where that
-/// keeps the surface a manifold (the two ends share no neighbour but the edge's two
-/// opposite corners); the two triangles on the edge go. For needles a boolean left that
-/// rounding to f32 would fold.
-pub fn collapse_short_edges(mesh: Mesh, min_mm: f64) -> Mesh {
-    let short: Vec<(u32, u32)> = mesh
-        .triangles
-        .iter()
-        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
-        .filter(|&(a, b)| {
-            a < b && mesh.vertices[a as usize].distance(mesh.vertices[b as usize]) < min_mm
-        })
-        .collect();
-    collapse_edges(mesh, short)
-}
-
-/// `mesh` with each of `edges` collapsed to its first end where that keeps the surface a
-/// manifold, as [`collapse_short_edges`]; each vertex's triangles are kept in a list, so
-/// the cost is the edges' neighbourhoods, not the mesh.
-fn collapse_edges(mut mesh: Mesh, mut edges: Vec<(u32, u32)>) -> Mesh {
-    edges.sort_unstable();
-    edges.dedup();
-    if edges.is_empty() {
-        return mesh;
-    }
-    let n = mesh.vertices.len();
-    let mut around: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        for &v in tri {
-            around[v as usize].push(t as u32);
-        }
-    }
-    let mut alias: Vec<u32> = (0..n as u32).collect();
-    let find = |alias: &[u32], mut v: u32| {
-        while alias[v as usize] != v {
-            v = alias[v as usize];
-        }
-        v
-    };
-    for (a, b) in edges {
-        let (a, b) = (find(&alias, a), find(&alias, b));
-        if a == b {
-            continue;
-        }
-        let ring = |v: u32, alias: &[u32], around: &[Vec<u32>]| -> HashSet<u32> {
-            around[v as usize]
-                .iter()
-                .map(|&t| mesh.triangles[t as usize].map(|x| find(alias, x)))
-                .filter(|t| t.contains(&v) && t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
-                .flat_map(|t| t.into_iter())
-                .filter(|&x| x != v)
-                .collect()
-        };
-        let (ra, rb) = (ring(a, &alias, &around), ring(b, &alias, &around));
-        let shared = ra.intersection(&rb).filter(|&&x| x != a && x != b).count();
-        if rb.contains(&a) && shared == 2 {
-            alias[b as usize] = a;
-            let moved = std::mem::take(&mut around[b as usize]);
-            around[a as usize].extend(moved);
-        }
-    }
-    mesh.triangles = mesh
-        .triangles
-        .iter()
-        .map(|t| t.map(|x| find(&alias, x)))
-        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
-        .collect();
-    mesh.compacted()
-}
-
-/// `mesh` (as written) with the slivers that cross others mended. Rounding to f32 can
-/// tilt a sliver a few µm (or nm) thin through its neighbour: of the triangles in
-/// self-intersecting pairs, a needle (an edge shorter than `max_mm`) has that edge
-/// collapsed; failing any, a cap (a corner within `max_mm` of its long edge) has the
-/// long edge flipped. Either moves the surface by less than `max_mm`; call again (and
-/// check) until no pair is left.
-pub fn mend_clashing_slivers(mesh: Mesh, max_mm: f64) -> Mesh {
-    let mut needles = Vec::new();
-    let mut caps = Vec::new();
-    for t in clashes(&mesh).into_iter().flat_map(|(p, q)| [p, q]) {
-        let tri = mesh.triangles[t as usize];
-        let p = tri.map(|i| mesh.vertices[i as usize]);
-        let mut longest: f64 = 0.0;
-        for k in 0..3 {
-            let e = p[k].distance(p[(k + 1) % 3]);
-            longest = longest.max(e);
-            if e < max_mm {
-                let (a, b) = (tri[k], tri[(k + 1) % 3]);
-                needles.push((a.min(b), a.max(b)));
-            }
-        }
-        let height = (p[1] - p[0]).cross(p[2] - p[0]).length() / longest.max(f64::MIN_POSITIVE);
-        if height < max_mm {
-            caps.push(t as usize);
-        }
-    }
-    if !needles.is_empty() {
-        return collapse_edges(mesh, needles);
-    }
-    caps.sort_unstable();
-    caps.dedup();
-    flip_long_edges(mesh, caps).0
-}
-
-/// The triangles of `mesh` whose corners are exactly collinear (or repeated).
-fn flat_triangles(mesh: &Mesh) -> Vec<usize> {
-    (0..mesh.triangles.len())
-        .filter(|&t| {
-            let [a, b, c] = mesh.corners(t);
-            (b - a).cross(c - a) == DVec3::ZERO
-        })
-        .collect()
-}
-
-/// How many triangles of `mesh` are flat (exactly collinear or repeated corners).
-pub fn flat_when_written(mesh: &Mesh) -> usize {
-    flat_triangles(mesh).len()
-}
-
-/// `mesh` with each flat triangle whose corner lies on its longest edge flipped away
-/// with the triangle across that edge: (a, b, c) with c on ab and (b, a, d) become
-/// (a, d, c) and (d, b, c), the same surface without the flat one. Left as it is where the
-/// flip would duplicate an edge or the corners coincide.
-pub fn flip_flat_triangles(mut mesh: Mesh) -> Mesh {
-    for _ in 0..4 {
-        let flat = flat_triangles(&mesh);
-        if flat.is_empty() {
-            break;
-        }
-        let flipped;
-        (mesh, flipped) = flip_long_edges(mesh, flat);
-        if flipped == 0 {
-            break;
-        }
-    }
-    mesh
-}
-
-/// `mesh` with the longest edge of each of `triangles` flipped (to join the triangle's
-/// third corner and the far corner of its neighbour across it), where the new edge is
-/// not already one; returns the mesh and how many were flipped. Each triangle and its
-/// neighbour are flipped at most once.
-fn flip_long_edges(mut mesh: Mesh, triangles: Vec<usize>) -> (Mesh, usize) {
-    let mut across: HashMap<(u32, u32), usize> = HashMap::new();
-    for (k, t) in mesh.triangles.iter().enumerate() {
-        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            across.insert((a, b), k);
-        }
-    }
-    let mut edges: HashSet<(u32, u32)> =
-        across.keys().map(|&(a, b)| (a.min(b), a.max(b))).collect();
-    let mut touched = HashSet::new();
-    for t in triangles {
-        let tri = mesh.triangles[t];
-        let p = tri.map(|i| mesh.vertices[i as usize]);
-        if p[0] == p[1] || p[1] == p[2] || p[2] == p[0] {
-            continue;
-        }
-        // The longest edge (a, b), and c the corner on it.
-        let k = (0..3)
-            .max_by(|&i, &j| {
-                p[i].distance_squared(p[(i + 1) % 3])
-                    .total_cmp(&p[j].distance_squared(p[(j + 1) % 3]))
-            })
-            .unwrap_or(0);
-        let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
-        let Some(&u) = across.get(&(b, a)) else {
-            continue;
-        };
-        if touched.contains(&t) || touched.contains(&u) {
-            continue;
-        }
-        let other = mesh.triangles[u];
-        let Some(&d) = other.iter().find(|&&v| v != a && v != b) else {
-            continue;
-        };
-        if edges.contains(&(c.min(d), c.max(d))) {
-            continue;
-        }
-        mesh.triangles[t] = [a, d, c];
-        mesh.triangles[u] = [d, b, c];
-        edges.remove(&(a.min(b), a.max(b)));
-        edges.insert((c.min(d), c.max(d)));
-        touched.insert(t);
-        touched.insert(u);
-    }
-    let flipped = touched.len() / 2;
-    (mesh, flipped)
-}
 
 /// Whether every edge of `mesh` has exactly two triangles running opposite ways along
 /// it (closed and oriented, the cheap part of [`check`]): a picture of such a mesh may
@@ -510,16 +321,7 @@ fn clashes_with(mesh: &Mesh, fans: &[Fan]) -> Vec<(u32, u32)> {
     let tree = Bvh::new(&boxes);
     let found = std::sync::Mutex::new(Vec::new());
     tree.pairs(&|s, t| {
-        let (ts, tt) = (&mesh.triangles[s as usize], &mesh.triangles[t as usize]);
-        // Neighbours round a vertex whose fan lies flat, each wedge in its place, meet
-        // only where they share.
-        if ts
-            .iter()
-            .any(|v| fans[*v as usize] == Fan::Embedded && tt.contains(v))
-        {
-            return;
-        }
-        if triangles_clash(mesh, s as usize, t as usize) {
+        if pair_clashes(mesh, fans, s, t) {
             if let Ok(mut f) = found.lock() {
                 f.push((s.min(t), s.max(t)));
             }
@@ -528,6 +330,85 @@ fn clashes_with(mesh: &Mesh, fans: &[Fan]) -> Vec<(u32, u32)> {
     let mut found = found.into_inner().unwrap_or_default();
     found.sort_unstable();
     found
+}
+
+/// Whether triangles `s` and `t` clash: neighbours round a vertex whose fan lies flat,
+/// each wedge in its place, meet only where they share; others as [`triangles_clash`].
+fn pair_clashes(mesh: &Mesh, fans: &[Fan], s: u32, t: u32) -> bool {
+    let (ts, tt) = (&mesh.triangles[s as usize], &mesh.triangles[t as usize]);
+    if ts
+        .iter()
+        .any(|v| fans[*v as usize] == Fan::Embedded && tt.contains(v))
+    {
+        return false;
+    }
+    triangles_clash(mesh, s as usize, t as usize)
+}
+
+/// The pairs of triangles of `mesh` that clash ([`clashes`]) with at least one triangle
+/// whose box meets one of `near`, and whether a vertex of those triangles is pinched (its
+/// fan not one cycle). Where `near` covers every place the surface changed since a
+/// search of the whole, with the triangles that clashed then, these are all the pairs
+/// that clash now: a pair neither of which changed or clashed, and whose shared corners'
+/// fans did not change (a changed fan has a changed triangle at its corner, so in `near`),
+/// clashes no more than it did.
+pub(super) fn clashes_near(mesh: &Mesh, near: &[Box3]) -> (Vec<(u32, u32)>, bool) {
+    let n = mesh.triangles.len();
+    if near.is_empty() || n < 2 {
+        return (Vec::new(), false);
+    }
+    let boxes: Vec<Box3> = (0..n)
+        .into_par_iter()
+        .map(|t| {
+            let [a, b, c] = mesh.corners(t);
+            (a.min(b).min(c), a.max(b).max(c))
+        })
+        .collect();
+    let places = Bvh::new(near);
+    let close: Vec<u32> = (0..n as u32)
+        .into_par_iter()
+        .filter(|&t| places.meets(&boxes[t as usize]))
+        .collect();
+    if close.is_empty() {
+        return (Vec::new(), false);
+    }
+    // Each close triangle's corners' fans, from every triangle round them.
+    let mut corner = vec![false; mesh.vertices.len()];
+    for &t in &close {
+        for v in mesh.triangles[t as usize] {
+            corner[v as usize] = true;
+        }
+    }
+    let mut corners: Vec<(u32, u32, u32)> = mesh
+        .triangles
+        .par_iter()
+        .flat_map_iter(|&[a, b, c]| [(a, b, c), (b, c, a), (c, a, b)])
+        .filter(|c| corner[c.0 as usize])
+        .collect();
+    corners.par_sort_unstable();
+    let mut fans = vec![Fan::Unused; mesh.vertices.len()];
+    for fan in corners.chunk_by(|x, y| x.0 == y.0) {
+        fans[fan[0].0 as usize] = fan_kind(mesh, fan);
+    }
+    let pinched = fans.contains(&Fan::Pinched);
+    let close_boxes: Vec<Box3> = close.iter().map(|&t| boxes[t as usize]).collect();
+    let tree = Bvh::new(&close_boxes);
+    let mut found: Vec<(u32, u32)> = (0..n as u32)
+        .into_par_iter()
+        .flat_map_iter(|t| {
+            let mut hits = Vec::new();
+            tree.overlapping(&boxes[t as usize], &mut |k| {
+                let s = close[k as usize];
+                if s != t && pair_clashes(mesh, &fans, s, t) {
+                    hits.push((s.min(t), s.max(t)));
+                }
+            });
+            hits
+        })
+        .collect();
+    found.par_sort_unstable();
+    found.dedup();
+    (found, pinched)
 }
 
 /// The triangles round a vertex.
@@ -610,7 +491,8 @@ fn fan_kind(mesh: &Mesh, fan: &[(u32, u32, u32)]) -> Fan {
     }
 }
 
-type Box3 = (DVec3, DVec3);
+/// An axis-aligned box: its low and high corners.
+pub(super) type Box3 = (DVec3, DVec3);
 
 fn boxes_overlap(a: &Box3, b: &Box3) -> bool {
     a.0.cmple(b.1).all() && b.0.cmple(a.1).all()
@@ -688,6 +570,34 @@ impl Bvh {
             nodes[at as usize].children = Some((l, r));
         }
         at
+    }
+
+    /// Calls `f(k)` for every box `k` (its index as given) that overlaps `b`.
+    fn overlapping(&self, b: &Box3, f: &mut dyn FnMut(u32)) {
+        let mut stack = vec![0u32];
+        while let Some(a) = stack.pop() {
+            let node = &self.nodes[a as usize];
+            if !boxes_overlap(&node.bounds, b) {
+                continue;
+            }
+            match node.children {
+                Some((l, r)) => stack.extend([l, r]),
+                None => {
+                    for i in self.leaf(node) {
+                        if boxes_overlap(&self.boxes[i], b) {
+                            f(self.order[i]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Whether any box overlaps `b`.
+    fn meets(&self, b: &Box3) -> bool {
+        let mut any = false;
+        self.overlapping(b, &mut |_| any = true);
+        any
     }
 
     /// Calls `f(s, t)` once for every pair of distinct triangles whose boxes overlap.

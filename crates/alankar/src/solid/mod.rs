@@ -6,6 +6,7 @@
 mod band;
 mod boolean;
 pub mod check;
+mod mend;
 mod mesh;
 mod relief;
 
@@ -14,6 +15,7 @@ pub use boolean::Kernel;
 pub use check::{
     check, clashes, edges_closed_and_oriented, first_clash, open_edges, shell_bounds, MeshChecks,
 };
+pub use mend::{collapse_short_edges, flat_when_written, flip_flat_triangles, mend_clashes};
 pub use mesh::Mesh;
 pub use relief::{
     drafted, extrude, extrude_heights, extrude_on_surface, extrude_parts, extrude_wrapped,
