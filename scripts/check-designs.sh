@@ -29,11 +29,14 @@ check_stl() {
   fi
 }
 
-fail=0
-for design in designs/*.toml; do
+# one_design DESIGN: builds and checks one bundled design, printing its lines; returns 1
+# when a check fails.
+one_design() {
+  local design=$1 name stl line info said loops fail=0
   name=$(basename "$design" .toml)
   stl="$out/$name.stl"
-  ./target/release/alankar build "$design" -o "$stl" --report "$out/$name.json"
+  ./target/release/alankar build "$design" -o "$stl" --report "$out/$name.json" \
+    || { echo "FAIL $name: alankar build failed"; return 1; }
   if line=$(check_stl "$stl"); then
     echo "ok   $name: $line"
   else
@@ -42,8 +45,9 @@ for design in designs/*.toml; do
   fi
   # The same solid as 3MF and OBJ: trimesh reads all three with the report's volume,
   # prusa-slicer reads the 3MF as one manifold part, and `alankar check` agrees.
-  ./target/release/alankar build "$design" -o "$out/$name.3mf" >/dev/null
-  ./target/release/alankar build "$design" -o "$out/$name.obj" >/dev/null
+  ./target/release/alankar build "$design" -o "$out/$name.3mf" >/dev/null \
+    && ./target/release/alankar build "$design" -o "$out/$name.obj" >/dev/null \
+    || { echo "FAIL $name: alankar build of the 3MF or OBJ failed"; return 1; }
   info=$(prusa-slicer --info "$out/$name.3mf" 2>/dev/null || true)
   if line=$(python3 scripts/check-exports.py "$out/$name.json" "$out/$name.3mf" "$out/$name.obj" "$stl") \
     && grep -q '^manifold = yes' <<<"$info" && grep -q '^number_of_parts = *1$' <<<"$info"; then
@@ -53,7 +57,8 @@ for design in designs/*.toml; do
     fail=1
   fi
   # The flat pattern, read back by ezdxf: as many closed loops as alankar drew.
-  said=$(./target/release/alankar flat "$design" --dxf "$out/$name.dxf")
+  said=$(./target/release/alankar flat "$design" --dxf "$out/$name.dxf") \
+    || { echo "FAIL $name: alankar flat failed"; return 1; }
   loops=$(sed -n 's/.* \([0-9]*\) closed loops.*/\1/p' <<<"$said")
   if line=$(python3 scripts/check-dxf.py "$out/$name.dxf" "$loops"); then
     echo "ok   $name flat: $loops loops; $line"
@@ -61,7 +66,56 @@ for design in designs/*.toml; do
     echo "FAIL $name flat: alankar drew '$loops' loops; $line"
     fail=1
   fi
-done
+  return $fail
+}
+
+# one_unit UNIT: every unit of the library, embossed and pierced (24 × 2 motifs of 3 mm
+# on a 2-6 band), each STL checked.
+one_unit() {
+  local unit=$1 op design extra stl line fail=0
+  for op in emboss pierce; do
+    design="$out/units/$unit-$op.toml"
+    extra=""
+    [[ $op == emboss ]] && extra="height_mm = 0.4"
+    printf '%s\n' "[piece]" 'kind = "bangle"' 'size = "2-6"' "width_mm = 12" "thickness_mm = 1.6" \
+      "[[pattern]]" "unit = { name = \"$unit\", size_mm = 3 }" 'layout = "grid"' \
+      "around = 24" "across = 2" "operation = \"$op\"" "$extra" >"$design"
+    stl="$out/units/$unit-$op.stl"
+    ./target/release/alankar build "$design" -o "$stl" >/dev/null \
+      || { echo "FAIL unit $unit, $op: alankar build failed"; fail=1; continue; }
+    if line=$(check_stl "$stl"); then
+      echo "ok   unit $unit, $op: $line"
+    else
+      echo "FAIL unit $unit, $op: $line"
+      fail=1
+    fi
+  done
+  return $fail
+}
+
+# in_parallel FUNCTION ITEM...: FUNCTION on each item, as many at once as the machine has
+# cores, each item's lines printed whole and in the items' order; returns 1 when any failed.
+in_parallel() {
+  local f=$1 k=0 item fail=0
+  shift
+  local logs
+  logs=$(mktemp -d)
+  for item in "$@"; do
+    while (($(jobs -rp | wc -l) >= $(nproc))); do wait -n || true; done
+    ( "$f" "$item" >"$logs/$k.out" 2>&1 || touch "$logs/$k.failed" ) &
+    k=$((k + 1))
+  done
+  wait
+  for ((i = 0; i < k; i++)); do
+    cat "$logs/$i.out"
+    [[ -e $logs/$i.failed ]] && fail=1
+  done
+  rm -rf "$logs"
+  return $fail
+}
+
+fail=0
+in_parallel one_design designs/*.toml || fail=1
 
 # Every design's 3MF read by lib3mf, the 3MF Consortium's reader, in strict mode: no
 # warning, one manifold and oriented object with the report's triangles and volume, its
@@ -75,26 +129,9 @@ fi
 mkdir -p "$out/foreign"
 python3 scripts/check-3mf.py --foreign "$out/foreign" ./target/release/alankar | tail -1 || fail=1
 
-# Every unit of the library, embossed and pierced (24 × 2 motifs of 3 mm on a 2-6 band).
 mkdir -p "$out/units"
-for unit in $(./target/release/alankar units --names); do
-  for op in emboss pierce; do
-    design="$out/units/$unit-$op.toml"
-    extra=""
-    [[ $op == emboss ]] && extra="height_mm = 0.4"
-    printf '%s\n' "[piece]" 'kind = "bangle"' 'size = "2-6"' "width_mm = 12" "thickness_mm = 1.6" \
-      "[[pattern]]" "unit = { name = \"$unit\", size_mm = 3 }" 'layout = "grid"' \
-      "around = 24" "across = 2" "operation = \"$op\"" "$extra" >"$design"
-    stl="$out/units/$unit-$op.stl"
-    ./target/release/alankar build "$design" -o "$stl" >/dev/null
-    if line=$(check_stl "$stl"); then
-      echo "ok   unit $unit, $op: $line"
-    else
-      echo "FAIL unit $unit, $op: $line"
-      fail=1
-    fi
-  done
-done
+# shellcheck disable=SC2046
+in_parallel one_unit $(./target/release/alankar units --names) || fail=1
 
 # The checks must be able to fail: a band with one facet removed is refused.
 python3 - "$out/bangle-plain.stl" "$out/broken.stl" <<'PY'

@@ -473,9 +473,7 @@ fn finished(mut mesh: Mesh, shrinkage: f64) -> (Mesh, Mesh, solid::MeshChecks) {
     // its corners are rounded to f32: collapse the needle's short edge, flip a flat
     // triangle away across its long edge, in the rounded coordinates, and hand out those.
     if solid::flat_when_written(&written) > 0 {
-        written = solid::flip_flat_triangles(solid::collapse_short_edges(
-            written, SLIVER_MM,
-        ));
+        written = solid::flip_flat_triangles(solid::collapse_short_edges(written, SLIVER_MM));
         mesh = written.clone();
     }
     let mut checks = solid::check(&written);

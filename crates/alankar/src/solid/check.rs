@@ -102,7 +102,6 @@ pub fn open_edges(mesh: &Mesh) -> Vec<(u32, u32)> {
     open
 }
 
-
 /// Whether every edge of `mesh` has exactly two triangles running opposite ways along
 /// it (closed and oriented, the cheap part of [`check`]): a picture of such a mesh may
 /// leave its back faces out.

@@ -263,7 +263,8 @@ fn flip_long_edges(mut mesh: Mesh, triangles: Vec<usize>) -> (Mesh, Vec<Box3>) {
             .unwrap_or(0);
         let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
         let triangles = &mesh.triangles;
-        let has_edge = |tri: &[u32; 3], x: u32, y: u32| (0..3).any(|i| tri[i] == x && tri[(i + 1) % 3] == y);
+        let has_edge =
+            |tri: &[u32; 3], x: u32, y: u32| (0..3).any(|i| tri[i] == x && tri[(i + 1) % 3] == y);
         let round = |v: u32| around.get(&v).into_iter().flatten().copied();
         let Some(u) = round(a).find(|&u| has_edge(&triangles[u], b, a)) else {
             continue;
@@ -302,7 +303,8 @@ mod tests {
         let mut index = std::collections::HashMap::new();
         let mut vertex = |m: &mut Mesh, q: [i64; 3]| -> u32 {
             *index.entry(q).or_insert_with(|| {
-                m.vertices.push(at + DVec3::new(q[0] as f64, q[1] as f64, q[2] as f64) * s / n as f64);
+                m.vertices
+                    .push(at + DVec3::new(q[0] as f64, q[1] as f64, q[2] as f64) * s / n as f64);
                 m.vertices.len() as u32 - 1
             })
         };
@@ -348,7 +350,8 @@ mod tests {
         let other = boxed(4, 2.0, DVec3::new(3.0, 0.5, 0.5));
         let base = m.vertices.len() as u32;
         m.vertices.extend(other.vertices);
-        m.triangles.extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
+        m.triangles
+            .extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
         assert!(check::clashes(&m).is_empty());
         // Push the first box's corner vertex at (2, 1, 1) face-centre out into the other.
         let v = m
