@@ -143,17 +143,21 @@ fn build_with(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, 
     let t = Instant::now();
     let mut construction = Construction::Booleans;
     let mut done = None;
-    if let Some((mesh, shapes)) = on_face
-        .then(|| on_band(design, &laid, &mut timings))
+    if let Some(built) = on_face
+        .then(|| self::on_face(design, &laid, &mut timings))
         .flatten()
     {
         timings.relief_ms = ms(t) - timings.union_2d_ms;
         let t = Instant::now();
-        let d = finished(mesh, design.shrinkage);
+        let d = if built.others.is_empty() {
+            Some(finished(built.mesh, design.shrinkage))
+        } else {
+            joined(&built.mesh, &built.others, design.shrinkage)
+        };
         timings.check_ms = ms(t);
-        if d.2.is_valid() {
+        if let Some(d) = d.filter(|d| d.2.is_valid()) {
             construction = Construction::Face;
-            features.merged = laid_outlines(&laid).saturating_sub(shapes);
+            features.merged = laid_outlines(&laid).saturating_sub(built.shapes);
             done = Some(d);
         }
     }
@@ -210,15 +214,23 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
     laid.groups.values().map(|g| g.outlines.len()).sum()
 }
 
-/// A band's relief built on its face ([`solid::band_relief`]): a straight band, a ring or
-/// a shaped bangle with flat edges; with the shapes the 2D unions left. `None` for any
-/// other piece, a drafted group, a group that runs all round the seam, or what the face
-/// cannot take (see [`solid::band_relief`]).
-fn on_band(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option<(Mesh, usize)> {
+/// A piece's relief built on its face ([`solid::band_relief`]): a straight band, a ring or
+/// a shaped bangle with flat edges, or a pendant's (tikka's, plate's, stud's) domed face
+/// ([`solid::plate_relief`]: its bail or post then joined by the kernel); with the
+/// shapes the 2D unions left. `None` for any other piece, a drafted group, a group that
+/// runs all round a band's seam, or what the face cannot take.
+fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option<OnFace> {
     use crate::piece::Piece;
-    let faces: Box<dyn solid::Faces> = match &design.piece {
-        Piece::Bangle(band) => Box::new(band.face_band(design.tolerance)),
-        Piece::Ring(ring) | Piece::ShapedBangle(ring) => Box::new(ring.faces(design.tolerance)?),
+    enum Plain {
+        Band(Box<dyn solid::Faces>),
+        Plate(crate::piece::Pendant),
+    }
+    let plain = match &design.piece {
+        Piece::Bangle(band) => Plain::Band(Box::new(band.face_band(design.tolerance))),
+        Piece::Ring(ring) | Piece::ShapedBangle(ring) => {
+            Plain::Band(Box::new(ring.faces(design.tolerance)?))
+        }
+        Piece::Pendant(p) => Plain::Plate(p.clone()),
         _ => return None,
     };
     let surface = design.piece.surface();
@@ -229,9 +241,16 @@ fn on_band(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         if key.insets_mm() != (0.0, 0.0) {
             return None;
         }
-        let [batch] = seam_batches(&group.outlines, chart.mm_per_u)
-            .try_into()
-            .ok()?;
+        // A band's outlines in one batch clear of its seam; a plate has none.
+        let batch = match plain {
+            Plain::Band(_) => {
+                let [batch] = seam_batches(&group.outlines, chart.mm_per_u)
+                    .try_into()
+                    .ok()?;
+                batch
+            }
+            Plain::Plate(_) => group.outlines.clone(),
+        };
         let (low, high) = key.offsets_mm();
         let rise = match group.operation {
             crate::design::Operation::Pierce => Rise::Through,
@@ -245,8 +264,56 @@ fn on_band(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         );
     }
     timings.union_2d_ms = ms(t);
-    let mesh = solid::band_relief(faces.as_ref(), &surface, chart, &regions)?;
-    Some((mesh, regions.len()))
+    let (mesh, others) = match plain {
+        Plain::Band(faces) => (
+            solid::band_relief(faces.as_ref(), &surface, chart, &regions)?,
+            Vec::new(),
+        ),
+        Plain::Plate(p) => {
+            let tol = design.tolerance;
+            let (points, triangles) = p.face_triangulation(tol).ok()?;
+            let heights: Vec<f64> = points.iter().map(|&q| p.height_at(q)).collect();
+            let (lo, hi) = p.bounds();
+            let size = hi - lo;
+            let plate = solid::Plate {
+                points: &points,
+                triangles: &triangles,
+                heights: &heights,
+                to_plate: &|s| lo + chart.to_uv(s) * size,
+                to_sheet: &|q| chart.to_sheet((q - lo) / size),
+            };
+            let mut others = p.loop_meshes(tol);
+            others.extend(p.post_mesh(tol));
+            (
+                solid::plate_relief(&plate, &surface, chart, &regions)?,
+                others,
+            )
+        }
+    };
+    Some(OnFace {
+        mesh,
+        others,
+        shapes: regions.len(),
+    })
+}
+
+/// A piece's relief built on its face: the mesh, the bodies the kernel must still join
+/// to it (a pendant's bail, a stud's post), and how many shapes the 2D unions left.
+struct OnFace {
+    mesh: Mesh,
+    others: Vec<Mesh>,
+    shapes: usize,
+}
+
+/// A relief built on its face with the bodies that must meet it (a bail, a post) joined
+/// by the kernel, finished; `None` where the kernel refuses them.
+fn joined(mesh: &Mesh, others: &[Mesh], shrinkage: f64) -> Option<(Mesh, Mesh, solid::MeshChecks)> {
+    let mut bodies = vec![Kernel::import(mesh, "the piece").ok()?];
+    for o in others {
+        bodies.push(Kernel::import(o, "the plain piece").ok()?);
+    }
+    let solid = Kernel::union_all(bodies).ok()??;
+    finished_kernel(&solid, shrinkage).ok()
 }
 
 /// The relief made by the boolean kernel: each group unioned in 2D on the sheet,
@@ -532,7 +599,7 @@ mod tests {
     }
 
     #[test]
-    fn a_band_built_on_its_face_agrees_with_the_booleans() {
+    fn a_relief_built_on_its_face_agrees_with_the_booleans() {
         for name in [
             "bangle-hearts.toml",
             "bangle-hearts-engraved.toml",
@@ -541,6 +608,11 @@ mod tests {
             "ring-us7-jau.toml",
             "ring-raised-top-kamal.toml",
             "bangle-d-keri.toml",
+            "pendant-lotus.toml",
+            "pendant-koyali.toml",
+            "tikka-bund.toml",
+            "earring-stud-rosette.toml",
+            "plate-necklace-segment.toml",
         ] {
             let d = bundled(name);
             let face = build(&d).expect("builds");

@@ -274,6 +274,22 @@ impl Pendant {
 
     /// The domed plate, its face refined so no facet strays more than `tol` from the dome.
     pub fn plate_mesh(&self, tol: Tolerance) -> Result<Mesh, SolidError> {
+        let (points, tris) = self.face_triangulation(tol)?;
+        Ok(extrude(
+            &points,
+            &tris,
+            |p, h| DVec3::new(p.x, p.y, if h > 0.0 { self.height_at(p) } else { 0.0 }),
+            -1.0,
+            1.0,
+        ))
+    }
+
+    /// The plate's face as [`Pendant::plate_mesh`] triangulates it, in the plate's
+    /// plane (counter-clockwise; each point at [`Pendant::height_at`]).
+    pub fn face_triangulation(
+        &self,
+        tol: Tolerance,
+    ) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
         let (lo, hi) = self.bounds();
         let span = (hi - lo).max_element();
         // The dome's curvature radius is about R²/2d at its crown (R the inscribed radius
@@ -285,15 +301,7 @@ impl Pendant {
         // outline (its radial measure turns a corner there): followed to the tolerance,
         // or a motif's foot, sunk a little into the true face, floats over the facets'
         // chord across it.
-        let (points, tris) =
-            triangulate_following(&shape, max_edge, tol.mm(), |p| self.height_at(p))?;
-        Ok(extrude(
-            &points,
-            &tris,
-            |p, h| DVec3::new(p.x, p.y, if h > 0.0 { self.height_at(p) } else { 0.0 }),
-            -1.0,
-            1.0,
-        ))
+        triangulate_following(&shape, max_edge, tol.mm(), |p| self.height_at(p))
     }
 
     /// The loops: one at the top (its hole along x, for a chain running across the

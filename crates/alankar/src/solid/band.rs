@@ -211,7 +211,7 @@ struct Grid {
 }
 
 /// A region's split outline on a sheet, with its bounds.
-type Outline<'a> = (&'a Shape, DVec2, DVec2);
+pub(super) type Outline<'a> = (&'a Shape, DVec2, DVec2);
 
 /// A region moved by whole turns into the sheet's window and split where it crosses a
 /// facet line: on the face, and for a piercing carried onto the bore's sheet along its cut.
@@ -522,7 +522,7 @@ impl Facets<'_> {
 const SNAP_MM: f64 = 1e-4;
 
 /// Labels a face outside every region.
-const OUTSIDE: u32 = u32::MAX;
+pub(super) const OUTSIDE: u32 = u32::MAX;
 
 /// One face of the band triangulated with its regions' outlines as constraints.
 struct Sheet {
@@ -694,7 +694,7 @@ impl Sheet {
 
 /// Each face's region: the faces between `outline` edges flood-filled, each patch labelled by
 /// the region its first face's centre lies in.
-fn label_faces(
+pub(super) fn label_faces(
     cdt: &Cdt,
     regions: &[Outline<'_>],
     outline: &std::collections::HashSet<(u32, u32)>,

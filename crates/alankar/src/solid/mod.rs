@@ -8,6 +8,7 @@ mod boolean;
 pub mod check;
 mod mend;
 mod mesh;
+mod plate;
 mod relief;
 
 pub use band::{band_relief, Band, Faces, Region, Rise};
@@ -17,6 +18,7 @@ pub use check::{
 };
 pub use mend::{collapse_short_edges, flat_when_written, flip_flat_triangles, mend_clashes};
 pub use mesh::Mesh;
+pub use plate::{plate_relief, Plate};
 pub use relief::{
     drafted, extrude, extrude_heights, extrude_on_surface, extrude_parts, extrude_wrapped,
     has_sharp_tips, near_focus, triangulate, triangulate_following, Body, Drafted, Shape,

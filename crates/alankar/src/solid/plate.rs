@@ -1,0 +1,564 @@
+//! A plate's relief built directly, without a boolean: a pendant, tikka, plate or stud.
+//! The plain plate's face is a triangulation of its outline (refined until it follows the
+//! dome); its every edge and every motif outline are constraints of one triangulation,
+//! each outline split where it crosses a facet edge, so every triangle lies within one
+//! facet of the plain face. Faces outside a motif lie on the plain plate's facets, faces
+//! inside it are lifted to its height (raised or sunk), walls join the two along each
+//! outline, a piercing's wall runs straight down to the flat back (the plate's piercing
+//! direction), the back is triangulated with the piercings' outlines, and the rim joins
+//! the face to the back. The result is checked like any other solid; `None` where it
+//! cannot be built so (motifs that overlap or touch, or that reach the rim), and the
+//! caller falls back to the booleans.
+
+use std::collections::{HashMap, HashSet};
+
+use glam::{DVec2, DVec3};
+use spade::handles::FixedVertexHandle;
+use spade::{ConstrainedDelaunayTriangulation, Point2, PositionInTriangulation, Triangulation};
+
+use super::band::{label_faces, Region, Rise, OUTSIDE};
+use super::mesh::Mesh;
+use super::relief::{sharp_angle, Lift};
+use crate::surface::{SheetChart, Surface};
+
+type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
+
+/// The plain plate a relief stands on: its face's triangulation in the plate's plane
+/// (counter-clockwise, covering the outline), each point's height, and how a sheet point
+/// (mm) maps into the plane. The back is the plane z = 0.
+pub struct Plate<'a> {
+    /// The face's points, plate mm.
+    pub points: &'a [DVec2],
+    /// The face's triangles, counter-clockwise.
+    pub triangles: &'a [[u32; 3]],
+    /// The face's height at each point, mm.
+    pub heights: &'a [f64],
+    /// A sheet point (mm) in the plate's plane.
+    pub to_plate: &'a dyn Fn(DVec2) -> DVec2,
+    /// A point of the plate's plane on the sheet (mm): `to_plate`'s inverse.
+    pub to_sheet: &'a dyn Fn(DVec2) -> DVec2,
+}
+
+/// The plate with `regions` (sheet mm) raised, sunk or pierced, as one closed mesh;
+/// `None` where it cannot be built this way (see the module).
+pub fn plate_relief(
+    plate: &Plate,
+    surface: &dyn Surface,
+    chart: SheetChart,
+    regions: &[Region],
+) -> Option<Mesh> {
+    let n = plate.points.len();
+    if plate.heights.len() != n || n < 3 {
+        return None;
+    }
+    // The plain face's edges, and its rim (the edges of one triangle, interior on the left).
+    let mut uses: HashMap<(u32, u32), u32> = HashMap::new();
+    for t in plate.triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            *uses.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let rim: Vec<(u32, u32)> = plate
+        .triangles
+        .iter()
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+        .filter(|&(a, b)| uses[&(a.min(b), a.max(b))] == 1)
+        .collect();
+    let pt = |p: DVec2| Point2::new(p.x, p.y);
+    let mut plain_edges: Vec<[usize; 2]> = uses
+        .keys()
+        .map(|&(a, b)| [a as usize, b as usize])
+        .collect();
+    plain_edges.sort_unstable();
+    let base = loaded(plate.points.iter().map(|&p| pt(p)).collect(), plain_edges)?;
+
+    // The regions in the plate's plane, each ring's edges added split where they cross
+    // the facets' edges: the outline's edges, in order, region on the left.
+    let near = Near::of(plate.points);
+    let shapes: Vec<Vec<Vec<DVec2>>> = regions
+        .iter()
+        .map(|r| {
+            r.shape
+                .iter()
+                .map(|ring| {
+                    let ring: Vec<DVec2> = ring.iter().map(|&p| (plate.to_plate)(p)).collect();
+                    near.snapped(&ring)
+                })
+                .collect()
+        })
+        .collect();
+    let mut cdt = base.clone();
+    let mut outline_edges: Vec<(u32, u32)> = Vec::new();
+    for shape in &shapes {
+        for ring in shape {
+            let handles: Vec<FixedVertexHandle> = ring
+                .iter()
+                .map(|&p| cdt.insert(pt(p)).ok())
+                .collect::<Option<_>>()?;
+            for i in 0..handles.len() {
+                let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
+                if a == b {
+                    return None;
+                }
+                for e in cdt.add_constraint_and_split(a, b, |p| p) {
+                    let d = cdt.directed_edge(e);
+                    outline_edges
+                        .push((d.from().fix().index() as u32, d.to().fix().index() as u32));
+                }
+            }
+        }
+    }
+    // Touching or crossing outlines (a point of one on another) are the booleans' to
+    // resolve.
+    let outline: HashSet<(u32, u32)> = outline_edges
+        .iter()
+        .map(|&(a, b)| (a.min(b), a.max(b)))
+        .collect();
+    if outline.len() != outline_edges.len() {
+        return None;
+    }
+    // A later ring's point on an earlier ring's edge splits it: touching outlines.
+    let handle = |i: u32| FixedVertexHandle::from_index(i as usize);
+    if outline_edges
+        .iter()
+        .any(|&(a, b)| cdt.get_edge_from_neighbors(handle(a), handle(b)).is_none())
+    {
+        return None;
+    }
+    let bounded: Vec<(&Vec<Vec<DVec2>>, DVec2, DVec2)> = shapes
+        .iter()
+        .map(|s| {
+            let (lo, hi) = s
+                .iter()
+                .flatten()
+                .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(*p), hi.max(*p))
+                });
+            (s, lo, hi)
+        })
+        .collect();
+    let labels = label_faces(&cdt, &bounded, &outline);
+    // Where an outline crossed a facet's edge a hair from its corner, the point made
+    // there would merge with the corner in a file's f32: the booleans' to do.
+    let points: Vec<DVec2> = cdt
+        .vertices()
+        .map(|v| DVec2::new(v.position().x, v.position().y))
+        .collect();
+    let made = Near::of(&points);
+    if (n..points.len()).any(|v| made.within(points[v], SNAP_MM, v)) {
+        return None;
+    }
+
+    // Each point's height on its plain facet.
+    let mut height: Vec<f64> = vec![f64::NAN; points.len()];
+    height[..n].copy_from_slice(plate.heights);
+    for v in n..points.len() {
+        // An outline's point, or where it crossed a facet's edge: on the facet's plane.
+        let p = points[v];
+        let (a, b) = match base.locate(pt(p)) {
+            PositionInTriangulation::OnFace(g) => {
+                let corners = base.face(g).vertices().map(|v| v.fix().index());
+                let [a, b, c] = corners.map(|i| points[i]);
+                let [ha, hb, hc] = corners.map(|i| plate.heights[i]);
+                let (wb, wc) = barycentric(p, a, b, c)?;
+                height[v] = ha + wb * (hb - ha) + wc * (hc - ha);
+                continue;
+            }
+            PositionInTriangulation::OnEdge(e) => {
+                let [a, b] = base.directed_edge(e).vertices().map(|v| v.fix().index());
+                (a, b)
+            }
+            PositionInTriangulation::OnVertex(u) => (u.index(), u.index()),
+            _ => continue,
+        };
+        let (pa, pb) = (points[a], points[b]);
+        let s = if a == b {
+            0.0
+        } else {
+            ((p - pa).dot(pb - pa) / pa.distance_squared(pb)).clamp(0.0, 1.0)
+        };
+        height[v] = plate.heights[a] + s * (plate.heights[b] - plate.heights[a]);
+    }
+    // The faces on the plate: those reached from inside the rim without crossing it (the
+    // rest fill the hull of an outline that is not convex, or are slivers along a rim
+    // that turns by a hair). Nothing of a region may lie off the plate.
+    let rim_set: HashSet<(u32, u32)> = rim.iter().map(|&(a, b)| (a.min(b), a.max(b))).collect();
+    let on = reached(&cdt, &rim, &rim_set)?;
+    let mut faces: Vec<([u32; 3], u32)> = Vec::with_capacity(cdt.num_inner_faces());
+    for f in cdt.inner_faces() {
+        let t = f.vertices().map(|v| v.fix().index() as u32);
+        let label = labels[f.fix().index()];
+        if !on[f.fix().index()] {
+            if label != OUTSIDE {
+                return None;
+            }
+            continue;
+        }
+        if t.iter().any(|&v| height[v as usize].is_nan()) {
+            return None;
+        }
+        faces.push((t, label));
+    }
+
+    let mut mesh = Mesh::default();
+    let foot: Vec<u32> = (0..points.len() as u32).collect();
+    mesh.vertices = points
+        .iter()
+        .zip(&height)
+        .map(|(p, &h)| DVec3::new(p.x, p.y, if h.is_nan() { 0.0 } else { h }))
+        .collect();
+    // Each region's lift, and its top vertices as faces and walls ask for them.
+    let lifts: Vec<Option<(Lift, f64)>> = regions
+        .iter()
+        .map(|r| match r.rise {
+            Rise::By(h) => Some((
+                Lift::of(
+                    &r.shape,
+                    surface,
+                    chart,
+                    false,
+                    sharp_angle(surface, h.abs()),
+                    (h.min(0.0), h.max(0.0)),
+                ),
+                h,
+            )),
+            Rise::Through => None,
+        })
+        .collect();
+    let mut top = vec![u32::MAX; points.len()];
+    let mut top_of = |mesh: &mut Mesh, v: u32, region: u32| -> Option<u32> {
+        let (lift, h) = lifts[region as usize].as_ref()?;
+        if top[v as usize] == u32::MAX {
+            let s = (plate.to_sheet)(points[v as usize]);
+            let offset = lift.point(surface, chart, s, *h) - surface.point(chart.to_uv(s));
+            let at = mesh.vertices[foot[v as usize] as usize] + offset;
+            mesh.vertices.push(at);
+            top[v as usize] = mesh.vertices.len() as u32 - 1;
+        }
+        Some(top[v as usize])
+    };
+    for &(t, label) in &faces {
+        if label == OUTSIDE {
+            mesh.triangles.push(t);
+        } else if lifts[label as usize].is_some() {
+            let mut tri = [0; 3];
+            for k in 0..3 {
+                tri[k] = top_of(&mut mesh, t[k], label)?;
+            }
+            mesh.triangles.push(tri);
+        }
+    }
+
+    // The back: the rim and the piercings' outlines, flat at z = 0, facing down.
+    let mut back_points: Vec<DVec2> = Vec::new();
+    let mut back_index: HashMap<(u64, u64), usize> = HashMap::new();
+    let mut back_point = |p: DVec2, list: &mut Vec<DVec2>| -> usize {
+        *back_index
+            .entry((p.x.to_bits(), p.y.to_bits()))
+            .or_insert_with(|| {
+                list.push(p);
+                list.len() - 1
+            })
+    };
+    let mut back_edges: Vec<[usize; 2]> = Vec::new();
+    for &(a, b) in &rim {
+        let (i, j) = (
+            back_point(points[a as usize], &mut back_points),
+            back_point(points[b as usize], &mut back_points),
+        );
+        back_edges.push([i, j]);
+    }
+    // Walls along every outline: to the region's height, or down to the back.
+    let mut through_walls = Vec::new();
+    for &(a, b) in &outline_edges {
+        let left = side_label(&cdt, &labels, a, b)?;
+        let right = side_label(&cdt, &labels, b, a)?;
+        let (from, to, region) = match (left, right) {
+            (l, OUTSIDE) if l != OUTSIDE => (a, b, l),
+            (OUTSIDE, r) if r != OUTSIDE => (b, a, r),
+            _ => return None,
+        };
+        if lifts[region as usize].is_some() {
+            let (fa, fb) = (foot[from as usize], foot[to as usize]);
+            let (ta, tb) = (
+                top_of(&mut mesh, from, region)?,
+                top_of(&mut mesh, to, region)?,
+            );
+            mesh.triangles.push([fa, fb, tb]);
+            mesh.triangles.push([fa, tb, ta]);
+        } else {
+            let (i, j) = (
+                back_point(points[from as usize], &mut back_points),
+                back_point(points[to as usize], &mut back_points),
+            );
+            back_edges.push([i, j]);
+            through_walls.push((from, to, i, j));
+        }
+    }
+    let back = loaded(
+        back_points.iter().map(|&p| pt(p)).collect(),
+        back_edges.clone(),
+    )?;
+    let first_back = mesh.vertices.len() as u32;
+    mesh.vertices
+        .extend(back_points.iter().map(|p| DVec3::new(p.x, p.y, 0.0)));
+    // The back's faces inside the rim and outside every piercing.
+    let barrier: HashSet<(u32, u32)> = back_edges
+        .iter()
+        .map(|&[a, b]| (a.min(b) as u32, a.max(b) as u32))
+        .collect();
+    let back_rim: Vec<(u32, u32)> = back_edges[..rim.len()]
+        .iter()
+        .map(|&[a, b]| (a as u32, b as u32))
+        .collect();
+    let kept = reached(&back, &back_rim, &barrier)?;
+    for f in back.inner_faces() {
+        if kept[f.fix().index()] {
+            let t = f.vertices().map(|v| first_back + v.fix().index() as u32);
+            mesh.triangles.push([t[0], t[2], t[1]]);
+        }
+    }
+    for (from, to, i, j) in through_walls {
+        let (fa, fb) = (foot[from as usize], foot[to as usize]);
+        let (ba, bb) = (first_back + i as u32, first_back + j as u32);
+        mesh.triangles.push([fa, fb, bb]);
+        mesh.triangles.push([fa, bb, ba]);
+    }
+    // The rim: the face's edge down to the back's.
+    for &(a, b) in &rim {
+        let (ta, tb) = (foot[a as usize], foot[b as usize]);
+        let ba = first_back
+            + back_index[&(
+                points[a as usize].x.to_bits(),
+                points[a as usize].y.to_bits(),
+            )] as u32;
+        let bb = first_back
+            + back_index[&(
+                points[b as usize].x.to_bits(),
+                points[b as usize].y.to_bits(),
+            )] as u32;
+        mesh.triangles.push([ba, bb, tb]);
+        mesh.triangles.push([ba, tb, ta]);
+    }
+    Some(mesh.compacted())
+}
+
+/// How near a facet's corner an outline's point or edge is moved onto it, mm: far below
+/// the tolerance, far above what rounding to f32 merges.
+const SNAP_MM: f64 = 1e-4;
+
+/// Points bucketed on a grid, for what lies near a point or an edge.
+struct Near<'a> {
+    points: &'a [DVec2],
+    cell: f64,
+    buckets: HashMap<(i64, i64), Vec<usize>>,
+}
+
+impl<'a> Near<'a> {
+    fn of(points: &'a [DVec2]) -> Self {
+        let (lo, hi) = points
+            .iter()
+            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(*p), hi.max(*p))
+            });
+        let area = ((hi - lo).x * (hi - lo).y).max(1e-6);
+        let cell = (area / points.len().max(1) as f64).sqrt().max(1e-3);
+        let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+        for (i, p) in points.iter().enumerate() {
+            buckets.entry(Self::key(*p, cell)).or_default().push(i);
+        }
+        Near {
+            points,
+            cell,
+            buckets,
+        }
+    }
+
+    fn key(p: DVec2, cell: f64) -> (i64, i64) {
+        ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
+    }
+
+    /// The points whose cells meet the box (lo, hi).
+    fn in_box(&self, lo: DVec2, hi: DVec2) -> impl Iterator<Item = usize> + '_ {
+        let (a, b) = (Self::key(lo, self.cell), Self::key(hi, self.cell));
+        (a.0..=b.0)
+            .flat_map(move |i| (a.1..=b.1).map(move |j| (i, j)))
+            .filter_map(|k| self.buckets.get(&k))
+            .flatten()
+            .copied()
+    }
+
+    /// Whether a point other than `except` lies within `d` of `p`.
+    fn within(&self, p: DVec2, d: f64, except: usize) -> bool {
+        self.in_box(p - d, p + d)
+            .any(|i| i != except && self.points[i].distance(p) < d)
+    }
+
+    /// `ring` with each point within [`SNAP_MM`] of a point moved onto it, and each point
+    /// within that of an edge put into the edge, in order along it.
+    fn snapped(&self, ring: &[DVec2]) -> Vec<DVec2> {
+        let on = |p: DVec2| {
+            self.in_box(p - SNAP_MM, p + SNAP_MM)
+                .map(|i| self.points[i])
+                .find(|q| q.distance(p) < SNAP_MM)
+                .unwrap_or(p)
+        };
+        let ring: Vec<DVec2> = ring.iter().map(|&p| on(p)).collect();
+        let mut out = Vec::with_capacity(ring.len());
+        for (k, &p) in ring.iter().enumerate() {
+            let q = ring[(k + 1) % ring.len()];
+            out.push(p);
+            let d = q - p;
+            let len2 = d.length_squared();
+            if len2 == 0.0 {
+                continue;
+            }
+            let mut between: Vec<(f64, DVec2)> = self
+                .in_box(p.min(q) - SNAP_MM, p.max(q) + SNAP_MM)
+                .map(|i| self.points[i])
+                .filter_map(|v| {
+                    let t = (v - p).dot(d) / len2;
+                    let off = (v - p).perp_dot(d).abs() / len2.sqrt();
+                    (t > 0.0 && t < 1.0 && off < SNAP_MM && v != p && v != q).then_some((t, v))
+                })
+                .collect();
+            between.sort_by(|a, b| a.0.total_cmp(&b.0));
+            out.extend(between.into_iter().map(|(_, v)| v));
+        }
+        out.dedup();
+        if out.len() > 1 && out.first() == out.last() {
+            out.pop();
+        }
+        out
+    }
+}
+
+/// The points triangulated with `edges` as constraints; `None` where two constraints
+/// cross or two points coincide.
+fn loaded(points: Vec<Point2<f64>>, edges: Vec<[usize; 2]>) -> Option<Cdt> {
+    let given = points.len();
+    let mut conflicts = 0usize;
+    let cdt = Cdt::try_bulk_load_cdt(points, edges, |_| conflicts += 1).ok()?;
+    (conflicts == 0 && cdt.num_vertices() == given).then_some(cdt)
+}
+
+/// The weights of `b` and `c` at `p` in the triangle (a, b, c).
+fn barycentric(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> Option<(f64, f64)> {
+    let det = (b - a).perp_dot(c - a);
+    if det == 0.0 {
+        return None;
+    }
+    Some(((p - a).perp_dot(c - a) / det, (b - a).perp_dot(p - a) / det))
+}
+
+/// The label of the face left of the directed edge (a, b) of `cdt`.
+fn side_label(cdt: &Cdt, labels: &[u32], a: u32, b: u32) -> Option<u32> {
+    let handle = |i: u32| FixedVertexHandle::from_index(i as usize);
+    let d = cdt.get_edge_from_neighbors(handle(a), handle(b))?;
+    d.face().as_inner().map(|f| labels[f.fix().index()])
+}
+
+/// The faces of `cdt` reached from the left of the directed edges `starts` without
+/// crossing an edge of `barrier` (vertex pairs, low first): the inside of a closed rim.
+fn reached(cdt: &Cdt, starts: &[(u32, u32)], barrier: &HashSet<(u32, u32)>) -> Option<Vec<bool>> {
+    let handle = |i: u32| FixedVertexHandle::from_index(i as usize);
+    let mut on = vec![false; cdt.num_all_faces()];
+    let mut stack = Vec::new();
+    for &(a, b) in starts {
+        let f = cdt
+            .get_edge_from_neighbors(handle(a), handle(b))?
+            .face()
+            .as_inner()?;
+        if !on[f.fix().index()] {
+            on[f.fix().index()] = true;
+            stack.push(f.fix());
+        }
+    }
+    while let Some(g) = stack.pop() {
+        for e in cdt.face(g).adjacent_edges() {
+            let [a, b] = e.vertices().map(|v| v.fix().index() as u32);
+            if barrier.contains(&(a.min(b), a.max(b))) {
+                continue;
+            }
+            if let Some(h) = e.rev().face().as_inner() {
+                if !on[h.fix().index()] {
+                    on[h.fix().index()] = true;
+                    stack.push(h.fix());
+                }
+            }
+        }
+    }
+    Some(on)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::{Outline, Tolerance};
+    use crate::piece::Pendant;
+    use crate::solid::check;
+
+    fn square(lo: DVec2, side: f64) -> Vec<DVec2> {
+        vec![
+            lo,
+            lo + DVec2::new(side, 0.0),
+            lo + DVec2::splat(side),
+            lo + DVec2::new(0.0, side),
+        ]
+    }
+
+    /// A flat square plate 10 × 10 × 1 mm with squares raised, sunk and pierced: each
+    /// changes the volume by its slab, exactly, and the solid is one valid shell.
+    #[test]
+    fn a_flat_plate_gains_and_loses_each_square_slab_exactly() {
+        let p = Pendant {
+            outline: Outline::new(square(DVec2::splat(-5.0), 10.0)),
+            thickness_mm: 1.0,
+            dome_mm: 0.0,
+            bail_mm: 0.0,
+            bail_wire_mm: 0.8,
+            loops_at_ends: false,
+            post_mm: 0.0,
+            pole: None,
+        };
+        let surface = p.surface();
+        let chart = SheetChart::of(&surface);
+        let (points, triangles) = p.face_triangulation(Tolerance::default()).unwrap();
+        let heights: Vec<f64> = points.iter().map(|&q| p.height_at(q)).collect();
+        let (lo, hi) = p.bounds();
+        let size = hi - lo;
+        let plate = Plate {
+            points: &points,
+            triangles: &triangles,
+            heights: &heights,
+            to_plate: &|s| lo + chart.to_uv(s) * size,
+            to_sheet: &|q| chart.to_sheet((q - lo) / size),
+        };
+        let region = |at: DVec2, side: f64, rise: Rise| Region {
+            shape: vec![square(at, side)],
+            rise,
+        };
+        let regions = [
+            region(DVec2::new(1.0, 1.0), 2.0, Rise::By(0.5)),
+            region(DVec2::new(6.0, 6.0), 2.0, Rise::Through),
+            region(DVec2::new(1.0, 6.0), 3.0, Rise::By(-0.3)),
+            // Straddling the plain face's own diagonal: split where it crosses it.
+            region(DVec2::new(4.5, 4.0), 1.5, Rise::By(0.2)),
+        ];
+        let m = plate_relief(&plate, &surface, chart, &regions).expect("built on the face");
+        let c = check::check(&m.as_written());
+        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+        let want = 100.0 + 4.0 * 0.5 - 4.0 * 1.0 - 9.0 * 0.3 + 2.25 * 0.2;
+        assert!((m.volume() - want).abs() < 1e-9, "{} vs {want}", m.volume());
+        // Overlapping squares are the booleans' to join.
+        let overlapping = [
+            region(DVec2::new(1.0, 1.0), 2.0, Rise::By(0.5)),
+            region(DVec2::new(2.0, 2.0), 2.0, Rise::By(0.5)),
+        ];
+        assert!(plate_relief(&plate, &surface, chart, &overlapping).is_none());
+        // As is a square over the rim.
+        let over = [region(DVec2::new(9.0, 4.0), 2.0, Rise::By(0.5))];
+        assert!(plate_relief(&plate, &surface, chart, &over).is_none());
+    }
+}
