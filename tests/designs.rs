@@ -603,9 +603,12 @@ fn a_3_mm_motif_keeps_its_true_size_on_a_pendant_dome() {
         (f64::INFINITY, f64::NEG_INFINITY),
         (f64::INFINITY, f64::NEG_INFINITY),
     );
+    // The top stands its height off the faceted face, which sags under the dome by up to
+    // the tolerance between its corners.
+    let within = 3e-3 + d.tolerance.mm();
     for t in &b.mesh.triangles {
         let [a, q, r] = t.map(|i| b.mesh.vertices[i as usize]);
-        if [a, q, r].iter().all(|v| (off(*v) - 0.02).abs() < 3e-3) {
+        if [a, q, r].iter().all(|v| (off(*v) - 0.02).abs() < within) {
             area += 0.5 * (q - a).cross(r - a).length();
             for v in [a, q, r] {
                 xs = (xs.0.min(v.x), xs.1.max(v.x));
