@@ -420,20 +420,7 @@ impl<'a> Raised<'a> {
     ) -> Self {
         let lifts = placed
             .iter()
-            .map(|p| match p.rise {
-                Rise::By(h) => Some((
-                    Lift::of(
-                        &p.face,
-                        surface,
-                        chart,
-                        false,
-                        sharp_angle(surface, h.abs()),
-                        (h.min(0.0), h.max(0.0)),
-                    ),
-                    h,
-                )),
-                Rise::Through => None,
-            })
+            .map(|p| region_lift(&p.face, p.rise, surface, chart))
             .collect();
         Raised {
             lifts,
@@ -478,6 +465,31 @@ impl<'a> Raised<'a> {
         }
         Some(())
     }
+}
+
+/// How a raised or sunk region's points are lifted off the face, and its height; `None`
+/// for a piercing.
+pub(super) fn region_lift(
+    shape: &Shape,
+    rise: Rise,
+    surface: &dyn Surface,
+    chart: SheetChart,
+) -> Option<(Lift, f64)> {
+    let Rise::By(h) = rise else {
+        return None;
+    };
+    let sharp = sharp_angle(surface, h.abs());
+    Some((
+        Lift::of(
+            shape,
+            surface,
+            chart,
+            false,
+            sharp,
+            (h.min(0.0), h.max(0.0)),
+        ),
+        h,
+    ))
 }
 
 /// A band's face as facets: `corner(u, row)` at each of the `columns` (sheet x, seam

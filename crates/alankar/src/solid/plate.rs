@@ -16,9 +16,9 @@ use glam::{DVec2, DVec3};
 use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, PositionInTriangulation, Triangulation};
 
-use super::band::{label_faces, Region, Rise, OUTSIDE};
+use super::band::{label_faces, region_lift, Region, OUTSIDE};
 use super::mesh::Mesh;
-use super::relief::{sharp_angle, Lift};
+use super::relief::Lift;
 use crate::surface::{SheetChart, Surface};
 
 type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
@@ -211,20 +211,7 @@ pub fn plate_relief(
     // Each region's lift, and its top vertices as faces and walls ask for them.
     let lifts: Vec<Option<(Lift, f64)>> = regions
         .iter()
-        .map(|r| match r.rise {
-            Rise::By(h) => Some((
-                Lift::of(
-                    &r.shape,
-                    surface,
-                    chart,
-                    false,
-                    sharp_angle(surface, h.abs()),
-                    (h.min(0.0), h.max(0.0)),
-                ),
-                h,
-            )),
-            Rise::Through => None,
-        })
+        .map(|r| region_lift(&r.shape, r.rise, surface, chart))
         .collect();
     let mut top = vec![u32::MAX; points.len()];
     let mut top_of = |mesh: &mut Mesh, v: u32, region: u32| -> Option<u32> {
@@ -497,6 +484,7 @@ mod tests {
     use super::*;
     use crate::geom::{Outline, Tolerance};
     use crate::piece::Pendant;
+    use crate::solid::band::Rise;
     use crate::solid::check;
 
     fn square(lo: DVec2, side: f64) -> Vec<DVec2> {
