@@ -51,30 +51,8 @@ pub fn plate_relief(
     if plate.heights.len() != n || n < 3 {
         return None;
     }
-    // The plain face's edges, and its rim (the edges of one triangle, interior on the left).
-    let mut uses: HashMap<(u32, u32), u32> = HashMap::new();
-    for t in plate.triangles {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            *uses.entry((a.min(b), a.max(b))).or_default() += 1;
-        }
-    }
-    let rim: Vec<(u32, u32)> = plate
-        .triangles
-        .iter()
-        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
-        .filter(|&(a, b)| uses[&(a.min(b), a.max(b))] == 1)
-        .collect();
-    let pt = |p: DVec2| Point2::new(p.x, p.y);
-    let mut plain_edges: Vec<[usize; 2]> = uses
-        .keys()
-        .map(|&(a, b)| [a as usize, b as usize])
-        .collect();
-    plain_edges.sort_unstable();
-    let base = loaded(plate.points.iter().map(|&p| pt(p)).collect(), plain_edges)?;
-
-    // The regions in the plate's plane, each ring's edges added split where they cross
-    // the facets' edges: the outline's edges, in order, region on the left.
+    let (base, rim) = plain_face(plate)?;
+    // The regions in the plate's plane, snapped onto the facets' corners.
     let near = Near::of(plate.points);
     let shapes: Vec<Vec<Vec<DVec2>>> = regions
         .iter()
@@ -88,44 +66,11 @@ pub fn plate_relief(
                 .collect()
         })
         .collect();
-    let mut cdt = base.clone();
-    let mut outline_edges: Vec<(u32, u32)> = Vec::new();
-    for shape in &shapes {
-        for ring in shape {
-            let handles: Vec<FixedVertexHandle> = ring
-                .iter()
-                .map(|&p| cdt.insert(pt(p)).ok())
-                .collect::<Option<_>>()?;
-            for i in 0..handles.len() {
-                let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
-                if a == b {
-                    return None;
-                }
-                for e in cdt.add_constraint_and_split(a, b, |p| p) {
-                    let d = cdt.directed_edge(e);
-                    outline_edges
-                        .push((d.from().fix().index() as u32, d.to().fix().index() as u32));
-                }
-            }
-        }
-    }
-    // Touching or crossing outlines (a point of one on another) are the booleans' to
-    // resolve.
+    let (cdt, outline_edges) = with_outlines(&base, &shapes)?;
     let outline: HashSet<(u32, u32)> = outline_edges
         .iter()
         .map(|&(a, b)| (a.min(b), a.max(b)))
         .collect();
-    if outline.len() != outline_edges.len() {
-        return None;
-    }
-    // A later ring's point on an earlier ring's edge splits it: touching outlines.
-    let handle = |i: u32| FixedVertexHandle::from_index(i as usize);
-    if outline_edges
-        .iter()
-        .any(|&(a, b)| cdt.get_edge_from_neighbors(handle(a), handle(b)).is_none())
-    {
-        return None;
-    }
     let bounded: Vec<(&Vec<Vec<DVec2>>, DVec2, DVec2)> = shapes
         .iter()
         .map(|s| {
@@ -139,28 +84,161 @@ pub fn plate_relief(
         })
         .collect();
     let labels = label_faces(&cdt, &bounded, &outline);
-    // Where an outline crossed a facet's edge a hair from its corner, the point made
-    // there would merge with the corner in a file's f32: the booleans' to do.
     let points: Vec<DVec2> = cdt
         .vertices()
         .map(|v| DVec2::new(v.position().x, v.position().y))
         .collect();
+    // Where an outline crossed a facet's edge a hair from its corner, the point made
+    // there would merge with the corner in a file's f32: the booleans' to do.
     let made = Near::of(&points);
     if (n..points.len()).any(|v| made.within(points[v], SNAP_MM, v)) {
         return None;
     }
+    let height = heights(&base, &points, plate.heights)?;
+    let faces = on_plate(&cdt, &labels, &rim, &height)?;
 
-    // Each point's height on its plain facet.
+    let mut mesh = Mesh {
+        vertices: points
+            .iter()
+            .zip(&height)
+            .map(|(p, &h)| DVec3::new(p.x, p.y, if h.is_nan() { 0.0 } else { h }))
+            .collect(),
+        ..Default::default()
+    };
+    // Each region's lift, and its top vertices as faces and walls ask for them (the
+    // face's own vertex `v` is the foot under the top).
+    let lifts: Vec<Option<(Lift, f64)>> = regions
+        .iter()
+        .map(|r| region_lift(&r.shape, r.rise, surface, chart))
+        .collect();
+    let mut top = vec![u32::MAX; points.len()];
+    let mut top_of = |mesh: &mut Mesh, v: u32, region: u32| -> Option<u32> {
+        let (lift, h) = lifts[region as usize].as_ref()?;
+        if top[v as usize] == u32::MAX {
+            let s = (plate.to_sheet)(points[v as usize]);
+            let offset = lift.point(surface, chart, s, *h) - surface.point(chart.to_uv(s));
+            let at = mesh.vertices[v as usize] + offset;
+            mesh.vertices.push(at);
+            top[v as usize] = mesh.vertices.len() as u32 - 1;
+        }
+        Some(top[v as usize])
+    };
+    for &(t, label) in &faces {
+        if label == OUTSIDE {
+            mesh.triangles.push(t);
+        } else if lifts[label as usize].is_some() {
+            let mut tri = [0; 3];
+            for k in 0..3 {
+                tri[k] = top_of(&mut mesh, t[k], label)?;
+            }
+            mesh.triangles.push(tri);
+        }
+    }
+    // Walls along every outline: to the region's height, or (a piercing's) down to the
+    // back.
+    let mut through = Vec::new();
+    for &(a, b) in &outline_edges {
+        let left = side_label(&cdt, &labels, a, b)?;
+        let right = side_label(&cdt, &labels, b, a)?;
+        let (from, to, region) = match (left, right) {
+            (l, OUTSIDE) if l != OUTSIDE => (a, b, l),
+            (OUTSIDE, r) if r != OUTSIDE => (b, a, r),
+            _ => return None,
+        };
+        if lifts[region as usize].is_some() {
+            let (ta, tb) = (
+                top_of(&mut mesh, from, region)?,
+                top_of(&mut mesh, to, region)?,
+            );
+            mesh.triangles.push([from, to, tb]);
+            mesh.triangles.push([from, tb, ta]);
+        } else {
+            through.push((from, to));
+        }
+    }
+    with_back(&mut mesh, &points, &rim, &through)?;
+    Some(mesh.compacted())
+}
+
+/// The plain face triangulated again with its every edge a constraint (so its facets are
+/// found by point location), and its rim: the edges of one triangle, interior on the
+/// left.
+fn plain_face(plate: &Plate) -> Option<(Cdt, Vec<(u32, u32)>)> {
+    let mut uses: HashMap<(u32, u32), u32> = HashMap::new();
+    for t in plate.triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            *uses.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let rim: Vec<(u32, u32)> = plate
+        .triangles
+        .iter()
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+        .filter(|&(a, b)| uses[&(a.min(b), a.max(b))] == 1)
+        .collect();
+    let mut edges: Vec<[usize; 2]> = uses
+        .keys()
+        .map(|&(a, b)| [a as usize, b as usize])
+        .collect();
+    edges.sort_unstable();
+    let base = loaded(plate.points.iter().map(|&p| pt(p)).collect(), edges)?;
+    Some((base, rim))
+}
+
+fn pt(p: DVec2) -> Point2<f64> {
+    Point2::new(p.x, p.y)
+}
+
+/// `base` with every ring of `shapes` added, its edges split where they cross the
+/// facets' edges; and the outlines' edges, in order, each shape on its left. `None`
+/// where outlines touch or cross (a point of one on another).
+fn with_outlines(base: &Cdt, shapes: &[Vec<Vec<DVec2>>]) -> Option<(Cdt, Vec<(u32, u32)>)> {
+    let mut cdt = base.clone();
+    let mut edges: Vec<(u32, u32)> = Vec::new();
+    for ring in shapes.iter().flatten() {
+        let handles: Vec<FixedVertexHandle> = ring
+            .iter()
+            .map(|&p| cdt.insert(pt(p)).ok())
+            .collect::<Option<_>>()?;
+        for i in 0..handles.len() {
+            let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
+            if a == b {
+                return None;
+            }
+            for e in cdt.add_constraint_and_split(a, b, |p| p) {
+                let d = cdt.directed_edge(e);
+                edges.push((d.from().fix().index() as u32, d.to().fix().index() as u32));
+            }
+        }
+    }
+    let set: HashSet<(u32, u32)> = edges.iter().map(|&(a, b)| (a.min(b), a.max(b))).collect();
+    // An edge twice, or a later ring's point on an earlier ring's edge (splitting it).
+    let handle = |i: u32| FixedVertexHandle::from_index(i as usize);
+    if set.len() != edges.len()
+        || edges
+            .iter()
+            .any(|&(a, b)| cdt.get_edge_from_neighbors(handle(a), handle(b)).is_none())
+    {
+        return None;
+    }
+    Some((cdt, edges))
+}
+
+/// Each of `points` (the plain face's first, with their `plain` heights) on its plain
+/// facet: an outline's point, or where it crossed a facet's edge, on the facet's plane
+/// (NaN off the plate).
+fn heights(base: &Cdt, points: &[DVec2], plain: &[f64]) -> Option<Vec<f64>> {
+    let n = plain.len();
     let mut height: Vec<f64> = vec![f64::NAN; points.len()];
-    height[..n].copy_from_slice(plate.heights);
+    height[..n].copy_from_slice(plain);
     for v in n..points.len() {
-        // An outline's point, or where it crossed a facet's edge: on the facet's plane.
         let p = points[v];
         let (a, b) = match base.locate(pt(p)) {
             PositionInTriangulation::OnFace(g) => {
                 let corners = base.face(g).vertices().map(|v| v.fix().index());
                 let [a, b, c] = corners.map(|i| points[i]);
-                let [ha, hb, hc] = corners.map(|i| plate.heights[i]);
+                let [ha, hb, hc] = corners.map(|i| plain[i]);
                 let (wb, wc) = barycentric(p, a, b, c)?;
                 height[v] = ha + wb * (hb - ha) + wc * (hc - ha);
                 continue;
@@ -178,14 +256,23 @@ pub fn plate_relief(
         } else {
             ((p - pa).dot(pb - pa) / pa.distance_squared(pb)).clamp(0.0, 1.0)
         };
-        height[v] = plate.heights[a] + s * (plate.heights[b] - plate.heights[a]);
+        height[v] = plain[a] + s * (plain[b] - plain[a]);
     }
-    // The faces on the plate: those reached from inside the rim without crossing it (the
-    // rest fill the hull of an outline that is not convex, or are slivers along a rim
-    // that turns by a hair). Nothing of a region may lie off the plate.
+    Some(height)
+}
+
+/// The faces of `cdt` on the plate, with their labels: those reached from inside the rim
+/// without crossing it (the rest fill the hull of an outline that is not convex, or are
+/// slivers along a rim that turns by a hair). `None` where a region lies off the plate.
+fn on_plate(
+    cdt: &Cdt,
+    labels: &[u32],
+    rim: &[(u32, u32)],
+    height: &[f64],
+) -> Option<Vec<([u32; 3], u32)>> {
     let rim_set: HashSet<(u32, u32)> = rim.iter().map(|&(a, b)| (a.min(b), a.max(b))).collect();
-    let on = reached(&cdt, &rim, &rim_set)?;
-    let mut faces: Vec<([u32; 3], u32)> = Vec::with_capacity(cdt.num_inner_faces());
+    let on = reached(cdt, rim, &rim_set)?;
+    let mut faces = Vec::with_capacity(cdt.num_inner_faces());
     for f in cdt.inner_faces() {
         let t = f.vertices().map(|v| v.fix().index() as u32);
         let label = labels[f.fix().index()];
@@ -200,135 +287,66 @@ pub fn plate_relief(
         }
         faces.push((t, label));
     }
+    Some(faces)
+}
 
-    let mut mesh = Mesh::default();
-    let foot: Vec<u32> = (0..points.len() as u32).collect();
-    mesh.vertices = points
-        .iter()
-        .zip(&height)
-        .map(|(p, &h)| DVec3::new(p.x, p.y, if h.is_nan() { 0.0 } else { h }))
-        .collect();
-    // Each region's lift, and its top vertices as faces and walls ask for them.
-    let lifts: Vec<Option<(Lift, f64)>> = regions
-        .iter()
-        .map(|r| region_lift(&r.shape, r.rise, surface, chart))
-        .collect();
-    let mut top = vec![u32::MAX; points.len()];
-    let mut top_of = |mesh: &mut Mesh, v: u32, region: u32| -> Option<u32> {
-        let (lift, h) = lifts[region as usize].as_ref()?;
-        if top[v as usize] == u32::MAX {
-            let s = (plate.to_sheet)(points[v as usize]);
-            let offset = lift.point(surface, chart, s, *h) - surface.point(chart.to_uv(s));
-            let at = mesh.vertices[foot[v as usize] as usize] + offset;
-            mesh.vertices.push(at);
-            top[v as usize] = mesh.vertices.len() as u32 - 1;
-        }
-        Some(top[v as usize])
-    };
-    for &(t, label) in &faces {
-        if label == OUTSIDE {
-            mesh.triangles.push(t);
-        } else if lifts[label as usize].is_some() {
-            let mut tri = [0; 3];
-            for k in 0..3 {
-                tri[k] = top_of(&mut mesh, t[k], label)?;
-            }
-            mesh.triangles.push(tri);
-        }
-    }
-
-    // The back: the rim and the piercings' outlines, flat at z = 0, facing down.
+/// The back added to `mesh` (whose first vertices are the face's `points`): flat at
+/// z = 0, facing down, triangulated with the rim and the piercings' outlines (`through`,
+/// the face's edges with the piercing on their left); each piercing's wall down to it,
+/// and the rim's wall from the face's edge to the back's.
+fn with_back(
+    mesh: &mut Mesh,
+    points: &[DVec2],
+    rim: &[(u32, u32)],
+    through: &[(u32, u32)],
+) -> Option<()> {
     let mut back_points: Vec<DVec2> = Vec::new();
-    let mut back_index: HashMap<(u64, u64), usize> = HashMap::new();
-    let mut back_point = |p: DVec2, list: &mut Vec<DVec2>| -> usize {
-        *back_index
+    let mut index: HashMap<(u64, u64), usize> = HashMap::new();
+    let mut at = |v: u32| -> usize {
+        let p = points[v as usize];
+        *index
             .entry((p.x.to_bits(), p.y.to_bits()))
             .or_insert_with(|| {
-                list.push(p);
-                list.len() - 1
+                back_points.push(p);
+                back_points.len() - 1
             })
     };
-    let mut back_edges: Vec<[usize; 2]> = Vec::new();
-    for &(a, b) in &rim {
-        let (i, j) = (
-            back_point(points[a as usize], &mut back_points),
-            back_point(points[b as usize], &mut back_points),
-        );
-        back_edges.push([i, j]);
-    }
-    // Walls along every outline: to the region's height, or down to the back.
-    let mut through_walls = Vec::new();
-    for &(a, b) in &outline_edges {
-        let left = side_label(&cdt, &labels, a, b)?;
-        let right = side_label(&cdt, &labels, b, a)?;
-        let (from, to, region) = match (left, right) {
-            (l, OUTSIDE) if l != OUTSIDE => (a, b, l),
-            (OUTSIDE, r) if r != OUTSIDE => (b, a, r),
-            _ => return None,
-        };
-        if lifts[region as usize].is_some() {
-            let (fa, fb) = (foot[from as usize], foot[to as usize]);
-            let (ta, tb) = (
-                top_of(&mut mesh, from, region)?,
-                top_of(&mut mesh, to, region)?,
-            );
-            mesh.triangles.push([fa, fb, tb]);
-            mesh.triangles.push([fa, tb, ta]);
-        } else {
-            let (i, j) = (
-                back_point(points[from as usize], &mut back_points),
-                back_point(points[to as usize], &mut back_points),
-            );
-            back_edges.push([i, j]);
-            through_walls.push((from, to, i, j));
-        }
-    }
-    let back = loaded(
-        back_points.iter().map(|&p| pt(p)).collect(),
-        back_edges.clone(),
-    )?;
-    let first_back = mesh.vertices.len() as u32;
+    let rim_back: Vec<[usize; 2]> = rim.iter().map(|&(a, b)| [at(a), at(b)]).collect();
+    let through_back: Vec<[usize; 2]> = through.iter().map(|&(a, b)| [at(a), at(b)]).collect();
+    let edges: Vec<[usize; 2]> = rim_back.iter().chain(&through_back).copied().collect();
+    let back = loaded(back_points.iter().map(|&p| pt(p)).collect(), edges.clone())?;
+    let first = mesh.vertices.len() as u32;
     mesh.vertices
         .extend(back_points.iter().map(|p| DVec3::new(p.x, p.y, 0.0)));
     // The back's faces inside the rim and outside every piercing.
-    let barrier: HashSet<(u32, u32)> = back_edges
+    let barrier: HashSet<(u32, u32)> = edges
         .iter()
         .map(|&[a, b]| (a.min(b) as u32, a.max(b) as u32))
         .collect();
-    let back_rim: Vec<(u32, u32)> = back_edges[..rim.len()]
+    let starts: Vec<(u32, u32)> = rim_back
         .iter()
         .map(|&[a, b]| (a as u32, b as u32))
         .collect();
-    let kept = reached(&back, &back_rim, &barrier)?;
+    let kept = reached(&back, &starts, &barrier)?;
     for f in back.inner_faces() {
         if kept[f.fix().index()] {
-            let t = f.vertices().map(|v| first_back + v.fix().index() as u32);
+            let t = f.vertices().map(|v| first + v.fix().index() as u32);
             mesh.triangles.push([t[0], t[2], t[1]]);
         }
     }
-    for (from, to, i, j) in through_walls {
-        let (fa, fb) = (foot[from as usize], foot[to as usize]);
-        let (ba, bb) = (first_back + i as u32, first_back + j as u32);
-        mesh.triangles.push([fa, fb, bb]);
-        mesh.triangles.push([fa, bb, ba]);
+    // Each piercing's wall (the piercing on the left of (a, b)) and the rim's (the plate
+    // on the left): the face's edge down to the back's.
+    for (&(a, b), &[i, j]) in through.iter().zip(&through_back) {
+        let (ba, bb) = (first + i as u32, first + j as u32);
+        mesh.triangles.push([a, b, bb]);
+        mesh.triangles.push([a, bb, ba]);
     }
-    // The rim: the face's edge down to the back's.
-    for &(a, b) in &rim {
-        let (ta, tb) = (foot[a as usize], foot[b as usize]);
-        let ba = first_back
-            + back_index[&(
-                points[a as usize].x.to_bits(),
-                points[a as usize].y.to_bits(),
-            )] as u32;
-        let bb = first_back
-            + back_index[&(
-                points[b as usize].x.to_bits(),
-                points[b as usize].y.to_bits(),
-            )] as u32;
-        mesh.triangles.push([ba, bb, tb]);
-        mesh.triangles.push([ba, tb, ta]);
+    for (&(a, b), &[i, j]) in rim.iter().zip(&rim_back) {
+        let (ba, bb) = (first + i as u32, first + j as u32);
+        mesh.triangles.push([ba, bb, b]);
+        mesh.triangles.push([ba, b, a]);
     }
-    Some(mesh.compacted())
+    Some(())
 }
 
 /// How near a facet's corner an outline's point or edge is moved onto it, mm: far below
