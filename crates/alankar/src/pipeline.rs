@@ -221,16 +221,16 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
 /// runs all round a band's seam, or what the face cannot take.
 fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option<OnFace> {
     use crate::piece::Piece;
-    enum Plain {
+    enum Plain<'a> {
         Band(Box<dyn solid::Faces>),
-        Plate(crate::piece::Pendant),
+        Plate(&'a crate::piece::Pendant),
     }
     let plain = match &design.piece {
         Piece::Bangle(band) => Plain::Band(Box::new(band.face_band(design.tolerance))),
         Piece::Ring(ring) | Piece::ShapedBangle(ring) => {
             Plain::Band(Box::new(ring.faces(design.tolerance)?))
         }
-        Piece::Pendant(p) => Plain::Plate(p.clone()),
+        Piece::Pendant(p) => Plain::Plate(p),
         _ => return None,
     };
     let surface = design.piece.surface();
@@ -543,11 +543,11 @@ fn finished(mut mesh: Mesh, shrinkage: f64) -> (Mesh, Mesh, solid::MeshChecks) {
         written = solid::flip_flat_triangles(solid::collapse_short_edges(written, SLIVER_MM));
         mesh = written.clone();
     }
-    let mut checks = solid::check(&written);
     // A sliver a few µm thin that rounding tilted through its neighbour: mend it (a flip
     // can leave its neighbour the next sliver to mend, so a few rounds).
-    if let Some((mended, c)) = solid::mend_clashes(&written, &checks, NEEDLE_MM, 12) {
-        (written, checks) = (mended, c);
+    let (checks, mended) = solid::check_mended(&written, NEEDLE_MM, 12);
+    if let Some(m) = mended {
+        written = m;
         mesh = written.clone();
     }
     (mesh, written, checks)

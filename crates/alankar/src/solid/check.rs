@@ -123,6 +123,11 @@ pub fn edges_closed_and_oriented(mesh: &Mesh) -> bool {
 /// Checks `mesh` as a solid. Linear in the triangles but for the self-intersection scan,
 /// which tests only triangles whose boxes share a grid cell.
 pub fn check(mesh: &Mesh) -> MeshChecks {
+    check_and_clashes(mesh).0
+}
+
+/// [`check`], with the clashing pairs its self-intersection scan found.
+pub(super) fn check_and_clashes(mesh: &Mesh) -> (MeshChecks, Vec<(u32, u32)>) {
     let mut r = MeshChecks {
         triangles: mesh.triangles.len(),
         non_finite_vertices: mesh.vertices.iter().filter(|p| !p.is_finite()).count(),
@@ -132,7 +137,7 @@ pub fn check(mesh: &Mesh) -> MeshChecks {
     let nv = mesh.vertices.len() as u32;
     if mesh.triangles.iter().flatten().any(|&i| i >= nv) {
         r.degenerate_triangles = mesh.triangles.len();
-        return r;
+        return (r, Vec::new());
     }
     edge_checks(mesh, &mut r);
     let fans = fans(mesh);
@@ -142,10 +147,12 @@ pub fn check(mesh: &Mesh) -> MeshChecks {
         .filter(|&t| is_degenerate(mesh, t))
         .count();
     r.shells = shells(mesh);
+    let mut pairs = Vec::new();
     if r.non_finite_vertices == 0 {
-        r.self_intersections = clashes_with(mesh, &fans).len();
+        pairs = clashes_with(mesh, &fans);
+        r.self_intersections = pairs.len();
     }
-    r
+    (r, pairs)
 }
 
 fn edge_checks(mesh: &Mesh, r: &mut MeshChecks) {
@@ -311,12 +318,7 @@ fn clashes_with(mesh: &Mesh, fans: &[Fan]) -> Vec<(u32, u32)> {
     if n < 2 {
         return Vec::new();
     }
-    let boxes: Vec<Box3> = (0..n)
-        .map(|t| {
-            let [a, b, c] = mesh.corners(t);
-            (a.min(b).min(c), a.max(b).max(c))
-        })
-        .collect();
+    let boxes = triangle_boxes(mesh);
     let tree = Bvh::new(&boxes);
     let found = std::sync::Mutex::new(Vec::new());
     tree.pairs(&|s, t| {
@@ -356,13 +358,7 @@ pub(super) fn clashes_near(mesh: &Mesh, near: &[Box3]) -> (Vec<(u32, u32)>, bool
     if near.is_empty() || n < 2 {
         return (Vec::new(), false);
     }
-    let boxes: Vec<Box3> = (0..n)
-        .into_par_iter()
-        .map(|t| {
-            let [a, b, c] = mesh.corners(t);
-            (a.min(b).min(c), a.max(b).max(c))
-        })
-        .collect();
+    let boxes = triangle_boxes(mesh);
     let places = Bvh::new(near);
     let close: Vec<u32> = (0..n as u32)
         .into_par_iter()
@@ -378,17 +374,7 @@ pub(super) fn clashes_near(mesh: &Mesh, near: &[Box3]) -> (Vec<(u32, u32)>, bool
             corner[v as usize] = true;
         }
     }
-    let mut corners: Vec<(u32, u32, u32)> = mesh
-        .triangles
-        .par_iter()
-        .flat_map_iter(|&[a, b, c]| [(a, b, c), (b, c, a), (c, a, b)])
-        .filter(|c| corner[c.0 as usize])
-        .collect();
-    corners.par_sort_unstable();
-    let mut fans = vec![Fan::Unused; mesh.vertices.len()];
-    for fan in corners.chunk_by(|x, y| x.0 == y.0) {
-        fans[fan[0].0 as usize] = fan_kind(mesh, fan);
-    }
+    let fans = fans_where(mesh, |v| corner[v as usize]);
     let pinched = fans.contains(&Fan::Pinched);
     let close_boxes: Vec<Box3> = close.iter().map(|&t| boxes[t as usize]).collect();
     let tree = Bvh::new(&close_boxes);
@@ -428,10 +414,16 @@ enum Fan {
 
 /// Each vertex's fan.
 fn fans(mesh: &Mesh) -> Vec<Fan> {
+    fans_where(mesh, |_| true)
+}
+
+/// The fans of the vertices `keep` names (the rest [`Fan::Unused`]).
+fn fans_where(mesh: &Mesh, keep: impl Fn(u32) -> bool + Sync) -> Vec<Fan> {
     let mut corners: Vec<(u32, u32, u32)> = mesh
         .triangles
-        .iter()
-        .flat_map(|&[a, b, c]| [(a, b, c), (b, c, a), (c, a, b)])
+        .par_iter()
+        .flat_map_iter(|&[a, b, c]| [(a, b, c), (b, c, a), (c, a, b)])
+        .filter(|c| keep(c.0))
         .collect();
     corners.par_sort_unstable();
     let mut fans = vec![Fan::Unused; mesh.vertices.len()];
@@ -488,6 +480,17 @@ fn fan_kind(mesh: &Mesh, fan: &[(u32, u32, u32)]) -> Fan {
     } else {
         Fan::Cycle
     }
+}
+
+/// Each triangle's box.
+fn triangle_boxes(mesh: &Mesh) -> Vec<Box3> {
+    (0..mesh.triangles.len())
+        .into_par_iter()
+        .map(|t| {
+            let [a, b, c] = mesh.corners(t);
+            (a.min(b).min(c), a.max(b).max(c))
+        })
+        .collect()
 }
 
 /// An axis-aligned box: its low and high corners.

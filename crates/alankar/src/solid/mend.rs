@@ -106,7 +106,7 @@ fn collapse_edges(mut mesh: Mesh, mut edges: Vec<(u32, u32)>) -> (Mesh, Vec<Box3
 /// f32 can tilt a sliver a few µm (or nm) thin through its neighbour: of the triangles
 /// in the pairs, a needle (an edge shorter than `max_mm`) has that edge collapsed;
 /// failing any, a cap (a corner within `max_mm` of its long edge) has the long edge
-/// flipped. Either moves the surface by less than `max_mm`; [`mend_clashes`] calls it
+/// flipped. Either moves the surface by less than `max_mm`; [`check_mended`] calls it
 /// round by round until no pair is left.
 fn mend_slivers(mesh: Mesh, clashes: &[(u32, u32)], max_mm: f64) -> (Mesh, Vec<Box3>) {
     let mut needles = Vec::new();
@@ -136,25 +136,20 @@ fn mend_slivers(mesh: Mesh, clashes: &[(u32, u32)], max_mm: f64) -> (Mesh, Vec<B
     flip_long_edges(mesh, caps)
 }
 
-/// `mesh` (as written, and checked: `checks`) with its clashing slivers mended
-/// ([`mend_slivers`]) for at most `rounds` rounds — a flip can leave its neighbour the
-/// next sliver to mend — stopping where no pair clashes, where a round changes nothing
-/// (as every later one would change nothing too), or where the surface stops being a
-/// manifold; and its checks. After a round only the triangles near what it changed are
-/// tested again ([`check::clashes_near`]: a pair of triangles neither of which moved,
-/// nor clashed before, cannot clash now), and the mesh handed back is checked whole.
-/// `None` where nothing was mended.
-pub fn mend_clashes(
-    mesh: &Mesh,
-    checks: &MeshChecks,
-    max_mm: f64,
-    rounds: usize,
-) -> Option<(Mesh, MeshChecks)> {
+/// The checks of `mesh` (as written) and, where its slivers clash, the mesh with them
+/// mended ([`mend_slivers`]) and its checks: at most `rounds` rounds — a flip can leave
+/// its neighbour the next sliver to mend — stopping where no pair clashes, where a round
+/// changes nothing (as every later one would change nothing too), or where the surface
+/// stops being a manifold. The check's own clashes start the mending; after a round only
+/// the triangles near what it changed are tested again ([`check::clashes_near`]: a pair
+/// of triangles neither of which moved, nor clashed before, cannot clash now), and the
+/// mesh handed back is checked whole. The mesh is `None` where nothing was mended.
+pub fn check_mended(mesh: &Mesh, max_mm: f64, rounds: usize) -> (MeshChecks, Option<Mesh>) {
+    let (checks, mut pairs) = check::check_and_clashes(mesh);
     if checks.self_intersections == 0 || !checks.manifold {
-        return None;
+        return (checks, None);
     }
     let mut mesh = mesh.clone();
-    let mut pairs = check::clashes(&mesh);
     let mut changed_any = false;
     for _ in 0..rounds {
         if pairs.is_empty() {
@@ -179,10 +174,9 @@ pub fn mend_clashes(
         pairs = found;
     }
     if !changed_any {
-        return None;
+        return (checks, None);
     }
-    let checks = check::check(&mesh);
-    Some((mesh, checks))
+    (check::check(&mesh), Some(mesh))
 }
 
 /// The triangles of `mesh` whose corners are exactly collinear (or repeated).

@@ -16,7 +16,7 @@ pub use boolean::Kernel;
 pub use check::{
     check, clashes, edges_closed_and_oriented, first_clash, open_edges, shell_bounds, MeshChecks,
 };
-pub use mend::{collapse_short_edges, flat_when_written, flip_flat_triangles, mend_clashes};
+pub use mend::{check_mended, collapse_short_edges, flat_when_written, flip_flat_triangles};
 pub use mesh::Mesh;
 pub use plate::{plate_relief, Plate};
 pub use relief::{
