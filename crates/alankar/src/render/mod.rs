@@ -256,13 +256,50 @@ impl Image {
         }
     }
 
-    /// The picture as PNG bytes.
+    /// The picture as PNG bytes, compressed well (for files).
     pub fn png(&self) -> Result<Vec<u8>, String> {
-        let size =
-            tiny_skia::IntSize::from_wh(self.width, self.height).ok_or("a picture of no size")?;
-        let pix =
-            tiny_skia::Pixmap::from_vec(self.rgba.clone(), size).ok_or("a picture of no size")?;
-        pix.encode_png().map_err(|e| e.to_string())
+        self.encoded(png::Compression::Balanced)
+    }
+
+    /// The picture as PNG bytes, compressed quickly (for a picture sent at once, as the
+    /// studio's: about a third of the time, files a fifth larger).
+    pub fn png_quick(&self) -> Result<Vec<u8>, String> {
+        self.encoded(png::Compression::Fast)
+    }
+
+    fn encoded(&self, compression: png::Compression) -> Result<Vec<u8>, String> {
+        if self.width == 0 || self.height == 0 {
+            return Err("a picture of no size".into());
+        }
+        let mut out = Vec::new();
+        let mut encoder = png::Encoder::new(&mut out, self.width, self.height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_compression(compression);
+        let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+        // PNG holds straight alpha: a pixel that is not opaque is demultiplied.
+        let straight;
+        let data = if self.rgba.chunks_exact(4).all(|p| p[3] == 255) {
+            &self.rgba
+        } else {
+            straight = self
+                .rgba
+                .chunks_exact(4)
+                .flat_map(|p| {
+                    let a = p[3] as u32;
+                    let un = |c: u8| {
+                        (c as u32 * 255 + a / 2)
+                            .checked_div(a)
+                            .map_or(0, |v| v.min(255) as u8)
+                    };
+                    [un(p[0]), un(p[1]), un(p[2]), p[3]]
+                })
+                .collect::<Vec<u8>>();
+            &straight
+        };
+        writer.write_image_data(data).map_err(|e| e.to_string())?;
+        writer.finish().map_err(|e| e.to_string())?;
+        Ok(out)
     }
 }
 
@@ -288,8 +325,9 @@ pub enum RenderError {
 
 /// Sub-sample precision of the fixed-point grid: 1/256 of a sample.
 const SUB: f64 = 256.0;
-/// No triangle at a sample.
-const NONE: u32 = u32::MAX;
+/// No triangle at a sample (a sample holds its triangle's index + 1, so the buffers
+/// start zeroed: the allocator hands out zero pages, faulted in by the bands that use them).
+const NONE: u32 = 0;
 /// Normals of faces within this angle are averaged at a shared corner.
 const CREASE_DEG: f64 = 38.0;
 
@@ -397,7 +435,7 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
         }
     }
     // Rasterise: each band owns its rows of depth and triangle ids.
-    let mut depth = vec![f32::NEG_INFINITY; sw * sh];
+    let mut depth = vec![0.0f32; sw * sh];
     let mut ids = vec![NONE; sw * sh];
     depth
         .par_chunks_mut(BAND * sw)
@@ -415,9 +453,9 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
                 }
                 raster(a, b, c, row0, rows, sw, |x, y, z| {
                     let k = y * sw + x;
-                    if z > depth[k] {
+                    if ids[k] == NONE || z > depth[k] {
                         depth[k] = z;
-                        ids[k] = t;
+                        ids[k] = t + 1;
                     }
                 });
             }
@@ -430,6 +468,7 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
         if t == NONE {
             return None;
         }
+        let t = t - 1;
         let tri = mesh.triangles[t as usize];
         let p = |i: u32| {
             let q = screen[i as usize];
@@ -582,26 +621,26 @@ fn raster(
     };
     let edges = [edge(b, c), edge(c, a), edge(a, b)];
     let area = ((b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)) as f64;
-    let (za, zb, zc) = (a.2 as f64, b.2 as f64, c.2 as f64);
+    let (za, zb, zc) = (a.2 as f64 / -area, b.2 as f64 / -area, c.2 as f64 / -area);
+    // Each edge function (inside ≥ 0) at the row's first sample, and its step along x:
+    // exact integers, so the samples a triangle takes do not depend on where it starts.
+    let px0 = x0 * s + half;
+    let step = edges.map(|(_, _, dy, _)| dy * s);
     for y in y0..=y1 {
         let py = y * s + half;
+        let mut w = edges.map(|(p0, dx, dy, _)| dy * (px0 - p0.0) - dx * (py - p0.1));
+        // A triangle is convex: once a row has left it, the rest of the row is outside.
+        let mut entered = false;
         for x in x0..=x1 {
-            let px = x * s + half;
-            let mut w = [0i64; 3];
-            let mut inside = true;
-            for (k, (p0, dx, dy, bias)) in edges.iter().enumerate() {
-                // (p − p0) × d, sign chosen so inside is ≥ 0.
-                let e = dx * (py - p0.1) - dy * (px - p0.0);
-                let e = -e;
-                if e + bias < 0 {
-                    inside = false;
-                    break;
-                }
-                w[k] = e;
-            }
-            if inside {
-                let z = (w[0] as f64 * za + w[1] as f64 * zb + w[2] as f64 * zc) / -area;
+            if (0..3).all(|k| w[k] + edges[k].3 >= 0) {
+                entered = true;
+                let z = w[0] as f64 * za + w[1] as f64 * zb + w[2] as f64 * zc;
                 hit(x as usize, (y as usize) - row0, z as f32);
+            } else if entered {
+                break;
+            }
+            for k in 0..3 {
+                w[k] += step[k];
             }
         }
     }
@@ -806,6 +845,37 @@ pub fn turntable(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn decoded(png: &[u8]) -> (u32, u32, Vec<u8>) {
+        let mut reader = png::Decoder::new(std::io::Cursor::new(png))
+            .read_info()
+            .expect("a PNG");
+        let mut buf = vec![0; reader.output_buffer_size().expect("sized")];
+        let info = reader.next_frame(&mut buf).expect("a frame");
+        buf.truncate(info.buffer_size());
+        (info.width, info.height, buf)
+    }
+
+    #[test]
+    fn a_picture_reads_back_from_its_png_either_way_it_is_compressed() {
+        let mut pic = Image::filled(37, 21, [200, 150, 40]);
+        for (k, b) in pic.rgba.iter_mut().enumerate() {
+            if k % 4 != 3 {
+                *b = (k * 7 % 251) as u8;
+            }
+        }
+        for png in [pic.png(), pic.png_quick()] {
+            let (w, h, rgba) = decoded(&png.expect("encodes"));
+            assert_eq!((w, h), (37, 21));
+            assert_eq!(rgba, pic.rgba);
+        }
+        // A half-covered pixel (premultiplied) is written with straight alpha.
+        let mut half = Image::filled(16, 16, [0, 0, 0]);
+        half.rgba[..4].copy_from_slice(&[50, 100, 0, 128]);
+        let (_, _, rgba) = decoded(&half.png_quick().expect("encodes"));
+        assert_eq!(&rgba[..4], &[100, 199, 0, 128]);
+        assert_eq!(&rgba[4..8], &[0, 0, 0, 255]);
+    }
 
     #[test]
     fn triangles_sharing_edges_cover_every_sample_once() {

@@ -543,7 +543,7 @@ impl App {
         in_slot(&self.draws, DRAW_LIMIT, "drawing", move |_| {
             render::render(&mesh, &options)
                 .map_err(|e| e.to_string())
-                .and_then(|p| p.png())
+                .and_then(|p| p.png_quick())
                 .map_err(|e| failed(format!("internal error: {e}")))
         })
         .await
