@@ -662,22 +662,30 @@ function drawRuler() {
   window.alankar.rulerPx = mm * scale;
 }
 
+// Draws the current solid; resolves once the picture has come (or failed).
 function drawView() {
-  if (!S.key) return;
+  if (!S.key) return Promise.resolve();
   const img = $("view");
   const started = S.changedAt;
   const key = S.key;
   const size = Math.min(1024, Math.max(256, Math.round((img.clientWidth || 512) * (window.devicePixelRatio || 1) / 64) * 64));
-  img.onload = () => {
-    if (started && key === S.key) {
-      window.alankar.lastUpdateMs = performance.now() - started;
-      window.alankar.updates += 1;
-      window.alankar.lastKey = key;
-      S.changedAt = 0;
-    }
-    drawRuler();
-  };
-  img.src = `/api/view/${key}?${viewQuery(size)}`;
+  // A picture asked for before this one, not yet come, is superseded: its waiter goes on.
+  if (S.viewWaiting) S.viewWaiting();
+  return new Promise((resolve) => {
+    S.viewWaiting = resolve;
+    img.onload = () => {
+      if (started && key === S.key) {
+        window.alankar.lastUpdateMs = performance.now() - started;
+        window.alankar.updates += 1;
+        window.alankar.lastKey = key;
+        S.changedAt = 0;
+      }
+      drawRuler();
+      resolve();
+    };
+    img.onerror = () => resolve();
+    img.src = `/api/view/${key}?${viewQuery(size)}`;
+  });
 }
 
 function showReport(r, ms) {
@@ -728,7 +736,10 @@ async function rebuild() {
     const kind = kindOf(S.model && S.model.piece);
     if (S.viewKind !== kind) { S.view = { az: answer.view.az, el: answer.view.el, zoom: 1, pan: [0, 0] }; S.viewKind = kind; }
     showReport(answer.report, answer.ms);
-    drawView();
+    // The picture first; the flat pattern once it has come (on two cores the two
+    // would share them, and the picture is what the jeweller waits for).
+    await drawView();
+    if (seq !== S.seq) return;
     const flat = await post("/api/flat", { design: text, sketches: S.sketches }, controller.signal);
     if (seq === S.seq) showFlat(await flat.blob());
   } catch (e) {
