@@ -313,6 +313,14 @@ fn joined(mesh: &Mesh, others: &[Mesh], shrinkage: f64) -> Option<(Mesh, Mesh, s
         bodies.push(Kernel::import(o, "the plain piece").ok()?);
     }
     let solid = Kernel::union_all(bodies).ok()??;
+    // The union of a relief with a loop or a post leaves few slivers, where they meet: as
+    // the kernel made it, it is finished and checked as any face-built relief is (its
+    // kernel simplification took a third of the build), and simplified only where that
+    // fails.
+    let plain = finished(solid::check::fill_cavities(solid.mesh()).0, shrinkage);
+    if plain.2.is_valid() {
+        return Some(plain);
+    }
     finished_kernel(&solid, shrinkage).ok()
 }
 
