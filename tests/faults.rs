@@ -232,11 +232,18 @@ fn interrupted(s: &Scratch, signal: &str, delay: Duration) -> (Option<i32>, Stri
 #[test]
 fn an_interrupted_build_leaves_each_output_complete_or_as_it_was() {
     let s = Scratch::new("signal");
-    // How long the whole run takes here, so the signals land across it, writing too.
-    let t = std::time::Instant::now();
-    let out = alankar(&["build", "big.toml", "-o", "whole.stl", "--ascii"], &s.0);
-    assert!(out.status.success(), "{}", stderr(&out));
-    let whole = t.elapsed();
+    // How long the whole run takes here, so the signals land across it, writing too:
+    // the quickest of three (the other tests of this file share the machine at first,
+    // and a run timed while they do would send the signals after most runs ended).
+    let whole = (0..3)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            let out = alankar(&["build", "big.toml", "-o", "whole.stl", "--ascii"], &s.0);
+            assert!(out.status.success(), "{}", stderr(&out));
+            t.elapsed()
+        })
+        .min()
+        .expect("three runs");
     let complete = std::fs::read(s.path("whole.stl")).unwrap();
     std::fs::remove_file(s.path("whole.stl")).unwrap();
     let (mut stopped, mut finished) = (0, 0);
