@@ -45,7 +45,21 @@ fn every_bundled_design_builds_into_one_valid_solid() {
                 "{name}: bore undersized"
             );
             // Every copy is placed, or dropped off the edge where the design says so.
-            let laid: usize = d.patterns.iter().map(|p| p.count()).sum();
+            // (Bubbles are counted as packed; their design holds the count expected.)
+            let sheet = d.sheet();
+            let laid: usize = d
+                .patterns
+                .iter()
+                .map(|p| match p.layout {
+                    alankar::design::Layout::Bubbles { .. } => {
+                        p.placements(&d.piece, &sheet, &|a, b| a.distance(b))
+                            .expect("laid out")
+                            .len()
+                            * p.item.count()
+                    }
+                    _ => p.count(),
+                })
+                .sum();
             let f = &b.report.features;
             assert_eq!(f.placed + f.dropped, laid, "{name}");
             prints.push((
@@ -273,7 +287,9 @@ fn grid_pitch_round_a_2_6_bangle_is_pi_d_over_n_on_the_surface() {
     let outer_d = 2.0 * d.piece.bangle().unwrap().outer_radius();
     let sheet = d.sheet();
     let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
-    let pl = d.patterns[0].placements(&sheet, &flat);
+    let pl = d.patterns[0]
+        .placements(&d.piece, &sheet, &flat)
+        .expect("laid out");
     assert_eq!(pl.len(), 36);
     for k in 0..36 {
         let (a, b) = (pl[k].at, pl[(k + 1) % 36].at);
@@ -296,7 +312,9 @@ fn curve_spacing_is_even_by_arc_length_on_the_surface() {
     let chart = SheetChart::of(&s);
     let sheet = d.sheet();
     let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
-    let pl = d.patterns[0].placements(&sheet, &flat);
+    let pl = d.patterns[0]
+        .placements(&d.piece, &sheet, &flat)
+        .expect("laid out");
     let design::Layout::Curve { path, .. } = &d.patterns[0].layout else {
         panic!("a curve layout")
     };
@@ -431,7 +449,9 @@ fn grid_by_pitch_closes_up_round_the_band_and_keeps_the_row_pitch() {
     ));
     let sheet = d.sheet();
     let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
-    let pl = d.patterns[0].placements(&sheet, &flat);
+    let pl = d.patterns[0]
+        .placements(&d.piece, &sheet, &flat)
+        .expect("laid out");
     let around = (sheet.size.x / 5.0).round() as usize;
     // 12 mm at 2.5 mm: four rows, centred.
     assert_eq!(pl.len(), around * 4);
@@ -935,24 +955,29 @@ fn bubble_layout_packs_the_face_and_scales_motifs_to_their_bubbles() {
     let p = &d.patterns[0];
     let expect = alankar::pack::expected_count(sheet.size.x * (sheet.size.y - 2.0), 2.0)
         + 2.0 * sheet.size.x / (2.0 * 2.0);
-    let got = p.count() as f64;
+    // Packed when laid out: the count is the packing's.
+    let placed = p
+        .placements(&d.piece, &sheet, &|a, b| a.distance(b))
+        .expect("laid out");
+    let got = placed.len() as f64;
     assert!(
         (got - expect).abs() < 0.05 * expect,
         "{got} bubbles, {expect:.0} expected"
     );
-    let placed = p.placements(&sheet, &|a, b| a.distance(b));
     assert!(placed
         .iter()
         .all(|q| q.scale == 1.0 && q.at.y >= 1.0 - 1e-9 && q.at.y <= sheet.size.y - 1.0 + 1e-9));
     let b = pipeline::build(&d).unwrap();
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
-    assert_eq!(b.report.features.placed, p.count());
+    assert_eq!(b.report.features.placed, placed.len());
     // Curvature-adaptive on the jhumka: the quarter of dots where the bell bends most
     // are smaller than the quarter where it bends least.
     let (d, b) = build("earring-jhumka-bubbles.toml");
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
     let sheet = d.sheet();
-    let placed = d.patterns[0].placements(&sheet, &|a, b| a.distance(b));
+    let placed = d.patterns[0]
+        .placements(&d.piece, &sheet, &|a, b| a.distance(b))
+        .expect("laid out");
     use alankar::pack::Face;
     let face = alankar::pack::domain::ParamFace::whole(d.piece.surface());
     let chart = alankar::surface::SheetChart::of(&d.piece.surface());
@@ -999,7 +1024,9 @@ fn bubble_motifs_follow_their_direction_field() {
     let centre = sheet.size / 2.0;
     let up =
         |q: &alankar::pattern::Placement| glam::DVec2::from_angle(q.angle).rotate(glam::DVec2::Y);
-    let placed = d.patterns[0].placements(&sheet, &|a, b| a.distance(b));
+    let placed = d.patterns[0]
+        .placements(&d.piece, &sheet, &|a, b| a.distance(b))
+        .expect("laid out");
     assert!(placed.len() > 50);
     for q in placed.iter().filter(|q| q.at.distance(centre) > 1.0) {
         let out = (q.at - centre).normalize();
@@ -1022,7 +1049,10 @@ fn bubble_motifs_follow_their_direction_field() {
         ));
         let sheet = d.sheet();
         let (length, c) = (sheet.size.x, glam::DVec2::new(2.0, 6.0));
-        for q in d.patterns[0].placements(&sheet, &|a, b| a.distance(b)) {
+        for q in d.patterns[0]
+            .placements(&d.piece, &sheet, &|a, b| a.distance(b))
+            .expect("laid out")
+        {
             let u = up(&q).normalize();
             match want {
                 Some(w) => assert!(u.dot(w) > 1.0 - 1e-9, "{orient}: {u:?}"),

@@ -159,7 +159,9 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
             (CLIP_INSET_MM, width - CLIP_INSET_MM)
         };
         let elements: Vec<(Arc<Profile>, Pose)> = p.item.elements();
-        let placements = p.placements(&sheet, &on_surface);
+        let placements = p
+            .placements(&design.piece, &sheet, &on_surface)
+            .map_err(|why| format!("pattern[{i}]: the bubbles cannot be packed: {why}"))?;
         if matches!(p.item, crate::cluster::Item::Cluster(_)) {
             features.clusters += placements.len();
         }

@@ -275,17 +275,14 @@ pub enum Layout {
         /// Turned to the tangent.
         tangent: bool,
     },
-    /// At the centres of bubbles packed on the face, each motif scaled to its bubble
-    /// (packed when the design is read, so the count is known).
+    /// At the centres of bubbles packed on the face, each motif scaled to its bubble:
+    /// packed when the pattern is laid out ([`Pattern::placements`]), not when the
+    /// design is read (the design's `copies` is the count expected before).
     Bubbles {
         /// What was asked.
         ask: crate::pack::piece::PieceBubbles,
-        /// The centres on the sheet, with their scales.
-        placements: Vec<Placement>,
-        /// Relaxation steps, and whether they converged.
-        iterations: usize,
-        /// Converged.
-        converged: bool,
+        /// Which way the motifs face.
+        direction: Direction,
     },
 }
 
@@ -320,23 +317,27 @@ pub struct Pattern {
     pub off_edge: OffEdge,
     /// Draft of the walls, radians.
     pub taper: f64,
-    /// How many copies the layout makes (each one item).
+    /// How many copies the layout makes (each one item); for bubbles, the count
+    /// expected before they are packed (the face's area over a bubble's hexagon).
     pub copies: usize,
 }
 
 impl Pattern {
-    /// How many units the pattern places (copies × units per item).
+    /// How many units the pattern places (copies × units per item); for bubbles, as
+    /// many as expected.
     pub fn count(&self) -> usize {
         self.copies.saturating_mul(self.item.count())
     }
 
-    /// The copies' places on `sheet`, arc lengths by `metric`.
+    /// The copies' places on `sheet` of `piece`, arc lengths by `metric`; bubbles are
+    /// packed on the piece's face here. Why the packing failed, where it did.
     pub fn placements(
         &self,
+        piece: &crate::piece::Piece,
         sheet: &Sheet,
         metric: &dyn Fn(DVec2, DVec2) -> f64,
-    ) -> Vec<Placement> {
-        match &self.layout {
+    ) -> Result<Vec<Placement>, String> {
+        Ok(match &self.layout {
             Layout::Grid {
                 around,
                 across,
@@ -358,14 +359,21 @@ impl Pattern {
                 spacing,
                 tangent,
             } => pattern::along(path, *spacing, *tangent, self.angle, metric),
-            Layout::Bubbles { placements, .. } => placements
-                .iter()
-                .map(|p| Placement {
-                    angle: p.angle + self.angle,
-                    ..*p
-                })
-                .collect(),
-        }
+            Layout::Bubbles { ask, direction } => {
+                let (placements, _) = crate::pack::piece::on_piece(piece, ask)?;
+                let period = {
+                    use crate::surface::Surface;
+                    piece.surface().domain().periodic_u.then_some(sheet.size.x)
+                };
+                placements
+                    .into_iter()
+                    .map(|p| Placement {
+                        angle: direction.angle_at(p.at, period) + self.angle,
+                        ..p
+                    })
+                    .collect()
+            }
+        })
     }
 }
 
@@ -1116,24 +1124,20 @@ pub(super) fn pattern(
                     "centre_mm is for orient = \"out\" or \"around\"",
                 ));
             }
-            let (mut placements, packing) = crate::pack::piece::on_piece(piece, &ask)
-                .map_err(|why| c.bad(&key("spacing_mm"), spacing, &why))?;
-            let period = {
-                use crate::surface::Surface;
-                piece.surface().domain().periodic_u.then_some(sheet.size.x)
-            };
-            for p in &mut placements {
-                p.angle = direction.angle_at(p.at, period);
-            }
-            let copies = placements.len();
+            // The face as a packing domain (its margins checked); the packing itself is
+            // the layout's work.
+            crate::pack::piece::domain_of(piece, &ask).map_err(|why| match pf.margin_mm {
+                Some(_) => c.bad(&key("margin_mm"), margin_mm, &why),
+                // The margin by default is 0.6 × the spacing: the spacing moved it.
+                None => c.bad(
+                    &key("spacing_mm"),
+                    spacing,
+                    &format!("{why} (the margin by default is 0.6 × spacing_mm)"),
+                ),
+            })?;
             (
-                Layout::Bubbles {
-                    ask,
-                    placements,
-                    iterations: packing.iterations,
-                    converged: packing.converged,
-                },
-                copies,
+                Layout::Bubbles { ask, direction },
+                estimate.round() as usize,
             )
         }
         other => {
