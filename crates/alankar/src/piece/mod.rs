@@ -51,6 +51,13 @@ pub(crate) fn closed_grid_triangles(n: usize, m: usize) -> Vec<[u32; 3]> {
     triangles
 }
 
+/// The area of a regular `n`-gon over that of the circle through its corners,
+/// n·sin(2π/n) / 2π: a faceted round face or bore takes this share of the circle's area
+/// (its corners pushed out by 1/√ of it, it keeps the circle's area).
+pub(crate) fn ngon_area_ratio(n: usize) -> f64 {
+    n as f64 * (TAU / n as f64).sin() / TAU
+}
+
 /// The inner diameter in mm of an Indian bangle size "a-b": a + b/16 inches.
 ///
 /// ```
@@ -144,7 +151,7 @@ impl Bangle {
     /// within [`VOLUME_REL_TOL`].
     pub fn face_band(&self, tol: Tolerance) -> crate::solid::Band {
         let (r, rr) = (self.inner_radius(), self.outer_radius());
-        let area_scale = |n: usize| (TAU / (n as f64 * (TAU / n as f64).sin())).sqrt();
+        let area_scale = |n: usize| 1.0 / ngon_area_ratio(n).sqrt();
         let mut n = tol.arc_segments(rr, TAU).div_ceil(4) * 4;
         while n < 1 << 16 {
             let rf = rr * area_scale(n);
@@ -158,7 +165,7 @@ impl Bangle {
         while m * n < 1 << 16 {
             let nb = m * n;
             let rc = self.bore_corner_radius(nb);
-            let excess = 0.5 * nb as f64 * rc * rc * (TAU / nb as f64).sin() - PI * r * r;
+            let excess = ngon_area_ratio(nb) * PI * rc * rc - PI * r * r;
             if excess <= VOLUME_REL_TOL * section && rc - r <= tol.mm() {
                 break;
             }

@@ -348,7 +348,7 @@ impl Ring {
         // Round the axis: the face's n-gon of corners k·R has the area of the circle R;
         // the bore's nb-gon, its facets tangent to a circle a hair outside the bore, the
         // fewest facets within the tolerance.
-        let k = (TAU / (n as f64 * (TAU / n as f64).sin())).sqrt();
+        let k = 1.0 / super::ngon_area_ratio(n).sqrt();
         let mut nb = m * n;
         while (r + RING_BORE_MARGIN_MM) * (1.0 / (PI / nb as f64).cos() - 1.0) > tol.mm()
             && nb < 1 << 16
@@ -369,7 +369,7 @@ impl Ring {
             .collect();
         // The volume the bore so faceted takes out: its polygon revolved, times the area of
         // its nb-gon of corners over their circle's.
-        let ratio = nb as f64 * (TAU / nb as f64).sin() / TAU;
+        let ratio = super::ngon_area_ratio(nb);
         let bore_volume = ratio * polyline_volume(&bore);
         let exact = self.exact_volume();
         // The face's corners pushed out by s (from the arc's centre, or from the axis for a
