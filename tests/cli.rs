@@ -555,7 +555,7 @@ fn bad_clusters_and_layouts_are_refused_naming_the_key() {
         ("curve-kind", with("[[pattern]]\nunit = { name = \"jau\", size_mm = 1 }\nlayout = \"curve\"\ncurve = { kind = \"zigzag\" }\ncount = 3\noperation = \"pierce\"\n"),
             "zigzag"),
         ("off-edge", with(&format!("{ring}{}", use_r.replace("across = 1", "across = 1\noff_edge = \"wrap\""))),
-            "pattern[0].off_edge = \"wrap\": allowed: \"error\", \"clip\", \"drop\""),
+            "pattern[0].off_edge = \"wrap\": allowed: \"error\", \"clip\", \"drop\", \"fit\""),
         ("ring-unit", with(&format!("{}{use_r}", ring.replace("size_mm = 1", "size_mm = -1"))),
             "cluster[0].unit.size_mm = -1"),
         ("too-many", with(&format!("{ring}[[cluster.ring]]\ncount = 300\nradius_mm = 4\n{}", use_r.replace("around = 12", "around = 400"))),

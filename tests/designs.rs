@@ -1088,7 +1088,7 @@ fn a_needle_that_f32_rounding_would_fold_is_collapsed_before_writing() {
 
 #[test]
 fn a_motif_off_a_plate_is_told_in_a_plates_words() {
-    let text = "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 20 }\nthickness_mm = 1.2\n\n[[pattern]]\nunit = { name = \"laung\", size_mm = 3 }\nlayout = \"grid\"\naround = 5\nacross = 5\noperation = \"emboss\"\nheight_mm = 0.3\n";
+    let text = "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 20 }\nthickness_mm = 1.2\n\n[[pattern]]\nunit = { name = \"laung\", size_mm = 3 }\nlayout = \"grid\"\naround = 5\nacross = 5\noperation = \"emboss\"\nheight_mm = 0.3\noff_edge = \"error\"\n";
     let d = inline(text);
     let e = pipeline::build(&d).unwrap_err().to_string();
     assert!(
@@ -1104,4 +1104,64 @@ fn a_motif_off_a_plate_is_told_in_a_plates_words() {
             assert!(decimals.len() <= 2, "{word} in {e}");
         }
     }
+}
+
+#[test]
+fn a_grid_on_a_round_pendant_keeps_the_cells_that_fit_and_says_how_many_it_left_out() {
+    // 5 × 5 cells over the 34 mm circle's box, 6.8 mm apart: the four corner dots
+    // (19.2 mm from the centre) fall off it, the next ones in (15.2 mm + 1) fit.
+    let plain = r#"
+[piece]
+kind = "pendant"
+outline = { name = "circle", size_mm = 34 }
+thickness_mm = 1.2
+dome_mm = 2
+bail_mm = 3
+"#;
+    let grid = format!(
+        "{plain}\n[[pattern]]\nunit = {{ name = \"circle\", size_mm = 2 }}\nlayout = \"grid\"\naround = 5\nacross = 5\noperation = \"emboss\"\nheight_mm = 0.4\n"
+    );
+    let b = pipeline::build(&inline(&grid)).expect("builds");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    let f = &b.report.features;
+    assert_eq!((f.placed, f.dropped), (21, 4));
+    assert!(
+        b.report
+            .warnings
+            .iter()
+            .any(|w| w.contains("4 of the grid's 25 cells fall off the piece's outline")),
+        "{:?}",
+        b.report.warnings
+    );
+    // The 21 dots, each π·1²·0.4 mm³ on the dome.
+    let bare = pipeline::build(&inline(plain)).expect("builds");
+    let added = b.report.volume_mm3 - bare.report.volume_mm3;
+    let dots = 21.0 * std::f64::consts::PI * 0.4;
+    assert!(
+        (added - dots).abs() < 0.02 * dots,
+        "{added} mm³ added, {dots} expected"
+    );
+    // Asked to be told, the design is refused at the first corner.
+    let told = grid.replace("height_mm = 0.4", "height_mm = 0.4\noff_edge = \"error\"");
+    let e = pipeline::build(&inline(&told))
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("13.60 mm left and 13.60 mm down from the piece's centre runs off its outline"),
+        "{e}"
+    );
+    // A grid none of whose cells fits is refused, saying what to change: 2 × 2 dots of
+    // 12 mm, 12.0 mm from the centre, each reaches 18 mm out.
+    let none = grid
+        .replace("size_mm = 2 }", "size_mm = 12 }")
+        .replace("around = 5\nacross = 5", "around = 2\nacross = 2");
+    let e = pipeline::build(&inline(&none))
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("no cell of the grid") && e.contains("smaller motifs"),
+        "{e}"
+    );
 }

@@ -167,8 +167,12 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
         }
         let mut placed = 0usize;
         let mut widest = 0.0f64;
+        let cells = placements.len();
+        let mut cells_out = 0usize;
         for pl in placements {
             let copy = Pose::at(pl.at, pl.angle);
+            // A grid's cell on a shaped piece is placed whole, or left out whole.
+            let (mut cell, mut whole) = (Vec::new(), true);
             // True size on a surface whose metric varies (a ring's dome): the copy's
             // millimetres become sheet units by the surface's stretch at its centre.
             let (su, sv) = surface.partials(chart.to_uv(pl.at));
@@ -204,11 +208,14 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
                     None => lo.y > 0.0 && hi.y < width,
                 };
                 if fits {
-                    group.outlines.push(o);
-                    placed += 1;
+                    cell.push(o);
                     continue;
                 }
                 match p.off_edge {
+                    OffEdge::Fit => {
+                        whole = false;
+                        break;
+                    }
                     OffEdge::Error => {
                         let grid = matches!(p.layout, crate::design::Layout::Grid { .. });
                         return Err(match &domain {
@@ -263,6 +270,39 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
                     }
                 }
             }
+            if whole {
+                placed += cell.len();
+                group.outlines.extend(cell);
+            } else {
+                cells_out += 1;
+                features.dropped += elements.len();
+            }
+        }
+        if cells_out > 0 {
+            if cells_out == cells {
+                return Err(match p.layout {
+                    crate::design::Layout::Grid { .. } => format!(
+                        "pattern[{i}]: no cell of the grid of {} fits inside the piece's outline; use smaller motifs, fewer rows (across) or copies (around), or a margin_mm",
+                        p.what
+                    ),
+                    _ => format!(
+                        "pattern[{i}]: no copy of {} fits on the piece; use smaller motifs, or move the pattern",
+                        p.what
+                    ),
+                });
+            }
+            let what = match p.layout {
+                crate::design::Layout::Grid { .. } => format!("the grid's {cells} cells"),
+                _ => format!("the pattern's {cells} copies"),
+            };
+            let edge = if domain.is_some() {
+                "the piece's outline"
+            } else {
+                "the piece's edge"
+            };
+            warnings.push(format!(
+                "pattern[{i}]: {cells_out} of {what} fall off {edge} and are left out (off_edge = \"error\" refuses them instead, \"clip\" cuts them to it)"
+            ));
         }
         if let crate::design::Layout::Grid { around, .. } = p.layout {
             let pitch = length / around as f64;

@@ -177,8 +177,8 @@ pub struct PatternFile {
     pub min_mm: Option<f64>,
     /// Bubbles: the seed (default 1).
     pub seed: Option<i64>,
-    /// What to do with copies that run off the piece: `"error"` (default), `"clip"` or
-    /// `"drop"`.
+    /// What to do with copies that run off the piece: `"error"`, `"clip"`, `"drop"` or
+    /// `"fit"` (the default for a grid on a piece with an outline; `"error"` otherwise).
     pub off_edge: Option<String>,
     /// `"emboss"`, `"engrave"` or `"pierce"`.
     pub operation: String,
@@ -296,6 +296,10 @@ pub enum OffEdge {
     Clip,
     /// The copy is left out.
     Drop,
+    /// The copy (all of a grid's cell, a whole cluster) is left out, and the report says
+    /// how many: a grid on a shaped piece (a round pendant, a petalled tikka) fills its
+    /// bounding box, so its corner cells fall off the outline. A grid's default there.
+    Fit,
 }
 
 /// A validated pattern.
@@ -1149,14 +1153,19 @@ pub(super) fn pattern(
         }
     };
     let off_edge = match pf.off_edge.as_deref() {
+        // A grid on a shaped outline keeps the cells that fit.
+        None if matches!(layout, Layout::Grid { .. }) && piece.sheet_domain().is_some() => {
+            OffEdge::Fit
+        }
         None | Some("error") => OffEdge::Error,
         Some("clip") => OffEdge::Clip,
         Some("drop") => OffEdge::Drop,
+        Some("fit") => OffEdge::Fit,
         Some(o) => {
             return Err(c.bad(
                 &key("off_edge"),
                 format!("{o:?}"),
-                "allowed: \"error\", \"clip\", \"drop\"",
+                "allowed: \"error\", \"clip\", \"drop\", \"fit\"",
             ))
         }
     };
