@@ -618,6 +618,7 @@ mod tests {
             "bangle-d-keri.toml",
             "pendant-lotus.toml",
             "pendant-koyali.toml",
+            "pendant-bubbles-ful.toml",
             "tikka-bund.toml",
             "earring-stud-rosette.toml",
             "plate-necklace-segment.toml",

@@ -53,7 +53,7 @@ pub fn plate_relief(
     }
     let (base, rim) = plain_face(plate)?;
     // The regions in the plate's plane, snapped onto the facets' corners.
-    let near = Near::of(plate.points);
+    let near = Near::of(plate.points).with_edges(plate.triangles);
     let shapes: Vec<Vec<Vec<DVec2>>> = regions
         .iter()
         .map(|r| {
@@ -358,6 +358,10 @@ struct Near<'a> {
     points: &'a [DVec2],
     cell: f64,
     buckets: HashMap<(i64, i64), Vec<usize>>,
+    /// The facets' edges at each point (each edge once, at its lower end), and the
+    /// longest, where asked for ([`Near::with_edges`]).
+    edges: Vec<Vec<usize>>,
+    longest: f64,
 }
 
 impl<'a> Near<'a> {
@@ -377,7 +381,54 @@ impl<'a> Near<'a> {
             points,
             cell,
             buckets,
+            edges: Vec::new(),
+            longest: 0.0,
         }
+    }
+
+    /// The same, knowing the facets' edges, so a ring's corner a hair from one is moved
+    /// clear of it ([`Near::snapped`]).
+    fn with_edges(mut self, triangles: &[[u32; 3]]) -> Self {
+        self.edges = vec![Vec::new(); self.points.len()];
+        for t in triangles {
+            for k in 0..3 {
+                let (a, b) = (t[k] as usize, t[(k + 1) % 3] as usize);
+                let (a, b) = (a.min(b), a.max(b));
+                if !self.edges[a].contains(&b) {
+                    self.edges[a].push(b);
+                    self.longest = self.longest.max(self.points[a].distance(self.points[b]));
+                }
+            }
+        }
+        self
+    }
+
+    /// `p` moved to [`SNAP_MM`] from each facet edge it lies nearer than that to, away
+    /// from it (its crossing with the edge would make a point a hair from it: the two
+    /// would merge in a file's f32).
+    fn clear_of_edges(&self, mut p: DVec2) -> DVec2 {
+        if self.edges.is_empty() {
+            return p;
+        }
+        let reach = self.longest + SNAP_MM;
+        let near: Vec<usize> = self.in_box(p - reach, p + reach).collect();
+        for a in near {
+            for &b in &self.edges[a] {
+                let (pa, pb) = (self.points[a], self.points[b]);
+                let d = pb - pa;
+                let len = d.length();
+                if len == 0.0 {
+                    continue;
+                }
+                let t = (p - pa).dot(d) / (len * len);
+                let off = d.perp_dot(p - pa) / len;
+                if t > 0.0 && t < 1.0 && off.abs() < SNAP_MM {
+                    let side = if off < 0.0 { -1.0 } else { 1.0 };
+                    p += d.perp() / len * (side * 2.0 * SNAP_MM - off);
+                }
+            }
+        }
+        p
     }
 
     fn key(p: DVec2, cell: f64) -> (i64, i64) {
@@ -400,14 +451,15 @@ impl<'a> Near<'a> {
             .any(|i| i != except && self.points[i].distance(p) < d)
     }
 
-    /// `ring` with each point within [`SNAP_MM`] of a point moved onto it, and each point
-    /// within that of an edge put into the edge, in order along it.
+    /// `ring` with each point within [`SNAP_MM`] of a point moved onto it (or else moved
+    /// that far from a facet edge it lies nearer to), and each point within that of an
+    /// edge put into the edge, in order along it.
     fn snapped(&self, ring: &[DVec2]) -> Vec<DVec2> {
         let on = |p: DVec2| {
             self.in_box(p - SNAP_MM, p + SNAP_MM)
                 .map(|i| self.points[i])
                 .find(|q| q.distance(p) < SNAP_MM)
-                .unwrap_or(p)
+                .unwrap_or_else(|| self.clear_of_edges(p))
         };
         let ring: Vec<DVec2> = ring.iter().map(|&p| on(p)).collect();
         let mut out = Vec::with_capacity(ring.len());
