@@ -9,7 +9,11 @@
 //! Cases: PLAUSIBLE_CASES (default 24; CI runs 200; 1000 by hand). The share built must
 //! reach PLAUSIBLE_MIN_BUILT percent on every piece kind with at least ten cases
 //! (default [`FLOOR`]: the floor is raised as refusals are fixed; issue 24 asks for 95).
-//! With PLAUSIBLE_LOG=FILE each case's design and outcome are written there.
+//! With PLAUSIBLE_LOG=FILE each case's design and outcome are written there (and each
+//! case's start and end, as they come, beside it in FILE.running). With
+//! PLAUSIBLE_WRITE=DIR the designs are only written, for `scripts/plausible.py` to build
+//! each with the command line, each bounded in time and memory (a case that would take
+//! all the machine's memory stops there, not the whole stream).
 
 #![allow(clippy::unwrap_used)]
 
@@ -20,7 +24,7 @@ use alankar::{design, pipeline, units};
 
 /// The share of plausible designs that must build on every piece kind, percent, unless
 /// PLAUSIBLE_MIN_BUILT says otherwise.
-const FLOOR: f64 = 0.0;
+const FLOOR: f64 = 85.0;
 
 /// A small deterministic generator (SplitMix64), so a case is the same everywhere.
 struct Rng(u64);
@@ -53,8 +57,10 @@ impl Rng {
 enum Face {
     /// A band round an axis: its circumference and width, mm.
     Band { round_mm: f64, width_mm: f64 },
-    /// A plate seen face on: its width and height, mm (a pendant's, tikka's, stud's).
-    Plate { w_mm: f64, h_mm: f64 },
+    /// A plate seen face on: its width and height, mm (a pendant's, tikka's, stud's),
+    /// and how far its outline lies from its middle at the nearest (0 where the middle is
+    /// off it, as in a crescent's hollow), filled in from the built design.
+    Plate { w_mm: f64, h_mm: f64, inner_mm: f64 },
     /// A bell or a turned bead: round it at its widest, and down its side, mm.
     Bell { round_mm: f64, side_mm: f64 },
     /// A panel: its length and width, mm.
@@ -89,9 +95,14 @@ fn piece(r: &mut Rng) -> (String, &'static str, Face, f64) {
             let (s, w) = (r.n(4, 12), r.f(4.0, 8.0));
             let d = 11.63 + 0.8128 * s as f64;
             (
-                format!("kind = \"ring\"\nsize = \"US {s}\"\nwidth_mm = {w:.1}\nthickness_mm = 1.8\n"),
+                format!(
+                    "kind = \"ring\"\nsize = \"US {s}\"\nwidth_mm = {w:.1}\nthickness_mm = 1.8\n"
+                ),
                 "ring",
-                Face::Band { round_mm: std::f64::consts::PI * (d + 3.6), width_mm: w },
+                Face::Band {
+                    round_mm: std::f64::consts::PI * (d + 3.6),
+                    width_mm: w,
+                },
                 1.8,
             )
         }
@@ -100,7 +111,7 @@ fn piece(r: &mut Rng) -> (String, &'static str, Face, f64) {
             (
                 format!("kind = \"pendant\"\noutline = {{ name = \"circle\", size_mm = {d:.1} }}\nthickness_mm = 1.4\ndome_mm = {dome:.1}\nbail_mm = 3\n"),
                 "pendant",
-                Face::Plate { w_mm: d, h_mm: d },
+                Face::Plate { w_mm: d, h_mm: d, inner_mm: 0.0 },
                 1.4,
             )
         }
@@ -110,13 +121,20 @@ fn piece(r: &mut Rng) -> (String, &'static str, Face, f64) {
             (
                 format!("kind = \"tikka\"\noutline = {{ name = \"{u}\", size_mm = {d:.1} }}\nthickness_mm = 1.3\ndome_mm = {dome:.1}\nbail_mm = 2.5\n"),
                 "tikka",
-                Face::Plate { w_mm: 0.7 * d, h_mm: 0.7 * d },
+                Face::Plate { w_mm: 0.7 * d, h_mm: 0.7 * d, inner_mm: 0.0 },
                 1.3,
             )
         }
         5 => {
             let (h, k) = (r.f(12.0, 20.0), r.f(0.7, 1.0));
-            let pts = [(0.0, 1.0), (0.31, 0.93), (0.5, 0.71), (0.69, 0.36), (0.94, 0.07), (1.0, 0.0)];
+            let pts = [
+                (0.0, 1.0),
+                (0.31, 0.93),
+                (0.5, 0.71),
+                (0.69, 0.36),
+                (0.94, 0.07),
+                (1.0, 0.0),
+            ];
             let profile: Vec<String> = pts
                 .iter()
                 .map(|(x, z)| format!("[{:.2}, {:.2}]", x * 0.57 * h * k, z * h))
@@ -134,7 +152,7 @@ fn piece(r: &mut Rng) -> (String, &'static str, Face, f64) {
             (
                 format!("kind = \"earring\"\nstyle = \"stud\"\noutline = {{ name = \"circle\", size_mm = {d:.1} }}\nthickness_mm = 1.2\ndome_mm = {dome:.1}\n"),
                 "stud",
-                Face::Plate { w_mm: d, h_mm: d },
+                Face::Plate { w_mm: d, h_mm: d, inner_mm: 0.0 },
                 1.2,
             )
         }
@@ -143,19 +161,35 @@ fn piece(r: &mut Rng) -> (String, &'static str, Face, f64) {
             (
                 format!("kind = \"plate\"\nwidth_mm = {w:.1}\nheight_mm = {h:.1}\nthickness_mm = 1.3\ndome_mm = {dome:.1}\nbail_mm = 2\n"),
                 "plate",
-                Face::Plate { w_mm: w, h_mm: h },
+                Face::Plate { w_mm: w, h_mm: h, inner_mm: 0.0 },
                 1.3,
             )
         }
         8 => {
             let (h, rad) = (r.f(10.0, 16.0), r.f(4.0, 7.0));
-            let pts = [(0.0, 1.0), (0.39, 0.95), (0.55, 0.8), (0.58, 0.63), (0.77, 0.38), (0.95, 0.15), (1.0, 0.0)];
-            let profile: Vec<String> =
-                pts.iter().map(|(x, z)| format!("[{:.2}, {:.2}]", x * rad, z * h)).collect();
+            let pts = [
+                (0.0, 1.0),
+                (0.39, 0.95),
+                (0.55, 0.8),
+                (0.58, 0.63),
+                (0.77, 0.38),
+                (0.95, 0.15),
+                (1.0, 0.0),
+            ];
+            let profile: Vec<String> = pts
+                .iter()
+                .map(|(x, z)| format!("[{:.2}, {:.2}]", x * rad, z * h))
+                .collect();
             (
-                format!("kind = \"revolved\"\nprofile_mm = [{}]\nthickness_mm = 1.2\n", profile.join(", ")),
+                format!(
+                    "kind = \"revolved\"\nprofile_mm = [{}]\nthickness_mm = 1.2\n",
+                    profile.join(", ")
+                ),
                 "revolved",
-                Face::Bell { round_mm: std::f64::consts::TAU * rad, side_mm: 1.2 * h },
+                Face::Bell {
+                    round_mm: std::f64::consts::TAU * rad,
+                    side_mm: 1.2 * h,
+                },
                 1.2,
             )
         }
@@ -172,12 +206,42 @@ fn piece(r: &mut Rng) -> (String, &'static str, Face, f64) {
                 })
                 .collect();
             (
-                format!("kind = \"nurbs\"\nthickness_mm = 1.4\ndegree = [3, 3]\ncontrol_mm = [{}]\n", rows.join(", ")),
+                format!(
+                    "kind = \"nurbs\"\nthickness_mm = 1.4\ndegree = [3, 3]\ncontrol_mm = [{}]\n",
+                    rows.join(", ")
+                ),
                 "nurbs",
                 Face::Panel { l_mm: l, w_mm: w },
                 1.4,
             )
         }
+    }
+}
+
+/// How far a plate's outline lies from its middle at the nearest, mm; 0 where the
+/// middle is off the plate.
+fn inner(piece: &str) -> f64 {
+    let d = design::parse(&format!("[piece]\n{piece}"), "plain.toml").unwrap();
+    let (Some(outline), centre) = (d.piece.sheet_domain(), 0.5 * d.sheet().size) else {
+        return 0.0;
+    };
+    let edge = |k: usize| (outline[k], outline[(k + 1) % outline.len()]);
+    let mut inside = false;
+    let mut nearest = f64::INFINITY;
+    for k in 0..outline.len() {
+        let (a, b) = edge(k);
+        if (a.y > centre.y) != (b.y > centre.y)
+            && centre.x < a.x + (centre.y - a.y) / (b.y - a.y) * (b.x - a.x)
+        {
+            inside = !inside;
+        }
+        let t = ((centre - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+        nearest = nearest.min(centre.distance(a + t * (b - a)));
+    }
+    if inside {
+        nearest
+    } else {
+        0.0
     }
 }
 
@@ -188,11 +252,21 @@ fn pattern(r: &mut Rng, face: &Face, cluster: &mut String) -> String {
     // The face's short side: motifs a quarter to a half of it, within what a motif is.
     let short = match *face {
         Face::Band { width_mm, .. } => width_mm,
-        Face::Plate { w_mm, h_mm } => 0.5 * w_mm.min(h_mm),
+        Face::Plate { w_mm, h_mm, .. } => 0.5 * w_mm.min(h_mm),
         Face::Bell { side_mm, .. } => 0.5 * side_mm,
         Face::Panel { w_mm, .. } => 0.5 * w_mm,
     };
-    let size = (short * r.f(0.25, 0.5)).clamp(1.2, 8.0);
+    // Bubbles (on a band one pattern in four, elsewhere one in three) fill a face with
+    // many small motifs: a tenth to a quarter of it.
+    let bubbly = r.chance(match face {
+        Face::Band { .. } => 0.25,
+        _ => 0.34,
+    });
+    let size = if bubbly {
+        (short * r.f(0.12, 0.25)).clamp(1.0, 5.0)
+    } else {
+        (short * r.f(0.25, 0.5)).clamp(1.2, 8.0)
+    };
     // A cluster one time in five: a rosette of petals round a centre, as big as a motif.
     let item = if r.chance(0.2) {
         let petal = 0.4 * size;
@@ -207,54 +281,60 @@ fn pattern(r: &mut Rng, face: &Face, cluster: &mut String) -> String {
         format!("unit = {{ name = \"{unit}\", size_mm = {size:.2} }}\n")
     };
     let pitch = size * r.f(1.4, 2.0);
-    let bubbles = || format!("layout = \"bubbles\"\nspacing_mm = {:.2}\n", 1.3 * size);
     let layout = match *face {
-        Face::Band { round_mm, width_mm } => match r.n(0, 3) {
+        _ if bubbly => format!(
+            "layout = \"bubbles\"\nspacing_mm = {:.2}\n",
+            size * r.f(1.2, 1.5)
+        ),
+        Face::Band { round_mm, width_mm } => match r.n(0, 2) {
             0 | 1 => {
                 let across = ((width_mm / pitch).floor() as u32).clamp(1, 3);
-                format!("layout = \"grid\"\naround = {}\nacross = {across}\n", (round_mm / pitch).floor().max(3.0))
+                format!(
+                    "layout = \"grid\"\naround = {}\nacross = {across}\n",
+                    (round_mm / pitch).floor().max(3.0)
+                )
             }
-            2 => bubbles(),
             _ => {
                 let edge = *r.pick(&["upper", "lower"]);
                 let offset = 0.5 * size + r.f(0.3, 0.8);
                 if 2.0 * offset + 0.2 > width_mm {
-                    format!("layout = \"grid\"\naround = {}\nacross = 1\n", (round_mm / pitch).floor().max(3.0))
+                    format!(
+                        "layout = \"grid\"\naround = {}\nacross = 1\n",
+                        (round_mm / pitch).floor().max(3.0)
+                    )
                 } else {
                     format!("layout = \"curve\"\ncurve = {{ kind = \"border\", edge = \"{edge}\", offset_mm = {offset:.2} }}\nspacing_mm = {pitch:.2}\n")
                 }
             }
         },
-        Face::Plate { w_mm, h_mm } => match r.n(0, 2) {
-            0 => format!(
+        Face::Plate {
+            w_mm,
+            h_mm,
+            inner_mm,
+        } => match r.n(0, 1) {
+            // A circle of motifs round the middle, inside the outline as the jeweller
+            // sees it (on a crescent, a grid instead).
+            1 if inner_mm > 2.0 * size => {
+                let radius = (inner_mm - 0.7 * size) * r.f(0.6, 0.9);
+                let count = ((std::f64::consts::TAU * radius / pitch).floor() as u32).clamp(3, 24);
+                format!("layout = \"circular\"\ncount = {count}\nradius_mm = {radius:.2}\n")
+            }
+            _ => format!(
                 "layout = \"grid\"\naround = {}\nacross = {}\n",
                 ((w_mm / pitch).floor() as u32).max(1),
                 ((h_mm / pitch).floor() as u32).max(1)
             ),
-            1 => {
-                // A circle of motifs round the middle, in the outer part of the face.
-                let radius = (0.5 * w_mm.min(h_mm) - 0.6 * size).max(0.6 * size) * r.f(0.6, 0.85);
-                let count = ((std::f64::consts::TAU * radius / pitch).floor() as u32).clamp(3, 24);
-                format!("layout = \"circular\"\ncount = {count}\nradius_mm = {radius:.2}\n")
-            }
-            _ => bubbles(),
         },
-        Face::Bell { round_mm, side_mm } => match r.n(0, 1) {
-            0 => format!(
-                "layout = \"grid\"\naround = {}\nacross = {}\n",
-                ((round_mm / pitch).floor() as u32).max(3),
-                ((0.6 * side_mm / pitch).floor() as u32).clamp(1, 3)
-            ),
-            _ => bubbles(),
-        },
-        Face::Panel { l_mm, w_mm } => match r.n(0, 1) {
-            0 => format!(
-                "layout = \"grid\"\naround = {}\nacross = {}\n",
-                ((l_mm / pitch).floor() as u32).max(1),
-                ((w_mm / pitch).floor() as u32).max(1)
-            ),
-            _ => bubbles(),
-        },
+        Face::Bell { round_mm, side_mm } => format!(
+            "layout = \"grid\"\naround = {}\nacross = {}\n",
+            ((round_mm / pitch).floor() as u32).max(3),
+            ((0.6 * side_mm / pitch).floor() as u32).clamp(1, 3)
+        ),
+        Face::Panel { l_mm, w_mm } => format!(
+            "layout = \"grid\"\naround = {}\nacross = {}\n",
+            ((l_mm / pitch).floor() as u32).max(1),
+            ((w_mm / pitch).floor() as u32).max(1)
+        ),
     };
     format!("{item}{layout}")
 }
@@ -263,8 +343,15 @@ fn pattern(r: &mut Rng, face: &Face, cluster: &mut String) -> String {
 fn operation(r: &mut Rng, t: f64) -> String {
     match r.n(0, 6) {
         0..=2 => format!("operation = \"emboss\"\nheight_mm = {:.2}\n", r.f(0.2, 0.5)),
-        3 => format!("operation = \"emboss\"\nheight_mm = {:.2}\ntaper_deg = {:.0}\n", r.f(0.25, 0.5), r.f(5.0, 12.0)),
-        4 | 5 => format!("operation = \"engrave\"\ndepth_mm = {:.2}\n", r.f(0.15, (0.3 * t).min(0.4))),
+        3 => format!(
+            "operation = \"emboss\"\nheight_mm = {:.2}\ntaper_deg = {:.0}\n",
+            r.f(0.25, 0.5),
+            r.f(5.0, 12.0)
+        ),
+        4 | 5 => format!(
+            "operation = \"engrave\"\ndepth_mm = {:.2}\n",
+            r.f(0.15, (0.3 * t).min(0.4))
+        ),
         _ => "operation = \"pierce\"\n".to_string(),
     }
 }
@@ -312,31 +399,69 @@ fn plausible_designs_build_on_every_piece_kind() {
     let mut r = Rng(0x5EED_2026);
     let designs: Vec<(&'static str, String)> = (0..cases)
         .map(|_| {
-            let (piece, kind, face, t) = piece(&mut r);
+            let (piece, kind, mut face, t) = piece(&mut r);
+            if let Face::Plate { inner_mm, .. } = &mut face {
+                *inner_mm = inner(&piece);
+            }
             let mut cluster = String::new();
             let pattern = pattern(&mut r, &face, &mut cluster);
             let op = operation(&mut r, t);
-            (kind, format!("[piece]\n{piece}metal = \"22k\"\n\n{cluster}[[pattern]]\n{pattern}{op}"))
+            (
+                kind,
+                format!("[piece]\n{piece}metal = \"22k\"\n\n{cluster}[[pattern]]\n{pattern}{op}"),
+            )
         })
         .collect();
+    // PLAUSIBLE_WRITE=DIR: the designs written there (case-K-KIND.toml), not built, for
+    // scripts/plausible.py to build each with the command line, bounded in time and memory.
+    if let Some(dir) = std::env::var_os("PLAUSIBLE_WRITE").map(std::path::PathBuf::from) {
+        std::fs::create_dir_all(&dir).unwrap();
+        for (k, (kind, text)) in designs.iter().enumerate() {
+            std::fs::write(dir.join(format!("case-{k:04}-{kind}.toml")), text).unwrap();
+        }
+        return;
+    }
     use rayon::prelude::*;
     // Each case: built (Ok(None)), refused (Ok(Some(message))) or failed (Err).
     let outcomes: Vec<Result<Option<String>, String>> = designs
         .par_iter()
-        .map(|(_, text)| {
-            std::panic::catch_unwind(|| {
+        .enumerate()
+        .map(|(k, (kind, text))| {
+            // Each case's start and end as it goes, for one that takes long or dies.
+            let mark = |what: &str| {
+                if let Some(p) = &log_to {
+                    use std::io::Write;
+                    let mut f = std::fs::OpenOptions::new()
+                        .create(true)
+                        .append(true)
+                        .open(p.with_extension("running"))
+                        .unwrap();
+                    let _ = writeln!(f, "{k} {kind} {what}");
+                }
+            };
+            mark("started");
+            let started = std::time::Instant::now();
+            let outcome = std::panic::catch_unwind(|| {
                 let d = match design::parse(text, "plausible.toml") {
                     Ok(d) => d,
                     Err(e) => return Ok(Some(e.to_string())),
                 };
                 match pipeline::build(&d) {
                     Ok(b) if b.report.checks.is_valid() && b.report.checks.shells == 1 => Ok(None),
-                    Ok(b) => Err(format!("an invalid solid was handed out: {}", b.report.checks.problems())),
+                    Ok(b) => Err(format!(
+                        "an invalid solid was handed out: {}",
+                        b.report.checks.problems()
+                    )),
                     Err(pipeline::BuildError::Design(m)) => Ok(Some(m)),
                     Err(e) => Err(format!("internal failure: {e}")),
                 }
             })
-            .unwrap_or_else(|_| Err("a panic".into()))
+            .unwrap_or_else(|_| Err("a panic".into()));
+            mark(&format!(
+                "ended in {:.1} s",
+                started.elapsed().as_secs_f64()
+            ));
+            outcome
         })
         .collect();
     let mut by_kind: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
@@ -367,16 +492,27 @@ fn plausible_designs_build_on_every_piece_kind() {
         std::fs::write(p, &log).unwrap();
     }
     let built: usize = by_kind.values().map(|v| v.0).sum();
-    println!("plausible designs: {built} of {cases} built ({:.1}%)", 100.0 * built as f64 / cases as f64);
+    println!(
+        "plausible designs: {built} of {cases} built ({:.1}%)",
+        100.0 * built as f64 / cases as f64
+    );
     for (kind, (b, n)) in &by_kind {
-        println!("  {kind:9} {b:4} of {n:4} built ({:5.1}%)", 100.0 * *b as f64 / *n as f64);
+        println!(
+            "  {kind:9} {b:4} of {n:4} built ({:5.1}%)",
+            100.0 * *b as f64 / *n as f64
+        );
     }
     let mut grouped: Vec<_> = causes.into_iter().collect();
-    grouped.sort_by(|a, b| b.1 .0.cmp(&a.1 .0));
+    grouped.sort_by_key(|g| std::cmp::Reverse(g.1 .0));
     for (c, (n, kind)) in &grouped {
         println!("  refused {n:3}× (first on a {kind}): {c}");
     }
-    assert!(failures.is_empty(), "{} failed:\n{}", failures.len(), failures.join("\n\n"));
+    assert!(
+        failures.is_empty(),
+        "{} failed:\n{}",
+        failures.len(),
+        failures.join("\n\n")
+    );
     for (kind, (b, n)) in &by_kind {
         let share = 100.0 * *b as f64 / *n as f64;
         assert!(
