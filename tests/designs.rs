@@ -1165,3 +1165,23 @@ bail_mm = 3
         "{e}"
     );
 }
+
+#[test]
+fn a_stud_whose_piercing_cuts_its_post_off_is_told_so() {
+    // A 3 × 3 grid of 2.5 mm pierced circles on a 10 mm stud: the middle one is where
+    // the post stands.
+    let text = "[piece]\nkind = \"earring\"\nstyle = \"stud\"\noutline = { name = \"circle\", size_mm = 10 }\nthickness_mm = 1.2\n\n[[pattern]]\nunit = { name = \"circle\", size_mm = 2.5 }\nlayout = \"grid\"\naround = 3\nacross = 3\noperation = \"pierce\"\n";
+    let e = pipeline::build(&inline(text)).unwrap_err().to_string();
+    assert!(
+        e.contains("the stud's post is cut off by pattern[0]") && e.contains("off the middle"),
+        "{e}"
+    );
+    // Without the middle one (six round it, apart), it builds, post and all.
+    let ring = text.replace(
+        "layout = \"grid\"\naround = 3\nacross = 3\n",
+        "layout = \"circular\"\ncount = 6\nradius_mm = 3\n",
+    );
+    let b = pipeline::build(&inline(&ring)).expect("builds");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    assert_eq!(b.report.features.pierce, 6);
+}

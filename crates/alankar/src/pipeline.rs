@@ -184,6 +184,9 @@ fn build_with(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, 
     let checks = solid::ensure_valid(checks)?;
     if checks.shells != 1 {
         let parts = solid::shell_bounds(&written);
+        if let Some(why) = post_cut_off(design, &parts[1..]) {
+            return Err(BuildError::Design(why));
+        }
         let loose: Vec<String> = parts[1..]
             .iter()
             .take(3)
@@ -208,6 +211,32 @@ fn build_with(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, 
     let mut report = Report::new(design, &written, checks, features, warnings, timings);
     report.construction = construction;
     Ok(Built { mesh, report })
+}
+
+/// Where a stud's post came away from its plate (a loose piece reaching down behind the
+/// plate, where the post stands), why, naming the pierced patterns that cut it off.
+fn post_cut_off(design: &Design, loose: &[(usize, glam::DVec3, glam::DVec3)]) -> Option<String> {
+    let crate::piece::Piece::Pendant(p) = &design.piece else {
+        return None;
+    };
+    if p.post_mm <= 0.0 || !loose.iter().any(|(_, lo, _)| lo.z < -0.5 * p.post_mm) {
+        return None;
+    }
+    let pierced: Vec<String> = design
+        .patterns
+        .iter()
+        .enumerate()
+        .filter(|(_, q)| matches!(q.operation, crate::design::Operation::Pierce))
+        .map(|(i, _)| format!("pattern[{i}]"))
+        .collect();
+    let by = match pierced.len() {
+        0 => "the ornament".to_string(),
+        1 => pierced[0].clone(),
+        _ => format!("one of {}", pierced.join(", ")),
+    };
+    Some(format!(
+        "the stud's post is cut off by {by}: it pierces the plate where the post stands (behind its middle); move the pierced motifs off the middle, or leave the middle unpierced"
+    ))
 }
 
 fn laid_outlines(laid: &sheet::Laid) -> usize {
