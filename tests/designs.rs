@@ -1144,8 +1144,7 @@ bail_mm = 3
     // Asked to be told, the design is refused at the first corner.
     let told = grid.replace("height_mm = 0.4", "height_mm = 0.4\noff_edge = \"error\"");
     let e = pipeline::build(&inline(&told))
-        .err()
-        .expect("refused")
+        .expect_err("refused")
         .to_string();
     assert!(
         e.contains("13.60 mm left and 13.60 mm down from the piece's centre runs off its outline"),
@@ -1157,8 +1156,7 @@ bail_mm = 3
         .replace("size_mm = 2 }", "size_mm = 12 }")
         .replace("around = 5\nacross = 5", "around = 2\nacross = 2");
     let e = pipeline::build(&inline(&none))
-        .err()
-        .expect("refused")
+        .expect_err("refused")
         .to_string();
     assert!(
         e.contains("no cell of the grid") && e.contains("smaller motifs"),
