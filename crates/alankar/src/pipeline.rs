@@ -125,7 +125,37 @@ pub fn build_by_booleans(design: &Design) -> Result<Built, BuildError> {
     build_with(design, false, &Cancel::new())
 }
 
+/// How much finer a build is made again where the kernel's solid crossed itself.
+const FINER: f64 = 0.9;
+
+/// Builds `design`; where the solid the boolean kernel made crosses itself (a
+/// coincidence of its facets at this tolerance, not a sharp tip: those are refused by
+/// [`Suspect`]), once more at [`FINER`] times the tolerance (still within the one the
+/// design asks for), saying so.
 fn build_with(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, BuildError> {
+    let crossed = |e: &BuildError| matches!(e, BuildError::Solid(SolidError::Invalid(m)) if m.contains("self-intersecting"));
+    match build_at(design, on_face, cancel) {
+        Err(e) if crossed(&e) => {
+            let Some(tol) = crate::geom::Tolerance::new(FINER * design.tolerance.mm()) else {
+                return Err(e);
+            };
+            let finer = Design {
+                tolerance: tol,
+                ..design.clone()
+            };
+            let mut b = build_at(&finer, on_face, cancel)?;
+            b.report.warnings.push(format!(
+                "built at tolerance_mm = {:.4}: at {:.4} the boolean kernel's solid crossed itself ({e})",
+                tol.mm(),
+                design.tolerance.mm()
+            ));
+            Ok(b)
+        }
+        r => r,
+    }
+}
+
+fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, BuildError> {
     let t0 = Instant::now();
     let mut timings = Timings::default();
     let tol = design.tolerance;
