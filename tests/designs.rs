@@ -52,7 +52,7 @@ fn every_bundled_design_builds_into_one_valid_solid() {
                 .iter()
                 .map(|p| match p.layout {
                     alankar::design::Layout::Bubbles { .. } => {
-                        p.placements(&d.piece, &sheet, &|a, b| a.distance(b))
+                        alankar::layout::copies(p, &d.piece, &sheet, &|a, b| a.distance(b))
                             .expect("laid out")
                             .len()
                             * p.item.count()
@@ -287,9 +287,7 @@ fn grid_pitch_round_a_2_6_bangle_is_pi_d_over_n_on_the_surface() {
     let outer_d = 2.0 * d.piece.bangle().unwrap().outer_radius();
     let sheet = d.sheet();
     let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
-    let pl = d.patterns[0]
-        .placements(&d.piece, &sheet, &flat)
-        .expect("laid out");
+    let pl = alankar::layout::copies(&d.patterns[0], &d.piece, &sheet, &flat).expect("laid out");
     assert_eq!(pl.len(), 36);
     for k in 0..36 {
         let (a, b) = (pl[k].at, pl[(k + 1) % 36].at);
@@ -312,9 +310,7 @@ fn curve_spacing_is_even_by_arc_length_on_the_surface() {
     let chart = SheetChart::of(&s);
     let sheet = d.sheet();
     let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
-    let pl = d.patterns[0]
-        .placements(&d.piece, &sheet, &flat)
-        .expect("laid out");
+    let pl = alankar::layout::copies(&d.patterns[0], &d.piece, &sheet, &flat).expect("laid out");
     let design::Layout::Curve { path, .. } = &d.patterns[0].layout else {
         panic!("a curve layout")
     };
@@ -449,9 +445,7 @@ fn grid_by_pitch_closes_up_round_the_band_and_keeps_the_row_pitch() {
     ));
     let sheet = d.sheet();
     let flat = |a: glam::DVec2, b: glam::DVec2| a.distance(b);
-    let pl = d.patterns[0]
-        .placements(&d.piece, &sheet, &flat)
-        .expect("laid out");
+    let pl = alankar::layout::copies(&d.patterns[0], &d.piece, &sheet, &flat).expect("laid out");
     let around = (sheet.size.x / 5.0).round() as usize;
     // 12 mm at 2.5 mm: four rows, centred.
     assert_eq!(pl.len(), around * 4);
@@ -467,7 +461,8 @@ fn grid_by_pitch_closes_up_round_the_band_and_keeps_the_row_pitch() {
 fn a_users_sketch_is_a_unit_and_pierces_its_exact_area() {
     let (d, b) = build("bangle-arch-windows.toml");
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
-    let alankar::cluster::Item::Unit(p) = &d.patterns[0].item else {
+    let alankar::cluster::Item::Element(alankar::element::Element::Relief(p)) = &d.patterns[0].item
+    else {
         panic!("a unit")
     };
     assert_eq!(p.name, "arch-window");
@@ -956,9 +951,8 @@ fn bubble_layout_packs_the_face_and_scales_motifs_to_their_bubbles() {
     let expect = alankar::pack::expected_count(sheet.size.x * (sheet.size.y - 2.0), 2.0)
         + 2.0 * sheet.size.x / (2.0 * 2.0);
     // Packed when laid out: the count is the packing's.
-    let placed = p
-        .placements(&d.piece, &sheet, &|a, b| a.distance(b))
-        .expect("laid out");
+    let placed =
+        alankar::layout::copies(p, &d.piece, &sheet, &|a, b| a.distance(b)).expect("laid out");
     let got = placed.len() as f64;
     assert!(
         (got - expect).abs() < 0.05 * expect,
@@ -975,8 +969,7 @@ fn bubble_layout_packs_the_face_and_scales_motifs_to_their_bubbles() {
     let (d, b) = build("earring-jhumka-bubbles.toml");
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
     let sheet = d.sheet();
-    let placed = d.patterns[0]
-        .placements(&d.piece, &sheet, &|a, b| a.distance(b))
+    let placed = alankar::layout::copies(&d.patterns[0], &d.piece, &sheet, &|a, b| a.distance(b))
         .expect("laid out");
     use alankar::pack::Face;
     let face = alankar::pack::domain::ParamFace::whole(d.piece.surface());
@@ -1024,8 +1017,7 @@ fn bubble_motifs_follow_their_direction_field() {
     let centre = sheet.size / 2.0;
     let up =
         |q: &alankar::pattern::Placement| glam::DVec2::from_angle(q.angle).rotate(glam::DVec2::Y);
-    let placed = d.patterns[0]
-        .placements(&d.piece, &sheet, &|a, b| a.distance(b))
+    let placed = alankar::layout::copies(&d.patterns[0], &d.piece, &sheet, &|a, b| a.distance(b))
         .expect("laid out");
     assert!(placed.len() > 50);
     for q in placed.iter().filter(|q| q.at.distance(centre) > 1.0) {
@@ -1049,8 +1041,7 @@ fn bubble_motifs_follow_their_direction_field() {
         ));
         let sheet = d.sheet();
         let (length, c) = (sheet.size.x, glam::DVec2::new(2.0, 6.0));
-        for q in d.patterns[0]
-            .placements(&d.piece, &sheet, &|a, b| a.distance(b))
+        for q in alankar::layout::copies(&d.patterns[0], &d.piece, &sheet, &|a, b| a.distance(b))
             .expect("laid out")
         {
             let u = up(&q).normalize();
@@ -1182,4 +1173,85 @@ fn a_stud_whose_piercing_cuts_its_post_off_is_told_so() {
     let b = pipeline::build(&inline(&ring)).expect("builds");
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
     assert_eq!(b.report.features.pierce, 6);
+}
+
+#[test]
+fn beads_sit_sunk_by_their_seat_and_add_what_stands_above_the_face() {
+    let (d, b) = build("bangle-milgrain.toml");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    let alankar::cluster::Item::Element(alankar::element::Element::Bead(bead)) =
+        &d.patterns[0].item
+    else {
+        panic!("a bead")
+    };
+    // Two rows round the face (circumference 2π(30.1625 + 1.6)) at 1.1 mm: 181 each.
+    let round = std::f64::consts::TAU * (60.325 / 2.0 + 1.6);
+    let per_row = (round / 1.1).round() as usize;
+    assert_eq!(b.report.features.beads, 2 * per_row);
+    assert_eq!(b.report.features.emboss, 24);
+    // The same bangle without its beads: each bead adds its sphere less the cap sunk in
+    // the face (a cap on a plane; the face's bend under a 1 mm bead is 0.004 mm).
+    let text = std::fs::read_to_string(designs_dir().join("bangle-milgrain.toml")).unwrap();
+    let hearts = text.rsplit("[[pattern]]").next().unwrap();
+    let plain_text = format!(
+        "{}[[pattern]]{hearts}",
+        text.split("[[pattern]]").next().unwrap()
+    );
+    let plain = pipeline::build(&design::parse(&plain_text, "plain.toml").unwrap()).unwrap();
+    let added = b.report.volume_mm3 - plain.report.volume_mm3;
+    let each = bead.volume_mm3() - bead.sunk_volume_mm3();
+    let expected = each * b.report.features.beads as f64;
+    assert!(
+        (added - expected).abs() < 0.005 * expected,
+        "{added} mm³ added, {expected} expected"
+    );
+    // A bead stands its diameter less its seat above the face: the bangle's outer
+    // diameter grows by none of it (beads lie inside the width), its height by none; the
+    // mesh's largest radius is the face's plus 0.7 mm.
+    let (lo, hi) = b.mesh.bounds().unwrap();
+    let outer = 0.5 * (hi.x - lo.x).max(hi.y - lo.y);
+    assert!(
+        (outer - (30.1625 + 1.6 + 0.7)).abs() < 0.02,
+        "outer radius {outer}"
+    );
+}
+
+#[test]
+fn a_bead_is_told_what_it_takes() {
+    let base = "[piece]\nkind = \"bangle\"\nsize = \"2-6\"\nwidth_mm = 12\nthickness_mm = 1.6\n\n[[pattern]]\nlayout = \"grid\"\naround = 12\nacross = 1\n";
+    let bad = |extra: &str| {
+        design::parse(&format!("{base}{extra}"), "d.toml")
+            .unwrap_err()
+            .to_string()
+    };
+    let e = bad("element = { bead = { diameter_mm = 1 } }\noperation = \"emboss\"\n");
+    assert!(
+        e.contains("pattern[0].operation") && e.contains("takes no operation"),
+        "{e}"
+    );
+    let e = bad("element = { bead = { diameter_mm = 1, seat = 0.7 } }\n");
+    assert!(
+        e.contains("pattern[0].element.bead.seat") && e.contains("0.2 to 0.5"),
+        "{e}"
+    );
+    let e = bad("element = { bead = { diameter_mm = 0.1 } }\n");
+    assert!(
+        e.contains("pattern[0].element.bead.diameter_mm") && e.contains("0.3 to 10"),
+        "{e}"
+    );
+    let e = bad("unit = { name = \"jau\", size_mm = 3 }\nelement = { bead = { diameter_mm = 1 } }\noperation = \"emboss\"\nheight_mm = 0.3\n");
+    assert!(
+        e.contains("pattern[0].element") && e.contains("give one of unit, cluster or element"),
+        "{e}"
+    );
+    let e = bad("unit = { name = \"jau\", size_mm = 3 }\n");
+    assert!(
+        e.contains("pattern[0].operation") && e.contains("missing"),
+        "{e}"
+    );
+    assert!(design::parse(
+        &format!("{base}element = {{ bead = {{ diameter_mm = 1 }} }}\n"),
+        "d.toml"
+    )
+    .is_ok());
 }

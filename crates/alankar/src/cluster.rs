@@ -11,8 +11,8 @@ use std::sync::Arc;
 
 use glam::DVec2;
 
+use crate::element::Element;
 use crate::geom::Outline;
-use crate::units::Profile;
 
 /// Where an element sits in its cluster: mirrored in the y axis first (when `mirror`),
 /// then turned by `angle` radians, then moved by `offset` mm.
@@ -77,17 +77,17 @@ impl Pose {
 /// What a cluster places at each of its positions.
 #[derive(Clone, Debug)]
 pub enum Item {
-    /// One unit.
-    Unit(Arc<Profile>),
+    /// One element (a unit's outline, a bead).
+    Element(Element),
     /// A whole cluster, as a unit.
     Cluster(Arc<Cluster>),
 }
 
 impl Item {
-    /// The units this item puts down, with their poses in the item's frame.
-    pub fn elements(&self) -> Vec<(Arc<Profile>, Pose)> {
+    /// The elements this item puts down, with their poses in the item's frame.
+    pub fn elements(&self) -> Vec<(Element, Pose)> {
         match self {
-            Item::Unit(p) => vec![(p.clone(), Pose::IDENTITY)],
+            Item::Element(e) => vec![(e.clone(), Pose::IDENTITY)],
             Item::Cluster(c) => c.elements(),
         }
     }
@@ -95,7 +95,7 @@ impl Item {
     /// How many units the item puts down, without making them.
     pub fn count(&self) -> usize {
         match self {
-            Item::Unit(_) => 1,
+            Item::Element(_) => 1,
             Item::Cluster(c) => c.count(),
         }
     }
@@ -159,7 +159,7 @@ pub struct Cluster {
 impl Cluster {
     /// Every unit the cluster puts down (nested clusters flattened), with its pose in the
     /// cluster's frame.
-    pub fn elements(&self) -> Vec<(Arc<Profile>, Pose)> {
+    pub fn elements(&self) -> Vec<(Element, Pose)> {
         let mut out = Vec::with_capacity(self.count());
         let mut put = |item: &Item, pose: Pose| {
             for (p, inner) in item.elements() {
@@ -264,7 +264,9 @@ mod tests {
     use crate::units::{profile, UnitSpec};
 
     fn unit(name: &str, size: f64) -> Item {
-        Item::Unit(Arc::new(profile(&UnitSpec::new(name, size)).unwrap()))
+        Item::Element(Element::Relief(Arc::new(
+            profile(&UnitSpec::new(name, size)).unwrap(),
+        )))
     }
 
     fn ring(count: usize, radius_mm: f64, items: Vec<Item>) -> Ring {
@@ -289,10 +291,10 @@ mod tests {
         };
         let e = c.elements();
         assert_eq!((e.len(), c.count()), (9, 9));
-        assert_eq!(e[0].0.name, "bund");
+        assert_eq!(e[0].0.name(), "bund");
         assert_eq!(e[0].1, Pose::IDENTITY);
         for (k, (p, pose)) in e[1..].iter().enumerate() {
-            assert_eq!(p.name, "khanch-koyali");
+            assert_eq!(p.name(), "khanch-koyali");
             assert!((pose.offset.length() - 2.2).abs() < 1e-12);
             let theta = FRAC_PI_2 + TAU * k as f64 / 8.0;
             assert!((pose.offset.to_angle() - DVec2::from_angle(theta).to_angle()).abs() < 1e-12);
@@ -319,7 +321,7 @@ mod tests {
         };
         let e = c.elements();
         assert_eq!((e.len(), c.count()), (18, 18));
-        let names: Vec<&str> = e[..6].iter().map(|(p, _)| p.name.as_str()).collect();
+        let names: Vec<String> = e[..6].iter().map(|(p, _)| p.name()).collect();
         assert_eq!(names, ["jau", "bund", "jau", "bund", "jau", "bund"]);
         assert!(e[6..]
             .iter()
@@ -354,7 +356,7 @@ mod tests {
         assert_eq!(mirrored, [false, true, false, false, true, false]);
         // A mirrored keri is the mirror image: its bounds flip about its centre, its area
         // stays, and it still runs counter-clockwise.
-        let o = e[1].0.outline(crate::geom::Tolerance::default());
+        let o = e[1].0.footprint(crate::geom::Tolerance::default());
         let m = e[1].1.place(&o);
         let ((lo, hi), (mlo, mhi)) = (o.bounds(), m.bounds());
         let c = e[1].1.offset;

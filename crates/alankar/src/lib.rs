@@ -14,13 +14,16 @@
 //! assert!(built.report.checks.manifold);
 //! ```
 
+pub mod bodies;
 pub mod cluster;
 pub mod design;
+pub mod element;
 pub mod export;
 pub mod flat;
 pub mod gallery;
 pub mod geom;
 pub mod import;
+pub mod layout;
 pub mod manufacture;
 pub mod metal;
 pub mod pack;

@@ -87,8 +87,11 @@ pub fn warnings(design: &Design, process: &Process) -> Vec<String> {
             continue;
         }
         let mut seen: Vec<*const crate::units::Profile> = Vec::new();
-        for (profile, _) in pat.item.elements() {
-            let key = std::sync::Arc::as_ptr(&profile);
+        for (element, _) in pat.item.elements() {
+            let Some(profile) = element.relief() else {
+                continue;
+            };
+            let key = std::sync::Arc::as_ptr(profile);
             if seen.contains(&key) {
                 continue;
             }

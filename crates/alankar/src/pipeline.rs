@@ -7,6 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
+use crate::bodies::{self, Body};
 use crate::design::Design;
 pub use crate::report::Construction;
 use crate::report::{Report, Timings};
@@ -162,6 +163,8 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     cancel.check()?;
     let laid = sheet::lay_out(design, tol).map_err(BuildError::Design)?;
     cancel.check()?;
+    let bodies = bodies::of(&laid.others, &design.piece.surface(), tol);
+    cancel.check()?;
     let mut features = laid.features.clone();
     let mut warnings = laid.warnings.clone();
     warnings.extend(crate::manufacture::warnings(design, &design.process));
@@ -174,7 +177,7 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     let mut construction = Construction::Booleans;
     let mut done = None;
     if let Some(built) = on_face
-        .then(|| self::on_face(design, &laid, &mut timings))
+        .then(|| self::on_face(design, &laid, &bodies, &mut timings))
         .flatten()
     {
         timings.relief_ms = ms(t) - timings.union_2d_ms;
@@ -195,7 +198,8 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
         Some(d) => d,
         None => {
             cancel.check()?;
-            let (solid, shapes, suspects) = by_booleans(design, &laid, &mut timings, cancel)?;
+            let (solid, shapes, suspects) =
+                by_booleans(design, &laid, &bodies, &mut timings, cancel)?;
             features.merged = laid_outlines(&laid).saturating_sub(shapes);
             cancel.check()?;
             let t = Instant::now();
@@ -278,7 +282,12 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
 /// ([`solid::plate_relief`]: its bail or post then joined by the kernel); with the
 /// shapes the 2D unions left. `None` for any other piece, a drafted group, a group that
 /// runs all round a band's seam, or what the face cannot take.
-fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option<OnFace> {
+fn on_face(
+    design: &Design,
+    laid: &sheet::Laid,
+    bodies: &[Body],
+    timings: &mut Timings,
+) -> Option<OnFace> {
     use crate::piece::Piece;
     enum Plain<'a> {
         Band(Box<dyn solid::Faces>),
@@ -349,11 +358,21 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             )
         }
     };
+    let mut others = others;
+    others.extend(joined_metal(bodies).cloned());
     Some(OnFace {
         mesh,
         others,
         shapes: regions.len(),
     })
+}
+
+/// The meshes of `bodies` joined to the metal once its cuts are made.
+fn joined_metal(bodies: &[Body]) -> impl Iterator<Item = &Mesh> {
+    bodies
+        .iter()
+        .filter(|b| b.joins == bodies::Joins::Metal)
+        .map(|b| &b.mesh)
 }
 
 /// A piece's relief built on its face: the mesh, the bodies the kernel must still join
@@ -389,6 +408,7 @@ fn joined(mesh: &Mesh, others: &[Mesh], shrinkage: f64) -> Option<(Mesh, Mesh, s
 fn by_booleans(
     design: &Design,
     laid: &sheet::Laid,
+    bodies: &[Body],
     timings: &mut Timings,
     cancel: &Cancel,
 ) -> Result<(Kernel, usize, Vec<Suspect>), BuildError> {
@@ -516,6 +536,13 @@ fn by_booleans(
     if let Some(c) = Kernel::union_all(cutters)? {
         solid = solid.difference(&c)?;
     }
+    // Beads are joined once every cut is made.
+    let mut joined = vec![solid];
+    for b in joined_metal(bodies) {
+        joined.push(Kernel::import(b, "a bead")?);
+    }
+    let solid =
+        Kernel::union_all(joined)?.ok_or_else(|| SolidError::Internal("no solid".into()))?;
     timings.boolean_ms = ms(t);
 
     Ok((solid, shapes_made, suspects))

@@ -3,9 +3,9 @@
 use std::collections::BTreeMap;
 
 use crate::design::Design;
+pub use crate::layout::Features;
 use crate::metal::METALS;
 use crate::piece::measured_inner_diameter;
-pub use crate::sheet::Features;
 use crate::solid::{Mesh, MeshChecks};
 
 /// Wall-clock time of each stage, ms.

@@ -1,44 +1,20 @@
-//! The sheet stage: every motif of every pattern laid on the piece's sheet (its surface
-//! unrolled, mm), checked against the piece's edges (refused, clipped or dropped as each
-//! pattern says), grouped by what it does to the solid, and unioned in 2D.
+//! The sheet stage: the reliefs the layout put on the piece's sheet (its surface
+//! unrolled, mm) grouped by what they do to the solid, and unioned in 2D — seams,
+//! hairlines, halves of a pattern all round a band, relief cut back short of a cutter.
 //!
-//! Uses [`crate::design`], [`crate::cluster`], [`crate::pattern`] and [`crate::geom`];
-//! both the 3D build ([`crate::pipeline`]) and the flat drawings ([`crate::flat`]) start here.
+//! Uses [`crate::layout`] (the placed elements), [`crate::design`] and [`crate::geom`];
+//! both the 3D build ([`crate::pipeline`]) and the flat drawings ([`crate::flat`]) start
+//! here.
 
 use std::collections::BTreeMap;
-use std::sync::Arc;
 
 use glam::DVec2;
 use manifold_rust::cross_section::CrossSection;
 use manifold_rust::linalg::Vec2 as MVec2;
 
-use crate::cluster::Pose;
-use crate::design::{Design, OffEdge, Operation};
+use crate::design::{Design, Operation};
 use crate::geom::{Outline, Tolerance};
-use crate::surface::{SheetChart, Surface};
-use crate::units::Profile;
-
-/// What was placed: motifs (units) by operation, clusters, and the motifs clipped to the
-/// piece, dropped off it, or merged with others by the 2D union.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
-pub struct Features {
-    /// Motifs placed in all (clipped ones included, dropped ones not).
-    pub placed: usize,
-    /// Embossed.
-    pub emboss: usize,
-    /// Engraved.
-    pub engrave: usize,
-    /// Pierced.
-    pub pierce: usize,
-    /// Copies of clusters placed.
-    pub clusters: usize,
-    /// Motifs cut to the piece's edge.
-    pub clipped: usize,
-    /// Motifs left out because they ran off the piece.
-    pub dropped: usize,
-    /// Motifs that merged into others (motif outlines less the shapes their union left).
-    pub merged: usize,
-}
+use crate::layout::{self, Features, Placed, Put};
 
 /// How deep a motif body reaches past the surface it joins or leaves, mm, so the boolean
 /// never meets coplanar faces. Larger than any facet's sag.
@@ -95,7 +71,9 @@ pub struct Group {
 pub struct Laid {
     /// The groups, emboss first.
     pub groups: BTreeMap<GroupKey, Group>,
-    /// Motifs counted: placed, by operation, clusters, clipped, dropped.
+    /// The elements that are not outlines on the sheet (beads), for [`crate::bodies`].
+    pub others: Vec<Put>,
+    /// Elements counted: placed, by what they are, clusters, clipped, dropped.
     pub features: Features,
     /// Warnings about the layout.
     pub warnings: Vec<String>,
@@ -103,11 +81,16 @@ pub struct Laid {
     pub size: DVec2,
 }
 
-/// Lays out every pattern of `design` on its sheet, outlines tessellated to `tol`.
-/// A copy off the piece under `off_edge = "error"` is a design error (the message).
+/// Lays out every pattern of `design` on its sheet ([`layout::place`], footprints at
+/// `tol`) and groups the reliefs by what they do to the solid. A copy off the piece
+/// under `off_edge = "error"` is a design error (the message).
 pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
-    let sheet = design.sheet();
-    let (length, width) = (sheet.size.x, sheet.size.y);
+    let placed = layout::place(design, tol)?;
+    Ok(grouped(design, placed))
+}
+
+/// The reliefs of `placed` grouped by operation and offsets; everything else passed on.
+pub fn grouped(design: &Design, placed: Placed) -> Laid {
     let depth = design.piece.pierce_depth_mm();
     let max_emboss = design
         .patterns
@@ -119,213 +102,47 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
         .fold(0.0, f64::max);
     // Cutters rise above any embossing so they cut it too.
     let top_cut = max_emboss + OVERLAP_MM;
-    // Arc lengths along curves are measured on the surface itself.
-    let surface = design.piece.surface();
-    let chart = SheetChart::of(&surface);
-    let on_surface = |a: DVec2, b: DVec2| {
-        surface
-            .point(chart.to_uv(a))
-            .distance(surface.point(chart.to_uv(b)))
-    };
-
-    // Where motifs may lie, when the piece is not a band (a pendant's outline).
-    let domain = design.piece.sheet_domain();
+    let keys: Vec<GroupKey> = design
+        .patterns
+        .iter()
+        .map(|p| {
+            let (cuts, low, high) = match p.operation {
+                Operation::Emboss { height_mm } => (false, -OVERLAP_MM, height_mm),
+                Operation::Engrave { depth_mm } => (true, -depth_mm, top_cut),
+                Operation::Pierce => (true, -depth - OVERLAP_MM, top_cut),
+            };
+            GroupKey {
+                cuts,
+                low_um: (low * 1e6).round() as i64,
+                high_um: (high * 1e6).round() as i64,
+                taper_udeg: (p.taper.to_degrees() * 1e6).round() as i64,
+            }
+        })
+        .collect();
     let mut groups: BTreeMap<GroupKey, Group> = BTreeMap::new();
-    let mut features = Features::default();
-    let mut warnings = Vec::new();
-    // Each distinct profile is tessellated once.
-    let mut outlines: Vec<(*const Profile, Outline)> = Vec::new();
-    for (i, p) in design.patterns.iter().enumerate() {
-        let (cuts, low, high) = match p.operation {
-            Operation::Emboss { height_mm } => (false, -OVERLAP_MM, height_mm),
-            Operation::Engrave { depth_mm } => (true, -depth_mm, top_cut),
-            Operation::Pierce => (true, -depth - OVERLAP_MM, top_cut),
-        };
-        let key = GroupKey {
-            cuts,
-            low_um: (low * 1e6).round() as i64,
-            high_um: (high * 1e6).round() as i64,
-            taper_udeg: (p.taper.to_degrees() * 1e6).round() as i64,
-        };
-        let group = groups.entry(key).or_insert_with(|| Group {
-            operation: p.operation,
-            outlines: Vec::new(),
-        });
-        // Clipped motifs stop just inside an edge when they add metal, and run out past
-        // it when they cut (a notch in the edge).
-        let (clip_lo, clip_hi) = if cuts {
-            (-OVERLAP_MM, width + OVERLAP_MM)
-        } else {
-            (CLIP_INSET_MM, width - CLIP_INSET_MM)
-        };
-        let elements: Vec<(Arc<Profile>, Pose)> = p.item.elements();
-        let placements = p
-            .placements(&design.piece, &sheet, &on_surface)
-            .map_err(|why| format!("pattern[{i}]: the bubbles cannot be packed: {why}"))?;
-        if matches!(p.item, crate::cluster::Item::Cluster(_)) {
-            features.clusters += placements.len();
+    let mut others = Vec::new();
+    for put in placed.puts {
+        if put.element.relief().is_none() {
+            others.push(put);
+            continue;
         }
-        let mut placed = 0usize;
-        let mut widest = 0.0f64;
-        let cells = placements.len();
-        let mut cells_out = 0usize;
-        for pl in placements {
-            let copy = Pose::at(pl.at, pl.angle);
-            // A grid's cell on a shaped piece is placed whole, or left out whole.
-            let (mut cell, mut whole) = (Vec::new(), true);
-            // True size on a surface whose metric varies (a ring's dome): the copy's
-            // millimetres become sheet units by the surface's stretch at its centre.
-            let (su, sv) = surface.partials(chart.to_uv(pl.at));
-            let stretch = DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length());
-            for (profile, pose) in &elements {
-                let key = Arc::as_ptr(profile);
-                let local = match outlines.iter().find(|(k, _)| *k == key) {
-                    Some((_, o)) => o,
-                    None => {
-                        outlines.push((key, profile.outline(tol)));
-                        &outlines[outlines.len() - 1].1
-                    }
-                };
-                let at = pose.then(&copy);
-                let o = Outline::new(
-                    local
-                        .points
-                        .iter()
-                        .map(|q| pl.at + stretch * pl.scale * (at.apply(*q) - pl.at))
-                        .collect(),
-                );
-                let (lo, hi) = o.bounds();
-                widest = widest.max(hi.x - lo.x);
-                let fits = match &domain {
-                    Some(d) => {
-                        o.points
-                            .iter()
-                            .all(|q| crate::geom::inside_loops(*q, std::slice::from_ref(d)))
-                            && !d.iter().any(|q| {
-                                crate::geom::inside_loops(*q, std::slice::from_ref(&o.points))
-                            })
-                    }
-                    None => lo.y > 0.0 && hi.y < width,
-                };
-                if fits {
-                    cell.push(o);
-                    continue;
-                }
-                match p.off_edge {
-                    OffEdge::Fit => {
-                        whole = false;
-                        break;
-                    }
-                    OffEdge::Error => {
-                        let grid = matches!(p.layout, crate::design::Layout::Grid { .. });
-                        return Err(match &domain {
-                            // A plate: where from its middle, and what fits a plate.
-                            Some(_) => {
-                                let from = pl.at - 0.5 * sheet.size;
-                                let side = if from.x < 0.0 { "left" } else { "right" };
-                                let height = if from.y < 0.0 { "down" } else { "up" };
-                                format!(
-                                    "pattern[{i}]: a {} ({}) placed {:.2} mm {side} and {:.2} mm {height} from the piece's centre runs off its outline; use {}, a larger outline, or off_edge = \"clip\" or \"drop\"",
-                                    profile.name,
-                                    p.what,
-                                    from.x.abs(),
-                                    from.y.abs(),
-                                    if grid {
-                                        "fewer or smaller motifs"
-                                    } else {
-                                        "a smaller radius or spacing, or smaller motifs"
-                                    }
-                                )
-                            }
-                            None => format!(
-                                "pattern[{i}]: a {} ({}) placed at {:.2} mm around, {:.2} mm across the {:.2} mm band spans {:.2}..{:.2} mm across and runs off its edge; use {}, a wider band, or off_edge = \"clip\" or \"drop\"",
-                                profile.name,
-                                p.what,
-                                pl.at.x,
-                                pl.at.y,
-                                width,
-                                lo.y,
-                                hi.y,
-                                if grid {
-                                    "fewer rows or a smaller motif"
-                                } else {
-                                    "a smaller motif, or move the pattern"
-                                }
-                            ),
-                        });
-                    }
-                    OffEdge::Drop => features.dropped += 1,
-                    OffEdge::Clip => {
-                        let pieces = match &domain {
-                            Some(d) => clip_to(&o, d),
-                            None => clip_band(&o, clip_lo, clip_hi),
-                        };
-                        if pieces.is_empty() {
-                            features.dropped += 1;
-                        } else {
-                            features.clipped += 1;
-                            placed += 1;
-                            group.outlines.extend(pieces);
-                        }
-                    }
-                }
-            }
-            if whole {
-                placed += cell.len();
-                group.outlines.extend(cell);
-            } else {
-                cells_out += 1;
-                features.dropped += elements.len();
-            }
-        }
-        if cells_out > 0 {
-            if cells_out == cells {
-                return Err(match p.layout {
-                    crate::design::Layout::Grid { .. } => format!(
-                        "pattern[{i}]: no cell of the grid of {} fits inside the piece's outline; use smaller motifs, fewer rows (across) or copies (around), or a margin_mm",
-                        p.what
-                    ),
-                    _ => format!(
-                        "pattern[{i}]: no copy of {} fits on the piece; use smaller motifs, or move the pattern",
-                        p.what
-                    ),
-                });
-            }
-            let what = match p.layout {
-                crate::design::Layout::Grid { .. } => format!("the grid's {cells} cells"),
-                _ => format!("the pattern's {cells} copies"),
-            };
-            let edge = if domain.is_some() {
-                "the piece's outline"
-            } else {
-                "the piece's edge"
-            };
-            warnings.push(format!(
-                "pattern[{i}]: {cells_out} of {what} fall off {edge} and are left out (off_edge = \"error\" refuses them instead, \"clip\" cuts them to it)"
-            ));
-        }
-        if let crate::design::Layout::Grid { around, .. } = p.layout {
-            let pitch = length / around as f64;
-            if elements.len() == 1 && widest >= pitch {
-                warnings.push(format!(
-                    "pattern[{i}]: motifs {widest:.2} mm wide at a pitch of {pitch:.2} mm overlap and merge"
-                ));
-            }
-        }
-        features.placed += placed;
-        match p.operation {
-            Operation::Emboss { .. } => features.emboss += placed,
-            Operation::Engrave { .. } => features.engrave += placed,
-            Operation::Pierce => features.pierce += placed,
-        }
+        let p = &design.patterns[put.pattern];
+        groups
+            .entry(keys[put.pattern])
+            .or_insert_with(|| Group {
+                operation: p.operation,
+                outlines: Vec::new(),
+            })
+            .outlines
+            .extend(put.outlines);
     }
-    groups.retain(|_, g| !g.outlines.is_empty());
-    Ok(Laid {
+    Laid {
         groups,
-        features,
-        warnings,
-        size: sheet.size,
-    })
+        others,
+        features: placed.features,
+        warnings: placed.warnings,
+        size: placed.size,
+    }
 }
 
 /// Outlines as one clipper region (their union, by the non-zero rule).
@@ -339,7 +156,7 @@ fn region(outlines: &[&[DVec2]]) -> CrossSection {
 }
 
 /// `outline` cut to the polygon `domain`: the pieces inside it.
-fn clip_to(outline: &Outline, domain: &[DVec2]) -> Vec<Outline> {
+pub(crate) fn clip_to(outline: &Outline, domain: &[DVec2]) -> Vec<Outline> {
     region(&[&outline.points])
         .intersection(&region(&[domain]))
         .to_polygons()
@@ -350,7 +167,7 @@ fn clip_to(outline: &Outline, domain: &[DVec2]) -> Vec<Outline> {
 }
 
 /// `outline` cut to the strip `lo < y < hi` of the sheet: the pieces inside it.
-fn clip_band(outline: &Outline, lo: f64, hi: f64) -> Vec<Outline> {
+pub(crate) fn clip_band(outline: &Outline, lo: f64, hi: f64) -> Vec<Outline> {
     let (a, b) = outline.bounds();
     let strip = [
         DVec2::new(a.x - 1.0, lo),

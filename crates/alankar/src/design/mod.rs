@@ -944,14 +944,7 @@ fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
         .clone()
         .unwrap_or_else(|| UnitSpec::new("circle", 20.0));
     // A library unit or one of the design's own sketches.
-    let crate::cluster::Item::Unit(profile) = patterns::unit_item(c, "piece.outline", &spec)?
-    else {
-        return Err(c.bad(
-            "piece.outline",
-            &spec.name,
-            "internal: an outline is one unit",
-        ));
-    };
+    let profile = patterns::unit_profile(c, "piece.outline", &spec)?;
     let size = spec.size_mm;
     if size < 5.0 {
         return Err(c.bad("piece.outline.size_mm", size, "a pendant from 5 to 100 mm"));
@@ -1035,8 +1028,37 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
     let curvature = piece.surface().min_curvature_radius();
     for (i, pf) in raw.pattern.iter().enumerate() {
         let key = |k: &str| format!("pattern[{i}].{k}");
-        let operation = match pf.operation.as_str() {
-            "emboss" => {
+        // A bead (given alone: with a unit or a cluster it is refused below) adds metal
+        // standing what its seat leaves above the face.
+        let bead = matches!(pf.element, Some(patterns::ElementFile::Bead { .. }))
+            && pf.unit.is_none()
+            && pf.cluster.is_none();
+        let operation = match (bead, pf.operation.as_deref()) {
+            (true, op) => {
+                for (k, given) in [
+                    ("operation", op.is_some()),
+                    ("height_mm", pf.height_mm.is_some()),
+                    ("depth_mm", pf.depth_mm.is_some()),
+                    ("taper_deg", pf.taper_deg.is_some()),
+                ] {
+                    if given {
+                        return Err(c.bad(
+                            &key(k),
+                            "given",
+                            "a bead is a ball set on the face: it takes no operation, height_mm, depth_mm or taper_deg (its diameter_mm and seat say how it stands)",
+                        ));
+                    }
+                }
+                Operation::Emboss { height_mm: 0.0 }
+            }
+            (false, None) => {
+                return Err(c.bad(
+                    &key("operation"),
+                    "missing",
+                    "give operation = \"emboss\", \"engrave\" or \"pierce\"",
+                ))
+            }
+            (false, Some("emboss")) => {
                 if pf.depth_mm.is_some() {
                     return Err(c.bad(
                         &key("depth_mm"),
@@ -1051,7 +1073,7 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
                     height_mm: c.in_range(&key("height_mm"), h, 0.01, 10.0)?,
                 }
             }
-            "engrave" => {
+            (false, Some("engrave")) => {
                 if pf.height_mm.is_some() {
                     return Err(c.bad(
                         &key("height_mm"),
@@ -1074,7 +1096,7 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
                 }
                 Operation::Engrave { depth_mm: d }
             }
-            "pierce" => {
+            (false, Some("pierce")) => {
                 if pf.height_mm.is_some() || pf.depth_mm.is_some() {
                     return Err(c.bad(
                         &key("operation"),
@@ -1084,7 +1106,7 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
                 }
                 Operation::Pierce
             }
-            other => {
+            (false, Some(other)) => {
                 return Err(c.bad(
                     &key("operation"),
                     format!("{other:?}"),
@@ -1092,7 +1114,12 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
                 ))
             }
         };
-        let pattern = patterns::pattern(c, i, pf, &clusters, &sheet, operation, &piece)?;
+        let mut pattern = patterns::pattern(c, i, pf, &clusters, &sheet, operation, &piece)?;
+        if let crate::cluster::Item::Element(crate::element::Element::Bead(b)) = &pattern.item {
+            pattern.operation = Operation::Emboss {
+                height_mm: b.height_mm(),
+            };
+        }
         let n = pattern.count();
         features = features.saturating_add(n);
         if features > c.limits.motifs {
@@ -1178,7 +1205,10 @@ fn item_triangles_estimate(item: &Item, tol: Tolerance, radius: f64) -> usize {
     let mut seen: Vec<(*const Profile, usize)> = Vec::new();
     item.elements()
         .iter()
-        .map(|(p, _)| {
+        .map(|(e, _)| {
+            let Some(p) = e.relief() else {
+                return element_triangles_estimate(e, tol);
+            };
             let key = std::sync::Arc::as_ptr(p);
             if let Some(&(_, n)) = seen.iter().find(|(k, _)| *k == key) {
                 return n;
@@ -1188,6 +1218,18 @@ fn item_triangles_estimate(item: &Item, tol: Tolerance, radius: f64) -> usize {
             n
         })
         .fold(0usize, usize::saturating_add)
+}
+
+/// About how many triangles an element that is not an outline adds (a bead: its sphere
+/// faceted to the tolerance, and as much again where the kernel joins it).
+fn element_triangles_estimate(e: &crate::element::Element, tol: Tolerance) -> usize {
+    match e {
+        crate::element::Element::Relief(p) => motif_triangles_estimate(p, tol, f64::INFINITY),
+        crate::element::Element::Bead(b) => {
+            let n = tol.arc_segments(0.5 * b.diameter_mm, std::f64::consts::TAU);
+            2 * n * n
+        }
+    }
 }
 
 /// About how many triangles one motif adds: walls along its outline, and top and bottom

@@ -10,8 +10,9 @@ use serde::Deserialize;
 
 use super::{Check, DesignError, Operation};
 use crate::cluster::{Arrangement, Cluster, Item, Ring};
-use crate::pattern::{self, Path, Placement, Sheet, Spacing};
-use crate::units::{self, UnitError, UnitSpec};
+use crate::element::{Bead, Element};
+use crate::pattern::{self, Path, Sheet, Spacing};
+use crate::units::{self, Profile, UnitError, UnitSpec};
 
 /// One `[[cluster]]`: a named group of units (or of other clusters).
 #[derive(Debug, Clone, Deserialize)]
@@ -125,15 +126,31 @@ pub enum CurveFile {
     },
 }
 
+/// A pattern's element when it is not an outline.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum ElementFile {
+    /// A bead (a sphere) sunk into the face.
+    Bead {
+        /// Diameter, mm.
+        diameter_mm: f64,
+        /// How deep it sits in the face, a share of its diameter (0.2 to 0.5, default
+        /// 0.3).
+        seat: Option<f64>,
+    },
+}
+
 /// One `[[pattern]]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PatternFile {
     /// The motif: a unit …
     pub unit: Option<UnitSpec>,
-    /// … or a cluster, by name.
+    /// … or a cluster, by name …
     pub cluster: Option<String>,
-    /// `"grid"`, `"circular"` or `"curve"`.
+    /// … or an element that is not an outline: `{ bead = { diameter_mm, seat } }`.
+    pub element: Option<ElementFile>,
+    /// `"grid"`, `"circular"`, `"curve"` or `"bubbles"`.
     pub layout: String,
     /// Grid: copies around the piece (u).
     pub around: Option<i64>,
@@ -180,8 +197,8 @@ pub struct PatternFile {
     /// What to do with copies that run off the piece: `"error"`, `"clip"`, `"drop"` or
     /// `"fit"` (the default for a grid on a piece with an outline; `"error"` otherwise).
     pub off_edge: Option<String>,
-    /// `"emboss"`, `"engrave"` or `"pierce"`.
-    pub operation: String,
+    /// `"emboss"`, `"engrave"` or `"pierce"` (an outline's; a bead has none).
+    pub operation: Option<String>,
     /// Emboss height, mm.
     pub height_mm: Option<f64>,
     /// Engrave depth, mm.
@@ -276,7 +293,7 @@ pub enum Layout {
         tangent: bool,
     },
     /// At the centres of bubbles packed on the face, each motif scaled to its bubble:
-    /// packed when the pattern is laid out ([`Pattern::placements`]), not when the
+    /// packed when the pattern is laid out ([`crate::layout::copies`]), not when the
     /// design is read (the design's `copies` is the count expected before).
     Bubbles {
         /// What was asked.
@@ -332,62 +349,15 @@ impl Pattern {
     pub fn count(&self) -> usize {
         self.copies.saturating_mul(self.item.count())
     }
-
-    /// The copies' places on `sheet` of `piece`, arc lengths by `metric`; bubbles are
-    /// packed on the piece's face here. Why the packing failed, where it did.
-    pub fn placements(
-        &self,
-        piece: &crate::piece::Piece,
-        sheet: &Sheet,
-        metric: &dyn Fn(DVec2, DVec2) -> f64,
-    ) -> Result<Vec<Placement>, String> {
-        Ok(match &self.layout {
-            Layout::Grid {
-                around,
-                across,
-                margin_mm,
-                shift,
-                stagger,
-            } => pattern::grid(
-                sheet, *around, *across, *margin_mm, *shift, *stagger, self.angle,
-            ),
-            Layout::Circular {
-                centre,
-                count,
-                radius_mm,
-                start,
-                face_out,
-            } => pattern::circular(*centre, *count, *radius_mm, *start, *face_out, self.angle),
-            Layout::Curve {
-                path,
-                spacing,
-                tangent,
-            } => pattern::along(path, *spacing, *tangent, self.angle, metric),
-            Layout::Bubbles { ask, direction } => {
-                let (placements, _) = crate::pack::piece::on_piece(piece, ask)?;
-                let period = {
-                    use crate::surface::Surface;
-                    piece.surface().domain().periodic_u.then_some(sheet.size.x)
-                };
-                placements
-                    .into_iter()
-                    .map(|p| Placement {
-                        angle: direction.angle_at(p.at, period) + self.angle,
-                        ..p
-                    })
-                    .collect()
-            }
-        })
-    }
 }
 
 /// A user sketch solved with the unit's parameters, as a unit.
-fn sketch_item(
+fn sketch_profile(
     c: &Check,
     key: &str,
     spec: &UnitSpec,
     sketch: &crate::sketch::Sketch,
-) -> Result<Item, DesignError> {
+) -> Result<Arc<Profile>, DesignError> {
     let size = spec.size_mm;
     if !(size.is_finite() && (units::SIZE_RANGE_MM.0..=units::SIZE_RANGE_MM.1).contains(&size)) {
         return Err(c.bad(
@@ -413,7 +383,7 @@ fn sketch_item(
     })?;
     let mut profile = solved.profile;
     profile.name = spec.name.clone();
-    Ok(Item::Unit(Arc::new(profile)))
+    Ok(Arc::new(profile))
 }
 
 /// Maps a unit's error to the key it came from.
@@ -459,12 +429,21 @@ pub(super) fn unit_error(c: &Check, key: &str, spec: &UnitSpec, e: UnitError) ->
 }
 
 /// A unit of the library or of the design's sketches, by its spec.
-pub(super) fn unit_item(c: &Check, key: &str, spec: &UnitSpec) -> Result<Item, DesignError> {
+pub(super) fn unit_profile(
+    c: &Check,
+    key: &str,
+    spec: &UnitSpec,
+) -> Result<Arc<Profile>, DesignError> {
     if let Some(sketch) = c.sketches.get(&spec.name) {
-        return sketch_item(c, key, spec, sketch);
+        return sketch_profile(c, key, spec, sketch);
     }
     let p = units::profile(spec).map_err(|e| unit_error(c, key, spec, e))?;
-    Ok(Item::Unit(Arc::new(p)))
+    Ok(Arc::new(p))
+}
+
+/// A unit of the library or of the design's sketches, by its spec, as a relief element.
+pub(super) fn unit_item(c: &Check, key: &str, spec: &UnitSpec) -> Result<Item, DesignError> {
+    Ok(Item::Element(Element::Relief(unit_profile(c, key, spec)?)))
 }
 
 fn whole(c: &Check, key: &str, v: Option<i64>, max: usize) -> Result<usize, DesignError> {
@@ -757,23 +736,20 @@ fn resolve(
     Ok(cluster)
 }
 
-/// Validates one `[[pattern]]` (all but its operation) on `sheet`.
-pub(super) fn pattern(
+/// What pattern `i` repeats: its unit, cluster or element, and how messages name it.
+fn item_of(
     c: &Check,
     i: usize,
     pf: &PatternFile,
     clusters: &BTreeMap<String, Arc<Cluster>>,
-    sheet: &Sheet,
-    operation: Operation,
-    piece: &crate::piece::Piece,
-) -> Result<Pattern, DesignError> {
+) -> Result<(Item, String), DesignError> {
     let key = |k: &str| format!("pattern[{i}].{k}");
-    let (item, what) = match (&pf.unit, &pf.cluster) {
-        (Some(u), None) => (
+    match (&pf.unit, &pf.cluster, &pf.element) {
+        (Some(u), None, None) => Ok((
             unit_item(c, &key("unit"), u)?,
             format!("{} {} mm", u.name, u.size_mm),
-        ),
-        (None, Some(name)) => {
+        )),
+        (None, Some(name), None) => {
             let cl = clusters.get(name).ok_or_else(|| {
                 c.bad(
                     &key("cluster"),
@@ -788,24 +764,147 @@ pub(super) fn pattern(
                     },
                 )
             })?;
-            (Item::Cluster(cl.clone()), format!("cluster {name:?}"))
+            Ok((Item::Cluster(cl.clone()), format!("cluster {name:?}")))
         }
-        (Some(_), Some(_)) => {
-            return Err(c.bad(
-                &key("unit"),
-                "given with cluster",
-                "give one of unit or cluster",
+        (None, None, Some(e)) => {
+            let e = element(c, &key("element"), e)?;
+            let what = e.name();
+            Ok((Item::Element(e), what))
+        }
+        (None, None, None) => Err(c.bad(
+            &key("unit"),
+            "missing",
+            "give unit = { name = …, size_mm = … }, cluster = \"name\" or element = { bead = { diameter_mm = … } }",
+        )),
+        (u, cl, _) => {
+            let given: Vec<&str> = [
+                ("unit", u.is_some()),
+                ("cluster", cl.is_some()),
+                ("element", pf.element.is_some()),
+            ]
+            .iter()
+            .filter(|(_, g)| *g)
+            .map(|(k, _)| *k)
+            .collect();
+            Err(c.bad(
+                &key(given[1]),
+                format!("given with {}", given[0]),
+                "give one of unit, cluster or element",
             ))
         }
-        (None, None) => {
-            return Err(c.bad(
-                &key("unit"),
-                "missing",
-                "give unit = { name = …, size_mm = … } or cluster = \"name\"",
-            ))
+    }
+}
+
+/// An element that is not an outline, validated.
+fn element(c: &Check, key: &str, e: &ElementFile) -> Result<Element, DesignError> {
+    match e {
+        ElementFile::Bead { diameter_mm, seat } => {
+            let (lo, hi) = Bead::DIAMETER_RANGE_MM;
+            let d = c.in_range(&format!("{key}.bead.diameter_mm"), *diameter_mm, lo, hi)?;
+            let (lo, hi) = Bead::SEAT_RANGE;
+            let seat = seat.unwrap_or(Bead::DEFAULT_SEAT);
+            if !(seat.is_finite() && (lo..=hi).contains(&seat)) {
+                return Err(c.bad(
+                    &format!("{key}.bead.seat"),
+                    seat,
+                    &format!("how deep the bead sits in the face, a share of its diameter from {lo} to {hi}"),
+                ));
+            }
+            Ok(Element::Bead(Bead {
+                diameter_mm: d,
+                seat,
+            }))
         }
+    }
+}
+
+/// Validates one `[[pattern]]` (all but its operation) on `sheet`.
+pub(super) fn pattern(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    clusters: &BTreeMap<String, Arc<Cluster>>,
+    sheet: &Sheet,
+    operation: Operation,
+    piece: &crate::piece::Piece,
+) -> Result<Pattern, DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    let (item, what) = item_of(c, i, pf, clusters)?;
+    let given = given_keys(pf);
+    let Some((_, keys)) = LAYOUT_KEYS.iter().find(|(l, _)| *l == pf.layout) else {
+        return Err(c.bad(
+            &key("layout"),
+            format!("{:?}", pf.layout),
+            "allowed: \"grid\", \"circular\", \"curve\", \"bubbles\"",
+        ));
     };
-    let given = [
+    only_for(
+        c,
+        &format!("pattern[{i}]"),
+        &given,
+        keys,
+        &format!("layout = {:?}", pf.layout),
+    )?;
+    let (layout, copies) = match pf.layout.as_str() {
+        "grid" => grid_layout(c, i, pf, sheet)?,
+        "circular" => circular_layout(c, i, pf, sheet)?,
+        "curve" => curve_layout(c, i, pf, sheet)?,
+        _ => bubbles_layout(c, i, pf, sheet, piece)?,
+    };
+    let off_edge = off_edge_of(c, i, pf, &layout, piece)?;
+    Ok(Pattern {
+        unit: pf.unit.clone(),
+        item,
+        what,
+        layout,
+        operation,
+        angle: degrees(c, &key("rotate_deg"), pf.rotate_deg, 0.0)?,
+        off_edge,
+        copies,
+        taper: match pf.taper_deg {
+            None => 0.0,
+            Some(t) if t.is_finite() && (0.0..=30.0).contains(&t) => t.to_radians(),
+            Some(t) => return Err(c.bad(&key("taper_deg"), t, "a draft from 0 to 30 degrees")),
+        },
+    })
+}
+
+/// The keys each layout takes.
+const LAYOUT_KEYS: [(&str, &[&str]); 4] = [
+    (
+        "grid",
+        &[
+            "around",
+            "across",
+            "margin_mm",
+            "pitch_around_mm",
+            "pitch_across_mm",
+            "shift_around",
+            "stagger",
+        ],
+    ),
+    (
+        "circular",
+        &["centre_mm", "count", "radius_mm", "start_deg", "face"],
+    ),
+    ("curve", &["curve", "count", "spacing_mm", "orient"]),
+    (
+        "bubbles",
+        &[
+            "spacing_mm",
+            "margin_mm",
+            "bubble_field",
+            "min_mm",
+            "seed",
+            "orient",
+            "centre_mm",
+        ],
+    ),
+];
+
+/// Which of the layouts' keys pattern `pf` gives.
+fn given_keys(pf: &PatternFile) -> [(&'static str, bool); 18] {
+    [
         ("around", pf.around.is_some()),
         ("across", pf.across.is_some()),
         ("margin_mm", pf.margin_mm.is_some()),
@@ -824,335 +923,19 @@ pub(super) fn pattern(
         ("bubble_field", pf.bubble_field.is_some()),
         ("min_mm", pf.min_mm.is_some()),
         ("seed", pf.seed.is_some()),
-    ];
-    let prefix = format!("pattern[{i}]");
-    let flat = |a: DVec2, b: DVec2| a.distance(b);
-    let (layout, copies) = match pf.layout.as_str() {
-        "grid" => {
-            only_for(
-                c,
-                &prefix,
-                &given,
-                &[
-                    "around",
-                    "across",
-                    "margin_mm",
-                    "pitch_around_mm",
-                    "pitch_across_mm",
-                    "shift_around",
-                    "stagger",
-                ],
-                "layout = \"grid\"",
-            )?;
-            let (length, width) = (sheet.size.x, sheet.size.y);
-            let around = match (pf.around, pf.pitch_around_mm) {
-                (_, None) => whole(c, &key("around"), pf.around, c.limits.motifs)?,
-                (None, Some(p)) => {
-                    let p = c.in_range(&key("pitch_around_mm"), p, 0.05, length)?;
-                    ((length / p).round() as usize).clamp(1, c.limits.motifs)
-                }
-                (Some(_), Some(_)) => {
-                    return Err(c.bad(
-                        &key("around"),
-                        "given with pitch_around_mm",
-                        "give one of around or pitch_around_mm",
-                    ))
-                }
-            };
-            let mut margin = c.in_range(
-                &key("margin_mm"),
-                pf.margin_mm.unwrap_or(0.0),
-                0.0,
-                width / 2.0 - 0.01,
-            )?;
-            let across = match pf.pitch_across_mm {
-                None => whole(c, &key("across"), pf.across, c.limits.motifs)?,
-                Some(p) => {
-                    let p = c.in_range(&key("pitch_across_mm"), p, 0.05, width)?;
-                    let fit = (((width - 2.0 * margin) / p).floor() as usize).max(1);
-                    let n = match pf.across {
-                        None => fit,
-                        Some(_) => whole(c, &key("across"), pf.across, fit)?,
-                    };
-                    // Rows at exactly the pitch, centred: the margin that gives it.
-                    margin = (width - n as f64 * p) / 2.0;
-                    n
-                }
-            };
-            let stagger = pf.stagger.unwrap_or(false);
-            // A sheet with ends lays its staggered (odd) rows one copy short.
-            let short_rows = if stagger && !sheet.periodic_x {
-                across / 2
-            } else {
-                0
-            };
-            let copies = around.saturating_mul(across) - short_rows.min(around * across);
-            (
-                Layout::Grid {
-                    around,
-                    across,
-                    margin_mm: margin,
-                    shift: c.fraction(&key("shift_around"), pf.shift_around.unwrap_or(0.0))?,
-                    stagger,
-                },
-                copies,
-            )
-        }
-        "circular" => {
-            only_for(
-                c,
-                &prefix,
-                &given,
-                &["centre_mm", "count", "radius_mm", "start_deg", "face"],
-                "layout = \"circular\"",
-            )?;
-            // By default round the piece's middle: a plate's centre; on a band, where the
-            // seam crosses its middle line (any point round a band is as central).
-            let middle = if sheet.periodic_x {
-                [0.0, sheet.size.y / 2.0]
-            } else {
-                [sheet.size.x / 2.0, sheet.size.y / 2.0]
-            };
-            let centre = point(
-                c,
-                &key("centre_mm"),
-                pf.centre_mm.unwrap_or(middle),
-                10_000.0,
-            )?;
-            let count = whole(c, &key("count"), pf.count, c.limits.motifs)?;
-            let radius = c.in_range(
-                &key("radius_mm"),
-                pf.radius_mm.unwrap_or(f64::NAN),
-                0.0,
-                1000.0,
-            )?;
-            (
-                Layout::Circular {
-                    centre,
-                    count,
-                    radius_mm: radius,
-                    start: degrees(c, &key("start_deg"), pf.start_deg, 90.0)?,
-                    face_out: face(c, &key("face"), &pf.face)?,
-                },
-                count,
-            )
-        }
-        "curve" => {
-            only_for(
-                c,
-                &prefix,
-                &given,
-                &["curve", "count", "spacing_mm", "orient"],
-                "layout = \"curve\"",
-            )?;
-            let cf = pf.curve.as_ref().ok_or_else(|| {
-                c.bad(
-                    &key("curve"),
-                    "missing",
-                    "curve = { kind = \"line\" | \"arc\" | \"wave\" | \"spline\" | \"border\", … }",
-                )
-            })?;
-            let path = curve(c, &key("curve"), cf, sheet)?;
-            let spacing = match (pf.count, pf.spacing_mm) {
-                (Some(_), None) => {
-                    Spacing::Count(whole(c, &key("count"), pf.count, c.limits.motifs)?)
-                }
-                (None, Some(s)) => {
-                    Spacing::Pitch(c.in_range(&key("spacing_mm"), s, 0.05, 10_000.0)?)
-                }
-                _ => {
-                    return Err(c.bad(
-                        &key("count"),
-                        "count and spacing_mm",
-                        "give one of count or spacing_mm",
-                    ))
-                }
-            };
-            let tangent = match pf.orient.as_deref() {
-                None | Some("tangent") => true,
-                Some("up") => false,
-                Some(o) => {
-                    return Err(c.bad(
-                        &key("orient"),
-                        format!("{o:?}"),
-                        "allowed: \"tangent\", \"up\"",
-                    ))
-                }
-            };
-            let copies = match spacing {
-                Spacing::Count(n) => n,
-                Spacing::Pitch(p) => {
-                    let length = pattern::path_length(&path, &flat);
-                    let n = length / p;
-                    if n > c.limits.motifs as f64 {
-                        return Err(c.bad(
-                            &key("spacing_mm"),
-                            p,
-                            &format!("the curve is {length:.1} mm long: that would be {n:.0} copies, more than the limit of {} (raise it with --max-motifs)", c.limits.motifs),
-                        ));
-                    }
-                    (if path.wraps() { n.round() } else { n.floor() }).max(1.0) as usize
-                }
-            };
-            (
-                Layout::Curve {
-                    path,
-                    spacing,
-                    tangent,
-                },
-                copies,
-            )
-        }
-        "bubbles" => {
-            only_for(
-                c,
-                &prefix,
-                &given,
-                &[
-                    "spacing_mm",
-                    "margin_mm",
-                    "bubble_field",
-                    "min_mm",
-                    "seed",
-                    "orient",
-                    "centre_mm",
-                ],
-                "layout = \"bubbles\"",
-            )?;
-            let short = sheet.size.x.min(sheet.size.y);
-            let spacing = c.in_range(
-                &key("spacing_mm"),
-                pf.spacing_mm.ok_or_else(|| {
-                    c.bad(
-                        &key("spacing_mm"),
-                        "missing",
-                        "the bubbles' centre-to-centre spacing in mm",
-                    )
-                })?,
-                0.3,
-                short / 2.0,
-            )?;
-            let adaptive = match pf.bubble_field.as_deref() {
-                None | Some("uniform") => false,
-                Some("curvature") => true,
-                Some(other) => {
-                    return Err(c.bad(
-                        &key("bubble_field"),
-                        format!("{other:?}"),
-                        "allowed: \"uniform\", \"curvature\"",
-                    ))
-                }
-            };
-            if pf.min_mm.is_some() && !adaptive {
-                return Err(c.bad(
-                    &key("min_mm"),
-                    "given",
-                    "min_mm is for bubble_field = \"curvature\"",
-                ));
-            }
-            // Only a curvature field has a smallest spacing; its default stays within
-            // range for fine spacings (0.3 mm bubbles get 0.2, not an error about a key
-            // never given).
-            let min_mm = if adaptive {
-                c.in_range(
-                    &key("min_mm"),
-                    pf.min_mm.unwrap_or((spacing / 2.0).max(0.2).min(spacing)),
-                    0.2,
-                    spacing,
-                )?
-            } else {
-                spacing
-            };
-            let margin_mm = c.in_range(
-                &key("margin_mm"),
-                pf.margin_mm.unwrap_or(0.6 * spacing),
-                0.0,
-                short / 2.0 - 0.01,
-            )?;
-            let seed = match pf.seed {
-                None => 1,
-                Some(s) if s >= 0 => s as u64,
-                Some(s) => return Err(c.bad(&key("seed"), s, "a whole number ≥ 0")),
-            };
-            // The count before the work: the face's area over a hexagon of the smallest
-            // spacing.
-            let estimate = crate::pack::expected_count(
-                sheet.size.x * sheet.size.y,
-                if adaptive { min_mm } else { spacing },
-            );
-            if estimate > c.limits.motifs as f64 {
-                return Err(c.bad(
-                    &key("spacing_mm"),
-                    spacing,
-                    &format!("about {estimate:.0} bubbles, more than the limit of {} motifs: use a larger spacing (or raise the limit with --max-motifs)", c.limits.motifs),
-                ));
-            }
-            let ask = crate::pack::piece::PieceBubbles {
-                spacing_mm: spacing,
-                adaptive,
-                min_mm,
-                margin_mm,
-                seed,
-            };
-            let direction = match pf.orient.as_deref() {
-                None | Some("up") => Direction::Up,
-                Some("along") => Direction::Along,
-                Some(o @ ("out" | "around")) => {
-                    let centre = point(
-                        c,
-                        &key("centre_mm"),
-                        pf.centre_mm
-                            .unwrap_or([sheet.size.x / 2.0, sheet.size.y / 2.0]),
-                        10_000.0,
-                    )?;
-                    if o == "out" {
-                        Direction::Out(centre)
-                    } else {
-                        Direction::Around(centre)
-                    }
-                }
-                Some(o) => {
-                    return Err(c.bad(
-                        &key("orient"),
-                        format!("{o:?}"),
-                        "allowed for bubbles: \"up\", \"along\", \"out\", \"around\"",
-                    ))
-                }
-            };
-            if pf.centre_mm.is_some()
-                && !matches!(direction, Direction::Out(_) | Direction::Around(_))
-            {
-                return Err(c.bad(
-                    &key("centre_mm"),
-                    "given",
-                    "centre_mm is for orient = \"out\" or \"around\"",
-                ));
-            }
-            // The face as a packing domain (its margins checked); the packing itself is
-            // the layout's work.
-            crate::pack::piece::domain_of(piece, &ask).map_err(|why| match pf.margin_mm {
-                Some(_) => c.bad(&key("margin_mm"), margin_mm, &why),
-                // The margin by default is 0.6 × the spacing: the spacing moved it.
-                None => c.bad(
-                    &key("spacing_mm"),
-                    spacing,
-                    &format!("{why} (the margin by default is 0.6 × spacing_mm)"),
-                ),
-            })?;
-            (
-                Layout::Bubbles { ask, direction },
-                estimate.round() as usize,
-            )
-        }
-        other => {
-            return Err(c.bad(
-                &key("layout"),
-                format!("{other:?}"),
-                "allowed: \"grid\", \"circular\", \"curve\", \"bubbles\"",
-            ))
-        }
-    };
-    let off_edge = match pf.off_edge.as_deref() {
+    ]
+}
+
+/// What pattern `i` does with copies off the piece: as given, or by default what
+/// `layout` on `piece` calls for (a grid on a shaped outline keeps the cells that fit).
+fn off_edge_of(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    layout: &Layout,
+    piece: &crate::piece::Piece,
+) -> Result<OffEdge, DesignError> {
+    Ok(match pf.off_edge.as_deref() {
         // A grid on a shaped outline keeps the cells that fit.
         None if matches!(layout, Layout::Grid { .. }) && piece.sheet_domain().is_some() => {
             OffEdge::Fit
@@ -1163,27 +946,324 @@ pub(super) fn pattern(
         Some("fit") => OffEdge::Fit,
         Some(o) => {
             return Err(c.bad(
-                &key("off_edge"),
+                &format!("pattern[{i}].off_edge"),
                 format!("{o:?}"),
                 "allowed: \"error\", \"clip\", \"drop\", \"fit\"",
             ))
         }
-    };
-    Ok(Pattern {
-        unit: pf.unit.clone(),
-        item,
-        what,
-        layout,
-        operation,
-        angle: degrees(c, &key("rotate_deg"), pf.rotate_deg, 0.0)?,
-        off_edge,
-        copies,
-        taper: match pf.taper_deg {
-            None => 0.0,
-            Some(t) if t.is_finite() && (0.0..=30.0).contains(&t) => t.to_radians(),
-            Some(t) => return Err(c.bad(&key("taper_deg"), t, "a draft from 0 to 30 degrees")),
-        },
     })
+}
+
+/// A grid: `around` × `across` copies (or by pitch), with its margin, shift and stagger; and how many copies it makes.
+fn grid_layout(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    sheet: &Sheet,
+) -> Result<(Layout, usize), DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    let (length, width) = (sheet.size.x, sheet.size.y);
+    let around = match (pf.around, pf.pitch_around_mm) {
+        (_, None) => whole(c, &key("around"), pf.around, c.limits.motifs)?,
+        (None, Some(p)) => {
+            let p = c.in_range(&key("pitch_around_mm"), p, 0.05, length)?;
+            ((length / p).round() as usize).clamp(1, c.limits.motifs)
+        }
+        (Some(_), Some(_)) => {
+            return Err(c.bad(
+                &key("around"),
+                "given with pitch_around_mm",
+                "give one of around or pitch_around_mm",
+            ))
+        }
+    };
+    let mut margin = c.in_range(
+        &key("margin_mm"),
+        pf.margin_mm.unwrap_or(0.0),
+        0.0,
+        width / 2.0 - 0.01,
+    )?;
+    let across = match pf.pitch_across_mm {
+        None => whole(c, &key("across"), pf.across, c.limits.motifs)?,
+        Some(p) => {
+            let p = c.in_range(&key("pitch_across_mm"), p, 0.05, width)?;
+            let fit = (((width - 2.0 * margin) / p).floor() as usize).max(1);
+            let n = match pf.across {
+                None => fit,
+                Some(_) => whole(c, &key("across"), pf.across, fit)?,
+            };
+            // Rows at exactly the pitch, centred: the margin that gives it.
+            margin = (width - n as f64 * p) / 2.0;
+            n
+        }
+    };
+    let stagger = pf.stagger.unwrap_or(false);
+    // A sheet with ends lays its staggered (odd) rows one copy short.
+    let short_rows = if stagger && !sheet.periodic_x {
+        across / 2
+    } else {
+        0
+    };
+    let copies = around.saturating_mul(across) - short_rows.min(around * across);
+    Ok((
+        Layout::Grid {
+            around,
+            across,
+            margin_mm: margin,
+            shift: c.fraction(&key("shift_around"), pf.shift_around.unwrap_or(0.0))?,
+            stagger,
+        },
+        copies,
+    ))
+}
+
+/// A circle of copies, by default round the piece's middle; and how many.
+fn circular_layout(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    sheet: &Sheet,
+) -> Result<(Layout, usize), DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    // By default round the piece's middle: a plate's centre; on a band, where the
+    // seam crosses its middle line (any point round a band is as central).
+    let middle = if sheet.periodic_x {
+        [0.0, sheet.size.y / 2.0]
+    } else {
+        [sheet.size.x / 2.0, sheet.size.y / 2.0]
+    };
+    let centre = point(
+        c,
+        &key("centre_mm"),
+        pf.centre_mm.unwrap_or(middle),
+        10_000.0,
+    )?;
+    let count = whole(c, &key("count"), pf.count, c.limits.motifs)?;
+    let radius = c.in_range(
+        &key("radius_mm"),
+        pf.radius_mm.unwrap_or(f64::NAN),
+        0.0,
+        1000.0,
+    )?;
+    Ok((
+        Layout::Circular {
+            centre,
+            count,
+            radius_mm: radius,
+            start: degrees(c, &key("start_deg"), pf.start_deg, 90.0)?,
+            face_out: face(c, &key("face"), &pf.face)?,
+        },
+        count,
+    ))
+}
+
+/// Copies along a curve, by count or arc-length spacing; and how many.
+fn curve_layout(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    sheet: &Sheet,
+) -> Result<(Layout, usize), DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    let flat = |a: DVec2, b: DVec2| a.distance(b);
+    let cf = pf.curve.as_ref().ok_or_else(|| {
+        c.bad(
+            &key("curve"),
+            "missing",
+            "curve = { kind = \"line\" | \"arc\" | \"wave\" | \"spline\" | \"border\", … }",
+        )
+    })?;
+    let path = curve(c, &key("curve"), cf, sheet)?;
+    let spacing = match (pf.count, pf.spacing_mm) {
+        (Some(_), None) => Spacing::Count(whole(c, &key("count"), pf.count, c.limits.motifs)?),
+        (None, Some(s)) => Spacing::Pitch(c.in_range(&key("spacing_mm"), s, 0.05, 10_000.0)?),
+        _ => {
+            return Err(c.bad(
+                &key("count"),
+                "count and spacing_mm",
+                "give one of count or spacing_mm",
+            ))
+        }
+    };
+    let tangent = match pf.orient.as_deref() {
+        None | Some("tangent") => true,
+        Some("up") => false,
+        Some(o) => {
+            return Err(c.bad(
+                &key("orient"),
+                format!("{o:?}"),
+                "allowed: \"tangent\", \"up\"",
+            ))
+        }
+    };
+    let copies = match spacing {
+        Spacing::Count(n) => n,
+        Spacing::Pitch(p) => {
+            let length = pattern::path_length(&path, &flat);
+            let n = length / p;
+            if n > c.limits.motifs as f64 {
+                return Err(c.bad(
+                    &key("spacing_mm"),
+                    p,
+                    &format!("the curve is {length:.1} mm long: that would be {n:.0} copies, more than the limit of {} (raise it with --max-motifs)", c.limits.motifs),
+                ));
+            }
+            (if path.wraps() { n.round() } else { n.floor() }).max(1.0) as usize
+        }
+    };
+    Ok((
+        Layout::Curve {
+            path,
+            spacing,
+            tangent,
+        },
+        copies,
+    ))
+}
+
+/// Which way pattern `i`'s bubble-packed motifs face, and round which centre.
+fn bubble_direction(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    sheet: &Sheet,
+) -> Result<Direction, DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    let direction = match pf.orient.as_deref() {
+        None | Some("up") => Direction::Up,
+        Some("along") => Direction::Along,
+        Some(o @ ("out" | "around")) => {
+            let centre = point(
+                c,
+                &key("centre_mm"),
+                pf.centre_mm
+                    .unwrap_or([sheet.size.x / 2.0, sheet.size.y / 2.0]),
+                10_000.0,
+            )?;
+            if o == "out" {
+                Direction::Out(centre)
+            } else {
+                Direction::Around(centre)
+            }
+        }
+        Some(o) => {
+            return Err(c.bad(
+                &key("orient"),
+                format!("{o:?}"),
+                "allowed for bubbles: \"up\", \"along\", \"out\", \"around\"",
+            ))
+        }
+    };
+    if pf.centre_mm.is_some() && !matches!(direction, Direction::Out(_) | Direction::Around(_)) {
+        return Err(c.bad(
+            &key("centre_mm"),
+            "given",
+            "centre_mm is for orient = \"out\" or \"around\"",
+        ));
+    }
+    Ok(direction)
+}
+
+/// Bubbles packed on the face (packed by the layout stage; here the ask is checked and its count estimated).
+fn bubbles_layout(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    sheet: &Sheet,
+    piece: &crate::piece::Piece,
+) -> Result<(Layout, usize), DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    let short = sheet.size.x.min(sheet.size.y);
+    let spacing = c.in_range(
+        &key("spacing_mm"),
+        pf.spacing_mm.ok_or_else(|| {
+            c.bad(
+                &key("spacing_mm"),
+                "missing",
+                "the bubbles' centre-to-centre spacing in mm",
+            )
+        })?,
+        0.3,
+        short / 2.0,
+    )?;
+    let adaptive = match pf.bubble_field.as_deref() {
+        None | Some("uniform") => false,
+        Some("curvature") => true,
+        Some(other) => {
+            return Err(c.bad(
+                &key("bubble_field"),
+                format!("{other:?}"),
+                "allowed: \"uniform\", \"curvature\"",
+            ))
+        }
+    };
+    if pf.min_mm.is_some() && !adaptive {
+        return Err(c.bad(
+            &key("min_mm"),
+            "given",
+            "min_mm is for bubble_field = \"curvature\"",
+        ));
+    }
+    // Only a curvature field has a smallest spacing; its default stays within
+    // range for fine spacings (0.3 mm bubbles get 0.2, not an error about a key
+    // never given).
+    let min_mm = if adaptive {
+        c.in_range(
+            &key("min_mm"),
+            pf.min_mm.unwrap_or((spacing / 2.0).max(0.2).min(spacing)),
+            0.2,
+            spacing,
+        )?
+    } else {
+        spacing
+    };
+    let margin_mm = c.in_range(
+        &key("margin_mm"),
+        pf.margin_mm.unwrap_or(0.6 * spacing),
+        0.0,
+        short / 2.0 - 0.01,
+    )?;
+    let seed = match pf.seed {
+        None => 1,
+        Some(s) if s >= 0 => s as u64,
+        Some(s) => return Err(c.bad(&key("seed"), s, "a whole number ≥ 0")),
+    };
+    // The count before the work: the face's area over a hexagon of the smallest
+    // spacing.
+    let estimate = crate::pack::expected_count(
+        sheet.size.x * sheet.size.y,
+        if adaptive { min_mm } else { spacing },
+    );
+    if estimate > c.limits.motifs as f64 {
+        return Err(c.bad(
+            &key("spacing_mm"),
+            spacing,
+            &format!("about {estimate:.0} bubbles, more than the limit of {} motifs: use a larger spacing (or raise the limit with --max-motifs)", c.limits.motifs),
+        ));
+    }
+    let ask = crate::pack::piece::PieceBubbles {
+        spacing_mm: spacing,
+        adaptive,
+        min_mm,
+        margin_mm,
+        seed,
+    };
+    let direction = bubble_direction(c, i, pf, sheet)?;
+    // The face as a packing domain (its margins checked); the packing itself is
+    // the layout's work.
+    crate::pack::piece::domain_of(piece, &ask).map_err(|why| match pf.margin_mm {
+        Some(_) => c.bad(&key("margin_mm"), margin_mm, &why),
+        // The margin by default is 0.6 × the spacing: the spacing moved it.
+        None => c.bad(
+            &key("spacing_mm"),
+            spacing,
+            &format!("{why} (the margin by default is 0.6 × spacing_mm)"),
+        ),
+    })?;
+    Ok((
+        Layout::Bubbles { ask, direction },
+        estimate.round() as usize,
+    ))
 }
 
 fn curve(c: &Check, key: &str, cf: &CurveFile, sheet: &Sheet) -> Result<Path, DesignError> {

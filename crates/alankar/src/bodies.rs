@@ -1,0 +1,116 @@
+//! The bodies stage: what each placed element that is not an outline on the sheet
+//! becomes in 3D, at its place on the face (its point S(u,v), its normal N(u,v)), and how
+//! it meets the piece. Reliefs are the sheet stage's; a bead is a ball sunk into the face
+//! by its seat, joined to the metal after every cut (granulation is soldered onto the
+//! finished sheet, so a piercing beside it never bites into it).
+//!
+//! Uses [`crate::layout`] (the placed elements), [`crate::element`], [`crate::surface`]
+//! and [`crate::solid`] (meshes).
+
+use std::f64::consts::{PI, TAU};
+
+use glam::{DVec2, DVec3};
+
+use crate::element::{Bead, Element};
+use crate::geom::Tolerance;
+use crate::layout::Put;
+use crate::solid::Mesh;
+use crate::surface::{SheetChart, Surface};
+
+/// How a body meets the piece.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Joins {
+    /// It is metal, joined to the piece once the piece's own cuts are made (a bead).
+    Metal,
+}
+
+/// One element's body, placed.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// The closed, outward mesh.
+    pub mesh: Mesh,
+    /// How it meets the piece.
+    pub joins: Joins,
+    /// The pattern it belongs to.
+    pub pattern: usize,
+}
+
+/// The bodies of `puts` (elements the sheet stage does not draw) on `surface`, faceted to
+/// `tol`.
+pub fn of(puts: &[Put], surface: &dyn Surface, tol: Tolerance) -> Vec<Body> {
+    let chart = SheetChart::of(surface);
+    puts.iter()
+        .filter_map(|put| match &put.element {
+            Element::Relief(_) => None,
+            Element::Bead(b) => Some(Body {
+                mesh: bead(b, put, surface, chart, tol),
+                joins: Joins::Metal,
+                pattern: put.pattern,
+            }),
+        })
+        .collect()
+}
+
+/// A bead at its place: its centre on the normal through the face point, as far above
+/// the face as its seat leaves it.
+fn bead(b: &Bead, put: &Put, surface: &dyn Surface, chart: SheetChart, tol: Tolerance) -> Mesh {
+    let uv = chart.to_uv(put.at);
+    let (p, n) = (surface.point(uv), surface.normal(uv));
+    let radius = 0.5 * b.diameter_mm * put.scale;
+    let centre = p + b.centre_mm() * put.scale * n;
+    let e1 = n.any_orthonormal_vector();
+    sphere(centre, [e1, n.cross(e1), n], radius, tol)
+}
+
+/// A closed sphere about `centre`, of `radius`, its poles along `frame[2]`, faceted to
+/// `tol` and scaled so its volume is the exact sphere's (a bead weighs what it should).
+pub fn sphere(centre: DVec3, frame: [DVec3; 3], radius: f64, tol: Tolerance) -> Mesh {
+    // Chords at half the tolerance: scaled to the exact volume, the vertices stand out
+    // by about two thirds of their chords' sag, and the facets' middles stay in by a third
+    // of it, so both lie within the tolerance.
+    let half = Tolerance::new(0.5 * tol.mm()).unwrap_or(tol);
+    let m = half.arc_segments(radius, PI).max(4);
+    let n = half.arc_segments(radius, TAU).max(8);
+    let section: Vec<DVec2> = (0..=m)
+        .map(|k| {
+            let a = PI * k as f64 / m as f64;
+            DVec2::new(radius * a.sin(), -radius * a.cos())
+        })
+        .collect();
+    let mut mesh = crate::piece::revolve(&section, n);
+    let exact = 4.0 / 3.0 * PI * radius.powi(3);
+    let k = (exact / mesh.volume()).cbrt();
+    for v in &mut mesh.vertices {
+        let q = k * *v;
+        *v = centre + q.x * frame[0] + q.y * frame[1] + q.z * frame[2];
+    }
+    mesh
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sphere_is_closed_and_weighs_the_exact_sphere() {
+        let tol = Tolerance::new(0.01).unwrap();
+        let c = DVec3::new(1.0, 2.0, 3.0);
+        let n = DVec3::new(0.0, 0.6, 0.8);
+        let e1 = n.any_orthonormal_vector();
+        let s = sphere(c, [e1, n.cross(e1), n], 0.75, tol);
+        let checks = crate::solid::check(&s);
+        assert!(checks.is_valid() && checks.shells == 1, "{checks:?}");
+        let exact = 4.0 / 3.0 * PI * 0.75f64.powi(3);
+        assert!((s.volume() - exact).abs() < 1e-9 * exact);
+        // Every vertex, and every facet's middle, within the tolerance of the true
+        // sphere.
+        for v in &s.vertices {
+            assert!(((*v - c).length() - 0.75).abs() < 0.01, "{v}");
+        }
+        for t in 0..s.triangles.len() {
+            let [a, b, d] = s.corners(t);
+            let m = (a + b + d) / 3.0;
+            assert!(((m - c).length() - 0.75).abs() < 0.01, "{m}");
+        }
+    }
+}

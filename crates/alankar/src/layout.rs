@@ -1,0 +1,435 @@
+//! The layout stage: every element of every pattern put on the piece's sheet (its
+//! surface unrolled, mm) — the copies each layout makes (grid, circular, curve, bubbles:
+//! packed here), each copy's elements by its cluster's poses, true size on the surface —
+//! and judged against the piece's edges by its pattern's off-edge policy (refused,
+//! clipped, dropped, or a grid's cell kept or left out whole). What each element then
+//! becomes is not this stage's business: reliefs go to [`crate::sheet`], solids to
+//! [`crate::bodies`].
+//!
+//! Uses [`crate::design`] (the validated patterns), [`crate::element`],
+//! [`crate::pattern`] (the layouts' placements) and [`crate::pack`] (bubbles).
+
+use glam::DVec2;
+
+use crate::cluster::{Item, Pose};
+use crate::design::{Design, Layout, OffEdge, Operation, Pattern};
+use crate::element::Element;
+use crate::geom::{Outline, Tolerance};
+use crate::pattern::{self, Placement, Sheet};
+use crate::piece::Piece;
+use crate::surface::{SheetChart, Surface};
+
+/// What was placed: elements by what they are (reliefs by operation, beads), clusters,
+/// and those clipped to the piece, dropped off it, or merged with others by the 2D union.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Features {
+    /// Elements placed in all (clipped ones included, dropped ones not).
+    pub placed: usize,
+    /// Embossed motifs.
+    pub emboss: usize,
+    /// Engraved motifs.
+    pub engrave: usize,
+    /// Pierced motifs.
+    pub pierce: usize,
+    /// Beads.
+    pub beads: usize,
+    /// Copies of clusters placed.
+    pub clusters: usize,
+    /// Motifs cut to the piece's edge.
+    pub clipped: usize,
+    /// Elements left out because they ran off the piece.
+    pub dropped: usize,
+    /// Motifs that merged into others (motif outlines less the shapes their union left).
+    pub merged: usize,
+}
+
+/// One element put on the sheet.
+#[derive(Clone, Debug)]
+pub struct Put {
+    /// The pattern it belongs to (its index in the design).
+    pub pattern: usize,
+    /// What it is.
+    pub element: Element,
+    /// Its footprint on the sheet, mm: whole, or the pieces a clip left of it.
+    pub outlines: Vec<Outline>,
+    /// Where its own origin lands on the sheet, mm.
+    pub at: DVec2,
+    /// Its turn on the face, radians counter-clockwise from upright.
+    pub angle: f64,
+    /// Its size on the face over its own (1 but for bubbles, each sized to its bubble).
+    pub scale: f64,
+}
+
+/// Every element of a design on its sheet.
+#[derive(Clone, Debug)]
+pub struct Placed {
+    /// The elements, pattern by pattern in file order.
+    pub puts: Vec<Put>,
+    /// What was placed, counted.
+    pub features: Features,
+    /// Warnings about the layout.
+    pub warnings: Vec<String>,
+    /// The sheet's length (its period) and width, mm.
+    pub size: DVec2,
+}
+
+/// The copies' places on `sheet` of `piece` that `pattern`'s layout makes, arc lengths by
+/// `metric`; bubbles are packed on the piece's face here. Why the packing failed, where
+/// it did.
+pub fn copies(
+    pattern: &Pattern,
+    piece: &Piece,
+    sheet: &Sheet,
+    metric: &dyn Fn(DVec2, DVec2) -> f64,
+) -> Result<Vec<Placement>, String> {
+    Ok(match &pattern.layout {
+        Layout::Grid {
+            around,
+            across,
+            margin_mm,
+            shift,
+            stagger,
+        } => pattern::grid(
+            sheet,
+            *around,
+            *across,
+            *margin_mm,
+            *shift,
+            *stagger,
+            pattern.angle,
+        ),
+        Layout::Circular {
+            centre,
+            count,
+            radius_mm,
+            start,
+            face_out,
+        } => pattern::circular(
+            *centre,
+            *count,
+            *radius_mm,
+            *start,
+            *face_out,
+            pattern.angle,
+        ),
+        Layout::Curve {
+            path,
+            spacing,
+            tangent,
+        } => pattern::along(path, *spacing, *tangent, pattern.angle, metric),
+        Layout::Bubbles { ask, direction } => {
+            let (placements, _) = crate::pack::piece::on_piece(piece, ask)?;
+            let period = piece.surface().domain().periodic_u.then_some(sheet.size.x);
+            placements
+                .into_iter()
+                .map(|p| Placement {
+                    angle: direction.angle_at(p.at, period) + pattern.angle,
+                    ..p
+                })
+                .collect()
+        }
+    })
+}
+
+/// Puts every element of every pattern of `design` on its sheet, footprints at `tol`.
+/// A copy off the piece under `off_edge = "error"` is a design error (the message).
+pub fn place(design: &Design, tol: Tolerance) -> Result<Placed, String> {
+    let sheet = design.sheet();
+    let surface = design.piece.surface();
+    let chart = SheetChart::of(&surface);
+    let mut on = OnSheet {
+        design,
+        sheet,
+        surface: &surface,
+        chart,
+        domain: design.piece.sheet_domain(),
+        tol,
+        footprints: Vec::new(),
+        placed: Placed {
+            puts: Vec::new(),
+            features: Features::default(),
+            warnings: Vec::new(),
+            size: sheet.size,
+        },
+    };
+    for (i, p) in design.patterns.iter().enumerate() {
+        on.pattern(i, p)?;
+    }
+    Ok(on.placed)
+}
+
+/// The layout stage's state while it places a design's patterns.
+struct OnSheet<'a> {
+    design: &'a Design,
+    sheet: Sheet,
+    surface: &'a dyn Surface,
+    chart: SheetChart,
+    /// Where elements may lie, when the piece is not a band (a pendant's outline).
+    domain: Option<Vec<DVec2>>,
+    tol: Tolerance,
+    /// Each relief's footprint, tessellated once.
+    footprints: Vec<(*const crate::units::Profile, Outline)>,
+    placed: Placed,
+}
+
+/// How a copy's element fared against the piece's edges.
+enum Fate {
+    /// On the piece, whole.
+    Fits(Outline),
+    /// Off it: the copy (a grid's whole cell) is left out.
+    CellOut,
+    /// Off it, and dropped (or nothing was left of it once clipped).
+    Dropped,
+    /// Clipped to it: the pieces.
+    Clipped(Vec<Outline>),
+}
+
+impl OnSheet<'_> {
+    /// Places pattern `i`.
+    fn pattern(&mut self, i: usize, p: &Pattern) -> Result<(), String> {
+        let elements = p.item.elements();
+        let (surface, chart) = (self.surface, self.chart);
+        // Arc lengths along curves are measured on the surface itself.
+        let on_surface = |a: DVec2, b: DVec2| {
+            surface
+                .point(chart.to_uv(a))
+                .distance(surface.point(chart.to_uv(b)))
+        };
+        let placements = copies(p, &self.design.piece, &self.sheet, &on_surface)
+            .map_err(|why| format!("pattern[{i}]: the bubbles cannot be packed: {why}"))?;
+        if matches!(p.item, Item::Cluster(_)) {
+            self.placed.features.clusters += placements.len();
+        }
+        let cells = placements.len();
+        let mut cells_out = 0usize;
+        let mut widest = 0.0f64;
+        for pl in placements {
+            let copy = Pose::at(pl.at, pl.angle);
+            // True size on a surface whose metric varies (a ring's dome): the copy's
+            // millimetres become sheet units by the surface's stretch at its centre.
+            let (su, sv) = surface.partials(chart.to_uv(pl.at));
+            let stretch = DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length());
+            let to_sheet =
+                |pose: &Pose, q: DVec2| pl.at + stretch * pl.scale * (pose.apply(q) - pl.at);
+            // A grid's cell on a shaped piece is placed whole, or left out whole.
+            let mut cell = Vec::with_capacity(elements.len());
+            let mut whole = true;
+            for (element, pose) in &elements {
+                let at = pose.then(&copy);
+                let footprint = self.footprint(element);
+                let o = Outline::new(footprint.points.iter().map(|q| to_sheet(&at, *q)).collect());
+                let (lo, hi) = o.bounds();
+                widest = widest.max(hi.x - lo.x);
+                let put = |outlines| Put {
+                    pattern: i,
+                    element: element.clone(),
+                    outlines,
+                    at: to_sheet(&at, DVec2::ZERO),
+                    angle: at.angle,
+                    scale: pl.scale,
+                };
+                match self.fate(i, p, element, &pl, o)? {
+                    Fate::Fits(o) => cell.push(put(vec![o])),
+                    Fate::CellOut => {
+                        whole = false;
+                        break;
+                    }
+                    Fate::Dropped => self.placed.features.dropped += 1,
+                    Fate::Clipped(pieces) => {
+                        self.placed.features.clipped += 1;
+                        self.count(p, element);
+                        self.placed.puts.push(put(pieces));
+                    }
+                }
+            }
+            if whole {
+                for put in cell {
+                    self.count(p, &put.element);
+                    self.placed.puts.push(put);
+                }
+            } else {
+                cells_out += 1;
+                self.placed.features.dropped += elements.len();
+            }
+        }
+        self.cells_left_out(i, p, cells, cells_out)?;
+        if let Layout::Grid { around, .. } = p.layout {
+            let pitch = self.sheet.size.x / around as f64;
+            if elements.len() == 1 && widest >= pitch {
+                self.placed.warnings.push(format!(
+                    "pattern[{i}]: motifs {widest:.2} mm wide at a pitch of {pitch:.2} mm overlap and merge"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `element`'s footprint in its own frame (a relief's tessellated once).
+    fn footprint(&mut self, element: &Element) -> Outline {
+        let Some(key) = element.key() else {
+            return element.footprint(self.tol);
+        };
+        if let Some((_, o)) = self.footprints.iter().find(|(k, _)| *k == key) {
+            return o.clone();
+        }
+        let o = element.footprint(self.tol);
+        self.footprints.push((key, o.clone()));
+        o
+    }
+
+    /// Counts a placed element.
+    fn count(&mut self, p: &Pattern, element: &Element) {
+        let f = &mut self.placed.features;
+        f.placed += 1;
+        match (element, p.operation) {
+            (Element::Bead(_), _) => f.beads += 1,
+            (Element::Relief(_), Operation::Emboss { .. }) => f.emboss += 1,
+            (Element::Relief(_), Operation::Engrave { .. }) => f.engrave += 1,
+            (Element::Relief(_), Operation::Pierce) => f.pierce += 1,
+        }
+    }
+
+    /// Whether the footprint `o` (on the sheet) of `element`, in the copy at `pl`, lies
+    /// on the piece, and if not what pattern `i`'s off-edge policy makes of it.
+    fn fate(
+        &self,
+        i: usize,
+        p: &Pattern,
+        element: &Element,
+        pl: &Placement,
+        o: Outline,
+    ) -> Result<Fate, String> {
+        let width = self.sheet.size.y;
+        let (lo, hi) = o.bounds();
+        let fits = match &self.domain {
+            Some(d) => {
+                o.points
+                    .iter()
+                    .all(|q| crate::geom::inside_loops(*q, std::slice::from_ref(d)))
+                    && !d
+                        .iter()
+                        .any(|q| crate::geom::inside_loops(*q, std::slice::from_ref(&o.points)))
+            }
+            None => lo.y > 0.0 && hi.y < width,
+        };
+        if fits {
+            return Ok(Fate::Fits(o));
+        }
+        Ok(match p.off_edge {
+            OffEdge::Fit => Fate::CellOut,
+            OffEdge::Error => return Err(self.off_edge_error(i, p, element, pl, (lo, hi))),
+            OffEdge::Drop => Fate::Dropped,
+            // Only an outline can be cut to the edge; any other element is left out.
+            OffEdge::Clip if element.relief().is_none() => Fate::Dropped,
+            OffEdge::Clip => {
+                // Clipped motifs stop just inside an edge when they add metal, and run
+                // out past it when they cut (a notch in the edge).
+                let cuts = !matches!(p.operation, Operation::Emboss { .. });
+                let pieces = match &self.domain {
+                    Some(d) => crate::sheet::clip_to(&o, d),
+                    None if cuts => crate::sheet::clip_band(
+                        &o,
+                        -crate::sheet::OVERLAP_MM,
+                        width + crate::sheet::OVERLAP_MM,
+                    ),
+                    None => crate::sheet::clip_band(
+                        &o,
+                        crate::sheet::CLIP_INSET_MM,
+                        width - crate::sheet::CLIP_INSET_MM,
+                    ),
+                };
+                if pieces.is_empty() {
+                    Fate::Dropped
+                } else {
+                    Fate::Clipped(pieces)
+                }
+            }
+        })
+    }
+
+    /// The refusal of an element off the piece under `off_edge = "error"`: where it is,
+    /// from a plate's centre or along a band, and what would fit.
+    fn off_edge_error(
+        &self,
+        i: usize,
+        p: &Pattern,
+        element: &Element,
+        pl: &Placement,
+        (lo, hi): (DVec2, DVec2),
+    ) -> String {
+        let grid = matches!(p.layout, Layout::Grid { .. });
+        let name = element.name();
+        if self.domain.is_some() {
+            let from = pl.at - 0.5 * self.sheet.size;
+            let side = if from.x < 0.0 { "left" } else { "right" };
+            let height = if from.y < 0.0 { "down" } else { "up" };
+            return format!(
+                "pattern[{i}]: a {name} ({}) placed {:.2} mm {side} and {:.2} mm {height} from the piece's centre runs off its outline; use {}, a larger outline, or off_edge = \"clip\" or \"drop\"",
+                p.what,
+                from.x.abs(),
+                from.y.abs(),
+                if grid {
+                    "fewer or smaller motifs"
+                } else {
+                    "a smaller radius or spacing, or smaller motifs"
+                }
+            );
+        }
+        format!(
+            "pattern[{i}]: a {name} ({}) placed at {:.2} mm around, {:.2} mm across the {:.2} mm band spans {:.2}..{:.2} mm across and runs off its edge; use {}, a wider band, or off_edge = \"clip\" or \"drop\"",
+            p.what,
+            pl.at.x,
+            pl.at.y,
+            self.sheet.size.y,
+            lo.y,
+            hi.y,
+            if grid {
+                "fewer rows or a smaller motif"
+            } else {
+                "a smaller motif, or move the pattern"
+            }
+        )
+    }
+
+    /// Pattern `i`'s copies (of `cells`) left out whole: refused when none is left,
+    /// told in a warning otherwise.
+    fn cells_left_out(
+        &mut self,
+        i: usize,
+        p: &Pattern,
+        cells: usize,
+        cells_out: usize,
+    ) -> Result<(), String> {
+        if cells_out == 0 {
+            return Ok(());
+        }
+        let grid = matches!(p.layout, Layout::Grid { .. });
+        if cells_out == cells {
+            return Err(if grid {
+                format!(
+                    "pattern[{i}]: no cell of the grid of {} fits inside the piece's outline; use smaller motifs, fewer rows (across) or copies (around), or a margin_mm",
+                    p.what
+                )
+            } else {
+                format!(
+                    "pattern[{i}]: no copy of {} fits on the piece; use smaller motifs, or move the pattern",
+                    p.what
+                )
+            });
+        }
+        let what = if grid {
+            format!("the grid's {cells} cells")
+        } else {
+            format!("the pattern's {cells} copies")
+        };
+        let edge = if self.domain.is_some() {
+            "the piece's outline"
+        } else {
+            "the piece's edge"
+        };
+        self.placed.warnings.push(format!(
+            "pattern[{i}]: {cells_out} of {what} fall off {edge} and are left out (off_edge = \"error\" refuses them instead, \"clip\" cuts them to it)"
+        ));
+        Ok(())
+    }
+}
