@@ -160,210 +160,240 @@ const METALS: &[&str] = &[
     "24k",
 ];
 
+/// A change to a design's document: what it did, and whether the solid changes with it.
+type Change = fn(&mut Value, &mut Rng, glam::DVec2) -> Option<(String, bool)>;
+
+/// The kinds of change a variation makes, each drawn as often as it stands here.
+const CHANGES: [Change; 10] = [
+    |d, r, _| swap_unit(d, r),
+    |d, r, _| swap_unit(d, r),
+    |d, r, _| resize_unit(d, r),
+    |d, r, _| recount(d, r),
+    |d, r, _| recount(d, r),
+    |d, r, _| re_radius(d, r),
+    |d, r, _| reoperate(d, r),
+    |d, r, _| remetal(d, r),
+    relayout,
+    |d, r, _| reface(d, r),
+];
+
+/// A whole number below `n` drawn from `rng` (0 when `n` is 0).
+fn pick(rng: &mut Rng, n: usize) -> usize {
+    ((rng.next_f64() * n as f64) as usize).min(n.saturating_sub(1))
+}
+
 /// One change drawn at random that applies to `doc`, applied; its description, or None
 /// when the drawn kind does not apply.
 fn change(doc: &mut Value, sheet: glam::DVec2, rng: &mut Rng) -> Option<(String, bool)> {
-    let pick =
-        |rng: &mut Rng, n: usize| ((rng.next_f64() * n as f64) as usize).min(n.saturating_sub(1));
-    let kind = pick(rng, 10);
+    let kind = CHANGES[pick(rng, CHANGES.len())];
+    kind(doc, rng, sheet)
+}
+
+/// A unit for another of its symmetry class.
+fn swap_unit(doc: &mut Value, rng: &mut Rng) -> Option<(String, bool)> {
     let is_unit = |t: &Table| t.get("name").is_some_and(Value::is_str) && t.contains_key("size_mm");
-    match kind {
-        // A unit for another of its symmetry class.
-        0 | 1 => {
-            let spots = find(doc, &is_unit);
-            let at = spots.get(pick(rng, spots.len()))?.clone();
-            let t = get_mut(doc, &at)?.as_table_mut()?;
-            let name = t.get("name")?.as_str()?.to_string();
-            let size = number(t, "size_mm")?;
-            let class = same_class(&name, size);
-            let other = *class.get(pick(rng, class.len()))?;
-            // Parameters belong to the unit swapped out.
-            t.retain(|k, _| k == "name" || k == "size_mm");
-            t.insert("name".into(), Value::String(other.into()));
-            Some((format!("{other} for {name}"), true))
-        }
-        // A unit's size.
-        2 => {
-            let spots = find(doc, &is_unit);
-            let at = spots.get(pick(rng, spots.len()))?.clone();
-            let t = get_mut(doc, &at)?.as_table_mut()?;
-            let size = number(t, "size_mm")?;
-            let new = tenth(size * (0.8 + 0.45 * rng.next_f64()));
-            (new != size).then(|| {
-                t.insert("size_mm".into(), Value::Float(new));
-                (
-                    format!(
-                        "{} {new} mm",
-                        t.get("name").and_then(Value::as_str).unwrap_or("unit")
-                    ),
-                    true,
-                )
-            })
-        }
-        // A count: copies round a grid, rows across, motifs in a cluster or ring.
-        3 | 4 => {
-            let keys = ["around", "across", "count", "rows", "columns"];
-            let spots = find(doc, &|t: &Table| {
-                keys.iter()
-                    .any(|k| t.get(*k).is_some_and(Value::is_integer))
-            });
-            let at = spots.get(pick(rng, spots.len()))?.clone();
-            let t = get_mut(doc, &at)?.as_table_mut()?;
-            let present: Vec<&str> = keys
-                .iter()
-                .copied()
-                .filter(|k| t.get(*k).is_some_and(Value::is_integer))
-                .collect();
-            let key = present[pick(rng, present.len())];
-            let n = t.get(key)?.as_integer()?;
-            let step = if n >= 12 { 1 + (n / 6) } else { 1 };
-            let new = if rng.next_f64() < 0.5 {
-                n - step
-            } else {
-                n + step
-            };
-            let low = if key == "across" || key == "rows" || key == "columns" {
-                1
-            } else {
-                3
-            };
-            (new >= low && new != n).then(|| {
-                t.insert(key.into(), Value::Integer(new));
-                (format!("{new} {key}"), true)
-            })
-        }
-        // A cluster's or ring's radius.
-        5 => {
-            let spots = find(doc, &|t: &Table| number(t, "radius_mm").is_some());
-            let at = spots.get(pick(rng, spots.len()))?.clone();
-            let t = get_mut(doc, &at)?.as_table_mut()?;
-            let r = number(t, "radius_mm")?;
-            let new = tenth(r * (0.85 + 0.35 * rng.next_f64()));
-            (new != r && new > 0.0).then(|| {
-                t.insert("radius_mm".into(), Value::Float(new));
-                (format!("radius {new} mm"), true)
-            })
-        }
-        // The operation, or a grid's stagger.
-        6 => {
-            let spots = find(doc, &|t: &Table| {
-                t.get("operation").is_some_and(Value::is_str)
-            });
-            let at = spots.get(pick(rng, spots.len()))?.clone();
-            let t = get_mut(doc, &at)?.as_table_mut()?;
-            let op = t.get("operation")?.as_str()?.to_string();
-            let grid = t.get("layout").and_then(Value::as_str) == Some("grid");
-            if grid && rng.next_f64() < 0.3 {
-                let on = !t.get("stagger").and_then(Value::as_bool).unwrap_or(false);
-                t.insert("stagger".into(), Value::Boolean(on));
-                return Some((if on { "staggered" } else { "in line" }.to_string(), true));
-            }
-            let choices: Vec<&str> = ["emboss", "engrave", "pierce"]
-                .into_iter()
-                .filter(|o| *o != op)
-                .collect();
-            let new = choices[pick(rng, choices.len())];
-            t.remove("height_mm");
-            t.remove("depth_mm");
-            t.remove("taper_deg");
-            match new {
-                "emboss" => {
-                    t.insert(
-                        "height_mm".into(),
-                        Value::Float(tenth(0.3 + 0.2 * rng.next_f64())),
-                    );
-                }
-                "engrave" => {
-                    t.insert(
-                        "depth_mm".into(),
-                        Value::Float(tenth(0.3 + 0.2 * rng.next_f64())),
-                    );
-                }
-                _ => {}
-            }
-            t.insert("operation".into(), Value::String(new.into()));
-            Some((new.to_string(), true))
-        }
-        // The layout: a grid's motifs bubble-packed at the grid's pitch, or bubbles laid
-        // in a grid of their spacing.
-        8 => {
-            let spots = find(doc, &|t: &Table| {
-                matches!(
-                    t.get("layout").and_then(Value::as_str),
-                    Some("grid" | "bubbles")
-                )
-            });
-            let at = spots.get(pick(rng, spots.len()))?.clone();
-            let t = get_mut(doc, &at)?.as_table_mut()?;
-            let (length, width) = (sheet.x, sheet.y);
-            if t.get("layout").and_then(Value::as_str) == Some("grid") {
-                let around = match number(t, "around") {
-                    Some(n) => n,
-                    None => length / number(t, "pitch_around_mm")?,
-                };
-                let across = number(t, "across").unwrap_or(1.0).max(1.0);
-                let spacing = tenth(0.95 * (length / around).min(width / (across + 1.0)));
-                for k in [
-                    "around",
-                    "across",
-                    "pitch_around_mm",
-                    "pitch_across_mm",
-                    "stagger",
-                    "shift_around",
-                    "margin_mm",
-                ] {
-                    t.remove(k);
-                }
-                t.insert("layout".into(), Value::String("bubbles".into()));
-                t.insert("spacing_mm".into(), Value::Float(spacing.max(0.3)));
-                Some((format!("bubbles {spacing} mm"), true))
-            } else {
-                let spacing = number(t, "spacing_mm")?;
-                let around = (length / spacing).round().max(3.0) as i64;
-                let across = ((width / spacing).floor() as i64 - 1).max(1);
-                for k in [
-                    "spacing_mm",
-                    "bubble_field",
-                    "min_mm",
-                    "seed",
-                    "orient",
-                    "centre_mm",
-                    "margin_mm",
-                ] {
-                    t.remove(k);
-                }
-                t.insert("layout".into(), Value::String("grid".into()));
-                t.insert("around".into(), Value::Integer(around));
-                t.insert("across".into(), Value::Integer(across));
-                Some((format!("grid {around} × {across}"), true))
-            }
-        }
-        // A circular cluster's motifs facing out, or upright.
-        9 => {
-            let spots = find(doc, &|t: &Table| {
-                t.get("arrangement").and_then(Value::as_str) == Some("circular")
-            });
-            let at = spots.get(pick(rng, spots.len()))?.clone();
-            let t = get_mut(doc, &at)?.as_table_mut()?;
-            let up = t.get("face").and_then(Value::as_str) == Some("up");
-            let new = if up { "out" } else { "up" };
-            t.insert("face".into(), Value::String(new.into()));
-            Some((format!("facing {new}"), true))
-        }
-        // The metal (never the only change: the solid would be the same).
-        _ => {
-            let piece = doc.as_table_mut()?.get_mut("piece")?.as_table_mut()?;
-            let now = piece
-                .get("metal")
-                .and_then(Value::as_str)
-                .unwrap_or("22k")
-                .to_string();
-            let choices: Vec<&str> = METALS.iter().copied().filter(|m| *m != now).collect();
-            let new = choices[pick(rng, choices.len())];
-            piece.insert("metal".into(), Value::String(new.into()));
-            Some((new.to_string(), false))
-        }
+
+    let spots = find(doc, &is_unit);
+    let at = spots.get(pick(rng, spots.len()))?.clone();
+    let t = get_mut(doc, &at)?.as_table_mut()?;
+    let name = t.get("name")?.as_str()?.to_string();
+    let size = number(t, "size_mm")?;
+    let class = same_class(&name, size);
+    let other = *class.get(pick(rng, class.len()))?;
+    // Parameters belong to the unit swapped out.
+    t.retain(|k, _| k == "name" || k == "size_mm");
+    t.insert("name".into(), Value::String(other.into()));
+    Some((format!("{other} for {name}"), true))
+}
+
+/// A unit's size, by 0.8 to 1.25.
+fn resize_unit(doc: &mut Value, rng: &mut Rng) -> Option<(String, bool)> {
+    let is_unit = |t: &Table| t.get("name").is_some_and(Value::is_str) && t.contains_key("size_mm");
+
+    let spots = find(doc, &is_unit);
+    let at = spots.get(pick(rng, spots.len()))?.clone();
+    let t = get_mut(doc, &at)?.as_table_mut()?;
+    let size = number(t, "size_mm")?;
+    let new = tenth(size * (0.8 + 0.45 * rng.next_f64()));
+    (new != size).then(|| {
+        t.insert("size_mm".into(), Value::Float(new));
+        (
+            format!(
+                "{} {new} mm",
+                t.get("name").and_then(Value::as_str).unwrap_or("unit")
+            ),
+            true,
+        )
+    })
+}
+
+/// A count: copies round a grid, rows across, motifs in a cluster or ring.
+fn recount(doc: &mut Value, rng: &mut Rng) -> Option<(String, bool)> {
+    let keys = ["around", "across", "count", "rows", "columns"];
+    let spots = find(doc, &|t: &Table| {
+        keys.iter()
+            .any(|k| t.get(*k).is_some_and(Value::is_integer))
+    });
+    let at = spots.get(pick(rng, spots.len()))?.clone();
+    let t = get_mut(doc, &at)?.as_table_mut()?;
+    let present: Vec<&str> = keys
+        .iter()
+        .copied()
+        .filter(|k| t.get(*k).is_some_and(Value::is_integer))
+        .collect();
+    let key = present[pick(rng, present.len())];
+    let n = t.get(key)?.as_integer()?;
+    let step = if n >= 12 { 1 + (n / 6) } else { 1 };
+    let new = if rng.next_f64() < 0.5 {
+        n - step
+    } else {
+        n + step
+    };
+    let low = if key == "across" || key == "rows" || key == "columns" {
+        1
+    } else {
+        3
+    };
+    (new >= low && new != n).then(|| {
+        t.insert(key.into(), Value::Integer(new));
+        (format!("{new} {key}"), true)
+    })
+}
+
+/// A cluster's or ring's radius, by 0.85 to 1.2.
+fn re_radius(doc: &mut Value, rng: &mut Rng) -> Option<(String, bool)> {
+    let spots = find(doc, &|t: &Table| number(t, "radius_mm").is_some());
+    let at = spots.get(pick(rng, spots.len()))?.clone();
+    let t = get_mut(doc, &at)?.as_table_mut()?;
+    let r = number(t, "radius_mm")?;
+    let new = tenth(r * (0.85 + 0.35 * rng.next_f64()));
+    (new != r && new > 0.0).then(|| {
+        t.insert("radius_mm".into(), Value::Float(new));
+        (format!("radius {new} mm"), true)
+    })
+}
+
+/// The operation, or a grid's stagger.
+fn reoperate(doc: &mut Value, rng: &mut Rng) -> Option<(String, bool)> {
+    let spots = find(doc, &|t: &Table| {
+        t.get("operation").is_some_and(Value::is_str)
+    });
+    let at = spots.get(pick(rng, spots.len()))?.clone();
+    let t = get_mut(doc, &at)?.as_table_mut()?;
+    let op = t.get("operation")?.as_str()?.to_string();
+    let grid = t.get("layout").and_then(Value::as_str) == Some("grid");
+    if grid && rng.next_f64() < 0.3 {
+        let on = !t.get("stagger").and_then(Value::as_bool).unwrap_or(false);
+        t.insert("stagger".into(), Value::Boolean(on));
+        return Some((if on { "staggered" } else { "in line" }.to_string(), true));
     }
+    let choices: Vec<&str> = ["emboss", "engrave", "pierce"]
+        .into_iter()
+        .filter(|o| *o != op)
+        .collect();
+    let new = choices[pick(rng, choices.len())];
+    t.remove("height_mm");
+    t.remove("depth_mm");
+    t.remove("taper_deg");
+    match new {
+        "emboss" => {
+            t.insert(
+                "height_mm".into(),
+                Value::Float(tenth(0.3 + 0.2 * rng.next_f64())),
+            );
+        }
+        "engrave" => {
+            t.insert(
+                "depth_mm".into(),
+                Value::Float(tenth(0.3 + 0.2 * rng.next_f64())),
+            );
+        }
+        _ => {}
+    }
+    t.insert("operation".into(), Value::String(new.into()));
+    Some((new.to_string(), true))
+}
+
+/// The layout: a grid's motifs bubble-packed at the grid's pitch, or bubbles laid in
+/// a grid of their spacing.
+fn relayout(doc: &mut Value, rng: &mut Rng, sheet: glam::DVec2) -> Option<(String, bool)> {
+    let spots = find(doc, &|t: &Table| {
+        matches!(
+            t.get("layout").and_then(Value::as_str),
+            Some("grid" | "bubbles")
+        )
+    });
+    let at = spots.get(pick(rng, spots.len()))?.clone();
+    let t = get_mut(doc, &at)?.as_table_mut()?;
+    let (length, width) = (sheet.x, sheet.y);
+    if t.get("layout").and_then(Value::as_str) == Some("grid") {
+        let around = match number(t, "around") {
+            Some(n) => n,
+            None => length / number(t, "pitch_around_mm")?,
+        };
+        let across = number(t, "across").unwrap_or(1.0).max(1.0);
+        let spacing = tenth(0.95 * (length / around).min(width / (across + 1.0)));
+        for k in [
+            "around",
+            "across",
+            "pitch_around_mm",
+            "pitch_across_mm",
+            "stagger",
+            "shift_around",
+            "margin_mm",
+        ] {
+            t.remove(k);
+        }
+        t.insert("layout".into(), Value::String("bubbles".into()));
+        t.insert("spacing_mm".into(), Value::Float(spacing.max(0.3)));
+        Some((format!("bubbles {spacing} mm"), true))
+    } else {
+        let spacing = number(t, "spacing_mm")?;
+        let around = (length / spacing).round().max(3.0) as i64;
+        let across = ((width / spacing).floor() as i64 - 1).max(1);
+        for k in [
+            "spacing_mm",
+            "bubble_field",
+            "min_mm",
+            "seed",
+            "orient",
+            "centre_mm",
+            "margin_mm",
+        ] {
+            t.remove(k);
+        }
+        t.insert("layout".into(), Value::String("grid".into()));
+        t.insert("around".into(), Value::Integer(around));
+        t.insert("across".into(), Value::Integer(across));
+        Some((format!("grid {around} × {across}"), true))
+    }
+}
+
+/// A circular cluster's motifs facing out, or upright.
+fn reface(doc: &mut Value, rng: &mut Rng) -> Option<(String, bool)> {
+    let spots = find(doc, &|t: &Table| {
+        t.get("arrangement").and_then(Value::as_str) == Some("circular")
+    });
+    let at = spots.get(pick(rng, spots.len()))?.clone();
+    let t = get_mut(doc, &at)?.as_table_mut()?;
+    let up = t.get("face").and_then(Value::as_str) == Some("up");
+    let new = if up { "out" } else { "up" };
+    t.insert("face".into(), Value::String(new.into()));
+    Some((format!("facing {new}"), true))
+}
+
+/// The metal (never the only change: the solid would be the same).
+fn remetal(doc: &mut Value, rng: &mut Rng) -> Option<(String, bool)> {
+    let piece = doc.as_table_mut()?.get_mut("piece")?.as_table_mut()?;
+    let now = piece
+        .get("metal")
+        .and_then(Value::as_str)
+        .unwrap_or("22k")
+        .to_string();
+    let choices: Vec<&str> = METALS.iter().copied().filter(|m| *m != now).collect();
+    let new = choices[pick(rng, choices.len())];
+    piece.insert("metal".into(), Value::String(new.into()));
+    Some((new.to_string(), false))
 }
 
 /// The solid's fingerprint: triangles and volume (to a nanolitre).

@@ -523,58 +523,108 @@ pub(super) fn clusters(
             ));
         }
     }
-    let mut done: BTreeMap<String, Arc<Cluster>> = BTreeMap::new();
+    let mut r = Resolver {
+        c,
+        files,
+        index: &index,
+        stack: Vec::new(),
+        done: BTreeMap::new(),
+    };
     for i in 0..files.len() {
-        resolve(c, files, &index, i, &mut Vec::new(), &mut done)?;
+        r.resolve(i)?;
     }
-    Ok(done)
+    Ok(r.done)
 }
 
-fn resolve(
-    c: &Check,
-    files: &[ClusterFile],
-    index: &BTreeMap<String, usize>,
-    i: usize,
-    stack: &mut Vec<usize>,
-    done: &mut BTreeMap<String, Arc<Cluster>>,
-) -> Result<Arc<Cluster>, DesignError> {
-    let f = &files[i];
-    if let Some(d) = done.get(&f.name) {
-        return Ok(d.clone());
+/// The `[[cluster]]`s resolved so far, and the chain being resolved (to refuse a cluster
+/// that contains itself).
+struct Resolver<'a, 'c> {
+    c: &'a Check<'c>,
+    files: &'a [ClusterFile],
+    index: &'a BTreeMap<String, usize>,
+    stack: Vec<usize>,
+    done: BTreeMap<String, Arc<Cluster>>,
+}
+
+impl Resolver<'_, '_> {
+    /// Cluster `i`, resolved with every cluster it names.
+    fn resolve(&mut self, i: usize) -> Result<Arc<Cluster>, DesignError> {
+        let (c, files) = (self.c, self.files);
+        let f = &files[i];
+        if let Some(d) = self.done.get(&f.name) {
+            return Ok(d.clone());
+        }
+        if self.stack.contains(&i) {
+            let chain: Vec<&str> = self.stack.iter().map(|&k| files[k].name.as_str()).collect();
+            return Err(c.bad(
+                &format!("cluster[{i}]"),
+                format!("{:?}", f.name),
+                &format!(
+                    "a cluster cannot contain itself ({} → {})",
+                    chain.join(" → "),
+                    f.name
+                ),
+            ));
+        }
+        self.stack.push(i);
+        let key = format!("cluster[{i}]");
+        let rotate = degrees(c, &format!("{key}.rotate_deg"), f.rotate_deg, 0.0)?;
+        let arrangement = match f.arrangement.as_str() {
+            "circular" => self.circular(&key, f, rotate)?,
+            "rectangular" => self.rectangular(&key, f, rotate)?,
+            other => {
+                return Err(c.bad(
+                    &format!("{key}.arrangement"),
+                    format!("{other:?}"),
+                    "allowed: \"circular\", \"rectangular\"",
+                ))
+            }
+        };
+        self.stack.pop();
+        let cluster = Arc::new(Cluster {
+            name: f.name.clone(),
+            arrangement,
+        });
+        if cluster.count() > c.limits.motifs {
+            return Err(c.bad(
+                &key,
+                format!("{:?} with {} units", f.name, cluster.count()),
+                &format!(
+                    "a design may place at most {} motifs in all (raise it with --max-motifs)",
+                    c.limits.motifs
+                ),
+            ));
+        }
+        self.done.insert(f.name.clone(), cluster.clone());
+        Ok(cluster)
     }
-    if stack.contains(&i) {
-        let chain: Vec<&str> = stack.iter().map(|&k| files[k].name.as_str()).collect();
-        return Err(c.bad(
-            &format!("cluster[{i}]"),
-            format!("{:?}", f.name),
-            &format!(
-                "a cluster cannot contain itself ({} → {})",
-                chain.join(" → "),
-                f.name
-            ),
-        ));
-    }
-    stack.push(i);
-    let key = format!("cluster[{i}]");
-    let mut by_name = |k: &str, name: &str| -> Result<Item, DesignError> {
-        let j = *index.get(name).ok_or_else(|| {
-            c.bad(
+
+    /// The cluster named `name` (at key `k`), resolved.
+    fn by_name(&mut self, k: &str, name: &str) -> Result<Item, DesignError> {
+        let j = *self.index.get(name).ok_or_else(|| {
+            self.c.bad(
                 k,
                 format!("{name:?}"),
                 &format!(
                     "known clusters: {}",
-                    index.keys().cloned().collect::<Vec<_>>().join(", ")
+                    self.index.keys().cloned().collect::<Vec<_>>().join(", ")
                 ),
             )
         })?;
-        Ok(Item::Cluster(resolve(c, files, index, j, stack, done)?))
-    };
-    let mut items = |k: &str,
-                     unit: &Option<UnitSpec>,
-                     units: &Option<Vec<UnitSpec>>,
-                     cluster: &Option<String>,
-                     needed: bool|
-     -> Result<Vec<Item>, DesignError> {
+        Ok(Item::Cluster(self.resolve(j)?))
+    }
+
+    /// The items at key `k`: one unit, units placed in turn, or a cluster (none, where
+    /// they are not `needed`).
+    fn items(
+        &mut self,
+        k: &str,
+        unit: &Option<UnitSpec>,
+        units: &Option<Vec<UnitSpec>>,
+        cluster: &Option<String>,
+        needed: bool,
+    ) -> Result<Vec<Item>, DesignError> {
+        let c = self.c;
         match (unit, units, cluster) {
             (Some(u), None, None) => Ok(vec![unit_item(c, &format!("{k}.unit"), u)?]),
             (None, Some(list), None) if !list.is_empty() && list.len() <= 64 => list
@@ -582,7 +632,7 @@ fn resolve(
                 .enumerate()
                 .map(|(j, u)| unit_item(c, &format!("{k}.units[{j}]"), u))
                 .collect(),
-            (None, None, Some(name)) => Ok(vec![by_name(&format!("{k}.cluster"), name)?]),
+            (None, None, Some(name)) => Ok(vec![self.by_name(&format!("{k}.cluster"), name)?]),
             (None, None, None) if !needed => Ok(vec![]),
             _ => Err(c.bad(
                 k,
@@ -590,150 +640,139 @@ fn resolve(
                 "give exactly one of unit, units (a list of 1 to 64 units, placed in turn) or cluster",
             )),
         }
-    };
-    let rotate = degrees(c, &format!("{key}.rotate_deg"), f.rotate_deg, 0.0)?;
-    let arrangement = match f.arrangement.as_str() {
-        "circular" => {
-            only_for(
-                c,
-                &key,
-                &[
-                    ("rows", f.rows.is_some()),
-                    ("columns", f.columns.is_some()),
-                    ("pitch_mm", f.pitch_mm.is_some()),
-                    ("stagger", f.stagger.is_some()),
-                    ("mirror_columns", f.mirror_columns.is_some()),
-                ],
-                &[],
-                "a circular cluster takes count, radius_mm, start_deg, face, centre, ring; not",
-            )?;
-            let base = items(&key, &f.unit, &f.units, &f.cluster, false)?;
-            let mut rings = Vec::new();
-            if f.count.is_some() || f.radius_mm.is_some() {
-                if base.is_empty() {
-                    return Err(c.bad(&key, "no unit", "a ring needs unit, units or cluster"));
-                }
-                rings.push(Ring {
-                    count: whole(c, &format!("{key}.count"), f.count, 360)?,
-                    radius_mm: c.in_range(
-                        &format!("{key}.radius_mm"),
-                        f.radius_mm.unwrap_or(f64::NAN),
-                        0.0,
-                        500.0,
-                    )?,
-                    items: base.clone(),
-                    start: degrees(c, &format!("{key}.start_deg"), f.start_deg, 90.0)?,
-                    face_out: face(c, &format!("{key}.face"), &f.face)?,
-                    rotate,
-                });
-            }
-            for (r, rf) in f.ring.iter().enumerate() {
-                let k = format!("{key}.ring[{r}]");
-                let mut its = items(&k, &rf.unit, &rf.units, &rf.cluster, false)?;
-                if its.is_empty() {
-                    its = base.clone();
-                }
-                if its.is_empty() {
-                    return Err(c.bad(&k, "no unit", "a ring needs unit, units or cluster"));
-                }
-                rings.push(Ring {
-                    count: whole(c, &format!("{k}.count"), Some(rf.count), 360)?,
-                    radius_mm: c.in_range(&format!("{k}.radius_mm"), rf.radius_mm, 0.0, 500.0)?,
-                    items: its,
-                    start: degrees(c, &format!("{k}.start_deg"), rf.start_deg, 90.0)?,
-                    face_out: face(c, &format!("{k}.face"), &rf.face)?,
-                    rotate: degrees(c, &format!("{k}.rotate_deg"), rf.rotate_deg, 0.0)?,
-                });
-            }
-            let centre = match (&f.centre, &f.centre_cluster) {
-                (Some(u), None) => Some(unit_item(c, &format!("{key}.centre"), u)?),
-                (None, Some(n)) => Some(by_name(&format!("{key}.centre_cluster"), n)?),
-                (None, None) => None,
-                _ => {
-                    return Err(c.bad(
-                        &format!("{key}.centre"),
-                        "given with centre_cluster",
-                        "give one of centre or centre_cluster",
-                    ))
-                }
-            };
-            if rings.is_empty() {
-                return Err(c.bad(
-                    &format!("{key}.count"),
-                    "missing",
-                    "a circular cluster needs count and radius_mm, or [[cluster.ring]] tables",
-                ));
-            }
-            Arrangement::Circular { rings, centre }
-        }
-        "rectangular" => {
-            only_for(
-                c,
-                &key,
-                &[
-                    ("count", f.count.is_some()),
-                    ("radius_mm", f.radius_mm.is_some()),
-                    ("start_deg", f.start_deg.is_some()),
-                    ("face", f.face.is_some()),
-                    ("centre", f.centre.is_some()),
-                    ("centre_cluster", f.centre_cluster.is_some()),
-                    ("ring", !f.ring.is_empty()),
-                ],
-                &[],
-                "a rectangular cluster takes rows, columns, pitch_mm, stagger, mirror_columns; not",
-            )?;
-            let pitch = f.pitch_mm.ok_or_else(|| {
-                c.bad(
-                    &format!("{key}.pitch_mm"),
-                    "missing",
-                    "[column pitch, row pitch] in mm",
-                )
-            })?;
-            if !pitch
-                .iter()
-                .all(|p| p.is_finite() && (0.0..=500.0).contains(p))
-            {
-                return Err(c.bad(
-                    &format!("{key}.pitch_mm"),
-                    format!("[{}, {}]", pitch[0], pitch[1]),
-                    "two numbers from 0 to 500 mm",
-                ));
-            }
-            Arrangement::Rectangular {
-                rows: whole(c, &format!("{key}.rows"), f.rows, 1000)?,
-                columns: whole(c, &format!("{key}.columns"), f.columns, 1000)?,
-                pitch_mm: DVec2::new(pitch[0], pitch[1]),
-                stagger: f.stagger.unwrap_or(false),
-                mirror_columns: f.mirror_columns.unwrap_or(false),
-                items: items(&key, &f.unit, &f.units, &f.cluster, true)?,
-                rotate,
-            }
-        }
-        other => {
-            return Err(c.bad(
-                &format!("{key}.arrangement"),
-                format!("{other:?}"),
-                "allowed: \"circular\", \"rectangular\"",
-            ))
-        }
-    };
-    stack.pop();
-    let cluster = Arc::new(Cluster {
-        name: f.name.clone(),
-        arrangement,
-    });
-    if cluster.count() > c.limits.motifs {
-        return Err(c.bad(
-            &key,
-            format!("{:?} with {} units", f.name, cluster.count()),
-            &format!(
-                "a design may place at most {} motifs in all (raise it with --max-motifs)",
-                c.limits.motifs
-            ),
-        ));
     }
-    done.insert(f.name.clone(), cluster.clone());
-    Ok(cluster)
+
+    /// A circular cluster: its first ring, further rings, and what stands at its centre.
+    fn circular(
+        &mut self,
+        key: &str,
+        f: &ClusterFile,
+        rotate: f64,
+    ) -> Result<Arrangement, DesignError> {
+        let c = self.c;
+        only_for(
+            c,
+            key,
+            &[
+                ("rows", f.rows.is_some()),
+                ("columns", f.columns.is_some()),
+                ("pitch_mm", f.pitch_mm.is_some()),
+                ("stagger", f.stagger.is_some()),
+                ("mirror_columns", f.mirror_columns.is_some()),
+            ],
+            &[],
+            "a circular cluster takes count, radius_mm, start_deg, face, centre, ring; not",
+        )?;
+        let base = self.items(key, &f.unit, &f.units, &f.cluster, false)?;
+        let mut rings = Vec::new();
+        if f.count.is_some() || f.radius_mm.is_some() {
+            if base.is_empty() {
+                return Err(c.bad(key, "no unit", "a ring needs unit, units or cluster"));
+            }
+            rings.push(Ring {
+                count: whole(c, &format!("{key}.count"), f.count, 360)?,
+                radius_mm: c.in_range(
+                    &format!("{key}.radius_mm"),
+                    f.radius_mm.unwrap_or(f64::NAN),
+                    0.0,
+                    500.0,
+                )?,
+                items: base.clone(),
+                start: degrees(c, &format!("{key}.start_deg"), f.start_deg, 90.0)?,
+                face_out: face(c, &format!("{key}.face"), &f.face)?,
+                rotate,
+            });
+        }
+        for (r, rf) in f.ring.iter().enumerate() {
+            let k = format!("{key}.ring[{r}]");
+            let mut its = self.items(&k, &rf.unit, &rf.units, &rf.cluster, false)?;
+            if its.is_empty() {
+                its = base.clone();
+            }
+            if its.is_empty() {
+                return Err(c.bad(&k, "no unit", "a ring needs unit, units or cluster"));
+            }
+            rings.push(Ring {
+                count: whole(c, &format!("{k}.count"), Some(rf.count), 360)?,
+                radius_mm: c.in_range(&format!("{k}.radius_mm"), rf.radius_mm, 0.0, 500.0)?,
+                items: its,
+                start: degrees(c, &format!("{k}.start_deg"), rf.start_deg, 90.0)?,
+                face_out: face(c, &format!("{k}.face"), &rf.face)?,
+                rotate: degrees(c, &format!("{k}.rotate_deg"), rf.rotate_deg, 0.0)?,
+            });
+        }
+        let centre = match (&f.centre, &f.centre_cluster) {
+            (Some(u), None) => Some(unit_item(c, &format!("{key}.centre"), u)?),
+            (None, Some(n)) => Some(self.by_name(&format!("{key}.centre_cluster"), n)?),
+            (None, None) => None,
+            _ => {
+                return Err(c.bad(
+                    &format!("{key}.centre"),
+                    "given with centre_cluster",
+                    "give one of centre or centre_cluster",
+                ))
+            }
+        };
+        if rings.is_empty() {
+            return Err(c.bad(
+                &format!("{key}.count"),
+                "missing",
+                "a circular cluster needs count and radius_mm, or [[cluster.ring]] tables",
+            ));
+        }
+        Ok(Arrangement::Circular { rings, centre })
+    }
+
+    /// A rectangular cluster: rows × columns at a pitch, staggered or mirrored.
+    fn rectangular(
+        &mut self,
+        key: &str,
+        f: &ClusterFile,
+        rotate: f64,
+    ) -> Result<Arrangement, DesignError> {
+        let c = self.c;
+        only_for(
+            c,
+            key,
+            &[
+                ("count", f.count.is_some()),
+                ("radius_mm", f.radius_mm.is_some()),
+                ("start_deg", f.start_deg.is_some()),
+                ("face", f.face.is_some()),
+                ("centre", f.centre.is_some()),
+                ("centre_cluster", f.centre_cluster.is_some()),
+                ("ring", !f.ring.is_empty()),
+            ],
+            &[],
+            "a rectangular cluster takes rows, columns, pitch_mm, stagger, mirror_columns; not",
+        )?;
+        let pitch = f.pitch_mm.ok_or_else(|| {
+            c.bad(
+                &format!("{key}.pitch_mm"),
+                "missing",
+                "[column pitch, row pitch] in mm",
+            )
+        })?;
+        if !pitch
+            .iter()
+            .all(|p| p.is_finite() && (0.0..=500.0).contains(p))
+        {
+            return Err(c.bad(
+                &format!("{key}.pitch_mm"),
+                format!("[{}, {}]", pitch[0], pitch[1]),
+                "two numbers from 0 to 500 mm",
+            ));
+        }
+        Ok(Arrangement::Rectangular {
+            rows: whole(c, &format!("{key}.rows"), f.rows, 1000)?,
+            columns: whole(c, &format!("{key}.columns"), f.columns, 1000)?,
+            pitch_mm: DVec2::new(pitch[0], pitch[1]),
+            stagger: f.stagger.unwrap_or(false),
+            mirror_columns: f.mirror_columns.unwrap_or(false),
+            items: self.items(key, &f.unit, &f.units, &f.cluster, true)?,
+            rotate,
+        })
+    }
 }
 
 /// What pattern `i` repeats: its unit, cluster or element, and how messages name it.

@@ -333,6 +333,35 @@ const CREASE_DEG: f64 = 38.0;
 
 /// Draws `mesh`.
 pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
+    checked(mesh, o)?;
+    let s = o.supersample as usize;
+    let (sw, sh) = (o.width as usize * s, o.height as usize * s);
+    let (right, up, back) = o.view.basis();
+    let (screen, scale) = projected(mesh, o, sw, sh)?;
+    let normals = corner_normals(mesh, right, up, back);
+    let (counts, binned) = binned(mesh, &screen, sh, o.two_sided);
+    let (depth, ids) = rasterised(mesh, &screen, &counts, &binned, sw, sh);
+    let samples = Samples {
+        mesh,
+        screen: &screen,
+        normals: &normals,
+        depth: &depth,
+        ids: &ids,
+        sw,
+        sh,
+        two_sided: o.two_sided,
+        probes: probes(scale),
+    };
+    Ok(Image {
+        width: o.width,
+        height: o.height,
+        rgba: samples.shaded(o),
+    })
+}
+
+/// Whether `o` can draw `mesh`: the picture's size and supersampling in range, something
+/// to draw, every vertex finite.
+fn checked(mesh: &Mesh, o: &Options) -> Result<(), RenderError> {
     if !(16..=MAX_SIDE).contains(&o.width) || !(16..=MAX_SIDE).contains(&o.height) {
         return Err(RenderError::Size(o.width, o.height));
     }
@@ -345,8 +374,19 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
     if mesh.vertices.iter().any(|p| !p.is_finite()) {
         return Err(RenderError::NotFinite);
     }
+    Ok(())
+}
+
+/// Each vertex on the `sw` × `sh` sample grid as seen from `o`'s view: fixed-point x
+/// right and y down, and its depth (larger is nearer); with the samples per mm.
+#[allow(clippy::type_complexity)]
+fn projected(
+    mesh: &Mesh,
+    o: &Options,
+    sw: usize,
+    sh: usize,
+) -> Result<(Vec<(i64, i64, f32)>, f64), RenderError> {
     let s = o.supersample as usize;
-    let (sw, sh) = (o.width as usize * s, o.height as usize * s);
     let (right, up, back) = o.view.basis();
     // The camera: the mesh's projected box fitted to the picture with a margin.
     let (lo, hi) = mesh.bounds().ok_or(RenderError::Empty)?;
@@ -390,9 +430,20 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
             )
         })
         .collect();
-    let normals = corner_normals(mesh, right, up, back);
-    // Bin triangles into bands of rows, one band per task.
-    const BAND: usize = 16;
+    Ok((screen, scale))
+}
+
+/// Rows of samples a task rasterises at once.
+const BAND: usize = 16;
+
+/// The triangles facing the camera binned into bands of [`BAND`] rows: each band's
+/// triangles are `binned[counts[band]..counts[band + 1]]`.
+fn binned(
+    mesh: &Mesh,
+    screen: &[(i64, i64, f32)],
+    sh: usize,
+    two_sided: bool,
+) -> (Vec<u32>, Vec<u32>) {
     let bands = sh.div_ceil(BAND);
     let spans: Vec<Option<(u32, u32)>> = mesh
         .triangles
@@ -401,7 +452,7 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
             let [a, b, c] = t.map(|i| screen[i as usize]);
             let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
             // Counter-clockwise from outside is clockwise on a y-down screen: negative.
-            if area == 0 || (area > 0 && !o.two_sided) {
+            if area == 0 || (area > 0 && !two_sided) {
                 return None;
             }
             let y0 = a.1.min(b.1).min(c.1);
@@ -434,7 +485,19 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
             }
         }
     }
-    // Rasterise: each band owns its rows of depth and triangle ids.
+    (counts, binned)
+}
+
+/// The depth and the triangle (its index + 1, or [`NONE`]) nearest at each sample;
+/// each band of rows rasterised by a task of its own.
+fn rasterised(
+    mesh: &Mesh,
+    screen: &[(i64, i64, f32)],
+    counts: &[u32],
+    binned: &[u32],
+    sw: usize,
+    sh: usize,
+) -> (Vec<f32>, Vec<u32>) {
     let mut depth = vec![0.0f32; sw * sh];
     let mut ids = vec![NONE; sw * sh];
     depth
@@ -460,39 +523,29 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
                 });
             }
         });
-    // Shade each sample, then average each pixel's samples.
-    let (f0, metal) = o.finish.base();
-    let studio = Studio::new();
-    let normal_at = |x: usize, y: usize| -> Option<Vec3> {
-        let t = ids[y * sw + x];
-        if t == NONE {
-            return None;
-        }
-        let t = t - 1;
-        let tri = mesh.triangles[t as usize];
-        let p = |i: u32| {
-            let q = screen[i as usize];
-            (q.0 as f64 / SUB, q.1 as f64 / SUB)
-        };
-        let (a, b, c) = (p(tri[0]), p(tri[1]), p(tri[2]));
-        let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
-        let det = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
-        let wb = ((px - a.0) * (c.1 - a.1) - (py - a.1) * (c.0 - a.0)) / det;
-        let wc = ((b.0 - a.0) * (py - a.1) - (b.1 - a.1) * (px - a.0)) / det;
-        let wa = 1.0 - wb - wc;
-        let k = t as usize * 3;
-        let n = (normals[k] * wa as f32 + normals[k + 1] * wb as f32 + normals[k + 2] * wc as f32)
-            .normalize_or_zero();
-        Some(if n.z < 0.0 && o.two_sided { -n } else { n })
-    };
-    // Ambient occlusion from the depth buffer: how far the surface round a point rises
-    // above the point's own tangent plane, within about half a millimetre (so the ground
-    // beside a raised motif and the floor of an engraving darken, and flat or curved
-    // faces do not).
+    (depth, ids)
+}
+
+/// The rasterised samples, to shade.
+struct Samples<'a> {
+    mesh: &'a Mesh,
+    screen: &'a [(i64, i64, f32)],
+    normals: &'a [Vec3],
+    depth: &'a [f32],
+    ids: &'a [u32],
+    sw: usize,
+    sh: usize,
+    two_sided: bool,
+    /// The occlusion's probes (see [`probes`]).
+    probes: Vec<Vec<(isize, isize, f32)>>,
+}
+
+/// Offsets of the occlusion's probes at `scale` samples per mm, reaching about half a
+/// millimetre: eight directions at two distances, the directions turned half a step on
+/// alternate pixels (so the pattern does not band).
+fn probes(scale: f64) -> Vec<Vec<(isize, isize, f32)>> {
     let reach = (0.5 * scale).clamp(4.0, 48.0);
-    // Offsets of the probes: eight directions at two distances, the directions turned
-    // half a step on alternate pixels (so the pattern does not band).
-    let probes: Vec<Vec<(isize, isize, f32)>> = (0..2)
+    (0..2)
         .map(|turn| {
             (0..8)
                 .flat_map(|k| {
@@ -504,24 +557,58 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
                 })
                 .collect()
         })
-        .collect();
-    let occlusion = |x: usize, y: usize, n: Vec3| -> f32 {
-        let d0 = depth[y * sw + x];
+        .collect()
+}
+
+impl Samples<'_> {
+    /// The shaded normal at sample (x, y), interpolated from its triangle's corners;
+    /// `None` where no triangle is.
+    fn normal_at(&self, x: usize, y: usize) -> Option<Vec3> {
+        let t = self.ids[y * self.sw + x];
+        if t == NONE {
+            return None;
+        }
+        let t = t - 1;
+        let tri = self.mesh.triangles[t as usize];
+        let p = |i: u32| {
+            let q = self.screen[i as usize];
+            (q.0 as f64 / SUB, q.1 as f64 / SUB)
+        };
+        let (a, b, c) = (p(tri[0]), p(tri[1]), p(tri[2]));
+        let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+        let det = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+        let wb = ((px - a.0) * (c.1 - a.1) - (py - a.1) * (c.0 - a.0)) / det;
+        let wc = ((b.0 - a.0) * (py - a.1) - (b.1 - a.1) * (px - a.0)) / det;
+        let wa = 1.0 - wb - wc;
+        let k = t as usize * 3;
+        let normals = self.normals;
+        let n = (normals[k] * wa as f32 + normals[k + 1] * wb as f32 + normals[k + 2] * wc as f32)
+            .normalize_or_zero();
+        Some(if n.z < 0.0 && self.two_sided { -n } else { n })
+    }
+
+    /// Ambient occlusion from the depth buffer at sample (x, y) of normal `n`: how far
+    /// the surface round it rises above its own tangent plane, within about half a
+    /// millimetre (so the ground beside a raised motif and the floor of an engraving
+    /// darken, and flat or curved faces do not).
+    fn occlusion(&self, x: usize, y: usize, n: Vec3) -> f32 {
+        let (sw, sh) = (self.sw, self.sh);
+        let d0 = self.depth[y * sw + x];
         let nz = n.z.max(0.25);
         let mut occ = 0.0f32;
         let mut count = 0.0f32;
-        for &(dx, dy, r) in &probes[(x ^ y) & 1] {
+        for &(dx, dy, r) in &self.probes[(x ^ y) & 1] {
             let (qx, qy) = (x as isize + dx, y as isize + dy);
             if qx < 0 || qy < 0 || qx >= sw as isize || qy >= sh as isize {
                 continue;
             }
             count += 1.0;
             let q = qy as usize * sw + qx as usize;
-            if ids[q] == NONE {
+            if self.ids[q] == NONE {
                 continue;
             }
             let expected = -(n.x * dx as f32 - n.y * dy as f32) / nz;
-            let excess = depth[q] - d0 - expected;
+            let excess = self.depth[q] - d0 - expected;
             if excess > 0.04 * r && excess < 3.0 * r {
                 occ += (excess / r).min(1.0);
             }
@@ -531,55 +618,61 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
         } else {
             1.0
         }
-    };
-    let tone = Tone::new();
-    let (w, h) = (o.width as usize, o.height as usize);
-    let mut rgba = vec![0u8; w * h * 4];
-    rgba.par_chunks_mut(w * 4)
-        .enumerate()
-        .for_each(|(py, row)| {
-            for px in 0..w {
-                let (x0, y0) = (px * s, py * s);
-                // One shade per triangle a pixel's samples hit (most pixels: one); the
-                // first sample's normal serves its occlusion and its shade.
-                let mut sum = Vec3::ZERO;
-                let mut seen: [(u32, Vec3); 16] = [(NONE, Vec3::ZERO); 16];
-                let mut kinds = 0;
-                let first = normal_at(x0, y0);
-                let ao = first.map_or(1.0, |n| occlusion(x0, y0, n));
-                if let Some(n) = first {
-                    seen[0] = (ids[y0 * sw + x0], studio.shade(n, f0, metal) * ao);
-                    kinds = 1;
-                }
-                for dy in 0..s {
-                    for dx in 0..s {
-                        let (x, y) = (x0 + dx, y0 + dy);
-                        let t = ids[y * sw + x];
-                        if t == NONE {
-                            sum += background(y as f32 / sh as f32);
-                            continue;
-                        }
-                        match seen[..kinds].iter().find(|(u, _)| *u == t) {
-                            Some((_, c)) => sum += *c,
-                            None => {
-                                let c = normal_at(x, y)
-                                    .map_or(Vec3::ZERO, |n| studio.shade(n, f0, metal) * ao);
-                                seen[kinds] = (t, c);
-                                kinds += 1;
-                                sum += c;
+    }
+
+    /// The picture's pixels: each sample shaded in `o`'s finish under the studio's
+    /// lights, each pixel the average of its samples, toned.
+    fn shaded(&self, o: &Options) -> Vec<u8> {
+        let (f0, metal) = o.finish.base();
+        let studio = Studio::new();
+        let tone = Tone::new();
+        let s = o.supersample as usize;
+        let (sw, sh) = (self.sw, self.sh);
+        let (w, h) = (o.width as usize, o.height as usize);
+        let mut rgba = vec![0u8; w * h * 4];
+        rgba.par_chunks_mut(w * 4)
+            .enumerate()
+            .for_each(|(py, row)| {
+                for px in 0..w {
+                    let (x0, y0) = (px * s, py * s);
+                    // One shade per triangle a pixel's samples hit (most pixels: one); the
+                    // first sample's normal serves its occlusion and its shade.
+                    let mut sum = Vec3::ZERO;
+                    let mut seen: [(u32, Vec3); 16] = [(NONE, Vec3::ZERO); 16];
+                    let mut kinds = 0;
+                    let first = self.normal_at(x0, y0);
+                    let ao = first.map_or(1.0, |n| self.occlusion(x0, y0, n));
+                    if let Some(n) = first {
+                        seen[0] = (self.ids[y0 * sw + x0], studio.shade(n, f0, metal) * ao);
+                        kinds = 1;
+                    }
+                    for dy in 0..s {
+                        for dx in 0..s {
+                            let (x, y) = (x0 + dx, y0 + dy);
+                            let t = self.ids[y * sw + x];
+                            if t == NONE {
+                                sum += background(y as f32 / sh as f32);
+                                continue;
+                            }
+                            match seen[..kinds].iter().find(|(u, _)| *u == t) {
+                                Some((_, c)) => sum += *c,
+                                None => {
+                                    let c = self
+                                        .normal_at(x, y)
+                                        .map_or(Vec3::ZERO, |n| studio.shade(n, f0, metal) * ao);
+                                    seen[kinds] = (t, c);
+                                    kinds += 1;
+                                    sum += c;
+                                }
                             }
                         }
                     }
+                    let c = tone.map(sum / (s * s) as f32);
+                    row[px * 4..px * 4 + 4].copy_from_slice(&[c[0], c[1], c[2], 255]);
                 }
-                let c = tone.map(sum / (s * s) as f32);
-                row[px * 4..px * 4 + 4].copy_from_slice(&[c[0], c[1], c[2], 255]);
-            }
-        });
-    Ok(Image {
-        width: o.width,
-        height: o.height,
-        rgba,
-    })
+            });
+        rgba
+    }
 }
 
 /// Fills the samples of the triangle (a, b, c) — fixed point, clockwise on the y-down

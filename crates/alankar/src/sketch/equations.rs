@@ -266,12 +266,11 @@ impl Sketch {
         on: &[Entity],
     ) -> Result<Made, SketchError> {
         let mut eqs = Vec::new();
-        let marked: Vec<usize>;
-        match (c.kind.as_str(), on) {
+        let marked = match (c.kind.as_str(), on) {
             ("coincident", [Entity::Point(p), Entity::Point(q)]) => {
                 eqs.push(lin(ci, &[(v.xs(*p)[0], 1.0), (v.xs(*q)[0], -1.0)], 0.0));
                 eqs.push(lin(ci, &[(v.xs(*p)[1], 1.0), (v.xs(*q)[1], -1.0)], 0.0));
-                marked = vec![*p];
+                vec![*p]
             }
             ("point_on_line", [Entity::Point(p), Entity::Line(l)]) => {
                 let (a, b) = v.line_pts(*l);
@@ -280,7 +279,7 @@ impl Sketch {
                     vars: [v.xs(*p), v.xs(a), v.xs(b)].concat(),
                     residual: Residual::FromLine { side: 1.0, d: 0.0 },
                 });
-                marked = vec![*p];
+                vec![*p]
             }
             ("point_on_circle", [Entity::Point(p), e @ (Entity::Arc(_) | Entity::Circle(_))]) => {
                 let Some((cp, r, _)) = v.curve(*e) else {
@@ -291,7 +290,7 @@ impl Sketch {
                     vars: [v.xs(*p).as_slice(), &v.xs(cp), &[r]].concat(),
                     residual: Residual::OnCircle,
                 });
-                marked = vec![*p];
+                vec![*p]
             }
             ("collinear", [Entity::Line(l1), Entity::Line(l2)]) => {
                 let (a, b) = v.line_pts(*l1);
@@ -303,7 +302,7 @@ impl Sketch {
                         residual: Residual::FromLine { side: 1.0, d: 0.0 },
                     });
                 }
-                marked = vec![a, b, c2, d2];
+                vec![a, b, c2, d2]
             }
             (
                 "concentric",
@@ -314,7 +313,7 @@ impl Sketch {
                 };
                 eqs.push(lin(ci, &[(v.xs(p)[0], 1.0), (v.xs(q)[0], -1.0)], 0.0));
                 eqs.push(lin(ci, &[(v.xs(p)[1], 1.0), (v.xs(q)[1], -1.0)], 0.0));
-                marked = vec![p];
+                vec![p]
             }
             ("midpoint", [Entity::Point(p), Entity::Line(l)]) => {
                 let (a, b) = v.line_pts(*l);
@@ -325,7 +324,7 @@ impl Sketch {
                         0.0,
                     ));
                 }
-                marked = vec![*p];
+                vec![*p]
             }
             ("symmetric", [Entity::Point(p), Entity::Point(q), Entity::Line(l)]) => {
                 let (a, b) = v.line_pts(*l);
@@ -339,7 +338,7 @@ impl Sketch {
                     vars: [v.xs(*p), v.xs(*q), v.xs(a), v.xs(b)].concat(),
                     residual: Residual::Angle { cos: 0.0, sin: 1.0 },
                 });
-                marked = vec![*p, *q];
+                vec![*p, *q]
             }
             ("fix", [Entity::Point(p)]) => {
                 let at = match c.at {
@@ -355,10 +354,10 @@ impl Sketch {
                 };
                 eqs.push(lin(ci, &[(v.xs(*p)[0], 1.0)], -at.x));
                 eqs.push(lin(ci, &[(v.xs(*p)[1], 1.0)], -at.y));
-                marked = vec![*p];
+                vec![*p]
             }
             _ => return Ok(None),
-        }
+        };
         Ok(Some((eqs, marked)))
     }
 
@@ -372,8 +371,7 @@ impl Sketch {
         on: &[Entity],
     ) -> Result<Made, SketchError> {
         let mut eqs = Vec::new();
-        let marked: Vec<usize>;
-        match (c.kind.as_str(), on) {
+        let marked = match (c.kind.as_str(), on) {
             ("equal_length", [Entity::Line(l1), Entity::Line(l2)]) => {
                 let (a, b) = v.line_pts(*l1);
                 let (c2, d2) = v.line_pts(*l2);
@@ -382,7 +380,7 @@ impl Sketch {
                     vars: [v.xs(a), v.xs(b), v.xs(c2), v.xs(d2)].concat(),
                     residual: Residual::EqualLength,
                 });
-                marked = vec![a, b, c2, d2];
+                vec![a, b, c2, d2]
             }
             (
                 "equal_radius",
@@ -392,7 +390,7 @@ impl Sketch {
                     return Ok(None);
                 };
                 eqs.push(lin(ci, &[(r1, 1.0), (r2, -1.0)], 0.0));
-                marked = vec![p, q];
+                vec![p, q]
             }
             (
                 "horizontal" | "vertical",
@@ -405,7 +403,7 @@ impl Sketch {
                 };
                 let k = usize::from(c.kind == "horizontal");
                 eqs.push(lin(ci, &[(v.xs(a)[k], 1.0), (v.xs(b)[k], -1.0)], 0.0));
-                marked = vec![a, b];
+                vec![a, b]
             }
             ("parallel" | "perpendicular", [Entity::Line(l1), Entity::Line(l2)]) => {
                 let (a, b) = v.line_pts(*l1);
@@ -420,10 +418,10 @@ impl Sketch {
                     vars: [v.xs(a), v.xs(b), v.xs(c2), v.xs(d2)].concat(),
                     residual: Residual::Angle { cos, sin },
                 });
-                marked = vec![a, b, c2, d2];
+                vec![a, b, c2, d2]
             }
             _ => return Ok(None),
-        }
+        };
         Ok(Some((eqs, marked)))
     }
 
@@ -439,8 +437,7 @@ impl Sketch {
         on: &[Entity],
     ) -> Result<Made, SketchError> {
         let mut eqs = Vec::new();
-        let marked: Vec<usize>;
-        match (c.kind.as_str(), on) {
+        let marked = match (c.kind.as_str(), on) {
             ("tangent", [Entity::Line(l), e @ (Entity::Arc(_) | Entity::Circle(_))])
             | ("tangent", [e @ (Entity::Arc(_) | Entity::Circle(_)), Entity::Line(l)]) => {
                 let (a, b) = v.line_pts(*l);
@@ -458,7 +455,7 @@ impl Sketch {
                             vars: [v.xs(cp), v.xs(p), v.xs(a), v.xs(b)].concat(),
                             residual: Residual::Angle { cos: 0.0, sin: 1.0 },
                         });
-                        marked = vec![p];
+                        vec![p]
                     }
                     None => {
                         let side = signed(v.pt(cp), v.pt(a), v.pt(b)).signum();
@@ -468,7 +465,7 @@ impl Sketch {
                             vars: [v.xs(cp).as_slice(), &v.xs(a), &v.xs(b), &[r]].concat(),
                             residual: Residual::LineTangent { side },
                         });
-                        marked = vec![a, b];
+                        vec![a, b]
                     }
                 }
             }
@@ -492,7 +489,7 @@ impl Sketch {
                             vars: [v.xs(c1), v.xs(p), v.xs(c2), v.xs(p)].concat(),
                             residual: Residual::Angle { cos: 1.0, sin: 0.0 },
                         });
-                        marked = vec![p];
+                        vec![p]
                     }
                     None => {
                         let d = v.pt(c1).distance(v.pt(c2));
@@ -507,12 +504,12 @@ impl Sketch {
                                 order,
                             },
                         });
-                        marked = vec![c1, c2];
+                        vec![c1, c2]
                     }
                 }
             }
             _ => return Ok(None),
-        }
+        };
         Ok(Some((eqs, marked)))
     }
 
@@ -527,8 +524,7 @@ impl Sketch {
         params: &BTreeMap<String, f64>,
     ) -> Result<Made, SketchError> {
         let mut eqs = Vec::new();
-        let marked: Vec<usize>;
-        match (c.kind.as_str(), on) {
+        let marked = match (c.kind.as_str(), on) {
             ("distance", [Entity::Point(p), Entity::Point(q)]) => {
                 let d = self.value(key, c, params)?;
                 eqs.push(Equation {
@@ -536,7 +532,7 @@ impl Sketch {
                     vars: [v.xs(*p), v.xs(*q)].concat(),
                     residual: Residual::Distance { d },
                 });
-                marked = vec![*p, *q];
+                vec![*p, *q]
             }
             ("distance", [Entity::Point(p), Entity::Line(l)])
             | ("distance", [Entity::Line(l), Entity::Point(p)]) => {
@@ -549,7 +545,7 @@ impl Sketch {
                     vars: [v.xs(*p), v.xs(a), v.xs(b)].concat(),
                     residual: Residual::FromLine { side, d },
                 });
-                marked = vec![*p];
+                vec![*p]
             }
             ("length", [Entity::Line(l)]) => {
                 let d = self.value(key, c, params)?;
@@ -559,7 +555,7 @@ impl Sketch {
                     vars: [v.xs(a), v.xs(b)].concat(),
                     residual: Residual::Distance { d },
                 });
-                marked = vec![a, b];
+                vec![a, b]
             }
             ("radius" | "diameter", [e @ (Entity::Arc(_) | Entity::Circle(_))]) => {
                 let value = self.value(key, c, params)?;
@@ -572,7 +568,7 @@ impl Sketch {
                     return Ok(None);
                 };
                 eqs.push(lin(ci, &[(r, 1.0)], -radius));
-                marked = vec![cp];
+                vec![cp]
             }
             ("angle", [Entity::Line(l1), Entity::Line(l2)]) => {
                 let t = self.value(key, c, params)?.to_radians();
@@ -586,10 +582,10 @@ impl Sketch {
                         sin: t.sin(),
                     },
                 });
-                marked = vec![a, b, c2, d2];
+                vec![a, b, c2, d2]
             }
             _ => return Ok(None),
-        }
+        };
         Ok(Some((eqs, marked)))
     }
 }

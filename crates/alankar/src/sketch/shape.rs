@@ -153,7 +153,7 @@ impl Sketch {
                         "the solved outline is not {} (residual {r:.3e} mm)",
                         profile.symmetry
                     ),
-                    &report,
+                    report,
                 ));
             }
         }

@@ -1,0 +1,294 @@
+//! A parsed design file validated into a [`Design`]: its sketches read and parsed, its
+//! piece, its metal and build settings, and each pattern (its operation, its element and
+//! layout), the work it asks for estimated and held within the limits as it goes.
+
+use super::estimate::{item_triangles_estimate, memory_mb};
+use super::{
+    patterns, pieces, sheet_of, Check, Design, DesignError, DesignFile, Estimate, Limits,
+    Operation, SketchFiles,
+};
+use crate::geom::Tolerance;
+use crate::metal;
+use crate::piece::Piece;
+use crate::surface::Surface;
+
+/// Validates a parsed design file within `limits`, its sketches taken from `files`.
+pub fn validate_with(
+    raw: &DesignFile,
+    file: &str,
+    limits: Limits,
+    files: &SketchFiles,
+) -> Result<Design, DesignError> {
+    let mut c = Check {
+        file,
+        limits,
+        sketches: Default::default(),
+    };
+    for (i, r) in raw.sketch.iter().enumerate() {
+        let key = format!("sketch[{i}]");
+        if crate::units::lookup(&r.name).is_some() {
+            return Err(c.bad(
+                &format!("{key}.name"),
+                format!("{:?}", r.name),
+                "is a library unit's name; give the sketch a name of its own",
+            ));
+        }
+        let read = files
+            .read(&r.file)
+            .map_err(|why| c.bad(&format!("{key}.file"), format!("{:?}", r.file), &why))?;
+        let sketch = crate::sketch::Sketch::parse(&read.text, &read.shown).map_err(|e| {
+            c.bad(
+                &format!("{key}.file"),
+                format!("{:?}", r.file),
+                &e.to_string(),
+            )
+        })?;
+        if c.sketches.insert(r.name.clone(), sketch).is_some() {
+            return Err(c.bad(
+                &format!("{key}.name"),
+                format!("{:?}", r.name),
+                "each sketch needs its own name",
+            ));
+        }
+    }
+    let c = c;
+    let p = &raw.piece;
+    if matches!(p.kind.as_str(), "plate" | "necklace-segment") {
+        return validate_rest(&c, raw, pieces::plate(&c, p)?);
+    }
+    if matches!(p.kind.as_str(), "pendant" | "tikka") {
+        return validate_rest(&c, raw, pieces::pendant(&c, p)?);
+    }
+    if matches!(p.kind.as_str(), "earring" | "jhumka" | "revolved") {
+        return validate_rest(&c, raw, pieces::earring(&c, p)?);
+    }
+    if p.kind == "nurbs" {
+        return validate_rest(&c, raw, pieces::patch(&c, p)?);
+    }
+    validate_rest(&c, raw, pieces::band(&c, p)?)
+}
+
+/// Validates everything after `[piece]`: metal, build settings, sketches' use, clusters
+/// and patterns.
+fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, DesignError> {
+    let p = &raw.piece;
+    // Engraving may go no deeper than the wall less 0.1 mm.
+    let thickness = piece.wall_mm();
+    let metal = match &p.metal {
+        None => metal::metal("22k").ok_or_else(|| c.bad("piece.metal", "22k", "internal"))?,
+        Some(m) => metal::metal(m).ok_or_else(|| {
+            c.bad(
+                "piece.metal",
+                format!("{m:?}"),
+                &format!("known metals: {}", metal::known_keys()),
+            )
+        })?,
+    };
+    let tolerance = match raw.build.tolerance_mm {
+        None => Tolerance::default(),
+        Some(t) => Tolerance::new(t).ok_or_else(|| {
+            c.bad(
+                "build.tolerance_mm",
+                t,
+                &format!(
+                    "must be a number from {} to {} mm",
+                    Tolerance::MIN_MM,
+                    Tolerance::MAX_MM
+                ),
+            )
+        })?,
+    };
+    let mut patterns = Vec::new();
+    let mut features = 0usize;
+    let mut triangles = piece.base_mesh_triangles(tolerance);
+    c.within_work("build.tolerance_mm", &tolerance.mm().to_string(), triangles)?;
+    let clusters = patterns::clusters(c, &raw.cluster)?;
+    let sheet = sheet_of(&piece);
+    let curvature = piece.surface().min_curvature_radius();
+    for (i, pf) in raw.pattern.iter().enumerate() {
+        let operation = operation(c, i, pf, thickness)?;
+        let mut pattern = patterns::pattern(c, i, pf, &clusters, &sheet, operation, &piece)?;
+        if let crate::cluster::Item::Element(crate::element::Element::Bead(b)) = &pattern.item {
+            pattern.operation = Operation::Emboss {
+                height_mm: b.height_mm(),
+            };
+        }
+        let n = pattern.count();
+        features = features.saturating_add(n);
+        if features > c.limits.motifs {
+            return Err(c.bad(
+                &format!("pattern[{i}]"),
+                format!("{} × {} copies = {n} motifs", pattern.what, pattern.copies),
+                &format!(
+                    "the design would place {features} motifs in all; the limit is {} (raise it with --max-motifs)",
+                    c.limits.motifs
+                ),
+            ));
+        }
+        let per_copy = item_triangles_estimate(&pattern.item, tolerance, curvature);
+        triangles = triangles.saturating_add(pattern.copies.saturating_mul(per_copy));
+        c.within_work(
+            &format!("pattern[{i}]"),
+            &format!("{} × {} copies = {n} motifs", pattern.what, pattern.copies),
+            triangles,
+        )?;
+        patterns.push(pattern);
+    }
+    let (process, shrinkage) = making(c, &raw.build, &metal)?;
+    Ok(Design {
+        process,
+        shrinkage,
+        piece,
+        metal,
+        patterns,
+        clusters_defined: raw.cluster.len(),
+        tolerance,
+        estimate: Estimate {
+            motifs: features,
+            triangles,
+            memory_mb: memory_mb(triangles),
+        },
+    })
+}
+
+/// Pattern `i`'s operation: emboss (its height), engrave (its depth, leaving 0.1 mm of
+/// the `thickness` mm wall) or pierce; a bead takes none (its pattern's stands for what
+/// it adds).
+fn operation(
+    c: &Check,
+    i: usize,
+    pf: &patterns::PatternFile,
+    thickness: f64,
+) -> Result<Operation, DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    // A bead (given alone: with a unit or a cluster it is refused below) adds metal
+    // standing what its seat leaves above the face.
+    let bead = matches!(pf.element, Some(patterns::ElementFile::Bead { .. }))
+        && pf.unit.is_none()
+        && pf.cluster.is_none();
+    Ok(match (bead, pf.operation.as_deref()) {
+        (true, op) => {
+            for (k, given) in [
+                ("operation", op.is_some()),
+                ("height_mm", pf.height_mm.is_some()),
+                ("depth_mm", pf.depth_mm.is_some()),
+                ("taper_deg", pf.taper_deg.is_some()),
+            ] {
+                if given {
+                    return Err(c.bad(
+                        &key(k),
+                        "given",
+                        "a bead is a ball set on the face: it takes no operation, height_mm, depth_mm or taper_deg (its diameter_mm and seat say how it stands)",
+                    ));
+                }
+            }
+            Operation::Emboss { height_mm: 0.0 }
+        }
+        (false, None) => {
+            return Err(c.bad(
+                &key("operation"),
+                "missing",
+                "give operation = \"emboss\", \"engrave\" or \"pierce\"",
+            ))
+        }
+        (false, Some("emboss")) => {
+            if pf.depth_mm.is_some() {
+                return Err(c.bad(
+                    &key("depth_mm"),
+                    "given",
+                    "emboss takes height_mm, not depth_mm",
+                ));
+            }
+            let h = pf
+                .height_mm
+                .ok_or_else(|| c.bad(&key("height_mm"), "missing", "emboss needs height_mm"))?;
+            Operation::Emboss {
+                height_mm: c.in_range(&key("height_mm"), h, 0.01, 10.0)?,
+            }
+        }
+        (false, Some("engrave")) => {
+            if pf.height_mm.is_some() {
+                return Err(c.bad(
+                    &key("height_mm"),
+                    "given",
+                    "engrave takes depth_mm, not height_mm",
+                ));
+            }
+            let d = pf
+                .depth_mm
+                .ok_or_else(|| c.bad(&key("depth_mm"), "missing", "engrave needs depth_mm"))?;
+            let d = c.in_range(&key("depth_mm"), d, 0.01, thickness)?;
+            if d > thickness - 0.1 {
+                return Err(c.bad(
+                    &key("depth_mm"),
+                    d,
+                    &format!(
+                        "must leave at least 0.1 mm of the {thickness} mm wall (use operation = \"pierce\" to cut through)"
+                    ),
+                ));
+            }
+            Operation::Engrave { depth_mm: d }
+        }
+        (false, Some("pierce")) => {
+            if pf.height_mm.is_some() || pf.depth_mm.is_some() {
+                return Err(c.bad(
+                    &key("operation"),
+                    "\"pierce\"",
+                    "pierce cuts through the wall and takes neither height_mm nor depth_mm",
+                ));
+            }
+            Operation::Pierce
+        }
+        (false, Some(other)) => {
+            return Err(c.bad(
+                &key("operation"),
+                format!("{other:?}"),
+                "allowed: \"emboss\", \"engrave\", \"pierce\"",
+            ))
+        }
+    })
+}
+
+/// How the piece is made: its process (by name, or the metal's default) with any limit
+/// the design sets, and the shrinkage the written file is scaled by.
+fn making(
+    c: &Check,
+    b: &super::BuildFile,
+    metal: &crate::metal::Metal,
+) -> Result<(crate::process::Process, f64), DesignError> {
+    let mut process = match &b.process {
+        None => crate::process::default_for(metal.key),
+        Some(name) => crate::process::PROCESSES
+            .iter()
+            .copied()
+            .find(|p| p.name == name)
+            .ok_or_else(|| {
+                c.bad(
+                    "build.process",
+                    format!("{name:?}"),
+                    "allowed: \"resin\", \"gold-cast\", \"silver-cast\"",
+                )
+            })?,
+    };
+    if let Some(v) = b.min_wall_mm {
+        process.min_wall_mm = c.in_range("build.min_wall_mm", v, 0.05, 10.0)?;
+    }
+    if let Some(v) = b.min_feature_mm {
+        process.min_feature_mm = c.in_range("build.min_feature_mm", v, 0.05, 10.0)?;
+    }
+    if let Some(v) = b.min_relief_mm {
+        process.min_relief_mm = c.in_range("build.min_relief_mm", v, 0.01, 10.0)?;
+    }
+    let shrinkage = match b.shrinkage {
+        None => 1.0,
+        Some(v) if v.is_finite() && (1.0..=1.03).contains(&v) => v,
+        Some(v) => {
+            return Err(c.bad(
+                "build.shrinkage",
+                v,
+                "a scale from 1.00 to 1.03 (1.015 adds 1.5% for the casting to shrink back)",
+            ))
+        }
+    };
+    Ok((process, shrinkage))
+}
