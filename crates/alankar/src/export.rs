@@ -207,24 +207,19 @@ pub fn write_stl(w: &mut dyn Write, mesh: &Mesh) -> std::io::Result<()> {
         stl_facets(mesh, block(0), &mut current);
     }
     for k in 1..=blocks {
-        let (written, next) = std::thread::scope(|s| {
-            let laying = (k < blocks).then(|| {
-                let mut buf = std::mem::take(&mut spare);
-                s.spawn(move || {
-                    stl_facets(mesh, block(k), &mut buf);
-                    buf
-                })
-            });
-            let written = w.write_all(&current);
-            (written, laying.map(|h| h.join()))
+        // The next block is laid out by the thread pool (a rayon job, never a thread of
+        // its own: called from a pool's task, as the gallery writes its variations, a
+        // thread blocked joining one whose facets wait on the pool would deadlock it).
+        let mut next = (k < blocks).then(|| std::mem::take(&mut spare));
+        let written = rayon::in_place_scope(|s| {
+            if let Some(buf) = next.as_mut() {
+                s.spawn(move |_| stl_facets(mesh, block(k), buf));
+            }
+            w.write_all(&current)
         });
         written?;
-        match next {
-            Some(Ok(buf)) => spare = std::mem::replace(&mut current, buf),
-            Some(Err(_)) => {
-                return Err(std::io::Error::other("laying out the STL's facets failed"));
-            }
-            None => {}
+        if let Some(buf) = next {
+            spare = std::mem::replace(&mut current, buf);
         }
     }
     Ok(())
@@ -632,6 +627,34 @@ mod tests {
                     .fold(f64::INFINITY, f64::min)
             })
             .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn stls_written_from_every_pool_thread_at_once_all_finish() {
+        // Several blocks each, written from tasks of the pool that lays their facets
+        // out (as the gallery writes its variations): a writer that blocked a pool
+        // thread on a thread of its own deadlocked the pool.
+        use rayon::prelude::*;
+        let big = Mesh {
+            vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
+            triangles: vec![[0, 1, 2]; 3 * STL_BLOCK + 7],
+        };
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let sizes: Vec<usize> = (0..4 * rayon::current_num_threads())
+                .into_par_iter()
+                .map(|_| {
+                    let mut out = Vec::new();
+                    write_stl(&mut out, &big).unwrap();
+                    out.len()
+                })
+                .collect();
+            let _ = tx.send(sizes);
+        });
+        let sizes = rx
+            .recv_timeout(std::time::Duration::from_secs(120))
+            .expect("the writers finished");
+        assert!(sizes.iter().all(|&n| n == 84 + 50 * (3 * STL_BLOCK + 7)));
     }
 
     #[test]
