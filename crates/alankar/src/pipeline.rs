@@ -432,96 +432,36 @@ fn by_booleans(
         .any(|k| !k.cuts)
         .then(|| sheet::cut_away(&laid.groups, periodic.then_some(circumference), OVERLAP_MM))
         .flatten();
-    let mut union_2d_ms = 0.0;
-    let mut shapes_made = 0;
-    let mut suspects = Vec::new();
+    let mut on = Surfaced {
+        design,
+        surface: &surface,
+        chart,
+        periodic,
+        circumference,
+        cancel,
+        union_2d_ms: 0.0,
+        shapes_made: 0,
+        suspects: Vec::new(),
+    };
     for (key, group) in &laid.groups {
-        cancel.check()?;
-        let (h_low, h_high) = key.offsets_mm();
-        let through = matches!(group.operation, crate::design::Operation::Pierce);
-        let mut bodies = Vec::new();
         let less = if key.cuts { None } else { cut.as_ref() };
         let spec = solid::Body {
-            h_low,
-            h_high,
-            max_edge: max_edge(h_low),
-            through,
+            h_low: key.offsets_mm().0,
+            h_high: key.offsets_mm().1,
+            max_edge: max_edge(key.offsets_mm().0),
+            through: matches!(group.operation, crate::design::Operation::Pierce),
             inset: key.insets_mm(),
             tolerance: tol.mm(),
         };
-        let mut parts = Vec::new();
-        // A pattern all round a closed sheet (no gap for the seam) is unioned in two
-        // halves that meet edge to edge and are joined before the kernel sees them (a
-        // drafted wall cannot be cut so: it keeps two overlapping halves, below).
-        let wraps = periodic
-            && key.insets_mm() == (0.0, 0.0)
-            && sheet::seam_gap(&group.outlines, circumference).is_none();
-        // Hairlines are closed and cut for straight walls; a drafted wall insets its
-        // shape on its own terms, and the offsets' corners made it pinch.
-        let hair = if key.insets_mm() == (0.0, 0.0) {
-            tol.mm()
-        } else {
-            0.0
-        };
-        let span = (h_low, h_high);
-        // The bodies of a group with sharp tips are kept, to name where their walls
-        // cross if the solid fails its check.
-        let mut sharp = false;
-        let mut wrapped = false;
-        if wraps {
-            let t2 = Instant::now();
-            let halves = sheet::wrapped_halves(&group.outlines, circumference, less, tol.mm());
-            union_2d_ms += ms(t2);
-            parts = solid::extrude_wrapped(&halves, 0.5 * circumference, &surface, chart, &spec)?;
-            // The joined body runs along the normals all round, so where it reaches near
-            // where they meet (a cut through a bell's top) its walls may cross: then the
-            // halves go to the kernel as shapes of their own, each cut as it can be.
-            wrapped = !solid::near_focus(&surface, (h_low, h_high))
-                || parts.iter().all(|p| solid::clashes(p).is_empty());
-            if wrapped {
-                shapes_made += halves[0].len() + halves[1].len();
-                sharp = solid::has_sharp_tips(halves.iter().flatten(), &surface, span);
-            } else {
-                parts.clear();
-            }
-        }
-        if !wrapped {
-            let batches = if periodic {
-                seam_batches(&group.outlines, circumference)
-            } else {
-                vec![group.outlines.clone()]
-            };
-            for batch in batches {
-                cancel.check()?;
-                let t2 = Instant::now();
-                let shapes = union_on_sheet_less(&batch, less, hair);
-                union_2d_ms += ms(t2);
-                shapes_made += shapes.len();
-                sharp |= solid::has_sharp_tips(&shapes, &surface, span);
-                parts.extend(extrude_parts(&shapes, &surface, chart, &spec)?);
-            }
-        }
-        cancel.check()?;
-        for part in &parts {
-            bodies.push(Kernel::import(part, "a motif body")?);
-        }
-        if sharp {
-            suspects.push(Suspect {
-                operation: group.operation,
-                span,
-                tapered: key.insets_mm() != (0.0, 0.0),
-                parts,
-            });
-        }
-        let body = Kernel::union_all(bodies)?;
-        if let Some(b) = body {
+        if let Some(body) = on.group_body(key, group, less, &spec)? {
             if key.cuts {
-                cutters.push(b);
+                cutters.push(body);
             } else {
-                embossed.push(b);
+                embossed.push(body);
             }
         }
     }
+    let (union_2d_ms, shapes_made, suspects) = (on.union_2d_ms, on.shapes_made, on.suspects);
     timings.union_2d_ms = union_2d_ms;
     timings.relief_ms = ms(t) - union_2d_ms;
 
@@ -546,6 +486,113 @@ fn by_booleans(
     timings.boolean_ms = ms(t);
 
     Ok((solid, shapes_made, suspects))
+}
+
+/// The boolean construction's state while it makes each group's bodies on the surface.
+struct Surfaced<'a> {
+    design: &'a Design,
+    surface: &'a dyn Surface,
+    chart: SheetChart,
+    periodic: bool,
+    circumference: f64,
+    cancel: &'a Cancel,
+    union_2d_ms: f64,
+    shapes_made: usize,
+    suspects: Vec<Suspect>,
+}
+
+impl Surfaced<'_> {
+    /// One group's bodies (`spec`), its outlines unioned in 2D (cut back by `less`) and
+    /// extruded onto the surface, joined into one kernel solid: a pattern all round a
+    /// closed sheet in two halves joined edge to edge, any other in batches clear of the
+    /// seam. Bodies of sharp tips are kept as [`Suspect`]s.
+    fn group_body(
+        &mut self,
+        key: &sheet::GroupKey,
+        group: &sheet::Group,
+        less: Option<&manifold_rust::cross_section::CrossSection>,
+        spec: &solid::Body,
+    ) -> Result<Option<Kernel>, BuildError> {
+        self.cancel.check()?;
+        let (h_low, h_high) = key.offsets_mm();
+        let mut bodies = Vec::new();
+        let mut parts = Vec::new();
+        // A pattern all round a closed sheet (no gap for the seam) is unioned in two
+        // halves that meet edge to edge and are joined before the kernel sees them (a
+        // drafted wall cannot be cut so: it keeps two overlapping halves, below).
+        let wraps = self.periodic
+            && key.insets_mm() == (0.0, 0.0)
+            && sheet::seam_gap(&group.outlines, self.circumference).is_none();
+        // Hairlines are closed and cut for straight walls; a drafted wall insets its
+        // shape on its own terms, and the offsets' corners made it pinch.
+        let hair = if key.insets_mm() == (0.0, 0.0) {
+            self.design.tolerance.mm()
+        } else {
+            0.0
+        };
+        let span = (h_low, h_high);
+        // The bodies of a group with sharp tips are kept, to name where their walls
+        // cross if the solid fails its check.
+        let mut sharp = false;
+        let mut wrapped = false;
+        if wraps {
+            let t2 = Instant::now();
+            let halves = sheet::wrapped_halves(
+                &group.outlines,
+                self.circumference,
+                less,
+                self.design.tolerance.mm(),
+            );
+            self.union_2d_ms += ms(t2);
+            parts = solid::extrude_wrapped(
+                &halves,
+                0.5 * self.circumference,
+                self.surface,
+                self.chart,
+                spec,
+            )?;
+            // The joined body runs along the normals all round, so where it reaches near
+            // where they meet (a cut through a bell's top) its walls may cross: then the
+            // halves go to the kernel as shapes of their own, each cut as it can be.
+            wrapped = !solid::near_focus(self.surface, (h_low, h_high))
+                || parts.iter().all(|p| solid::clashes(p).is_empty());
+            if wrapped {
+                self.shapes_made += halves[0].len() + halves[1].len();
+                sharp = solid::has_sharp_tips(halves.iter().flatten(), self.surface, span);
+            } else {
+                parts.clear();
+            }
+        }
+        if !wrapped {
+            let batches = if self.periodic {
+                seam_batches(&group.outlines, self.circumference)
+            } else {
+                vec![group.outlines.clone()]
+            };
+            for batch in batches {
+                self.cancel.check()?;
+                let t2 = Instant::now();
+                let shapes = union_on_sheet_less(&batch, less, hair);
+                self.union_2d_ms += ms(t2);
+                self.shapes_made += shapes.len();
+                sharp |= solid::has_sharp_tips(&shapes, self.surface, span);
+                parts.extend(extrude_parts(&shapes, self.surface, self.chart, spec)?);
+            }
+        }
+        self.cancel.check()?;
+        for part in &parts {
+            bodies.push(Kernel::import(part, "a motif body")?);
+        }
+        if sharp {
+            self.suspects.push(Suspect {
+                operation: group.operation,
+                span,
+                tapered: key.insets_mm() != (0.0, 0.0),
+                parts,
+            });
+        }
+        Ok(Kernel::union_all(bodies)?)
+    }
 }
 
 /// The kernel's solid [`finished`], its sealed cavities filled first

@@ -12,16 +12,19 @@ use crate::geom::Tolerance;
 use crate::metal::Metal;
 use crate::piece::Piece;
 use crate::surface::Surface;
+mod clusters;
 mod estimate;
 mod files;
+mod layouts;
 mod patterns;
 mod pieces;
 mod validate;
 
 use estimate::memory_mb;
 
+pub use clusters::{ClusterFile, RingFile};
 pub use files::{read_regular, SketchFiles, SketchText, MAX_DESIGN_BYTES, MAX_SKETCH_BYTES};
-pub use patterns::{ClusterFile, CurveFile, Layout, OffEdge, Pattern, PatternFile, RingFile};
+pub use patterns::{CurveFile, Layout, OffEdge, Pattern, PatternFile};
 pub use validate::validate_with;
 
 use crate::pattern::Sheet;

@@ -102,7 +102,7 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
     let mut features = 0usize;
     let mut triangles = piece.base_mesh_triangles(tolerance);
     c.within_work("build.tolerance_mm", &tolerance.mm().to_string(), triangles)?;
-    let clusters = patterns::clusters(c, &raw.cluster)?;
+    let clusters = super::clusters::clusters(c, &raw.cluster)?;
     let sheet = sheet_of(&piece);
     let curvature = piece.surface().min_curvature_radius();
     for (i, pf) in raw.pattern.iter().enumerate() {

@@ -9,6 +9,7 @@
 use std::collections::HashMap;
 
 use glam::{DVec2, DVec3};
+use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation as _};
 
 use super::{Bubble, Domain, Entity};
@@ -401,27 +402,7 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
     // Boundary chains as constraints (a domain without seams: a disk, a square, an
     // outline), so no triangle crosses the boundary.
     if !periodic {
-        let mut k = domain.vertices.len();
-        for (e, edge) in domain.edges.iter().enumerate() {
-            let start = k;
-            while k < bubbles.len() && bubbles[k].entity == Entity::Edge(e) {
-                k += 1;
-            }
-            let mut chain: Vec<usize> = (start..k).collect();
-            if let Some((a, b)) = edge.ends {
-                chain.insert(0, a);
-                chain.push(b);
-            } else if let Some(&first) = chain.first() {
-                chain.push(first);
-            }
-            for w in chain.windows(2) {
-                if let (Some(a), Some(b)) = (handle_of[w[0]], handle_of[w[1]]) {
-                    if a != b && cdt.can_add_constraint(a, b) {
-                        cdt.add_constraint(a, b);
-                    }
-                }
-            }
-        }
+        constrain_boundary(&mut cdt, domain, bubbles, &handle_of);
     }
     let inside_box = |c: DVec2| {
         px.is_none_or(|p| c.x >= lo.x && c.x < lo.x + p)
@@ -450,6 +431,37 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
         }
     }
     finish(triangles, bubbles, face, false)
+}
+
+/// Each of `domain`'s edges, its bubbles chained end to end (from vertex to vertex, or
+/// round a closed edge), as constraints of `cdt` (`handle_of` each bubble's vertex).
+fn constrain_boundary(
+    cdt: &mut ConstrainedDelaunayTriangulation<Point2<f64>>,
+    domain: &Domain,
+    bubbles: &[Bubble],
+    handle_of: &[Option<FixedVertexHandle>],
+) {
+    let mut k = domain.vertices.len();
+    for (e, edge) in domain.edges.iter().enumerate() {
+        let start = k;
+        while k < bubbles.len() && bubbles[k].entity == Entity::Edge(e) {
+            k += 1;
+        }
+        let mut chain: Vec<usize> = (start..k).collect();
+        if let Some((a, b)) = edge.ends {
+            chain.insert(0, a);
+            chain.push(b);
+        } else if let Some(&first) = chain.first() {
+            chain.push(first);
+        }
+        for w in chain.windows(2) {
+            if let (Some(a), Some(b)) = (handle_of[w[0]], handle_of[w[1]]) {
+                if a != b && cdt.can_add_constraint(a, b) {
+                    cdt.add_constraint(a, b);
+                }
+            }
+        }
+    }
 }
 
 /// Wound with the face's normal (a chart may mirror it), the hole round the sphere's

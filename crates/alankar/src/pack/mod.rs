@@ -185,47 +185,7 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
         None => field.at(face.point(s), face.to_chart(s)),
     };
     let mut rng = Rng::new(options.seed);
-    let mut bubbles: Vec<Bubble> = domain
-        .vertices
-        .iter()
-        .enumerate()
-        .map(|(i, &s)| Bubble {
-            entity: Entity::Vertex(i),
-            state: s,
-            point: face.point(s),
-            diameter: size_on_face(s),
-        })
-        .collect();
-    // Curves: bubbles spaced evenly in ∫ ds / h, which is what relaxing along the curve
-    // with these forces converges to; the ends are the vertices.
-    for (e, edge) in domain.edges.iter().enumerate() {
-        let n = 2000;
-        let pts: Vec<DVec3> = (0..=n)
-            .map(|k| face.point((edge.at)(k as f64 / n as f64)))
-            .collect();
-        let mut cum = vec![0.0];
-        for k in 0..n {
-            let st = (edge.at)((k as f64 + 0.5) / n as f64);
-            let h = size_on_face(st);
-            cum.push(cum[k] + pts[k].distance(pts[k + 1]) / h);
-        }
-        let total = cum[n];
-        let count = total.round().max(1.0) as usize;
-        let (first, last) = if edge.closed { (0, count) } else { (1, count) };
-        for k in first..last {
-            let target = total * k as f64 / count as f64;
-            let j = cum.partition_point(|&c| c < target).clamp(1, n);
-            let f = (target - cum[j - 1]) / (cum[j] - cum[j - 1]).max(1e-300);
-            let t = (j as f64 - 1.0 + f) / n as f64;
-            let st = (edge.at)(t);
-            bubbles.push(Bubble {
-                entity: Entity::Edge(e),
-                state: st,
-                point: face.point(st),
-                diameter: size_on_face(st),
-            });
-        }
-    }
+    let mut bubbles = on_vertices_and_edges(domain, &size_on_face);
     let fixed = bubbles.len();
     // The face: initial placement.
     let starts = match options.start {
@@ -241,28 +201,7 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
             diameter: size_on_face(s),
         });
     }
-    // Face bubbles closer than 0.6 of the stable distance to a fixed one, or to a face
-    // bubble kept before them (where two leaves' lattices meet), go.
-    let points: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
-    let dmax = bubbles.iter().map(|b| b.diameter).fold(1e-12, f64::max);
-    let grid = Grid::new(&points, dmax);
-    let mut kept = vec![false; bubbles.len()];
-    kept[..fixed].iter_mut().for_each(|k| *k = true);
-    for i in fixed..bubbles.len() {
-        let b = bubbles[i];
-        let mut crowded = false;
-        grid.near(b.point, dmax, |j| {
-            let o = bubbles[j];
-            crowded |= kept[j] && o.point.distance(b.point) < 0.6 * 0.5 * (b.diameter + o.diameter);
-        });
-        kept[i] = !crowded;
-    }
-    let keep: Vec<Bubble> = bubbles
-        .iter()
-        .zip(&kept)
-        .filter_map(|(b, k)| k.then_some(*b))
-        .collect();
-    let mut bubbles = keep;
+    let mut bubbles = thinned(&bubbles, fixed);
     let mut packing = Packing {
         bubbles: Vec::new(),
         iterations: 0,
@@ -311,6 +250,83 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
     packing.bubbles = bubbles;
     packing.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
     Ok(packing)
+}
+
+/// The bubbles fixed on `domain`'s vertices and spaced along its edges (evenly in
+/// ∫ ds / h, what relaxing along an edge with these forces converges to; the ends are
+/// the vertices), sized by `size_on_face`.
+fn on_vertices_and_edges(domain: &Domain, size_on_face: &dyn Fn(DVec3) -> f64) -> Vec<Bubble> {
+    let face = domain.face.as_ref();
+    let mut bubbles: Vec<Bubble> = domain
+        .vertices
+        .iter()
+        .enumerate()
+        .map(|(i, &s)| Bubble {
+            entity: Entity::Vertex(i),
+            state: s,
+            point: face.point(s),
+            diameter: size_on_face(s),
+        })
+        .collect();
+    // Curves: bubbles spaced evenly in ∫ ds / h, which is what relaxing along the curve
+    // with these forces converges to; the ends are the vertices.
+    for (e, edge) in domain.edges.iter().enumerate() {
+        let n = 2000;
+        let pts: Vec<DVec3> = (0..=n)
+            .map(|k| face.point((edge.at)(k as f64 / n as f64)))
+            .collect();
+        let mut cum = vec![0.0];
+        for k in 0..n {
+            let st = (edge.at)((k as f64 + 0.5) / n as f64);
+            let h = size_on_face(st);
+            cum.push(cum[k] + pts[k].distance(pts[k + 1]) / h);
+        }
+        let total = cum[n];
+        let count = total.round().max(1.0) as usize;
+        let (first, last) = if edge.closed { (0, count) } else { (1, count) };
+        for k in first..last {
+            let target = total * k as f64 / count as f64;
+            let j = cum.partition_point(|&c| c < target).clamp(1, n);
+            let f = (target - cum[j - 1]) / (cum[j] - cum[j - 1]).max(1e-300);
+            let t = (j as f64 - 1.0 + f) / n as f64;
+            let st = (edge.at)(t);
+            bubbles.push(Bubble {
+                entity: Entity::Edge(e),
+                state: st,
+                point: face.point(st),
+                diameter: size_on_face(st),
+            });
+        }
+    }
+    bubbles
+}
+
+/// `bubbles` less the face bubbles (after the first `fixed`) closer than 0.6 of the
+/// stable distance to a fixed one, or to a face bubble kept before them (where two
+/// leaves' lattices meet).
+fn thinned(bubbles: &[Bubble], fixed: usize) -> Vec<Bubble> {
+    // Face bubbles closer than 0.6 of the stable distance to a fixed one, or to a face
+    // bubble kept before them (where two leaves' lattices meet), go.
+    let points: Vec<DVec3> = bubbles.iter().map(|b| b.point).collect();
+    let dmax = bubbles.iter().map(|b| b.diameter).fold(1e-12, f64::max);
+    let grid = Grid::new(&points, dmax);
+    let mut kept = vec![false; bubbles.len()];
+    kept[..fixed].iter_mut().for_each(|k| *k = true);
+    for i in fixed..bubbles.len() {
+        let b = bubbles[i];
+        let mut crowded = false;
+        grid.near(b.point, dmax, |j| {
+            let o = bubbles[j];
+            crowded |= kept[j] && o.point.distance(b.point) < 0.6 * 0.5 * (b.diameter + o.diameter);
+        });
+        kept[i] = !crowded;
+    }
+    let keep: Vec<Bubble> = bubbles
+        .iter()
+        .zip(&kept)
+        .filter_map(|(b, k)| k.then_some(*b))
+        .collect();
+    keep
 }
 
 /// A dense grid over points (cells `cell` mm wide) by counting sort, for neighbour

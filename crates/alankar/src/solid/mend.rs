@@ -11,7 +11,8 @@ use std::collections::HashSet;
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::check::{self, Box3, MeshChecks};
+use super::check::{self, MeshChecks};
+use super::clash::{self, Box3};
 use super::mesh::Mesh;
 
 /// `mesh` with every edge shorter than `min_mm` collapsed to its first end where that
@@ -167,7 +168,7 @@ pub fn check_mended(mesh: &Mesh, max_mm: f64, rounds: usize) -> (MeshChecks, Opt
         }
         changed_any = true;
         near.extend(changed);
-        let (found, pinched) = check::clashes_near(&mesh, &near);
+        let (found, pinched) = clash::clashes_near(&mesh, &near);
         if pinched {
             break;
         }
@@ -346,7 +347,7 @@ mod tests {
         m.vertices.extend(other.vertices);
         m.triangles
             .extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
-        assert!(check::clashes(&m).is_empty());
+        assert!(clash::clashes(&m).is_empty());
         // Push the first box's corner vertex at (2, 1, 1) face-centre out into the other.
         let v = m
             .vertices
@@ -356,14 +357,14 @@ mod tests {
         let before = bounds([m.vertices[v]]);
         m.vertices[v].x = 3.6;
         let after = bounds([m.vertices[v]]);
-        let whole = check::clashes(&m);
+        let whole = clash::clashes(&m);
         assert!(!whole.is_empty());
-        let (near, pinched) = check::clashes_near(&m, &[before, after]);
+        let (near, pinched) = clash::clashes_near(&m, &[before, after]);
         assert!(!pinched);
         assert_eq!(near, whole);
         // Nothing near a far box.
         let far = bounds([DVec3::splat(-5.0)]);
-        assert!(check::clashes_near(&m, &[far]).0.is_empty());
+        assert!(clash::clashes_near(&m, &[far]).0.is_empty());
     }
 
     #[test]

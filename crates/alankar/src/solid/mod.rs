@@ -6,6 +6,7 @@
 mod band;
 mod boolean;
 pub mod check;
+mod clash;
 mod mend;
 mod mesh;
 mod plate;
@@ -13,9 +14,8 @@ mod relief;
 
 pub use band::{band_relief, Band, Faces, Region, Rise};
 pub use boolean::Kernel;
-pub use check::{
-    check, clashes, edges_closed_and_oriented, first_clash, open_edges, shell_bounds, MeshChecks,
-};
+pub use check::{check, edges_closed_and_oriented, open_edges, shell_bounds, MeshChecks};
+pub use clash::{clashes, first_clash};
 pub use mend::{check_mended, collapse_short_edges, flat_when_written, flip_flat_triangles};
 pub use mesh::Mesh;
 pub use plate::{plate_relief, Plate};

@@ -1,0 +1,505 @@
+//! A `[[pattern]]`'s layout validated: a grid, a circle, a curve or bubbles, each with
+//! the keys it takes, and the off-edge policy its copies get.
+
+use glam::DVec2;
+
+use super::patterns::{
+    degrees, face, point, whole, CurveFile, Direction, Layout, OffEdge, PatternFile,
+};
+use super::{Check, DesignError};
+use crate::pattern::{self, Path, Sheet, Spacing};
+
+/// The keys each layout takes.
+pub(super) const LAYOUT_KEYS: [(&str, &[&str]); 4] = [
+    (
+        "grid",
+        &[
+            "around",
+            "across",
+            "margin_mm",
+            "pitch_around_mm",
+            "pitch_across_mm",
+            "shift_around",
+            "stagger",
+        ],
+    ),
+    (
+        "circular",
+        &["centre_mm", "count", "radius_mm", "start_deg", "face"],
+    ),
+    ("curve", &["curve", "count", "spacing_mm", "orient"]),
+    (
+        "bubbles",
+        &[
+            "spacing_mm",
+            "margin_mm",
+            "bubble_field",
+            "min_mm",
+            "seed",
+            "orient",
+            "centre_mm",
+        ],
+    ),
+];
+
+/// Which of the layouts' keys pattern `pf` gives.
+pub(super) fn given_keys(pf: &PatternFile) -> [(&'static str, bool); 18] {
+    [
+        ("around", pf.around.is_some()),
+        ("across", pf.across.is_some()),
+        ("margin_mm", pf.margin_mm.is_some()),
+        ("pitch_around_mm", pf.pitch_around_mm.is_some()),
+        ("pitch_across_mm", pf.pitch_across_mm.is_some()),
+        ("stagger", pf.stagger.is_some()),
+        ("shift_around", pf.shift_around.is_some()),
+        ("centre_mm", pf.centre_mm.is_some()),
+        ("count", pf.count.is_some()),
+        ("radius_mm", pf.radius_mm.is_some()),
+        ("start_deg", pf.start_deg.is_some()),
+        ("face", pf.face.is_some()),
+        ("curve", pf.curve.is_some()),
+        ("spacing_mm", pf.spacing_mm.is_some()),
+        ("orient", pf.orient.is_some()),
+        ("bubble_field", pf.bubble_field.is_some()),
+        ("min_mm", pf.min_mm.is_some()),
+        ("seed", pf.seed.is_some()),
+    ]
+}
+
+/// What pattern `i` does with copies off the piece: as given, or by default what
+/// `layout` on `piece` calls for (a grid on a shaped outline keeps the cells that fit).
+pub(super) fn off_edge_of(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    layout: &Layout,
+    piece: &crate::piece::Piece,
+) -> Result<OffEdge, DesignError> {
+    Ok(match pf.off_edge.as_deref() {
+        // A grid on a shaped outline keeps the cells that fit.
+        None if matches!(layout, Layout::Grid { .. }) && piece.sheet_domain().is_some() => {
+            OffEdge::Fit
+        }
+        None | Some("error") => OffEdge::Error,
+        Some("clip") => OffEdge::Clip,
+        Some("drop") => OffEdge::Drop,
+        Some("fit") => OffEdge::Fit,
+        Some(o) => {
+            return Err(c.bad(
+                &format!("pattern[{i}].off_edge"),
+                format!("{o:?}"),
+                "allowed: \"error\", \"clip\", \"drop\", \"fit\"",
+            ))
+        }
+    })
+}
+
+/// A grid: `around` × `across` copies (or by pitch), with its margin, shift and stagger; and how many copies it makes.
+pub(super) fn grid_layout(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    sheet: &Sheet,
+) -> Result<(Layout, usize), DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    let (length, width) = (sheet.size.x, sheet.size.y);
+    let around = match (pf.around, pf.pitch_around_mm) {
+        (_, None) => whole(c, &key("around"), pf.around, c.limits.motifs)?,
+        (None, Some(p)) => {
+            let p = c.in_range(&key("pitch_around_mm"), p, 0.05, length)?;
+            ((length / p).round() as usize).clamp(1, c.limits.motifs)
+        }
+        (Some(_), Some(_)) => {
+            return Err(c.bad(
+                &key("around"),
+                "given with pitch_around_mm",
+                "give one of around or pitch_around_mm",
+            ))
+        }
+    };
+    let mut margin = c.in_range(
+        &key("margin_mm"),
+        pf.margin_mm.unwrap_or(0.0),
+        0.0,
+        width / 2.0 - 0.01,
+    )?;
+    let across = match pf.pitch_across_mm {
+        None => whole(c, &key("across"), pf.across, c.limits.motifs)?,
+        Some(p) => {
+            let p = c.in_range(&key("pitch_across_mm"), p, 0.05, width)?;
+            let fit = (((width - 2.0 * margin) / p).floor() as usize).max(1);
+            let n = match pf.across {
+                None => fit,
+                Some(_) => whole(c, &key("across"), pf.across, fit)?,
+            };
+            // Rows at exactly the pitch, centred: the margin that gives it.
+            margin = (width - n as f64 * p) / 2.0;
+            n
+        }
+    };
+    let stagger = pf.stagger.unwrap_or(false);
+    // A sheet with ends lays its staggered (odd) rows one copy short.
+    let short_rows = if stagger && !sheet.periodic_x {
+        across / 2
+    } else {
+        0
+    };
+    let copies = around.saturating_mul(across) - short_rows.min(around * across);
+    Ok((
+        Layout::Grid {
+            around,
+            across,
+            margin_mm: margin,
+            shift: c.fraction(&key("shift_around"), pf.shift_around.unwrap_or(0.0))?,
+            stagger,
+        },
+        copies,
+    ))
+}
+
+/// A circle of copies, by default round the piece's middle; and how many.
+pub(super) fn circular_layout(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    sheet: &Sheet,
+) -> Result<(Layout, usize), DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    // By default round the piece's middle: a plate's centre; on a band, where the
+    // seam crosses its middle line (any point round a band is as central).
+    let middle = if sheet.periodic_x {
+        [0.0, sheet.size.y / 2.0]
+    } else {
+        [sheet.size.x / 2.0, sheet.size.y / 2.0]
+    };
+    let centre = point(
+        c,
+        &key("centre_mm"),
+        pf.centre_mm.unwrap_or(middle),
+        10_000.0,
+    )?;
+    let count = whole(c, &key("count"), pf.count, c.limits.motifs)?;
+    let radius = c.in_range(
+        &key("radius_mm"),
+        pf.radius_mm.unwrap_or(f64::NAN),
+        0.0,
+        1000.0,
+    )?;
+    Ok((
+        Layout::Circular {
+            centre,
+            count,
+            radius_mm: radius,
+            start: degrees(c, &key("start_deg"), pf.start_deg, 90.0)?,
+            face_out: face(c, &key("face"), &pf.face)?,
+        },
+        count,
+    ))
+}
+
+/// Copies along a curve, by count or arc-length spacing; and how many.
+pub(super) fn curve_layout(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    sheet: &Sheet,
+) -> Result<(Layout, usize), DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    let flat = |a: DVec2, b: DVec2| a.distance(b);
+    let cf = pf.curve.as_ref().ok_or_else(|| {
+        c.bad(
+            &key("curve"),
+            "missing",
+            "curve = { kind = \"line\" | \"arc\" | \"wave\" | \"spline\" | \"border\", … }",
+        )
+    })?;
+    let path = curve(c, &key("curve"), cf, sheet)?;
+    let spacing = match (pf.count, pf.spacing_mm) {
+        (Some(_), None) => Spacing::Count(whole(c, &key("count"), pf.count, c.limits.motifs)?),
+        (None, Some(s)) => Spacing::Pitch(c.in_range(&key("spacing_mm"), s, 0.05, 10_000.0)?),
+        _ => {
+            return Err(c.bad(
+                &key("count"),
+                "count and spacing_mm",
+                "give one of count or spacing_mm",
+            ))
+        }
+    };
+    let tangent = match pf.orient.as_deref() {
+        None | Some("tangent") => true,
+        Some("up") => false,
+        Some(o) => {
+            return Err(c.bad(
+                &key("orient"),
+                format!("{o:?}"),
+                "allowed: \"tangent\", \"up\"",
+            ))
+        }
+    };
+    let copies = match spacing {
+        Spacing::Count(n) => n,
+        Spacing::Pitch(p) => {
+            let length = pattern::path_length(&path, &flat);
+            let n = length / p;
+            if n > c.limits.motifs as f64 {
+                return Err(c.bad(
+                    &key("spacing_mm"),
+                    p,
+                    &format!("the curve is {length:.1} mm long: that would be {n:.0} copies, more than the limit of {} (raise it with --max-motifs)", c.limits.motifs),
+                ));
+            }
+            (if path.wraps() { n.round() } else { n.floor() }).max(1.0) as usize
+        }
+    };
+    Ok((
+        Layout::Curve {
+            path,
+            spacing,
+            tangent,
+        },
+        copies,
+    ))
+}
+
+/// Which way pattern `i`'s bubble-packed motifs face, and round which centre.
+pub(super) fn bubble_direction(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    sheet: &Sheet,
+) -> Result<Direction, DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    let direction = match pf.orient.as_deref() {
+        None | Some("up") => Direction::Up,
+        Some("along") => Direction::Along,
+        Some(o @ ("out" | "around")) => {
+            let centre = point(
+                c,
+                &key("centre_mm"),
+                pf.centre_mm
+                    .unwrap_or([sheet.size.x / 2.0, sheet.size.y / 2.0]),
+                10_000.0,
+            )?;
+            if o == "out" {
+                Direction::Out(centre)
+            } else {
+                Direction::Around(centre)
+            }
+        }
+        Some(o) => {
+            return Err(c.bad(
+                &key("orient"),
+                format!("{o:?}"),
+                "allowed for bubbles: \"up\", \"along\", \"out\", \"around\"",
+            ))
+        }
+    };
+    if pf.centre_mm.is_some() && !matches!(direction, Direction::Out(_) | Direction::Around(_)) {
+        return Err(c.bad(
+            &key("centre_mm"),
+            "given",
+            "centre_mm is for orient = \"out\" or \"around\"",
+        ));
+    }
+    Ok(direction)
+}
+
+/// Bubbles packed on the face (packed by the layout stage; here the ask is checked and its count estimated).
+pub(super) fn bubbles_layout(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    sheet: &Sheet,
+    piece: &crate::piece::Piece,
+) -> Result<(Layout, usize), DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    let short = sheet.size.x.min(sheet.size.y);
+    let spacing = c.in_range(
+        &key("spacing_mm"),
+        pf.spacing_mm.ok_or_else(|| {
+            c.bad(
+                &key("spacing_mm"),
+                "missing",
+                "the bubbles' centre-to-centre spacing in mm",
+            )
+        })?,
+        0.3,
+        short / 2.0,
+    )?;
+    let adaptive = match pf.bubble_field.as_deref() {
+        None | Some("uniform") => false,
+        Some("curvature") => true,
+        Some(other) => {
+            return Err(c.bad(
+                &key("bubble_field"),
+                format!("{other:?}"),
+                "allowed: \"uniform\", \"curvature\"",
+            ))
+        }
+    };
+    if pf.min_mm.is_some() && !adaptive {
+        return Err(c.bad(
+            &key("min_mm"),
+            "given",
+            "min_mm is for bubble_field = \"curvature\"",
+        ));
+    }
+    // Only a curvature field has a smallest spacing; its default stays within
+    // range for fine spacings (0.3 mm bubbles get 0.2, not an error about a key
+    // never given).
+    let min_mm = if adaptive {
+        c.in_range(
+            &key("min_mm"),
+            pf.min_mm.unwrap_or((spacing / 2.0).max(0.2).min(spacing)),
+            0.2,
+            spacing,
+        )?
+    } else {
+        spacing
+    };
+    let margin_mm = c.in_range(
+        &key("margin_mm"),
+        pf.margin_mm.unwrap_or(0.6 * spacing),
+        0.0,
+        short / 2.0 - 0.01,
+    )?;
+    let seed = match pf.seed {
+        None => 1,
+        Some(s) if s >= 0 => s as u64,
+        Some(s) => return Err(c.bad(&key("seed"), s, "a whole number ≥ 0")),
+    };
+    // The count before the work: the face's area over a hexagon of the smallest
+    // spacing.
+    let estimate = crate::pack::expected_count(
+        sheet.size.x * sheet.size.y,
+        if adaptive { min_mm } else { spacing },
+    );
+    if estimate > c.limits.motifs as f64 {
+        return Err(c.bad(
+            &key("spacing_mm"),
+            spacing,
+            &format!("about {estimate:.0} bubbles, more than the limit of {} motifs: use a larger spacing (or raise the limit with --max-motifs)", c.limits.motifs),
+        ));
+    }
+    let ask = crate::pack::piece::PieceBubbles {
+        spacing_mm: spacing,
+        adaptive,
+        min_mm,
+        margin_mm,
+        seed,
+    };
+    let direction = bubble_direction(c, i, pf, sheet)?;
+    // The face as a packing domain (its margins checked); the packing itself is
+    // the layout's work.
+    crate::pack::piece::domain_of(piece, &ask).map_err(|why| match pf.margin_mm {
+        Some(_) => c.bad(&key("margin_mm"), margin_mm, &why),
+        // The margin by default is 0.6 × the spacing: the spacing moved it.
+        None => c.bad(
+            &key("spacing_mm"),
+            spacing,
+            &format!("{why} (the margin by default is 0.6 × spacing_mm)"),
+        ),
+    })?;
+    Ok((
+        Layout::Bubbles { ask, direction },
+        estimate.round() as usize,
+    ))
+}
+
+fn curve(c: &Check, key: &str, cf: &CurveFile, sheet: &Sheet) -> Result<Path, DesignError> {
+    const FAR: f64 = 10_000.0;
+    let width = sheet.size.y;
+    Ok(match cf {
+        CurveFile::Line { from_mm, to_mm } => {
+            let (from, to) = (
+                point(c, &format!("{key}.from_mm"), *from_mm, FAR)?,
+                point(c, &format!("{key}.to_mm"), *to_mm, FAR)?,
+            );
+            if from.distance(to) < 0.01 {
+                return Err(c.bad(
+                    &format!("{key}.to_mm"),
+                    format!("[{}, {}]", to.x, to.y),
+                    "the line needs two distinct ends",
+                ));
+            }
+            Path::Line { from, to }
+        }
+        CurveFile::Arc {
+            centre_mm,
+            radius_mm,
+            start_deg,
+            end_deg,
+        } => Path::Arc {
+            centre: point(c, &format!("{key}.centre_mm"), *centre_mm, FAR)?,
+            radius: c.in_range(&format!("{key}.radius_mm"), *radius_mm, 0.01, FAR)?,
+            start: degrees(c, &format!("{key}.start_deg"), Some(*start_deg), 0.0)?,
+            end: degrees(c, &format!("{key}.end_deg"), Some(*end_deg), 0.0)?,
+        },
+        CurveFile::Wave {
+            amplitude_mm,
+            waves,
+            phase_deg,
+            y_mm,
+        } => {
+            if !sheet.periodic_x {
+                return Err(c.bad(
+                    key,
+                    "\"wave\"",
+                    "a wave runs round a piece that closes on itself (a bangle)",
+                ));
+            }
+            Path::Wave {
+                y: c.in_range(
+                    &format!("{key}.y_mm"),
+                    y_mm.unwrap_or(width / 2.0),
+                    0.0,
+                    width,
+                )?,
+                amplitude: c.in_range(&format!("{key}.amplitude_mm"), *amplitude_mm, 0.0, width)?,
+                waves: whole(c, &format!("{key}.waves"), Some(*waves), 1000)? as u32,
+                phase: degrees(c, &format!("{key}.phase_deg"), *phase_deg, 0.0)?,
+                length: sheet.size.x,
+            }
+        }
+        CurveFile::Spline { points_mm } => {
+            if !(2..=1000).contains(&points_mm.len()) {
+                return Err(c.bad(
+                    &format!("{key}.points_mm"),
+                    format!("{} points", points_mm.len()),
+                    "from 2 to 1000 points",
+                ));
+            }
+            let points = points_mm
+                .iter()
+                .enumerate()
+                .map(|(j, p)| point(c, &format!("{key}.points_mm[{j}]"), *p, FAR))
+                .collect::<Result<Vec<_>, _>>()?;
+            Path::Spline { points }
+        }
+        CurveFile::Border { edge, offset_mm } => {
+            if !sheet.periodic_x {
+                return Err(c.bad(
+                    key,
+                    "\"border\"",
+                    "a border runs round a piece that closes on itself (a bangle)",
+                ));
+            }
+            let off = c.in_range(&format!("{key}.offset_mm"), *offset_mm, 0.0, width)?;
+            let y = match edge.as_str() {
+                "lower" => off,
+                "upper" => width - off,
+                o => {
+                    return Err(c.bad(
+                        &format!("{key}.edge"),
+                        format!("{o:?}"),
+                        "allowed: \"lower\", \"upper\"",
+                    ))
+                }
+            };
+            Path::Border {
+                y,
+                length: sheet.size.x,
+            }
+        }
+    })
+}

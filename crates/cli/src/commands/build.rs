@@ -1,0 +1,144 @@
+//! `alankar build`: a design built into a checked solid, written as STL, 3MF or OBJ, with its report and picture.
+
+use crate::*;
+
+pub(crate) fn build(
+    path: &Path,
+    output: Option<PathBuf>,
+    report: Option<&Path>,
+    preview: Option<&Path>,
+    view: Option<&str>,
+    ascii: bool,
+    limits: design::Limits,
+) -> Result<(), Failure> {
+    let output = output.unwrap_or_else(|| {
+        let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+        PathBuf::from(format!("{stem}.stl"))
+    });
+    let format = export::Format::of(&output, ascii).map_err(|e| Failure::Input(e.into()))?;
+    if let Some(p) = preview {
+        check_png_path(p)?;
+    }
+    let view = view
+        .map(render::View::parse)
+        .transpose()
+        .map_err(|e| input(anyhow::anyhow!(e)))?;
+    let design = design::load_within(path, limits).map_err(|e| Failure::Input(e.into()))?;
+    for p in std::iter::once(output.as_path())
+        .chain(report)
+        .chain(preview)
+    {
+        check_writable(p)?;
+    }
+    let built = build_or_fail(path, &design)?;
+    let t = Instant::now();
+    let name = path
+        .file_stem()
+        .unwrap_or_default()
+        .to_string_lossy()
+        .into_owned();
+    let r = &built.report;
+    let meta = export::Meta::new(
+        &name,
+        r.metal,
+        &format!(
+            "{} of {:.2} g in {}, {:.2} × {:.2} × {:.2} mm, {} motifs",
+            r.piece,
+            r.weight_g,
+            r.metal,
+            r.size_mm[0],
+            r.size_mm[1],
+            r.size_mm[2],
+            r.features.placed
+        ),
+    )
+    .seen_from(view.unwrap_or_else(|| piece_view(&design)));
+    export::write_solid(&output, format, &built.mesh, &built.report.checks, &meta)
+        .map_err(unwritten)?;
+    let mut r = built.report;
+    r.timings_ms.write_ms = t.elapsed().as_secs_f64() * 1e3;
+    if let Some(rp) = report {
+        let json = serde_json::to_string_pretty(&r)
+            .context("serialising the report")
+            .map_err(Failure::Internal)?;
+        export::write_bytes(rp, json.as_bytes()).map_err(unwritten)?;
+    }
+    let size = if r.inner_diameter_nominal_mm > 0.0 {
+        format!("inner Ø {:.3} mm", r.inner_diameter_mm)
+    } else {
+        format!(
+            "{:.2} × {:.2} × {:.2} mm",
+            r.size_mm[0], r.size_mm[1], r.size_mm[2]
+        )
+    };
+    say!(
+        "{}: {} triangles, {:.1} mm³, {:.2} g of {}, {size}, {} motifs; checks: {}",
+        output.display(),
+        r.triangles,
+        r.volume_mm3,
+        r.weight_g,
+        r.metal,
+        r.features.placed,
+        if r.checks.is_valid() {
+            "closed, oriented, manifold, no self-intersections"
+        } else {
+            "FAILED"
+        },
+    );
+    for w in &r.warnings {
+        say!("warning: {w}");
+    }
+    say!(
+        "built in {:.0} ms (+{:.0} ms writing)",
+        r.timings_ms.total_ms,
+        r.timings_ms.write_ms
+    );
+    if let Some(p) = preview {
+        let t = Instant::now();
+        let o = render::Options {
+            view: view.unwrap_or_else(|| piece_view(&design)),
+            finish: render::Finish::of_metal(r.metal),
+            ..render::Options::square(1024)
+        };
+        let pic = render::render(&built.mesh, &o).map_err(|e| Failure::Internal(e.into()))?;
+        write_png(p, &pic)?;
+        say!(
+            "{}: drawn in {:.0} ms",
+            p.display(),
+            t.elapsed().as_secs_f64() * 1e3
+        );
+    }
+    Ok(())
+}
+
+/// The view a piece is best seen from: a pendant, plate or stud face-on from a little
+/// below its top, a band from above one side, a bell from a little above.
+pub(crate) fn piece_view(design: &design::Design) -> render::View {
+    let (azimuth_deg, elevation_deg) = match design.piece.kind() {
+        "bangle" => (30.0, 38.0),
+        // From behind the crown, so a raised top shows.
+        "ring" => (200.0, 35.0),
+        "revolved" => (20.0, 15.0),
+        "earring" if matches!(design.piece, alankar::piece::Piece::Jhumka(_)) => (20.0, 15.0),
+        "nurbs" => (20.0, 50.0),
+        _ => (0.0, 62.0),
+    };
+    render::View {
+        azimuth_deg,
+        elevation_deg,
+    }
+}
+
+/// Builds `design` (read from `path`): what it asks that cannot be made is bad input,
+/// anything else an internal failure.
+pub(crate) fn build_or_fail(
+    path: &Path,
+    design: &design::Design,
+) -> Result<pipeline::Built, Failure> {
+    pipeline::build(design).map_err(|e| match e {
+        pipeline::BuildError::Design(m) => {
+            Failure::Input(anyhow::anyhow!("{}: {m}", path.display()))
+        }
+        other => Failure::Internal(anyhow::Error::new(other).context(path.display().to_string())),
+    })
+}

@@ -1,0 +1,10 @@
+//! The CLI's commands, one file each; [`crate::main`] parses the flags and calls them.
+
+pub(crate) mod build;
+pub(crate) mod check;
+pub(crate) mod draw;
+pub(crate) mod flat;
+pub(crate) mod gallery;
+pub(crate) mod pack;
+pub(crate) mod sketches;
+pub(crate) mod units;
