@@ -20,6 +20,10 @@ use glam::DVec2;
 use crate::geom::{Outline, Tolerance};
 use crate::units::Profile;
 
+/// How deep a motif body reaches past the surface it joins or leaves, mm, so the boolean
+/// never meets coplanar faces. Larger than any facet's sag.
+pub const OVERLAP_MM: f64 = 0.05;
+
 /// What a layout or a cluster places at each of its positions.
 #[derive(Clone, Debug)]
 pub enum Element {

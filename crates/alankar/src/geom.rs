@@ -116,6 +116,20 @@ impl Outline {
     }
 }
 
+/// Outlines as one clipper region (their union, by the non-zero rule).
+pub fn region(outlines: &[&[DVec2]]) -> manifold_rust::cross_section::CrossSection {
+    manifold_rust::cross_section::CrossSection::new(
+        outlines
+            .iter()
+            .map(|pts| {
+                pts.iter()
+                    .map(|p| manifold_rust::linalg::Vec2::new(p.x, p.y))
+                    .collect()
+            })
+            .collect(),
+    )
+}
+
 /// Signed area of a closed polygon (positive when counter-clockwise).
 pub fn signed_area(points: &[DVec2]) -> f64 {
     let n = points.len();

@@ -14,10 +14,14 @@ use glam::DVec2;
 use crate::cluster::{Item, Pose};
 use crate::design::{Design, Layout, OffEdge, Operation, Pattern};
 use crate::element::Element;
-use crate::geom::{Outline, Tolerance};
+use crate::geom::{region, Outline, Tolerance};
 use crate::pattern::{self, Placement, Sheet};
 use crate::piece::Piece;
 use crate::surface::{SheetChart, Surface};
+
+/// How far inside the piece's edge a clipped embossed motif stops, mm (so its wall never
+/// lies in the plane of the piece's edge face).
+pub const CLIP_INSET_MM: f64 = 0.01;
 
 /// What was placed: elements by what they are (reliefs by operation, beads), clusters,
 /// and those clipped to the piece, dropped off it, or merged with others by the 2D union.
@@ -326,17 +330,13 @@ impl OnSheet<'_> {
                 // out past it when they cut (a notch in the edge).
                 let cuts = !matches!(p.operation, Operation::Emboss { .. });
                 let pieces = match &self.domain {
-                    Some(d) => crate::sheet::clip_to(&o, d),
-                    None if cuts => crate::sheet::clip_band(
+                    Some(d) => clip_to(&o, d),
+                    None if cuts => clip_band(
                         &o,
-                        -crate::sheet::OVERLAP_MM,
-                        width + crate::sheet::OVERLAP_MM,
+                        -crate::element::OVERLAP_MM,
+                        width + crate::element::OVERLAP_MM,
                     ),
-                    None => crate::sheet::clip_band(
-                        &o,
-                        crate::sheet::CLIP_INSET_MM,
-                        width - crate::sheet::CLIP_INSET_MM,
-                    ),
+                    None => clip_band(&o, CLIP_INSET_MM, width - CLIP_INSET_MM),
                 };
                 if pieces.is_empty() {
                     Fate::Dropped
@@ -431,5 +431,51 @@ impl OnSheet<'_> {
             "pattern[{i}]: {cells_out} of {what} fall off {edge} and are left out (off_edge = \"error\" refuses them instead, \"clip\" cuts them to it)"
         ));
         Ok(())
+    }
+}
+
+/// `outline` cut to the polygon `domain`: the pieces inside it.
+fn clip_to(outline: &Outline, domain: &[DVec2]) -> Vec<Outline> {
+    region(&[&outline.points])
+        .intersection(&region(&[domain]))
+        .to_polygons()
+        .into_iter()
+        .map(|ring| Outline::new(ring.iter().map(|p| DVec2::new(p.x, p.y)).collect()))
+        .filter(|o| o.points.len() >= 3 && o.area() > 1e-9)
+        .collect()
+}
+
+/// `outline` cut to the strip `lo < y < hi` of the sheet: the pieces inside it.
+fn clip_band(outline: &Outline, lo: f64, hi: f64) -> Vec<Outline> {
+    let (a, b) = outline.bounds();
+    let strip = [
+        DVec2::new(a.x - 1.0, lo),
+        DVec2::new(b.x + 1.0, lo),
+        DVec2::new(b.x + 1.0, hi),
+        DVec2::new(a.x - 1.0, hi),
+    ];
+    clip_to(outline, &strip)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clipping_keeps_the_part_inside_the_band() {
+        let sq = Outline::new(vec![
+            DVec2::new(0.0, -1.0),
+            DVec2::new(2.0, -1.0),
+            DVec2::new(2.0, 1.0),
+            DVec2::new(0.0, 1.0),
+        ]);
+        let pieces = clip_band(&sq, 0.01, 10.0);
+        assert_eq!(pieces.len(), 1);
+        // Clipper rounds to its integer grid (~1e-8 mm).
+        assert!(
+            (pieces[0].area() - 2.0 * 0.99).abs() < 1e-7,
+            "{:?}",
+            pieces[0]
+        );
     }
 }

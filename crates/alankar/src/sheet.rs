@@ -10,19 +10,12 @@ use std::collections::BTreeMap;
 
 use glam::DVec2;
 use manifold_rust::cross_section::CrossSection;
-use manifold_rust::linalg::Vec2 as MVec2;
 
 use crate::design::{Design, Operation};
-use crate::geom::{Outline, Tolerance};
+use crate::geom::{region, Outline, Tolerance};
 use crate::layout::{self, Features, Placed, Put};
 
-/// How deep a motif body reaches past the surface it joins or leaves, mm, so the boolean
-/// never meets coplanar faces. Larger than any facet's sag.
-pub const OVERLAP_MM: f64 = 0.05;
-
-/// How far inside the piece's edge a clipped embossed motif stops, mm (so its wall never
-/// lies in the plane of the piece's edge face).
-pub const CLIP_INSET_MM: f64 = 0.01;
+pub use crate::element::OVERLAP_MM;
 
 /// What a group of motifs does, and between which offsets from the surface its bodies
 /// run (µm, as keys).
@@ -143,39 +136,6 @@ pub fn grouped(design: &Design, placed: Placed) -> Laid {
         warnings: placed.warnings,
         size: placed.size,
     }
-}
-
-/// Outlines as one clipper region (their union, by the non-zero rule).
-fn region(outlines: &[&[DVec2]]) -> CrossSection {
-    CrossSection::new(
-        outlines
-            .iter()
-            .map(|pts| pts.iter().map(|p| MVec2::new(p.x, p.y)).collect())
-            .collect(),
-    )
-}
-
-/// `outline` cut to the polygon `domain`: the pieces inside it.
-pub(crate) fn clip_to(outline: &Outline, domain: &[DVec2]) -> Vec<Outline> {
-    region(&[&outline.points])
-        .intersection(&region(&[domain]))
-        .to_polygons()
-        .into_iter()
-        .map(|ring| Outline::new(ring.iter().map(|p| DVec2::new(p.x, p.y)).collect()))
-        .filter(|o| o.points.len() >= 3 && o.area() > 1e-9)
-        .collect()
-}
-
-/// `outline` cut to the strip `lo < y < hi` of the sheet: the pieces inside it.
-pub(crate) fn clip_band(outline: &Outline, lo: f64, hi: f64) -> Vec<Outline> {
-    let (a, b) = outline.bounds();
-    let strip = [
-        DVec2::new(a.x - 1.0, lo),
-        DVec2::new(b.x + 1.0, lo),
-        DVec2::new(b.x + 1.0, hi),
-        DVec2::new(a.x - 1.0, hi),
-    ];
-    clip_to(outline, &strip)
 }
 
 /// How far a corner may reach in a mitred offset ([`without_hairlines`]), in multiples
@@ -591,23 +551,5 @@ mod tests {
         assert!((area - 10.0).abs() < 1e-6, "{area}");
         let (lo, hi) = crate::geom::bounds(&shapes[0][0]);
         assert!((lo.x - 2.0).abs() < 1e-9 && (hi.x - 12.0).abs() < 1e-9);
-    }
-
-    #[test]
-    fn clipping_keeps_the_part_inside_the_band() {
-        let sq = Outline::new(vec![
-            DVec2::new(0.0, -1.0),
-            DVec2::new(2.0, -1.0),
-            DVec2::new(2.0, 1.0),
-            DVec2::new(0.0, 1.0),
-        ]);
-        let pieces = clip_band(&sq, 0.01, 10.0);
-        assert_eq!(pieces.len(), 1);
-        // Clipper rounds to its integer grid (~1e-8 mm).
-        assert!(
-            (pieces[0].area() - 2.0 * 0.99).abs() < 1e-7,
-            "{:?}",
-            pieces[0]
-        );
     }
 }
