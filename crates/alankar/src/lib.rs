@@ -4,14 +4,38 @@
 //! oriented, 2-manifold solid, checked before it is written. The data flow:
 //!
 //! ```text
-//! design ─► units (profiles) ─► pattern (placements) ─► surface (sheet ↔ S(u,v))
-//!        ─► solid (2D union, relief, booleans, check) ─► export + report
+//! design ─► layout (every element placed) ─► sheet (reliefs in 2D) ─► bodies (beads…)
+//!        ─► solid (on the face, or by the kernel) ─► finish ─► check ─► export + report
 //! ```
 //!
-//! ```no_run
-//! let design = alankar::design::load(std::path::Path::new("designs/bangle-hearts.toml")).unwrap();
-//! let built = alankar::pipeline::build(&design).unwrap();
-//! assert!(built.report.checks.manifold);
+//! A design built, measured and drawn (a plain 2-6 bangle with 12 embossed hearts):
+//!
+//! ```
+//! let text = r#"
+//! [piece]
+//! kind = "bangle"
+//! size = "2-6"
+//! width_mm = 8
+//! thickness_mm = 1.4
+//!
+//! [[pattern]]
+//! unit = { name = "heart", size_mm = 3 }
+//! layout = "grid"
+//! around = 12
+//! across = 1
+//! operation = "emboss"
+//! height_mm = 0.3
+//! "#;
+//! let design = alankar::design::parse(text, "bangle.toml").expect("a valid design");
+//! let built = alankar::pipeline::build(&design).expect("it builds");
+//! assert!(built.report.checks.is_valid() && built.report.checks.shells == 1);
+//! assert_eq!(built.report.features.emboss, 12);
+//! // The bore is the 2-6 size, 60.325 mm, never undersized.
+//! let bore = built.report.inner_diameter_mm;
+//! assert!((60.325..60.325 + 0.02).contains(&bore), "{bore}");
+//! let picture = alankar::render::render(&built.mesh, &alankar::render::Options::square(64))
+//!     .expect("drawn");
+//! assert_eq!((picture.width, picture.height), (64, 64));
 //! ```
 
 pub mod bodies;
@@ -23,6 +47,7 @@ pub mod flat;
 pub mod gallery;
 pub mod geom;
 pub mod import;
+pub mod input;
 pub mod layout;
 pub mod manufacture;
 pub mod metal;

@@ -233,38 +233,8 @@ fn sheet_of(piece: &Piece) -> Sheet {
     }
 }
 
-/// Bad input: the file could not be read, parsed or validated.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum DesignError {
-    /// The file could not be read.
-    #[error("{file}: cannot read the design: {message}")]
-    Read {
-        /// The file.
-        file: String,
-        /// Why.
-        message: String,
-    },
-    /// Not TOML, or a key the schema does not have, or a value of the wrong type.
-    #[error("{file}: {message}")]
-    Parse {
-        /// The file.
-        file: String,
-        /// The parser's account, with line and column.
-        message: String,
-    },
-    /// A value out of range or not allowed.
-    #[error("{file}: {key} = {value}: {allowed}")]
-    Invalid {
-        /// The file.
-        file: String,
-        /// The key, as a path (`pattern[0].unit.size_mm`).
-        key: String,
-        /// The value given.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
-}
+/// Why a design file was refused: the one input-error type of design and sketch files.
+pub type DesignError = crate::input::InputError;
 
 /// Reads and validates the design at `path`, within the default [`Limits`].
 pub fn load(path: &Path) -> Result<Design, DesignError> {

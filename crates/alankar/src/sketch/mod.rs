@@ -23,6 +23,7 @@ use serde::Deserialize;
 use equations::Vars;
 pub use expr::eval;
 
+use crate::input::InputError;
 use crate::units::Profile;
 
 /// Library sketches: (unit name, sketch text).
@@ -162,26 +163,10 @@ pub const KINDS: &[(&str, &str)] = &[
 /// Why a sketch could not be read or solved.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SketchError {
-    /// Not TOML, or a key the schema does not have.
-    #[error("{file}: {message}")]
-    Parse {
-        /// The file.
-        file: String,
-        /// The parser's account.
-        message: String,
-    },
-    /// A value or a reference that is not allowed.
-    #[error("{file}: {key} = {value}: {allowed}")]
-    Invalid {
-        /// The file.
-        file: String,
-        /// The key.
-        key: String,
-        /// The value.
-        value: String,
-        /// What is allowed.
-        allowed: String,
-    },
+    /// Not TOML, a key the schema does not have, or a value or a reference that is not
+    /// allowed: the input error every file gets.
+    #[error(transparent)]
+    Input(#[from] InputError),
     /// The constraints cannot all hold, or the outline is not one simple closed loop.
     #[error("{file}: {message}")]
     Unsolvable {
@@ -265,15 +250,17 @@ fn entity_kind(e: Entity) -> &'static str {
 impl Sketch {
     /// Parses sketch text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Sketch, SketchError> {
-        let raw: SketchFile = toml::from_str(text).map_err(|e| SketchError::Parse {
+        let raw: SketchFile = toml::from_str(text).map_err(|e| InputError::Parse {
             file: file.into(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        let bad = |key: String, value: String, allowed: &str| SketchError::Invalid {
-            file: file.into(),
-            key,
-            value,
-            allowed: allowed.into(),
+        let bad = |key: String, value: String, allowed: &str| {
+            SketchError::from(InputError::Invalid {
+                file: file.into(),
+                key,
+                value,
+                allowed: allowed.into(),
+            })
         };
         if raw.points.is_empty() || raw.points.len() > 2000 {
             return Err(bad(
@@ -379,12 +366,13 @@ impl Sketch {
     }
 
     fn bad(&self, key: &str, value: impl std::fmt::Display, allowed: &str) -> SketchError {
-        SketchError::Invalid {
+        InputError::Invalid {
             file: self.file.clone(),
             key: key.into(),
             value: value.to_string(),
             allowed: allowed.into(),
         }
+        .into()
     }
 
     fn point(&self, key: &str, name: &str) -> Result<usize, SketchError> {

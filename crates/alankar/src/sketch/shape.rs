@@ -136,7 +136,12 @@ impl Sketch {
             offset,
         });
         if profile.area() < 0.0 {
-            profile.segments = reverse(&profile.segments);
+            profile.segments = profile
+                .segments
+                .iter()
+                .rev()
+                .map(Segment::reversed)
+                .collect();
         }
         let size = (hi - lo).max_element();
         let tol = Tolerance::new((size * 1e-3).clamp(Tolerance::MIN_MM, Tolerance::MAX_MM))
@@ -257,7 +262,7 @@ impl Sketch {
                 loop_.push(s.clone());
                 at = *b;
             } else {
-                loop_.push(reverse(std::slice::from_ref(s)).remove(0));
+                loop_.push(s.reversed());
                 at = *a;
             }
         }
@@ -283,32 +288,6 @@ fn centroid(points: &[DVec2]) -> DVec2 {
     } else {
         DVec2::ZERO
     }
-}
-
-/// The segments traversed the other way.
-fn reverse(segments: &[Segment]) -> Vec<Segment> {
-    segments
-        .iter()
-        .rev()
-        .map(|s| match s {
-            Segment::Line { from, to } => Segment::Line {
-                from: *to,
-                to: *from,
-            },
-            Segment::Arc {
-                centre,
-                radius,
-                start,
-                sweep,
-            } => Segment::Arc {
-                centre: *centre,
-                radius: *radius,
-                start: start + sweep,
-                sweep: -sweep,
-            },
-            other => other.clone(),
-        })
-        .collect()
 }
 
 fn symmetry_class(s: &str) -> Option<Symmetry> {

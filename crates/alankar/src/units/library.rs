@@ -652,37 +652,8 @@ fn ful(size: f64, v: &Values) -> Result<Profile, String> {
     ];
     let mut segments = vec![arc(calyx, mirror(join), join, true)];
     segments.extend(right.iter().cloned());
-    segments.extend(right.iter().rev().map(mirrored));
+    segments.extend(right.iter().rev().map(Segment::mirrored));
     finish("ful", segments, Symmetry::Conjoined, size, true)
-}
-
-/// The mirror image in the y axis of a segment, traversed the other way so a
-/// counter-clockwise outline stays counter-clockwise.
-fn mirrored(s: &Segment) -> Segment {
-    match s {
-        Segment::Line { from, to } => line(mirror(*to), mirror(*from)),
-        Segment::Arc {
-            centre,
-            radius,
-            start,
-            sweep,
-        } => Segment::Arc {
-            centre: mirror(*centre),
-            radius: *radius,
-            start: PI - (start + sweep),
-            sweep: *sweep,
-        },
-        Segment::Curve { f, t0, t1, spans } => {
-            let f = f.clone();
-            let (t0, t1) = (*t0, *t1);
-            Segment::Curve {
-                f: Arc::new(move |t| mirror(f(t0 + t1 - t))),
-                t0,
-                t1,
-                spans: *spans,
-            }
-        }
-    }
 }
 
 /// ChidiPatti: two side lobes and a top lobe (circles) that cross at notches, the top
@@ -706,7 +677,7 @@ fn chidi_patti(size: f64, v: &Values) -> Result<Profile, String> {
     ];
     let mut segments = vec![line(mirror(foot), foot)];
     segments.extend(right.iter().cloned());
-    segments.extend(right.iter().rev().map(mirrored));
+    segments.extend(right.iter().rev().map(Segment::mirrored));
     finish("chidi-patti", segments, Symmetry::Conjoined, size, true)
 }
 
@@ -798,7 +769,7 @@ fn laung(size: f64, v: &Values) -> Result<Profile, String> {
     let mut segments = vec![arc(end, mirror(touch), touch, true)];
     segments.extend(right.iter().cloned());
     segments.push(arc(DVec2::ZERO, into_head, mirror(into_head), true));
-    segments.extend(right.iter().rev().map(mirrored));
+    segments.extend(right.iter().rev().map(Segment::mirrored));
     finish("laung", segments, Symmetry::OneAxis, size, true)
 }
 

@@ -154,6 +154,70 @@ impl Segment {
         }
     }
 
+    /// The segment traversed the other way: the same points, end to start.
+    pub fn reversed(&self) -> Segment {
+        match self {
+            Segment::Line { from, to } => Segment::Line {
+                from: *to,
+                to: *from,
+            },
+            Segment::Arc {
+                centre,
+                radius,
+                start,
+                sweep,
+            } => Segment::Arc {
+                centre: *centre,
+                radius: *radius,
+                start: start + sweep,
+                sweep: -sweep,
+            },
+            Segment::Curve { f, t0, t1, spans } => {
+                let f = f.clone();
+                let (t0, t1) = (*t0, *t1);
+                Segment::Curve {
+                    f: Arc::new(move |t| f(t0 + t1 - t)),
+                    t0,
+                    t1,
+                    spans: *spans,
+                }
+            }
+        }
+    }
+
+    /// The mirror image in the y axis, traversed the other way, so a counter-clockwise
+    /// outline's segments mirrored (in reverse order) run counter-clockwise still.
+    pub fn mirrored(&self) -> Segment {
+        let mirror = |p: DVec2| DVec2::new(-p.x, p.y);
+        match self {
+            Segment::Line { from, to } => Segment::Line {
+                from: mirror(*to),
+                to: mirror(*from),
+            },
+            Segment::Arc {
+                centre,
+                radius,
+                start,
+                sweep,
+            } => Segment::Arc {
+                centre: mirror(*centre),
+                radius: *radius,
+                start: std::f64::consts::PI - (start + sweep),
+                sweep: *sweep,
+            },
+            Segment::Curve { f, t0, t1, spans } => {
+                let f = f.clone();
+                let (t0, t1) = (*t0, *t1);
+                Segment::Curve {
+                    f: Arc::new(move |t| mirror(f(t0 + t1 - t))),
+                    t0,
+                    t1,
+                    spans: *spans,
+                }
+            }
+        }
+    }
+
     /// Appends the points of this segment, without its end point, to `out`.
     fn tessellate_into(&self, tol: Tolerance, out: &mut Vec<DVec2>) {
         match self {
@@ -533,6 +597,47 @@ impl Profile {
             name: self.name.clone(),
             segments: self.segments.iter().map(|s| s.transformed(m)).collect(),
             symmetry,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every unit's outline (lines, arcs and curves) reversed has the opposite exact
+    /// area and its points in the other order; mirrored, in reverse order, the same
+    /// area and every point mirrored.
+    #[test]
+    fn segments_reversed_and_mirrored_keep_their_shape() {
+        for name in ["heart", "keri", "kamal", "jau"] {
+            let p = crate::units::profile(&crate::units::UnitSpec::new(name, 4.0)).unwrap();
+            let with = |segments: Vec<Segment>| Profile {
+                segments,
+                ..p.clone()
+            };
+            let back = with(p.segments.iter().rev().map(Segment::reversed).collect());
+            assert!((back.area() + p.area()).abs() < 1e-9 * p.area(), "{name}");
+            let mirror = with(p.segments.iter().rev().map(Segment::mirrored).collect());
+            assert!((mirror.area() - p.area()).abs() < 1e-9 * p.area(), "{name}");
+            let (lo, hi) = p.bounds();
+            let (mlo, mhi) = mirror.bounds();
+            assert!(
+                (mlo.x + hi.x).abs() < 1e-9 && (mhi.x + lo.x).abs() < 1e-9,
+                "{name}"
+            );
+            for (s, r) in p
+                .segments
+                .iter()
+                .zip(p.segments.iter().map(Segment::reversed))
+            {
+                for t in [0.0, 0.3, 1.0] {
+                    assert!(
+                        (s.point_at(t) - r.point_at(1.0 - t)).length() < 1e-9,
+                        "{name}"
+                    );
+                }
+            }
         }
     }
 }
