@@ -228,7 +228,13 @@ try:
         ok = (got["kind"] == kind_of(piece) and float(got["thickness"]) == float(piece["thickness_mm"])
               and got["patterns"] == len(want.get("pattern", [])) and not got["error"])
         for i, p in enumerate(want.get("pattern", [])):
-            ok &= value(f"pattern.{i}.layout") == p["layout"] and value(f"pattern.{i}.operation") == p["operation"]
+            ok &= value(f"pattern.{i}.layout") == p["layout"]
+            if "bead" in p.get("element", {}):
+                # Beads take no operation: their diameter and seat stand in its place.
+                ok &= value(f"pattern.{i}.motif") == "bead" and float(
+                    value(f"pattern.{i}.element.bead.diameter_mm")) == float(p["element"]["bead"]["diameter_mm"])
+            else:
+                ok &= value(f"pattern.{i}.operation") == p["operation"]
             if "unit" in p:
                 ok &= value(f"pattern.{i}.unit.name") == p["unit"]["name"]
             if "around" in p:

@@ -24,6 +24,7 @@ pub const EXAMPLES: &[(&str, &str)] = &[
     example!("bangle-hearts"),
     example!("bangle-jau-chand"),
     example!("bangle-jau-lattice"),
+    example!("bangle-milgrain"),
     example!("bangle-plain"),
     example!("earring-jhumka-bubbles"),
     example!("earring-jhumka"),

@@ -40,7 +40,7 @@ const HELP = {
   dome_mm: "How far the face rises at its centre above the rim, mm",
   bail_mm: "The loop's inner diameter, mm (0 for none)",
   height_mm_plate: "The plate's height, mm",
-  motif: "What the pattern repeats: a unit, or a rosette (a cluster of units)",
+  motif: "What the pattern repeats: a unit, beads, or a rosette (a cluster of units)",
   unit: "The unit (motif); the tiles below pick it too",
   unit_size: "The unit's size, mm (its height)",
   layout: "How copies are placed: a grid round and across, bubbles packed on the face, a circle, or along a curve",
@@ -52,6 +52,8 @@ const HELP = {
   radius_mm: "Circle: its radius, mm",
   operation: "Emboss raises the motif, engrave cuts it in, pierce cuts it through",
   height: "Emboss: how high the motif stands; engrave: how deep it is cut, mm",
+  bead: "Each bead's diameter, mm (0.3 to 10): a ball set on the face, joined once every cut is made",
+  seat: "How deep each bead sits in the face, a share of its diameter (0.2 to 0.5)",
   rotate_deg: "Every copy turned by this many degrees",
   taper_deg: "A draft on the motif's walls, degrees (0 to 30), for the mould",
   rows: "Rows of units in the cluster",
@@ -69,7 +71,7 @@ const SHOWN = {
   revolved: ["kind", "thickness_mm", "bail_mm", "metal"],
   nurbs: ["kind", "thickness_mm", "metal"],
 };
-const PATTERN_SHOWN = ["unit", "cluster", "layout", "around", "across", "stagger", "spacing_mm", "count", "radius_mm",
+const PATTERN_SHOWN = ["unit", "cluster", "element", "layout", "around", "across", "stagger", "spacing_mm", "count", "radius_mm",
   "operation", "height_mm", "depth_mm", "rotate_deg", "taper_deg"];
 
 // ---------------------------------------------------------------- the model
@@ -459,15 +461,16 @@ function renderPatterns(kept) {
       markTiles();
     });
     const clusters = (S.model.cluster || []).map((c) => [`cluster:${c.name}`, `rosette “${c.name}”`]);
+    const bead = !!(p.element && p.element.bead);
     field(fs, "motif", `${at}.motif`, {
-      id: `${at}.motif`, type: "select", options: [["unit", "a unit"], ...clusters], structural: true,
-      read: () => (p.cluster ? `cluster:${p.cluster}` : "unit"), help: HELP.motif,
-      write: (v) => {
-        if (v === "unit") { setAt(`${at}.cluster`, undefined); setAt(`${at}.unit`, { name: "heart", size_mm: 3 }); }
-        else { setAt(`${at}.unit`, undefined); setAt(`${at}.cluster`, v.slice(8)); }
-      },
+      id: `${at}.motif`, type: "select", options: [["unit", "a unit"], ["bead", "beads"], ...clusters], structural: true,
+      read: () => (bead ? "bead" : p.cluster ? `cluster:${p.cluster}` : "unit"), help: HELP.motif,
+      write: (v) => newMotif(i, v),
     });
-    if (!p.cluster) {
+    if (bead) {
+      field(fs, "bead mm", `${at}.element.bead.diameter_mm`, { step: 0.1, help: HELP.bead });
+      field(fs, "seat", `${at}.element.bead.seat`, { step: 0.05, help: HELP.seat });
+    } else if (!p.cluster) {
       field(fs, "unit", `${at}.unit.name`, { type: "select", options: unitOptions(false), help: HELP.unit,
         write: (v) => { setAt(`${at}.unit.name`, v); markTiles(); } });
       field(fs, "unit mm", `${at}.unit.size_mm`, { step: 0.1, help: HELP.unit_size });
@@ -484,17 +487,19 @@ function renderPatterns(kept) {
     field(fs, "spacing mm", `${at}.spacing_mm`, { step: 0.1, applies: bubbles || curve });
     field(fs, "count", `${at}.count`, { type: "int", applies: circle || curve });
     field(fs, "radius mm", `${at}.radius_mm`, { step: 0.1, applies: circle });
-    const op = p.operation || "emboss";
-    field(fs, "operation", `${at}.operation`, {
-      type: "select", options: [["emboss", "emboss (raise)"], ["engrave", "engrave (cut in)"], ["pierce", "pierce (cut through)"]],
-      structural: true, write: (v) => newOperation(i, v),
-    });
-    const depthKey = op === "engrave" ? "depth_mm" : "height_mm";
-    field(fs, op === "engrave" ? "depth mm" : "height mm", `${at}.${depthKey}`, {
-      id: `${at}.height`, step: 0.05, applies: op !== "pierce", help: HELP.height,
-    });
+    if (!bead) {
+      const op = p.operation || "emboss";
+      field(fs, "operation", `${at}.operation`, {
+        type: "select", options: [["emboss", "emboss (raise)"], ["engrave", "engrave (cut in)"], ["pierce", "pierce (cut through)"]],
+        structural: true, write: (v) => newOperation(i, v),
+      });
+      const depthKey = op === "engrave" ? "depth_mm" : "height_mm";
+      field(fs, op === "engrave" ? "depth mm" : "height mm", `${at}.${depthKey}`, {
+        id: `${at}.height`, step: 0.05, applies: op !== "pierce", help: HELP.height,
+      });
+    }
     field(fs, "rotate °", `${at}.rotate_deg`, { step: 5 });
-    field(fs, "taper °", `${at}.taper_deg`, { step: 1 });
+    if (!bead) field(fs, "taper °", `${at}.taper_deg`, { step: 1 });
     kept.push(...keptNote(fs, p, PATTERN_SHOWN, `pattern ${i + 1}'s`));
     box.append(fs);
   });
@@ -510,6 +515,21 @@ function newLayout(i, layout) {
   if (layout === "bubbles") p.spacing_mm = Number((1.3 * size).toFixed(2));
   if (layout === "circular") { p.count = 8; p.radius_mm = Number((1.5 * size).toFixed(2)); }
   if (layout === "curve") { p.curve = { kind: "border", edge: "lower", offset_mm: Number((0.8 * size).toFixed(2)) }; p.spacing_mm = Number((1.2 * size).toFixed(2)); }
+}
+
+// A pattern's motif changed: a unit, beads (which take no operation), or a cluster.
+function newMotif(i, v) {
+  const p = S.model.pattern[i];
+  const wasBead = !!(p.element && p.element.bead);
+  delete p.unit; delete p.cluster; delete p.element;
+  if (v === "bead") {
+    for (const k of ["operation", "height_mm", "depth_mm", "taper_deg"]) delete p[k];
+    p.element = { bead: { diameter_mm: 1, seat: 0.3 } };
+    return;
+  }
+  if (v === "unit") p.unit = { name: "heart", size_mm: 3 };
+  else p.cluster = v.slice(8);
+  if (wasBead) { p.operation = "emboss"; p.height_mm = 0.35; }
 }
 
 function newOperation(i, op) {
