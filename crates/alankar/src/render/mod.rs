@@ -8,76 +8,17 @@
 //! stay crisp. The lights are fixed to the camera, so every view is lit alike.
 
 pub mod font;
+mod image;
+mod light;
+
+pub use image::Image;
+pub use light::Finish;
+use light::{background, Studio, Tone};
 
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 use crate::solid::Mesh;
-
-/// The surface finish a picture shows.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Finish {
-    /// Yellow gold, by its carat (24, 22, 18, 14).
-    Gold(u32),
-    /// Rose gold.
-    Rose,
-    /// White gold, silver.
-    Silver,
-    /// Platinum.
-    Platinum,
-    /// Casting wax (not a metal: a matt blue-green).
-    Wax,
-}
-
-impl Finish {
-    /// The finish of a metal key (`"22k"`, `"18k-rose"`, `"silver-925"`, …); yellow gold
-    /// for one it does not know.
-    pub fn of_metal(key: &str) -> Finish {
-        let k = key.to_ascii_lowercase();
-        if k.contains("rose") {
-            Finish::Rose
-        } else if k.contains("white") || k.contains("silver") || k.contains("925") {
-            Finish::Silver
-        } else if k.contains("platinum") {
-            Finish::Platinum
-        } else if k.contains("wax") {
-            Finish::Wax
-        } else if k.starts_with("24") {
-            Finish::Gold(24)
-        } else if k.starts_with("18") {
-            Finish::Gold(18)
-        } else if k.starts_with("14") {
-            Finish::Gold(14)
-        } else {
-            Finish::Gold(22)
-        }
-    }
-
-    /// A flat colour standing for the finish (a file's display colour), sRGB.
-    pub fn display_colour(self) -> [u8; 3] {
-        let (c, _) = self.base();
-        let lit = if matches!(self, Finish::Wax) {
-            c * 2.0
-        } else {
-            c * 0.85
-        };
-        tone_flat(lit)
-    }
-
-    /// Reflectance at normal incidence, linear RGB, and whether it is a metal.
-    fn base(self) -> (Vec3, bool) {
-        match self {
-            Finish::Gold(24) => (Vec3::new(1.0, 0.60, 0.14), true),
-            Finish::Gold(22) => (Vec3::new(1.0, 0.64, 0.19), true),
-            Finish::Gold(18) => (Vec3::new(0.98, 0.70, 0.30), true),
-            Finish::Gold(_) => (Vec3::new(0.95, 0.74, 0.40), true),
-            Finish::Rose => (Vec3::new(0.97, 0.56, 0.42), true),
-            Finish::Silver => (Vec3::new(0.95, 0.94, 0.91), true),
-            Finish::Platinum => (Vec3::new(0.80, 0.78, 0.75), true),
-            Finish::Wax => (Vec3::new(0.10, 0.32, 0.36), false),
-        }
-    }
-}
 
 /// Where the camera looks from: an azimuth round the vertical (z) axis, 0 in front
 /// (looking along +y), and an elevation above the horizontal, degrees.
@@ -220,88 +161,6 @@ impl Options {
 
 /// The largest picture side, pixels.
 pub const MAX_SIDE: u32 = 8192;
-
-/// An RGBA picture, 8 bits a channel, rows top to bottom.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Image {
-    /// Width, pixels.
-    pub width: u32,
-    /// Height, pixels.
-    pub height: u32,
-    /// RGBA bytes, premultiplied (opaque everywhere but where asked).
-    pub rgba: Vec<u8>,
-}
-
-impl Image {
-    /// A picture of one colour.
-    pub fn filled(width: u32, height: u32, rgb: [u8; 3]) -> Image {
-        let mut rgba = Vec::with_capacity((width * height * 4) as usize);
-        for _ in 0..width * height {
-            rgba.extend_from_slice(&[rgb[0], rgb[1], rgb[2], 255]);
-        }
-        Image {
-            width,
-            height,
-            rgba,
-        }
-    }
-
-    /// `other` copied in with its top-left corner at (x, y), clipped to this picture.
-    pub fn paste(&mut self, other: &Image, x: u32, y: u32) {
-        for row in 0..other.height.min(self.height.saturating_sub(y)) {
-            let w = other.width.min(self.width.saturating_sub(x)) as usize;
-            let from = (row * other.width * 4) as usize;
-            let to = (((y + row) * self.width + x) * 4) as usize;
-            self.rgba[to..to + 4 * w].copy_from_slice(&other.rgba[from..from + 4 * w]);
-        }
-    }
-
-    /// The picture as PNG bytes, compressed well (for files).
-    pub fn png(&self) -> Result<Vec<u8>, String> {
-        self.encoded(png::Compression::Balanced)
-    }
-
-    /// The picture as PNG bytes, compressed quickly (for a picture sent at once, as the
-    /// studio's: about a third of the time, files a fifth larger).
-    pub fn png_quick(&self) -> Result<Vec<u8>, String> {
-        self.encoded(png::Compression::Fast)
-    }
-
-    fn encoded(&self, compression: png::Compression) -> Result<Vec<u8>, String> {
-        if self.width == 0 || self.height == 0 {
-            return Err("a picture of no size".into());
-        }
-        let mut out = Vec::new();
-        let mut encoder = png::Encoder::new(&mut out, self.width, self.height);
-        encoder.set_color(png::ColorType::Rgba);
-        encoder.set_depth(png::BitDepth::Eight);
-        encoder.set_compression(compression);
-        let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
-        // PNG holds straight alpha: a pixel that is not opaque is demultiplied.
-        let straight;
-        let data = if self.rgba.chunks_exact(4).all(|p| p[3] == 255) {
-            &self.rgba
-        } else {
-            straight = self
-                .rgba
-                .chunks_exact(4)
-                .flat_map(|p| {
-                    let a = p[3] as u32;
-                    let un = |c: u8| {
-                        (c as u32 * 255 + a / 2)
-                            .checked_div(a)
-                            .map_or(0, |v| v.min(255) as u8)
-                    };
-                    [un(p[0]), un(p[1]), un(p[2]), p[3]]
-                })
-                .collect::<Vec<u8>>();
-            &straight
-        };
-        writer.write_image_data(data).map_err(|e| e.to_string())?;
-        writer.finish().map_err(|e| e.to_string())?;
-        Ok(out)
-    }
-}
 
 /// Why a picture could not be drawn.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -793,118 +652,6 @@ fn corner_normals(mesh: &Mesh, right: DVec3, up: DVec3, back: DVec3) -> Vec<Vec3
         }
     });
     out
-}
-
-/// The backdrop: a soft grey gradient, lighter at the top.
-fn background(y: f32) -> Vec3 {
-    let top = Vec3::new(0.86, 0.86, 0.87);
-    let bottom = Vec3::new(0.62, 0.62, 0.64);
-    top.lerp(bottom, y.clamp(0.0, 1.0))
-}
-
-fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
-    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
-}
-
-/// The studio, seen in direction `d` (camera space, y up, z towards the viewer): a bright
-/// ceiling falling to a dark floor, a key and a fill soft box in front, a strip light
-/// behind and a faint bounce from below.
-struct Studio {
-    /// Each light: direction, cosines of its full and zero edges, power.
-    lights: [(Vec3, f32, f32, f32); 4],
-}
-
-impl Studio {
-    fn new() -> Studio {
-        let light = |d: Vec3, inner: f32, outer: f32, power: f32| {
-            (
-                d.normalize(),
-                inner.to_radians().cos(),
-                outer.to_radians().cos(),
-                power,
-            )
-        };
-        Studio {
-            lights: [
-                light(Vec3::new(-0.5, 0.7, 0.5), 12.0, 26.0, 5.0),
-                light(Vec3::new(0.8, 0.2, 0.55), 9.0, 22.0, 2.4),
-                light(Vec3::new(0.15, 0.45, -1.0), 16.0, 36.0, 3.0),
-                light(Vec3::new(0.0, -0.3, 1.0), 20.0, 60.0, 0.35),
-            ],
-        }
-    }
-
-    fn at(&self, d: Vec3) -> f32 {
-        let mut l = 0.015 + 0.22 * smoothstep(-0.25, 0.9, d.y);
-        for &(dir, inner, outer, power) in &self.lights {
-            let c = d.dot(dir);
-            if c > outer {
-                l += power * smoothstep(outer, inner, c);
-            }
-        }
-        l
-    }
-
-    /// The colour of a surface of normal `n` (camera space) seen along +z.
-    fn shade(&self, n: Vec3, f0: Vec3, metal: bool) -> Vec3 {
-        let cos = n.z.max(0.0);
-        // Reflection of the view direction (0, 0, 1).
-        let r = Vec3::new(2.0 * cos * n.x, 2.0 * cos * n.y, 2.0 * cos * n.z - 1.0);
-        let fresnel = |f: Vec3| f + (Vec3::ONE - f) * (1.0 - cos).powi(5);
-        let spec = self.at(r);
-        // The studio seen by the surface round its normal (a broad, soft term).
-        let diffuse = 0.5 * self.at(n) + 0.25 * self.at(Vec3::new(n.x, n.y.abs(), n.z));
-        if metal {
-            fresnel(f0) * spec + 0.12 * f0 * diffuse
-        } else {
-            f0 * diffuse * 1.6 + fresnel(Vec3::splat(0.04)) * spec
-        }
-    }
-}
-
-/// Linear light to 8-bit sRGB, no shoulder.
-fn tone_flat(c: Vec3) -> [u8; 3] {
-    let map = |x: f32| (srgb(x) * 255.0 + 0.5) as u8;
-    [map(c.x), map(c.y), map(c.z)]
-}
-
-/// The sRGB encoding of linear `x` in [0, 1] (clamped).
-fn srgb(x: f32) -> f32 {
-    let x = x.clamp(0.0, 1.0);
-    if x <= 0.003_130_8 {
-        12.92 * x
-    } else {
-        1.055 * x.powf(1.0 / 2.4) - 0.055
-    }
-}
-
-/// Linear light to 8-bit sRGB with a soft shoulder, so highlights do not clip hard: a
-/// table over [0, 4) in steps of 1/1024 (above, white).
-struct Tone {
-    table: Vec<u8>,
-}
-
-impl Tone {
-    const STEPS: f32 = 1024.0;
-
-    fn new() -> Tone {
-        let table = (0..4 * Self::STEPS as usize)
-            .map(|k| {
-                let x = 1.0 - (-1.3 * (k as f32 + 0.5) / Self::STEPS).exp();
-                (srgb(x).clamp(0.0, 1.0) * 255.0 + 0.5) as u8
-            })
-            .collect();
-        Tone { table }
-    }
-
-    fn map(&self, c: Vec3) -> [u8; 3] {
-        let at = |x: f32| {
-            let k = (x.max(0.0) * Self::STEPS) as usize;
-            self.table.get(k).copied().unwrap_or(255)
-        };
-        [at(c.x), at(c.y), at(c.z)]
-    }
 }
 
 /// A contact sheet of the mesh turned round its vertical axis: `frames` views at equal
