@@ -7,6 +7,7 @@ mod band;
 mod boolean;
 pub mod check;
 mod clash;
+mod draft;
 mod mend;
 mod mesh;
 mod plate;
@@ -16,12 +17,13 @@ pub use band::{band_relief, Band, Faces, Region, Rise};
 pub use boolean::Kernel;
 pub use check::{check, edges_closed_and_oriented, open_edges, shell_bounds, MeshChecks};
 pub use clash::{clashes, first_clash};
+pub use draft::{drafted, triangulate_following, Drafted};
 pub use mend::{check_mended, collapse_short_edges, flat_when_written, flip_flat_triangles};
 pub use mesh::Mesh;
 pub use plate::{plate_relief, Plate};
 pub use relief::{
-    drafted, extrude, extrude_heights, extrude_on_surface, extrude_parts, extrude_wrapped,
-    has_sharp_tips, near_focus, triangulate, triangulate_following, Body, Drafted, Shape,
+    extrude, extrude_heights, extrude_on_surface, extrude_parts, extrude_wrapped, has_sharp_tips,
+    near_focus, triangulate, Body, Shape,
 };
 
 /// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an

@@ -1,0 +1,232 @@
+//! Drafted relief and faces followed to the tolerance: a region triangulated so that a
+//! height field over it — a wall sloping at the draft from the outline to the face, or a
+//! domed plate's face — is within the tolerance of linear on every triangle, split until
+//! it is.
+
+use std::collections::HashSet;
+
+use glam::DVec2;
+use spade::{Point2, Triangulation};
+
+use super::relief::{positions, pt, refined, Cdt, Shape};
+use super::SolidError;
+
+/// A drafted region's triangulation: its points, triangles (counter-clockwise) and each
+/// point's height.
+#[derive(Clone, Debug, Default)]
+pub struct Drafted {
+    /// Points on the sheet, mm.
+    pub points: Vec<DVec2>,
+    /// Triangles inside the region.
+    pub triangles: Vec<[u32; 3]>,
+    /// Each point's offset from the surface, mm.
+    pub z: Vec<f64>,
+}
+
+/// The most points a drafted motif region, or a face followed to the tolerance
+/// ([`triangulate_following`]), may take.
+const MAX_DRAFT_POINTS: usize = 400_000;
+
+/// A drafted region: `shape` triangulated so that the height field
+/// z(p) = z₀ + (z₁ − z₀) · min(1, dist(p, boundary) / `inset`), `(z₀, z₁)` = `span` — the
+/// wall sloping at the draft from the outline (at z₀) to the face `inset` mm in (at z₁) —
+/// is within `tol` mm of linear on every triangle. The erosion of the shape by `inset` (round at its reflex corners) is
+/// a constraint, so the flat face is exact; where the shape is narrower than twice the
+/// inset (sharp points, cusps) the wall rises to a ridge, and triangles there are split
+/// until the ridge is within `tol`.
+pub fn drafted(
+    shape: &Shape,
+    inset: f64,
+    span: (f64, f64),
+    max_edge: f64,
+    tol: f64,
+) -> Result<Drafted, SolidError> {
+    let (z0, z1) = span;
+    use manifold_rust::cross_section::CrossSection;
+    use manifold_rust::linalg::Vec2 as MVec2;
+    let (mut cdt, _) = refined(shape, max_edge, false)?;
+    let region = CrossSection::new(
+        shape
+            .iter()
+            .map(|ring| ring.iter().map(|p| MVec2::new(p.x, p.y)).collect())
+            .collect(),
+    );
+    // The face's round joins are chords of the arc where the wall meets the face, so the
+    // height there sags by the rise times (1 − cos(π/n)) ≈ rise·(π/n)²/2 below the face;
+    // with n segments a turn that keeps it within a quarter of the tolerance (at least
+    // 32), it is within the tolerance the refinement asks of every triangle. (A chord it
+    // strays from by more cannot be split, since the refinement never splits a
+    // constraint: triangles along it would be split towards it without end.)
+    let rise = (z1 - z0).abs();
+    let turn = (std::f64::consts::PI * (2.0 * rise / (0.25 * tol)).sqrt())
+        .ceil()
+        .clamp(32.0, 4096.0) as i32;
+    let face = region.offset_with_params(-inset, 1, 2.0, turn);
+    if face.is_empty() {
+        return Err(SolidError::Refused(format!(
+            "a taper that draws the walls in {inset:.3} mm meets itself before the top: the motif region is nowhere wider than {:.3} mm, so it would come to a ridge below the {:.3} mm asked; use a smaller taper_deg, a lower relief or a larger motif",
+            2.0 * inset,
+            (z1 - z0).abs()
+        )));
+    }
+    let fail = |e| SolidError::Internal(format!("drafting a motif region: {e:?}"));
+    // The top's outline split to max_edge like the region's, so no edge added after the
+    // refinement cuts a chord across the surface.
+    for ring in face.to_polygons() {
+        let ring: Vec<DVec2> = ring.iter().map(|p| DVec2::new(p.x, p.y)).collect();
+        let mut pts: Vec<Point2<f64>> = Vec::with_capacity(ring.len());
+        for (i, &a) in ring.iter().enumerate() {
+            let b = ring[(i + 1) % ring.len()];
+            let pieces = (a.distance(b) / max_edge).ceil().max(1.0) as usize;
+            pts.extend((0..pieces).map(|k| pt(a.lerp(b, k as f64 / pieces as f64))));
+        }
+        cdt.add_constraint_edges(pts, true).map_err(fail)?;
+    }
+    let segments: Vec<(DVec2, DVec2)> = shape
+        .iter()
+        .flat_map(|ring| (0..ring.len()).map(move |i| (ring[i], ring[(i + 1) % ring.len()])))
+        .collect();
+    // Only the segments nearer than the inset change a height: each is listed in every
+    // cell of that size its box, grown by the inset, covers, so a point's own cell holds
+    // every segment that matters to it (none: the full height).
+    let cell = |p: DVec2| ((p.x / inset).floor() as i64, (p.y / inset).floor() as i64);
+    let mut near: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (k, &(a, b)) in segments.iter().enumerate() {
+        let (lo, hi) = (cell(a.min(b) - inset), cell(a.max(b) + inset));
+        for i in lo.0..=hi.0 {
+            for j in lo.1..=hi.1 {
+                near.entry((i, j)).or_default().push(k);
+            }
+        }
+    }
+    let dist = |p: DVec2| {
+        near.get(&cell(p)).map_or(f64::INFINITY, |ks| {
+            ks.iter()
+                .map(|&k| crate::units::distance_to_segment(p, segments[k].0, segments[k].1))
+                .fold(f64::INFINITY, f64::min)
+        })
+    };
+    let height = |p: DVec2| z0 + (z1 - z0) * (dist(p) / inset).min(1.0);
+    // The flat face needs no splitting.
+    let flat = |t: [DVec2; 3], z: [f64; 3]| {
+        z.iter().all(|&h| h == z1) && dist((t[0] + t[1] + t[2]) / 3.0) >= inset
+    };
+    follow(cdt, shape, height, tol, flat, |placed, asked| {
+        format!(
+            "drafting the walls of a motif region ({} outline edges, {:.1} mm²) needs more than {MAX_DRAFT_POINTS} points: {placed} placed and {asked} more asked to follow the draft within {tol} mm; use fewer or more widely spaced motifs (so fewer merge into one region) or a smaller taper_deg",
+            segments.len(),
+            shape.iter().map(|r| crate::geom::signed_area(r)).sum::<f64>().abs(),
+        )
+    })
+}
+
+/// `shape` triangulated so that `height` is within `tol` mm of linear on every triangle:
+/// `cdt` (a triangulation of the shape, perhaps with more points and constraints) split
+/// at the centroid of every triangle where the linear interpolation strays from `height`
+/// by more than half `tol` at its centroid or an edge's middle — never on an outline —
+/// until none does. `done` says a triangle needs no test; past [`MAX_DRAFT_POINTS`],
+/// refused with `too_many(placed, asked)`.
+pub(super) fn follow(
+    mut cdt: Cdt,
+    shape: &Shape,
+    height: impl Fn(DVec2) -> f64,
+    tol: f64,
+    done: impl Fn([DVec2; 3], [f64; 3]) -> bool,
+    too_many: impl Fn(usize, usize) -> String,
+) -> Result<Drafted, SolidError> {
+    let fail = |e| SolidError::Internal(format!("refining a triangulation: {e:?}"));
+    let region_test = crate::geom::Inside::new(shape);
+    let mut z: Vec<f64> = Vec::new();
+    // Triangles already found within the tolerance: an insertion changes only the
+    // triangles round it, so each pass tests only the new ones.
+    let mut good: HashSet<[u32; 3]> = HashSet::new();
+    loop {
+        let points = positions(&cdt);
+        for &p in &points[z.len()..] {
+            z.push(height(p));
+        }
+        let faces: Vec<[u32; 3]> = cdt
+            .inner_faces()
+            .map(|f| f.vertices().map(|v| v.fix().index() as u32))
+            .filter(|t| {
+                region_test.contains(
+                    (points[t[0] as usize] + points[t[1] as usize] + points[t[2] as usize]) / 3.0,
+                )
+            })
+            .collect();
+        let mut splits: Vec<(DVec2, [u32; 3])> = Vec::new();
+        for t in &faces {
+            let key = {
+                let mut k = *t;
+                k.sort_unstable();
+                k
+            };
+            if good.contains(&key) {
+                continue;
+            }
+            let [a, b, c] = t.map(|i| points[i as usize]);
+            let [za, zb, zc] = t.map(|i| z[i as usize]);
+            if done([a, b, c], [za, zb, zc]) {
+                good.insert(key);
+                continue;
+            }
+            let samples = [
+                ((a + b + c) / 3.0, (za + zb + zc) / 3.0),
+                ((a + b) / 2.0, (za + zb) / 2.0),
+                ((b + c) / 2.0, (zb + zc) / 2.0),
+                ((c + a) / 2.0, (zc + za) / 2.0),
+            ];
+            let err = samples
+                .iter()
+                .map(|&(q, lin)| (height(q) - lin).abs())
+                .fold(0.0, f64::max);
+            // Half the tolerance at the samples keeps the whole triangle within it.
+            if err > 0.5 * tol {
+                splits.push((samples[0].0, key));
+            } else {
+                good.insert(key);
+            }
+        }
+        if splits.is_empty() {
+            return Ok(Drafted {
+                points,
+                triangles: faces,
+                z,
+            });
+        }
+        if points.len() + splits.len() > MAX_DRAFT_POINTS {
+            return Err(SolidError::Refused(too_many(points.len(), splits.len())));
+        }
+        // A split that lands on a point already there (a sliver's centroid, which
+        // rounds onto its middle corner) cannot refine its triangle: it is kept as it is.
+        let before = cdt.num_vertices();
+        for (q, key) in splits {
+            if cdt.insert(pt(q)).map_err(fail)?.index() < before {
+                good.insert(key);
+            }
+        }
+    }
+}
+
+/// `shape` triangulated to `max_edge` and then until `height` is within `tol` mm of
+/// linear on every triangle ([`follow`]): for a face whose height turns a crease that
+/// edges on the curvature alone would cut across.
+pub fn triangulate_following(
+    shape: &Shape,
+    max_edge: f64,
+    tol: f64,
+    height: impl Fn(DVec2) -> f64,
+) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
+    let (cdt, _) = refined(shape, max_edge, false)?;
+    let d = follow(
+        cdt,
+        shape,
+        height,
+        tol,
+        |_, _| false,
+        |placed, asked| {
+            format!("the face needs more than {MAX_DRAFT_POINTS} points to follow its dome within {tol} mm ({placed} placed, {asked} more asked); use a coarser build.tolerance_mm or a lower dome_mm")
+        },
+    )?;
+    Ok((d.points, d.triangles))
+}
