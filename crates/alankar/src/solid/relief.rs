@@ -650,8 +650,8 @@ pub fn extrude_heights(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solid::draft::{triangulate_following, Drafted};
     use crate::solid::check::check;
+    use crate::solid::draft::{triangulate_following, Drafted};
     use crate::surface::Cylinder;
 
     fn square(c: DVec2, half: f64) -> Vec<DVec2> {
