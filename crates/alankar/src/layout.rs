@@ -269,16 +269,18 @@ impl OnSheet<'_> {
     }
 
     /// `element`'s footprint in its own frame (a relief's tessellated once).
-    fn footprint(&mut self, element: &Element) -> Outline {
+    fn footprint(&mut self, element: &Element) -> std::borrow::Cow<'_, Outline> {
         let Some(key) = element.key() else {
-            return element.footprint(self.tol);
+            return std::borrow::Cow::Owned(element.footprint(self.tol));
         };
-        if let Some((_, o)) = self.footprints.iter().find(|(k, _)| *k == key) {
-            return o.clone();
-        }
-        let o = element.footprint(self.tol);
-        self.footprints.push((key, o.clone()));
-        o
+        let at = match self.footprints.iter().position(|(k, _)| *k == key) {
+            Some(at) => at,
+            None => {
+                self.footprints.push((key, element.footprint(self.tol)));
+                self.footprints.len() - 1
+            }
+        };
+        std::borrow::Cow::Borrowed(&self.footprints[at].1)
     }
 
     /// Counts a placed element.

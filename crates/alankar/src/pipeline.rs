@@ -445,10 +445,11 @@ fn by_booleans(
     };
     for (key, group) in &laid.groups {
         let less = if key.cuts { None } else { cut.as_ref() };
+        let (h_low, h_high) = key.offsets_mm();
         let spec = solid::Body {
-            h_low: key.offsets_mm().0,
-            h_high: key.offsets_mm().1,
-            max_edge: max_edge(key.offsets_mm().0),
+            h_low,
+            h_high,
+            max_edge: max_edge(h_low),
             through: matches!(group.operation, crate::design::Operation::Pierce),
             inset: key.insets_mm(),
             tolerance: tol.mm(),
@@ -514,7 +515,7 @@ impl Surfaced<'_> {
         spec: &solid::Body,
     ) -> Result<Option<Kernel>, BuildError> {
         self.cancel.check()?;
-        let (h_low, h_high) = key.offsets_mm();
+        let (h_low, h_high) = (spec.h_low, spec.h_high);
         let mut bodies = Vec::new();
         let mut parts = Vec::new();
         // A pattern all round a closed sheet (no gap for the seam) is unioned in two
