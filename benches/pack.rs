@@ -30,7 +30,7 @@ fn row(name: &str, tool: &str, m: &Metrics, iterations: &str, ms: f64) {
 
 /// Ours: pack and triangulate, timed together.
 fn ours(surface: &str, field: SizeField, start: Start) -> (Metrics, usize, bool, f64) {
-    let d = pack::test_domain(surface).expect("a test surface");
+    let d = pack::reference_domain(surface).expect("a test surface");
     let o = pack::Options {
         field,
         start,

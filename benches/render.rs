@@ -8,7 +8,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use alankar::render::{self, Options, View};
-use alankar::solid::Mesh;
+use alankar::Mesh;
 use alankar::{design, pipeline};
 
 /// Each triangle split in four at its edges' midpoints (shared midpoints shared).

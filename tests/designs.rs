@@ -10,9 +10,9 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use alankar::design::{self, Operation};
-use alankar::geom::Tolerance;
 use alankar::pipeline::{self, Built};
 use alankar::units;
+use alankar::Tolerance;
 
 fn designs_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs")
@@ -372,7 +372,7 @@ fn twelve_hundred_overlapping_motifs_merge_and_add_their_unions_volume() {
         .shapes
         .iter()
         .flatten()
-        .map(|ring| alankar::geom::signed_area(ring))
+        .map(|ring| signed_area(ring))
         .sum();
     let r = d.piece.bangle().unwrap().outer_radius();
     let expect = radial_prism(area, r, r, r + 0.3);
@@ -927,7 +927,7 @@ fn a_pendant_takes_any_outline_a_sketch_or_a_crescent() {
         panic!("a stud")
     };
     let (c, depth) = p.pole.expect("a crescent is not star-shaped");
-    assert!(alankar::geom::inside_loops(c, std::slice::from_ref(&p.outline.points)) && depth > 0.5);
+    assert!(p.outline.contains(c) && depth > 0.5);
     let b = pipeline::build(&d).unwrap();
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
     assert!(b.report.features.placed > 0 && b.report.features.dropped > 0);
@@ -1016,7 +1016,7 @@ fn bubble_motifs_follow_their_direction_field() {
     let sheet = d.sheet();
     let centre = sheet.size / 2.0;
     let up =
-        |q: &alankar::pattern::Placement| glam::DVec2::from_angle(q.angle).rotate(glam::DVec2::Y);
+        |q: &alankar::layout::Placement| glam::DVec2::from_angle(q.angle).rotate(glam::DVec2::Y);
     let placed = alankar::layout::copies(&d.patterns[0], &d.piece, &sheet, &|a, b| a.distance(b))
         .expect("laid out");
     assert!(placed.len() > 50);
@@ -1074,7 +1074,7 @@ fn a_needle_that_f32_rounding_would_fold_is_collapsed_before_writing() {
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
     assert_eq!(b.report.features.placed, 58);
     let written = b.mesh.as_written();
-    assert!(alankar::solid::check(&written).is_valid());
+    assert!(alankar::check::check(&written).is_valid());
 }
 
 #[test]
@@ -1254,4 +1254,12 @@ fn a_bead_is_told_what_it_takes() {
         "d.toml"
     )
     .is_ok());
+}
+
+/// The signed area of a closed ring of points (positive counter-clockwise), mm².
+fn signed_area(ring: &[glam::DVec2]) -> f64 {
+    let n = ring.len();
+    0.5 * (0..n)
+        .map(|i| ring[i].perp_dot(ring[(i + 1) % n]))
+        .sum::<f64>()
 }

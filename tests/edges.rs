@@ -24,7 +24,7 @@ fn run(text: &str) -> Got {
         };
         match pipeline::build(&d) {
             Ok(b) => {
-                let c = alankar::solid::check(&b.mesh.as_written());
+                let c = alankar::check::check(&b.mesh.as_written());
                 if c.is_valid() && c.shells == 1 {
                     Ok(Got::Valid {
                         volume: b.report.volume_mm3,

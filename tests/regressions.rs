@@ -90,7 +90,7 @@ fn every_numbered_regression_gives_what_it_should() {
         let file = format!("tests/regressions/{name}");
         match (want, outcome) {
             ("valid", Ok(b)) => {
-                let c = alankar::solid::check(&b.mesh.as_written());
+                let c = alankar::check::check(&b.mesh.as_written());
                 assert!(c.is_valid() && c.shells == 1, "{name}: {}", c.problems());
                 let print = fingerprint::Print::Solid(b.report.triangles, b.report.volume_mm3);
                 prints.push((file, print));

@@ -5,7 +5,7 @@
 //! finished sheet, so a piercing beside it never bites into it).
 //!
 //! Uses [`crate::layout`] (the placed elements), [`crate::element`], [`crate::surface`]
-//! and [`crate::solid`] (meshes).
+//! and `solid` (meshes).
 
 use std::f64::consts::{PI, TAU};
 
@@ -14,30 +14,28 @@ use glam::{DVec2, DVec3};
 use crate::element::{Bead, Element};
 use crate::geom::Tolerance;
 use crate::layout::Put;
-use crate::solid::Mesh;
+use crate::mesh::Mesh;
 use crate::surface::{SheetChart, Surface};
 
 /// How a body meets the piece.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Joins {
+pub(crate) enum Joins {
     /// It is metal, joined to the piece once the piece's own cuts are made (a bead).
     Metal,
 }
 
 /// One element's body, placed.
 #[derive(Clone, Debug)]
-pub struct Body {
+pub(crate) struct Body {
     /// The closed, outward mesh.
     pub mesh: Mesh,
     /// How it meets the piece.
     pub joins: Joins,
-    /// The pattern it belongs to.
-    pub pattern: usize,
 }
 
 /// The bodies of `puts` (elements the sheet stage does not draw) on `surface`, faceted to
 /// `tol`.
-pub fn of(puts: &[Put], surface: &dyn Surface, tol: Tolerance) -> Vec<Body> {
+pub(crate) fn of(puts: &[Put], surface: &dyn Surface, tol: Tolerance) -> Vec<Body> {
     let chart = SheetChart::of(surface);
     puts.iter()
         .filter_map(|put| match &put.element {
@@ -45,7 +43,6 @@ pub fn of(puts: &[Put], surface: &dyn Surface, tol: Tolerance) -> Vec<Body> {
             Element::Bead(b) => Some(Body {
                 mesh: bead(b, put, surface, chart, tol),
                 joins: Joins::Metal,
-                pattern: put.pattern,
             }),
         })
         .collect()
@@ -64,7 +61,7 @@ fn bead(b: &Bead, put: &Put, surface: &dyn Surface, chart: SheetChart, tol: Tole
 
 /// A closed sphere about `centre`, of `radius`, its poles along `frame[2]`, faceted to
 /// `tol` and scaled so its volume is the exact sphere's (a bead weighs what it should).
-pub fn sphere(centre: DVec3, frame: [DVec3; 3], radius: f64, tol: Tolerance) -> Mesh {
+pub(crate) fn sphere(centre: DVec3, frame: [DVec3; 3], radius: f64, tol: Tolerance) -> Mesh {
     // Chords at half the tolerance: scaled to the exact volume, the vertices stand out
     // by about two thirds of their chords' sag, and the facets' middles stay in by a third
     // of it, so both lie within the tolerance.
@@ -98,7 +95,7 @@ mod tests {
         let n = DVec3::new(0.0, 0.6, 0.8);
         let e1 = n.any_orthonormal_vector();
         let s = sphere(c, [e1, n.cross(e1), n], 0.75, tol);
-        let checks = crate::solid::check(&s);
+        let checks = crate::check::check(&s);
         assert!(checks.is_valid() && checks.shells == 1, "{checks:?}");
         let exact = 4.0 / 3.0 * PI * 0.75f64.powi(3);
         assert!((s.volume() - exact).abs() < 1e-9 * exact);

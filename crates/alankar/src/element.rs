@@ -10,7 +10,7 @@
 //! Every element has a *footprint*: the outline on the face (mm, about its own origin,
 //! its up along +y) that must lie on the piece, what the off-edge policy judges.
 //!
-//! Uses [`crate::units`] and [`crate::geom`].
+//! Uses [`crate::units`] and `geom`.
 
 use std::f64::consts::TAU;
 use std::sync::Arc;

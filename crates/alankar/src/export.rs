@@ -10,7 +10,8 @@ use std::sync::Mutex;
 
 use glam::DVec3;
 
-use crate::solid::{Mesh, MeshChecks};
+use crate::check::MeshChecks;
+use crate::mesh::Mesh;
 
 /// Why a file could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -588,7 +589,7 @@ fn temp_beside(path: &Path) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solid::check;
+    use crate::check::check;
 
     fn unit_box() -> Mesh {
         Mesh {
@@ -809,7 +810,7 @@ mod tests {
         let (lo1, _) = bodies[1].mesh.bounds().unwrap();
         assert!((lo1.x - lo0.x - 5.0).abs() < 1e-12);
         for body in &bodies {
-            let c = crate::solid::check(&body.mesh);
+            let c = crate::check::check(&body.mesh);
             assert!(c.is_valid() && c.shells == 1);
             assert!(
                 (c.volume_mm3 - 10.1f64.powi(3)).abs() < 1e-9,

@@ -81,6 +81,11 @@ impl Outline {
         bounds(&self.points)
     }
 
+    /// Whether `p` lies inside the outline.
+    pub fn contains(&self, p: DVec2) -> bool {
+        inside_loops(p, std::slice::from_ref(&self.points))
+    }
+
     /// The outline moved by `offset` after rotating by `angle` radians about the origin.
     pub fn placed(&self, angle: f64, offset: DVec2) -> Self {
         let rot = DVec2::from_angle(angle);
@@ -117,7 +122,7 @@ impl Outline {
 }
 
 /// Outlines as one clipper region (their union, by the non-zero rule).
-pub fn region(outlines: &[&[DVec2]]) -> manifold_rust::cross_section::CrossSection {
+pub(crate) fn region(outlines: &[&[DVec2]]) -> manifold_rust::cross_section::CrossSection {
     manifold_rust::cross_section::CrossSection::new(
         outlines
             .iter()
@@ -131,7 +136,7 @@ pub fn region(outlines: &[&[DVec2]]) -> manifold_rust::cross_section::CrossSecti
 }
 
 /// Signed area of a closed polygon (positive when counter-clockwise).
-pub fn signed_area(points: &[DVec2]) -> f64 {
+pub(crate) fn signed_area(points: &[DVec2]) -> f64 {
     let n = points.len();
     (0..n)
         .map(|i| points[i].perp_dot(points[(i + 1) % n]))
@@ -140,7 +145,7 @@ pub fn signed_area(points: &[DVec2]) -> f64 {
 }
 
 /// Axis-aligned bounds of a point set as (min, max).
-pub fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
+pub(crate) fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
     points.iter().fold(
         (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
         |(lo, hi), p| (lo.min(*p), hi.max(*p)),
@@ -149,13 +154,13 @@ pub fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
 
 /// Twice the signed area of triangle abc, exactly signed (positive when
 /// counter-clockwise, zero only when the points are collinear).
-pub fn orient2d(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+pub(crate) fn orient2d(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     let k = |p: DVec2| robust::Coord { x: p.x, y: p.y };
     robust::orient2d(k(a), k(b), k(c))
 }
 
 /// Whether segments ab and cd share any point.
-pub fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+pub(crate) fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
     let o = orient2d;
     let (d1, d2, d3, d4) = (o(c, d, a), o(c, d, b), o(a, b, c), o(a, b, d));
     if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
@@ -173,7 +178,7 @@ pub fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
 }
 
 /// The distance between segments ab and cd (zero where they share a point).
-pub fn segment_distance(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
+pub(crate) fn segment_distance(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
     if segments_cross(a, b, c, d) {
         return 0.0;
     }
@@ -201,7 +206,7 @@ pub fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
 /// than `turn` times that distance apart along it (a slit, a neck, a pinch, or a tip or
 /// notch sharper than about 1/`turn` radians). Edges are swept in order of their left
 /// ends, so the cost is that of sorting them while edges are short next to the region.
-pub fn has_hairline(loops: &[Vec<DVec2>], gap: f64, turn: f64) -> bool {
+pub(crate) fn has_hairline(loops: &[Vec<DVec2>], gap: f64, turn: f64) -> bool {
     struct Edge {
         ring: usize,
         index: usize,
@@ -279,7 +284,7 @@ pub fn has_hairline(loops: &[Vec<DVec2>], gap: f64, turn: f64) -> bool {
 }
 
 /// Whether `p` lies inside the region bounded by `loops` (even-odd rule).
-pub fn inside_loops(p: DVec2, loops: &[Vec<DVec2>]) -> bool {
+pub(crate) fn inside_loops(p: DVec2, loops: &[Vec<DVec2>]) -> bool {
     let mut inside = false;
     for ring in loops {
         let n = ring.len();
@@ -299,7 +304,7 @@ fn crosses_right(p: DVec2, a: DVec2, b: DVec2) -> bool {
 /// [`inside_loops`] prepared for many queries on one region of many segments: each
 /// segment is listed in the horizontal strips its y-range covers, so a query crosses only
 /// its own strip's segments. The same answer as [`inside_loops`] at every point.
-pub struct Inside {
+pub(crate) struct Inside {
     low: f64,
     step: f64,
     strips: Vec<Vec<(DVec2, DVec2)>>,
@@ -307,7 +312,7 @@ pub struct Inside {
 
 impl Inside {
     /// Prepares `loops` for [`Inside::contains`].
-    pub fn new(loops: &[Vec<DVec2>]) -> Self {
+    pub(crate) fn new(loops: &[Vec<DVec2>]) -> Self {
         let segments: Vec<(DVec2, DVec2)> = loops
             .iter()
             .flat_map(|ring| (0..ring.len()).map(move |i| (ring[i], ring[(i + 1) % ring.len()])))
@@ -341,7 +346,7 @@ impl Inside {
     }
 
     /// Whether `p` lies inside the region (even-odd rule).
-    pub fn contains(&self, p: DVec2) -> bool {
+    pub(crate) fn contains(&self, p: DVec2) -> bool {
         let at = (p.y - self.low) / self.step;
         // Below the strips (or NaN) no segment spans p.y; above, the last strip answers.
         if at.is_nan() || at < 0.0 {
@@ -354,7 +359,7 @@ impl Inside {
 }
 
 /// Gauss–Legendre nodes and weights on [0, 1], `n` of them (Newton on P_n).
-pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+pub(crate) fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
     (0..n)
         .map(|i| {
             let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
@@ -380,7 +385,10 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
 
 /// A coordinate (mod `period`) that none of the `(low, high)` extents covers: the middle
 /// of the widest gap between them round the period, or `None`.
-pub fn periodic_gap(extents: impl IntoIterator<Item = (f64, f64)>, period: f64) -> Option<f64> {
+pub(crate) fn periodic_gap(
+    extents: impl IntoIterator<Item = (f64, f64)>,
+    period: f64,
+) -> Option<f64> {
     let mut spans: Vec<(f64, f64)> = Vec::new();
     for (lo, hi) in extents {
         if hi - lo >= period {

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use glam::DVec3;
 
-use crate::solid::Mesh;
+use crate::mesh::Mesh;
 
 /// The most triangles a file may hold.
 pub const MAX_TRIANGLES: usize = 20_000_000;

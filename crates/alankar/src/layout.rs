@@ -4,10 +4,10 @@
 //! and judged against the piece's edges by its pattern's off-edge policy (refused,
 //! clipped, dropped, or a grid's cell kept or left out whole). What each element then
 //! becomes is not this stage's business: reliefs go to [`crate::sheet`], solids to
-//! [`crate::bodies`].
+//! `bodies`.
 //!
 //! Uses [`crate::design`] (the validated patterns), [`crate::element`],
-//! [`crate::pattern`] (the layouts' placements) and [`crate::pack`] (bubbles).
+//! `pattern` (the layouts' placements) and [`crate::pack`] (bubbles).
 
 use glam::DVec2;
 
@@ -15,13 +15,14 @@ use crate::cluster::{Item, Pose};
 use crate::design::{Design, Layout, OffEdge, Operation, Pattern};
 use crate::element::Element;
 use crate::geom::{region, Outline, Tolerance};
-use crate::pattern::{self, Placement, Sheet};
+use crate::pattern;
+pub use crate::pattern::{Path, Placement, Sheet, Spacing};
 use crate::piece::Piece;
 use crate::surface::{SheetChart, Surface};
 
 /// How far inside the piece's edge a clipped embossed motif stops, mm (so its wall never
 /// lies in the plane of the piece's edge face).
-pub const CLIP_INSET_MM: f64 = 0.01;
+pub(crate) const CLIP_INSET_MM: f64 = 0.01;
 
 /// What was placed: elements by what they are (reliefs by operation, beads), clusters,
 /// and those clipped to the piece, dropped off it, or merged with others by the 2D union.

@@ -1,3 +1,4 @@
+#![warn(unreachable_pub)]
 //! Alankar: computational design of traditional Indian jewellery.
 //!
 //! A design (a piece and the patterns of semantic units on it) becomes one closed,
@@ -38,28 +39,40 @@
 //! assert_eq!((picture.width, picture.height), (64, 64));
 //! ```
 
-pub mod bodies;
+// The stages and what a program uses, each a public module; the rest is the crate's own.
+mod bodies;
+pub mod check;
 pub mod cluster;
 pub mod design;
 pub mod element;
 pub mod export;
+mod finish;
 pub mod flat;
 pub mod gallery;
-pub mod geom;
+mod geom;
 pub mod import;
-pub mod input;
+mod input;
 pub mod layout;
-pub mod manufacture;
+mod manufacture;
+pub mod mesh;
 pub mod metal;
 pub mod pack;
-pub mod pattern;
+mod pattern;
 pub mod piece;
 pub mod pipeline;
-pub mod process;
+mod process;
 pub mod render;
 pub mod report;
 pub mod sheet;
 pub mod sketch;
-pub mod solid;
+mod solid;
 pub mod surface;
 pub mod units;
+
+pub use check::{check, MeshChecks};
+pub use design::{load, parse, Design, DesignError};
+pub use geom::{Outline, Tolerance};
+pub use input::InputError;
+pub use mesh::Mesh;
+pub use pipeline::{build, BuildError, Built};
+pub use report::Report;

@@ -2,17 +2,17 @@
 //! print for casting, casting in gold or in silver), and the warnings a design earns
 //! against them, each with the measured value and the limit.
 //!
-//! Uses [`crate::design`], [`crate::piece`], [`crate::process`] (the limits themselves,
-//! which the design validates against) and [`crate::geom`].
+//! Uses [`crate::design`], [`crate::piece`], `process` (the limits themselves,
+//! which the design validates against) and `geom`.
 
 use crate::design::{Design, Operation};
 use crate::geom::{Outline, Tolerance};
-pub use crate::process::{default_for, Process, PROCESSES};
+pub(crate) use crate::process::Process;
 
 /// The diameter of the largest circle inside `outline` (found on a grid of probes, then
 /// refined about the best): how wide a pierced or engraved opening is where it is widest
 /// — a casting closes an opening narrower than its process allows.
-pub fn opening_mm(outline: &Outline) -> f64 {
+pub(crate) fn opening_mm(outline: &Outline) -> f64 {
     let pts = &outline.points;
     let n = pts.len();
     let (lo, hi) = outline.bounds();
@@ -47,7 +47,7 @@ pub fn opening_mm(outline: &Outline) -> f64 {
 }
 
 /// The warnings `design` earns against `process`.
-pub fn warnings(design: &Design, process: &Process) -> Vec<String> {
+pub(crate) fn warnings(design: &Design, process: &Process) -> Vec<String> {
     let mut out = Vec::new();
     let p = process.name;
     let wall = design.piece.wall_mm();
@@ -116,6 +116,7 @@ pub fn warnings(design: &Design, process: &Process) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::process::default_for;
     use crate::units::{profile, UnitSpec};
 
     #[test]

@@ -4,7 +4,7 @@
 //! about a point, and `curve`-driven along a line, arc, wave, spline or border, spaced by
 //! arc length measured on the surface.
 //!
-//! Uses [`crate::geom`] only; the caller supplies the surface's metric as a function.
+//! Uses `geom` only; the caller supplies the surface's metric as a function.
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
@@ -37,7 +37,7 @@ pub struct Sheet {
 /// further half cell when `stagger`. On a periodic sheet the cells tile the whole period,
 /// so the spacing across the seam equals every other spacing; on a sheet with ends the
 /// margin holds at the ends too and the staggered rows hold one copy fewer (a brick bond).
-pub fn grid(
+pub(crate) fn grid(
     sheet: &Sheet,
     around: usize,
     across: usize,
@@ -78,7 +78,7 @@ pub fn grid(
 
 /// `count` copies on a circle of `radius_mm` about `centre`, the first at polar angle
 /// `start`; each turned to face out from the centre when `face_out`, then by `angle`.
-pub fn circular(
+pub(crate) fn circular(
     centre: DVec2,
     count: usize,
     radius_mm: f64,
@@ -232,14 +232,14 @@ fn arc_table(path: &Path, metric: &dyn Fn(DVec2, DVec2) -> f64) -> Vec<(f64, f64
 }
 
 /// The length of `path` on the surface, mm.
-pub fn path_length(path: &Path, metric: &dyn Fn(DVec2, DVec2) -> f64) -> f64 {
+pub(crate) fn path_length(path: &Path, metric: &dyn Fn(DVec2, DVec2) -> f64) -> f64 {
     arc_table(path, metric).last().map_or(0.0, |&(_, s)| s)
 }
 
 /// Copies along `path`, spaced by arc length on the surface (each in the middle of its
 /// share of the length); with `tangent`, each turned so its up follows the curve's
 /// direction, then by `angle`.
-pub fn along(
+pub(crate) fn along(
     path: &Path,
     spacing: Spacing,
     tangent: bool,

@@ -9,10 +9,13 @@ use std::time::Instant;
 
 use crate::bodies::{self, Body};
 use crate::design::Design;
+use crate::finish::{self, Finished};
+use crate::mesh::Mesh;
 pub use crate::report::Construction;
 use crate::report::{Report, Timings};
 use crate::sheet::{self, seam_batches, union_on_sheet, union_on_sheet_less};
-use crate::solid::{self, extrude_parts, Kernel, Mesh, SolidError};
+pub use crate::solid::SolidError;
+use crate::solid::{self, extrude_parts, Kernel};
 use crate::solid::{Region, Rise};
 use crate::surface::{SheetChart, Surface};
 
@@ -84,16 +87,6 @@ impl Cancel {
         }
     }
 }
-
-/// Edges shorter than this, and vertices this close to collinear, are collapsed in the
-/// finished solid, mm: a few times what f32 coordinates resolve across a piece (4 nm at
-/// 50 mm).
-pub const SLIVER_MM: f64 = 1e-5;
-
-/// How thin a sliver that rounding to f32 tilted through a neighbour may be to be mended
-/// (its short edge collapsed, or its long edge flipped), mm: far below what any printer
-/// or casting resolves (25 µm, 10 µm).
-pub const NEEDLE_MM: f64 = 5e-3;
 
 /// The chordal tolerance of a preview build, mm: coarser than a file's, fine enough to
 /// judge a design by (the studio rebuilds at it on every edit).
@@ -183,18 +176,22 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
         timings.relief_ms = ms(t) - timings.union_2d_ms;
         let t = Instant::now();
         let d = if built.others.is_empty() {
-            Some(finished(built.mesh, design.shrinkage))
+            Some(finish::finished(built.mesh, design.shrinkage))
         } else {
             joined(&built.mesh, &built.others, design.shrinkage)
         };
         timings.check_ms = ms(t);
-        if let Some(d) = d.filter(|d| d.2.is_valid()) {
+        if let Some(d) = d.filter(|d| d.checks.is_valid()) {
             construction = Construction::Face;
             features.merged = laid_outlines(&laid).saturating_sub(built.shapes);
             done = Some(d);
         }
     }
-    let (mesh, written, checks) = match done {
+    let Finished {
+        mesh,
+        written,
+        checks,
+    } = match done {
         Some(d) => d,
         None => {
             cancel.check()?;
@@ -203,11 +200,11 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
             features.merged = laid_outlines(&laid).saturating_sub(shapes);
             cancel.check()?;
             let t = Instant::now();
-            let d = finished_kernel(&solid, design.shrinkage)?;
+            let d = finish::finished_kernel(&solid, design.shrinkage)?;
             timings.check_ms += ms(t);
             // A solid that crosses itself where a body's sharp tip crossed its own walls
             // is refused with where and why.
-            if d.2.self_intersections > 0 {
+            if d.checks.self_intersections > 0 {
                 if let Some(why) = suspects.iter().find_map(Suspect::crossing) {
                     return Err(BuildError::Design(why));
                 }
@@ -217,7 +214,7 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     };
     let checks = solid::ensure_valid(checks)?;
     if checks.shells != 1 {
-        let parts = solid::shell_bounds(&written);
+        let parts = crate::check::shell_bounds(&written);
         if let Some(why) = post_cut_off(design, &parts[1..]) {
             return Err(BuildError::Design(why));
         }
@@ -385,7 +382,7 @@ struct OnFace {
 
 /// A relief built on its face with the bodies that must meet it (a bail, a post) joined
 /// by the kernel, finished; `None` where the kernel refuses them.
-fn joined(mesh: &Mesh, others: &[Mesh], shrinkage: f64) -> Option<(Mesh, Mesh, solid::MeshChecks)> {
+fn joined(mesh: &Mesh, others: &[Mesh], shrinkage: f64) -> Option<Finished> {
     let mut bodies = vec![Kernel::import(mesh, "the piece").ok()?];
     for o in others {
         bodies.push(Kernel::import(o, "the plain piece").ok()?);
@@ -395,11 +392,11 @@ fn joined(mesh: &Mesh, others: &[Mesh], shrinkage: f64) -> Option<(Mesh, Mesh, s
     // the kernel made it, it is finished and checked as any face-built relief is (its
     // kernel simplification took a third of the build), and simplified only where that
     // fails.
-    let plain = finished(solid::check::fill_cavities(solid.mesh()).0, shrinkage);
-    if plain.2.is_valid() {
+    let plain = finish::finished(finish::fill_cavities(solid.mesh()).0, shrinkage);
+    if plain.checks.is_valid() {
         return Some(plain);
     }
-    finished_kernel(&solid, shrinkage).ok()
+    finish::finished_kernel(&solid, shrinkage).ok()
 }
 
 /// The relief made by the boolean kernel: each group unioned in 2D on the sheet,
@@ -556,7 +553,7 @@ impl Surfaced<'_> {
             // where they meet (a cut through a bell's top) its walls may cross: then the
             // halves go to the kernel as shapes of their own, each cut as it can be.
             wrapped = !solid::near_focus(self.surface, (h_low, h_high))
-                || parts.iter().all(|p| solid::clashes(p).is_empty());
+                || parts.iter().all(|p| crate::check::clashes(p).is_empty());
             if wrapped {
                 self.shapes_made += halves[0].len() + halves[1].len();
                 sharp = solid::has_sharp_tips(halves.iter().flatten(), self.surface, span);
@@ -596,42 +593,6 @@ impl Surfaced<'_> {
     }
 }
 
-/// The kernel's solid [`finished`], its sealed cavities filled first
-/// ([`solid::check::fill_cavities`]): simplified to [`SLIVER_MM`] (slivers finer than a
-/// file's f32 coordinates hold would fold over when written), or, where that fails the
-/// check, as the kernel made it (its simplification can fold the surface where it
-/// collapses an edge; the mending in [`finished`] then does the sliver's work). Refused
-/// where the kernel's solid is valid but neither holds once rounded to f32.
-fn finished_kernel(
-    solid: &Kernel,
-    shrinkage: f64,
-) -> Result<(Mesh, Mesh, solid::MeshChecks), SolidError> {
-    let simplified = solid.simplify(SLIVER_MM)?.mesh();
-    let d = finished(solid::check::fill_cavities(simplified).0, shrinkage);
-    if d.2.is_valid() {
-        return Ok(d);
-    }
-    let unsimplified = solid.mesh();
-    let plain = finished(
-        solid::check::fill_cavities(unsimplified.clone()).0,
-        shrinkage,
-    );
-    if plain.2.is_valid() {
-        return Ok(plain);
-    }
-    // Valid as the kernel made it, in f64, but not in the f32 a file holds.
-    if solid::check(&unsimplified).is_valid() {
-        let at = solid::first_clash(&plain.1).map_or(String::new(), |c| {
-            format!(" near ({:.2}, {:.2}, {:.2}) mm", c.x, c.y, c.z)
-        });
-        return Err(SolidError::Refused(format!(
-            "the solid is valid as built, but its finest facets fold over{at} when rounded to the 32-bit coordinates an STL or 3MF file holds ({}); use a coarser build.tolerance_mm",
-            plain.2.problems()
-        )));
-    }
-    Ok(d)
-}
-
 /// A group's bodies with tips or notches sharp for their height on their face
 /// ([`solid::has_sharp_tips`]), kept to say why, if the solid fails its check.
 struct Suspect {
@@ -648,7 +609,10 @@ impl Suspect {
     fn crossing(&self) -> Option<String> {
         use crate::design::Operation;
         use rayon::prelude::*;
-        let at = self.parts.par_iter().find_map_any(solid::first_clash)?;
+        let at = self
+            .parts
+            .par_iter()
+            .find_map_any(crate::check::first_clash)?;
         let (what, key) = match self.operation {
             Operation::Emboss { .. } => ("relief", "height_mm"),
             Operation::Engrave { .. } => ("engraving", "depth_mm"),
@@ -663,36 +627,6 @@ impl Suspect {
             if self.tapered { ", a smaller taper_deg" } else { "" }
         ))
     }
-}
-
-/// The solid as a file will hold it, mended where rounding to f32 folds a sliver, and
-/// its checks: (the mesh to hand out, the same as written, the checks of that).
-fn finished(mut mesh: Mesh, shrinkage: f64) -> (Mesh, Mesh, solid::MeshChecks) {
-    if shrinkage != 1.0 {
-        for v in &mut mesh.vertices {
-            *v *= shrinkage;
-        }
-    }
-    // Edges the kernel's simplification left shorter than a sliver (it keeps a collapse
-    // it judges unsafe) would be merged by rounding without regard to the surface: collapse
-    // them first, where that keeps it manifold.
-    mesh = solid::collapse_short_edges(mesh, SLIVER_MM);
-    let mut written = mesh.as_written();
-    // A triangle a few µm tall, or a needle the simplification left, can fall flat when
-    // its corners are rounded to f32: collapse the needle's short edge, flip a flat
-    // triangle away across its long edge, in the rounded coordinates, and hand out those.
-    if solid::flat_when_written(&written) > 0 {
-        written = solid::flip_flat_triangles(solid::collapse_short_edges(written, SLIVER_MM));
-        mesh = written.clone();
-    }
-    // A sliver a few µm thin that rounding tilted through its neighbour: mend it (a flip
-    // can leave its neighbour the next sliver to mend, so a few rounds).
-    let (checks, mended) = solid::check_mended(&written, NEEDLE_MM, 12);
-    if let Some(m) = mended {
-        written = m;
-        mesh = written.clone();
-    }
-    (mesh, written, checks)
 }
 
 fn ms(t: Instant) -> f64 {

@@ -1,6 +1,6 @@
 //! The processes a piece is made by (a resin print for casting, casting in gold or in
 //! silver) and what each can make. Below the design, which validates `[build]` against
-//! them; [`crate::manufacture`] warns against them. Limits follow DESIGN.md; each can be
+//! them; `manufacture` warns against them. Limits follow DESIGN.md; each can be
 //! overridden in `[build]`.
 //!
 //! Uses nothing of the crate.
@@ -21,7 +21,7 @@ pub struct Process {
 }
 
 /// The processes and their default limits.
-pub const PROCESSES: &[Process] = &[
+pub(crate) const PROCESSES: &[Process] = &[
     Process {
         name: "resin",
         min_wall_mm: 0.4,
@@ -47,7 +47,7 @@ pub const PROCESSES: &[Process] = &[
 
 /// The process a metal is usually made in: cast for gold, platinum and silver, a resin
 /// print for wax.
-pub fn default_for(metal_key: &str) -> Process {
+pub(crate) fn default_for(metal_key: &str) -> Process {
     let name = if metal_key.starts_with("silver") {
         "silver-cast"
     } else if metal_key == "wax" {

@@ -2,11 +2,12 @@
 
 use std::collections::BTreeMap;
 
+use crate::check::MeshChecks;
 use crate::design::Design;
 pub use crate::layout::Features;
+use crate::mesh::Mesh;
 use crate::metal::METALS;
 use crate::piece::measured_inner_diameter;
-use crate::solid::{Mesh, MeshChecks};
 
 /// Wall-clock time of each stage, ms.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -32,7 +33,7 @@ pub struct Timings {
 #[serde(rename_all = "kebab-case")]
 pub enum Construction {
     /// The piece's face triangulated once with every outline, walls and edges joined
-    /// ([`crate::solid::band_relief`]).
+    /// (`solid::band_relief`).
     Face,
     /// Motif bodies unioned with, or cut from, the plain piece by the boolean kernel.
     Booleans,

@@ -2,7 +2,7 @@
 //! unrolled, mm) grouped by what they do to the solid, and unioned in 2D — seams,
 //! hairlines, halves of a pattern all round a band, relief cut back short of a cutter.
 //!
-//! Uses [`crate::layout`] (the placed elements), [`crate::design`] and [`crate::geom`];
+//! Uses [`crate::layout`] (the placed elements), [`crate::design`] and `geom`;
 //! both the 3D build ([`crate::pipeline`]) and the flat drawings ([`crate::flat`]) start
 //! here.
 
@@ -64,7 +64,7 @@ pub struct Group {
 pub struct Laid {
     /// The groups, emboss first.
     pub groups: BTreeMap<GroupKey, Group>,
-    /// The elements that are not outlines on the sheet (beads), for [`crate::bodies`].
+    /// The elements that are not outlines on the sheet (beads), for `bodies`.
     pub others: Vec<Put>,
     /// Elements counted: placed, by what they are, clusters, clipped, dropped.
     pub features: Features,
@@ -148,8 +148,8 @@ const MITER_LIMIT: f64 = 50.0;
 /// was. A slit a fraction of a µm wide between two motifs that nearly touch, or a neck
 /// as thin, is finer than the build's tolerance (`hair`): on the surface the facets on
 /// its two sides sag by up to that and would cross. A region with no such place
-/// ([`crate::geom::has_hairline`]) is returned as it is.
-pub fn without_hairlines(region: &CrossSection, hair: f64) -> CrossSection {
+/// (`geom::has_hairline`) is returned as it is.
+pub(crate) fn without_hairlines(region: &CrossSection, hair: f64) -> CrossSection {
     let loops: Vec<Vec<DVec2>> = region
         .to_polygons()
         .iter()
@@ -191,7 +191,7 @@ pub type Shape = Vec<Vec<DVec2>>;
 /// unioned in one plane: every outline is moved by whole periods to lie in one window
 /// that starts in a gap no outline covers. With no gap (a continuous border), the
 /// outlines are split into two halves, each with a gap of its own, to be unioned in 3D.
-pub fn seam_batches(outlines: &[Outline], period: f64) -> Vec<Vec<Outline>> {
+pub(crate) fn seam_batches(outlines: &[Outline], period: f64) -> Vec<Vec<Outline>> {
     match seam_gap(outlines, period) {
         Some(start) => vec![outlines
             .iter()
@@ -227,7 +227,7 @@ pub fn seam_batches(outlines: &[Outline], period: f64) -> Vec<Vec<Outline>> {
 /// point of a cut lies exactly on its line, at the same y on both sides of it (x = period/2
 /// and x = −period/2 being one line round the piece), so the two halves' cut walls
 /// coincide and the 3D union meets no overlapping faces.
-pub fn wrapped_halves(
+pub(crate) fn wrapped_halves(
     outlines: &[Outline],
     period: f64,
     cut: Option<&CrossSection>,
@@ -334,7 +334,7 @@ fn drop_spikes(ring: &mut Vec<DVec2>) {
 
 /// A sheet x (mod `period`) that no outline's x-extent covers: the middle of the widest
 /// gap, or `None`.
-pub fn seam_gap(outlines: &[Outline], period: f64) -> Option<f64> {
+pub(crate) fn seam_gap(outlines: &[Outline], period: f64) -> Option<f64> {
     crate::geom::periodic_gap(
         outlines.iter().map(|o| {
             let (lo, hi) = o.bounds();
@@ -346,14 +346,14 @@ pub fn seam_gap(outlines: &[Outline], period: f64) -> Option<f64> {
 
 /// The union of `outlines` on the sheet, as separate shapes (outer loop, then holes),
 /// without gaps or necks finer than twice `hair` mm ([`without_hairlines`]).
-pub fn union_on_sheet(outlines: &[Outline], hair: f64) -> Vec<Shape> {
+pub(crate) fn union_on_sheet(outlines: &[Outline], hair: f64) -> Vec<Shape> {
     union_on_sheet_less(outlines, None, hair)
 }
 
 /// Where the cutting groups (engrave, pierce) of `groups` take the solid away, grown by
 /// `margin` mm; on a sheet closed round `period` mm, with copies a period either way so
 /// it covers any window. None when nothing cuts.
-pub fn cut_away(
+pub(crate) fn cut_away(
     groups: &BTreeMap<GroupKey, Group>,
     period: Option<f64>,
     margin: f64,
@@ -378,7 +378,7 @@ pub fn cut_away(
 /// As [`union_on_sheet`], less `cut` (see [`cut_away`]): the relief a cutter would take
 /// away anyway is left out in 2D, so no relief wall runs along (or a hair from) a cutter's,
 /// the near-coincidence the 3D boolean is weakest at.
-pub fn union_on_sheet_less(
+pub(crate) fn union_on_sheet_less(
     outlines: &[Outline],
     cut: Option<&CrossSection>,
     hair: f64,
@@ -394,7 +394,12 @@ pub fn union_on_sheet_less(
 /// The union of `outlines` on a periodic sheet, cut to one period starting at `start`:
 /// every shape lies in `start..start + period`, pieces across the window's ends split
 /// there. This is the flat pattern a maker cuts.
-pub fn union_in_window(outlines: &[Outline], period: f64, start: f64, hair: f64) -> Vec<Shape> {
+pub(crate) fn union_in_window(
+    outlines: &[Outline],
+    period: f64,
+    start: f64,
+    hair: f64,
+) -> Vec<Shape> {
     if !period.is_finite() {
         return union_on_sheet(outlines, hair);
     }

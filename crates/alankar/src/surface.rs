@@ -1,7 +1,7 @@
 //! Parametric surfaces S(u,v) → R³ on which motifs are laid, with their normals, partial
 //! derivatives, parametric bounding box and periodicity.
 //!
-//! Uses [`crate::geom`]. A motif is laid at its true size by the surface's local metric:
+//! Uses `geom`. A motif is laid at its true size by the surface's local metric:
 //! a point `(x, y)` mm of a motif placed at `(u, v)` maps to
 //! `(u + x/|S_u|, v + y/|S_v|)` — exact on a developable surface such as a bangle's band,
 //! first order elsewhere — and is lifted `h` mm along the normal.
@@ -162,7 +162,7 @@ impl SheetChart {
 /// (cubic Hermite) function of the arc fraction, from the curve's speed |dC/dt|, so
 /// whatever is laid evenly on a sheet is evenly spaced on the piece.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ArcMap {
+pub(crate) struct ArcMap {
     /// Arc fractions at parameters k/N.
     s: Vec<f64>,
     /// dt/ds at them.
@@ -172,7 +172,7 @@ pub struct ArcMap {
 impl ArcMap {
     /// The map of a curve of speed `speed(t)` over t ∈ [0, 1] (integrated by
     /// Gauss–Legendre over 128 spans).
-    pub fn new(speed: impl Fn(f64) -> f64) -> Self {
+    pub(crate) fn new(speed: impl Fn(f64) -> f64) -> Self {
         const N: usize = 128;
         let rule = crate::geom::gauss_legendre(6);
         let mut s = vec![0.0];
@@ -192,7 +192,7 @@ impl ArcMap {
     }
     /// The curve's parameter at arc fraction `u`, and its derivative: cubic Hermite between
     /// the samples.
-    pub fn at(&self, u: f64) -> (f64, f64) {
+    pub(crate) fn at(&self, u: f64) -> (f64, f64) {
         let n = self.s.len() - 1;
         let k = self.s.partition_point(|&x| x <= u).clamp(1, n) - 1;
         let (s0, s1) = (self.s[k], self.s[k + 1]);

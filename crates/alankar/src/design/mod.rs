@@ -2,7 +2,7 @@
 //! value is known good, with errors that name the file, the key, the value and what is
 //! allowed.
 //!
-//! Uses [`crate::units`], [`crate::piece`], [`crate::metal`] and [`crate::geom`].
+//! Uses [`crate::units`], [`crate::piece`], [`crate::metal`] and `geom`.
 
 use std::path::Path;
 
@@ -22,10 +22,11 @@ mod validate;
 
 use estimate::memory_mb;
 
+pub use crate::process::Process;
 pub use clusters::{ClusterFile, RingFile};
 pub use files::{read_regular, SketchFiles, SketchText, MAX_DESIGN_BYTES, MAX_SKETCH_BYTES};
 pub use patterns::{CurveFile, Layout, OffEdge, Pattern, PatternFile};
-pub use validate::validate_with;
+pub(crate) use validate::validate_with;
 
 use crate::pattern::Sheet;
 use crate::units::UnitSpec;
@@ -40,9 +41,9 @@ pub const MAX_MEMORY_MB: usize = 8_000;
 /// with `/usr/bin/time -v` on the bundled designs (the 432-motif Fig. 3 bangle peaks at
 /// 160 MB for 81 k estimated triangles, ~2 KB each; the 48-heart bangle 37 MB for 26 k;
 /// the US 7 ring 65 MB for 74 k), rounded up.
-pub const BYTES_PER_TRIANGLE: usize = 2_500;
+pub(crate) const BYTES_PER_TRIANGLE: usize = 2_500;
 /// Memory any build needs, MB (the program, the plain piece's tables).
-pub const BASE_MEMORY_MB: usize = 16;
+pub(crate) const BASE_MEMORY_MB: usize = 16;
 
 /// How much work a design may ask for, checked before any is done. The defaults keep a
 /// build within a workstation's memory; a caller raises them deliberately (the CLI's
@@ -82,7 +83,7 @@ pub struct Estimate {
 /// A design file as written. Unknown keys are refused.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct DesignFile {
+pub(crate) struct DesignFile {
     /// The piece.
     pub piece: PieceFile,
     /// Named clusters of units.
@@ -102,7 +103,7 @@ pub struct DesignFile {
 /// `[piece]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct PieceFile {
+pub(crate) struct PieceFile {
     /// `"bangle"` (or `"kada"`) or `"ring"`.
     pub kind: String,
     /// An Indian bangle size, `"2-6"`; a ring size, `"US 7"`, `"UK N1/2"`, `"IN 14"`,
@@ -151,7 +152,7 @@ pub struct PieceFile {
 /// are the unit's (`size_mm` is passed to the sketch's own `size_mm` when it has one).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct SketchRef {
+pub(crate) struct SketchRef {
     /// The unit name it is used by.
     pub name: String,
     /// The sketch file, relative to the design file.
@@ -161,7 +162,7 @@ pub struct SketchRef {
 /// `[build]`.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct BuildFile {
+pub(crate) struct BuildFile {
     /// Chordal tolerance, mm (default 0.01).
     pub tolerance_mm: Option<f64>,
     /// How the piece will be made: `"resin"`, `"gold-cast"`, `"silver-cast"` (default:
@@ -456,20 +457,6 @@ fn shown(x: f64) -> f64 {
     } else {
         x
     }
-}
-
-/// Validates a parsed design file within the default [`Limits`].
-pub fn validate(raw: &DesignFile, file: &str) -> Result<Design, DesignError> {
-    validate_within(raw, file, Limits::default())
-}
-
-/// Validates a parsed design file within `limits`, its sketches read beside `file`.
-pub fn validate_within(
-    raw: &DesignFile,
-    file: &str,
-    limits: Limits,
-) -> Result<Design, DesignError> {
-    validate_with(raw, file, limits, &SketchFiles::beside(Path::new(file)))
 }
 
 #[cfg(test)]

@@ -13,7 +13,7 @@ use crate::piece::Piece;
 use crate::surface::Surface;
 
 /// Validates a parsed design file within `limits`, its sketches taken from `files`.
-pub fn validate_with(
+pub(crate) fn validate_with(
     raw: &DesignFile,
     file: &str,
     limits: Limits,

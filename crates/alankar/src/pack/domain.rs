@@ -347,9 +347,10 @@ impl Surface for Torus {
     }
 }
 
-/// The test domains of `alankar pack --surface`: `disk` (unit disk), `square` (unit
-/// square), `cylinder` (radius 0.5, height 2, open), `sphere` (unit), `torus` (R 1, r 0.3).
-pub fn test_domain(name: &str) -> Option<Domain> {
+/// The reference domains the packing is measured on (beside gmsh in the packing bench,
+/// and by `alankar pack --surface`): `disk` (unit disk), `square` (unit square),
+/// `cylinder` (radius 0.5, height 2, open), `sphere` (unit), `torus` (R 1, r 0.3).
+pub fn reference_domain(name: &str) -> Option<Domain> {
     Some(match name {
         "disk" => Domain {
             name: "unit disk".into(),
@@ -439,5 +440,5 @@ pub fn test_domain(name: &str) -> Option<Domain> {
     })
 }
 
-/// The names [`test_domain`] knows.
-pub const TEST_DOMAINS: &[&str] = &["disk", "square", "cylinder", "sphere", "torus"];
+/// The names [`reference_domain`] knows.
+pub const REFERENCE_DOMAINS: &[&str] = &["disk", "square", "cylinder", "sphere", "torus"];

@@ -38,7 +38,7 @@ pub enum SizeField {
 
 /// A size field made ready for one face (the curvature field sampled on a grid over
 /// its chart and gradation-limited there).
-pub struct Prepared {
+pub(crate) struct Prepared {
     field: SizeField,
     grid: Option<Grid>,
 }
@@ -63,7 +63,7 @@ impl SizeField {
     }
 
     /// The field ready to evaluate on `face`.
-    pub fn prepare(&self, face: &dyn Face) -> Prepared {
+    pub(crate) fn prepare(&self, face: &dyn Face) -> Prepared {
         let grid = match *self {
             SizeField::Curvature {
                 angle,
@@ -159,7 +159,7 @@ impl SizeField {
 
 impl Prepared {
     /// The spacing at a point `p` whose chart position is `c`, mm.
-    pub fn at(&self, p: DVec3, c: DVec2) -> f64 {
+    pub(crate) fn at(&self, p: DVec3, c: DVec2) -> f64 {
         match &self.field {
             SizeField::Uniform(h) => *h,
             SizeField::Attractor {

@@ -62,7 +62,7 @@ struct Picture {
 }
 
 /// The circle through three points in space: centre and radius.
-pub fn circumcircle(a: DVec3, b: DVec3, c: DVec3) -> (DVec3, f64) {
+pub(crate) fn circumcircle(a: DVec3, b: DVec3, c: DVec3) -> (DVec3, f64) {
     let (ab, ac) = (b - a, c - a);
     let n = ab.cross(ac);
     let den = 2.0 * n.length_squared();

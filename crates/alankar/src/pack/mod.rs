@@ -16,7 +16,7 @@ pub mod field;
 pub mod mesh;
 pub mod piece;
 
-pub use domain::{test_domain, Domain, Face, TEST_DOMAINS};
+pub use domain::{reference_domain, Domain, Face, REFERENCE_DOMAINS};
 pub use field::SizeField;
 pub use mesh::{Metrics, Triangulation};
 
@@ -132,7 +132,7 @@ impl Rng {
 
 /// The inter-bubble force of the paper's references at w = d / l0: repulsive when
 /// closer than the stable distance l0, weakly attractive out to 1.5 l0, nothing beyond.
-pub fn force(w: f64) -> f64 {
+pub(crate) fn force(w: f64) -> f64 {
     if w >= 1.5 {
         0.0
     } else {
@@ -810,7 +810,7 @@ mod tests {
     use super::*;
 
     fn packed(name: &str, h: f64, start: Start) -> (Domain, Packing, Triangulation) {
-        let d = test_domain(name).unwrap();
+        let d = reference_domain(name).unwrap();
         let o = Options {
             start,
             ..Options::uniform(h)
@@ -991,7 +991,7 @@ mod tests {
             "random start: {:.1}%",
             m.valence6_percent
         );
-        let d = test_domain("disk").unwrap();
+        let d = reference_domain("disk").unwrap();
         let o = Options {
             field: SizeField::graded_across_x(0.1),
             ..Options::uniform(0.1)
@@ -1025,7 +1025,7 @@ mod tests {
 
     #[test]
     fn too_many_bubbles_or_a_bad_spacing_are_refused() {
-        let d = test_domain("disk").unwrap();
+        let d = reference_domain("disk").unwrap();
         assert!(matches!(
             pack(&d, &Options::uniform(1e-5)),
             Err(PackError::TooMany { .. })

@@ -8,7 +8,7 @@ use std::f64::consts::{PI, TAU};
 use glam::{DVec2, DVec3};
 
 use crate::geom::Tolerance;
-use crate::solid::Mesh;
+use crate::mesh::Mesh;
 use crate::surface::{ArcMap, Domain, Surface};
 
 /// A jhumka bell.
@@ -35,7 +35,7 @@ fn spline(points: &[DVec2], t: f64) -> DVec2 {
 
 /// A closed mesh of `section` (a closed polygon in (r, z), r ≥ 0) revolved about z in `n`
 /// steps; points on the axis (r = 0) become single poles.
-pub fn revolve(section: &[DVec2], n: usize) -> Mesh {
+pub(crate) fn revolve(section: &[DVec2], n: usize) -> Mesh {
     let m = section.len();
     let pole = |k: usize| section[k].x <= 1e-12;
     let mut vertices = Vec::new();
@@ -296,7 +296,7 @@ impl Surface for BellFace {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solid::check;
+    use crate::check::check;
 
     pub(crate) fn bell() -> Jhumka {
         Jhumka {

@@ -1,6 +1,6 @@
 //! Pieces of jewellery: their sizes, their base solid and the surface motifs lie on.
 //!
-//! Uses [`crate::geom`], [`crate::surface`] and [`crate::solid`]. For now: the bangle
+//! Uses `geom`, [`crate::surface`] and `solid`. For now: the bangle
 //! with a flat cross-section.
 
 use std::f64::consts::{PI, TAU};
@@ -8,7 +8,7 @@ use std::f64::consts::{PI, TAU};
 use glam::DVec3;
 
 use crate::geom::Tolerance;
-use crate::solid::Mesh;
+use crate::mesh::Mesh;
 use crate::surface::Cylinder;
 
 mod jhumka;
@@ -17,7 +17,8 @@ mod pendant;
 mod ring;
 mod sizes;
 
-pub use jhumka::{revolve, torus, BellFace, Jhumka};
+pub(crate) use jhumka::revolve;
+pub use jhumka::{torus, BellFace, Jhumka};
 pub use patch::{Patch, PatchFace};
 pub use pendant::{DomeFace, Pendant};
 pub use ring::{ProfileArc, RaisedTop, Ring, RingFace, RingFaces};
@@ -25,7 +26,7 @@ pub use sizes::{ring_size_mm, RING_SIZES};
 
 /// The relative error in volume (and so weight) the faceting of a piece's base may
 /// add, beside the chordal tolerance: a jeweller prices by the gram.
-pub const VOLUME_REL_TOL: f64 = 2.5e-4;
+pub(crate) const VOLUME_REL_TOL: f64 = 2.5e-4;
 
 /// How far outside the nominal bore the faceted bore's flats sit, mm: the bore's
 /// facets are tangent to a circle this much larger than nominal, so f32 rounding in
@@ -114,7 +115,7 @@ impl Bangle {
 
     /// The number of facets around: enough that the outer face (inscribed) and the bore
     /// (circumscribed about the nominal circle) stay within `tol`, and the volume within
-    /// [`VOLUME_REL_TOL`]; a multiple of 4 so the band is symmetric about both axes.
+    /// `VOLUME_REL_TOL`; a multiple of 4 so the band is symmetric about both axes.
     pub fn segments(&self, tol: Tolerance) -> usize {
         let (r, rr) = (self.inner_radius() + BORE_MARGIN_MM, self.outer_radius());
         let chordal = tol.arc_segments(rr, TAU).max({
@@ -142,13 +143,13 @@ impl Bangle {
         (self.inner_radius() + BORE_MARGIN_MM) / (PI / n as f64).cos()
     }
 
-    /// The faceting of the band built on its face ([`crate::solid::band_relief`]): the
+    /// The faceting of the band built on its face (`solid::band_relief`): the
     /// face in as few facets as the tolerance allows, its polygon enclosing the true
     /// face's area (its corners about a third of a sag outside, its flats two thirds
     /// inside, every point within the tolerance), so the weight is true without the many
     /// facets [`Bangle::segments`] needs; the bore, whose corners must stand clear of the
     /// nominal bore, in a whole multiple of the face's facets, enough to keep the weight
-    /// within [`VOLUME_REL_TOL`].
+    /// within `VOLUME_REL_TOL`.
     pub fn face_band(&self, tol: Tolerance) -> crate::solid::Band {
         let (r, rr) = (self.inner_radius(), self.outer_radius());
         let area_scale = |n: usize| 1.0 / ngon_area_ratio(n).sqrt();
@@ -517,7 +518,7 @@ pub fn measured_inner_diameter(mesh: &Mesh) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solid::check;
+    use crate::check::check;
 
     fn band() -> Bangle {
         Bangle {
@@ -604,7 +605,7 @@ mod section_tests {
             ("d", shaped(1.3, 0.0, 8.0, 2.2)),
         ] {
             let m = r.base_mesh(tol);
-            let c = crate::solid::check(&m.as_written());
+            let c = crate::check::check(&m.as_written());
             assert!(c.is_valid() && c.shells == 1, "{name}: {}", c.problems());
             let rel = (m.volume() - r.exact_volume()) / r.exact_volume();
             assert!(rel.abs() < 2e-3, "{name}: volume off by {rel}");

@@ -12,13 +12,13 @@ use nalgebra::Point4;
 
 use crate::geom::gauss_legendre;
 use crate::geom::Tolerance;
-use crate::solid::Mesh;
+use crate::mesh::Mesh;
 use crate::surface::{ArcMap, Domain, Surface};
 
 use super::FACET_PHASE;
 
 /// The most control points along either direction.
-pub const MAX_CONTROL: usize = 64;
+pub(super) const MAX_CONTROL: usize = 64;
 
 /// How much of the tightest convex radius the wall may take: the back, offset further,
 /// would fold over itself at 100%.
@@ -411,7 +411,7 @@ mod tests {
     use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
     use super::*;
-    use crate::solid::check;
+    use crate::check::check;
 
     /// A quarter of a cylinder of radius `r` about z, `len` long: the exact rational
     /// quadratic arc (weights 1, √½, 1) swept linearly along z.

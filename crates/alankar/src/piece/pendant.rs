@@ -7,7 +7,8 @@ use std::f64::consts::{PI, TAU};
 use glam::{DVec2, DVec3};
 
 use crate::geom::{Outline, Tolerance};
-use crate::solid::{extrude, triangulate, triangulate_following, Mesh, SolidError};
+use crate::mesh::Mesh;
+use crate::solid::{extrude, triangulate, triangulate_following, SolidError};
 use crate::surface::{Domain, Surface};
 
 /// A domed pendant plate.
@@ -489,7 +490,7 @@ impl Surface for DomeFace {
     }
 
     /// For a star-shaped dome, the normal of the dome t + d(1 − r²/R(θ)²) over the
-    /// [`SmoothRadius`] R: within a sag's slope of the faceted face's own, and continuous.
+    /// `SmoothRadius` R: within a sag's slope of the faceted face's own, and continuous.
     fn normal(&self, uv: DVec2) -> DVec3 {
         let Some(smooth) = &self.smooth else {
             let (su, sv) = self.partials(uv);
@@ -551,7 +552,7 @@ mod tests {
     use std::f64::consts::TAU;
 
     use super::*;
-    use crate::solid::check;
+    use crate::check::check;
 
     fn disc(r: f64) -> Outline {
         Outline::new(

@@ -8,23 +8,23 @@ use std::f64::consts::{PI, TAU};
 use glam::{DVec2, DVec3};
 
 use crate::geom::Tolerance;
-use crate::solid::Mesh;
+use crate::mesh::Mesh;
 use crate::surface::{Domain, Surface};
 
 use super::{BORE_MARGIN_MM, FACET_PHASE};
 
 /// How far outside the nominal bore a ring's bore flats stand, mm: the charts print a US 7
 /// (17.3196 mm by the formula) as 17.32 mm, and a ring must not measure under its chart.
-pub const RING_BORE_MARGIN_MM: f64 = 5e-4;
+pub(super) const RING_BORE_MARGIN_MM: f64 = 5e-4;
 
 /// The relative volume error a ring's faceting may add (0.1%, half the 0.2% a caster's
 /// weight estimate allows); finer than the bangle's, which has no curved section.
-pub const RING_VOLUME_REL_TOL: f64 = 1e-3;
+pub(super) const RING_VOLUME_REL_TOL: f64 = 1e-3;
 
 /// How far a ring's face corners may stand proud of the true face, mm, at any tolerance:
 /// under half the depth a raised motif's foot is sunk into the face (the sheet's
 /// overlap, 0.05 mm), so every foot stays in the band.
-pub const MAX_PROUD_MM: f64 = 0.02;
+pub(super) const MAX_PROUD_MM: f64 = 0.02;
 
 /// A comfort-fit ring band.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -319,7 +319,7 @@ impl Ring {
     }
 
     /// The band's two faces faceted within `tol` for the plain band and a relief built on
-    /// its face ([`crate::solid::band_relief`]), the volume kept true in few facets: the
+    /// its face (`solid::band_relief`), the volume kept true in few facets: the
     /// bore's corners lie on its arc and circumscribe it round the axis (it is never
     /// undersized), and the face's corners stand proud of it by what keeps the weight, so
     /// the plain band's volume is the exact one to rounding. `None` for a round section,
@@ -720,8 +720,8 @@ impl Surface for RingFace {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::check::check;
     use crate::piece::{measured_inner_diameter, ring_size_mm};
-    use crate::solid::check;
 
     fn us7() -> Ring {
         Ring {

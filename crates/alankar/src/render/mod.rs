@@ -18,7 +18,7 @@ use light::{background, Studio, Tone};
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
-use crate::solid::Mesh;
+use crate::mesh::Mesh;
 
 /// Where the camera looks from: an azimuth round the vertical (z) axis, 0 in front
 /// (looking along +y), and an elevation above the horizontal, degrees.
@@ -856,7 +856,7 @@ mod tests {
     #[test]
     fn a_sphere_is_drawn_whole_lit_and_alike_from_every_side() {
         let m = sphere(48);
-        assert!(crate::solid::check(&m).is_valid());
+        assert!(crate::check::check(&m).is_valid());
         let mut o = Options::square(128);
         o.supersample = 1;
         let tone = Tone::new();

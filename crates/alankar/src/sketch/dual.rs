@@ -5,11 +5,11 @@
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// Most variables one equation may touch.
-pub const N: usize = 10;
+pub(super) const N: usize = 10;
 
 /// A number with its gradient in the equation's local variables.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Dual {
+pub(super) struct Dual {
     /// The value.
     pub v: f64,
     /// ∂/∂ each local variable.
@@ -18,12 +18,12 @@ pub struct Dual {
 
 impl Dual {
     /// A constant.
-    pub fn constant(v: f64) -> Self {
+    pub(super) fn constant(v: f64) -> Self {
         Self { v, d: [0.0; N] }
     }
 
     /// Local variable `i` at value `v`.
-    pub fn var(v: f64, i: usize) -> Self {
+    pub(super) fn var(v: f64, i: usize) -> Self {
         let mut d = [0.0; N];
         d[i] = 1.0;
         Self { v, d }
@@ -38,7 +38,7 @@ impl Dual {
     }
 
     /// √x (its derivative is taken as 0 at 0).
-    pub fn sqrt(self) -> Self {
+    pub(super) fn sqrt(self) -> Self {
         let s = self.v.max(0.0).sqrt();
         self.map(s, if s > 0.0 { 0.5 / s } else { 0.0 })
     }

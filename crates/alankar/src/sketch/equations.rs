@@ -39,32 +39,32 @@ fn signed(p: DVec2, a: DVec2, b: DVec2) -> f64 {
 
 impl<'a> Vars<'a> {
     /// The unknowns `x` of `sketch` and its classes of coincident points.
-    pub fn new(sketch: &'a Sketch, x: &'a [f64], class: &'a [usize]) -> Self {
+    pub(super) fn new(sketch: &'a Sketch, x: &'a [f64], class: &'a [usize]) -> Self {
         Self { sketch, x, class }
     }
 
     /// Point `i`'s coordinates' unknowns.
-    pub fn xs(&self, i: usize) -> [usize; 2] {
+    pub(super) fn xs(&self, i: usize) -> [usize; 2] {
         [2 * i, 2 * i + 1]
     }
 
     /// Arc `i`'s radius unknown.
-    pub fn arc_r(&self, i: usize) -> usize {
+    pub(super) fn arc_r(&self, i: usize) -> usize {
         2 * self.sketch.raw.points.len() + i
     }
 
     /// Circle `i`'s radius unknown.
-    pub fn circle_r(&self, i: usize) -> usize {
+    pub(super) fn circle_r(&self, i: usize) -> usize {
         2 * self.sketch.raw.points.len() + self.sketch.raw.arcs.len() + i
     }
 
     /// Point `i` where it is.
-    pub fn pt(&self, i: usize) -> DVec2 {
+    pub(super) fn pt(&self, i: usize) -> DVec2 {
         DVec2::new(self.x[2 * i], self.x[2 * i + 1])
     }
 
     /// Line `i`'s end points.
-    pub fn line_pts(&self, i: usize) -> (usize, usize) {
+    pub(super) fn line_pts(&self, i: usize) -> (usize, usize) {
         let s = self.sketch;
         (
             s.point_index[&s.raw.lines[i].from],

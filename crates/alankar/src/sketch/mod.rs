@@ -3,7 +3,7 @@
 //! a CAD sketcher gives (degrees of freedom and what can still move; redundant and
 //! conflicting constraints by name; where an outline is open).
 //!
-//! Uses [`crate::units`] (a solved sketch is a [`Profile`]) and [`crate::geom`]. Library
+//! Uses [`crate::units`] (a solved sketch is a [`Profile`]) and `geom`. Library
 //! units built of arcs have sketches here too ([`LIBRARY`]), which re-solve to the
 //! library's closed forms.
 
@@ -47,7 +47,7 @@ pub enum Value {
 /// A line segment between two named points.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct LineFile {
+pub(crate) struct LineFile {
     /// Its name.
     pub name: String,
     /// Start point.
@@ -62,7 +62,7 @@ pub struct LineFile {
 /// A circular arc, counter-clockwise from `start` to `end` about `centre`.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ArcFile {
+pub(crate) struct ArcFile {
     /// Its name.
     pub name: String,
     /// Centre point.
@@ -79,7 +79,7 @@ pub struct ArcFile {
 /// A full circle.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct CircleFile {
+pub(crate) struct CircleFile {
     /// Its name.
     pub name: String,
     /// Centre point.
@@ -94,7 +94,7 @@ pub struct CircleFile {
 /// One constraint.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ConstraintFile {
+pub(crate) struct ConstraintFile {
     /// What it says: `coincident`, `tangent`, `distance`, … (see [`KINDS`]).
     pub kind: String,
     /// The entities it applies to, by name.
@@ -108,7 +108,7 @@ pub struct ConstraintFile {
 /// A sketch file as written.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct SketchFile {
+pub(crate) struct SketchFile {
     /// The profile's name.
     pub name: Option<String>,
     /// The symmetry class it claims (checked): `one-axis`, `two-axes`, `rotational-N`,

@@ -7,7 +7,7 @@ use super::dual::{Dual, N};
 
 /// One scalar equation `residual(x[vars]) = 0`.
 #[derive(Clone, Debug)]
-pub struct Equation {
+pub(super) struct Equation {
     /// The constraint it comes from (index into the sketch's constraints; built-in
     /// equations of entities are numbered after them).
     pub owner: usize,
@@ -19,7 +19,7 @@ pub struct Equation {
 
 /// The forms of equation, each over its local variables (listed per variant).
 #[derive(Clone, Debug)]
-pub enum Residual {
+pub(super) enum Residual {
     /// Σ cᵢ·vᵢ + k.
     Linear {
         /// One coefficient per variable.
@@ -87,7 +87,7 @@ fn dot(a: P, b: P) -> Dual {
 
 impl Residual {
     /// The residual at local values `v`.
-    pub fn eval(&self, v: &[Dual]) -> Dual {
+    pub(super) fn eval(&self, v: &[Dual]) -> Dual {
         let p = |i: usize| (v[i], v[i + 1]);
         match self {
             Residual::Linear { coeffs, k } => coeffs
@@ -193,7 +193,7 @@ fn cholesky_solve(mut a: Vec<Vec<f64>>, b: &[f64]) -> Option<Vec<f64>> {
 
 /// How a solve ended.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Outcome {
+pub(super) struct Outcome {
     /// The unknowns at the end.
     pub x: Vec<f64>,
     /// Largest |residual| at the end.
@@ -205,10 +205,10 @@ pub struct Outcome {
 }
 
 /// Residual below which an equation holds, in mm (or, for angle equations, their sine).
-pub const TOLERANCE: f64 = 1e-10;
+pub(super) const TOLERANCE: f64 = 1e-10;
 
 /// Solves `eqs` from `x0`, each step the least change that reduces the residuals.
-pub fn solve(eqs: &[Equation], x0: &[f64], max_iterations: usize) -> Outcome {
+pub(super) fn solve(eqs: &[Equation], x0: &[f64], max_iterations: usize) -> Outcome {
     let mut x = x0.to_vec();
     let (mut f, mut jac) = evaluate(eqs, &x);
     let mut cost = norm2(&f);
@@ -272,7 +272,7 @@ pub fn solve(eqs: &[Equation], x0: &[f64], max_iterations: usize) -> Outcome {
 
 /// The rank structure of the Jacobian at `x`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Analysis {
+pub(super) struct Analysis {
     /// Rank of the Jacobian.
     pub rank: usize,
     /// For each equation that depends on earlier ones: (it, the equations it depends on).
@@ -283,7 +283,7 @@ pub struct Analysis {
 
 /// Gram–Schmidt over the Jacobian's rows, in equation order, tracking each reduced row
 /// as a combination of the original rows.
-pub fn analyse(eqs: &[Equation], x: &[f64]) -> Analysis {
+pub(super) fn analyse(eqs: &[Equation], x: &[f64]) -> Analysis {
     let (_, jac) = evaluate(eqs, x);
     let n = x.len();
     let mut basis: Vec<(Vec<f64>, Vec<f64>)> = Vec::new(); // (unit row, combination)

@@ -17,8 +17,8 @@ use std::collections::HashMap;
 use glam::{DVec2, DVec3};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
-use super::mesh::Mesh;
 use super::relief::{sharp_angle, Lift, Shape};
+use crate::mesh::Mesh;
 use crate::surface::{SheetChart, Surface};
 
 /// The plain band a relief stands on.
@@ -42,7 +42,7 @@ pub struct Band {
 /// each face a polygon round the axis at each of its rows across the sheet, every facet
 /// the patch between two columns and two rows. A straight band has one row of facets
 /// across; a shaped section (a ring's domed face and comfort bore) has many.
-pub trait Faces {
+pub(crate) trait Faces {
     /// Facets round the face, and round the bore: a whole multiple of the face's.
     fn segments(&self) -> (usize, usize);
     /// The sheet heights of the face's rows on a sheet `width` mm across: 0 first and
@@ -96,7 +96,7 @@ impl Band {
 
 /// What a region of the sheet does to the band.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Rise {
+pub(crate) enum Rise {
     /// Raised (a positive height) or sunk (negative) this many mm along the surface's
     /// normals.
     By(f64),
@@ -106,7 +106,7 @@ pub enum Rise {
 
 /// A region of the sheet and what it does.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Region {
+pub(crate) struct Region {
     /// The region: outer loop counter-clockwise, holes clockwise, sheet mm.
     pub shape: Shape,
     /// What it does.
@@ -119,7 +119,7 @@ const EDGE_CLEARANCE_MM: f64 = 1e-3;
 /// The band of `surface` (its outer face, `chart` its sheet) with `regions` raised, sunk
 /// or cut through, as one closed mesh; `None` where it cannot be built this way (see the
 /// module).
-pub fn band_relief(
+pub(crate) fn band_relief(
     faces: &dyn Faces,
     surface: &dyn Surface,
     chart: SheetChart,
@@ -815,9 +815,9 @@ fn zip_rings(outer: &[(f64, u32)], inner: &[(f64, u32)], upper: bool, out: &mut 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::check::check;
     use crate::geom::Tolerance;
     use crate::piece::Bangle;
-    use crate::solid::check::check;
 
     /// The reference bangle's band (2-6, 12 × 1.6 mm).
     fn reference() -> (Bangle, Band) {

@@ -3,16 +3,16 @@
 use manifold_rust::manifold::Manifold;
 use manifold_rust::types::{Error as ManifoldError, MeshGLP};
 
-use super::mesh::Mesh;
 use super::SolidError;
+use crate::mesh::Mesh;
 
 /// A solid held by the boolean kernel.
 #[derive(Clone)]
-pub struct Kernel(Manifold);
+pub(crate) struct Kernel(Manifold);
 
 impl Kernel {
     /// Imports `mesh`, which must be closed and manifold by index (the kernel's rule).
-    pub fn import(mesh: &Mesh, what: &str) -> Result<Self, SolidError> {
+    pub(crate) fn import(mesh: &Mesh, what: &str) -> Result<Self, SolidError> {
         let gl = MeshGLP::<f64, u32> {
             num_prop: 3,
             vert_properties: mesh.vertices.iter().flat_map(|p| [p.x, p.y, p.z]).collect(),
@@ -25,7 +25,7 @@ impl Kernel {
     }
 
     /// This solid's mesh.
-    pub fn mesh(&self) -> Mesh {
+    pub(crate) fn mesh(&self) -> Mesh {
         let gl: MeshGLP<f64, u32> = self.0.get_mesh_glp(-1);
         let np = gl.num_prop as usize;
         Mesh {
@@ -43,14 +43,14 @@ impl Kernel {
     }
 
     /// self ∪ other.
-    pub fn union(&self, other: &Self) -> Result<Self, SolidError> {
+    pub(crate) fn union(&self, other: &Self) -> Result<Self, SolidError> {
         let m = self.0.union(&other.0);
         status(&m, "union")?;
         Ok(Self(m))
     }
 
     /// self − other.
-    pub fn difference(&self, other: &Self) -> Result<Self, SolidError> {
+    pub(crate) fn difference(&self, other: &Self) -> Result<Self, SolidError> {
         let m = self.0.difference(&other.0);
         status(&m, "difference")?;
         Ok(Self(m))
@@ -58,7 +58,7 @@ impl Kernel {
 
     /// This solid with edges shorter than `tolerance` mm collapsed and faces within it of
     /// coplanar merged, so no feature is finer than what a file's f32 coordinates hold.
-    pub fn simplify(&self, tolerance: f64) -> Result<Self, SolidError> {
+    pub(crate) fn simplify(&self, tolerance: f64) -> Result<Self, SolidError> {
         let m = self.0.simplify(tolerance);
         status(&m, "simplify")?;
         Ok(Self(m))
@@ -66,7 +66,7 @@ impl Kernel {
 
     /// The union of all `parts` by a balanced binary tree: each level halves the count,
     /// so every boolean works on operands of similar size.
-    pub fn union_all(mut parts: Vec<Self>) -> Result<Option<Self>, SolidError> {
+    pub(crate) fn union_all(mut parts: Vec<Self>) -> Result<Option<Self>, SolidError> {
         while parts.len() > 1 {
             let mut next = Vec::with_capacity(parts.len().div_ceil(2));
             let mut it = parts.into_iter();
@@ -94,8 +94,8 @@ fn status(m: &Manifold, what: &str) -> Result<(), SolidError> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::mesh::tests::cuboid;
     use super::*;
+    use crate::mesh::tests::cuboid;
     use glam::DVec3;
 
     #[test]

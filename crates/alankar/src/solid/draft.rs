@@ -14,7 +14,7 @@ use super::SolidError;
 /// A drafted region's triangulation: its points, triangles (counter-clockwise) and each
 /// point's height.
 #[derive(Clone, Debug, Default)]
-pub struct Drafted {
+pub(crate) struct Drafted {
     /// Points on the sheet, mm.
     pub points: Vec<DVec2>,
     /// Triangles inside the region.
@@ -34,7 +34,7 @@ const MAX_DRAFT_POINTS: usize = 400_000;
 /// a constraint, so the flat face is exact; where the shape is narrower than twice the
 /// inset (sharp points, cusps) the wall rises to a ridge, and triangles there are split
 /// until the ridge is within `tol`.
-pub fn drafted(
+pub(crate) fn drafted(
     shape: &Shape,
     inset: f64,
     span: (f64, f64),
@@ -211,7 +211,7 @@ pub(super) fn follow(
 /// `shape` triangulated to `max_edge` and then until `height` is within `tol` mm of
 /// linear on every triangle ([`follow`]): for a face whose height turns a crease that
 /// edges on the curvature alone would cut across.
-pub fn triangulate_following(
+pub(crate) fn triangulate_following(
     shape: &Shape,
     max_edge: f64,
     tol: f64,

@@ -1,29 +1,20 @@
-//! Solids: the triangle mesh, motif bodies laid on a surface, booleans, and the checker
-//! that every mesh handed out must pass.
+//! Solids: motif bodies laid on a surface, a piece's relief built on its face, and the
+//! boolean kernel.
 //!
-//! Uses [`crate::geom`] and [`crate::surface`]; the boolean kernel is `manifold-rust`.
+//! Uses `geom` and [`crate::surface`]; the boolean kernel is `manifold-rust`.
 
 mod band;
 mod boolean;
-pub mod check;
-mod clash;
 mod draft;
-mod mend;
-mod mesh;
 mod plate;
 mod relief;
 
-pub use band::{band_relief, Band, Faces, Region, Rise};
-pub use boolean::Kernel;
-pub use check::{check, edges_closed_and_oriented, open_edges, shell_bounds, MeshChecks};
-pub use clash::{clashes, first_clash};
-pub use draft::{drafted, triangulate_following, Drafted};
-pub use mend::{check_mended, collapse_short_edges, flat_when_written, flip_flat_triangles};
-pub use mesh::Mesh;
-pub use plate::{plate_relief, Plate};
-pub use relief::{
-    extrude, extrude_heights, extrude_on_surface, extrude_parts, extrude_wrapped, has_sharp_tips,
-    near_focus, triangulate, Body, Shape,
+pub(crate) use band::{band_relief, Band, Faces, Region, Rise};
+pub(crate) use boolean::Kernel;
+pub(crate) use draft::triangulate_following;
+pub(crate) use plate::{plate_relief, Plate};
+pub(crate) use relief::{
+    extrude, extrude_parts, extrude_wrapped, has_sharp_tips, near_focus, triangulate, Body,
 };
 
 /// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an
@@ -51,7 +42,9 @@ pub enum SolidError {
 
 /// The checks of a mesh as a file will hold it ([`Mesh::as_written`]), any problem turned
 /// into an error.
-pub fn ensure_valid(c: MeshChecks) -> Result<MeshChecks, SolidError> {
+pub(crate) fn ensure_valid(
+    c: crate::check::MeshChecks,
+) -> Result<crate::check::MeshChecks, SolidError> {
     if c.is_valid() {
         Ok(c)
     } else {

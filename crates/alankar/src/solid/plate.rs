@@ -17,8 +17,8 @@ use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, PositionInTriangulation, Triangulation};
 
 use super::band::{label_faces, region_lift, Region, OUTSIDE};
-use super::mesh::Mesh;
 use super::relief::Lift;
+use crate::mesh::Mesh;
 use crate::surface::{SheetChart, Surface};
 
 type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
@@ -26,7 +26,7 @@ type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
 /// The plain plate a relief stands on: its face's triangulation in the plate's plane
 /// (counter-clockwise, covering the outline), each point's height, and how a sheet point
 /// (mm) maps into the plane. The back is the plane z = 0.
-pub struct Plate<'a> {
+pub(crate) struct Plate<'a> {
     /// The face's points, plate mm.
     pub points: &'a [DVec2],
     /// The face's triangles, counter-clockwise.
@@ -41,7 +41,7 @@ pub struct Plate<'a> {
 
 /// The plate with `regions` (sheet mm) raised, sunk or pierced, as one closed mesh;
 /// `None` where it cannot be built this way (see the module).
-pub fn plate_relief(
+pub(crate) fn plate_relief(
     plate: &Plate,
     surface: &dyn Surface,
     chart: SheetChart,
@@ -552,10 +552,10 @@ fn reached(cdt: &Cdt, starts: &[(u32, u32)], barrier: &HashSet<(u32, u32)>) -> O
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::check::check;
     use crate::geom::{Outline, Tolerance};
     use crate::piece::Pendant;
     use crate::solid::band::Rise;
-    use crate::solid::check;
 
     fn square(lo: DVec2, side: f64) -> Vec<DVec2> {
         vec![
@@ -605,7 +605,7 @@ mod tests {
             region(DVec2::new(4.5, 4.0), 1.5, Rise::By(0.2)),
         ];
         let m = plate_relief(&plate, &surface, chart, &regions).expect("built on the face");
-        let c = check::check(&m.as_written());
+        let c = check(&m.as_written());
         assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
         let want = 100.0 + 4.0 * 0.5 - 4.0 * 1.0 - 9.0 * 0.3 + 2.25 * 0.2;
         assert!((m.volume() - want).abs() < 1e-9, "{} vs {want}", m.volume());

@@ -9,17 +9,17 @@ use rayon::prelude::*;
 use spade::{ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation};
 
 use super::draft::drafted;
-use super::mesh::Mesh;
 use super::SolidError;
+use crate::mesh::Mesh;
 use crate::surface::{SheetChart, Surface};
 
 /// A connected region of the sheet: its outer loop (counter-clockwise) then its holes
 /// (clockwise), in mm.
-pub type Shape = Vec<Vec<DVec2>>;
+pub(crate) type Shape = Vec<Vec<DVec2>>;
 
 /// How a motif body stands on its surface.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Body {
+pub(crate) struct Body {
     /// Lower offset from the surface, mm.
     pub h_low: f64,
     /// Upper offset, mm.
@@ -38,8 +38,9 @@ pub struct Body {
 /// of `shapes`; facets no longer than `max_edge` mm. Shapes must not overlap one another
 /// (union them first); the result has one shell per shape. With `through`, the offsets
 /// run along the surface's piercing direction ([`Surface::through_point`]). With an
-/// inset, the walls are drafted ([`drafted`]).
-pub fn extrude_on_surface(
+/// inset, the walls are drafted ([`drafted`]). (The build uses [`extrude_parts`].)
+#[cfg(test)]
+pub(crate) fn extrude_on_surface(
     shapes: &[Shape],
     surface: &dyn Surface,
     chart: SheetChart,
@@ -57,7 +58,7 @@ pub fn extrude_on_surface(
 /// [`Surface::relief_centre`] — together (one continuous field, so neighbours' walls
 /// never cross), then each shape cut or raised along its own [`Rays`] alone (its field
 /// is its own, and a neighbour's walls may lean across its gap).
-pub fn extrude_parts(
+pub(crate) fn extrude_parts(
     shapes: &[Shape],
     surface: &dyn Surface,
     chart: SheetChart,
@@ -118,7 +119,7 @@ pub fn extrude_parts(
 /// refinement), joined there into one triangulation of the wrapped region, and raised
 /// along the surface's own directions in one body with no wall at the cuts. The other
 /// shapes are extruded as [`extrude_parts`] does.
-pub fn extrude_wrapped(
+pub(crate) fn extrude_wrapped(
     halves: &[Vec<Shape>; 2],
     half: f64,
     surface: &dyn Surface,
@@ -251,7 +252,7 @@ pub fn extrude_wrapped(
 
 /// Whether a body between offsets `span` mm may reach near where `surface`'s normals
 /// meet somewhere ([`FOCUS`] of its tightest radius of curvature).
-pub fn near_focus(surface: &dyn Surface, span: (f64, f64)) -> bool {
+pub(crate) fn near_focus(surface: &dyn Surface, span: (f64, f64)) -> bool {
     (-span.0).max(span.1) > FOCUS * surface.min_curvature_radius()
 }
 
@@ -259,7 +260,7 @@ pub fn near_focus(surface: &dyn Surface, span: (f64, f64)) -> bool {
 /// apart for a body between offsets `span` mm on `surface` ([`sharp_angle`]): its walls
 /// may cross where it cannot take rays of its own (joined round the piece), or where its
 /// own rays do not hold it (a draft's ridge).
-pub fn has_sharp_tips<'a>(
+pub(crate) fn has_sharp_tips<'a>(
     shapes: impl IntoIterator<Item = &'a Shape>,
     surface: &dyn Surface,
     span: (f64, f64),
@@ -487,7 +488,7 @@ fn has_sharp_corner(shape: &Shape, sharp: f64) -> bool {
 
 /// A constrained Delaunay triangulation of one shape, refined to `max_edge`; returns the
 /// points and the triangles inside the shape, counter-clockwise.
-pub fn triangulate(
+pub(crate) fn triangulate(
     shape: &Shape,
     max_edge: f64,
 ) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
@@ -567,7 +568,7 @@ pub(super) fn refined(
 
 /// Extrudes a triangulated region between two heights through `lift(point, h)`; the top
 /// (h_high) faces outward along +h, the walls along the region's boundary.
-pub fn extrude(
+pub(crate) fn extrude(
     points: &[DVec2],
     tris: &[[u32; 3]],
     lift: impl Fn(DVec2, f64) -> glam::DVec3,
@@ -582,7 +583,7 @@ pub fn extrude(
 /// the top (`high`): a drafted wall's height field. The walls join the boundary's
 /// bottom and top points; where the two heights are equal (a drafted wall's foot) the
 /// top and bottom share the point and meet in an edge.
-pub fn extrude_heights(
+pub(crate) fn extrude_heights(
     points: &[DVec2],
     tris: &[[u32; 3]],
     lift: impl Fn(DVec2, f64) -> glam::DVec3,
@@ -650,7 +651,7 @@ pub fn extrude_heights(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solid::check::check;
+    use crate::check::check;
     use crate::solid::draft::{triangulate_following, Drafted};
     use crate::surface::Cylinder;
 

@@ -25,7 +25,7 @@ pub struct ParamDef {
 }
 
 /// The validated parameter values a builder reads, by name.
-pub struct Values<'a> {
+pub(super) struct Values<'a> {
     defs: &'a [ParamDef],
     values: Vec<f64>,
 }

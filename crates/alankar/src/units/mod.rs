@@ -2,7 +2,7 @@
 //! exact closed profiles made of their true primitives — lines, circular arcs and the
 //! paper's heart curve — tessellated only on request, to a [`Tolerance`].
 //!
-//! Uses [`crate::geom`] only. Every unit is sized by `size_mm` (its height along +y, its
+//! Uses `geom` only. Every unit is sized by `size_mm` (its height along +y, its
 //! "up"), takes named parameters with ranges ([`ParamDef`]), and carries the symmetry
 //! class of the paper's Table 1 ([`Symmetry`]), which [`Profile::symmetry_residual`]
 //! measures on the exact curves.

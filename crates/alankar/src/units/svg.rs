@@ -63,7 +63,7 @@ pub fn document(w: f64, h: f64) -> String {
 }
 
 /// `s` with the characters XML gives meaning to escaped.
-pub fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

@@ -6,7 +6,7 @@ pub(crate) fn check_file(path: &Path, json: Option<&Path>) -> Result<(), Failure
     let t = Instant::now();
     let bodies = alankar::import::read_bodies(path).map_err(input)?;
     let mesh = alankar::import::merged(&bodies);
-    let c = alankar::solid::check(&mesh);
+    let c = alankar::check::check(&mesh);
     let area = mesh.area();
     let (lo, hi) = mesh.bounds().unwrap_or_default();
     let size = hi - lo;
@@ -39,9 +39,9 @@ pub(crate) fn check_file(path: &Path, json: Option<&Path>) -> Result<(), Failure
     );
     // A file of several bodies (a 3MF's objects: a setting and its stones, the parts of a
     // set) is valid when each is a valid solid of one shell and none crosses another.
-    let each: Vec<(String, alankar::solid::MeshChecks)> = bodies
+    let each: Vec<(String, alankar::check::MeshChecks)> = bodies
         .iter()
-        .map(|b| (b.name.clone(), alankar::solid::check(&b.mesh)))
+        .map(|b| (b.name.clone(), alankar::check::check(&b.mesh)))
         .collect();
     if bodies.len() > 1 {
         say!("  bodies:     {}", bodies.len());
@@ -89,7 +89,7 @@ pub(crate) fn check_file(path: &Path, json: Option<&Path>) -> Result<(), Failure
 
 /// Whether the mesh is closed, oriented and manifold, with the first open edges; its
 /// degenerate triangles, crossings and shells (each shell's place).
-fn say_topology(mesh: &alankar::solid::Mesh, c: &alankar::solid::MeshChecks) {
+fn say_topology(mesh: &alankar::Mesh, c: &alankar::check::MeshChecks) {
     let yes = |b: bool| if b { "yes" } else { "NO" };
     say!(
         "  closed:     {} ({} open edges)",
@@ -97,7 +97,7 @@ fn say_topology(mesh: &alankar::solid::Mesh, c: &alankar::solid::MeshChecks) {
         c.open_edges
     );
     if c.open_edges > 0 {
-        let open = alankar::solid::open_edges(mesh);
+        let open = alankar::check::open_edges(mesh);
         for (a, b) in open.iter().take(3) {
             let (p, q) = (mesh.vertices[*a as usize], mesh.vertices[*b as usize]);
             say!(
@@ -130,7 +130,7 @@ fn say_topology(mesh: &alankar::solid::Mesh, c: &alankar::solid::MeshChecks) {
     say!("  self-intersecting pairs: {}", c.self_intersections);
     say!("  shells:     {}", c.shells);
     if c.shells > 1 {
-        for (k, (n, lo, hi)) in alankar::solid::shell_bounds(mesh).iter().enumerate() {
+        for (k, (n, lo, hi)) in alankar::check::shell_bounds(mesh).iter().enumerate() {
             say!(
                 "    shell {}: {n} triangles, ({:.3}, {:.3}, {:.3}) to ({:.3}, {:.3}, {:.3}) mm",
                 k + 1,
@@ -146,7 +146,7 @@ fn say_topology(mesh: &alankar::solid::Mesh, c: &alankar::solid::MeshChecks) {
 }
 
 /// The verdict on a file of `bodies` bodies checked together as `c`.
-fn verdict(valid: bool, bodies: usize, c: &alankar::solid::MeshChecks) -> String {
+fn verdict(valid: bool, bodies: usize, c: &alankar::check::MeshChecks) -> String {
     if valid && bodies > 1 {
         format!("{} valid solids, none crossing another", bodies)
     } else if valid {
@@ -169,7 +169,7 @@ fn verdict(valid: bool, bodies: usize, c: &alankar::solid::MeshChecks) -> String
 
 /// What was found of the whole file, for its JSON.
 struct Findings<'a> {
-    checks: &'a alankar::solid::MeshChecks,
+    checks: &'a alankar::check::MeshChecks,
     valid: bool,
     area: f64,
     size: [f64; 3],
@@ -181,7 +181,7 @@ fn write_json(
     p: &Path,
     path: &Path,
     f: &Findings,
-    each: &[(String, alankar::solid::MeshChecks)],
+    each: &[(String, alankar::check::MeshChecks)],
     bodies: &[alankar::import::Body],
 ) -> Result<(), Failure> {
     let doc = serde_json::json!({

@@ -47,7 +47,7 @@ pub(crate) fn render(
     };
     let finish = render::Finish::of_metal(metal.unwrap_or(&metal_key));
     let t = Instant::now();
-    let closed = alankar::solid::edges_closed_and_oriented(&mesh);
+    let closed = alankar::check::edges_closed_and_oriented(&mesh);
     let pic = match turntable {
         Some(n) => render::turntable(&mesh, finish, n, view.elevation_deg, size.clamp(16, 2048)),
         None => render::render(

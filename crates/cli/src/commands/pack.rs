@@ -52,11 +52,11 @@ pub(crate) fn pack(a: &PackArgs) -> Result<(), Failure> {
     if let Some(path) = &a.design {
         return pack_design(path, a);
     }
-    let domain = pack::test_domain(&a.surface).ok_or_else(|| {
+    let domain = pack::reference_domain(&a.surface).ok_or_else(|| {
         input(anyhow::anyhow!(
             "--surface {:?}: allowed: {}",
             a.surface,
-            pack::TEST_DOMAINS.join(", ")
+            pack::REFERENCE_DOMAINS.join(", ")
         ))
     })?;
     let positive = |name: &str, v: f64| {

@@ -82,7 +82,7 @@ pub struct Config {
 
 /// A built solid the page may draw.
 struct Solid {
-    mesh: Arc<alankar::solid::Mesh>,
+    mesh: Arc<alankar::Mesh>,
     metal: &'static str,
     view: render::View,
 }
@@ -330,7 +330,7 @@ async fn unit_svg(
     if q.contains_key("tile") {
         let (lo, hi) = p.bounds();
         let m = 0.06 * (hi - lo).max_element();
-        let d = units::svg::path_data(&p, 0.0, 0.0, alankar::geom::Tolerance::default());
+        let d = units::svg::path_data(&p, 0.0, 0.0, alankar::Tolerance::default());
         let doc = format!(
             r##"<svg xmlns="http://www.w3.org/2000/svg" viewBox="{:.4} {:.4} {:.4} {:.4}"><path d="{d}" fill="#c9a13b" stroke="#6b4e12" stroke-width="{:.4}" fill-rule="evenodd"/></svg>"##,
             lo.x - m,
@@ -537,7 +537,7 @@ impl App {
     /// Draws `mesh` as `options` say, in a drawing slot.
     async fn draw(
         &self,
-        mesh: Arc<alankar::solid::Mesh>,
+        mesh: Arc<alankar::Mesh>,
         options: render::Options,
     ) -> Result<Vec<u8>, Refusal> {
         in_slot(&self.draws, DRAW_LIMIT, "drawing", move |_| {

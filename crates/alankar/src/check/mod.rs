@@ -10,9 +10,13 @@ use std::collections::HashMap;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
-use super::clash::{clashes_with, fans, Fan};
-use super::mesh::Mesh;
+use self::clash::{clashes_with, fans, Fan};
+
+pub(crate) mod clash;
+
 use crate::geom::orient2d;
+use crate::mesh::Mesh;
+pub use clash::{clashes, first_clash};
 
 /// What the checker found; every count is zero for a valid solid.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -204,7 +208,7 @@ fn shells(mesh: &Mesh) -> usize {
 
 /// For each vertex of `mesh`, a label shared by every vertex of its connected piece
 /// (triangles joined by a vertex).
-fn pieces(mesh: &Mesh) -> Vec<u32> {
+pub(crate) fn pieces(mesh: &Mesh) -> Vec<u32> {
     let n = mesh.vertices.len();
     let mut parent: Vec<u32> = (0..n as u32).collect();
     fn root(p: &mut [u32], mut x: u32) -> u32 {
@@ -223,46 +227,6 @@ fn pieces(mesh: &Mesh) -> Vec<u32> {
         }
     }
     (0..n as u32).map(|v| root(&mut parent, v)).collect()
-}
-
-/// `mesh` with every sealed cavity filled: a connected piece whose signed volume is
-/// negative (turned inside out, so it bounds a void in the piece around it) is dropped,
-/// with the vertices only it used. Returns the mesh and the volume filled, mm³. (Where a
-/// motif's foot spans a valley of the face, the kernel can seal a pocket a few µm deep
-/// under it; a cast cannot hold a sealed void, and the solid must be one shell.)
-pub fn fill_cavities(mesh: Mesh) -> (Mesh, f64) {
-    let n = mesh.vertices.len();
-    let piece = pieces(&mesh);
-    // Each piece's signed volume, under its label (a vertex index).
-    let mut volume = vec![0.0; n];
-    let mut seen = vec![false; n];
-    let mut count = 0;
-    for t in 0..mesh.triangles.len() {
-        let [a, b, c] = mesh.corners(t);
-        let k = piece[mesh.triangles[t][0] as usize] as usize;
-        count += usize::from(!std::mem::replace(&mut seen[k], true));
-        volume[k] += a.dot(b.cross(c)) / 6.0;
-    }
-    let filled: f64 = volume.iter().filter(|&&v| v < 0.0).sum();
-    if count < 2 || filled == 0.0 {
-        return (mesh, 0.0);
-    }
-    let mut keep = vec![u32::MAX; n];
-    let mut out = Mesh::default();
-    for t in &mesh.triangles {
-        if volume[piece[t[0] as usize] as usize] < 0.0 {
-            continue;
-        }
-        let t = t.map(|i| {
-            if keep[i as usize] == u32::MAX {
-                keep[i as usize] = out.vertices.len() as u32;
-                out.vertices.push(mesh.vertices[i as usize]);
-            }
-            keep[i as usize]
-        });
-        out.triangles.push(t);
-    }
-    (out, -filled)
 }
 
 /// Each connected piece of `mesh`: its triangles and bounding box, the largest first
@@ -289,8 +253,8 @@ pub fn shell_bounds(mesh: &Mesh) -> Vec<(usize, glam::DVec3, glam::DVec3)> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::mesh::tests::cuboid;
     use super::*;
+    use crate::mesh::tests::cuboid;
 
     #[test]
     fn a_box_is_a_valid_solid() {
@@ -299,34 +263,6 @@ mod tests {
         assert!(c.is_valid(), "{}", c.problems());
         assert_eq!(c.shells, 1);
         assert!((c.volume_mm3 - 1.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn a_sealed_cavity_is_filled_and_a_loose_piece_kept() {
-        // A 4 mm cube with a 1 mm void inside (the inner cube turned inside out).
-        let mut m = cuboid(DVec3::ZERO, DVec3::splat(4.0));
-        let mut void = cuboid(DVec3::splat(1.5), DVec3::splat(2.5));
-        for t in &mut void.triangles {
-            t.swap(1, 2);
-        }
-        m.append(&void);
-        let c = check(&m);
-        assert_eq!(c.shells, 2);
-        assert!((c.volume_mm3 - 63.0).abs() < 1e-12);
-        let (filled, volume) = fill_cavities(m);
-        assert!((volume - 1.0).abs() < 1e-12, "{volume}");
-        let c = check(&filled);
-        assert!(c.is_valid(), "{}", c.problems());
-        assert_eq!(
-            (c.shells, filled.vertices.len(), filled.triangles.len()),
-            (1, 8, 12)
-        );
-        assert!((c.volume_mm3 - 64.0).abs() < 1e-12);
-        // A loose piece outside is the design's to answer for: kept.
-        let mut apart = cuboid(DVec3::ZERO, DVec3::ONE);
-        apart.append(&cuboid(DVec3::splat(2.0), DVec3::splat(3.0)));
-        let (kept, volume) = fill_cavities(apart);
-        assert_eq!((volume, check(&kept).shells), (0.0, 2));
     }
 
     #[test]

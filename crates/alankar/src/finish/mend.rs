@@ -11,15 +11,15 @@ use std::collections::HashSet;
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::check::{self, MeshChecks};
-use super::clash::{self, Box3};
-use super::mesh::Mesh;
+use crate::check::clash::{self, Box3};
+use crate::check::{self, MeshChecks};
+use crate::mesh::Mesh;
 
 /// `mesh` with every edge shorter than `min_mm` collapsed to its first end where that
 /// keeps the surface a manifold (the two ends share no neighbour but the edge's two
 /// opposite corners); the two triangles on the edge go. For needles a boolean left that
 /// rounding to f32 would fold.
-pub fn collapse_short_edges(mesh: Mesh, min_mm: f64) -> Mesh {
+pub(crate) fn collapse_short_edges(mesh: Mesh, min_mm: f64) -> Mesh {
     let short: Vec<(u32, u32)> = mesh
         .triangles
         .iter()
@@ -145,7 +145,7 @@ fn mend_slivers(mesh: Mesh, clashes: &[(u32, u32)], max_mm: f64) -> (Mesh, Vec<B
 /// the triangles near what it changed are tested again ([`check::clashes_near`]: a pair
 /// of triangles neither of which moved, nor clashed before, cannot clash now), and the
 /// mesh handed back is checked whole. The mesh is `None` where nothing was mended.
-pub fn check_mended(mesh: &Mesh, max_mm: f64, rounds: usize) -> (MeshChecks, Option<Mesh>) {
+pub(crate) fn check_mended(mesh: &Mesh, max_mm: f64, rounds: usize) -> (MeshChecks, Option<Mesh>) {
     let (checks, mut pairs) = check::check_and_clashes(mesh);
     if checks.self_intersections == 0 || !checks.manifold {
         return (checks, None);
@@ -192,7 +192,7 @@ fn flat_triangles(mesh: &Mesh) -> Vec<usize> {
 }
 
 /// How many triangles of `mesh` are flat (exactly collinear or repeated corners).
-pub fn flat_when_written(mesh: &Mesh) -> usize {
+pub(crate) fn flat_when_written(mesh: &Mesh) -> usize {
     flat_triangles(mesh).len()
 }
 
@@ -200,7 +200,7 @@ pub fn flat_when_written(mesh: &Mesh) -> usize {
 /// with the triangle across that edge: (a, b, c) with c on ab and (b, a, d) become
 /// (a, d, c) and (d, b, c), the same surface without the flat one. Left as it is where the
 /// flip would duplicate an edge or the corners coincide.
-pub fn flip_flat_triangles(mut mesh: Mesh) -> Mesh {
+pub(crate) fn flip_flat_triangles(mut mesh: Mesh) -> Mesh {
     for _ in 0..4 {
         let flat = flat_triangles(&mesh);
         if flat.is_empty() {

@@ -7,8 +7,8 @@ use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use robust::{orient3d, Coord3D};
 
-use super::mesh::Mesh;
 use crate::geom::{orient2d, segments_cross};
+use crate::mesh::Mesh;
 
 pub(crate) fn c3(p: DVec3) -> Coord3D<f64> {
     Coord3D {
@@ -76,7 +76,7 @@ pub(crate) fn pair_clashes(mesh: &Mesh, fans: &[Fan], s: u32, t: u32) -> bool {
 /// that clash now: a pair neither of which changed or clashed, and whose shared corners'
 /// fans did not change (a changed fan has a changed triangle at its corner, so in `near`),
 /// clashes no more than it did.
-pub(super) fn clashes_near(mesh: &Mesh, near: &[Box3]) -> (Vec<(u32, u32)>, bool) {
+pub(crate) fn clashes_near(mesh: &Mesh, near: &[Box3]) -> (Vec<(u32, u32)>, bool) {
     let n = mesh.triangles.len();
     if near.is_empty() || n < 2 {
         return (Vec::new(), false);
@@ -217,7 +217,7 @@ pub(crate) fn triangle_boxes(mesh: &Mesh) -> Vec<Box3> {
 }
 
 /// An axis-aligned box: its low and high corners.
-pub(super) type Box3 = (DVec3, DVec3);
+pub(crate) type Box3 = (DVec3, DVec3);
 
 pub(crate) fn boxes_overlap(a: &Box3, b: &Box3) -> bool {
     a.0.cmple(b.1).all() && b.0.cmple(a.1).all()
