@@ -13,7 +13,7 @@ use crate::finish::{self, Finished};
 use crate::mesh::Mesh;
 pub use crate::report::Construction;
 use crate::report::{Report, Timings};
-use crate::sheet::{self, seam_batches, union_on_sheet, union_on_sheet_less};
+use crate::sheet;
 pub use crate::solid::SolidError;
 use crate::solid::{self, extrude_parts, Kernel};
 use crate::solid::{Region, Rise};
@@ -301,32 +301,17 @@ fn on_face(
     let surface = design.piece.surface();
     let chart = SheetChart::of(&surface);
     let t = Instant::now();
+    // A band's sheet is closed round its circumference (its seam); a plate's is not.
+    let period = matches!(plain, Plain::Band(_)).then_some(chart.mm_per_u);
     let mut regions = Vec::new();
-    for (key, group) in &laid.groups {
-        if key.insets_mm() != (0.0, 0.0) {
-            return None;
-        }
-        // A band's outlines in one batch clear of its seam; a plate has none.
-        let batch = match plain {
-            Plain::Band(_) => {
-                let [batch] = seam_batches(&group.outlines, chart.mm_per_u)
-                    .try_into()
-                    .ok()?;
-                batch
-            }
-            Plain::Plate(_) => group.outlines.clone(),
-        };
-        let (low, high) = key.offsets_mm();
+    for group in sheet::for_face(laid, period, design.tolerance.mm())? {
+        let (low, high) = group.key.offsets_mm();
         let rise = match group.operation {
             crate::design::Operation::Pierce => Rise::Through,
-            _ if key.cuts => Rise::By(low),
+            _ if group.key.cuts => Rise::By(low),
             _ => Rise::By(high),
         };
-        regions.extend(
-            union_on_sheet(&batch, design.tolerance.mm())
-                .into_iter()
-                .map(|shape| Region { shape, rise }),
-        );
+        regions.extend(group.shapes.into_iter().map(|shape| Region { shape, rise }));
     }
     timings.union_2d_ms = ms(t);
     let (mesh, others) = match plain {
@@ -421,38 +406,32 @@ fn by_booleans(
         |h_low: f64| tol.max_edge_on_curvature((surface.min_curvature_radius() + h_low).max(1.0));
     let mut embossed = Vec::new();
     let mut cutters = Vec::new();
-    // Relief stops an overlap short of where a cutter takes the wall away (nothing to
-    // cut back without relief).
-    let cut = laid
-        .groups
-        .keys()
-        .any(|k| !k.cuts)
-        .then(|| sheet::cut_away(&laid.groups, periodic.then_some(circumference), OVERLAP_MM))
-        .flatten();
     let mut on = Surfaced {
-        design,
         surface: &surface,
         chart,
-        periodic,
-        circumference,
         cancel,
         union_2d_ms: 0.0,
         shapes_made: 0,
         suspects: Vec::new(),
     };
-    for (key, group) in &laid.groups {
-        let less = if key.cuts { None } else { cut.as_ref() };
-        let (h_low, h_high) = key.offsets_mm();
+    // Halves all round the sheet whose joined body may cross itself where the normals
+    // meet (a cut through a bell's top) come in batches too.
+    let near_focus = |key: &sheet::GroupKey| solid::near_focus(&surface, key.offsets_mm());
+    let period = periodic.then_some(circumference);
+    for group in sheet::for_kernel(laid, period, tol.mm(), near_focus) {
+        cancel.check()?;
+        let (h_low, h_high) = group.key.offsets_mm();
         let spec = solid::Body {
             h_low,
             h_high,
             max_edge: max_edge(h_low),
             through: matches!(group.operation, crate::design::Operation::Pierce),
-            inset: key.insets_mm(),
+            inset: group.key.insets_mm(),
             tolerance: tol.mm(),
         };
-        if let Some(body) = on.group_body(key, group, less, &spec)? {
-            if key.cuts {
+        let cuts = group.key.cuts;
+        if let Some(body) = on.group_body(group, &spec)? {
+            if cuts {
                 cutters.push(body);
             } else {
                 embossed.push(body);
@@ -488,11 +467,8 @@ fn by_booleans(
 
 /// The boolean construction's state while it makes each group's bodies on the surface.
 struct Surfaced<'a> {
-    design: &'a Design,
     surface: &'a dyn Surface,
     chart: SheetChart,
-    periodic: bool,
-    circumference: f64,
     cancel: &'a Cancel,
     union_2d_ms: f64,
     shapes_made: usize,
@@ -500,84 +476,55 @@ struct Surfaced<'a> {
 }
 
 impl Surfaced<'_> {
-    /// One group's bodies (`spec`), its outlines unioned in 2D (cut back by `less`) and
-    /// extruded onto the surface, joined into one kernel solid: a pattern all round a
-    /// closed sheet in two halves joined edge to edge, any other in batches clear of the
-    /// seam. Bodies of sharp tips are kept as [`Suspect`]s.
+    /// One group's bodies (`spec`), its shapes on the sheet extruded onto the surface,
+    /// joined into one kernel solid: a pattern all round a closed sheet in its two halves
+    /// joined edge to edge where that body does not cross itself, any other in its
+    /// batches. Bodies of sharp tips are kept as [`Suspect`]s.
     fn group_body(
         &mut self,
-        key: &sheet::GroupKey,
-        group: &sheet::Group,
-        less: Option<&manifold_rust::cross_section::CrossSection>,
+        group: sheet::KernelGroup,
         spec: &solid::Body,
     ) -> Result<Option<Kernel>, BuildError> {
-        self.cancel.check()?;
-        let (h_low, h_high) = (spec.h_low, spec.h_high);
-        let mut bodies = Vec::new();
-        let mut parts = Vec::new();
-        // A pattern all round a closed sheet (no gap for the seam) is unioned in two
-        // halves that meet edge to edge and are joined before the kernel sees them (a
-        // drafted wall cannot be cut so: it keeps two overlapping halves, below).
-        let wraps = self.periodic
-            && key.insets_mm() == (0.0, 0.0)
-            && sheet::seam_gap(&group.outlines, self.circumference).is_none();
-        // Hairlines are closed and cut for straight walls; a drafted wall insets its
-        // shape on its own terms, and the offsets' corners made it pinch.
-        let hair = if key.insets_mm() == (0.0, 0.0) {
-            self.design.tolerance.mm()
-        } else {
-            0.0
-        };
-        let span = (h_low, h_high);
+        self.union_2d_ms += group.union_ms;
+        let span = (spec.h_low, spec.h_high);
         // The bodies of a group with sharp tips are kept, to name where their walls
         // cross if the solid fails its check.
         let mut sharp = false;
-        let mut wrapped = false;
-        if wraps {
-            let t2 = Instant::now();
-            let halves = sheet::wrapped_halves(
-                &group.outlines,
-                self.circumference,
-                less,
-                self.design.tolerance.mm(),
-            );
-            self.union_2d_ms += ms(t2);
-            parts = solid::extrude_wrapped(
-                &halves,
-                0.5 * self.circumference,
-                self.surface,
-                self.chart,
-                spec,
-            )?;
-            // The joined body runs along the normals all round, so where it reaches near
-            // where they meet (a cut through a bell's top) its walls may cross: then the
-            // halves go to the kernel as shapes of their own, each cut as it can be.
-            wrapped = !solid::near_focus(self.surface, (h_low, h_high))
-                || parts.iter().all(|p| crate::check::clashes(p).is_empty());
-            if wrapped {
-                self.shapes_made += halves[0].len() + halves[1].len();
-                sharp = solid::has_sharp_tips(halves.iter().flatten(), self.surface, span);
-            } else {
-                parts.clear();
+        let mut parts = Vec::new();
+        let batches = match group.shapes {
+            sheet::KernelShapes::Halves { halves, batches } => {
+                parts = solid::extrude_wrapped(
+                    &halves,
+                    0.5 * self.chart.mm_per_u,
+                    self.surface,
+                    self.chart,
+                    spec,
+                )?;
+                // The joined body runs along the normals all round, so where it reaches
+                // near where they meet its walls may cross: then the group's batches go
+                // to the kernel as shapes of their own, each cut as it can be.
+                match batches {
+                    Some(b) if !parts.iter().all(|p| crate::check::clashes(p).is_empty()) => {
+                        parts.clear();
+                        b
+                    }
+                    _ => {
+                        self.shapes_made += halves[0].len() + halves[1].len();
+                        sharp = solid::has_sharp_tips(halves.iter().flatten(), self.surface, span);
+                        Vec::new()
+                    }
+                }
             }
-        }
-        if !wrapped {
-            let batches = if self.periodic {
-                seam_batches(&group.outlines, self.circumference)
-            } else {
-                vec![group.outlines.clone()]
-            };
-            for batch in batches {
-                self.cancel.check()?;
-                let t2 = Instant::now();
-                let shapes = union_on_sheet_less(&batch, less, hair);
-                self.union_2d_ms += ms(t2);
-                self.shapes_made += shapes.len();
-                sharp |= solid::has_sharp_tips(&shapes, self.surface, span);
-                parts.extend(extrude_parts(&shapes, self.surface, self.chart, spec)?);
-            }
+            sheet::KernelShapes::Batches(b) => b,
+        };
+        for shapes in batches {
+            self.cancel.check()?;
+            self.shapes_made += shapes.len();
+            sharp |= solid::has_sharp_tips(&shapes, self.surface, span);
+            parts.extend(extrude_parts(&shapes, self.surface, self.chart, spec)?);
         }
         self.cancel.check()?;
+        let mut bodies = Vec::with_capacity(parts.len());
         for part in &parts {
             bodies.push(Kernel::import(part, "a motif body")?);
         }
@@ -585,7 +532,7 @@ impl Surfaced<'_> {
             self.suspects.push(Suspect {
                 operation: group.operation,
                 span,
-                tapered: key.insets_mm() != (0.0, 0.0),
+                tapered: group.key.insets_mm() != (0.0, 0.0),
                 parts,
             });
         }

@@ -138,6 +138,124 @@ pub fn grouped(design: &Design, placed: Placed) -> Laid {
     }
 }
 
+/// A group's reliefs unioned on the sheet as the face construction takes them: every
+/// group in one piece clear of the seam, its walls straight.
+#[derive(Clone, Debug)]
+pub(crate) struct FaceGroup {
+    /// What the group does and between which offsets.
+    pub key: GroupKey,
+    /// Its operation.
+    pub operation: Operation,
+    /// Its outlines unioned, without hairlines finer than the tolerance.
+    pub shapes: Vec<Shape>,
+}
+
+/// The groups of `laid` for the face construction, on a sheet closed round `period` mm
+/// (a band) or open (`None`, a plate), each unioned without hairlines finer than `tol`
+/// mm; `None` where a group's walls are drafted or a group runs all round the seam (the
+/// face construction takes neither).
+pub(crate) fn for_face(laid: &Laid, period: Option<f64>, tol: f64) -> Option<Vec<FaceGroup>> {
+    let mut out = Vec::with_capacity(laid.groups.len());
+    for (key, group) in &laid.groups {
+        if key.insets_mm() != (0.0, 0.0) {
+            return None;
+        }
+        let batch = match period {
+            Some(p) => {
+                let [batch] = seam_batches(&group.outlines, p).try_into().ok()?;
+                batch
+            }
+            None => group.outlines.clone(),
+        };
+        out.push(FaceGroup {
+            key: *key,
+            operation: group.operation,
+            shapes: union_on_sheet(&batch, tol),
+        });
+    }
+    Some(out)
+}
+
+/// A group's reliefs unioned on the sheet as the boolean kernel takes them.
+#[derive(Clone, Debug)]
+pub(crate) struct KernelGroup {
+    /// What the group does and between which offsets.
+    pub key: GroupKey,
+    /// Its operation.
+    pub operation: Operation,
+    /// Its shapes.
+    pub shapes: KernelShapes,
+    /// How long its 2D unions took, ms.
+    pub union_ms: f64,
+}
+
+/// A group's shapes for the kernel.
+#[derive(Clone, Debug)]
+pub(crate) enum KernelShapes {
+    /// A pattern all round a closed sheet with no gap for the seam: two halves that meet
+    /// edge to edge ([`wrapped_halves`]), joined before the kernel sees them; with the
+    /// same in batches where they were asked for, in case the joined halves cannot be
+    /// built (their walls cross where the normals meet).
+    Halves {
+        /// The halves, in [0, period/2] and [−period/2, 0].
+        halves: [Vec<Shape>; 2],
+        /// The group in batches clear of the seam, where asked for.
+        batches: Option<Vec<Vec<Shape>>>,
+    },
+    /// Batches that are each clear of the seam (one on an open sheet or with a gap).
+    Batches(Vec<Vec<Shape>>),
+}
+
+/// The groups of `laid` for the kernel, one by one as they are wanted, on a sheet
+/// closed round `period` mm or open: each unioned; relief (not drafted) cut back an
+/// overlap short of where a cutter takes the wall away ([`cut_away`]: nothing to cut
+/// back without relief); gaps and necks finer than `tol` mm closed or cut where the
+/// walls are straight (a drafted wall insets its shape on its own terms, and the
+/// offsets' corners made it pinch). A group all round the sheet comes in halves, also
+/// in batches where `batches_too` says so.
+pub(crate) fn for_kernel<'a>(
+    laid: &'a Laid,
+    period: Option<f64>,
+    tol: f64,
+    batches_too: impl Fn(&GroupKey) -> bool + 'a,
+) -> impl Iterator<Item = KernelGroup> + 'a {
+    let cut = laid
+        .groups
+        .keys()
+        .any(|k| !k.cuts)
+        .then(|| cut_away(&laid.groups, period, OVERLAP_MM))
+        .flatten();
+    laid.groups.iter().map(move |(key, group)| {
+        let t = std::time::Instant::now();
+        let less = if key.cuts { None } else { cut.as_ref() };
+        let straight = key.insets_mm() == (0.0, 0.0);
+        let hair = if straight { tol } else { 0.0 };
+        let in_batches = || {
+            let batches = match period {
+                Some(p) => seam_batches(&group.outlines, p),
+                None => vec![group.outlines.clone()],
+            };
+            batches
+                .iter()
+                .map(|b| union_on_sheet_less(b, less, hair))
+                .collect::<Vec<_>>()
+        };
+        let shapes = match period {
+            Some(p) if straight && seam_gap(&group.outlines, p).is_none() => KernelShapes::Halves {
+                halves: wrapped_halves(&group.outlines, p, less, tol),
+                batches: batches_too(key).then(in_batches),
+            },
+            _ => KernelShapes::Batches(in_batches()),
+        };
+        KernelGroup {
+            key: *key,
+            operation: group.operation,
+            shapes,
+            union_ms: t.elapsed().as_secs_f64() * 1e3,
+        }
+    })
+}
+
 /// How far a corner may reach in a mitred offset ([`without_hairlines`]), in multiples
 /// of the offset: tips finer than about 2° are squared off.
 const MITER_LIMIT: f64 = 50.0;
