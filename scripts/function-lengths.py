@@ -4,7 +4,8 @@
 Issue 23 asks that no function outside tests run over 120 lines. A function is counted
 from its `fn` line to the line of its closing brace; braces inside strings, characters
 and comments are skipped. Code under `#[cfg(test)]`, `#[test]` and files named
-`tests.rs` or under `tests/` is not counted. Exits 1 when a function is over the limit.
+`tests.rs` or under `tests/` is not counted. Exits 1 when a function, or a source file
+(other than a `tests.rs`), is over its limit.
 
     python3 scripts/function-lengths.py [--limit 120] [--files 800]
 """
@@ -112,13 +113,16 @@ def main():
                 long.append((length, rel, name, line))
     for length, rel, name, line in sorted(long, reverse=True):
         print(f"{length:5} lines  {rel}:{line}  fn {name}")
-    big = [(len(p.read_text().splitlines()), p.relative_to(root)) for p in sources]
-    for count, rel in sorted(big, reverse=True):
-        if count > args.files:
-            print(f"file {rel}: {count} lines")
+    big = sorted(((len(p.read_text().splitlines()), p.relative_to(root)) for p in sources),
+                 reverse=True)
+    over = [(count, rel) for count, rel in big if count > args.files]
+    for count, rel in over:
+        print(f"file {rel}: {count} lines")
     print(f"{len(long)} functions over {args.limit} lines outside tests; the longest is "
           f"{longest[2]} ({longest[1]}:{longest[3]}, {longest[0]} lines)")
-    return 1 if long else 0
+    print(f"{len(over)} source files over {args.files} lines (tests.rs files apart); the "
+          f"longest is {big[0][1]} ({big[0][0]} lines)")
+    return 1 if long or over else 0
 
 
 if __name__ == "__main__":
