@@ -32,7 +32,8 @@ def without_comments(text):
 modules = {}
 for root, _, files in os.walk(SRC):
     for f in files:
-        if f.endswith(".rs"):
+        # A module's tests (a `tests.rs` beside it) may reach anywhere.
+        if f.endswith(".rs") and f != "tests.rs":
             path = os.path.join(root, f)
             m = module_of(path)
             if m in ("lib", "main"):
