@@ -24,13 +24,96 @@ pub struct Jhumka {
     pub wire_mm: f64,
 }
 
-/// The profile curve: Catmull–Rom through `points`, t over 0..=1. A first point on the
-/// axis leads in from the mirror of the second, so the curve crosses the axis square (a
-/// smooth crown, not a cone's point).
+/// The profile curve through `points`, t over 0..=1: a centripetal Catmull–Rom cubic
+/// (knots spaced by the square root of the distance between points, so points close
+/// together make no loop or cusp), each coordinate's slope at a point limited so that
+/// between two points neither r nor z leaves the range the two span (Hyman's filter:
+/// zero where a coordinate turns back, at most three times its neighbouring steps). The
+/// curve never overshoots a point: a flat crown stays below its top, points in a
+/// straight line stay on it. A crown on the axis is smooth (the curve leads in from the
+/// mirror of the second point, so it crosses the axis square), unless its first three
+/// points lie in a line: then it is a cone's point, as drawn.
 fn spline(points: &[DVec2], t: f64) -> DVec2 {
-    let before = (points.len() > 1 && points[0].x.abs() < 1e-12)
+    let n = points.len();
+    if n < 2 {
+        return points.first().copied().unwrap_or(DVec2::ZERO);
+    }
+    let mirror = (points[0].x.abs() < 1e-12 && !pointed(points))
         .then(|| DVec2::new(-points[1].x, points[1].y));
-    crate::pattern::catmull_rom(points, before, t)
+    let step = |a: DVec2, b: DVec2| a.distance(b).sqrt();
+    let mut knots = Vec::with_capacity(n);
+    knots.push(0.0);
+    for w in points.windows(2) {
+        knots.push(knots[knots.len() - 1] + step(w[0], w[1]).max(1e-12));
+    }
+    // The point and knot before the first (the mirror, if any), and after the last: none.
+    let point = |k: isize| match (k, mirror) {
+        (-1, Some(m)) => Some(m),
+        (k, _) if (0..n as isize).contains(&k) => Some(points[k as usize]),
+        _ => None,
+    };
+    let knot = |k: isize| match (k, mirror) {
+        (-1, Some(_)) => Some(-knots[1]),
+        (k, _) if (0..n as isize).contains(&k) => Some(knots[k as usize]),
+        _ => None,
+    };
+    // The slope (d/dt) of each coordinate at point k.
+    let slope = |k: isize| -> DVec2 {
+        let (p, tk) = (points[k as usize], knots[k as usize]);
+        let before = point(k - 1)
+            .zip(knot(k - 1))
+            .map(|(q, tq)| (p - q) / (tk - tq));
+        let after = point(k + 1)
+            .zip(knot(k + 1))
+            .map(|(q, tq)| (q - p) / (tq - tk));
+        let raw = match (before, after) {
+            (Some(d0), Some(d1)) => {
+                let (t0, t1) = (knot(k - 1).unwrap_or(tk), knot(k + 1).unwrap_or(tk));
+                let across = (point(k + 1).unwrap_or(p) - point(k - 1).unwrap_or(p)) / (t1 - t0);
+                d0 - across + d1
+            }
+            (Some(d), None) | (None, Some(d)) => d,
+            (None, None) => DVec2::ZERO,
+        };
+        let limit = |m: f64, d0: Option<f64>, d1: Option<f64>| {
+            let steps: Vec<f64> = d0.into_iter().chain(d1).collect();
+            let turns = steps.windows(2).any(|w| w[0] * w[1] <= 0.0);
+            if turns || steps.iter().any(|d| m * d <= 0.0) {
+                return 0.0;
+            }
+            let most = 3.0 * steps.iter().fold(f64::INFINITY, |a, d| a.min(d.abs()));
+            m.signum() * m.abs().min(most)
+        };
+        DVec2::new(
+            limit(raw.x, before.map(|d| d.x), after.map(|d| d.x)),
+            limit(raw.y, before.map(|d| d.y), after.map(|d| d.y)),
+        )
+    };
+    let s = t.clamp(0.0, 1.0) * knots[n - 1];
+    let i = knots[1..n - 1].partition_point(|&x| x < s);
+    let h = knots[i + 1] - knots[i];
+    let (p0, p1, m0, m1) = (
+        points[i],
+        points[i + 1],
+        slope(i as isize),
+        slope(i as isize + 1),
+    );
+    let u = ((s - knots[i]) / h).clamp(0.0, 1.0);
+    let (u2, u3) = (u * u, u * u * u);
+    (2.0 * u3 - 3.0 * u2 + 1.0) * p0
+        + (u3 - 2.0 * u2 + u) * h * m0
+        + (-2.0 * u3 + 3.0 * u2) * p1
+        + (u3 - u2) * h * m1
+}
+
+/// Whether a profile's crown is a cone's point: its first three points in a line.
+fn pointed(points: &[DVec2]) -> bool {
+    let [a, b, c] = match points {
+        [a, b, c, ..] => [*a, *b, *c],
+        _ => return false,
+    };
+    let (u, v) = (b - a, c - b);
+    u.perp_dot(v).abs() <= 1e-3 * u.length() * v.length() && u.dot(v) > 0.0
 }
 
 /// A closed mesh of `section` (a closed polygon in (r, z), r ≥ 0) revolved about z in `n`
@@ -146,7 +229,19 @@ impl Jhumka {
                 self.outer(t) - self.thickness_mm * self.outward(t)
             })
             .collect();
-        inner[0].x = 0.0;
+        // The inner wall meets the axis: under a smooth crown where the outer does (its
+        // normal there runs along the axis); under a cone's point lower down, where the
+        // offset line crosses the axis (the part beyond is cut off).
+        match inner.iter().position(|p| p.x > 1e-9) {
+            Some(0 | 1) => inner[0].x = 0.0,
+            Some(k) if self.profile.len() > 2 && pointed(&self.profile) => {
+                let (a, b) = (inner[k - 1], inner[k]);
+                let mut axis = a.lerp(b, a.x / (a.x - b.x));
+                axis.x = 0.0;
+                inner.splice(0..k, [axis]);
+            }
+            _ => return None,
+        }
         if inner.iter().skip(1).any(|p| p.x <= 0.0) {
             return None;
         }
@@ -310,6 +405,102 @@ mod tests {
         }
     }
 
+    fn bell_of(profile: &[[f64; 2]], wall: f64) -> Jhumka {
+        Jhumka {
+            profile: profile.iter().map(|p| DVec2::new(p[0], p[1])).collect(),
+            thickness_mm: wall,
+            loop_mm: 0.0,
+            wire_mm: 0.9,
+        }
+    }
+
+    #[test]
+    fn the_profile_never_overshoots_its_points_and_a_flat_crown_builds() {
+        // Issue 24: a flat crown (10 mm wide, falling 0.1 mm over its first 0.5 mm); the
+        // Catmull-Rom fit rose to z = 10.29 and folded the 0.3 mm wall.
+        let bell = bell_of(&[[0.0, 10.0], [0.5, 9.9], [5.0, 5.0], [10.0, 0.0]], 0.3);
+        let top = (0..=10_000)
+            .map(|k| bell.outer(k as f64 / 1e4).y)
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(top <= 10.0 + 1e-12, "{top}");
+        // Each coordinate stays between the two points of its span.
+        for k in 0..=1000 {
+            let p = bell.outer(k as f64 / 1e3);
+            assert!(
+                (-1e-12..=10.0 + 1e-12).contains(&p.x) && (-1e-12..=10.0 + 1e-12).contains(&p.y),
+                "{p}"
+            );
+        }
+        let tol = Tolerance::new(0.01).unwrap();
+        let m = bell
+            .bell_mesh(tol)
+            .expect("a 0.3 mm wall under a flat crown");
+        let c = check(&m);
+        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+    }
+
+    #[test]
+    fn a_cone_with_a_point_on_its_line_is_the_cone_with_its_point() {
+        // Issue 24: points on a cone's line, the apex on the axis: the curve is the line
+        // (r + z = 10 everywhere), the crown a cone's point, and the shell a cone's.
+        let wall = 0.6;
+        let bell = bell_of(&[[0.0, 10.0], [2.0, 8.0], [5.0, 5.0], [10.0, 0.0]], wall);
+        for k in 0..=1000 {
+            let p = bell.outer(k as f64 / 1e3);
+            assert!((p.x + p.y - 10.0).abs() < 1e-9, "{p}");
+        }
+        let tol = Tolerance::new(0.01).unwrap();
+        let section = bell.section(tol).expect("a cone's wall");
+        // The inner wall meets the axis a wall's width below the apex, along the normal:
+        // 0.6·√2 below, on a 45° cone.
+        let apex_in = section.last().unwrap();
+        assert!(
+            apex_in.x == 0.0 && (apex_in.y - (10.0 - wall * 2f64.sqrt())).abs() < 1e-6,
+            "{apex_in}"
+        );
+        // The shell: the outer cone less the inner, the rim cut square to the wall.
+        // Outer cone (r = 10, h = 10) less the inner cone (apex 0.6√2 lower, the same
+        // slope, down to where the rim's square cut meets it).
+        let m = bell.bell_mesh(tol).unwrap();
+        let c = check(&m);
+        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+        let exact = Jhumka::volume_of(&[
+            DVec2::new(0.0, 10.0),
+            DVec2::new(10.0, 0.0),
+            DVec2::new(10.0 - wall / 2f64.sqrt(), -wall / 2f64.sqrt()),
+            DVec2::new(0.0, 10.0 - wall * 2f64.sqrt()),
+        ]);
+        assert!(
+            (c.volume_mm3 - exact).abs() < 5e-3 * exact,
+            "{} vs {exact}",
+            c.volume_mm3
+        );
+        // Without the point on the line, the same cone.
+        let plain = bell_of(&[[0.0, 10.0], [5.0, 5.0], [10.0, 0.0]], wall);
+        let v = check(&plain.bell_mesh(tol).unwrap()).volume_mm3;
+        assert!(
+            (v - c.volume_mm3).abs() < 1e-6 * exact,
+            "{v} vs {}",
+            c.volume_mm3
+        );
+    }
+
+    #[test]
+    fn a_round_crown_crosses_the_axis_square() {
+        // The default bell: its crown is smooth (no point), level where it meets the axis.
+        let bell = Jhumka {
+            profile: Jhumka::DEFAULT_PROFILE
+                .iter()
+                .map(|p| DVec2::new(p[0], p[1]))
+                .collect(),
+            thickness_mm: 0.8,
+            loop_mm: 0.0,
+            wire_mm: 0.9,
+        };
+        let (a, b) = (bell.outer(0.0), bell.outer(1e-4));
+        assert!(((b.y - a.y) / (b.x - a.x)).abs() < 1e-3, "{a} {b}");
+    }
+
     #[test]
     fn the_bell_and_its_loop_are_valid_solids_with_their_volumes() {
         let b = bell();
@@ -360,8 +551,10 @@ mod tests {
     #[test]
     fn the_bell_sheet_runs_by_arc_length_up_the_profile() {
         // Equal steps of v are equal lengths along the profile (the spline's own
-        // parameter gave steps from a tenth to twice the mean), and the sheet's height
-        // is the profile's length from the rim to the face's top.
+        // parameter gave steps from a tenth to twice the mean), within 0.3% (the monotone
+        // profile's speed has a kink at each point, which the map's cubic between its
+        // samples rounds), and the sheet's height is the profile's length from the rim to
+        // the face's top.
         let face = bell().surface();
         let chart = crate::surface::SheetChart::of(&face);
         let n = 400;
@@ -373,7 +566,7 @@ mod tests {
             .iter()
             .map(|s| (s / mean - 1.0).abs())
             .fold(0.0, f64::max);
-        assert!(worst < 2e-3, "steps vary by {worst:.4}");
+        assert!(worst < 3e-3, "steps vary by {worst:.4}");
         assert!(
             (chart.mm_per_v - length).abs() < 1e-3 * length,
             "{} vs {length}",
