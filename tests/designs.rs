@@ -871,14 +871,15 @@ fn every_layout_and_operation_works_on_every_piece() {
                 4,
                 -1.0,
             ),
+            // Off the middle line (a stud's post stands behind the middle).
             (
                 "curve, pierce",
                 format!(
                     "layout = \"curve\"\ncurve = {{ kind = \"line\", from_mm = [{}, {}], to_mm = [{}, {}] }}\ncount = 3\noperation = \"pierce\"\n",
                     0.3 * w,
-                    h / 2.0,
+                    0.4 * h,
                     0.7 * w,
-                    h / 2.0
+                    0.4 * h
                 ),
                 3,
                 -1.0,
@@ -1083,7 +1084,7 @@ fn a_motif_off_a_plate_is_told_in_a_plates_words() {
     let d = inline(text);
     let e = pipeline::build(&d).unwrap_err().to_string();
     assert!(
-        e.contains("8.00 mm left and 8.00 mm down from the piece's centre")
+        e.contains("7.76 mm left and 7.76 mm down from the piece's centre")
             && e.contains("runs off its outline")
             && !e.contains("band")
             && !e.contains("rows"),
@@ -1138,7 +1139,7 @@ bail_mm = 3
         .expect_err("refused")
         .to_string();
     assert!(
-        e.contains("13.60 mm left and 13.60 mm down from the piece's centre runs off its outline"),
+        e.contains("13.36 mm left and 13.36 mm down from the piece's centre runs off its outline"),
         "{e}"
     );
     // A grid none of whose cells fits is refused, saying what to change: 2 × 2 dots of
@@ -1156,16 +1157,52 @@ bail_mm = 3
 }
 
 #[test]
-fn a_stud_whose_piercing_cuts_its_post_off_is_told_so() {
+fn a_stud_leaves_out_the_piercings_that_would_cut_its_post_off() {
     // A 3 × 3 grid of 2.5 mm pierced circles on a 10 mm stud: the middle one is where
-    // the post stands.
-    let text = "[piece]\nkind = \"earring\"\nstyle = \"stud\"\noutline = { name = \"circle\", size_mm = 10 }\nthickness_mm = 1.2\n\n[[pattern]]\nunit = { name = \"circle\", size_mm = 2.5 }\nlayout = \"grid\"\naround = 3\nacross = 3\noperation = \"pierce\"\n";
-    let e = pipeline::build(&inline(text)).unwrap_err().to_string();
+    // the post stands, and is left out (said in a warning), as are the four corners off
+    // the outline; the four at the sides are pierced, 3.13 mm from the middle.
+    let text = "[piece]\nkind = \"earring\"\nstyle = \"stud\"\noutline = { name = \"circle\", size_mm = 10 }\nthickness_mm = 1.2\ndome_mm = 0\n\n[build]\ntolerance_mm = 0.002\n\n[[pattern]]\nunit = { name = \"circle\", size_mm = 2.5 }\nlayout = \"grid\"\naround = 3\nacross = 3\noperation = \"pierce\"\n";
+    let b = pipeline::build(&inline(text)).expect("builds");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    assert_eq!(b.report.features.pierce, 4);
+    let w = &b.report.warnings;
     assert!(
-        e.contains("the stud's post is cut off by pattern[0]") && e.contains("off the middle"),
+        w.iter().any(|w| w.contains(
+            "1 of the grid's 9 cells would pierce the plate where the stud's post stands (its middle) and is left out"
+        )) && w.iter().any(|w| w.contains("4 of the grid's 9 cells fall off the piece's outline")),
+        "{w:?}"
+    );
+    // Four holes of π·1.25² through the flat 1.2 mm plate.
+    let plain = text.split("[[pattern]]").next().unwrap();
+    let bare = pipeline::build(&inline(plain)).expect("builds");
+    let holes = 4.0 * std::f64::consts::PI * 1.25 * 1.25 * 1.2;
+    let taken = bare.report.volume_mm3 - b.report.volume_mm3;
+    assert!((taken - holes).abs() < 0.01 * holes, "{taken} vs {holes}");
+    // One circle at the middle, where a circle's copies are refused off the piece (by
+    // default, off_edge = "error"), is refused, saying why.
+    let middle = text.replace(
+        "layout = \"grid\"\naround = 3\nacross = 3\n",
+        "layout = \"circular\"\ncount = 1\nradius_mm = 0\n",
+    );
+    let e = pipeline::build(&inline(&middle)).unwrap_err().to_string();
+    assert!(
+        e.contains("pattern[0]: the pierced circle 2.5 mm placed 0.00 mm")
+            && e.contains("cuts the stud's post off")
+            && e.contains("leave the middle unpierced"),
         "{e}"
     );
-    // Without the middle one (six round it, apart), it builds, post and all.
+    // A ring of piercings round the post that leaves it no metal is still refused as
+    // what it is: a 2.4 mm ring cut through round the middle.
+    let round = text.replace(
+        "unit = { name = \"circle\", size_mm = 2.5 }\nlayout = \"grid\"\naround = 3\nacross = 3\n",
+        "unit = { name = \"circle\", size_mm = 1.2 }\nlayout = \"circular\"\ncount = 12\nradius_mm = 1.6\n",
+    );
+    let e = pipeline::build(&inline(&round)).unwrap_err().to_string();
+    assert!(
+        e.contains("the stud's post is cut off by pattern[0]"),
+        "{e}"
+    );
+    // Six round it, apart, build, post and all.
     let ring = text.replace(
         "layout = \"grid\"\naround = 3\nacross = 3\n",
         "layout = \"circular\"\ncount = 6\nradius_mm = 3\n",
@@ -1173,6 +1210,46 @@ fn a_stud_whose_piercing_cuts_its_post_off_is_told_so() {
     let b = pipeline::build(&inline(&ring)).expect("builds");
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
     assert_eq!(b.report.features.pierce, 6);
+}
+
+#[test]
+fn a_pierced_rosette_whose_petals_just_overlap_leaves_no_crumbs() {
+    // Five 0.6 mm circles 0.45 mm from a 0.45 mm circle's middle: between two petals and
+    // the centre they cover each other by about a µm, so their facets left five slivers
+    // of plate a few µm wide, cut free (issue 24: "falls apart into 6 pieces"). The
+    // union is one hole: the plate less its area, measured here on a 2 µm lattice.
+    let text = "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 9.4 }\nthickness_mm = 1.2\ndome_mm = 0\n\n[build]\ntolerance_mm = 0.002\n\n[[cluster]]\nname = \"c\"\narrangement = \"circular\"\ncount = 5\nradius_mm = 0.45\nunit = { name = \"circle\", size_mm = 0.60 }\ncentre = { name = \"circle\", size_mm = 0.45 }\n\n[[pattern]]\ncluster = \"c\"\nlayout = \"circular\"\ncount = 1\nradius_mm = 0\noperation = \"pierce\"\n";
+    let b = pipeline::build(&inline(text)).expect("builds");
+    assert!(
+        b.report.checks.is_valid() && b.report.checks.shells == 1,
+        "{}",
+        b.report.checks.problems()
+    );
+    let petals: Vec<(f64, f64)> = (0..5)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 5.0;
+            (0.45 * a.cos(), 0.45 * a.sin())
+        })
+        .collect();
+    let h = 0.002;
+    let mut inside = 0usize;
+    for i in -400..400 {
+        for j in -400..400 {
+            let (x, y) = ((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
+            if x * x + y * y <= 0.225 * 0.225
+                || petals
+                    .iter()
+                    .any(|(px, py)| (x - px).powi(2) + (y - py).powi(2) <= 0.09)
+            {
+                inside += 1;
+            }
+        }
+    }
+    let hole = inside as f64 * h * h * 1.2;
+    let plain = text.split("[[cluster]]").next().unwrap();
+    let bare = pipeline::build(&inline(plain)).expect("builds");
+    let taken = bare.report.volume_mm3 - b.report.volume_mm3;
+    assert!((taken - hole).abs() < 0.02 * hole, "{taken} vs {hole}");
 }
 
 #[test]

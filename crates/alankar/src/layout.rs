@@ -148,6 +148,10 @@ pub fn place(design: &Design, tol: Tolerance) -> Result<Placed, String> {
         surface: &surface,
         chart,
         domain: design.piece.sheet_domain(),
+        post: match &design.piece {
+            crate::piece::Piece::Pendant(p) => p.post_on_sheet(),
+            _ => None,
+        },
         tol,
         footprints: Vec::new(),
         placed: Placed {
@@ -171,6 +175,9 @@ struct OnSheet<'a> {
     chart: SheetChart,
     /// Where elements may lie, when the piece is not a band (a pendant's outline).
     domain: Option<Vec<DVec2>>,
+    /// Where a stud's post stands behind the plate, and the radius round it that a
+    /// piercing must keep clear of (sheet mm).
+    post: Option<(DVec2, f64)>,
     tol: Tolerance,
     /// Each relief's footprint, tessellated once.
     footprints: Vec<(*const crate::units::Profile, Outline)>,
@@ -207,6 +214,7 @@ impl OnSheet<'_> {
         }
         let cells = placements.len();
         let mut cells_out = 0usize;
+        let mut on_post = 0usize;
         let mut widest = 0.0f64;
         for pl in placements {
             let copy = Pose::at(pl.at, pl.angle);
@@ -247,6 +255,17 @@ impl OnSheet<'_> {
                     }
                 }
             }
+            if whole && self.cuts_post(p, &cell) {
+                if p.off_edge == OffEdge::Error {
+                    return Err(format!(
+                        "pattern[{i}]: the pierced {} {} cuts the stud's post off: it pierces the plate where the post stands (its middle); move the pattern off the middle, or leave the middle unpierced (off_edge = \"fit\" or \"drop\" leaves such copies out)",
+                        p.what,
+                        self.where_from_centre(&pl),
+                    ));
+                }
+                whole = false;
+                on_post += 1;
+            }
             if whole {
                 for put in cell {
                     self.count(p, &put.element);
@@ -257,7 +276,7 @@ impl OnSheet<'_> {
                 self.placed.features.dropped += elements.len();
             }
         }
-        self.cells_left_out(i, p, cells, cells_out)?;
+        self.cells_left_out(i, p, cells, cells_out, on_post)?;
         if let Layout::Grid { around, .. } = p.layout {
             let pitch = self.sheet.size.x / around as f64;
             if elements.len() == 1 && widest >= pitch {
@@ -350,6 +369,48 @@ impl OnSheet<'_> {
         })
     }
 
+    /// Whether the copy `cell` of pattern `p` pierces the plate where a stud's post
+    /// stands, leaving the post joined to it by less than a quarter of its section.
+    fn cuts_post(&self, p: &Pattern, cell: &[Put]) -> bool {
+        let Some((at, r)) = self.post else {
+            return false;
+        };
+        if !matches!(p.operation, Operation::Pierce) {
+            return false;
+        }
+        let near: Vec<&[DVec2]> = cell
+            .iter()
+            .flat_map(|put| &put.outlines)
+            .filter(|o| {
+                let (lo, hi) = o.bounds();
+                lo.x < at.x + r && lo.y < at.y + r && hi.x > at.x - r && hi.y > at.y - r
+            })
+            .map(|o| o.points.as_slice())
+            .collect();
+        if near.is_empty() {
+            return false;
+        }
+        let disc: Vec<DVec2> = (0..48)
+            .map(|k| at + r * DVec2::from_angle(std::f64::consts::TAU * k as f64 / 48.0))
+            .collect();
+        let section = region(&[&disc]);
+        let joined = section.difference(&region(&near)).area();
+        joined < 0.25 * section.area()
+    }
+
+    /// Where the copy at `pl` is on a piece with an outline: "placed 1.20 mm left and
+    /// 3.00 mm up from the piece's centre".
+    fn where_from_centre(&self, pl: &Placement) -> String {
+        let from = pl.at - 0.5 * self.sheet.size;
+        let side = if from.x < 0.0 { "left" } else { "right" };
+        let height = if from.y < 0.0 { "down" } else { "up" };
+        format!(
+            "placed {:.2} mm {side} and {:.2} mm {height} from the piece's centre",
+            from.x.abs(),
+            from.y.abs()
+        )
+    }
+
     /// The refusal of an element off the piece under `off_edge = "error"`: where it is,
     /// from a plate's centre or along a band, and what would fit.
     fn off_edge_error(
@@ -363,14 +424,10 @@ impl OnSheet<'_> {
         let grid = matches!(p.layout, Layout::Grid { .. });
         let name = element.name();
         if self.domain.is_some() {
-            let from = pl.at - 0.5 * self.sheet.size;
-            let side = if from.x < 0.0 { "left" } else { "right" };
-            let height = if from.y < 0.0 { "down" } else { "up" };
             return format!(
-                "pattern[{i}]: a {name} ({}) placed {:.2} mm {side} and {:.2} mm {height} from the piece's centre runs off its outline; use {}, a larger outline, or off_edge = \"clip\" or \"drop\"",
+                "pattern[{i}]: a {name} ({}) {} runs off its outline; use {}, a larger outline, or off_edge = \"clip\" or \"drop\"",
                 p.what,
-                from.x.abs(),
-                from.y.abs(),
+                self.where_from_centre(pl),
                 if grid {
                     "fewer or smaller motifs"
                 } else {
@@ -394,19 +451,41 @@ impl OnSheet<'_> {
         )
     }
 
-    /// Pattern `i`'s copies (of `cells`) left out whole: refused when none is left,
-    /// told in a warning otherwise.
+    /// Pattern `i`'s copies (of `cells`) left out whole, `on_post` of them because they
+    /// would pierce the plate where a stud's post stands: refused when none is left, told
+    /// in a warning otherwise.
     fn cells_left_out(
         &mut self,
         i: usize,
         p: &Pattern,
         cells: usize,
         cells_out: usize,
+        on_post: usize,
     ) -> Result<(), String> {
         if cells_out == 0 {
             return Ok(());
         }
         let grid = matches!(p.layout, Layout::Grid { .. });
+        if on_post > 0 {
+            let of = if grid {
+                format!("of the grid's {cells} cells")
+            } else {
+                format!("of the pattern's {cells} copies")
+            };
+            if on_post == cells {
+                return Err(format!(
+                    "pattern[{i}]: every one {of} would pierce the plate where the stud's post stands (its middle); move the pattern off the middle, or use smaller motifs"
+                ));
+            }
+            let one = if on_post == 1 { "is" } else { "are" };
+            self.placed.warnings.push(format!(
+                "pattern[{i}]: {on_post} {of} would pierce the plate where the stud's post stands (its middle) and {one} left out"
+            ));
+        }
+        let off = cells_out - on_post;
+        if off == 0 {
+            return Ok(());
+        }
         if cells_out == cells {
             return Err(if grid {
                 format!(
@@ -430,8 +509,13 @@ impl OnSheet<'_> {
         } else {
             "the piece's edge"
         };
+        let (falls, is) = if off == 1 {
+            ("falls", "is")
+        } else {
+            ("fall", "are")
+        };
         self.placed.warnings.push(format!(
-            "pattern[{i}]: {cells_out} of {what} fall off {edge} and are left out (off_edge = \"error\" refuses them instead, \"clip\" cuts them to it)"
+            "pattern[{i}]: {off} of {what} {falls} off {edge} and {is} left out (off_edge = \"error\" refuses them instead, \"clip\" cuts them to it)"
         ));
         Ok(())
     }

@@ -267,18 +267,39 @@ const MITER_LIMIT: f64 = 50.0;
 /// as thin, is finer than the build's tolerance (`hair`): on the surface the facets on
 /// its two sides sag by up to that and would cross. A region with no such place
 /// (`geom::has_hairline`) is returned as it is.
+///
+/// A hole narrower than twice `hair` (its area over half its perimeter) goes too: where
+/// the facets of motifs that just overlap fail to cover each other, a sliver a few µm
+/// wide is left between them, which a piercing would cut free as a loose piece the
+/// design does not have.
 pub(crate) fn without_hairlines(region: &CrossSection, hair: f64) -> CrossSection {
-    let loops: Vec<Vec<DVec2>> = region
+    if hair <= 0.0 {
+        return region.clone();
+    }
+    let mut loops: Vec<Vec<DVec2>> = region
         .to_polygons()
         .iter()
         .map(|ring| ring.iter().map(|p| DVec2::new(p.x, p.y)).collect())
         .collect();
+    let pinhole = |ring: &Vec<DVec2>| {
+        let area = crate::geom::signed_area(ring);
+        let perimeter: f64 = (0..ring.len())
+            .map(|k| ring[k].distance(ring[(k + 1) % ring.len()]))
+            .sum();
+        area < 0.0 && -2.0 * area < 2.0 * hair * perimeter
+    };
+    let mut region = std::borrow::Cow::Borrowed(region);
+    if loops.iter().any(pinhole) {
+        loops.retain(|ring| !pinhole(ring));
+        let rings: Vec<&[DVec2]> = loops.iter().map(|r| r.as_slice()).collect();
+        region = std::borrow::Cow::Owned(crate::geom::region(&rings));
+    }
     // Most regions have none: looking is far cheaper than the offsets.
-    if hair <= 0.0 || !crate::geom::has_hairline(&loops, 2.0 * hair, MITER_LIMIT) {
-        return region.clone();
+    if !crate::geom::has_hairline(&loops, 2.0 * hair, MITER_LIMIT) {
+        return region.into_owned();
     }
     let mitred = |r: &CrossSection, d: f64| r.offset_with_params(d, 2, MITER_LIMIT, 0);
-    mitred(&mitred(&mitred(region, hair), -2.0 * hair), hair)
+    mitred(&mitred(&mitred(&region, hair), -2.0 * hair), hair)
 }
 
 /// A clipper region as separate shapes, each its outer loop first, then its holes.

@@ -94,12 +94,15 @@ pub(super) fn off_edge_of(
     })
 }
 
-/// A grid: `around` × `across` copies (or by pitch), with its margin, shift and stagger; and how many copies it makes.
+/// A grid: `around` × `across` copies (or by pitch), with its margin, shift and stagger;
+/// and how many copies it makes. The margin by default is the piece's `rim` (its cells
+/// fill the face inside the rim motifs keep clear of).
 pub(super) fn grid_layout(
     c: &Check,
     i: usize,
     pf: &PatternFile,
     sheet: &Sheet,
+    rim: f64,
 ) -> Result<(Layout, usize), DesignError> {
     let key = |k: &str| format!("pattern[{i}].{k}");
     let (length, width) = (sheet.size.x, sheet.size.y);
@@ -119,7 +122,7 @@ pub(super) fn grid_layout(
     };
     let mut margin = c.in_range(
         &key("margin_mm"),
-        pf.margin_mm.unwrap_or(0.0),
+        pf.margin_mm.unwrap_or(rim.min(width / 4.0)),
         0.0,
         width / 2.0 - 0.01,
     )?;

@@ -563,7 +563,7 @@ pub(super) fn pattern(
         &format!("layout = {:?}", pf.layout),
     )?;
     let (layout, copies) = match pf.layout.as_str() {
-        "grid" => grid_layout(c, i, pf, sheet)?,
+        "grid" => grid_layout(c, i, pf, sheet, piece.rim_mm())?,
         "circular" => circular_layout(c, i, pf, sheet)?,
         "curve" => curve_layout(c, i, pf, sheet)?,
         _ => bubbles_layout(c, i, pf, sheet, piece)?,

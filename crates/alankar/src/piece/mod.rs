@@ -415,16 +415,29 @@ impl Piece {
         m
     }
 
+    /// The rim, mm, kept clear of motifs inside a pendant's outline or a patch's edges.
+    pub const RIM_MM: f64 = 0.3;
+
+    /// The rim round the face where motifs may lie, mm: [`Piece::RIM_MM`] on a piece with
+    /// an outline or edges all round (a grid's cells fill what is inside it), none on a
+    /// band (its edges are the sheet's).
+    pub fn rim_mm(&self) -> f64 {
+        match self {
+            Piece::Pendant(_) | Piece::Patch(_) => Self::RIM_MM,
+            _ => 0.0,
+        }
+    }
+
     /// Where motifs may lie on the sheet, when that is not the whole sheet: a pendant's
     /// outline or a patch's sheet (less a rim), in sheet millimetres.
     pub fn sheet_domain(&self) -> Option<Vec<glam::DVec2>> {
+        let rim = Self::RIM_MM;
         match self {
-            // A 0.3 mm rim stays clear of motifs.
-            Piece::Pendant(p) => Some(p.face_domain(0.3)),
+            Piece::Pendant(p) => Some(p.face_domain(rim)),
             Piece::Patch(_) => {
                 // The whole sheet, less the same rim: a patch has edges all round.
                 let c = crate::surface::SheetChart::of(&self.surface());
-                let (lo, hi) = (0.3, glam::DVec2::new(c.mm_per_u - 0.3, c.mm_per_v - 0.3));
+                let (lo, hi) = (rim, glam::DVec2::new(c.mm_per_u - rim, c.mm_per_v - rim));
                 Some(vec![
                     glam::DVec2::splat(lo),
                     glam::DVec2::new(hi.x, lo),

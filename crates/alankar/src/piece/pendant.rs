@@ -340,12 +340,24 @@ impl Pendant {
         }
     }
 
+    /// A stud's post's radius, mm (a 0.8 mm wire).
+    pub const POST_RADIUS_MM: f64 = 0.4;
+
+    /// Where a stud's post stands, on the sheet (mm, as [`Pendant::face_domain`]), and its
+    /// radius. None without a post.
+    pub fn post_on_sheet(&self) -> Option<(DVec2, f64)> {
+        (self.post_mm > 0.0).then(|| {
+            let c = self.pole.map_or(DVec2::ZERO, |(c, _)| c);
+            (c - self.bounds().0, Self::POST_RADIUS_MM)
+        })
+    }
+
     /// A stud's post: a 0.8 mm wire standing `post_mm` behind the plate, sunk 0.3 mm into it.
     pub fn post_mesh(&self, tol: Tolerance) -> Option<Mesh> {
         if self.post_mm <= 0.0 {
             return None;
         }
-        let r = 0.4;
+        let r = Self::POST_RADIUS_MM;
         let section = [
             DVec2::new(0.0, -self.post_mm),
             DVec2::new(r, -self.post_mm),
