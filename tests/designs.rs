@@ -1253,6 +1253,66 @@ fn a_pierced_rosette_whose_petals_just_overlap_leaves_no_crumbs() {
 }
 
 #[test]
+fn an_island_pierced_motifs_enclose_is_cut_out_when_too_small_to_stand_and_refused_otherwise() {
+    // Eight 1 mm circles 0.6 mm from the middle of a flat plate overlap all round an
+    // island 0.2 mm across (under the 1 mm wall gold casting makes): it would fall out,
+    // so it goes with the holes, and the plate loses the disc the ring of circles bounds.
+    let ring = |d: f64, r: f64| {
+        format!(
+            "[piece]\nkind = \"pendant\"\noutline = {{ name = \"circle\", size_mm = 20 }}\nthickness_mm = 1.2\ndome_mm = 0\n\n[build]\ntolerance_mm = 0.002\n\n[[pattern]]\nunit = {{ name = \"circle\", size_mm = {d} }}\nlayout = \"circular\"\ncount = 8\nradius_mm = {r}\noperation = \"pierce\"\n"
+        )
+    };
+    let text = ring(1.0, 0.6);
+    let b = pipeline::build(&inline(&text)).expect("builds");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    assert!(
+        b.report.warnings.iter().any(|w| w.contains(
+            "pattern[0]: its pierced motifs overlap round an island of metal narrower than the thinnest wall gold-cast makes (1.00 mm)"
+        )),
+        "{:?}",
+        b.report.warnings
+    );
+    assert_eq!(b.report.features.pierce, 8);
+    // The hole: every point in a circle or inside the ring (r < 0.6), on a 2 µm lattice.
+    let centres: Vec<(f64, f64)> = (0..8)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 8.0;
+            (0.6 * a.cos(), 0.6 * a.sin())
+        })
+        .collect();
+    let h = 0.002;
+    let mut inside = 0usize;
+    for i in -600..600 {
+        for j in -600..600 {
+            let (x, y) = ((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
+            if x * x + y * y < 0.36
+                || centres
+                    .iter()
+                    .any(|(cx, cy)| (x - cx).powi(2) + (y - cy).powi(2) <= 0.25)
+            {
+                inside += 1;
+            }
+        }
+    }
+    let hole = inside as f64 * h * h * 1.2;
+    let plain = text.split("[[pattern]]").next().unwrap();
+    let bare = pipeline::build(&inline(plain)).expect("builds");
+    let taken = bare.report.volume_mm3 - b.report.volume_mm3;
+    assert!((taken - hole).abs() < 0.01 * hole, "{taken} vs {hole}");
+    // Eight 2.5 mm circles 3 mm out enclose an island 3.5 mm across: refused, where.
+    let e = pipeline::build(&inline(&ring(2.5, 3.0)))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("pattern[0]: its pierced motifs overlap round an island of metal")
+            && e.contains("0.00 mm")
+            && e.contains("from the piece's centre")
+            && e.contains("space them apart"),
+        "{e}"
+    );
+}
+
+#[test]
 fn beads_sit_sunk_by_their_seat_and_add_what_stands_above_the_face() {
     let (d, b) = build("bangle-milgrain.toml");
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);

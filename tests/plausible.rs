@@ -24,7 +24,7 @@ use alankar::{design, pipeline, units};
 
 /// The share of plausible designs that must build on every piece kind, percent, unless
 /// PLAUSIBLE_MIN_BUILT says otherwise.
-const FLOOR: f64 = 85.0;
+const FLOOR: f64 = 95.0;
 
 /// A small deterministic generator (SplitMix64), so a case is the same everywhere.
 struct Rng(u64);

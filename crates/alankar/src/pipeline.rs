@@ -271,7 +271,11 @@ fn post_cut_off(design: &Design, loose: &[(usize, glam::DVec3, glam::DVec3)]) ->
 }
 
 fn laid_outlines(laid: &sheet::Laid) -> usize {
-    laid.groups.values().map(|g| g.outlines.len()).sum()
+    laid.groups
+        .values()
+        .map(|g| g.outlines.len())
+        .sum::<usize>()
+        - laid.filled
 }
 
 /// A piece's relief built on its face ([`solid::band_relief`]): a straight band, a ring or

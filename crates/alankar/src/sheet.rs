@@ -72,14 +72,125 @@ pub struct Laid {
     pub warnings: Vec<String>,
     /// The sheet's length (its period) and width, mm.
     pub size: DVec2,
+    /// Islands of metal too small to stand that pierced motifs enclosed, cut out with
+    /// them: an outline each among the groups' (not a motif of the design's).
+    pub filled: usize,
 }
 
 /// Lays out every pattern of `design` on its sheet ([`layout::place`], footprints at
 /// `tol`) and groups the reliefs by what they do to the solid. A copy off the piece
 /// under `off_edge = "error"` is a design error (the message).
 pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
-    let placed = layout::place(design, tol)?;
-    Ok(grouped(design, placed))
+    let mut placed = layout::place(design, tol)?;
+    let filled = islands(design, &mut placed)?;
+    Ok(Laid {
+        filled,
+        ..grouped(design, placed)
+    })
+}
+
+/// The islands of metal a pierced pattern's overlapping motifs enclose (holes in the
+/// union of its outlines): each would fall out of the piece. One narrower than the
+/// thinnest wall the process makes (its area over half its perimeter) cannot stand
+/// anyway and is cut out with the holes (its outline joins the pattern's), said in a
+/// warning; a larger one is refused, where it is and what to change. An island round a
+/// stud's post is left to the solid's check, which names the post. How many were cut out.
+fn islands(design: &Design, placed: &mut Placed) -> Result<usize, String> {
+    let post = match &design.piece {
+        crate::piece::Piece::Pendant(p) => p.post_on_sheet(),
+        _ => None,
+    };
+    let wall = design.process.min_wall_mm;
+    let mut fills = Vec::new();
+    for (i, p) in design.patterns.iter().enumerate() {
+        if !matches!(p.operation, Operation::Pierce) {
+            continue;
+        }
+        let puts: Vec<&Put> = placed.puts.iter().filter(|q| q.pattern == i).collect();
+        let loops: Vec<&[DVec2]> = puts
+            .iter()
+            .flat_map(|q| &q.outlines)
+            .map(|o| o.points.as_slice())
+            .collect();
+        if loops.len() < 2 {
+            continue;
+        }
+        let holes: Vec<Vec<DVec2>> = region(&loops)
+            .to_polygons()
+            .iter()
+            .map(|ring| {
+                ring.iter()
+                    .map(|q| DVec2::new(q.x, q.y))
+                    .collect::<Vec<_>>()
+            })
+            .filter(|ring| crate::geom::signed_area(ring) < 0.0)
+            .filter(|ring| {
+                post.is_none_or(|(at, _)| {
+                    !crate::geom::inside_loops(at, std::slice::from_ref(ring))
+                })
+            })
+            .collect();
+        let Some(first) = puts.first() else { continue };
+        let mut small = 0;
+        for ring in holes {
+            let area = -crate::geom::signed_area(&ring);
+            let perimeter: f64 = (0..ring.len())
+                .map(|k| ring[k].distance(ring[(k + 1) % ring.len()]))
+                .sum();
+            if 2.0 * area / perimeter >= wall {
+                let o = Outline::new(ring);
+                let (lo, hi) = o.bounds();
+                return Err(format!(
+                    "pattern[{i}]: its pierced motifs overlap round an island of metal {:.2} mm across {}, which would fall out; space them apart so metal joins it to the piece (fewer or smaller motifs, a cluster's units on a larger radius), or emboss or engrave them",
+                    (hi - lo).max_element(),
+                    where_on(design, placed.size, 0.5 * (lo + hi)),
+                ));
+            }
+            let mut ring = ring;
+            ring.reverse();
+            let mut fill = (*first).clone();
+            fill.outlines = vec![Outline::new(ring)];
+            fills.push(fill);
+            small += 1;
+        }
+        if small > 0 {
+            let (n, s) = if small == 1 {
+                ("an island", "")
+            } else {
+                ("islands", "s")
+            };
+            let many = if small == 1 {
+                String::new()
+            } else {
+                format!("{small} ")
+            };
+            placed.warnings.push(format!(
+                "pattern[{i}]: its pierced motifs overlap round {many}{n} of metal narrower than the thinnest wall {} makes ({wall:.2} mm), which would fall out; the island{s} {} cut out with the holes",
+                design.process.name,
+                if small == 1 { "is" } else { "are" },
+            ));
+        }
+    }
+    let filled = fills.len();
+    placed.puts.extend(fills);
+    Ok(filled)
+}
+
+/// Where the sheet point `at` is, in words: from the centre of a piece with an outline,
+/// along and across a band or a bell's sheet otherwise.
+fn where_on(design: &Design, size: DVec2, at: DVec2) -> String {
+    if design.piece.sheet_domain().is_some() {
+        let from = at - 0.5 * size;
+        let side = if from.x < 0.0 { "left" } else { "right" };
+        let height = if from.y < 0.0 { "down" } else { "up" };
+        format!(
+            "{:.2} mm {side} and {:.2} mm {height} from the piece's centre",
+            from.x.abs(),
+            from.y.abs()
+        )
+    } else {
+        format!("{:.2} mm round and {:.2} mm across its face", at.x, at.y)
+    }
 }
 
 /// The reliefs of `placed` grouped by operation and offsets; everything else passed on.
@@ -135,6 +246,7 @@ pub fn grouped(design: &Design, placed: Placed) -> Laid {
         features: placed.features,
         warnings: placed.warnings,
         size: placed.size,
+        filled: 0,
     }
 }
 
