@@ -2,7 +2,9 @@
 """Builds the plausible designs that tests/plausible.rs writes (PLAUSIBLE_WRITE=DIR), each
 with `alankar build` in a process of its own, bounded in time and memory, on every core;
 prints the share built per piece kind and the refusals grouped by cause, and lists every
-case that failed (an invalid solid, an internal error, a crash, or over its bounds).
+case that failed (an invalid solid, an internal error, a crash, or over its bounds). Each
+solid is written beside its design with its report (case-K-KIND.stl, .json), so
+`scripts/check-property-meshes.py DIR` checks them all with trimesh and prusa-slicer.
 
   PLAUSIBLE_CASES=1000 PLAUSIBLE_WRITE=target/plausible cargo test --release --test plausible
   python3 scripts/plausible.py target/plausible [--binary target/release/alankar]
@@ -26,7 +28,8 @@ def one(path):
     kind = re.search(r"case-\d+-(\w+)\.toml$", path).group(1)
     t = time.time()
     try:
-        p = subprocess.run([a.binary, "build", path, "-o", path[:-5] + ".stl"], capture_output=True,
+        p = subprocess.run([a.binary, "build", path, "-o", path[:-5] + ".stl", "--report", path[:-5] + ".json"],
+                           capture_output=True,
                            text=True, timeout=a.seconds, preexec_fn=bounded)
     except subprocess.TimeoutExpired:
         return path, kind, "failed", f"over {a.seconds:.0f} s", time.time() - t

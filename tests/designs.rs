@@ -1267,7 +1267,7 @@ fn an_island_pierced_motifs_enclose_is_cut_out_when_too_small_to_stand_and_refus
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
     assert!(
         b.report.warnings.iter().any(|w| w.contains(
-            "pattern[0]: its pierced motifs overlap round an island of metal narrower than the thinnest wall gold-cast makes (1.00 mm)"
+            "pattern[0]: its pierced motifs overlap round an island of metal smaller than the thinnest wall gold-cast makes (1.00 mm)"
         )),
         "{:?}",
         b.report.warnings
@@ -1310,6 +1310,45 @@ fn an_island_pierced_motifs_enclose_is_cut_out_when_too_small_to_stand_and_refus
             && e.contains("space them apart"),
         "{e}"
     );
+}
+
+#[test]
+fn a_tapered_emboss_beside_and_under_cutters_builds() {
+    // Issue 24 saw a tapered emboss refused beside any engraved or pierced pattern ("a
+    // taper that draws the walls in 0.050 mm meets itself"); here 3 mm hearts drafted 8°
+    // with 1.5 mm circles pierced through their lobes, or engraved into them. By
+    // inclusion and exclusion, the piece with both is the piece with each, less the
+    // plain piece, less the relief the holes take out of the hearts (at most the holes'
+    // area times the relief's height).
+    let piece = "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 24 }\nthickness_mm = 1.2\ndome_mm = 1\n\n";
+    let hearts = "[[pattern]]\nunit = { name = \"heart\", size_mm = 3 }\nlayout = \"grid\"\naround = 4\nacross = 4\noperation = \"emboss\"\nheight_mm = 0.4\ntaper_deg = 8\n\n";
+    let circles = "[[pattern]]\nunit = { name = \"circle\", size_mm = 1.5 }\nlayout = \"grid\"\naround = 5\nacross = 5\n";
+    let volume = |text: &str| {
+        let b = pipeline::build(&inline(text)).unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            b.report.checks.is_valid() && b.report.checks.shells == 1,
+            "{}",
+            b.report.checks.problems()
+        );
+        (b.report.volume_mm3, b.report.features)
+    };
+    let (plain, _) = volume(piece);
+    let (embossed, _) = volume(&format!("{piece}{hearts}"));
+    for op in [
+        "operation = \"pierce\"\n",
+        "operation = \"engrave\"\ndepth_mm = 0.4\n",
+    ] {
+        let (cut, _) = volume(&format!("{piece}{circles}{op}"));
+        let (both, f) = volume(&format!("{piece}{hearts}{circles}{op}"));
+        // 12 hearts and 21 circles lie inside the outline.
+        assert_eq!(f.placed, 33, "{op}");
+        let sum = embossed + cut - plain;
+        let most = 21.0 * std::f64::consts::PI * 0.75 * 0.75 * 0.4;
+        assert!(
+            both <= sum + 1e-3 && both >= sum - most,
+            "{op}: {both} vs {sum} - [0, {most}]"
+        );
+    }
 }
 
 #[test]

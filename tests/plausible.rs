@@ -9,7 +9,7 @@
 //! Cases: PLAUSIBLE_CASES (default 24; CI runs 200; 1000 by hand). The share built must
 //! reach PLAUSIBLE_MIN_BUILT percent on every piece kind with at least ten cases
 //! (default [`FLOOR`]: the floor is raised as refusals are fixed; issue 24 asks for 95).
-//! With PLAUSIBLE_LOG=FILE each case's design and outcome are written there (and each
+//! Paths are taken from the workspace's root. With PLAUSIBLE_LOG=FILE each case's design and outcome are written there (and each
 //! case's start and end, as they come, beside it in FILE.running). With
 //! PLAUSIBLE_WRITE=DIR the designs are only written, for `scripts/plausible.py` to build
 //! each with the command line, each bounded in time and memory (a case that would take
@@ -395,7 +395,13 @@ fn plausible_designs_build_on_every_piece_kind() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(FLOOR);
-    let log_to = std::env::var_os("PLAUSIBLE_LOG").map(std::path::PathBuf::from);
+    // Paths relative to the workspace (cargo runs the test in crates/cli).
+    let path = |v: std::ffi::OsString| {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(v)
+    };
+    let log_to = std::env::var_os("PLAUSIBLE_LOG").map(path);
     let mut r = Rng(0x5EED_2026);
     let designs: Vec<(&'static str, String)> = (0..cases)
         .map(|_| {
@@ -414,7 +420,7 @@ fn plausible_designs_build_on_every_piece_kind() {
         .collect();
     // PLAUSIBLE_WRITE=DIR: the designs written there (case-K-KIND.toml), not built, for
     // scripts/plausible.py to build each with the command line, bounded in time and memory.
-    if let Some(dir) = std::env::var_os("PLAUSIBLE_WRITE").map(std::path::PathBuf::from) {
+    if let Some(dir) = std::env::var_os("PLAUSIBLE_WRITE").map(path) {
         std::fs::create_dir_all(&dir).unwrap();
         for (k, (kind, text)) in designs.iter().enumerate() {
             std::fs::write(dir.join(format!("case-{k:04}-{kind}.toml")), text).unwrap();

@@ -212,12 +212,31 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
             d
         }
     };
-    let checks = solid::ensure_valid(checks)?;
+    let mut checks = solid::ensure_valid(checks)?;
+    let (mut mesh, mut written) = (mesh, written);
     if checks.shells != 1 {
         let parts = crate::check::shell_bounds(&written);
         if let Some(why) = post_cut_off(design, &parts[1..]) {
             return Err(BuildError::Design(why));
         }
+        // Crumbs too small to stand as metal (under the process's thinnest wall) go.
+        let finest = design.process.min_wall_mm;
+        if let Some((kept, n)) = finish::without_crumbs(&written, finest) {
+            written = kept;
+            mesh = written.clone();
+            checks = crate::check::check(&written);
+            let (crumbs, were) = if n == 1 {
+                ("crumb", "was")
+            } else {
+                ("crumbs", "were")
+            };
+            warnings.push(format!(
+                "{n} loose {crumbs} of metal smaller every way than {finest:.2} mm (too small to stand; where piercings cut the piece through round it) {were} left out"
+            ));
+        }
+    }
+    if checks.shells != 1 {
+        let parts = crate::check::shell_bounds(&written);
         let loose: Vec<String> = parts[1..]
             .iter()
             .take(3)

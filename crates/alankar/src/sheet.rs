@@ -90,10 +90,10 @@ pub fn lay_out(design: &Design, tol: Tolerance) -> Result<Laid, String> {
 }
 
 /// The islands of metal a pierced pattern's overlapping motifs enclose (holes in the
-/// union of its outlines): each would fall out of the piece. One narrower than the
-/// thinnest wall the process makes (its area over half its perimeter) cannot stand
-/// anyway and is cut out with the holes (its outline joins the pattern's), said in a
-/// warning; a larger one is refused, where it is and what to change. An island round a
+/// union of its outlines): each would fall out of the piece. One smaller every way than
+/// the thinnest wall the process makes cannot stand anyway and is cut out with the holes
+/// (its outline joins the pattern's), said in a warning; a larger one is refused, where
+/// it is and what to change. An island round a
 /// stud's post is left to the solid's check, which names the post. How many were cut out.
 fn islands(design: &Design, placed: &mut Placed) -> Result<usize, String> {
     let post = match &design.piece {
@@ -133,20 +133,16 @@ fn islands(design: &Design, placed: &mut Placed) -> Result<usize, String> {
         let Some(first) = puts.first() else { continue };
         let mut small = 0;
         for ring in holes {
-            let area = -crate::geom::signed_area(&ring);
-            let perimeter: f64 = (0..ring.len())
-                .map(|k| ring[k].distance(ring[(k + 1) % ring.len()]))
-                .sum();
-            if 2.0 * area / perimeter >= wall {
-                let o = Outline::new(ring);
-                let (lo, hi) = o.bounds();
+            let o = Outline::new(ring);
+            let (lo, hi) = o.bounds();
+            if (hi - lo).max_element() >= wall {
                 return Err(format!(
                     "pattern[{i}]: its pierced motifs overlap round an island of metal {:.2} mm across {}, which would fall out; space them apart so metal joins it to the piece (fewer or smaller motifs, a cluster's units on a larger radius), or emboss or engrave them",
                     (hi - lo).max_element(),
                     where_on(design, placed.size, 0.5 * (lo + hi)),
                 ));
             }
-            let mut ring = ring;
+            let mut ring = o.points;
             ring.reverse();
             let mut fill = (*first).clone();
             fill.outlines = vec![Outline::new(ring)];
@@ -165,7 +161,7 @@ fn islands(design: &Design, placed: &mut Placed) -> Result<usize, String> {
                 format!("{small} ")
             };
             placed.warnings.push(format!(
-                "pattern[{i}]: its pierced motifs overlap round {many}{n} of metal narrower than the thinnest wall {} makes ({wall:.2} mm), which would fall out; the island{s} {} cut out with the holes",
+                "pattern[{i}]: its pierced motifs overlap round {many}{n} of metal smaller than the thinnest wall {} makes ({wall:.2} mm), which would fall out; the island{s} {} cut out with the holes",
                 design.process.name,
                 if small == 1 { "is" } else { "are" },
             ));

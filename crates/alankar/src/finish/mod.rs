@@ -139,12 +139,71 @@ pub(crate) fn fill_cavities(mesh: Mesh) -> (Mesh, f64) {
     (out, -filled)
 }
 
+/// `mesh` without its crumbs: the pieces besides the largest that fit in a cube of
+/// `finest` mm, too small to stand as metal of their own — a cap at a bell's pole ringed
+/// by piercings, a speck the kernel left where facets just meet. With how many went;
+/// None when none is a crumb.
+pub(crate) fn without_crumbs(mesh: &Mesh, finest: f64) -> Option<(Mesh, usize)> {
+    let n = mesh.vertices.len();
+    let piece = check::pieces(mesh);
+    let mut volume = vec![0.0; n];
+    let mut lo = vec![glam::DVec3::INFINITY; n];
+    let mut hi = vec![glam::DVec3::NEG_INFINITY; n];
+    for t in 0..mesh.triangles.len() {
+        let [a, b, c] = mesh.corners(t);
+        let k = piece[mesh.triangles[t][0] as usize] as usize;
+        volume[k] += a.dot(b.cross(c)) / 6.0;
+        for p in [a, b, c] {
+            lo[k] = lo[k].min(p);
+            hi[k] = hi[k].max(p);
+        }
+    }
+    let main = (0..n).max_by(|&a, &b| volume[a].total_cmp(&volume[b]))?;
+    let crumb = |k: usize| k != main && (hi[k] - lo[k]).max_element() < finest;
+    let dropped = (0..n).filter(|&k| hi[k].x >= lo[k].x && crumb(k)).count();
+    if dropped == 0 {
+        return None;
+    }
+    let mut keep = vec![u32::MAX; n];
+    let mut out = Mesh::default();
+    for t in &mesh.triangles {
+        if crumb(piece[t[0] as usize] as usize) {
+            continue;
+        }
+        let t = t.map(|i| {
+            if keep[i as usize] == u32::MAX {
+                keep[i as usize] = out.vertices.len() as u32;
+                out.vertices.push(mesh.vertices[i as usize]);
+            }
+            keep[i as usize]
+        });
+        out.triangles.push(t);
+    }
+    Some((out, dropped))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::check::check;
     use crate::mesh::tests::cuboid;
     use glam::DVec3;
+
+    #[test]
+    fn a_crumb_too_small_to_stand_goes_and_a_piece_that_could_stays() {
+        // A 4 mm cube, a 0.2 mm cube beside it and a 2 mm one.
+        let mut m = cuboid(DVec3::ZERO, DVec3::splat(4.0));
+        m.append(&cuboid(DVec3::splat(5.0), DVec3::splat(5.2)));
+        m.append(&cuboid(DVec3::splat(7.0), DVec3::splat(9.0)));
+        let (kept, dropped) = without_crumbs(&m, 1.0).expect("a crumb");
+        assert_eq!(dropped, 1);
+        let c = check(&kept);
+        assert!(c.is_valid(), "{}", c.problems());
+        assert_eq!(c.shells, 2);
+        assert!((c.volume_mm3 - 72.0).abs() < 1e-9, "{}", c.volume_mm3);
+        // Nothing under 0.1 mm: nothing goes.
+        assert!(without_crumbs(&m, 0.1).is_none());
+    }
 
     #[test]
     fn a_sealed_cavity_is_filled_and_a_loose_piece_kept() {
