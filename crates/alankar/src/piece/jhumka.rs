@@ -24,9 +24,10 @@ pub struct Jhumka {
     pub wire_mm: f64,
 }
 
-/// The profile curve through `points`, t over 0..=1: a centripetal Catmull–Rom cubic
-/// (knots spaced by the square root of the distance between points, so points close
-/// together make no loop or cusp), each coordinate's slope at a point limited so that
+/// The profile curve through `points`, t over 0..=1: a cubic Hermite spline on
+/// centripetal knots (spaced by the square root of the distance between points, so points
+/// close together make no loop or cusp), at each point along the circle through it and its
+/// neighbours, each coordinate's slope at a point limited so that
 /// between two points neither r nor z leaves the range the two span (Hyman's filter:
 /// zero where a coordinate turns back, at most three times its neighbouring steps). The
 /// curve never overshoots a point: a flat crown stays below its top, points in a
@@ -68,9 +69,27 @@ fn spline(points: &[DVec2], t: f64) -> DVec2 {
             .map(|(q, tq)| (q - p) / (tq - tk));
         let raw = match (before, after) {
             (Some(d0), Some(d1)) => {
-                let (t0, t1) = (knot(k - 1).unwrap_or(tk), knot(k + 1).unwrap_or(tk));
-                let across = (point(k + 1).unwrap_or(p) - point(k - 1).unwrap_or(p)) / (t1 - t0);
-                d0 - across + d1
+                // Along the circle through the point and its neighbours (the chord between
+                // the neighbours where they are in line), as fast as the two chords' speeds'
+                // harmonic mean: the bend is spread over both spans, not gathered at the
+                // point.
+                let (a, c) = (point(k - 1).unwrap_or(p), point(k + 1).unwrap_or(p));
+                let (u, v) = (a - p, c - p);
+                let d = 2.0 * u.perp_dot(v);
+                let along = if d.abs() < 1e-12 * u.length() * v.length() {
+                    c - a
+                } else {
+                    // The centre, from p, and the tangent square to it, forwards.
+                    let centre = (v * u.length_squared() - u * v.length_squared()).perp() / d;
+                    let t = centre.perp();
+                    if t.dot(c - a) < 0.0 {
+                        -t
+                    } else {
+                        t
+                    }
+                };
+                let (s0, s1) = (d0.length(), d1.length());
+                along.normalize_or_zero() * (2.0 * s0 * s1 / (s0 + s1).max(1e-300))
             }
             (Some(d), None) | (None, Some(d)) => d,
             (None, None) => DVec2::ZERO,
@@ -483,6 +502,43 @@ mod tests {
             "{v} vs {}",
             c.volume_mm3
         );
+    }
+
+    #[test]
+    fn a_shoulder_bends_over_both_its_spans_so_a_thick_wall_fits_under_it() {
+        // A plausible bead (issue 24's stream, case 334): the crown falls 0.51 mm over
+        // 1.65 mm, then turns down 49° to the neck. The circle through the shoulder and
+        // its neighbours has a radius of 2.15 mm; the Catmull–Rom slope there gathered the
+        // bend at the point (radius 1.04 mm), and the 1.2 mm wall folded. Along that
+        // circle, the tightest bend is over the wall's thickness.
+        let bell = bell_of(
+            &[
+                [0.0, 10.22],
+                [1.65, 9.71],
+                [2.32, 8.18],
+                [2.45, 6.44],
+                [3.25, 3.88],
+                [4.01, 1.53],
+                [4.22, 0.0],
+            ],
+            1.2,
+        );
+        let n = 20_000;
+        let p: Vec<DVec2> = (0..=n).map(|k| bell.outer(k as f64 / n as f64)).collect();
+        let tightest = (1..n)
+            .filter_map(|k| {
+                let (a, b, c) = (p[k - 1], p[k], p[k + 1]);
+                let turn = (b - a).perp_dot(c - b);
+                (turn < 0.0)
+                    .then(|| a.distance(b) * b.distance(c) * c.distance(a) / (2.0 * turn.abs()))
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(tightest > 1.25, "{tightest}");
+        let m = bell
+            .bell_mesh(Tolerance::new(0.01).unwrap())
+            .expect("a 1.2 mm wall");
+        let c = check(&m);
+        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
     }
 
     #[test]
