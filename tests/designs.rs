@@ -1352,6 +1352,32 @@ fn a_tapered_emboss_beside_and_under_cutters_builds() {
 }
 
 #[test]
+fn bubbles_whose_motifs_reach_past_the_outline_are_left_out_and_counted() {
+    // Issue 24's stream (case 973): 1 mm tikha-pyala packed at 1.2 mm on a 10.5 mm stud;
+    // a few reach from their bubble's middle past the outline's rim. The packing chose
+    // those places, not the jeweller: they are left out and said, not refused.
+    let text = "[piece]\nkind = \"earring\"\nstyle = \"stud\"\noutline = { name = \"circle\", size_mm = 10.5 }\nthickness_mm = 1.2\ndome_mm = 0.2\n\n[[pattern]]\nunit = { name = \"tikha-pyala\", size_mm = 1.00 }\nlayout = \"bubbles\"\nspacing_mm = 1.20\noperation = \"emboss\"\nheight_mm = 0.39\ntaper_deg = 7\n";
+    let b = pipeline::build(&inline(text)).expect("builds");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    let w = b
+        .report
+        .warnings
+        .iter()
+        .find(|w| w.contains("copies fall off the piece's outline and are left out"))
+        .unwrap_or_else(|| panic!("{:?}", b.report.warnings));
+    // "pattern[0]: N of the pattern's M copies": M − N placed.
+    let words: Vec<&str> = w.split_whitespace().collect();
+    let n: usize = words[1].parse().unwrap();
+    let m: usize = words[5].parse().unwrap();
+    assert!(n > 0 && n < m / 4, "{w}");
+    assert_eq!(b.report.features.placed, m - n);
+    // Asked to be told, it is refused at the first.
+    let told = format!("{text}off_edge = \"error\"\n");
+    let e = pipeline::build(&inline(&told)).unwrap_err().to_string();
+    assert!(e.contains("runs off its outline"), "{e}");
+}
+
+#[test]
 fn beads_sit_sunk_by_their_seat_and_add_what_stands_above_the_face() {
     let (d, b) = build("bangle-milgrain.toml");
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);

@@ -76,10 +76,13 @@ pub(super) fn off_edge_of(
     piece: &crate::piece::Piece,
 ) -> Result<OffEdge, DesignError> {
     Ok(match pf.off_edge.as_deref() {
-        // A grid on a shaped outline keeps the cells that fit.
+        // A grid on a shaped outline keeps the cells that fit; so does a packing (the
+        // bubbles' places are the packing's, not the user's, and a motif whose reach
+        // from its bubble's middle passes the margin is left out, and said).
         None if matches!(layout, Layout::Grid { .. }) && piece.sheet_domain().is_some() => {
             OffEdge::Fit
         }
+        None if matches!(layout, Layout::Bubbles { .. }) => OffEdge::Fit,
         None | Some("error") => OffEdge::Error,
         Some("clip") => OffEdge::Clip,
         Some("drop") => OffEdge::Drop,

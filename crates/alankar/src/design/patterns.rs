@@ -134,7 +134,8 @@ pub struct PatternFile {
     /// Bubbles: the seed (default 1).
     pub seed: Option<i64>,
     /// What to do with copies that run off the piece: `"error"`, `"clip"`, `"drop"` or
-    /// `"fit"` (the default for a grid on a piece with an outline; `"error"` otherwise).
+    /// `"fit"` (the default for a grid on a piece with an outline and for bubbles;
+    /// `"error"` otherwise).
     pub off_edge: Option<String>,
     /// `"emboss"`, `"engrave"` or `"pierce"` (an outline's; a bead has none).
     pub operation: Option<String>,
@@ -254,7 +255,8 @@ pub enum OffEdge {
     Drop,
     /// The copy (all of a grid's cell, a whole cluster) is left out, and the report says
     /// how many: a grid on a shaped piece (a round pendant, a petalled tikka) fills its
-    /// bounding box, so its corner cells fall off the outline. A grid's default there.
+    /// bounding box, so its corner cells fall off the outline. A grid's default there,
+    /// and bubbles' (a motif that reaches past the packing's margin is left out).
     Fit,
 }
 
