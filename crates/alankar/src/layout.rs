@@ -401,14 +401,7 @@ impl OnSheet<'_> {
     /// Where the copy at `pl` is on a piece with an outline: "placed 1.20 mm left and
     /// 3.00 mm up from the piece's centre".
     fn where_from_centre(&self, pl: &Placement) -> String {
-        let from = pl.at - 0.5 * self.sheet.size;
-        let side = if from.x < 0.0 { "left" } else { "right" };
-        let height = if from.y < 0.0 { "down" } else { "up" };
-        format!(
-            "placed {:.2} mm {side} and {:.2} mm {height} from the piece's centre",
-            from.x.abs(),
-            from.y.abs()
-        )
+        format!("placed {}", from_the_centre(pl.at, self.sheet.size))
     }
 
     /// The refusal of an element off the piece under `off_edge = "error"`: where it is,
@@ -519,6 +512,19 @@ impl OnSheet<'_> {
         ));
         Ok(())
     }
+}
+
+/// Where the point `at` on a sheet of `size` (a piece with an outline) lies, in words:
+/// "1.20 mm left and 3.00 mm up from the piece's centre".
+pub(crate) fn from_the_centre(at: DVec2, size: DVec2) -> String {
+    let from = at - 0.5 * size;
+    let side = if from.x < 0.0 { "left" } else { "right" };
+    let height = if from.y < 0.0 { "down" } else { "up" };
+    format!(
+        "{:.2} mm {side} and {:.2} mm {height} from the piece's centre",
+        from.x.abs(),
+        from.y.abs()
+    )
 }
 
 /// `outline` cut to the polygon `domain`: the pieces inside it.

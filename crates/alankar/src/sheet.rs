@@ -176,14 +176,7 @@ fn islands(design: &Design, placed: &mut Placed) -> Result<usize, String> {
 /// along and across a band or a bell's sheet otherwise.
 fn where_on(design: &Design, size: DVec2, at: DVec2) -> String {
     if design.piece.sheet_domain().is_some() {
-        let from = at - 0.5 * size;
-        let side = if from.x < 0.0 { "left" } else { "right" };
-        let height = if from.y < 0.0 { "down" } else { "up" };
-        format!(
-            "{:.2} mm {side} and {:.2} mm {height} from the piece's centre",
-            from.x.abs(),
-            from.y.abs()
-        )
+        layout::from_the_centre(at, size)
     } else {
         format!("{:.2} mm round and {:.2} mm across its face", at.x, at.y)
     }

@@ -121,22 +121,31 @@ pub(crate) fn fill_cavities(mesh: Mesh) -> (Mesh, f64) {
     if count < 2 || filled == 0.0 {
         return (mesh, 0.0);
     }
-    let mut keep = vec![u32::MAX; n];
+    (
+        pieces_kept(&mesh, &piece, |k| volume[k as usize] >= 0.0),
+        -filled,
+    )
+}
+
+/// The triangles of `mesh` whose piece (its label in `piece`, [`check::pieces`]) `keep`
+/// keeps, with the vertices they use.
+fn pieces_kept(mesh: &Mesh, piece: &[u32], keep: impl Fn(u32) -> bool) -> Mesh {
+    let mut at = vec![u32::MAX; mesh.vertices.len()];
     let mut out = Mesh::default();
     for t in &mesh.triangles {
-        if volume[piece[t[0] as usize] as usize] < 0.0 {
+        if !keep(piece[t[0] as usize]) {
             continue;
         }
         let t = t.map(|i| {
-            if keep[i as usize] == u32::MAX {
-                keep[i as usize] = out.vertices.len() as u32;
+            if at[i as usize] == u32::MAX {
+                at[i as usize] = out.vertices.len() as u32;
                 out.vertices.push(mesh.vertices[i as usize]);
             }
-            keep[i as usize]
+            at[i as usize]
         });
         out.triangles.push(t);
     }
-    (out, -filled)
+    out
 }
 
 /// `mesh` without its crumbs: the pieces besides the largest that fit in a cube of
@@ -164,22 +173,7 @@ pub(crate) fn without_crumbs(mesh: &Mesh, finest: f64) -> Option<(Mesh, usize)> 
     if dropped == 0 {
         return None;
     }
-    let mut keep = vec![u32::MAX; n];
-    let mut out = Mesh::default();
-    for t in &mesh.triangles {
-        if crumb(piece[t[0] as usize] as usize) {
-            continue;
-        }
-        let t = t.map(|i| {
-            if keep[i as usize] == u32::MAX {
-                keep[i as usize] = out.vertices.len() as u32;
-                out.vertices.push(mesh.vertices[i as usize]);
-            }
-            keep[i as usize]
-        });
-        out.triangles.push(t);
-    }
-    Some((out, dropped))
+    Some((pieces_kept(mesh, &piece, |k| !crumb(k as usize)), dropped))
 }
 
 #[cfg(test)]
