@@ -7,8 +7,9 @@
 //! grouped by cause.
 //!
 //! Cases: PLAUSIBLE_CASES (default 24; CI runs 200; 1000 by hand). The share built must
-//! reach PLAUSIBLE_MIN_BUILT percent on every piece kind with at least ten cases
-//! (default [`FLOOR`]: the floor is raised as refusals are fixed; issue 24 asks for 95).
+//! reach PLAUSIBLE_MIN_BUILT percent of all cases (default [`FLOOR`], issue 24's 95), and
+//! no piece kind may have more refusals than could come by chance at that rate (under a
+//! 5% chance: 3 of 16 fail, 2 pass); the 1000-case stream shows the share per kind.
 //! Paths are taken from the workspace's root. With PLAUSIBLE_LOG=FILE each case's design and outcome are written there (and each
 //! case's start and end, as they come, beside it in FILE.running). With
 //! PLAUSIBLE_WRITE=DIR the designs are only written, for `scripts/plausible.py` to build
@@ -519,11 +520,34 @@ fn plausible_designs_build_on_every_piece_kind() {
         failures.len(),
         failures.join("\n\n")
     );
+    let share = 100.0 * built as f64 / cases as f64;
+    assert!(
+        share >= floor,
+        "{built} of {cases} plausible designs built ({share:.1}%), under the floor of {floor}%"
+    );
+    // A kind's few cases (16 or so of CI's 200) cannot show 95% to a design: one refusal
+    // is 94%. A kind fails where its refusals are too many to be chance at the floor's
+    // rate (under a 5% chance of so many); the 1000-case stream measures each kind.
+    let rate = 1.0 - floor / 100.0;
     for (kind, (b, n)) in &by_kind {
-        let share = 100.0 * *b as f64 / *n as f64;
+        let chance = at_least(n - b, *n, rate);
         assert!(
-            *n < 10 || share >= floor,
-            "{kind}: {b} of {n} plausible designs built ({share:.1}%), under the floor of {floor}%"
+            chance >= 0.05,
+            "{kind}: {b} of {n} plausible designs built ({:.1}%): {} refusals or more come by chance {:.1}% of the time at the floor of {floor}%",
+            100.0 * *b as f64 / *n as f64,
+            n - b,
+            100.0 * chance
         );
     }
+}
+
+/// The chance of at least `k` of `n` independent events of chance `p` each.
+fn at_least(k: usize, n: usize, p: f64) -> f64 {
+    let mut term = (1.0 - p).powi(n as i32);
+    let mut below = 0.0;
+    for i in 0..k {
+        below += term;
+        term *= (n - i) as f64 / (i + 1) as f64 * p / (1.0 - p);
+    }
+    (1.0 - below).max(0.0)
 }
