@@ -668,13 +668,17 @@ fn a_3_mm_motif_keeps_its_true_size_on_the_jhumka_bell() {
     for w in prof.windows(2) {
         s.push(s[s.len() - 1] + w[0].distance(w[1]));
     }
+    // The arc length at the nearest point of the profile, and how far out of it (+) or in
+    // (−) a point stands.
     let nearest = |q: glam::DVec2| {
-        let (k, dist) = prof
+        let (k, _) = prof
             .iter()
             .enumerate()
             .map(|(k, p)| (k, p.distance(q)))
             .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
-        (s[k], dist)
+        let (a, b) = (prof[k.saturating_sub(1)], prof[(k + 1).min(n)]);
+        let out = glam::DVec2::new(a.y - b.y, b.x - a.x).normalize();
+        (s[k], (q - prof[k]).dot(out))
     };
     let (mut area, mut around, mut along) = (
         0.0,
@@ -685,7 +689,10 @@ fn a_3_mm_motif_keeps_its_true_size_on_the_jhumka_bell() {
         let [p, q, r] = t.map(|i| b.mesh.vertices[i as usize]);
         let rz = |v: glam::DVec3| glam::DVec2::new(v.truncate().length(), v.z);
         let on = [p, q, r].map(|v| nearest(rz(v)));
-        if on.iter().all(|(_, dist)| (dist - 0.02).abs() < 3e-3) {
+        // The top: 0.02 mm off the bell's facets, which lie inside the true bell by up to
+        // the tolerance (0.01 mm); the plain face lies on or inside it, the walls run
+        // between. A triangle all of whose corners stand more than 0.005 mm out is the top's.
+        if on.iter().all(|&(_, out)| out > 0.005 && out < 0.025) {
             area += 0.5 * (q - p).cross(r - p).length();
             for (v, (sv, _)) in [p, q, r].iter().zip(on) {
                 // The motif sits at u = 0.5 (θ = π).

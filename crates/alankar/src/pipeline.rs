@@ -310,14 +310,20 @@ fn on_face(
 ) -> Option<OnFace> {
     use crate::piece::Piece;
     enum Plain<'a> {
-        Band(Box<dyn solid::Faces>),
+        Band(Box<dyn solid::Faces>, Vec<Mesh>),
         Plate(&'a crate::piece::Pendant),
     }
     let plain = match &design.piece {
-        Piece::Bangle(band) => Plain::Band(Box::new(band.face_band(design.tolerance))),
+        Piece::Bangle(band) => Plain::Band(Box::new(band.face_band(design.tolerance)), Vec::new()),
         Piece::Ring(ring) | Piece::ShapedBangle(ring) => {
-            Plain::Band(Box::new(ring.faces(design.tolerance)?))
+            Plain::Band(Box::new(ring.faces(design.tolerance)?), Vec::new())
         }
+        // A bell's sheet runs round it like a band's; its crown closes over the top, its
+        // loop is joined by the kernel.
+        Piece::Jhumka(bell) => Plain::Band(
+            Box::new(bell.faces(design.tolerance)?),
+            bell.loop_mesh(design.tolerance).into_iter().collect(),
+        ),
         Piece::Pendant(p) => Plain::Plate(p),
         _ => return None,
     };
@@ -325,7 +331,7 @@ fn on_face(
     let chart = SheetChart::of(&surface);
     let t = Instant::now();
     // A band's sheet is closed round its circumference (its seam); a plate's is not.
-    let period = matches!(plain, Plain::Band(_)).then_some(chart.mm_per_u);
+    let period = matches!(plain, Plain::Band(..)).then_some(chart.mm_per_u);
     let mut regions = Vec::new();
     for group in sheet::for_face(laid, period, design.tolerance.mm())? {
         let (low, high) = group.key.offsets_mm();
@@ -338,9 +344,9 @@ fn on_face(
     }
     timings.union_2d_ms = ms(t);
     let (mesh, others) = match plain {
-        Plain::Band(faces) => (
+        Plain::Band(faces, others) => (
             solid::band_relief(faces.as_ref(), &surface, chart, &regions)?,
-            Vec::new(),
+            others,
         ),
         Plain::Plate(p) => {
             let tol = design.tolerance;
@@ -660,6 +666,9 @@ mod tests {
             "tikka-bund.toml",
             "earring-stud-rosette.toml",
             "plate-necklace-segment.toml",
+            "earring-jhumka.toml",
+            "earring-jhumka-bubbles.toml",
+            "revolved-vase-bead.toml",
         ] {
             let d = bundled(name);
             let face = build(&d).expect("builds");

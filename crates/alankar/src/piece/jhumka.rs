@@ -234,42 +234,98 @@ impl Jhumka {
         DVec2::new(-d.y, d.x).normalize_or_zero()
     }
 
-    /// The bell's section: the outer profile down to the rim, the inner profile (the
-    /// outer offset inward by the wall) back up to the axis. None when the wall folds
-    /// over itself (a bend tighter than the wall).
-    pub fn section(&self, tol: Tolerance) -> Option<Vec<DVec2>> {
+    /// The profile's parameters at which the bell's section is sampled, crown (0) to rim
+    /// (1), evenly and finely enough for the tolerance.
+    fn samples(&self, tol: Tolerance) -> Vec<f64> {
         let length: f64 = self.profile.windows(2).map(|w| w[0].distance(w[1])).sum();
         let n = ((length / tol.max_edge_on_curvature(self.thickness_mm.max(0.5))).ceil() as usize)
             .clamp(64, 4000);
-        let outer: Vec<DVec2> = (0..=n).map(|k| self.outer(k as f64 / n as f64)).collect();
-        let mut inner: Vec<DVec2> = (0..=n)
-            .map(|k| {
-                let t = k as f64 / n as f64;
-                self.outer(t) - self.thickness_mm * self.outward(t)
-            })
+        (0..=n).map(|k| k as f64 / n as f64).collect()
+    }
+
+    /// The bell's two walls at the profile's parameters `ts` (increasing from 0): the outer
+    /// profile's points, and the inner wall's (the outer offset inward by the wall) where
+    /// it stands off the axis. None when the inner wall reaches the axis where it should
+    /// not.
+    fn walls(&self, ts: &[f64]) -> Option<Walls> {
+        let outer: Vec<DVec2> = ts.iter().map(|&t| self.outer(t)).collect();
+        let inner: Vec<DVec2> = ts
+            .iter()
+            .map(|&t| self.outer(t) - self.thickness_mm * self.outward(t))
             .collect();
         // The inner wall meets the axis: under a smooth crown where the outer does (its
         // normal there runs along the axis); under a cone's point lower down, where the
         // offset line crosses the axis (the part beyond is cut off).
-        match inner.iter().position(|p| p.x > 1e-9) {
-            Some(0 | 1) => inner[0].x = 0.0,
+        let (axis, from) = match inner.iter().position(|p| p.x > 1e-9) {
+            Some(0 | 1) => (DVec2::new(0.0, inner[0].y), 1),
             Some(k) if self.profile.len() > 2 && pointed(&self.profile) => {
                 let (a, b) = (inner[k - 1], inner[k]);
                 let mut axis = a.lerp(b, a.x / (a.x - b.x));
                 axis.x = 0.0;
-                inner.splice(0..k, [axis]);
+                (axis, k)
             }
             _ => return None,
-        }
-        if inner.iter().skip(1).any(|p| p.x <= 0.0) {
+        };
+        if inner[from..].iter().any(|p| p.x <= 0.0) {
             return None;
         }
-        let mut section = outer;
-        section.extend(inner.into_iter().rev());
-        let o = crate::geom::Outline {
-            points: section.clone(),
-        };
-        o.is_simple().then_some(section)
+        Some(Walls {
+            outer,
+            inner,
+            from,
+            axis,
+        })
+    }
+
+    /// The bell's section: the outer profile down to the rim, the inner profile (the
+    /// outer offset inward by the wall) back up to the axis. None when the wall folds
+    /// over itself (a bend tighter than the wall).
+    pub fn section(&self, tol: Tolerance) -> Option<Vec<DVec2>> {
+        self.walls(&self.samples(tol))?.section()
+    }
+
+    /// The bell's two walls faceted for its relief built on its face
+    /// ([`crate::solid::Faces`]): the rows of the sheet (from the rim up to where the
+    /// sheet ends, the section's own samples with that end added), the crown above it
+    /// revolved to the axis; `None` where the wall folds, or the inner wall meets the
+    /// axis under the sheet.
+    pub(crate) fn faces(&self, tol: Tolerance) -> Option<BellFaces> {
+        let face = self.surface();
+        let mut ts = self.samples(tol);
+        let top = ts.partition_point(|&t| t < face.t0);
+        if ts[top] != face.t0 {
+            ts.insert(top, face.t0);
+        }
+        let walls = self.walls(&ts)?;
+        let section = walls.section()?;
+        if walls.from > top || walls.outer[0].x > 1e-9 {
+            return None;
+        }
+        let r_max = section.iter().map(|p| p.x).fold(0.0, f64::max);
+        let last = ts.len() - 1;
+        let rows: Vec<usize> = (top..=last).rev().collect();
+        let v = rows
+            .iter()
+            .map(|&k| match k {
+                k if k == last => 0.0,
+                k if k == top => 1.0,
+                k => face.v_of(ts[k]),
+            })
+            .collect();
+        let mut face_cap: Vec<DVec2> = walls.outer[..top].iter().rev().copied().collect();
+        if let Some(pole) = face_cap.last_mut() {
+            pole.x = 0.0;
+        }
+        let mut bore_cap: Vec<DVec2> = walls.inner[walls.from..top].iter().rev().copied().collect();
+        bore_cap.push(walls.axis);
+        Some(BellFaces {
+            segments: tol.arc_segments(r_max, TAU).div_ceil(4) * 4,
+            v,
+            face: rows.iter().map(|&k| walls.outer[k]).collect(),
+            bore: rows.iter().map(|&k| walls.inner[k]).collect(),
+            face_cap,
+            bore_cap,
+        })
     }
 
     /// The exact (to the profile's own sampling) volume, π∮r² dz.
@@ -334,6 +390,80 @@ impl Jhumka {
     }
 }
 
+/// The bell's walls sampled down its profile: the outer profile's points and, at the same
+/// parameters, the inner wall's, of which those from `from` on stand off the axis and the
+/// inner wall meets the axis at `axis` above them.
+struct Walls {
+    outer: Vec<DVec2>,
+    inner: Vec<DVec2>,
+    from: usize,
+    axis: DVec2,
+}
+
+impl Walls {
+    /// The closed section in (r, z): down the outer wall, up the inner to the axis; None
+    /// where it crosses itself (the wall folds).
+    fn section(&self) -> Option<Vec<DVec2>> {
+        let mut section = self.outer.clone();
+        section.extend(self.inner[self.from..].iter().rev());
+        section.push(self.axis);
+        let o = crate::geom::Outline {
+            points: section.clone(),
+        };
+        o.is_simple().then_some(section)
+    }
+}
+
+/// A bell's faces for its relief built on its face: the sheet's rows (rim first) on the
+/// outer wall and, at the same parameters, the inner (a piercing runs along the normal,
+/// from a point of the face to the inner wall's point at the same place of the sheet), and
+/// the crown above the sheet as profile points to the axis.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct BellFaces {
+    segments: usize,
+    /// The rows' fractions of the sheet's height, 0 (the rim) to 1.
+    v: Vec<f64>,
+    face: Vec<DVec2>,
+    bore: Vec<DVec2>,
+    face_cap: Vec<DVec2>,
+    bore_cap: Vec<DVec2>,
+}
+
+/// `p` (r, z) turned by `u` turns round the axis.
+fn turned(p: DVec2, u: f64) -> DVec3 {
+    let (s, c) = (TAU * u).sin_cos();
+    DVec3::new(p.x * c, p.x * s, p.y)
+}
+
+impl crate::solid::Faces for BellFaces {
+    fn segments(&self) -> (usize, usize) {
+        (self.segments, self.segments)
+    }
+
+    fn face_rows(&self, width: f64) -> Vec<f64> {
+        self.v
+            .iter()
+            .map(|&v| if v == 1.0 { width } else { v * width })
+            .collect()
+    }
+
+    fn bore_rows(&self, width: f64) -> Vec<f64> {
+        self.face_rows(width)
+    }
+
+    fn face_corner(&self, u: f64, row: usize) -> DVec3 {
+        turned(self.face[row], u)
+    }
+
+    fn bore_corner(&self, u: f64, row: usize) -> DVec3 {
+        turned(self.bore[row], u)
+    }
+
+    fn crown(&self) -> Option<(&[DVec2], &[DVec2])> {
+        Some((&self.face_cap, &self.bore_cap))
+    }
+}
+
 /// The bell's outer face: S(u, v) = the outer profile at t(v) turned by 2πu, v the
 /// arc fraction up the profile.
 #[derive(Clone, Debug, PartialEq)]
@@ -347,6 +477,20 @@ impl BellFace {
     fn t(&self, v: f64) -> f64 {
         // v runs from the rim (0) up to the crown (1), so "up" on a motif points up.
         1.0 - self.arc.at(v.clamp(0.0, 1.0)).0 * (1.0 - self.t0)
+    }
+
+    /// The v at which the face reaches the profile's parameter `t` (t0 ..= 1).
+    fn v_of(&self, t: f64) -> f64 {
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if self.t(mid) > t {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
     }
 }
 
@@ -602,6 +746,64 @@ mod tests {
             check(&m.as_written()).problems()
         );
         assert!(((m.volume() - 4.0 * PI) / (4.0 * PI)).abs() < 1e-4);
+    }
+
+    #[test]
+    fn a_bell_built_on_its_face_is_the_revolved_section_less_its_piercing() {
+        use crate::solid::{band_relief, Region, Rise};
+        use crate::surface::SheetChart;
+        let (bell, tol) = (bell(), Tolerance::default());
+        let faces = bell.faces(tol).expect("the bell's faces");
+        let surface = bell.surface();
+        let chart = SheetChart::of(&surface);
+        let built = |regions: &[Region]| {
+            let mesh = band_relief(&faces, &surface, chart, regions).expect("built on its face");
+            let c = check(&mesh);
+            assert!(c.is_valid(), "{}", c.problems());
+            assert_eq!(c.shells, 1);
+            mesh
+        };
+        // Plain: the section revolved (the sheet's top edge one more ring of it).
+        let plain = built(&[]).volume();
+        let revolved = bell.bell_mesh(tol).unwrap().volume();
+        assert!(
+            ((plain - revolved) / revolved).abs() < 1e-5,
+            "{plain} against {revolved} mm³"
+        );
+        // A rectangle of the sheet pierced: it takes out the wall between θ0..θ1 and the
+        // profile's t(v1)..t(v0), ∫∫∫ r |∂(r, z)/∂(t, s)| ds dt dθ over the wall's depth s.
+        let (x0, x1) = (0.4013 * chart.mm_per_u, 0.4713 * chart.mm_per_u);
+        let (y0, y1) = (0.3513 * chart.mm_per_v, 0.5513 * chart.mm_per_v);
+        let square = vec![
+            DVec2::new(x0, y0),
+            DVec2::new(x1, y0),
+            DVec2::new(x1, y1),
+            DVec2::new(x0, y1),
+        ];
+        let pierced = built(&[Region {
+            shape: vec![square],
+            rise: Rise::Through,
+        }])
+        .volume();
+        let (t_lo, t_hi) = (surface.t(0.5513), surface.t(0.3513));
+        let at = |t: f64, s: f64| bell.outer(t) - s * bell.thickness_mm * bell.outward(t);
+        let (m, h) = (400, 1e-6);
+        let mut wall = 0.0;
+        for i in 0..m {
+            let t = t_lo + (i as f64 + 0.5) / m as f64 * (t_hi - t_lo);
+            for j in 0..m {
+                let s = (j as f64 + 0.5) / m as f64;
+                let dt = (at(t + h, s) - at(t - h, s)) / (2.0 * h);
+                let ds = (at(t, s + h) - at(t, s - h)) / (2.0 * h);
+                wall += at(t, s).x * dt.perp_dot(ds).abs();
+            }
+        }
+        let hole = wall * (t_hi - t_lo) / m as f64 / m as f64 * TAU * 0.07;
+        let took = plain - pierced;
+        assert!(
+            (took - hole).abs() < 0.02 * hole,
+            "took {took} mm³, the hole is {hole}"
+        );
     }
 
     #[test]

@@ -64,6 +64,13 @@ pub(crate) trait Faces {
     fn through_height(&self, y: f64, _mid: f64, _width: f64) -> f64 {
         y
     }
+    /// Where the faces close over the sheet's upper edge instead of meeting there (a
+    /// bell's crown): the face's and the bore's profiles (r, z) on from their last rows to
+    /// the axis, each ending on it; `None` for a band, whose upper edge joins its face to
+    /// its bore.
+    fn crown(&self) -> Option<(&[DVec2], &[DVec2])> {
+        None
+    }
 }
 
 impl Faces for Band {
@@ -192,11 +199,18 @@ pub(crate) fn band_relief(
         mesh.triangles.push([fa, fb, tb]);
         mesh.triangles.push([fa, tb, ta]);
     }
-    // The band's two edges: the face's boundary row zipped to the bore's.
+    // The band's two edges: the face's boundary row zipped to the bore's; or, a bell's
+    // crown, each closed over the top to the axis.
     for (y, upper) in [(0.0, false), (grid.width, true)] {
         let o = outer.row(y, &foot, grid.x_end);
         let i = bore.row(y, &inner, grid.x_end);
-        zip_rings(&o, &i, upper, &mut mesh.triangles);
+        match faces.crown().filter(|_| upper) {
+            Some((face_cap, bore_cap)) => {
+                crown(&mut mesh, &o, face_cap, chart, true)?;
+                crown(&mut mesh, &i, bore_cap, chart, false)?;
+            }
+            None => zip_rings(&o, &i, upper, &mut mesh.triangles),
+        }
     }
     Some(mesh.compacted())
 }
@@ -317,7 +331,11 @@ impl Grid {
                             c = m;
                         }
                     }
-                    Some(0.5 * (a + c))
+                    // Where the bore's row lies level with one of the face's (a bell's
+                    // walls, cut along the normal), the face's row itself.
+                    let y = 0.5 * (a + c);
+                    let level = self.face_rows.iter().any(|&f| (f - y).abs() < 1e-9);
+                    (!level).then_some(y)
                 }));
                 ys.sort_by(f64::total_cmp);
                 ys.dedup();
@@ -568,6 +586,55 @@ fn zip_rings(outer: &[(f64, u32)], inner: &[(f64, u32)], upper: bool, out: &mut 
         };
         out.push(if upper { [t[0], t[2], t[1]] } else { t });
     }
+}
+
+/// The crown over a face's upper `row` (its vertices in order round the axis, the first
+/// again at the end): a ring of vertices at each of `profile`'s points (r, z) turned to
+/// the row's columns, the last point a pole on the axis; facing away from the axis
+/// (`outward`, a bell's outside) or towards it (its inside). `None` where the row is not
+/// a closed ring.
+fn crown(
+    mesh: &mut Mesh,
+    row: &[(f64, u32)],
+    profile: &[DVec2],
+    chart: SheetChart,
+    outward: bool,
+) -> Option<()> {
+    if row.len() < 4 || row[0].1 != row[row.len() - 1].1 {
+        return None;
+    }
+    let turns: Vec<f64> = row[..row.len() - 1]
+        .iter()
+        .map(|&(x, _)| chart.to_uv(DVec2::new(x, 0.0)).x)
+        .collect();
+    let mut below: Vec<u32> = row.iter().map(|&(_, v)| v).collect();
+    let push = |t: [u32; 3], tris: &mut Vec<[u32; 3]>| {
+        tris.push(if outward { t } else { [t[0], t[2], t[1]] });
+    };
+    for (j, p) in profile.iter().enumerate() {
+        let n = turns.len();
+        if j + 1 == profile.len() {
+            mesh.vertices.push(DVec3::new(0.0, 0.0, p.y));
+            let pole = mesh.vertices.len() as u32 - 1;
+            for i in 0..n {
+                push([below[i], below[i + 1], pole], &mut mesh.triangles);
+            }
+            break;
+        }
+        let first = mesh.vertices.len() as u32;
+        mesh.vertices.extend(turns.iter().map(|&u| {
+            let (s, c) = (std::f64::consts::TAU * u).sin_cos();
+            DVec3::new(p.x * c, p.x * s, p.y)
+        }));
+        let mut above: Vec<u32> = (first..first + n as u32).collect();
+        above.push(first);
+        for i in 0..n {
+            push([below[i], below[i + 1], above[i + 1]], &mut mesh.triangles);
+            push([below[i], above[i + 1], above[i]], &mut mesh.triangles);
+        }
+        below = above;
+    }
+    Some(())
 }
 
 #[cfg(test)]
