@@ -64,9 +64,12 @@ impl Kernel {
         Ok(Self(m))
     }
 
-    /// The union of all `parts` by a balanced binary tree: each level halves the count,
-    /// so every boolean works on operands of similar size.
-    pub(crate) fn union_all(mut parts: Vec<Self>) -> Result<Option<Self>, SolidError> {
+    /// The union of all `parts`: those whose bounding boxes meet no other's in a set are
+    /// put together without a boolean (a milgrain's beads, each apart from the next, are
+    /// one solid of many pieces), then the sets are unioned by a balanced binary tree:
+    /// each level halves the count, so every boolean works on operands of similar size.
+    pub(crate) fn union_all(parts: Vec<Self>) -> Result<Option<Self>, SolidError> {
+        let mut parts = Self::apart(parts);
         while parts.len() > 1 {
             let mut next = Vec::with_capacity(parts.len().div_ceil(2));
             let mut it = parts.into_iter();
@@ -81,6 +84,47 @@ impl Kernel {
         Ok(parts.pop())
     }
 }
+
+impl Kernel {
+    /// `parts` gathered greedily into sets whose members' bounding boxes meet no other's
+    /// in the set, each set composed into one solid (no boolean: they do not touch), in
+    /// chunks of at most [`APART_CHUNK`] parts so the comparisons stay few.
+    fn apart(parts: Vec<Self>) -> Vec<Self> {
+        if parts.len() < 3 {
+            return parts;
+        }
+        let mut out = Vec::new();
+        let mut parts = parts.into_iter().peekable();
+        while parts.peek().is_some() {
+            let chunk: Vec<Self> = parts.by_ref().take(APART_CHUNK).collect();
+            let boxes: Vec<_> = chunk.iter().map(|p| p.0.bounding_box()).collect();
+            let mut sets: Vec<Vec<usize>> = Vec::new();
+            for i in 0..chunk.len() {
+                let free = sets
+                    .iter_mut()
+                    .find(|set| set.iter().all(|&j| !boxes[i].does_overlap_box(&boxes[j])));
+                match free {
+                    Some(set) => set.push(i),
+                    None => sets.push(vec![i]),
+                }
+            }
+            let mut chunk: Vec<Option<Self>> = chunk.into_iter().map(Some).collect();
+            for set in sets {
+                let mut members: Vec<Self> = set.iter().filter_map(|&i| chunk[i].take()).collect();
+                if members.len() == 1 {
+                    out.extend(members.pop());
+                } else {
+                    let inner: Vec<Manifold> = members.into_iter().map(|k| k.0).collect();
+                    out.push(Self(Manifold::compose(&inner)));
+                }
+            }
+        }
+        out
+    }
+}
+
+/// How many parts [`Kernel::apart`] compares with each other at once.
+const APART_CHUNK: usize = 1000;
 
 fn status(m: &Manifold, what: &str) -> Result<(), SolidError> {
     match m.status() {
