@@ -290,7 +290,10 @@ impl Ring {
 
     /// The plain band's triangle count at `tol`.
     pub fn base_mesh_triangles(&self, tol: Tolerance) -> usize {
-        self.base_mesh(tol).triangles.len()
+        match self.faces(tol) {
+            Some(faces) => faces.plain_triangles(),
+            None => self.base_mesh(tol).triangles.len(),
+        }
     }
 
     /// The plain band: the cross-section revolved, the bore's facets tangent to a circle
@@ -530,6 +533,15 @@ impl RingFaces {
     pub fn plain(&self) -> Option<Mesh> {
         let chart = crate::surface::SheetChart::of(&self.face);
         crate::solid::band_relief(self, &self.face, chart, &[])
+    }
+
+    /// The triangles [`RingFaces::plain`] makes, counted without making them (a design's
+    /// work estimate): two to each facet of the face and of the bore, and each edge a zip
+    /// of the face's row round the band with the bore's.
+    pub fn plain_triangles(&self) -> usize {
+        let n = self.segments.max(3);
+        let nb = n * (self.bore_segments.max(n) / n).max(1);
+        2 * n * (self.face_v.len() - 1) + 2 * nb * (self.bore_v.len() - 1) + 2 * (n + nb)
     }
 }
 

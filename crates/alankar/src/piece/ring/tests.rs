@@ -38,6 +38,8 @@ fn faces_keep_the_exact_volume_in_few_facets_within_the_tolerance() {
         let m = r.base_mesh(tol);
         let c = check(&m.as_written());
         assert!(c.is_valid() && c.shells == 1, "{name}: {}", c.problems());
+        // The work estimate counts what is made.
+        assert_eq!(r.base_mesh_triangles(tol), m.triangles.len(), "{name}");
         // The plain band's volume is the exact one (the inscribed faceting lost
         // up to RING_VOLUME_REL_TOL of it), in a fifth of the triangles or fewer.
         let rel = (m.volume() - r.exact_volume()) / r.exact_volume();
@@ -171,6 +173,7 @@ fn a_raised_top_swells_to_its_crown_and_keeps_the_bore_and_an_exact_volume() {
     let m = r.base_mesh(tol);
     let c = check(&m.as_written());
     assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+    assert_eq!(r.base_mesh_triangles(tol), m.triangles.len());
     let d = measured_inner_diameter(&m.as_written());
     assert!((17.32..=17.34).contains(&d), "bore {d}");
     // The exact volume: the plain band plus ∫ b·∫R dz + b²w/2 dθ; the mesh within
