@@ -1,0 +1,164 @@
+//! Tests of `band`.
+
+use super::*;
+use crate::check::check;
+use crate::geom::Tolerance;
+use crate::piece::Bangle;
+
+/// The reference bangle's band (2-6, 12 × 1.6 mm).
+fn reference() -> (Bangle, Band) {
+    let b = Bangle {
+        inner_diameter_mm: 60.325,
+        width_mm: 12.0,
+        thickness_mm: 1.6,
+    };
+    let band = b.face_band(Tolerance::default());
+    (b, band)
+}
+
+fn square(c: DVec2, half: f64) -> Vec<DVec2> {
+    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|&(x, y)| c + half * DVec2::new(x, y))
+        .collect()
+}
+
+fn built(regions: &[Region]) -> (Mesh, f64) {
+    let (b, band) = reference();
+    let surface = b.surface();
+    let mesh = band_relief(&band, &surface, SheetChart::of(&surface), regions)
+        .expect("builds on the face");
+    let c = check(&mesh);
+    assert!(c.is_valid(), "{}", c.problems());
+    assert_eq!(c.shells, 1);
+    let plain = if regions.is_empty() {
+        b.exact_volume()
+    } else {
+        built(&[]).0.volume()
+    };
+    (mesh, plain)
+}
+
+#[test]
+fn a_plain_band_has_the_true_volume_in_few_facets() {
+    let (mesh, plain) = built(&[]);
+    let rel = (mesh.volume() - plain) / plain;
+    assert!(
+        rel.abs() <= crate::piece::VOLUME_REL_TOL,
+        "volume off by {rel}"
+    );
+    let (b, band) = reference();
+    // Every corner and every flat within the tolerance of the true faces; the bore
+    // never smaller than nominal.
+    let tol = Tolerance::default().mm();
+    let half = std::f64::consts::PI / band.segments as f64;
+    assert!(band.face_corner_radius - b.outer_radius() <= tol);
+    assert!(b.outer_radius() - band.face_corner_radius * half.cos() <= tol);
+    let bore_half = std::f64::consts::PI / band.bore_segments as f64;
+    assert!(band.bore_corner_radius * bore_half.cos() >= b.inner_radius());
+    assert_eq!(band.bore_segments % band.segments, 0);
+    assert!(band.segments < b.segments(Tolerance::default()));
+    // The face's and the bore's facets one quad each; each edge a zip of the two.
+    let (n, nb) = (band.segments, band.bore_segments);
+    assert_eq!(mesh.triangles.len(), 2 * n + 2 * nb + 2 * (n + nb));
+}
+
+#[test]
+fn raised_sunk_and_pierced_squares_change_the_volume_by_their_slabs() {
+    let (_, band) = reference();
+    // The radius of a circle of the bore polygon's area (the face's polygon has the
+    // true face's).
+    let (b, _) = reference();
+    let ratio = |n: usize| {
+        let n = n as f64;
+        (n * (std::f64::consts::TAU / n).sin() / std::f64::consts::TAU).sqrt()
+    };
+    let r = band.bore_corner_radius * ratio(band.bore_segments);
+    let rr = b.outer_radius();
+    // A 4 × 4 mm square with a 2 × 2 hole, on the sheet: 12 mm² of face (pierced
+    // without its hole, which would fall out: 16 mm²).
+    let mut hole = square(DVec2::new(50.0, 6.0), 1.0);
+    hole.reverse();
+    let outer = square(DVec2::new(50.0, 6.0), 2.0);
+    // Between radii a and b over sheet area A of a cylinder of radius R: A(b² − a²)/2R.
+    let slab = |area: f64, a: f64, b: f64| area * (b * b - a * a) / (2.0 * rr);
+    for (shape, rise, change) in [
+        (
+            vec![outer.clone(), hole.clone()],
+            Rise::By(0.5),
+            slab(12.0, rr, rr + 0.5),
+        ),
+        (
+            vec![outer.clone(), hole],
+            Rise::By(-0.4),
+            -slab(12.0, rr - 0.4, rr),
+        ),
+        (vec![outer], Rise::Through, -slab(16.0, r, rr)),
+    ] {
+        let (mesh, plain) = built(&[Region { shape, rise }]);
+        let got = mesh.volume() - plain;
+        // Facets within the tolerance of the true faces over the square's area.
+        let allowance = 16.0 * Tolerance::default().mm();
+        assert!(
+            (got - change).abs() < allowance,
+            "{rise:?}: volume changed by {got:.4} mm³, the slab is {change:.4} mm³"
+        );
+    }
+}
+
+#[test]
+fn many_squares_each_add_the_same_and_wrap_round_the_seam() {
+    let period = std::f64::consts::TAU * reference().0.outer_radius();
+    // 24 squares round the band, one across x = 0 (it wraps to the far end).
+    let regions: Vec<Region> = (0..24)
+        .map(|k| Region {
+            shape: vec![square(DVec2::new(k as f64 * period / 24.0, 4.0), 1.5)],
+            rise: Rise::By(0.3),
+        })
+        .collect();
+    let (one, plain) = built(&regions[1..2]);
+    let (all, _) = built(&regions);
+    let each = one.volume() - plain;
+    let got = (all.volume() - plain) / 24.0;
+    // Each square sits differently on the facets: within the tolerance over its area.
+    let allowance = 9.0 * Tolerance::default().mm();
+    assert!((got - each).abs() < allowance, "{got} vs {each}");
+}
+
+#[test]
+fn what_the_face_cannot_take_is_left_to_the_booleans() {
+    let (b, band) = reference();
+    let surface = b.surface();
+    let chart = SheetChart::of(&surface);
+    let raised = |shape: Vec<DVec2>| Region {
+        shape: vec![shape],
+        rise: Rise::By(0.3),
+    };
+    let cases = [
+        // Over the band's edge.
+        vec![raised(square(DVec2::new(30.0, 0.5), 1.0))],
+        // Two regions overlapping.
+        vec![
+            raised(square(DVec2::new(30.0, 6.0), 1.0)),
+            raised(square(DVec2::new(31.0, 6.5), 1.0)),
+        ],
+        // One inside another.
+        vec![
+            raised(square(DVec2::new(30.0, 6.0), 2.0)),
+            raised(square(DVec2::new(30.0, 6.0), 1.0)),
+        ],
+        // A border all round: no seam to start from.
+        vec![raised(vec![
+            DVec2::new(-1.0, 5.0),
+            DVec2::new(chart.mm_per_u + 1.0, 5.0),
+            DVec2::new(chart.mm_per_u + 1.0, 6.0),
+            DVec2::new(-1.0, 6.0),
+        ])],
+    ];
+    for (i, regions) in cases.iter().enumerate() {
+        assert!(
+            band_relief(&band, &surface, chart, regions).is_none(),
+            "case {i} was built"
+        );
+    }
+}
