@@ -11,6 +11,20 @@ use crate::mesh::Mesh;
 use crate::solid::{extrude, triangulate, triangulate_following, SolidError};
 use crate::surface::{Domain, Surface};
 
+/// A plate's face triangulated: its points in the plate's plane and its triangles.
+pub(crate) type FaceTriangulation = (Vec<DVec2>, Vec<[u32; 3]>);
+
+/// The plate faces triangulated lately, by everything a triangulation depends on
+/// ([`Pendant::face_key`]): reading a design counts its plain triangles and its build then
+/// triangulates the same face (the dome followed to the tolerance, a third of a second on
+/// a large pillow pendant), so the second is the first's copy. A few are kept (a studio
+/// builds at the file's tolerance and the preview's).
+static FACES: std::sync::Mutex<Vec<(Vec<u64>, std::sync::Arc<FaceTriangulation>)>> =
+    std::sync::Mutex::new(Vec::new());
+
+/// How many faces [`FACES`] keeps.
+const FACES_KEPT: usize = 4;
+
 /// A domed pendant plate.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pendant {
@@ -287,10 +301,49 @@ impl Pendant {
 
     /// The plate's face as [`Pendant::plate_mesh`] triangulates it, in the plate's
     /// plane (counter-clockwise; each point at [`Pendant::height_at`]).
-    pub fn face_triangulation(
-        &self,
-        tol: Tolerance,
-    ) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
+    pub fn face_triangulation(&self, tol: Tolerance) -> Result<FaceTriangulation, SolidError> {
+        let key = self.face_key(tol);
+        let kept = FACES.lock().ok().and_then(|faces| {
+            faces
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map(|(_, f)| std::sync::Arc::clone(f))
+        });
+        if let Some(face) = kept {
+            return Ok((*face).clone());
+        }
+        let made = self.triangulate_face(tol)?;
+        if let Ok(mut faces) = FACES.lock() {
+            if faces.len() >= FACES_KEPT {
+                faces.remove(0);
+            }
+            faces.push((key, std::sync::Arc::new(made.clone())));
+        }
+        Ok(made)
+    }
+
+    /// Everything the face's triangulation at `tol` depends on, exactly.
+    fn face_key(&self, tol: Tolerance) -> Vec<u64> {
+        let mut key = vec![
+            tol.mm().to_bits(),
+            self.thickness_mm.to_bits(),
+            self.dome_mm.to_bits(),
+        ];
+        match self.pole {
+            Some((c, depth)) => key.extend([1, c.x.to_bits(), c.y.to_bits(), depth.to_bits()]),
+            None => key.push(0),
+        }
+        key.extend(
+            self.outline
+                .points
+                .iter()
+                .flat_map(|p| [p.x.to_bits(), p.y.to_bits()]),
+        );
+        key
+    }
+
+    /// The face triangulated ([`Pendant::face_triangulation`], made afresh).
+    fn triangulate_face(&self, tol: Tolerance) -> Result<FaceTriangulation, SolidError> {
         let (lo, hi) = self.bounds();
         let span = (hi - lo).max_element();
         // The dome's curvature radius is about R²/2d at its crown (R the inscribed radius
@@ -560,190 +613,4 @@ impl Surface for DomeFace {
 }
 
 #[cfg(test)]
-mod tests {
-    use std::f64::consts::TAU;
-
-    use super::*;
-    use crate::check::check;
-
-    fn disc(r: f64) -> Outline {
-        Outline::new(
-            (0..720)
-                .map(|i| r * DVec2::from_angle(TAU * i as f64 / 720.0))
-                .collect(),
-        )
-    }
-
-    #[test]
-    fn a_domed_disc_has_its_closed_form_volume() {
-        let p = Pendant {
-            outline: disc(10.0),
-            thickness_mm: 1.2,
-            dome_mm: 2.0,
-            bail_mm: 0.0,
-            bail_wire_mm: 0.8,
-            loops_at_ends: false,
-            post_mm: 0.0,
-            pole: None,
-        };
-        let m = p.plate_mesh(Tolerance::default()).unwrap();
-        let c = check(&m.as_written());
-        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
-        // The outline is a 720-gon: compare against its own area for the cylinder part.
-        let exact = Pendant::exact_disc_volume(10.0, 1.2, 2.0);
-        let rel = (m.volume() - exact) / exact;
-        assert!(rel.abs() < 2e-3, "volume off by {rel}");
-        assert!((p.height_at(DVec2::ZERO) - 3.2).abs() < 1e-12);
-        assert!((p.height_at(DVec2::new(10.0, 0.0)) - 1.2).abs() < 1e-9);
-        let b = Pendant { bail_mm: 2.5, ..p };
-        let bail = b.loop_meshes(Tolerance::default()).remove(0);
-        let (tube, major) = (0.4, 1.25 + 0.4);
-        let torus = 2.0 * PI * PI * major * tube * tube;
-        // The ring's path is a polygon of n ≥ 32 sides: within 1%.
-        assert!(
-            ((bail.volume() - torus) / torus).abs() < 1e-2,
-            "{} vs {torus}",
-            bail.volume()
-        );
-        assert!(check(&bail.as_written()).is_valid());
-    }
-
-    #[test]
-    fn the_smooth_depth_is_the_distance_near_a_straight_edge_and_zero_on_it() {
-        let sq = Outline::new(vec![
-            DVec2::new(-10.0, -10.0),
-            DVec2::new(10.0, -10.0),
-            DVec2::new(10.0, 10.0),
-            DVec2::new(-10.0, 10.0),
-        ]);
-        let p = Pendant {
-            outline: sq,
-            thickness_mm: 1.0,
-            dome_mm: 1.0,
-            bail_mm: 0.0,
-            bail_wire_mm: 0.8,
-            loops_at_ends: false,
-            post_mm: 0.0,
-            pole: None,
-        };
-        for d in [0.01, 0.1, 0.3] {
-            let got = p.depth_at(DVec2::new(0.0, -10.0 + d));
-            assert!((got - d).abs() < 0.02 * d, "{d}: {got}");
-        }
-        assert_eq!(p.depth_at(DVec2::new(3.0, -10.0)), 0.0);
-        // Smooth across the square's diagonal, where the plain distance creases.
-        let f = |x: f64| p.depth_at(DVec2::new(x, x + 4.0));
-        let slope = |x: f64| (f(x + 1e-4) - f(x - 1e-4)) / 2e-4;
-        assert!((slope(-3.0 + 1e-3) - slope(-3.0 - 1e-3)).abs() < 1e-3);
-    }
-
-    /// The normal of the faceted face itself, from its partials.
-    fn faceted_normal(f: &DomeFace, p: DVec2) -> DVec3 {
-        let (su, sv) = f.partials((p - f.lo) / f.size);
-        su.cross(sv).normalize()
-    }
-
-    #[test]
-    fn a_domed_polygons_normals_turn_smoothly_across_its_corners_and_a_floor_cut_along_them_never_folds(
-    ) {
-        // A coarse 48-gon: the face creases along the ray through each corner.
-        let outline = Outline::new(
-            (0..48)
-                .map(|i| 10.0 * DVec2::from_angle(TAU * (i as f64 + 0.5) / 48.0))
-                .collect(),
-        );
-        let p = Pendant {
-            outline,
-            thickness_mm: 1.2,
-            dome_mm: 2.0,
-            bail_mm: 0.0,
-            bail_wire_mm: 0.8,
-            loops_at_ends: false,
-            post_mm: 0.0,
-            pole: None,
-        };
-        let f = p.surface();
-        let corner = TAU * 5.5 / 48.0;
-        let at = |a: f64| 6.0 * DVec2::from_angle(a);
-        let uv = |q: DVec2| (q - f.lo) / f.size;
-        // The faceted face's own normal jumps across the ray (its slope round the dome
-        // changes by ~2·d·r·(2π/n)/R² = 0.031 rad there); the face's normal does not.
-        // (60 nm either side: the partials' differences reach 20 nm.)
-        let (a, b) = (at(corner - 1e-5), at(corner + 1e-5));
-        let jump = faceted_normal(&f, a).angle_between(faceted_normal(&f, b));
-        assert!(jump > 0.02, "the faceted face creases by {jump} rad");
-        let turn = f.normal(uv(a)).angle_between(f.normal(uv(b)));
-        assert!(turn < 1e-4, "the normal turns {turn} rad");
-        // Within half the crease of the face's own normal everywhere round the dome.
-        for k in 0..960 {
-            let q = at(TAU * k as f64 / 960.0);
-            let off = f.normal(uv(q)).angle_between(faceted_normal(&f, q));
-            assert!(off < 0.6 * jump, "{off} rad off the face's normal at {q}");
-        }
-        // Points 0.6 µm apart across the crease, cut 0.6 mm in along the normals, stay
-        // in order round the dome (the faceted normals fold them over by ~19 µm).
-        let angles: Vec<f64> = (-50..=50)
-            .map(|k| {
-                let q = at(corner + 1e-4 * k as f64);
-                let floor = f.offset_point(uv(q), -0.6);
-                floor.y.atan2(floor.x)
-            })
-            .collect();
-        assert!(angles.windows(2).all(|w| w[1] > w[0]), "the floor folds");
-        // A circle's dome (a fine polygon) has the paraboloid's normal.
-        let d = p.dome_mm;
-        let q = at(0.3);
-        let want = DVec3::new(2.0 * d * q.x / 100.0, 2.0 * d * q.y / 100.0, 1.0).normalize();
-        let disc = Pendant {
-            outline: disc(10.0),
-            ..p
-        }
-        .surface();
-        let off = disc.normal((q - disc.lo) / disc.size).angle_between(want);
-        assert!(off < 1e-4, "{off} rad off the paraboloid's normal");
-    }
-
-    #[test]
-    fn an_outline_that_is_not_star_shaped_domes_as_a_pillow_of_true_volume() {
-        let spec = crate::units::UnitSpec::new("khanch-koyali", 30.0);
-        let outline = crate::units::profile(&spec)
-            .unwrap()
-            .outline(Tolerance::default());
-        assert!(!Pendant::is_star_shaped(&outline));
-        let pole = Pendant::pole_of(&outline);
-        let p = Pendant {
-            outline,
-            thickness_mm: 1.2,
-            dome_mm: 1.2,
-            bail_mm: 2.5,
-            bail_wire_mm: 0.9,
-            loops_at_ends: false,
-            post_mm: 8.0,
-            pole: Some(pole),
-        };
-        // The rim is the plate's thickness, the deepest point the dome's top.
-        for q in p.outline.points.iter().step_by(17) {
-            assert!((p.height_at(*q) - 1.2).abs() < 1e-9);
-        }
-        assert!((p.height_at(pole.0) - 2.4).abs() < 1e-9);
-        assert!(crate::geom::inside_loops(
-            pole.0,
-            std::slice::from_ref(&p.outline.points)
-        ));
-        let m = p.plate_mesh(Tolerance::default()).unwrap();
-        let c = check(&m.as_written());
-        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
-        let rel = (m.volume() - p.plate_volume()) / p.plate_volume();
-        assert!(rel.abs() < 2e-3, "volume off by {rel}");
-        // More than the flat plate, less than the plate with its whole dome.
-        let a = p.outline.area();
-        assert!(p.plate_volume() > 1.2 * a && p.plate_volume() < 2.4 * a);
-        // The post stands behind the deepest point, inside the outline.
-        let post = p.post_mesh(Tolerance::default()).unwrap();
-        let (lo, hi) = post.bounds().unwrap();
-        assert!(((lo + hi) / 2.0).truncate().distance(pole.0) < 0.05);
-        // Motifs lie on a face that is the outline drawn in by the rim.
-        let dom = p.face_domain(0.3);
-        assert!(crate::geom::signed_area(&dom) < a && crate::geom::signed_area(&dom) > 0.8 * a);
-    }
-}
+mod tests;
