@@ -36,6 +36,7 @@ import urllib.request
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
+from selenium.common.exceptions import StaleElementReferenceException
 from selenium.webdriver.support.ui import Select, WebDriverWait
 
 ap = argparse.ArgumentParser()
@@ -81,7 +82,9 @@ for flag in ["--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--win
 options.add_experimental_option("prefs", {"download.default_directory": downloads, "download.prompt_for_download": False})
 driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
 driver.execute_cdp_cmd("Page.setDownloadBehavior", {"behavior": "allow", "downloadPath": downloads})
-wait = WebDriverWait(driver, 60)
+# The page redraws its controls after each build: an element found a moment before may be
+# gone when it is read, so a wait asks again rather than failing.
+wait = WebDriverWait(driver, 60, ignored_exceptions=(StaleElementReferenceException,))
 times = {}
 
 
@@ -99,6 +102,12 @@ def changed(action, what, piece="bangle"):
 
 
 def value(key):
+    """The control's value, found again if the page redrew it between finding and reading."""
+    for _ in range(20):
+        try:
+            return driver.find_element(By.CSS_SELECTOR, f'[data-key="{key}"]').get_attribute("value")
+        except StaleElementReferenceException:
+            time.sleep(0.05)
     return driver.find_element(By.CSS_SELECTOR, f'[data-key="{key}"]').get_attribute("value")
 
 
