@@ -1,7 +1,9 @@
 //! Every bundled design, whole process as a jeweller meets it: the file read and
 //! validated, laid out, built, checked, the STL written to a file — the figure issue 29
 //! asks to be 150 ms or less on every design. Prints each design's median and minimum,
-//! the time its reading took, its construction (on its face, or by the booleans), its
+//! its first run apart (a plate's face triangulated by the first run is kept for the
+//! runs after it, as a studio keeps it between edits; a single command pays it once), the
+//! time its reading took, its construction (on its face, or by the booleans), its
 //! triangles and volume, and the build's own stages. `cargo bench --bench designs`
 //! (`-- --quick` for three runs each); nothing here asserts a time.
 
@@ -26,8 +28,8 @@ fn main() {
         rayon::current_num_threads()
     );
     println!(
-        "{:<30} {:>9} {:>8} {:>8} {:>9} {:>10} {:>12}  stages (median ms)",
-        "design", "median ms", "min", "read", "built by", "triangles", "volume mm³"
+        "{:<30} {:>9} {:>8} {:>8} {:>8} {:>9} {:>10} {:>12}  stages (median ms)",
+        "design", "median ms", "min", "first", "read", "built by", "triangles", "volume mm³"
     );
     let (mut over, mut all) = (Vec::new(), 0);
     for path in &names {
@@ -47,6 +49,7 @@ fn main() {
             last = Some(b);
         }
         let b = last.expect("ran");
+        let first = whole[0];
         let median = |v: &mut Vec<f64>| {
             v.sort_by(f64::total_cmp);
             v[v.len() / 2]
@@ -65,10 +68,11 @@ fn main() {
             .and_then(|v| v.as_str().map(String::from))
             .unwrap_or_default();
         println!(
-            "{:<30} {:>9.1} {:>8.1} {:>8.1} {:>9} {:>10} {:>12.2}  layout {:.1} relief {:.1} boolean {:.1} check {:.1}",
+            "{:<30} {:>9.1} {:>8.1} {:>8.1} {:>8.1} {:>9} {:>10} {:>12.2}  layout {:.1} relief {:.1} boolean {:.1} check {:.1}",
             name,
             m,
             whole[0],
+            first,
             median(&mut read),
             by,
             b.report.triangles,
