@@ -304,6 +304,7 @@ fn crosses_right(p: DVec2, a: DVec2, b: DVec2) -> bool {
 /// [`inside_loops`] prepared for many queries on one region of many segments: each
 /// segment is listed in the horizontal strips its y-range covers, so a query crosses only
 /// its own strip's segments. The same answer as [`inside_loops`] at every point.
+#[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Inside {
     low: f64,
     step: f64,
@@ -355,6 +356,23 @@ impl Inside {
         let list = &self.strips[(at.floor() as usize).min(self.strips.len() - 1)];
         list.iter()
             .fold(false, |inside, &(a, b)| inside ^ crosses_right(p, a, b))
+    }
+
+    /// Whether `p` lies within `tol` of the region's boundary: only the segments of the
+    /// strips that the rows `tol` above and below it cross are measured.
+    pub(crate) fn near(&self, p: DVec2, tol: f64) -> bool {
+        let strip = |y: f64| ((y - self.low) / self.step).floor().max(0.0) as usize;
+        let (from, to) = (
+            strip(p.y - tol),
+            strip(p.y + tol).min(self.strips.len() - 1),
+        );
+        if p.y.is_nan() || from > to {
+            return false;
+        }
+        self.strips[from..=to]
+            .iter()
+            .flatten()
+            .any(|&(a, b)| distance_to_segment(p, a, b) <= tol)
     }
 }
 
@@ -532,10 +550,40 @@ mod tests {
                 .collect();
             queries.extend(loops.iter().flatten().map(|v| DVec2::new(v.x - 0.01, v.y)));
             queries.push(DVec2::new(0.0, f64::NAN));
+            // Points just off the boundary, either side, at each segment's middle.
+            let near_every = |tol: f64| -> Vec<DVec2> {
+                loops
+                    .iter()
+                    .flat_map(|ring| {
+                        (0..ring.len()).flat_map(move |i| {
+                            let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+                            let off = (b - a).perp().normalize_or_zero() * tol;
+                            [0.5 * (a + b) + off, 0.5 * (a + b) - off]
+                        })
+                    })
+                    .collect()
+            };
+            queries.extend(near_every(0.5e-9));
+            queries.extend(near_every(3e-3));
+            let mut near = 0;
             for q in queries {
                 assert_eq!(fast.contains(q), inside_loops(q, loops), "at {q}");
                 inside += inside_loops(q, loops) as usize;
+                // Within 1e-9 of the boundary by every segment, and by the strips.
+                for tol in [1e-9, 1e-2] {
+                    let plain = (0..loops.len()).any(|r| {
+                        let ring = &loops[r];
+                        (0..ring.len()).any(|i| {
+                            distance_to_segment(q, ring[i], ring[(i + 1) % ring.len()]) <= tol
+                        })
+                    });
+                    assert_eq!(fast.near(q, tol), plain, "at {q}, within {tol}");
+                    near += (plain && tol < 1e-6) as usize;
+                }
             }
+            // Every point put 0.5e-9 off a segment's middle is found near it.
+            let segments: usize = loops.iter().map(Vec::len).sum();
+            assert!(near >= 2 * segments, "only {near} points near the boundary");
             assert!(inside > 2000, "only {inside} points inside");
         }
     }

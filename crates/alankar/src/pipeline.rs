@@ -351,7 +351,8 @@ fn on_face(
         Plain::Plate(p) => {
             let tol = design.tolerance;
             let (points, triangles) = p.face_triangulation(tol).ok()?;
-            let heights: Vec<f64> = points.iter().map(|&q| p.height_at(q)).collect();
+            let field = p.field();
+            let heights: Vec<f64> = points.iter().map(|&q| field.height(q)).collect();
             let (lo, hi) = p.bounds();
             let size = hi - lo;
             let plate = solid::Plate {

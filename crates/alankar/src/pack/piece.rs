@@ -107,7 +107,7 @@ pub fn domain_of(piece: &Piece, ask: &PieceBubbles) -> Result<(Domain, Options),
                 let p = poly[k].lerp(poly[(k + 1) % poly.len()], f);
                 chart.to_uv(p).extend(0.0)
             };
-            let loops = vec![inset];
+            let region = crate::geom::Inside::new(&[inset]);
             (
                 vec![Edge {
                     at: Box::new(at),
@@ -115,8 +115,8 @@ pub fn domain_of(piece: &Piece, ask: &PieceBubbles) -> Result<(Domain, Options),
                     ends: None,
                 }],
                 Box::new(move |uv: DVec2| {
-                    crate::geom::inside_loops(chart.to_sheet(uv), &loops)
-                        || near_loop(chart.to_sheet(uv), &loops[0], 1e-9)
+                    let p = chart.to_sheet(uv);
+                    region.contains(p) || region.near(p, 1e-9)
                 }),
                 area,
             )
@@ -173,9 +173,4 @@ fn inset_polygon(outline: &[DVec2], by: f64) -> Vec<DVec2> {
         })
         .max_by(|a, b| crate::geom::signed_area(a).total_cmp(&crate::geom::signed_area(b)))
         .unwrap_or_default()
-}
-
-fn near_loop(p: DVec2, ring: &[DVec2], tol: f64) -> bool {
-    (0..ring.len())
-        .any(|i| crate::units::distance_to_segment(p, ring[i], ring[(i + 1) % ring.len()]) <= tol)
 }

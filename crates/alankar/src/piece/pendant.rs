@@ -11,6 +11,9 @@ use crate::mesh::Mesh;
 use crate::solid::{extrude, triangulate, triangulate_following, SolidError};
 use crate::surface::{Domain, Surface};
 
+mod field;
+pub(crate) use field::HeightField;
+
 /// A plate's face triangulated: its points in the plate's plane and its triangles.
 pub(crate) type FaceTriangulation = (Vec<DVec2>, Vec<[u32; 3]>);
 
@@ -79,23 +82,9 @@ impl Pendant {
     fn radius_at(&self, theta: f64) -> f64 {
         let d = DVec2::from_angle(theta);
         let p = &self.outline.points;
-        let n = p.len();
-        let mut best = f64::INFINITY;
-        for i in 0..n {
-            let (a, b) = (p[i], p[(i + 1) % n]);
-            let e = b - a;
-            let den = d.perp_dot(e);
-            if den.abs() < 1e-300 {
-                continue;
-            }
-            // a + s·e = t·d
-            let t = a.perp_dot(e) / den;
-            let s = a.perp_dot(d) / den;
-            if t > 0.0 && (-1e-12..=1.0 + 1e-12).contains(&s) {
-                best = best.min(t);
-            }
-        }
-        best
+        (0..p.len())
+            .filter_map(|i| ray_meets(d, p[i], p[(i + 1) % p.len()]))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// A smooth measure of how far `p` lies inside the outline, mm: with
@@ -103,41 +92,11 @@ impl Pendant {
     /// is the distance near any straight stretch of outline, zero on it, and smooth
     /// everywhere inside — where the plain distance creases along the shape's spine.
     pub fn depth_at(&self, p: DVec2) -> f64 {
-        let q = &self.outline.points;
-        let mut f = 0.0;
-        for i in 0..q.len() {
-            let (a, b) = (q[i] - p, q[(i + 1) % q.len()] - p);
-            let len = a.distance(b);
-            if len == 0.0 {
-                continue;
-            }
-            let t = (b - a) / len;
-            let d = a.perp_dot(t).abs();
-            let (x0, x1) = (a.dot(t), b.dot(t));
-            if d < 1e-12 {
-                if x0 <= 0.0 && x1 >= 0.0 {
-                    return 0.0;
-                }
-                f += (1.0 / (x0 * x0) - 1.0 / (x1 * x1)).abs() / 2.0;
-                continue;
-            }
-            // ∫ dx/(d² + x²)^{3/2} = x/(d²r); x/(d²r) = sign(x)(1/d² − 1/(r(r + |x|))),
-            // the 1/d² parts cancelling when both ends lie on one side of the foot.
-            let tail = |x: f64| {
-                let r = (d * d + x * x).sqrt();
-                x.signum() / (r * (r + x.abs()))
-            };
-            let ends = if (x0 >= 0.0) == (x1 >= 0.0) {
-                0.0
-            } else {
-                2.0 / (d * d)
-            };
-            f += ends - tail(x1) + tail(x0);
-        }
-        if f <= 0.0 {
-            return 0.0;
-        }
-        (2.0 / f).sqrt()
+        let probe = Pendant {
+            pole: Some((DVec2::ZERO, 1.0)),
+            ..self.clone()
+        };
+        HeightField::of(&probe).depth(p).unwrap_or(0.0)
     }
 
     /// The deepest point inside `outline` by [`Pendant::depth_at`], and its depth: found
@@ -151,14 +110,15 @@ impl Pendant {
             bail_wire_mm: 0.0,
             loops_at_ends: false,
             post_mm: 0.0,
-            pole: None,
+            pole: Some((DVec2::ZERO, 1.0)),
         };
-        let loops = std::slice::from_ref(&outline.points);
+        let field = HeightField::of(&probe);
+        let inside = crate::geom::Inside::new(std::slice::from_ref(&outline.points));
         let (lo, hi) = outline.bounds();
         let size = hi - lo;
         let depth = |p: DVec2| {
-            if crate::geom::inside_loops(p, loops) {
-                probe.depth_at(p)
+            if inside.contains(p) {
+                field.depth(p).unwrap_or(0.0)
             } else {
                 -1.0
             }
@@ -198,21 +158,12 @@ impl Pendant {
     /// star-shaped, the profile s(2 − s) of its smooth depth s (as a fraction of the
     /// deepest), a pillow.
     pub fn height_at(&self, p: DVec2) -> f64 {
-        if let Some((_, deepest)) = self.pole {
-            // Flat outside the outline (the face's chart is measured at the bounding
-            // box's middle, which a crescent leaves outside).
-            if !crate::geom::inside_loops(p, std::slice::from_ref(&self.outline.points)) {
-                return self.thickness_mm;
-            }
-            let s = (self.depth_at(p) / deepest).min(1.0);
-            return self.thickness_mm + self.dome_mm * s * (2.0 - s);
-        }
-        let r = p.length();
-        if r == 0.0 {
-            return self.thickness_mm + self.dome_mm;
-        }
-        let rho = (r / self.radius_at(p.y.atan2(p.x))).min(1.0);
-        self.thickness_mm + self.dome_mm * (1.0 - rho * rho)
+        HeightField::of(self).height(p)
+    }
+
+    /// The face's height prepared for many queries ([`Pendant::height_at`] at each).
+    pub(crate) fn field(&self) -> HeightField {
+        HeightField::of(self)
     }
 
     /// The plate's bounds, mm.
@@ -230,6 +181,7 @@ impl Pendant {
         }
         let (lo, hi) = self.bounds();
         let shape = vec![self.outline.points.clone()];
+        let field = self.field();
         let Ok((points, tris)) = triangulate(&shape, (hi - lo).max_element() / 150.0) else {
             return f64::NAN;
         };
@@ -238,7 +190,7 @@ impl Pendant {
             .map(|t| {
                 let [a, b, c] = t.map(|i| points[i as usize]);
                 let mid = [(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0];
-                0.5 * (b - a).perp_dot(c - a) * mid.iter().map(|&m| self.height_at(m)).sum::<f64>()
+                0.5 * (b - a).perp_dot(c - a) * mid.iter().map(|&m| field.height(m)).sum::<f64>()
                     / 3.0
             })
             .sum()
@@ -290,10 +242,11 @@ impl Pendant {
     /// The domed plate, its face refined so no facet strays more than `tol` from the dome.
     pub fn plate_mesh(&self, tol: Tolerance) -> Result<Mesh, SolidError> {
         let (points, tris) = self.face_triangulation(tol)?;
+        let field = self.field();
         Ok(extrude(
             &points,
             &tris,
-            |p, h| DVec3::new(p.x, p.y, if h > 0.0 { self.height_at(p) } else { 0.0 }),
+            |p, h| DVec3::new(p.x, p.y, if h > 0.0 { field.height(p) } else { 0.0 }),
             -1.0,
             1.0,
         ))
@@ -355,7 +308,8 @@ impl Pendant {
         // outline (its radial measure turns a corner there): followed to the tolerance,
         // or a motif's foot, sunk a little into the true face, floats over the facets'
         // chord across it.
-        triangulate_following(&shape, max_edge, tol.mm(), |p| self.height_at(p))
+        let field = self.field();
+        triangulate_following(&shape, max_edge, tol.mm(), |p| field.height(p))
     }
 
     /// The loops: one at the top (its hole along x, for a chain running across the
@@ -433,6 +387,7 @@ impl Pendant {
         let smooth = (self.pole.is_none() && self.dome_mm > 0.0).then(|| SmoothRadius::of(self));
         DomeFace {
             pendant: self.clone(),
+            field: self.field(),
             lo,
             size: hi - lo,
             smooth,
@@ -536,6 +491,8 @@ impl SmoothRadius {
 #[derive(Clone, Debug, PartialEq)]
 pub struct DomeFace {
     pendant: Pendant,
+    /// Its height, prepared.
+    field: HeightField,
     lo: DVec2,
     size: DVec2,
     /// For a star-shaped dome, the radius its normals are taken from.
@@ -551,7 +508,7 @@ impl DomeFace {
 impl Surface for DomeFace {
     fn point(&self, uv: DVec2) -> DVec3 {
         let p = self.xy(uv);
-        DVec3::new(p.x, p.y, self.pendant.height_at(p))
+        DVec3::new(p.x, p.y, self.field.height(p))
     }
 
     /// For a star-shaped dome, the normal of the dome t + d(1 − r²/R(θ)²) over the
@@ -568,7 +525,16 @@ impl Surface for DomeFace {
         DVec3::new(-grad.x, -grad.y, 1.0).normalize()
     }
 
+    /// For a face that rises with the depth, from the depth's gradient in closed form;
+    /// by central differences for one that rises along rays.
     fn partials(&self, uv: DVec2) -> (DVec3, DVec3) {
+        if let Some((_, slope)) = self.field.height_and_slope(self.xy(uv)) {
+            let s = self.size * slope;
+            return (
+                DVec3::new(self.size.x, 0.0, s.x),
+                DVec3::new(0.0, self.size.y, s.y),
+            );
+        }
         let h = 1e-6;
         let du =
             (self.point(uv + DVec2::new(h, 0.0)) - self.point(uv - DVec2::new(h, 0.0))) / (2.0 * h);
@@ -614,3 +580,17 @@ impl Surface for DomeFace {
 
 #[cfg(test)]
 mod tests;
+
+/// How far along the unit direction `dir` from the origin the segment `a`–`b` is met,
+/// if it is (its ends included, to a rounding).
+fn ray_meets(dir: DVec2, a: DVec2, b: DVec2) -> Option<f64> {
+    let e = b - a;
+    let den = dir.perp_dot(e);
+    if den.abs() < 1e-300 {
+        return None;
+    }
+    // a + s·e = t·dir
+    let t = a.perp_dot(e) / den;
+    let s = a.perp_dot(dir) / den;
+    (t > 0.0 && (-1e-12..=1.0 + 1e-12).contains(&s)).then_some(t)
+}

@@ -3,6 +3,7 @@
 //! domed plate's face — is within the tolerance of linear on every triangle, split until
 //! it is.
 
+use rayon::prelude::*;
 use std::collections::HashSet;
 
 use glam::DVec2;
@@ -129,9 +130,9 @@ pub(crate) fn drafted(
 pub(super) fn follow(
     mut cdt: Cdt,
     shape: &Shape,
-    height: impl Fn(DVec2) -> f64,
+    height: impl Fn(DVec2) -> f64 + Sync,
     tol: f64,
-    done: impl Fn([DVec2; 3], [f64; 3]) -> bool,
+    done: impl Fn([DVec2; 3], [f64; 3]) -> bool + Sync,
     too_many: impl Fn(usize, usize) -> String,
 ) -> Result<Drafted, SolidError> {
     let fail = |e| SolidError::Internal(format!("refining a triangulation: {e:?}"));
@@ -142,9 +143,8 @@ pub(super) fn follow(
     let mut good: HashSet<[u32; 3]> = HashSet::new();
     loop {
         let points = positions(&cdt);
-        for &p in &points[z.len()..] {
-            z.push(height(p));
-        }
+        let fresh: Vec<f64> = points[z.len()..].par_iter().map(|&p| height(p)).collect();
+        z.extend(fresh);
         let faces: Vec<[u32; 3]> = cdt
             .inner_faces()
             .map(|f| f.vertices().map(|v| v.fix().index() as u32))
@@ -154,37 +154,46 @@ pub(super) fn follow(
                 )
             })
             .collect();
+        // Each new triangle tested (in parallel: the heights at its samples are most of
+        // the work), in order, so the splits are the same however many threads run.
+        let tests: Vec<([u32; 3], Option<DVec2>)> = faces
+            .par_iter()
+            .with_min_len(64)
+            .filter_map(|t| {
+                let key = {
+                    let mut k = *t;
+                    k.sort_unstable();
+                    k
+                };
+                if good.contains(&key) {
+                    return None;
+                }
+                let [a, b, c] = t.map(|i| points[i as usize]);
+                let [za, zb, zc] = t.map(|i| z[i as usize]);
+                if done([a, b, c], [za, zb, zc]) {
+                    return Some((key, None));
+                }
+                let samples = [
+                    ((a + b + c) / 3.0, (za + zb + zc) / 3.0),
+                    ((a + b) / 2.0, (za + zb) / 2.0),
+                    ((b + c) / 2.0, (zb + zc) / 2.0),
+                    ((c + a) / 2.0, (zc + za) / 2.0),
+                ];
+                let err = samples
+                    .iter()
+                    .map(|&(q, lin)| (height(q) - lin).abs())
+                    .fold(0.0, f64::max);
+                // Half the tolerance at the samples keeps the whole triangle within it.
+                Some((key, (err > 0.5 * tol).then_some(samples[0].0)))
+            })
+            .collect();
         let mut splits: Vec<(DVec2, [u32; 3])> = Vec::new();
-        for t in &faces {
-            let key = {
-                let mut k = *t;
-                k.sort_unstable();
-                k
-            };
-            if good.contains(&key) {
-                continue;
-            }
-            let [a, b, c] = t.map(|i| points[i as usize]);
-            let [za, zb, zc] = t.map(|i| z[i as usize]);
-            if done([a, b, c], [za, zb, zc]) {
-                good.insert(key);
-                continue;
-            }
-            let samples = [
-                ((a + b + c) / 3.0, (za + zb + zc) / 3.0),
-                ((a + b) / 2.0, (za + zb) / 2.0),
-                ((b + c) / 2.0, (zb + zc) / 2.0),
-                ((c + a) / 2.0, (zc + za) / 2.0),
-            ];
-            let err = samples
-                .iter()
-                .map(|&(q, lin)| (height(q) - lin).abs())
-                .fold(0.0, f64::max);
-            // Half the tolerance at the samples keeps the whole triangle within it.
-            if err > 0.5 * tol {
-                splits.push((samples[0].0, key));
-            } else {
-                good.insert(key);
+        for (key, split) in tests {
+            match split {
+                Some(q) => splits.push((q, key)),
+                None => {
+                    good.insert(key);
+                }
             }
         }
         if splits.is_empty() {
@@ -215,7 +224,7 @@ pub(crate) fn triangulate_following(
     shape: &Shape,
     max_edge: f64,
     tol: f64,
-    height: impl Fn(DVec2) -> f64,
+    height: impl Fn(DVec2) -> f64 + Sync,
 ) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
     let (cdt, _) = refined(shape, max_edge, false)?;
     let d = follow(

@@ -583,7 +583,8 @@ mod tests {
         let surface = p.surface();
         let chart = SheetChart::of(&surface);
         let (points, triangles) = p.face_triangulation(Tolerance::default()).unwrap();
-        let heights: Vec<f64> = points.iter().map(|&q| p.height_at(q)).collect();
+        let field = p.field();
+        let heights: Vec<f64> = points.iter().map(|&q| field.height(q)).collect();
         let (lo, hi) = p.bounds();
         let size = hi - lo;
         let plate = Plate {

@@ -1,6 +1,6 @@
 //! Tests of `pendant`.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 use super::*;
 use crate::check::check;
@@ -224,4 +224,102 @@ fn an_outline_that_is_not_star_shaped_domes_as_a_pillow_of_true_volume() {
     // Motifs lie on a face that is the outline drawn in by the rim.
     let dom = p.face_domain(0.3);
     assert!(crate::geom::signed_area(&dom) < a && crate::geom::signed_area(&dom) > 0.8 * a);
+}
+
+/// A crescent pillow's face.
+fn chand_pillow() -> Pendant {
+    let spec = crate::units::UnitSpec::new("chand", 30.0);
+    let outline = crate::units::profile(&spec)
+        .unwrap()
+        .outline(Tolerance::default());
+    let pole = Pendant::pole_of(&outline);
+    Pendant {
+        outline,
+        thickness_mm: 1.2,
+        dome_mm: 2.2,
+        bail_mm: 0.0,
+        bail_wire_mm: 0.9,
+        loops_at_ends: false,
+        post_mm: 0.0,
+        pole: Some(pole),
+    }
+}
+
+#[test]
+fn a_pillows_slope_in_closed_form_is_its_heights_difference_quotient() {
+    let p = chand_pillow();
+    let field = p.field();
+    let (lo, hi) = p.bounds();
+    let mut inside = 0;
+    for i in 0..40 {
+        for j in 0..40 {
+            let q = lo + (hi - lo) * DVec2::new((i as f64 + 0.3) / 40.0, (j as f64 + 0.6) / 40.0);
+            let (h, slope) = field.height_and_slope(q).unwrap();
+            assert!((h - field.height(q)).abs() < 1e-12);
+            if !crate::geom::inside_loops(q, std::slice::from_ref(&p.outline.points)) {
+                assert_eq!(slope, DVec2::ZERO);
+                continue;
+            }
+            inside += 1;
+            let e = 1e-6;
+            let fd = DVec2::new(
+                field.height(q + DVec2::X * e) - field.height(q - DVec2::X * e),
+                field.height(q + DVec2::Y * e) - field.height(q - DVec2::Y * e),
+            ) / (2.0 * e);
+            assert!(
+                (slope - fd).length() < 1e-5 * (1.0 + fd.length()),
+                "at {q}: slope {slope}, difference quotient {fd}"
+            );
+        }
+    }
+    // The crescent covers about a third of its box.
+    assert!(inside > 300, "{inside} points inside");
+}
+
+#[test]
+fn a_star_shaped_faces_field_meets_the_outline_where_every_edge_is_tried() {
+    let spec = crate::units::UnitSpec::new("bund", 22.0);
+    let outline = crate::units::profile(&spec)
+        .unwrap()
+        .outline(Tolerance::default());
+    let (lo, hi) = outline.bounds();
+    let outline = Outline::new(
+        outline
+            .points
+            .iter()
+            .map(|&q| q - 0.5 * (lo + hi))
+            .collect(),
+    );
+    assert!(Pendant::is_star_shaped(&outline));
+    let p = Pendant {
+        outline,
+        thickness_mm: 1.0,
+        dome_mm: 1.5,
+        bail_mm: 0.0,
+        bail_wire_mm: 0.9,
+        loops_at_ends: false,
+        post_mm: 0.0,
+        pole: None,
+    };
+    let field = p.field();
+    // At every corner's angle (the bisection's boundaries) and between, the height by
+    // the prepared field is the one by the outline's radius found over all its edges.
+    let angles = p
+        .outline
+        .points
+        .iter()
+        .map(|c| c.y.atan2(c.x))
+        .chain((0..997).map(|k| -PI + TAU * k as f64 / 997.0));
+    for a in angles {
+        let r = p.radius_at(a);
+        for f in [0.2, 0.7, 0.999] {
+            let q = DVec2::from_angle(a) * r * f;
+            let want = p.thickness_mm + p.dome_mm * (1.0 - f * f);
+            assert!(
+                (field.height(q) - want).abs() < 1e-9,
+                "at angle {a}, {f} of the way out: {} against {want}",
+                field.height(q)
+            );
+        }
+    }
 }
