@@ -34,95 +34,126 @@ pub struct Jhumka {
 /// straight line stay on it. A crown on the axis is smooth (the curve leads in from the
 /// mirror of the second point, so it crosses the axis square), unless its first three
 /// points lie in a line: then it is a cone's point, as drawn.
-fn spline(points: &[DVec2], t: f64) -> DVec2 {
-    let n = points.len();
-    if n < 2 {
-        return points.first().copied().unwrap_or(DVec2::ZERO);
-    }
-    let mirror = (points[0].x.abs() < 1e-12 && !pointed(points))
-        .then(|| DVec2::new(-points[1].x, points[1].y));
-    let step = |a: DVec2, b: DVec2| a.distance(b).sqrt();
-    let mut knots = Vec::with_capacity(n);
-    knots.push(0.0);
-    for w in points.windows(2) {
-        knots.push(knots[knots.len() - 1] + step(w[0], w[1]).max(1e-12));
-    }
-    // The point and knot before the first (the mirror, if any), and after the last: none.
-    let point = |k: isize| match (k, mirror) {
-        (-1, Some(m)) => Some(m),
-        (k, _) if (0..n as isize).contains(&k) => Some(points[k as usize]),
-        _ => None,
-    };
-    let knot = |k: isize| match (k, mirror) {
-        (-1, Some(_)) => Some(-knots[1]),
-        (k, _) if (0..n as isize).contains(&k) => Some(knots[k as usize]),
-        _ => None,
-    };
-    // The slope (d/dt) of each coordinate at point k.
-    let slope = |k: isize| -> DVec2 {
-        let (p, tk) = (points[k as usize], knots[k as usize]);
-        let before = point(k - 1)
-            .zip(knot(k - 1))
-            .map(|(q, tq)| (p - q) / (tk - tq));
-        let after = point(k + 1)
-            .zip(knot(k + 1))
-            .map(|(q, tq)| (q - p) / (tq - tk));
-        let raw = match (before, after) {
-            (Some(d0), Some(d1)) => {
-                // Along the circle through the point and its neighbours (the chord between
-                // the neighbours where they are in line), as fast as the two chords' speeds'
-                // harmonic mean: the bend is spread over both spans, not gathered at the
-                // point.
-                let (a, c) = (point(k - 1).unwrap_or(p), point(k + 1).unwrap_or(p));
-                let (u, v) = (a - p, c - p);
-                let d = 2.0 * u.perp_dot(v);
-                let along = if d.abs() < 1e-12 * u.length() * v.length() {
-                    c - a
-                } else {
-                    // The centre, from p, and the tangent square to it, forwards.
-                    let centre = (v * u.length_squared() - u * v.length_squared()).perp() / d;
-                    let t = centre.perp();
-                    if t.dot(c - a) < 0.0 {
-                        -t
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Spline {
+    points: Vec<DVec2>,
+    knots: Vec<f64>,
+    /// Each point's slope (d/dt), filtered.
+    slopes: Vec<DVec2>,
+}
+
+impl Spline {
+    /// The curve through `points`, its knots and slopes found once for every point on it.
+    pub(crate) fn through(points: &[DVec2]) -> Spline {
+        let n = points.len();
+        if n < 2 {
+            return Spline {
+                points: points.to_vec(),
+                knots: vec![0.0; n],
+                slopes: vec![DVec2::ZERO; n],
+            };
+        }
+        let mirror = (points[0].x.abs() < 1e-12 && !pointed(points))
+            .then(|| DVec2::new(-points[1].x, points[1].y));
+        let step = |a: DVec2, b: DVec2| a.distance(b).sqrt();
+        let mut knots = Vec::with_capacity(n);
+        knots.push(0.0);
+        for w in points.windows(2) {
+            knots.push(knots[knots.len() - 1] + step(w[0], w[1]).max(1e-12));
+        }
+        // The point and knot before the first (the mirror, if any), and after the last: none.
+        let point = |k: isize| match (k, mirror) {
+            (-1, Some(m)) => Some(m),
+            (k, _) if (0..n as isize).contains(&k) => Some(points[k as usize]),
+            _ => None,
+        };
+        let knot = |k: isize| match (k, mirror) {
+            (-1, Some(_)) => Some(-knots[1]),
+            (k, _) if (0..n as isize).contains(&k) => Some(knots[k as usize]),
+            _ => None,
+        };
+        // The slope (d/dt) of each coordinate at point k.
+        let slope = |k: isize| -> DVec2 {
+            let (p, tk) = (points[k as usize], knots[k as usize]);
+            let before = point(k - 1)
+                .zip(knot(k - 1))
+                .map(|(q, tq)| (p - q) / (tk - tq));
+            let after = point(k + 1)
+                .zip(knot(k + 1))
+                .map(|(q, tq)| (q - p) / (tq - tk));
+            let raw = match (before, after) {
+                (Some(d0), Some(d1)) => {
+                    // Along the circle through the point and its neighbours (the chord between
+                    // the neighbours where they are in line), as fast as the two chords' speeds'
+                    // harmonic mean: the bend is spread over both spans, not gathered at the
+                    // point.
+                    let (a, c) = (point(k - 1).unwrap_or(p), point(k + 1).unwrap_or(p));
+                    let (u, v) = (a - p, c - p);
+                    let d = 2.0 * u.perp_dot(v);
+                    let along = if d.abs() < 1e-12 * u.length() * v.length() {
+                        c - a
                     } else {
-                        t
-                    }
-                };
-                let (s0, s1) = (d0.length(), d1.length());
-                along.normalize_or_zero() * (2.0 * s0 * s1 / (s0 + s1).max(1e-300))
-            }
-            (Some(d), None) | (None, Some(d)) => d,
-            (None, None) => DVec2::ZERO,
+                        // The centre, from p, and the tangent square to it, forwards.
+                        let centre = (v * u.length_squared() - u * v.length_squared()).perp() / d;
+                        let t = centre.perp();
+                        if t.dot(c - a) < 0.0 {
+                            -t
+                        } else {
+                            t
+                        }
+                    };
+                    let (s0, s1) = (d0.length(), d1.length());
+                    along.normalize_or_zero() * (2.0 * s0 * s1 / (s0 + s1).max(1e-300))
+                }
+                (Some(d), None) | (None, Some(d)) => d,
+                (None, None) => DVec2::ZERO,
+            };
+            let limit = |m: f64, d0: Option<f64>, d1: Option<f64>| {
+                let steps: Vec<f64> = d0.into_iter().chain(d1).collect();
+                let turns = steps.windows(2).any(|w| w[0] * w[1] <= 0.0);
+                if turns || steps.iter().any(|d| m * d <= 0.0) {
+                    return 0.0;
+                }
+                let most = 3.0 * steps.iter().fold(f64::INFINITY, |a, d| a.min(d.abs()));
+                m.signum() * m.abs().min(most)
+            };
+            DVec2::new(
+                limit(raw.x, before.map(|d| d.x), after.map(|d| d.x)),
+                limit(raw.y, before.map(|d| d.y), after.map(|d| d.y)),
+            )
         };
-        let limit = |m: f64, d0: Option<f64>, d1: Option<f64>| {
-            let steps: Vec<f64> = d0.into_iter().chain(d1).collect();
-            let turns = steps.windows(2).any(|w| w[0] * w[1] <= 0.0);
-            if turns || steps.iter().any(|d| m * d <= 0.0) {
-                return 0.0;
-            }
-            let most = 3.0 * steps.iter().fold(f64::INFINITY, |a, d| a.min(d.abs()));
-            m.signum() * m.abs().min(most)
-        };
-        DVec2::new(
-            limit(raw.x, before.map(|d| d.x), after.map(|d| d.x)),
-            limit(raw.y, before.map(|d| d.y), after.map(|d| d.y)),
-        )
-    };
-    let s = t.clamp(0.0, 1.0) * knots[n - 1];
-    let i = knots[1..n - 1].partition_point(|&x| x < s);
-    let h = knots[i + 1] - knots[i];
-    let (p0, p1, m0, m1) = (
-        points[i],
-        points[i + 1],
-        slope(i as isize),
-        slope(i as isize + 1),
-    );
-    let u = ((s - knots[i]) / h).clamp(0.0, 1.0);
-    let (u2, u3) = (u * u, u * u * u);
-    (2.0 * u3 - 3.0 * u2 + 1.0) * p0
-        + (u3 - 2.0 * u2 + u) * h * m0
-        + (-2.0 * u3 + 3.0 * u2) * p1
-        + (u3 - u2) * h * m1
+        Spline {
+            points: points.to_vec(),
+            slopes: (0..n as isize).map(slope).collect(),
+            knots,
+        }
+    }
+
+    /// The unit normal at `t`, to the right of the way the curve runs (outward, for a
+    /// profile running from the crown down to the rim).
+    pub(crate) fn outward(&self, t: f64) -> DVec2 {
+        let h = 1e-6;
+        let d = self.at((t + h).min(1.0)) - self.at((t - h).max(0.0));
+        DVec2::new(-d.y, d.x).normalize_or_zero()
+    }
+
+    /// The point at `t` (0 the first point, 1 the last).
+    pub(crate) fn at(&self, t: f64) -> DVec2 {
+        let (points, knots, n) = (&self.points, &self.knots, self.points.len());
+        if n < 2 {
+            return points.first().copied().unwrap_or(DVec2::ZERO);
+        }
+        let s = t.clamp(0.0, 1.0) * knots[n - 1];
+        let i = knots[1..n - 1].partition_point(|&x| x < s);
+        let h = knots[i + 1] - knots[i];
+        let (p0, p1, m0, m1) = (points[i], points[i + 1], self.slopes[i], self.slopes[i + 1]);
+        let u = ((s - knots[i]) / h).clamp(0.0, 1.0);
+        let (u2, u3) = (u * u, u * u * u);
+        (2.0 * u3 - 3.0 * u2 + 1.0) * p0
+            + (u3 - 2.0 * u2 + u) * h * m0
+            + (-2.0 * u3 + 3.0 * u2) * p1
+            + (u3 - u2) * h * m1
+    }
 }
 
 /// Whether a profile's crown is a cone's point: its first three points in a line.
@@ -224,14 +255,12 @@ impl Jhumka {
 
     /// The outer profile at `t` (0 = the crown on the axis, 1 = the rim), (r, z) mm.
     pub fn outer(&self, t: f64) -> DVec2 {
-        spline(&self.profile, t)
+        self.spline().at(t)
     }
 
-    /// The outward unit normal of the outer profile at `t`, in (r, z).
-    fn outward(&self, t: f64) -> DVec2 {
-        let h = 1e-6;
-        let d = self.outer((t + h).min(1.0)) - self.outer((t - h).max(0.0));
-        DVec2::new(-d.y, d.x).normalize_or_zero()
+    /// The outer profile prepared for many points ([`Jhumka::outer`] at each).
+    fn spline(&self) -> Spline {
+        Spline::through(&self.profile)
     }
 
     /// The profile's parameters at which the bell's section is sampled, crown (0) to rim
@@ -248,10 +277,11 @@ impl Jhumka {
     /// it stands off the axis. None when the inner wall reaches the axis where it should
     /// not.
     fn walls(&self, ts: &[f64]) -> Option<Walls> {
-        let outer: Vec<DVec2> = ts.iter().map(|&t| self.outer(t)).collect();
+        let spline = self.spline();
+        let outer: Vec<DVec2> = ts.iter().map(|&t| spline.at(t)).collect();
         let inner: Vec<DVec2> = ts
             .iter()
-            .map(|&t| self.outer(t) - self.thickness_mm * self.outward(t))
+            .map(|&t| spline.at(t) - self.thickness_mm * spline.outward(t))
             .collect();
         // The inner wall meets the axis: under a smooth crown where the outer does (its
         // normal there runs along the axis); under a cone's point lower down, where the
@@ -368,8 +398,9 @@ impl Jhumka {
     /// The bell's outside, from where it is a quarter of its widest out to the rim.
     pub fn surface(&self) -> BellFace {
         let r_max = self.profile.iter().map(|p| p.x).fold(0.0, f64::max);
+        let spline = self.spline();
         let mut t0 = 0.0;
-        while t0 < 0.5 && self.outer(t0).x < 0.25 * r_max {
+        while t0 < 0.5 && spline.at(t0).x < 0.25 * r_max {
             t0 += 1e-3;
         }
         // v by arc length up the profile from the rim: the profile's spline parameter
@@ -380,13 +411,17 @@ impl Jhumka {
             let t = 1.0 - x * span;
             let h = 1e-6;
             let (a, b) = ((t - h).max(0.0), (t + h).min(1.0));
-            self.outer(b).distance(self.outer(a)) / (b - a) * span
+            spline.at(b).distance(spline.at(a)) / (b - a) * span
         });
-        BellFace {
+        let mut face = BellFace {
             bell: self.clone(),
+            spline,
             t0,
             arc,
-        }
+            min_radius: 0.0,
+        };
+        face.min_radius = face.tightest_bend();
+        face
     }
 }
 
@@ -469,14 +504,39 @@ impl crate::solid::Faces for BellFaces {
 #[derive(Clone, Debug, PartialEq)]
 pub struct BellFace {
     bell: Jhumka,
+    /// The bell's outer profile, prepared.
+    spline: Spline,
     t0: f64,
     arc: ArcMap,
+    /// Its [`Surface::min_curvature_radius`], found once.
+    min_radius: f64,
 }
 
 impl BellFace {
     fn t(&self, v: f64) -> f64 {
         // v runs from the rim (0) up to the crown (1), so "up" on a motif points up.
         1.0 - self.arc.at(v.clamp(0.0, 1.0)).0 * (1.0 - self.t0)
+    }
+
+    /// The tightest of the profile's bends and of the circles round the axis, mm (at
+    /// least 0.5).
+    fn tightest_bend(&self) -> f64 {
+        let mut r = f64::INFINITY;
+        let n = 200;
+        for k in 1..n {
+            let t = |j: usize| self.t(j as f64 / n as f64);
+            let (a, b, c) = (
+                self.spline.at(t(k - 1)),
+                self.spline.at(t(k)),
+                self.spline.at(t(k + 1)),
+            );
+            let cross = (b - a).perp_dot(c - b).abs();
+            if cross > 1e-15 {
+                r = r.min(a.distance(b) * b.distance(c) * a.distance(c) / (2.0 * cross));
+            }
+            r = r.min(b.x);
+        }
+        r.max(0.5)
     }
 
     /// The v at which the face reaches the profile's parameter `t` (t0 ..= 1).
@@ -496,13 +556,13 @@ impl BellFace {
 
 impl Surface for BellFace {
     fn point(&self, uv: DVec2) -> DVec3 {
-        let p = self.bell.outer(self.t(uv.y));
+        let p = self.spline.at(self.t(uv.y));
         let (s, c) = (TAU * uv.x).sin_cos();
         DVec3::new(p.x * c, p.x * s, p.y)
     }
 
     fn normal(&self, uv: DVec2) -> DVec3 {
-        let n = self.bell.outward(self.t(uv.y));
+        let n = self.spline.outward(self.t(uv.y));
         let (s, c) = (TAU * uv.x).sin_cos();
         DVec3::new(n.x * c, n.x * s, n.y)
     }
@@ -531,23 +591,7 @@ impl Surface for BellFace {
     }
 
     fn min_curvature_radius(&self) -> f64 {
-        // The tightest of the profile's bends and of the circles round the axis.
-        let mut r = f64::INFINITY;
-        let n = 200;
-        for k in 1..n {
-            let t = |j: usize| self.t(j as f64 / n as f64);
-            let (a, b, c) = (
-                self.bell.outer(t(k - 1)),
-                self.bell.outer(t(k)),
-                self.bell.outer(t(k + 1)),
-            );
-            let cross = (b - a).perp_dot(c - b).abs();
-            if cross > 1e-15 {
-                r = r.min(a.distance(b) * b.distance(c) * a.distance(c) / (2.0 * cross));
-            }
-            r = r.min(b.x);
-        }
-        r.max(0.5)
+        self.min_radius
     }
 }
 

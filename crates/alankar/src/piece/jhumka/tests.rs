@@ -232,7 +232,7 @@ fn a_bell_built_on_its_face_is_the_revolved_section_less_its_piercing() {
     }])
     .volume();
     let (t_lo, t_hi) = (surface.t(0.5513), surface.t(0.3513));
-    let at = |t: f64, s: f64| bell.outer(t) - s * bell.thickness_mm * bell.outward(t);
+    let at = |t: f64, s: f64| bell.outer(t) - s * bell.thickness_mm * bell.spline().outward(t);
     let (m, h) = (400, 1e-6);
     let mut wall = 0.0;
     for i in 0..m {
