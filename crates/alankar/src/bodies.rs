@@ -2,7 +2,9 @@
 //! becomes in 3D, at its place on the face (its point S(u,v), its normal N(u,v)), and how
 //! it meets the piece. Reliefs are the sheet stage's; a bead is a ball sunk into the face
 //! by its seat, joined to the metal after every cut (granulation is soldered onto the
-//! finished sheet, so a piercing beside it never bites into it).
+//! finished sheet, so a piercing beside it never bites into it). Where the face
+//! construction builds the piece, a bead is built on the face instead
+//! ([`bead_on_face`]: the ring where it meets the face, and its ball).
 //!
 //! Uses [`crate::layout`] (the placed elements), [`crate::element`], [`crate::surface`]
 //! and `solid` (meshes).
@@ -62,26 +64,101 @@ fn bead(b: &Bead, put: &Put, surface: &dyn Surface, chart: SheetChart, tol: Tole
 /// A closed sphere about `centre`, of `radius`, its poles along `frame[2]`, faceted to
 /// `tol` and scaled so its volume is the exact sphere's (a bead weighs what it should).
 pub(crate) fn sphere(centre: DVec3, frame: [DVec3; 3], radius: f64, tol: Tolerance) -> Mesh {
+    let (mut mesh, k) = faceted_sphere(radius, tol);
+    for v in &mut mesh.vertices {
+        let q = k * *v;
+        *v = centre + q.x * frame[0] + q.y * frame[1] + q.z * frame[2];
+    }
+    mesh
+}
+
+/// The sphere of `radius` about the origin faceted to `tol` (its poles on z), and the
+/// scale that gives it the exact sphere's volume.
+fn faceted_sphere(radius: f64, tol: Tolerance) -> (Mesh, f64) {
     // Chords at half the tolerance: scaled to the exact volume, the vertices stand out
     // by about two thirds of their chords' sag, and the facets' middles stay in by a third
     // of it, so both lie within the tolerance.
-    let half = Tolerance::new(0.5 * tol.mm()).unwrap_or(tol);
-    let m = half.arc_segments(radius, PI).max(4);
-    let n = half.arc_segments(radius, TAU).max(8);
+    let (m, n) = sphere_steps(radius, tol);
     let section: Vec<DVec2> = (0..=m)
         .map(|k| {
             let a = PI * k as f64 / m as f64;
             DVec2::new(radius * a.sin(), -radius * a.cos())
         })
         .collect();
-    let mut mesh = crate::piece::revolve(&section, n);
+    let mesh = crate::piece::revolve(&section, n);
     let exact = 4.0 / 3.0 * PI * radius.powi(3);
     let k = (exact / mesh.volume()).cbrt();
-    for v in &mut mesh.vertices {
-        let q = k * *v;
-        *v = centre + q.x * frame[0] + q.y * frame[1] + q.z * frame[2];
-    }
-    mesh
+    (mesh, k)
+}
+
+/// A sphere's steps pole to pole and round, at half the tolerance.
+fn sphere_steps(radius: f64, tol: Tolerance) -> (usize, usize) {
+    let half = Tolerance::new(0.5 * tol.mm()).unwrap_or(tol);
+    (
+        half.arc_segments(radius, PI).max(4),
+        half.arc_segments(radius, TAU).max(8),
+    )
+}
+
+/// A bead to be built on the face itself (`solid::cap`): where its ball meets the face,
+/// as an outline on the sheet (counter-clockwise, as many points as its sphere has
+/// round), and the ball (the faceted sphere's, of the exact sphere's volume, as
+/// [`sphere`] makes it). `None` where the ball does not meet the face in a ring about
+/// its place.
+pub(crate) fn bead_on_face(
+    b: &Bead,
+    put: &Put,
+    surface: &dyn Surface,
+    chart: SheetChart,
+    tol: Tolerance,
+) -> Option<(Vec<DVec2>, crate::solid::Ball)> {
+    let uv = chart.to_uv(put.at);
+    let (p, up) = (surface.point(uv), surface.normal(uv));
+    let plain = 0.5 * b.diameter_mm * put.scale;
+    let (_, k) = faceted_sphere(plain, tol);
+    let (m, around) = sphere_steps(plain, tol);
+    let radius = plain * k;
+    let lift = b.centre_mm() * put.scale;
+    let centre = p + lift * up;
+    // Along each way out on the sheet, where the face leaves the ball (by bisection:
+    // inside it at the place, outside a diameter away).
+    let ring: Vec<DVec2> = (0..around)
+        .map(|i| {
+            let d = DVec2::from_angle(TAU * i as f64 / around as f64);
+            let outside =
+                |s: f64| surface.point(chart.to_uv(put.at + s * d)).distance(centre) > radius;
+            let (mut lo, mut hi) = (0.0, 2.0 * radius);
+            if !outside(hi) {
+                return None;
+            }
+            for _ in 0..48 {
+                let mid = 0.5 * (lo + hi);
+                if outside(mid) {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            Some(put.at + 0.5 * (lo + hi) * d)
+        })
+        .collect::<Option<_>>()?;
+    // From the top down to the face, in the sphere's own steps.
+    let angle = (-lift / radius).clamp(-1.0, 1.0).acos();
+    let levels = ((m as f64 * angle / PI).ceil() as usize).max(2);
+    let ring = if crate::geom::signed_area(&ring) < 0.0 {
+        ring.into_iter().rev().collect()
+    } else {
+        ring
+    };
+    Some((
+        ring,
+        crate::solid::Ball {
+            centre,
+            radius,
+            up,
+            levels,
+        },
+    ))
 }
 
 #[cfg(test)]

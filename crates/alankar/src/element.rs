@@ -5,7 +5,7 @@
 //! | element | what it makes | joins the metal? |
 //! |---|---|---|
 //! | [`Element::Relief`] (a unit's or sketch's outline) | a body raised, sunk or cut through the face, by its pattern's operation, built in 2D first (the sheet stage) | yes, or cuts it |
-//! | [`Element::Bead`] (a sphere) | a ball sunk into the face by its seat (the bodies stage) | yes, after every cut, as a goldsmith solders granulation onto the finished sheet |
+//! | [`Element::Bead`] (a sphere) | a ball sunk into the face by its seat (on the face itself, or by the bodies stage for the kernel) | yes, after every cut, as a goldsmith solders granulation onto the finished sheet |
 //!
 //! Every element has a *footprint*: the outline on the face (mm, about its own origin,
 //! its up along +y) that must lie on the piece, what the off-edge policy judges.

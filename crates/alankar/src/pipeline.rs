@@ -156,8 +156,6 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     cancel.check()?;
     let laid = sheet::lay_out(design, tol).map_err(BuildError::Design)?;
     cancel.check()?;
-    let bodies = bodies::of(&laid.others, &design.piece.surface(), tol);
-    cancel.check()?;
     let mut features = laid.features.clone();
     let mut warnings = laid.warnings.clone();
     warnings.extend(crate::manufacture::warnings(design, &design.process));
@@ -170,7 +168,7 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     let mut construction = Construction::Booleans;
     let mut done = None;
     if let Some(built) = on_face
-        .then(|| self::on_face(design, &laid, &bodies, &mut timings))
+        .then(|| self::on_face(design, &laid, &mut timings))
         .flatten()
     {
         timings.relief_ms = ms(t) - timings.union_2d_ms;
@@ -195,6 +193,7 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
         Some(d) => d,
         None => {
             cancel.check()?;
+            let bodies = bodies::of(&laid.others, &design.piece.surface(), tol);
             let (solid, shapes, suspects) =
                 by_booleans(design, &laid, &bodies, &mut timings, cancel)?;
             features.merged = laid_outlines(&laid).saturating_sub(shapes);
@@ -302,12 +301,7 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
 /// ([`solid::plate_relief`]: its bail or post then joined by the kernel); with the
 /// shapes the 2D unions left. `None` for any other piece, a drafted group, a group that
 /// runs all round a band's seam, or what the face cannot take.
-fn on_face(
-    design: &Design,
-    laid: &sheet::Laid,
-    bodies: &[Body],
-    timings: &mut Timings,
-) -> Option<OnFace> {
+fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option<OnFace> {
     use crate::piece::Piece;
     enum Plain<'a> {
         Band(Box<dyn solid::Faces>, Vec<Mesh>),
@@ -342,6 +336,24 @@ fn on_face(
         };
         regions.extend(group.shapes.into_iter().map(|shape| Region { shape, rise }));
     }
+    let shapes = regions.len();
+    // Beads stand on the face itself; any other body is joined by the kernel.
+    let mut rest = Vec::new();
+    for put in &laid.others {
+        let ball = match &put.element {
+            crate::element::Element::Bead(b) => {
+                bodies::bead_on_face(b, put, &surface, chart, design.tolerance)
+            }
+            crate::element::Element::Relief(_) => None,
+        };
+        match ball {
+            Some((ring, ball)) => regions.push(Region {
+                shape: vec![ring],
+                rise: Rise::Bead(ball),
+            }),
+            None => rest.push(put.clone()),
+        }
+    }
     timings.union_2d_ms = ms(t);
     let (mesh, others) = match plain {
         Plain::Band(faces, others) => (
@@ -371,11 +383,12 @@ fn on_face(
         }
     };
     let mut others = others;
-    others.extend(joined_metal(bodies).cloned());
+    let rest = bodies::of(&rest, &surface, design.tolerance);
+    others.extend(joined_metal(&rest).cloned());
     Some(OnFace {
         mesh,
         others,
-        shapes: regions.len(),
+        shapes,
     })
 }
 
@@ -670,6 +683,7 @@ mod tests {
             "earring-jhumka.toml",
             "earring-jhumka-bubbles.toml",
             "revolved-vase-bead.toml",
+            "bangle-milgrain.toml",
         ] {
             let d = bundled(name);
             let face = build(&d).expect("builds");
@@ -695,6 +709,63 @@ mod tests {
             }
             assert!(face.report.inner_diameter_mm >= face.report.inner_diameter_nominal_mm);
         }
+    }
+
+    #[test]
+    fn beads_built_on_a_plates_face_weigh_what_the_kernels_union_does() {
+        let d = crate::design::parse(
+            r#"
+            [piece]
+            kind = "pendant"
+            outline = { name = "circle", size_mm = 24 }
+            thickness_mm = 1.2
+            dome_mm = 1.5
+            bail_mm = 0
+            metal = "22k"
+
+            [[pattern]]
+            element = { bead = { diameter_mm = 1.2, seat = 0.25 } }
+            layout = "circular"
+            centre_mm = [12, 12]
+            count = 40
+            radius_mm = 10
+            "#,
+            "beads.toml",
+        )
+        .expect("a valid design");
+        let face = build(&d).expect("builds");
+        let booleans = build_by_booleans(&d).expect("builds");
+        assert_eq!(face.report.construction, Construction::Face);
+        let crate::piece::Piece::Pendant(p) = &d.piece else {
+            panic!("a pendant");
+        };
+        let plain = p.plate_mesh(d.tolerance).expect("a plate").volume();
+        // The outline polygon holds 0.11% less than the circle, the faceted dome less again.
+        let exact = crate::piece::Pendant::exact_disc_volume(12.0, 1.2, 1.5);
+        assert!(
+            (plain / exact - 1.0).abs() < 3e-3,
+            "{plain} against {exact} mm³"
+        );
+        let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
+        // The beads' share (each 0.905 mm³ whole, less what is sunk) within 0.5% of the
+        // kernel's, the whole within 1e-3.
+        let bead = crate::element::Bead {
+            diameter_mm: 1.2,
+            seat: 0.25,
+        };
+        let standing = 40.0 * (bead.volume_mm3() - bead.sunk_volume_mm3());
+        assert!(
+            (b - plain - standing).abs() < 0.02 * standing,
+            "{b} - {plain} against {standing}"
+        );
+        assert!(
+            ((a - plain) - (b - plain)).abs() < 5e-3 * standing,
+            "{a} against {b} mm³"
+        );
+        // One shell, the plate and its 40 beads one solid; its beads' tops 1.2 × 0.75 mm
+        // over the face.
+        assert_eq!(face.report.checks.shells, 1);
+        assert_eq!(euler(&face.mesh), euler(&booleans.mesh));
     }
 
     #[test]

@@ -16,6 +16,7 @@ use std::collections::HashMap;
 
 use glam::{DVec2, DVec3};
 
+use super::cap::{Ball, Caps};
 use super::relief::{sharp_angle, Lift, Shape};
 
 mod sheet;
@@ -112,6 +113,8 @@ pub(crate) enum Rise {
     By(f64),
     /// Cut through to the bore.
     Through,
+    /// The face stops, and this ball rises from the outline (where it meets the face).
+    Bead(Ball),
 }
 
 /// A region of the sheet and what it does.
@@ -182,8 +185,13 @@ pub(crate) fn band_relief(
         .enumerate()
         .map(|(i, p)| ((p.x.to_bits(), p.y.to_bits()), inner[i]))
         .collect();
+    let mut caps = Caps::default();
     for &(a, b, region) in &outer.walls {
         let (fa, fb) = (foot[a as usize], foot[b as usize]);
+        if let Rise::Bead(ball) = &placed[region as usize].rise {
+            caps.wall(&mut mesh, ball, region, (a, b), (fa, fb));
+            continue;
+        }
         let (ta, tb) = if raised.lifts[region as usize].is_some() {
             (
                 raised.top(&mut mesh, a, region)?,

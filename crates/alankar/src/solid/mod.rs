@@ -5,12 +5,14 @@
 
 mod band;
 mod boolean;
+mod cap;
 mod draft;
 mod plate;
 mod relief;
 
 pub(crate) use band::{band_relief, Band, Faces, Region, Rise};
 pub(crate) use boolean::Kernel;
+pub(crate) use cap::Ball;
 pub(crate) use draft::triangulate_following;
 pub(crate) use plate::{plate_relief, Plate};
 pub(crate) use relief::{

@@ -16,7 +16,7 @@ use glam::{DVec2, DVec3};
 use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, PositionInTriangulation, Triangulation};
 
-use super::band::{label_faces, region_lift, Region, OUTSIDE};
+use super::band::{label_faces, region_lift, Region, Rise, OUTSIDE};
 use super::relief::Lift;
 use crate::mesh::Mesh;
 use crate::surface::{SheetChart, Surface};
@@ -134,9 +134,9 @@ pub(crate) fn plate_relief(
             mesh.triangles.push(tri);
         }
     }
-    // Walls along every outline: to the region's height, or (a piercing's) down to the
-    // back.
-    let mut through = Vec::new();
+    // Walls along every outline: to the region's height, a bead's ball, or (a
+    // piercing's) down to the back.
+    let (mut through, mut caps) = (Vec::new(), super::cap::Caps::default());
     for &(a, b) in &outline_edges {
         let left = side_label(&cdt, &labels, a, b)?;
         let right = side_label(&cdt, &labels, b, a)?;
@@ -145,7 +145,9 @@ pub(crate) fn plate_relief(
             (OUTSIDE, r) if r != OUTSIDE => (b, a, r),
             _ => return None,
         };
-        if lifts[region as usize].is_some() {
+        if let Rise::Bead(ball) = &regions[region as usize].rise {
+            caps.wall(&mut mesh, ball, region, (from, to), (from, to));
+        } else if lifts[region as usize].is_some() {
             let (ta, tb) = (
                 top_of(&mut mesh, from, region)?,
                 top_of(&mut mesh, to, region)?,
@@ -555,7 +557,6 @@ mod tests {
     use crate::check::check;
     use crate::geom::{Outline, Tolerance};
     use crate::piece::Pendant;
-    use crate::solid::band::Rise;
 
     fn square(lo: DVec2, side: f64) -> Vec<DVec2> {
         vec![
