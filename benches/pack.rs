@@ -8,6 +8,7 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
+use alankar::design::Layout;
 use alankar::pack::{self, mesh::Triangulation, Metrics, SizeField, Start};
 
 fn row(name: &str, tool: &str, m: &Metrics, iterations: &str, ms: f64) {
@@ -72,8 +73,79 @@ fn peer(surface: &str, h: f64, graded_field: bool) -> Option<(Metrics, f64)> {
     Some((t.metrics(), ms))
 }
 
+/// The reference bangle (2-6, 12 mm wide, 1.6 mm thick: bangle-hearts' band) with its
+/// face bubble-packed, 3 mm apart, adaptive to its curvature.
+const REFERENCE_BANGLE_BUBBLES: &str = r#"
+[piece]
+kind = "bangle"
+size = "2-6"
+width_mm = 12
+thickness_mm = 1.6
+metal = "22k"
+
+[[pattern]]
+unit = { name = "bund", size_mm = 2 }
+layout = "bubbles"
+spacing_mm = 3
+operation = "emboss"
+height_mm = 0.3
+"#;
+
+/// The bubble packing of a piece's face alone, apart from the rest of its build: the
+/// design's first bubbles pattern packed on its piece (domain, start, relaxation), median
+/// and least of `runs`.
+fn piece_packing(quick: bool) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
+    println!(
+        "bubble packing of a piece's face, apart from its build (median and least of the runs)"
+    );
+    println!(
+        "{:<34} {:>8} {:>8} {:>8} {:>7}",
+        "face", "bubbles", "median", "least", "iters"
+    );
+    let reference = alankar::parse(REFERENCE_BANGLE_BUBBLES, "reference-bangle-bubbles.toml")
+        .expect("the reference bangle with bubbles");
+    let mut faces = vec![("reference bangle, 3 mm".to_string(), reference)];
+    for name in [
+        "pendant-bubbles-ful.toml",
+        "pendant-bubbles-sunburst.toml",
+        "earring-jhumka-bubbles.toml",
+    ] {
+        let d = alankar::design::load(&dir.join(name)).expect("a bundled design");
+        faces.push((name.to_string(), d));
+    }
+    let runs = if quick { 3 } else { 7 };
+    for (name, d) in faces {
+        let Some(ask) = d.patterns.iter().find_map(|p| match &p.layout {
+            Layout::Bubbles { ask, .. } => Some(ask.clone()),
+            _ => None,
+        }) else {
+            continue;
+        };
+        let mut times = Vec::new();
+        let mut packed = (0, 0);
+        for _ in 0..runs {
+            let t = Instant::now();
+            let (placements, packing) = pack::piece::on_piece(&d.piece, &ask).expect("packs");
+            times.push(t.elapsed().as_secs_f64() * 1e3);
+            packed = (placements.len(), packing.iterations);
+        }
+        times.sort_by(f64::total_cmp);
+        println!(
+            "{:<34} {:>8} {:>8.1} {:>8.1} {:>7}",
+            name,
+            packed.0,
+            times[times.len() / 2],
+            times[0],
+            packed.1
+        );
+    }
+    println!();
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
+    piece_packing(quick);
     println!(
         "bubble packing vs gmsh Frontal-Delaunay (algorithm 6), ~10k nodes, {} threads (gmsh 1)",
         rayon::current_num_threads()
