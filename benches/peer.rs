@@ -1,6 +1,7 @@
-//! Ours beside the strongest peer for this job, in one run: the same bangles and rings
-//! hand-scripted on the C++ Manifold library (`manifold3d` from PyPI,
-//! `benches/peer_manifold.py`: the band made, a ring's section revolved; each motif
+//! Ours beside the strongest peer for this job, in one run: the same bangles, rings and
+//! jhumkas hand-scripted on the C++ Manifold library (`manifold3d` from PyPI,
+//! `benches/peer_manifold.py`: the band made, a ring's section revolved, a jhumka's
+//! bell and loop imported as the meshes ours starts from; each motif
 //! extruded, refined, warped onto the face, batch-unioned, added or cut). Ours is the
 //! whole process — design text parsed, laid out, built, checked, the STL written to a
 //! file — the peer's is geometry only. Also the preview build, and a scaling series of
@@ -53,7 +54,10 @@ fn job(d: &design::Design) -> serde_json::Value {
             "groups": groups,
         });
     }
-    let band = d.piece.bangle().expect("a flat bangle or a ring");
+    if let alankar::piece::Piece::Jhumka(_) = &d.piece {
+        return bell_job(d, tol, groups);
+    }
+    let band = d.piece.bangle().expect("a flat bangle, a ring or a jhumka");
     let r_out = band.outer_radius();
     let segments = (std::f64::consts::PI / (1.0 - tol / r_out).acos()).ceil() as usize;
     serde_json::json!({
@@ -63,6 +67,45 @@ fn job(d: &design::Design) -> serde_json::Value {
         "width": band.width_mm,
         "segments": segments,
         "edge": (8.0 * r_out * tol).sqrt(),
+        "groups": groups,
+    })
+}
+
+/// A jhumka's job: its plain bell and loop as meshes (the peer imports them), the
+/// bell's face as a table up its profile (v, r, z, and the normal's r and z) to wrap the
+/// sheet onto, and the edge length its motifs are refined to.
+fn bell_job(d: &design::Design, tol: f64, groups: Vec<serde_json::Value>) -> serde_json::Value {
+    use alankar::surface::Surface;
+    let surface = d.piece.surface();
+    let chart = alankar::surface::SheetChart::of(&surface);
+    let n = 4000;
+    let profile: Vec<[f64; 5]> = (0..=n)
+        .map(|k| {
+            let v = k as f64 / n as f64;
+            let uv = glam::DVec2::new(0.0, v);
+            let (p, q) = (surface.point(uv), surface.normal(uv));
+            [v, p.x, p.z, q.x, q.z]
+        })
+        .collect();
+    let parts: Vec<serde_json::Value> = d
+        .piece
+        .base_meshes(d.tolerance)
+        .expect("a plain bell")
+        .iter()
+        .map(|m| {
+            serde_json::json!({
+                "vertices": m.vertices.iter().map(|v| [v.x, v.y, v.z]).collect::<Vec<_>>(),
+                "triangles": m.triangles,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "kind": "bell",
+        "mm_per_u": chart.mm_per_u,
+        "mm_per_v": chart.mm_per_v,
+        "profile": profile,
+        "parts": parts,
+        "edge": (8.0 * surface.min_curvature_radius() * tol).sqrt(),
         "groups": groups,
     })
 }
@@ -155,6 +198,8 @@ fn main() {
         "bangle-hearts-pierced.toml",
         "fig3-koyali-rosettes.toml",
         "ring-us7-jau.toml",
+        "earring-jhumka.toml",
+        "earring-jhumka-bubbles.toml",
     ]
     .iter()
     .map(|n| (n.to_string(), bundled(n), false))

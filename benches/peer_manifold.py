@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The peer of benches/peer.rs: the same bangle or ring job hand-scripted on the C++
+"""The peer of benches/peer.rs: the same bangle, ring or jhumka job hand-scripted on the C++
 Manifold library (manifold3d from PyPI). Reads a job written by the Rust bench — the band's
 radii, width and faceting (a ring's section of two arcs, revolved), and every motif outline
 laid on the unrolled sheet (mm, x around from the seam, y across) grouped by its extent
@@ -21,7 +21,8 @@ import numpy as np
 job = json.load(open(sys.argv[1]))
 runs = int(sys.argv[2]) if len(sys.argv) > 2 else 3
 RING = job.get("kind") == "ring"
-if not RING:
+BELL = job.get("kind") == "bell"
+if not RING and not BELL:
     R, r, W = job["outer_radius"], job["inner_radius"], job["width"]
 
 
@@ -66,6 +67,33 @@ def ring_wrap(v):
     return out
 
 
+def bell_parts():
+    """The plain bell and its loop, imported from the meshes given, unioned."""
+    parts = [m3d.Manifold(m3d.Mesh(vert_properties=np.array(p["vertices"], dtype=np.float32),
+                                   tri_verts=np.array(p["triangles"], dtype=np.uint32)))
+             for p in job["parts"]]
+    return m3d.Manifold.batch_boolean(parts, m3d.OpType.Add)
+
+
+def bell_wrap(v):
+    """Sheet (x round, y up the bell, h off the face) onto the bell's face."""
+    v = np.array(v, dtype=np.float64, copy=True)
+    prof = PROFILE
+    u = v[:, 0] / job["mm_per_u"]
+    t = np.clip(v[:, 1] / job["mm_per_v"], 0.0, 1.0)
+    h = v[:, 2]
+    rad = np.interp(t, prof[:, 0], prof[:, 1]) + h * np.interp(t, prof[:, 0], prof[:, 3])
+    z = np.interp(t, prof[:, 0], prof[:, 2]) + h * np.interp(t, prof[:, 0], prof[:, 4])
+    out = np.empty_like(v)
+    out[:, 0] = rad * np.cos(2 * math.pi * u)
+    out[:, 1] = rad * np.sin(2 * math.pi * u)
+    out[:, 2] = z
+    return out
+
+
+PROFILE = np.array(job["profile"]) if BELL else None
+
+
 def wrap(v):
     v = np.array(v, dtype=np.float64, copy=True)
     angle = v[:, 0] / R
@@ -81,6 +109,8 @@ def build():
     if RING:
         band, rr = ring_band()
         edge, warp = math.sqrt(8 * rr * job["tolerance"]), ring_wrap
+    elif BELL:
+        band, edge, warp = bell_parts(), job["edge"], bell_wrap
     else:
         band = m3d.Manifold.cylinder(W, R, R, job["segments"]).__sub__(
             m3d.Manifold.cylinder(W, r, r, job["segments"]).translate((0, 0, 0)))
