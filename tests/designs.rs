@@ -725,38 +725,37 @@ fn tapered_walls_draw_in_by_the_draft_angle() {
         assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
         b.report.volume_mm3
     };
-    let (plain_design, plain) = build("bangle-plain.toml");
-    // A straight motif is built on the band's face, a drafted one by the booleans: each
-    // against the plain band its own construction makes (their facets differ).
+    let (_, plain) = build("bangle-plain.toml");
+    // Straight and drafted, each built on the band's face, against its plain band.
     let base = plain.report.volume_mm3;
-    let base_drafted = pipeline::build_by_booleans(&plain_design)
-        .unwrap()
-        .report
-        .volume_mm3;
     let emboss = "operation = \"emboss\"\nheight_mm = 1";
     let (straight, drafted) = (
         with("", emboss) - base,
-        with("taper_deg = 10", emboss) - base_drafted,
+        with("taper_deg = 10", emboss) - base,
     );
-    // The body rises from 0.05 mm below the face, so at the face it is in by 0.05/1.05 of
-    // the top's 1·tan 10°: a frustum from r0 to r1 against a cylinder of r = 2.
+    // The wall slopes from the outline on the face to the top 1·tan 10° in: a frustum
+    // from r0 = 2 to r1 against a cylinder of r = 2.
     let top = 10f64.to_radians().tan();
-    let (r0, r1) = (2.0 - 0.05 / 1.05 * top, 2.0 - top);
+    let (r0, r1) = (2.0, 2.0 - top);
     let frustum = (r0 * r0 + r0 * r1 + r1 * r1) / (3.0 * 4.0);
     assert!(
         (drafted / straight - frustum).abs() < 0.01,
         "{} vs {frustum}",
         drafted / straight
     );
-    // An engraving narrows towards its floor: it removes less.
+    // An engraving narrows towards its floor: it removes less, a frustum from r = 2 at the
+    // face to 2 − 0.8·tan 15° at its floor (0.897 of the straight cut).
     let engrave = "operation = \"engrave\"\ndepth_mm = 0.8";
     let (cut, cut_drafted) = (
         base - with("", engrave),
-        base_drafted - with("taper_deg = 15", engrave),
+        base - with("taper_deg = 15", engrave),
     );
+    let floor = 2.0 - 0.8 * 15f64.to_radians().tan();
+    let narrowed = (4.0 + 2.0 * floor + floor * floor) / 12.0;
     assert!(
-        cut_drafted < cut * 0.95 && cut_drafted > cut * 0.8,
-        "{cut_drafted} vs {cut}"
+        (cut_drafted / cut - narrowed).abs() < 0.01,
+        "{cut_drafted} vs {cut}: {} against {narrowed}",
+        cut_drafted / cut
     );
     // Too steep for the motif: refused, saying why.
     let d = inline(&format!(

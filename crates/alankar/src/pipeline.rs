@@ -323,15 +323,28 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
     };
     let surface = design.piece.surface();
     let chart = SheetChart::of(&surface);
+    let tol = design.tolerance;
     let t = Instant::now();
     // A band's sheet is closed round its circumference (its seam); a plate's is not.
     let period = matches!(plain, Plain::Band(..)).then_some(chart.mm_per_u);
     let mut regions = Vec::new();
     for group in sheet::for_face(laid, period, design.tolerance.mm())? {
         let (low, high) = group.key.offsets_mm();
+        // A tapered group's walls slope in by its insets (its top's, or its floor's).
+        let (top, floor) = group.key.insets_mm();
+        let tapered = |by: f64, inset: f64| Rise::Drafted {
+            by,
+            inset,
+            max_edge: tol
+                .max_edge_on_curvature((surface.min_curvature_radius() + by.min(0.0)).max(1.0)),
+            tol: tol.mm(),
+        };
         let rise = match group.operation {
+            crate::design::Operation::Pierce if top > 0.0 || floor > 0.0 => return None,
             crate::design::Operation::Pierce => Rise::Through,
+            _ if group.key.cuts && floor > 0.0 => tapered(low, floor),
             _ if group.key.cuts => Rise::By(low),
+            _ if top > 0.0 => tapered(high, top),
             _ => Rise::By(high),
         };
         regions.extend(group.shapes.into_iter().map(|shape| Region { shape, rise }));
@@ -360,8 +373,15 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             solid::band_relief(faces.as_ref(), &surface, chart, &regions)?,
             others,
         ),
+        // Tapered walls on a plate are the booleans' still.
+        Plain::Plate(_)
+            if regions
+                .iter()
+                .any(|r| matches!(r.rise, Rise::Drafted { .. })) =>
+        {
+            return None
+        }
         Plain::Plate(p) => {
-            let tol = design.tolerance;
             let (points, triangles) = p.face_triangulation(tol).ok()?;
             let field = p.field();
             let heights: Vec<f64> = points.iter().map(|&q| field.height(q)).collect();
@@ -624,170 +644,4 @@ fn ms(t: Instant) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_refusal_stays_bad_input_through_any_question_mark() {
-        fn inner() -> Result<(), SolidError> {
-            Err(SolidError::Refused(
-                "use a coarser build.tolerance_mm".into(),
-            ))
-        }
-        fn outer() -> Result<(), BuildError> {
-            inner()?;
-            Ok(())
-        }
-        assert_eq!(
-            outer(),
-            Err(BuildError::Design(
-                "use a coarser build.tolerance_mm".into()
-            ))
-        );
-        let internal: BuildError = SolidError::Internal("x".into()).into();
-        assert!(matches!(internal, BuildError::Solid(_)));
-    }
-
-    fn bundled(name: &str) -> Design {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
-        crate::design::load(&dir.join(name)).expect("a bundled design")
-    }
-
-    /// V − E + F: 2 for a sphere, less 2 for every hole through the solid.
-    fn euler(mesh: &Mesh) -> i64 {
-        let edges: std::collections::HashSet<(u32, u32)> = mesh
-            .triangles
-            .iter()
-            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
-            .map(|(a, b)| (a.min(b), a.max(b)))
-            .collect();
-        mesh.vertices.len() as i64 - edges.len() as i64 + mesh.triangles.len() as i64
-    }
-
-    #[test]
-    fn a_relief_built_on_its_face_agrees_with_the_booleans() {
-        for name in [
-            "bangle-hearts.toml",
-            "bangle-hearts-engraved.toml",
-            "bangle-hearts-pierced.toml",
-            "fig3-koyali-rosettes.toml",
-            "ring-us7-jau.toml",
-            "ring-raised-top-kamal.toml",
-            "bangle-d-keri.toml",
-            "pendant-lotus.toml",
-            "pendant-koyali.toml",
-            "pendant-bubbles-ful.toml",
-            "tikka-bund.toml",
-            "earring-stud-rosette.toml",
-            "plate-necklace-segment.toml",
-            "earring-jhumka.toml",
-            "earring-jhumka-bubbles.toml",
-            "revolved-vase-bead.toml",
-            "bangle-milgrain.toml",
-        ] {
-            let d = bundled(name);
-            let face = build(&d).expect("builds");
-            let booleans = build_by_booleans(&d).expect("builds");
-            assert_eq!(face.report.construction, Construction::Face, "{name}");
-            assert_eq!(booleans.report.construction, Construction::Booleans);
-            let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
-            // Each within the weight tolerance on the plain band and the chordal
-            // tolerance over the motifs' tops (their facets differ): 1e-3 between them.
-            // (A ring's plain band is the same in both, its piercings cut from its axis
-            // in both; its raised tops stand their height off the facets on the face and
-            // off the true face in the booleans, 0.05% apart on ring-us7-jau.)
-            assert!(((a - b) / b).abs() < 1e-3, "{name}: {a} against {b} mm³");
-            assert_eq!(euler(&face.mesh), euler(&booleans.mesh), "{name}");
-            assert_eq!(face.report.checks.shells, 1);
-            let (fa, fb) = (face.report.size_mm, booleans.report.size_mm);
-            for k in 0..3 {
-                // Corners of the fewer facets stand up to a third of a sag proud, each side.
-                assert!(
-                    (fa[k] - fb[k]).abs() < 2.0 * d.tolerance.mm(),
-                    "{name}: size {fa:?} against {fb:?}"
-                );
-            }
-            assert!(face.report.inner_diameter_mm >= face.report.inner_diameter_nominal_mm);
-        }
-    }
-
-    #[test]
-    fn beads_built_on_a_plates_face_weigh_what_the_kernels_union_does() {
-        let d = crate::design::parse(
-            r#"
-            [piece]
-            kind = "pendant"
-            outline = { name = "circle", size_mm = 24 }
-            thickness_mm = 1.2
-            dome_mm = 1.5
-            bail_mm = 0
-            metal = "22k"
-
-            [[pattern]]
-            element = { bead = { diameter_mm = 1.2, seat = 0.25 } }
-            layout = "circular"
-            centre_mm = [12, 12]
-            count = 40
-            radius_mm = 10
-            "#,
-            "beads.toml",
-        )
-        .expect("a valid design");
-        let face = build(&d).expect("builds");
-        let booleans = build_by_booleans(&d).expect("builds");
-        assert_eq!(face.report.construction, Construction::Face);
-        let crate::piece::Piece::Pendant(p) = &d.piece else {
-            panic!("a pendant");
-        };
-        let plain = p.plate_mesh(d.tolerance).expect("a plate").volume();
-        // The outline polygon holds 0.11% less than the circle, the faceted dome less again.
-        let exact = crate::piece::Pendant::exact_disc_volume(12.0, 1.2, 1.5);
-        assert!(
-            (plain / exact - 1.0).abs() < 3e-3,
-            "{plain} against {exact} mm³"
-        );
-        let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
-        // The beads' share (each 0.905 mm³ whole, less what is sunk) within 0.5% of the
-        // kernel's, the whole within 1e-3.
-        let bead = crate::element::Bead {
-            diameter_mm: 1.2,
-            seat: 0.25,
-        };
-        let standing = 40.0 * (bead.volume_mm3() - bead.sunk_volume_mm3());
-        assert!(
-            (b - plain - standing).abs() < 0.02 * standing,
-            "{b} - {plain} against {standing}"
-        );
-        assert!(
-            ((a - plain) - (b - plain)).abs() < 5e-3 * standing,
-            "{a} against {b} mm³"
-        );
-        // One shell, the plate and its 40 beads one solid; its beads' tops 1.2 × 0.75 mm
-        // over the face.
-        assert_eq!(face.report.checks.shells, 1);
-        assert_eq!(euler(&face.mesh), euler(&booleans.mesh));
-    }
-
-    #[test]
-    fn a_preview_has_the_same_solid_in_coarser_facets() {
-        for name in [
-            "bangle-hearts.toml",
-            "bangle-hearts-pierced.toml",
-            "fig3-koyali-rosettes.toml",
-            "ring-us7-jau.toml",
-        ] {
-            let d = bundled(name);
-            let full = build(&d).expect("builds");
-            let preview = build(&for_preview(d)).expect("builds");
-            assert_eq!(preview.report.features, full.report.features, "{name}");
-            assert_eq!(preview.report.checks.shells, full.report.checks.shells);
-            // The same holes through it: one through the bore, one per piercing.
-            assert_eq!(euler(&preview.mesh), euler(&full.mesh), "{name}");
-            if name.starts_with("bangle") || name.starts_with("fig3") {
-                assert!(preview.report.triangles < full.report.triangles, "{name}");
-            }
-            let (a, b) = (preview.report.volume_mm3, full.report.volume_mm3);
-            assert!(((a - b) / b).abs() < 5e-3, "{name}: {a} against {b} mm³");
-        }
-    }
-}
+mod tests;

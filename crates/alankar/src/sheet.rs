@@ -253,14 +253,11 @@ pub(crate) struct FaceGroup {
 
 /// The groups of `laid` for the face construction, on a sheet closed round `period` mm
 /// (a band) or open (`None`, a plate), each unioned without hairlines finer than `tol`
-/// mm; `None` where a group's walls are drafted or a group runs all round the seam (the
-/// face construction takes neither).
+/// mm; `None` where a group runs all round the seam (the face construction does not take
+/// it).
 pub(crate) fn for_face(laid: &Laid, period: Option<f64>, tol: f64) -> Option<Vec<FaceGroup>> {
     let mut out = Vec::with_capacity(laid.groups.len());
     for (key, group) in &laid.groups {
-        if key.insets_mm() != (0.0, 0.0) {
-            return None;
-        }
         let batch = match period {
             Some(p) => {
                 let [batch] = seam_batches(&group.outlines, p).try_into().ok()?;

@@ -17,8 +17,10 @@ use std::collections::HashMap;
 use glam::{DVec2, DVec3};
 
 use super::cap::{Ball, Caps};
+use super::draft::Drafted;
 use super::relief::{sharp_angle, Lift, Shape};
 
+mod drafts;
 mod sheet;
 use crate::mesh::Mesh;
 use crate::surface::{SheetChart, Surface};
@@ -115,6 +117,19 @@ pub(crate) enum Rise {
     Through,
     /// The face stops, and this ball rises from the outline (where it meets the face).
     Bead(Ball),
+    /// Raised (or sunk) `by` mm as [`Rise::By`], its walls sloping from the outline on
+    /// the face to its top (or floor) `inset` mm in, the slope followed within `tol` mm
+    /// in triangles no longer than `max_edge`.
+    Drafted {
+        /// The height, mm.
+        by: f64,
+        /// How far in the top is, mm.
+        inset: f64,
+        /// The longest edge, mm.
+        max_edge: f64,
+        /// The tolerance, mm.
+        tol: f64,
+    },
 }
 
 /// A region of the sheet and what it does.
@@ -139,7 +154,8 @@ pub(crate) fn band_relief(
     regions: &[Region],
 ) -> Option<Mesh> {
     let grid = Grid::of(faces, chart, regions)?;
-    let placed = grid.place(faces, regions)?;
+    let mut placed = grid.place(faces, regions)?;
+    let slopes = drafts::drafts(&mut placed)?;
     let on_face: Vec<Outline> = placed.iter().map(|p| (&p.face, p.lo, p.hi)).collect();
     let on_bore: Vec<Outline> = placed
         .iter()
@@ -167,7 +183,22 @@ pub(crate) fn band_relief(
         facets(&grid.fine, &grid.bore_rows, &bore_corner).point(p)
     });
     let mut raised = Raised::of(&placed, surface, chart, &outer, &foot);
-    raised.face(&mut mesh)?;
+    raised.face(&mut mesh, &slopes)?;
+    // Each tapered region's own triangulation, set into the face along its outline.
+    if slopes.iter().any(Option::is_some) {
+        let on_face: HashMap<(u64, u64), u32> = outer
+            .points
+            .iter()
+            .zip(&foot)
+            .map(|(p, &v)| ((p.x.to_bits(), p.y.to_bits()), v))
+            .collect();
+        let facet = |p: DVec2| facets(&grid.columns, &grid.face_rows, &face).point(p);
+        for (d, lift) in slopes.iter().zip(&raised.lifts) {
+            if let (Some(d), Some((lift, _))) = (d, lift) {
+                drafts::set_in(&mut mesh, d, lift, (surface, chart), &on_face, &facet);
+            }
+        }
+    }
     // The bore, facing the axis, outside the piercings.
     for (t, &label) in bore.triangles.iter().zip(&bore.labels) {
         if label == OUTSIDE {
@@ -190,6 +221,10 @@ pub(crate) fn band_relief(
         let (fa, fb) = (foot[a as usize], foot[b as usize]);
         if let Rise::Bead(ball) = &placed[region as usize].rise {
             caps.wall(&mut mesh, ball, region, (a, b), (fa, fb));
+            continue;
+        }
+        // A tapered region's slope is its wall.
+        if slopes[region as usize].is_some() {
             continue;
         }
         let (ta, tb) = if raised.lifts[region as usize].is_some() {
@@ -479,11 +514,14 @@ impl<'a> Raised<'a> {
     }
 
     /// The outer face: outside every region on the surface, inside a region at its height.
-    fn face(&mut self, mesh: &mut Mesh) -> Option<()> {
+    /// A tapered region (`slopes`) is left for its own triangulation.
+    fn face(&mut self, mesh: &mut Mesh, slopes: &[Option<Drafted>]) -> Option<()> {
         let outer = self.outer;
         for (t, &label) in outer.triangles.iter().zip(&outer.labels) {
             if label == OUTSIDE {
                 mesh.triangles.push(t.map(|v| self.foot[v as usize]));
+            } else if slopes[label as usize].is_some() {
+                continue;
             } else if self.lifts[label as usize].is_some() {
                 let mut tri = [0; 3];
                 for k in 0..3 {
@@ -504,8 +542,9 @@ pub(super) fn region_lift(
     surface: &dyn Surface,
     chart: SheetChart,
 ) -> Option<(Lift, f64)> {
-    let Rise::By(h) = rise else {
-        return None;
+    let h = match rise {
+        Rise::By(h) | Rise::Drafted { by: h, .. } => h,
+        Rise::Through | Rise::Bead(_) => return None,
     };
     let sharp = sharp_angle(surface, h.abs());
     Some((

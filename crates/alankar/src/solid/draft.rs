@@ -145,14 +145,11 @@ pub(super) fn follow(
         let points = positions(&cdt);
         let fresh: Vec<f64> = points[z.len()..].par_iter().map(|&p| height(p)).collect();
         z.extend(fresh);
+        let inside = inside_faces(&cdt, &region_test);
         let faces: Vec<[u32; 3]> = cdt
             .inner_faces()
+            .filter(|f| inside[f.fix().index()])
             .map(|f| f.vertices().map(|v| v.fix().index() as u32))
-            .filter(|t| {
-                region_test.contains(
-                    (points[t[0] as usize] + points[t[1] as usize] + points[t[2] as usize]) / 3.0,
-                )
-            })
             .collect();
         // Each new triangle tested (in parallel: the heights at its samples are most of
         // the work), in order, so the splits are the same however many threads run.
@@ -215,6 +212,55 @@ pub(super) fn follow(
             }
         }
     }
+}
+
+/// Which faces of `cdt` (by index) lie inside its region (`region`, the shape it
+/// triangulates): found by the triangulation's own edges, not by a point test (a sliver
+/// along the outline, its centre a hair from it, is judged by its neighbours): from the
+/// hull, every crossing of one of the outline's constraint edges goes in or out.
+fn inside_faces(cdt: &Cdt, region: &crate::geom::Inside) -> Vec<bool> {
+    let outline: HashSet<usize> = cdt
+        .undirected_edges()
+        .filter(|e| cdt.is_constraint_edge(e.fix()))
+        .filter(|e| {
+            let [a, b] = e.positions();
+            region.near(DVec2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y)), 1e-9)
+        })
+        .map(|e| e.fix().index())
+        .collect();
+    let mut inside = vec![false; cdt.num_all_faces()];
+    let mut seen = vec![false; cdt.num_all_faces()];
+    let mut stack: Vec<(
+        spade::handles::FixedFaceHandle<spade::handles::InnerTag>,
+        bool,
+    )> = Vec::new();
+    for e in cdt.convex_hull() {
+        // The hull's edges, the inner face on their left: inside where an outline edge
+        // lies on the hull.
+        let on = outline.contains(&e.as_undirected().fix().index());
+        for f in [e.face(), e.rev().face()]
+            .iter()
+            .filter_map(|f| f.as_inner())
+        {
+            stack.push((f.fix(), on));
+        }
+    }
+    while let Some((f, is_in)) = stack.pop() {
+        if seen[f.index()] {
+            continue;
+        }
+        seen[f.index()] = true;
+        inside[f.index()] = is_in;
+        for e in cdt.face(f).adjacent_edges() {
+            if let Some(g) = e.rev().face().as_inner() {
+                if !seen[g.fix().index()] {
+                    let crossing = outline.contains(&e.as_undirected().fix().index());
+                    stack.push((g.fix(), is_in != crossing));
+                }
+            }
+        }
+    }
+    inside
 }
 
 /// `shape` triangulated to `max_edge` and then until `height` is within `tol` mm of

@@ -162,3 +162,39 @@ fn what_the_face_cannot_take_is_left_to_the_booleans() {
         );
     }
 }
+
+#[test]
+fn a_tapered_square_stands_as_its_frustum_with_no_wall() {
+    let (b, _) = reference();
+    let rr = b.outer_radius();
+    let (s, h) = (4.0, 0.5);
+    let inset = h * 10f64.to_radians().tan();
+    let tol = Tolerance::default();
+    for by in [h, -h] {
+        let rise = Rise::Drafted {
+            by,
+            inset,
+            max_edge: tol.max_edge_on_curvature(rr - h),
+            tol: tol.mm(),
+        };
+        let shape = vec![square(DVec2::new(50.0, 6.0), 0.5 * s)];
+        let (mesh, plain) = built(&[Region { shape, rise }]);
+        // Layer by layer, the square drawn in 2·inset over the height, on a face a
+        // height t off the sheet's radius spread by (R + t)/R: ∫ (s − 2·inset·t/h)² (R + t)/R.
+        let n = 2000;
+        let frustum: f64 = (0..n)
+            .map(|k| {
+                let t = (k as f64 + 0.5) / n as f64 * h;
+                let side = s - 2.0 * inset * t / h;
+                let r = if by > 0.0 { rr + t } else { rr - t };
+                side * side * r / rr * h / n as f64
+            })
+            .sum();
+        // (A straight wall would hold 4·s·inset·h/2 ≈ 0.35 mm³ more.)
+        let got = (mesh.volume() - plain) * by.signum();
+        assert!(
+            (got - frustum).abs() < 16.0 * tol.mm(),
+            "{by}: {got:.4} mm³ against the frustum's {frustum:.4}"
+        );
+    }
+}
