@@ -373,14 +373,6 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             solid::band_relief(faces.as_ref(), &surface, chart, &regions)?,
             others,
         ),
-        // Tapered walls on a plate are the booleans' still.
-        Plain::Plate(_)
-            if regions
-                .iter()
-                .any(|r| matches!(r.rise, Rise::Drafted { .. })) =>
-        {
-            return None
-        }
         Plain::Plate(p) => {
             let (points, triangles) = p.face_triangulation(tol).ok()?;
             let field = p.field();

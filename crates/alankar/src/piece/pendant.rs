@@ -92,37 +92,18 @@ impl Pendant {
     /// is the distance near any straight stretch of outline, zero on it, and smooth
     /// everywhere inside — where the plain distance creases along the shape's spine.
     pub fn depth_at(&self, p: DVec2) -> f64 {
-        let probe = Pendant {
-            pole: Some((DVec2::ZERO, 1.0)),
-            ..self.clone()
-        };
-        HeightField::of(&probe).depth(p).unwrap_or(0.0)
+        HeightField::depth_of(&self.outline.points)
+            .depth(p)
+            .unwrap_or(0.0)
     }
 
     /// The deepest point inside `outline` by [`Pendant::depth_at`], and its depth: found
     /// on a 96 × 96 grid and refined by a pattern search (within 0.1% of the size).
     pub fn pole_of(outline: &Outline) -> (DVec2, f64) {
-        let probe = Pendant {
-            outline: outline.clone(),
-            thickness_mm: 0.0,
-            dome_mm: 0.0,
-            bail_mm: 0.0,
-            bail_wire_mm: 0.0,
-            loops_at_ends: false,
-            post_mm: 0.0,
-            pole: Some((DVec2::ZERO, 1.0)),
-        };
-        let field = HeightField::of(&probe);
-        let inside = crate::geom::Inside::new(std::slice::from_ref(&outline.points));
+        let field = HeightField::depth_of(&outline.points);
         let (lo, hi) = outline.bounds();
         let size = hi - lo;
-        let depth = |p: DVec2| {
-            if inside.contains(p) {
-                field.depth(p).unwrap_or(0.0)
-            } else {
-                -1.0
-            }
-        };
+        let depth = |p: DVec2| field.depth_inside(p).unwrap_or(-1.0);
         let n = 96;
         let mut best = (lo + 0.5 * size, -1.0);
         for i in 0..n {

@@ -141,6 +141,13 @@ pub(crate) struct Region {
     pub rise: Rise,
 }
 
+impl Region {
+    /// Whether its walls slope ([`Rise::Drafted`]).
+    pub(crate) fn is_tapered(&self) -> bool {
+        matches!(self.rise, Rise::Drafted { .. })
+    }
+}
+
 /// How close to the band's edges a region may come and still be built here, mm.
 const EDGE_CLEARANCE_MM: f64 = 1e-3;
 

@@ -40,7 +40,8 @@ pub(crate) struct Plate<'a> {
 }
 
 /// The plate with `regions` (sheet mm) raised, sunk or pierced, as one closed mesh;
-/// `None` where it cannot be built this way (see the module).
+/// `None` where it cannot be built this way (see the module; tapered walls are the
+/// booleans' still on a plate).
 pub(crate) fn plate_relief(
     plate: &Plate,
     surface: &dyn Surface,
@@ -48,7 +49,7 @@ pub(crate) fn plate_relief(
     regions: &[Region],
 ) -> Option<Mesh> {
     let n = plate.points.len();
-    if plate.heights.len() != n || n < 3 {
+    if plate.heights.len() != n || n < 3 || regions.iter().any(Region::is_tapered) {
         return None;
     }
     let (base, rim) = plain_face(plate)?;

@@ -47,21 +47,7 @@ impl HeightField {
     pub(crate) fn of(pendant: &Pendant) -> Self {
         let q = &pendant.outline.points;
         let how = match pendant.pole {
-            Some((_, deepest)) => Rise::Depth {
-                edges: (0..q.len())
-                    .filter_map(|i| {
-                        let (start, end) = (q[i], q[(i + 1) % q.len()]);
-                        let len = start.distance(end);
-                        (len > 0.0).then(|| Edge {
-                            start,
-                            end,
-                            along: (end - start) / len,
-                        })
-                    })
-                    .collect(),
-                inside: Inside::new(std::slice::from_ref(q)),
-                deepest,
-            },
+            Some((_, deepest)) => depth_rise(q, deepest),
             None => {
                 let first = (0..q.len())
                     .min_by(|&a, &b| angle(q[a]).total_cmp(&angle(q[b])))
@@ -78,6 +64,16 @@ impl HeightField {
             thickness: pendant.thickness_mm,
             dome: pendant.dome_mm,
             how,
+        }
+    }
+
+    /// The depth alone inside `outline` ([`Pendant::depth_at`]), its height the depth
+    /// itself: for finding the deepest point.
+    pub(crate) fn depth_of(outline: &[DVec2]) -> Self {
+        HeightField {
+            thickness: 0.0,
+            dome: 0.0,
+            how: depth_rise(outline, 1.0),
         }
     }
 
@@ -139,6 +135,35 @@ impl HeightField {
             Rise::Depth { edges, .. } => Some(depth(edges, p, false).0),
             Rise::Rays { .. } => None,
         }
+    }
+
+    /// The depth at `p` where `p` lies inside the outline of a face that rises with it.
+    pub(crate) fn depth_inside(&self, p: DVec2) -> Option<f64> {
+        match &self.how {
+            Rise::Depth { edges, inside, .. } if inside.contains(p) => {
+                Some(depth(edges, p, false).0)
+            }
+            _ => None,
+        }
+    }
+}
+
+/// A face rising with the depth inside the outline `q`, `deepest` its deepest point's.
+fn depth_rise(q: &[DVec2], deepest: f64) -> Rise {
+    Rise::Depth {
+        edges: (0..q.len())
+            .filter_map(|i| {
+                let (start, end) = (q[i], q[(i + 1) % q.len()]);
+                let len = start.distance(end);
+                (len > 0.0).then(|| Edge {
+                    start,
+                    end,
+                    along: (end - start) / len,
+                })
+            })
+            .collect(),
+        inside: Inside::new(&[q.to_vec()]),
+        deepest,
     }
 }
 
