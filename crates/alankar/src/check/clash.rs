@@ -43,9 +43,22 @@ pub(crate) fn clashes_with(mesh: &Mesh, fans: &[Fan]) -> Vec<(u32, u32)> {
     }
     let boxes = triangle_boxes(mesh);
     let tree = Bvh::new(&boxes);
+    // The pairs are met in leaf order: their corners, and which corners' fans lie flat,
+    // at hand in that order.
+    let corners: Vec<[u32; 3]> = tree
+        .order
+        .par_iter()
+        .map(|&t| mesh.triangles[t as usize])
+        .collect();
+    let embedded: Vec<bool> = fans.par_iter().map(|f| *f == Fan::Embedded).collect();
     let found = std::sync::Mutex::new(Vec::new());
-    tree.pairs(&|s, t| {
-        if pair_clashes(mesh, fans, s, t) {
+    tree.pairs(&|i, j| {
+        let (p, q) = (&corners[i as usize], &corners[j as usize]);
+        if p.iter().any(|v| embedded[*v as usize] && q.contains(v)) {
+            return;
+        }
+        let (s, t) = (tree.order[i as usize], tree.order[j as usize]);
+        if triangles_clash(mesh, s as usize, t as usize) {
             if let Ok(mut f) = found.lock() {
                 f.push((s.min(t), s.max(t)));
             }
@@ -142,24 +155,46 @@ pub(crate) fn fans(mesh: &Mesh) -> Vec<Fan> {
 
 /// The fans of the vertices `keep` names (the rest [`Fan::Unused`]).
 pub(crate) fn fans_where(mesh: &Mesh, keep: impl Fn(u32) -> bool + Sync) -> Vec<Fan> {
-    let mut corners: Vec<(u32, u32, u32)> = mesh
-        .triangles
-        .par_iter()
-        .flat_map_iter(|&[a, b, c]| [(a, b, c), (b, c, a), (c, a, b)])
-        .filter(|c| keep(c.0))
-        .collect();
-    corners.par_sort_unstable();
-    let mut fans = vec![Fan::Unused; mesh.vertices.len()];
-    let found: Vec<(u32, Fan)> = corners
-        .par_chunk_by(|x, y| x.0 == y.0)
-        .map(|fan| (fan[0].0, fan_kind(mesh, fan)))
-        .collect();
-    for (v, kind) in found {
-        if let Some(f) = fans.get_mut(v as usize) {
-            *f = kind;
+    // Each vertex's corners (v, next, after), gathered by a count of each vertex's
+    // corners (a bucket each) and each bucket sorted by `next`: a few corners apiece.
+    let n = mesh.vertices.len();
+    let mut start = vec![0u32; n + 1];
+    for t in &mesh.triangles {
+        for &v in t {
+            if (v as usize) < n && keep(v) {
+                start[v as usize + 1] += 1;
+            }
         }
     }
-    fans
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut corners = vec![(0u32, 0u32, 0u32); start[n] as usize];
+    for &[a, b, c] in &mesh.triangles {
+        for corner in [(a, b, c), (b, c, a), (c, a, b)] {
+            let v = corner.0 as usize;
+            if v < n && keep(corner.0) {
+                corners[fill[v] as usize] = corner;
+                fill[v] += 1;
+            }
+        }
+    }
+    for v in 0..n {
+        corners[start[v] as usize..start[v + 1] as usize].sort_unstable();
+    }
+    (0..n)
+        .into_par_iter()
+        .with_min_len(1 << 10)
+        .map(|v| {
+            let (a, b) = (start[v] as usize, start[v + 1] as usize);
+            if a == b {
+                Fan::Unused
+            } else {
+                fan_kind(mesh, &corners[a..b])
+            }
+        })
+        .collect()
 }
 
 pub(crate) fn fan_kind(mesh: &Mesh, fan: &[(u32, u32, u32)]) -> Fan {
@@ -224,7 +259,8 @@ pub(crate) fn boxes_overlap(a: &Box3, b: &Box3) -> bool {
 }
 
 /// A bounding-volume hierarchy over triangle boxes, for finding every pair whose boxes
-/// overlap: nodes split at the median of their longest axis down to a few triangles.
+/// overlap: nodes split between the halves of their cell in Morton order, down to a few
+/// triangles.
 pub(crate) struct Bvh {
     /// Triangles, in leaf order.
     order: Vec<u32>,
@@ -244,13 +280,61 @@ pub(crate) struct BvhNode {
 /// Triangles in a leaf.
 pub(crate) const LEAF: usize = 8;
 
+/// The Morton code of a point on a grid of 2²¹ cells a side: its coordinates' bits
+/// interleaved.
+fn morton(x: u64, y: u64, z: u64) -> u64 {
+    fn spread(v: u64) -> u64 {
+        let mut v = v & 0x1f_ffff;
+        v = (v | v << 32) & 0x1f_0000_0000_ffff;
+        v = (v | v << 16) & 0x1f_0000_ff00_00ff;
+        v = (v | v << 8) & 0x100f_00f0_0f00_f00f;
+        v = (v | v << 4) & 0x10c3_0c30_c30c_30c3;
+        (v | v << 2) & 0x1249_2492_4924_9249
+    }
+    spread(x) | spread(y) << 1 | spread(z) << 2
+}
+
+/// Where the sorted Morton `codes` of a node split between its children: at the first
+/// code with the highest bit in which the node's codes differ set (each child one half
+/// of the node's cell), or in the middle where they are all one.
+fn split(codes: &[u64]) -> usize {
+    let (a, b) = (codes[0], codes[codes.len() - 1]);
+    if a == b {
+        return codes.len() / 2;
+    }
+    let bit = 63 - (a ^ b).leading_zeros();
+    codes
+        .partition_point(|&c| c >> bit == a >> bit)
+        .clamp(1, codes.len() - 1)
+}
+
+/// Whether a subtree over `n` boxes is worth building on a thread of its own.
+fn items_are_many(n: usize) -> bool {
+    n > 1 << 12
+}
+
 impl Bvh {
+    /// The tree over `boxes`, in the order of their centres along a Morton (Z-order)
+    /// curve through their bounds, each node's boxes split between the halves of its cell.
     fn new(boxes: &[Box3]) -> Self {
-        let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
-        let mut nodes = Vec::with_capacity(2 * boxes.len() / LEAF + 1);
-        let centres: Vec<DVec3> = boxes.iter().map(|b| b.0 + b.1).collect();
-        Self::build(boxes, &centres, &mut order, 0, &mut nodes);
-        let boxes = order.iter().map(|&t| boxes[t as usize]).collect();
+        let (lo, hi) = boxes.par_iter().copied().reduce(
+            || (DVec3::INFINITY, DVec3::NEG_INFINITY),
+            |a, b| (a.0.min(b.0), a.1.max(b.1)),
+        );
+        let scale = ((1u64 << 21) - 1) as f64 / (hi - lo).max(DVec3::splat(1e-300));
+        let mut keyed: Vec<(u64, u32)> = boxes
+            .par_iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let c = ((0.5 * (b.0 + b.1) - lo) * scale).max(DVec3::ZERO);
+                (morton(c.x as u64, c.y as u64, c.z as u64), i as u32)
+            })
+            .collect();
+        keyed.par_sort_unstable();
+        let codes: Vec<u64> = keyed.iter().map(|k| k.0).collect();
+        let order: Vec<u32> = keyed.into_iter().map(|(_, i)| i).collect();
+        let boxes: Vec<Box3> = order.par_iter().map(|&t| boxes[t as usize]).collect();
+        let nodes = Self::build(&boxes, &codes, 0, boxes.len(), 0);
         Bvh {
             order,
             boxes,
@@ -258,42 +342,77 @@ impl Bvh {
         }
     }
 
+    /// The subtree over the boxes `first .. first + count` (in leaf order), root first,
+    /// its children's indices within the subtree; the upper levels' halves built in
+    /// parallel.
     fn build(
         boxes: &[Box3],
-        centres: &[DVec3],
-        items: &mut [u32],
+        codes: &[u64],
         first: usize,
+        count: usize,
+        depth: u32,
+    ) -> Vec<BvhNode> {
+        if depth >= 8 || !items_are_many(count) {
+            let mut nodes = Vec::with_capacity(2 * count / LEAF + 1);
+            Self::build_into(boxes, codes, first, count, &mut nodes);
+            return nodes;
+        }
+        let mid = split(&codes[first..first + count]);
+        let (l, r) = rayon::join(
+            || Self::build(boxes, codes, first, mid, depth + 1),
+            || Self::build(boxes, codes, first + mid, count - mid, depth + 1),
+        );
+        // The left subtree follows the root, the right the left: each child's indices
+        // moved by where its subtree now starts.
+        let (at_l, at_r) = (1u32, 1 + l.len() as u32);
+        let (bl, br) = (l[0].bounds, r[0].bounds);
+        let mut nodes = Vec::with_capacity(1 + l.len() + r.len());
+        nodes.push(BvhNode {
+            bounds: (bl.0.min(br.0), bl.1.max(br.1)),
+            first: first as u32,
+            count: count as u32,
+            children: Some((at_l, at_r)),
+        });
+        for (subtree, at) in [(l, at_l), (r, at_r)] {
+            nodes.extend(subtree.into_iter().map(|mut n| {
+                n.children = n.children.map(|(a, b)| (a + at, b + at));
+                n
+            }));
+        }
+        nodes
+    }
+
+    /// The subtree over boxes `first .. first + count` appended to `nodes`; returns its
+    /// root's index.
+    fn build_into(
+        boxes: &[Box3],
+        codes: &[u64],
+        first: usize,
+        count: usize,
         nodes: &mut Vec<BvhNode>,
     ) -> u32 {
-        let bounds = items
-            .iter()
-            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &t| {
-                (lo.min(boxes[t as usize].0), hi.max(boxes[t as usize].1))
-            });
         let at = nodes.len() as u32;
         nodes.push(BvhNode {
-            bounds,
+            bounds: (DVec3::INFINITY, DVec3::NEG_INFINITY),
             first: first as u32,
-            count: items.len() as u32,
+            count: count as u32,
             children: None,
         });
-        if items.len() > LEAF {
-            let centre = |t: u32| centres[t as usize];
-            let extent = bounds.1 - bounds.0;
-            let axis = if extent.x >= extent.y && extent.x >= extent.z {
-                0
-            } else if extent.y >= extent.z {
-                1
-            } else {
-                2
-            };
-            let mid = items.len() / 2;
-            items.select_nth_unstable_by(mid, |a, b| centre(*a)[axis].total_cmp(&centre(*b)[axis]));
-            let (left, right) = items.split_at_mut(mid);
-            let l = Self::build(boxes, centres, left, first, nodes);
-            let r = Self::build(boxes, centres, right, first + mid, nodes);
+        let bounds = if count > LEAF {
+            let mid = split(&codes[first..first + count]);
+            let l = Self::build_into(boxes, codes, first, mid, nodes);
+            let r = Self::build_into(boxes, codes, first + mid, count - mid, nodes);
             nodes[at as usize].children = Some((l, r));
-        }
+            let (bl, br) = (nodes[l as usize].bounds, nodes[r as usize].bounds);
+            (bl.0.min(br.0), bl.1.max(br.1))
+        } else {
+            boxes[first..first + count]
+                .iter()
+                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), b| {
+                    (lo.min(b.0), hi.max(b.1))
+                })
+        };
+        nodes[at as usize].bounds = bounds;
         at
     }
 
@@ -325,7 +444,8 @@ impl Bvh {
         any
     }
 
-    /// Calls `f(s, t)` once for every pair of distinct triangles whose boxes overlap.
+    /// Calls `f(i, j)` once for every pair of distinct boxes whose boxes overlap, each
+    /// by its place in leaf order (`order[i]` is its index as given).
     fn pairs(&self, f: &(dyn Fn(u32, u32) + Sync)) {
         self.within(0, f, 0);
     }
@@ -344,7 +464,7 @@ impl Bvh {
                 for i in items.clone() {
                     for j in i + 1..items.end {
                         if boxes_overlap(&boxes[i], &boxes[j]) {
-                            f(self.order[i], self.order[j]);
+                            f(i as u32, j as u32);
                         }
                     }
                 }
@@ -384,7 +504,7 @@ impl Bvh {
                     }
                     for j in self.leaf(nb) {
                         if boxes_overlap(bs, &boxes[j]) {
-                            f(self.order[i], self.order[j]);
+                            f(i as u32, j as u32);
                         }
                     }
                 }
@@ -685,4 +805,71 @@ pub(crate) fn point_in_triangle_2d(x: DVec2, t: [DVec2; 3]) -> bool {
     let o = |u: DVec2, v: DVec2| orient2d(u, v, x);
     let (d0, d1, d2) = (o(t[0], t[1]), o(t[1], t[2]), o(t[2], t[0]));
     (d0 >= 0.0 && d1 >= 0.0 && d2 >= 0.0) || (d0 <= 0.0 && d1 <= 0.0 && d2 <= 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Boxes scattered by a fixed linear congruential sequence: small ones, many
+    /// repeated exactly (equal Morton codes), and a few long ones across many others.
+    fn scattered(n: usize) -> Vec<Box3> {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut boxes = Vec::with_capacity(n);
+        for k in 0..n {
+            let c = DVec3::new(next(), next(), next()) * DVec3::new(60.0, 60.0, 12.0);
+            let size = if k % 97 == 0 {
+                20.0 * next()
+            } else {
+                0.4 * next()
+            };
+            let half = DVec3::new(next(), next(), next()) * size;
+            boxes.push((c - half, c + half));
+            if k % 13 == 0 {
+                boxes.push((c - half, c + half));
+            }
+        }
+        boxes
+    }
+
+    #[test]
+    fn the_tree_finds_every_overlapping_pair_once() {
+        // Enough boxes that the upper levels are built and searched in parallel.
+        let boxes = scattered(9000);
+        let tree = Bvh::new(&boxes);
+        let found = std::sync::Mutex::new(Vec::new());
+        tree.pairs(&|i, j| {
+            let (s, t) = (tree.order[i as usize], tree.order[j as usize]);
+            found.lock().unwrap().push((s.min(t), s.max(t)));
+        });
+        let mut found = found.into_inner().unwrap();
+        found.sort_unstable();
+        let n = found.len();
+        found.dedup();
+        assert_eq!(found.len(), n, "a pair was reported twice");
+        let mut all = Vec::new();
+        for s in 0..boxes.len() {
+            for t in s + 1..boxes.len() {
+                if boxes_overlap(&boxes[s], &boxes[t]) {
+                    all.push((s as u32, t as u32));
+                }
+            }
+        }
+        assert!(all.len() > 10_000, "{} pairs: too few to test", all.len());
+        assert_eq!(found, all);
+        // Every box in exactly one leaf, each leaf's bounds round its boxes.
+        let mut seen = vec![0u32; boxes.len()];
+        for node in tree.nodes.iter().filter(|n| n.children.is_none()) {
+            for i in tree.leaf(node) {
+                seen[tree.order[i] as usize] += 1;
+                let b = &tree.boxes[i];
+                assert!(node.bounds.0.cmple(b.0).all() && b.1.cmple(node.bounds.1).all());
+            }
+        }
+        assert!(seen.iter().all(|&k| k == 1));
+    }
 }
