@@ -328,7 +328,8 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
     // A band's sheet is closed round its circumference (its seam); a plate's is not.
     let period = matches!(plain, Plain::Band(..)).then_some(chart.mm_per_u);
     let mut regions = Vec::new();
-    for group in sheet::for_face(laid, period, design.tolerance.mm())? {
+    let (groups, seam) = sheet::for_face(laid, period, design.tolerance.mm())?;
+    for group in groups {
         let (low, high) = group.key.offsets_mm();
         // A tapered group's walls slope in by its insets (its top's, or its floor's).
         let (top, floor) = group.key.insets_mm();
@@ -370,7 +371,7 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
     timings.union_2d_ms = ms(t);
     let (mesh, others) = match plain {
         Plain::Band(faces, others) => (
-            solid::band_relief(faces.as_ref(), &surface, chart, &regions)?,
+            solid::band_relief_from(faces.as_ref(), &surface, chart, &regions, seam)?,
             others,
         ),
         Plain::Plate(p) => {

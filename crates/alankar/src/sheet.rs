@@ -253,26 +253,113 @@ pub(crate) struct FaceGroup {
 
 /// The groups of `laid` for the face construction, on a sheet closed round `period` mm
 /// (a band) or open (`None`, a plate), each unioned without hairlines finer than `tol`
-/// mm; `None` where a group runs all round the seam (the face construction does not take
-/// it).
-pub(crate) fn for_face(laid: &Laid, period: Option<f64>, tol: f64) -> Option<Vec<FaceGroup>> {
-    let mut out = Vec::with_capacity(laid.groups.len());
-    for (key, group) in &laid.groups {
-        let batch = match period {
-            Some(p) => {
-                let [batch] = seam_batches(&group.outlines, p).try_into().ok()?;
-                batch
-            }
-            None => group.outlines.clone(),
-        };
-        out.push(FaceGroup {
-            key: *key,
-            operation: group.operation,
-            shapes: union_on_sheet(&batch, tol),
-        });
+/// mm; with the seam the sheet must be cut at, where no gap between the groups' shapes
+/// runs across the sheet (a pattern all round, or groups that between them leave none):
+/// then every group is cut to the one window from the seam ([`cut_windows`]), its
+/// pieces across the seam meeting point for point. `None` where the window's seam would
+/// pass within a hair of a corner of a shape.
+pub(crate) fn for_face(
+    laid: &Laid,
+    period: Option<f64>,
+    tol: f64,
+) -> Option<(Vec<FaceGroup>, Option<f64>)> {
+    let face_group = |key: &GroupKey, group: &Group, shapes| FaceGroup {
+        key: *key,
+        operation: group.operation,
+        shapes,
+    };
+    let Some(p) = period else {
+        let groups = laid.groups.iter();
+        let out = groups.map(|(k, g)| face_group(k, g, union_on_sheet(&g.outlines, tol)));
+        return Some((out.collect(), None));
+    };
+    let every: Vec<Outline> = laid
+        .groups
+        .values()
+        .flat_map(|g| g.outlines.clone())
+        .collect();
+    if every.is_empty() || seam_gap(&every, p).is_some() {
+        let mut out = Vec::with_capacity(laid.groups.len());
+        for (key, group) in &laid.groups {
+            let [batch] = seam_batches(&group.outlines, p).try_into().ok()?;
+            out.push(face_group(key, group, union_on_sheet(&batch, tol)));
+        }
+        return Some((out, None));
     }
-    Some(out)
+    // The seam in the widest gap between the outlines' corners (the union's corners
+    // where they cross are checked on the face: [`crate::solid::band_relief_from`]).
+    let mut xs: Vec<f64> = every
+        .iter()
+        .flat_map(|o| o.points.iter().map(|q| q.x.rem_euclid(p)))
+        .collect();
+    xs.sort_by(f64::total_cmp);
+    let (width, at) = xs
+        .windows(2)
+        .map(|w| (w[1] - w[0], 0.5 * (w[0] + w[1])))
+        .chain(
+            xs.first()
+                .zip(xs.last())
+                .map(|(a, b)| (a + p - b, 0.5 * (a + p + b))),
+        )
+        .fold((0.0, 0.0), |best, g| if g.0 > best.0 { g } else { best });
+    if width < SEAM_CLEARANCE_MM {
+        return None;
+    }
+    let start = at.rem_euclid(p);
+    let out = laid
+        .groups
+        .iter()
+        .map(|(k, g)| face_group(k, g, union_in_window(&g.outlines, p, start, tol)))
+        .collect();
+    Some((out, Some(start)))
 }
+
+/// The union of `outlines` on a sheet closed round `period` mm, in the one window
+/// `start .. start + period`: each outline moved by whole periods to have its middle in
+/// the window, and copied a period back or on where it runs over the window's end or
+/// start; cut there point for point ([`cut_windows`]). This is the flat pattern a maker
+/// cuts, and the face construction's sheet from a seam at `start`. On an open sheet
+/// (`period` not finite), the union.
+pub(crate) fn union_in_window(
+    outlines: &[Outline],
+    period: f64,
+    start: f64,
+    hair: f64,
+) -> Vec<Shape> {
+    if !period.is_finite() {
+        return union_on_sheet(outlines, hair);
+    }
+    let end = start + period;
+    let mut copies = Vec::with_capacity(outlines.len() + outlines.len() / 8);
+    for o in outlines {
+        let (lo, hi) = o.bounds();
+        let k = ((0.5 * (lo.x + hi.x) - start) / period).floor();
+        let home = o.placed(0.0, DVec2::new(-k * period, 0.0));
+        let (lo, hi) = home.bounds();
+        if hi.x > end {
+            copies.push(home.placed(0.0, DVec2::new(-period, 0.0)));
+        }
+        if lo.x < start {
+            copies.push(home.placed(0.0, DVec2::new(period, 0.0)));
+        }
+        copies.push(home);
+    }
+    let loops: Vec<&[DVec2]> = copies.iter().map(|o| o.points.as_slice()).collect();
+    let all = without_hairlines(&region(&loops), hair);
+    let span = copies
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), o| {
+            let (l, h) = o.bounds();
+            (a.min(l.y), b.max(h.y))
+        });
+    cut_windows(&all, span, &[start, end], &[0])
+        .pop()
+        .unwrap_or_default()
+}
+
+/// How wide a gap between the corners of the shapes the face construction's seam must
+/// find, mm: well over the snap that moves a corner onto a facet line.
+const SEAM_CLEARANCE_MM: f64 = 1e-3;
 
 /// A group's reliefs unioned on the sheet as the boolean kernel takes them.
 #[derive(Clone, Debug)]
@@ -471,6 +558,22 @@ pub(crate) fn wrapped_halves(
     hair: f64,
 ) -> [Vec<Shape>; 2] {
     let half = 0.5 * period;
+    let (all, span) = wrapped_union(outlines, period, cut, hair);
+    let mut windows = cut_windows(&all, span, &[-half, 0.0, half], &[1, 0]).into_iter();
+    let upper = windows.next().unwrap_or_default();
+    [upper, windows.next().unwrap_or_default()]
+}
+
+/// The union of `outlines` on a sheet closed round `period` mm, less `cut`, without
+/// hairlines finer than `hair` mm, each outline copied a period either way of where its
+/// middle lies within half a period of 0 (so the union is whole over −period..period);
+/// with the heights (y) it spans.
+fn wrapped_union(
+    outlines: &[Outline],
+    period: f64,
+    cut: Option<&CrossSection>,
+    hair: f64,
+) -> (CrossSection, (f64, f64)) {
     let copies: Vec<Outline> = outlines
         .iter()
         .flat_map(|o| {
@@ -484,55 +587,79 @@ pub(crate) fn wrapped_halves(
     if let Some(c) = cut {
         all = all.difference(c);
     }
-    let all = without_hairlines(&all, hair);
-    let (lo, hi) = copies
+    let span = copies
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), o| {
             let (l, h) = o.bounds();
             (a.min(l.y), b.max(h.y))
         });
-    let window = |x0: f64, x1: f64| {
+    (without_hairlines(&all, hair), span)
+}
+
+/// `all` (a region on a sheet closed round a period, spanning heights `span`) cut along
+/// the sorted `lines` — the last a period on from the first, one line round the piece —
+/// into the windows between them, in the order `order` names them (k: the window from
+/// `lines[k]` to `lines[k + 1]`). The clip rounds to its own grid: each cut point is put
+/// back exactly on its line and, where the points on the line's two sides differ by that
+/// rounding, at one y (the first window's), so pieces that meet across a line meet point
+/// for point and their cut walls coincide.
+fn cut_windows(
+    all: &CrossSection,
+    span: (f64, f64),
+    lines: &[f64],
+    order: &[usize],
+) -> Vec<Vec<Shape>> {
+    const SNAP: f64 = 1e-6;
+    let m = lines.len() - 1;
+    // Per line (mod the period): which side (0 left of it, 1 right) set its heights, and
+    // them, sorted.
+    let mut heights: Vec<Option<(usize, Vec<f64>)>> = vec![None; m];
+    let mut out = Vec::with_capacity(order.len());
+    for &k in order {
+        let (x0, x1) = (lines[k], lines[k + 1]);
         let rect = [
-            DVec2::new(x0, lo - 1.0),
-            DVec2::new(x1, lo - 1.0),
-            DVec2::new(x1, hi + 1.0),
-            DVec2::new(x0, hi + 1.0),
+            DVec2::new(x0, span.0 - 1.0),
+            DVec2::new(x1, span.0 - 1.0),
+            DVec2::new(x1, span.1 + 1.0),
+            DVec2::new(x0, span.1 + 1.0),
         ];
-        shapes_of(&all.intersection(&region(&[&rect])))
-    };
-    let mut halves = [window(0.0, half), window(-half, 0.0)];
-    // The clip rounds to its own grid: put each cut point back on its line, and where the
-    // two sides' points differ by that rounding, at one y.
-    let snap = 1e-6;
-    let mut ys: Vec<(f64, f64)> = Vec::new(); // (line x, y) on the first half's cuts
-    for ring in halves[0].iter_mut().flatten() {
-        for p in ring.iter_mut() {
-            for line in [0.0, half] {
-                if (p.x - line).abs() < snap {
-                    p.x = line;
-                    ys.push((line, p.y));
+        let mut shapes = shapes_of(&all.intersection(&region(&[&rect])));
+        // Its left line, seen from its right (side 1), then its right line from its left.
+        for (line, side) in [(k, 1), (k + 1, 0)] {
+            let x = lines[line];
+            let set = &mut heights[line % m];
+            let known = set
+                .as_ref()
+                .filter(|(s, _)| *s != side)
+                .map(|(_, ys)| ys.clone());
+            let mut own = Vec::new();
+            for p in shapes.iter_mut().flatten().flatten() {
+                if (p.x - x).abs() >= SNAP {
+                    continue;
                 }
-            }
-        }
-    }
-    for ring in halves[1].iter_mut().flatten() {
-        for p in ring.iter_mut() {
-            for (line, same) in [(0.0, 0.0), (-half, half)] {
-                if (p.x - line).abs() < snap {
-                    p.x = line;
-                    if let Some(&(_, y)) = ys
-                        .iter()
-                        .filter(|(l, y)| *l == same && (y - p.y).abs() < snap)
-                        .min_by(|a, b| (a.1 - p.y).abs().total_cmp(&(b.1 - p.y).abs()))
-                    {
-                        p.y = y;
+                p.x = x;
+                match &known {
+                    Some(ys) => {
+                        let i = ys.partition_point(|&y| y < p.y);
+                        let near = [i.saturating_sub(1), i.min(ys.len().saturating_sub(1))]
+                            .into_iter()
+                            .filter_map(|j| ys.get(j).copied())
+                            .filter(|y| (y - p.y).abs() < SNAP)
+                            .min_by(|a, b| (a - p.y).abs().total_cmp(&(b - p.y).abs()));
+                        if let Some(y) = near {
+                            p.y = y;
+                        }
                     }
+                    None => own.push(p.y),
                 }
             }
+            if known.is_none() {
+                let entry = set.get_or_insert((side, Vec::new()));
+                entry.1.extend(own);
+                entry.1.sort_by(f64::total_cmp);
+            }
         }
-    }
-    // Points the snap made one: once; a spike the clip left along a cut, now flat: gone.
-    for shapes in &mut halves {
+        // Points the snap made one: once; a spike the clip left along a cut, now flat: gone.
         for shape in shapes.iter_mut() {
             for ring in shape.iter_mut() {
                 drop_spikes(ring);
@@ -540,8 +667,9 @@ pub(crate) fn wrapped_halves(
             shape.retain(|ring| ring.len() >= 3);
         }
         shapes.retain(|shape| !shape.is_empty());
+        out.push(shapes);
     }
-    halves
+    out
 }
 
 /// `ring` without repeated points, and without any point where it turns straight back
@@ -628,170 +756,5 @@ pub(crate) fn union_on_sheet_less(
     shapes_of(&without_hairlines(&all, hair))
 }
 
-/// The union of `outlines` on a periodic sheet, cut to one period starting at `start`:
-/// every shape lies in `start..start + period`, pieces across the window's ends split
-/// there. This is the flat pattern a maker cuts.
-pub(crate) fn union_in_window(
-    outlines: &[Outline],
-    period: f64,
-    start: f64,
-    hair: f64,
-) -> Vec<Shape> {
-    if !period.is_finite() {
-        return union_on_sheet(outlines, hair);
-    }
-    let mut copies = Vec::with_capacity(outlines.len() * 2);
-    for o in outlines {
-        let (lo, hi) = o.bounds();
-        let k = ((lo.x - start) / period).floor();
-        let base = o.placed(0.0, DVec2::new(-k * period, 0.0));
-        copies.push(base.clone());
-        if hi.x - k * period > start + period {
-            copies.push(base.placed(0.0, DVec2::new(-period, 0.0)));
-        }
-    }
-    let (lo, hi) = copies
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), o| {
-            let (l, h) = o.bounds();
-            (a.min(l.y), b.max(h.y))
-        });
-    if copies.is_empty() {
-        return Vec::new();
-    }
-    let window = Outline::new(vec![
-        DVec2::new(start, lo - 1.0),
-        DVec2::new(start + period, lo - 1.0),
-        DVec2::new(start + period, hi + 1.0),
-        DVec2::new(start, hi + 1.0),
-    ]);
-    let loops: Vec<&[DVec2]> = copies.iter().map(|o| o.points.as_slice()).collect();
-    let all = without_hairlines(&region(&loops), hair);
-    shapes_of(&all.intersection(&region(&[&window.points])))
-}
-
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn square_at(x: f64, w: f64) -> Outline {
-        Outline::new(vec![
-            DVec2::new(x, 0.0),
-            DVec2::new(x + w, 0.0),
-            DVec2::new(x + w, 1.0),
-            DVec2::new(x, 1.0),
-        ])
-    }
-
-    #[test]
-    fn the_seam_goes_in_the_widest_gap() {
-        let sq = vec![square_at(1.0, 1.0), square_at(5.0, 1.0)];
-        // Gaps: 2..5 (3 wide) and 6..11 wrapping to 1 (5 wide): seam at 8.5.
-        let at = seam_gap(&sq, 10.0).unwrap();
-        assert!((at - 8.5).abs() < 1e-12, "{at}");
-        // A square across the seam is moved whole into the window.
-        let across = vec![square_at(-0.5, 1.0), square_at(4.0, 1.0)];
-        let b = seam_batches(&across, 10.0);
-        assert_eq!(b.len(), 1);
-        let start = seam_gap(&across, 10.0).unwrap();
-        for o in &b[0] {
-            let (lo, hi) = o.bounds();
-            assert!(lo.x >= start && hi.x <= start + 10.0, "{lo} {hi} {start}");
-        }
-    }
-
-    #[test]
-    fn a_continuous_border_is_split_in_two() {
-        let ring: Vec<Outline> = (0..10).map(|i| square_at(i as f64, 1.5)).collect();
-        assert!(seam_gap(&ring, 10.0).is_none());
-        let b = seam_batches(&ring, 10.0);
-        assert_eq!(b.len(), 2);
-        assert_eq!(b.iter().map(Vec::len).sum::<usize>(), 10);
-    }
-
-    #[test]
-    fn overlapping_squares_union_to_one_shape() {
-        let shapes = union_on_sheet(
-            &[
-                square_at(0.0, 2.0),
-                square_at(1.0, 2.0),
-                square_at(5.0, 1.0),
-            ],
-            0.01,
-        );
-        assert_eq!(shapes.len(), 2);
-        let areas: Vec<f64> = shapes
-            .iter()
-            .map(|s| crate::geom::signed_area(&s[0]))
-            .collect();
-        assert!(areas.iter().any(|a| (a - 3.0).abs() < 1e-6), "{areas:?}");
-    }
-
-    #[test]
-    fn a_slit_or_a_neck_finer_than_the_tolerance_goes_and_every_corner_stays() {
-        let area = |shapes: &[Shape]| -> f64 {
-            shapes
-                .iter()
-                .flatten()
-                .map(|r| crate::geom::signed_area(r))
-                .sum()
-        };
-        // Two unit-high strips 0.1 µm apart close into one 4 × 1 strip; one 0.3 mm
-        // further on keeps its gap.
-        let shapes = union_on_sheet(
-            &[
-                square_at(0.0, 2.0),
-                square_at(2.0 + 1e-7, 2.0),
-                square_at(4.3, 1.0),
-            ],
-            0.01,
-        );
-        assert_eq!(shapes.len(), 2, "{shapes:?}");
-        assert!((area(&shapes) - 5.0).abs() < 1e-5, "{}", area(&shapes));
-        // Two unit squares joined by a strip 1 mm long and 0.1 µm wide part, each whole.
-        let strip = Outline::new(vec![
-            DVec2::new(0.5, 0.5),
-            DVec2::new(2.5, 0.5),
-            DVec2::new(2.5, 0.5 + 1e-7),
-            DVec2::new(0.5, 0.5 + 1e-7),
-        ]);
-        let shapes = union_on_sheet(&[square_at(0.0, 1.0), strip, square_at(2.0, 1.0)], 0.01);
-        assert_eq!(shapes.len(), 2, "{shapes:?}");
-        assert!((area(&shapes) - 2.0).abs() < 1e-5, "{}", area(&shapes));
-        // A five-pointed star (36° tips, sharp notches) beside the slit keeps its area and
-        // its points through the offsets.
-        let star: Vec<DVec2> = (0..10)
-            .map(|k| {
-                let a = std::f64::consts::PI * k as f64 / 5.0;
-                let r = if k % 2 == 0 { 3.0 } else { 1.2 };
-                DVec2::new(r * a.cos(), r * a.sin())
-            })
-            .collect();
-        let before = crate::geom::signed_area(&star);
-        let slit = [square_at(10.0, 2.0), square_at(12.0 + 1e-7, 2.0)];
-        let shapes = union_on_sheet(&[&slit[..], &[Outline::new(star.clone())]].concat(), 0.01);
-        assert_eq!(shapes.len(), 2);
-        let star_shape = shapes.iter().find(|s| s[0][0].x < 5.0).unwrap();
-        let after = crate::geom::signed_area(&star_shape[0]);
-        assert!((after - before).abs() < 1e-7 * before, "{after} {before}");
-        for p in &star {
-            let near = star_shape[0]
-                .iter()
-                .map(|q| q.distance(*p))
-                .fold(f64::MAX, f64::min);
-            assert!(near < 1e-7, "corner {p} moved {near} mm");
-        }
-    }
-
-    #[test]
-    fn a_window_cuts_a_continuous_border_at_its_ends_keeping_the_area() {
-        // Ten overlapping squares round a 10 mm period: one strip 10 mm long.
-        let ring: Vec<Outline> = (0..10).map(|i| square_at(i as f64 + 0.3, 1.5)).collect();
-        let shapes = union_in_window(&ring, 10.0, 2.0, 0.01);
-        assert_eq!(shapes.len(), 1);
-        let area = crate::geom::signed_area(&shapes[0][0]);
-        assert!((area - 10.0).abs() < 1e-6, "{area}");
-        let (lo, hi) = crate::geom::bounds(&shapes[0][0]);
-        assert!((lo.x - 2.0).abs() < 1e-9 && (hi.x - 12.0).abs() < 1e-9);
-    }
-}
+mod tests;

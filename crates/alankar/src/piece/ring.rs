@@ -325,11 +325,14 @@ impl Ring {
     /// its face (`solid::band_relief`), the volume kept true in few facets: the
     /// bore's corners lie on its arc and circumscribe it round the axis (it is never
     /// undersized), and the face's corners stand proud of it by what keeps the weight, so
-    /// the plain band's volume is the exact one to rounding. `None` for a round section,
-    /// whose faces meet with no flat edge between them, or where the weight cannot be kept
-    /// within the tolerance.
+    /// the plain band's volume is the exact one to rounding. A round section's faces
+    /// meet with no flat edge between them: there the bore has as many facets as the
+    /// face and its edge rows are the face's own corners ([`Ring::is_round`]). `None`
+    /// where the weight cannot be kept within the tolerance, or for a section nearly
+    /// round (its edges under a µm wide) or round with a raised top.
     pub fn faces(&self, tol: Tolerance) -> Option<RingFaces> {
-        if self.edge_mm - self.comfort_mm < 1e-3 {
+        let flat_edge = self.edge_mm - self.comfort_mm;
+        if (flat_edge < 1e-3 && !self.is_round()) || (self.is_round() && self.top.rise_mm > 0.0) {
             return None;
         }
         // The coarsest faceting whose proud corners stay within the tolerance: finer rows
@@ -338,6 +341,12 @@ impl Ring {
             let fine = Tolerance::new(tol.mm() / f64::from(1u32 << level))?;
             (1..=4).find_map(|m| self.faces_at(fine, m, tol))
         })
+    }
+
+    /// Whether the section is round: its face and bore meet at its edges, with no flat
+    /// between.
+    pub fn is_round(&self) -> bool {
+        self.edge_mm == self.comfort_mm
     }
 
     /// The faces faceted within `fine`, the bore with at least `m` facets for each of the
@@ -358,18 +367,12 @@ impl Ring {
         {
             nb += n;
         }
-        let circumscribed = 1.0 / (PI / nb as f64).cos();
-        let bore: Vec<DVec2> = match self.bore_arc() {
-            Some(a) => arc_fractions(tol, a)
-                .into_iter()
-                .map(|s| a.point(s))
-                .collect(),
-            None => self.corners()[..3].to_vec(),
-        };
-        let bore: Vec<DVec2> = bore
-            .iter()
-            .map(|p| DVec2::new((p.x + RING_BORE_MARGIN_MM) * circumscribed, p.y))
-            .collect();
+        // A round section's bore shares the face's edge corners: one facet each.
+        let round = self.is_round();
+        if round && nb != n {
+            return None;
+        }
+        let bore = self.bore_corners(tol, nb, k);
         // The volume the bore so faceted takes out: its polygon revolved, times the area of
         // its nb-gon of corners over their circle's.
         let ratio = super::ngon_area_ratio(nb);
@@ -433,6 +436,7 @@ impl Ring {
             })
             .collect();
         let faces = RingFaces {
+            round,
             segments: n,
             bore_segments: nb,
             face,
@@ -449,6 +453,32 @@ impl Ring {
         }
         let volume = faces.plain()?.volume();
         (((volume - exact) / exact).abs() <= RING_VOLUME_REL_TOL).then_some(faces)
+    }
+
+    /// The bore's corners in (r, z) faceted within `tol` along its arc, `nb` round it:
+    /// circumscribing it, a hair outside it; a round section's two edge corners the
+    /// face's own, as its rows make them (on its arc, scaled by `k` round the axis).
+    fn bore_corners(&self, tol: Tolerance, nb: usize, k: f64) -> Vec<DVec2> {
+        let circumscribed = 1.0 / (PI / nb as f64).cos();
+        let bore: Vec<DVec2> = match self.bore_arc() {
+            Some(a) => arc_fractions(tol, a)
+                .into_iter()
+                .map(|s| a.point(s))
+                .collect(),
+            None => self.corners()[..3].to_vec(),
+        };
+        let last = bore.len() - 1;
+        let outer_arc = self.outer_arc();
+        bore.iter()
+            .enumerate()
+            .map(|(j, p)| match outer_arc {
+                Some(a) if self.is_round() && (j == 0 || j == last) => {
+                    let q = a.point(if j == 0 { 0.0 } else { 1.0 });
+                    DVec2::new(k * q.x, q.y)
+                }
+                _ => DVec2::new((p.x + RING_BORE_MARGIN_MM) * circumscribed, p.y),
+            })
+            .collect()
     }
 
     /// Facets round the face: the outer face within `tol`, and the raised top's swell
@@ -516,6 +546,8 @@ fn arc_fractions(tol: Tolerance, arc: ProfileArc) -> Vec<f64> {
 /// of the face level with them, its corners circumscribing it.
 #[derive(Clone, Debug)]
 pub struct RingFaces {
+    /// A round section: the bore's edge rows are the face's.
+    round: bool,
     segments: usize,
     bore_segments: usize,
     face: RingFace,
@@ -541,7 +573,8 @@ impl RingFaces {
     pub fn plain_triangles(&self) -> usize {
         let n = self.segments.max(3);
         let nb = n * (self.bore_segments.max(n) / n).max(1);
-        2 * n * (self.face_v.len() - 1) + 2 * nb * (self.bore_v.len() - 1) + 2 * (n + nb)
+        let edges = if self.round { 0 } else { 2 * (n + nb) };
+        2 * n * (self.face_v.len() - 1) + 2 * nb * (self.bore_v.len() - 1) + edges
     }
 }
 
@@ -569,6 +602,10 @@ impl crate::solid::Faces for RingFaces {
         let p = self.bore[row];
         let (s, c) = (TAU * u).sin_cos();
         DVec3::new(p.x * c, p.x * s, p.y)
+    }
+
+    fn edges_meet(&self) -> bool {
+        self.round
     }
     /// A ring is pierced from a point on its axis level with the piercing's middle (as
     /// the booleans cut it, [`Surface::through_apex`]): the cut from the face's point

@@ -61,6 +61,8 @@ fn a_relief_built_on_its_face_agrees_with_the_booleans() {
         "bangle-milgrain.toml",
         "bangle-drafted-koyali.toml",
         "fig4-bracelet.toml",
+        "bangle-jau-lattice.toml",
+        "kada-round-jau.toml",
     ] {
         let d = bundled(name);
         let face = build(&d).expect("builds");

@@ -21,9 +21,11 @@ use super::draft::Drafted;
 use super::relief::{sharp_angle, Lift, Shape};
 
 mod drafts;
+mod edges;
 mod sheet;
 use crate::mesh::Mesh;
 use crate::surface::{SheetChart, Surface};
+use edges::{edges, meet_at_edges};
 pub(super) use sheet::{label_faces, OUTSIDE};
 use sheet::{Sheet, SNAP_MM};
 
@@ -73,6 +75,12 @@ pub(crate) trait Faces {
     /// its bore.
     fn crown(&self) -> Option<(&[DVec2], &[DVec2])> {
         None
+    }
+    /// Whether the face's and the bore's edge rows are one ring of corners (a round
+    /// section, its face and bore meeting with no flat between): then they are one
+    /// ring of vertices, with no side between them.
+    fn edges_meet(&self) -> bool {
+        false
     }
 }
 
@@ -160,8 +168,26 @@ pub(crate) fn band_relief(
     chart: SheetChart,
     regions: &[Region],
 ) -> Option<Mesh> {
-    let grid = Grid::of(faces, chart, regions)?;
+    band_relief_from(faces, surface, chart, regions, None)
+}
+
+/// [`band_relief`] with the sheet cut at `seam` where one is given: the regions then lie
+/// in the window from it, a period long, and may run onto its two ends (pieces of one
+/// region cut there, as [`crate::sheet::for_face`] cuts them), each point on one end matched by
+/// one at the same height on the other; with no seam, the regions must leave a gap round
+/// the sheet for one.
+pub(crate) fn band_relief_from(
+    faces: &dyn Faces,
+    surface: &dyn Surface,
+    chart: SheetChart,
+    regions: &[Region],
+    seam: Option<f64>,
+) -> Option<Mesh> {
+    let grid = Grid::of(faces, chart, regions, seam)?;
     let mut placed = grid.place(faces, regions)?;
+    if seam.is_some() && !grid.seam_matched(&placed) {
+        return None;
+    }
     let slopes = drafts::drafts(&mut placed)?;
     let on_face: Vec<Outline> = placed.iter().map(|p| (&p.face, p.lo, p.hi)).collect();
     let on_bore: Vec<Outline> = placed
@@ -183,13 +209,17 @@ pub(crate) fn band_relief(
         corner,
         chart,
     };
+    let foot_base = mesh.vertices.len() as u32;
     let foot = outer.vertices(&mut mesh, grid.x_end, |p| {
         facets(&grid.columns, &grid.face_rows, &face).point(p)
     });
-    let inner = bore.vertices(&mut mesh, grid.x_end, |p| {
+    let mut inner = bore.vertices(&mut mesh, grid.x_end, |p| {
         facets(&grid.fine, &grid.bore_rows, &bore_corner).point(p)
     });
-    let mut raised = Raised::of(&placed, surface, chart, &outer, &foot);
+    if faces.edges_meet() {
+        meet_at_edges(&outer, &foot, &bore, &mut inner, grid.width)?;
+    }
+    let mut raised = Raised::of(&placed, surface, chart, &outer, (&foot, foot_base));
     raised.face(&mut mesh, &slopes)?;
     // Each tapered region's own triangulation, set into the face along its outline.
     if slopes.iter().any(Option::is_some) {
@@ -249,18 +279,15 @@ pub(crate) fn band_relief(
         mesh.triangles.push([fa, fb, tb]);
         mesh.triangles.push([fa, tb, ta]);
     }
-    // The band's two edges: the face's boundary row zipped to the bore's; or, a bell's
-    // crown, each closed over the top to the axis.
-    for (y, upper) in [(0.0, false), (grid.width, true)] {
-        let o = outer.row(y, &foot, grid.x_end);
-        let i = bore.row(y, &inner, grid.x_end);
-        match faces.crown().filter(|_| upper) {
-            Some((face_cap, bore_cap)) => {
-                crown(&mut mesh, &o, face_cap, chart, true)?;
-                crown(&mut mesh, &i, bore_cap, chart, false)?;
-            }
-            None => zip_rings(&o, &i, upper, &mut mesh.triangles),
-        }
+    if !faces.edges_meet() {
+        edges(
+            &mut mesh,
+            faces,
+            (&outer, &foot),
+            (&bore, &inner),
+            &grid,
+            chart,
+        )?;
     }
     Some(mesh.compacted())
 }
@@ -293,11 +320,19 @@ struct Placed {
 }
 
 impl Grid {
-    /// The grid of `faces` on a sheet of `chart`, its seam in a gap between `regions`;
-    /// `None` where there is no gap, or the faces' rows do not span the sheet.
-    fn of(faces: &dyn Faces, chart: SheetChart, regions: &[Region]) -> Option<Grid> {
+    /// The grid of `faces` on a sheet of `chart`, its seam at `seam` or else in a gap
+    /// between `regions`; `None` where there is no gap, or the faces' rows do not span
+    /// the sheet.
+    fn of(
+        faces: &dyn Faces,
+        chart: SheetChart,
+        regions: &[Region],
+        seam: Option<f64>,
+    ) -> Option<Grid> {
         let (period, width) = (chart.mm_per_u, chart.mm_per_v);
-        let x0 = if regions.is_empty() {
+        let x0 = if let Some(x0) = seam {
+            x0
+        } else if regions.is_empty() {
             0.0
         } else {
             let spans = regions.iter().map(|r| {
@@ -348,7 +383,12 @@ impl Grid {
                 .map(|ring| ring.iter().map(|p| *p + shift).collect())
                 .collect();
             let (lo, hi) = crate::geom::bounds(moved.first().map_or(&[][..], |l| l));
-            if !(lo.x > self.x0 && hi.x < self.x_end)
+            // A piece cut at the seam runs onto it; one that is a wall's own shape (a
+            // taper's, a bead's) or cut through to the bore from its own middle does not
+            // take the cut.
+            let on_seam = lo.x == self.x0 || hi.x == self.x_end;
+            if !(lo.x >= self.x0 && hi.x <= self.x_end)
+                || (on_seam && !matches!(r.rise, Rise::By(_)))
                 || lo.y < EDGE_CLEARANCE_MM
                 || hi.y > self.width - EDGE_CLEARANCE_MM
             {
@@ -410,6 +450,23 @@ impl Grid {
         Some(placed)
     }
 
+    /// Whether every point of the placed outlines on the seam's near end has one at the
+    /// same height on its far end, and the reverse (a corner the cut left a hair off
+    /// the seam, moved onto it, would have none).
+    fn seam_matched(&self, placed: &[Placed]) -> bool {
+        let at = |x: f64| {
+            let mut ys: Vec<u64> = placed
+                .iter()
+                .flat_map(|p| p.face.iter().flatten())
+                .filter(|q| q.x == x)
+                .map(|q| q.y.to_bits())
+                .collect();
+            ys.sort_unstable();
+            ys
+        };
+        at(self.x0) == at(self.x_end)
+    }
+
     /// Where the cut of piercing `p` through the face at sheet point `q` meets the bore,
     /// as a point of the bore's sheet (on a bore row where it comes within a snap of one).
     fn carried(&self, faces: &dyn Faces, p: &Placed, q: DVec2) -> DVec2 {
@@ -417,6 +474,13 @@ impl Grid {
         let rows = &self.bore_rows;
         DVec2::new(q.x, if rows.len() > 2 { snap(rows, y) } else { y })
     }
+}
+
+/// Whether the edge from `a` to `b` runs along the sheet's first or last of the sorted
+/// `columns` (its seam): where a region cut there ([`band_relief_from`]) meets its other
+/// piece, not a wall.
+pub(super) fn on_seam(columns: &[f64], a: DVec2, b: DVec2) -> bool {
+    a.x == b.x && (Some(&a.x) == columns.first() || Some(&a.x) == columns.last())
 }
 
 /// `x` moved onto the nearest of the sorted `lines` within [`SNAP_MM`] of it.
@@ -435,6 +499,7 @@ fn snap(lines: &[f64], x: f64) -> f64 {
 /// rounding); `None` where an edge runs along a line.
 fn split(ring: &[DVec2], xs: &[f64], ys: &[f64]) -> Option<Vec<DVec2>> {
     let on = |lines: &[f64], x: f64| lines.binary_search_by(|c| c.total_cmp(&x)).is_ok();
+    let seam = |a: DVec2, b: DVec2| on_seam(xs, a, b);
     let ring: Vec<DVec2> = ring
         .iter()
         .map(|&p| {
@@ -447,7 +512,7 @@ fn split(ring: &[DVec2], xs: &[f64], ys: &[f64]) -> Option<Vec<DVec2>> {
     let mut cuts: Vec<(f64, DVec2)> = Vec::new();
     for i in 0..m {
         let (a, b) = (ring[i], ring[(i + 1) % m]);
-        if (on(xs, a.x) && b.x == a.x) || (on(ys, a.y) && b.y == a.y) {
+        if (on(xs, a.x) && b.x == a.x && !seam(a, b)) || (on(ys, a.y) && b.y == a.y) {
             // Along a facet line: the booleans' to resolve.
             return None;
         }
@@ -479,6 +544,8 @@ struct Raised<'a> {
     chart: SheetChart,
     outer: &'a Sheet,
     foot: &'a [u32],
+    /// The vertex of the sheet's first point: `foot[v] - foot_base` is a point of it.
+    foot_base: u32,
 }
 
 impl<'a> Raised<'a> {
@@ -487,7 +554,7 @@ impl<'a> Raised<'a> {
         surface: &'a dyn Surface,
         chart: SheetChart,
         outer: &'a Sheet,
-        foot: &'a [u32],
+        (foot, foot_base): (&'a [u32], u32),
     ) -> Self {
         let lifts = placed
             .iter()
@@ -495,18 +562,23 @@ impl<'a> Raised<'a> {
             .collect();
         Raised {
             lifts,
-            top: vec![u32::MAX; outer.points.len()],
+            top: vec![u32::MAX; foot.len()],
             surface,
             chart,
             outer,
             foot,
+            foot_base,
         }
     }
 
     /// The top vertex over the face's point `v` in `region`, made the first time it is
-    /// asked for; `None` for a piercing.
+    /// asked for (over a point of the seam, once for both its ends); `None` for a
+    /// piercing.
     fn top(&mut self, mesh: &mut Mesh, v: u32, region: u32) -> Option<u32> {
         let (lift, h) = self.lifts[region as usize].as_ref()?;
+        // The seam's far end is its near end's vertex, which is a point of the sheet
+        // itself (`Sheet::vertices`): the top is kept by that point.
+        let v = self.foot[v as usize] - self.foot_base;
         if self.top[v as usize] == u32::MAX {
             // The lift's own offset from the true face, from the point on the facets: every
             // top and floor stands its height off the faceted face.
@@ -620,75 +692,6 @@ fn crossings(splits: &[f64], a: f64, b: f64, at: &mut dyn FnMut(usize, f64)) {
             k -= 1;
         }
     }
-}
-
-/// The side between two rings round the band at one edge — `outer` (the face's boundary)
-/// and `inner` (the bore's), each closed and in order round the band — triangulated by
-/// advancing along whichever ring comes next; facing −z at the lower edge, +z at the
-/// upper.
-fn zip_rings(outer: &[(f64, u32)], inner: &[(f64, u32)], upper: bool, out: &mut Vec<[u32; 3]>) {
-    let (mut a, mut b) = (0, 0);
-    while a + 1 < outer.len() || b + 1 < inner.len() {
-        let along_outer =
-            b + 1 >= inner.len() || (a + 1 < outer.len() && outer[a + 1].0 <= inner[b + 1].0);
-        let t = if along_outer {
-            a += 1;
-            [outer[a].1, outer[a - 1].1, inner[b].1]
-        } else {
-            b += 1;
-            [outer[a].1, inner[b - 1].1, inner[b].1]
-        };
-        out.push(if upper { [t[0], t[2], t[1]] } else { t });
-    }
-}
-
-/// The crown over a face's upper `row` (its vertices in order round the axis, the first
-/// again at the end): a ring of vertices at each of `profile`'s points (r, z) turned to
-/// the row's columns, the last point a pole on the axis; facing away from the axis
-/// (`outward`, a bell's outside) or towards it (its inside). `None` where the row is not
-/// a closed ring.
-fn crown(
-    mesh: &mut Mesh,
-    row: &[(f64, u32)],
-    profile: &[DVec2],
-    chart: SheetChart,
-    outward: bool,
-) -> Option<()> {
-    if row.len() < 4 || row[0].1 != row[row.len() - 1].1 {
-        return None;
-    }
-    let turns: Vec<f64> = row[..row.len() - 1]
-        .iter()
-        .map(|&(x, _)| chart.to_uv(DVec2::new(x, 0.0)).x)
-        .collect();
-    let mut below: Vec<u32> = row.iter().map(|&(_, v)| v).collect();
-    let push = |t: [u32; 3], tris: &mut Vec<[u32; 3]>| {
-        tris.push(if outward { t } else { [t[0], t[2], t[1]] });
-    };
-    for (j, p) in profile.iter().enumerate() {
-        let n = turns.len();
-        if j + 1 == profile.len() {
-            mesh.vertices.push(DVec3::new(0.0, 0.0, p.y));
-            let pole = mesh.vertices.len() as u32 - 1;
-            for i in 0..n {
-                push([below[i], below[i + 1], pole], &mut mesh.triangles);
-            }
-            break;
-        }
-        let first = mesh.vertices.len() as u32;
-        mesh.vertices.extend(turns.iter().map(|&u| {
-            let (s, c) = (std::f64::consts::TAU * u).sin_cos();
-            DVec3::new(p.x * c, p.x * s, p.y)
-        }));
-        let mut above: Vec<u32> = (first..first + n as u32).collect();
-        above.push(first);
-        for i in 0..n {
-            push([below[i], below[i + 1], above[i + 1]], &mut mesh.triangles);
-            push([below[i], above[i + 1], above[i]], &mut mesh.triangles);
-        }
-        below = above;
-    }
-    Some(())
 }
 
 #[cfg(test)]

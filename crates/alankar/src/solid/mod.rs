@@ -10,7 +10,7 @@ mod draft;
 mod plate;
 mod relief;
 
-pub(crate) use band::{band_relief, Band, Faces, Region, Rise};
+pub(crate) use band::{band_relief, band_relief_from, Band, Faces, Region, Rise};
 pub(crate) use boolean::Kernel;
 pub(crate) use cap::Ball;
 pub(crate) use draft::triangulate_following;

@@ -29,10 +29,23 @@ fn faces_keep_the_exact_volume_in_few_facets_within_the_tolerance() {
         edge_mm: 1.8,
         ..us7()
     };
+    // A 6 mm tube bent into a 2-8 kada: its face and bore meet with no flat edge.
+    let round = Ring {
+        inner_diameter_mm: 63.5,
+        width_mm: 6.0,
+        thickness_mm: 6.0,
+        edge_mm: 3.0,
+        comfort_mm: 3.0,
+        top: RaisedTop::default(),
+    };
+    let torus = 2.0 * PI * PI * (round.inner_radius() + 3.0) * 9.0;
+    assert!((round.exact_volume() - torus).abs() < 1e-9 * torus);
+    assert!(round.faces(Tolerance::default()).is_some());
     for (name, r) in [
         ("US 7", us7()),
         ("D-shape", d_shape),
         ("flat face", flat_face),
+        ("round", round),
     ] {
         let tol = Tolerance::default();
         let m = r.base_mesh(tol);
@@ -41,12 +54,15 @@ fn faces_keep_the_exact_volume_in_few_facets_within_the_tolerance() {
         // The work estimate counts what is made.
         assert_eq!(r.base_mesh_triangles(tol), m.triangles.len(), "{name}");
         // The plain band's volume is the exact one (the inscribed faceting lost
-        // up to RING_VOLUME_REL_TOL of it), in a fifth of the triangles or fewer.
+        // up to RING_VOLUME_REL_TOL of it), in a fifth of the triangles or fewer (little
+        // more than half, for a round section, whose bore takes one facet to each of the
+        // face's).
         let rel = (m.volume() - r.exact_volume()) / r.exact_volume();
         assert!(rel.abs() < 1e-9, "{name}: volume off by {rel}");
         let inscribed = r.faceted(tol).1;
+        let share = if r.is_round() { 55 } else { 20 };
         assert!(
-            5 * m.triangles.len() <= inscribed.triangles.len(),
+            100 * m.triangles.len() <= share * inscribed.triangles.len(),
             "{name}: {} triangles against {}",
             m.triangles.len(),
             inscribed.triangles.len()

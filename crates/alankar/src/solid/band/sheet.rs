@@ -71,6 +71,12 @@ impl Sheet {
                 let last = vertices.len();
                 for i in first..last {
                     let j = if i + 1 == last { first } else { i + 1 };
+                    // Along the seam, where the region's other piece goes on: the
+                    // column's own edge, no outline.
+                    let (a, b) = (ring[i - first], ring[j - first]);
+                    if on_seam(columns, a, b) {
+                        continue;
+                    }
                     edges.push([i, j]);
                     outline_edges.push((i as u32, j as u32));
                     outline.insert((i.min(j) as u32, i.max(j) as u32));

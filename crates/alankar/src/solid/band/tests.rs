@@ -125,6 +125,92 @@ fn many_squares_each_add_the_same_and_wrap_round_the_seam() {
     assert!((got - each).abs() < allowance, "{got} vs {each}");
 }
 
+/// The reference band built with `regions` from a seam at `seam`, checked.
+fn built_from(regions: &[Region], seam: f64) -> Mesh {
+    let (b, band) = reference();
+    let surface = b.surface();
+    let chart = SheetChart::of(&surface);
+    let mesh = band_relief_from(&band, &surface, chart, regions, Some(seam))
+        .expect("builds on the face from the seam");
+    let c = check(&mesh);
+    assert!(c.is_valid(), "{}", c.problems());
+    assert_eq!(c.shells, 1);
+    mesh
+}
+
+/// `outlines` unioned in the window from `seam` as the face construction takes them,
+/// raised by `h`.
+fn in_window(outlines: &[Vec<DVec2>], seam: f64, h: f64) -> Vec<Region> {
+    let period = SheetChart::of(&reference().0.surface()).mm_per_u;
+    let outlines: Vec<crate::geom::Outline> = outlines
+        .iter()
+        .map(|o| crate::geom::Outline::new(o.clone()))
+        .collect();
+    crate::sheet::union_in_window(&outlines, period, seam, 1e-3)
+        .into_iter()
+        .map(|shape| Region {
+            shape,
+            rise: Rise::By(h),
+        })
+        .collect()
+}
+
+#[test]
+fn a_border_all_round_stands_as_its_ring_from_a_seam() {
+    let (b, _) = reference();
+    let rr = b.outer_radius();
+    let period = SheetChart::of(&b.surface()).mm_per_u;
+    let seam = 7.3;
+    // A strip 1 mm wide all round, a little longer than the band (it overlaps itself).
+    let strip = vec![
+        DVec2::new(0.0, 5.0),
+        DVec2::new(period + 2.0, 5.0),
+        DVec2::new(period + 2.0, 6.0),
+        DVec2::new(0.0, 6.0),
+    ];
+    let regions = in_window(&[strip], seam, 0.3);
+    assert_eq!(regions.len(), 1, "one piece, from seam to seam");
+    let mesh = built_from(&regions, seam);
+    let plain = built(&[]).0.volume();
+    // The ring between radii R and R + 0.3 over the strip's 1 mm.
+    let ring = std::f64::consts::PI * ((rr + 0.3).powi(2) - rr * rr) * 1.0;
+    let got = mesh.volume() - plain;
+    assert!(
+        (got - ring).abs() < period * 1.0 * Tolerance::default().mm(),
+        "the ring added {got:.4} mm³, its closed form {ring:.4}"
+    );
+}
+
+#[test]
+fn a_motif_cut_by_the_seam_weighs_what_it_does_away_from_it() {
+    let (b, _) = reference();
+    let period = SheetChart::of(&b.surface()).mm_per_u;
+    let seam = 3.0;
+    // A slanted parallelogram (a rope's stretch) across the seam, and the same in the
+    // middle of the sheet.
+    let slanted = |c: f64| {
+        vec![
+            DVec2::new(c - 2.0, 3.0),
+            DVec2::new(c + 0.5, 3.0),
+            DVec2::new(c + 2.0, 9.0),
+            DVec2::new(c - 0.5, 9.0),
+        ]
+    };
+    let across = in_window(&[slanted(seam + 0.2)], seam, 0.3);
+    assert_eq!(across.len(), 2, "two pieces, one at each end of the window");
+    let cut = built_from(&across, seam).volume();
+    let (whole, plain) = built(&[Region {
+        shape: vec![slanted(seam + 0.5 * period)],
+        rise: Rise::By(0.3),
+    }]);
+    let (a, b) = (cut - plain, whole.volume() - plain);
+    // Each sits differently on the facets: within the tolerance over its 15 mm².
+    assert!(
+        (a - b).abs() < 15.0 * Tolerance::default().mm(),
+        "cut by the seam {a:.4} mm³, whole {b:.4}"
+    );
+}
+
 #[test]
 fn what_the_face_cannot_take_is_left_to_the_booleans() {
     let (b, band) = reference();

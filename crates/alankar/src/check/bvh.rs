@@ -1,0 +1,351 @@
+//! A bounding-volume hierarchy over boxes (a mesh's triangles'), for finding every pair
+//! whose boxes overlap and every box that meets a given one.
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use super::clash::{boxes_overlap, Box3};
+
+/// A bounding-volume hierarchy over triangle boxes, for finding every pair whose boxes
+/// overlap: nodes split between the halves of their cell in Morton order, down to a few
+/// triangles.
+pub(crate) struct Bvh {
+    /// Triangles, in leaf order.
+    pub(crate) order: Vec<u32>,
+    /// Their boxes, in the same order.
+    boxes: Vec<Box3>,
+    nodes: Vec<BvhNode>,
+}
+
+pub(crate) struct BvhNode {
+    bounds: Box3,
+    /// Leaf: its range of `order`; inner: its two children.
+    first: u32,
+    count: u32,
+    children: Option<(u32, u32)>,
+}
+
+/// Triangles in a leaf.
+const LEAF: usize = 8;
+
+/// The Morton code of a point on a grid of 2²¹ cells a side: its coordinates' bits
+/// interleaved.
+fn morton(x: u64, y: u64, z: u64) -> u64 {
+    fn spread(v: u64) -> u64 {
+        let mut v = v & 0x1f_ffff;
+        v = (v | v << 32) & 0x1f_0000_0000_ffff;
+        v = (v | v << 16) & 0x1f_0000_ff00_00ff;
+        v = (v | v << 8) & 0x100f_00f0_0f00_f00f;
+        v = (v | v << 4) & 0x10c3_0c30_c30c_30c3;
+        (v | v << 2) & 0x1249_2492_4924_9249
+    }
+    spread(x) | spread(y) << 1 | spread(z) << 2
+}
+
+/// Where the sorted Morton `codes` of a node split between its children: at the first
+/// code with the highest bit in which the node's codes differ set (each child one half
+/// of the node's cell), or in the middle where they are all one.
+fn split(codes: &[u64]) -> usize {
+    let (a, b) = (codes[0], codes[codes.len() - 1]);
+    if a == b {
+        return codes.len() / 2;
+    }
+    let bit = 63 - (a ^ b).leading_zeros();
+    codes
+        .partition_point(|&c| c >> bit == a >> bit)
+        .clamp(1, codes.len() - 1)
+}
+
+/// Whether a subtree over `n` boxes is worth building on a thread of its own.
+fn items_are_many(n: usize) -> bool {
+    n > 1 << 12
+}
+
+impl Bvh {
+    /// The tree over `boxes`, in the order of their centres along a Morton (Z-order)
+    /// curve through their bounds, each node's boxes split between the halves of its cell.
+    pub(crate) fn new(boxes: &[Box3]) -> Self {
+        let (lo, hi) = boxes.par_iter().copied().reduce(
+            || (DVec3::INFINITY, DVec3::NEG_INFINITY),
+            |a, b| (a.0.min(b.0), a.1.max(b.1)),
+        );
+        let scale = ((1u64 << 21) - 1) as f64 / (hi - lo).max(DVec3::splat(1e-300));
+        let mut keyed: Vec<(u64, u32)> = boxes
+            .par_iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let c = ((0.5 * (b.0 + b.1) - lo) * scale).max(DVec3::ZERO);
+                (morton(c.x as u64, c.y as u64, c.z as u64), i as u32)
+            })
+            .collect();
+        keyed.par_sort_unstable();
+        let codes: Vec<u64> = keyed.iter().map(|k| k.0).collect();
+        let order: Vec<u32> = keyed.into_iter().map(|(_, i)| i).collect();
+        let boxes: Vec<Box3> = order.par_iter().map(|&t| boxes[t as usize]).collect();
+        let nodes = Self::build(&boxes, &codes, 0, boxes.len(), 0);
+        Bvh {
+            order,
+            boxes,
+            nodes,
+        }
+    }
+
+    /// The subtree over the boxes `first .. first + count` (in leaf order), root first,
+    /// its children's indices within the subtree; the upper levels' halves built in
+    /// parallel.
+    fn build(
+        boxes: &[Box3],
+        codes: &[u64],
+        first: usize,
+        count: usize,
+        depth: u32,
+    ) -> Vec<BvhNode> {
+        if depth >= 8 || !items_are_many(count) {
+            let mut nodes = Vec::with_capacity(2 * count / LEAF + 1);
+            Self::build_into(boxes, codes, first, count, &mut nodes);
+            return nodes;
+        }
+        let mid = split(&codes[first..first + count]);
+        let (l, r) = rayon::join(
+            || Self::build(boxes, codes, first, mid, depth + 1),
+            || Self::build(boxes, codes, first + mid, count - mid, depth + 1),
+        );
+        // The left subtree follows the root, the right the left: each child's indices
+        // moved by where its subtree now starts.
+        let (at_l, at_r) = (1u32, 1 + l.len() as u32);
+        let (bl, br) = (l[0].bounds, r[0].bounds);
+        let mut nodes = Vec::with_capacity(1 + l.len() + r.len());
+        nodes.push(BvhNode {
+            bounds: (bl.0.min(br.0), bl.1.max(br.1)),
+            first: first as u32,
+            count: count as u32,
+            children: Some((at_l, at_r)),
+        });
+        for (subtree, at) in [(l, at_l), (r, at_r)] {
+            nodes.extend(subtree.into_iter().map(|mut n| {
+                n.children = n.children.map(|(a, b)| (a + at, b + at));
+                n
+            }));
+        }
+        nodes
+    }
+
+    /// The subtree over boxes `first .. first + count` appended to `nodes`; returns its
+    /// root's index.
+    fn build_into(
+        boxes: &[Box3],
+        codes: &[u64],
+        first: usize,
+        count: usize,
+        nodes: &mut Vec<BvhNode>,
+    ) -> u32 {
+        let at = nodes.len() as u32;
+        nodes.push(BvhNode {
+            bounds: (DVec3::INFINITY, DVec3::NEG_INFINITY),
+            first: first as u32,
+            count: count as u32,
+            children: None,
+        });
+        let bounds = if count > LEAF {
+            let mid = split(&codes[first..first + count]);
+            let l = Self::build_into(boxes, codes, first, mid, nodes);
+            let r = Self::build_into(boxes, codes, first + mid, count - mid, nodes);
+            nodes[at as usize].children = Some((l, r));
+            let (bl, br) = (nodes[l as usize].bounds, nodes[r as usize].bounds);
+            (bl.0.min(br.0), bl.1.max(br.1))
+        } else {
+            boxes[first..first + count]
+                .iter()
+                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), b| {
+                    (lo.min(b.0), hi.max(b.1))
+                })
+        };
+        nodes[at as usize].bounds = bounds;
+        at
+    }
+
+    /// Calls `f(k)` for every box `k` (its index as given) that overlaps `b`.
+    pub(crate) fn overlapping(&self, b: &Box3, f: &mut dyn FnMut(u32)) {
+        let mut stack = vec![0u32];
+        while let Some(a) = stack.pop() {
+            let node = &self.nodes[a as usize];
+            if !boxes_overlap(&node.bounds, b) {
+                continue;
+            }
+            match node.children {
+                Some((l, r)) => stack.extend([l, r]),
+                None => {
+                    for i in self.leaf(node) {
+                        if boxes_overlap(&self.boxes[i], b) {
+                            f(self.order[i]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Whether any box overlaps `b`.
+    pub(crate) fn meets(&self, b: &Box3) -> bool {
+        let mut any = false;
+        self.overlapping(b, &mut |_| any = true);
+        any
+    }
+
+    /// Calls `f(i, j)` once for every pair of distinct boxes whose boxes overlap, each
+    /// by its place in leaf order (`order[i]` is its index as given).
+    pub(crate) fn pairs(&self, f: &(dyn Fn(u32, u32) + Sync)) {
+        self.within(0, f, 0);
+    }
+
+    fn leaf(&self, n: &BvhNode) -> std::ops::Range<usize> {
+        n.first as usize..(n.first + n.count) as usize
+    }
+
+    /// Pairs inside node `a`.
+    fn within(&self, a: u32, f: &(dyn Fn(u32, u32) + Sync), depth: u32) {
+        let node = &self.nodes[a as usize];
+        let boxes = &self.boxes;
+        match node.children {
+            None => {
+                let items = self.leaf(node);
+                for i in items.clone() {
+                    for j in i + 1..items.end {
+                        if boxes_overlap(&boxes[i], &boxes[j]) {
+                            f(i as u32, j as u32);
+                        }
+                    }
+                }
+            }
+            Some((l, r)) if depth < 8 => {
+                rayon::join(
+                    || {
+                        rayon::join(
+                            || self.within(l, f, depth + 1),
+                            || self.within(r, f, depth + 1),
+                        )
+                    },
+                    || self.across(l, r, f, depth + 1),
+                );
+            }
+            Some((l, r)) => {
+                self.within(l, f, depth + 1);
+                self.within(r, f, depth + 1);
+                self.across(l, r, f, depth + 1);
+            }
+        }
+    }
+
+    /// Pairs with one triangle under `a` and the other under `b`.
+    fn across(&self, a: u32, b: u32, f: &(dyn Fn(u32, u32) + Sync), depth: u32) {
+        let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        if !boxes_overlap(&na.bounds, &nb.bounds) {
+            return;
+        }
+        match (na.children, nb.children) {
+            (None, None) => {
+                let boxes = &self.boxes;
+                for i in self.leaf(na) {
+                    let bs = &boxes[i];
+                    if !boxes_overlap(bs, &nb.bounds) {
+                        continue;
+                    }
+                    for j in self.leaf(nb) {
+                        if boxes_overlap(bs, &boxes[j]) {
+                            f(i as u32, j as u32);
+                        }
+                    }
+                }
+            }
+            // Split the larger node (or the one that can be split).
+            (ca, cb) => {
+                let (keep, (l, r), split_first) = match (ca, cb) {
+                    (Some(c), Some(_)) if na.count >= nb.count => (b, c, true),
+                    (Some(c), None) => (b, c, true),
+                    (_, Some(c)) => (a, c, false),
+                    (None, None) => return,
+                };
+                let go = |child: u32| {
+                    if split_first {
+                        self.across(child, keep, f, depth + 1)
+                    } else {
+                        self.across(keep, child, f, depth + 1)
+                    }
+                };
+                if depth < 8 {
+                    rayon::join(|| go(l), || go(r));
+                } else {
+                    go(l);
+                    go(r);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Boxes scattered by a fixed linear congruential sequence: small ones, many
+    /// repeated exactly (equal Morton codes), and a few long ones across many others.
+    fn scattered(n: usize) -> Vec<Box3> {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut boxes = Vec::with_capacity(n);
+        for k in 0..n {
+            let c = DVec3::new(next(), next(), next()) * DVec3::new(60.0, 60.0, 12.0);
+            let size = if k % 97 == 0 {
+                20.0 * next()
+            } else {
+                0.4 * next()
+            };
+            let half = DVec3::new(next(), next(), next()) * size;
+            boxes.push((c - half, c + half));
+            if k % 13 == 0 {
+                boxes.push((c - half, c + half));
+            }
+        }
+        boxes
+    }
+
+    #[test]
+    fn the_tree_finds_every_overlapping_pair_once() {
+        // Enough boxes that the upper levels are built and searched in parallel.
+        let boxes = scattered(9000);
+        let tree = Bvh::new(&boxes);
+        let found = std::sync::Mutex::new(Vec::new());
+        tree.pairs(&|i, j| {
+            let (s, t) = (tree.order[i as usize], tree.order[j as usize]);
+            found.lock().unwrap().push((s.min(t), s.max(t)));
+        });
+        let mut found = found.into_inner().unwrap();
+        found.sort_unstable();
+        let n = found.len();
+        found.dedup();
+        assert_eq!(found.len(), n, "a pair was reported twice");
+        let mut all = Vec::new();
+        for s in 0..boxes.len() {
+            for t in s + 1..boxes.len() {
+                if boxes_overlap(&boxes[s], &boxes[t]) {
+                    all.push((s as u32, t as u32));
+                }
+            }
+        }
+        assert!(all.len() > 10_000, "{} pairs: too few to test", all.len());
+        assert_eq!(found, all);
+        // Every box in exactly one leaf, each leaf's bounds round its boxes.
+        let mut seen = vec![0u32; boxes.len()];
+        for node in tree.nodes.iter().filter(|n| n.children.is_none()) {
+            for i in tree.leaf(node) {
+                seen[tree.order[i] as usize] += 1;
+                let b = &tree.boxes[i];
+                assert!(node.bounds.0.cmple(b.0).all() && b.1.cmple(node.bounds.1).all());
+            }
+        }
+        assert!(seen.iter().all(|&k| k == 1));
+    }
+}
