@@ -7,6 +7,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
+use rayon::prelude::*;
+
 use crate::bodies::{self, Body};
 use crate::design::Design;
 use crate::finish::{self, Finished};
@@ -353,13 +355,17 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
     let shapes = regions.len();
     // Beads stand on the face itself; any other body is joined by the kernel.
     let mut rest = Vec::new();
-    for put in &laid.others {
-        let ball = match &put.element {
+    let balls: Vec<_> = laid
+        .others
+        .par_iter()
+        .map(|put| match &put.element {
             crate::element::Element::Bead(b) => {
                 bodies::bead_on_face(b, put, &surface, chart, design.tolerance)
             }
             crate::element::Element::Relief(_) => None,
-        };
+        })
+        .collect();
+    for (put, ball) in laid.others.iter().zip(balls) {
         match ball {
             Some((ring, ball)) => regions.push(Region {
                 shape: vec![ring],

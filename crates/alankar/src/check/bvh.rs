@@ -1,10 +1,34 @@
 //! A bounding-volume hierarchy over boxes (a mesh's triangles'), for finding every pair
 //! whose boxes overlap and every box that meets a given one.
 
-use glam::DVec3;
+use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
 
-use super::clash::{boxes_overlap, Box3};
+use super::clash::Box3;
+
+/// A box in single precision, rounded outward from the [`Box3`] it stands for (so it
+/// holds it: two boxes that overlap overlap so rounded), four lanes wide.
+type Cell = (Vec3A, Vec3A);
+
+/// `b` rounded outward to single precision: widened by a millionth of its coordinates'
+/// size first, far more than f32's rounding (six parts in a hundred million).
+fn cell(b: &Box3) -> Cell {
+    let pad = |p: DVec3| p.abs() * 1e-6 + DVec3::splat(1e-30);
+    (
+        Vec3A::from((b.0 - pad(b.0)).as_vec3()),
+        Vec3A::from((b.1 + pad(b.1)).as_vec3()),
+    )
+}
+
+fn overlap(a: &Cell, b: &Cell) -> bool {
+    a.0.cmple(b.1).all() && b.0.cmple(a.1).all()
+}
+
+fn union(a: Cell, b: Cell) -> Cell {
+    (a.0.min(b.0), a.1.max(b.1))
+}
+
+const EMPTY: Cell = (Vec3A::INFINITY, Vec3A::NEG_INFINITY);
 
 /// A bounding-volume hierarchy over triangle boxes, for finding every pair whose boxes
 /// overlap: nodes split between the halves of their cell in Morton order, down to a few
@@ -13,12 +37,12 @@ pub(crate) struct Bvh {
     /// Triangles, in leaf order.
     pub(crate) order: Vec<u32>,
     /// Their boxes, in the same order.
-    boxes: Vec<Box3>,
+    boxes: Vec<Cell>,
     nodes: Vec<BvhNode>,
 }
 
 pub(crate) struct BvhNode {
-    bounds: Box3,
+    bounds: Cell,
     /// Leaf: its range of `order`; inner: its two children.
     first: u32,
     count: u32,
@@ -81,7 +105,10 @@ impl Bvh {
         keyed.par_sort_unstable();
         let codes: Vec<u64> = keyed.iter().map(|k| k.0).collect();
         let order: Vec<u32> = keyed.into_iter().map(|(_, i)| i).collect();
-        let boxes: Vec<Box3> = order.par_iter().map(|&t| boxes[t as usize]).collect();
+        let boxes: Vec<Cell> = order
+            .par_iter()
+            .map(|&t| cell(&boxes[t as usize]))
+            .collect();
         let nodes = Self::build(&boxes, &codes, 0, boxes.len(), 0);
         Bvh {
             order,
@@ -94,7 +121,7 @@ impl Bvh {
     /// its children's indices within the subtree; the upper levels' halves built in
     /// parallel.
     fn build(
-        boxes: &[Box3],
+        boxes: &[Cell],
         codes: &[u64],
         first: usize,
         count: usize,
@@ -113,10 +140,9 @@ impl Bvh {
         // The left subtree follows the root, the right the left: each child's indices
         // moved by where its subtree now starts.
         let (at_l, at_r) = (1u32, 1 + l.len() as u32);
-        let (bl, br) = (l[0].bounds, r[0].bounds);
         let mut nodes = Vec::with_capacity(1 + l.len() + r.len());
         nodes.push(BvhNode {
-            bounds: (bl.0.min(br.0), bl.1.max(br.1)),
+            bounds: union(l[0].bounds, r[0].bounds),
             first: first as u32,
             count: count as u32,
             children: Some((at_l, at_r)),
@@ -133,7 +159,7 @@ impl Bvh {
     /// The subtree over boxes `first .. first + count` appended to `nodes`; returns its
     /// root's index.
     fn build_into(
-        boxes: &[Box3],
+        boxes: &[Cell],
         codes: &[u64],
         first: usize,
         count: usize,
@@ -141,7 +167,7 @@ impl Bvh {
     ) -> u32 {
         let at = nodes.len() as u32;
         nodes.push(BvhNode {
-            bounds: (DVec3::INFINITY, DVec3::NEG_INFINITY),
+            bounds: EMPTY,
             first: first as u32,
             count: count as u32,
             children: None,
@@ -151,32 +177,32 @@ impl Bvh {
             let l = Self::build_into(boxes, codes, first, mid, nodes);
             let r = Self::build_into(boxes, codes, first + mid, count - mid, nodes);
             nodes[at as usize].children = Some((l, r));
-            let (bl, br) = (nodes[l as usize].bounds, nodes[r as usize].bounds);
-            (bl.0.min(br.0), bl.1.max(br.1))
+            union(nodes[l as usize].bounds, nodes[r as usize].bounds)
         } else {
             boxes[first..first + count]
                 .iter()
-                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), b| {
-                    (lo.min(b.0), hi.max(b.1))
-                })
+                .fold(EMPTY, |a, b| union(a, *b))
         };
         nodes[at as usize].bounds = bounds;
         at
     }
 
-    /// Calls `f(k)` for every box `k` (its index as given) that overlaps `b`.
+    /// Calls `f(k)` for every box `k` (its index as given) that overlaps `b`, and for
+    /// any that come within single precision's rounding of it (candidates, for the
+    /// exact tests to decide).
     pub(crate) fn overlapping(&self, b: &Box3, f: &mut dyn FnMut(u32)) {
+        let b = &cell(b);
         let mut stack = vec![0u32];
         while let Some(a) = stack.pop() {
             let node = &self.nodes[a as usize];
-            if !boxes_overlap(&node.bounds, b) {
+            if !overlap(&node.bounds, b) {
                 continue;
             }
             match node.children {
                 Some((l, r)) => stack.extend([l, r]),
                 None => {
                     for i in self.leaf(node) {
-                        if boxes_overlap(&self.boxes[i], b) {
+                        if overlap(&self.boxes[i], b) {
                             f(self.order[i]);
                         }
                     }
@@ -192,8 +218,9 @@ impl Bvh {
         any
     }
 
-    /// Calls `f(i, j)` once for every pair of distinct boxes whose boxes overlap, each
-    /// by its place in leaf order (`order[i]` is its index as given).
+    /// Calls `f(i, j)` once for every pair of distinct boxes that overlap (and any that
+    /// come within single precision's rounding of it), each by its place in leaf order
+    /// (`order[i]` is its index as given).
     pub(crate) fn pairs(&self, f: &(dyn Fn(u32, u32) + Sync)) {
         self.within(0, f, 0);
     }
@@ -211,7 +238,7 @@ impl Bvh {
                 let items = self.leaf(node);
                 for i in items.clone() {
                     for j in i + 1..items.end {
-                        if boxes_overlap(&boxes[i], &boxes[j]) {
+                        if overlap(&boxes[i], &boxes[j]) {
                             f(i as u32, j as u32);
                         }
                     }
@@ -239,7 +266,7 @@ impl Bvh {
     /// Pairs with one triangle under `a` and the other under `b`.
     fn across(&self, a: u32, b: u32, f: &(dyn Fn(u32, u32) + Sync), depth: u32) {
         let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-        if !boxes_overlap(&na.bounds, &nb.bounds) {
+        if !overlap(&na.bounds, &nb.bounds) {
             return;
         }
         match (na.children, nb.children) {
@@ -247,11 +274,11 @@ impl Bvh {
                 let boxes = &self.boxes;
                 for i in self.leaf(na) {
                     let bs = &boxes[i];
-                    if !boxes_overlap(bs, &nb.bounds) {
+                    if !overlap(bs, &nb.bounds) {
                         continue;
                     }
                     for j in self.leaf(nb) {
-                        if boxes_overlap(bs, &boxes[j]) {
+                        if overlap(bs, &boxes[j]) {
                             f(i as u32, j as u32);
                         }
                     }
@@ -286,6 +313,7 @@ impl Bvh {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::check::clash::boxes_overlap;
 
     /// Boxes scattered by a fixed linear congruential sequence: small ones, many
     /// repeated exactly (equal Morton codes), and a few long ones across many others.
@@ -308,6 +336,11 @@ mod tests {
             if k % 13 == 0 {
                 boxes.push((c - half, c + half));
             }
+            // One touching it face to face, exactly.
+            if k % 17 == 0 {
+                let dx = DVec3::new(2.0 * half.x, 0.0, 0.0);
+                boxes.push((c - half + dx, c + half + dx));
+            }
         }
         boxes
     }
@@ -327,6 +360,11 @@ mod tests {
         let n = found.len();
         found.dedup();
         assert_eq!(found.len(), n, "a pair was reported twice");
+        // Every pair that overlaps (touching included); any other within rounding.
+        let grown = |b: &Box3| {
+            let pad = (b.0.abs().max(b.1.abs())) * 1e-5;
+            (b.0 - pad, b.1 + pad)
+        };
         let mut all = Vec::new();
         for s in 0..boxes.len() {
             for t in s + 1..boxes.len() {
@@ -336,7 +374,20 @@ mod tests {
             }
         }
         assert!(all.len() > 10_000, "{} pairs: too few to test", all.len());
-        assert_eq!(found, all);
+        let missed: Vec<_> = all
+            .iter()
+            .filter(|p| found.binary_search(p).is_err())
+            .collect();
+        assert!(missed.is_empty(), "missed {missed:?}");
+        for &(s, t) in &found {
+            let (a, b) = (grown(&boxes[s as usize]), grown(&boxes[t as usize]));
+            assert!(boxes_overlap(&a, &b), "{s} and {t} are apart");
+        }
+        // The rounded boxes hold the boxes they stand for.
+        for b in &boxes {
+            let c = cell(b);
+            assert!(c.0.as_dvec3().cmple(b.0).all() && b.1.cmple(c.1.as_dvec3()).all());
+        }
         // Every box in exactly one leaf, each leaf's bounds round its boxes.
         let mut seen = vec![0u32; boxes.len()];
         for node in tree.nodes.iter().filter(|n| n.children.is_none()) {

@@ -255,6 +255,7 @@ pub(crate) fn triangle_boxes(mesh: &Mesh) -> Vec<Box3> {
 /// An axis-aligned box: its low and high corners.
 pub(crate) type Box3 = (DVec3, DVec3);
 
+#[cfg(test)]
 pub(crate) fn boxes_overlap(a: &Box3, b: &Box3) -> bool {
     a.0.cmple(b.1).all() && b.0.cmple(a.1).all()
 }
