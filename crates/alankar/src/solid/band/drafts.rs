@@ -6,6 +6,8 @@
 
 use std::collections::{HashMap, HashSet};
 
+use rayon::prelude::*;
+
 use super::{Placed, Rise, Shape};
 use crate::solid::draft::{drafted, Drafted};
 
@@ -14,8 +16,9 @@ use crate::solid::draft::{drafted, Drafted};
 /// refinement added along it), so the face's triangulation meets it point for point.
 /// `None` where a slope cannot be made so.
 pub(super) fn drafts(placed: &mut [Placed]) -> Option<Vec<Option<Drafted>>> {
+    // Region by region in parallel: each is its own triangulation.
     placed
-        .iter_mut()
+        .par_iter_mut()
         .map(|p| {
             let Rise::Drafted {
                 by,
