@@ -455,7 +455,12 @@ impl Piece {
             Piece::Bangle(b) => b.base_mesh_triangles(tol),
             Piece::Ring(r) | Piece::ShapedBangle(r) => r.base_mesh_triangles(tol),
             Piece::Patch(p) => p.base_mesh_triangles(tol),
-            Piece::Pendant(_) | Piece::Jhumka(_) => self.base_mesh(tol).triangles.len(),
+            Piece::Pendant(p) => {
+                let loops = p.loop_meshes(tol).into_iter().chain(p.post_mesh(tol));
+                p.plate_triangles(tol).unwrap_or(0)
+                    + loops.map(|m| m.triangles.len()).sum::<usize>()
+            }
+            Piece::Jhumka(_) => self.base_mesh(tol).triangles.len(),
         }
     }
 

@@ -233,6 +233,21 @@ impl Pendant {
         ))
     }
 
+    /// The triangles [`Pendant::plate_mesh`] makes, counted without making them (a
+    /// design's work estimate: its heights are most of its cost): the face and the back,
+    /// and two to each edge round the outline.
+    pub fn plate_triangles(&self, tol: Tolerance) -> Result<usize, SolidError> {
+        let (_, tris) = self.face_triangulation(tol)?;
+        let directed: std::collections::HashSet<(u32, u32)> = tris
+            .iter()
+            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .collect();
+        let rim = directed
+            .iter()
+            .filter(|&&(a, b)| !directed.contains(&(b, a)));
+        Ok(2 * tris.len() + 2 * rim.count())
+    }
+
     /// The plate's face as [`Pendant::plate_mesh`] triangulates it, in the plate's
     /// plane (counter-clockwise; each point at [`Pendant::height_at`]).
     pub fn face_triangulation(&self, tol: Tolerance) -> Result<FaceTriangulation, SolidError> {

@@ -28,6 +28,11 @@ fn a_domed_disc_has_its_closed_form_volume() {
     let m = p.plate_mesh(Tolerance::default()).unwrap();
     let c = check(&m.as_written());
     assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+    // The work estimate counts what is made.
+    assert_eq!(
+        p.plate_triangles(Tolerance::default()).unwrap(),
+        m.triangles.len()
+    );
     // The outline is a 720-gon: compare against its own area for the cylinder part.
     let exact = Pendant::exact_disc_volume(10.0, 1.2, 2.0);
     let rel = (m.volume() - exact) / exact;
@@ -35,6 +40,12 @@ fn a_domed_disc_has_its_closed_form_volume() {
     assert!((p.height_at(DVec2::ZERO) - 3.2).abs() < 1e-12);
     assert!((p.height_at(DVec2::new(10.0, 0.0)) - 1.2).abs() < 1e-9);
     let b = Pendant { bail_mm: 2.5, ..p };
+    let piece = crate::piece::Piece::Pendant(b.clone());
+    let tol = Tolerance::default();
+    assert_eq!(
+        piece.base_mesh_triangles(tol),
+        piece.base_mesh(tol).triangles.len()
+    );
     let bail = b.loop_meshes(Tolerance::default()).remove(0);
     let (tube, major) = (0.4, 1.25 + 0.4);
     let torus = 2.0 * PI * PI * major * tube * tube;
