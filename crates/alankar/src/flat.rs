@@ -63,7 +63,7 @@ impl Flat {
         for group in laid.groups.values() {
             let name = layer_name(group.operation);
             let shapes: Vec<Shape> =
-                sheet::union_in_window(&group.outlines, period, seam, design.tolerance.mm())
+                sheet::union_in_window(&group.outlines, period, seam, None, design.tolerance.mm())
                     .into_iter()
                     .map(|s| {
                         s.into_iter()

@@ -253,7 +253,7 @@ pub(crate) struct FaceGroup {
 
 /// The groups of `laid` for the face construction, on a sheet closed round `period` mm
 /// (a band) or open (`None`, a plate), each unioned without hairlines finer than `tol`
-/// mm; with the seam the sheet must be cut at, where no gap between the groups' shapes
+/// mm, relief cut back short of the cutters as the kernel's is; with the seam the sheet must be cut at, where no gap between the groups' shapes
 /// runs across the sheet (a pattern all round, or groups that between them leave none):
 /// then every group is cut to the one window from the seam ([`cut_windows`]), its
 /// pieces across the seam meeting point for point. `None` where the window's seam would
@@ -268,9 +268,19 @@ pub(crate) fn for_face(
         operation: group.operation,
         shapes,
     };
+    // Relief cut back short of where a cutter takes its wall away, as the kernel's is
+    // ([`for_kernel`]): the two never touch on the face.
+    let cut = laid
+        .groups
+        .keys()
+        .any(|k| !k.cuts)
+        .then(|| cut_away(&laid.groups, period, OVERLAP_MM))
+        .flatten();
+    let less = |key: &GroupKey| if key.cuts { None } else { cut.as_ref() };
     let Some(p) = period else {
         let groups = laid.groups.iter();
-        let out = groups.map(|(k, g)| face_group(k, g, union_on_sheet(&g.outlines, tol)));
+        let out =
+            groups.map(|(k, g)| face_group(k, g, union_on_sheet_less(&g.outlines, less(k), tol)));
         return Some((out.collect(), None));
     };
     let every: Vec<Outline> = laid
@@ -282,7 +292,11 @@ pub(crate) fn for_face(
         let mut out = Vec::with_capacity(laid.groups.len());
         for (key, group) in &laid.groups {
             let [batch] = seam_batches(&group.outlines, p).try_into().ok()?;
-            out.push(face_group(key, group, union_on_sheet(&batch, tol)));
+            out.push(face_group(
+                key,
+                group,
+                union_on_sheet_less(&batch, less(key), tol),
+            ));
         }
         return Some((out, None));
     }
@@ -309,7 +323,10 @@ pub(crate) fn for_face(
     let out = laid
         .groups
         .iter()
-        .map(|(k, g)| face_group(k, g, union_in_window(&g.outlines, p, start, tol)))
+        .map(|(k, g)| {
+            let shapes = union_in_window(&g.outlines, p, start, less(k), tol);
+            face_group(k, g, shapes)
+        })
         .collect();
     Some((out, Some(start)))
 }
@@ -317,17 +334,18 @@ pub(crate) fn for_face(
 /// The union of `outlines` on a sheet closed round `period` mm, in the one window
 /// `start .. start + period`: each outline moved by whole periods to have its middle in
 /// the window, and copied a period back or on where it runs over the window's end or
-/// start; cut there point for point ([`cut_windows`]). This is the flat pattern a maker
+/// start, less `cut`; cut there point for point ([`cut_windows`]). This is the flat pattern a maker
 /// cuts, and the face construction's sheet from a seam at `start`. On an open sheet
 /// (`period` not finite), the union.
 pub(crate) fn union_in_window(
     outlines: &[Outline],
     period: f64,
     start: f64,
+    cut: Option<&CrossSection>,
     hair: f64,
 ) -> Vec<Shape> {
     if !period.is_finite() {
-        return union_on_sheet(outlines, hair);
+        return union_on_sheet_less(outlines, cut, hair);
     }
     let end = start + period;
     let mut copies = Vec::with_capacity(outlines.len() + outlines.len() / 8);
@@ -345,7 +363,11 @@ pub(crate) fn union_in_window(
         copies.push(home);
     }
     let loops: Vec<&[DVec2]> = copies.iter().map(|o| o.points.as_slice()).collect();
-    let all = without_hairlines(&region(&loops), hair);
+    let all = match cut {
+        Some(c) => region(&loops).difference(c),
+        None => region(&loops),
+    };
+    let all = without_hairlines(&all, hair);
     let span = copies
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), o| {
@@ -711,6 +733,7 @@ pub(crate) fn seam_gap(outlines: &[Outline], period: f64) -> Option<f64> {
 
 /// The union of `outlines` on the sheet, as separate shapes (outer loop, then holes),
 /// without gaps or necks finer than twice `hair` mm ([`without_hairlines`]).
+#[cfg(test)]
 pub(crate) fn union_on_sheet(outlines: &[Outline], hair: f64) -> Vec<Shape> {
     union_on_sheet_less(outlines, None, hair)
 }
@@ -740,9 +763,11 @@ pub(crate) fn cut_away(
     Some(region(&loops).offset(margin))
 }
 
-/// As [`union_on_sheet`], less `cut` (see [`cut_away`]): the relief a cutter would take
-/// away anyway is left out in 2D, so no relief wall runs along (or a hair from) a cutter's,
-/// the near-coincidence the 3D boolean is weakest at.
+/// The union of `outlines` on the sheet, as separate shapes (outer loop, then holes),
+/// without gaps or necks finer than twice `hair` mm ([`without_hairlines`]), less `cut`
+/// (see [`cut_away`]): the relief a cutter would take away anyway is left out in 2D, so
+/// no relief wall runs along (or a hair from) a cutter's, the near-coincidence the 3D
+/// boolean is weakest at, and on the face relief and cutter never touch.
 pub(crate) fn union_on_sheet_less(
     outlines: &[Outline],
     cut: Option<&CrossSection>,

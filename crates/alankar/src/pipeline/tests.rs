@@ -63,6 +63,7 @@ fn a_relief_built_on_its_face_agrees_with_the_booleans() {
         "fig4-bracelet.toml",
         "bangle-jau-lattice.toml",
         "kada-round-jau.toml",
+        "kada-dots.toml",
     ] {
         let d = bundled(name);
         let face = build(&d).expect("builds");

@@ -115,7 +115,7 @@ fn a_slit_or_a_neck_finer_than_the_tolerance_goes_and_every_corner_stays() {
 fn a_window_cuts_a_continuous_border_at_its_ends_keeping_the_area() {
     // Ten overlapping squares round a 10 mm period: one strip 10 mm long.
     let ring: Vec<Outline> = (0..10).map(|i| square_at(i as f64 + 0.3, 1.5)).collect();
-    let shapes = union_in_window(&ring, 10.0, 2.0, 0.01);
+    let shapes = union_in_window(&ring, 10.0, 2.0, None, 0.01);
     assert_eq!(shapes.len(), 1);
     let area = crate::geom::signed_area(&shapes[0][0]);
     assert!((area - 10.0).abs() < 1e-6, "{area}");

@@ -146,7 +146,7 @@ fn in_window(outlines: &[Vec<DVec2>], seam: f64, h: f64) -> Vec<Region> {
         .iter()
         .map(|o| crate::geom::Outline::new(o.clone()))
         .collect();
-    crate::sheet::union_in_window(&outlines, period, seam, 1e-3)
+    crate::sheet::union_in_window(&outlines, period, seam, None, 1e-3)
         .into_iter()
         .map(|shape| Region {
             shape,
