@@ -270,12 +270,7 @@ pub(crate) fn for_face(
     };
     // Relief cut back short of where a cutter takes its wall away, as the kernel's is
     // ([`for_kernel`]): the two never touch on the face.
-    let cut = laid
-        .groups
-        .keys()
-        .any(|k| !k.cuts)
-        .then(|| cut_away(&laid.groups, period, OVERLAP_MM))
-        .flatten();
+    let cut = relief_cut(laid, period);
     let less = |key: &GroupKey| if key.cuts { None } else { cut.as_ref() };
     let Some(p) = period else {
         let groups = laid.groups.iter();
@@ -426,12 +421,7 @@ pub(crate) fn for_kernel<'a>(
     tol: f64,
     batches_too: impl Fn(&GroupKey) -> bool + 'a,
 ) -> impl Iterator<Item = KernelGroup> + 'a {
-    let cut = laid
-        .groups
-        .keys()
-        .any(|k| !k.cuts)
-        .then(|| cut_away(&laid.groups, period, OVERLAP_MM))
-        .flatten();
+    let cut = relief_cut(laid, period);
     laid.groups.iter().map(move |(key, group)| {
         let t = std::time::Instant::now();
         let less = if key.cuts { None } else { cut.as_ref() };
@@ -736,6 +726,15 @@ pub(crate) fn seam_gap(outlines: &[Outline], period: f64) -> Option<f64> {
 #[cfg(test)]
 pub(crate) fn union_on_sheet(outlines: &[Outline], hair: f64) -> Vec<Shape> {
     union_on_sheet_less(outlines, None, hair)
+}
+
+/// What relief is cut back by: the cutters of `laid` grown by the overlap
+/// ([`cut_away`]), where there is relief to cut back.
+fn relief_cut(laid: &Laid, period: Option<f64>) -> Option<CrossSection> {
+    let relief = laid.groups.keys().any(|k| !k.cuts);
+    relief
+        .then(|| cut_away(&laid.groups, period, OVERLAP_MM))
+        .flatten()
 }
 
 /// Where the cutting groups (engrave, pierce) of `groups` take the solid away, grown by
