@@ -141,11 +141,14 @@ pub(super) fn follow(
     // Triangles already found within the tolerance: an insertion changes only the
     // triangles round it, so each pass tests only the new ones.
     let mut good: HashSet<[u32; 3]> = HashSet::new();
+    // Each constraint edge judged once, outline or not (a constraint keeps its two
+    // vertices as points are inserted).
+    let mut judged: Vec<Option<bool>> = Vec::new();
     loop {
         let points = positions(&cdt);
         let fresh: Vec<f64> = points[z.len()..].par_iter().map(|&p| height(p)).collect();
         z.extend(fresh);
-        let inside = inside_faces(&cdt, &region_test);
+        let inside = inside_faces(&cdt, &region_test, &mut judged);
         let faces: Vec<[u32; 3]> = cdt
             .inner_faces()
             .filter(|f| inside[f.fix().index()])
@@ -218,16 +221,23 @@ pub(super) fn follow(
 /// triangulates): found by the triangulation's own edges, not by a point test (a sliver
 /// along the outline, its centre a hair from it, is judged by its neighbours): from the
 /// hull, every crossing of one of the outline's constraint edges goes in or out.
-fn inside_faces(cdt: &Cdt, region: &crate::geom::Inside) -> Vec<bool> {
-    let outline: HashSet<usize> = cdt
-        .undirected_edges()
-        .filter(|e| cdt.is_constraint_edge(e.fix()))
-        .filter(|e| {
+/// `judged` keeps, by edge index, which constraint edges were found on the outline, for
+/// the next call on the same triangulation with more points.
+fn inside_faces(
+    cdt: &Cdt,
+    region: &crate::geom::Inside,
+    judged: &mut Vec<Option<bool>>,
+) -> Vec<bool> {
+    judged.resize(cdt.num_undirected_edges(), None);
+    for e in cdt.undirected_edges() {
+        let k = e.fix().index();
+        if judged[k].is_none() && cdt.is_constraint_edge(e.fix()) {
             let [a, b] = e.positions();
-            region.near(DVec2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y)), 1e-9)
-        })
-        .map(|e| e.fix().index())
-        .collect();
+            let mid = DVec2::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
+            judged[k] = Some(region.near(mid, 1e-9));
+        }
+    }
+    let outline = |k: usize| judged[k] == Some(true);
     let mut inside = vec![false; cdt.num_all_faces()];
     let mut seen = vec![false; cdt.num_all_faces()];
     let mut stack: Vec<(
@@ -237,7 +247,7 @@ fn inside_faces(cdt: &Cdt, region: &crate::geom::Inside) -> Vec<bool> {
     for e in cdt.convex_hull() {
         // The hull's edges, the inner face on their left: inside where an outline edge
         // lies on the hull.
-        let on = outline.contains(&e.as_undirected().fix().index());
+        let on = outline(e.as_undirected().fix().index());
         for f in [e.face(), e.rev().face()]
             .iter()
             .filter_map(|f| f.as_inner())
@@ -254,7 +264,7 @@ fn inside_faces(cdt: &Cdt, region: &crate::geom::Inside) -> Vec<bool> {
         for e in cdt.face(f).adjacent_edges() {
             if let Some(g) = e.rev().face().as_inner() {
                 if !seen[g.fix().index()] {
-                    let crossing = outline.contains(&e.as_undirected().fix().index());
+                    let crossing = outline(e.as_undirected().fix().index());
                     stack.push((g.fix(), is_in != crossing));
                 }
             }
