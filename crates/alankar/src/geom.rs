@@ -407,6 +407,17 @@ pub(crate) fn periodic_gap(
     extents: impl IntoIterator<Item = (f64, f64)>,
     period: f64,
 ) -> Option<f64> {
+    widest_periodic_gap(extents, period)
+        .filter(|(g, _)| *g > 1e-6)
+        .map(|(_, at)| at)
+}
+
+/// The widest gap round the period between the `(low, high)` extents: its width and its
+/// middle (mod `period`); `None` where there are none, or one covers the period.
+pub(crate) fn widest_periodic_gap(
+    extents: impl IntoIterator<Item = (f64, f64)>,
+    period: f64,
+) -> Option<(f64, f64)> {
     let mut spans: Vec<(f64, f64)> = Vec::new();
     for (lo, hi) in extents {
         if hi - lo >= period {
@@ -439,7 +450,7 @@ pub(crate) fn periodic_gap(
     if wrap > 0.0 && best.is_none_or(|(g, _)| wrap > g) {
         best = Some((wrap, (0.5 * (reach + first + period)).rem_euclid(period)));
     }
-    best.filter(|(g, _)| *g > 1e-6).map(|(_, at)| at)
+    best
 }
 
 #[cfg(test)]

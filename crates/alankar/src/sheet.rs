@@ -253,11 +253,12 @@ pub(crate) struct FaceGroup {
 
 /// The groups of `laid` for the face construction, on a sheet closed round `period` mm
 /// (a band) or open (`None`, a plate), each unioned without hairlines finer than `tol`
-/// mm, relief cut back short of the cutters as the kernel's is; with the seam the sheet must be cut at, where no gap between the groups' shapes
-/// runs across the sheet (a pattern all round, or groups that between them leave none):
-/// then every group is cut to the one window from the seam ([`cut_windows`]), its
-/// pieces across the seam meeting point for point. `None` where the window's seam would
-/// pass within a hair of a corner of a shape.
+/// mm, relief cut back short of the cutters as the kernel's is; with the seam the sheet
+/// must be cut at, where no gap between the groups' shapes runs across the sheet (a
+/// pattern all round, or groups that between them leave none): then every group is cut
+/// to the one window from the seam ([`cut_windows`]), its pieces across the seam meeting
+/// point for point. `None` where the window's seam would pass within a hair of a corner
+/// of a shape.
 pub(crate) fn for_face(
     laid: &Laid,
     period: Option<f64>,
@@ -297,20 +298,10 @@ pub(crate) fn for_face(
     }
     // The seam in the widest gap between the outlines' corners (the union's corners
     // where they cross are checked on the face: [`crate::solid::band_relief_from`]).
-    let mut xs: Vec<f64> = every
+    let corners = every
         .iter()
-        .flat_map(|o| o.points.iter().map(|q| q.x.rem_euclid(p)))
-        .collect();
-    xs.sort_by(f64::total_cmp);
-    let (width, at) = xs
-        .windows(2)
-        .map(|w| (w[1] - w[0], 0.5 * (w[0] + w[1])))
-        .chain(
-            xs.first()
-                .zip(xs.last())
-                .map(|(a, b)| (a + p - b, 0.5 * (a + p + b))),
-        )
-        .fold((0.0, 0.0), |best, g| if g.0 > best.0 { g } else { best });
+        .flat_map(|o| o.points.iter().map(|q| (q.x, q.x)));
+    let (width, at) = crate::geom::widest_periodic_gap(corners, p)?;
     if width < SEAM_CLEARANCE_MM {
         return None;
     }
@@ -329,9 +320,9 @@ pub(crate) fn for_face(
 /// The union of `outlines` on a sheet closed round `period` mm, in the one window
 /// `start .. start + period`: each outline moved by whole periods to have its middle in
 /// the window, and copied a period back or on where it runs over the window's end or
-/// start, less `cut`; cut there point for point ([`cut_windows`]). This is the flat pattern a maker
-/// cuts, and the face construction's sheet from a seam at `start`. On an open sheet
-/// (`period` not finite), the union.
+/// start, less `cut`; cut there point for point ([`cut_windows`]). This is the flat
+/// pattern a maker cuts, and the face construction's sheet from a seam at `start`. On an
+/// open sheet (`period` not finite), the union.
 pub(crate) fn union_in_window(
     outlines: &[Outline],
     period: f64,
@@ -357,19 +348,11 @@ pub(crate) fn union_in_window(
         }
         copies.push(home);
     }
-    let loops: Vec<&[DVec2]> = copies.iter().map(|o| o.points.as_slice()).collect();
-    let all = match cut {
-        Some(c) => region(&loops).difference(c),
-        None => region(&loops),
-    };
-    let all = without_hairlines(&all, hair);
-    let span = copies
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), o| {
-            let (l, h) = o.bounds();
-            (a.min(l.y), b.max(h.y))
-        });
-    cut_windows(&all, span, &[start, end], &[0])
+    if copies.is_empty() {
+        return Vec::new();
+    }
+    let all = union_less(&copies, cut, hair);
+    cut_windows(&all, heights(&copies), &[start, end], &[0])
         .pop()
         .unwrap_or_default()
 }
@@ -594,18 +577,17 @@ fn wrapped_union(
             [-period, 0.0, period].map(|dx| o.placed(0.0, DVec2::new(home + dx, 0.0)))
         })
         .collect();
-    let loops: Vec<&[DVec2]> = copies.iter().map(|o| o.points.as_slice()).collect();
-    let mut all = region(&loops);
-    if let Some(c) = cut {
-        all = all.difference(c);
-    }
-    let span = copies
+    (union_less(&copies, cut, hair), heights(&copies))
+}
+
+/// The heights (y) `outlines` span.
+fn heights(outlines: &[Outline]) -> (f64, f64) {
+    outlines
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), o| {
             let (l, h) = o.bounds();
             (a.min(l.y), b.max(h.y))
-        });
-    (without_hairlines(&all, hair), span)
+        })
 }
 
 /// `all` (a region on a sheet closed round a period, spanning heights `span`) cut along
@@ -772,12 +754,18 @@ pub(crate) fn union_on_sheet_less(
     cut: Option<&CrossSection>,
     hair: f64,
 ) -> Vec<Shape> {
+    shapes_of(&union_less(outlines, cut, hair))
+}
+
+/// The union of `outlines` less `cut`, without hairlines finer than `hair` mm, as a
+/// region.
+fn union_less(outlines: &[Outline], cut: Option<&CrossSection>, hair: f64) -> CrossSection {
     let loops: Vec<&[DVec2]> = outlines.iter().map(|o| o.points.as_slice()).collect();
     let all = match cut {
         Some(c) => region(&loops).difference(c),
         None => region(&loops),
     };
-    shapes_of(&without_hairlines(&all, hair))
+    without_hairlines(&all, hair)
 }
 
 #[cfg(test)]

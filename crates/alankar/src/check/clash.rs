@@ -55,7 +55,7 @@ pub(crate) fn clashes_with(mesh: &Mesh, fans: &[Fan]) -> Vec<(u32, u32)> {
     let found = std::sync::Mutex::new(Vec::new());
     tree.pairs(&|i, j| {
         let (p, q) = (&corners[i as usize], &corners[j as usize]);
-        if p.iter().any(|v| embedded[*v as usize] && q.contains(v)) {
+        if share_flat_corner(p, q, |v| embedded[v as usize]) {
             return;
         }
         let (s, t) = (tree.order[i as usize], tree.order[j as usize]);
@@ -74,13 +74,16 @@ pub(crate) fn clashes_with(mesh: &Mesh, fans: &[Fan]) -> Vec<(u32, u32)> {
 /// each wedge in its place, meet only where they share; others as [`triangles_clash`].
 pub(crate) fn pair_clashes(mesh: &Mesh, fans: &[Fan], s: u32, t: u32) -> bool {
     let (ts, tt) = (&mesh.triangles[s as usize], &mesh.triangles[t as usize]);
-    if ts
-        .iter()
-        .any(|v| fans[*v as usize] == Fan::Embedded && tt.contains(v))
-    {
+    if share_flat_corner(ts, tt, |v| fans[v as usize] == Fan::Embedded) {
         return false;
     }
     triangles_clash(mesh, s as usize, t as usize)
+}
+
+/// Whether triangles `p` and `q` (their corners) share a corner whose fan lies `flat`
+/// ([`Fan::Embedded`]): neighbours there meet only where they share.
+fn share_flat_corner(p: &[u32; 3], q: &[u32; 3], flat: impl Fn(u32) -> bool) -> bool {
+    p.iter().any(|&v| flat(v) && q.contains(&v))
 }
 
 /// The pairs of triangles of `mesh` that clash ([`clashes`]) with at least one triangle

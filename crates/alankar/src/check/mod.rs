@@ -146,22 +146,19 @@ pub(super) fn check_and_clashes(mesh: &Mesh) -> (MeshChecks, Vec<(u32, u32)>) {
     }
     let fans = fans(mesh);
     r.non_manifold_vertices = fans.iter().filter(|f| **f == Fan::Pinched).count();
+    r.degenerate_triangles = (0..mesh.triangles.len())
+        .filter(|&t| is_degenerate(mesh, t))
+        .count();
     // Where every vertex's triangles make one cycle round it, each edge at it is used
     // once each way ([`clash::fan_kind`] walks every corner once), so the mesh is closed
-    // and oriented: the edges are counted only where they are not.
-    let repeats = mesh
-        .triangles
-        .par_iter()
-        .any(|t| t[0] == t[1] || t[1] == t[2] || t[2] == t[0]);
-    if r.non_manifold_vertices > 0 || repeats {
+    // and oriented: the edges are counted only where they are not, or where a triangle
+    // is degenerate (a repeated corner's edge the fans do not see).
+    if r.non_manifold_vertices > 0 || r.degenerate_triangles > 0 {
         edge_checks(mesh, &mut r);
     } else {
         (r.closed, r.oriented) = (true, true);
     }
     r.manifold = r.closed && r.oriented && r.non_manifold_vertices == 0;
-    r.degenerate_triangles = (0..mesh.triangles.len())
-        .filter(|&t| is_degenerate(mesh, t))
-        .count();
     r.shells = shells(mesh);
     let mut pairs = Vec::new();
     if r.non_finite_vertices == 0 {
