@@ -430,6 +430,17 @@ struct OnFace {
 /// A relief built on its face with the bodies that must meet it (a bail, a post) joined
 /// by the kernel, finished; `None` where the kernel refuses them.
 fn joined(mesh: &Mesh, others: &[Mesh], shrinkage: f64) -> Option<Finished> {
+    // Each body by the kernel on the end of the piece it meets; the whole where that
+    // cannot be, or its solid fails the check.
+    let at_ends = others
+        .iter()
+        .try_fold(mesh.clone(), |m, o| solid::union_at_end(&m, o));
+    if let Some(m) = at_ends {
+        let d = finish::finished(m, shrinkage);
+        if d.checks.is_valid() {
+            return Some(d);
+        }
+    }
     let mut bodies = vec![Kernel::import(mesh, "the piece").ok()?];
     for o in others {
         bodies.push(Kernel::import(o, "the plain piece").ok()?);

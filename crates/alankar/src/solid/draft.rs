@@ -237,7 +237,12 @@ fn inside_faces(
             judged[k] = Some(region.near(mid, 1e-9));
         }
     }
-    let outline = |k: usize| judged[k] == Some(true);
+    parity_fill(cdt, |k| judged[k] == Some(true))
+}
+
+/// Which of `cdt`'s faces (by index) are inside the outline made of the edges (by
+/// undirected index) `outline` names: from the hull, every crossing of one goes in or out.
+pub(super) fn parity_fill(cdt: &Cdt, outline: impl Fn(usize) -> bool) -> Vec<bool> {
     let mut inside = vec![false; cdt.num_all_faces()];
     let mut seen = vec![false; cdt.num_all_faces()];
     let mut stack: Vec<(
