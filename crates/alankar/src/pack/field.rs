@@ -1,6 +1,7 @@
 //! Size fields: the bubble diameter (the centre-to-centre spacing) wanted at each point.
 
 use glam::{DVec2, DVec3};
+use rayon::prelude::*;
 
 use super::domain::Face;
 
@@ -76,17 +77,20 @@ impl SizeField {
                 let cell = (hi - lo) / DVec2::new(n.0 as f64, n.1 as f64);
                 let at =
                     |i: usize, j: usize| lo + cell * DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
-                let mut pts = vec![None; n.0 * n.1];
-                let mut h = vec![max; n.0 * n.1];
-                for j in 0..n.1 {
-                    for i in 0..n.0 {
-                        if let Some(s) = face.chart_to_state(at(i, j)) {
+                // Each cell's point and spacing (in parallel: the face's curvature, by
+                // its points round each, is most of the work).
+                let cells: Vec<(Option<DVec3>, f64)> = (0..n.0 * n.1)
+                    .into_par_iter()
+                    .with_min_len(96)
+                    .map(|c| match face.chart_to_state(at(c % n.0, c / n.0)) {
+                        Some(s) => {
                             let k = face.curvature(s);
-                            h[j * n.0 + i] = (angle / k.max(1e-12)).clamp(min, max);
-                            pts[j * n.0 + i] = Some(face.point(s));
+                            (Some(face.point(s)), (angle / k.max(1e-12)).clamp(min, max))
                         }
-                    }
-                }
+                        None => (None, max),
+                    })
+                    .collect();
+                let (pts, mut h): (Vec<_>, Vec<_>) = cells.into_iter().unzip();
                 // Gradation: sweep until h(a) ≤ h(b) + g·|a − b| between neighbours.
                 let (px, py) = face.periods();
                 for _ in 0..4 * (n.0 + n.1) {

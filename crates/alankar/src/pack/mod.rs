@@ -9,6 +9,7 @@
 use std::time::Instant;
 
 use glam::DVec3;
+use rayon::prelude::*;
 
 pub mod domain;
 pub mod field;
@@ -259,7 +260,10 @@ pub fn pack(domain: &Domain, options: &Options) -> Result<Packing, PackError> {
 /// The bubbles fixed on `domain`'s vertices and spaced along its edges (evenly in
 /// ∫ ds / h, what relaxing along an edge with these forces converges to; the ends are
 /// the vertices), sized by `size_on_face`.
-fn on_vertices_and_edges(domain: &Domain, size_on_face: &dyn Fn(DVec3) -> f64) -> Vec<Bubble> {
+fn on_vertices_and_edges(
+    domain: &Domain,
+    size_on_face: &(dyn Fn(DVec3) -> f64 + Sync),
+) -> Vec<Bubble> {
     let face = domain.face.as_ref();
     let mut bubbles: Vec<Bubble> = domain
         .vertices
@@ -276,14 +280,19 @@ fn on_vertices_and_edges(domain: &Domain, size_on_face: &dyn Fn(DVec3) -> f64) -
     // with these forces converges to; the ends are the vertices.
     for (e, edge) in domain.edges.iter().enumerate() {
         let n = 2000;
+        // The curve's points and the spacing between each two (in parallel: each a
+        // point of the face).
         let pts: Vec<DVec3> = (0..=n)
+            .into_par_iter()
             .map(|k| face.point((edge.at)(k as f64 / n as f64)))
+            .collect();
+        let sizes: Vec<f64> = (0..n)
+            .into_par_iter()
+            .map(|k| size_on_face((edge.at)((k as f64 + 0.5) / n as f64)))
             .collect();
         let mut cum = vec![0.0];
         for k in 0..n {
-            let st = (edge.at)((k as f64 + 0.5) / n as f64);
-            let h = size_on_face(st);
-            cum.push(cum[k] + pts[k].distance(pts[k + 1]) / h);
+            cum.push(cum[k] + pts[k].distance(pts[k + 1]) / sizes[k]);
         }
         let total = cum[n];
         let count = total.round().max(1.0) as usize;

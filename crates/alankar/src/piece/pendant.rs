@@ -5,6 +5,7 @@
 use std::f64::consts::{PI, TAU};
 
 use glam::{DVec2, DVec3};
+use rayon::prelude::*;
 
 use crate::geom::{Outline, Tolerance};
 use crate::mesh::Mesh;
@@ -105,15 +106,22 @@ impl Pendant {
         let size = hi - lo;
         let depth = |p: DVec2| field.depth_inside(p).unwrap_or(-1.0);
         let n = 96;
-        let mut best = (lo + 0.5 * size, -1.0);
-        for i in 0..n {
-            for j in 0..n {
+        // The deepest of a grid's points (their depths found in parallel), the first in
+        // order where two tie.
+        let grid: Vec<(DVec2, f64)> = (0..n * n)
+            .into_par_iter()
+            .with_min_len(n)
+            .map(|c| {
+                let (i, j) = (c / n, c % n);
                 let p = lo
                     + size * DVec2::new((i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64);
-                let d = depth(p);
-                if d > best.1 {
-                    best = (p, d);
-                }
+                (p, depth(p))
+            })
+            .collect();
+        let mut best = (lo + 0.5 * size, -1.0);
+        for (p, d) in grid {
+            if d > best.1 {
+                best = (p, d);
             }
         }
         let mut step = size.max_element() / n as f64;
@@ -499,12 +507,37 @@ impl DomeFace {
     fn xy(&self, uv: DVec2) -> DVec2 {
         self.lo + uv * self.size
     }
+
+    /// (S_u, S_v) where the height's gradient on the plate is `slope`.
+    fn along(&self, slope: DVec2) -> (DVec3, DVec3) {
+        let s = self.size * slope;
+        (
+            DVec3::new(self.size.x, 0.0, s.x),
+            DVec3::new(0.0, self.size.y, s.y),
+        )
+    }
 }
 
 impl Surface for DomeFace {
     fn point(&self, uv: DVec2) -> DVec3 {
         let p = self.xy(uv);
         DVec3::new(p.x, p.y, self.field.height(p))
+    }
+
+    /// For a face that rises with the depth, the height and its slope from one walk
+    /// round the outline, not one for the point and one for the normal.
+    fn offset_point(&self, uv: DVec2, h: f64) -> DVec3 {
+        let p = self.xy(uv);
+        match self.smooth {
+            None => match self.field.height_and_slope(p) {
+                Some((height, slope)) => {
+                    let (su, sv) = self.along(slope);
+                    DVec3::new(p.x, p.y, height) + h * su.cross(sv).normalize_or_zero()
+                }
+                None => self.point(uv) + h * self.normal(uv),
+            },
+            Some(_) => self.point(uv) + h * self.normal(uv),
+        }
     }
 
     /// For a star-shaped dome, the normal of the dome t + d(1 − r²/R(θ)²) over the
@@ -525,11 +558,7 @@ impl Surface for DomeFace {
     /// by central differences for one that rises along rays.
     fn partials(&self, uv: DVec2) -> (DVec3, DVec3) {
         if let Some((_, slope)) = self.field.height_and_slope(self.xy(uv)) {
-            let s = self.size * slope;
-            return (
-                DVec3::new(self.size.x, 0.0, s.x),
-                DVec3::new(0.0, self.size.y, s.y),
-            );
+            return self.along(slope);
         }
         let h = 1e-6;
         let du =
