@@ -12,6 +12,10 @@ use std::time::Instant;
 
 use alankar::{design, export, pipeline};
 
+/// The command line's allocator, so the bench times what a command does.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let runs = if quick { 3 } else { 9 };

@@ -21,6 +21,11 @@ macro_rules! say {
 mod commands;
 mod studio;
 
+/// The allocator: mimalloc keeps the pages a build frees for the next allocation, where
+/// the system's returned large blocks to the kernel and faulted them in afresh.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use commands::build::{build, build_or_fail, piece_view};
 use commands::check::check_file;
 use commands::draw::render;

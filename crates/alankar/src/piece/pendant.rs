@@ -2,7 +2,9 @@
 //! outline — a unit, a circle, a drop — whose face rises in a dome, with a jump-ring bail
 //! at its top. Motifs lie on the domed face.
 
+use std::convert::Infallible;
 use std::f64::consts::{PI, TAU};
+use std::sync::{Arc, Mutex};
 
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
@@ -23,11 +25,42 @@ pub(crate) type FaceTriangulation = (Vec<DVec2>, Vec<[u32; 3]>);
 /// triangulates the same face (the dome followed to the tolerance, a third of a second on
 /// a large pillow pendant), so the second is the first's copy. A few are kept (a studio
 /// builds at the file's tolerance and the preview's).
-static FACES: std::sync::Mutex<Vec<(Vec<u64>, std::sync::Arc<FaceTriangulation>)>> =
-    std::sync::Mutex::new(Vec::new());
+static FACES: Kept<FaceTriangulation> = Mutex::new(Vec::new());
 
-/// How many faces [`FACES`] keeps.
-const FACES_KEPT: usize = 4;
+/// The pillow faces' heights prepared lately ([`Pendant::field`]), by everything but the
+/// tolerance: a build asks for its field for the triangulation, the lift, the packing and
+/// the volume, and a pillow's tabulates its depth (a few hundredths of a second).
+static FIELDS: Kept<HeightField> = Mutex::new(Vec::new());
+
+/// Things made lately, by the key of everything they depend on.
+type Kept<T> = Mutex<Vec<(Vec<u64>, Arc<T>)>>;
+
+/// How many of each [`Kept`] thing is kept.
+const KEPT: usize = 4;
+
+/// What `kept` holds by `key`, or what `make` makes, kept there; `make`'s error as is.
+fn kept_or<T, E>(
+    kept: &Kept<T>,
+    key: Vec<u64>,
+    make: impl FnOnce() -> Result<T, E>,
+) -> Result<Arc<T>, E> {
+    let found = kept.lock().ok().and_then(|all| {
+        all.iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, t)| Arc::clone(t))
+    });
+    if let Some(t) = found {
+        return Ok(t);
+    }
+    let made = Arc::new(make()?);
+    if let Ok(mut all) = kept.lock() {
+        if all.len() >= KEPT {
+            all.remove(0);
+        }
+        all.push((key, Arc::clone(&made)));
+    }
+    Ok(made)
+}
 
 /// A domed pendant plate.
 #[derive(Clone, Debug, PartialEq)]
@@ -147,12 +180,16 @@ impl Pendant {
     /// star-shaped, the profile s(2 − s) of its smooth depth s (as a fraction of the
     /// deepest), a pillow.
     pub fn height_at(&self, p: DVec2) -> f64 {
-        HeightField::of(self).height(p)
+        self.field().height(p)
     }
 
-    /// The face's height prepared for many queries ([`Pendant::height_at`] at each).
-    pub(crate) fn field(&self) -> HeightField {
-        HeightField::of(self)
+    /// The face's height prepared for many queries ([`Pendant::height_at`] at each),
+    /// made once for each face.
+    pub(crate) fn field(&self) -> Arc<HeightField> {
+        let Ok(field) = kept_or(&FIELDS, self.face_key(None), || {
+            Ok::<_, Infallible>(HeightField::of(self))
+        });
+        field
     }
 
     /// The plate's bounds, mm.
@@ -259,30 +296,17 @@ impl Pendant {
     /// The plate's face as [`Pendant::plate_mesh`] triangulates it, in the plate's
     /// plane (counter-clockwise; each point at [`Pendant::height_at`]).
     pub fn face_triangulation(&self, tol: Tolerance) -> Result<FaceTriangulation, SolidError> {
-        let key = self.face_key(tol);
-        let kept = FACES.lock().ok().and_then(|faces| {
-            faces
-                .iter()
-                .find(|(k, _)| *k == key)
-                .map(|(_, f)| std::sync::Arc::clone(f))
-        });
-        if let Some(face) = kept {
-            return Ok((*face).clone());
-        }
-        let made = self.triangulate_face(tol)?;
-        if let Ok(mut faces) = FACES.lock() {
-            if faces.len() >= FACES_KEPT {
-                faces.remove(0);
-            }
-            faces.push((key, std::sync::Arc::new(made.clone())));
-        }
-        Ok(made)
+        kept_or(&FACES, self.face_key(Some(tol)), || {
+            self.triangulate_face(tol)
+        })
+        .map(|face| (*face).clone())
     }
 
-    /// Everything the face's triangulation at `tol` depends on, exactly.
-    fn face_key(&self, tol: Tolerance) -> Vec<u64> {
+    /// Everything the face's height, and with `tol` its triangulation at `tol`, depends
+    /// on, exactly.
+    fn face_key(&self, tol: Option<Tolerance>) -> Vec<u64> {
         let mut key = vec![
-            tol.mm().to_bits(),
+            tol.map_or(u64::MAX, |t| t.mm().to_bits()),
             self.thickness_mm.to_bits(),
             self.dome_mm.to_bits(),
         ];
@@ -496,7 +520,7 @@ impl SmoothRadius {
 pub struct DomeFace {
     pendant: Pendant,
     /// Its height, prepared.
-    field: HeightField,
+    field: Arc<HeightField>,
     lo: DVec2,
     size: DVec2,
     /// For a star-shaped dome, the radius its normals are taken from.

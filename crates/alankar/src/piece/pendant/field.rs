@@ -1,11 +1,15 @@
 //! A pendant's face height prepared for many queries: the dome's triangulation, its
 //! lift, the packing and the normals ask it at tens of thousands of points, and the plain
 //! [`Pendant::height_at`] walks the whole outline at each (for a pillow, the depth's
-//! integral round every edge, with two square roots an edge).
+//! integral round every edge, with two square roots an edge). A pillow's depth is
+//! tabulated once on a grid with its slopes and read back by bicubic Hermite
+//! interpolation away from the outline, where it is smooth; near the outline it is
+//! computed afresh at each point.
 
 use glam::DVec2;
+use rayon::prelude::*;
 
-use crate::geom::Inside;
+use crate::geom::{distance_to_segment, Inside};
 
 use super::Pendant;
 
@@ -31,6 +35,7 @@ enum Rise {
         edges: Vec<Edge>,
         inside: Inside,
         deepest: f64,
+        table: Option<Table>,
     },
 }
 
@@ -47,7 +52,7 @@ impl HeightField {
     pub(crate) fn of(pendant: &Pendant) -> Self {
         let q = &pendant.outline.points;
         let how = match pendant.pole {
-            Some((_, deepest)) => depth_rise(q, deepest),
+            Some((_, deepest)) => depth_rise(q, deepest, true),
             None => {
                 let first = (0..q.len())
                     .min_by(|&a, &b| angle(q[a]).total_cmp(&angle(q[b])))
@@ -73,7 +78,7 @@ impl HeightField {
         HeightField {
             thickness: 0.0,
             dome: 0.0,
-            how: depth_rise(outline, 1.0),
+            how: depth_rise(outline, 1.0, false),
         }
     }
 
@@ -84,13 +89,16 @@ impl HeightField {
                 edges,
                 inside,
                 deepest,
+                table,
             } => {
-                // Flat outside the outline (the face's chart is measured at the bounding
-                // box's middle, which a crescent leaves outside).
-                if !inside.contains(p) {
-                    return self.thickness;
-                }
-                let s = (depth(edges, p, false).0 / deepest).min(1.0);
+                let d = match table.as_ref().and_then(|t| t.at(p, false)) {
+                    Some((d, _)) => d,
+                    // Flat outside the outline (the face's chart is measured at the
+                    // bounding box's middle, which a crescent leaves outside).
+                    None if !inside.contains(p) => return self.thickness,
+                    None => depth(edges, p, false).0,
+                };
+                let s = (d / deepest).min(1.0);
                 self.thickness + self.dome * s * (2.0 - s)
             }
             Rise::Rays { corners } => {
@@ -111,14 +119,16 @@ impl HeightField {
             edges,
             inside,
             deepest,
+            table,
         } = &self.how
         else {
             return None;
         };
-        if !inside.contains(p) {
-            return Some((self.thickness, DVec2::ZERO));
-        }
-        let (d, grad) = depth(edges, p, true);
+        let (d, grad) = match table.as_ref().and_then(|t| t.at(p, true)) {
+            Some(near) => near,
+            None if !inside.contains(p) => return Some((self.thickness, DVec2::ZERO)),
+            None => depth(edges, p, true),
+        };
         let s = d / deepest;
         if s >= 1.0 {
             return Some((self.thickness + self.dome, DVec2::ZERO));
@@ -127,6 +137,26 @@ impl HeightField {
             self.thickness + self.dome * s * (2.0 - s),
             self.dome * (2.0 - 2.0 * s) / deepest * grad,
         ))
+    }
+
+    /// The same field with its depth computed afresh at every point, never read from its
+    /// table: what the table is measured against.
+    #[cfg(test)]
+    pub(crate) fn untabulated(&self) -> Self {
+        let mut plain = self.clone();
+        if let Rise::Depth { table, .. } = &mut plain.how {
+            *table = None;
+        }
+        plain
+    }
+
+    /// How many of the table's cells are read from it (none for a face without one).
+    #[cfg(test)]
+    pub(crate) fn tabulated_cells(&self) -> usize {
+        match &self.how {
+            Rise::Depth { table: Some(t), .. } => t.usable.iter().filter(|&&u| u).count(),
+            _ => 0,
+        }
     }
 
     /// The depth at `p` ([`Pendant::depth_at`]) for a face that rises with it.
@@ -148,22 +178,181 @@ impl HeightField {
     }
 }
 
-/// A face rising with the depth inside the outline `q`, `deepest` its deepest point's.
-fn depth_rise(q: &[DVec2], deepest: f64) -> Rise {
-    Rise::Depth {
-        edges: (0..q.len())
-            .filter_map(|i| {
-                let (start, end) = (q[i], q[(i + 1) % q.len()]);
-                let len = start.distance(end);
-                (len > 0.0).then(|| Edge {
-                    start,
-                    end,
-                    along: (end - start) / len,
-                })
+/// A face rising with the depth inside the outline `q`, `deepest` its deepest point's;
+/// with `tabulated`, its depth tabulated for many queries.
+fn depth_rise(q: &[DVec2], deepest: f64, tabulated: bool) -> Rise {
+    let edges: Vec<Edge> = (0..q.len())
+        .filter_map(|i| {
+            let (start, end) = (q[i], q[(i + 1) % q.len()]);
+            let len = start.distance(end);
+            (len > 0.0).then(|| Edge {
+                start,
+                end,
+                along: (end - start) / len,
             })
-            .collect(),
-        inside: Inside::new(&[q.to_vec()]),
+        })
+        .collect();
+    let inside = Inside::new(&[q.to_vec()]);
+    let table = tabulated.then(|| Table::of(&edges, &inside));
+    Rise::Depth {
+        edges,
+        inside,
         deepest,
+        table,
+    }
+}
+
+/// How many grid steps span a pillow's outline's longer side in its [`Table`].
+const TABLE_STEPS: f64 = 128.0;
+
+/// How far from the outline, in grid steps, a cell's corners must lie to be read from
+/// the [`Table`]: so that all of it lies inside.
+const TABLE_MARGIN: f64 = 1.0;
+
+/// How far a cell's patch may stray from the depth at its middle, mm, for the cell to be
+/// read from the [`Table`] (ten nanometres, a tenth of the finest tolerance a design may
+/// ask, [`crate::geom::Tolerance::MIN_MM`]): the depth creases nowhere inside but bends sharply by the outline's
+/// corners and in its narrows, which the cubic cannot follow.
+const TABLE_ERROR_MM: f64 = 1e-5;
+
+/// A pillow's depth on a square grid over its outline's box: at each node inside the
+/// outline its depth, its slopes times the step and its cross slope (by differences of
+/// the slopes) times the step squared — a bicubic Hermite patch on each cell — and which
+/// cells lie far enough inside to be read from it.
+#[derive(Clone, Debug, PartialEq)]
+struct Table {
+    lo: DVec2,
+    step: f64,
+    /// Nodes along x and along y.
+    nx: usize,
+    ny: usize,
+    /// Row by row (x fastest): depth, ∂x·step, ∂y·step, ∂xy·step².
+    nodes: Vec<[f64; 4]>,
+    /// Row by row, the (nx − 1)(ny − 1) cells.
+    usable: Vec<bool>,
+}
+
+impl Table {
+    /// The depth inside the outline of `edges` tabulated.
+    fn of(edges: &[Edge], inside: &Inside) -> Table {
+        let (lo, hi) = edges.iter().fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(l, h), e| (l.min(e.start), h.max(e.start)),
+        );
+        let step = (hi - lo).max_element() / TABLE_STEPS;
+        let lo = lo - DVec2::splat(step);
+        let (nx, ny) = (
+            ((hi.x - lo.x) / step).ceil() as usize + 2,
+            ((hi.y - lo.y) / step).ceil() as usize + 2,
+        );
+        let margin = TABLE_MARGIN * step;
+        // Each node's depth and slopes where it lies inside and clear of the outline.
+        let exact: Vec<Option<(f64, DVec2)>> = (0..nx * ny)
+            .into_par_iter()
+            .with_min_len(64)
+            .map(|k| {
+                let p = lo + step * DVec2::new((k % nx) as f64, (k / nx) as f64);
+                let clear = edges
+                    .iter()
+                    .all(|e| distance_to_segment(p, e.start, e.end) >= margin);
+                (clear && inside.contains(p)).then(|| depth(edges, p, true))
+            })
+            .collect();
+        let at = |i: usize, j: usize| exact[j * nx + i];
+        let mut nodes = vec![[f64::NAN; 4]; nx * ny];
+        for j in 1..ny - 1 {
+            for i in 1..nx - 1 {
+                let (Some((d, g)), Some(w), Some(e), Some(s), Some(n)) = (
+                    at(i, j),
+                    at(i - 1, j),
+                    at(i + 1, j),
+                    at(i, j - 1),
+                    at(i, j + 1),
+                ) else {
+                    continue;
+                };
+                let cross = ((n.1.x - s.1.x) + (e.1.y - w.1.y)) / 4.0 * step;
+                nodes[j * nx + i] = [d, g.x * step, g.y * step, cross];
+            }
+        }
+        let mut table = Table {
+            lo,
+            step,
+            nx,
+            ny,
+            nodes,
+            usable: vec![true; (nx - 1) * (ny - 1)],
+        };
+        // A cell is read from the table where its corners are tabulated and its patch
+        // meets the depth at its middle (where a cubic's error is largest) within
+        // TABLE_ERROR_MM.
+        table.usable = (0..(nx - 1) * (ny - 1))
+            .into_par_iter()
+            .with_min_len(64)
+            .map(|c| {
+                let (i, j) = (c % (nx - 1), c / (nx - 1));
+                let corners = [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)];
+                if corners
+                    .iter()
+                    .any(|&(a, b)| table.nodes[b * nx + a][0].is_nan())
+                {
+                    return false;
+                }
+                let mid = lo + step * DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
+                table
+                    .at(mid, false)
+                    .is_some_and(|(d, _)| (d - depth(edges, mid, false).0).abs() < TABLE_ERROR_MM)
+            })
+            .collect();
+        table
+    }
+
+    /// The depth at `p` and, with `slope`, its gradient, where `p` lies in a cell read
+    /// from the table (every such cell lies inside the outline).
+    fn at(&self, p: DVec2, slope: bool) -> Option<(f64, DVec2)> {
+        let g = (p - self.lo) / self.step;
+        let (i, j) = (g.x.floor(), g.y.floor());
+        if !(i >= 0.0 && j >= 0.0 && i < (self.nx - 1) as f64 && j < (self.ny - 1) as f64) {
+            return None;
+        }
+        let (i, j) = (i as usize, j as usize);
+        if !self.usable[j * (self.nx - 1) + i] {
+            return None;
+        }
+        let (s, t) = (g.x - i as f64, g.y - j as f64);
+        // Hermite's value and slope bases at 0 and 1, and their derivatives.
+        let basis = |s: f64| {
+            let (s2, s3) = (s * s, s * s * s);
+            (
+                [2.0 * s3 - 3.0 * s2 + 1.0, -2.0 * s3 + 3.0 * s2],
+                [s3 - 2.0 * s2 + s, s3 - s2],
+                [6.0 * s2 - 6.0 * s, -6.0 * s2 + 6.0 * s],
+                [3.0 * s2 - 4.0 * s + 1.0, 3.0 * s2 - 2.0 * s],
+            )
+        };
+        let (hs, gs, dhs, dgs) = basis(s);
+        let (ht, gt, dht, dgt) = basis(t);
+        let (mut d, mut ds, mut dt) = (0.0, 0.0, 0.0);
+        for b in 0..2 {
+            for a in 0..2 {
+                let [f, fx, fy, fxy] = self.nodes[(j + b) * self.nx + i + a];
+                d += f * hs[a] * ht[b]
+                    + fx * gs[a] * ht[b]
+                    + fy * hs[a] * gt[b]
+                    + fxy * gs[a] * gt[b];
+                if slope {
+                    ds += f * dhs[a] * ht[b]
+                        + fx * dgs[a] * ht[b]
+                        + fy * dhs[a] * gt[b]
+                        + fxy * dgs[a] * gt[b];
+                    dt += f * hs[a] * dht[b]
+                        + fx * gs[a] * dht[b]
+                        + fy * hs[a] * dgt[b]
+                        + fxy * gs[a] * dgt[b];
+                }
+            }
+        }
+        Some((d, DVec2::new(ds, dt) / self.step))
     }
 }
 

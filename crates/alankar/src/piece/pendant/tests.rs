@@ -288,6 +288,42 @@ fn a_pillows_slope_in_closed_form_is_its_heights_difference_quotient() {
 }
 
 #[test]
+fn a_pillows_tabulated_height_and_slope_are_its_exact_ones() {
+    let p = chand_pillow();
+    let field = p.field();
+    let exact = field.untabulated();
+    assert!(
+        field.tabulated_cells() > 2000,
+        "{} cells",
+        field.tabulated_cells()
+    );
+    let (lo, hi) = p.bounds();
+    let (mut worst, mut worst_slope, mut read) = (0.0f64, 0.0f64, 0);
+    let n = 300;
+    for i in 0..n {
+        for j in 0..n {
+            let q = lo
+                + (hi - lo)
+                    * DVec2::new((i as f64 + 0.37) / n as f64, (j as f64 + 0.61) / n as f64);
+            let (h, slope) = field.height_and_slope(q).unwrap();
+            let (want, want_slope) = exact.height_and_slope(q).unwrap();
+            if h != want {
+                read += 1;
+            }
+            worst = worst.max((h - want).abs());
+            worst_slope = worst_slope.max((slope - want_slope).length());
+            assert!((field.height(q) - h).abs() < 1e-12);
+        }
+    }
+    eprintln!(
+        "{read} points read from the table; worst height {worst:e} mm, slope {worst_slope:e}"
+    );
+    assert!(read > 10_000, "{read} points read from the table");
+    assert!(worst < 3e-5, "height off by {worst:e} mm");
+    assert!(worst_slope < 1e-3, "slope off by {worst_slope:e}");
+}
+
+#[test]
 fn a_star_shaped_faces_field_meets_the_outline_where_every_edge_is_tried() {
     let spec = crate::units::UnitSpec::new("bund", 22.0);
     let outline = crate::units::profile(&spec)
