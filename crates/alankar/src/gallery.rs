@@ -505,7 +505,7 @@ pub fn variations_within(
         .collect();
     within.cancel.check().map_err(|_| GalleryError::Cancelled)?;
     // No two alike: a later variation that repeats an earlier one's shape draws again.
-    let mut seen = std::collections::HashSet::new();
+    let mut seen = crate::hash::HashSet::default();
     seen.insert(shape(&base));
     for (i, slot) in found.iter_mut().enumerate() {
         loop {
@@ -545,7 +545,7 @@ mod tests {
         let v = variations(text, "t.toml", 8, 11, &|| {}).unwrap();
         assert_eq!(v.len(), 8);
         let class = |name: &str| units::profile(&UnitSpec::new(name, 2.0)).unwrap().symmetry;
-        let mut shapes = std::collections::HashSet::new();
+        let mut shapes = crate::hash::HashSet::default();
         let mut swaps = 0;
         for x in &v {
             assert!(x.built.report.checks.is_valid());

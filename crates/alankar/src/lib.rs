@@ -50,6 +50,7 @@ mod finish;
 pub mod flat;
 pub mod gallery;
 mod geom;
+mod hash;
 pub mod import;
 mod input;
 pub mod layout;

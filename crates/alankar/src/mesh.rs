@@ -1,6 +1,6 @@
 //! The triangle mesh every solid is handed around as.
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use glam::DVec3;
 
@@ -101,7 +101,8 @@ impl Mesh {
     /// The mesh as a file holds it: every coordinate rounded to f32, and vertices at the
     /// same rounded position merged (as STL readers do), unused vertices dropped.
     pub fn as_written(&self) -> Mesh {
-        let mut index: HashMap<[u32; 3], u32> = HashMap::with_capacity(self.vertices.len());
+        let mut index: HashMap<[u32; 3], u32> =
+            HashMap::with_capacity_and_hasher(self.vertices.len(), Default::default());
         let mut vertices = Vec::with_capacity(self.vertices.len());
         let mut remap = vec![u32::MAX; self.vertices.len()];
         for t in &self.triangles {

@@ -5,7 +5,7 @@
 //! decided exactly on the coordinates given; run it on [`Mesh::as_written`] to check
 //! what a file will hold.
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
@@ -92,7 +92,7 @@ impl MeshChecks {
 
 /// The edges of `mesh` with a single triangle (the rims of its holes), as vertex pairs.
 pub fn open_edges(mesh: &Mesh) -> Vec<(u32, u32)> {
-    let mut count: HashMap<(u32, u32), (u32, (u32, u32))> = HashMap::new();
+    let mut count: HashMap<(u32, u32), (u32, (u32, u32))> = HashMap::default();
     for t in &mesh.triangles {
         for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
             count.entry((a.min(b), a.max(b))).or_insert((0, (a, b))).0 += 1;
@@ -171,7 +171,7 @@ pub(super) fn check_and_clashes(mesh: &Mesh) -> (MeshChecks, Vec<(u32, u32)>) {
 fn edge_checks(mesh: &Mesh, r: &mut MeshChecks) {
     // undirected edge → (forward uses, backward uses), forward meaning low → high index.
     let mut edges: HashMap<(u32, u32), (u32, u32)> =
-        HashMap::with_capacity(mesh.triangles.len() * 3 / 2);
+        HashMap::with_capacity_and_hasher(mesh.triangles.len() * 3 / 2, Default::default());
     for t in &mesh.triangles {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);

@@ -6,7 +6,7 @@
 //! and keeps it a closed, oriented manifold; what it hands back is checked by
 //! [`super::check()`] like any other mesh.
 
-use std::collections::HashSet;
+use crate::hash::HashSet;
 
 use glam::DVec3;
 use rayon::prelude::*;
@@ -233,7 +233,7 @@ fn flip_long_edges(mut mesh: Mesh, triangles: Vec<usize>) -> (Mesh, Vec<Box3>) {
             listed[v as usize] = true;
         }
     }
-    let mut around: std::collections::HashMap<u32, Vec<usize>> = Default::default();
+    let mut around: crate::hash::HashMap<u32, Vec<usize>> = Default::default();
     for (k, tri) in mesh.triangles.iter().enumerate() {
         for &v in tri {
             if listed[v as usize] {
@@ -241,7 +241,7 @@ fn flip_long_edges(mut mesh: Mesh, triangles: Vec<usize>) -> (Mesh, Vec<Box3>) {
             }
         }
     }
-    let mut touched = HashSet::new();
+    let mut touched = HashSet::default();
     let mut changed = Vec::new();
     for t in triangles {
         let tri = mesh.triangles[t];
@@ -295,7 +295,7 @@ mod tests {
     /// A closed grid-faceted box (n × n quads a side) of size `s`, at `at`.
     fn boxed(n: usize, s: f64, at: DVec3) -> Mesh {
         let mut m = Mesh::default();
-        let mut index = std::collections::HashMap::new();
+        let mut index = crate::hash::HashMap::default();
         let mut vertex = |m: &mut Mesh, q: [i64; 3]| -> u32 {
             *index.entry(q).or_insert_with(|| {
                 m.vertices

@@ -6,7 +6,7 @@
 //! edges are flipped until every interior edge is Delaunay in 3D (its two opposite angles,
 //! measured on the surface's triangles, sum to at most π) — the metric taken into account.
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use glam::{DVec2, DVec3};
 use spade::handles::FixedVertexHandle;
@@ -156,7 +156,7 @@ impl Triangulation {
         triangles: Vec<[u32; 3]>,
         diameter: impl Fn(DVec3) -> f64,
     ) -> Self {
-        let mut uses: HashMap<(u32, u32), u32> = HashMap::new();
+        let mut uses: HashMap<(u32, u32), u32> = HashMap::default();
         for t in &triangles {
             for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
                 *uses.entry((a.min(b), a.max(b))).or_default() += 1;
@@ -409,7 +409,7 @@ pub fn triangulate(domain: &Domain, bubbles: &[Bubble]) -> Triangulation {
             && py.is_none_or(|p| c.y >= lo.y && c.y < lo.y + p)
     };
     let mut triangles: Vec<[u32; 3]> = Vec::new();
-    let mut seen = std::collections::HashSet::new();
+    let mut seen = crate::hash::HashSet::default();
     for f in cdt.inner_faces() {
         let v = f.vertices();
         let cs = v.map(|h| {
@@ -542,20 +542,20 @@ fn triangulate_sphere(bubbles: &[Bubble], face: &dyn super::Face) -> Triangulati
 /// Closes each loop of boundary edges (the hole round the sphere's projection centre)
 /// with a fan from its first vertex; the flips then make it Delaunay.
 fn cap_holes(triangles: &mut Vec<[u32; 3]>) {
-    let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut directed: HashMap<(u32, u32), usize> = HashMap::default();
     for t in triangles.iter() {
         for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
             *directed.entry((a, b)).or_default() += 1;
         }
     }
     // Boundary edges run a → b with no b → a; the hole's loop runs b → a.
-    let mut next: HashMap<u32, u32> = HashMap::new();
+    let mut next: HashMap<u32, u32> = HashMap::default();
     for &(a, b) in directed.keys() {
         if !directed.contains_key(&(b, a)) {
             next.insert(b, a);
         }
     }
-    let mut done = std::collections::HashSet::new();
+    let mut done = crate::hash::HashSet::default();
     let mut starts: Vec<u32> = next.keys().copied().collect();
     starts.sort_unstable();
     for start in starts {
@@ -585,9 +585,10 @@ fn cap_holes(triangles: &mut Vec<[u32; 3]>) {
 /// skipped).
 fn flip_to_delaunay(triangles: &mut [[u32; 3]], points: &[DVec3]) {
     let key = |a: u32, b: u32| (a.min(b), a.max(b));
-    let mut by_edge: HashMap<(u32, u32), [u32; 2]> = HashMap::with_capacity(triangles.len() * 2);
+    let mut by_edge: HashMap<(u32, u32), [u32; 2]> =
+        HashMap::with_capacity_and_hasher(triangles.len() * 2, Default::default());
     // Edges in more than two triangles (where a cap or a seam met badly) are never flipped.
-    let mut crowded = std::collections::HashSet::new();
+    let mut crowded = crate::hash::HashSet::default();
     for (k, t) in triangles.iter().enumerate() {
         for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
             let e = by_edge.entry(key(a, b)).or_insert([u32::MAX; 2]);

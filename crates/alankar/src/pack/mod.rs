@@ -361,7 +361,7 @@ mod tests {
     /// once, and the Euler characteristic of the surface: an oriented surface of the
     /// right topology.
     fn assert_surface(name: &str, p: &Packing, t: &Triangulation, euler: i64) {
-        let mut uses: std::collections::HashMap<(u32, u32), i32> = Default::default();
+        let mut uses: crate::hash::HashMap<(u32, u32), i32> = Default::default();
         for tr in &t.triangles {
             for (a, b) in [(tr[0], tr[1]), (tr[1], tr[2]), (tr[2], tr[0])] {
                 *uses.entry((a, b)).or_default() += 1;

@@ -13,7 +13,7 @@ pub(super) fn quadtree_start(face: &dyn Face, size: &dyn Fn(DVec3) -> f64) -> Ve
     let (lo, hi) = face.chart_box();
     let (px, py) = face.periods();
     let mut out = Vec::new();
-    let mut arcs: std::collections::HashMap<u64, Vec<f64>> = std::collections::HashMap::new();
+    let mut arcs: crate::hash::HashMap<u64, Vec<f64>> = crate::hash::HashMap::default();
     let mut stack = vec![(lo, hi, 0u32)];
     while let Some((a, b, depth)) = stack.pop() {
         let mid = 0.5 * (a + b);

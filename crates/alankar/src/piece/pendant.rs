@@ -283,7 +283,7 @@ impl Pendant {
     /// and two to each edge round the outline.
     pub fn plate_triangles(&self, tol: Tolerance) -> Result<usize, SolidError> {
         let (_, tris) = self.face_triangulation(tol)?;
-        let directed: std::collections::HashSet<(u32, u32)> = tris
+        let directed: crate::hash::HashSet<(u32, u32)> = tris
             .iter()
             .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
             .collect();

@@ -30,7 +30,7 @@ fn bundled(name: &str) -> Design {
 
 /// V − E + F: 2 for a sphere, less 2 for every hole through the solid.
 fn euler(mesh: &Mesh) -> i64 {
-    let edges: std::collections::HashSet<(u32, u32)> = mesh
+    let edges: crate::hash::HashSet<(u32, u32)> = mesh
         .triangles
         .iter()
         .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])

@@ -12,7 +12,7 @@
 //! (`None`: motifs overlapping across groups or touching, a motif on the seam all round,
 //! or on an edge).
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use glam::{DVec2, DVec3};
 

@@ -5,7 +5,7 @@
 //! undercut (it is widest above the face when sunk less than half) is kept, as a
 //! granulated bead's is; no boolean joins it.
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use glam::DVec3;
 

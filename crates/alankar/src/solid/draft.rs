@@ -3,8 +3,8 @@
 //! domed plate's face — is within the tolerance of linear on every triangle, split until
 //! it is.
 
+use crate::hash::HashSet;
 use rayon::prelude::*;
-use std::collections::HashSet;
 
 use glam::DVec2;
 use spade::{Point2, Triangulation};
@@ -91,7 +91,7 @@ pub(crate) fn drafted(
     // cell of that size its box, grown by the inset, covers, so a point's own cell holds
     // every segment that matters to it (none: the full height).
     let cell = |p: DVec2| ((p.x / inset).floor() as i64, (p.y / inset).floor() as i64);
-    let mut near: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    let mut near: crate::hash::HashMap<(i64, i64), Vec<usize>> = Default::default();
     for (k, &(a, b)) in segments.iter().enumerate() {
         let (lo, hi) = (cell(a.min(b) - inset), cell(a.max(b) + inset));
         for i in lo.0..=hi.0 {
@@ -140,7 +140,7 @@ pub(super) fn follow(
     let mut z: Vec<f64> = Vec::new();
     // Triangles already found within the tolerance: an insertion changes only the
     // triangles round it, so each pass tests only the new ones.
-    let mut good: HashSet<[u32; 3]> = HashSet::new();
+    let mut good: HashSet<[u32; 3]> = HashSet::default();
     // Each constraint edge judged once, outline or not (a constraint keeps its two
     // vertices as points are inserted).
     let mut judged: Vec<Option<bool>> = Vec::new();

@@ -6,7 +6,7 @@
 //! the vertices of facets it does not cut). The kernel's time goes with its operands'
 //! size: a jhumka of 47,000 triangles took 50 ms to import; its crown, a few hundred.
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use glam::{DVec2, DVec3};
 use spade::Triangulation;
@@ -107,10 +107,10 @@ impl Cut {
             end: Vec::new(),
             rest: Vec::new(),
             rim: Vec::new(),
-            on_plane: HashMap::new(),
+            on_plane: HashMap::default(),
             dir,
         };
-        let mut crossings: HashMap<(u32, u32), u32> = HashMap::new();
+        let mut crossings: HashMap<(u32, u32), u32> = HashMap::default();
         let mut crossing = |cut: &mut Cut, a: u32, b: u32| -> u32 {
             let key = (a.min(b), a.max(b));
             *crossings.entry(key).or_insert_with(|| {
@@ -158,7 +158,7 @@ impl Cut {
     /// away from the end. None where the outlines cross or meet (a solid cut by a plane
     /// never does so; rounding could).
     fn lid(&self) -> Option<Vec<[u32; 3]>> {
-        let mut local: HashMap<u32, usize> = HashMap::new();
+        let mut local: HashMap<u32, usize> = HashMap::default();
         let mut points = Vec::new();
         let mut edges = Vec::new();
         let mut index = |v: u32, points: &mut Vec<_>| {

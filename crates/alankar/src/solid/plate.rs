@@ -10,7 +10,7 @@
 //! cannot be built so (motifs that overlap or touch, or that reach the rim), and the
 //! caller falls back to the booleans.
 
-use std::collections::{HashMap, HashSet};
+use crate::hash::{HashMap, HashSet};
 
 use glam::{DVec2, DVec3};
 use spade::handles::FixedVertexHandle;
@@ -167,7 +167,7 @@ pub(crate) fn plate_relief(
 /// found by point location), and its rim: the edges of one triangle, interior on the
 /// left.
 fn plain_face(plate: &Plate) -> Option<(Cdt, Vec<(u32, u32)>)> {
-    let mut uses: HashMap<(u32, u32), u32> = HashMap::new();
+    let mut uses: HashMap<(u32, u32), u32> = HashMap::default();
     for t in plate.triangles {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
@@ -304,7 +304,7 @@ fn with_back(
     through: &[(u32, u32)],
 ) -> Option<()> {
     let mut back_points: Vec<DVec2> = Vec::new();
-    let mut index: HashMap<(u64, u64), usize> = HashMap::new();
+    let mut index: HashMap<(u64, u64), usize> = HashMap::default();
     let mut at = |v: u32| -> usize {
         let p = points[v as usize];
         *index
@@ -376,7 +376,7 @@ impl<'a> Near<'a> {
             });
         let area = ((hi - lo).x * (hi - lo).y).max(1e-6);
         let cell = (area / points.len().max(1) as f64).sqrt().max(1e-3);
-        let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+        let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::default();
         for (i, p) in points.iter().enumerate() {
             buckets.entry(Self::key(*p, cell)).or_default().push(i);
         }

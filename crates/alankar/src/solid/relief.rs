@@ -2,7 +2,7 @@
 //! surface) triangulated, refined so each facet stays within tolerance of the curved
 //! surface, and extruded between two offsets along the surface normal.
 
-use std::collections::HashSet;
+use crate::hash::HashSet;
 
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
@@ -173,7 +173,7 @@ pub(crate) fn extrude_wrapped(
     };
     let mut points: Vec<DVec2> = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::new();
-    let mut on_cut: std::collections::HashMap<(usize, u64), u32> = Default::default();
+    let mut on_cut: crate::hash::HashMap<(usize, u64), u32> = Default::default();
     for shape in cut {
         let rings: Shape = shape
             .iter()

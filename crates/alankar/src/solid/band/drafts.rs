@@ -4,7 +4,7 @@
 //! ([`drafted`]) — set into the face's, point for point along its outline: no wall, the
 //! slope is the wall.
 
-use std::collections::{HashMap, HashSet};
+use crate::hash::{HashMap, HashSet};
 
 use rayon::prelude::*;
 
@@ -40,11 +40,11 @@ pub(super) fn drafts(placed: &mut [Placed]) -> Option<Vec<Option<Drafted>>> {
 /// `None` where two loops share a point.
 fn boundary(d: &Drafted) -> Option<Shape> {
     let edges = |t: &[u32; 3]| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])];
-    let mut uses: HashMap<(u32, u32), u32> = HashMap::new();
+    let mut uses: HashMap<(u32, u32), u32> = HashMap::default();
     for (a, b) in d.triangles.iter().flat_map(edges) {
         *uses.entry((a.min(b), a.max(b))).or_default() += 1;
     }
-    let mut next: HashMap<u32, u32> = HashMap::new();
+    let mut next: HashMap<u32, u32> = HashMap::default();
     for (a, b) in d.triangles.iter().flat_map(edges) {
         if uses[&(a.min(b), a.max(b))] == 1 && next.insert(a, b).is_some() {
             return None;
@@ -52,7 +52,7 @@ fn boundary(d: &Drafted) -> Option<Shape> {
     }
     let mut starts: Vec<u32> = next.keys().copied().collect();
     starts.sort_unstable();
-    let mut seen = HashSet::new();
+    let mut seen = HashSet::default();
     let mut loops = Vec::new();
     for s in starts {
         if seen.contains(&s) {

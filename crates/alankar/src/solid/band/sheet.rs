@@ -50,7 +50,7 @@ impl Sheet {
         let mut edges = Vec::new();
         // Outline edges in order (the mesh is the same on every run), and as a set.
         let mut outline_edges = Vec::new();
-        let mut outline = std::collections::HashSet::new();
+        let mut outline = crate::hash::HashSet::default();
         // The facet line a value lies on, if any.
         let line_at = |lines: &[f64], x: f64| {
             let k = lines.partition_point(|&c| c < x);
@@ -202,7 +202,7 @@ impl Sheet {
 pub(crate) fn label_faces(
     cdt: &Cdt,
     regions: &[Outline<'_>],
-    outline: &std::collections::HashSet<(u32, u32)>,
+    outline: &crate::hash::HashSet<(u32, u32)>,
 ) -> Vec<u32> {
     const UNSET: u32 = u32::MAX - 1;
     let mut label = vec![UNSET; cdt.num_all_faces()];
@@ -213,7 +213,7 @@ pub(crate) fn label_faces(
         .map(|r| r.2.x - r.1.x)
         .fold(0.0, f64::max)
         .max(1e-6);
-    let mut columns: HashMap<i64, Vec<u32>> = HashMap::new();
+    let mut columns: HashMap<i64, Vec<u32>> = HashMap::default();
     for (i, (_, lo, hi)) in regions.iter().enumerate() {
         let (c0, c1) = (
             ((lo.x - x0) / span).floor() as i64,
