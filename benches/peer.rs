@@ -15,6 +15,10 @@ use std::time::Instant;
 
 use alankar::{design, export, pipeline, sheet};
 
+/// The command line's allocator, so "ours" is what a command takes.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The peer's job: the band (a straight one, or a ring's section of two arcs) and every
 /// laid outline with its extent along the face's normals.
 fn job(d: &design::Design) -> serde_json::Value {
