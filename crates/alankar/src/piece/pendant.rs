@@ -548,20 +548,17 @@ impl Surface for DomeFace {
         DVec3::new(p.x, p.y, self.field.height(p))
     }
 
-    /// For a face that rises with the depth, the height and its slope from one walk
-    /// round the outline, not one for the point and one for the normal.
+    /// For a face that rises with the depth, the height and its slope from one
+    /// evaluation of the depth, not one for the point and one for the normal.
     fn offset_point(&self, uv: DVec2, h: f64) -> DVec3 {
         let p = self.xy(uv);
-        match self.smooth {
-            None => match self.field.height_and_slope(p) {
-                Some((height, slope)) => {
-                    let (su, sv) = self.along(slope);
-                    DVec3::new(p.x, p.y, height) + h * su.cross(sv).normalize_or_zero()
-                }
-                None => self.point(uv) + h * self.normal(uv),
-            },
-            Some(_) => self.point(uv) + h * self.normal(uv),
+        if self.smooth.is_none() {
+            if let Some((height, slope)) = self.field.height_and_slope(p) {
+                let (su, sv) = self.along(slope);
+                return DVec3::new(p.x, p.y, height) + h * su.cross(sv).normalize_or_zero();
+            }
         }
+        self.point(uv) + h * self.normal(uv)
     }
 
     /// For a star-shaped dome, the normal of the dome t + d(1 − r²/R(θ)²) over the

@@ -9,7 +9,7 @@
 use crate::hash::HashMap;
 
 use glam::{DVec2, DVec3};
-use spade::Triangulation;
+use spade::{Point2, Triangulation};
 
 use super::draft::parity_fill;
 use super::relief::{pt, Cdt};
@@ -47,7 +47,7 @@ pub(crate) fn union_at_end(mesh: &Mesh, body: &Mesh) -> Option<Mesh> {
     if crate::check::shell_bounds(&joined).len() != 1 {
         return None;
     }
-    cut.put_back(&joined, dir, at)
+    cut.put_back(&joined)
 }
 
 /// The plane: a unit axis pointing to `body` and the offset along it, clear of `body`
@@ -95,8 +95,9 @@ struct Cut {
     rim: Vec<(u32, u32)>,
     /// Each crossing point by its position in the plane's two other coordinates.
     on_plane: HashMap<(u64, u64), u32>,
-    /// The axis the plane is across.
+    /// The axis the plane is across, and where along it.
     dir: DVec3,
+    at: f64,
 }
 
 impl Cut {
@@ -109,17 +110,18 @@ impl Cut {
             rim: Vec::new(),
             on_plane: HashMap::default(),
             dir,
+            at,
         };
         let mut crossings: HashMap<(u32, u32), u32> = HashMap::default();
         let mut crossing = |cut: &mut Cut, a: u32, b: u32| -> u32 {
-            let key = (a.min(b), a.max(b));
-            *crossings.entry(key).or_insert_with(|| {
-                let (p, q) = (cut.vertices[key.0 as usize], cut.vertices[key.1 as usize]);
-                let (dp, dq) = (d[key.0 as usize], d[key.1 as usize]);
+            let edge = (a.min(b), a.max(b));
+            *crossings.entry(edge).or_insert_with(|| {
+                let (p, q) = (cut.vertices[edge.0 as usize], cut.vertices[edge.1 as usize]);
+                let (dp, dq) = (d[edge.0 as usize], d[edge.1 as usize]);
                 let x = p + (q - p) * (dp / (dp - dq));
                 cut.vertices.push(x);
                 let i = cut.vertices.len() as u32 - 1;
-                cut.on_plane.insert(cut.key(x), i);
+                cut.on_plane.insert(key(dir, x), i);
                 i
             })
         };
@@ -148,10 +150,6 @@ impl Cut {
             }
         }
         cut
-    }
-
-    fn key(&self, p: DVec3) -> (u64, u64) {
-        key(self.dir, p)
     }
 
     /// The lid closing the end: the cut's outlines triangulated on the plane, facing
@@ -192,8 +190,7 @@ impl Cut {
             }
             let mut t = [0u32; 3];
             for (slot, v) in t.iter_mut().zip(f.vertices()) {
-                let p = v.position();
-                *slot = *self.on_plane.get(&(p.x.to_bits(), p.y.to_bits()))?;
+                *slot = *self.on_plane.get(&bits(v.position()))?;
             }
             let [a, b, c] = t.map(|i| self.vertices[i as usize]);
             if (b - a).cross(c - a).dot(self.dir) > 0.0 {
@@ -207,7 +204,8 @@ impl Cut {
     /// The rest with `joined` (the end with its lid, unioned) put back on it: the lid's
     /// triangles dropped, every vertex of `joined` on the plane taken as the crossing
     /// point there. None where one is not a crossing point.
-    fn put_back(self, joined: &Mesh, dir: DVec3, at: f64) -> Option<Mesh> {
+    fn put_back(self, joined: &Mesh) -> Option<Mesh> {
+        let (dir, at) = (self.dir, self.at);
         let on = |p: DVec3| (p.dot(dir) - at).abs() < ON_MM;
         let mut vertices = self.vertices;
         let mut at_index = vec![u32::MAX; joined.vertices.len()];
@@ -254,7 +252,11 @@ fn flat(dir: DVec3, p: DVec3) -> DVec2 {
 
 /// A point on the plane across `dir`, as its triangulation holds it, to look it up by.
 fn key(dir: DVec3, p: DVec3) -> (u64, u64) {
-    let q = pt(flat(dir, p));
+    bits(pt(flat(dir, p)))
+}
+
+/// A point of the lid's triangulation, to look it up by.
+fn bits(q: Point2<f64>) -> (u64, u64) {
     (q.x.to_bits(), q.y.to_bits())
 }
 

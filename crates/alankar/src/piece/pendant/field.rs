@@ -211,8 +211,8 @@ const TABLE_MARGIN: f64 = 1.0;
 
 /// How far a cell's patch may stray from the depth at its middle, mm, for the cell to be
 /// read from the [`Table`] (ten nanometres, a tenth of the finest tolerance a design may
-/// ask, [`crate::geom::Tolerance::MIN_MM`]): the depth creases nowhere inside but bends sharply by the outline's
-/// corners and in its narrows, which the cubic cannot follow.
+/// ask, [`crate::geom::Tolerance::MIN_MM`]): the depth creases nowhere inside but bends
+/// sharply by the outline's corners and in its narrows, which the cubic cannot follow.
 const TABLE_ERROR_MM: f64 = 1e-5;
 
 /// A pillow's depth on a square grid over its outline's box: at each node inside the
@@ -281,7 +281,7 @@ impl Table {
             nx,
             ny,
             nodes,
-            usable: vec![true; (nx - 1) * (ny - 1)],
+            usable: Vec::new(),
         };
         // A cell is read from the table where its corners are tabulated and its patch
         // meets the depth at its middle (where a cubic's error is largest) within
@@ -299,9 +299,8 @@ impl Table {
                     return false;
                 }
                 let mid = lo + step * DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
-                table
-                    .at(mid, false)
-                    .is_some_and(|(d, _)| (d - depth(edges, mid, false).0).abs() < TABLE_ERROR_MM)
+                let (d, _) = table.patch((i, j), DVec2::splat(0.5), false);
+                (d - depth(edges, mid, false).0).abs() < TABLE_ERROR_MM
             })
             .collect();
         table
@@ -319,7 +318,13 @@ impl Table {
         if !self.usable[j * (self.nx - 1) + i] {
             return None;
         }
-        let (s, t) = (g.x - i as f64, g.y - j as f64);
+        Some(self.patch((i, j), g - DVec2::new(i as f64, j as f64), slope))
+    }
+
+    /// Cell `(i, j)`'s patch at `local` within it (each coordinate from 0 to 1): the depth
+    /// and, with `slope`, its gradient.
+    fn patch(&self, (i, j): (usize, usize), local: DVec2, slope: bool) -> (f64, DVec2) {
+        let (s, t) = (local.x, local.y);
         // Hermite's value and slope bases at 0 and 1, and their derivatives.
         let basis = |s: f64| {
             let (s2, s3) = (s * s, s * s * s);
@@ -352,7 +357,7 @@ impl Table {
                 }
             }
         }
-        Some((d, DVec2::new(ds, dt) / self.step))
+        (d, DVec2::new(ds, dt) / self.step)
     }
 }
 
