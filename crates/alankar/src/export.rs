@@ -133,8 +133,8 @@ pub fn write_solid(
     checks: &MeshChecks,
     meta: &Meta,
 ) -> Result<(), ExportError> {
-    let bytes = solid_bytes(&path.display().to_string(), format, mesh, checks, meta)?;
-    write_bytes(path, &bytes)
+    refuse_invalid(&path.display().to_string(), mesh, checks)?;
+    write_atomically(path, |w| write_format(w, format, mesh, meta))
 }
 
 /// The file `name` of the checked solid `mesh` in `format`, as bytes (for a file, or a
@@ -146,32 +146,48 @@ pub fn solid_bytes(
     checks: &MeshChecks,
     meta: &Meta,
 ) -> Result<Vec<u8>, ExportError> {
-    if !checks.is_valid() || checks.triangles != mesh.triangles.len() {
-        return Err(ExportError::Invalid {
-            path: name.to_string(),
-            problems: if checks.triangles != mesh.triangles.len() {
-                format!(
-                    "checked {} triangles, not these {}",
-                    checks.triangles,
-                    mesh.triangles.len()
-                )
-            } else {
-                checks.problems()
-            },
-        });
-    }
-    let io = |cause: std::io::Error| ExportError::Io {
+    refuse_invalid(name, mesh, checks)?;
+    let mut out = Vec::new();
+    write_format(&mut out, format, mesh, meta).map_err(|cause| ExportError::Io {
         path: name.to_string(),
         cause,
-    };
-    let mut out = Vec::new();
-    match format {
-        Format::Stl => write_stl(&mut out, mesh).map_err(io)?,
-        Format::StlAscii => write_stl_ascii(&mut out, mesh, &meta.name).map_err(io)?,
-        Format::Obj => write_obj(&mut out, mesh, meta).map_err(io)?,
-        Format::ThreeMf => out = three_mf(mesh, meta).map_err(|e| io(std::io::Error::other(e)))?,
-    }
+    })?;
     Ok(out)
+}
+
+/// Refuses the file `name` of `mesh` unless `checks` is the checker's verdict of a
+/// valid solid on its triangles.
+fn refuse_invalid(name: &str, mesh: &Mesh, checks: &MeshChecks) -> Result<(), ExportError> {
+    if checks.is_valid() && checks.triangles == mesh.triangles.len() {
+        return Ok(());
+    }
+    Err(ExportError::Invalid {
+        path: name.to_string(),
+        problems: if checks.triangles != mesh.triangles.len() {
+            format!(
+                "checked {} triangles, not these {}",
+                checks.triangles,
+                mesh.triangles.len()
+            )
+        } else {
+            checks.problems()
+        },
+    })
+}
+
+/// `mesh` in `format`, streamed into `w`.
+fn write_format(
+    w: &mut dyn Write,
+    format: Format,
+    mesh: &Mesh,
+    meta: &Meta,
+) -> std::io::Result<()> {
+    match format {
+        Format::Stl => write_stl(w, mesh),
+        Format::StlAscii => write_stl_ascii(w, mesh, &meta.name),
+        Format::Obj => write_obj(w, mesh, meta),
+        Format::ThreeMf => w.write_all(&three_mf(mesh, meta).map_err(std::io::Error::other)?),
+    }
 }
 
 /// Writes `bytes` to `path` atomically.

@@ -41,6 +41,7 @@ pub(crate) struct Bvh {
     nodes: Vec<BvhNode>,
 }
 
+#[derive(Clone, Copy)]
 pub(crate) struct BvhNode {
     bounds: Cell,
     /// Leaf: its range of `order`; inner: its two children.
@@ -80,6 +81,25 @@ fn split(codes: &[u64]) -> usize {
         .clamp(1, codes.len() - 1)
 }
 
+/// How many nodes the subtree over boxes of sorted Morton `codes` has: one leaf for up
+/// to [`LEAF`] of them, else a node over its two halves ([`split`]).
+fn nodes_under(codes: &[u64]) -> usize {
+    if codes.len() <= LEAF {
+        1
+    } else {
+        let mid = split(codes);
+        1 + nodes_under(&codes[..mid]) + nodes_under(&codes[mid..])
+    }
+}
+
+/// A placeholder node, for the tree's array before it is built.
+const LEAF_NODE: BvhNode = BvhNode {
+    bounds: EMPTY,
+    first: 0,
+    count: 0,
+    children: None,
+};
+
 /// Whether a subtree over `n` boxes is worth building on a thread of its own.
 fn items_are_many(n: usize) -> bool {
     n > 1 << 12
@@ -109,7 +129,8 @@ impl Bvh {
             .par_iter()
             .map(|&t| cell(&boxes[t as usize]))
             .collect();
-        let nodes = Self::build(&boxes, &codes, 0, boxes.len(), 0);
+        let mut nodes = vec![LEAF_NODE; nodes_under(&codes)];
+        Self::build(&boxes, &codes, 0, &mut nodes, 0, 0);
         Bvh {
             order,
             boxes,
@@ -117,74 +138,76 @@ impl Bvh {
         }
     }
 
-    /// The subtree over the boxes `first .. first + count` (in leaf order), root first,
-    /// its children's indices within the subtree; the upper levels' halves built in
-    /// parallel.
+    /// The subtree over the boxes `first .. first + codes.len()` (in leaf order, `codes`
+    /// their Morton codes) written into `nodes`, exactly its [`nodes_under`], root first,
+    /// the left subtree after it, then the right; `at` is where `nodes` starts in the
+    /// whole tree. The upper levels' halves are built in parallel, each into its own part
+    /// of the one array (no subtree copied up into its parent's).
     fn build(
         boxes: &[Cell],
         codes: &[u64],
         first: usize,
-        count: usize,
+        nodes: &mut [BvhNode],
+        at: u32,
         depth: u32,
-    ) -> Vec<BvhNode> {
-        if depth >= 8 || !items_are_many(count) {
-            let mut nodes = Vec::with_capacity(2 * count / LEAF + 1);
-            Self::build_into(boxes, codes, first, count, &mut nodes);
-            return nodes;
+    ) {
+        let count = codes.len();
+        if depth >= 8 || !items_are_many(count) || count <= LEAF {
+            Self::build_into(boxes, codes, first, nodes, at, &mut 0);
+            return;
         }
-        let mid = split(&codes[first..first + count]);
-        let (l, r) = rayon::join(
-            || Self::build(boxes, codes, first, mid, depth + 1),
-            || Self::build(boxes, codes, first + mid, count - mid, depth + 1),
+        let mid = split(codes);
+        let (root, rest) = nodes.split_at_mut(1);
+        let (left, right) = rest.split_at_mut(nodes_under(&codes[..mid]));
+        let (at_l, at_r) = (at + 1, at + 1 + left.len() as u32);
+        rayon::join(
+            || Self::build(boxes, &codes[..mid], first, left, at_l, depth + 1),
+            || Self::build(boxes, &codes[mid..], first + mid, right, at_r, depth + 1),
         );
-        // The left subtree follows the root, the right the left: each child's indices
-        // moved by where its subtree now starts.
-        let (at_l, at_r) = (1u32, 1 + l.len() as u32);
-        let mut nodes = Vec::with_capacity(1 + l.len() + r.len());
-        nodes.push(BvhNode {
-            bounds: union(l[0].bounds, r[0].bounds),
+        root[0] = BvhNode {
+            bounds: union(left[0].bounds, right[0].bounds),
             first: first as u32,
             count: count as u32,
             children: Some((at_l, at_r)),
-        });
-        for (subtree, at) in [(l, at_l), (r, at_r)] {
-            nodes.extend(subtree.into_iter().map(|mut n| {
-                n.children = n.children.map(|(a, b)| (a + at, b + at));
-                n
-            }));
-        }
-        nodes
+        };
     }
 
-    /// The subtree over boxes `first .. first + count` appended to `nodes`; returns its
-    /// root's index.
+    /// The subtree over boxes `first .. first + codes.len()` written into `nodes` from
+    /// `*next` on (`at` is where `nodes` starts in the whole tree); returns its root's
+    /// index in the whole tree.
     fn build_into(
         boxes: &[Cell],
         codes: &[u64],
         first: usize,
-        count: usize,
-        nodes: &mut Vec<BvhNode>,
+        nodes: &mut [BvhNode],
+        at: u32,
+        next: &mut usize,
     ) -> u32 {
-        let at = nodes.len() as u32;
-        nodes.push(BvhNode {
-            bounds: EMPTY,
+        let here = *next;
+        *next += 1;
+        let count = codes.len();
+        let (bounds, children) = if count > LEAF {
+            let mid = split(codes);
+            let l = Self::build_into(boxes, &codes[..mid], first, nodes, at, next);
+            let r = Self::build_into(boxes, &codes[mid..], first + mid, nodes, at, next);
+            let bounds = union(
+                nodes[(l - at) as usize].bounds,
+                nodes[(r - at) as usize].bounds,
+            );
+            (bounds, Some((l, r)))
+        } else {
+            let b = boxes[first..first + count]
+                .iter()
+                .fold(EMPTY, |a, b| union(a, *b));
+            (b, None)
+        };
+        nodes[here] = BvhNode {
+            bounds,
             first: first as u32,
             count: count as u32,
-            children: None,
-        });
-        let bounds = if count > LEAF {
-            let mid = split(&codes[first..first + count]);
-            let l = Self::build_into(boxes, codes, first, mid, nodes);
-            let r = Self::build_into(boxes, codes, first + mid, count - mid, nodes);
-            nodes[at as usize].children = Some((l, r));
-            union(nodes[l as usize].bounds, nodes[r as usize].bounds)
-        } else {
-            boxes[first..first + count]
-                .iter()
-                .fold(EMPTY, |a, b| union(a, *b))
+            children,
         };
-        nodes[at as usize].bounds = bounds;
-        at
+        at + here as u32
     }
 
     /// Calls `f(k)` for every box `k` (its index as given) that overlaps `b`, and for

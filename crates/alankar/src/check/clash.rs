@@ -228,16 +228,19 @@ pub(crate) fn fan_kind(mesh: &Mesh, fan: &[(u32, u32, u32)]) -> Fan {
     };
     let (e1, e2) = view.any_orthonormal_pair();
     let f = |x: DVec3| DVec2::new((x - v).dot(e1), (x - v).dot(e2));
-    let mut turn = 0.0;
+    // Every wedge turns counterclockwise by less than half a turn, and the cycle closes,
+    // so the wedges add up to a whole number of turns: as many as the wedges that cross
+    // the ray along e1 (from below it to on or above it; a wedge of less than half a turn
+    // that does so passes through the ray, not its opposite). One crossing, one turn.
+    let mut crossings = 0;
     for c in fan {
         let (a, b) = (f(at(c.1)), f(at(c.2)));
-        let cross = a.perp_dot(b);
-        if cross <= M * a.length() * b.length() {
+        if a.perp_dot(b) <= M * a.length() * b.length() {
             return Fan::Cycle;
         }
-        turn += cross.atan2(a.dot(b));
+        crossings += usize::from(a.y < 0.0 && b.y >= 0.0);
     }
-    if (turn - std::f64::consts::TAU).abs() < 1e-7 {
+    if crossings == 1 {
         Fan::Embedded
     } else {
         Fan::Cycle
