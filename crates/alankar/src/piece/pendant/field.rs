@@ -206,14 +206,20 @@ fn depth_rise(q: &[DVec2], deepest: f64, tabulated: bool) -> Rise {
 const TABLE_STEPS: f64 = 128.0;
 
 /// How far from the outline, in grid steps, a cell's corners must lie to be read from
-/// the [`Table`]: so that all of it lies inside.
-const TABLE_MARGIN: f64 = 1.0;
+/// the [`Table`]: so that all of it lies inside (every point of a cell lies within half
+/// its diagonal, 0.71 of a step, of one of its corners, each inside the outline).
+const TABLE_MARGIN: f64 = 0.75;
 
 /// How far a cell's patch may stray from the depth at its middle, mm, for the cell to be
 /// read from the [`Table`] (ten nanometres, a tenth of the finest tolerance a design may
 /// ask, [`crate::geom::Tolerance::MIN_MM`]): the depth creases nowhere inside but bends
 /// sharply by the outline's corners and in its narrows, which the cubic cannot follow.
 const TABLE_ERROR_MM: f64 = 1e-5;
+
+/// How far a cell's patch's slope may stray from the depth's at its middle for the cell
+/// to be read from the [`Table`] (a normal turned by a ten-thousandth of a radian, a
+/// raised motif's top moved by a thousandth of its height).
+const TABLE_SLOPE_ERROR: f64 = 1e-4;
 
 /// A pillow's depth on a square grid over its outline's box: at each node inside the
 /// outline its depth, its slopes times the step and its cross slope (by differences of
@@ -246,24 +252,29 @@ impl Table {
             ((hi.y - lo.y) / step).ceil() as usize + 2,
         );
         let margin = TABLE_MARGIN * step;
-        // Each node's depth and slopes where it lies inside and clear of the outline.
-        let exact: Vec<Option<(f64, DVec2)>> = (0..nx * ny)
+        // Each node's depth and slopes where it lies inside the outline, and whether it
+        // lies clear of it.
+        let exact: Vec<Option<((f64, DVec2), bool)>> = (0..nx * ny)
             .into_par_iter()
             .with_min_len(64)
             .map(|k| {
                 let p = lo + step * DVec2::new((k % nx) as f64, (k / nx) as f64);
-                let clear = edges
-                    .iter()
-                    .all(|e| distance_to_segment(p, e.start, e.end) >= margin);
-                (clear && inside.contains(p)).then(|| depth(edges, p, true))
+                inside.contains(p).then(|| {
+                    let clear = edges
+                        .iter()
+                        .all(|e| distance_to_segment(p, e.start, e.end) >= margin);
+                    (depth(edges, p, true), clear)
+                })
             })
             .collect();
-        let at = |i: usize, j: usize| exact[j * nx + i];
+        let at = |i: usize, j: usize| exact[j * nx + i].map(|(d, _)| d);
         let mut nodes = vec![[f64::NAN; 4]; nx * ny];
         for j in 1..ny - 1 {
             for i in 1..nx - 1 {
-                let (Some((d, g)), Some(w), Some(e), Some(s), Some(n)) = (
-                    at(i, j),
+                // A clear node, its cross slope from its neighbours' slopes (each inside:
+                // the depth is smooth there, clear of the outline or not).
+                let (Some(((d, g), true)), Some(w), Some(e), Some(s), Some(n)) = (
+                    exact[j * nx + i],
                     at(i - 1, j),
                     at(i + 1, j),
                     at(i, j - 1),
@@ -285,7 +296,7 @@ impl Table {
         };
         // A cell is read from the table where its corners are tabulated and its patch
         // meets the depth at its middle (where a cubic's error is largest) within
-        // TABLE_ERROR_MM.
+        // TABLE_ERROR_MM, its slope within TABLE_SLOPE_ERROR.
         table.usable = (0..(nx - 1) * (ny - 1))
             .into_par_iter()
             .with_min_len(64)
@@ -299,8 +310,10 @@ impl Table {
                     return false;
                 }
                 let mid = lo + step * DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
-                let (d, _) = table.patch((i, j), DVec2::splat(0.5), false);
-                (d - depth(edges, mid, false).0).abs() < TABLE_ERROR_MM
+                let (d, slope) = table.patch((i, j), DVec2::splat(0.5), true);
+                let (want, want_slope) = depth(edges, mid, true);
+                (d - want).abs() < TABLE_ERROR_MM
+                    && (slope - want_slope).length() < TABLE_SLOPE_ERROR
             })
             .collect();
         table
@@ -389,8 +402,14 @@ fn depth(edges: &[Edge], p: DVec2, slope: bool) -> (f64, DVec2) {
     let mut f = 0.0;
     let mut grad = DVec2::ZERO;
     let side = |x: f64| if x >= 0.0 { 1.0 } else { -1.0 };
+    // Each edge starts where the last ended, so each corner's distance from p is found
+    // once.
+    let mut r_start = edges.first().map_or(0.0, |e| e.start.distance(p));
     for e in edges {
         let a = e.start - p;
+        let r_end = e.end.distance(p);
+        let (r0, r1) = (r_start, r_end);
+        r_start = r_end;
         let t = e.along;
         let signed = a.perp_dot(t);
         let d = signed.abs();
@@ -409,7 +428,6 @@ fn depth(edges: &[Edge], p: DVec2, slope: bool) -> (f64, DVec2) {
         }
         // ∫ dx/(d² + x²)^{3/2} = x/(d²r); x/(d²r) = sign(x)(1/d² − 1/(r(r + |x|))),
         // the 1/d² parts cancelling when both ends lie on one side of the foot.
-        let (r0, r1) = ((d * d + x0 * x0).sqrt(), (d * d + x1 * x1).sqrt());
         let tail = |x: f64, r: f64| side(x) / (r * (r + x.abs()));
         let across = side(x0) != side(x1);
         let ends = if across { 2.0 / (d * d) } else { 0.0 };
