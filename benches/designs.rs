@@ -1,11 +1,12 @@
-//! Every bundled design, whole process as a jeweller meets it: the file read and
-//! validated, laid out, built, checked, the STL written to a file — the figure issue 29
-//! asks to be 150 ms or less on every design. Prints each design's median and minimum,
-//! its first run apart (a plate's face triangulated by the first run is kept for the
-//! runs after it, as a studio keeps it between edits; a single command pays it once), the
-//! time its reading took, its construction (on its face, or by the booleans), its
-//! triangles and volume, and the build's own stages. `cargo bench --bench designs`
-//! (`-- --quick` for three runs each); nothing here asserts a time.
+//! Every bundled design, whole process as a jeweller meets it: `alankar build` run as a
+//! command of its own, the file read and validated, laid out, built, checked, the STL
+//! written — the figure issue 29 asks to be 150 ms or less on every design (its median,
+//! `command`). Beside it the same in this process: median, minimum and the first run
+//! apart (a plate's face triangulated by the first run is kept for the runs after it, as
+//! a studio keeps it between edits; a command pays it every time), the time its reading
+//! took, its construction (on its face, or by the booleans), its triangles and volume,
+//! and the build's own stages. `cargo bench --bench designs` (`-- --quick` for three runs
+//! each); nothing here asserts a time.
 
 use std::path::Path;
 use std::time::Instant;
@@ -32,8 +33,16 @@ fn main() {
         rayon::current_num_threads()
     );
     println!(
-        "{:<30} {:>9} {:>8} {:>8} {:>8} {:>9} {:>10} {:>12}  stages (median ms)",
-        "design", "median ms", "min", "first", "read", "built by", "triangles", "volume mm³"
+        "{:<30} {:>8} {:>9} {:>8} {:>8} {:>8} {:>9} {:>10} {:>12}  stages (median ms)",
+        "design",
+        "command",
+        "median ms",
+        "min",
+        "first",
+        "read",
+        "built by",
+        "triangles",
+        "volume mm³"
     );
     let (mut over, mut all) = (Vec::new(), 0);
     for path in &names {
@@ -52,19 +61,21 @@ fn main() {
             stages.push(b.report.timings_ms.clone());
             last = Some(b);
         }
-        let b = last.expect("ran");
-        let first = whole[0];
         let median = |v: &mut Vec<f64>| {
             v.sort_by(f64::total_cmp);
             v[v.len() / 2]
         };
+        let b = last.expect("ran");
+        let first = whole[0];
+        let mut command: Vec<f64> = (0..runs).map(|_| command_ms(path, &out)).collect();
+        let command = median(&mut command);
         let stage = |f: &dyn Fn(&alankar::report::Timings) -> f64| {
             let mut v: Vec<f64> = stages.iter().map(f).collect();
             median(&mut v)
         };
         let m = median(&mut whole);
         all += 1;
-        if m > 150.0 {
+        if command > 150.0 {
             over.push(name.to_string());
         }
         let by = serde_json::to_value(b.report.construction)
@@ -72,8 +83,9 @@ fn main() {
             .and_then(|v| v.as_str().map(String::from))
             .unwrap_or_default();
         println!(
-            "{:<30} {:>9.1} {:>8.1} {:>8.1} {:>8.1} {:>9} {:>10} {:>12.2}  layout {:.1} relief {:.1} boolean {:.1} check {:.1}",
+            "{:<30} {:>8.1} {:>9.1} {:>8.1} {:>8.1} {:>8.1} {:>9} {:>10} {:>12.2}  layout {:.1} relief {:.1} boolean {:.1} check {:.1}",
             name,
+            command,
             m,
             whole[0],
             first,
@@ -89,8 +101,24 @@ fn main() {
     }
     let _ = std::fs::remove_file(&out);
     println!(
-        "{} of {all} designs over 150 ms: {}",
+        "{} of {all} designs over 150 ms as a command: {}",
         over.len(),
         over.join(", ")
     );
+}
+
+/// One `alankar build` of `design` into `out`, as a process of its own, ms.
+fn command_ms(design: &Path, out: &Path) -> f64 {
+    let t = Instant::now();
+    let done = std::process::Command::new(env!("CARGO_BIN_EXE_alankar"))
+        .arg("build")
+        .arg(design)
+        .arg("-o")
+        .arg(out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .expect("the command runs");
+    assert!(done.success(), "{} builds", design.display());
+    t.elapsed().as_secs_f64() * 1e3
 }
