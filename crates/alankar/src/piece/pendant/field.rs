@@ -211,15 +211,15 @@ const TABLE_STEPS: f64 = 128.0;
 const TABLE_MARGIN: f64 = 0.75;
 
 /// How far a cell's patch may stray from the depth at its middle, mm, for the cell to be
-/// read from the [`Table`] (ten nanometres, a tenth of the finest tolerance a design may
+/// read from the [`Table`] (fifty nanometres, half the finest tolerance a design may
 /// ask, [`crate::geom::Tolerance::MIN_MM`]): the depth creases nowhere inside but bends
 /// sharply by the outline's corners and in its narrows, which the cubic cannot follow.
-const TABLE_ERROR_MM: f64 = 1e-5;
+const TABLE_ERROR_MM: f64 = 5e-5;
 
 /// How far a cell's patch's slope may stray from the depth's at its middle for the cell
-/// to be read from the [`Table`] (a normal turned by a ten-thousandth of a radian, a
-/// raised motif's top moved by a thousandth of its height).
-const TABLE_SLOPE_ERROR: f64 = 1e-4;
+/// to be read from the [`Table`] (a normal turned by half a thousandth of a radian, a
+/// raised motif's top moved by half a thousandth of its height).
+const TABLE_SLOPE_ERROR: f64 = 5e-4;
 
 /// A pillow's depth on a square grid over its outline's box: at each node inside the
 /// outline its depth, its slopes times the step and its cross slope (by differences of
