@@ -428,10 +428,11 @@ fn depth(edges: &[Edge], p: DVec2, slope: bool) -> (f64, DVec2) {
         }
         // ∫ dx/(d² + x²)^{3/2} = x/(d²r); x/(d²r) = sign(x)(1/d² − 1/(r(r + |x|))),
         // the 1/d² parts cancelling when both ends lie on one side of the foot.
-        let tail = |x: f64, r: f64| side(x) / (r * (r + x.abs()));
+        // The two tails over one division: sign(x₀)/a₀ − sign(x₁)/a₁, a = r(r + |x|).
+        let (a0, a1) = (r0 * (r0 + x0.abs()), r1 * (r1 + x1.abs()));
         let across = side(x0) != side(x1);
         let ends = if across { 2.0 / (d * d) } else { 0.0 };
-        f += ends - tail(x1, r1) + tail(x0, r0);
+        f += ends + (side(x0) * a1 - side(x1) * a0) / (a0 * a1);
         if slope {
             // ∂F/∂d = −[x(2x² + 3d²)/(d³r³)] from x₀ to x₁, written as sign(x)·2/d³ (the
             // ends' part) plus a remainder that stays finite as d → 0.
