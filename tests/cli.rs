@@ -392,6 +392,101 @@ fn unit_draws_one_with_parameters_and_refuses_bad_ones() {
 }
 
 /// Splits SVG text into words and numbers, so two drawings compare with a tolerance.
+#[test]
+fn stones_lists_every_cut_and_material_and_stone_makes_one_weighed_and_checked() {
+    let s = Scratch::new("stones");
+    let out = alankar(&["stones", "--png", "stones.png"], &s.0);
+    succeeded(&out);
+    let text = String::from_utf8_lossy(&out.stdout);
+    for c in alankar::stone::CUTS {
+        assert!(
+            text.contains(&format!("  {:<14} {}", c.name, c.title)),
+            "{}: {text}",
+            c.name
+        );
+    }
+    for m in alankar::stone::MATERIALS {
+        assert!(
+            text.contains(&format!("  {:<14} {} {}", m.key, m.name, m.density)),
+            "{text}"
+        );
+    }
+    assert!(
+        text.contains("round brilliant — ratio 1, table 53%, crown 34.5°, pavilion 40.75°"),
+        "{text}"
+    );
+    assert!(std::fs::metadata(s.path("stones.png")).unwrap().len() > 10_000);
+    // One stone: a 6.5 mm Tolkowsky round in ruby, its carats by the ruby's density, its
+    // solid written, read back by the checker as one valid shell of the same volume.
+    let out = alankar(
+        &[
+            "stone",
+            "round",
+            "--size-mm",
+            "6.5",
+            "--material",
+            "ruby",
+            "-o",
+            "r.stl",
+            "--png",
+            "r.png",
+        ],
+        &s.0,
+    );
+    succeeded(&out);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let volume: f64 = text
+        .split("), ")
+        .nth(1)
+        .and_then(|t| t.split(" mm³").next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no volume in {text}"));
+    let carats: f64 = text
+        .split(" mm³, ")
+        .nth(1)
+        .and_then(|t| t.split(" ct").next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no carats in {text}"));
+    assert!((carats - volume * 4.0e-3 / 0.2).abs() < 1e-3, "{text}");
+    assert!(text.contains("round brilliant 6.5 × 6.5 mm"), "{text}");
+    let mesh = alankar::import::read_mesh(&s.path("r.stl")).unwrap();
+    let checks = alankar::check(&mesh);
+    assert!(
+        checks.is_valid() && checks.shells == 1,
+        "{}",
+        checks.problems()
+    );
+    assert!((checks.volume_mm3 - volume).abs() < 1e-3 * volume);
+    // Bad stones: each refusal names the key, the value and what is allowed, exit 2.
+    for (args, says) in [
+        (
+            &["stone", "rund"][..],
+            "unknown stone cut \"rund\" (cuts: round, oval",
+        ),
+        (
+            &["stone", "round", "--size-mm", "-2"][..],
+            "stone size_mm = -2 is out of range: the girdle's width, mm, 0.5 to 40",
+        ),
+        (
+            &["stone", "oval", "--material", "glas"][..],
+            "unknown stone material \"glas\"",
+        ),
+        (
+            &["stone", "oval", "--density", "NaN"][..],
+            "stone density = NaN is out of range",
+        ),
+        (
+            &["stone", "round", "--param", "table=1.2"][..],
+            "stone table = 1.2 is out of range: the table's width over the girdle's, 0.3 to 0.95",
+        ),
+    ] {
+        let out = alankar(args, &s.0);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
+
 fn svg_tokens(text: &str) -> Vec<Result<f64, String>> {
     let mut out = Vec::new();
     let mut word = String::new();

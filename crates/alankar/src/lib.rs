@@ -67,6 +67,7 @@ pub mod report;
 pub mod sheet;
 pub mod sketch;
 mod solid;
+pub mod stone;
 pub mod surface;
 pub mod units;
 

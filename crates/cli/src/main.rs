@@ -33,6 +33,7 @@ use commands::flat::lay_flat;
 use commands::gallery::gallery;
 use commands::pack::{pack, PackArgs};
 use commands::sketches::{parse_params, solve_sketch};
+use commands::stones::{list_stones, make_stone, StoneAsk};
 use commands::units::{draw_unit, list_units};
 
 /// Alankar designs traditional Indian jewellery and makes it manufacturable.
@@ -213,6 +214,43 @@ enum Command {
         #[arg(long)]
         names: bool,
     },
+    /// List the stones: every cut with its proportions, the parameters a design may set,
+    /// the materials and their densities.
+    ///
+    /// Example: alankar stones --png stones.png
+    Stones {
+        /// Draw every cut, 6 mm in its own material, labelled, to this PNG.
+        #[arg(long)]
+        png: Option<PathBuf>,
+    },
+    /// Make one stone: its depth, volume and carats, written as a solid and drawn.
+    ///
+    /// Example: alankar stone round --size-mm 6.5 --material ruby -o ruby.stl --png ruby.png
+    Stone {
+        /// The cut (see `alankar stones`).
+        cut: String,
+        /// The girdle's width, mm.
+        #[arg(long, default_value_t = 6.0, allow_negative_numbers = true)]
+        size_mm: f64,
+        /// The girdle's length, mm (default: the width times the cut's ratio).
+        #[arg(long, allow_negative_numbers = true)]
+        length_mm: Option<f64>,
+        /// The material (default: the cut's own).
+        #[arg(long)]
+        material: Option<String>,
+        /// A density of its own, g/cm³, instead of a material's.
+        #[arg(long, allow_negative_numbers = true)]
+        density: Option<f64>,
+        /// A proportion as key=value (table, crown_deg, pavilion_deg, girdle, height).
+        #[arg(long = "param", value_name = "KEY=VALUE")]
+        params: Vec<String>,
+        /// Write the stone as a solid here (.stl, .3mf, .obj).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Draw it here (.png).
+        #[arg(long)]
+        png: Option<PathBuf>,
+    },
     /// Pack bubbles on a test surface and report the triangulated centres' quality.
     ///
     /// Example: alankar pack --surface disk --spacing 0.019 --report metrics.json --mesh disk.obj
@@ -380,6 +418,26 @@ fn main() -> ExitCode {
             size_mm,
             svg,
         } => draw_unit(&name, &params, size_mm, svg.as_deref()),
+        Command::Stones { png } => list_stones(png.as_deref()),
+        Command::Stone {
+            cut,
+            size_mm,
+            length_mm,
+            material,
+            density,
+            params,
+            output,
+            png,
+        } => make_stone(&StoneAsk {
+            cut: &cut,
+            size_mm,
+            length_mm,
+            material: material.as_deref(),
+            density,
+            params: &params,
+            output: output.as_deref(),
+            png: png.as_deref(),
+        }),
         Command::Pack(args) => pack(&args),
     };
     match result {

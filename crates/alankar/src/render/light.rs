@@ -18,6 +18,26 @@ pub enum Finish {
     Platinum,
     /// Casting wax (not a metal: a matt blue-green).
     Wax,
+    /// A stone of this body colour (sRGB) under a glassy reflection: faceted, each facet
+    /// flat and showing its own part of the studio from inside, bright or dark; or smooth
+    /// (a cabochon, a pearl).
+    Gem {
+        /// Its body colour, sRGB.
+        colour: [u8; 3],
+        /// Whether it is cut in facets (each drawn flat).
+        faceted: bool,
+    },
+}
+
+/// How a finish meets the light.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Kind {
+    /// A metal: the studio in reflection, tinted.
+    Metal,
+    /// A coloured dielectric (wax): diffuse colour under a faint reflection.
+    Matt,
+    /// A cut stone: light returned through each facet, coloured, under a reflection.
+    Gem,
 }
 
 impl Finish {
@@ -47,25 +67,39 @@ impl Finish {
     /// A flat colour standing for the finish (a file's display colour), sRGB.
     pub fn display_colour(self) -> [u8; 3] {
         let (c, _) = self.base();
-        let lit = if matches!(self, Finish::Wax) {
-            c * 2.0
-        } else {
-            c * 0.85
+        let lit = match self {
+            Finish::Wax => c * 2.0,
+            Finish::Gem { .. } => c,
+            _ => c * 0.85,
         };
         tone_flat(lit)
     }
 
-    /// Reflectance at normal incidence, linear RGB, and whether it is a metal.
-    pub(super) fn base(self) -> (Vec3, bool) {
+    /// The angle within which neighbouring faces' normals are averaged, degrees: a
+    /// metal's curved faces read smooth, a stone's facets each flat.
+    pub(super) fn crease_deg(self) -> f64 {
         match self {
-            Finish::Gold(24) => (Vec3::new(1.0, 0.60, 0.14), true),
-            Finish::Gold(22) => (Vec3::new(1.0, 0.64, 0.19), true),
-            Finish::Gold(18) => (Vec3::new(0.98, 0.70, 0.30), true),
-            Finish::Gold(_) => (Vec3::new(0.95, 0.74, 0.40), true),
-            Finish::Rose => (Vec3::new(0.97, 0.56, 0.42), true),
-            Finish::Silver => (Vec3::new(0.95, 0.94, 0.91), true),
-            Finish::Platinum => (Vec3::new(0.80, 0.78, 0.75), true),
-            Finish::Wax => (Vec3::new(0.10, 0.32, 0.36), false),
+            Finish::Gem { faceted: true, .. } => 1.0,
+            _ => 38.0,
+        }
+    }
+
+    /// Reflectance at normal incidence (a stone's body colour), linear RGB, and how the
+    /// finish meets the light.
+    pub(super) fn base(self) -> (Vec3, Kind) {
+        match self {
+            Finish::Gold(24) => (Vec3::new(1.0, 0.60, 0.14), Kind::Metal),
+            Finish::Gold(22) => (Vec3::new(1.0, 0.64, 0.19), Kind::Metal),
+            Finish::Gold(18) => (Vec3::new(0.98, 0.70, 0.30), Kind::Metal),
+            Finish::Gold(_) => (Vec3::new(0.95, 0.74, 0.40), Kind::Metal),
+            Finish::Rose => (Vec3::new(0.97, 0.56, 0.42), Kind::Metal),
+            Finish::Silver => (Vec3::new(0.95, 0.94, 0.91), Kind::Metal),
+            Finish::Platinum => (Vec3::new(0.80, 0.78, 0.75), Kind::Metal),
+            Finish::Wax => (Vec3::new(0.10, 0.32, 0.36), Kind::Matt),
+            Finish::Gem { colour: c, .. } => (
+                Vec3::new(linear(c[0]), linear(c[1]), linear(c[2])),
+                Kind::Gem,
+            ),
         }
     }
 }
@@ -122,7 +156,7 @@ impl Studio {
     }
 
     /// The colour of a surface of normal `n` (camera space) seen along +z.
-    pub(super) fn shade(&self, n: Vec3, f0: Vec3, metal: bool) -> Vec3 {
+    pub(super) fn shade(&self, n: Vec3, f0: Vec3, kind: Kind) -> Vec3 {
         let cos = n.z.max(0.0);
         // Reflection of the view direction (0, 0, 1).
         let r = Vec3::new(2.0 * cos * n.x, 2.0 * cos * n.y, 2.0 * cos * n.z - 1.0);
@@ -130,11 +164,33 @@ impl Studio {
         let spec = self.at(r);
         // The studio seen by the surface round its normal (a broad, soft term).
         let diffuse = 0.5 * self.at(n) + 0.25 * self.at(Vec3::new(n.x, n.y.abs(), n.z));
-        if metal {
-            fresnel(f0) * spec + 0.12 * f0 * diffuse
-        } else {
-            f0 * diffuse * 1.6 + fresnel(Vec3::splat(0.04)) * spec
+        match kind {
+            Kind::Metal => fresnel(f0) * spec + 0.12 * f0 * diffuse,
+            Kind::Matt => f0 * diffuse * 1.6 + fresnel(Vec3::splat(0.04)) * spec,
+            Kind::Gem => {
+                // Light that entered the crown, met the pavilion and came back out through
+                // this facet: the studio seen along the facet's normal bent far over (a
+                // stone bends light steeply) and, crossed, its mirror: neighbouring facets
+                // see different lights, so the stone reads as a mosaic of bright and dark.
+                let bent = |x: f32, y: f32| Vec3::new(x, y, n.z.abs().max(0.15)).normalize();
+                // Half of it mirrored by the back facets (or a kundan's foil) as they face.
+                let back = 0.9 * self.at(bent(-2.6 * n.x, -2.6 * n.y))
+                    + 0.5 * self.at(bent(2.6 * n.y, -2.6 * n.x))
+                    + 0.3 * spec
+                    + 0.03;
+                f0 * back + fresnel(Vec3::splat(0.05)) * spec
+            }
         }
+    }
+}
+
+/// The linear value of an 8-bit sRGB channel.
+fn linear(c: u8) -> f32 {
+    let x = c as f32 / 255.0;
+    if x <= 0.040_45 {
+        x / 12.92
+    } else {
+        ((x + 0.055) / 1.055).powf(2.4)
     }
 }
 

@@ -13,7 +13,7 @@ mod light;
 
 pub use image::Image;
 pub use light::Finish;
-use light::{background, Studio, Tone};
+use light::{background, Kind, Studio, Tone};
 
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
@@ -187,17 +187,52 @@ const SUB: f64 = 256.0;
 /// No triangle at a sample (a sample holds its triangle's index + 1, so the buffers
 /// start zeroed: the allocator hands out zero pages, faulted in by the bands that use them).
 const NONE: u32 = 0;
-/// Normals of faces within this angle are averaged at a shared corner.
-const CREASE_DEG: f64 = 38.0;
 
 /// Draws `mesh`.
 pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
+    drawn(mesh, &[o.finish], None, o)
+}
+
+/// Draws several bodies together, each in its own finish (the metal in `o`'s, say, and
+/// each stone in its gem's): they hide one another as they stand.
+pub fn render_bodies(bodies: &[(&Mesh, Finish)], o: &Options) -> Result<Image, RenderError> {
+    let mut all = Mesh::default();
+    let mut body_of = Vec::new();
+    for (k, (m, _)) in bodies.iter().enumerate() {
+        let base = all.vertices.len() as u32;
+        all.vertices.extend_from_slice(&m.vertices);
+        all.triangles
+            .extend(m.triangles.iter().map(|t| t.map(|i| i + base)));
+        body_of.extend(std::iter::repeat_n(k as u16, m.triangles.len()));
+    }
+    let finishes: Vec<Finish> = bodies.iter().map(|b| b.1).collect();
+    drawn(&all, &finishes, Some(&body_of), o)
+}
+
+/// Draws `mesh`, triangle `t` in `finishes[body_of[t]]` (all in the first without
+/// `body_of`).
+fn drawn(
+    mesh: &Mesh,
+    finishes: &[Finish],
+    body_of: Option<&[u16]>,
+    o: &Options,
+) -> Result<Image, RenderError> {
     checked(mesh, o)?;
     let s = o.supersample as usize;
     let (sw, sh) = (o.width as usize * s, o.height as usize * s);
     let (right, up, back) = o.view.basis();
     let (screen, scale) = projected(mesh, o, sw, sh)?;
-    let normals = corner_normals(mesh, right, up, back);
+    let body = |t: usize| body_of.map_or(0, |b| b[t] as usize);
+    let crease: Vec<f64> = finishes
+        .iter()
+        .map(|f| f.crease_deg().to_radians().cos())
+        .collect();
+    let normals = corner_normals(mesh, right, up, back, |t| crease[body(t)]);
+    let looks: Vec<(Vec3, Kind)> = finishes.iter().map(|f| f.base()).collect();
+    let look: Vec<u16> = match body_of {
+        Some(b) => b.to_vec(),
+        None => Vec::new(),
+    };
     let (counts, binned) = binned(mesh, &screen, sh, o.two_sided);
     let (depth, ids) = rasterised(mesh, &screen, &counts, &binned, sw, sh);
     let samples = Samples {
@@ -210,6 +245,8 @@ pub fn render(mesh: &Mesh, o: &Options) -> Result<Image, RenderError> {
         sh,
         two_sided: o.two_sided,
         probes: probes(scale),
+        looks: &looks,
+        look: &look,
     };
     Ok(Image {
         width: o.width,
@@ -397,6 +434,10 @@ struct Samples<'a> {
     two_sided: bool,
     /// The occlusion's probes (see [`probes`]).
     probes: Vec<Vec<(isize, isize, f32)>>,
+    /// Each body's colour and kind of surface.
+    looks: &'a [(Vec3, Kind)],
+    /// Each triangle's body (empty: all the first).
+    look: &'a [u16],
 }
 
 /// Offsets of the occlusion's probes at `scale` samples per mm, reaching about half a
@@ -482,7 +523,7 @@ impl Samples<'_> {
     /// The picture's pixels: each sample shaded in `o`'s finish under the studio's
     /// lights, each pixel the average of its samples, toned.
     fn shaded(&self, o: &Options) -> Vec<u8> {
-        let (f0, metal) = o.finish.base();
+        let looks = |t: u32| self.looks[self.look.get(t as usize - 1).map_or(0, |&b| b as usize)];
         let studio = Studio::new();
         let tone = Tone::new();
         let s = o.supersample as usize;
@@ -502,7 +543,9 @@ impl Samples<'_> {
                     let first = self.normal_at(x0, y0);
                     let ao = first.map_or(1.0, |n| self.occlusion(x0, y0, n));
                     if let Some(n) = first {
-                        seen[0] = (self.ids[y0 * sw + x0], studio.shade(n, f0, metal) * ao);
+                        let t = self.ids[y0 * sw + x0];
+                        let (f0, kind) = looks(t);
+                        seen[0] = (t, studio.shade(n, f0, kind) * ao);
                         kinds = 1;
                     }
                     for dy in 0..s {
@@ -516,9 +559,10 @@ impl Samples<'_> {
                             match seen[..kinds].iter().find(|(u, _)| *u == t) {
                                 Some((_, c)) => sum += *c,
                                 None => {
+                                    let (f0, kind) = looks(t);
                                     let c = self
                                         .normal_at(x, y)
-                                        .map_or(Vec3::ZERO, |n| studio.shade(n, f0, metal) * ao);
+                                        .map_or(Vec3::ZERO, |n| studio.shade(n, f0, kind) * ao);
                                     seen[kinds] = (t, c);
                                     kinds += 1;
                                     sum += c;
@@ -600,7 +644,13 @@ fn raster(
 
 /// Per-corner unit normals in camera space (right, up, back), three a triangle: the
 /// area-weighted mean of the faces round the corner's vertex within the crease angle.
-fn corner_normals(mesh: &Mesh, right: DVec3, up: DVec3, back: DVec3) -> Vec<Vec3> {
+fn corner_normals(
+    mesh: &Mesh,
+    right: DVec3,
+    up: DVec3,
+    back: DVec3,
+    crease_cos: impl Fn(usize) -> f64 + Sync,
+) -> Vec<Vec3> {
     let faces: Vec<(DVec3, f64)> = mesh
         .triangles
         .par_iter()
@@ -629,11 +679,11 @@ fn corner_normals(mesh: &Mesh, right: DVec3, up: DVec3, back: DVec3) -> Vec<Vec3
             fill[v as usize] += 1;
         }
     }
-    let cos_crease = CREASE_DEG.to_radians().cos();
     let to_cam = |n: DVec3| Vec3::new(n.dot(right) as f32, n.dot(up) as f32, n.dot(back) as f32);
     let mut out = vec![Vec3::ZERO; mesh.triangles.len() * 3];
     out.par_chunks_mut(3).enumerate().for_each(|(t, corners)| {
         let own = faces[t].0;
+        let cos_crease = crease_cos(t);
         for (k, &v) in mesh.triangles[t].iter().enumerate() {
             let v = v as usize;
             let mut sum = DVec3::ZERO;

@@ -228,3 +228,70 @@ fn a_sphere_is_drawn_whole_lit_and_alike_from_every_side() {
     let sheet = turntable(&m, Finish::Silver, 8, 20.0, 64).unwrap();
     assert_eq!((sheet.width, sheet.height), (3 * 64, 3 * 64));
 }
+
+#[test]
+fn bodies_drawn_together_hide_one_another_each_in_its_own_finish() {
+    // A gold sphere of radius 10 and, above it, a ruby of radius 4: seen from the top,
+    // the middle is the ruby's (red over everything else), the rim the gold's, as the
+    // gold alone draws it there.
+    let gold = sphere(48);
+    let mut ruby = sphere(48);
+    for p in &mut ruby.vertices {
+        *p = *p * 0.4 + DVec3::new(0.0, 0.0, 12.0);
+    }
+    let gem = Finish::Gem {
+        colour: [205, 18, 48],
+        faceted: false,
+    };
+    let o = Options {
+        view: View::TOP,
+        framing: Framing::Scale {
+            px_per_mm: 6.0,
+            pan_mm: [0.0, 0.0],
+        },
+        ..Options::square(128)
+    };
+    let both = render_bodies(&[(&gold, Finish::Gold(22)), (&ruby, gem)], &o).unwrap();
+    let alone = render(&gold, &o).unwrap();
+    let px = |pic: &Image, x: u32, y: u32| {
+        let k = ((y * 128 + x) * 4) as usize;
+        [
+            pic.rgba[k] as i32,
+            pic.rgba[k + 1] as i32,
+            pic.rgba[k + 2] as i32,
+        ]
+    };
+    // The ruby's middle (its 4 mm radius is 24 px round the centre).
+    let [r, g, b] = px(&both, 64, 70);
+    assert!(r > 2 * g && r > 2 * b, "the ruby drawn {r},{g},{b}");
+    // The gold's rim, 8 mm out: as the gold alone draws it, and gold (red over blue).
+    let rim = px(&both, 64 + 48, 64);
+    assert_eq!(rim, px(&alone, 64 + 48, 64));
+    assert!(rim[0] > rim[2] + 30, "the gold drawn {rim:?}");
+    // A faceted stone shows each facet flat: a coarse sphere drawn faceted has far fewer
+    // distinct colours than drawn smooth.
+    let coarse = sphere(6);
+    let colours = |faceted: bool| {
+        let f = Finish::Gem {
+            colour: [236, 240, 246],
+            faceted,
+        };
+        let pic = render(
+            &coarse,
+            &Options {
+                finish: f,
+                supersample: 1,
+                ..Options::square(128)
+            },
+        )
+        .unwrap();
+        let mut seen: Vec<[u8; 3]> = (0..128 * 128)
+            .map(|k| [pic.rgba[4 * k], pic.rgba[4 * k + 1], pic.rgba[4 * k + 2]])
+            .collect();
+        seen.sort_unstable();
+        seen.dedup();
+        seen.len()
+    };
+    let (flat, smooth) = (colours(true), colours(false));
+    assert!(3 * flat < smooth, "faceted {flat} colours, smooth {smooth}");
+}

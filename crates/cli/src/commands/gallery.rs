@@ -174,7 +174,7 @@ fn write_variation(
 }
 
 /// The contact sheet: the cells (the original first), each captioned under it.
-fn contact_sheet(cells: &[(render::Image, String)], cell: u32) -> render::Image {
+pub(crate) fn contact_sheet(cells: &[(render::Image, String)], cell: u32) -> render::Image {
     // The contact sheet: the original first, each cell captioned.
     let cols = (cells.len() as f64).sqrt().ceil() as u32;
     let rows = (cells.len() as u32).div_ceil(cols);

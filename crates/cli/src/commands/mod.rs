@@ -7,4 +7,5 @@ pub(crate) mod flat;
 pub(crate) mod gallery;
 pub(crate) mod pack;
 pub(crate) mod sketches;
+pub(crate) mod stones;
 pub(crate) mod units;

@@ -321,7 +321,10 @@ fn a_pillows_tabulated_height_and_slope_are_its_exact_ones() {
     assert!(read > 10_000, "{read} points read from the table");
     // Within the finest tolerance a design may ask; the normal turned by a few
     // thousandths of a radian at worst.
-    assert!(worst < crate::geom::Tolerance::MIN_MM, "height off by {worst:e} mm");
+    assert!(
+        worst < crate::geom::Tolerance::MIN_MM,
+        "height off by {worst:e} mm"
+    );
     assert!(worst_slope < 5e-3, "slope off by {worst_slope:e}");
 }
 

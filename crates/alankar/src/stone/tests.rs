@@ -1,0 +1,147 @@
+use std::f64::consts::PI;
+
+use super::*;
+
+fn tol() -> Tolerance {
+    Tolerance::new(0.005).unwrap()
+}
+
+#[test]
+fn every_cut_is_one_valid_closed_solid_of_its_size_and_depth() {
+    for c in CUTS {
+        let s = Stone::new(c.name, 6.0, None).unwrap();
+        let m = s.mesh(tol()).unwrap();
+        let checks = crate::check(&m);
+        assert!(checks.is_valid(), "{}: {}", c.name, checks.problems());
+        assert_eq!(checks.shells, 1, "{}", c.name);
+        // Its size measured on the mesh: the girdle's width and length, table to culet.
+        let (lo, hi) = m.bounds().unwrap();
+        let size = hi - lo;
+        let (w, l) = (s.width_mm, s.length_mm);
+        assert!(
+            (size.x - w).abs() < 0.02 * w,
+            "{}: width {} not {w}",
+            c.name,
+            size.x
+        );
+        assert!(
+            (size.y - l).abs() < 0.02 * l,
+            "{}: length {} not {l}",
+            c.name,
+            size.y
+        );
+        assert!(
+            (size.z - s.depth_mm()).abs() < 1e-9,
+            "{}: depth {} not {}",
+            c.name,
+            size.z,
+            s.depth_mm()
+        );
+        // The table (or dome, or point) on top, level with the crown's height.
+        assert!(
+            (hi.z - (0.5 * s.girdle_mm() + s.crown_mm())).abs() < 1e-9,
+            "{}",
+            c.name
+        );
+    }
+}
+
+#[test]
+fn a_tolkowsky_round_brilliant_of_six_and_a_half_mm_weighs_about_a_carat() {
+    let s = Stone::new("round", 6.5, None).unwrap();
+    // Tolkowsky's crown of 16.2% and pavilion of 43.1% of the width, a 2% girdle.
+    assert!(
+        (s.crown_mm() / 6.5 - 0.162).abs() < 0.001,
+        "{}",
+        s.crown_mm() / 6.5
+    );
+    assert!(
+        (s.pavilion_mm() / 6.5 - 0.431).abs() < 0.001,
+        "{}",
+        s.pavilion_mm() / 6.5
+    );
+    let depth = s.depth_mm() / 6.5;
+    assert!((0.59..=0.62).contains(&depth), "depth {depth}");
+    let ct = s.carats(tol()).unwrap();
+    // The trade's figure: 6.5 mm is a carat (6.4–6.5 mm round for 1.00 ct).
+    assert!((ct - 1.0).abs() < 0.04, "{ct} ct");
+    // Carats as volume × density / 0.2 g.
+    let v = s.volume_mm3(tol()).unwrap();
+    assert!((ct - v * 3.52e-3 / 0.2).abs() < 1e-12);
+    // A 5.2 mm one about half a carat (the weight goes as the size cubed).
+    let half = Stone::new("round", 5.2, None)
+        .unwrap()
+        .carats(tol())
+        .unwrap();
+    assert!((half / ct - (5.2f64 / 6.5).powi(3)).abs() < 0.005, "{half}");
+}
+
+#[test]
+fn a_cabochon_holds_its_girdle_and_half_an_ellipsoid() {
+    let s = Stone::new("cabochon", 8.0, None).unwrap();
+    let (r, h, g) = (4.0, s.crown_mm(), s.girdle_mm());
+    let want = PI * r * r * g + 2.0 / 3.0 * PI * r * r * h;
+    let got = s.volume_mm3(Tolerance::new(0.002).unwrap()).unwrap();
+    assert!((got - want).abs() < 0.005 * want, "{got} mm³, not {want}");
+}
+
+#[test]
+fn a_round_kundan_is_a_wall_under_a_frustum() {
+    let s = Stone::new("kundan", 10.0, None).unwrap();
+    let p = s.proportions;
+    let (r, t) = (5.0, 5.0 * p.table);
+    let (wall, bevel) = (s.girdle_mm(), s.crown_mm());
+    assert!((wall + bevel - p.height * 10.0).abs() < 1e-12);
+    let want = PI * r * r * wall + PI * bevel / 3.0 * (r * r + r * t + t * t);
+    let got = s.volume_mm3(Tolerance::new(0.002).unwrap()).unwrap();
+    assert!((got - want).abs() < 0.003 * want, "{got} mm³, not {want}");
+    // Glass: 2.5 g/cm³.
+    assert!((s.carats(tol()).unwrap() - carats(got, 2.5)).abs() < 0.01);
+}
+
+#[test]
+fn a_ruby_weighs_more_than_a_diamond_of_its_cut_by_their_densities() {
+    let d = Stone::new("oval", 6.0, Some(8.0)).unwrap();
+    let r = d.clone().of("ruby").unwrap();
+    let (cd, cr) = (d.carats(tol()).unwrap(), r.carats(tol()).unwrap());
+    assert!((cr / cd - 4.0 / 3.52).abs() < 1e-9);
+}
+
+#[test]
+fn bad_stones_are_refused_naming_the_key_the_value_and_what_is_allowed() {
+    let e = Stone::new("brilliant", 6.0, None).unwrap_err().to_string();
+    assert!(
+        e.contains("\"brilliant\"") && e.contains("round, oval"),
+        "{e}"
+    );
+    let e = Stone::new("round", 0.1, None).unwrap_err().to_string();
+    assert!(
+        e.contains("size_mm = 0.1") && e.contains("0.5 to 40"),
+        "{e}"
+    );
+    let e = Stone::new("round", f64::NAN, None).unwrap_err().to_string();
+    assert!(e.contains("size_mm = NaN"), "{e}");
+    let e = Stone::new("round", 6.0, None)
+        .unwrap()
+        .with("table", 26.009108599289732)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("table = 26.0091 ") && e.contains("0.3 to 0.95"),
+        "{e}"
+    );
+    let e = Stone::new("round", 6.0, None)
+        .unwrap()
+        .of("glass")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("\"glass\"") && e.contains("kundan-glass"), "{e}");
+    let e = Stone::new("kundan", 6.0, None)
+        .unwrap()
+        .with("table", 0.3)
+        .and_then(|s| s.with("crown_deg", 50.0))
+        .and_then(|s| s.with("height", 0.1))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bevel"), "{e}");
+}
