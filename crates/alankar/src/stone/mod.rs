@@ -16,9 +16,11 @@ use crate::mesh::Mesh;
 
 mod girdle;
 mod material;
+mod setting;
 
 pub use girdle::Shape;
 pub use material::{carats, material, Material, CARAT_G, DENSITY_RANGE, MATERIALS};
+pub use setting::{Back, Kind, Set, SetBodies, Setting, SETTING_PARAMETERS};
 
 /// How a stone is faceted above and below its girdle.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -364,7 +366,7 @@ pub fn shown(x: f64) -> String {
     s.to_string()
 }
 
-fn in_range(
+pub(crate) fn in_range(
     key: &str,
     value: f64,
     what: &'static str,

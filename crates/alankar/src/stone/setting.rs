@@ -1,0 +1,338 @@
+//! A stone in its setting: the metal that holds it (a bezel's collar), the seat cut into
+//! the piece and the setting for it (the girdle's opening, the pavilion's cone and a light
+//! hole through the back), and the stone itself, all in the stone's own frame: its girdle's
+//! middle at the origin, its crown up (+z), the face it stands on below.
+//!
+//! The metal is made as `(piece ∪ collar) − seat`: the seat holds the stone with
+//! `clearance_mm` all round, so the stone never meets the metal, and the pavilion rests on
+//! the seat's cone as it does on a setter's bur-cut bearing.
+
+use glam::{DVec2, DVec3};
+
+use super::{in_range, shown, Stone, StoneError, Style};
+use crate::geom::Tolerance;
+use crate::mesh::Mesh;
+
+/// How a stone is held.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kind {
+    /// A collar round the girdle, standing over it, the stone on a seat inside.
+    Bezel,
+}
+
+/// What is behind the stone.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Back {
+    /// A light hole through to the back of the piece, under the pavilion.
+    Open,
+    /// Metal behind the stone (a foiled kundan's, an enamelled back's).
+    Closed,
+}
+
+/// A setting: its kind and its measures, mm.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Setting {
+    /// Its kind.
+    pub kind: Kind,
+    /// The collar's wall, mm.
+    pub wall_mm: f64,
+    /// How far the collar stands over the girdle's top, mm.
+    pub over_mm: f64,
+    /// The gap between the stone and its seat, mm.
+    pub clearance_mm: f64,
+    /// How high the girdle's underside stands over the face, mm.
+    pub lift_mm: f64,
+    /// Open or closed behind the stone.
+    pub back: Back,
+}
+
+/// The keys a setting takes, with their ranges: (key, low, high, what).
+pub const SETTING_PARAMETERS: &[(&str, f64, f64, &str)] = &[
+    ("wall_mm", 0.3, 3.0, "the collar's wall, mm"),
+    (
+        "over_mm",
+        0.0,
+        5.0,
+        "how far the collar stands over the girdle, mm",
+    ),
+    (
+        "clearance_mm",
+        0.0,
+        0.3,
+        "the gap between the stone and its seat, mm",
+    ),
+    (
+        "lift_mm",
+        0.0,
+        10.0,
+        "how high the girdle's underside stands over the face, mm",
+    ),
+];
+
+impl Setting {
+    /// A bezel for `stone`, in the measures a setter would take unless given: a 0.6 mm
+    /// wall standing over the girdle by a third of the crown (0.15 to 0.8 mm), 0.05 mm of
+    /// clearance, the girdle lifted half its pavilion over the face (a flat back 0.4 mm,
+    /// over a floor), open behind a faceted stone and closed behind a flat one.
+    pub fn bezel(stone: &Stone) -> Setting {
+        let flat = stone.pavilion_mm() == 0.0;
+        Setting {
+            kind: Kind::Bezel,
+            wall_mm: 0.6,
+            over_mm: (stone.crown_mm() / 3.0).clamp(0.15, 0.8),
+            clearance_mm: 0.05,
+            lift_mm: if flat { 0.4 } else { 0.5 * stone.pavilion_mm() },
+            back: if flat { Back::Closed } else { Back::Open },
+        }
+    }
+
+    /// The same with `key` (one of [`SETTING_PARAMETERS`]) set to `value`, for `stone`.
+    pub fn with(mut self, key: &str, value: f64, stone: &Stone) -> Result<Setting, StoneError> {
+        let &(_, low, high, what) =
+            SETTING_PARAMETERS
+                .iter()
+                .find(|p| p.0 == key)
+                .ok_or_else(|| StoneError::Range {
+                    key: format!("setting.{key}"),
+                    value: shown(value),
+                    what: "not a setting key (wall_mm, over_mm, clearance_mm, lift_mm)",
+                    low: 0.0,
+                    high: 0.0,
+                })?;
+        in_range(&format!("setting.{key}"), value, what, (low, high))?;
+        match key {
+            "wall_mm" => self.wall_mm = value,
+            "over_mm" => {
+                let crown = stone.crown_mm();
+                if value > crown {
+                    return Err(StoneError::Impossible {
+                        cut: stone.cut.name,
+                        width: shown(stone.width_mm),
+                        length: shown(stone.length_mm),
+                        why: format!(
+                            "setting.over_mm = {} stands over its whole crown ({} mm): the collar would hide it; at most {}",
+                            shown(value),
+                            shown(crown),
+                            shown(crown)
+                        ),
+                    });
+                }
+                self.over_mm = value
+            }
+            "clearance_mm" => self.clearance_mm = value,
+            _ => self.lift_mm = value,
+        }
+        Ok(self)
+    }
+}
+
+/// A stone and its setting: what a `set` pattern places.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Set {
+    /// The stone.
+    pub stone: Stone,
+    /// Its setting.
+    pub setting: Setting,
+}
+
+/// What a set stone makes, in its own frame (z up from the girdle's middle).
+#[derive(Clone, Debug)]
+pub struct SetBodies {
+    /// The stone.
+    pub stone: Mesh,
+    /// The metal joined to the piece: the collar, solid (the seat hollows it).
+    pub metal: Vec<Mesh>,
+    /// What is cut from the piece and the collar: the seat, the light hole.
+    pub cut: Vec<Mesh>,
+}
+
+impl Set {
+    /// The height of the face under the stone in its frame (negative: below the girdle).
+    pub fn face_z(&self) -> f64 {
+        -(0.5 * self.stone.girdle_mm() + self.setting.lift_mm)
+    }
+
+    /// How far the setting reaches from the stone's centre on the face: the collar's
+    /// outline, its girdle grown by the clearance and the wall.
+    pub fn reach_mm(&self) -> f64 {
+        0.5 * self.stone.width_mm.max(self.stone.length_mm)
+            + self.setting.clearance_mm
+            + self.setting.wall_mm
+    }
+
+    /// The collar's outline on the face, about the stone's centre (its up along +y).
+    pub fn footprint(&self, tol: Tolerance) -> Vec<DVec2> {
+        grown(
+            &self.girdle(tol),
+            self.setting.clearance_mm + self.setting.wall_mm,
+            tol,
+        )
+    }
+
+    fn girdle(&self, tol: Tolerance) -> Vec<DVec2> {
+        let s = &self.stone;
+        s.cut.shape.points(s.width_mm, s.length_mm, tol)
+    }
+
+    /// The stone, its collar reaching `sink_mm` below the face (into the piece, however
+    /// it curves under the collar), its seat and light hole (through `through_mm` below
+    /// the face), in the stone's frame.
+    pub fn bodies(
+        &self,
+        sink_mm: f64,
+        through_mm: f64,
+        tol: Tolerance,
+    ) -> Result<SetBodies, StoneError> {
+        let stone = self.stone.mesh(tol)?;
+        let st = &self.stone;
+        let set = &self.setting;
+        let g = self.girdle(tol);
+        let c = set.clearance_mm;
+        let half = 0.5 * st.girdle_mm();
+        let top = half + set.over_mm;
+        let face = self.face_z();
+        let collar = prism(&grown(&g, c + set.wall_mm, tol), face - sink_mm, top);
+        // The seat: the stone itself grown about the middle of its depth until every
+        // facet stands `clearance_mm` off (a facet's plane moves out by the growth times
+        // its distance from that point), and over it the girdle's opening, grown alike, up
+        // out of the collar.
+        let mid = DVec3::new(
+            0.0,
+            0.0,
+            0.5 * (half + st.crown_mm() - half - st.pavilion_mm()),
+        );
+        let nearest = stone
+            .triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| stone.vertices[i as usize]);
+                let n = (b - a).cross(c - a);
+                let len = n.length();
+                if len > 0.0 {
+                    n.dot(a - mid) / len
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .fold(f64::INFINITY, f64::min);
+        let grow = 1.0 + c / nearest.max(1e-3);
+        let mut seat = stone.clone();
+        for v in &mut seat.vertices {
+            *v = mid + (*v - mid) * grow;
+        }
+        let opening: Vec<DVec2> = g.iter().map(|&p| p * grow).collect();
+        let low = mid.z + (-half - mid.z) * grow;
+        let mut cut = vec![seat, prism(&opening, low, top + 1.0)];
+        let bottom = -half - st.pavilion_mm();
+        if set.back == Back::Open {
+            let hole: Vec<DVec2> = g.iter().map(|&p| p * light_share(st)).collect();
+            let depth = if st.pavilion_mm() > 0.0 {
+                bottom + 0.5 * st.pavilion_mm()
+            } else {
+                -half
+            };
+            cut.push(prism(&hole, face - through_mm, depth));
+        }
+        Ok(SetBodies {
+            stone,
+            metal: vec![collar],
+            cut,
+        })
+    }
+}
+
+/// The light hole's outline: the girdle drawn in to this share of itself.
+fn light_share(stone: &Stone) -> f64 {
+    match stone.cut.style {
+        Style::Brilliant | Style::Step => 0.45,
+        _ => 0.6,
+    }
+}
+
+/// `ring` (counter-clockwise, star-shaped about the origin) grown outward by `by` mm,
+/// its corners rounded to `tol`.
+fn grown(ring: &[DVec2], by: f64, tol: Tolerance) -> Vec<DVec2> {
+    use manifold_rust::cross_section::CrossSection;
+    use manifold_rust::linalg::Vec2 as MVec2;
+    if by <= 0.0 {
+        return ring.to_vec();
+    }
+    let region = CrossSection::new(vec![ring.iter().map(|p| MVec2::new(p.x, p.y)).collect()]);
+    let turn = tol
+        .arc_segments(by.max(0.05), std::f64::consts::TAU)
+        .clamp(16, 256) as i32;
+    region
+        .offset_with_params(by, 1, 2.0, turn)
+        .to_polygons()
+        .into_iter()
+        .map(|r| r.iter().map(|p| DVec2::new(p.x, p.y)).collect::<Vec<_>>())
+        .max_by(|a, b| crate::geom::signed_area(a).total_cmp(&crate::geom::signed_area(b)))
+        .unwrap_or_else(|| ring.to_vec())
+}
+
+/// The closed prism over `ring` (counter-clockwise, star-shaped about the origin) from
+/// `z0` up to `z1`: its caps fanned from the origin.
+pub(crate) fn prism(ring: &[DVec2], z0: f64, z1: f64) -> Mesh {
+    let n = ring.len() as u32;
+    let mut m = Mesh::default();
+    m.vertices.push(DVec3::new(0.0, 0.0, z0));
+    m.vertices.push(DVec3::new(0.0, 0.0, z1));
+    for z in [z0, z1] {
+        m.vertices.extend(ring.iter().map(|p| p.extend(z)));
+    }
+    let (lo, hi) = (2, 2 + n);
+    for i in 0..n {
+        let j = (i + 1) % n;
+        m.triangles.push([0, lo + j, lo + i]);
+        m.triangles.push([1, hi + i, hi + j]);
+        m.triangles.push([lo + i, lo + j, hi + j]);
+        m.triangles.push([lo + i, hi + j, hi + i]);
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bezel_holds_its_stone_clear_of_the_metal_and_stands_over_its_girdle() {
+        let tol = Tolerance::new(0.01).unwrap();
+        for cut in ["round", "emerald", "pear", "heart", "cabochon", "kundan"] {
+            let stone = Stone::new(cut, 6.0, None).unwrap();
+            let set = Set {
+                setting: Setting::bezel(&stone),
+                stone,
+            };
+            let b = set.bodies(0.3, 3.0, tol).unwrap();
+            for m in b.metal.iter().chain(&b.cut).chain([&b.stone]) {
+                let c = crate::check(m);
+                assert!(c.is_valid(), "{cut}: {}", c.problems());
+            }
+            // The collar less the seat: one valid shell, standing over_mm over the
+            // girdle's top, which the stone does not meet.
+            let mut k = crate::solid::Kernel::import(&b.metal[0], "collar").unwrap();
+            for cutter in &b.cut {
+                k = k
+                    .difference(&crate::solid::Kernel::import(cutter, "seat").unwrap())
+                    .unwrap();
+            }
+            let collar = k.mesh();
+            let c = crate::check(&collar);
+            assert!(c.is_valid() && c.shells == 1, "{cut}: {}", c.problems());
+            let (_, hi) = collar.bounds().unwrap();
+            let over = hi.z - 0.5 * set.stone.girdle_mm();
+            assert!(
+                (over - set.setting.over_mm).abs() < 1e-9,
+                "{cut}: over {over}"
+            );
+            let stone = crate::solid::Kernel::import(&b.stone, "stone").unwrap();
+            let apart = stone.difference(&k).unwrap().mesh().volume();
+            let whole = b.stone.volume();
+            assert!(
+                (apart - whole).abs() < 1e-6 * whole,
+                "{cut}: the stone meets the metal: {apart} of {whole} mm³ clear"
+            );
+        }
+    }
+}
