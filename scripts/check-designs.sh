@@ -43,6 +43,22 @@ one_design() {
     echo "FAIL $name: $line"
     fail=1
   fi
+  # Stones, each a closed body apart: read back by trimesh, none inside the metal or
+  # another stone (manifold3d), prusa-slicer finding as many parts as the report stones.
+  if grep -q '"stones"' "$out/$name.json"; then
+    local count sinfo
+    ./target/release/alankar build "$design" -o "$out/$name.metal.stl" --stones "$out/$name.stones.stl" >/dev/null \
+      || { echo "FAIL $name: alankar build --stones failed"; return 1; }
+    count=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['stones']['count'])" "$out/$name.json")
+    sinfo=$(prusa-slicer --info "$out/$name.stones.stl" 2>/dev/null || true)
+    if line=$(python3 scripts/check-stones.py "$out/$name.json" "$out/$name.metal.stl" "$out/$name.stones.stl") \
+      && grep -q '^manifold = yes' <<<"$sinfo" && grep -q "^number_of_parts = *$count$" <<<"$sinfo"; then
+      echo "ok   $name stones: $line; prusa-slicer manifold = yes, parts = $count"
+    else
+      echo "FAIL $name stones: $line; prusa-slicer: $(grep -E '^(manifold|number_of_parts)' <<<"$sinfo" | tr '\n' ' ')"
+      fail=1
+    fi
+  fi
   # The same solid as 3MF and OBJ: trimesh reads all three with the report's volume,
   # prusa-slicer reads the 3MF as one manifold part, and `alankar check` agrees.
   ./target/release/alankar build "$design" -o "$out/$name.3mf" >/dev/null \

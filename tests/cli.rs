@@ -487,6 +487,74 @@ fn stones_lists_every_cut_and_material_and_stone_makes_one_weighed_and_checked()
     }
 }
 
+#[test]
+fn build_writes_the_stones_apart_and_reports_them() {
+    let s = Scratch::new("build-stones");
+    let design = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/pendant-navratna.toml");
+    let d = design.to_str().unwrap();
+    let out = alankar(
+        &[
+            "build",
+            d,
+            "-o",
+            "m.stl",
+            "--stones",
+            "s.stl",
+            "--report",
+            "r.json",
+            "--preview",
+            "p.png",
+        ],
+        &s.0,
+    );
+    succeeded(&out);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("stones: 9 in all"), "{text}");
+    assert!(
+        text.contains("s.stl: 9 stones, each a closed body"),
+        "{text}"
+    );
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(s.path("r.json")).unwrap()).unwrap();
+    assert_eq!(r["stones"]["count"], 9);
+    assert_eq!(r["features"]["stones"], 9);
+    // The stones read back as nine closed shells, of the report's volume in all.
+    let stones = alankar::import::read_mesh(&s.path("s.stl")).unwrap();
+    let checks = alankar::check(&stones);
+    assert!(
+        checks.is_valid() && checks.shells == 9,
+        "{}",
+        checks.problems()
+    );
+    let reported: f64 = r["stones"]["stones"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["volume_mm3"].as_f64().unwrap())
+        .sum();
+    assert!(
+        (checks.volume_mm3 / reported - 1.0).abs() < 1e-5,
+        "{} against {reported}",
+        checks.volume_mm3
+    );
+    // A design without stones has none to write: refused before anything is written.
+    let plain = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/pendant-lotus.toml");
+    let out = alankar(
+        &[
+            "build",
+            plain.to_str().unwrap(),
+            "-o",
+            "l.stl",
+            "--stones",
+            "ls.stl",
+        ],
+        &s.0,
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("the design sets no stones"));
+    assert!(!s.path("ls.stl").exists() && !s.path("l.stl").exists());
+}
+
 fn svg_tokens(text: &str) -> Vec<Result<f64, String>> {
     let mut out = Vec::new();
     let mut word = String::new();

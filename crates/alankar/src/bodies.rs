@@ -9,7 +9,7 @@
 //! Uses [`crate::layout`] (the placed elements), [`crate::element`], [`crate::surface`]
 //! and `solid` (meshes).
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use glam::{DVec2, DVec3};
 
@@ -22,8 +22,13 @@ use crate::surface::{SheetChart, Surface};
 /// How a body meets the piece.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Joins {
-    /// It is metal, joined to the piece once the piece's own cuts are made (a bead).
+    /// It is metal, joined to the piece once the piece's own cuts are made (a bead, a
+    /// stone's setting).
     Metal,
+    /// It is cut from the piece and every setting, last (a stone's seat, its light hole).
+    Cut,
+    /// It is a body apart, never joined (a stone).
+    Apart,
 }
 
 /// One element's body, placed.
@@ -33,21 +38,111 @@ pub(crate) struct Body {
     pub mesh: Mesh,
     /// How it meets the piece.
     pub joins: Joins,
+    /// A stone's: what it is and where it stands.
+    pub stone: Option<StonePlace>,
 }
 
-/// The bodies of `puts` (elements the sheet stage does not draw) on `surface`, faceted to
-/// `tol`.
-pub(crate) fn of(puts: &[Put], surface: &dyn Surface, tol: Tolerance) -> Vec<Body> {
+/// Where a stone stands.
+#[derive(Clone, Debug)]
+pub(crate) struct StonePlace {
+    /// The stone and its setting.
+    pub set: std::sync::Arc<crate::stone::Set>,
+    /// Its girdle's middle, mm.
+    pub centre: DVec3,
+    /// The pattern that placed it.
+    pub pattern: usize,
+}
+
+/// The bodies of `puts` (elements the sheet stage does not draw) on `surface` over a
+/// wall `wall_mm` thick, faceted to `tol`.
+pub(crate) fn of(
+    puts: &[Put],
+    surface: &dyn Surface,
+    wall_mm: f64,
+    tol: Tolerance,
+) -> Result<Vec<Body>, crate::stone::StoneError> {
     let chart = SheetChart::of(surface);
-    puts.iter()
-        .filter_map(|put| match &put.element {
-            Element::Relief(_) => None,
-            Element::Bead(b) => Some(Body {
+    let mut out = Vec::new();
+    for put in puts {
+        match &put.element {
+            Element::Relief(_) => {}
+            Element::Bead(b) => out.push(Body {
                 mesh: bead(b, put, surface, chart, tol),
                 joins: Joins::Metal,
+                stone: None,
             }),
+            Element::Stone(s) => out.extend(stone(s, put, surface, chart, wall_mm, tol)?),
+        }
+    }
+    Ok(out)
+}
+
+/// The frame of an element standing at `put` on the face: its point, and its right, up
+/// and outward normal (its up the sheet's +y turned by its angle, laid on the face).
+fn frame(put: &Put, surface: &dyn Surface, chart: SheetChart) -> (DVec3, [DVec3; 3]) {
+    let uv = chart.to_uv(put.at);
+    let (p, n) = (surface.point(uv), surface.normal(uv));
+    let step = 0.01;
+    let ahead =
+        surface.point(chart.to_uv(put.at + step * DVec2::from_angle(put.angle + FRAC_PI_2)));
+    let d = ahead - p;
+    let up = (d - d.dot(n) * n)
+        .try_normalize()
+        .unwrap_or_else(|| n.any_orthonormal_vector());
+    (p, [up.cross(n), up, n])
+}
+
+/// A stone in its setting at `put`: its collar (metal), its seat and light hole (cut)
+/// and the stone (apart), the collar reaching down into the face wherever it curves
+/// away under it, the light hole through the `wall_mm` wall.
+fn stone(
+    s: &std::sync::Arc<crate::stone::Set>,
+    put: &Put,
+    surface: &dyn Surface,
+    chart: SheetChart,
+    wall_mm: f64,
+    tol: Tolerance,
+) -> Result<Vec<Body>, crate::stone::StoneError> {
+    let (p, [ex, ey, n]) = frame(put, surface, chart);
+    // How far the face falls away under the collar's edge, below the plane at its centre.
+    let reach = s.reach_mm() * put.scale;
+    let fall = (0..32)
+        .map(|k| {
+            let d = reach * DVec2::from_angle(TAU * k as f64 / 32.0);
+            (surface.point(chart.to_uv(put.at + d)) - p).dot(n)
         })
-        .collect()
+        .fold(0.0f64, f64::min);
+    let sink = (-fall + 0.1) / put.scale;
+    let made = s.bodies(sink, wall_mm / put.scale + 0.5, tol)?;
+    let face = s.face_z();
+    let place = |mut m: Mesh| {
+        for v in &mut m.vertices {
+            let q = *v * put.scale;
+            *v = p + q.x * ex + q.y * ey + (q.z - face * put.scale) * n;
+        }
+        m
+    };
+    let centre = p - face * put.scale * n;
+    let mut out = vec![Body {
+        mesh: place(made.stone),
+        joins: Joins::Apart,
+        stone: Some(StonePlace {
+            set: s.clone(),
+            centre,
+            pattern: put.pattern,
+        }),
+    }];
+    out.extend(made.metal.into_iter().map(|m| Body {
+        mesh: place(m),
+        joins: Joins::Metal,
+        stone: None,
+    }));
+    out.extend(made.cut.into_iter().map(|m| Body {
+        mesh: place(m),
+        joins: Joins::Cut,
+        stone: None,
+    }));
+    Ok(out)
 }
 
 /// A bead at its place: its centre on the normal through the face point, as far above

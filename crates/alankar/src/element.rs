@@ -6,6 +6,7 @@
 //! |---|---|---|
 //! | [`Element::Relief`] (a unit's or sketch's outline) | a body raised, sunk or cut through the face, by its pattern's operation, built in 2D first (the sheet stage) | yes, or cuts it |
 //! | [`Element::Bead`] (a sphere) | a ball sunk into the face by its seat (on the face itself, or by the bodies stage for the kernel) | yes, after every cut, as a goldsmith solders granulation onto the finished sheet |
+//! | [`Element::Stone`] (a stone in its setting) | the setting's metal (joined after every cut), its seat (cut from piece and setting), the stone (a body apart) | the setting yes, the stone never |
 //!
 //! Every element has a *footprint*: the outline on the face (mm, about its own origin,
 //! its up along +y) that must lie on the piece, what the off-edge policy judges.
@@ -31,6 +32,8 @@ pub enum Element {
     Relief(Arc<Profile>),
     /// A sphere sunk into the face.
     Bead(Bead),
+    /// A stone in its setting.
+    Stone(Arc<crate::stone::Set>),
 }
 
 /// A bead: a sphere of `diameter_mm`, sunk into the face by `seat` of its diameter, so
@@ -86,6 +89,11 @@ impl Element {
         match self {
             Element::Relief(p) => p.name.clone(),
             Element::Bead(b) => format!("bead {} mm", b.diameter_mm),
+            Element::Stone(s) => format!(
+                "{} {} mm stone",
+                s.stone.cut.name,
+                crate::stone::shown(s.stone.width_mm)
+            ),
         }
     }
 
@@ -105,6 +113,7 @@ impl Element {
                         .collect(),
                 )
             }
+            Element::Stone(s) => Outline::new(s.footprint(tol)),
         }
     }
 
@@ -112,7 +121,7 @@ impl Element {
     pub fn relief(&self) -> Option<&Arc<Profile>> {
         match self {
             Element::Relief(p) => Some(p),
-            Element::Bead(_) => None,
+            Element::Bead(_) | Element::Stone(_) => None,
         }
     }
 

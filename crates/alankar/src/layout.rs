@@ -24,6 +24,10 @@ use crate::surface::{SheetChart, Surface};
 /// lies in the plane of the piece's edge face).
 pub(crate) const CLIP_INSET_MM: f64 = 0.01;
 
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
 /// What was placed: elements by what they are (reliefs by operation, beads), clusters,
 /// and those clipped to the piece, dropped off it, or merged with others by the 2D union.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -38,6 +42,9 @@ pub struct Features {
     pub pierce: usize,
     /// Beads.
     pub beads: usize,
+    /// Stones set.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub stones: usize,
     /// Copies of clusters placed.
     pub clusters: usize,
     /// Motifs cut to the piece's edge.
@@ -309,6 +316,7 @@ impl OnSheet<'_> {
         f.placed += 1;
         match (element, p.operation) {
             (Element::Bead(_), _) => f.beads += 1,
+            (Element::Stone(_), _) => f.stones += 1,
             (Element::Relief(_), Operation::Emboss { .. }) => f.emboss += 1,
             (Element::Relief(_), Operation::Engrave { .. }) => f.engrave += 1,
             (Element::Relief(_), Operation::Pierce) => f.pierce += 1,
@@ -416,6 +424,27 @@ impl OnSheet<'_> {
     ) -> String {
         let grid = matches!(p.layout, Layout::Grid { .. });
         let name = element.name();
+        if let Element::Stone(s) = element {
+            let across = 2.0 * s.reach_mm();
+            let (place, edge) = if self.domain.is_some() {
+                (
+                    self.where_from_centre(pl),
+                    "the piece's outline".to_string(),
+                )
+            } else {
+                (
+                    format!(
+                        "placed at {:.2} mm around, {:.2} mm across",
+                        pl.at.x, pl.at.y
+                    ),
+                    format!("the {:.2} mm band's edge", self.sheet.size.y),
+                )
+            };
+            return format!(
+                "pattern[{i}]: the setting of a {name} ({across:.2} mm across) {place} runs off {edge}; set a smaller stone, a thinner setting.wall_mm, {}",
+                if self.domain.is_some() { "or move it in" } else { "or a wider band" }
+            );
+        }
         if self.domain.is_some() {
             return format!(
                 "pattern[{i}]: a {name} ({}) {} runs off its outline; use {}, a larger outline, or off_edge = \"clip\" or \"drop\"",

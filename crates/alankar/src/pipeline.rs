@@ -19,6 +19,7 @@ use crate::sheet;
 pub use crate::solid::SolidError;
 use crate::solid::{self, extrude_parts, Kernel};
 use crate::solid::{Region, Rise};
+use crate::stone::SetStone;
 use crate::surface::{SheetChart, Surface};
 
 pub use crate::sheet::OVERLAP_MM;
@@ -30,6 +31,48 @@ pub struct Built {
     pub mesh: Mesh,
     /// What was built, measured.
     pub report: Report,
+    /// The stones, each a closed body apart from the metal, as the file holds them
+    /// (scaled with the metal for the casting's shrinkage).
+    pub stones: Vec<SetStone>,
+}
+
+impl Built {
+    /// The piece drawn as `o` asks, its stones with it, each in its gem's colour.
+    pub fn picture(
+        &self,
+        o: &crate::render::Options,
+    ) -> Result<crate::render::Image, crate::render::RenderError> {
+        if self.stones.is_empty() {
+            return crate::render::render(&self.mesh, o);
+        }
+        let mut bodies = vec![(&self.mesh, o.finish)];
+        bodies.extend(self.stones.iter().map(|s| {
+            let finish = crate::render::Finish::Gem {
+                colour: s.set.stone.colour(),
+                faceted: s.set.stone.faceted(),
+            };
+            (&s.mesh, finish)
+        }));
+        crate::render::render_bodies(&bodies, o)
+    }
+
+    /// The stones as one mesh, each a closed shell of its own.
+    pub fn stones_mesh(&self) -> Mesh {
+        let mut all = Mesh::default();
+        for s in &self.stones {
+            let base = all.vertices.len() as u32;
+            all.vertices.extend_from_slice(&s.mesh.vertices);
+            all.triangles
+                .extend(s.mesh.triangles.iter().map(|t| t.map(|i| i + base)));
+        }
+        all
+    }
+}
+
+impl From<crate::stone::StoneError> for BuildError {
+    fn from(e: crate::stone::StoneError) -> Self {
+        BuildError::Design(e.to_string())
+    }
 }
 
 /// Why a build failed.
@@ -169,6 +212,7 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     let t = Instant::now();
     let mut construction = Construction::Booleans;
     let mut done = None;
+    let mut stones = Vec::new();
     if let Some(built) = on_face
         .then(|| self::on_face(design, &laid, &mut timings))
         .flatten()
@@ -195,7 +239,8 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
         Some(d) => d,
         None => {
             cancel.check()?;
-            let bodies = bodies::of(&laid.others, &design.piece.surface(), tol);
+            let bodies = bodies_of(design, &laid)?;
+            stones = set_stones(&bodies, design.shrinkage);
             let (solid, shapes, suspects) =
                 by_booleans(design, &laid, &bodies, &mut timings, cancel)?;
             features.merged = laid_outlines(&laid).saturating_sub(shapes);
@@ -261,7 +306,77 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     timings.total_ms = ms(t0);
     let mut report = Report::new(design, &written, checks, features, warnings, timings);
     report.construction = construction;
-    Ok(Built { mesh, report })
+    with_stones(&mut report, design, &stones);
+    Ok(Built {
+        mesh,
+        report,
+        stones,
+    })
+}
+
+/// The report told of the `stones` set in `design`, with what they warn of.
+fn with_stones(report: &mut Report, design: &Design, stones: &[SetStone]) {
+    if !stones.is_empty() {
+        let r = crate::stone::report::report(stones, report.weight_g, design.shrinkage);
+        report.warnings.extend(stone_warnings(design, &r));
+        report.stones = Some(r);
+    }
+}
+
+/// Stones closer together than a setter can work, settings thinner than the process
+/// casts.
+fn stone_warnings(design: &Design, r: &crate::stone::report::StonesReport) -> Vec<String> {
+    let mut out = Vec::new();
+    let gap = crate::stone::MIN_GAP_MM;
+    if let (Some(g), Some([a, b])) = (r.min_gap_mm, r.min_gap_between) {
+        if g < gap {
+            out.push(format!(
+                "stones {a} and {b} stand {g:.3} mm apart, closer than {gap} mm (a setter needs that much metal between them): space them further or set smaller stones"
+            ));
+        }
+    }
+    let finest = design.process.min_wall_mm;
+    for (i, p) in design.patterns.iter().enumerate() {
+        if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &p.item {
+            if s.setting.wall_mm < finest {
+                out.push(format!(
+                    "pattern[{i}].setting.wall_mm = {} is thinner than the {finest:.2} mm wall {} casts",
+                    crate::stone::shown(s.setting.wall_mm),
+                    design.process.name
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// The bodies of the elements of `laid` that are not outlines (beads, stones).
+fn bodies_of(design: &Design, laid: &sheet::Laid) -> Result<Vec<Body>, BuildError> {
+    let surface = design.piece.surface();
+    let wall = design.piece.wall_mm();
+    Ok(bodies::of(&laid.others, &surface, wall, design.tolerance)?)
+}
+
+/// The stones among `bodies`, scaled with the metal by `shrinkage`.
+fn set_stones(bodies: &[Body], shrinkage: f64) -> Vec<SetStone> {
+    bodies
+        .iter()
+        .filter_map(|b| {
+            let place = b.stone.as_ref()?;
+            let mut mesh = b.mesh.clone();
+            if shrinkage != 1.0 {
+                for v in &mut mesh.vertices {
+                    *v *= shrinkage;
+                }
+            }
+            Some(SetStone {
+                mesh,
+                set: place.set.clone(),
+                centre: place.centre,
+                pattern: place.pattern,
+            })
+        })
+        .collect()
 }
 
 /// Where a stud's post came away from its plate (a loose piece reaching down behind the
@@ -308,6 +423,14 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
     enum Plain<'a> {
         Band(Box<dyn solid::Faces>, Vec<Mesh>),
         Plate(&'a crate::piece::Pendant),
+    }
+    // A stone's seat is cut by the kernel.
+    if laid
+        .others
+        .iter()
+        .any(|p| matches!(p.element, crate::element::Element::Stone(_)))
+    {
+        return None;
     }
     let plain = match &design.piece {
         Piece::Bangle(band) => Plain::Band(Box::new(band.face_band(design.tolerance)), Vec::new()),
@@ -362,7 +485,7 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             crate::element::Element::Bead(b) => {
                 bodies::bead_on_face(b, put, &surface, chart, design.tolerance)
             }
-            crate::element::Element::Relief(_) => None,
+            crate::element::Element::Relief(_) | crate::element::Element::Stone(_) => None,
         })
         .collect();
     for (put, ball) in laid.others.iter().zip(balls) {
@@ -402,7 +525,7 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         }
     };
     let mut others = others;
-    let rest = bodies::of(&rest, &surface, design.tolerance);
+    let rest = bodies::of(&rest, &surface, design.piece.wall_mm(), design.tolerance).ok()?;
     others.extend(joined_metal(&rest).cloned());
     Some(OnFace {
         mesh,
@@ -526,13 +649,22 @@ fn by_booleans(
     if let Some(c) = Kernel::union_all(cutters)? {
         solid = solid.difference(&c)?;
     }
-    // Beads are joined once every cut is made.
+    // Beads and settings are joined once every cut is made, and stones' seats cut last,
+    // through the piece and the settings alike.
     let mut joined = vec![solid];
     for b in joined_metal(bodies) {
-        joined.push(Kernel::import(b, "a bead")?);
+        joined.push(Kernel::import(b, "a bead or a setting")?);
     }
-    let solid =
+    let mut solid =
         Kernel::union_all(joined)?.ok_or_else(|| SolidError::Internal("no solid".into()))?;
+    let seats = bodies
+        .iter()
+        .filter(|b| b.joins == bodies::Joins::Cut)
+        .map(|b| Kernel::import(&b.mesh, "a stone's seat"))
+        .collect::<Result<Vec<_>, _>>()?;
+    if let Some(c) = Kernel::union_all(seats)? {
+        solid = solid.difference(&c)?;
+    }
     timings.boolean_ms = ms(t);
 
     Ok((solid, shapes_made, suspects))

@@ -84,6 +84,9 @@ pub struct Report {
     pub timings_ms: Timings,
     /// What validation estimated before the build, checked against the limits.
     pub estimate: crate::design::Estimate,
+    /// The stones set in it, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stones: Option<crate::stone::report::StonesReport>,
 }
 
 impl Report {
@@ -126,6 +129,7 @@ impl Report {
             construction: Construction::Booleans,
             timings_ms: timings,
             estimate: design.estimate,
+            stones: None,
         }
     }
 }

@@ -33,7 +33,7 @@ use commands::flat::lay_flat;
 use commands::gallery::gallery;
 use commands::pack::{pack, PackArgs};
 use commands::sketches::{parse_params, solve_sketch};
-use commands::stones::{list_stones, make_stone, StoneAsk};
+use commands::stones::{list_stones, make_stone, StoneArgs};
 use commands::units::{draw_unit, list_units};
 
 /// Alankar designs traditional Indian jewellery and makes it manufacturable.
@@ -86,6 +86,9 @@ enum Command {
         /// Also write the JSON report here.
         #[arg(long)]
         report: Option<PathBuf>,
+        /// Also write the stones alone here (.stl, .3mf, .obj), each a closed body.
+        #[arg(long)]
+        stones: Option<PathBuf>,
         /// Also draw the solid, shaded in its metal, to this PNG.
         #[arg(long)]
         preview: Option<PathBuf>,
@@ -226,31 +229,7 @@ enum Command {
     /// Make one stone: its depth, volume and carats, written as a solid and drawn.
     ///
     /// Example: alankar stone round --size-mm 6.5 --material ruby -o ruby.stl --png ruby.png
-    Stone {
-        /// The cut (see `alankar stones`).
-        cut: String,
-        /// The girdle's width, mm.
-        #[arg(long, default_value_t = 6.0, allow_negative_numbers = true)]
-        size_mm: f64,
-        /// The girdle's length, mm (default: the width times the cut's ratio).
-        #[arg(long, allow_negative_numbers = true)]
-        length_mm: Option<f64>,
-        /// The material (default: the cut's own).
-        #[arg(long)]
-        material: Option<String>,
-        /// A density of its own, g/cm³, instead of a material's.
-        #[arg(long, allow_negative_numbers = true)]
-        density: Option<f64>,
-        /// A proportion as key=value (table, crown_deg, pavilion_deg, girdle, height).
-        #[arg(long = "param", value_name = "KEY=VALUE")]
-        params: Vec<String>,
-        /// Write the stone as a solid here (.stl, .3mf, .obj).
-        #[arg(short, long)]
-        output: Option<PathBuf>,
-        /// Draw it here (.png).
-        #[arg(long)]
-        png: Option<PathBuf>,
-    },
+    Stone(StoneArgs),
     /// Pack bubbles on a test surface and report the triangulated centres' quality.
     ///
     /// Example: alankar pack --surface disk --spacing 0.019 --report metrics.json --mesh disk.obj
@@ -350,14 +329,18 @@ fn main() -> ExitCode {
             design,
             output,
             report,
+            stones,
             preview,
             view,
             ascii,
         } => build(
             &design,
             output,
-            report.as_deref(),
-            preview.as_deref(),
+            commands::build::Extras {
+                report: report.as_deref(),
+                stones: stones.as_deref(),
+                preview: preview.as_deref(),
+            },
             view.as_deref(),
             ascii,
             limits,
@@ -419,25 +402,7 @@ fn main() -> ExitCode {
             svg,
         } => draw_unit(&name, &params, size_mm, svg.as_deref()),
         Command::Stones { png } => list_stones(png.as_deref()),
-        Command::Stone {
-            cut,
-            size_mm,
-            length_mm,
-            material,
-            density,
-            params,
-            output,
-            png,
-        } => make_stone(&StoneAsk {
-            cut: &cut,
-            size_mm,
-            length_mm,
-            material: material.as_deref(),
-            density,
-            params: &params,
-            output: output.as_deref(),
-            png: png.as_deref(),
-        }),
+        Command::Stone(args) => make_stone(&args),
         Command::Pack(args) => pack(&args),
     };
     match result {

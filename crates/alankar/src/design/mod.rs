@@ -18,6 +18,7 @@ mod files;
 mod layouts;
 mod patterns;
 mod pieces;
+mod stones;
 mod validate;
 
 use estimate::memory_mb;

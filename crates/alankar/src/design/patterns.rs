@@ -87,8 +87,13 @@ pub struct PatternFile {
     pub unit: Option<UnitSpec>,
     /// … or a cluster, by name …
     pub cluster: Option<String>,
-    /// … or an element that is not an outline: `{ bead = { diameter_mm, seat } }`.
+    /// … or an element that is not an outline: `{ bead = { diameter_mm, seat } }` …
     pub element: Option<ElementFile>,
+    /// … or a stone, set (`operation = "set"`): `{ cut, size_mm, material, … }`.
+    pub stone: Option<super::stones::StoneFile>,
+    /// The stone's setting: `{ kind = "bezel", wall_mm, over_mm, clearance_mm, lift_mm,
+    /// back }`.
+    pub setting: Option<super::stones::SettingFile>,
     /// `"grid"`, `"circular"`, `"curve"` or `"bubbles"`.
     pub layout: String,
     /// Grid: copies around the piece (u).
@@ -463,6 +468,31 @@ fn item_of(
     clusters: &BTreeMap<String, Arc<Cluster>>,
 ) -> Result<(Item, String), DesignError> {
     let key = |k: &str| format!("pattern[{i}].{k}");
+    if let Some(sf) = &pf.stone {
+        for (k, given) in [
+            ("unit", pf.unit.is_some()),
+            ("cluster", pf.cluster.is_some()),
+            ("element", pf.element.is_some()),
+        ] {
+            if given {
+                return Err(c.bad(
+                    &key(k),
+                    "given with stone",
+                    "give one of unit, cluster, element or stone",
+                ));
+            }
+        }
+        let set = super::stones::set_of(c, &format!("pattern[{i}]"), sf, pf.setting.as_ref())?;
+        let what = Element::Stone(set.clone()).name();
+        return Ok((Item::Element(Element::Stone(set)), what));
+    }
+    if pf.setting.is_some() {
+        return Err(c.bad(
+            &key("setting"),
+            "given without a stone",
+            "a setting holds a stone: give stone = { cut = …, size_mm = … } with it",
+        ));
+    }
     match (&pf.unit, &pf.cluster, &pf.element) {
         (Some(u), None, None) => Ok((
             unit_item(c, &key("unit"), u)?,

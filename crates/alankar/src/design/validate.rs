@@ -105,13 +105,30 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
     let clusters = super::clusters::clusters(c, &raw.cluster)?;
     let sheet = sheet_of(&piece);
     let curvature = piece.surface().min_curvature_radius();
+    let (process, shrinkage) = making(c, &raw.build, &metal)?;
     for (i, pf) in raw.pattern.iter().enumerate() {
         let operation = operation(c, i, pf, thickness)?;
         let mut pattern = patterns::pattern(c, i, pf, &clusters, &sheet, operation, &piece)?;
-        if let crate::cluster::Item::Element(crate::element::Element::Bead(b)) = &pattern.item {
-            pattern.operation = Operation::Emboss {
-                height_mm: b.height_mm(),
-            };
+        // A bezel's wall, unless given, as thin as the process casts (0.6 mm at least).
+        if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &mut pattern.item
+        {
+            if pf.setting.as_ref().is_some_and(|f| f.wall_mm.is_none()) {
+                std::sync::Arc::make_mut(s).setting.wall_mm = process.min_wall_mm.max(0.6);
+            }
+        }
+        match &pattern.item {
+            crate::cluster::Item::Element(crate::element::Element::Bead(b)) => {
+                pattern.operation = Operation::Emboss {
+                    height_mm: b.height_mm(),
+                };
+            }
+            // A setting stands on the face to its collar's top.
+            crate::cluster::Item::Element(crate::element::Element::Stone(s)) => {
+                pattern.operation = Operation::Emboss {
+                    height_mm: s.setting.lift_mm + s.stone.girdle_mm() + s.setting.over_mm,
+                };
+            }
+            _ => {}
         }
         let n = pattern.count();
         features = features.saturating_add(n);
@@ -134,7 +151,6 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
         )?;
         patterns.push(pattern);
     }
-    let (process, shrinkage) = making(c, &raw.build, &metal)?;
     Ok(Design {
         process,
         shrinkage,
@@ -166,6 +182,9 @@ fn operation(
     let bead = matches!(pf.element, Some(patterns::ElementFile::Bead { .. }))
         && pf.unit.is_none()
         && pf.cluster.is_none();
+    if let Some(op) = set_operation(c, i, pf)? {
+        return Ok(op);
+    }
     Ok(match (bead, pf.operation.as_deref()) {
         (true, op) => {
             for (k, given) in [
@@ -243,10 +262,52 @@ fn operation(
             return Err(c.bad(
                 &key("operation"),
                 format!("{other:?}"),
-                "allowed: \"emboss\", \"engrave\", \"pierce\"",
+                "allowed: \"emboss\", \"engrave\", \"pierce\", \"set\" (with a stone)",
             ))
         }
     })
+}
+
+/// Pattern `i`'s operation when it sets a stone (`"set"`, or none given); `None` for a
+/// pattern without a stone, refusing `operation = "set"` there.
+fn set_operation(
+    c: &Check,
+    i: usize,
+    pf: &patterns::PatternFile,
+) -> Result<Option<Operation>, DesignError> {
+    let key = |k: &str| format!("pattern[{i}].{k}");
+    if pf.stone.is_some() {
+        // A stone is set: its setting says how it stands.
+        for (k, given) in [
+            ("height_mm", pf.height_mm.is_some()),
+            ("depth_mm", pf.depth_mm.is_some()),
+            ("taper_deg", pf.taper_deg.is_some()),
+        ] {
+            if given {
+                return Err(c.bad(
+                    &key(k),
+                    "given",
+                    "a stone is set: it takes no height_mm, depth_mm or taper_deg (its setting's lift_mm and over_mm say how it stands)",
+                ));
+            }
+        }
+        return match pf.operation.as_deref() {
+            None | Some("set") => Ok(Some(Operation::Emboss { height_mm: 0.0 })),
+            Some(other) => Err(c.bad(
+                &key("operation"),
+                format!("{other:?}"),
+                "a stone takes operation = \"set\" (or none)",
+            )),
+        };
+    }
+    if pf.operation.as_deref() == Some("set") {
+        return Err(c.bad(
+            &key("stone"),
+            "missing",
+            "operation = \"set\" sets a stone: give stone = { cut = \"round\", size_mm = 3 } and setting = { kind = \"bezel\" }",
+        ));
+    }
+    Ok(None)
 }
 
 /// How the piece is made: its process (by name, or the metal's default) with any limit

@@ -170,3 +170,117 @@ fn a_preview_has_the_same_solid_in_coarser_facets() {
         assert!(((a - b) / b).abs() < 5e-3, "{name}: {a} against {b} mm³");
     }
 }
+
+#[test]
+fn a_navratna_sets_nine_stones_apart_from_one_solid_of_metal_and_weighs_them() {
+    let d = bundled("pendant-navratna.toml");
+    let b = build(&d).expect("builds");
+    let r = &b.report;
+    assert!(
+        r.checks.is_valid() && r.checks.shells == 1,
+        "{}",
+        r.checks.problems()
+    );
+    assert_eq!(r.features.stones, 9);
+    assert_eq!(b.stones.len(), 9);
+    let metal = Kernel::import(&b.mesh, "the metal").unwrap();
+    let st = r.stones.as_ref().expect("the stones reported");
+    let mut total = 0.0;
+    for (k, s) in b.stones.iter().enumerate() {
+        let c = crate::check(&s.mesh);
+        assert!(c.is_valid() && c.shells == 1, "stone {k}: {}", c.problems());
+        // Each weighs what the same stone unplaced does (placing moves, never scales).
+        let alone = s.set.stone.carats(d.tolerance).unwrap();
+        assert!(
+            (st.stones[k].carats / alone - 1.0).abs() < 1e-9,
+            "stone {k}"
+        );
+        total += alone;
+        // Its seat holds it clear of the metal: none of its volume inside it.
+        let whole = s.mesh.volume();
+        let clear = Kernel::import(&s.mesh, "a stone")
+            .unwrap()
+            .difference(&metal)
+            .unwrap()
+            .mesh()
+            .volume();
+        assert!(
+            (clear / whole - 1.0).abs() < 1e-6,
+            "stone {k}: {clear} of {whole} mm³ clear"
+        );
+    }
+    assert!((st.carats - total).abs() < 1e-9);
+    assert!((st.with_stones_g - (r.weight_g + total * 0.2)).abs() < 1e-9);
+    // The ruby at the centre, its table level, its girdle on the pendant's axis.
+    assert_eq!(st.stones[0].material, "ruby");
+    let [x, y, _] = st.stones[0].centre_mm;
+    assert!(x.abs() < 1e-9 && y.abs() < 1e-9, "({x}, {y})");
+    // Nine materials, one each; the closest two still apart.
+    assert_eq!(st.by_material.len(), 9);
+    assert!(st.by_material.iter().all(|m| m.count == 1));
+    let gap = st.min_gap_mm.expect("a gap");
+    assert!(gap > 0.5, "{gap}");
+}
+
+#[test]
+fn bad_stones_in_a_design_are_refused_naming_the_key_the_value_and_what_is_allowed() {
+    let design = |pattern: &str| {
+        format!(
+            "[piece]\nkind = \"pendant\"\noutline = {{ name = \"circle\", size_mm = 20 }}\nthickness_mm = 1.4\ndome_mm = 1\n\n[[pattern]]\n{pattern}\nlayout = \"grid\"\naround = 1\nacross = 1\n"
+        )
+    };
+    let refused = |pattern: &str| match crate::design::parse(&design(pattern), "s.toml") {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("accepted: {pattern}"),
+    };
+    for (pattern, says) in [
+        (
+            "stone = { cut = \"rund\", size_mm = 4 }\nsetting = { kind = \"bezel\" }",
+            "pattern[0].stone.cut = \"rund\": known cuts: round, oval",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = -4 }\nsetting = { kind = \"bezel\" }",
+            "pattern[0].stone.size_mm = -4: the girdle's width, mm, from 0.5 to 40",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4, material = \"glas\" }\nsetting = { kind = \"bezel\" }",
+            "pattern[0].stone.material = \"glas\": known materials: diamond",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"prongs\" }",
+            "pattern[0].setting.kind = \"prongs\": allowed: \"bezel\"",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"bezel\", wall_mm = 9 }",
+            "pattern[0].setting.wall_mm = 9: the collar's wall, mm, from 0.3 to 3",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4 }",
+            "pattern[0].setting = missing: give setting = { kind = \"bezel\" }",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"bezel\" }\noperation = \"emboss\"",
+            "pattern[0].operation = \"emboss\": a stone takes operation = \"set\"",
+        ),
+        (
+            "unit = { name = \"jau\", size_mm = 3 }\noperation = \"set\"",
+            "pattern[0].stone = missing: operation = \"set\" sets a stone",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4, table = 0.1 }\nsetting = { kind = \"bezel\" }",
+            "pattern[0].stone.table = 0.1: the table's width over the girdle's, from 0.3 to 0.95",
+        ),
+    ] {
+        let e = refused(pattern);
+        assert!(e.contains(says), "{pattern}:\n{e}");
+    }
+    // What is accepted builds.
+    let d = crate::design::parse(
+        &design("stone = { cut = \"oval\", size_mm = 4, material = \"emerald\" }\nsetting = { kind = \"bezel\", back = \"closed\" }"),
+        "s.toml",
+    )
+    .expect("valid");
+    let b = build(&d).expect("builds");
+    assert_eq!(b.stones.len(), 1);
+    assert!(b.report.checks.is_valid());
+}

@@ -34,6 +34,12 @@ pub const MATERIALS: &[Material] = &[
         colour: [30, 60, 175],
     },
     Material {
+        key: "yellow-sapphire",
+        name: "yellow sapphire",
+        density: 4.00,
+        colour: [240, 196, 40],
+    },
+    Material {
         key: "emerald",
         name: "emerald",
         density: 2.72,

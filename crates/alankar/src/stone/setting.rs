@@ -105,13 +105,11 @@ impl Setting {
             "over_mm" => {
                 let crown = stone.crown_mm();
                 if value > crown {
-                    return Err(StoneError::Impossible {
-                        cut: stone.cut.name,
-                        width: shown(stone.width_mm),
-                        length: shown(stone.length_mm),
+                    return Err(StoneError::Setting {
+                        key: "setting.over_mm".into(),
+                        value: shown(value),
                         why: format!(
-                            "setting.over_mm = {} stands over its whole crown ({} mm): the collar would hide it; at most {}",
-                            shown(value),
+                            "the collar would stand over the whole of the stone's {} mm crown and hide it; at most {}",
                             shown(crown),
                             shown(crown)
                         ),

@@ -2,15 +2,26 @@
 
 use crate::*;
 
+/// What `alankar build` writes besides the solid: the report, the stones, the picture.
+pub(crate) struct Extras<'a> {
+    pub(crate) report: Option<&'a Path>,
+    pub(crate) stones: Option<&'a Path>,
+    pub(crate) preview: Option<&'a Path>,
+}
+
 pub(crate) fn build(
     path: &Path,
     output: Option<PathBuf>,
-    report: Option<&Path>,
-    preview: Option<&Path>,
+    extras: Extras,
     view: Option<&str>,
     ascii: bool,
     limits: design::Limits,
 ) -> Result<(), Failure> {
+    let Extras {
+        report,
+        stones,
+        preview,
+    } = extras;
     let output = output.unwrap_or_else(|| {
         let stem = path.file_stem().unwrap_or_default().to_string_lossy();
         PathBuf::from(format!("{stem}.stl"))
@@ -24,12 +35,17 @@ pub(crate) fn build(
         .transpose()
         .map_err(|e| input(anyhow::anyhow!(e)))?;
     let design = design::load_within(path, limits).map_err(|e| Failure::Input(e.into()))?;
+    if let Some(sp) = stones {
+        export::Format::of(sp, ascii).map_err(|e| Failure::Input(e.into()))?;
+    }
     for p in std::iter::once(output.as_path())
         .chain(report)
+        .chain(stones)
         .chain(preview)
     {
         check_writable(p)?;
     }
+    refuse_stones_unset(&design, stones)?;
     let built = build_or_fail(path, &design)?;
     let t = Instant::now();
     let name = path
@@ -55,7 +71,7 @@ pub(crate) fn build(
     .seen_from(view.unwrap_or_else(|| piece_view(&design)));
     export::write_solid(&output, format, &built.mesh, &built.report.checks, &meta)
         .map_err(unwritten)?;
-    let mut r = built.report;
+    let mut r = built.report.clone();
     r.timings_ms.write_ms = t.elapsed().as_secs_f64() * 1e3;
     if let Some(rp) = report {
         let json = serde_json::to_string_pretty(&r)
@@ -85,6 +101,7 @@ pub(crate) fn build(
             "FAILED"
         },
     );
+    stones_out(&built, &r, stones, &name, ascii)?;
     for w in &r.warnings {
         say!("warning: {w}");
     }
@@ -100,7 +117,7 @@ pub(crate) fn build(
             finish: render::Finish::of_metal(r.metal),
             ..render::Options::square(1024)
         };
-        let pic = render::render(&built.mesh, &o).map_err(|e| Failure::Internal(e.into()))?;
+        let pic = built.picture(&o).map_err(|e| Failure::Internal(e.into()))?;
         write_png(p, &pic)?;
         say!(
             "{}: drawn in {:.0} ms",
@@ -141,4 +158,72 @@ pub(crate) fn build_or_fail(
         }
         other => Failure::Internal(anyhow::Error::new(other).context(path.display().to_string())),
     })
+}
+
+/// What `alankar build` says of the stones, and the stones written alone to `path`.
+fn stones_out(
+    built: &pipeline::Built,
+    r: &alankar::Report,
+    stones: Option<&Path>,
+    name: &str,
+    ascii: bool,
+) -> Result<(), Failure> {
+    if let Some(st) = &r.stones {
+        let kinds: Vec<String> = st
+            .by_material
+            .iter()
+            .map(|m| format!("{} {} ({:.3} ct)", m.count, m.material, m.carats))
+            .collect();
+        say!(
+            "stones: {} in all, {:.3} ct ({}); the piece weighs {:.2} g with them{}",
+            st.count,
+            st.carats,
+            kinds.join(", "),
+            st.with_stones_g,
+            st.min_gap_mm.map_or(String::new(), |g| format!(
+                "; the closest two {g:.3} mm apart"
+            ))
+        );
+    }
+    if let Some(sp) = stones {
+        let mesh = built.stones_mesh();
+        let checks = alankar::check(&mesh);
+        let meta = export::Meta::new(&format!("{name} stones"), "silver", "the stones alone");
+        export::write_solid(
+            sp,
+            export::Format::of(sp, ascii).map_err(|e| Failure::Input(e.into()))?,
+            &mesh,
+            &checks,
+            &meta,
+        )
+        .map_err(unwritten)?;
+        say!(
+            "{}: {} {}, each a closed body",
+            sp.display(),
+            built.stones.len(),
+            if built.stones.len() == 1 {
+                "stone"
+            } else {
+                "stones"
+            }
+        );
+    }
+    Ok(())
+}
+
+/// Refuses `--stones` for a design that sets none, before anything is built or written.
+fn refuse_stones_unset(design: &design::Design, stones: Option<&Path>) -> Result<(), Failure> {
+    let sets_stones = design.patterns.iter().any(|p| {
+        matches!(
+            p.item,
+            alankar::cluster::Item::Element(alankar::element::Element::Stone(_))
+        )
+    });
+    match stones {
+        Some(sp) if !sets_stones => Err(input(anyhow::anyhow!(
+            "--stones {}: the design sets no stones (give a [[pattern]] a stone = {{ cut = …, size_mm = … }})",
+            sp.display()
+        ))),
+        _ => Ok(()),
+    }
 }

@@ -2,6 +2,14 @@
 
 use crate::*;
 
+/// What `alankar render` draws.
+enum Drawn {
+    /// A design, built: its metal and its stones.
+    Design(Box<pipeline::Built>),
+    /// A mesh read from a file.
+    Mesh(alankar::Mesh),
+}
+
 pub(crate) fn render(
     path: &Path,
     png: &Path,
@@ -36,23 +44,32 @@ pub(crate) fn render(
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-    let (mesh, metal_key, view) = if is_design {
+    // A design is drawn with its stones; a mesh as it is.
+    let (drawn, metal_key, view) = if is_design {
         let design = design::load_within(path, limits).map_err(|e| Failure::Input(e.into()))?;
         let built = build_or_fail(path, &design)?;
         let v = view.unwrap_or_else(|| piece_view(&design));
-        (built.mesh, built.report.metal.to_string(), v)
+        let metal = built.report.metal.to_string();
+        (Drawn::Design(Box::new(built)), metal, v)
     } else {
         let mesh = alankar::import::read_mesh(path).map_err(input)?;
-        (mesh, "22k".to_string(), view.unwrap_or(render::View::ISO))
+        (
+            Drawn::Mesh(mesh),
+            "22k".to_string(),
+            view.unwrap_or(render::View::ISO),
+        )
+    };
+    let mesh = match &drawn {
+        Drawn::Design(b) => &b.mesh,
+        Drawn::Mesh(m) => m,
     };
     let finish = render::Finish::of_metal(metal.unwrap_or(&metal_key));
     let t = Instant::now();
-    let closed = alankar::check::edges_closed_and_oriented(&mesh);
+    let closed = alankar::check::edges_closed_and_oriented(mesh);
     let pic = match turntable {
-        Some(n) => render::turntable(&mesh, finish, n, view.elevation_deg, size.clamp(16, 2048)),
-        None => render::render(
-            &mesh,
-            &render::Options {
+        Some(n) => render::turntable(mesh, finish, n, view.elevation_deg, size.clamp(16, 2048)),
+        None => {
+            let o = render::Options {
                 width: size,
                 height: size,
                 view,
@@ -60,8 +77,12 @@ pub(crate) fn render(
                 supersample: 2,
                 two_sided: !closed,
                 framing: render::Framing::Fit,
-            },
-        ),
+            };
+            match &drawn {
+                Drawn::Design(b) => b.picture(&o),
+                Drawn::Mesh(m) => render::render(m, &o),
+            }
+        }
     }
     .map_err(input)?;
     write_png(png, &pic)?;

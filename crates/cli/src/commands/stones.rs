@@ -103,37 +103,54 @@ fn drawn(mesh: &alankar::Mesh, s: &Stone, side: u32) -> Result<render::Image, Fa
     .map_err(input)
 }
 
-/// What `alankar stone` is asked for.
-pub(crate) struct StoneAsk<'a> {
-    pub(crate) cut: &'a str,
+/// `alankar stone`'s flags.
+#[derive(clap::Args)]
+pub(crate) struct StoneArgs {
+    /// The cut (see `alankar stones`).
+    pub(crate) cut: String,
+    /// The girdle's width, mm.
+    #[arg(long, default_value_t = 6.0, allow_negative_numbers = true)]
     pub(crate) size_mm: f64,
+    /// The girdle's length, mm (default: the width times the cut's ratio).
+    #[arg(long, allow_negative_numbers = true)]
     pub(crate) length_mm: Option<f64>,
-    pub(crate) material: Option<&'a str>,
+    /// The material (default: the cut's own).
+    #[arg(long)]
+    pub(crate) material: Option<String>,
+    /// A density of its own, g/cm³, instead of a material's.
+    #[arg(long, allow_negative_numbers = true)]
     pub(crate) density: Option<f64>,
-    pub(crate) params: &'a [String],
-    pub(crate) output: Option<&'a Path>,
-    pub(crate) png: Option<&'a Path>,
+    /// A proportion as key=value (table, crown_deg, pavilion_deg, girdle, height).
+    #[arg(long = "param", value_name = "KEY=VALUE")]
+    pub(crate) params: Vec<String>,
+    /// Write the stone as a solid here (.stl, .3mf, .obj).
+    #[arg(short, long)]
+    pub(crate) output: Option<PathBuf>,
+    /// Draw it here (.png).
+    #[arg(long)]
+    pub(crate) png: Option<PathBuf>,
 }
 
-pub(crate) fn make_stone(ask: &StoneAsk) -> Result<(), Failure> {
+pub(crate) fn make_stone(ask: &StoneArgs) -> Result<(), Failure> {
     let format = ask
         .output
+        .as_deref()
         .map(|o| export::Format::of(o, false).map_err(|e| Failure::Input(e.into())))
         .transpose()?;
-    if let Some(p) = ask.png {
+    if let Some(p) = &ask.png {
         check_png_path(p)?;
     }
     for p in ask.output.iter().chain(ask.png.iter()) {
         check_writable(p)?;
     }
-    let mut s = Stone::new(ask.cut, ask.size_mm, ask.length_mm).map_err(input)?;
-    if let Some(m) = ask.material {
+    let mut s = Stone::new(&ask.cut, ask.size_mm, ask.length_mm).map_err(input)?;
+    if let Some(m) = &ask.material {
         s = s.of(m).map_err(input)?;
     }
     if let Some(d) = ask.density {
         s = s.of_density(d).map_err(input)?;
     }
-    for (k, v) in parse_params(ask.params)? {
+    for (k, v) in parse_params(&ask.params)? {
         s = s.with(&k, v).map_err(input)?;
     }
     let tol = alankar::Tolerance::default();
@@ -160,12 +177,12 @@ pub(crate) fn make_stone(ask: &StoneAsk) -> Result<(), Failure> {
         s.density,
         mesh.triangles.len()
     );
-    if let (Some(path), Some(format)) = (ask.output, format) {
+    if let (Some(path), Some(format)) = (&ask.output, format) {
         let meta = export::Meta::new(s.cut.name, "silver", &format!("{} stone", s.cut.title));
         export::write_solid(path, format, &mesh, &checks, &meta).map_err(unwritten)?;
         say!("{}: written", path.display());
     }
-    if let Some(path) = ask.png {
+    if let Some(path) = &ask.png {
         write_png(path, &drawn(&mesh, &s, 768)?)?;
         say!("{}: drawn", path.display());
     }

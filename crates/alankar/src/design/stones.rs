@@ -1,0 +1,190 @@
+//! A `set` pattern's `stone = { … }` and `setting = { … }`: their schema, and their
+//! validation into a [`Set`], every error naming the key, the value and what is allowed.
+
+use std::sync::Arc;
+
+use serde::Deserialize;
+
+use super::{Check, DesignError};
+use crate::stone::{self, Set, Setting, Stone, StoneError};
+
+/// A pattern's stone.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StoneFile {
+    /// The cut (`alankar stones` lists them).
+    pub cut: String,
+    /// The girdle's width, mm.
+    pub size_mm: f64,
+    /// The girdle's length, mm (default: the width times the cut's ratio).
+    pub length_mm: Option<f64>,
+    /// The material (default: the cut's own).
+    pub material: Option<String>,
+    /// A density of its own, g/cm³.
+    pub density: Option<f64>,
+    /// The table's width over the girdle's.
+    pub table: Option<f64>,
+    /// The crown's angle, degrees.
+    pub crown_deg: Option<f64>,
+    /// The pavilion's angle, degrees.
+    pub pavilion_deg: Option<f64>,
+    /// The girdle's thickness over its width.
+    pub girdle: Option<f64>,
+    /// A cabochon's or rose's height, or a flat cut's thickness, over its width.
+    pub height: Option<f64>,
+}
+
+/// A pattern's setting.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SettingFile {
+    /// `"bezel"`.
+    pub kind: String,
+    /// The collar's wall, mm.
+    pub wall_mm: Option<f64>,
+    /// How far the collar stands over the girdle, mm.
+    pub over_mm: Option<f64>,
+    /// The gap between the stone and its seat, mm.
+    pub clearance_mm: Option<f64>,
+    /// How high the girdle's underside stands over the face, mm.
+    pub lift_mm: Option<f64>,
+    /// `"open"` (a light hole through the back) or `"closed"`.
+    pub back: Option<String>,
+}
+
+/// The settings a design may name; the others issue 25 lists are not built yet.
+const KINDS: &[&str] = &["bezel"];
+
+/// Validates pattern key `key`'s stone and setting (`prefix` the pattern's key).
+pub(super) fn set_of(
+    c: &Check,
+    prefix: &str,
+    sf: &StoneFile,
+    setting: Option<&SettingFile>,
+) -> Result<Arc<Set>, DesignError> {
+    let sk = |k: &str| format!("{prefix}.stone.{k}");
+    let named = |e: StoneError| refused(c, prefix, e);
+    let mut s = Stone::new(&sf.cut, sf.size_mm, sf.length_mm).map_err(named)?;
+    if let Some(m) = &sf.material {
+        s = s.of(m).map_err(named)?;
+    }
+    if let Some(d) = sf.density {
+        if sf.material.is_some() {
+            return Err(c.bad(
+                &sk("density"),
+                "given with material",
+                "give a material or a density of its own, not both",
+            ));
+        }
+        s = s.of_density(d).map_err(named)?;
+    }
+    for (k, v) in [
+        ("table", sf.table),
+        ("crown_deg", sf.crown_deg),
+        ("pavilion_deg", sf.pavilion_deg),
+        ("girdle", sf.girdle),
+        ("height", sf.height),
+    ] {
+        if let Some(v) = v {
+            s = s.with(k, v).map_err(named)?;
+        }
+    }
+    let Some(sf) = setting else {
+        return Err(c.bad(
+            &format!("{prefix}.setting"),
+            "missing",
+            "give setting = { kind = \"bezel\" } (and wall_mm, over_mm, clearance_mm, lift_mm, back as you want them)",
+        ));
+    };
+    if !KINDS.contains(&sf.kind.as_str()) {
+        return Err(c.bad(
+            &format!("{prefix}.setting.kind"),
+            format!("{:?}", sf.kind),
+            "allowed: \"bezel\" (prongs, kundan, channel, pave and flush settings are not built yet)",
+        ));
+    }
+    let mut setting = Setting::bezel(&s);
+    for (k, v) in [
+        ("wall_mm", sf.wall_mm),
+        ("over_mm", sf.over_mm),
+        ("clearance_mm", sf.clearance_mm),
+        ("lift_mm", sf.lift_mm),
+    ] {
+        if let Some(v) = v {
+            setting = setting.with(k, v, &s).map_err(named)?;
+        }
+    }
+    if let Some(b) = &sf.back {
+        setting.back = match b.as_str() {
+            "open" => stone::Back::Open,
+            "closed" => stone::Back::Closed,
+            other => {
+                return Err(c.bad(
+                    &format!("{prefix}.setting.back"),
+                    format!("{other:?}"),
+                    "allowed: \"open\" (a light hole through the back) or \"closed\"",
+                ))
+            }
+        };
+    }
+    Ok(Arc::new(Set { stone: s, setting }))
+}
+
+/// A stone's refusal as a design's: under the pattern's key.
+fn refused(c: &Check, prefix: &str, e: StoneError) -> DesignError {
+    match e {
+        StoneError::UnknownCut(name) => c.bad(
+            &format!("{prefix}.stone.cut"),
+            format!("{name:?}"),
+            &format!(
+                "known cuts: {}",
+                stone::CUTS
+                    .iter()
+                    .map(|c| c.name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ),
+        StoneError::UnknownMaterial(name) => c.bad(
+            &format!("{prefix}.stone.material"),
+            format!("{name:?}"),
+            &format!(
+                "known materials: {}; or give density = g/cm³ instead",
+                stone::MATERIALS
+                    .iter()
+                    .map(|m| m.key)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ),
+        StoneError::Range {
+            key,
+            value,
+            what,
+            low,
+            high,
+        } => {
+            let key = if key.starts_with("setting.") {
+                format!("{prefix}.{key}")
+            } else {
+                format!("{prefix}.stone.{key}")
+            };
+            if low == high {
+                c.bad(&key, value, what)
+            } else {
+                c.bad(&key, value, &format!("{what}, from {low} to {high}"))
+            }
+        }
+        StoneError::Setting { key, value, why } => c.bad(&format!("{prefix}.{key}"), value, &why),
+        StoneError::Impossible {
+            cut,
+            width,
+            length,
+            why,
+        } => c.bad(
+            &format!("{prefix}.stone"),
+            format!("a {cut} of {width} × {length} mm"),
+            &format!("cannot be cut so: {why}"),
+        ),
+    }
+}

@@ -1,0 +1,219 @@
+//! What a report says of a piece's stones: each stone (cut, size, material, carats,
+//! where it stands, its setting), the totals by material and in all, the piece's weight
+//! with them, and the smallest gap between two stones.
+
+use glam::DVec3;
+
+use super::{carats, SetStone, CARAT_G};
+use crate::mesh::Mesh;
+
+/// One stone, as the report lists it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct StoneEntry {
+    /// Its number on the setter's map, from 1.
+    pub number: usize,
+    /// The pattern that set it.
+    pub pattern: usize,
+    /// Its cut.
+    pub cut: &'static str,
+    /// Its material's key, or `"own density"`.
+    pub material: &'static str,
+    /// Its density, g/cm³.
+    pub density: f64,
+    /// Its girdle's width and length, mm.
+    pub size_mm: [f64; 2],
+    /// Table to culet, mm.
+    pub depth_mm: f64,
+    /// Its volume, mm³ (measured on its body).
+    pub volume_mm3: f64,
+    /// Its weight, carats.
+    pub carats: f64,
+    /// Its girdle's middle, mm.
+    pub centre_mm: [f64; 3],
+    /// How it is set.
+    pub setting: &'static str,
+}
+
+/// The stones of one material.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct MaterialTotal {
+    /// The material's key.
+    pub material: &'static str,
+    /// How many.
+    pub count: usize,
+    /// Their weight, carats.
+    pub carats: f64,
+}
+
+/// A piece's stones.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct StonesReport {
+    /// Every stone.
+    pub stones: Vec<StoneEntry>,
+    /// Totals by material.
+    pub by_material: Vec<MaterialTotal>,
+    /// Stones in all.
+    pub count: usize,
+    /// Their weight, carats.
+    pub carats: f64,
+    /// Their weight, g.
+    pub weight_g: f64,
+    /// The metal's weight and the stones', g.
+    pub with_stones_g: f64,
+    /// The smallest gap between two stones, mm (none for one stone), and which two.
+    pub min_gap_mm: Option<f64>,
+    /// The two stones (their numbers) that gap lies between.
+    pub min_gap_between: Option<[usize; 2]>,
+}
+
+/// The report on `stones` in a piece of `metal_g` of metal, its file scaled by
+/// `shrinkage` (the stones are weighed at their true size).
+pub fn report(stones: &[SetStone], metal_g: f64, shrinkage: f64) -> StonesReport {
+    let entries: Vec<StoneEntry> = stones
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let st = &s.set.stone;
+            let volume = s.mesh.volume() / shrinkage.powi(3);
+            StoneEntry {
+                number: k + 1,
+                pattern: s.pattern,
+                cut: st.cut.name,
+                material: st.material.map_or("own density", |m| m.key),
+                density: st.density,
+                size_mm: [st.width_mm, st.length_mm],
+                depth_mm: st.depth_mm(),
+                volume_mm3: volume,
+                carats: carats(volume, st.density),
+                centre_mm: s.centre.to_array(),
+                setting: "bezel",
+            }
+        })
+        .collect();
+    let mut by_material: Vec<MaterialTotal> = Vec::new();
+    for e in &entries {
+        match by_material.iter_mut().find(|t| t.material == e.material) {
+            Some(t) => {
+                t.count += 1;
+                t.carats += e.carats;
+            }
+            None => by_material.push(MaterialTotal {
+                material: e.material,
+                count: 1,
+                carats: e.carats,
+            }),
+        }
+    }
+    let total: f64 = entries.iter().map(|e| e.carats).sum();
+    let (min_gap_mm, min_gap_between) = match closest_pair(stones) {
+        Some((gap, a, b)) => (Some(gap), Some([a + 1, b + 1])),
+        None => (None, None),
+    };
+    StonesReport {
+        count: entries.len(),
+        stones: entries,
+        by_material,
+        carats: total,
+        weight_g: total * CARAT_G,
+        with_stones_g: metal_g + total * CARAT_G,
+        min_gap_mm,
+        min_gap_between,
+    }
+}
+
+/// The two stones closest together: their gap, mm, and their indices.
+fn closest_pair(stones: &[SetStone]) -> Option<(f64, usize, usize)> {
+    let spheres: Vec<(DVec3, f64)> = stones.iter().map(|s| bounding_sphere(&s.mesh)).collect();
+    let mut best: Option<(f64, usize, usize)> = None;
+    // Pairs by the gap between their bounding spheres, nearest first: a pair whose
+    // spheres stand further apart than the best gap found cannot beat it.
+    let mut pairs: Vec<(f64, usize, usize)> = (0..stones.len())
+        .flat_map(|i| (i + 1..stones.len()).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            let ((a, ra), (b, rb)) = (spheres[i], spheres[j]);
+            (a.distance(b) - ra - rb, i, j)
+        })
+        .collect();
+    pairs.sort_by(|p, q| p.0.total_cmp(&q.0));
+    for (apart, i, j) in pairs {
+        if best.is_some_and(|(g, _, _)| apart > g) {
+            break;
+        }
+        let g = gap(&stones[i].mesh, &stones[j].mesh);
+        if best.is_none_or(|(b, _, _)| g < b) {
+            best = Some((g, i, j));
+        }
+    }
+    best
+}
+
+/// A sphere holding every vertex of `m`: about its box's centre.
+fn bounding_sphere(m: &Mesh) -> (DVec3, f64) {
+    let (lo, hi) = m.bounds().unwrap_or_default();
+    let c = 0.5 * (lo + hi);
+    let r = m.vertices.iter().map(|v| v.distance(c)).fold(0.0, f64::max);
+    (c, r)
+}
+
+/// The gap between two closed bodies apart, mm: the least distance from a vertex of
+/// either to a triangle of the other (edge against edge is left out: between stones, whose
+/// girdles are faceted finely, it lies within the tolerance of this).
+pub fn gap(a: &Mesh, b: &Mesh) -> f64 {
+    let one_way = |p: &Mesh, q: &Mesh| {
+        let mut best = f64::INFINITY;
+        for t in &q.triangles {
+            let [x, y, z] = t.map(|i| q.vertices[i as usize]);
+            for v in &p.vertices {
+                best = best.min(point_triangle(*v, x, y, z));
+            }
+        }
+        best
+    };
+    one_way(a, b).min(one_way(b, a))
+}
+
+/// The distance from `p` to the triangle (a, b, c).
+fn point_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
+    let (ab, ac) = (b - a, c - a);
+    let n = ab.cross(ac);
+    let nn = n.length_squared();
+    if nn > 0.0 {
+        // The foot of the perpendicular, if it lies inside (its barycentric weights all
+        // non-negative).
+        let foot = p - n * ((p - a).dot(n) / nn);
+        let inside = [(a, b), (b, c), (c, a)]
+            .iter()
+            .all(|&(u, v)| (v - u).cross(foot - u).dot(n) >= 0.0);
+        if inside {
+            return p.distance(foot);
+        }
+    }
+    // Else the nearest point is on an edge.
+    [(a, b), (b, c), (c, a)]
+        .iter()
+        .map(|&(u, v)| {
+            let d = v - u;
+            let t = if d.length_squared() > 0.0 {
+                ((p - u).dot(d) / d.length_squared()).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            p.distance(u + d * t)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_point_s_distance_to_a_triangle_is_to_its_face_edge_or_corner() {
+        let (a, b, c) = (DVec3::ZERO, DVec3::X, DVec3::Y);
+        assert!((point_triangle(DVec3::new(0.2, 0.2, 0.5), a, b, c) - 0.5).abs() < 1e-12);
+        assert!((point_triangle(DVec3::new(0.5, -1.0, 0.0), a, b, c) - 1.0).abs() < 1e-12);
+        assert!((point_triangle(DVec3::new(2.0, 0.0, 0.0), a, b, c) - 1.0).abs() < 1e-12);
+        let far = DVec3::new(1.0, 1.0, 0.0);
+        assert!((point_triangle(far, a, b, c) - 0.5f64.sqrt()).abs() < 1e-12);
+    }
+}
