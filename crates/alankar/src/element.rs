@@ -89,11 +89,14 @@ impl Element {
         match self {
             Element::Relief(p) => p.name.clone(),
             Element::Bead(b) => format!("bead {} mm", b.diameter_mm),
-            Element::Stone(s) => format!(
-                "{} {} mm stone",
-                s.stone.cut.name,
-                crate::stone::shown(s.stone.width_mm)
-            ),
+            Element::Stone(s) => match &s.stone.outline {
+                Some((unit, _)) => format!("{unit} {}", s.stone.cut.name),
+                None => format!(
+                    "{} {} mm stone",
+                    s.stone.cut.name,
+                    crate::stone::shown(s.stone.width_mm)
+                ),
+            },
         }
     }
 

@@ -14,8 +14,11 @@ use crate::stone::{self, Set, Setting, Stone, StoneError};
 pub struct StoneFile {
     /// The cut (`alankar stones` lists them).
     pub cut: String,
-    /// The girdle's width, mm.
-    pub size_mm: f64,
+    /// The girdle's width, mm (a stone cut to a unit's outline takes the unit's size).
+    pub size_mm: Option<f64>,
+    /// A flat stone's outline: a unit (`{ name = "jau", size_mm = 6 }`), a kundan or
+    /// polki cut to it.
+    pub unit: Option<crate::units::UnitSpec>,
     /// The girdle's length, mm (default: the width times the cut's ratio).
     pub length_mm: Option<f64>,
     /// The material (default: the cut's own).
@@ -53,7 +56,7 @@ pub struct SettingFile {
 }
 
 /// The settings a design may name; the others issue 25 lists are not built yet.
-const KINDS: &[&str] = &["bezel"];
+const KINDS: &[&str] = &["bezel", "kundan"];
 
 /// Validates pattern key `key`'s stone and setting (`prefix` the pattern's key).
 pub(super) fn set_of(
@@ -64,7 +67,30 @@ pub(super) fn set_of(
 ) -> Result<Arc<Set>, DesignError> {
     let sk = |k: &str| format!("{prefix}.stone.{k}");
     let named = |e: StoneError| refused(c, prefix, e);
-    let mut s = Stone::new(&sf.cut, sf.size_mm, sf.length_mm).map_err(named)?;
+    let mut s = match (&sf.unit, sf.size_mm) {
+        (Some(u), None) => {
+            let outline = super::patterns::unit_profile(c, &sk("unit"), u)?
+                .outline(crate::geom::Tolerance::new(0.005).unwrap_or_default())
+                .points;
+            let s = Stone::new(&sf.cut, u.size_mm.clamp(0.5, 40.0), None).map_err(named)?;
+            s.cut_to(&u.name, outline).map_err(named)?
+        }
+        (None, Some(size)) => Stone::new(&sf.cut, size, sf.length_mm).map_err(named)?,
+        (Some(_), Some(_)) => {
+            return Err(c.bad(
+                &sk("size_mm"),
+                "given with unit",
+                "a stone cut to a unit takes the unit's size_mm: give one or the other",
+            ))
+        }
+        (None, None) => {
+            return Err(c.bad(
+                &sk("size_mm"),
+                "missing",
+                "give size_mm (the girdle's width, mm), or unit = { name = …, size_mm = … } for a kundan or polki of a unit's outline",
+            ))
+        }
+    };
     if let Some(m) = &sf.material {
         s = s.of(m).map_err(named)?;
     }
@@ -100,10 +126,21 @@ pub(super) fn set_of(
         return Err(c.bad(
             &format!("{prefix}.setting.kind"),
             format!("{:?}", sf.kind),
-            "allowed: \"bezel\" (prongs, kundan, channel, pave and flush settings are not built yet)",
+            "allowed: \"bezel\", \"kundan\" (prongs, channel, pave and flush settings are not built yet)",
         ));
     }
-    let mut setting = Setting::bezel(&s);
+    let mut setting = if sf.kind == "kundan" {
+        if s.cut.style != stone::Style::Flat {
+            return Err(c.bad(
+                &format!("{prefix}.setting.kind"),
+                "\"kundan\"",
+                &format!("a kundan setting holds a flat stone (cut = \"kundan\" or \"polki\"), not a {}; set it in a bezel", s.cut.name),
+            ));
+        }
+        Setting::kundan(&s)
+    } else {
+        Setting::bezel(&s)
+    };
     for (k, v) in [
         ("wall_mm", sf.wall_mm),
         ("over_mm", sf.over_mm),

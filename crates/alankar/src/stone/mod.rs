@@ -15,6 +15,7 @@ use crate::geom::Tolerance;
 use crate::mesh::Mesh;
 
 mod facets;
+mod flat;
 mod girdle;
 mod material;
 pub mod report;
@@ -339,6 +340,9 @@ pub struct Stone {
     pub density: f64,
     /// Its material (none for a density of its own).
     pub material: Option<&'static Material>,
+    /// A flat stone's own outline (a unit's: a jau kundan), counter-clockwise about its
+    /// centre, instead of its cut's girdle; with the unit's name.
+    pub outline: Option<(String, std::sync::Arc<Vec<glam::DVec2>>)>,
 }
 
 /// A stone that cannot be made as asked: what was wrong, and what is allowed.
@@ -441,6 +445,7 @@ impl Stone {
             proportions: cut.proportions,
             density,
             material: made_of,
+            outline: None,
         };
         stone.possible()?;
         Ok(stone)
@@ -465,6 +470,58 @@ impl Stone {
         self.density = density;
         self.material = None;
         Ok(self)
+    }
+
+    /// The same flat stone (a kundan, a polki) cut to `outline` (counter-clockwise about
+    /// its centre, simple), the unit `name`'s: its width and length the outline's.
+    pub fn cut_to(mut self, name: &str, outline: Vec<glam::DVec2>) -> Result<Stone, StoneError> {
+        if self.cut.style != Style::Flat {
+            return Err(StoneError::Setting {
+                key: "unit".into(),
+                value: format!("{name:?}"),
+                why: format!(
+                    "only a flat stone (kundan, polki) is cut to a unit's outline, not a {}",
+                    self.cut.name
+                ),
+            });
+        }
+        // The outline as the 2D kernel leaves it (points repeated, or where it touches
+        // itself at a cusp, made one), its largest part.
+        let outline = flat::offset(&outline, 0.0, Tolerance::default())
+            .into_iter()
+            .next()
+            .ok_or_else(|| StoneError::Setting {
+                key: "unit".into(),
+                value: format!("{name:?}"),
+                why: "its outline encloses nothing".into(),
+            })?;
+        let (lo, hi) = crate::geom::bounds(&outline);
+        let size = hi - lo;
+        in_range(
+            "size_mm",
+            size.x.min(size.y),
+            "the outline's width, mm",
+            SIZE_RANGE_MM,
+        )?;
+        self.width_mm = size.x;
+        self.length_mm = size.y;
+        self.outline = Some((name.to_string(), std::sync::Arc::new(outline)));
+        self.possible()?;
+        Ok(self)
+    }
+
+    /// Its girdle, the outline seen from above, counter-clockwise about its centre, its
+    /// curves followed within `tol`.
+    pub fn girdle(&self, tol: Tolerance) -> Vec<glam::DVec2> {
+        match &self.outline {
+            Some((_, o)) => o.to_vec(),
+            None => self.cut.shape.points(self.width_mm, self.length_mm, tol),
+        }
+    }
+
+    /// The width of a flat stone's bevel, from its girdle in to its table, mm.
+    pub fn bevel_mm(&self) -> f64 {
+        0.5 * (1.0 - self.proportions.table) * self.width()
     }
 
     /// Its colour in a picture: its material's (a stone of its own density, a clear one).
@@ -574,13 +631,26 @@ impl Stone {
     /// The stone as a closed solid, its curves (a round girdle, a cabochon's dome)
     /// followed within `tol`; its girdle's middle at z = 0.
     pub fn mesh(&self, tol: Tolerance) -> Result<Mesh, StoneError> {
-        let ring = self.cut.shape.points(self.width_mm, self.length_mm, tol);
+        let ring = self.girdle(tol);
         let impossible = |why: &str| StoneError::Impossible {
             cut: self.cut.name,
             width: shown(self.width_mm),
             length: shown(self.length_mm),
             why: why.to_string(),
         };
+        if self.outline.is_some() {
+            // A flat stone of a unit's outline: its table the outline drawn in by the
+            // bevel's width.
+            let g = 0.5 * self.girdle_mm();
+            let table = flat::offset(&ring, -self.bevel_mm(), tol);
+            if table.is_empty() {
+                return Err(impossible(
+                    "its bevel leaves no table (the outline is nowhere twice the bevel's width across): a wider table",
+                ));
+            }
+            return flat::bevelled(&ring, &table, -g, g, g + self.crown_mm())
+                .ok_or_else(|| impossible("its outline crosses itself"));
+        }
         let mains = match self.cut.style {
             Style::Rose => 6,
             _ => 8,

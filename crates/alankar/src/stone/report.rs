@@ -16,6 +16,9 @@ pub struct StoneEntry {
     pub pattern: usize,
     /// Its cut.
     pub cut: &'static str,
+    /// The unit whose outline a flat stone is cut to.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub outline: Option<String>,
     /// Its material's key, or `"own density"`.
     pub material: &'static str,
     /// Its density, g/cm³.
@@ -79,6 +82,7 @@ pub fn report(stones: &[SetStone], metal_g: f64, shrinkage: f64) -> StonesReport
                 number: k + 1,
                 pattern: s.pattern,
                 cut: st.cut.name,
+                outline: st.outline.as_ref().map(|(name, _)| name.clone()),
                 material: st.material.map_or("own density", |m| m.key),
                 density: st.density,
                 size_mm: [st.width_mm, st.length_mm],

@@ -18,6 +18,9 @@ use crate::mesh::Mesh;
 pub enum Kind {
     /// A collar round the girdle, standing over it, the stone on a seat inside.
     Bezel,
+    /// A kundan's cup: a collar following the stone's outline, closed behind it, a foil's
+    /// gap round it, its lip pressed up over the stone's bevel.
+    Kundan,
 }
 
 /// What is behind the stone.
@@ -83,6 +86,20 @@ impl Setting {
             clearance_mm: 0.05,
             lift_mm: if flat { 0.4 } else { 0.5 * stone.pavilion_mm() },
             back: if flat { Back::Closed } else { Back::Open },
+        }
+    }
+
+    /// A kundan's cup for `stone` (a flat one): a 0.6 mm wall, 0.08 mm of foil round the
+    /// stone, the lip up three quarters of its bevel, the stone 0.3 mm over the face, closed
+    /// behind.
+    pub fn kundan(stone: &Stone) -> Setting {
+        Setting {
+            kind: Kind::Kundan,
+            wall_mm: 0.6,
+            over_mm: 0.75 * stone.crown_mm(),
+            clearance_mm: 0.08,
+            lift_mm: 0.3,
+            back: Back::Closed,
         }
     }
 
@@ -168,8 +185,62 @@ impl Set {
     }
 
     fn girdle(&self, tol: Tolerance) -> Vec<DVec2> {
-        let s = &self.stone;
-        s.cut.shape.points(s.width_mm, s.length_mm, tol)
+        self.stone.girdle(tol)
+    }
+
+    /// A flat stone's (a kundan's, a polki's, of any outline) collar, seat and light
+    /// hole: slabs over its outline grown by the clearance and the wall, and the stone
+    /// itself grown by the clearance every way (its outline out, its back down, its bevel
+    /// and table up), its table's opening over it.
+    fn flat_bodies(
+        &self,
+        stone: Mesh,
+        sink_mm: f64,
+        through_mm: f64,
+        tol: Tolerance,
+    ) -> Result<SetBodies, StoneError> {
+        let st = &self.stone;
+        let set = &self.setting;
+        let (c, half, crown) = (set.clearance_mm, 0.5 * st.girdle_mm(), st.crown_mm());
+        let top = half + set.over_mm;
+        let g = self.girdle(tol);
+        let failed = || StoneError::Impossible {
+            cut: st.cut.name,
+            width: shown(st.width_mm),
+            length: shown(st.length_mm),
+            why: "its setting's outline crosses itself".into(),
+        };
+        let largest = |by: f64| {
+            super::flat::offset(&g, by, tol)
+                .into_iter()
+                .next()
+                .ok_or_else(failed)
+        };
+        let collar = super::flat::slab(&largest(c + set.wall_mm)?, self.face_z() - sink_mm, top)
+            .ok_or_else(failed)?;
+        let table = super::flat::offset(&g, c - st.bevel_mm(), tol);
+        let seat =
+            super::flat::bevelled(&largest(c)?, &table, -half - c, half + c, half + crown + c)
+                .ok_or_else(failed)?;
+        let mut cut = vec![seat];
+        for ring in &table {
+            cut.push(
+                super::flat::slab(ring, half + crown, top.max(half + crown + c) + 1.0)
+                    .ok_or_else(failed)?,
+            );
+        }
+        if set.back == Back::Open {
+            for ring in super::flat::offset(&g, -(st.bevel_mm() + 0.2), tol) {
+                cut.push(
+                    super::flat::slab(&ring, self.face_z() - through_mm, 0.0).ok_or_else(failed)?,
+                );
+            }
+        }
+        Ok(SetBodies {
+            stone,
+            metal: vec![collar],
+            cut,
+        })
     }
 
     /// The stone, its collar reaching `sink_mm` below the face (into the piece, however
@@ -182,6 +253,9 @@ impl Set {
         tol: Tolerance,
     ) -> Result<SetBodies, StoneError> {
         let stone = self.stone.mesh(tol)?;
+        if self.stone.cut.style == Style::Flat {
+            return self.flat_bodies(stone, sink_mm, through_mm, tol);
+        }
         let st = &self.stone;
         let set = &self.setting;
         let g = self.girdle(tol);
@@ -292,6 +366,61 @@ pub(crate) fn prism(ring: &[DVec2], z0: f64, z1: f64) -> Mesh {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_kundan_of_any_unit_outline_sits_in_its_cup_clear_of_the_metal_under_its_lip() {
+        let tol = Tolerance::new(0.01).unwrap();
+        for unit in ["jau", "chand", "keri", "kamal", "heart"] {
+            let outline = crate::units::profile(&crate::units::UnitSpec::new(unit, 6.0))
+                .unwrap()
+                .outline(tol)
+                .points;
+            let stone = Stone::new("kundan", 6.0, None)
+                .unwrap()
+                .cut_to(unit, outline)
+                .unwrap();
+            let set = Set {
+                setting: Setting::kundan(&stone),
+                stone,
+            };
+            let b = set.bodies(0.3, 3.0, tol).unwrap();
+            for m in b.metal.iter().chain(&b.cut).chain([&b.stone]) {
+                let c = crate::check(m);
+                assert!(c.is_valid(), "{unit}: {}", c.problems());
+            }
+            let mut k = crate::solid::Kernel::import(&b.metal[0], "cup").unwrap();
+            for cutter in &b.cut {
+                k = k
+                    .difference(&crate::solid::Kernel::import(cutter, "seat").unwrap())
+                    .unwrap();
+            }
+            let cup = k.mesh();
+            let c = crate::check(&cup);
+            assert!(c.is_valid() && c.shells == 1, "{unit}: {}", c.problems());
+            // The lip stands over the girdle, up the bevel, and the stone is clear of it.
+            let (_, hi) = cup.bounds().unwrap();
+            let over = hi.z - 0.5 * set.stone.girdle_mm();
+            assert!(
+                (over - set.setting.over_mm).abs() < 1e-9,
+                "{unit}: over {over}"
+            );
+            let stone = crate::solid::Kernel::import(&b.stone, "stone").unwrap();
+            let clear = stone.difference(&k).unwrap().mesh().volume();
+            let whole = b.stone.volume();
+            assert!(
+                (clear - whole).abs() < 1e-6 * whole,
+                "{unit}: {clear} of {whole} mm³ clear"
+            );
+            // The stone's back is the unit's area (the outline as tessellated).
+            let area = crate::geom::signed_area(&set.stone.girdle(tol));
+            let (lo, _) = b.stone.bounds().unwrap();
+            assert!((lo.z + 0.5 * set.stone.girdle_mm()).abs() < 1e-12, "{unit}");
+            assert!(
+                whole > area * set.stone.girdle_mm() && whole < area * set.stone.depth_mm(),
+                "{unit}: {whole}"
+            );
+        }
+    }
 
     #[test]
     fn a_bezel_holds_its_stone_clear_of_the_metal_and_stands_over_its_girdle() {
