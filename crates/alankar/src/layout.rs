@@ -425,7 +425,7 @@ impl OnSheet<'_> {
         let grid = matches!(p.layout, Layout::Grid { .. });
         let name = element.name();
         if let Element::Stone(s) = element {
-            let across = 2.0 * s.reach_mm();
+            let across = s.stone.width_mm.max(s.stone.length_mm);
             let (place, edge) = if self.domain.is_some() {
                 (
                     self.where_from_centre(pl),
@@ -441,7 +441,7 @@ impl OnSheet<'_> {
                 )
             };
             return format!(
-                "pattern[{i}]: the setting of a {name} ({across:.2} mm across) {place} runs off {edge}; set a smaller stone, a thinner setting.wall_mm, {}",
+                "pattern[{i}]: a {name} ({across:.2} mm across) {place} runs off {edge}; set a smaller stone {}",
                 if self.domain.is_some() { "or move it in" } else { "or a wider band" }
             );
         }

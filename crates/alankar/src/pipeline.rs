@@ -338,7 +338,13 @@ fn stone_warnings(design: &Design, r: &crate::stone::report::StonesReport) -> Ve
     let finest = design.process.min_wall_mm;
     for (i, p) in design.patterns.iter().enumerate() {
         if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &p.item {
-            if s.setting.wall_mm < finest {
+            if s.setting.kind == crate::stone::Kind::Prongs && s.setting.prong_mm < finest {
+                out.push(format!(
+                    "pattern[{i}].setting.prong_mm = {} is thinner than the {finest:.2} mm wire {} casts",
+                    crate::stone::shown(s.setting.prong_mm),
+                    design.process.name
+                ));
+            } else if s.setting.kind != crate::stone::Kind::Prongs && s.setting.wall_mm < finest {
                 out.push(format!(
                     "pattern[{i}].setting.wall_mm = {} is thinner than the {finest:.2} mm wall {} casts",
                     crate::stone::shown(s.setting.wall_mm),

@@ -53,10 +53,14 @@ pub struct SettingFile {
     pub lift_mm: Option<f64>,
     /// `"open"` (a light hole through the back) or `"closed"`.
     pub back: Option<String>,
+    /// Prongs: how many (2 to 8).
+    pub prongs: Option<i64>,
+    /// Prongs: each one's diameter, mm.
+    pub prong_mm: Option<f64>,
 }
 
 /// The settings a design may name; the others issue 25 lists are not built yet.
-const KINDS: &[&str] = &["bezel", "kundan"];
+const KINDS: &[&str] = &["bezel", "kundan", "prongs"];
 
 /// Validates pattern key `key`'s stone and setting (`prefix` the pattern's key).
 pub(super) fn set_of(
@@ -119,14 +123,26 @@ pub(super) fn set_of(
         return Err(c.bad(
             &format!("{prefix}.setting"),
             "missing",
-            "give setting = { kind = \"bezel\" } (and wall_mm, over_mm, clearance_mm, lift_mm, back as you want them)",
+            "give setting = { kind = \"bezel\" } (or \"kundan\", \"prongs\"; and wall_mm, over_mm, clearance_mm, lift_mm, back as you want them)",
         ));
     };
+    let setting = setting_of(c, prefix, &s, sf)?;
+    Ok(Arc::new(Set { stone: s, setting }))
+}
+
+/// Validates pattern `prefix`'s setting `sf` for `s`.
+fn setting_of(
+    c: &Check,
+    prefix: &str,
+    s: &Stone,
+    sf: &SettingFile,
+) -> Result<Setting, DesignError> {
+    let named = |e: StoneError| refused(c, prefix, e);
     if !KINDS.contains(&sf.kind.as_str()) {
         return Err(c.bad(
             &format!("{prefix}.setting.kind"),
             format!("{:?}", sf.kind),
-            "allowed: \"bezel\", \"kundan\" (prongs, channel, pave and flush settings are not built yet)",
+            "allowed: \"bezel\", \"kundan\", \"prongs\" (channel, pave and flush settings are not built yet)",
         ));
     }
     let mut setting = if sf.kind == "kundan" {
@@ -137,18 +153,43 @@ pub(super) fn set_of(
                 &format!("a kundan setting holds a flat stone (cut = \"kundan\" or \"polki\"), not a {}; set it in a bezel", s.cut.name),
             ));
         }
-        Setting::kundan(&s)
+        Setting::kundan(s)
+    } else if sf.kind == "prongs" {
+        if s.cut.style == stone::Style::Flat {
+            return Err(c.bad(
+                &format!("{prefix}.setting.kind"),
+                "\"prongs\"",
+                &format!("prongs hold a stone by its crown; a flat {} is held by a bezel or a kundan setting", s.cut.name),
+            ));
+        }
+        Setting::prongs(s)
     } else {
-        Setting::bezel(&s)
+        Setting::bezel(s)
     };
+    let only = |k: &str, given: bool, kinds: &str| {
+        if given && !kinds.split(',').any(|x| x == sf.kind) {
+            Err(c.bad(
+                &format!("{prefix}.setting.{k}"),
+                "given",
+                &format!("a {} setting takes no {k}", sf.kind),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    only("wall_mm", sf.wall_mm.is_some(), "bezel,kundan")?;
+    only("prongs", sf.prongs.is_some(), "prongs")?;
+    only("prong_mm", sf.prong_mm.is_some(), "prongs")?;
     for (k, v) in [
         ("wall_mm", sf.wall_mm),
         ("over_mm", sf.over_mm),
         ("clearance_mm", sf.clearance_mm),
         ("lift_mm", sf.lift_mm),
+        ("prongs", sf.prongs.map(|n| n as f64)),
+        ("prong_mm", sf.prong_mm),
     ] {
         if let Some(v) = v {
-            setting = setting.with(k, v, &s).map_err(named)?;
+            setting = setting.with(k, v, s).map_err(named)?;
         }
     }
     if let Some(b) = &sf.back {
@@ -164,7 +205,7 @@ pub(super) fn set_of(
             }
         };
     }
-    Ok(Arc::new(Set { stone: s, setting }))
+    Ok(setting)
 }
 
 /// A stone's refusal as a design's: under the pattern's key.

@@ -112,7 +112,8 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
         // A bezel's wall, unless given, as thin as the process casts (0.6 mm at least).
         if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &mut pattern.item
         {
-            if pf.setting.as_ref().is_some_and(|f| f.wall_mm.is_none()) {
+            let walled = s.setting.kind != crate::stone::Kind::Prongs;
+            if walled && pf.setting.as_ref().is_some_and(|f| f.wall_mm.is_none()) {
                 std::sync::Arc::make_mut(s).setting.wall_mm = process.min_wall_mm.max(0.6);
             }
         }

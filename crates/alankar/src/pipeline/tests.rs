@@ -247,8 +247,20 @@ fn bad_stones_in_a_design_are_refused_naming_the_key_the_value_and_what_is_allow
             "pattern[0].stone.material = \"glas\": known materials: diamond",
         ),
         (
-            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"prongs\" }",
-            "pattern[0].setting.kind = \"prongs\": allowed: \"bezel\"",
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"channel\" }",
+            "pattern[0].setting.kind = \"channel\": allowed: \"bezel\", \"kundan\", \"prongs\"",
+        ),
+        (
+            "stone = { cut = \"kundan\", size_mm = 4 }\nsetting = { kind = \"prongs\" }",
+            "pattern[0].setting.kind = \"prongs\": prongs hold a stone by its crown",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"prongs\", prongs = 9 }",
+            "pattern[0].setting.prongs = 9: how many prongs, a whole number, from 2 to 8",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"bezel\", prongs = 4 }",
+            "pattern[0].setting.prongs = given: a bezel setting takes no prongs",
         ),
         (
             "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"bezel\", wall_mm = 9 }",

@@ -100,6 +100,19 @@ pub(crate) fn slab(outline: &[DVec2], z0: f64, z1: f64) -> Option<Mesh> {
     Some(w.mesh)
 }
 
+/// The closed band between `outer` and `inner` (both counter-clockwise, `inner` inside
+/// `outer`) from `z0` up to `z1`; `None` where they cross.
+pub(crate) fn band(outer: &[DVec2], inner: &[DVec2], z0: f64, z1: f64) -> Option<Mesh> {
+    let tris = region(&[outer.to_vec(), inner.to_vec()])?;
+    let hole: Vec<DVec2> = inner.iter().rev().copied().collect();
+    let mut w = Welded::default();
+    w.face(&tris, z0, false);
+    w.wall(outer, z0, z1);
+    w.wall(&hole, z0, z1);
+    w.face(&tris, z1, true);
+    Some(w.mesh)
+}
+
 /// The closed flat stone over `outline`: its back at `z0`, its wall up to `z1`, its bevel
 /// rising from there to the `table` (rings inside the outline) at `z2`; `None` where the
 /// rings cross.

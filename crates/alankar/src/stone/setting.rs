@@ -21,6 +21,9 @@ pub enum Kind {
     /// A kundan's cup: a collar following the stone's outline, closed behind it, a foil's
     /// gap round it, its lip pressed up over the stone's bevel.
     Kundan,
+    /// Round wires standing round the girdle, leaning in over the crown to round tips, a
+    /// gallery ring under the girdle joining them.
+    Prongs,
 }
 
 /// What is behind the stone.
@@ -47,6 +50,10 @@ pub struct Setting {
     pub lift_mm: f64,
     /// Open or closed behind the stone.
     pub back: Back,
+    /// How many prongs (none but for prongs).
+    pub prongs: usize,
+    /// A prong's diameter, mm.
+    pub prong_mm: f64,
 }
 
 /// The keys a setting takes, with their ranges: (key, low, high, what).
@@ -70,6 +77,8 @@ pub const SETTING_PARAMETERS: &[(&str, f64, f64, &str)] = &[
         10.0,
         "how high the girdle's underside stands over the face, mm",
     ),
+    ("prongs", 2.0, 8.0, "how many prongs, a whole number"),
+    ("prong_mm", 0.3, 3.0, "a prong's diameter, mm"),
 ];
 
 impl Setting {
@@ -86,6 +95,33 @@ impl Setting {
             clearance_mm: 0.05,
             lift_mm: if flat { 0.4 } else { 0.5 * stone.pavilion_mm() },
             back: if flat { Back::Closed } else { Back::Open },
+            prongs: 0,
+            prong_mm: 0.0,
+        }
+    }
+
+    /// Prongs for `stone` (a faceted or domed one), as a setter would make them unless
+    /// given: four, each an eighth of the stone's width across (0.5 to 1.6 mm), their tips
+    /// a third of the crown up over the girdle, the girdle lifted half its pavilion over
+    /// the face, a light hole behind.
+    pub fn prongs(stone: &Stone) -> Setting {
+        Setting {
+            kind: Kind::Prongs,
+            wall_mm: 0.0,
+            over_mm: stone.crown_mm() / 3.0,
+            clearance_mm: 0.05,
+            lift_mm: 0.5 * stone.pavilion_mm(),
+            back: Back::Open,
+            prongs: 4,
+            prong_mm: (0.125 * stone.width_mm.min(stone.length_mm)).clamp(0.5, 1.6),
+        }
+    }
+
+    /// How far the setting's metal reaches out past the girdle, mm.
+    pub fn outset_mm(&self) -> f64 {
+        match self.kind {
+            Kind::Prongs => self.clearance_mm + 0.75 * self.prong_mm,
+            _ => self.clearance_mm + self.wall_mm,
         }
     }
 
@@ -100,6 +136,8 @@ impl Setting {
             clearance_mm: 0.08,
             lift_mm: 0.3,
             back: Back::Closed,
+            prongs: 0,
+            prong_mm: 0.0,
         }
     }
 
@@ -135,6 +173,15 @@ impl Setting {
                 self.over_mm = value
             }
             "clearance_mm" => self.clearance_mm = value,
+            "prongs" if value.fract() != 0.0 => {
+                return Err(StoneError::Setting {
+                    key: "setting.prongs".into(),
+                    value: shown(value),
+                    why: "how many prongs: a whole number from 2 to 8".into(),
+                })
+            }
+            "prongs" => self.prongs = value as usize,
+            "prong_mm" => self.prong_mm = value,
             _ => self.lift_mm = value,
         }
         Ok(self)
@@ -170,18 +217,14 @@ impl Set {
     /// How far the setting reaches from the stone's centre on the face: the collar's
     /// outline, its girdle grown by the clearance and the wall.
     pub fn reach_mm(&self) -> f64 {
-        0.5 * self.stone.width_mm.max(self.stone.length_mm)
-            + self.setting.clearance_mm
-            + self.setting.wall_mm
+        0.5 * self.stone.width_mm.max(self.stone.length_mm) + self.setting.outset_mm()
     }
 
-    /// The collar's outline on the face, about the stone's centre (its up along +y).
+    /// What must lie on the piece: the stone's girdle with its clearance, about its
+    /// centre (its up along +y). A setting may reach past the piece's edge as a head
+    /// stands wider than its shank.
     pub fn footprint(&self, tol: Tolerance) -> Vec<DVec2> {
-        grown(
-            &self.girdle(tol),
-            self.setting.clearance_mm + self.setting.wall_mm,
-            tol,
-        )
+        grown(&self.girdle(tol), self.setting.clearance_mm, tol)
     }
 
     fn girdle(&self, tol: Tolerance) -> Vec<DVec2> {
@@ -294,7 +337,12 @@ impl Set {
         }
         let opening: Vec<DVec2> = g.iter().map(|&p| p * grow).collect();
         let low = mid.z + (-half - mid.z) * grow;
-        let mut cut = vec![seat, prism(&opening, low, top + 1.0)];
+        // Prongs hold the stone over its crown: no opening over the girdle, the seat alone
+        // cut from them, their tips taking the crown's shape.
+        let (metal, mut cut) = match set.kind {
+            Kind::Prongs => (super::prongs::metal(self, &g, sink_mm, tol), vec![seat]),
+            _ => (vec![collar], vec![seat, prism(&opening, low, top + 1.0)]),
+        };
         let bottom = -half - st.pavilion_mm();
         if set.back == Back::Open {
             let hole: Vec<DVec2> = g.iter().map(|&p| p * light_share(st)).collect();
@@ -305,11 +353,7 @@ impl Set {
             };
             cut.push(prism(&hole, face - through_mm, depth));
         }
-        Ok(SetBodies {
-            stone,
-            metal: vec![collar],
-            cut,
-        })
+        Ok(SetBodies { stone, metal, cut })
     }
 }
 
@@ -323,7 +367,7 @@ fn light_share(stone: &Stone) -> f64 {
 
 /// `ring` (counter-clockwise, star-shaped about the origin) grown outward by `by` mm,
 /// its corners rounded to `tol`.
-fn grown(ring: &[DVec2], by: f64, tol: Tolerance) -> Vec<DVec2> {
+pub(super) fn grown(ring: &[DVec2], by: f64, tol: Tolerance) -> Vec<DVec2> {
     use manifold_rust::cross_section::CrossSection;
     use manifold_rust::linalg::Vec2 as MVec2;
     if by <= 0.0 {
@@ -418,6 +462,58 @@ mod tests {
             assert!(
                 whole > area * set.stone.girdle_mm() && whole < area * set.stone.depth_mm(),
                 "{unit}: {whole}"
+            );
+        }
+    }
+
+    #[test]
+    fn prongs_hold_their_stone_clear_of_the_metal_their_tips_over_the_crown() {
+        let tol = Tolerance::new(0.01).unwrap();
+        for (cut, n) in [
+            ("round", 4),
+            ("round", 6),
+            ("oval", 4),
+            ("pear", 5),
+            ("princess", 4),
+            ("cabochon", 4),
+        ] {
+            let stone = Stone::new(cut, 6.0, None).unwrap();
+            let setting = Setting::prongs(&stone)
+                .with("prongs", n as f64, &stone)
+                .unwrap();
+            let set = Set { setting, stone };
+            let b = set.bodies(0.3, 3.0, tol).unwrap();
+            // Four bodies a prong (two rods, two balls) and the gallery.
+            assert_eq!(b.metal.len(), 4 * n + 1, "{cut}");
+            let metal = b
+                .metal
+                .iter()
+                .map(|m| crate::solid::Kernel::import(m, "prong").unwrap())
+                .collect();
+            let mut k = crate::solid::Kernel::union_all(metal).unwrap().unwrap();
+            for cutter in &b.cut {
+                k = k
+                    .difference(&crate::solid::Kernel::import(cutter, "seat").unwrap())
+                    .unwrap();
+            }
+            let held = k.mesh();
+            let c = crate::check(&held);
+            assert!(c.is_valid() && c.shells == 1, "{cut}: {}", c.problems());
+            // The tips' tops a prong's radius over the tips, the stone clear.
+            let (_, hi) = held.bounds().unwrap();
+            let tips =
+                0.5 * set.stone.girdle_mm() + set.setting.over_mm + 0.5 * set.setting.prong_mm;
+            assert!(
+                (hi.z - tips).abs() < 0.02,
+                "{cut}: the tips stand {} not {tips}",
+                hi.z
+            );
+            let stone = crate::solid::Kernel::import(&b.stone, "stone").unwrap();
+            let clear = stone.difference(&k).unwrap().mesh().volume();
+            let whole = b.stone.volume();
+            assert!(
+                (clear - whole).abs() < 1e-6 * whole,
+                "{cut}: {clear} of {whole} mm³ clear"
             );
         }
     }

@@ -42,6 +42,7 @@ pub const EXAMPLES: &[(&str, &str)] = &[
     example!("plate-necklace-segment"),
     example!("revolved-vase-bead"),
     example!("ring-raised-top-kamal"),
+    example!("ring-solitaire"),
     example!("ring-us7-jau"),
     example!("tikka-bund"),
 ];

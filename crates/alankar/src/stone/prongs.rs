@@ -1,0 +1,134 @@
+//! A prong setting's metal, in the stone's frame: round wires standing up round the
+//! girdle from below the face, each leaning in over the crown to a round tip, and a
+//! gallery ring under the girdle joining them. The seat (the stone grown by the
+//! clearance) is cut from them after, so each prong takes the girdle's and the crown's
+//! shape where it holds the stone: its bearing and its contact.
+
+use std::f64::consts::TAU;
+
+use glam::{DVec2, DVec3};
+
+use super::{Set, Stone};
+use crate::geom::Tolerance;
+use crate::mesh::Mesh;
+
+/// Where prong `k` of `n` stands: its ray's angle from +x (the first half a step from +y,
+/// so four prongs hold a round or a princess at its corners).
+fn prong_angle(k: usize, n: usize) -> f64 {
+    std::f64::consts::FRAC_PI_2 + std::f64::consts::PI / n as f64 + TAU * k as f64 / n as f64
+}
+
+/// The girdle's point on the ray at `angle` (the girdle is seen whole from its centre).
+fn on_girdle(ring: &[DVec2], angle: f64) -> DVec2 {
+    let d = DVec2::from_angle(angle);
+    let n = ring.len();
+    let mut best: Option<f64> = None;
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        // d·t = a + (b − a)·s, for t > 0 and s in [0, 1].
+        let e = b - a;
+        let den = d.perp_dot(e);
+        if den.abs() < 1e-15 {
+            continue;
+        }
+        let t = a.perp_dot(e) / den;
+        let s = a.perp_dot(d) / den;
+        if t > 0.0 && (-1e-12..=1.0 + 1e-12).contains(&s) {
+            best = Some(best.map_or(t, |b: f64| b.max(t)));
+        }
+    }
+    d * best.unwrap_or(0.0)
+}
+
+/// The metal of `set`'s prongs, its wires reaching `sink_mm` below the face.
+pub(super) fn metal(set: &Set, ring: &[DVec2], sink_mm: f64, tol: Tolerance) -> Vec<Mesh> {
+    let st: &Stone = &set.stone;
+    let s = &set.setting;
+    let r = 0.5 * s.prong_mm;
+    let (c, half) = (s.clearance_mm, 0.5 * st.girdle_mm());
+    let face = set.face_z();
+    let mut out = Vec::new();
+    for k in 0..s.prongs {
+        let angle = prong_angle(k, s.prongs);
+        let out_dir = DVec2::from_angle(angle);
+        let edge = on_girdle(ring, angle);
+        // The wire's axis a quarter of its diameter outside the girdle, so the seat cuts a
+        // bearing into it; from under the face up past the girdle, then leaning in over
+        // the crown to its tip, a third of the crown up and as far in as it is thick.
+        let foot = (edge + out_dir * (c + 0.5 * r)).extend(face - sink_mm);
+        let knee = (edge + out_dir * (c + 0.5 * r)).extend(half);
+        let tip = (edge - out_dir * (0.6 * r)).extend(half + s.over_mm);
+        out.push(rod(foot, knee, r, tol));
+        out.push(rod(knee, tip, r, tol));
+        out.push(ball(knee, r, tol));
+        out.push(ball(tip, r, tol));
+    }
+    // The gallery: a band round the girdle, clear of it by the clearance, a third of the
+    // way down the pavilion, as deep as a prong is thick.
+    let z1 = -half - 0.3 * st.pavilion_mm();
+    let inner: Vec<DVec2> = super::setting::grown(ring, c, tol);
+    let outer: Vec<DVec2> = super::setting::grown(ring, c + 1.5 * r, tol);
+    if let Some(band) = super::flat::band(&outer, &inner, z1 - 1.4 * r, z1) {
+        out.push(band);
+    }
+    out
+}
+
+/// A closed round rod from `a` to `b` of radius `r`, faceted to `tol`, its ends flat.
+fn rod(a: DVec3, b: DVec3, r: f64, tol: Tolerance) -> Mesh {
+    let n = tol.arc_segments(r, TAU).max(12);
+    let axis = (b - a).normalize();
+    let u = axis.any_orthonormal_vector();
+    let v = axis.cross(u);
+    let round: Vec<DVec3> = (0..n)
+        .map(|i| {
+            let t = TAU * i as f64 / n as f64;
+            r * (t.cos() * u + t.sin() * v)
+        })
+        .collect();
+    let mut m = Mesh::default();
+    m.vertices.push(a);
+    m.vertices.push(b);
+    m.vertices.extend(round.iter().map(|&q| a + q));
+    m.vertices.extend(round.iter().map(|&q| b + q));
+    let n = n as u32;
+    let (lo, hi) = (2, 2 + n);
+    for i in 0..n {
+        let j = (i + 1) % n;
+        m.triangles.push([0, lo + j, lo + i]);
+        m.triangles.push([1, hi + i, hi + j]);
+        m.triangles.push([lo + i, lo + j, hi + j]);
+        m.triangles.push([lo + i, hi + j, hi + i]);
+    }
+    m
+}
+
+/// A closed ball about `centre` of radius `r`, faceted to `tol`.
+fn ball(centre: DVec3, r: f64, tol: Tolerance) -> Mesh {
+    let rings = tol.arc_segments(r, std::f64::consts::PI).max(6);
+    let around = tol.arc_segments(r, TAU).max(12);
+    let mut m = Mesh::default();
+    m.vertices.push(centre - DVec3::Z * r);
+    for j in 1..rings {
+        let phi = std::f64::consts::PI * j as f64 / rings as f64 - std::f64::consts::FRAC_PI_2;
+        for i in 0..around {
+            let t = TAU * i as f64 / around as f64;
+            m.vertices
+                .push(centre + r * DVec3::new(phi.cos() * t.cos(), phi.cos() * t.sin(), phi.sin()));
+        }
+    }
+    m.vertices.push(centre + DVec3::Z * r);
+    let at = |j: usize, i: usize| (1 + (j - 1) * around + i % around) as u32;
+    let top = (m.vertices.len() - 1) as u32;
+    for i in 0..around {
+        m.triangles.push([0, at(1, i + 1), at(1, i)]);
+        m.triangles
+            .push([top, at(rings - 1, i), at(rings - 1, i + 1)]);
+        for j in 1..rings - 1 {
+            let (a, b, c, d) = (at(j, i), at(j, i + 1), at(j + 1, i + 1), at(j + 1, i));
+            m.triangles.push([a, b, c]);
+            m.triangles.push([a, c, d]);
+        }
+    }
+    m
+}
