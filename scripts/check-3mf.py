@@ -80,18 +80,27 @@ def ours(folder):
         if thumb:
             buf = model.GetPackageThumbnailAttachment().WriteToBuffer()
             png = bytes(buf[:8]) == b"\x89PNG\r\n\x1a\n"
-        good = not warnings and len(objects) == 1 and materials == 1 and bases == 1 and thumb and png
+        # The metal first, then each stone an object of its own, of its own material.
+        stones = report.get("stones", {}).get("stones", [])
+        scale = report.get("shrinkage_scale", 1.0) ** 3
+        want = [(report["triangles"], report["volume_mm3"])] + [(None, s["volume_mm3"] * scale) for s in stones]
+        n = len(want)
+        good = not warnings and len(objects) == n and materials == 1 and bases == n and thumb and png
         good &= {"Title", "Application", "CreationDate", "Description"} <= keys
         parts = []
-        for o in objects:
+        for o, (want_tris, want_vol) in zip(objects, want):
             vol = volume(o)
-            rel = abs(vol - report["volume_mm3"]) / report["volume_mm3"]
+            rel = abs(vol - want_vol) / want_vol
             mo = o.IsManifoldAndOriented()
             tris = o.GetTriangleCount()
-            good &= mo and tris == report["triangles"] and rel < 1e-6
+            good &= mo and (want_tris is None or tris == want_tris) and rel < 1e-6
+            if want_tris is None:
+                continue
             parts.append(f"{o.GetName()!r}: {tris} triangles (report {report['triangles']}), manifold and oriented {mo}, "
                          f"volume {vol:.4f} mm³ ({rel:.1e} off the report's {report['volume_mm3']:.4f})")
-        say(good, f"{name}: lib3mf strict, {len(warnings)} warnings {warnings[:2]}; {len(objects)} object: "
+        if stones:
+            parts.append(f"{len(stones)} stones, each manifold, oriented and of the report's volume: {good}")
+        say(good, f"{name}: lib3mf strict, {len(warnings)} warnings {warnings[:2]}; {len(objects)} objects: "
             + "; ".join(parts) + f"; {materials} material group; metadata {sorted(keys)}; thumbnail {'PNG' if png else thumb}")
 
 

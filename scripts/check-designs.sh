@@ -65,9 +65,12 @@ one_design() {
     && ./target/release/alankar build "$design" -o "$out/$name.obj" >/dev/null \
     || { echo "FAIL $name: alankar build of the 3MF or OBJ failed"; return 1; }
   info=$(prusa-slicer --info "$out/$name.3mf" 2>/dev/null || true)
+  # Each object of the 3MF (the metal, and each stone) one manifold part.
+  local objects
+  objects=$(python3 -c "import json,sys; print(1 + json.load(open(sys.argv[1])).get('stones', {}).get('count', 0))" "$out/$name.json")
   if line=$(python3 scripts/check-exports.py "$out/$name.json" "$out/$name.3mf" "$out/$name.obj" "$stl") \
-    && grep -q '^manifold = yes' <<<"$info" && grep -q '^number_of_parts = *1$' <<<"$info"; then
-    echo "ok   $name exports: $line; prusa-slicer 3mf manifold = yes, parts = 1"
+    && [[ $(grep -c '^manifold = yes' <<<"$info") == "$objects" ]] && [[ $(grep -c '^number_of_parts = *1$' <<<"$info") == "$objects" ]]; then
+    echo "ok   $name exports: $line; prusa-slicer 3mf: $objects objects, each manifold = yes, parts = 1"
   else
     echo "FAIL $name exports: $line; prusa-slicer 3mf: $(grep -E '^(manifold|number_of_parts)' <<<"$info" | tr '\n' ' ')"
     fail=1

@@ -14,6 +14,10 @@ import trimesh
 
 report = json.load(open(sys.argv[1]))
 want = report["volume_mm3"]
+# A piece with stones: its 3MF and OBJ hold each stone as a body of its own beside the
+# metal; its STL the metal alone.
+stones = report.get("stones", {}).get("stones", [])
+with_stones = want + sum(s["volume_mm3"] for s in stones)
 ok = True
 parts = []
 # What `alankar check` says of the STL, against trimesh's volume of the same file.
@@ -26,8 +30,11 @@ parts.append(f"alankar check volume {checked:.4f} ({check_rel:.1e} off trimesh)"
 for path in sys.argv[2:]:
     mesh = trimesh.load(path, force="mesh")
     bodies = len(mesh.split(only_watertight=False))
-    rel = abs(mesh.volume - want) / want
-    good = mesh.is_watertight and mesh.is_winding_consistent and bodies == 1 and rel < 1e-4
+    stl = path.lower().endswith(".stl")
+    expected = want if stl else with_stones
+    rel = abs(mesh.volume - expected) / expected
+    good = mesh.is_watertight and mesh.is_winding_consistent and rel < 1e-4
+    good &= bodies == (1 if stl else 1 + len(stones))
     ok &= good
     parts.append(
         f"{path.rsplit('.', 1)[1]}: {len(mesh.faces)} faces, watertight {mesh.is_watertight}, "

@@ -537,6 +537,13 @@ fn build_writes_the_stones_apart_and_reports_them() {
         "{} against {reported}",
         checks.volume_mm3
     );
+    // The 3MF holds the metal and each stone an object of its own, named.
+    let out = alankar(&["build", d, "-o", "m.3mf"], &s.0);
+    succeeded(&out);
+    let bodies = alankar::import::read_bodies(&s.path("m.3mf")).unwrap();
+    assert_eq!(bodies.len(), 10);
+    assert_eq!(bodies[0].name, "pendant-navratna");
+    assert_eq!(bodies[1].name, "stone 1: ruby round 5.5 mm");
     // A design without stones has none to write: refused before anything is written.
     let plain = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/pendant-lotus.toml");
     let out = alankar(

@@ -137,6 +137,93 @@ pub fn write_solid(
     write_atomically(path, |w| write_format(w, format, mesh, meta))
 }
 
+/// A body written beside the metal: a stone, its own object in a 3MF (of its material and
+/// colour) and its own group in an OBJ.
+pub struct Beside<'a> {
+    /// Its name ("stone 3: ruby round 2.5 mm").
+    pub name: String,
+    /// Its closed mesh, mm.
+    pub mesh: &'a Mesh,
+    /// Its material's readable name.
+    pub material: &'a str,
+    /// Its display colour, sRGB.
+    pub colour: [u8; 3],
+}
+
+/// Writes the checked solid `mesh` and the bodies `beside` it (a piece's stones) to
+/// `path` in `format`, atomically: the metal and each stone an object of its own in a 3MF,
+/// a group of its own in an OBJ; an STL holds the metal alone (its stones go in a file of
+/// their own). Refused, writing nothing, unless the metal and each body beside it is a
+/// valid solid.
+pub fn write_piece(
+    path: &Path,
+    format: Format,
+    mesh: &Mesh,
+    checks: &MeshChecks,
+    meta: &Meta,
+    beside: &[Beside],
+) -> Result<(), ExportError> {
+    let name = path.display().to_string();
+    refuse_invalid(&name, mesh, checks)?;
+    for b in beside {
+        refuse_invalid(
+            &format!("{name} ({})", b.name),
+            b.mesh,
+            &crate::check::check(b.mesh),
+        )?;
+    }
+    match format {
+        Format::ThreeMf if !beside.is_empty() => {
+            let mut parts = vec![Part {
+                name: &meta.name,
+                mesh,
+                material: &meta.metal,
+                colour: meta.colour,
+                transform: None,
+            }];
+            parts.extend(beside.iter().map(|b| Part {
+                name: &b.name,
+                mesh: b.mesh,
+                material: b.material,
+                colour: b.colour,
+                transform: None,
+            }));
+            let bytes = three_mf_parts(&parts, meta).map_err(|e| ExportError::Io {
+                path: name.clone(),
+                cause: std::io::Error::other(e),
+            })?;
+            write_atomically(path, |w| w.write_all(&bytes))
+        }
+        Format::Obj if !beside.is_empty() => write_atomically(path, |w| {
+            write_obj(w, mesh, meta)?;
+            let mut base = mesh.vertices.len() as u32;
+            for b in beside {
+                let group: String = b
+                    .name
+                    .chars()
+                    .map(|c| if c.is_whitespace() { '_' } else { c })
+                    .collect();
+                writeln!(w, "g {group}")?;
+                for p in &b.mesh.vertices {
+                    writeln!(w, "v {} {} {}", p.x, p.y, p.z)?;
+                }
+                for t in &b.mesh.triangles {
+                    writeln!(
+                        w,
+                        "f {} {} {}",
+                        t[0] + base + 1,
+                        t[1] + base + 1,
+                        t[2] + base + 1
+                    )?;
+                }
+                base += b.mesh.vertices.len() as u32;
+            }
+            Ok(())
+        }),
+        _ => write_atomically(path, |w| write_format(w, format, mesh, meta)),
+    }
+}
+
 /// The file `name` of the checked solid `mesh` in `format`, as bytes (for a file, or a
 /// download); refused unless `checks` is the checker's verdict of a valid solid on it.
 pub fn solid_bytes(

@@ -236,3 +236,57 @@ fn creation_dates_are_civil_days() {
     assert_eq!(civil_from_days(20_804), (2026, 12, 17));
     assert_eq!(civil_from_days(-1), (1969, 12, 31));
 }
+
+#[test]
+fn a_piece_with_stones_writes_each_stone_beside_the_metal_in_3mf_and_obj_not_stl() {
+    let metal = unit_box();
+    let mut stone = unit_box();
+    for v in &mut stone.vertices {
+        *v = *v * 0.2 + DVec3::new(20.0, 0.0, 0.0);
+    }
+    let meta = Meta::new("piece", "22k", "a box and a stone");
+    let beside = [Beside {
+        name: "stone 1: ruby".into(),
+        mesh: &stone,
+        material: "ruby",
+        colour: [205, 18, 48],
+    }];
+    let dir = std::env::temp_dir().join(format!("alankar-beside-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let checks = check(&metal);
+    for (ext, bodies) in [("3mf", 2), ("obj", 2), ("stl", 1)] {
+        let path = dir.join(format!("piece.{ext}"));
+        let format = Format::of(&path, false).unwrap();
+        write_piece(&path, format, &metal, &checks, &meta, &beside).unwrap();
+        let read = crate::import::read_bodies(&path).unwrap();
+        let merged = crate::import::merged(&read);
+        let c = check(&merged);
+        assert!(
+            c.is_valid() && c.shells == bodies,
+            "{ext}: {} shells",
+            c.shells
+        );
+        let want = metal.volume() + if bodies == 2 { stone.volume() } else { 0.0 };
+        assert!(
+            (c.volume_mm3 - want).abs() < 1e-3 * want,
+            "{ext}: {} against {want}",
+            c.volume_mm3
+        );
+    }
+    // The 3MF names the stone's object.
+    let read = crate::import::read_bodies(&dir.join("piece.3mf")).unwrap();
+    assert_eq!(read[1].name, "stone 1: ruby");
+    // A stone that is not a solid is refused, and nothing written.
+    let mut open = stone.clone();
+    open.triangles.pop();
+    let bad = [Beside {
+        name: "stone 1".into(),
+        mesh: &open,
+        material: "ruby",
+        colour: [205, 18, 48],
+    }];
+    let path = dir.join("bad.3mf");
+    assert!(write_piece(&path, Format::ThreeMf, &metal, &checks, &meta, &bad).is_err());
+    assert!(!path.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

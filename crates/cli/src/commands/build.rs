@@ -69,8 +69,17 @@ pub(crate) fn build(
         ),
     )
     .seen_from(view.unwrap_or_else(|| piece_view(&design)));
-    export::write_solid(&output, format, &built.mesh, &built.report.checks, &meta)
-        .map_err(unwritten)?;
+    // The stones go into a 3MF or an OBJ beside the metal, each an object of its own.
+    let beside = stones_beside(&built);
+    export::write_piece(
+        &output,
+        format,
+        &built.mesh,
+        &built.report.checks,
+        &meta,
+        &beside,
+    )
+    .map_err(unwritten)?;
     let mut r = built.report.clone();
     r.timings_ms.write_ms = t.elapsed().as_secs_f64() * 1e3;
     if let Some(rp) = report {
@@ -111,19 +120,7 @@ pub(crate) fn build(
         r.timings_ms.write_ms
     );
     if let Some(p) = preview {
-        let t = Instant::now();
-        let o = render::Options {
-            view: view.unwrap_or_else(|| piece_view(&design)),
-            finish: render::Finish::of_metal(r.metal),
-            ..render::Options::square(1024)
-        };
-        let pic = built.picture(&o).map_err(|e| Failure::Internal(e.into()))?;
-        write_png(p, &pic)?;
-        say!(
-            "{}: drawn in {:.0} ms",
-            p.display(),
-            t.elapsed().as_secs_f64() * 1e3
-        );
+        draw_preview(&built, view.unwrap_or_else(|| piece_view(&design)), p)?;
     }
     Ok(())
 }
@@ -226,4 +223,47 @@ fn refuse_stones_unset(design: &design::Design, stones: Option<&Path>) -> Result
         ))),
         _ => Ok(()),
     }
+}
+
+/// The stones of `built` as bodies beside its metal, each named by its number, material,
+/// cut and size.
+fn stones_beside(built: &pipeline::Built) -> Vec<export::Beside<'_>> {
+    built
+        .stones
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let st = &s.set.stone;
+            export::Beside {
+                name: format!(
+                    "stone {}: {} {} {} mm",
+                    k + 1,
+                    st.material.map_or("stone", |m| m.name),
+                    st.cut.name,
+                    alankar::stone::shown(st.width_mm)
+                ),
+                mesh: &s.mesh,
+                material: st.material.map_or("stone", |m| m.name),
+                colour: st.colour(),
+            }
+        })
+        .collect()
+}
+
+/// The preview: the piece and its stones, drawn from `view`, to `p`.
+fn draw_preview(built: &pipeline::Built, view: render::View, p: &Path) -> Result<(), Failure> {
+    let t = Instant::now();
+    let o = render::Options {
+        view,
+        finish: render::Finish::of_metal(built.report.metal),
+        ..render::Options::square(1024)
+    };
+    let pic = built.picture(&o).map_err(|e| Failure::Internal(e.into()))?;
+    write_png(p, &pic)?;
+    say!(
+        "{}: drawn in {:.0} ms",
+        p.display(),
+        t.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(())
 }
