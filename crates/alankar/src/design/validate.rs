@@ -188,20 +188,17 @@ fn operation(
     }
     Ok(match (bead, pf.operation.as_deref()) {
         (true, op) => {
-            for (k, given) in [
-                ("operation", op.is_some()),
-                ("height_mm", pf.height_mm.is_some()),
-                ("depth_mm", pf.depth_mm.is_some()),
-                ("taper_deg", pf.taper_deg.is_some()),
-            ] {
-                if given {
-                    return Err(c.bad(
-                        &key(k),
-                        "given",
-                        "a bead is a ball set on the face: it takes no operation, height_mm, depth_mm or taper_deg (its diameter_mm and seat say how it stands)",
-                    ));
-                }
-            }
+            none_given(
+                c,
+                i,
+                &[
+                    ("operation", op.is_some()),
+                    ("height_mm", pf.height_mm.is_some()),
+                    ("depth_mm", pf.depth_mm.is_some()),
+                    ("taper_deg", pf.taper_deg.is_some()),
+                ],
+                "a bead is a ball set on the face: it takes no operation, height_mm, depth_mm or taper_deg (its diameter_mm and seat say how it stands)",
+            )?;
             Operation::Emboss { height_mm: 0.0 }
         }
         (false, None) => {
@@ -269,6 +266,14 @@ fn operation(
     })
 }
 
+/// Refuses the first of pattern `i`'s keys `given` that it was given, saying `why`.
+fn none_given(c: &Check, i: usize, given: &[(&str, bool)], why: &str) -> Result<(), DesignError> {
+    match given.iter().find(|(_, g)| *g) {
+        Some((k, _)) => Err(c.bad(&format!("pattern[{i}].{k}"), "given", why)),
+        None => Ok(()),
+    }
+}
+
 /// Pattern `i`'s operation when it sets a stone (`"set"`, or none given); `None` for a
 /// pattern without a stone, refusing `operation = "set"` there.
 fn set_operation(
@@ -279,19 +284,16 @@ fn set_operation(
     let key = |k: &str| format!("pattern[{i}].{k}");
     if pf.stone.is_some() {
         // A stone is set: its setting says how it stands.
-        for (k, given) in [
-            ("height_mm", pf.height_mm.is_some()),
-            ("depth_mm", pf.depth_mm.is_some()),
-            ("taper_deg", pf.taper_deg.is_some()),
-        ] {
-            if given {
-                return Err(c.bad(
-                    &key(k),
-                    "given",
-                    "a stone is set: it takes no height_mm, depth_mm or taper_deg (its setting's lift_mm and over_mm say how it stands)",
-                ));
-            }
-        }
+        none_given(
+            c,
+            i,
+            &[
+                ("height_mm", pf.height_mm.is_some()),
+                ("depth_mm", pf.depth_mm.is_some()),
+                ("taper_deg", pf.taper_deg.is_some()),
+            ],
+            "a stone is set: it takes no height_mm, depth_mm or taper_deg (its setting's lift_mm and over_mm say how it stands)",
+        )?;
         return match pf.operation.as_deref() {
             None | Some("set") => Ok(Some(Operation::Emboss { height_mm: 0.0 })),
             Some(other) => Err(c.bad(

@@ -86,21 +86,9 @@ fn rod(a: DVec3, b: DVec3, r: f64, tol: Tolerance) -> Mesh {
             r * (t.cos() * u + t.sin() * v)
         })
         .collect();
-    let mut m = Mesh::default();
-    m.vertices.push(a);
-    m.vertices.push(b);
-    m.vertices.extend(round.iter().map(|&q| a + q));
-    m.vertices.extend(round.iter().map(|&q| b + q));
-    let n = n as u32;
-    let (lo, hi) = (2, 2 + n);
-    for i in 0..n {
-        let j = (i + 1) % n;
-        m.triangles.push([0, lo + j, lo + i]);
-        m.triangles.push([1, hi + i, hi + j]);
-        m.triangles.push([lo + i, lo + j, hi + j]);
-        m.triangles.push([lo + i, hi + j, hi + i]);
-    }
-    m
+    let lower: Vec<DVec3> = round.iter().map(|&q| a + q).collect();
+    let upper: Vec<DVec3> = round.iter().map(|&q| b + q).collect();
+    super::setting::capped(a, &lower, b, &upper)
 }
 
 /// A closed ball about `centre` of radius `r`, faceted to `tol`.

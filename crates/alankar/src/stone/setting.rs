@@ -389,13 +389,25 @@ pub(super) fn grown(ring: &[DVec2], by: f64, tol: Tolerance) -> Vec<DVec2> {
 /// The closed prism over `ring` (counter-clockwise, star-shaped about the origin) from
 /// `z0` up to `z1`: its caps fanned from the origin.
 pub(crate) fn prism(ring: &[DVec2], z0: f64, z1: f64) -> Mesh {
-    let n = ring.len() as u32;
+    let lower: Vec<DVec3> = ring.iter().map(|p| p.extend(z0)).collect();
+    let upper: Vec<DVec3> = ring.iter().map(|p| p.extend(z1)).collect();
+    capped(
+        DVec3::new(0.0, 0.0, z0),
+        &lower,
+        DVec3::new(0.0, 0.0, z1),
+        &upper,
+    )
+}
+
+/// The closed solid between two rings of as many points (`upper` over `lower`, both
+/// counter-clockwise seen from above it), each capped by a fan from its centre.
+pub(crate) fn capped(low: DVec3, lower: &[DVec3], high: DVec3, upper: &[DVec3]) -> Mesh {
+    let n = lower.len() as u32;
     let mut m = Mesh::default();
-    m.vertices.push(DVec3::new(0.0, 0.0, z0));
-    m.vertices.push(DVec3::new(0.0, 0.0, z1));
-    for z in [z0, z1] {
-        m.vertices.extend(ring.iter().map(|p| p.extend(z)));
-    }
+    m.vertices.push(low);
+    m.vertices.push(high);
+    m.vertices.extend_from_slice(lower);
+    m.vertices.extend_from_slice(upper);
     let (lo, hi) = (2, 2 + n);
     for i in 0..n {
         let j = (i + 1) % n;
