@@ -51,6 +51,8 @@ pub(crate) struct StonePlace {
     pub centre: DVec3,
     /// The pattern that placed it.
     pub pattern: usize,
+    /// Its size over its own (a bubble's stone is sized to its bubble).
+    pub scale: f64,
 }
 
 /// The bodies of `puts` (elements the sheet stage does not draw) on `surface` over a
@@ -130,6 +132,7 @@ fn stone(
             set: s.clone(),
             centre,
             pattern: put.pattern,
+            scale: put.scale,
         }),
     }];
     out.extend(made.metal.into_iter().map(|m| Body {

@@ -380,6 +380,7 @@ fn set_stones(bodies: &[Body], shrinkage: f64) -> Vec<SetStone> {
                 set: place.set.clone(),
                 centre: place.centre,
                 pattern: place.pattern,
+                scale: place.scale,
             })
         })
         .collect()

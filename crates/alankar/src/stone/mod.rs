@@ -319,6 +319,8 @@ pub struct SetStone {
     pub centre: DVec3,
     /// The pattern that placed it.
     pub pattern: usize,
+    /// Its size over the stone's own (a bubble's stone is sized to its bubble).
+    pub scale: f64,
 }
 
 /// The cut named `name`.
