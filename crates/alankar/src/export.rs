@@ -198,24 +198,7 @@ pub fn write_piece(
             write_obj(w, mesh, meta)?;
             let mut base = mesh.vertices.len() as u32;
             for b in beside {
-                let group: String = b
-                    .name
-                    .chars()
-                    .map(|c| if c.is_whitespace() { '_' } else { c })
-                    .collect();
-                writeln!(w, "g {group}")?;
-                for p in &b.mesh.vertices {
-                    writeln!(w, "v {} {} {}", p.x, p.y, p.z)?;
-                }
-                for t in &b.mesh.triangles {
-                    writeln!(
-                        w,
-                        "f {} {} {}",
-                        t[0] + base + 1,
-                        t[1] + base + 1,
-                        t[2] + base + 1
-                    )?;
-                }
+                obj_body(w, "g", &b.name, b.mesh, base)?;
                 base += b.mesh.vertices.len() as u32;
             }
             Ok(())
@@ -391,17 +374,34 @@ pub fn write_obj(w: &mut dyn Write, mesh: &Mesh, meta: &Meta) -> std::io::Result
         writeln!(w, "# {}", meta.description)?;
     }
     writeln!(w, "# units: millimetres")?;
-    let object: String = meta
-        .name
+    obj_body(w, "o", &meta.name, mesh, 0)
+}
+
+/// One body of an OBJ: `tag` (`o` an object, `g` a group) and its name (spaces made
+/// underscores), its vertices, its faces numbered after the `base` vertices before it.
+fn obj_body(
+    w: &mut dyn Write,
+    tag: &str,
+    name: &str,
+    mesh: &Mesh,
+    base: u32,
+) -> std::io::Result<()> {
+    let name: String = name
         .chars()
         .map(|c| if c.is_whitespace() { '_' } else { c })
         .collect();
-    writeln!(w, "o {object}")?;
+    writeln!(w, "{tag} {name}")?;
     for p in &mesh.vertices {
         writeln!(w, "v {} {} {}", p.x, p.y, p.z)?;
     }
     for t in &mesh.triangles {
-        writeln!(w, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1)?;
+        writeln!(
+            w,
+            "f {} {} {}",
+            t[0] + base + 1,
+            t[1] + base + 1,
+            t[2] + base + 1
+        )?;
     }
     Ok(())
 }

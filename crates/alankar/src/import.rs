@@ -61,10 +61,7 @@ pub fn read_mesh(path: &Path) -> Result<Mesh, ImportError> {
 pub fn merged(bodies: &[Body]) -> Mesh {
     let mut mesh = Mesh::default();
     for b in bodies {
-        let base = mesh.vertices.len() as u32;
-        mesh.vertices.extend(&b.mesh.vertices);
-        mesh.triangles
-            .extend(b.mesh.triangles.iter().map(|t| t.map(|i| i + base)));
+        mesh.append(&b.mesh);
     }
     mesh
 }

@@ -60,10 +60,7 @@ impl Built {
     pub fn stones_mesh(&self) -> Mesh {
         let mut all = Mesh::default();
         for s in &self.stones {
-            let base = all.vertices.len() as u32;
-            all.vertices.extend_from_slice(&s.mesh.vertices);
-            all.triangles
-                .extend(s.mesh.triangles.iter().map(|t| t.map(|i| i + base)));
+            all.append(&s.mesh);
         }
         all
     }

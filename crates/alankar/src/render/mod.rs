@@ -199,10 +199,7 @@ pub fn render_bodies(bodies: &[(&Mesh, Finish)], o: &Options) -> Result<Image, R
     let mut all = Mesh::default();
     let mut body_of = Vec::new();
     for (k, (m, _)) in bodies.iter().enumerate() {
-        let base = all.vertices.len() as u32;
-        all.vertices.extend_from_slice(&m.vertices);
-        all.triangles
-            .extend(m.triangles.iter().map(|t| t.map(|i| i + base)));
+        all.append(m);
         body_of.extend(std::iter::repeat_n(k as u16, m.triangles.len()));
     }
     let finishes: Vec<Finish> = bodies.iter().map(|b| b.1).collect();
@@ -229,10 +226,6 @@ fn drawn(
         .collect();
     let normals = corner_normals(mesh, right, up, back, |t| crease[body(t)]);
     let looks: Vec<(Vec3, Kind)> = finishes.iter().map(|f| f.base()).collect();
-    let look: Vec<u16> = match body_of {
-        Some(b) => b.to_vec(),
-        None => Vec::new(),
-    };
     let (counts, binned) = binned(mesh, &screen, sh, o.two_sided);
     let (depth, ids) = rasterised(mesh, &screen, &counts, &binned, sw, sh);
     let samples = Samples {
@@ -246,7 +239,7 @@ fn drawn(
         two_sided: o.two_sided,
         probes: probes(scale),
         looks: &looks,
-        look: &look,
+        look: body_of.unwrap_or(&[]),
     };
     Ok(Image {
         width: o.width,

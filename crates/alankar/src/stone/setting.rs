@@ -306,7 +306,6 @@ impl Set {
         let half = 0.5 * st.girdle_mm();
         let top = half + set.over_mm;
         let face = self.face_z();
-        let collar = prism(&grown(&g, c + set.wall_mm, tol), face - sink_mm, top);
         // The seat: the stone itself grown about the middle of its depth until every
         // facet stands `clearance_mm` off (a facet's plane moves out by the growth times
         // its distance from that point), and over it the girdle's opening, grown alike, up
@@ -341,7 +340,10 @@ impl Set {
         // cut from them, their tips taking the crown's shape.
         let (metal, mut cut) = match set.kind {
             Kind::Prongs => (super::prongs::metal(self, &g, sink_mm, tol), vec![seat]),
-            _ => (vec![collar], vec![seat, prism(&opening, low, top + 1.0)]),
+            _ => {
+                let collar = prism(&grown(&g, c + set.wall_mm, tol), face - sink_mm, top);
+                (vec![collar], vec![seat, prism(&opening, low, top + 1.0)])
+            }
         };
         let bottom = -half - st.pavilion_mm();
         if set.back == Back::Open {
@@ -368,21 +370,12 @@ fn light_share(stone: &Stone) -> f64 {
 /// `ring` (counter-clockwise, star-shaped about the origin) grown outward by `by` mm,
 /// its corners rounded to `tol`.
 pub(super) fn grown(ring: &[DVec2], by: f64, tol: Tolerance) -> Vec<DVec2> {
-    use manifold_rust::cross_section::CrossSection;
-    use manifold_rust::linalg::Vec2 as MVec2;
     if by <= 0.0 {
         return ring.to_vec();
     }
-    let region = CrossSection::new(vec![ring.iter().map(|p| MVec2::new(p.x, p.y)).collect()]);
-    let turn = tol
-        .arc_segments(by.max(0.05), std::f64::consts::TAU)
-        .clamp(16, 256) as i32;
-    region
-        .offset_with_params(by, 1, 2.0, turn)
-        .to_polygons()
+    super::flat::offset(ring, by, tol)
         .into_iter()
-        .map(|r| r.iter().map(|p| DVec2::new(p.x, p.y)).collect::<Vec<_>>())
-        .max_by(|a, b| crate::geom::signed_area(a).total_cmp(&crate::geom::signed_area(b)))
+        .next()
         .unwrap_or_else(|| ring.to_vec())
 }
 
@@ -422,6 +415,39 @@ pub(crate) fn capped(low: DVec3, lower: &[DVec3], high: DVec3, upper: &[DVec3]) 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solid::Kernel;
+
+    /// The metal `b` holds its stone with, as the piece will have it (its metal joined, its
+    /// seat cut): each body valid, the metal one valid shell, none of the stone's volume
+    /// inside it (to 1e-6).
+    fn held(b: &SetBodies, what: &str) -> Mesh {
+        for m in b.metal.iter().chain(&b.cut).chain([&b.stone]) {
+            let c = crate::check(m);
+            assert!(c.is_valid(), "{what}: {}", c.problems());
+        }
+        let metal = b
+            .metal
+            .iter()
+            .map(|m| Kernel::import(m, "metal").unwrap())
+            .collect();
+        let mut k = Kernel::union_all(metal).unwrap().unwrap();
+        for cutter in &b.cut {
+            k = k
+                .difference(&Kernel::import(cutter, "seat").unwrap())
+                .unwrap();
+        }
+        let mesh = k.mesh();
+        let c = crate::check(&mesh);
+        assert!(c.is_valid() && c.shells == 1, "{what}: {}", c.problems());
+        let stone = Kernel::import(&b.stone, "stone").unwrap();
+        let clear = stone.difference(&k).unwrap().mesh().volume();
+        let whole = b.stone.volume();
+        assert!(
+            (clear - whole).abs() < 1e-6 * whole,
+            "{what}: the stone meets the metal: {clear} of {whole} mm³ clear"
+        );
+        mesh
+    }
 
     #[test]
     fn a_kundan_of_any_unit_outline_sits_in_its_cup_clear_of_the_metal_under_its_lip() {
@@ -440,34 +466,16 @@ mod tests {
                 stone,
             };
             let b = set.bodies(0.3, 3.0, tol).unwrap();
-            for m in b.metal.iter().chain(&b.cut).chain([&b.stone]) {
-                let c = crate::check(m);
-                assert!(c.is_valid(), "{unit}: {}", c.problems());
-            }
-            let mut k = crate::solid::Kernel::import(&b.metal[0], "cup").unwrap();
-            for cutter in &b.cut {
-                k = k
-                    .difference(&crate::solid::Kernel::import(cutter, "seat").unwrap())
-                    .unwrap();
-            }
-            let cup = k.mesh();
-            let c = crate::check(&cup);
-            assert!(c.is_valid() && c.shells == 1, "{unit}: {}", c.problems());
-            // The lip stands over the girdle, up the bevel, and the stone is clear of it.
+            let cup = held(&b, unit);
+            // The lip stands over the girdle, up the bevel.
             let (_, hi) = cup.bounds().unwrap();
             let over = hi.z - 0.5 * set.stone.girdle_mm();
             assert!(
                 (over - set.setting.over_mm).abs() < 1e-9,
                 "{unit}: over {over}"
             );
-            let stone = crate::solid::Kernel::import(&b.stone, "stone").unwrap();
-            let clear = stone.difference(&k).unwrap().mesh().volume();
-            let whole = b.stone.volume();
-            assert!(
-                (clear - whole).abs() < 1e-6 * whole,
-                "{unit}: {clear} of {whole} mm³ clear"
-            );
             // The stone's back is the unit's area (the outline as tessellated).
+            let whole = b.stone.volume();
             let area = crate::geom::signed_area(&set.stone.girdle(tol));
             let (lo, _) = b.stone.bounds().unwrap();
             assert!((lo.z + 0.5 * set.stone.girdle_mm()).abs() < 1e-12, "{unit}");
@@ -497,35 +505,15 @@ mod tests {
             let b = set.bodies(0.3, 3.0, tol).unwrap();
             // Four bodies a prong (two rods, two balls) and the gallery.
             assert_eq!(b.metal.len(), 4 * n + 1, "{cut}");
-            let metal = b
-                .metal
-                .iter()
-                .map(|m| crate::solid::Kernel::import(m, "prong").unwrap())
-                .collect();
-            let mut k = crate::solid::Kernel::union_all(metal).unwrap().unwrap();
-            for cutter in &b.cut {
-                k = k
-                    .difference(&crate::solid::Kernel::import(cutter, "seat").unwrap())
-                    .unwrap();
-            }
-            let held = k.mesh();
-            let c = crate::check(&held);
-            assert!(c.is_valid() && c.shells == 1, "{cut}: {}", c.problems());
-            // The tips' tops a prong's radius over the tips, the stone clear.
-            let (_, hi) = held.bounds().unwrap();
+            let prongs = held(&b, cut);
+            // The tips' tops a prong's radius over the tips.
+            let (_, hi) = prongs.bounds().unwrap();
             let tips =
                 0.5 * set.stone.girdle_mm() + set.setting.over_mm + 0.5 * set.setting.prong_mm;
             assert!(
                 (hi.z - tips).abs() < 0.02,
                 "{cut}: the tips stand {} not {tips}",
                 hi.z
-            );
-            let stone = crate::solid::Kernel::import(&b.stone, "stone").unwrap();
-            let clear = stone.difference(&k).unwrap().mesh().volume();
-            let whole = b.stone.volume();
-            assert!(
-                (clear - whole).abs() < 1e-6 * whole,
-                "{cut}: {clear} of {whole} mm³ clear"
             );
         }
     }
@@ -540,33 +528,13 @@ mod tests {
                 stone,
             };
             let b = set.bodies(0.3, 3.0, tol).unwrap();
-            for m in b.metal.iter().chain(&b.cut).chain([&b.stone]) {
-                let c = crate::check(m);
-                assert!(c.is_valid(), "{cut}: {}", c.problems());
-            }
-            // The collar less the seat: one valid shell, standing over_mm over the
-            // girdle's top, which the stone does not meet.
-            let mut k = crate::solid::Kernel::import(&b.metal[0], "collar").unwrap();
-            for cutter in &b.cut {
-                k = k
-                    .difference(&crate::solid::Kernel::import(cutter, "seat").unwrap())
-                    .unwrap();
-            }
-            let collar = k.mesh();
-            let c = crate::check(&collar);
-            assert!(c.is_valid() && c.shells == 1, "{cut}: {}", c.problems());
+            // The collar less the seat stands over_mm over the girdle's top.
+            let collar = held(&b, cut);
             let (_, hi) = collar.bounds().unwrap();
             let over = hi.z - 0.5 * set.stone.girdle_mm();
             assert!(
                 (over - set.setting.over_mm).abs() < 1e-9,
                 "{cut}: over {over}"
-            );
-            let stone = crate::solid::Kernel::import(&b.stone, "stone").unwrap();
-            let apart = stone.difference(&k).unwrap().mesh().volume();
-            let whole = b.stone.volume();
-            assert!(
-                (apart - whole).abs() < 1e-6 * whole,
-                "{cut}: the stone meets the metal: {apart} of {whole} mm³ clear"
             );
         }
     }
