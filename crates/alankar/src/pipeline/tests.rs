@@ -220,6 +220,16 @@ fn a_navratna_sets_nine_stones_apart_from_one_solid_of_metal_and_weighs_them() {
     assert!(st.by_material.iter().all(|m| m.count == 1));
     let gap = st.min_gap_mm.expect("a gap");
     assert!(gap > 0.5, "{gap}");
+    assert!(st.stones.iter().all(|s| s.setting == "bezel"));
+}
+
+#[test]
+fn a_solitaire_s_report_says_its_stone_is_held_in_prongs() {
+    let b = crate::pipeline::build(&bundled("ring-solitaire.toml")).unwrap();
+    let st = b.report.stones.as_ref().expect("the stones reported");
+    assert_eq!(st.count, 1);
+    assert_eq!(st.stones[0].setting, "prongs");
+    assert_eq!(st.min_gap_mm, None);
 }
 
 #[test]

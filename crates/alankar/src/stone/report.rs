@@ -90,7 +90,7 @@ pub fn report(stones: &[SetStone], metal_g: f64, shrinkage: f64) -> StonesReport
                 volume_mm3: volume,
                 carats: carats(volume, st.density),
                 centre_mm: s.centre.to_array(),
-                setting: "bezel",
+                setting: s.set.setting.kind.name(),
             }
         })
         .collect();
@@ -163,17 +163,58 @@ fn bounding_sphere(m: &Mesh) -> (DVec3, f64) {
 /// either to a triangle of the other (edge against edge is left out: between stones, whose
 /// girdles are faceted finely, it lies within the tolerance of this).
 pub fn gap(a: &Mesh, b: &Mesh) -> f64 {
-    let one_way = |p: &Mesh, q: &Mesh| {
-        let mut best = f64::INFINITY;
-        for t in &q.triangles {
-            let [x, y, z] = t.map(|i| q.vertices[i as usize]);
-            for v in &p.vertices {
-                best = best.min(point_triangle(*v, x, y, z));
+    let best = one_way(a, b, f64::INFINITY);
+    one_way(b, a, best)
+}
+
+/// The least of `best` and the distances from a vertex of `p` to a triangle of `q`. The
+/// vertices are met nearest `q`'s box first and the triangles nearest `p`'s box first:
+/// a vertex no nearer `q`'s box than the best yet, or a triangle whose box is no nearer
+/// the vertex, cannot improve on it, so most pairs are never measured.
+fn one_way(p: &Mesh, q: &Mesh, mut best: f64) -> f64 {
+    let (Some(pb), Some(qb)) = (p.bounds(), q.bounds()) else {
+        return best;
+    };
+    let mut near: Vec<(f64, DVec3)> = p
+        .vertices
+        .iter()
+        .map(|&v| (box_distance(v, qb), v))
+        .collect();
+    near.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut tris: Vec<(f64, (DVec3, DVec3), [DVec3; 3])> = q
+        .triangles
+        .iter()
+        .map(|t| {
+            let c = t.map(|i| q.vertices[i as usize]);
+            let tb = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+            (boxes_distance(pb, tb), tb, c)
+        })
+        .collect();
+    tris.sort_by(|x, y| x.0.total_cmp(&y.0));
+    for &(d, v) in &near {
+        if d >= best {
+            break;
+        }
+        for &(apart, tb, [x, y, z]) in &tris {
+            if apart >= best {
+                break;
+            }
+            if box_distance(v, tb) < best {
+                best = best.min(point_triangle(v, x, y, z));
             }
         }
-        best
-    };
-    one_way(a, b).min(one_way(b, a))
+    }
+    best
+}
+
+/// The distance from `p` to the box `b` (nought inside it).
+fn box_distance(p: DVec3, b: (DVec3, DVec3)) -> f64 {
+    (b.0 - p).max(p - b.1).max(DVec3::ZERO).length()
+}
+
+/// The distance between two boxes (nought where they overlap).
+fn boxes_distance(a: (DVec3, DVec3), b: (DVec3, DVec3)) -> f64 {
+    (b.0 - a.1).max(a.0 - b.1).max(DVec3::ZERO).length()
 }
 
 /// The distance from `p` to the triangle (a, b, c).
@@ -219,5 +260,32 @@ mod tests {
         assert!((point_triangle(DVec3::new(2.0, 0.0, 0.0), a, b, c) - 1.0).abs() < 1e-12);
         let far = DVec3::new(1.0, 1.0, 0.0);
         assert!((point_triangle(far, a, b, c) - 0.5f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_gap_between_stones_is_every_vertex_to_triangle_distance_s_least() {
+        use crate::geom::Tolerance;
+        let tol = Tolerance::new(0.01).unwrap();
+        let round = super::super::Stone::new("round", 3.0, None).unwrap();
+        let pear = super::super::Stone::new("pear", 2.5, Some(4.0)).unwrap();
+        let a = round.mesh(tol).unwrap();
+        let mut b = pear.mesh(tol).unwrap();
+        // Beside it, a little over and turned, 0.2 mm or so apart.
+        for v in &mut b.vertices {
+            *v = DVec3::new(-v.y, v.x, v.z) + DVec3::new(2.95, 0.4, 0.1);
+        }
+        let every = |p: &Mesh, q: &Mesh| {
+            let mut best = f64::INFINITY;
+            for t in &q.triangles {
+                let [x, y, z] = t.map(|i| q.vertices[i as usize]);
+                for v in &p.vertices {
+                    best = best.min(point_triangle(*v, x, y, z));
+                }
+            }
+            best
+        };
+        let brute = every(&a, &b).min(every(&b, &a));
+        assert!(brute > 0.01 && brute < 1.0, "{brute}");
+        assert_eq!(gap(&a, &b), brute);
     }
 }

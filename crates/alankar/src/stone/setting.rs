@@ -26,6 +26,17 @@ pub enum Kind {
     Prongs,
 }
 
+impl Kind {
+    /// Its name in a design file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Bezel => "bezel",
+            Kind::Kundan => "kundan",
+            Kind::Prongs => "prongs",
+        }
+    }
+}
+
 /// What is behind the stone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Back {
