@@ -46,16 +46,22 @@ pub(crate) fn clashes_with(mesh: &Mesh, fans: &[Fan]) -> Vec<(u32, u32)> {
     let tree = Bvh::new(&boxes);
     // The pairs are met in leaf order: their corners, and which corners' fans lie flat,
     // at hand in that order.
-    let corners: Vec<[u32; 3]> = tree
+    // Each triangle's corners with which of them are flat (bit k for corner k).
+    let corners: Vec<([u32; 3], u8)> = tree
         .order
         .par_iter()
-        .map(|&t| mesh.triangles[t as usize])
+        .map(|&t| {
+            let c = mesh.triangles[t as usize];
+            let flat = (0..3).fold(0u8, |m, k| {
+                m | u8::from(fans[c[k] as usize] == Fan::Embedded) << k
+            });
+            (c, flat)
+        })
         .collect();
-    let embedded: Vec<bool> = fans.par_iter().map(|f| *f == Fan::Embedded).collect();
     let found = std::sync::Mutex::new(Vec::new());
     tree.pairs(&|i, j| {
-        let (p, q) = (&corners[i as usize], &corners[j as usize]);
-        if share_flat_corner(p, q, |v| embedded[v as usize]) {
+        let ((p, flat), (q, _)) = (&corners[i as usize], &corners[j as usize]);
+        if (0..3).any(|k| flat >> k & 1 == 1 && q.contains(&p[k])) {
             return;
         }
         let (s, t) = (tree.order[i as usize], tree.order[j as usize]);

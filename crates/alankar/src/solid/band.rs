@@ -188,7 +188,18 @@ pub(crate) fn band_relief_from(
     if seam.is_some() && !grid.seam_matched(&placed) {
         return None;
     }
-    let slopes = drafts::drafts(&mut placed)?;
+    let on_lines = |q: DVec2| {
+        let tight = |lines: &[f64], x: f64| {
+            let c = snap(lines, x);
+            if (c - x).abs() <= 1e-9 * (1.0 + x.abs()) {
+                c
+            } else {
+                x
+            }
+        };
+        DVec2::new(tight(&grid.columns, q.x), tight(&grid.face_rows, q.y))
+    };
+    let slopes = drafts::drafts(&mut placed, &on_lines)?;
     let on_face: Vec<Outline> = placed.iter().map(|p| (&p.face, p.lo, p.hi)).collect();
     let on_bore: Vec<Outline> = placed
         .iter()
