@@ -135,7 +135,7 @@ pub fn check(mesh: &Mesh) -> MeshChecks {
 pub(super) fn check_and_clashes(mesh: &Mesh) -> (MeshChecks, Vec<(u32, u32)>) {
     let mut r = MeshChecks {
         triangles: mesh.triangles.len(),
-        non_finite_vertices: mesh.vertices.iter().filter(|p| !p.is_finite()).count(),
+        non_finite_vertices: mesh.vertices.par_iter().filter(|p| !p.is_finite()).count(),
         volume_mm3: mesh.volume(),
         ..Default::default()
     };
@@ -144,11 +144,18 @@ pub(super) fn check_and_clashes(mesh: &Mesh) -> (MeshChecks, Vec<(u32, u32)>) {
         r.degenerate_triangles = mesh.triangles.len();
         return (r, Vec::new());
     }
-    let fans = fans(mesh);
-    r.non_manifold_vertices = fans.iter().filter(|f| **f == Fan::Pinched).count();
-    r.degenerate_triangles = (0..mesh.triangles.len())
-        .filter(|&t| is_degenerate(mesh, t))
-        .count();
+    let (fans, degenerate) = rayon::join(
+        || fans(mesh),
+        || {
+            (0..mesh.triangles.len())
+                .into_par_iter()
+                .with_min_len(1 << 12)
+                .filter(|&t| is_degenerate(mesh, t))
+                .count()
+        },
+    );
+    r.non_manifold_vertices = fans.par_iter().filter(|f| **f == Fan::Pinched).count();
+    r.degenerate_triangles = degenerate;
     // Where every vertex's triangles make one cycle round it, each edge at it is used
     // once each way ([`clash::fan_kind`] walks every corner once), so the mesh is closed
     // and oriented: the edges are counted only where they are not, or where a triangle
@@ -159,12 +166,19 @@ pub(super) fn check_and_clashes(mesh: &Mesh) -> (MeshChecks, Vec<(u32, u32)>) {
         (r.closed, r.oriented) = (true, true);
     }
     r.manifold = r.closed && r.oriented && r.non_manifold_vertices == 0;
-    r.shells = shells(mesh);
-    let mut pairs = Vec::new();
-    if r.non_finite_vertices == 0 {
-        pairs = clashes_with(mesh, &fans);
-        r.self_intersections = pairs.len();
-    }
+    // The shells (a sequential walk) while the intersection search runs.
+    let (shells, pairs) = rayon::join(
+        || shells(mesh),
+        || {
+            if r.non_finite_vertices == 0 {
+                clashes_with(mesh, &fans)
+            } else {
+                Vec::new()
+            }
+        },
+    );
+    r.shells = shells;
+    r.self_intersections = pairs.len();
     (r, pairs)
 }
 
