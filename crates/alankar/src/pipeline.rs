@@ -303,7 +303,7 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     timings.total_ms = ms(t0);
     let mut report = Report::new(design, &written, checks, features, warnings, timings);
     report.construction = construction;
-    with_stones(&mut report, design, &stones);
+    with_stones(&mut report, design, &mesh, &stones);
     Ok(Built {
         mesh,
         report,
@@ -311,10 +311,10 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     })
 }
 
-/// The report told of the `stones` set in `design`, with what they warn of.
-fn with_stones(report: &mut Report, design: &Design, stones: &[SetStone]) {
+/// The report told of the `stones` set in `design` (in `metal`), with what they warn of.
+fn with_stones(report: &mut Report, design: &Design, metal: &Mesh, stones: &[SetStone]) {
     if !stones.is_empty() {
-        let r = crate::stone::report::report(stones, report.weight_g, design.shrinkage);
+        let r = crate::stone::report::report(stones, metal, report.weight_g, design.shrinkage);
         report.warnings.extend(stone_warnings(design, &r));
         report.stones = Some(r);
     }
@@ -324,11 +324,12 @@ fn with_stones(report: &mut Report, design: &Design, stones: &[SetStone]) {
 /// casts.
 fn stone_warnings(design: &Design, r: &crate::stone::report::StonesReport) -> Vec<String> {
     let mut out = Vec::new();
-    let gap = crate::stone::MIN_GAP_MM;
+    let gap = design.min_gap_mm;
     if let (Some(g), Some([a, b])) = (r.min_gap_mm, r.min_gap_between) {
         if g < gap {
             out.push(format!(
-                "stones {a} and {b} stand {g:.3} mm apart, closer than {gap} mm (a setter needs that much metal between them): space them further or set smaller stones"
+                "stones {a} and {b} stand {g:.3} mm apart, closer than {} mm (a setter needs that much metal between them): space them further or set smaller stones",
+                crate::stone::shown(gap)
             ));
         }
     }

@@ -177,6 +177,8 @@ pub(crate) struct BuildFile {
     pub min_relief_mm: Option<f64>,
     /// Casting shrinkage allowance: the file is scaled up by this (1.00–1.03).
     pub shrinkage: Option<f64>,
+    /// The least gap a setter needs between two stones, mm (default 0.15).
+    pub min_gap_mm: Option<f64>,
 }
 
 /// What a motif does to the piece.
@@ -212,6 +214,8 @@ pub struct Design {
     pub process: crate::process::Process,
     /// The scale the written file gets for casting shrinkage (1 = none).
     pub shrinkage: f64,
+    /// The least gap between two stones a setter needs, mm: closer is warned of.
+    pub min_gap_mm: f64,
     /// The chordal tolerance.
     pub tolerance: Tolerance,
     /// The work validation estimated, within the limits it was given.

@@ -152,9 +152,14 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
         )?;
         patterns.push(pattern);
     }
+    let min_gap_mm = match raw.build.min_gap_mm {
+        None => crate::stone::MIN_GAP_MM,
+        Some(v) => c.in_range("build.min_gap_mm", v, 0.0, 5.0)?,
+    };
     Ok(Design {
         process,
         shrinkage,
+        min_gap_mm,
         piece,
         metal,
         patterns,

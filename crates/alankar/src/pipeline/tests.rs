@@ -221,6 +221,43 @@ fn a_navratna_sets_nine_stones_apart_from_one_solid_of_metal_and_weighs_them() {
     let gap = st.min_gap_mm.expect("a gap");
     assert!(gap > 0.5, "{gap}");
     assert!(st.stones.iter().all(|s| s.setting == "bezel"));
+    // Each stone stands its seat's clearance (0.05 mm) off the metal, measured on the
+    // meshes: it sits in its seat, the metal nowhere nearer.
+    for s in &st.stones {
+        let g = s.metal_gap_mm.expect("metal round every stone");
+        assert!((g - 0.05).abs() < 0.001, "stone {}: {g} mm", s.number);
+    }
+    let least = st.min_metal_gap_mm.unwrap();
+    assert!(st.stones.iter().all(|s| s.metal_gap_mm.unwrap() >= least));
+    // Under the default least gap between stones (0.15 mm) no warning; asked for more
+    // than the stones stand apart, warned of.
+    assert!(
+        !r.warnings.iter().any(|w| w.contains("apart")),
+        "{:?}",
+        r.warnings
+    );
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../designs/pendant-navratna.toml"),
+    )
+    .unwrap();
+    let wide = format!("{text}\n[build]\nmin_gap_mm = 2.5\n");
+    let b = crate::pipeline::build(&crate::design::parse(&wide, "n.toml").unwrap()).unwrap();
+    let [a, c] = st.min_gap_between.unwrap();
+    let warned = format!("stones {a} and {c} stand {gap:.3} mm apart, closer than 2.5 mm");
+    assert!(
+        b.report.warnings.iter().any(|w| w.starts_with(&warned)),
+        "{:?}",
+        b.report.warnings
+    );
+    let refused = crate::design::parse(&format!("{text}\n[build]\nmin_gap_mm = -1\n"), "n.toml")
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        refused.contains("build.min_gap_mm = -1: must be a number from 0 to 5 mm"),
+        "{refused}"
+    );
 }
 
 #[test]
@@ -230,6 +267,9 @@ fn a_solitaire_s_report_says_its_stone_is_held_in_prongs() {
     assert_eq!(st.count, 1);
     assert_eq!(st.stones[0].setting, "prongs");
     assert_eq!(st.min_gap_mm, None);
+    // Its seat holds it its clearance off every prong.
+    let g = st.stones[0].metal_gap_mm.unwrap();
+    assert!((g - 0.05).abs() < 0.001, "{g} mm");
 }
 
 #[test]

@@ -35,7 +35,13 @@ pub struct StoneEntry {
     pub centre_mm: [f64; 3],
     /// How it is set.
     pub setting: &'static str,
+    /// The least gap between it and the metal, mm (none where no metal comes within
+    /// [`METAL_NEAR_MM`] of it).
+    pub metal_gap_mm: Option<f64>,
 }
+
+/// How far round a stone the metal is searched for its gap to it, mm.
+pub const METAL_NEAR_MM: f64 = 2.0;
 
 /// The stones of one material.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -67,15 +73,25 @@ pub struct StonesReport {
     pub min_gap_mm: Option<f64>,
     /// The two stones (their numbers) that gap lies between.
     pub min_gap_between: Option<[usize; 2]>,
+    /// The smallest gap between a stone and the metal, mm.
+    pub min_metal_gap_mm: Option<f64>,
+    /// The stone (its number) that gap is of.
+    pub min_metal_gap_stone: Option<usize>,
 }
 
-/// The report on `stones` in a piece of `metal_g` of metal, its file scaled by
-/// `shrinkage` (the stones are weighed at their true size).
-pub fn report(stones: &[SetStone], metal_g: f64, shrinkage: f64) -> StonesReport {
+/// The report on `stones` in a piece of `metal_g` of metal, `metal` its mesh, its file
+/// scaled by `shrinkage` (the stones are weighed and measured at their true size).
+pub fn report(stones: &[SetStone], metal: &Mesh, metal_g: f64, shrinkage: f64) -> StonesReport {
+    use rayon::prelude::*;
+    let metal_gaps: Vec<Option<f64>> = stones
+        .par_iter()
+        .map(|s| metal_gap(&s.mesh, metal).map(|g| g / shrinkage))
+        .collect();
     let entries: Vec<StoneEntry> = stones
         .iter()
+        .zip(&metal_gaps)
         .enumerate()
-        .map(|(k, s)| {
+        .map(|(k, (s, &metal_gap_mm))| {
             let st = &s.set.stone;
             let volume = s.mesh.volume() / shrinkage.powi(3);
             StoneEntry {
@@ -91,6 +107,7 @@ pub fn report(stones: &[SetStone], metal_g: f64, shrinkage: f64) -> StonesReport
                 carats: carats(volume, st.density),
                 centre_mm: s.centre.to_array(),
                 setting: s.set.setting.kind.name(),
+                metal_gap_mm,
             }
         })
         .collect();
@@ -110,9 +127,13 @@ pub fn report(stones: &[SetStone], metal_g: f64, shrinkage: f64) -> StonesReport
     }
     let total: f64 = entries.iter().map(|e| e.carats).sum();
     let (min_gap_mm, min_gap_between) = match closest_pair(stones) {
-        Some((gap, a, b)) => (Some(gap), Some([a + 1, b + 1])),
+        Some((gap, a, b)) => (Some(gap / shrinkage), Some([a + 1, b + 1])),
         None => (None, None),
     };
+    let nearest_metal = entries
+        .iter()
+        .filter_map(|e| e.metal_gap_mm.map(|g| (g, e.number)))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
     StonesReport {
         count: entries.len(),
         stones: entries,
@@ -122,6 +143,8 @@ pub fn report(stones: &[SetStone], metal_g: f64, shrinkage: f64) -> StonesReport
         with_stones_g: metal_g + total * CARAT_G,
         min_gap_mm,
         min_gap_between,
+        min_metal_gap_mm: nearest_metal.map(|m| m.0),
+        min_metal_gap_stone: nearest_metal.map(|m| m.1),
     }
 }
 
@@ -163,34 +186,69 @@ fn bounding_sphere(m: &Mesh) -> (DVec3, f64) {
 /// either to a triangle of the other (edge against edge is left out: between stones, whose
 /// girdles are faceted finely, it lies within the tolerance of this).
 pub fn gap(a: &Mesh, b: &Mesh) -> f64 {
-    let best = one_way(a, b, f64::INFINITY);
-    one_way(b, a, best)
+    let (Some(ab), Some(bb)) = (a.bounds(), b.bounds()) else {
+        return f64::INFINITY;
+    };
+    let best = one_way(&a.vertices, ab, &corners(b, |_| true), f64::INFINITY);
+    one_way(&b.vertices, bb, &corners(a, |_| true), best)
 }
 
-/// The least of `best` and the distances from a vertex of `p` to a triangle of `q`. The
-/// vertices are met nearest `q`'s box first and the triangles nearest `p`'s box first:
-/// a vertex no nearer `q`'s box than the best yet, or a triangle whose box is no nearer
-/// the vertex, cannot improve on it, so most pairs are never measured.
-fn one_way(p: &Mesh, q: &Mesh, mut best: f64) -> f64 {
-    let (Some(pb), Some(qb)) = (p.bounds(), q.bounds()) else {
-        return best;
+/// The gap between `stone` and the metal round it, mm: as [`gap`], over the metal within
+/// [`METAL_NEAR_MM`] of the stone's box; none where none is.
+pub fn metal_gap(stone: &Mesh, metal: &Mesh) -> Option<f64> {
+    let (lo, hi) = stone.bounds()?;
+    let near = (lo - METAL_NEAR_MM, hi + METAL_NEAR_MM);
+    let around = |t: &[DVec3; 3]| {
+        let tb = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+        boxes_distance(near, tb) == 0.0
     };
-    let mut near: Vec<(f64, DVec3)> = p
-        .vertices
+    let triangles = corners(metal, around);
+    let points: Vec<DVec3> = triangles.iter().flatten().copied().collect();
+    let pb = points
         .iter()
-        .map(|&v| (box_distance(v, qb), v))
-        .collect();
-    near.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let mut tris: Vec<(f64, (DVec3, DVec3), [DVec3; 3])> = q
-        .triangles
+        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), p| {
+            (l.min(*p), h.max(*p))
+        });
+    if points.is_empty() {
+        return None;
+    }
+    let best = one_way(&stone.vertices, (lo, hi), &triangles, f64::INFINITY);
+    let best = one_way(&points, pb, &corners(stone, |_| true), best);
+    (best <= METAL_NEAR_MM).then_some(best)
+}
+
+/// The corners of the triangles of `m` that `keep` keeps.
+fn corners(m: &Mesh, keep: impl Fn(&[DVec3; 3]) -> bool) -> Vec<[DVec3; 3]> {
+    m.triangles
         .iter()
-        .map(|t| {
-            let c = t.map(|i| q.vertices[i as usize]);
+        .map(|t| t.map(|i| m.vertices[i as usize]))
+        .filter(|c| keep(c))
+        .collect()
+}
+
+/// The least of `best` and the distances from one of the `points` (within the box `pb`)
+/// to one of the `triangles`. The points are met nearest the triangles' box first and the
+/// triangles nearest the points' box first: a point no nearer the triangles' box than the
+/// best yet, or a triangle whose box is no nearer the point, cannot improve on it, so
+/// most pairs are never measured.
+fn one_way(points: &[DVec3], pb: (DVec3, DVec3), triangles: &[[DVec3; 3]], mut best: f64) -> f64 {
+    let mut tris: Vec<(f64, (DVec3, DVec3), [DVec3; 3])> = triangles
+        .iter()
+        .map(|&c| {
             let tb = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
             (boxes_distance(pb, tb), tb, c)
         })
         .collect();
     tris.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let Some(qb) = tris
+        .iter()
+        .map(|t| t.1)
+        .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
+    else {
+        return best;
+    };
+    let mut near: Vec<(f64, DVec3)> = points.iter().map(|&v| (box_distance(v, qb), v)).collect();
+    near.sort_by(|x, y| x.0.total_cmp(&y.0));
     for &(d, v) in &near {
         if d >= best {
             break;
