@@ -250,10 +250,11 @@ fn a_navratna_sets_nine_stones_apart_from_one_solid_of_metal_and_weighs_them() {
         "{:?}",
         b.report.warnings
     );
-    let refused = crate::design::parse(&format!("{text}\n[build]\nmin_gap_mm = -1\n"), "n.toml")
-        .err()
-        .expect("refused")
-        .to_string();
+    let refused =
+        match crate::design::parse(&format!("{text}\n[build]\nmin_gap_mm = -1\n"), "n.toml") {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("a negative gap accepted"),
+        };
     assert!(
         refused.contains("build.min_gap_mm = -1: must be a number from 0 to 5 mm"),
         "{refused}"
