@@ -47,15 +47,25 @@ one_design() {
   # another stone (manifold3d), prusa-slicer finding as many parts as the report stones.
   if grep -q '"stones"' "$out/$name.json"; then
     local count sinfo
-    ./target/release/alankar build "$design" -o "$out/$name.metal.stl" --stones "$out/$name.stones.stl" >/dev/null \
+    ./target/release/alankar build "$design" -o "$out/$name.metal.stl" --stones "$out/$name.stones.stl" \
+      --stone-map "$out/$name.map.svg" >/dev/null \
       || { echo "FAIL $name: alankar build --stones failed"; return 1; }
+    # The setter's map: well-formed SVG (lxml), a numbered girdle for every stone.
+    local drawn
+    drawn=$(python3 -c "
+import sys, lxml.etree as E
+t = E.parse(sys.argv[1])
+ns = {'s': 'http://www.w3.org/2000/svg'}
+print(len(t.findall('.//s:path[@class=\"stone\"]', ns)), len(t.findall('.//s:text[@class=\"number\"]', ns)))
+" "$out/$name.map.svg") || drawn="unreadable"
     count=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['stones']['count'])" "$out/$name.json")
     sinfo=$(prusa-slicer --info "$out/$name.stones.stl" 2>/dev/null || true)
     if line=$(python3 scripts/check-stones.py "$out/$name.json" "$out/$name.metal.stl" "$out/$name.stones.stl") \
-      && grep -q '^manifold = yes' <<<"$sinfo" && grep -q "^number_of_parts = *$count$" <<<"$sinfo"; then
-      echo "ok   $name stones: $line; prusa-slicer manifold = yes, parts = $count"
+      && grep -q '^manifold = yes' <<<"$sinfo" && grep -q "^number_of_parts = *$count$" <<<"$sinfo" \
+      && [ "$drawn" = "$count $count" ]; then
+      echo "ok   $name stones: $line; prusa-slicer manifold = yes, parts = $count; map: $count stones numbered"
     else
-      echo "FAIL $name stones: $line; prusa-slicer: $(grep -E '^(manifold|number_of_parts)' <<<"$sinfo" | tr '\n' ' ')"
+      echo "FAIL $name stones: $line; prusa-slicer: $(grep -E '^(manifold|number_of_parts)' <<<"$sinfo" | tr '\n' ' '); map (stones, numbers): $drawn"
       fail=1
     fi
   fi

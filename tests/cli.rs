@@ -537,9 +537,25 @@ fn build_writes_the_stones_apart_and_reports_them() {
         "{} against {reported}",
         checks.volume_mm3
     );
-    // The 3MF holds the metal and each stone an object of its own, named.
-    let out = alankar(&["build", d, "-o", "m.3mf"], &s.0);
+    // The 3MF holds the metal and each stone an object of its own, named; the setter's
+    // map beside it numbers each stone as the report does.
+    let out = alankar(&["build", d, "-o", "m.3mf", "--stone-map", "map.svg"], &s.0);
     succeeded(&out);
+    assert!(String::from_utf8_lossy(&out.stdout)
+        .contains("map.svg: the setter's map, 9 stones numbered"));
+    let map = std::fs::read_to_string(s.path("map.svg")).unwrap();
+    assert_eq!(map.matches(r#"<path class="stone""#).count(), 9);
+    for k in 1..=9 {
+        assert!(map.contains(&format!(r#"data-number="{k}""#)), "stone {k}");
+    }
+    assert!(map.contains("1  round 5.50 × 5.50 mm  ruby"), "{map}");
+    let out = alankar(
+        &["build", d, "-o", "m2.3mf", "--stone-map", "map.png"],
+        &s.0,
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("name it .svg"));
+    assert!(!s.path("m2.3mf").exists());
     let bodies = alankar::import::read_bodies(&s.path("m.3mf")).unwrap();
     assert_eq!(bodies.len(), 10);
     assert_eq!(bodies[0].name, "pendant-navratna");
@@ -560,6 +576,21 @@ fn build_writes_the_stones_apart_and_reports_them() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("the design sets no stones"));
     assert!(!s.path("ls.stl").exists() && !s.path("l.stl").exists());
+    let out = alankar(
+        &[
+            "build",
+            plain.to_str().unwrap(),
+            "-o",
+            "l.stl",
+            "--stone-map",
+            "l.svg",
+        ],
+        &s.0,
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr)
+        .contains("--stone-map l.svg: the design sets no stones"));
+    assert!(!s.path("l.svg").exists() && !s.path("l.stl").exists());
 }
 
 fn svg_tokens(text: &str) -> Vec<Result<f64, String>> {

@@ -13,6 +13,9 @@ use crate::design::{Design, Operation};
 use crate::geom::Outline;
 use crate::sheet::{self, Shape};
 
+mod map;
+pub use map::stone_map;
+
 /// One operation's shapes.
 #[derive(Clone, Debug)]
 pub struct Layer {
@@ -33,6 +36,21 @@ pub struct Flat {
     pub layers: Vec<Layer>,
     /// The piece's own outline on the sheet when it is not the whole sheet (a pendant).
     pub outline: Option<Vec<DVec2>>,
+    /// The stones, in the order the build sets (and the report numbers) them.
+    pub stones: Vec<FlatStone>,
+}
+
+/// A stone laid flat: where its girdle's middle lands on the sheet, its turn and size.
+#[derive(Clone, Debug)]
+pub struct FlatStone {
+    /// Its place, x measured from the seam, mm.
+    pub at: DVec2,
+    /// Its turn, radians counter-clockwise.
+    pub angle: f64,
+    /// Its size over its own (a bubble's stone is sized to its bubble).
+    pub scale: f64,
+    /// The stone and its setting.
+    pub set: std::sync::Arc<crate::stone::Set>,
 }
 
 fn layer_name(op: Operation) -> &'static str {
@@ -87,11 +105,29 @@ impl Flat {
             }
             _ => None,
         };
+        let stones = laid
+            .others
+            .iter()
+            .filter_map(|put| match &put.element {
+                crate::element::Element::Stone(set) => {
+                    let x = put.at.x - seam;
+                    let x = if periodic { x.rem_euclid(period) } else { x };
+                    Some(FlatStone {
+                        at: DVec2::new(x, put.at.y),
+                        angle: put.angle,
+                        scale: put.scale,
+                        set: set.clone(),
+                    })
+                }
+                _ => None,
+            })
+            .collect();
         Ok(Flat {
             size: laid.size,
             seam,
             layers,
             outline,
+            stones,
         })
     }
 

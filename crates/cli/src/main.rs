@@ -89,6 +89,10 @@ enum Command {
         /// Also write the stones alone here (.stl, .3mf, .obj), each a closed body.
         #[arg(long)]
         stones: Option<PathBuf>,
+        /// Also draw the setter's map here (.svg): the stones laid flat on the piece's
+        /// sheet, numbered as the report numbers them, with what each is.
+        #[arg(long)]
+        stone_map: Option<PathBuf>,
         /// Also draw the solid, shaded in its metal, to this PNG.
         #[arg(long)]
         preview: Option<PathBuf>,
@@ -330,6 +334,7 @@ fn main() -> ExitCode {
             output,
             report,
             stones,
+            stone_map,
             preview,
             view,
             ascii,
@@ -339,6 +344,7 @@ fn main() -> ExitCode {
             commands::build::Extras {
                 report: report.as_deref(),
                 stones: stones.as_deref(),
+                stone_map: stone_map.as_deref(),
                 preview: preview.as_deref(),
             },
             view.as_deref(),

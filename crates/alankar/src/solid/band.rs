@@ -188,18 +188,7 @@ pub(crate) fn band_relief_from(
     if seam.is_some() && !grid.seam_matched(&placed) {
         return None;
     }
-    let on_lines = |q: DVec2| {
-        let tight = |lines: &[f64], x: f64| {
-            let c = snap(lines, x);
-            if (c - x).abs() <= 1e-9 * (1.0 + x.abs()) {
-                c
-            } else {
-                x
-            }
-        };
-        DVec2::new(tight(&grid.columns, q.x), tight(&grid.face_rows, q.y))
-    };
-    let slopes = drafts::drafts(&mut placed, &on_lines)?;
+    let slopes = drafts::drafts(&mut placed, &|q| grid.on_lines(q))?;
     let on_face: Vec<Outline> = placed.iter().map(|p| (&p.face, p.lo, p.hi)).collect();
     let on_bore: Vec<Outline> = placed
         .iter()
@@ -459,6 +448,20 @@ impl Grid {
             placed.push(p);
         }
         Some(placed)
+    }
+
+    /// `q` put back on the face's facet column or row it lies a hair (a billionth of a
+    /// mm per mm) off.
+    fn on_lines(&self, q: DVec2) -> DVec2 {
+        let tight = |lines: &[f64], x: f64| {
+            let c = snap(lines, x);
+            if (c - x).abs() <= 1e-9 * (1.0 + x.abs()) {
+                c
+            } else {
+                x
+            }
+        };
+        DVec2::new(tight(&self.columns, q.x), tight(&self.face_rows, q.y))
     }
 
     /// Whether every point of the placed outlines on the seam's near end has one at the

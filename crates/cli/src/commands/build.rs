@@ -3,9 +3,11 @@
 use crate::*;
 
 /// What `alankar build` writes besides the solid: the report, the stones, the picture.
+#[derive(Clone, Copy)]
 pub(crate) struct Extras<'a> {
     pub(crate) report: Option<&'a Path>,
     pub(crate) stones: Option<&'a Path>,
+    pub(crate) stone_map: Option<&'a Path>,
     pub(crate) preview: Option<&'a Path>,
 }
 
@@ -20,6 +22,7 @@ pub(crate) fn build(
     let Extras {
         report,
         stones,
+        stone_map,
         preview,
     } = extras;
     let output = output.unwrap_or_else(|| {
@@ -35,17 +38,7 @@ pub(crate) fn build(
         .transpose()
         .map_err(|e| input(anyhow::anyhow!(e)))?;
     let design = design::load_within(path, limits).map_err(|e| Failure::Input(e.into()))?;
-    if let Some(sp) = stones {
-        export::Format::of(sp, ascii).map_err(|e| Failure::Input(e.into()))?;
-    }
-    for p in std::iter::once(output.as_path())
-        .chain(report)
-        .chain(stones)
-        .chain(preview)
-    {
-        check_writable(p)?;
-    }
-    refuse_stones_unset(&design, stones)?;
+    check_outputs(&design, &output, &extras, ascii)?;
     let built = build_or_fail(path, &design)?;
     let t = Instant::now();
     let name = path
@@ -111,6 +104,9 @@ pub(crate) fn build(
         },
     );
     stones_out(&built, &r, stones, &name, ascii)?;
+    if let (Some(mp), Some(st)) = (stone_map, &r.stones) {
+        map_out(&design, st, mp)?;
+    }
     for w in &r.warnings {
         say!("warning: {w}");
     }
@@ -209,7 +205,66 @@ fn stones_out(
 }
 
 /// Refuses `--stones` for a design that sets none, before anything is built or written.
-fn refuse_stones_unset(design: &design::Design, stones: Option<&Path>) -> Result<(), Failure> {
+/// Every file `build` is to write checked before it builds: each writable, of a format
+/// it can write, the stones' files only for a design that sets stones.
+fn check_outputs(
+    design: &design::Design,
+    output: &Path,
+    extras: &Extras,
+    ascii: bool,
+) -> Result<(), Failure> {
+    if let Some(sp) = extras.stones {
+        export::Format::of(sp, ascii).map_err(|e| Failure::Input(e.into()))?;
+    }
+    if let Some(mp) = extras.stone_map {
+        if !mp
+            .extension()
+            .is_some_and(|x| x.eq_ignore_ascii_case("svg"))
+        {
+            return Err(input(anyhow::anyhow!(
+                "--stone-map {}: the setter's map is drawn as SVG; name it .svg",
+                mp.display()
+            )));
+        }
+    }
+    for p in std::iter::once(output)
+        .chain(extras.report)
+        .chain(extras.stones)
+        .chain(extras.stone_map)
+        .chain(extras.preview)
+    {
+        check_writable(p)?;
+    }
+    refuse_stones_unset(design, extras.stones, "--stones")?;
+    refuse_stones_unset(design, extras.stone_map, "--stone-map")
+}
+
+/// The setter's map of `design`'s stones (`report` numbers them) written to `path`.
+fn map_out(
+    design: &design::Design,
+    report: &alankar::stone::report::StonesReport,
+    path: &Path,
+) -> Result<(), Failure> {
+    let flat = flat::Flat::of(design).map_err(|e| input(anyhow::anyhow!(e)))?;
+    let svg = flat::stone_map(&flat, report, design.tolerance).ok_or_else(|| {
+        Failure::Internal(anyhow::anyhow!(
+            "the stones laid flat are not the stones built"
+        ))
+    })?;
+    export::write_bytes(path, svg.as_bytes()).map_err(unwritten)?;
+    say!(
+        "{}: the setter's map, {} stones numbered",
+        path.display(),
+        report.count
+    );
+    Ok(())
+}
+
+fn refuse_stones_unset(
+    design: &design::Design,
+    stones: Option<&Path>,
+    flag: &str,
+) -> Result<(), Failure> {
     let sets_stones = design.patterns.iter().any(|p| {
         matches!(
             p.item,
@@ -218,7 +273,7 @@ fn refuse_stones_unset(design: &design::Design, stones: Option<&Path>) -> Result
     });
     match stones {
         Some(sp) if !sets_stones => Err(input(anyhow::anyhow!(
-            "--stones {}: the design sets no stones (give a [[pattern]] a stone = {{ cut = …, size_mm = … }})",
+            "{flag} {}: the design sets no stones (give a [[pattern]] a stone = {{ cut = …, size_mm = … }})",
             sp.display()
         ))),
         _ => Ok(()),
