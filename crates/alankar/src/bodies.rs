@@ -53,6 +53,8 @@ pub(crate) struct StonePlace {
     pub pattern: usize,
     /// Its size over its own (a bubble's stone is sized to its bubble).
     pub scale: f64,
+    /// Its crown's way: the face's normal under it.
+    pub up: DVec3,
 }
 
 /// The bodies of `puts` (elements the sheet stage does not draw) on `surface` over a
@@ -133,6 +135,7 @@ fn stone(
             centre,
             pattern: put.pattern,
             scale: put.scale,
+            up: n,
         }),
     }];
     out.extend(made.metal.into_iter().map(|m| Body {

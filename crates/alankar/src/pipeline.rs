@@ -311,77 +311,11 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     })
 }
 
-/// The report told of the `stones` set in `design` (in `metal`), with what they warn of.
-fn with_stones(report: &mut Report, design: &Design, metal: &Mesh, stones: &[SetStone]) {
-    if !stones.is_empty() {
-        let r = crate::stone::report::report(stones, metal, report.weight_g, design.shrinkage);
-        report.warnings.extend(stone_warnings(design, &r));
-        report.stones = Some(r);
-    }
-}
-
-/// Stones closer together than a setter can work, settings thinner than the process
-/// casts.
-fn stone_warnings(design: &Design, r: &crate::stone::report::StonesReport) -> Vec<String> {
-    let mut out = Vec::new();
-    let gap = design.min_gap_mm;
-    if let (Some(g), Some([a, b])) = (r.min_gap_mm, r.min_gap_between) {
-        if g < gap {
-            out.push(format!(
-                "stones {a} and {b} stand {g:.3} mm apart, closer than {} mm (a setter needs that much metal between them): space them further or set smaller stones",
-                crate::stone::shown(gap)
-            ));
-        }
-    }
-    let finest = design.process.min_wall_mm;
-    for (i, p) in design.patterns.iter().enumerate() {
-        if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &p.item {
-            if s.setting.kind == crate::stone::Kind::Prongs && s.setting.prong_mm < finest {
-                out.push(format!(
-                    "pattern[{i}].setting.prong_mm = {} is thinner than the {finest:.2} mm wire {} casts",
-                    crate::stone::shown(s.setting.prong_mm),
-                    design.process.name
-                ));
-            } else if s.setting.kind != crate::stone::Kind::Prongs && s.setting.wall_mm < finest {
-                out.push(format!(
-                    "pattern[{i}].setting.wall_mm = {} is thinner than the {finest:.2} mm wall {} casts",
-                    crate::stone::shown(s.setting.wall_mm),
-                    design.process.name
-                ));
-            }
-        }
-    }
-    out
-}
-
 /// The bodies of the elements of `laid` that are not outlines (beads, stones).
 fn bodies_of(design: &Design, laid: &sheet::Laid) -> Result<Vec<Body>, BuildError> {
     let surface = design.piece.surface();
     let wall = design.piece.wall_mm();
     Ok(bodies::of(&laid.others, &surface, wall, design.tolerance)?)
-}
-
-/// The stones among `bodies`, scaled with the metal by `shrinkage`.
-fn set_stones(bodies: &[Body], shrinkage: f64) -> Vec<SetStone> {
-    bodies
-        .iter()
-        .filter_map(|b| {
-            let place = b.stone.as_ref()?;
-            let mut mesh = b.mesh.clone();
-            if shrinkage != 1.0 {
-                for v in &mut mesh.vertices {
-                    *v *= shrinkage;
-                }
-            }
-            Some(SetStone {
-                mesh,
-                set: place.set.clone(),
-                centre: place.centre,
-                pattern: place.pattern,
-                scale: place.scale,
-            })
-        })
-        .collect()
 }
 
 /// Where a stud's post came away from its plate (a loose piece reaching down behind the
@@ -789,6 +723,9 @@ impl Suspect {
 fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
+
+mod stones;
+use stones::{set_stones, with_stones};
 
 #[cfg(test)]
 mod tests;

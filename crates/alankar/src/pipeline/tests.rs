@@ -347,3 +347,63 @@ fn bad_stones_in_a_design_are_refused_naming_the_key_the_value_and_what_is_allow
     assert_eq!(b.stones.len(), 1);
     assert!(b.report.checks.is_valid());
 }
+
+#[test]
+fn a_stone_set_too_deep_in_a_ring_is_warned_of_where_it_reaches_the_finger() {
+    // A 4 mm round (2.45 mm deep) in a bezel on a 1.6 mm ring, its girdle `lift` over
+    // the face.
+    let ring = |lift: f64, back: &str| {
+        format!(
+            "[piece]\nkind = \"ring\"\nsize = \"US 6\"\nwidth_mm = 6\nthickness_mm = 1.6\nmetal = \"18k\"\n\n[[pattern]]\nstone = {{ cut = \"round\", size_mm = 4 }}\nsetting = {{ kind = \"bezel\", back = \"{back}\", lift_mm = {lift} }}\nlayout = \"circular\"\ncentre_mm = [15.96, 3]\ncount = 1\nradius_mm = 0\noperation = \"set\"\n"
+        )
+    };
+    let built = |lift: f64, back: &str| {
+        let d = crate::design::parse(&ring(lift, back), "r.toml").unwrap();
+        let b = crate::pipeline::build(&d).unwrap();
+        // The metal along the stone's axis from its culet down, measured on the mesh.
+        let s = &b.stones[0];
+        let c = s.centre * d.shrinkage;
+        let low = s
+            .mesh
+            .vertices
+            .iter()
+            .map(|v| (*v - c).dot(s.up))
+            .fold(f64::INFINITY, f64::min);
+        let behind = super::stones::metal_behind(&b.mesh, c + low * s.up, -s.up);
+        let stones: Vec<String> = b
+            .report
+            .warnings
+            .iter()
+            .filter(|w| w.contains("stone 1"))
+            .cloned()
+            .collect();
+        (stones, behind)
+    };
+    // Girdle on the face: the culet 0.12 mm inside the bore, the seat open to it.
+    let (w, behind) = built(0.0, "closed");
+    assert!(
+        behind.unwrap().0 > 10.0,
+        "{behind:?}: the ray crosses the finger"
+    );
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(w[0].starts_with("stone 1 reaches 0.12 mm inside the bore, into the finger"));
+    assert!(w[1].starts_with("stone 1's seat breaks through the back of the piece"));
+    // Open behind, the seat may go through; the stone in the finger is still warned of.
+    let (w, _) = built(0.0, "open");
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].starts_with("stone 1 reaches 0.12 mm inside the bore"));
+    // Lifted 0.8 mm: 0.61 mm of metal behind the seat, under the 1 mm gold casts.
+    let (w, behind) = built(0.8, "closed");
+    let (at, t) = behind.unwrap();
+    // The seat floor its clearance off the pavilion (0.05 mm across the facets, more
+    // along the axis at the culet).
+    assert!(at > 0.05 && at < 0.1 && (t - 0.61).abs() < 0.01, "{at} {t}");
+    assert_eq!(
+        w,
+        ["only 0.61 mm of metal behind stone 1's seat, thinner than the 1.00 mm wall gold-cast casts: set it higher (setting.lift_mm), set a smaller stone, or make the piece thicker"]
+    );
+    // Lifted clear: no warning of it.
+    let (w, behind) = built(1.6, "closed");
+    assert!(behind.unwrap().1 >= 1.0, "{behind:?}");
+    assert!(w.is_empty(), "{w:?}");
+}

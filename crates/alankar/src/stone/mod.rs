@@ -321,6 +321,8 @@ pub struct SetStone {
     pub pattern: usize,
     /// Its size over the stone's own (a bubble's stone is sized to its bubble).
     pub scale: f64,
+    /// Its crown's way: the face's normal under it.
+    pub up: DVec3,
 }
 
 /// The cut named `name`.

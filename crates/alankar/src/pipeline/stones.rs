@@ -1,0 +1,164 @@
+//! A piece's stones once built: each placed stone taken from its body, the report told
+//! of them, and what they warn of — stones too close for a setter, settings thinner than
+//! the process casts, a seat with too little metal behind it, a stone reaching into the
+//! finger.
+
+use glam::DVec3;
+
+use crate::bodies::Body;
+use crate::design::Design;
+use crate::mesh::Mesh;
+use crate::report::Report;
+use crate::stone::SetStone;
+
+/// The stones among `bodies`, scaled with the metal by `shrinkage`.
+pub(super) fn set_stones(bodies: &[Body], shrinkage: f64) -> Vec<SetStone> {
+    bodies
+        .iter()
+        .filter_map(|b| {
+            let place = b.stone.as_ref()?;
+            let mut mesh = b.mesh.clone();
+            if shrinkage != 1.0 {
+                for v in &mut mesh.vertices {
+                    *v *= shrinkage;
+                }
+            }
+            Some(SetStone {
+                mesh,
+                set: place.set.clone(),
+                centre: place.centre,
+                pattern: place.pattern,
+                scale: place.scale,
+                up: place.up,
+            })
+        })
+        .collect()
+}
+
+/// The report told of the `stones` set in `design` (in `metal`), with what they warn of.
+pub(super) fn with_stones(report: &mut Report, design: &Design, metal: &Mesh, stones: &[SetStone]) {
+    if !stones.is_empty() {
+        let r = crate::stone::report::report(stones, metal, report.weight_g, design.shrinkage);
+        report.warnings.extend(stone_warnings(design, &r));
+        report.warnings.extend(seat_warnings(design, metal, stones));
+        report.stones = Some(r);
+    }
+}
+
+/// Stones closer together than a setter can work, settings thinner than the process
+/// casts.
+fn stone_warnings(design: &Design, r: &crate::stone::report::StonesReport) -> Vec<String> {
+    let mut out = Vec::new();
+    let gap = design.min_gap_mm;
+    if let (Some(g), Some([a, b])) = (r.min_gap_mm, r.min_gap_between) {
+        if g < gap {
+            out.push(format!(
+                "stones {a} and {b} stand {g:.3} mm apart, closer than {} mm (a setter needs that much metal between them): space them further or set smaller stones",
+                crate::stone::shown(gap)
+            ));
+        }
+    }
+    let finest = design.process.min_wall_mm;
+    for (i, p) in design.patterns.iter().enumerate() {
+        if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &p.item {
+            if s.setting.kind == crate::stone::Kind::Prongs && s.setting.prong_mm < finest {
+                out.push(format!(
+                    "pattern[{i}].setting.prong_mm = {} is thinner than the {finest:.2} mm wire {} casts",
+                    crate::stone::shown(s.setting.prong_mm),
+                    design.process.name
+                ));
+            } else if s.setting.kind != crate::stone::Kind::Prongs && s.setting.wall_mm < finest {
+                out.push(format!(
+                    "pattern[{i}].setting.wall_mm = {} is thinner than the {finest:.2} mm wall {} casts",
+                    crate::stone::shown(s.setting.wall_mm),
+                    design.process.name
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// What the stones' seats warn of: a stone reaching inside a band's bore (into the
+/// finger), and a seat closed behind with less metal under it than the process casts, or
+/// none (the seat broke through the back or into the bore) — measured on `metal` along
+/// each stone's axis, from its lowest point down.
+fn seat_warnings(design: &Design, metal: &Mesh, stones: &[SetStone]) -> Vec<String> {
+    let mut out = Vec::new();
+    let scale = design.shrinkage;
+    let bore = 0.5 * design.piece.inner_diameter_mm() * scale;
+    let finest = design.process.min_wall_mm;
+    for (k, s) in stones.iter().enumerate() {
+        let n = k + 1;
+        if bore > 0.0 {
+            let nearest = s
+                .mesh
+                .vertices
+                .iter()
+                .map(|v| v.truncate().length())
+                .fold(f64::INFINITY, f64::min);
+            if nearest < bore - 1e-6 {
+                out.push(format!(
+                    "stone {n} reaches {:.2} mm inside the bore, into the finger: set it higher (setting.lift_mm), set a smaller stone, or make the piece thicker",
+                    (bore - nearest) / scale
+                ));
+            }
+        }
+        if s.set.setting.back != crate::stone::Back::Closed {
+            continue;
+        }
+        let centre = s.centre * scale;
+        let low = s
+            .mesh
+            .vertices
+            .iter()
+            .map(|v| (*v - centre).dot(s.up))
+            .fold(f64::INFINITY, f64::min);
+        // The seat's floor stands its clearance under the stone; metal met only further
+        // off is the far side of the piece, past where the seat broke through.
+        let floor = (s.set.setting.clearance_mm * s.scale + 0.1) * scale;
+        let behind = metal_behind(metal, centre + low * s.up, -s.up)
+            .and_then(|(at, t)| (at <= floor).then_some(t));
+        match behind {
+            None => out.push(format!(
+                "stone {n}'s seat breaks through the back of the piece: its setting is closed behind, but no metal is left under it; set it higher (setting.lift_mm), set a smaller stone, or make the piece thicker"
+            )),
+            Some(t) if t / scale < finest - 1e-9 => out.push(format!(
+                "only {:.2} mm of metal behind stone {n}'s seat, thinner than the {finest:.2} mm wall {} casts: set it higher (setting.lift_mm), set a smaller stone, or make the piece thicker",
+                t / scale,
+                design.process.name
+            )),
+            Some(_) => {}
+        }
+    }
+    out
+}
+
+/// Where the ray from `from` (outside the metal) along the unit `dir` first enters
+/// `metal`, and how much metal it passes through there before it leaves, mm; none where
+/// it meets no metal.
+pub(super) fn metal_behind(metal: &Mesh, from: DVec3, dir: DVec3) -> Option<(f64, f64)> {
+    let mut hits: Vec<f64> = (0..metal.triangles.len())
+        .filter_map(|t| {
+            let [a, b, c] = metal.corners(t);
+            // Möller and Trumbore's test: where the ray meets the triangle's plane, by
+            // its barycentric weights.
+            let (e1, e2) = (b - a, c - a);
+            let p = dir.cross(e2);
+            let det = e1.dot(p);
+            if det.abs() < 1e-14 {
+                return None;
+            }
+            let s = from - a;
+            let u = s.dot(p) / det;
+            let q = s.cross(e1);
+            let v = dir.dot(q) / det;
+            let along = e2.dot(q) / det;
+            (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && along > 1e-9).then_some(along)
+        })
+        .collect();
+    hits.sort_by(f64::total_cmp);
+    // A ray through an edge or a corner meets each triangle there.
+    hits.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    (hits.len() >= 2).then(|| (hits[0], hits[1] - hits[0]))
+}
