@@ -164,7 +164,39 @@ pub fn write_piece(
     beside: &[Beside],
 ) -> Result<(), ExportError> {
     let name = path.display().to_string();
-    refuse_invalid(&name, mesh, checks)?;
+    refuse_any_invalid(&name, mesh, checks, beside)?;
+    write_atomically(path, |w| piece_into(w, format, mesh, meta, beside))
+}
+
+/// The file `name` of the checked solid `mesh` and the bodies `beside` it in `format`, as
+/// bytes (a download), as [`write_piece`] writes it; refused unless the metal and each
+/// body is a valid solid.
+pub fn piece_bytes(
+    name: &str,
+    format: Format,
+    mesh: &Mesh,
+    checks: &MeshChecks,
+    meta: &Meta,
+    beside: &[Beside],
+) -> Result<Vec<u8>, ExportError> {
+    refuse_any_invalid(name, mesh, checks, beside)?;
+    let mut out = Vec::new();
+    piece_into(&mut out, format, mesh, meta, beside).map_err(|cause| ExportError::Io {
+        path: name.to_string(),
+        cause,
+    })?;
+    Ok(out)
+}
+
+/// Refuses the file `name` unless `checks` is the checker's verdict of a valid solid on
+/// `mesh` and each body `beside` it is one.
+fn refuse_any_invalid(
+    name: &str,
+    mesh: &Mesh,
+    checks: &MeshChecks,
+    beside: &[Beside],
+) -> Result<(), ExportError> {
+    refuse_invalid(name, mesh, checks)?;
     for b in beside {
         refuse_invalid(
             &format!("{name} ({})", b.name),
@@ -172,6 +204,18 @@ pub fn write_piece(
             &crate::check::check(b.mesh),
         )?;
     }
+    Ok(())
+}
+
+/// `mesh` and the bodies `beside` it in `format`, streamed into `w`: each an object of its
+/// own in a 3MF, a group of its own in an OBJ; an STL holds the metal alone.
+fn piece_into(
+    w: &mut dyn Write,
+    format: Format,
+    mesh: &Mesh,
+    meta: &Meta,
+    beside: &[Beside],
+) -> std::io::Result<()> {
     match format {
         Format::ThreeMf if !beside.is_empty() => {
             let mut parts = vec![Part {
@@ -188,13 +232,9 @@ pub fn write_piece(
                 colour: b.colour,
                 transform: None,
             }));
-            let bytes = three_mf_parts(&parts, meta).map_err(|e| ExportError::Io {
-                path: name.clone(),
-                cause: std::io::Error::other(e),
-            })?;
-            write_atomically(path, |w| w.write_all(&bytes))
+            w.write_all(&three_mf_parts(&parts, meta).map_err(std::io::Error::other)?)
         }
-        Format::Obj if !beside.is_empty() => write_atomically(path, |w| {
+        Format::Obj if !beside.is_empty() => {
             write_obj(w, mesh, meta)?;
             let mut base = mesh.vertices.len() as u32;
             for b in beside {
@@ -202,8 +242,8 @@ pub fn write_piece(
                 base += b.mesh.vertices.len() as u32;
             }
             Ok(())
-        }),
-        _ => write_atomically(path, |w| write_format(w, format, mesh, meta)),
+        }
+        _ => write_format(w, format, mesh, meta),
     }
 }
 

@@ -288,5 +288,27 @@ fn a_piece_with_stones_writes_each_stone_beside_the_metal_in_3mf_and_obj_not_stl
     let path = dir.join("bad.3mf");
     assert!(write_piece(&path, Format::ThreeMf, &metal, &checks, &meta, &bad).is_err());
     assert!(!path.exists());
+    assert!(piece_bytes("bad.3mf", Format::ThreeMf, &metal, &checks, &meta, &bad).is_err());
+    // As bytes (the studio's download), the same files.
+    for ext in ["3mf", "obj", "stl"] {
+        let path = dir.join(format!("piece.{ext}"));
+        let format = Format::of(&path, false).unwrap();
+        let bytes = piece_bytes("piece", format, &metal, &checks, &meta, &beside).unwrap();
+        let again = dir.join(format!("again.{ext}"));
+        std::fs::write(&again, &bytes).unwrap();
+        let (a, b) = (
+            crate::import::read_bodies(&path).unwrap(),
+            crate::import::read_bodies(&again).unwrap(),
+        );
+        assert_eq!(a.len(), b.len(), "{ext}");
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            // (An OBJ's first object reads by its file's name.)
+            if k > 0 || ext == "3mf" {
+                assert_eq!(x.name, y.name, "{ext}");
+            }
+            assert_eq!(x.mesh.triangles, y.mesh.triangles, "{ext}");
+            assert_eq!(x.mesh.vertices, y.mesh.vertices, "{ext}");
+        }
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

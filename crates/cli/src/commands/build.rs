@@ -282,7 +282,7 @@ fn refuse_stones_unset(
 
 /// The stones of `built` as bodies beside its metal, each named by its number, material,
 /// cut and size.
-fn stones_beside(built: &pipeline::Built) -> Vec<export::Beside<'_>> {
+pub(crate) fn stones_beside(built: &pipeline::Built) -> Vec<export::Beside<'_>> {
     built
         .stones
         .iter()

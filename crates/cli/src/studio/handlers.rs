@@ -238,10 +238,13 @@ pub(super) async fn download(
                 &format!("{} of {:.2} g in {}", r.piece, r.weight_g, r.metal),
             )
             .seen_from(crate::piece_view(&d));
-            // Laid out (a 3MF's thumbnail drawn) on a drawing slot, not the server's thread.
-            let (file, checks, mesh) = (file.clone(), r.checks.clone(), b.mesh);
+            // Laid out (a 3MF's thumbnail drawn) on a drawing slot, not the server's thread;
+            // a piece's stones beside its metal in a 3MF or an OBJ, as `alankar build`
+            // writes them.
+            let (file, checks) = (file.clone(), r.checks.clone());
             in_slot(&app.draws, DRAW_LIMIT, "export", move |_| {
-                export::solid_bytes(&file, format, &mesh, &checks, &meta)
+                let beside = crate::commands::build::stones_beside(&b);
+                export::piece_bytes(&file, format, &b.mesh, &checks, &meta, &beside)
                     .map_err(|e| failed(format!("internal error: {e}")))
             })
             .await?
