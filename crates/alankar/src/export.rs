@@ -256,13 +256,7 @@ pub fn solid_bytes(
     checks: &MeshChecks,
     meta: &Meta,
 ) -> Result<Vec<u8>, ExportError> {
-    refuse_invalid(name, mesh, checks)?;
-    let mut out = Vec::new();
-    write_format(&mut out, format, mesh, meta).map_err(|cause| ExportError::Io {
-        path: name.to_string(),
-        cause,
-    })?;
-    Ok(out)
+    piece_bytes(name, format, mesh, checks, meta, &[])
 }
 
 /// Refuses the file `name` of `mesh` unless `checks` is the checker's verdict of a

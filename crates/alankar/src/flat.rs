@@ -140,6 +140,19 @@ impl Flat {
             .sum()
     }
 
+    /// The piece's outline on the sheet: its own (a pendant's), else the sheet's edges.
+    pub fn sheet_outline(&self) -> Vec<DVec2> {
+        let (l, w) = (self.size.x, self.size.y);
+        self.outline.clone().unwrap_or_else(|| {
+            vec![
+                DVec2::ZERO,
+                DVec2::new(l, 0.0),
+                DVec2::new(l, w),
+                DVec2::new(0.0, w),
+            ]
+        })
+    }
+
     /// The drawing as SVG, true scale (mm), y up, the sheet's outline in grey.
     pub fn svg(&self) -> String {
         let margin = 2.0;
@@ -148,13 +161,10 @@ impl Flat {
         let pt = |p: DVec2| format!("{:.5} {:.5}", p.x + margin, margin + self.size.y - p.y);
         match &self.outline {
             Some(ring) => {
-                let mut d = String::new();
-                for (k, p) in ring.iter().enumerate() {
-                    let _ = write!(d, "{} {}", if k == 0 { "M" } else { " L" }, pt(*p));
-                }
                 let _ = writeln!(
                     s,
-                    r##"<path class="sheet" d="{d} Z" fill="none" stroke="#999" stroke-width="0.1"/>"##
+                    r##"<path class="sheet" d="{}" fill="none" stroke="#999" stroke-width="0.1"/>"##,
+                    ring_path(ring, pt)
                 );
             }
             None => {
@@ -172,20 +182,11 @@ impl Flat {
                 _ => "#000000",
             };
             for shape in &layer.shapes {
-                let mut d = String::new();
-                for ring in shape {
-                    let Some(first) = ring.first() else { continue };
-                    let _ = write!(d, "M {}", pt(*first));
-                    for p in &ring[1..] {
-                        let _ = write!(d, " L {}", pt(*p));
-                    }
-                    d.push_str(" Z ");
-                }
                 let _ = writeln!(
                     s,
                     r#"<path class="{}" d="{}" fill="{colour}" fill-rule="evenodd" stroke="none"/>"#,
                     layer.name.to_ascii_lowercase(),
-                    d.trim_end()
+                    shape_path(shape, pt)
                 );
             }
         }
@@ -237,15 +238,7 @@ impl Flat {
         pair(0, "ENDSEC");
         pair(0, "SECTION");
         pair(2, "ENTITIES");
-        let (l, w) = (self.size.x, self.size.y);
-        let sheet = self.outline.clone().unwrap_or_else(|| {
-            vec![
-                DVec2::ZERO,
-                DVec2::new(l, 0.0),
-                DVec2::new(l, w),
-                DVec2::new(0.0, w),
-            ]
-        });
+        let sheet = self.sheet_outline();
         let mut polyline = |layer: &str, ring: &[DVec2]| {
             pair(0, "POLYLINE");
             pair(8, layer);
@@ -276,4 +269,23 @@ impl Flat {
         pair(0, "EOF");
         s
     }
+}
+
+/// A closed ring as an SVG path's data, each point written by `pt`: `M a L b … Z`.
+pub(crate) fn ring_path(ring: &[DVec2], pt: impl Fn(DVec2) -> String) -> String {
+    let mut d = String::new();
+    for (k, p) in ring.iter().enumerate() {
+        let _ = write!(d, "{} {}", if k == 0 { "M" } else { " L" }, pt(*p));
+    }
+    d + " Z"
+}
+
+/// A shape's rings (outer and holes) as one SVG path's data ([`ring_path`] each).
+pub(crate) fn shape_path(shape: &[Vec<DVec2>], pt: impl Fn(DVec2) -> String + Copy) -> String {
+    shape
+        .iter()
+        .filter(|r| !r.is_empty())
+        .map(|r| ring_path(r, pt))
+        .collect::<Vec<_>>()
+        .join(" ")
 }

@@ -6,7 +6,7 @@ use std::fmt::Write;
 
 use glam::DVec2;
 
-use super::Flat;
+use super::{ring_path, shape_path, Flat};
 use crate::geom::Tolerance;
 use crate::stone::report::StonesReport;
 use crate::units::svg::{document, escape};
@@ -30,39 +30,18 @@ pub fn stone_map(flat: &Flat, report: &StonesReport, tol: Tolerance) -> Option<S
     );
     let mut s = document(w, h);
     let pt = |p: DVec2| format!("{:.4} {:.4}", p.x + margin, margin + flat.size.y - p.y);
-    let path = |ring: &[DVec2]| {
-        let mut d = String::new();
-        for (k, p) in ring.iter().enumerate() {
-            let _ = write!(d, "{}{}", if k == 0 { "M " } else { " L " }, pt(*p));
-        }
-        d + " Z"
-    };
-    let sheet = flat.outline.clone().unwrap_or_else(|| {
-        let (l, w) = (flat.size.x, flat.size.y);
-        vec![
-            DVec2::ZERO,
-            DVec2::new(l, 0.0),
-            DVec2::new(l, w),
-            DVec2::new(0.0, w),
-        ]
-    });
     let _ = writeln!(
         s,
         r##"<path class="sheet" d="{}" fill="none" stroke="#999" stroke-width="0.1"/>"##,
-        path(&sheet)
+        ring_path(&flat.sheet_outline(), pt)
     );
     // The relief faintly, so the stones read against it.
     for layer in &flat.layers {
         for shape in &layer.shapes {
-            let d: Vec<String> = shape
-                .iter()
-                .filter(|r| !r.is_empty())
-                .map(|r| path(r))
-                .collect();
             let _ = writeln!(
                 s,
                 r##"<path class="relief" d="{}" fill="#eadfc8" fill-rule="evenodd" stroke="none"/>"##,
-                d.join(" ")
+                shape_path(shape, pt)
             );
         }
     }
@@ -83,7 +62,7 @@ pub fn stone_map(flat: &Flat, report: &StonesReport, tol: Tolerance) -> Option<S
             s,
             r##"<path class="stone" data-number="{}" d="{}" fill="rgb({r},{g},{b})" fill-opacity="0.6" stroke="#222" stroke-width="0.06"/>"##,
             entry.number,
-            path(&girdle)
+            ring_path(&girdle, pt)
         );
         let size = (0.45 * entry.size_mm[0].min(entry.size_mm[1])).clamp(0.5, 1.6);
         let c = pt(stone.at);

@@ -107,17 +107,10 @@ fn seat_warnings(design: &Design, metal: &Mesh, stones: &[SetStone]) -> Vec<Stri
         if s.set.setting.back != crate::stone::Back::Closed {
             continue;
         }
-        let centre = s.centre * scale;
-        let low = s
-            .mesh
-            .vertices
-            .iter()
-            .map(|v| (*v - centre).dot(s.up))
-            .fold(f64::INFINITY, f64::min);
         // The seat's floor stands its clearance under the stone; metal met only further
         // off is the far side of the piece, past where the seat broke through.
         let floor = (s.set.setting.clearance_mm * s.scale + 0.1) * scale;
-        let behind = metal_behind(metal, centre + low * s.up, -s.up)
+        let behind = metal_behind(metal, lowest(s, scale), -s.up)
             .and_then(|(at, t)| (at <= floor).then_some(t));
         match behind {
             None => out.push(format!(
@@ -132,6 +125,19 @@ fn seat_warnings(design: &Design, metal: &Mesh, stones: &[SetStone]) -> Vec<Stri
         }
     }
     out
+}
+
+/// The lowest point of set stone `s` on its axis (through its girdle's middle, along its
+/// crown's way), its file scaled by `shrinkage`.
+pub(super) fn lowest(s: &SetStone, shrinkage: f64) -> DVec3 {
+    let centre = s.centre * shrinkage;
+    let low = s
+        .mesh
+        .vertices
+        .iter()
+        .map(|v| (*v - centre).dot(s.up))
+        .fold(f64::INFINITY, f64::min);
+    centre + low * s.up
 }
 
 /// Where the ray from `from` (outside the metal) along the unit `dir` first enters

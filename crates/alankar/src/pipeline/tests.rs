@@ -362,14 +362,8 @@ fn a_stone_set_too_deep_in_a_ring_is_warned_of_where_it_reaches_the_finger() {
         let b = crate::pipeline::build(&d).unwrap();
         // The metal along the stone's axis from its culet down, measured on the mesh.
         let s = &b.stones[0];
-        let c = s.centre * d.shrinkage;
-        let low = s
-            .mesh
-            .vertices
-            .iter()
-            .map(|v| (*v - c).dot(s.up))
-            .fold(f64::INFINITY, f64::min);
-        let behind = super::stones::metal_behind(&b.mesh, c + low * s.up, -s.up);
+        let from = super::stones::lowest(s, d.shrinkage);
+        let behind = super::stones::metal_behind(&b.mesh, from, -s.up);
         let stones: Vec<String> = b
             .report
             .warnings

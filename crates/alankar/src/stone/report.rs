@@ -189,8 +189,8 @@ pub fn gap(a: &Mesh, b: &Mesh) -> f64 {
     let (Some(ab), Some(bb)) = (a.bounds(), b.bounds()) else {
         return f64::INFINITY;
     };
-    let best = one_way(&a.vertices, ab, &corners(b, |_| true), f64::INFINITY);
-    one_way(&b.vertices, bb, &corners(a, |_| true), best)
+    let best = one_way(&a.vertices, ab, &corners(b), f64::INFINITY);
+    one_way(&b.vertices, bb, &corners(a), best)
 }
 
 /// The gap between `stone` and the metal round it, mm: as [`gap`], over the metal within
@@ -198,12 +198,24 @@ pub fn gap(a: &Mesh, b: &Mesh) -> f64 {
 pub fn metal_gap(stone: &Mesh, metal: &Mesh) -> Option<f64> {
     let (lo, hi) = stone.bounds()?;
     let near = (lo - METAL_NEAR_MM, hi + METAL_NEAR_MM);
-    let around = |t: &[DVec3; 3]| {
-        let tb = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
-        boxes_distance(near, tb) == 0.0
-    };
-    let triangles = corners(metal, around);
-    let points: Vec<DVec3> = triangles.iter().flatten().copied().collect();
+    // The metal's triangles near the stone, and each of their vertices once.
+    let mut triangles = Vec::new();
+    let mut kept = vec![false; metal.vertices.len()];
+    for t in &metal.triangles {
+        let c = t.map(|i| metal.vertices[i as usize]);
+        if boxes_distance(near, corner_box(&c)) == 0.0 {
+            triangles.push(c);
+            for &i in t {
+                kept[i as usize] = true;
+            }
+        }
+    }
+    let points: Vec<DVec3> = metal
+        .vertices
+        .iter()
+        .zip(&kept)
+        .filter_map(|(v, &k)| k.then_some(*v))
+        .collect();
     let pb = points
         .iter()
         .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), p| {
@@ -213,16 +225,20 @@ pub fn metal_gap(stone: &Mesh, metal: &Mesh) -> Option<f64> {
         return None;
     }
     let best = one_way(&stone.vertices, (lo, hi), &triangles, f64::INFINITY);
-    let best = one_way(&points, pb, &corners(stone, |_| true), best);
+    let best = one_way(&points, pb, &corners(stone), best);
     (best <= METAL_NEAR_MM).then_some(best)
 }
 
-/// The corners of the triangles of `m` that `keep` keeps.
-fn corners(m: &Mesh, keep: impl Fn(&[DVec3; 3]) -> bool) -> Vec<[DVec3; 3]> {
+/// The box round a triangle's corners.
+fn corner_box(c: &[DVec3; 3]) -> (DVec3, DVec3) {
+    (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
+}
+
+/// The corners of each triangle of `m`.
+fn corners(m: &Mesh) -> Vec<[DVec3; 3]> {
     m.triangles
         .iter()
         .map(|t| t.map(|i| m.vertices[i as usize]))
-        .filter(|c| keep(c))
         .collect()
 }
 
@@ -235,7 +251,7 @@ fn one_way(points: &[DVec3], pb: (DVec3, DVec3), triangles: &[[DVec3; 3]], mut b
     let mut tris: Vec<(f64, (DVec3, DVec3), [DVec3; 3])> = triangles
         .iter()
         .map(|&c| {
-            let tb = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+            let tb = corner_box(&c);
             (boxes_distance(pb, tb), tb, c)
         })
         .collect();

@@ -217,15 +217,7 @@ fn check_outputs(
         export::Format::of(sp, ascii).map_err(|e| Failure::Input(e.into()))?;
     }
     if let Some(mp) = extras.stone_map {
-        if !mp
-            .extension()
-            .is_some_and(|x| x.eq_ignore_ascii_case("svg"))
-        {
-            return Err(input(anyhow::anyhow!(
-                "--stone-map {}: the setter's map is drawn as SVG; name it .svg",
-                mp.display()
-            )));
-        }
+        check_extension(mp, "svg", "the setter's map is drawn as SVG; name it .svg")?;
     }
     for p in std::iter::once(output)
         .chain(extras.report)

@@ -25,28 +25,29 @@ pub(super) fn drafts(
     placed: &mut [Placed],
     on_lines: &(dyn Fn(DVec2) -> DVec2 + Sync),
 ) -> Option<Vec<Option<Drafted>>> {
-    // Each region's model (itself or an earlier one it is a move of) and the move.
+    // Each region's model (itself or an earlier one it is a move of), by its place among
+    // the models, and the move.
     let mut models: Vec<usize> = Vec::new();
     let of: Vec<Option<(usize, DVec2)>> = (0..placed.len())
         .map(|i| {
             if !matches!(placed[i].rise, Rise::Drafted { .. }) {
                 return None;
             }
-            let moved = models.iter().find_map(|&k| {
+            let moved = models.iter().enumerate().find_map(|(m, &k)| {
                 let model = &placed[k];
                 (model.rise == placed[i].rise)
                     .then(|| moved_by(&model.face, &placed[i].face))
                     .flatten()
-                    .map(|t| (k, t))
+                    .map(|t| (m, t))
             });
             Some(moved.unwrap_or_else(|| {
                 models.push(i);
-                (i, DVec2::ZERO)
+                (models.len() - 1, DVec2::ZERO)
             }))
         })
         .collect();
     // Model by model in parallel: each is its own triangulation.
-    let made: Vec<(usize, Drafted, Shape)> = models
+    let made: Vec<(Drafted, Shape)> = models
         .par_iter()
         .map(|&k| {
             let Rise::Drafted {
@@ -60,17 +61,16 @@ pub(super) fn drafts(
             };
             let d = drafted(&placed[k].face, inset, (0.0, by), max_edge, tol).ok()?;
             let outline = boundary(&d)?;
-            Some((k, d, outline))
+            Some((d, outline))
         })
         .collect::<Option<_>>()?;
-    let model = |k: usize| made.iter().find(|m| m.0 == k);
     Some(
         placed
             .iter_mut()
             .zip(&of)
             .map(|(p, of)| {
-                let &(k, t) = of.as_ref()?;
-                let (_, d, outline) = model(k)?;
+                let &(m, t) = of.as_ref()?;
+                let (d, outline) = &made[m];
                 if t == DVec2::ZERO {
                     p.face = outline.clone();
                     return Some(d.clone());
