@@ -29,22 +29,13 @@ enum Rise {
     /// from the one at the smallest, each with its angle, for a binary search.
     Rays { corners: Vec<(f64, DVec2)> },
     /// With the depth inside an outline that is not star-shaped ([`Pendant::depth_at`]):
-    /// each edge's start, unit direction and end, the region for the inside test, and
-    /// the deepest point's depth.
+    /// its edges, the region for the inside test, and the deepest point's depth.
     Depth {
-        edges: Vec<Edge>,
+        edges: Edges,
         inside: Inside,
         deepest: f64,
         table: Option<Table>,
     },
-}
-
-/// One edge of a pillow's outline.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Edge {
-    start: DVec2,
-    end: DVec2,
-    along: DVec2,
 }
 
 impl HeightField {
@@ -181,17 +172,7 @@ impl HeightField {
 /// A face rising with the depth inside the outline `q`, `deepest` its deepest point's;
 /// with `tabulated`, its depth tabulated for many queries.
 fn depth_rise(q: &[DVec2], deepest: f64, tabulated: bool) -> Rise {
-    let edges: Vec<Edge> = (0..q.len())
-        .filter_map(|i| {
-            let (start, end) = (q[i], q[(i + 1) % q.len()]);
-            let len = start.distance(end);
-            (len > 0.0).then(|| Edge {
-                start,
-                end,
-                along: (end - start) / len,
-            })
-        })
-        .collect();
+    let edges = Edges::of(q);
     let inside = Inside::new(&[q.to_vec()]);
     let table = tabulated.then(|| Table::of(&edges, &inside));
     Rise::Depth {
@@ -240,10 +221,10 @@ struct Table {
 
 impl Table {
     /// The depth inside the outline of `edges` tabulated.
-    fn of(edges: &[Edge], inside: &Inside) -> Table {
-        let (lo, hi) = edges.iter().fold(
+    fn of(edges: &Edges, inside: &Inside) -> Table {
+        let (lo, hi) = (0..edges.len()).map(|k| edges.edge(k).0).fold(
             (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-            |(l, h), e| (l.min(e.start), h.max(e.start)),
+            |(l, h), e| (l.min(e), h.max(e)),
         );
         let step = (hi - lo).max_element() / TABLE_STEPS;
         let lo = lo - DVec2::splat(step);
@@ -260,9 +241,10 @@ impl Table {
             .map(|k| {
                 let p = lo + step * DVec2::new((k % nx) as f64, (k / nx) as f64);
                 inside.contains(p).then(|| {
-                    let clear = edges
-                        .iter()
-                        .all(|e| distance_to_segment(p, e.start, e.end) >= margin);
+                    let clear = (0..edges.len()).all(|k| {
+                        let (a, b) = edges.edge(k);
+                        distance_to_segment(p, a, b) >= margin
+                    });
                     (depth(edges, p, true), clear)
                 })
             })
@@ -396,25 +378,228 @@ fn radius_at(corners: &[(f64, DVec2)], theta: f64) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// How many edges the depth's sum takes at a time: each run's terms are found side by
+/// side (so the compiler can work on several edges in one instruction) and then added in
+/// order, so the sum is the same as one term at a time.
+const RUN: usize = 16;
+
 /// The depth at `p` inside a pillow's outline (√(2/F), F the integral of |p − q|⁻³ round
 /// it, in closed form on each edge), and with `slope` its gradient.
-fn depth(edges: &[Edge], p: DVec2, slope: bool) -> (f64, DVec2) {
+fn depth(edges: &Edges, p: DVec2, slope: bool) -> (f64, DVec2) {
+    let n = edges.tx.len();
+    let (mut f, mut grad) = (0.0, DVec2::ZERO);
+    let mut r = [0.0; RUN + 1];
+    let (mut term, mut gx, mut gy) = ([0.0; RUN], [0.0; RUN], [0.0; RUN]);
+    for first in (0..n).step_by(RUN) {
+        let len = RUN.min(n - first);
+        // Each corner's distance from p, the run's last end too (each edge starts where
+        // the last ended, so each is found once).
+        let (x, y) = (&edges.x[first..=first + len], &edges.y[first..=first + len]);
+        for ((r, &x), &y) in r.iter_mut().zip(x).zip(y) {
+            *r = DVec2::new(x, y).distance(p);
+        }
+        let run = Run {
+            x,
+            y,
+            tx: &edges.tx[first..first + len],
+            ty: &edges.ty[first..first + len],
+            r: &r[..=len],
+        };
+        let on_a_line = if slope {
+            run.terms_and_slopes(p, &mut term, &mut gx, &mut gy)
+        } else {
+            run.terms(p, &mut term)
+        };
+        if on_a_line {
+            return depth_one_by_one(edges, p, slope);
+        }
+        for k in 0..len {
+            f += term[k];
+            if slope {
+                grad += DVec2::new(gx[k], gy[k]);
+            }
+        }
+    }
+    if f <= 0.0 {
+        return (0.0, DVec2::ZERO);
+    }
+    let depth = (2.0 / f).sqrt();
+    (depth, -depth / (2.0 * f) * grad)
+}
+
+/// An outline's edges for the depth's sum, coordinate by coordinate: its corners (the
+/// first again at the end, so edge k runs from corner k to corner k + 1) and each edge's
+/// unit direction.
+#[derive(Clone, Debug, PartialEq)]
+struct Edges {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    tx: Vec<f64>,
+    ty: Vec<f64>,
+}
+
+impl Edges {
+    /// The edges of the closed outline `q`, those of no length left out.
+    fn of(q: &[DVec2]) -> Edges {
+        let mut e = Edges {
+            x: Vec::new(),
+            y: Vec::new(),
+            tx: Vec::new(),
+            ty: Vec::new(),
+        };
+        for i in 0..q.len() {
+            let (start, end) = (q[i], q[(i + 1) % q.len()]);
+            let len = start.distance(end);
+            if len > 0.0 {
+                let along = (end - start) / len;
+                e.x.push(start.x);
+                e.y.push(start.y);
+                e.tx.push(along.x);
+                e.ty.push(along.y);
+            }
+        }
+        if let (Some(&x), Some(&y)) = (e.x.first(), e.y.first()) {
+            e.x.push(x);
+            e.y.push(y);
+        }
+        e
+    }
+
+    /// Edge `k`'s start and end.
+    fn edge(&self, k: usize) -> (DVec2, DVec2) {
+        (
+            DVec2::new(self.x[k], self.y[k]),
+            DVec2::new(self.x[k + 1], self.y[k + 1]),
+        )
+    }
+
+    /// How many edges.
+    fn len(&self) -> usize {
+        self.tx.len()
+    }
+}
+
+/// A run of an outline's edges ([`RUN`] or fewer): their corners (one more than the
+/// edges), directions, and the corners' distances from the point asked.
+struct Run<'a> {
+    x: &'a [f64],
+    y: &'a [f64],
+    tx: &'a [f64],
+    ty: &'a [f64],
+    r: &'a [f64],
+}
+
+/// Which side of its foot a point along an edge lies: 1 at or past it, −1 short of it.
+fn side(x: f64) -> f64 {
+    if x >= 0.0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+/// How far past the foot of the perpendicular from `p` an edge's line begins and ends
+/// (along its direction), and `p`'s signed distance from the line.
+fn along_and_across(p: DVec2, start: DVec2, end: DVec2, t: DVec2) -> (f64, f64, f64) {
+    let a = start - p;
+    (a.dot(t), (end - p).dot(t), a.perp_dot(t))
+}
+
+impl Run<'_> {
+    /// Each edge's term of F at `p` into `term`; true (and the terms not to be used)
+    /// where `p` lies on an edge's line, which the closed form divides by.
+    fn terms(&self, p: DVec2, term: &mut [f64; RUN]) -> bool {
+        let mut on_a_line = false;
+        for k in 0..self.tx.len() {
+            let t = DVec2::new(self.tx[k], self.ty[k]);
+            let (start, end) = (
+                DVec2::new(self.x[k], self.y[k]),
+                DVec2::new(self.x[k + 1], self.y[k + 1]),
+            );
+            let (x0, x1, signed) = along_and_across(p, start, end, t);
+            let d = signed.abs();
+            on_a_line |= d < 1e-12;
+            term[k] = tails(x0, x1, self.r[k], self.r[k + 1], d);
+        }
+        on_a_line
+    }
+
+    /// [`Run::terms`] with each term's gradient, its x and y into `gx` and `gy`.
+    fn terms_and_slopes(
+        &self,
+        p: DVec2,
+        term: &mut [f64; RUN],
+        gx: &mut [f64; RUN],
+        gy: &mut [f64; RUN],
+    ) -> bool {
+        let mut on_a_line = false;
+        for k in 0..self.tx.len() {
+            let t = DVec2::new(self.tx[k], self.ty[k]);
+            let (start, end) = (
+                DVec2::new(self.x[k], self.y[k]),
+                DVec2::new(self.x[k + 1], self.y[k + 1]),
+            );
+            let (x0, x1, signed) = along_and_across(p, start, end, t);
+            let (r0, r1) = (self.r[k], self.r[k + 1]);
+            let d = signed.abs();
+            on_a_line |= d < 1e-12;
+            term[k] = tails(x0, x1, r0, r1, d);
+            let g = tails_slope(x0, x1, r0, r1, signed, t);
+            gx[k] = g.x;
+            gy[k] = g.y;
+        }
+        on_a_line
+    }
+}
+
+/// An edge's term of F off its line: ∫ dx/(d² + x²)^{3/2} = x/(d²r) from `x0` to `x1`,
+/// `r0` and `r1` the ends' distances, `d` the distance from the line (not zero).
+/// x/(d²r) = sign(x)(1/d² − 1/(r(r + |x|))), the 1/d² parts cancelling when both ends lie
+/// on one side of the foot; the two tails over one division: sign(x₀)/a₀ − sign(x₁)/a₁,
+/// a = r(r + |x|).
+fn tails(x0: f64, x1: f64, r0: f64, r1: f64, d: f64) -> f64 {
+    let (a0, a1) = (r0 * (r0 + x0.abs()), r1 * (r1 + x1.abs()));
+    let ends = if side(x0) != side(x1) {
+        2.0 / (d * d)
+    } else {
+        0.0
+    };
+    ends + (side(x0) * a1 - side(x1) * a0) / (a0 * a1)
+}
+
+/// The gradient of [`tails`] with the point asked (`signed` its signed distance from the
+/// line, `t` the edge's direction).
+fn tails_slope(x0: f64, x1: f64, r0: f64, r1: f64, signed: f64, t: DVec2) -> DVec2 {
+    let d = signed.abs();
+    // ∂F/∂d = −[x(2x² + 3d²)/(d³r³)] from x₀ to x₁, written as sign(x)·2/d³ (the ends'
+    // part) plus a remainder that stays finite as d → 0.
+    let rest = |x: f64, r: f64| {
+        let ax = x.abs();
+        -side(x) * d * (3.0 * x * x + 4.0 * d * d)
+            / ((2.0 * ax * ax * ax + 3.0 * ax * d * d + 2.0 * r * r * r) * r * r * r)
+    };
+    let ends_d = if side(x0) != side(x1) {
+        -4.0 / (d * d * d)
+    } else {
+        0.0
+    };
+    let df_dd = ends_d - (rest(x1, r1) - rest(x0, r0));
+    let df_dx = 1.0 / (r1 * r1 * r1) - 1.0 / (r0 * r0 * r0);
+    // x₀, x₁ move as −t with p, d as −sign·(t.y, −t.x).
+    -df_dx * t - df_dd * side(signed) * DVec2::new(t.y, -t.x)
+}
+
+/// [`depth`] an edge at a time: for a point on an edge's line (on the outline itself, or
+/// in line with an edge), where the closed form takes the edge's line's own limit.
+fn depth_one_by_one(edges: &Edges, p: DVec2, slope: bool) -> (f64, DVec2) {
     let mut f = 0.0;
     let mut grad = DVec2::ZERO;
-    let side = |x: f64| if x >= 0.0 { 1.0 } else { -1.0 };
-    // Each edge starts where the last ended, so each corner's distance from p is found
-    // once.
-    let mut r_start = edges.first().map_or(0.0, |e| e.start.distance(p));
-    for e in edges {
-        let a = e.start - p;
-        let r_end = e.end.distance(p);
-        let (r0, r1) = (r_start, r_end);
-        r_start = r_end;
-        let t = e.along;
-        let signed = a.perp_dot(t);
-        let d = signed.abs();
-        let (x0, x1) = (a.dot(t), (e.end - p).dot(t));
-        if d < 1e-12 {
+    for k in 0..edges.len() {
+        let (start, end) = edges.edge(k);
+        let t = DVec2::new(edges.tx[k], edges.ty[k]);
+        let (r0, r1) = (start.distance(p), end.distance(p));
+        let (x0, x1, signed) = along_and_across(p, start, end, t);
+        if signed.abs() < 1e-12 {
             if x0 <= 0.0 && x1 >= 0.0 {
                 return (0.0, DVec2::ZERO);
             }
@@ -426,26 +611,9 @@ fn depth(edges: &[Edge], p: DVec2, slope: bool) -> (f64, DVec2) {
             }
             continue;
         }
-        // ∫ dx/(d² + x²)^{3/2} = x/(d²r); x/(d²r) = sign(x)(1/d² − 1/(r(r + |x|))),
-        // the 1/d² parts cancelling when both ends lie on one side of the foot.
-        // The two tails over one division: sign(x₀)/a₀ − sign(x₁)/a₁, a = r(r + |x|).
-        let (a0, a1) = (r0 * (r0 + x0.abs()), r1 * (r1 + x1.abs()));
-        let across = side(x0) != side(x1);
-        let ends = if across { 2.0 / (d * d) } else { 0.0 };
-        f += ends + (side(x0) * a1 - side(x1) * a0) / (a0 * a1);
+        f += tails(x0, x1, r0, r1, signed.abs());
         if slope {
-            // ∂F/∂d = −[x(2x² + 3d²)/(d³r³)] from x₀ to x₁, written as sign(x)·2/d³ (the
-            // ends' part) plus a remainder that stays finite as d → 0.
-            let rest = |x: f64, r: f64| {
-                let ax = x.abs();
-                -side(x) * d * (3.0 * x * x + 4.0 * d * d)
-                    / ((2.0 * ax * ax * ax + 3.0 * ax * d * d + 2.0 * r * r * r) * r * r * r)
-            };
-            let ends_d = if across { -4.0 / (d * d * d) } else { 0.0 };
-            let df_dd = ends_d - (rest(x1, r1) - rest(x0, r0));
-            let df_dx = 1.0 / (r1 * r1 * r1) - 1.0 / (r0 * r0 * r0);
-            // x₀, x₁ move as −t with p, d as −sign·(t.y, −t.x).
-            grad += -df_dx * t - df_dd * signed.signum() * DVec2::new(t.y, -t.x);
+            grad += tails_slope(x0, x1, r0, r1, signed, t);
         }
     }
     if f <= 0.0 {
@@ -453,4 +621,55 @@ fn depth(edges: &[Edge], p: DVec2, slope: bool) -> (f64, DVec2) {
     }
     let depth = (2.0 / f).sqrt();
     (depth, -depth / (2.0 * f) * grad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 30 mm chand's outline, as a pillow pendant's.
+    fn chand() -> Vec<DVec2> {
+        let spec = crate::units::UnitSpec::new("chand", 30.0);
+        crate::units::profile(&spec)
+            .unwrap()
+            .outline(crate::geom::Tolerance::default())
+            .points
+    }
+
+    #[test]
+    fn the_depth_summed_by_runs_is_the_depth_summed_edge_by_edge_bit_for_bit() {
+        let q = chand();
+        let edges = Edges::of(&q);
+        assert!(edges.len() > 2 * RUN, "{} edges", edges.len());
+        let (lo, hi) = (0..edges.len()).map(|k| edges.edge(k).0).fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(l, h), e| (l.min(e), h.max(e)),
+        );
+        let n = 60;
+        let grid = (0..n * n).map(|c| {
+            let s = DVec2::new((c % n) as f64 + 0.5, (c / n) as f64 + 0.5) / n as f64;
+            lo + (hi - lo) * s
+        });
+        // Points inside and out, on the outline's corners and in its edges' middles.
+        let on = (0..edges.len()).flat_map(|k| {
+            let (a, b) = edges.edge(k);
+            [a, 0.5 * (a + b)]
+        });
+        let mut deep = 0;
+        for p in grid.chain(on) {
+            for slope in [false, true] {
+                let (d, g) = depth(&edges, p, slope);
+                let (want, want_g) = depth_one_by_one(&edges, p, slope);
+                assert_eq!(d.to_bits(), want.to_bits(), "depth at {p}");
+                assert_eq!(g.x.to_bits(), want_g.x.to_bits(), "slope at {p}");
+                assert_eq!(g.y.to_bits(), want_g.y.to_bits(), "slope at {p}");
+                deep += usize::from(d > 1.0);
+            }
+        }
+        // On the outline the depth is zero; well inside, millimetres.
+        assert!(deep > 500, "{deep} points over a millimetre deep");
+        let (a, b) = edges.edge(3);
+        assert_eq!(depth(&edges, a, true), (0.0, DVec2::ZERO));
+        assert_eq!(depth(&edges, 0.5 * (a + b), false).0, 0.0);
+    }
 }
