@@ -31,7 +31,7 @@ enum Rise {
     /// With the depth inside an outline that is not star-shaped ([`Pendant::depth_at`]):
     /// its edges, the region for the inside test, and the deepest point's depth.
     Depth {
-        edges: Edges,
+        edges: Box<Edges>,
         inside: Inside,
         deepest: f64,
         table: Option<Table>,
@@ -172,7 +172,7 @@ impl HeightField {
 /// A face rising with the depth inside the outline `q`, `deepest` its deepest point's;
 /// with `tabulated`, its depth tabulated for many queries.
 fn depth_rise(q: &[DVec2], deepest: f64, tabulated: bool) -> Rise {
-    let edges = Edges::of(q);
+    let edges = Box::new(Edges::of(q));
     let inside = Inside::new(&[q.to_vec()]);
     let table = tabulated.then(|| Table::of(&edges, &inside));
     Rise::Depth {
@@ -510,7 +510,7 @@ impl Run<'_> {
     /// where `p` lies on an edge's line, which the closed form divides by.
     fn terms(&self, p: DVec2, term: &mut [f64; RUN]) -> bool {
         let mut on_a_line = false;
-        for k in 0..self.tx.len() {
+        for (k, term) in term.iter_mut().enumerate().take(self.tx.len()) {
             let t = DVec2::new(self.tx[k], self.ty[k]);
             let (start, end) = (
                 DVec2::new(self.x[k], self.y[k]),
@@ -519,7 +519,7 @@ impl Run<'_> {
             let (x0, x1, signed) = along_and_across(p, start, end, t);
             let d = signed.abs();
             on_a_line |= d < 1e-12;
-            term[k] = tails(x0, x1, self.r[k], self.r[k + 1], d);
+            *term = tails(x0, x1, self.r[k], self.r[k + 1], d);
         }
         on_a_line
     }
