@@ -443,15 +443,14 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             others,
         ),
         Plain::Plate(p) => {
-            let (points, triangles) = p.face_triangulation(tol).ok()?;
-            let field = p.field();
-            let heights: Vec<f64> = points.iter().map(|&q| field.height(q)).collect();
+            let face = p.face(tol).ok()?;
             let (lo, hi) = p.bounds();
             let size = hi - lo;
             let plate = solid::Plate {
-                points: &points,
-                triangles: &triangles,
-                heights: &heights,
+                points: &face.points,
+                triangles: &face.triangles,
+                heights: &face.heights,
+                base: Some(&face.cdt),
                 to_plate: &|s| lo + chart.to_uv(s) * size,
                 to_sheet: &|q| chart.to_sheet((q - lo) / size),
             };

@@ -20,12 +20,26 @@ pub(crate) use field::HeightField;
 /// A plate's face triangulated: its points in the plate's plane and its triangles.
 pub(crate) type FaceTriangulation = (Vec<DVec2>, Vec<[u32; 3]>);
 
+/// A plate's face as it was triangulated: its points in the plate's plane, its triangles
+/// (counter-clockwise), each point's height, and the triangulation they came from (the
+/// outline a constraint, the points in their order), for a relief to add its outlines to.
+pub(crate) struct Face {
+    /// The points, plate mm.
+    pub points: Vec<DVec2>,
+    /// The triangles, by point.
+    pub triangles: Vec<[u32; 3]>,
+    /// Each point's height above the back, mm.
+    pub heights: Vec<f64>,
+    /// The triangulation, its vertex k the point k.
+    pub cdt: crate::solid::Cdt,
+}
+
 /// The plate faces triangulated lately, by everything a triangulation depends on
 /// ([`Pendant::face_key`]): reading a design counts its plain triangles and its build then
-/// triangulates the same face (the dome followed to the tolerance, a third of a second on
-/// a large pillow pendant), so the second is the first's copy. A few are kept (a studio
-/// builds at the file's tolerance and the preview's).
-static FACES: Kept<FaceTriangulation> = Mutex::new(Vec::new());
+/// triangulates the same face (the dome followed to the tolerance, a twentieth of a
+/// second on a large pillow pendant), so the second is the first's. A few are kept (a
+/// studio builds at the file's tolerance and the preview's).
+static FACES: Kept<Face> = Mutex::new(Vec::new());
 
 /// The pillow faces' heights prepared lately ([`Pendant::field`]), by everything but the
 /// tolerance: a build asks for its field for the triangulation, the lift, the packing and
@@ -282,7 +296,8 @@ impl Pendant {
     /// design's work estimate: its heights are most of its cost): the face and the back,
     /// and two to each edge round the outline.
     pub fn plate_triangles(&self, tol: Tolerance) -> Result<usize, SolidError> {
-        let (_, tris) = self.face_triangulation(tol)?;
+        let face = self.face(tol)?;
+        let tris = &face.triangles;
         let directed: crate::hash::HashSet<(u32, u32)> = tris
             .iter()
             .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
@@ -296,10 +311,16 @@ impl Pendant {
     /// The plate's face as [`Pendant::plate_mesh`] triangulates it, in the plate's
     /// plane (counter-clockwise; each point at [`Pendant::height_at`]).
     pub fn face_triangulation(&self, tol: Tolerance) -> Result<FaceTriangulation, SolidError> {
+        let face = self.face(tol)?;
+        Ok((face.points.clone(), face.triangles.clone()))
+    }
+
+    /// The plate's face as [`Pendant::face_triangulation`] triangulates it, with its
+    /// heights and its triangulation, made once.
+    pub(crate) fn face(&self, tol: Tolerance) -> Result<Arc<Face>, SolidError> {
         kept_or(&FACES, self.face_key(Some(tol)), || {
             self.triangulate_face(tol)
         })
-        .map(|face| (*face).clone())
     }
 
     /// Everything the face's height, and with `tol` its triangulation at `tol`, depends
@@ -323,8 +344,8 @@ impl Pendant {
         key
     }
 
-    /// The face triangulated ([`Pendant::face_triangulation`], made afresh).
-    fn triangulate_face(&self, tol: Tolerance) -> Result<FaceTriangulation, SolidError> {
+    /// The face triangulated ([`Pendant::face`], made afresh).
+    fn triangulate_face(&self, tol: Tolerance) -> Result<Face, SolidError> {
         let (lo, hi) = self.bounds();
         let span = (hi - lo).max_element();
         // The dome's curvature radius is about R²/2d at its crown (R the inscribed radius
@@ -337,7 +358,13 @@ impl Pendant {
         // or a motif's foot, sunk a little into the true face, floats over the facets'
         // chord across it.
         let field = self.field();
-        triangulate_following(&shape, max_edge, tol.mm(), |p| field.height(p))
+        let (face, cdt) = triangulate_following(&shape, max_edge, tol.mm(), |p| field.height(p))?;
+        Ok(Face {
+            points: face.points,
+            triangles: face.triangles,
+            heights: face.z,
+            cdt,
+        })
     }
 
     /// The loops: one at the top (its hole along x, for a chain running across the

@@ -119,14 +119,16 @@ pub(crate) fn drafted(
             shape.iter().map(|r| crate::geom::signed_area(r)).sum::<f64>().abs(),
         )
     })
+    .map(|(drafted, _)| drafted)
 }
 
 /// `shape` triangulated so that `height` is within `tol` mm of linear on every triangle:
 /// `cdt` (a triangulation of the shape, perhaps with more points and constraints) split
 /// at the centroid of every triangle where the linear interpolation strays from `height`
 /// by more than half `tol` at its centroid or an edge's middle — never on an outline —
-/// until none does. `done` says a triangle needs no test; past [`MAX_DRAFT_POINTS`],
-/// refused with `too_many(placed, asked)`.
+/// until none does; with the triangulation it ends with (its points in the same order).
+/// `done` says a triangle needs no test; past [`MAX_DRAFT_POINTS`], refused with
+/// `too_many(placed, asked)`.
 pub(super) fn follow(
     mut cdt: Cdt,
     shape: &Shape,
@@ -134,7 +136,7 @@ pub(super) fn follow(
     tol: f64,
     done: impl Fn([DVec2; 3], [f64; 3]) -> bool + Sync,
     too_many: impl Fn(usize, usize) -> String,
-) -> Result<Drafted, SolidError> {
+) -> Result<(Drafted, Cdt), SolidError> {
     let fail = |e| SolidError::Internal(format!("refining a triangulation: {e:?}"));
     let region_test = crate::geom::Inside::new(shape);
     let mut z: Vec<f64> = Vec::new();
@@ -197,11 +199,12 @@ pub(super) fn follow(
             }
         }
         if splits.is_empty() {
-            return Ok(Drafted {
+            let drafted = Drafted {
                 points,
                 triangles: faces,
                 z,
-            });
+            };
+            return Ok((drafted, cdt));
         }
         if points.len() + splits.len() > MAX_DRAFT_POINTS {
             return Err(SolidError::Refused(too_many(points.len(), splits.len())));
@@ -280,15 +283,16 @@ pub(super) fn parity_fill(cdt: &Cdt, outline: impl Fn(usize) -> bool) -> Vec<boo
 
 /// `shape` triangulated to `max_edge` and then until `height` is within `tol` mm of
 /// linear on every triangle ([`follow`]): for a face whose height turns a crease that
-/// edges on the curvature alone would cut across.
+/// edges on the curvature alone would cut across. Its points, triangles and each point's
+/// height, and the triangulation (its outline a constraint, its points in their order).
 pub(crate) fn triangulate_following(
     shape: &Shape,
     max_edge: f64,
     tol: f64,
     height: impl Fn(DVec2) -> f64 + Sync,
-) -> Result<(Vec<DVec2>, Vec<[u32; 3]>), SolidError> {
+) -> Result<(Drafted, Cdt), SolidError> {
     let (cdt, _) = refined(shape, max_edge, false)?;
-    let d = follow(
+    follow(
         cdt,
         shape,
         height,
@@ -297,6 +301,5 @@ pub(crate) fn triangulate_following(
         |placed, asked| {
             format!("the face needs more than {MAX_DRAFT_POINTS} points to follow its dome within {tol} mm ({placed} placed, {asked} more asked); use a coarser build.tolerance_mm or a lower dome_mm")
         },
-    )?;
-    Ok((d.points, d.triangles))
+    )
 }

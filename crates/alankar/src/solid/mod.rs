@@ -18,7 +18,7 @@ pub(crate) use draft::triangulate_following;
 pub(crate) use join::union_at_end;
 pub(crate) use plate::{plate_relief, Plate};
 pub(crate) use relief::{
-    extrude, extrude_parts, extrude_wrapped, has_sharp_tips, near_focus, triangulate, Body,
+    extrude, extrude_parts, extrude_wrapped, has_sharp_tips, near_focus, triangulate, Body, Cdt,
 };
 
 /// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an

@@ -33,6 +33,9 @@ pub(crate) struct Plate<'a> {
     pub triangles: &'a [[u32; 3]],
     /// The face's height at each point, mm.
     pub heights: &'a [f64],
+    /// The triangulation the face's triangles came from, if kept: its vertex k the point
+    /// k, its outline a constraint, every triangle of the face one of its faces.
+    pub base: Option<&'a Cdt>,
     /// A sheet point (mm) in the plate's plane.
     pub to_plate: &'a dyn Fn(DVec2) -> DVec2,
     /// A point of the plate's plane on the sheet (mm): `to_plate`'s inverse.
@@ -165,7 +168,8 @@ pub(crate) fn plate_relief(
 
 /// The plain face triangulated again with its every edge a constraint (so its facets are
 /// found by point location), and its rim: the edges of one triangle, interior on the
-/// left.
+/// left. The face's own triangulation, where kept, with its edges made constraints (a
+/// quarter of the time of triangulating its points and edges again).
 fn plain_face(plate: &Plate) -> Option<(Cdt, Vec<(u32, u32)>)> {
     let mut uses: HashMap<(u32, u32), u32> = HashMap::default();
     for t in plate.triangles {
@@ -185,8 +189,26 @@ fn plain_face(plate: &Plate) -> Option<(Cdt, Vec<(u32, u32)>)> {
         .map(|&(a, b)| [a as usize, b as usize])
         .collect();
     edges.sort_unstable();
+    if let Some(base) = plate.base.and_then(|cdt| constrained(cdt, &edges)) {
+        return Some((base, rim));
+    }
     let base = loaded(plate.points.iter().map(|&p| pt(p)).collect(), edges)?;
     Some((base, rim))
+}
+
+/// `cdt` with each of `edges` (by vertex) made a constraint; `None` where one is not an
+/// edge of it.
+fn constrained(cdt: &Cdt, edges: &[[usize; 2]]) -> Option<Cdt> {
+    let mut cdt = cdt.clone();
+    for &[a, b] in edges {
+        let (a, b) = (
+            FixedVertexHandle::from_index(a),
+            FixedVertexHandle::from_index(b),
+        );
+        cdt.get_edge_from_neighbors(a, b)?;
+        cdt.add_constraint(a, b);
+    }
+    Some(cdt)
 }
 
 fn pt(p: DVec2) -> Point2<f64> {
@@ -593,6 +615,7 @@ mod tests {
             points: &points,
             triangles: &triangles,
             heights: &heights,
+            base: None,
             to_plate: &|s| lo + chart.to_uv(s) * size,
             to_sheet: &|q| chart.to_sheet((q - lo) / size),
         };

@@ -496,7 +496,8 @@ pub(crate) fn triangulate(
     Ok((positions(&cdt), kept))
 }
 
-pub(super) type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
+/// A constrained Delaunay triangulation of points in a plane.
+pub(crate) type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
 
 /// A point for the triangulation: coordinates below what it accepts (1e-43) are zero.
 pub(super) fn pt(p: DVec2) -> Point2<f64> {

@@ -185,7 +185,18 @@ fn a_face_kept_is_the_face_of_that_plate_and_tolerance_only() {
         (&taller, fine),
     ] {
         let fresh = q.triangulate_face(tol).unwrap();
-        assert_eq!(q.face_triangulation(tol).unwrap(), fresh);
+        let kept = q.face(tol).unwrap();
+        assert_eq!(
+            (&kept.points, &kept.triangles, &kept.heights),
+            (&fresh.points, &fresh.triangles, &fresh.heights)
+        );
+        // Each point's height is the face's there.
+        let field = q.field();
+        assert!(fresh
+            .points
+            .iter()
+            .zip(&fresh.heights)
+            .all(|(&p, &h)| h == field.height(p)));
     }
     assert_ne!(
         p.face_triangulation(fine).unwrap(),

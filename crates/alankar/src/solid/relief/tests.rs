@@ -182,8 +182,21 @@ fn a_face_with_creases_is_followed_to_the_tolerance() {
         plain > 2.0 * tol,
         "the plain triangulation cuts the creases: {plain}"
     );
-    let (points, tris) = triangulate_following(&shape, 1.0, tol, height).unwrap();
+    let (
+        Drafted {
+            points,
+            triangles: tris,
+            z,
+        },
+        cdt,
+    ) = triangulate_following(&shape, 1.0, tol, height).unwrap();
     assert!(worst(&points, &tris) <= tol, "{}", worst(&points, &tris));
+    // Each point's height given, the triangulation's vertices the points in order.
+    assert!(points.iter().zip(&z).all(|(&p, &h)| h == height(p)));
+    assert!(cdt
+        .vertices()
+        .map(|v| DVec2::new(v.position().x, v.position().y))
+        .eq(points.iter().copied()));
     // The triangles still tile the square exactly.
     let area: f64 = tris
         .iter()
