@@ -3,7 +3,7 @@
 //! domed plate's face — is within the tolerance of linear on every triangle, split until
 //! it is.
 
-use crate::hash::HashSet;
+use crate::hash::{HashMap, HashSet};
 use rayon::prelude::*;
 
 use glam::DVec2;
@@ -143,11 +143,18 @@ pub(super) fn follow(
     // Triangles already found within the tolerance: an insertion changes only the
     // triangles round it, so each pass tests only the new ones.
     let mut good: HashSet<[u32; 3]> = HashSet::default();
+    // The height at each edge's middle found so far, by its corners (an edge between two
+    // points always has the same middle, so a triangle keeps its neighbours').
+    let mut middles: HashMap<(u32, u32), f64> = HashMap::default();
     // Each constraint edge judged once, outline or not (a constraint keeps its two
     // vertices as points are inserted).
     let mut judged: Vec<Option<bool>> = Vec::new();
+    // The heights at the points inserted last pass, found when their triangles were
+    // tested.
+    let mut inserted: Vec<f64> = Vec::new();
     loop {
         let points = positions(&cdt);
+        z.append(&mut inserted);
         let fresh: Vec<f64> = points[z.len()..].par_iter().map(|&p| height(p)).collect();
         z.extend(fresh);
         let inside = inside_faces(&cdt, &region_test, &mut judged);
@@ -156,43 +163,60 @@ pub(super) fn follow(
             .filter(|f| inside[f.fix().index()])
             .map(|f| f.vertices().map(|v| v.fix().index() as u32))
             .collect();
-        // Each new triangle tested (in parallel: the heights at its samples are most of
-        // the work), in order, so the splits are the same however many threads run.
-        let tests: Vec<([u32; 3], Option<DVec2>)> = faces
+        let key = |t: &[u32; 3]| {
+            let mut k = *t;
+            k.sort_unstable();
+            k
+        };
+        let untested: Vec<&[u32; 3]> = faces.iter().filter(|t| !good.contains(&key(t))).collect();
+        // The middles of the untested triangles' edges not yet measured, measured (in
+        // parallel: the heights are most of the work).
+        let mut unmeasured: Vec<(u32, u32)> = untested
+            .iter()
+            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .map(|(a, b)| (a.min(b), a.max(b)))
+            .filter(|e| !middles.contains_key(e))
+            .collect();
+        unmeasured.sort_unstable();
+        unmeasured.dedup();
+        let measured: Vec<f64> = unmeasured
             .par_iter()
             .with_min_len(64)
-            .filter_map(|t| {
-                let key = {
-                    let mut k = *t;
-                    k.sort_unstable();
-                    k
-                };
-                if good.contains(&key) {
-                    return None;
-                }
+            .map(|&(a, b)| height((points[a as usize] + points[b as usize]) / 2.0))
+            .collect();
+        middles.extend(unmeasured.into_iter().zip(measured));
+        // Each new triangle tested, in order, so the splits are the same however many
+        // threads run: its split point and the height there where it strays.
+        let middles = &middles;
+        let tests: Vec<([u32; 3], Option<(DVec2, f64)>)> = untested
+            .par_iter()
+            .with_min_len(64)
+            .map(|t| {
                 let [a, b, c] = t.map(|i| points[i as usize]);
                 let [za, zb, zc] = t.map(|i| z[i as usize]);
                 if done([a, b, c], [za, zb, zc]) {
-                    return Some((key, None));
+                    return (key(t), None);
                 }
-                let samples = [
-                    ((a + b + c) / 3.0, (za + zb + zc) / 3.0),
-                    ((a + b) / 2.0, (za + zb) / 2.0),
-                    ((b + c) / 2.0, (zb + zc) / 2.0),
-                    ((c + a) / 2.0, (zc + za) / 2.0),
-                ];
-                let err = samples
-                    .iter()
-                    .map(|&(q, lin)| (height(q) - lin).abs())
-                    .fold(0.0, f64::max);
+                let centroid = (a + b + c) / 3.0;
+                let at_centroid = height(centroid);
+                let middle = |u: u32, v: u32| middles[&(u.min(v), u.max(v))];
+                let err = [
+                    (at_centroid, (za + zb + zc) / 3.0),
+                    (middle(t[0], t[1]), (za + zb) / 2.0),
+                    (middle(t[1], t[2]), (zb + zc) / 2.0),
+                    (middle(t[2], t[0]), (zc + za) / 2.0),
+                ]
+                .iter()
+                .map(|&(h, lin)| (h - lin).abs())
+                .fold(0.0, f64::max);
                 // Half the tolerance at the samples keeps the whole triangle within it.
-                Some((key, (err > 0.5 * tol).then_some(samples[0].0)))
+                (key(t), (err > 0.5 * tol).then_some((centroid, at_centroid)))
             })
             .collect();
-        let mut splits: Vec<(DVec2, [u32; 3])> = Vec::new();
+        let mut splits: Vec<(DVec2, f64, [u32; 3])> = Vec::new();
         for (key, split) in tests {
             match split {
-                Some(q) => splits.push((q, key)),
+                Some((q, h)) => splits.push((q, h, key)),
                 None => {
                     good.insert(key);
                 }
@@ -211,10 +235,12 @@ pub(super) fn follow(
         }
         // A split that lands on a point already there (a sliver's centroid, which
         // rounds onto its middle corner) cannot refine its triangle: it is kept as it is.
-        let before = cdt.num_vertices();
-        for (q, key) in splits {
+        for (q, h, key) in splits {
+            let before = cdt.num_vertices();
             if cdt.insert(pt(q)).map_err(fail)?.index() < before {
                 good.insert(key);
+            } else {
+                inserted.push(h);
             }
         }
     }
