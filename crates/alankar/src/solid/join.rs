@@ -26,13 +26,21 @@ const OFF_MM: f64 = 1e-5;
 /// How near the plane a vertex of the kernel's solid is taken to be on it, mm.
 const ON_MM: f64 = 1e-9;
 
-/// `mesh` ∪ `body`, where `body` lies wholly beyond a plane across `mesh` (along the axis
-/// from `mesh`'s middle to `body`'s): the kernel unions `body` with `mesh`'s end past that
-/// plane only. None where it cannot (no such plane, the kernel refuses, or its solid
-/// along the cut is not the end's own): the caller unions the whole.
+/// `mesh` ∪ `body`, where `body` lies wholly beyond a plane across `mesh` (facing from
+/// `mesh`'s middle toward `body`'s, or tilted from there so that the least of `mesh` lies
+/// past it): the kernel unions `body` with `mesh`'s end past that plane only. None where
+/// it cannot (no such plane, the kernel refuses, or its solid along the cut is not the
+/// end's own): the caller unions the whole.
 pub(crate) fn union_at_end(mesh: &Mesh, body: &Mesh) -> Option<Mesh> {
-    let (dir, at) = cutting_plane(mesh, body)?;
-    let cut = Cut::of(mesh, dir, at);
+    let planes = cutting_planes(mesh, body)?;
+    planes
+        .iter()
+        .find_map(|&plane| union_past(mesh, body, plane))
+}
+
+/// `mesh` ∪ `body` by the kernel on `mesh`'s end past `plane` alone.
+fn union_past(mesh: &Mesh, body: &Mesh, plane: Plane) -> Option<Mesh> {
+    let cut = Cut::of(mesh, plane);
     let end = Mesh {
         vertices: cut.vertices.clone(),
         triangles: [cut.end.as_slice(), &cut.lid()?].concat(),
@@ -43,40 +51,105 @@ pub(crate) fn union_at_end(mesh: &Mesh, body: &Mesh) -> Option<Mesh> {
         .union(&Kernel::import(body, "the joined body").ok()?)
         .ok()?
         .mesh();
-    // A pocket sealed under the body would be a second shell: the whole is unioned then.
+    // A pocket sealed under the body would be a second shell, as would a piece of the
+    // end the body does not meet: the whole is unioned then.
     if crate::check::shell_bounds(&joined).len() != 1 {
         return None;
     }
     cut.put_back(&joined)
 }
 
-/// The plane: a unit axis pointing to `body` and the offset along it, clear of `body`
-/// by [`CLEAR_MM`] and of every vertex of `mesh` by [`OFF_MM`]; None where it would miss
-/// `mesh`.
-fn cutting_plane(mesh: &Mesh, body: &Mesh) -> Option<(DVec3, f64)> {
+/// A plane across a mesh: its unit normal (toward the body), where along it, and two
+/// unit axes in it, for the lid's triangulation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Plane {
+    dir: DVec3,
+    at: f64,
+    u: DVec3,
+    v: DVec3,
+}
+
+impl Plane {
+    /// A point on the plane in its own two coordinates.
+    fn flat(&self, p: DVec3) -> DVec2 {
+        DVec2::new(p.dot(self.u), p.dot(self.v))
+    }
+
+    /// A point on the plane, as its triangulation holds it, to look it up by.
+    fn key(&self, p: DVec3) -> (u64, u64) {
+        bits(pt(self.flat(p)))
+    }
+}
+
+/// How far the planes tried are tilted from the axis toward the body, each way about
+/// each of the two other axes, degrees.
+const TILTS_DEG: [f64; 5] = [0.0, -20.0, 20.0, -40.0, 40.0];
+
+/// The planes to cut `mesh` by, best first: each clear of `body` by [`CLEAR_MM`] and of
+/// every vertex of `mesh` by [`OFF_MM`], with some of `mesh` past it; the one across the
+/// axis from `mesh`'s middle to `body`'s, and tilted from it ([`TILTS_DEG`]), the one
+/// leaving the fewest of `mesh`'s vertices past it first (the kernel's time goes with
+/// them: a crescent pendant's bail met 8,000 triangles past the plane across its axis).
+/// None where no plane has any of `mesh` past it.
+fn cutting_planes(mesh: &Mesh, body: &Mesh) -> Option<Vec<Plane>> {
     let (lo, hi) = mesh.bounds()?;
     let (blo, bhi) = body.bounds()?;
     let toward = (blo + bhi - lo - hi) / 2.0;
     let a = toward.abs();
-    let axis = if a.x >= a.y && a.x >= a.z {
-        DVec3::X
+    let (axis, u, v) = if a.x >= a.y && a.x >= a.z {
+        (DVec3::X, DVec3::Y, DVec3::Z)
     } else if a.y >= a.z {
-        DVec3::Y
+        (DVec3::Y, DVec3::Z, DVec3::X)
     } else {
-        DVec3::Z
+        (DVec3::Z, DVec3::X, DVec3::Y)
     };
     let dir = axis * toward.dot(axis).signum();
+    let mut planes: Vec<(usize, Plane)> = TILTS_DEG
+        .iter()
+        .flat_map(|&s| TILTS_DEG.iter().map(move |&t| (s, t)))
+        .filter_map(|(s, t)| {
+            let n = (dir + s.to_radians().tan() * u + t.to_radians().tan() * v).normalize();
+            // The plane's own axes: exactly the other two for the untilted plane.
+            let (pu, pv) = if s == 0.0 && t == 0.0 {
+                (u, v)
+            } else {
+                let pu = (u - n * u.dot(n)).normalize();
+                (pu, n.cross(pu))
+            };
+            plane_short_of(mesh, body, n).map(|(past, at)| {
+                (
+                    past,
+                    Plane {
+                        dir: n,
+                        at,
+                        u: pu,
+                        v: pv,
+                    },
+                )
+            })
+        })
+        .collect();
+    // The fewest past first; of as many, the least tilted (the order tried).
+    planes.sort_by_key(|&(past, _)| past);
+    let planes: Vec<Plane> = planes.into_iter().map(|(_, p)| p).take(2).collect();
+    (!planes.is_empty()).then_some(planes)
+}
+
+/// Where along the unit normal `n` a plane clear of `body` by [`CLEAR_MM`] and of every
+/// vertex of `mesh` by [`OFF_MM`] lies, and how many of `mesh`'s vertices lie past it;
+/// None where none does, or all do.
+fn plane_short_of(mesh: &Mesh, body: &Mesh, n: DVec3) -> Option<(usize, f64)> {
     let nearest = body
         .vertices
         .iter()
-        .map(|v| v.dot(dir))
+        .map(|v| v.dot(n))
         .fold(f64::INFINITY, f64::min);
-    let along: Vec<f64> = mesh.vertices.iter().map(|v| v.dot(dir)).collect();
+    let along: Vec<f64> = mesh.vertices.iter().map(|v| v.dot(n)).collect();
     let mut at = nearest - CLEAR_MM;
     for _ in 0..64 {
         if !along.iter().any(|&d| (d - at).abs() < OFF_MM) {
             let past = along.iter().filter(|&&d| d > at).count();
-            return (past > 0 && past < along.len()).then_some((dir, at));
+            return (past > 0 && past < along.len()).then_some((past, at));
         }
         at -= 3.0 * OFF_MM;
     }
@@ -95,22 +168,24 @@ struct Cut {
     rim: Vec<(u32, u32)>,
     /// Each crossing point by its position in the plane's two other coordinates.
     on_plane: HashMap<(u64, u64), u32>,
-    /// The axis the plane is across, and where along it.
-    dir: DVec3,
-    at: f64,
+    /// The plane.
+    plane: Plane,
 }
 
 impl Cut {
-    fn of(mesh: &Mesh, dir: DVec3, at: f64) -> Cut {
-        let d: Vec<f64> = mesh.vertices.iter().map(|v| v.dot(dir) - at).collect();
+    fn of(mesh: &Mesh, plane: Plane) -> Cut {
+        let d: Vec<f64> = mesh
+            .vertices
+            .iter()
+            .map(|v| v.dot(plane.dir) - plane.at)
+            .collect();
         let mut cut = Cut {
             vertices: mesh.vertices.clone(),
             end: Vec::new(),
             rest: Vec::new(),
             rim: Vec::new(),
             on_plane: HashMap::default(),
-            dir,
-            at,
+            plane,
         };
         let mut crossings: HashMap<(u32, u32), u32> = HashMap::default();
         let mut crossing = |cut: &mut Cut, a: u32, b: u32| -> u32 {
@@ -121,7 +196,7 @@ impl Cut {
                 let x = p + (q - p) * (dp / (dp - dq));
                 cut.vertices.push(x);
                 let i = cut.vertices.len() as u32 - 1;
-                cut.on_plane.insert(key(dir, x), i);
+                cut.on_plane.insert(plane.key(x), i);
                 i
             })
         };
@@ -171,7 +246,7 @@ impl Cut {
         }
         let flat: Vec<_> = points
             .iter()
-            .map(|&v| pt(flat(self.dir, self.vertices[v as usize])))
+            .map(|&v| pt(self.plane.flat(self.vertices[v as usize])))
             .collect();
         let mut conflicts = 0usize;
         let cdt = Cdt::try_bulk_load_cdt(flat, edges, |_| conflicts += 1).ok()?;
@@ -193,7 +268,7 @@ impl Cut {
                 *slot = *self.on_plane.get(&bits(v.position()))?;
             }
             let [a, b, c] = t.map(|i| self.vertices[i as usize]);
-            if (b - a).cross(c - a).dot(self.dir) > 0.0 {
+            if (b - a).cross(c - a).dot(self.plane.dir) > 0.0 {
                 t.swap(1, 2);
             }
             lid.push(t);
@@ -205,8 +280,8 @@ impl Cut {
     /// triangles dropped, every vertex of `joined` on the plane taken as the crossing
     /// point there. None where one is not a crossing point.
     fn put_back(self, joined: &Mesh) -> Option<Mesh> {
-        let (dir, at) = (self.dir, self.at);
-        let on = |p: DVec3| (p.dot(dir) - at).abs() < ON_MM;
+        let plane = self.plane;
+        let on = |p: DVec3| (p.dot(plane.dir) - plane.at).abs() < ON_MM;
         let mut vertices = self.vertices;
         let mut at_index = vec![u32::MAX; joined.vertices.len()];
         let mut triangles = self.rest;
@@ -219,7 +294,7 @@ impl Cut {
                 if at_index[i as usize] == u32::MAX {
                     let p = joined.vertices[i as usize];
                     at_index[i as usize] = if on(p) {
-                        *self.on_plane.get(&key(dir, p))?
+                        *self.on_plane.get(&plane.key(p))?
                     } else {
                         vertices.push(p);
                         vertices.len() as u32 - 1
@@ -237,22 +312,6 @@ impl Cut {
             .compacted(),
         )
     }
-}
-
-/// A point on the plane across `dir` (an axis) in its two other coordinates.
-fn flat(dir: DVec3, p: DVec3) -> DVec2 {
-    if dir.x != 0.0 {
-        DVec2::new(p.y, p.z)
-    } else if dir.y != 0.0 {
-        DVec2::new(p.z, p.x)
-    } else {
-        DVec2::new(p.x, p.y)
-    }
-}
-
-/// A point on the plane across `dir`, as its triangulation holds it, to look it up by.
-fn key(dir: DVec3, p: DVec3) -> (u64, u64) {
-    bits(pt(flat(dir, p)))
 }
 
 /// A point of the lid's triangulation, to look it up by.
@@ -306,8 +365,8 @@ mod tests {
         let (block, _) = block_and_loop();
         let tol = Tolerance::new(0.01).unwrap();
         let ring = torus(DVec3::new(0.0, 0.0, 4.1 + 2.5), DVec3::X, 2.0, 0.5, tol);
-        let (dir, at) = cutting_plane(&block, &ring).unwrap();
-        assert_eq!(dir, DVec3::Z);
+        let (past, at) = plane_short_of(&block, &ring, DVec3::Z).unwrap();
+        assert_eq!(past, 4);
         let lowest = ring
             .vertices
             .iter()
@@ -315,8 +374,54 @@ mod tests {
             .fold(f64::INFINITY, f64::min);
         assert!(at < lowest - CLEAR_MM + 1e-12);
         assert!(block.vertices.iter().all(|v| (v.z - at).abs() >= OFF_MM));
-        // Nothing of the block is past a plane above it: the caller unions the whole.
+        // Nothing of the block is past the plane across the axis under a loop above it;
+        // past a tilted one, a corner the loop does not meet (two shells): the caller
+        // unions the whole.
         let above = torus(DVec3::new(0.0, 0.0, 9.0), DVec3::X, 2.0, 0.5, tol);
-        assert!(cutting_plane(&block, &above).is_none());
+        assert!(plane_short_of(&block, &above, DVec3::Z).is_none());
+        assert!(union_at_end(&block, &above).is_none());
+    }
+
+    /// A block with a tower at one corner as tall as the loop's foot, and the loop.
+    fn block_with_a_tower() -> (Mesh, Mesh) {
+        let (block, ring) = block_and_loop();
+        let tower = cuboid(DVec3::new(3.5, -4.0, 2.0), DVec3::new(5.0, -2.5, 5.8));
+        let both = Kernel::import(&block, "block")
+            .unwrap()
+            .union(&Kernel::import(&tower, "tower").unwrap())
+            .unwrap()
+            .mesh();
+        (both, ring)
+    }
+
+    #[test]
+    fn a_plane_tilted_off_a_tower_the_loop_does_not_meet_leaves_it_out() {
+        let (mesh, ring) = block_with_a_tower();
+        // Across the axis, the tower's top is past the plane with the block's; tilted,
+        // the fewest of the mesh's corners are: not the tower's.
+        let (across, _) = plane_short_of(&mesh, &ring, DVec3::Z).unwrap();
+        let best = cutting_planes(&mesh, &ring).unwrap()[0];
+        let past = |p: &Plane| mesh.vertices.iter().filter(|v| v.dot(p.dir) > p.at).count();
+        assert!(past(&best) < across, "{} of {across}", past(&best));
+        assert!(best.dir.z < 1.0 && best.dir.z > 0.7, "{}", best.dir);
+        assert!(mesh
+            .vertices
+            .iter()
+            .filter(|v| v.z > 5.0)
+            .all(|v| v.dot(best.dir) < best.at));
+        // The plane's own axes are unit and square to it and to each other.
+        for (a, b) in [(best.u, best.dir), (best.v, best.dir), (best.u, best.v)] {
+            assert!(a.dot(b).abs() < 1e-12 && (a.length() - 1.0).abs() < 1e-12);
+        }
+        let at_end = union_at_end(&mesh, &ring).expect("joined past the tilted plane");
+        let c = crate::check::check(&at_end);
+        assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+        let whole = Kernel::import(&mesh, "block")
+            .unwrap()
+            .union(&Kernel::import(&ring, "loop").unwrap())
+            .unwrap()
+            .mesh();
+        let (a, b) = (at_end.volume(), whole.volume());
+        assert!((a - b).abs() < 1e-9 * b, "{a} against {b}");
     }
 }
