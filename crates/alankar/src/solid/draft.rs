@@ -188,7 +188,7 @@ pub(super) fn follow(
         // Each new triangle tested, in order, so the splits are the same however many
         // threads run: its split point and the height there where it strays.
         let middles = &middles;
-        let tests: Vec<([u32; 3], Option<(DVec2, f64)>)> = untested
+        let tests: Vec<Tested> = untested
             .par_iter()
             .with_min_len(64)
             .map(|t| {
@@ -245,6 +245,10 @@ pub(super) fn follow(
         }
     }
 }
+
+/// A triangle tested by [`follow`]: its corners in order, and where it strays from the
+/// height the point it is split at and the height there.
+type Tested = ([u32; 3], Option<(DVec2, f64)>);
 
 /// Which faces of `cdt` (by index) lie inside its region (`region`, the shape it
 /// triangulates): found by the triangulation's own edges, not by a point test (a sliver
