@@ -344,21 +344,34 @@ impl Pendant {
         key
     }
 
+    /// The dome's curvature radius at its crown, mm: about R²/2d (R the radius of a
+    /// star-shaped outline's box, or a pillow's deepest depth; d the dome), 1 m at most.
+    fn crown_curvature_radius(&self) -> f64 {
+        let (lo, hi) = self.bounds();
+        let r = self.pole.map_or(0.5 * (hi - lo).max_element(), |(_, r)| r);
+        if self.dome_mm > 0.0 {
+            (r * r / (2.0 * self.dome_mm)).min(1e3)
+        } else {
+            1e3
+        }
+    }
+
     /// The face triangulated ([`Pendant::face`], made afresh).
     fn triangulate_face(&self, tol: Tolerance) -> Result<Face, SolidError> {
         let (lo, hi) = self.bounds();
         let span = (hi - lo).max_element();
-        // The dome's curvature radius is about R²/2d at its crown (R the inscribed radius
-        // for a distance dome).
-        let crown = self.surface().min_curvature_radius();
-        let max_edge = tol.max_edge_on_curvature(crown).min(span / 8.0);
+        let max_edge = tol
+            .max_edge_on_curvature(self.crown_curvature_radius())
+            .min(span / 8.0);
         let shape = vec![self.outline.points.clone()];
         // The dome's height turns a crease along the ray through every corner of the
         // outline (its radial measure turns a corner there): followed to the tolerance,
         // or a motif's foot, sunk a little into the true face, floats over the facets'
         // chord across it.
-        let field = self.field();
-        let (face, cdt) = triangulate_following(&shape, max_edge, tol.mm(), |p| field.height(p))?;
+        let (face, cdt) = triangulate_following(&shape, max_edge, tol.mm(), || {
+            let field = self.field();
+            move |p| field.height(p)
+        })?;
         Ok(Face {
             points: face.points,
             triangles: face.triangles,
@@ -626,15 +639,7 @@ impl Surface for DomeFace {
     }
 
     fn min_curvature_radius(&self) -> f64 {
-        let r = self
-            .pendant
-            .pole
-            .map_or(0.5 * self.size.max_element(), |(_, r)| r);
-        if self.pendant.dome_mm > 0.0 {
-            (r * r / (2.0 * self.pendant.dome_mm)).min(1e3)
-        } else {
-            1e3
-        }
+        self.pendant.crown_curvature_radius()
     }
 
     fn through_point(&self, uv: DVec2, h: f64) -> DVec3 {

@@ -315,13 +315,16 @@ pub(super) fn parity_fill(cdt: &Cdt, outline: impl Fn(usize) -> bool) -> Vec<boo
 /// linear on every triangle ([`follow`]): for a face whose height turns a crease that
 /// edges on the curvature alone would cut across. Its points, triangles and each point's
 /// height, and the triangulation (its outline a constraint, its points in their order).
-pub(crate) fn triangulate_following(
+/// The height is made (`height`, a table of a pillow's depth) while the shape is first
+/// triangulated, which needs only its outline.
+pub(crate) fn triangulate_following<H: Fn(DVec2) -> f64 + Sync + Send>(
     shape: &Shape,
     max_edge: f64,
     tol: f64,
-    height: impl Fn(DVec2) -> f64 + Sync,
+    height: impl FnOnce() -> H + Send,
 ) -> Result<(Drafted, Cdt), SolidError> {
-    let (cdt, _) = refined(shape, max_edge, false)?;
+    let (triangulated, height) = rayon::join(|| refined(shape, max_edge, false), height);
+    let (cdt, _) = triangulated?;
     follow(
         cdt,
         shape,

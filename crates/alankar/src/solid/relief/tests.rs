@@ -189,7 +189,7 @@ fn a_face_with_creases_is_followed_to_the_tolerance() {
             z,
         },
         cdt,
-    ) = triangulate_following(&shape, 1.0, tol, height).unwrap();
+    ) = triangulate_following(&shape, 1.0, tol, || height).unwrap();
     assert!(worst(&points, &tris) <= tol, "{}", worst(&points, &tris));
     // Each point's height given, the triangulation's vertices the points in order.
     assert!(points.iter().zip(&z).all(|(&p, &h)| h == height(p)));
