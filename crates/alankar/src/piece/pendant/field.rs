@@ -241,11 +241,15 @@ impl Table {
             .map(|k| {
                 let p = lo + step * DVec2::new((k % nx) as f64, (k / nx) as f64);
                 inside.contains(p).then(|| {
-                    let clear = (0..edges.len()).all(|k| {
-                        let (a, b) = edges.edge(k);
-                        distance_to_segment(p, a, b) >= margin
-                    });
-                    (depth(edges, p, true), clear)
+                    let (d, slope) = depth(edges, p, true);
+                    // The outline lies at least depth/(2√2) from a point inside it
+                    // ([`distance_at_least`]): only a point near it is measured.
+                    let clear = distance_at_least(d) >= margin
+                        || (0..edges.len()).all(|k| {
+                            let (a, b) = edges.edge(k);
+                            distance_to_segment(p, a, b) >= margin
+                        });
+                    ((d, slope), clear)
                 })
             })
             .collect();
@@ -376,6 +380,15 @@ fn radius_at(corners: &[(f64, DVec2)], theta: f64) -> f64 {
             super::ray_meets(dir, corners[i].1, corners[(i + 1) % n].1)
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+/// The least distance from a point inside an outline to the outline, given the point's
+/// [`depth`] there: depth/(2√2). Every point of the outline lies at least δ from the
+/// point (δ its distance to the outline), and the outline runs from its nearest point
+/// both ways at least δ before it is 2δ away (or winds round the point within 2δ, over
+/// a length of at least 2πδ): F ≥ 2δ/(2δ)³ = 1/(4δ²), and the depth √(2/F) ≤ 2√2·δ.
+fn distance_at_least(depth: f64) -> f64 {
+    depth / (2.0 * std::f64::consts::SQRT_2)
 }
 
 /// How many edges the depth's sum takes at a time: each run's terms are found side by
@@ -634,6 +647,48 @@ mod tests {
             .unwrap()
             .outline(crate::geom::Tolerance::default())
             .points
+    }
+
+    #[test]
+    fn a_point_inside_lies_at_least_its_depth_over_two_root_two_from_the_outline() {
+        for name in ["chand", "khanch-koyali", "keri", "heart"] {
+            let spec = crate::units::UnitSpec::new(name, 30.0);
+            let q = crate::units::profile(&spec)
+                .unwrap()
+                .outline(crate::geom::Tolerance::default())
+                .points;
+            let edges = Edges::of(&q);
+            let inside = Inside::new(std::slice::from_ref(&q));
+            let (lo, hi) = (0..edges.len()).map(|k| edges.edge(k).0).fold(
+                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                |(l, h), e| (l.min(e), h.max(e)),
+            );
+            let (mut tried, mut tightest) = (0, f64::INFINITY);
+            let n = 80;
+            for c in 0..n * n {
+                let s = DVec2::new((c % n) as f64 + 0.5, (c / n) as f64 + 0.5) / n as f64;
+                let p = lo + (hi - lo) * s;
+                if !inside.contains(p) {
+                    continue;
+                }
+                let distance = (0..edges.len())
+                    .map(|k| {
+                        let (a, b) = edges.edge(k);
+                        distance_to_segment(p, a, b)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                let bound = distance_at_least(depth(&edges, p, false).0);
+                assert!(bound <= distance, "{name} at {p}: {bound} > {distance}");
+                tried += 1;
+                tightest = tightest.min(distance / bound);
+            }
+            // The bound is a bound, not far off: the depth is near the distance by a
+            // straight stretch.
+            assert!(
+                tried > 1000 && tightest < 3.5,
+                "{name}: {tried}, {tightest}"
+            );
+        }
     }
 
     #[test]
