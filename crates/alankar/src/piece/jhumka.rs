@@ -572,12 +572,18 @@ impl Surface for BellFace {
     }
 
     fn partials(&self, uv: DVec2) -> (DVec3, DVec3) {
+        // Central differences of the point; round the axis the profile's point is the
+        // same either side (only the angle moves), up it the angle is (each found once).
         let h = 1e-6;
+        let at = |p: DVec2, (s, c): (f64, f64)| DVec3::new(p.x * c, p.x * s, p.y);
+        let p = self.spline.at(self.t(uv.y));
         let du =
-            (self.point(uv + DVec2::new(h, 0.0)) - self.point(uv - DVec2::new(h, 0.0))) / (2.0 * h);
+            (at(p, (TAU * (uv.x + h)).sin_cos()) - at(p, (TAU * (uv.x - h)).sin_cos())) / (2.0 * h);
         let lo = (uv.y - h).max(0.0);
         let hi = (uv.y + h).min(1.0);
-        let dv = (self.point(DVec2::new(uv.x, hi)) - self.point(DVec2::new(uv.x, lo))) / (hi - lo);
+        let turn = (TAU * uv.x).sin_cos();
+        let dv = (at(self.spline.at(self.t(hi)), turn) - at(self.spline.at(self.t(lo)), turn))
+            / (hi - lo);
         (du, dv)
     }
 
