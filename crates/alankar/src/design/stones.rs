@@ -57,6 +57,8 @@ pub struct SettingFile {
     pub prongs: Option<i64>,
     /// Prongs: each one's diameter, mm.
     pub prong_mm: Option<f64>,
+    /// Prongs: `"round"` tips or `"claw"`s.
+    pub tip: Option<String>,
 }
 
 /// The settings a design may name; the others issue 25 lists are not built yet.
@@ -180,6 +182,20 @@ fn setting_of(
     only("wall_mm", sf.wall_mm.is_some(), "bezel,kundan")?;
     only("prongs", sf.prongs.is_some(), "prongs")?;
     only("prong_mm", sf.prong_mm.is_some(), "prongs")?;
+    only("tip", sf.tip.is_some(), "prongs")?;
+    if let Some(t) = &sf.tip {
+        setting.tip = match t.as_str() {
+            "round" => stone::Tip::Round,
+            "claw" => stone::Tip::Claw,
+            other => {
+                return Err(c.bad(
+                    &format!("{prefix}.setting.tip"),
+                    format!("{other:?}"),
+                    "allowed: \"round\" (a ball as thick as the prong) or \"claw\" (tapering to a point on the crown)",
+                ))
+            }
+        };
+    }
     for (k, v) in [
         ("wall_mm", sf.wall_mm),
         ("over_mm", sf.over_mm),

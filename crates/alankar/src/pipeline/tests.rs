@@ -314,6 +314,14 @@ fn bad_stones_in_a_design_are_refused_naming_the_key_the_value_and_what_is_allow
             "pattern[0].setting.prongs = given: a bezel setting takes no prongs",
         ),
         (
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"bezel\", tip = \"claw\" }",
+            "pattern[0].setting.tip = given: a bezel setting takes no tip",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"prongs\", tip = \"hook\" }",
+            "pattern[0].setting.tip = \"hook\": allowed: \"round\" (a ball as thick as the prong) or \"claw\"",
+        ),
+        (
             "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"bezel\", wall_mm = 9 }",
             "pattern[0].setting.wall_mm = 9: the collar's wall, mm, from 0.3 to 3",
         ),

@@ -25,7 +25,7 @@ mod setting;
 use facets::Builder;
 pub use girdle::Shape;
 pub use material::{carats, material, Material, CARAT_G, DENSITY_RANGE, MATERIALS};
-pub use setting::{Back, Kind, Set, SetBodies, Setting, SETTING_PARAMETERS};
+pub use setting::{Back, Kind, Set, SetBodies, Setting, Tip, SETTING_PARAMETERS};
 
 /// How a stone is faceted above and below its girdle.
 #[derive(Clone, Copy, Debug, PartialEq)]

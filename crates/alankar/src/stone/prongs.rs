@@ -1,6 +1,6 @@
 //! A prong setting's metal, in the stone's frame: round wires standing up round the
-//! girdle from below the face, each leaning in over the crown to a round tip, and a
-//! gallery ring under the girdle joining them. The seat (the stone grown by the
+//! girdle from below the face, each leaning in over the crown to a round tip or tapering
+//! to a claw's, and a gallery ring under the girdle joining them. The seat (the stone grown by the
 //! clearance) is cut from them after, so each prong takes the girdle's and the crown's
 //! shape where it holds the stone: its bearing and its contact.
 
@@ -8,7 +8,7 @@ use std::f64::consts::TAU;
 
 use glam::{DVec2, DVec3};
 
-use super::{Set, Stone};
+use super::{Set, Stone, Tip};
 use crate::geom::Tolerance;
 use crate::mesh::Mesh;
 
@@ -40,8 +40,15 @@ fn on_girdle(ring: &[DVec2], angle: f64) -> DVec2 {
     d * best.unwrap_or(0.0)
 }
 
-/// The metal of `set`'s prongs, its wires reaching `sink_mm` below the face.
-pub(super) fn metal(set: &Set, ring: &[DVec2], sink_mm: f64, tol: Tolerance) -> Vec<Mesh> {
+/// The metal of `set`'s prongs, its wires reaching `sink_mm` below the face; `seat` the
+/// stone grown by the clearance (cut from them after), which a claw lies on.
+pub(super) fn metal(
+    set: &Set,
+    ring: &[DVec2],
+    seat: &Mesh,
+    sink_mm: f64,
+    tol: Tolerance,
+) -> Vec<Mesh> {
     let st: &Stone = &set.stone;
     let s = &set.setting;
     let r = 0.5 * s.prong_mm;
@@ -57,11 +64,28 @@ pub(super) fn metal(set: &Set, ring: &[DVec2], sink_mm: f64, tol: Tolerance) -> 
         // the crown to its tip, a third of the crown up and as far in as it is thick.
         let foot = (edge + out_dir * (c + 0.5 * r)).extend(face - sink_mm);
         let knee = (edge + out_dir * (c + 0.5 * r)).extend(half);
-        let tip = (edge - out_dir * (0.6 * r)).extend(half + s.over_mm);
-        out.push(rod(foot, knee, r, tol));
-        out.push(rod(knee, tip, r, tol));
+        let (tip, tip_r) = match s.tip {
+            Tip::Round => ((edge - out_dir * (0.6 * r)).extend(half + s.over_mm), r),
+            // A claw reaches further in over the crown than a ball does (a wire's
+            // thickness past the girdle, half the way to the table at most), its point a
+            // third of the wire thick lying half sunk in the seat there (the seat cut
+            // from it, it bears on the crown along its underside).
+            Tip::Claw => {
+                let rt = CLAW_POINT * r;
+                let table = match st.cut.style {
+                    super::Style::Brilliant | super::Style::Step => st.proportions.table,
+                    _ => 0.0,
+                };
+                let to_table = edge.length() * (1.0 - table.clamp(0.0, 1.0));
+                let at = edge - out_dir * (2.0 * r).min(0.5 * to_table);
+                let z = top_of(seat, at).unwrap_or(half + s.over_mm);
+                (at.extend(z + 0.5 * rt), rt)
+            }
+        };
+        out.push(rod(foot, knee, r, r, tol));
+        out.push(rod(knee, tip, r, tip_r, tol));
         out.push(ball(knee, r, tol));
-        out.push(ball(tip, r, tol));
+        out.push(ball(tip, tip_r, tol));
     }
     // The gallery: a band round the girdle, clear of it by the clearance, a third of the
     // way down the pavilion, as deep as a prong is thick.
@@ -74,20 +98,45 @@ pub(super) fn metal(set: &Set, ring: &[DVec2], sink_mm: f64, tol: Tolerance) -> 
     out
 }
 
-/// A closed round rod from `a` to `b` of radius `r`, faceted to `tol`, its ends flat.
-fn rod(a: DVec3, b: DVec3, r: f64, tol: Tolerance) -> Mesh {
-    let n = tol.arc_segments(r, TAU).max(12);
+/// A claw's point's radius over the wire's.
+const CLAW_POINT: f64 = 1.0 / 3.0;
+
+/// The highest point of `mesh` straight over `p` (seen from above), if any.
+pub(super) fn top_of(mesh: &Mesh, p: DVec2) -> Option<f64> {
+    mesh.triangles
+        .iter()
+        .filter_map(|t| {
+            let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
+            let (a2, b2, c2) = (a.truncate(), b.truncate(), c.truncate());
+            let det = (b2 - a2).perp_dot(c2 - a2);
+            if det.abs() < 1e-15 {
+                return None;
+            }
+            let wb = (p - a2).perp_dot(c2 - a2) / det;
+            let wc = (b2 - a2).perp_dot(p - a2) / det;
+            (wb >= 0.0 && wc >= 0.0 && wb + wc <= 1.0)
+                .then_some(a.z + wb * (b.z - a.z) + wc * (c.z - a.z))
+        })
+        .fold(None, |best: Option<f64>, z| {
+            Some(best.map_or(z, |b| b.max(z)))
+        })
+}
+
+/// A closed round rod from `a` (radius `ra`) to `b` (radius `rb`), faceted to `tol`, its
+/// ends flat.
+fn rod(a: DVec3, b: DVec3, ra: f64, rb: f64, tol: Tolerance) -> Mesh {
+    let n = tol.arc_segments(ra.max(rb), TAU).max(12);
     let axis = (b - a).normalize();
     let u = axis.any_orthonormal_vector();
     let v = axis.cross(u);
     let round: Vec<DVec3> = (0..n)
         .map(|i| {
             let t = TAU * i as f64 / n as f64;
-            r * (t.cos() * u + t.sin() * v)
+            t.cos() * u + t.sin() * v
         })
         .collect();
-    let lower: Vec<DVec3> = round.iter().map(|&q| a + q).collect();
-    let upper: Vec<DVec3> = round.iter().map(|&q| b + q).collect();
+    let lower: Vec<DVec3> = round.iter().map(|&q| a + ra * q).collect();
+    let upper: Vec<DVec3> = round.iter().map(|&q| b + rb * q).collect();
     super::setting::capped(a, &lower, b, &upper)
 }
 

@@ -21,9 +21,30 @@ pub enum Kind {
     /// A kundan's cup: a collar following the stone's outline, closed behind it, a foil's
     /// gap round it, its lip pressed up over the stone's bevel.
     Kundan,
-    /// Round wires standing round the girdle, leaning in over the crown to round tips, a
-    /// gallery ring under the girdle joining them.
+    /// Round wires standing round the girdle, leaning in over the crown to their tips
+    /// ([`Tip`]), a gallery ring under the girdle joining them.
     Prongs,
+}
+
+/// How a prong ends over the crown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tip {
+    /// A ball as thick as the wire.
+    Round,
+    /// A claw: the wire tapering from where it bends in to a point a third of its
+    /// thickness, reaching further in and lying lower on the crown (it shows less metal
+    /// over the stone; the setter presses it down).
+    Claw,
+}
+
+impl Tip {
+    /// Its name in a design file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Tip::Round => "round",
+            Tip::Claw => "claw",
+        }
+    }
 }
 
 impl Kind {
@@ -65,6 +86,8 @@ pub struct Setting {
     pub prongs: usize,
     /// A prong's diameter, mm.
     pub prong_mm: f64,
+    /// How a prong ends (round but for prongs given claws).
+    pub tip: Tip,
 }
 
 /// The keys a setting takes, with their ranges: (key, low, high, what).
@@ -108,6 +131,7 @@ impl Setting {
             back: if flat { Back::Closed } else { Back::Open },
             prongs: 0,
             prong_mm: 0.0,
+            tip: Tip::Round,
         }
     }
 
@@ -125,6 +149,7 @@ impl Setting {
             back: Back::Open,
             prongs: 4,
             prong_mm: (0.125 * stone.width_mm.min(stone.length_mm)).clamp(0.5, 1.6),
+            tip: Tip::Round,
         }
     }
 
@@ -149,6 +174,7 @@ impl Setting {
             back: Back::Closed,
             prongs: 0,
             prong_mm: 0.0,
+            tip: Tip::Round,
         }
     }
 
@@ -350,7 +376,10 @@ impl Set {
         // Prongs hold the stone over its crown: no opening over the girdle, the seat alone
         // cut from them, their tips taking the crown's shape.
         let (metal, mut cut) = match set.kind {
-            Kind::Prongs => (super::prongs::metal(self, &g, sink_mm, tol), vec![seat]),
+            Kind::Prongs => (
+                super::prongs::metal(self, &g, &seat, sink_mm, tol),
+                vec![seat],
+            ),
             _ => {
                 let collar = prism(&grown(&g, c + set.wall_mm, tol), face - sink_mm, top);
                 (vec![collar], vec![seat, prism(&opening, low, top + 1.0)])
@@ -526,6 +555,74 @@ mod tests {
                 "{cut}: the tips stand {} not {tips}",
                 hi.z
             );
+        }
+    }
+
+    #[test]
+    fn claws_reach_further_over_the_crown_lower_than_round_tips_and_hold_the_stone_clear() {
+        // Measured: a 6 mm round's claws reach 0.27 mm further in than balls and stand
+        // 0.32 mm over the stone under them where balls stand 0.62 (a cabochon's 0.58
+        // further in, 0.48 against 0.98).
+        let tol = Tolerance::new(0.01).unwrap();
+        for cut in ["round", "oval", "cushion", "cabochon"] {
+            let stone = Stone::new(cut, 6.0, None).unwrap();
+            let round = Set {
+                setting: Setting::prongs(&stone),
+                stone: stone.clone(),
+            };
+            let claw = Set {
+                setting: Setting {
+                    tip: Tip::Claw,
+                    ..round.setting
+                },
+                stone,
+            };
+            let (rb, cb) = (
+                round.bodies(0.3, 3.0, tol).unwrap(),
+                claw.bodies(0.3, 3.0, tol).unwrap(),
+            );
+            let (r, c) = (held(&rb, cut), held(&cb, cut));
+            // How near the stone's axis the metal reaches over the girdle's top, and how
+            // far its highest point stands over the stone under it.
+            let girdle = 0.5 * round.stone.girdle_mm();
+            let reach = |m: &Mesh, b: &SetBodies| {
+                let over: Vec<DVec3> = m
+                    .vertices
+                    .iter()
+                    .copied()
+                    .filter(|v| v.z > girdle)
+                    .collect();
+                let inmost = over
+                    .iter()
+                    .map(|v| v.truncate().length())
+                    .fold(f64::INFINITY, f64::min);
+                // Over the stone: its metal's height over the stone's top under it.
+                let stands = over
+                    .iter()
+                    .filter_map(|v| {
+                        super::super::prongs::top_of(&b.stone, v.truncate()).map(|u| v.z - u)
+                    })
+                    .fold(f64::NEG_INFINITY, f64::max);
+                (inmost, stands)
+            };
+            let ((r_in, r_over), (c_in, c_over)) = (reach(&r, &rb), reach(&c, &cb));
+            let wire = round.setting.prong_mm;
+            assert!(
+                c_in < r_in - 0.25 * wire,
+                "{cut}: a claw reaches {c_in}, a ball {r_in}"
+            );
+            assert!(
+                c_over < 0.6 * r_over,
+                "{cut}: a claw stands {c_over} over the stone, a ball {r_over}"
+            );
+            // The claws bear on the crown: metal over the girdle's plane.
+            let over = |m: &Mesh| {
+                m.triangles
+                    .iter()
+                    .filter(|t| t.iter().all(|&i| m.vertices[i as usize].z > girdle))
+                    .count()
+            };
+            assert!(over(&c) > 0, "{cut}: the claws bear on the crown");
         }
     }
 
