@@ -341,12 +341,7 @@ mod tests {
         let c = crate::check::check(&at_end);
         assert!(c.is_valid(), "{}", c.problems());
         assert_eq!(c.shells, 1);
-        let whole = Kernel::import(&block, "block")
-            .unwrap()
-            .union(&Kernel::import(&ring, "loop").unwrap())
-            .unwrap()
-            .mesh();
-        let (a, b) = (at_end.volume(), whole.volume());
+        let (a, b) = (at_end.volume(), whole(&block, &ring).volume());
         assert!((a - b).abs() < 1e-9 * b, "{a} against {b}");
         // The block's own volume and the loop's part above its top, more than the block.
         assert!(a > 320.0 && a < 320.0 + ring.volume());
@@ -386,12 +381,16 @@ mod tests {
     fn block_with_a_tower() -> (Mesh, Mesh) {
         let (block, ring) = block_and_loop();
         let tower = cuboid(DVec3::new(3.5, -4.0, 2.0), DVec3::new(5.0, -2.5, 5.8));
-        let both = Kernel::import(&block, "block")
+        (whole(&block, &tower), ring)
+    }
+
+    /// The whole union of two meshes, by the kernel.
+    fn whole(a: &Mesh, b: &Mesh) -> Mesh {
+        Kernel::import(a, "a")
             .unwrap()
-            .union(&Kernel::import(&tower, "tower").unwrap())
+            .union(&Kernel::import(b, "b").unwrap())
             .unwrap()
-            .mesh();
-        (both, ring)
+            .mesh()
     }
 
     #[test]
@@ -416,12 +415,7 @@ mod tests {
         let at_end = union_at_end(&mesh, &ring).expect("joined past the tilted plane");
         let c = crate::check::check(&at_end);
         assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
-        let whole = Kernel::import(&mesh, "block")
-            .unwrap()
-            .union(&Kernel::import(&ring, "loop").unwrap())
-            .unwrap()
-            .mesh();
-        let (a, b) = (at_end.volume(), whole.volume());
+        let (a, b) = (at_end.volume(), whole(&mesh, &ring).volume());
         assert!((a - b).abs() < 1e-9 * b, "{a} against {b}");
     }
 }
