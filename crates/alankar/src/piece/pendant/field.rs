@@ -222,10 +222,7 @@ struct Table {
 impl Table {
     /// The depth inside the outline of `edges` tabulated.
     fn of(edges: &Edges, inside: &Inside) -> Table {
-        let (lo, hi) = (0..edges.len()).map(|k| edges.edge(k).0).fold(
-            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-            |(l, h), e| (l.min(e), h.max(e)),
-        );
+        let (lo, hi) = edges.bounds();
         let step = (hi - lo).max_element() / TABLE_STEPS;
         let lo = lo - DVec2::splat(step);
         let (nx, ny) = (
@@ -419,9 +416,9 @@ fn depth(edges: &Edges, p: DVec2, slope: bool) -> (f64, DVec2) {
             r: &r[..=len],
         };
         let on_a_line = if slope {
-            run.terms_and_slopes(p, &mut term, &mut gx, &mut gy)
+            run.terms::<true>(p, &mut term, &mut gx, &mut gy)
         } else {
-            run.terms(p, &mut term)
+            run.terms::<false>(p, &mut term, &mut gx, &mut gy)
         };
         if on_a_line {
             return depth_one_by_one(edges, p, slope);
@@ -433,6 +430,12 @@ fn depth(edges: &Edges, p: DVec2, slope: bool) -> (f64, DVec2) {
             }
         }
     }
+    from_sum(f, grad)
+}
+
+/// The depth √(2/F) and its gradient from F and F's gradient (none where F is not
+/// positive: on the outline).
+fn from_sum(f: f64, grad: DVec2) -> (f64, DVec2) {
     if f <= 0.0 {
         return (0.0, DVec2::ZERO);
     }
@@ -486,6 +489,14 @@ impl Edges {
         )
     }
 
+    /// The corners' box.
+    fn bounds(&self) -> (DVec2, DVec2) {
+        (0..self.len()).map(|k| self.edge(k).0).fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(l, h), e| (l.min(e), h.max(e)),
+        )
+    }
+
     /// How many edges.
     fn len(&self) -> usize {
         self.tx.len()
@@ -519,26 +530,10 @@ fn along_and_across(p: DVec2, start: DVec2, end: DVec2, t: DVec2) -> (f64, f64, 
 }
 
 impl Run<'_> {
-    /// Each edge's term of F at `p` into `term`; true (and the terms not to be used)
-    /// where `p` lies on an edge's line, which the closed form divides by.
-    fn terms(&self, p: DVec2, term: &mut [f64; RUN]) -> bool {
-        let mut on_a_line = false;
-        for (k, term) in term.iter_mut().enumerate().take(self.tx.len()) {
-            let t = DVec2::new(self.tx[k], self.ty[k]);
-            let (start, end) = (
-                DVec2::new(self.x[k], self.y[k]),
-                DVec2::new(self.x[k + 1], self.y[k + 1]),
-            );
-            let (x0, x1, signed) = along_and_across(p, start, end, t);
-            let d = signed.abs();
-            on_a_line |= d < 1e-12;
-            *term = tails(x0, x1, self.r[k], self.r[k + 1], d);
-        }
-        on_a_line
-    }
-
-    /// [`Run::terms`] with each term's gradient, its x and y into `gx` and `gy`.
-    fn terms_and_slopes(
+    /// Each edge's term of F at `p` into `term` and, with `SLOPE`, its gradient's x and
+    /// y into `gx` and `gy`; true (and the terms not to be used) where `p` lies on an
+    /// edge's line, which the closed form divides by.
+    fn terms<const SLOPE: bool>(
         &self,
         p: DVec2,
         term: &mut [f64; RUN],
@@ -557,9 +552,11 @@ impl Run<'_> {
             let d = signed.abs();
             on_a_line |= d < 1e-12;
             term[k] = tails(x0, x1, r0, r1, d);
-            let g = tails_slope(x0, x1, r0, r1, signed, t);
-            gx[k] = g.x;
-            gy[k] = g.y;
+            if SLOPE {
+                let g = tails_slope(x0, x1, r0, r1, signed, t);
+                gx[k] = g.x;
+                gy[k] = g.y;
+            }
         }
         on_a_line
     }
@@ -629,11 +626,7 @@ fn depth_one_by_one(edges: &Edges, p: DVec2, slope: bool) -> (f64, DVec2) {
             grad += tails_slope(x0, x1, r0, r1, signed, t);
         }
     }
-    if f <= 0.0 {
-        return (0.0, DVec2::ZERO);
-    }
-    let depth = (2.0 / f).sqrt();
-    (depth, -depth / (2.0 * f) * grad)
+    from_sum(f, grad)
 }
 
 #[cfg(test)]
@@ -659,10 +652,7 @@ mod tests {
                 .points;
             let edges = Edges::of(&q);
             let inside = Inside::new(std::slice::from_ref(&q));
-            let (lo, hi) = (0..edges.len()).map(|k| edges.edge(k).0).fold(
-                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-                |(l, h), e| (l.min(e), h.max(e)),
-            );
+            let (lo, hi) = edges.bounds();
             let (mut tried, mut tightest) = (0, f64::INFINITY);
             let n = 80;
             for c in 0..n * n {
@@ -696,10 +686,7 @@ mod tests {
         let q = chand();
         let edges = Edges::of(&q);
         assert!(edges.len() > 2 * RUN, "{} edges", edges.len());
-        let (lo, hi) = (0..edges.len()).map(|k| edges.edge(k).0).fold(
-            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-            |(l, h), e| (l.min(e), h.max(e)),
-        );
+        let (lo, hi) = edges.bounds();
         let n = 60;
         let grid = (0..n * n).map(|c| {
             let s = DVec2::new((c % n) as f64 + 0.5, (c / n) as f64 + 0.5) / n as f64;
