@@ -189,6 +189,16 @@ pub(crate) fn segment_distance(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
         .min(to(d, a, b))
 }
 
+/// The weights of `b` and `c` at `p` in the triangle (a, b, c): p = a + w_b·(b − a) +
+/// w_c·(c − a). None for a triangle of no area.
+pub(crate) fn barycentric(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> Option<(f64, f64)> {
+    let det = (b - a).perp_dot(c - a);
+    if det == 0.0 {
+        return None;
+    }
+    Some(((p - a).perp_dot(c - a) / det, (b - a).perp_dot(p - a) / det))
+}
+
 /// Distance from `p` to the straight segment `a`–`b`.
 pub fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     let ab = b - a;

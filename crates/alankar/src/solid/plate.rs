@@ -18,6 +18,7 @@ use spade::{ConstrainedDelaunayTriangulation, Point2, PositionInTriangulation, T
 
 use super::band::{label_faces, region_lift, Region, Rise, OUTSIDE};
 use super::relief::Lift;
+use crate::geom::barycentric;
 use crate::mesh::Mesh;
 use crate::surface::{SheetChart, Surface};
 
@@ -523,15 +524,6 @@ fn loaded(points: Vec<Point2<f64>>, edges: Vec<[usize; 2]>) -> Option<Cdt> {
     let mut conflicts = 0usize;
     let cdt = Cdt::try_bulk_load_cdt(points, edges, |_| conflicts += 1).ok()?;
     (conflicts == 0 && cdt.num_vertices() == given).then_some(cdt)
-}
-
-/// The weights of `b` and `c` at `p` in the triangle (a, b, c).
-fn barycentric(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> Option<(f64, f64)> {
-    let det = (b - a).perp_dot(c - a);
-    if det == 0.0 {
-        return None;
-    }
-    Some(((p - a).perp_dot(c - a) / det, (b - a).perp_dot(p - a) / det))
 }
 
 /// The label of the face left of the directed edge (a, b) of `cdt`.

@@ -9,7 +9,7 @@ use std::f64::consts::TAU;
 use glam::{DVec2, DVec3};
 
 use super::{Set, Stone, Tip};
-use crate::geom::Tolerance;
+use crate::geom::{barycentric, Tolerance};
 use crate::mesh::Mesh;
 
 /// Where prong `k` of `n` stands: its ray's angle from +x (the first half a step from +y,
@@ -108,12 +108,11 @@ pub(super) fn top_of(mesh: &Mesh, p: DVec2) -> Option<f64> {
         .filter_map(|t| {
             let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
             let (a2, b2, c2) = (a.truncate(), b.truncate(), c.truncate());
-            let det = (b2 - a2).perp_dot(c2 - a2);
-            if det.abs() < 1e-15 {
+            // A triangle seen edge on from above covers nothing.
+            if (b2 - a2).perp_dot(c2 - a2).abs() < 1e-15 {
                 return None;
             }
-            let wb = (p - a2).perp_dot(c2 - a2) / det;
-            let wc = (b2 - a2).perp_dot(p - a2) / det;
+            let (wb, wc) = barycentric(p, a2, b2, c2)?;
             (wb >= 0.0 && wc >= 0.0 && wb + wc <= 1.0)
                 .then_some(a.z + wb * (b.z - a.z) + wc * (c.z - a.z))
         })
