@@ -85,12 +85,12 @@ impl Plane {
 /// each of the two other axes, degrees.
 const TILTS_DEG: [f64; 5] = [0.0, -20.0, 20.0, -40.0, 40.0];
 
-/// The planes to cut `mesh` by, best first: each clear of `body` by [`CLEAR_MM`] and of
-/// every vertex of `mesh` by [`OFF_MM`], with some of `mesh` past it; the one across the
-/// axis from `mesh`'s middle to `body`'s, and tilted from it ([`TILTS_DEG`]), the one
-/// leaving the fewest of `mesh`'s vertices past it first (the kernel's time goes with
-/// them: a crescent pendant's bail met 8,000 triangles past the plane across its axis).
-/// None where no plane has any of `mesh` past it.
+/// The planes to cut `mesh` by, each clear of `body` by [`CLEAR_MM`] and of every vertex
+/// of `mesh` by [`OFF_MM`], with some of `mesh` past it: of the one across the axis from
+/// `mesh`'s middle to `body`'s and those tilted from it ([`TILTS_DEG`]), the one leaving
+/// the fewest of `mesh`'s vertices past it (the kernel's time goes with them: a crescent
+/// pendant's bail met 8,000 triangles past the plane across its axis), then the one
+/// across the axis if that is another. None where no plane has any of `mesh` past it.
 fn cutting_planes(mesh: &Mesh, body: &Mesh) -> Option<Vec<Plane>> {
     let (lo, hi) = mesh.bounds()?;
     let (blo, bhi) = body.bounds()?;
@@ -104,7 +104,7 @@ fn cutting_planes(mesh: &Mesh, body: &Mesh) -> Option<Vec<Plane>> {
         (DVec3::Z, DVec3::X, DVec3::Y)
     };
     let dir = axis * toward.dot(axis).signum();
-    let mut planes: Vec<(usize, Plane)> = TILTS_DEG
+    let planes: Vec<(usize, Plane)> = TILTS_DEG
         .iter()
         .flat_map(|&s| TILTS_DEG.iter().map(move |&t| (s, t)))
         .filter_map(|(s, t)| {
@@ -129,10 +129,14 @@ fn cutting_planes(mesh: &Mesh, body: &Mesh) -> Option<Vec<Plane>> {
             })
         })
         .collect();
-    // The fewest past first; of as many, the least tilted (the order tried).
-    planes.sort_by_key(|&(past, _)| past);
-    let planes: Vec<Plane> = planes.into_iter().map(|(_, p)| p).take(2).collect();
-    (!planes.is_empty()).then_some(planes)
+    // The fewest past first (of as many, the least tilted: the order tried), then the
+    // one across the axis where that is another.
+    let best = planes.iter().min_by_key(|&&(past, _)| past)?.1;
+    let across = planes.iter().map(|&(_, p)| p).find(|p| p.dir == dir);
+    Some(match across {
+        Some(p) if p != best => vec![best, p],
+        _ => vec![best],
+    })
 }
 
 /// Where along the unit normal `n` a plane clear of `body` by [`CLEAR_MM`] and of every
