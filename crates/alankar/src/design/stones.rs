@@ -184,17 +184,13 @@ fn setting_of(
     only("prong_mm", sf.prong_mm.is_some(), "prongs")?;
     only("tip", sf.tip.is_some(), "prongs")?;
     if let Some(t) = &sf.tip {
-        setting.tip = match t.as_str() {
-            "round" => stone::Tip::Round,
-            "claw" => stone::Tip::Claw,
-            other => {
-                return Err(c.bad(
-                    &format!("{prefix}.setting.tip"),
-                    format!("{other:?}"),
-                    "allowed: \"round\" (a ball as thick as the prong) or \"claw\" (tapering to a point on the crown)",
-                ))
-            }
-        };
+        setting.tip = chosen(
+            c,
+            &format!("{prefix}.setting.tip"),
+            t,
+            &[("round", stone::Tip::Round), ("claw", stone::Tip::Claw)],
+            "allowed: \"round\" (a ball as thick as the prong) or \"claw\" (tapering to a point on the crown)",
+        )?;
     }
     for (k, v) in [
         ("wall_mm", sf.wall_mm),
@@ -209,19 +205,31 @@ fn setting_of(
         }
     }
     if let Some(b) = &sf.back {
-        setting.back = match b.as_str() {
-            "open" => stone::Back::Open,
-            "closed" => stone::Back::Closed,
-            other => {
-                return Err(c.bad(
-                    &format!("{prefix}.setting.back"),
-                    format!("{other:?}"),
-                    "allowed: \"open\" (a light hole through the back) or \"closed\"",
-                ))
-            }
-        };
+        setting.back = chosen(
+            c,
+            &format!("{prefix}.setting.back"),
+            b,
+            &[("open", stone::Back::Open), ("closed", stone::Back::Closed)],
+            "allowed: \"open\" (a light hole through the back) or \"closed\"",
+        )?;
     }
     Ok(setting)
+}
+
+/// `value`, one of `choices` (each by its name in a design file), or refused under `key`
+/// with the value and what is `allowed`.
+fn chosen<T: Copy>(
+    c: &Check,
+    key: &str,
+    value: &str,
+    choices: &[(&str, T)],
+    allowed: &str,
+) -> Result<T, DesignError> {
+    choices
+        .iter()
+        .find(|(name, _)| *name == value)
+        .map(|&(_, t)| t)
+        .ok_or_else(|| c.bad(key, format!("{value:?}"), allowed))
 }
 
 /// A stone's refusal as a design's: under the pattern's key.
