@@ -78,7 +78,42 @@ pub(crate) fn of(
             Element::Stone(s) => out.extend(stone(s, put, surface, chart, wall_mm, tol)?),
         }
     }
+    out.extend(pave_beads(puts, surface, chart, tol));
     Ok(out)
+}
+
+/// The beads holding each pavé of `puts` (its pattern's stones set `pave`), shared by
+/// the stones round each gap ([`crate::stone::pave::beads`]): each a ball half sunk into
+/// the face, metal joined to the piece, the stones' seats cut from it where it reaches
+/// over their crowns.
+fn pave_beads(puts: &[Put], surface: &dyn Surface, chart: SheetChart, tol: Tolerance) -> Vec<Body> {
+    use crate::stone::pave::{beads, Seat};
+    let period = surface.domain().periodic_u.then_some(chart.mm_per_u);
+    let mut by_pattern: std::collections::BTreeMap<usize, Vec<Seat>> = Default::default();
+    for put in puts {
+        if let Element::Stone(s) = &put.element {
+            if s.setting.kind == crate::stone::Kind::Pave {
+                by_pattern.entry(put.pattern).or_default().push(Seat {
+                    at: put.at,
+                    radius: 0.5 * s.stone.width_mm.max(s.stone.length_mm) * put.scale,
+                });
+            }
+        }
+    }
+    by_pattern
+        .values()
+        .flat_map(|seats| beads(seats, period))
+        .map(|b| {
+            let uv = chart.to_uv(b.at);
+            let (p, n) = (surface.point(uv), surface.normal(uv));
+            let e1 = n.any_orthonormal_vector();
+            Body {
+                mesh: sphere(p, [e1, n.cross(e1), n], b.radius, tol),
+                joins: Joins::Metal,
+                stone: None,
+            }
+        })
+        .collect()
 }
 
 /// The frame of an element standing at `put` on the face: its point, and its right, up

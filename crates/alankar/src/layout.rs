@@ -130,7 +130,10 @@ pub fn copies(
             tangent,
         } => pattern::along(path, *spacing, *tangent, pattern.angle, metric),
         Layout::Bubbles { ask, direction } => {
-            let (placements, _) = crate::pack::piece::on_piece(piece, ask)?;
+            let placements = match ask.pave_depth_mm {
+                Some(depth) => crate::pack::piece::pave_on_piece(piece, ask, depth)?,
+                None => crate::pack::piece::on_piece(piece, ask)?.0,
+            };
             let period = piece.surface().domain().periodic_u.then_some(sheet.size.x);
             placements
                 .into_iter()

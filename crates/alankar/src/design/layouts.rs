@@ -393,6 +393,7 @@ pub(super) fn bubbles_layout(
         min_mm,
         margin_mm,
         seed,
+        pave_depth_mm: None,
     };
     let direction = bubble_direction(c, i, pf, sheet)?;
     // The face as a packing domain (its margins checked); the packing itself is

@@ -568,6 +568,36 @@ fn element(c: &Check, key: &str, e: &ElementFile) -> Result<Element, DesignError
 }
 
 /// Validates one `[[pattern]]` (all but its operation) on `sheet`.
+/// A pavé's bubbles laid as their close packing, at its stones' depth: uniform only.
+fn pave_laid(
+    c: &Check,
+    i: usize,
+    pf: &PatternFile,
+    item: &Item,
+    layout: Layout,
+) -> Result<Layout, DesignError> {
+    let Item::Element(crate::element::Element::Stone(s)) = item else {
+        return Ok(layout);
+    };
+    if s.setting.kind != crate::stone::Kind::Pave {
+        return Ok(layout);
+    }
+    match layout {
+        Layout::Bubbles { mut ask, direction } => {
+            if ask.adaptive {
+                return Err(c.bad(
+                    &format!("pattern[{i}].bubble_field"),
+                    format!("{:?}", pf.bubble_field.as_deref().unwrap_or_default()),
+                    "a pavé's stones are alike, packed at one spacing: \"uniform\"",
+                ));
+            }
+            ask.pave_depth_mm = Some(s.setting.depth_mm(&s.stone) + s.stone.girdle_mm());
+            Ok(Layout::Bubbles { ask, direction })
+        }
+        other => Ok(other),
+    }
+}
+
 pub(super) fn pattern(
     c: &Check,
     i: usize,
@@ -600,6 +630,7 @@ pub(super) fn pattern(
         "curve" => curve_layout(c, i, pf, sheet)?,
         _ => bubbles_layout(c, i, pf, sheet, piece)?,
     };
+    let layout = pave_laid(c, i, pf, &item, layout)?;
     let off_edge = off_edge_of(c, i, pf, &layout, piece)?;
     Ok(Pattern {
         unit: pf.unit.clone(),

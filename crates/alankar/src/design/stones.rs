@@ -59,10 +59,12 @@ pub struct SettingFile {
     pub prong_mm: Option<f64>,
     /// Prongs: `"round"` tips or `"claw"`s.
     pub tip: Option<String>,
+    /// Flush and pavé: how far the girdle's top lies under the face, mm.
+    pub depth_mm: Option<f64>,
 }
 
-/// The settings a design may name; the others issue 25 lists are not built yet.
-const KINDS: &[&str] = &["bezel", "kundan", "prongs"];
+/// The settings a design may name; a channel is not built yet.
+const KINDS: &[&str] = &["bezel", "kundan", "prongs", "flush", "pave"];
 
 /// Validates pattern key `key`'s stone and setting (`prefix` the pattern's key).
 pub(super) fn set_of(
@@ -144,7 +146,7 @@ fn setting_of(
         return Err(c.bad(
             &format!("{prefix}.setting.kind"),
             format!("{:?}", sf.kind),
-            "allowed: \"bezel\", \"kundan\", \"prongs\" (channel, pave and flush settings are not built yet)",
+            "allowed: \"bezel\", \"kundan\", \"prongs\", \"flush\", \"pave\" (a channel setting is not built yet)",
         ));
     }
     let mut setting = if sf.kind == "kundan" {
@@ -165,6 +167,19 @@ fn setting_of(
             ));
         }
         Setting::prongs(s)
+    } else if sf.kind == "flush" || sf.kind == "pave" {
+        if s.cut.style == stone::Style::Flat {
+            return Err(c.bad(
+                &format!("{prefix}.setting.kind"),
+                format!("{:?}", sf.kind),
+                &format!("a {} setting sinks a faceted or domed stone into the metal; a flat {} is held by a bezel or a kundan setting", sf.kind, s.cut.name),
+            ));
+        }
+        if sf.kind == "flush" {
+            Setting::flush(s)
+        } else {
+            Setting::pave(s)
+        }
     } else {
         Setting::bezel(s)
     };
@@ -183,6 +198,9 @@ fn setting_of(
     only("prongs", sf.prongs.is_some(), "prongs")?;
     only("prong_mm", sf.prong_mm.is_some(), "prongs")?;
     only("tip", sf.tip.is_some(), "prongs")?;
+    only("over_mm", sf.over_mm.is_some(), "bezel,kundan,prongs")?;
+    only("lift_mm", sf.lift_mm.is_some(), "bezel,kundan,prongs")?;
+    only("depth_mm", sf.depth_mm.is_some(), "flush,pave")?;
     if let Some(t) = &sf.tip {
         setting.tip = chosen(
             c,
@@ -199,6 +217,7 @@ fn setting_of(
         ("lift_mm", sf.lift_mm),
         ("prongs", sf.prongs.map(|n| n as f64)),
         ("prong_mm", sf.prong_mm),
+        ("depth_mm", sf.depth_mm),
     ] {
         if let Some(v) = v {
             setting = setting.with(k, v, s).map_err(named)?;

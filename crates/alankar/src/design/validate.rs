@@ -112,7 +112,8 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
         // A bezel's wall, unless given, as thin as the process casts (0.6 mm at least).
         if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &mut pattern.item
         {
-            let walled = s.setting.kind != crate::stone::Kind::Prongs;
+            use crate::stone::Kind;
+            let walled = matches!(s.setting.kind, Kind::Bezel | Kind::Kundan);
             if walled && pf.setting.as_ref().is_some_and(|f| f.wall_mm.is_none()) {
                 std::sync::Arc::make_mut(s).setting.wall_mm = process.min_wall_mm.max(0.6);
             }
@@ -123,10 +124,17 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
                     height_mm: b.height_mm(),
                 };
             }
-            // A setting stands on the face to its collar's top.
+            // A setting stands on the face to its collar's top; a sunk stone to its
+            // table's.
             crate::cluster::Item::Element(crate::element::Element::Stone(s)) => {
+                let top = s.setting.lift_mm + s.stone.girdle_mm();
                 pattern.operation = Operation::Emboss {
-                    height_mm: s.setting.lift_mm + s.stone.girdle_mm() + s.setting.over_mm,
+                    height_mm: match s.setting.kind {
+                        crate::stone::Kind::Flush | crate::stone::Kind::Pave => {
+                            (top + s.stone.crown_mm()).max(0.05)
+                        }
+                        _ => top + s.setting.over_mm,
+                    },
                 };
             }
             _ => {}

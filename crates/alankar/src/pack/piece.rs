@@ -24,6 +24,92 @@ pub struct PieceBubbles {
     pub margin_mm: f64,
     /// The seed.
     pub seed: u64,
+    /// A pavé's: its stones' girdles' undersides lie this far under the face, mm, and
+    /// they are laid in the close packing the bubbles tend to ([`pave_on_piece`]).
+    pub pave_depth_mm: Option<f64>,
+}
+
+/// A pavé's centres on the sheet: the hexagonal close packing a uniform packing of its
+/// spacing tends to, laid exactly ([`crate::stone::pave::lattice`]) so that no two stones
+/// stand closer than the spacing less their size (a setter's gap) and neighbours not much
+/// further. The spacing holds where the stones are, `depth` under the face: the lattice
+/// is laid where the sheet is stretched by how much the face (curving away) draws the
+/// stones together there, at its most.
+pub fn pave_on_piece(
+    piece: &Piece,
+    ask: &PieceBubbles,
+    depth: f64,
+) -> Result<Vec<Placement>, String> {
+    let surface = piece.surface();
+    let chart = SheetChart::of(&surface);
+    let sheet = DVec2::new(chart.mm_per_u, chart.mm_per_v);
+    let periodic = surface.domain().periodic_u;
+    let m = ask.margin_mm;
+    let inset = match piece.sheet_domain() {
+        None if periodic => None,
+        Some(p) => Some(inset_polygon(&p, m)),
+        None => Some(inset_polygon(
+            &[
+                DVec2::ZERO,
+                DVec2::new(sheet.x, 0.0),
+                sheet,
+                DVec2::new(0.0, sheet.y),
+            ],
+            m,
+        )),
+    };
+    let (lo, hi) = match &inset {
+        None => (DVec2::new(0.0, m), DVec2::new(sheet.x, sheet.y - m)),
+        Some(p) => p.iter().fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(a, b), q| (a.min(*q), b.max(*q)),
+        ),
+    };
+    if hi.y < lo.y || hi.x < lo.x {
+        return Err(format!("a margin of {m} mm leaves nothing of the face"));
+    }
+    // How much shorter a millimetre of the sheet is `depth` under the face, along x and
+    // along y: its least over the region.
+    let under = |p: DVec2| {
+        let uv = chart.to_uv(p);
+        surface.point(uv) - depth * surface.normal(uv)
+    };
+    let (mut kx, mut ky) = (f64::INFINITY, f64::INFINITY);
+    let step = 0.05;
+    for i in 0..=4 {
+        for j in 0..=4 {
+            let p = lo + (hi - lo) * DVec2::new(i as f64, j as f64) / 4.0;
+            let o = under(p);
+            kx = kx.min(under(p + DVec2::new(step, 0.0)).distance(o) / step);
+            ky = ky.min(under(p + DVec2::new(0.0, step)).distance(o) / step);
+        }
+    }
+    let (kx, ky) = (kx.clamp(0.2, 1.0), ky.clamp(0.2, 1.0));
+    let pitch = ask.spacing_mm;
+    let points = crate::stone::pave::lattice(
+        pitch,
+        periodic.then_some(sheet.x * kx),
+        (hi.x - lo.x) * kx,
+        lo.y * ky,
+        hi.y * ky,
+    );
+    let region = inset
+        .as_ref()
+        .map(|p| crate::geom::Inside::new(&[p.clone()]));
+    Ok(points
+        .into_iter()
+        .map(|q| DVec2::new(q.x / kx + if periodic { 0.0 } else { lo.x }, q.y / ky))
+        .filter(|p| {
+            region
+                .as_ref()
+                .is_none_or(|r| r.contains(*p) || r.near(*p, 1e-9))
+        })
+        .map(|at| Placement {
+            at,
+            angle: 0.0,
+            scale: 1.0,
+        })
+        .collect())
 }
 
 /// The bubbles' centres on the sheet, each with its scale (its diameter over the

@@ -18,6 +18,7 @@ mod facets;
 mod flat;
 mod girdle;
 mod material;
+pub mod pave;
 mod prongs;
 pub mod report;
 mod setting;

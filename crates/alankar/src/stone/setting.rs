@@ -24,6 +24,12 @@ pub enum Kind {
     /// Round wires standing round the girdle, leaning in over the crown to their tips
     /// ([`Tip`]), a gallery ring under the girdle joining them.
     Prongs,
+    /// Sunk into the metal, its girdle under the face, the opening over it drawn in by a
+    /// lip the setter burnishes over the crown's edge (a gypsy or flush setting).
+    Flush,
+    /// One of a pavé: its girdle just under the face, held by beads raised from the metal
+    /// between it and its neighbours, each bead shared by the stones round it.
+    Pave,
 }
 
 /// How a prong ends over the crown.
@@ -54,6 +60,8 @@ impl Kind {
             Kind::Bezel => "bezel",
             Kind::Kundan => "kundan",
             Kind::Prongs => "prongs",
+            Kind::Flush => "flush",
+            Kind::Pave => "pave",
         }
     }
 }
@@ -113,7 +121,16 @@ pub const SETTING_PARAMETERS: &[(&str, f64, f64, &str)] = &[
     ),
     ("prongs", 2.0, 8.0, "how many prongs, a whole number"),
     ("prong_mm", 0.3, 3.0, "a prong's diameter, mm"),
+    (
+        "depth_mm",
+        0.0,
+        2.0,
+        "how far the girdle's top lies under the face, mm",
+    ),
 ];
+
+/// A flush setting's lip: how far its opening is drawn in over the girdle, mm.
+const FLUSH_LIP_MM: f64 = 0.1;
 
 impl Setting {
     /// A bezel for `stone`, in the measures a setter would take unless given: a 0.6 mm
@@ -153,10 +170,43 @@ impl Setting {
         }
     }
 
+    /// A flush setting for `stone`: its girdle's top 0.15 mm under the face, 0.05 mm of
+    /// clearance, a light hole behind.
+    pub fn flush(stone: &Stone) -> Setting {
+        Setting {
+            kind: Kind::Flush,
+            wall_mm: 0.0,
+            over_mm: 0.0,
+            clearance_mm: 0.05,
+            lift_mm: -(stone.girdle_mm() + 0.15),
+            back: Back::Open,
+            prongs: 0,
+            prong_mm: 0.0,
+            tip: Tip::Round,
+        }
+    }
+
+    /// A pavé stone's setting: its girdle's top 0.05 mm under the face, 0.05 mm of
+    /// clearance, a light hole behind; its beads are its pattern's ([`crate::stone::pave`]).
+    pub fn pave(stone: &Stone) -> Setting {
+        Setting {
+            kind: Kind::Pave,
+            lift_mm: -(stone.girdle_mm() + 0.05),
+            ..Setting::flush(stone)
+        }
+    }
+
+    /// How far the girdle's top lies under the face (a flush or pavé stone's), mm; 0 for
+    /// a stone standing over it.
+    pub fn depth_mm(&self, stone: &Stone) -> f64 {
+        (-self.lift_mm - stone.girdle_mm()).max(0.0)
+    }
+
     /// How far the setting's metal reaches out past the girdle, mm.
     pub fn outset_mm(&self) -> f64 {
         match self.kind {
             Kind::Prongs => self.clearance_mm + 0.75 * self.prong_mm,
+            Kind::Flush | Kind::Pave => self.clearance_mm,
             _ => self.clearance_mm + self.wall_mm,
         }
     }
@@ -187,7 +237,7 @@ impl Setting {
                 .ok_or_else(|| StoneError::Range {
                     key: format!("setting.{key}"),
                     value: shown(value),
-                    what: "not a setting key (wall_mm, over_mm, clearance_mm, lift_mm)",
+                    what: "not a setting key (wall_mm, over_mm, clearance_mm, lift_mm, depth_mm)",
                     low: 0.0,
                     high: 0.0,
                 })?;
@@ -219,6 +269,7 @@ impl Setting {
             }
             "prongs" => self.prongs = value as usize,
             "prong_mm" => self.prong_mm = value,
+            "depth_mm" => self.lift_mm = -(stone.girdle_mm() + value),
             _ => self.lift_mm = value,
         }
         Ok(self)
@@ -380,6 +431,17 @@ impl Set {
                 super::prongs::metal(self, &g, &seat, sink_mm, tol),
                 vec![seat],
             ),
+            // Sunk: no collar. A flush stone's opening is drawn in by its lip, up out of
+            // the face; a pavé stone's is its girdle's up to the face, where its beads
+            // stand over it (the seat alone cut from them, as from a claw).
+            Kind::Flush => {
+                let lip = inset(&opening, FLUSH_LIP_MM, tol);
+                (
+                    Vec::new(),
+                    vec![seat, prism(&lip, low, face + st.crown_mm() + 1.0)],
+                )
+            }
+            Kind::Pave => (Vec::new(), vec![seat, prism(&opening, low, face)]),
             _ => {
                 let collar = prism(&grown(&g, c + set.wall_mm, tol), face - sink_mm, top);
                 (vec![collar], vec![seat, prism(&opening, low, top + 1.0)])
@@ -417,6 +479,15 @@ pub(super) fn grown(ring: &[DVec2], by: f64, tol: Tolerance) -> Vec<DVec2> {
         .into_iter()
         .next()
         .unwrap_or_else(|| ring.to_vec())
+}
+
+/// `ring` (counter-clockwise, star-shaped about the origin) drawn in by `by` mm, or
+/// shrunk about the origin where an offset would leave nothing.
+fn inset(ring: &[DVec2], by: f64, tol: Tolerance) -> Vec<DVec2> {
+    super::flat::offset(ring, -by, tol)
+        .into_iter()
+        .next()
+        .unwrap_or_else(|| ring.iter().map(|&p| p * 0.9).collect())
 }
 
 /// The closed prism over `ring` (counter-clockwise, star-shaped about the origin) from
