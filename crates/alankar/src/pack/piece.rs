@@ -95,7 +95,7 @@ pub fn pave_on_piece(
     );
     let region = inset
         .as_ref()
-        .map(|p| crate::geom::Inside::new(&[p.clone()]));
+        .map(|p| crate::geom::Inside::new(std::slice::from_ref(p)));
     Ok(points
         .into_iter()
         .map(|q| DVec2::new(q.x / kx + if periodic { 0.0 } else { lo.x }, q.y / ky))

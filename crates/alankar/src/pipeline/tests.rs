@@ -338,6 +338,22 @@ fn bad_stones_in_a_design_are_refused_naming_the_key_the_value_and_what_is_allow
             "pattern[0].stone = missing: operation = \"set\" sets a stone",
         ),
         (
+            "stone = { cut = \"kundan\", size_mm = 4 }\nsetting = { kind = \"flush\" }",
+            "pattern[0].setting.kind = \"flush\": a flush setting sinks a faceted or domed stone into the metal; a flat kundan is held by a bezel or a kundan setting",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"pave\", depth_mm = 3 }",
+            "pattern[0].setting.depth_mm = 3: how far the girdle's top lies under the face, mm, from 0 to 2",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"bezel\", depth_mm = 0.2 }",
+            "pattern[0].setting.depth_mm = given: a bezel setting takes no depth_mm",
+        ),
+        (
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"pave\", lift_mm = 0.2 }",
+            "pattern[0].setting.lift_mm = given: a pave setting takes no lift_mm",
+        ),
+        (
             "stone = { cut = \"round\", size_mm = 4, table = 0.1 }\nsetting = { kind = \"bezel\" }",
             "pattern[0].stone.table = 0.1: the table's width over the girdle's, from 0.3 to 0.95",
         ),
@@ -354,6 +370,51 @@ fn bad_stones_in_a_design_are_refused_naming_the_key_the_value_and_what_is_allow
     let b = build(&d).expect("builds");
     assert_eq!(b.stones.len(), 1);
     assert!(b.report.checks.is_valid());
+}
+
+#[test]
+fn a_flush_stone_lies_sunk_under_the_face_held_by_a_lip_over_its_crown_all_round() {
+    let text = "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 16 }\nthickness_mm = 2.4\ndome_mm = 0.5\n\n[[pattern]]\nstone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"flush\", depth_mm = 0.2 }\nlayout = \"grid\"\naround = 1\nacross = 1\noperation = \"set\"\n";
+    let b = build(&crate::design::parse(text, "f.toml").unwrap()).expect("builds");
+    assert!(
+        b.report.checks.is_valid() && b.report.checks.shells == 1,
+        "{}",
+        b.report.checks.problems()
+    );
+    let st = b.report.stones.as_ref().unwrap();
+    assert_eq!(st.stones[0].setting, "flush");
+    let g = st.stones[0].metal_gap_mm.unwrap();
+    assert!((g - 0.05).abs() < 0.002, "{g} mm off the metal");
+    // Over the girdle's top, inside its circle: metal all round (the lip), none of it
+    // further in than the lip's 0.1 mm (and the seat's clearance, and a facet's sag).
+    let s = &b.stones[0];
+    let (up, e1) = (s.up, s.up.any_orthonormal_vector());
+    let e2 = up.cross(e1);
+    let (girdle, r) = (0.5 * s.set.stone.girdle_mm(), 2.0);
+    let mut sides = [false; 12];
+    let mut inmost = f64::INFINITY;
+    let mut highest = f64::NEG_INFINITY;
+    for v in &b.mesh.vertices {
+        let q = *v - s.centre;
+        let (h, x, y) = (q.dot(up), q.dot(e1), q.dot(e2));
+        if h > girdle && x.hypot(y) < r {
+            inmost = inmost.min(x.hypot(y));
+            let a = y.atan2(x).rem_euclid(std::f64::consts::TAU);
+            sides[(a / std::f64::consts::TAU * 12.0) as usize % 12] = true;
+        }
+        if x.hypot(y) < r + 0.3 {
+            highest = highest.max(h);
+        }
+    }
+    assert!(sides.iter().all(|&s| s), "{sides:?}");
+    assert!(inmost > r - 0.1 - 0.03, "metal {inmost} mm from the axis");
+    // The face round the opening stands over the girdle's top by the depth at most
+    // (less the dome's fall away from the stone's centre), the lip's metal between.
+    let over = highest - girdle;
+    assert!(
+        over > 0.1 && over < 0.2 + 1e-6,
+        "the face {over} over the girdle's top"
+    );
 }
 
 #[test]
@@ -408,4 +469,77 @@ fn a_stone_set_too_deep_in_a_ring_is_warned_of_where_it_reaches_the_finger() {
     let (w, behind) = built(1.6, "closed");
     assert!(behind.unwrap().1 >= 1.0, "{behind:?}");
     assert!(w.is_empty(), "{w:?}");
+}
+
+#[test]
+fn a_pave_band_s_stones_stand_a_setter_s_gap_apart_packed_close_each_held_by_beads() {
+    let d = bundled("ring-pave-band.toml");
+    let b = build(&d).expect("builds");
+    let r = &b.report;
+    assert!(
+        r.checks.is_valid() && r.checks.shells == 1,
+        "{}",
+        r.checks.problems()
+    );
+    let st = r.stones.as_ref().expect("the stones reported");
+    assert!(st.stones.iter().all(|s| s.setting == "pave"));
+    let n = b.stones.len();
+    // Every pair of neighbours (centres within 1.35 stones) at least the least gap
+    // apart and at most twice it, measured between the stones' meshes.
+    let gap = d.min_gap_mm;
+    let (mut least, mut most, mut pairs) = (f64::INFINITY, 0.0f64, 0);
+    for i in 0..n {
+        let c = crate::check(&b.stones[i].mesh);
+        assert!(c.is_valid() && c.shells == 1, "stone {i}: {}", c.problems());
+        for j in i + 1..n {
+            if b.stones[i].centre.distance(b.stones[j].centre) < 1.35 * 2.0 {
+                let g = crate::stone::report::gap(&b.stones[i].mesh, &b.stones[j].mesh);
+                least = least.min(g);
+                most = most.max(g);
+                pairs += 1;
+            }
+        }
+    }
+    assert!(
+        least >= gap && most <= 2.0 * gap,
+        "gaps {least} to {most} mm"
+    );
+    // A close packing: about three neighbours a stone (six each, fewer on the rims).
+    assert!(pairs > 2 * n, "{pairs} pairs of {n} stones");
+    // As many stones as the pavé's area holds hexagons of the stone and the gap: its
+    // rows (along the band's axis, z), each a row's spacing wide, round the face.
+    let mut rows: Vec<f64> = b.stones.iter().map(|s| s.centre.z).collect();
+    rows.sort_by(f64::total_cmp);
+    rows.dedup_by(|a, b| (*a - *b).abs() < 0.1);
+    let rise = (rows[rows.len() - 1] - rows[0]) / (rows.len() - 1) as f64;
+    let s0 = &b.stones[0];
+    let radius = s0.centre.truncate().length() + 0.5 * s0.set.stone.girdle_mm() + 0.05;
+    let area = std::f64::consts::TAU * radius * rows.len() as f64 * rise;
+    let pitch = 2.0 + gap;
+    let expected = area / (pitch * pitch * 0.75f64.sqrt());
+    assert!(
+        (n as f64 / expected - 1.0).abs() < 0.05,
+        "{n} stones in {area} mm², {expected} expected"
+    );
+    for (k, s) in b.stones.iter().enumerate() {
+        // It sits in its seat, its clearance (0.05 mm) off the metal, nowhere nearer.
+        let g = st.stones[k].metal_gap_mm.expect("metal round every stone");
+        assert!((g - 0.05).abs() < 0.002, "stone {k}: {g} mm");
+        // Beads stand over its crown on three sides at least: metal over its girdle's
+        // top within its girdle, in three of twelve directions round it.
+        let up = s.up;
+        let e1 = up.any_orthonormal_vector();
+        let e2 = up.cross(e1);
+        let mut sides = [false; 12];
+        for v in &b.mesh.vertices {
+            let q = *v - s.centre;
+            let (h, x, y) = (q.dot(up), q.dot(e1), q.dot(e2));
+            if h > 0.5 * s.set.stone.girdle_mm() && x.hypot(y) < 1.0 {
+                let a = y.atan2(x).rem_euclid(std::f64::consts::TAU);
+                sides[(a / std::f64::consts::TAU * 12.0) as usize % 12] = true;
+            }
+        }
+        let held = sides.iter().filter(|&&s| s).count();
+        assert!(held >= 3, "stone {k}: metal over its crown on {held} sides");
+    }
 }

@@ -431,11 +431,12 @@ impl Set {
                 super::prongs::metal(self, &g, &seat, sink_mm, tol),
                 vec![seat],
             ),
-            // Sunk: no collar. A flush stone's opening is drawn in by its lip, up out of
-            // the face; a pavé stone's is its girdle's up to the face, where its beads
-            // stand over it (the seat alone cut from them, as from a claw).
+            // Sunk: no collar. A flush stone's opening is its girdle drawn in by the lip,
+            // up out of the face; a pavé stone's is its seat's girdle up to the face,
+            // where its beads stand over it (the seat alone cut from them, as from a
+            // claw).
             Kind::Flush => {
-                let lip = inset(&opening, FLUSH_LIP_MM, tol);
+                let lip = inset(&g, FLUSH_LIP_MM, tol);
                 (
                     Vec::new(),
                     vec![seat, prism(&lip, low, face + st.crown_mm() + 1.0)],
