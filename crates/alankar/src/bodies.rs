@@ -67,6 +67,7 @@ pub(crate) fn of(
 ) -> Result<Vec<Body>, crate::stone::StoneError> {
     let chart = SheetChart::of(surface);
     let mut out = Vec::new();
+    let mut cuts = Cuts::new();
     for put in puts {
         match &put.element {
             Element::Relief(_) => {}
@@ -75,7 +76,10 @@ pub(crate) fn of(
                 joins: Joins::Metal,
                 stone: None,
             }),
-            Element::Stone(s) => out.extend(stone(s, put, surface, chart, wall_mm, tol)?),
+            Element::Stone(s) => {
+                let on = (surface, chart, wall_mm, tol);
+                out.extend(stone(s, put, on, &mut cuts)?)
+            }
         }
     }
     out.extend(pave_beads(puts, surface, chart, tol));
@@ -108,7 +112,7 @@ fn pave_beads(puts: &[Put], surface: &dyn Surface, chart: SheetChart, tol: Toler
             let (p, n) = (surface.point(uv), surface.normal(uv));
             let e1 = n.any_orthonormal_vector();
             Body {
-                mesh: sphere(p, [e1, n.cross(e1), n], b.radius, tol),
+                mesh: raised_bead(p, [e1, n.cross(e1), n], b.radius, tol),
                 joins: Joins::Metal,
                 stone: None,
             }
@@ -137,10 +141,8 @@ fn frame(put: &Put, surface: &dyn Surface, chart: SheetChart) -> (DVec3, [DVec3;
 fn stone(
     s: &std::sync::Arc<crate::stone::Set>,
     put: &Put,
-    surface: &dyn Surface,
-    chart: SheetChart,
-    wall_mm: f64,
-    tol: Tolerance,
+    (surface, chart, wall_mm, tol): (&dyn Surface, SheetChart, f64, Tolerance),
+    cuts: &mut Cuts,
 ) -> Result<Vec<Body>, crate::stone::StoneError> {
     let (p, [ex, ey, n]) = frame(put, surface, chart);
     // How far the face falls away under the collar's edge, below the plane at its centre.
@@ -152,7 +154,12 @@ fn stone(
         })
         .fold(0.0f64, f64::min);
     let sink = (-fall + 0.1) / put.scale;
-    let made = s.bodies(sink, wall_mm / put.scale + 0.5, tol)?;
+    let through = wall_mm / put.scale + 0.5;
+    let made = s.bodies(sink, through, tol)?;
+    let cut = cuts
+        .entry((std::sync::Arc::as_ptr(s) as usize, through.to_bits()))
+        .or_insert_with(|| one_cut(made.cut))
+        .clone();
     let face = s.face_z();
     let place = |mut m: Mesh| {
         for v in &mut m.vertices {
@@ -178,12 +185,31 @@ fn stone(
         joins: Joins::Metal,
         stone: None,
     }));
-    out.extend(made.cut.into_iter().map(|m| Body {
+    out.extend(cut.into_iter().map(|m| Body {
         mesh: place(m),
         joins: Joins::Cut,
         stone: None,
     }));
     Ok(out)
+}
+
+/// Each set's cuts in its stone's frame, made one solid ([`one_cut`]) once for every
+/// stone of that set and depth: by the set's address and the light hole's depth's bits.
+type Cuts = std::collections::HashMap<(usize, u64), Vec<Mesh>>;
+
+/// A stone's cuts (its seat, its opening, its light hole) as one solid, so the kernel
+/// unions each stone's once, not once a stone; as they were if the kernel fails them.
+fn one_cut(cut: Vec<Mesh>) -> Vec<Mesh> {
+    use crate::solid::Kernel;
+    let one = cut
+        .iter()
+        .map(|m| Kernel::import(m, "a stone's seat"))
+        .collect::<Result<Vec<_>, _>>()
+        .and_then(Kernel::union_all);
+    match one {
+        Ok(Some(k)) => vec![k.mesh()],
+        _ => cut,
+    }
 }
 
 /// A bead at its place: its centre on the normal through the face point, as far above
@@ -195,6 +221,26 @@ fn bead(b: &Bead, put: &Put, surface: &dyn Surface, chart: SheetChart, tol: Tole
     let centre = p + b.centre_mm() * put.scale * n;
     let e1 = n.any_orthonormal_vector();
     sphere(centre, [e1, n.cross(e1), n], radius, tol)
+}
+
+/// A bead a setter raises from the metal, centred at `centre` on the face (its normal
+/// `frame[2]`): the ball of `radius` above a flat foot half its radius under the face,
+/// faceted to `tol` (the part under the foot is metal already, and it is cut to its
+/// stones' crowns: no granule's exact volume to keep).
+fn raised_bead(centre: DVec3, frame: [DVec3; 3], radius: f64, tol: Tolerance) -> Mesh {
+    let foot = 2.0 * PI / 3.0;
+    let m = tol.arc_segments(radius, foot).max(3);
+    let n = tol.arc_segments(radius, TAU).max(8);
+    let mut section = vec![DVec2::new(0.0, -0.5 * radius)];
+    section.extend((0..=m).map(|k| {
+        let a = foot * (1.0 - k as f64 / m as f64);
+        DVec2::new(radius * a.sin(), radius * a.cos())
+    }));
+    let mut mesh = crate::piece::revolve(&section, n);
+    for v in &mut mesh.vertices {
+        *v = centre + v.x * frame[0] + v.y * frame[1] + v.z * frame[2];
+    }
+    mesh
 }
 
 /// A closed sphere about `centre`, of `radius`, its poles along `frame[2]`, faceted to

@@ -23,6 +23,33 @@ fn a_refusal_stays_bad_input_through_any_question_mark() {
     assert!(matches!(internal, BuildError::Solid(_)));
 }
 
+/// The least and the most distance from a point of `stone`'s girdle to `metal`, mm,
+/// measured on the meshes.
+fn girdle_gaps(stone: &crate::stone::SetStone, metal: &Mesh) -> (f64, f64) {
+    let half = 0.5 * stone.set.stone.girdle_mm() * stone.scale;
+    let girdle: Vec<glam::DVec3> = stone
+        .mesh
+        .vertices
+        .iter()
+        .copied()
+        .filter(|v| (*v - stone.centre).dot(stone.up).abs() <= half + 1e-9)
+        .collect();
+    let reach = 0.5 * stone.set.stone.width_mm.max(stone.set.stone.length_mm) * stone.scale + 0.3;
+    let near: Vec<[glam::DVec3; 3]> = metal
+        .triangles
+        .iter()
+        .map(|t| t.map(|i| metal.vertices[i as usize]))
+        .filter(|[a, b, c]| crate::stone::report::point_triangle(stone.centre, *a, *b, *c) < reach)
+        .collect();
+    girdle.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+        let d = near
+            .iter()
+            .map(|[a, b, c]| crate::stone::report::point_triangle(*v, *a, *b, *c))
+            .fold(f64::INFINITY, f64::min);
+        (lo.min(d), hi.max(d))
+    })
+}
+
 fn bundled(name: &str) -> Design {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
     crate::design::load(&dir.join(name)).expect("a bundled design")
@@ -226,6 +253,14 @@ fn a_navratna_sets_nine_stones_apart_from_one_solid_of_metal_and_weighs_them() {
     for s in &st.stones {
         let g = s.metal_gap_mm.expect("metal round every stone");
         assert!((g - 0.05).abs() < 0.001, "stone {}: {g} mm", s.number);
+    }
+    // Its girdle stands the clearance off its seat all round, measured point by point.
+    for (k, s) in b.stones.iter().enumerate() {
+        let (lo, hi) = girdle_gaps(s, &b.mesh);
+        assert!(
+            lo > 0.05 - 1e-5 && hi < 0.05 + 1e-5,
+            "stone {k}: {lo} to {hi} mm"
+        );
     }
     let least = st.min_metal_gap_mm.unwrap();
     assert!(st.stones.iter().all(|s| s.metal_gap_mm.unwrap() >= least));
@@ -525,6 +560,11 @@ fn a_pave_band_s_stones_stand_a_setter_s_gap_apart_packed_close_each_held_by_bea
         // It sits in its seat, its clearance (0.05 mm) off the metal, nowhere nearer.
         let g = st.stones[k].metal_gap_mm.expect("metal round every stone");
         assert!((g - 0.05).abs() < 0.002, "stone {k}: {g} mm");
+        let (lo, hi) = girdle_gaps(s, &b.mesh);
+        assert!(
+            lo > 0.05 - 1e-5 && hi < 0.05 + 1e-5,
+            "stone {k}'s girdle {lo} to {hi} mm off"
+        );
         // Beads stand over its crown on three sides at least: metal over its girdle's
         // top within its girdle, in three of twelve directions round it.
         let up = s.up;

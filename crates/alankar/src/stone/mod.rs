@@ -21,6 +21,7 @@ mod material;
 pub mod pave;
 mod prongs;
 pub mod report;
+mod seat;
 mod setting;
 
 use facets::Builder;

@@ -292,7 +292,7 @@ fn boxes_distance(a: (DVec3, DVec3), b: (DVec3, DVec3)) -> f64 {
 }
 
 /// The distance from `p` to the triangle (a, b, c).
-fn point_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
+pub(crate) fn point_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
     let (ab, ac) = (b - a, c - a);
     let n = ab.cross(ac);
     let nn = n.length_squared();

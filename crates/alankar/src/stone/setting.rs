@@ -394,36 +394,7 @@ impl Set {
         let half = 0.5 * st.girdle_mm();
         let top = half + set.over_mm;
         let face = self.face_z();
-        // The seat: the stone itself grown about the middle of its depth until every
-        // facet stands `clearance_mm` off (a facet's plane moves out by the growth times
-        // its distance from that point), and over it the girdle's opening, grown alike, up
-        // out of the collar.
-        let mid = DVec3::new(
-            0.0,
-            0.0,
-            0.5 * (half + st.crown_mm() - half - st.pavilion_mm()),
-        );
-        let nearest = stone
-            .triangles
-            .iter()
-            .map(|t| {
-                let [a, b, c] = t.map(|i| stone.vertices[i as usize]);
-                let n = (b - a).cross(c - a);
-                let len = n.length();
-                if len > 0.0 {
-                    n.dot(a - mid) / len
-                } else {
-                    f64::INFINITY
-                }
-            })
-            .fold(f64::INFINITY, f64::min);
-        let grow = 1.0 + c / nearest.max(1e-3);
-        let mut seat = stone.clone();
-        for v in &mut seat.vertices {
-            *v = mid + (*v - mid) * grow;
-        }
-        let opening: Vec<DVec2> = g.iter().map(|&p| p * grow).collect();
-        let low = mid.z + (-half - mid.z) * grow;
+        let (seat, opening, low) = seat(&stone, st, &g, c);
         // Prongs hold the stone over its crown: no opening over the girdle, the seat alone
         // cut from them, their tips taking the crown's shape.
         let (metal, mut cut) = match set.kind {
@@ -460,6 +431,67 @@ impl Set {
         }
         Ok(SetBodies { stone, metal, cut })
     }
+}
+
+/// The seat of `stone` (`mesh`, its girdle `g`) `c` mm off it: the stone grown by `c`
+/// every way where its girdle is convex ([`super::seat::grown_convex`]), else grown about the
+/// middle of its depth until every facet stands `c` off (a facet's plane moves out by the
+/// growth times its distance from that point); with the girdle's opening over it, as
+/// wide as the seat's girdle, and how low that opening reaches.
+fn seat(mesh: &Mesh, stone: &Stone, g: &[DVec2], c: f64) -> (Mesh, Vec<DVec2>, f64) {
+    let half = 0.5 * stone.girdle_mm();
+    let n = g.len();
+    let convex = (0..n).all(|i| {
+        let (a, b, c) = (g[i], g[(i + 1) % n], g[(i + 2) % n]);
+        (b - a).perp_dot(c - b) >= -1e-12
+    });
+    if let Some(seat) = convex.then(|| super::seat::grown_convex(mesh, c)).flatten() {
+        return (seat, mitred(g, c), -half);
+    }
+    let mid = DVec3::new(0.0, 0.0, 0.5 * (stone.crown_mm() - stone.pavilion_mm()));
+    let nearest = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
+            let n = (b - a).cross(c - a);
+            let len = n.length();
+            if len > 0.0 {
+                n.dot(a - mid) / len
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(f64::INFINITY, f64::min);
+    let grow = 1.0 + c / nearest.max(1e-3);
+    let mut seat = mesh.clone();
+    for v in &mut seat.vertices {
+        *v = mid + (*v - mid) * grow;
+    }
+    let opening = g.iter().map(|&p| p * grow).collect();
+    (seat, opening, mid.z + (-half - mid.z) * grow)
+}
+
+/// `ring` (counter-clockwise, convex) with each edge moved out by `by` and the moved
+/// edges' lines meeting again: the section of a convex stone grown by `by` every way.
+fn mitred(ring: &[DVec2], by: f64) -> Vec<DVec2> {
+    let n = ring.len();
+    let line = |i: usize| {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        let out = (b - a).perp().normalize_or_zero() * -1.0;
+        (a + out * by, b - a)
+    };
+    (0..n)
+        .map(|i| {
+            let ((p, u), (q, w)) = (line((i + n - 1) % n), line(i));
+            let det = u.perp_dot(w);
+            if det.abs() < 1e-12 {
+                q
+            } else {
+                p + u * ((q - p).perp_dot(w) / det)
+            }
+        })
+        .collect()
 }
 
 /// The light hole's outline: the girdle drawn in to this share of itself.
