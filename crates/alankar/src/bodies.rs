@@ -83,6 +83,7 @@ pub(crate) fn of(
         }
     }
     out.extend(pave_beads(puts, surface, chart, tol));
+    out.extend(channel_rails(puts, surface, chart, tol));
     Ok(out)
 }
 
@@ -145,15 +146,7 @@ fn stone(
     cuts: &mut Cuts,
 ) -> Result<Vec<Body>, crate::stone::StoneError> {
     let (p, [ex, ey, n]) = frame(put, surface, chart);
-    // How far the face falls away under the collar's edge, below the plane at its centre.
-    let reach = s.reach_mm() * put.scale;
-    let fall = (0..32)
-        .map(|k| {
-            let d = reach * DVec2::from_angle(TAU * k as f64 / 32.0);
-            (surface.point(chart.to_uv(put.at + d)) - p).dot(n)
-        })
-        .fold(0.0f64, f64::min);
-    let sink = (-fall + 0.1) / put.scale;
+    let sink = sink_of(s, put, (surface, chart), (p, n));
     let through = wall_mm / put.scale + 0.5;
     let made = s.bodies(sink, through, tol)?;
     let cut = cuts
@@ -191,6 +184,176 @@ fn stone(
         stone: None,
     }));
     Ok(out)
+}
+
+/// How far a setting at `put` (at `p`, normal `n`) reaches down under the face in its
+/// stone's frame: as far as the face falls away under the collar's edge, below the plane
+/// at its centre, and 0.1 mm more.
+fn sink_of(
+    s: &crate::stone::Set,
+    put: &Put,
+    (surface, chart): (&dyn Surface, SheetChart),
+    (p, n): (DVec3, DVec3),
+) -> f64 {
+    let reach = s.reach_mm() * put.scale;
+    let fall = (0..32)
+        .map(|k| {
+            let d = reach * DVec2::from_angle(TAU * k as f64 / 32.0);
+            (surface.point(chart.to_uv(put.at + d)) - p).dot(n)
+        })
+        .fold(0.0f64, f64::min);
+    (-fall + 0.1) / put.scale
+}
+
+/// A channel's stone on the face, for its rails.
+struct InChannel {
+    pattern: usize,
+    centre: DVec3,
+    size: f64,
+    /// Along its row, across it, and its normal.
+    along: DVec3,
+    normal: DVec3,
+    /// Each rail's section at the stone's middle (+across, −across), and how far the
+    /// stone reaches along the row from its middle.
+    sections: [[DVec3; 4]; 2],
+    reach: f64,
+}
+
+/// The rails of each channel among `puts`: two along each row (towards each stone's
+/// nearest neighbour, or along its width alone), their inner faces a lip in over the
+/// girdles, from under the face (as a collar reaches) to a third of the crown over the
+/// girdle, running from each stone's middle to the next's along the row, so the row is
+/// one channel, and on to the end of a stone with no neighbour beyond it.
+fn channel_rails(
+    puts: &[Put],
+    surface: &dyn Surface,
+    chart: SheetChart,
+    tol: Tolerance,
+) -> Vec<Body> {
+    let channel: Vec<&Put> = puts
+        .iter()
+        .filter(|p| matches!(&p.element, Element::Stone(s) if s.setting.kind == crate::stone::Kind::Channel))
+        .collect();
+    let placed: Vec<(DVec3, [DVec3; 3])> =
+        channel.iter().map(|p| frame(p, surface, chart)).collect();
+    let mut stones = Vec::new();
+    for (i, put) in channel.iter().enumerate() {
+        let Element::Stone(s) = &put.element else {
+            continue;
+        };
+        let (p, [ex, ey, n]) = placed[i];
+        // Its row: towards its nearest neighbour of the pattern, in the face's plane.
+        let nearest = placed
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != i && channel[j].pattern == put.pattern)
+            .map(|(_, q)| q.0 - p)
+            .min_by(|a, b| a.length().total_cmp(&b.length()));
+        let along = nearest
+            .map(|d| d - d.dot(n) * n)
+            .and_then(|d| d.try_normalize())
+            .unwrap_or(ex);
+        let across = n.cross(along);
+        let girdle = s.stone.girdle(tol);
+        let extent = |dir: DVec3| {
+            girdle
+                .iter()
+                .map(|g| put.scale * (g.x * ex + g.y * ey).dot(dir))
+                .fold(0.0f64, f64::max)
+        };
+        let sink = sink_of(s, put, (surface, chart), (p, n));
+        let face = s.face_z();
+        let (zb, zt) = (face - sink, 0.5 * s.stone.girdle_mm() + s.setting.over_mm);
+        let at = |y: f64, z: f64| p + y * across + put.scale * (z - face) * n;
+        let inner = extent(across) - crate::stone::Setting::lip_mm(&s.stone) * put.scale;
+        let outer = inner + s.setting.wall_mm * put.scale;
+        let side = |a: f64, b: f64| [at(a, zb), at(b, zb), at(b, zt), at(a, zt)];
+        stones.push(InChannel {
+            pattern: put.pattern,
+            centre: p,
+            size: s.stone.width_mm.max(s.stone.length_mm) * put.scale,
+            along,
+            normal: n,
+            sections: [side(inner, outer), side(-outer, -inner)],
+            reach: extent(along).max(extent(-along)),
+        });
+    }
+    let mut out = Vec::new();
+    let mut push = |mesh: Mesh| {
+        out.push(Body {
+            mesh,
+            joins: Joins::Metal,
+            stone: None,
+        })
+    };
+    // Each pair along a row: the rails bridged middle to middle.
+    let mut ends = vec![[false; 2]; stones.len()];
+    for (i, a) in stones.iter().enumerate() {
+        for (j, b) in stones.iter().enumerate().skip(i + 1) {
+            let d = b.centre - a.centre;
+            let flat = d - d.dot(a.normal) * a.normal;
+            let ahead = flat.dot(a.along);
+            if a.pattern != b.pattern
+                || d.length() > 0.75 * (a.size + b.size)
+                || ahead.abs() < 0.9 * flat.length()
+            {
+                continue;
+            }
+            ends[i][usize::from(ahead < 0.0)] = true;
+            ends[j][usize::from(d.dot(b.along) > 0.0)] = true;
+            for sa in &a.sections {
+                let sb = b
+                    .sections
+                    .iter()
+                    .min_by(|x, y| x[0].distance(sa[0]).total_cmp(&y[0].distance(sa[0])));
+                if let Some(sb) = sb {
+                    // Corner to corner: each of this section's to the nearest of that's.
+                    let matched = sa.map(|q| {
+                        *sb.iter()
+                            .min_by(|x, y| x.distance(q).total_cmp(&y.distance(q)))
+                            .unwrap_or(&q)
+                    });
+                    // A little past each middle, so the blocks meeting there overlap
+                    // rather than touch face to face.
+                    let u = d.normalize() * 0.05 * a.size;
+                    push(block(&sa.map(|q| q - u), &matched.map(|q| q + u)));
+                }
+            }
+        }
+    }
+    // Where a stone has no neighbour ahead (or behind), its rails run on to its end.
+    for (a, met) in stones.iter().zip(&ends) {
+        for (k, way) in [1.0, -1.0].into_iter().enumerate() {
+            if !met[k] {
+                for sec in &a.sections {
+                    let end = sec.map(|q| q + way * a.reach * a.along);
+                    push(block(sec, &end));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The closed block between two quads (each a section's corners in turn, alike), turned
+/// outward.
+fn block(a: &[DVec3; 4], b: &[DVec3; 4]) -> Mesh {
+    let mut m = Mesh::default();
+    m.vertices.extend_from_slice(a);
+    m.vertices.extend_from_slice(b);
+    m.triangles
+        .extend([[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7]]);
+    for k in 0..4u32 {
+        let j = (k + 1) % 4;
+        m.triangles.push([k, j, 4 + j]);
+        m.triangles.push([k, 4 + j, 4 + k]);
+    }
+    if m.volume() < 0.0 {
+        for t in &mut m.triangles {
+            t.swap(1, 2);
+        }
+    }
+    m
 }
 
 /// Each set's cuts in its stone's frame, made one solid ([`one_cut`]) once for every

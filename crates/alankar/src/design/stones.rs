@@ -63,8 +63,8 @@ pub struct SettingFile {
     pub depth_mm: Option<f64>,
 }
 
-/// The settings a design may name; a channel is not built yet.
-const KINDS: &[&str] = &["bezel", "kundan", "prongs", "flush", "pave"];
+/// The settings a design may name.
+const KINDS: &[&str] = &["bezel", "kundan", "prongs", "flush", "pave", "channel"];
 
 /// Validates pattern key `key`'s stone and setting (`prefix` the pattern's key).
 pub(super) fn set_of(
@@ -146,7 +146,7 @@ fn setting_of(
         return Err(c.bad(
             &format!("{prefix}.setting.kind"),
             format!("{:?}", sf.kind),
-            "allowed: \"bezel\", \"kundan\", \"prongs\", \"flush\", \"pave\" (a channel setting is not built yet)",
+            "allowed: \"bezel\", \"kundan\", \"prongs\", \"flush\", \"pave\", \"channel\"",
         ));
     }
     let mut setting = if sf.kind == "kundan" {
@@ -167,18 +167,27 @@ fn setting_of(
             ));
         }
         Setting::prongs(s)
-    } else if sf.kind == "flush" || sf.kind == "pave" {
+    } else if sf.kind == "flush" || sf.kind == "pave" || sf.kind == "channel" {
         if s.cut.style == stone::Style::Flat {
             return Err(c.bad(
                 &format!("{prefix}.setting.kind"),
                 format!("{:?}", sf.kind),
-                &format!("a {} setting sinks a faceted or domed stone into the metal; a flat {} is held by a bezel or a kundan setting", sf.kind, s.cut.name),
+                &format!(
+                    "a {} setting {}; a flat {} is held by a bezel or a kundan setting",
+                    sf.kind,
+                    if sf.kind == "channel" {
+                        "holds a faceted or domed stone by its girdle"
+                    } else {
+                        "sinks a faceted or domed stone into the metal"
+                    },
+                    s.cut.name
+                ),
             ));
         }
-        if sf.kind == "flush" {
-            Setting::flush(s)
-        } else {
-            Setting::pave(s)
+        match sf.kind.as_str() {
+            "flush" => Setting::flush(s),
+            "pave" => Setting::pave(s),
+            _ => Setting::channel(s),
         }
     } else {
         Setting::bezel(s)
@@ -194,12 +203,20 @@ fn setting_of(
             Ok(())
         }
     };
-    only("wall_mm", sf.wall_mm.is_some(), "bezel,kundan")?;
+    only("wall_mm", sf.wall_mm.is_some(), "bezel,kundan,channel")?;
     only("prongs", sf.prongs.is_some(), "prongs")?;
     only("prong_mm", sf.prong_mm.is_some(), "prongs")?;
     only("tip", sf.tip.is_some(), "prongs")?;
-    only("over_mm", sf.over_mm.is_some(), "bezel,kundan,prongs")?;
-    only("lift_mm", sf.lift_mm.is_some(), "bezel,kundan,prongs")?;
+    only(
+        "over_mm",
+        sf.over_mm.is_some(),
+        "bezel,kundan,prongs,channel",
+    )?;
+    only(
+        "lift_mm",
+        sf.lift_mm.is_some(),
+        "bezel,kundan,prongs,channel",
+    )?;
     only("depth_mm", sf.depth_mm.is_some(), "flush,pave")?;
     if let Some(t) = &sf.tip {
         setting.tip = chosen(

@@ -69,7 +69,9 @@ fn stone_warnings(design: &Design, r: &crate::stone::report::StonesReport) -> Ve
                 ));
             } else if matches!(
                 s.setting.kind,
-                crate::stone::Kind::Bezel | crate::stone::Kind::Kundan
+                crate::stone::Kind::Bezel
+                    | crate::stone::Kind::Kundan
+                    | crate::stone::Kind::Channel
             ) && s.setting.wall_mm < finest
             {
                 out.push(format!(

@@ -333,8 +333,8 @@ fn bad_stones_in_a_design_are_refused_naming_the_key_the_value_and_what_is_allow
             "pattern[0].stone.material = \"glas\": known materials: diamond",
         ),
         (
-            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"channel\" }",
-            "pattern[0].setting.kind = \"channel\": allowed: \"bezel\", \"kundan\", \"prongs\"",
+            "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"chanel\" }",
+            "pattern[0].setting.kind = \"chanel\": allowed: \"bezel\", \"kundan\", \"prongs\", \"flush\", \"pave\", \"channel\"",
         ),
         (
             "stone = { cut = \"kundan\", size_mm = 4 }\nsetting = { kind = \"prongs\" }",
@@ -375,6 +375,10 @@ fn bad_stones_in_a_design_are_refused_naming_the_key_the_value_and_what_is_allow
         (
             "stone = { cut = \"kundan\", size_mm = 4 }\nsetting = { kind = \"flush\" }",
             "pattern[0].setting.kind = \"flush\": a flush setting sinks a faceted or domed stone into the metal; a flat kundan is held by a bezel or a kundan setting",
+        ),
+        (
+            "stone = { cut = \"kundan\", size_mm = 4 }\nsetting = { kind = \"channel\" }",
+            "pattern[0].setting.kind = \"channel\": a channel setting holds a faceted or domed stone by its girdle; a flat kundan is held by a bezel or a kundan setting",
         ),
         (
             "stone = { cut = \"round\", size_mm = 4 }\nsetting = { kind = \"pave\", depth_mm = 3 }",
@@ -581,5 +585,69 @@ fn a_pave_band_s_stones_stand_a_setter_s_gap_apart_packed_close_each_held_by_bea
         }
         let held = sides.iter().filter(|&&s| s).count();
         assert!(held >= 3, "stone {k}: metal over its crown on {held} sides");
+    }
+}
+
+/// Whether `p` lies inside the closed `mesh`: a ray from it crosses the surface an odd
+/// number of times.
+fn inside(mesh: &Mesh, p: glam::DVec3) -> bool {
+    let dir = glam::DVec3::new(1.0, 0.31, 0.17).normalize();
+    let mut hits = 0;
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
+        let (e1, e2) = (b - a, c - a);
+        let h = dir.cross(e2);
+        let det = e1.dot(h);
+        if det.abs() < 1e-15 {
+            continue;
+        }
+        let s = p - a;
+        let u = s.dot(h) / det;
+        let q = s.cross(e1);
+        let v = dir.dot(q) / det;
+        if u >= 0.0 && v >= 0.0 && u + v <= 1.0 && e2.dot(q) / det > 0.0 {
+            hits += 1;
+        }
+    }
+    hits % 2 == 1
+}
+
+#[test]
+fn a_channel_s_stones_sit_in_grooves_in_two_rails_that_run_on_from_stone_to_stone() {
+    let d = bundled("ring-channel-princess.toml");
+    let b = build(&d).expect("builds");
+    let r = &b.report;
+    assert!(
+        r.checks.is_valid() && r.checks.shells == 1,
+        "{}",
+        r.checks.problems()
+    );
+    let st = r.stones.as_ref().expect("the stones reported");
+    assert_eq!(b.stones.len(), 24);
+    assert!(st.stones.iter().all(|s| s.setting == "channel"));
+    let set = &b.stones[0].set;
+    let inner = 0.5 * set.stone.width_mm - crate::stone::Setting::lip_mm(&set.stone);
+    let rail = inner + 0.5 * set.setting.wall_mm;
+    for (k, s) in b.stones.iter().enumerate() {
+        // Its seat holds it the clearance off the metal; its girdle's nearest point to
+        // the rails' grooves 0.05 mm off them.
+        let g = st.stones[k].metal_gap_mm.unwrap();
+        assert!((g - 0.05).abs() < 1e-4, "stone {k}: {g} mm");
+        let (lo, _) = girdle_gaps(s, &b.mesh);
+        assert!((lo - 0.05).abs() < 1e-5, "stone {k}'s girdle {lo} mm off");
+        // Halfway to the next stone round the band, both rails are metal at the
+        // girdle's height, and between them there is none over the band's face.
+        let next = &b.stones[(k + 1) % 24];
+        let mid = 0.5 * (s.centre + next.centre);
+        let across = glam::DVec3::Z;
+        assert!(
+            inside(&b.mesh, mid + rail * across),
+            "stone {k}: no rail on +z"
+        );
+        assert!(
+            inside(&b.mesh, mid - rail * across),
+            "stone {k}: no rail on −z"
+        );
+        assert!(!inside(&b.mesh, mid), "stone {k}: metal between the rails");
     }
 }

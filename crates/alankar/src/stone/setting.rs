@@ -30,6 +30,10 @@ pub enum Kind {
     /// One of a pavé: its girdle just under the face, held by beads raised from the metal
     /// between it and its neighbours, each bead shared by the stones round it.
     Pave,
+    /// One of a row between two rails running along the row, their inner faces over the
+    /// girdle's edges by a lip, the seat's groove cut in them; the rails run on from stone
+    /// to stone.
+    Channel,
 }
 
 /// How a prong ends over the crown.
@@ -62,6 +66,7 @@ impl Kind {
             Kind::Prongs => "prongs",
             Kind::Flush => "flush",
             Kind::Pave => "pave",
+            Kind::Channel => "channel",
         }
     }
 }
@@ -196,6 +201,22 @@ impl Setting {
         }
     }
 
+    /// A channel for `stone`: rails as thick as a bezel's wall standing a third of the
+    /// crown over the girdle, 0.05 mm of clearance, the girdle lifted half its pavilion
+    /// over the face, a light hole behind.
+    pub fn channel(stone: &Stone) -> Setting {
+        Setting {
+            kind: Kind::Channel,
+            ..Setting::bezel(stone)
+        }
+    }
+
+    /// How far a channel's rails reach in over the girdle, mm: a tenth of the stone's
+    /// narrower side, 0.1 to 0.2 mm.
+    pub fn lip_mm(stone: &Stone) -> f64 {
+        (0.1 * stone.width_mm.min(stone.length_mm)).clamp(0.1, 0.2)
+    }
+
     /// How far the girdle's top lies under the face (a flush or pavé stone's), mm; 0 for
     /// a stone standing over it.
     pub fn depth_mm(&self, stone: &Stone) -> f64 {
@@ -207,6 +228,7 @@ impl Setting {
         match self.kind {
             Kind::Prongs => self.clearance_mm + 0.75 * self.prong_mm,
             Kind::Flush | Kind::Pave => self.clearance_mm,
+            Kind::Channel => self.wall_mm,
             _ => self.clearance_mm + self.wall_mm,
         }
     }
@@ -414,6 +436,9 @@ impl Set {
                 )
             }
             Kind::Pave => (Vec::new(), vec![seat, prism(&opening, low, face)]),
+            // A channel's rails are its row's, made by the bodies stage; the seat's groove
+            // is cut in them.
+            Kind::Channel => (Vec::new(), vec![seat]),
             _ => {
                 let collar = prism(&grown(&g, c + set.wall_mm, tol), face - sink_mm, top);
                 (vec![collar], vec![seat, prism(&opening, low, top + 1.0)])

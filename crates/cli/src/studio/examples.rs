@@ -41,6 +41,7 @@ pub const EXAMPLES: &[(&str, &str)] = &[
     example!("pendant-navratna"),
     example!("plate-necklace-segment"),
     example!("revolved-vase-bead"),
+    example!("ring-channel-princess"),
     example!("ring-pave-band"),
     example!("ring-raised-top-kamal"),
     example!("ring-solitaire"),
