@@ -50,6 +50,21 @@ fn girdle_gaps(stone: &crate::stone::SetStone, metal: &Mesh) -> (f64, f64) {
     })
 }
 
+/// Bundled design `name` built, its metal one valid shell, every stone set `setting`.
+fn built_set(name: &str, setting: &str) -> (Design, Built) {
+    let d = bundled(name);
+    let b = build(&d).expect("builds");
+    let r = &b.report;
+    assert!(
+        r.checks.is_valid() && r.checks.shells == 1,
+        "{}",
+        r.checks.problems()
+    );
+    let st = r.stones.as_ref().expect("the stones reported");
+    assert!(st.stones.iter().all(|s| s.setting == setting));
+    (d, b)
+}
+
 fn bundled(name: &str) -> Design {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
     crate::design::load(&dir.join(name)).expect("a bundled design")
@@ -200,14 +215,8 @@ fn a_preview_has_the_same_solid_in_coarser_facets() {
 
 #[test]
 fn a_navratna_sets_nine_stones_apart_from_one_solid_of_metal_and_weighs_them() {
-    let d = bundled("pendant-navratna.toml");
-    let b = build(&d).expect("builds");
+    let (d, b) = built_set("pendant-navratna.toml", "bezel");
     let r = &b.report;
-    assert!(
-        r.checks.is_valid() && r.checks.shells == 1,
-        "{}",
-        r.checks.problems()
-    );
     assert_eq!(r.features.stones, 9);
     assert_eq!(b.stones.len(), 9);
     let metal = Kernel::import(&b.mesh, "the metal").unwrap();
@@ -512,16 +521,8 @@ fn a_stone_set_too_deep_in_a_ring_is_warned_of_where_it_reaches_the_finger() {
 
 #[test]
 fn a_pave_band_s_stones_stand_a_setter_s_gap_apart_packed_close_each_held_by_beads() {
-    let d = bundled("ring-pave-band.toml");
-    let b = build(&d).expect("builds");
-    let r = &b.report;
-    assert!(
-        r.checks.is_valid() && r.checks.shells == 1,
-        "{}",
-        r.checks.problems()
-    );
-    let st = r.stones.as_ref().expect("the stones reported");
-    assert!(st.stones.iter().all(|s| s.setting == "pave"));
+    let (d, b) = built_set("ring-pave-band.toml", "pave");
+    let st = b.report.stones.as_ref().unwrap();
     let n = b.stones.len();
     // Every pair of neighbours (centres within 1.35 stones) at least the least gap
     // apart and at most twice it, measured between the stones' meshes.
@@ -614,17 +615,9 @@ fn inside(mesh: &Mesh, p: glam::DVec3) -> bool {
 
 #[test]
 fn a_channel_s_stones_sit_in_grooves_in_two_rails_that_run_on_from_stone_to_stone() {
-    let d = bundled("ring-channel-princess.toml");
-    let b = build(&d).expect("builds");
-    let r = &b.report;
-    assert!(
-        r.checks.is_valid() && r.checks.shells == 1,
-        "{}",
-        r.checks.problems()
-    );
-    let st = r.stones.as_ref().expect("the stones reported");
+    let (_, b) = built_set("ring-channel-princess.toml", "channel");
+    let st = b.report.stones.as_ref().unwrap();
     assert_eq!(b.stones.len(), 24);
-    assert!(st.stones.iter().all(|s| s.setting == "channel"));
     let set = &b.stones[0].set;
     let inner = 0.5 * set.stone.width_mm - crate::stone::Setting::lip_mm(&set.stone);
     let rail = inner + 0.5 * set.setting.wall_mm;

@@ -24,6 +24,15 @@ impl Kernel {
         Ok(Self(m))
     }
 
+    /// The convex hull of `points`.
+    pub(crate) fn hull(points: &[glam::DVec3]) -> Result<Self, SolidError> {
+        use manifold_rust::linalg::Vec3;
+        let pts: Vec<Vec3> = points.iter().map(|p| Vec3::new(p.x, p.y, p.z)).collect();
+        let m = Manifold::hull(&pts);
+        status(&m, "hull")?;
+        Ok(Self(m))
+    }
+
     /// This solid's mesh.
     pub(crate) fn mesh(&self) -> Mesh {
         let gl: MeshGLP<f64, u32> = self.0.get_mesh_glp(-1);

@@ -4,7 +4,7 @@
 //! clearance off the girdle and every facet (a facet folded in along a diagonal, as the
 //! kites of a brilliant built over a round girdle are, a little more).
 //!
-//! Uses `mesh` and `manifold-rust`'s convex hull.
+//! Uses `mesh` and `solid` (the kernel's convex hull).
 
 use glam::DVec3;
 
@@ -88,31 +88,11 @@ fn meet(p: [(DVec3, f64); 3]) -> Option<DVec3> {
 
 /// The convex hull of `points` as a closed, outward mesh.
 fn hull(points: &[DVec3]) -> Option<Mesh> {
-    use manifold_rust::linalg::Vec3;
-    use manifold_rust::manifold::Manifold;
-    use manifold_rust::types::{Error, MeshGLP};
     if points.len() < 4 {
         return None;
     }
-    let pts: Vec<Vec3> = points.iter().map(|p| Vec3::new(p.x, p.y, p.z)).collect();
-    let m = Manifold::hull(&pts);
-    if m.status() != Error::NoError || m.is_empty() {
-        return None;
-    }
-    let gl: MeshGLP<f64, u32> = m.get_mesh_glp(-1);
-    let np = gl.num_prop as usize;
-    Some(Mesh {
-        vertices: gl
-            .vert_properties
-            .chunks_exact(np)
-            .map(|p| DVec3::new(p[0], p[1], p[2]))
-            .collect(),
-        triangles: gl
-            .tri_verts
-            .chunks_exact(3)
-            .map(|t| [t[0], t[1], t[2]])
-            .collect(),
-    })
+    let mesh = crate::solid::Kernel::hull(points).ok()?.mesh();
+    (!mesh.triangles.is_empty()).then_some(mesh)
 }
 
 #[cfg(test)]
