@@ -644,3 +644,22 @@ fn a_channel_s_stones_sit_in_grooves_in_two_rails_that_run_on_from_stone_to_ston
         assert!(!inside(&b.mesh, mid), "stone {k}: metal between the rails");
     }
 }
+
+#[test]
+fn a_jhumka_s_ruby_kundans_sit_in_their_cups_the_foil_s_gap_off_all_round() {
+    let (_, b) = built_set("earring-jhumka-kundan.toml", "kundan");
+    let st = b.report.stones.as_ref().unwrap();
+    assert_eq!(b.stones.len(), 10);
+    assert!(st.stones.iter().all(|s| s.material == "ruby"));
+    for (k, s) in b.stones.iter().enumerate() {
+        let c = crate::check(&s.mesh);
+        assert!(c.is_valid() && c.shells == 1, "stone {k}: {}", c.problems());
+        // The cup holds it its foil's gap (0.08 mm) off, its girdle that far off all
+        // round, to within the sag of the outline's offset arcs, faceted to the
+        // tolerance (measured: 0.0785 to 0.0806 mm).
+        let g = st.stones[k].metal_gap_mm.unwrap();
+        assert!((g - 0.08).abs() < 0.005, "stone {k}: {g} mm");
+        let (lo, hi) = girdle_gaps(s, &b.mesh);
+        assert!(lo > 0.075 && hi < 0.085, "stone {k}: {lo} to {hi} mm");
+    }
+}

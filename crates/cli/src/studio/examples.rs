@@ -27,6 +27,7 @@ pub const EXAMPLES: &[(&str, &str)] = &[
     example!("bangle-milgrain"),
     example!("bangle-plain"),
     example!("earring-jhumka-bubbles"),
+    example!("earring-jhumka-kundan"),
     example!("earring-jhumka"),
     example!("earring-stud-rosette"),
     example!("fig3-koyali-rosettes"),
