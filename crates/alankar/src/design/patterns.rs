@@ -567,7 +567,6 @@ fn element(c: &Check, key: &str, e: &ElementFile) -> Result<Element, DesignError
     }
 }
 
-/// Validates one `[[pattern]]` (all but its operation) on `sheet`.
 /// A pavé's bubbles laid as their close packing, at its stones' depth: uniform only.
 fn pave_laid(
     c: &Check,
@@ -598,6 +597,7 @@ fn pave_laid(
     }
 }
 
+/// Validates one `[[pattern]]` (all but its operation) on `sheet`.
 pub(super) fn pattern(
     c: &Check,
     i: usize,

@@ -112,9 +112,7 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
         // A bezel's wall, unless given, as thin as the process casts (0.6 mm at least).
         if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &mut pattern.item
         {
-            use crate::stone::Kind;
-            let walled = matches!(s.setting.kind, Kind::Bezel | Kind::Kundan | Kind::Channel);
-            if walled && pf.setting.as_ref().is_some_and(|f| f.wall_mm.is_none()) {
+            if s.setting.kind.walled() && pf.setting.as_ref().is_some_and(|f| f.wall_mm.is_none()) {
                 std::sync::Arc::make_mut(s).setting.wall_mm = process.min_wall_mm.max(0.6);
             }
         }

@@ -44,30 +44,16 @@ pub fn pave_on_piece(
     let chart = SheetChart::of(&surface);
     let sheet = DVec2::new(chart.mm_per_u, chart.mm_per_v);
     let periodic = surface.domain().periodic_u;
-    let m = ask.margin_mm;
-    let inset = match piece.sheet_domain() {
-        None if periodic => None,
-        Some(p) => Some(inset_polygon(&p, m)),
-        None => Some(inset_polygon(
-            &[
-                DVec2::ZERO,
-                DVec2::new(sheet.x, 0.0),
-                sheet,
-                DVec2::new(0.0, sheet.y),
-            ],
-            m,
-        )),
+    let (inset, lo, hi) = match region_of(piece, ask.margin_mm)? {
+        Region::Band { low, high } => (None, DVec2::new(0.0, low), DVec2::new(sheet.x, high)),
+        Region::Outline(p) => {
+            let (lo, hi) = p.iter().fold(
+                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                |(a, b), q| (a.min(*q), b.max(*q)),
+            );
+            (Some(p), lo, hi)
+        }
     };
-    let (lo, hi) = match &inset {
-        None => (DVec2::new(0.0, m), DVec2::new(sheet.x, sheet.y - m)),
-        Some(p) => p.iter().fold(
-            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-            |(a, b), q| (a.min(*q), b.max(*q)),
-        ),
-    };
-    if hi.y < lo.y || hi.x < lo.x {
-        return Err(format!("a margin of {m} mm leaves nothing of the face"));
-    }
     // How much shorter a millimetre of the sheet is `depth` under the face, along x and
     // along y: its least over the region.
     let under = |p: DVec2| {
@@ -137,24 +123,62 @@ pub fn on_piece(piece: &Piece, ask: &PieceBubbles) -> Result<(Vec<Placement>, Pa
     Ok((placements, packing))
 }
 
-/// The piece's face as a packing domain, and the options `ask` gives.
-pub fn domain_of(piece: &Piece, ask: &PieceBubbles) -> Result<(Domain, Options), String> {
+/// A piece's face less its margin, on the sheet, mm.
+enum Region {
+    /// A band's or bell's face between two rows across it.
+    Band { low: f64, high: f64 },
+    /// A pendant's, plate's or patch's outline drawn in by the margin.
+    Outline(Vec<DVec2>),
+}
+
+/// `piece`'s face drawn in by `margin` mm from its edges, or why nothing is left.
+fn region_of(piece: &Piece, margin: f64) -> Result<Region, String> {
     let surface = piece.surface();
     let chart = SheetChart::of(&surface);
-    let d = surface.domain();
     let sheet = DVec2::new(chart.mm_per_u, chart.mm_per_v);
-    let m = ask.margin_mm;
-    type Inside = Box<dyn Fn(DVec2) -> bool + Sync>;
-    let (edges, inside, area): (Vec<Edge>, Inside, f64) = match piece.sheet_domain() {
-        // A band or bell: the face between two rows `margin` in from its edges.
-        None if d.periodic_u => {
-            let (v0, v1) = (m / sheet.y, 1.0 - m / sheet.y);
-            if v1 <= v0 {
+    let m = margin;
+    match piece.sheet_domain() {
+        None if surface.domain().periodic_u => {
+            if 1.0 - m / sheet.y <= m / sheet.y {
                 return Err(format!(
                     "a margin of {m} mm leaves nothing of the {:.2} mm wide face",
                     sheet.y
                 ));
             }
+            Ok(Region::Band {
+                low: m,
+                high: sheet.y - m,
+            })
+        }
+        domain => {
+            let outline = domain.unwrap_or_else(|| {
+                vec![
+                    DVec2::ZERO,
+                    DVec2::new(sheet.x, 0.0),
+                    sheet,
+                    DVec2::new(0.0, sheet.y),
+                ]
+            });
+            let inset = inset_polygon(&outline, m);
+            if inset.len() < 3 {
+                return Err(format!("a margin of {m} mm leaves nothing of the face"));
+            }
+            Ok(Region::Outline(inset))
+        }
+    }
+}
+
+/// The piece's face as a packing domain, and the options `ask` gives.
+pub fn domain_of(piece: &Piece, ask: &PieceBubbles) -> Result<(Domain, Options), String> {
+    let surface = piece.surface();
+    let chart = SheetChart::of(&surface);
+    let sheet = DVec2::new(chart.mm_per_u, chart.mm_per_v);
+    let m = ask.margin_mm;
+    type Inside = Box<dyn Fn(DVec2) -> bool + Sync>;
+    let (edges, inside, area): (Vec<Edge>, Inside, f64) = match region_of(piece, m)? {
+        // A band or bell: the face between two rows `margin` in from its edges.
+        Region::Band { .. } => {
+            let (v0, v1) = (m / sheet.y, 1.0 - m / sheet.y);
             let rows = vec![Edge::row(v0), Edge::row(v1)];
             (
                 rows,
@@ -163,20 +187,7 @@ pub fn domain_of(piece: &Piece, ask: &PieceBubbles) -> Result<(Domain, Options),
             )
         }
         // A pendant, plate or patch: its domain on the sheet, drawn in by the margin.
-        domain => {
-            let outline = match domain {
-                Some(p) => p,
-                None => vec![
-                    DVec2::ZERO,
-                    DVec2::new(sheet.x, 0.0),
-                    sheet,
-                    DVec2::new(0.0, sheet.y),
-                ],
-            };
-            let inset = inset_polygon(&outline, m);
-            if inset.len() < 3 {
-                return Err(format!("a margin of {m} mm leaves nothing of the face"));
-            }
+        Region::Outline(inset) => {
             let area = crate::geom::signed_area(&inset).abs();
             // The boundary by arc length along the polygon, in parameters.
             let mut cum = vec![0.0];

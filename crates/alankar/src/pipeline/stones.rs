@@ -67,13 +67,7 @@ fn stone_warnings(design: &Design, r: &crate::stone::report::StonesReport) -> Ve
                     crate::stone::shown(s.setting.prong_mm),
                     design.process.name
                 ));
-            } else if matches!(
-                s.setting.kind,
-                crate::stone::Kind::Bezel
-                    | crate::stone::Kind::Kundan
-                    | crate::stone::Kind::Channel
-            ) && s.setting.wall_mm < finest
-            {
+            } else if s.setting.kind.walled() && s.setting.wall_mm < finest {
                 out.push(format!(
                     "pattern[{i}].setting.wall_mm = {} is thinner than the {finest:.2} mm wall {} casts",
                     crate::stone::shown(s.setting.wall_mm),

@@ -58,6 +58,12 @@ impl Tip {
 }
 
 impl Kind {
+    /// Whether its metal is a wall `wall_mm` thick (a bezel's collar, a kundan's cup, a
+    /// channel's rails), which the process must cast.
+    pub fn walled(self) -> bool {
+        matches!(self, Kind::Bezel | Kind::Kundan | Kind::Channel)
+    }
+
     /// Its name in a design file.
     pub fn name(self) -> &'static str {
         match self {
