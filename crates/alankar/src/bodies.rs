@@ -57,12 +57,13 @@ pub(crate) struct StonePlace {
     pub up: DVec3,
 }
 
-/// The bodies of `puts` (elements the sheet stage does not draw) on `surface` over a
-/// wall `wall_mm` thick, faceted to `tol`.
+/// The bodies of `puts` (elements the sheet stage does not draw) on `surface`, faceted to
+/// `tol`; a cut through the piece (a light hole, an enamel recess) reaching `through_mm`
+/// under the face, past its back everywhere.
 pub(crate) fn of(
     puts: &[Put],
     surface: &dyn Surface,
-    wall_mm: f64,
+    through_mm: f64,
     tol: Tolerance,
 ) -> Result<Vec<Body>, crate::stone::StoneError> {
     let chart = SheetChart::of(surface);
@@ -77,7 +78,7 @@ pub(crate) fn of(
                 stone: None,
             }),
             Element::Stone(s) => {
-                let on = (surface, chart, wall_mm, tol);
+                let on = (surface, chart, through_mm, tol);
                 out.extend(stone(s, put, on, &mut cuts)?)
             }
         }
@@ -138,16 +139,16 @@ fn frame(put: &Put, surface: &dyn Surface, chart: SheetChart) -> (DVec3, [DVec3;
 
 /// A stone in its setting at `put`: its collar (metal), its seat and light hole (cut)
 /// and the stone (apart), the collar reaching down into the face wherever it curves
-/// away under it, the light hole through the `wall_mm` wall.
+/// away under it, the light hole `through_mm` down, through the piece.
 fn stone(
     s: &std::sync::Arc<crate::stone::Set>,
     put: &Put,
-    (surface, chart, wall_mm, tol): (&dyn Surface, SheetChart, f64, Tolerance),
+    (surface, chart, through_mm, tol): (&dyn Surface, SheetChart, f64, Tolerance),
     cuts: &mut Cuts,
 ) -> Result<Vec<Body>, crate::stone::StoneError> {
     let (p, [ex, ey, n]) = frame(put, surface, chart);
     let sink = sink_of(s, put, (surface, chart), (p, n));
-    let through = wall_mm / put.scale + 0.5;
+    let through = through_mm / put.scale + 0.5;
     let made = s.bodies(sink, through, tol)?;
     let cut = cuts
         .entry((std::sync::Arc::as_ptr(s) as usize, through.to_bits()))

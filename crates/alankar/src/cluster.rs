@@ -92,6 +92,19 @@ impl Item {
         }
     }
 
+    /// The stones it sets, each once.
+    pub fn stones(&self) -> Vec<Arc<crate::stone::Set>> {
+        let mut out: Vec<Arc<crate::stone::Set>> = Vec::new();
+        for (e, _) in self.elements() {
+            if let Element::Stone(s) = e {
+                if !out.iter().any(|t| Arc::ptr_eq(t, &s)) {
+                    out.push(s);
+                }
+            }
+        }
+        out
+    }
+
     /// How many units the item puts down, without making them.
     pub fn count(&self) -> usize {
         match self {

@@ -314,8 +314,13 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
 /// The bodies of the elements of `laid` that are not outlines (beads, stones).
 fn bodies_of(design: &Design, laid: &sheet::Laid) -> Result<Vec<Body>, BuildError> {
     let surface = design.piece.surface();
-    let wall = design.piece.wall_mm();
-    Ok(bodies::of(&laid.others, &surface, wall, design.tolerance)?)
+    let through = design.piece.pierce_depth_mm();
+    Ok(bodies::of(
+        &laid.others,
+        &surface,
+        through,
+        design.tolerance,
+    )?)
 }
 
 /// Where a stud's post came away from its plate (a loose piece reaching down behind the
@@ -463,7 +468,13 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         }
     };
     let mut others = others;
-    let rest = bodies::of(&rest, &surface, design.piece.wall_mm(), design.tolerance).ok()?;
+    let rest = bodies::of(
+        &rest,
+        &surface,
+        design.piece.pierce_depth_mm(),
+        design.tolerance,
+    )
+    .ok()?;
     others.extend(joined_metal(&rest).cloned());
     Some(OnFace {
         mesh,

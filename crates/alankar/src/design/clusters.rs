@@ -10,6 +10,7 @@ use serde::Deserialize;
 use super::patterns::{degrees, face, only_for, unit_item, whole};
 use super::{Check, DesignError};
 use crate::cluster::{Arrangement, Cluster, Item, Ring};
+use crate::element::Element;
 use crate::units::UnitSpec;
 
 /// One `[[cluster]]`: a named group of units (or of other clusters).
@@ -20,8 +21,8 @@ pub struct ClusterFile {
     pub name: String,
     /// `"circular"` or `"rectangular"`.
     pub arrangement: String,
-    /// The item: one unit …
-    pub unit: Option<UnitSpec>,
+    /// The item: one unit (or a stone in its setting) …
+    pub unit: Option<ItemFile>,
     /// … or units placed in turn …
     pub units: Option<Vec<UnitSpec>>,
     /// … or another cluster, by name.
@@ -34,8 +35,9 @@ pub struct ClusterFile {
     pub start_deg: Option<f64>,
     /// Circular: `"out"` (default; each item's up points away from the centre) or `"up"`.
     pub face: Option<String>,
-    /// Circular: a unit at the centre.
-    pub centre: Option<UnitSpec>,
+    /// Circular: a unit at the centre, or a stone in its setting (`{ stone = { … },
+    /// setting = { … } }`).
+    pub centre: Option<ItemFile>,
     /// Circular: a cluster at the centre, by name.
     pub centre_cluster: Option<String>,
     /// Circular: further rings.
@@ -55,6 +57,42 @@ pub struct ClusterFile {
     pub rotate_deg: Option<f64>,
 }
 
+/// A cluster's item, on its rings or at its centre: a unit (`{ name, size_mm, … }`) or
+/// a stone in its setting (`{ stone = { cut, size_mm, … }, setting = { kind, … } }`),
+/// told apart by the `stone` key.
+#[derive(Debug, Clone)]
+pub enum ItemFile {
+    /// A unit's outline.
+    Unit(UnitSpec),
+    /// A stone in its setting.
+    Stone(Box<StoneCentre>),
+}
+
+/// A stone in a cluster.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StoneCentre {
+    /// The stone.
+    pub stone: super::stones::StoneFile,
+    /// Its setting.
+    pub setting: Option<super::stones::SettingFile>,
+}
+
+impl<'de> Deserialize<'de> for ItemFile {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let v = toml::Value::deserialize(d)?;
+        let stone = v.as_table().is_some_and(|t| t.contains_key("stone"));
+        if stone {
+            v.try_into()
+                .map(|s| ItemFile::Stone(Box::new(s)))
+                .map_err(D::Error::custom)
+        } else {
+            v.try_into().map(ItemFile::Unit).map_err(D::Error::custom)
+        }
+    }
+}
+
 /// One `[[cluster.ring]]`: a further ring of a circular cluster.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -63,8 +101,8 @@ pub struct RingFile {
     pub count: i64,
     /// Radius, mm.
     pub radius_mm: f64,
-    /// Its item (default: the cluster's).
-    pub unit: Option<UnitSpec>,
+    /// Its item (default: the cluster's): a unit or a stone in its setting.
+    pub unit: Option<ItemFile>,
     /// Its units in turn.
     pub units: Option<Vec<UnitSpec>>,
     /// Its cluster.
@@ -81,6 +119,7 @@ pub struct RingFile {
 pub(super) fn clusters(
     c: &Check,
     files: &[ClusterFile],
+    min_wall_mm: f64,
 ) -> Result<BTreeMap<String, Arc<Cluster>>, DesignError> {
     let mut index = BTreeMap::new();
     for (i, f) in files.iter().enumerate() {
@@ -101,6 +140,7 @@ pub(super) fn clusters(
         index: &index,
         stack: Vec::new(),
         done: BTreeMap::new(),
+        min_wall_mm,
     };
     for i in 0..files.len() {
         r.resolve(i)?;
@@ -116,6 +156,8 @@ struct Resolver<'a, 'c> {
     index: &'a BTreeMap<String, usize>,
     stack: Vec<usize>,
     done: BTreeMap<String, Arc<Cluster>>,
+    /// The process's thinnest wall: a walled setting's, unless given.
+    min_wall_mm: f64,
 }
 
 impl Resolver<'_, '_> {
@@ -171,6 +213,19 @@ impl Resolver<'_, '_> {
         Ok(cluster)
     }
 
+    /// The item `f` at key `k`: a unit's outline, or a stone in its setting (its wall, unless
+    /// given, as thin as the process casts).
+    fn item(&self, k: &str, f: &ItemFile) -> Result<Item, DesignError> {
+        match f {
+            ItemFile::Unit(u) => unit_item(self.c, k, u),
+            ItemFile::Stone(s) => {
+                let mut set = super::stones::set_of(self.c, k, &s.stone, s.setting.as_ref())?;
+                super::stones::cast_wall(&mut set, s.setting.as_ref(), self.min_wall_mm);
+                Ok(Item::Element(Element::Stone(set)))
+            }
+        }
+    }
+
     /// The cluster named `name` (at key `k`), resolved.
     fn by_name(&mut self, k: &str, name: &str) -> Result<Item, DesignError> {
         let j = *self.index.get(name).ok_or_else(|| {
@@ -191,14 +246,14 @@ impl Resolver<'_, '_> {
     fn items(
         &mut self,
         k: &str,
-        unit: &Option<UnitSpec>,
+        unit: &Option<ItemFile>,
         units: &Option<Vec<UnitSpec>>,
         cluster: &Option<String>,
         needed: bool,
     ) -> Result<Vec<Item>, DesignError> {
         let c = self.c;
         match (unit, units, cluster) {
-            (Some(u), None, None) => Ok(vec![unit_item(c, &format!("{k}.unit"), u)?]),
+            (Some(u), None, None) => Ok(vec![self.item(&format!("{k}.unit"), u)?]),
             (None, Some(list), None) if !list.is_empty() && list.len() <= 64 => list
                 .iter()
                 .enumerate()
@@ -274,7 +329,7 @@ impl Resolver<'_, '_> {
             });
         }
         let centre = match (&f.centre, &f.centre_cluster) {
-            (Some(u), None) => Some(unit_item(c, &format!("{key}.centre"), u)?),
+            (Some(u), None) => Some(self.item(&format!("{key}.centre"), u)?),
             (None, Some(n)) => Some(self.by_name(&format!("{key}.centre_cluster"), n)?),
             (None, None) => None,
             _ => {

@@ -131,7 +131,64 @@ pub(super) fn set_of(
         ));
     };
     let setting = setting_of(c, prefix, &s, sf)?;
-    Ok(Arc::new(Set { stone: s, setting }))
+    Ok(Arc::new(Set {
+        stone: s,
+        setting,
+        written: prefix.to_string(),
+    }))
+}
+
+/// A walled setting's wall (a bezel's, a kundan's, a channel's), unless the design gives
+/// it, as thin as the process casts (`min_wall_mm`, 0.6 mm at least).
+pub(super) fn cast_wall(s: &mut Arc<Set>, setting: Option<&SettingFile>, min_wall_mm: f64) {
+    if s.setting.kind.walled() && setting.is_some_and(|f| f.wall_mm.is_none()) {
+        Arc::make_mut(s).setting.wall_mm = min_wall_mm.max(0.6);
+    }
+}
+
+/// The least depth of an enamel recess behind a kundan's cup, mm.
+const ENAMEL_MIN_MM: f64 = 0.2;
+
+/// Refuses an enamelled back (`back = "enamel"`) where the piece has no flat back to cut
+/// its recess in, or too little metal under the cup's floor for one `ENAMEL_MIN_MM` deep.
+pub(super) fn enamel_room(
+    c: &Check,
+    s: &Set,
+    piece: &crate::piece::Piece,
+) -> Result<(), DesignError> {
+    if s.setting.back != stone::Back::Enamel {
+        return Ok(());
+    }
+    let key = format!("{}.setting.back", s.written);
+    let crate::piece::Piece::Pendant(p) = piece else {
+        return Err(c.bad(
+            &key,
+            "\"enamel\"",
+            &format!(
+                "an enamel recess is cut into the back of a pendant, tikka, plate or stud; a {}'s back is worn against the skin: give back = \"closed\"",
+                piece.kind()
+            ),
+        ));
+    };
+    let set = &s.setting;
+    // The recess's top, under the face: the cup's floor, as thick as its wall, under the
+    // seat, which stands the clearance under the stone, lifted over the face.
+    let under = (set.clearance_mm + set.wall_mm - set.lift_mm).max(0.1);
+    let depth = p.thickness_mm - under;
+    if depth < ENAMEL_MIN_MM - 1e-9 {
+        return Err(c.bad(
+            &key,
+            "\"enamel\"",
+            &format!(
+                "the {} mm piece leaves a recess only {} mm deep behind the cup's {} mm floor, at least {ENAMEL_MIN_MM} mm is needed: make the piece {} mm thick, the setting's wall_mm thinner or its lift_mm higher, or give back = \"closed\"",
+                stone::shown(p.thickness_mm),
+                stone::shown(depth.max(0.0)),
+                stone::shown(set.wall_mm),
+                stone::shown(under + ENAMEL_MIN_MM)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Validates pattern `prefix`'s setting `sf` for `s`.
@@ -241,15 +298,36 @@ fn setting_of(
         }
     }
     if let Some(b) = &sf.back {
-        setting.back = chosen(
-            c,
-            &format!("{prefix}.setting.back"),
-            b,
-            &[("open", stone::Back::Open), ("closed", stone::Back::Closed)],
-            "allowed: \"open\" (a light hole through the back) or \"closed\"",
-        )?;
+        setting.back = back_of(c, prefix, b, &sf.kind)?;
     }
     Ok(setting)
+}
+
+/// A setting's `back` (`value`, at pattern `prefix`, on a `kind` setting): open, closed, or
+/// enamelled behind a kundan's cup.
+fn back_of(c: &Check, prefix: &str, value: &str, kind: &str) -> Result<stone::Back, DesignError> {
+    let back = chosen(
+        c,
+        &format!("{prefix}.setting.back"),
+        value,
+        &[
+            ("open", stone::Back::Open),
+            ("closed", stone::Back::Closed),
+            ("enamel", stone::Back::Enamel),
+        ],
+        "allowed: \"open\" (a light hole through the back), \"closed\", or for a kundan \"enamel\" (a recess in the back behind its cup, for meenakari)",
+    )?;
+    if back == stone::Back::Enamel && kind != "kundan" {
+        return Err(c.bad(
+            &format!("{prefix}.setting.back"),
+            "\"enamel\"",
+            &format!(
+                "an enamelled back is a kundan's (the recess behind its cup); a {} setting's back is \"open\" or \"closed\"",
+                kind
+            ),
+        ));
+    }
+    Ok(back)
 }
 
 /// `value`, one of `choices` (each by its name in a design file), or refused under `key`

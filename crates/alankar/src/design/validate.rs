@@ -102,19 +102,19 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
     let mut features = 0usize;
     let mut triangles = piece.base_mesh_triangles(tolerance);
     c.within_work("build.tolerance_mm", &tolerance.mm().to_string(), triangles)?;
-    let clusters = super::clusters::clusters(c, &raw.cluster)?;
+    let (process, shrinkage) = making(c, &raw.build, &metal)?;
+    let clusters = super::clusters::clusters(c, &raw.cluster, process.min_wall_mm)?;
     let sheet = sheet_of(&piece);
     let curvature = piece.surface().min_curvature_radius();
-    let (process, shrinkage) = making(c, &raw.build, &metal)?;
     for (i, pf) in raw.pattern.iter().enumerate() {
         let operation = operation(c, i, pf, thickness)?;
         let mut pattern = patterns::pattern(c, i, pf, &clusters, &sheet, operation, &piece)?;
-        // A bezel's wall, unless given, as thin as the process casts (0.6 mm at least).
         if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &mut pattern.item
         {
-            if s.setting.kind.walled() && pf.setting.as_ref().is_some_and(|f| f.wall_mm.is_none()) {
-                std::sync::Arc::make_mut(s).setting.wall_mm = process.min_wall_mm.max(0.6);
-            }
+            super::stones::cast_wall(s, pf.setting.as_ref(), process.min_wall_mm);
+        }
+        for s in pattern.item.stones() {
+            super::stones::enamel_room(c, &s, &piece)?;
         }
         match &pattern.item {
             crate::cluster::Item::Element(crate::element::Element::Bead(b)) => {

@@ -59,17 +59,18 @@ fn stone_warnings(design: &Design, r: &crate::stone::report::StonesReport) -> Ve
         }
     }
     let finest = design.process.min_wall_mm;
-    for (i, p) in design.patterns.iter().enumerate() {
-        if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &p.item {
+    for p in &design.patterns {
+        for s in p.item.stones() {
+            let key = &s.written;
             if s.setting.kind == crate::stone::Kind::Prongs && s.setting.prong_mm < finest {
                 out.push(format!(
-                    "pattern[{i}].setting.prong_mm = {} is thinner than the {finest:.2} mm wire {} casts",
+                    "{key}.setting.prong_mm = {} is thinner than the {finest:.2} mm wire {} casts",
                     crate::stone::shown(s.setting.prong_mm),
                     design.process.name
                 ));
             } else if s.setting.kind.walled() && s.setting.wall_mm < finest {
                 out.push(format!(
-                    "pattern[{i}].setting.wall_mm = {} is thinner than the {finest:.2} mm wall {} casts",
+                    "{key}.setting.wall_mm = {} is thinner than the {finest:.2} mm wall {} casts",
                     crate::stone::shown(s.setting.wall_mm),
                     design.process.name
                 ));
@@ -104,7 +105,7 @@ fn seat_warnings(design: &Design, metal: &Mesh, stones: &[SetStone]) -> Vec<Stri
                 ));
             }
         }
-        if s.set.setting.back != crate::stone::Back::Closed {
+        if !s.set.setting.back.closed() {
             continue;
         }
         // The seat's floor stands its clearance under the stone; metal met only further

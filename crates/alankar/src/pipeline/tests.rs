@@ -663,3 +663,163 @@ fn a_jhumka_s_ruby_kundans_sit_in_their_cups_the_foil_s_gap_off_all_round() {
         assert!(lo > 0.075 && hi < 0.085, "stone {k}: {lo} to {hi} mm");
     }
 }
+
+#[test]
+fn a_choker_segment_s_kundans_sit_in_their_cups_a_phool_s_centre_and_ring_stones_too() {
+    let (_, b) = built_set("plate-kundan-choker.toml", "kundan");
+    let st = b.report.stones.as_ref().unwrap();
+    assert_eq!(b.stones.len(), 11);
+    let of = |m: &str| st.stones.iter().filter(|s| s.material == m).count();
+    // The phool's centre and its ring of eight, both stones of a cluster, and the two keri.
+    assert_eq!((of("kundan-glass"), of("ruby"), of("emerald")), (1, 8, 2));
+    for (k, s) in b.stones.iter().enumerate() {
+        let c = crate::check(&s.mesh);
+        assert!(c.is_valid() && c.shells == 1, "stone {k}: {}", c.problems());
+        let (lo, hi) = girdle_gaps(s, &b.mesh);
+        assert!(lo > 0.075 && hi < 0.085, "stone {k}: {lo} to {hi} mm");
+        // Enamelled behind: under the seat (its clearance under the stone) the cup's
+        // floor, as thick as its wall (1 mm, the thinnest gold-cast), then the recess.
+        let (at, t) = super::stones::metal_behind(&b.mesh, super::stones::lowest(s, 1.0), -s.up)
+            .expect("metal behind the stone");
+        assert!(
+            (at - 0.08).abs() < 1e-6,
+            "stone {k}: the seat {at} mm under it"
+        );
+        assert!((t - 1.0).abs() < 1e-6, "stone {k}: a floor of {t} mm");
+    }
+    assert!(b.report.warnings.is_empty(), "{:?}", b.report.warnings);
+}
+
+#[test]
+fn an_enamel_recess_takes_the_cup_s_outline_from_the_back_up_to_its_floor() {
+    // On a flat plate 1.8 mm thick the recess under each cup is the seat's outline (the
+    // girdle grown by the foil's 0.08 mm) from the back up to the floor: 1.8 − (0.08 +
+    // 1.0 − 0.3) = 1.02 mm deep. Enamelled less closed, the metal taken is that prism.
+    let text = |back: &str| {
+        format!("[piece]\nkind = \"plate\"\nwidth_mm = 30\nheight_mm = 14\nthickness_mm = 1.8\n\n[[pattern]]\nstone = {{ cut = \"kundan\", unit = {{ name = \"keri\", size_mm = 5 }} }}\nsetting = {{ kind = \"kundan\", back = \"{back}\" }}\nlayout = \"grid\"\naround = 3\nacross = 1\n")
+    };
+    let volume = |back: &str| {
+        let b = build(&crate::design::parse(&text(back), "e.toml").unwrap()).expect("builds");
+        assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+        (
+            b.report.volume_mm3,
+            b.stones[0]
+                .set
+                .stone
+                .girdle(crate::geom::Tolerance::new(0.005).unwrap()),
+        )
+    };
+    let (closed, _) = volume("closed");
+    let (enamel, girdle) = volume("enamel");
+    // Steiner's formula: an outline grown by c gains its perimeter times c and a circle's
+    // area π c² (the keri's concave side curves less tightly than 0.08 mm).
+    let g = crate::geom::Outline::new(girdle);
+    let perimeter: f64 = (0..g.points.len())
+        .map(|i| g.points[i].distance(g.points[(i + 1) % g.points.len()]))
+        .sum();
+    let c = 0.08;
+    let area = g.area() + perimeter * c + std::f64::consts::PI * c * c;
+    let expected = 3.0 * area * 1.02;
+    let taken = closed - enamel;
+    assert!(
+        (taken / expected - 1.0).abs() < 0.01,
+        "taken {taken} mm³ against {expected}"
+    );
+}
+
+#[test]
+fn stones_in_clusters_and_enamelled_backs_are_refused_where_they_cannot_be() {
+    let refused = |text: &str, says: &str| match crate::design::parse(text, "c.toml") {
+        Err(e) => assert!(e.to_string().contains(says), "{text}\n{e}"),
+        Ok(_) => panic!("accepted: {text}"),
+    };
+    let pendant = "[piece]\nkind = \"pendant\"\noutline = { name = \"circle\", size_mm = 24 }\nthickness_mm = 1.4\n\n";
+    let cluster = |centre: &str| {
+        format!("{pendant}[[cluster]]\nname = \"phool\"\narrangement = \"circular\"\ncount = 6\nradius_mm = 5\nunit = {{ name = \"jau\", size_mm = 3 }}\ncentre = {centre}\n\n[[pattern]]\ncluster = \"phool\"\nlayout = \"grid\"\naround = 1\nacross = 1\noperation = \"emboss\"\nheight_mm = 0.3\n")
+    };
+    refused(
+        &cluster("{ stone = { cut = \"rund\", size_mm = 4 }, setting = { kind = \"bezel\" } }"),
+        "cluster[0].centre.stone.cut = \"rund\": known cuts: round",
+    );
+    refused(
+        &cluster("{ stone = { cut = \"round\", size_mm = 4 } }"),
+        "cluster[0].centre.setting = missing: give setting = { kind = \"bezel\" }",
+    );
+    refused(
+        &cluster("{ stone = { cut = \"round\", size_mm = 4 }, setting = { kind = \"bezel\" }, size_mm = 3 }"),
+        "unknown field `size_mm`",
+    );
+    refused(
+        &cluster("{ stone = { cut = \"kundan\", size_mm = 4 }, setting = { kind = \"bezel\", back = \"enamel\" } }"),
+        "cluster[0].centre.setting.back = \"enamel\": an enamelled back is a kundan's",
+    );
+    // A cup's floor 1.5 mm thick on the stone's face: the 1.4 mm pendant has no room
+    // behind it.
+    refused(
+        &cluster("{ stone = { cut = \"kundan\", size_mm = 4 }, setting = { kind = \"kundan\", back = \"enamel\", wall_mm = 1.5, lift_mm = 0 } }"),
+        "cluster[0].centre.setting.back = \"enamel\": the 1.4 mm piece leaves a recess only 0 mm deep behind the cup's 1.5 mm floor, at least 0.2 mm is needed: make the piece 1.78 mm thick",
+    );
+    refused(
+        "[piece]\nkind = \"ring\"\nsize = \"US 7\"\nwidth_mm = 6\nthickness_mm = 1.8\n\n[[pattern]]\nstone = { cut = \"kundan\", size_mm = 3 }\nsetting = { kind = \"kundan\", back = \"enamel\" }\nlayout = \"grid\"\naround = 1\nacross = 1\n",
+        "pattern[0].setting.back = \"enamel\": an enamel recess is cut into the back of a pendant, tikka, plate or stud; a ring's back is worn against the skin",
+    );
+    // Accepted: a kundan at the centre, its wall the process's thinnest (gold-cast: 1 mm).
+    let d = crate::design::parse(
+        &cluster("{ stone = { cut = \"kundan\", size_mm = 4, material = \"ruby\" }, setting = { kind = \"kundan\" } }"),
+        "c.toml",
+    )
+    .expect("valid");
+    let stones = d.patterns[0].item.stones();
+    assert_eq!(stones.len(), 1);
+    assert_eq!(stones[0].written, "cluster[0].centre");
+    assert_eq!(stones[0].setting.wall_mm, 1.0);
+    let b = build(&d).expect("builds");
+    assert_eq!(b.stones.len(), 1);
+    assert_eq!(b.report.features.emboss, 6);
+}
+
+#[test]
+fn a_polki_ring_s_polkis_sit_in_their_cups_none_reaching_the_finger() {
+    let (_, b) = built_set("ring-polki.toml", "kundan");
+    let st = b.report.stones.as_ref().unwrap();
+    assert_eq!(b.stones.len(), 7);
+    assert!(st
+        .stones
+        .iter()
+        .all(|s| s.cut == "polki" && s.material == "diamond"));
+    for (k, s) in b.stones.iter().enumerate() {
+        let (lo, hi) = girdle_gaps(s, &b.mesh);
+        assert!(lo > 0.075 && hi < 0.085, "stone {k}: {lo} to {hi} mm");
+    }
+    let g = st.min_gap_mm.unwrap();
+    assert!(g >= 0.15, "the closest two {g} mm apart");
+    assert!(b.report.warnings.is_empty(), "{:?}", b.report.warnings);
+}
+
+#[test]
+fn an_open_back_s_light_hole_passes_through_the_piece_however_deep_it_is_under_the_stone() {
+    // The navratna's 1.4 mm pendant domes 1.2 mm more at its centre, the solitaire's
+    // crown rises 1.4 mm over its band: the light holes reach through both to the back
+    // (they had stopped 0.5 mm past the rim's thickness, blind under the dome).
+    for (name, setting, opened) in [
+        ("pendant-navratna.toml", "bezel", 6),
+        ("ring-solitaire.toml", "prongs", 1),
+    ] {
+        let (_, b) = built_set(name, setting);
+        let open: Vec<_> = b
+            .stones
+            .iter()
+            .filter(|s| s.set.setting.back == crate::stone::Back::Open)
+            .collect();
+        // The navratna's three cabochons (pearl, coral, cat's eye) are closed behind.
+        assert_eq!(open.len(), opened, "{name}");
+        for (k, s) in open.into_iter().enumerate() {
+            let behind = super::stones::metal_behind(&b.mesh, super::stones::lowest(s, 1.0), -s.up);
+            // Across a ring's bore is its far side, 17 mm on.
+            assert!(
+                behind.is_none_or(|(at, _)| at > 10.0),
+                "{name}: stone {k}: metal behind it {behind:?}"
+            );
+        }
+    }
+}

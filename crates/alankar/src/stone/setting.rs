@@ -82,8 +82,18 @@ impl Kind {
 pub enum Back {
     /// A light hole through to the back of the piece, under the pavilion.
     Open,
-    /// Metal behind the stone (a foiled kundan's, an enamelled back's).
+    /// Metal behind the stone (a foiled kundan's).
     Closed,
+    /// A kundan's: its cup's floor, as thick as its wall, behind the stone, and under it a
+    /// recess cut into the back of the piece to its outline, for meenakari enamel.
+    Enamel,
+}
+
+impl Back {
+    /// Whether metal closes the seat behind the stone.
+    pub fn closed(self) -> bool {
+        self != Back::Open
+    }
 }
 
 /// A setting: its kind and its measures, mm.
@@ -311,6 +321,8 @@ pub struct Set {
     pub stone: Stone,
     /// Its setting.
     pub setting: Setting,
+    /// Where the design wrote it (`pattern[2]`, `cluster[0].centre`), for messages.
+    pub written: String,
 }
 
 /// What a set stone makes, in its own frame (z up from the girdle's middle).
@@ -385,6 +397,14 @@ impl Set {
         for ring in &table {
             cut.push(
                 super::flat::slab(ring, half + crown, top.max(half + crown + c) + 1.0)
+                    .ok_or_else(failed)?,
+            );
+        }
+        if set.back == Back::Enamel {
+            // Up to the cup's floor, a wall under the seat, and never up out of the face.
+            let floor = (-half - c - set.wall_mm).min(self.face_z() - 0.1);
+            cut.push(
+                super::flat::slab(&largest(c)?, self.face_z() - through_mm, floor)
                     .ok_or_else(failed)?,
             );
         }
@@ -588,197 +608,4 @@ pub(crate) fn capped(low: DVec3, lower: &[DVec3], high: DVec3, upper: &[DVec3]) 
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::solid::Kernel;
-
-    /// The metal `b` holds its stone with, as the piece will have it (its metal joined, its
-    /// seat cut): each body valid, the metal one valid shell, none of the stone's volume
-    /// inside it (to 1e-6).
-    fn held(b: &SetBodies, what: &str) -> Mesh {
-        for m in b.metal.iter().chain(&b.cut).chain([&b.stone]) {
-            let c = crate::check(m);
-            assert!(c.is_valid(), "{what}: {}", c.problems());
-        }
-        let metal = b
-            .metal
-            .iter()
-            .map(|m| Kernel::import(m, "metal").unwrap())
-            .collect();
-        let mut k = Kernel::union_all(metal).unwrap().unwrap();
-        for cutter in &b.cut {
-            k = k
-                .difference(&Kernel::import(cutter, "seat").unwrap())
-                .unwrap();
-        }
-        let mesh = k.mesh();
-        let c = crate::check(&mesh);
-        assert!(c.is_valid() && c.shells == 1, "{what}: {}", c.problems());
-        let stone = Kernel::import(&b.stone, "stone").unwrap();
-        let clear = stone.difference(&k).unwrap().mesh().volume();
-        let whole = b.stone.volume();
-        assert!(
-            (clear - whole).abs() < 1e-6 * whole,
-            "{what}: the stone meets the metal: {clear} of {whole} mm³ clear"
-        );
-        mesh
-    }
-
-    #[test]
-    fn a_kundan_of_any_unit_outline_sits_in_its_cup_clear_of_the_metal_under_its_lip() {
-        let tol = Tolerance::new(0.01).unwrap();
-        for unit in ["jau", "chand", "keri", "kamal", "heart"] {
-            let outline = crate::units::profile(&crate::units::UnitSpec::new(unit, 6.0))
-                .unwrap()
-                .outline(tol)
-                .points;
-            let stone = Stone::new("kundan", 6.0, None)
-                .unwrap()
-                .cut_to(unit, outline)
-                .unwrap();
-            let set = Set {
-                setting: Setting::kundan(&stone),
-                stone,
-            };
-            let b = set.bodies(0.3, 3.0, tol).unwrap();
-            let cup = held(&b, unit);
-            // The lip stands over the girdle, up the bevel.
-            let (_, hi) = cup.bounds().unwrap();
-            let over = hi.z - 0.5 * set.stone.girdle_mm();
-            assert!(
-                (over - set.setting.over_mm).abs() < 1e-9,
-                "{unit}: over {over}"
-            );
-            // The stone's back is the unit's area (the outline as tessellated).
-            let whole = b.stone.volume();
-            let area = crate::geom::signed_area(&set.stone.girdle(tol));
-            let (lo, _) = b.stone.bounds().unwrap();
-            assert!((lo.z + 0.5 * set.stone.girdle_mm()).abs() < 1e-12, "{unit}");
-            assert!(
-                whole > area * set.stone.girdle_mm() && whole < area * set.stone.depth_mm(),
-                "{unit}: {whole}"
-            );
-        }
-    }
-
-    #[test]
-    fn prongs_hold_their_stone_clear_of_the_metal_their_tips_over_the_crown() {
-        let tol = Tolerance::new(0.01).unwrap();
-        for (cut, n) in [
-            ("round", 4),
-            ("round", 6),
-            ("oval", 4),
-            ("pear", 5),
-            ("princess", 4),
-            ("cabochon", 4),
-        ] {
-            let stone = Stone::new(cut, 6.0, None).unwrap();
-            let setting = Setting::prongs(&stone)
-                .with("prongs", n as f64, &stone)
-                .unwrap();
-            let set = Set { setting, stone };
-            let b = set.bodies(0.3, 3.0, tol).unwrap();
-            // Four bodies a prong (two rods, two balls) and the gallery.
-            assert_eq!(b.metal.len(), 4 * n + 1, "{cut}");
-            let prongs = held(&b, cut);
-            // The tips' tops a prong's radius over the tips.
-            let (_, hi) = prongs.bounds().unwrap();
-            let tips =
-                0.5 * set.stone.girdle_mm() + set.setting.over_mm + 0.5 * set.setting.prong_mm;
-            assert!(
-                (hi.z - tips).abs() < 0.02,
-                "{cut}: the tips stand {} not {tips}",
-                hi.z
-            );
-        }
-    }
-
-    #[test]
-    fn claws_reach_further_over_the_crown_lower_than_round_tips_and_hold_the_stone_clear() {
-        // Measured: a 6 mm round's claws reach 0.27 mm further in than balls and stand
-        // 0.32 mm over the stone under them where balls stand 0.62 (a cabochon's 0.58
-        // further in, 0.48 against 0.98).
-        let tol = Tolerance::new(0.01).unwrap();
-        for cut in ["round", "oval", "cushion", "cabochon"] {
-            let stone = Stone::new(cut, 6.0, None).unwrap();
-            let round = Set {
-                setting: Setting::prongs(&stone),
-                stone: stone.clone(),
-            };
-            let claw = Set {
-                setting: Setting {
-                    tip: Tip::Claw,
-                    ..round.setting
-                },
-                stone,
-            };
-            let (rb, cb) = (
-                round.bodies(0.3, 3.0, tol).unwrap(),
-                claw.bodies(0.3, 3.0, tol).unwrap(),
-            );
-            let (r, c) = (held(&rb, cut), held(&cb, cut));
-            // How near the stone's axis the metal reaches over the girdle's top, and how
-            // far its highest point stands over the stone under it.
-            let girdle = 0.5 * round.stone.girdle_mm();
-            let reach = |m: &Mesh, b: &SetBodies| {
-                let over: Vec<DVec3> = m
-                    .vertices
-                    .iter()
-                    .copied()
-                    .filter(|v| v.z > girdle)
-                    .collect();
-                let inmost = over
-                    .iter()
-                    .map(|v| v.truncate().length())
-                    .fold(f64::INFINITY, f64::min);
-                // Over the stone: its metal's height over the stone's top under it.
-                let stands = over
-                    .iter()
-                    .filter_map(|v| {
-                        super::super::prongs::top_of(&b.stone, v.truncate()).map(|u| v.z - u)
-                    })
-                    .fold(f64::NEG_INFINITY, f64::max);
-                (inmost, stands)
-            };
-            let ((r_in, r_over), (c_in, c_over)) = (reach(&r, &rb), reach(&c, &cb));
-            let wire = round.setting.prong_mm;
-            assert!(
-                c_in < r_in - 0.25 * wire,
-                "{cut}: a claw reaches {c_in}, a ball {r_in}"
-            );
-            assert!(
-                c_over < 0.6 * r_over,
-                "{cut}: a claw stands {c_over} over the stone, a ball {r_over}"
-            );
-            // The claws bear on the crown: metal over the girdle's plane.
-            let over = |m: &Mesh| {
-                m.triangles
-                    .iter()
-                    .filter(|t| t.iter().all(|&i| m.vertices[i as usize].z > girdle))
-                    .count()
-            };
-            assert!(over(&c) > 0, "{cut}: the claws bear on the crown");
-        }
-    }
-
-    #[test]
-    fn a_bezel_holds_its_stone_clear_of_the_metal_and_stands_over_its_girdle() {
-        let tol = Tolerance::new(0.01).unwrap();
-        for cut in ["round", "emerald", "pear", "heart", "cabochon", "kundan"] {
-            let stone = Stone::new(cut, 6.0, None).unwrap();
-            let set = Set {
-                setting: Setting::bezel(&stone),
-                stone,
-            };
-            let b = set.bodies(0.3, 3.0, tol).unwrap();
-            // The collar less the seat stands over_mm over the girdle's top.
-            let collar = held(&b, cut);
-            let (_, hi) = collar.bounds().unwrap();
-            let over = hi.z - 0.5 * set.stone.girdle_mm();
-            assert!(
-                (over - set.setting.over_mm).abs() < 1e-9,
-                "{cut}: over {over}"
-            );
-        }
-    }
-}
+mod tests;
