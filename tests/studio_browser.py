@@ -130,6 +130,45 @@ def open_files(*paths):
     wait.until(lambda d: built_or_failed() > before)
 
 
+def red_pixels(png):
+    """How many pixels of a PNG (8-bit RGB or RGBA, as the studio draws) are ruby red."""
+    import struct
+    import zlib
+    at, idat, width, height, channels = 8, b"", 0, 0, 3
+    while at < len(png):
+        n, kind = struct.unpack(">I4s", png[at:at + 8])
+        data = png[at + 8:at + 8 + n]
+        if kind == b"IHDR":
+            width, height, _, colour = struct.unpack(">IIBB", data[:10])
+            channels = 4 if colour == 6 else 3
+        elif kind == b"IDAT":
+            idat += data
+        at += 12 + n
+    raw, stride = zlib.decompress(idat), width * channels
+    rows, prev, count = [], bytearray(stride), 0
+    for y in range(height):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for x in range(stride):
+            a = line[x - channels] if x >= channels else 0
+            b = prev[x]
+            c = prev[x - channels] if x >= channels else 0
+            if f == 1:
+                line[x] = (line[x] + a) & 255
+            elif f == 2:
+                line[x] = (line[x] + b) & 255
+            elif f == 3:
+                line[x] = (line[x] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        for x in range(0, stride, channels):
+            r, g, bl = line[x], line[x + 1], line[x + 2]
+            count += r > 120 and r > 2 * g and r > 1.6 * bl
+        prev = line
+    return count
+
+
 def kind_of(piece):
     if piece["kind"] in ("earring", "jhumka"):
         return "stud" if piece.get("style") == "stud" else "jhumka"
@@ -181,6 +220,28 @@ try:
     check(driver.find_element(By.ID, "error").text == "" and 'cluster = "rosette"' in design_text(),
           f"the default rosette builds on the default bangle: {driver.find_element(By.ID, 'error').text!r}")
     driver.find_element(By.ID, "undo").click()
+    wait.until(lambda d: 'cluster = "rosette"' not in design_text())
+    # Stones from the controls: rubies in bezels round the bangle, reported, and drawn in
+    # their colour beside the metal (a picture's red pixels: a ruby's, not gold's).
+    changed(lambda: set_value("pattern.0.motif", "stone"), "stones as the motif")
+    changed(lambda: set_value("pattern.0.stone.material", "ruby"), "rubies")
+    report = driver.find_element(By.ID, "report").text
+    check('cut = "round"' in design_text() and 'material = "ruby"' in design_text() and 'kind = "bezel"' in design_text()
+          and "ruby" in report and not driver.find_element(By.ID, "error").text,
+          f"stones from the controls: in the file and the report ({[l for l in report.splitlines() if 'stones' in l]})")
+    status, png = request("/api/view/" + driver.execute_script("return window.alankar.lastKey") + "?size=256&az=0&el=60")
+    red = red_pixels(png) if status == 200 else -1
+    check(red > 50, f"the stones are drawn in their colour: {red} ruby-red pixels of 256 × 256")
+    driver.save_screenshot(os.path.join(args.shots, "studio-stones.png"))
+    changed(lambda: set_value("pattern.0.stone.cut", "kundan"), "a kundan cut")
+    check(value("pattern.0.setting.kind") == "kundan" and 'kind = "kundan"' in design_text()
+          and not driver.find_element(By.ID, "error").text,
+          "a flat cut takes a kundan's cup in place of the bezel, and builds")
+    changed(lambda: driver.find_element(By.CSS_SELECTOR, '#units button[data-unit="jau"]').click(), "a jau tile for the kundans")
+    check('name = "jau"' in design_text() and value("pattern.0.stone.unit.name") == "jau" and not driver.find_element(By.ID, "error").text,
+          "a unit's tile cuts the kundans to its outline")
+    changed(lambda: set_value("pattern.0.motif", "unit"), "back to a unit")
+    check("stone" not in design_text() and 'operation = "emboss"' in design_text(), "back to embossed units: no stone left in the file")
     # Turning the view by dragging, zooming by the wheel: new pictures, a ruler.
     src_before = driver.find_element(By.ID, "view").get_attribute("src")
     webdriver.ActionChains(driver).click_and_hold(driver.find_element(By.ID, "view")).move_by_offset(80, 20).release().perform()
@@ -238,7 +299,11 @@ try:
               and got["patterns"] == len(want.get("pattern", [])) and not got["error"])
         for i, p in enumerate(want.get("pattern", [])):
             ok &= value(f"pattern.{i}.layout") == p["layout"]
-            if "bead" in p.get("element", {}):
+            if "stone" in p:
+                # Stones take no operation: their cut, material and setting stand in its place.
+                ok &= (value(f"pattern.{i}.motif") == "stone" and value(f"pattern.{i}.stone.cut") == p["stone"]["cut"]
+                       and value(f"pattern.{i}.setting.kind") == p["setting"]["kind"])
+            elif "bead" in p.get("element", {}):
                 # Beads take no operation: their diameter and seat stand in its place.
                 ok &= value(f"pattern.{i}.motif") == "bead" and float(
                     value(f"pattern.{i}.element.bead.diameter_mm")) == float(p["element"]["bead"]["diameter_mm"])
@@ -246,6 +311,8 @@ try:
                 ok &= value(f"pattern.{i}.operation") == p["operation"]
             if "unit" in p:
                 ok &= value(f"pattern.{i}.unit.name") == p["unit"]["name"]
+            if "unit" in p.get("stone", {}):
+                ok &= value(f"pattern.{i}.stone.unit.name") == p["stone"]["unit"]["name"]
             if "around" in p:
                 ok &= value(f"pattern.{i}.around") == str(p["around"])
         if "size" in piece:

@@ -31,9 +31,9 @@ pub(super) async fn build(State(app): State<App>, request: Request) -> Result<Re
     app.remember(
         key,
         Solid {
-            mesh: Arc::new(b.mesh),
             metal: r.metal,
             view,
+            built: Arc::new(b),
         },
     );
     Ok(axum::Json(answer).into_response())
@@ -125,7 +125,7 @@ pub(super) async fn view(
         framing,
         ..render::Options::square(size)
     };
-    let png = app.draw(solid.mesh.clone(), options).await?;
+    let png = app.draw(solid.built.clone(), options).await?;
     Ok((
         [
             (header::CONTENT_TYPE, "image/png"),
@@ -229,7 +229,7 @@ pub(super) async fn download(
                 framing,
                 ..render::Options::square(MAX_VIEW_PX as u32)
             };
-            app.draw(Arc::new(b.mesh), options).await?
+            app.draw(Arc::new(b), options).await?
         }
         Some(format) => {
             let meta = export::Meta::new(
@@ -304,9 +304,9 @@ pub(super) async fn gallery(State(app): State<App>, request: Request) -> Result<
         app.remember(
             key,
             Solid {
-                mesh: Arc::new(var.built.mesh),
                 metal: var.built.report.metal,
                 view,
+                built: Arc::new(var.built),
             },
         );
     }

@@ -83,16 +83,18 @@ pub struct Config {
     pub designs: Option<PathBuf>,
 }
 
-/// A built solid the page may draw.
+/// A built solid the page may draw: the metal and its stones.
 struct Solid {
-    mesh: Arc<alankar::Mesh>,
+    built: Arc<pipeline::Built>,
     metal: &'static str,
     view: render::View,
 }
 
 impl Solid {
     fn bytes(&self) -> usize {
-        self.mesh.vertices.len() * 24 + self.mesh.triangles.len() * 12 + 256
+        let mesh = |m: &alankar::Mesh| m.vertices.len() * 24 + m.triangles.len() * 12;
+        let stones: usize = self.built.stones.iter().map(|s| mesh(&s.mesh) + 128).sum();
+        mesh(&self.built.mesh) + stones + 256
     }
 }
 
@@ -275,9 +277,24 @@ fn meta_json() -> Value {
         "IN": ring((1..=36).map(|n| format!("IN {n}")).collect()),
         "ISO": ring((40..=76).map(|n| format!("ISO {n}")).collect()),
     });
+    // The stones a pattern may set: each cut (whether flat, which settings hold it) and
+    // each material.
+    let cuts: Vec<Value> = alankar::stone::CUTS
+        .iter()
+        .map(|c| {
+            let flat = c.style == alankar::stone::Style::Flat;
+            json!({ "name": c.name, "title": c.title, "material": c.material, "flat": flat })
+        })
+        .collect();
+    let materials: Vec<Value> = alankar::stone::MATERIALS
+        .iter()
+        .map(|m| json!({ "key": m.key, "name": m.name }))
+        .collect();
     json!({
         "units": units,
         "metals": metals,
+        "cuts": cuts,
+        "materials": materials,
         "bangle_sizes": bangle_sizes,
         "ring_charts": ring_charts,
         "preview_mm": PREVIEW_MM,
@@ -537,14 +554,15 @@ impl App {
             .cloned()
     }
 
-    /// Draws `mesh` as `options` say, in a drawing slot.
+    /// Draws `built`'s metal and stones as `options` say, in a drawing slot.
     async fn draw(
         &self,
-        mesh: Arc<alankar::Mesh>,
+        built: Arc<pipeline::Built>,
         options: render::Options,
     ) -> Result<Vec<u8>, Refusal> {
         in_slot(&self.draws, DRAW_LIMIT, "drawing", move |_| {
-            render::render(&mesh, &options)
+            built
+                .picture(&options)
                 .map_err(|e| e.to_string())
                 .and_then(|p| p.png_quick())
                 .map_err(|e| failed(format!("internal error: {e}")))

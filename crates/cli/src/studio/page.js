@@ -40,7 +40,11 @@ const HELP = {
   dome_mm: "How far the face rises at its centre above the rim, mm",
   bail_mm: "The loop's inner diameter, mm (0 for none)",
   height_mm_plate: "The plate's height, mm",
-  motif: "What the pattern repeats: a unit, beads, or a rosette (a cluster of units)",
+  motif: "What the pattern repeats: a unit, beads, stones in a setting, or a rosette (a cluster of units)",
+  cut: "The stone's cut: faceted (round, oval, princess, …), a cabochon, or flat (kundan, polki)",
+  stone_mm: "The stone's girdle width, mm (0.5 to 40)",
+  material: "What the stone is (its colour and its weight in carats)",
+  setting: "How the metal holds the stone: a bezel's collar, prongs, a kundan's cup, sunk flush, pavé beads or a channel's rails",
   unit: "The unit (motif); the tiles below pick it too",
   unit_size: "The unit's size, mm (its height)",
   layout: "How copies are placed: a grid round and across, bubbles packed on the face, a circle, or along a curve",
@@ -58,7 +62,7 @@ const HELP = {
   taper_deg: "A draft on the motif's walls, degrees (0 to 30), for the mould",
   rows: "Rows of units in the cluster",
   columns: "Columns of units in the cluster",
-  centre: "The unit at the rosette's centre (or none)",
+  centre: "The unit at the rosette's centre, a stone in its setting, or none",
 };
 // The keys the controls show; any other is kept as written and listed.
 const SHOWN = {
@@ -71,7 +75,7 @@ const SHOWN = {
   revolved: ["kind", "thickness_mm", "bail_mm", "metal"],
   nurbs: ["kind", "thickness_mm", "metal"],
 };
-const PATTERN_SHOWN = ["unit", "cluster", "element", "layout", "around", "across", "stagger", "spacing_mm", "count", "radius_mm",
+const PATTERN_SHOWN = ["unit", "cluster", "element", "stone", "setting", "layout", "around", "across", "stagger", "spacing_mm", "count", "radius_mm",
   "operation", "height_mm", "depth_mm", "rotate_deg", "taper_deg"];
 
 // ---------------------------------------------------------------- the model
@@ -426,17 +430,23 @@ function renderClusters(kept) {
       field(fs, "rows", `${at}.rows`, { type: "int" });
       field(fs, "columns", `${at}.columns`, { type: "int" });
     }
-    if (c.unit) {
+    if (c.unit && c.unit.stone) {
+      stoneFields(fs, `${at}.unit`, c.unit);
+    } else if (c.unit) {
       field(fs, "unit", `${at}.unit.name`, { type: "select", options: unitOptions(false) });
       field(fs, "unit mm", `${at}.unit.size_mm`, { step: 0.1, help: HELP.unit_size });
     }
     if (circular) {
       field(fs, "centre", `${at}.centre.name`, {
-        type: "select", options: unitOptions(true), read: () => (c.centre ? c.centre.name : ""),
-        write: (v) => setAt(`${at}.centre`, v ? { name: v, size_mm: (c.centre && c.centre.size_mm) || 1.2 } : undefined),
+        type: "select", options: [...unitOptions(true), ["stone", "a stone"]],
+        read: () => (c.centre ? (c.centre.stone ? "stone" : c.centre.name) : ""),
+        write: (v) => setAt(`${at}.centre`, v === "stone"
+          ? { stone: { cut: "kundan", size_mm: 3 }, setting: { kind: "kundan" } }
+          : v ? { name: v, size_mm: (c.centre && c.centre.size_mm) || 1.2 } : undefined),
         structural: true, help: HELP.centre,
       });
-      if (c.centre) field(fs, "centre mm", `${at}.centre.size_mm`, { step: 0.1 });
+      if (c.centre && c.centre.stone) stoneFields(fs, `${at}.centre`, c.centre);
+      else if (c.centre) field(fs, "centre mm", `${at}.centre.size_mm`, { step: 0.1 });
     }
     const shown = circular ? ["name", "arrangement", "count", "radius_mm", "unit", "centre"] : ["name", "arrangement", "rows", "columns", "unit"];
     kept.push(...keptNote(fs, c, shown, `cluster “${c.name}”'s`));
@@ -461,13 +471,15 @@ function renderPatterns(kept) {
       markTiles();
     });
     const clusters = (S.model.cluster || []).map((c) => [`cluster:${c.name}`, `rosette “${c.name}”`]);
-    const bead = !!(p.element && p.element.bead);
+    const bead = !!(p.element && p.element.bead), stone = !!p.stone;
     field(fs, "motif", `${at}.motif`, {
-      id: `${at}.motif`, type: "select", options: [["unit", "a unit"], ["bead", "beads"], ...clusters], structural: true,
-      read: () => (bead ? "bead" : p.cluster ? `cluster:${p.cluster}` : "unit"), help: HELP.motif,
+      id: `${at}.motif`, type: "select", options: [["unit", "a unit"], ["bead", "beads"], ["stone", "stones"], ...clusters], structural: true,
+      read: () => (bead ? "bead" : stone ? "stone" : p.cluster ? `cluster:${p.cluster}` : "unit"), help: HELP.motif,
       write: (v) => newMotif(i, v),
     });
-    if (bead) {
+    if (stone) {
+      stoneFields(fs, at, p);
+    } else if (bead) {
       field(fs, "bead mm", `${at}.element.bead.diameter_mm`, { step: 0.1, help: HELP.bead });
       field(fs, "seat", `${at}.element.bead.seat`, { step: 0.05, help: HELP.seat });
     } else if (!p.cluster) {
@@ -487,7 +499,7 @@ function renderPatterns(kept) {
     field(fs, "spacing mm", `${at}.spacing_mm`, { step: 0.1, applies: bubbles || curve });
     field(fs, "count", `${at}.count`, { type: "int", applies: circle || curve });
     field(fs, "radius mm", `${at}.radius_mm`, { step: 0.1, applies: circle });
-    if (!bead) {
+    if (!bead && !stone) {
       const op = p.operation || "emboss";
       field(fs, "operation", `${at}.operation`, {
         type: "select", options: [["emboss", "emboss (raise)"], ["engrave", "engrave (cut in)"], ["pierce", "pierce (cut through)"]],
@@ -499,7 +511,7 @@ function renderPatterns(kept) {
       });
     }
     field(fs, "rotate °", `${at}.rotate_deg`, { step: 5 });
-    if (!bead) field(fs, "taper °", `${at}.taper_deg`, { step: 1 });
+    if (!bead && !stone) field(fs, "taper °", `${at}.taper_deg`, { step: 1 });
     kept.push(...keptNote(fs, p, PATTERN_SHOWN, `pattern ${i + 1}'s`));
     box.append(fs);
   });
@@ -507,7 +519,8 @@ function renderPatterns(kept) {
 
 function newLayout(i, layout) {
   const p = S.model.pattern[i];
-  const size = (p.unit && p.unit.size_mm) || 3;
+  const stone = p.stone && (p.stone.size_mm || (p.stone.unit && p.stone.unit.size_mm));
+  const size = (p.unit && p.unit.size_mm) || stone || 3;
   for (const k of ["around", "across", "stagger", "spacing_mm", "count", "radius_mm", "curve", "centre_mm",
     "bubble_field", "min_mm", "seed", "orient", "start_deg", "face", "pitch_around_mm", "pitch_across_mm", "shift_around"]) delete p[k];
   p.layout = layout;
@@ -517,19 +530,64 @@ function newLayout(i, layout) {
   if (layout === "curve") { p.curve = { kind: "border", edge: "lower", offset_mm: Number((0.8 * size).toFixed(2)) }; p.spacing_mm = Number((1.2 * size).toFixed(2)); }
 }
 
-// A pattern's motif changed: a unit, beads (which take no operation), or a cluster.
+// The settings that hold a cut: a flat stone (kundan, polki) in a bezel or a kundan's
+// cup; a faceted or domed one in a bezel, prongs, flush, pavé or a channel.
+function settingsFor(cut) {
+  const c = S.meta.cuts.find((x) => x.name === cut);
+  if (c && c.flat) return [["kundan", "kundan cup"], ["bezel", "bezel"]];
+  return [["bezel", "bezel"], ["prongs", "prongs"], ["flush", "flush"], ["pave", "pavé"], ["channel", "channel"]];
+}
+
+// A stone pattern's controls: its cut, size (or the unit a kundan is cut to), material
+// and setting.
+function stoneFields(fs, at, p) {
+  field(fs, "cut", `${at}.stone.cut`, {
+    type: "select", options: S.meta.cuts.map((c) => [c.name, c.title]), help: HELP.cut, structural: true,
+    write: (v) => {
+      const flat = (name) => !!S.meta.cuts.find((c) => c.name === name && c.flat);
+      const crossed = flat(p.stone.cut) !== flat(v);
+      p.stone.cut = v;
+      // From faceted to flat (or back) the stone takes its kind's usual setting, a
+      // kundan's cup or a bezel; between two faceted cuts the setting chosen stays.
+      const kinds = settingsFor(v).map((k) => k[0]);
+      if (crossed || !kinds.includes(p.setting && p.setting.kind)) p.setting = { kind: kinds[0] };
+      if (p.stone.unit && !S.meta.cuts.find((c) => c.name === v && c.flat)) {
+        p.stone.size_mm = p.stone.unit.size_mm; delete p.stone.unit;
+      }
+    },
+  });
+  if (p.stone.unit) {
+    field(fs, "outline", `${at}.stone.unit.name`, { type: "select", options: unitOptions(false), help: HELP.unit });
+    field(fs, "stone mm", `${at}.stone.unit.size_mm`, { step: 0.1, help: HELP.stone_mm });
+  } else {
+    field(fs, "stone mm", `${at}.stone.size_mm`, { step: 0.1, help: HELP.stone_mm });
+  }
+  const cut = S.meta.cuts.find((c) => c.name === p.stone.cut);
+  field(fs, "material", `${at}.stone.material`, {
+    type: "select", options: S.meta.materials.map((m) => [m.key, m.name]), help: HELP.material,
+    read: () => p.stone.material || (cut ? cut.material : ""),
+  });
+  field(fs, "setting", `${at}.setting.kind`, {
+    type: "select", options: settingsFor(p.stone.cut), help: HELP.setting, structural: true,
+    write: (v) => { p.setting = { kind: v }; },
+  });
+}
+
+// A pattern's motif changed: a unit, beads or stones (which take no operation), or a
+// cluster.
 function newMotif(i, v) {
   const p = S.model.pattern[i];
-  const wasBead = !!(p.element && p.element.bead);
-  delete p.unit; delete p.cluster; delete p.element;
-  if (v === "bead") {
+  const wasBare = !!(p.element && p.element.bead) || !!p.stone;
+  delete p.unit; delete p.cluster; delete p.element; delete p.stone; delete p.setting;
+  if (v === "bead" || v === "stone") {
     for (const k of ["operation", "height_mm", "depth_mm", "taper_deg"]) delete p[k];
-    p.element = { bead: { diameter_mm: 1, seat: 0.3 } };
+    if (v === "bead") p.element = { bead: { diameter_mm: 1, seat: 0.3 } };
+    else { p.stone = { cut: "round", size_mm: 3, material: "diamond" }; p.setting = { kind: "bezel" }; }
     return;
   }
   if (v === "unit") p.unit = { name: "heart", size_mm: 3 };
   else p.cluster = v.slice(8);
-  if (wasBead) { p.operation = "emboss"; p.height_mm = 0.35; }
+  if (wasBare) { p.operation = "emboss"; p.height_mm = 0.35; }
 }
 
 function newOperation(i, op) {
@@ -544,6 +602,7 @@ function newOperation(i, op) {
 function markTiles() {
   const p = (S.model.pattern || [])[S.chosen];
   let name = p && p.unit && p.unit.name;
+  if (p && p.stone) name = p.stone.unit && p.stone.unit.name;
   if (p && p.cluster) {
     const c = (S.model.cluster || []).find((x) => x.name === p.cluster);
     name = c && c.unit && c.unit.name;
@@ -557,7 +616,14 @@ function pickUnit(name) {
   change(() => {
     if (p.cluster) {
       const c = S.model.cluster.find((x) => x.name === p.cluster);
-      if (c && c.unit) c.unit.name = name;
+      if (c && c.unit && !c.unit.stone) c.unit.name = name;
+    } else if (p.stone) {
+      // A unit picked for stones cuts a kundan (or the polki it is) to its outline.
+      const size = p.stone.unit ? p.stone.unit.size_mm : p.stone.size_mm || 4;
+      if (p.stone.cut !== "polki") p.stone.cut = "kundan";
+      delete p.stone.size_mm;
+      p.stone.unit = { name, size_mm: size };
+      if (!["kundan", "bezel"].includes(p.setting && p.setting.kind)) p.setting = { kind: "kundan" };
     } else {
       p.unit = p.unit || { size_mm: 3 };
       p.unit.name = name;
@@ -719,6 +785,12 @@ function showReport(r, ms) {
   ];
   for (const k of Object.keys(r.weight_g_by_metal)) {
     if (["24k", "18k-yellow", "silver-925", "platinum-950"].includes(k)) rows.push([`in ${k}`, `${r.weight_g_by_metal[k].toFixed(2)} g`]);
+  }
+  if (r.stones) {
+    const st = r.stones;
+    rows.push(["stones", `${st.count}, ${st.carats.toFixed(3)} ct: ` + st.by_material.map((m) => `${m.count} ${m.material} ${m.carats.toFixed(3)} ct`).join(", ")]);
+    rows.push(["with stones", `${st.with_stones_g.toFixed(2)} g`]);
+    if (st.min_gap_mm !== null && st.min_gap_mm !== undefined) rows.push(["closest stones", `${st.min_gap_mm.toFixed(3)} mm apart`]);
   }
   for (const w of r.warnings) rows.push(["warning", w]);
   $("report").replaceChildren(...rows.map(([k, v]) => el("tr", {}, el("td", { text: k }), el("td", { text: String(v) }))));
