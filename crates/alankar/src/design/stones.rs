@@ -180,9 +180,13 @@ pub(super) fn enamel_room(
             &key,
             "\"enamel\"",
             &format!(
-                "the {} mm piece leaves a recess only {} mm deep behind the cup's {} mm floor, at least {ENAMEL_MIN_MM} mm is needed: make the piece {} mm thick, the setting's wall_mm thinner or its lift_mm higher, or give back = \"closed\"",
+                "the {} mm piece leaves {} behind the cup's {} mm floor, at least {ENAMEL_MIN_MM} mm is needed: make the piece {} mm thick, the setting's wall_mm thinner or its lift_mm higher, or give back = \"closed\"",
                 stone::shown(p.thickness_mm),
-                stone::shown(depth.max(0.0)),
+                if depth > 0.0 {
+                    format!("a recess only {} mm deep", stone::shown(depth))
+                } else {
+                    "no room for a recess".to_string()
+                },
                 stone::shown(set.wall_mm),
                 stone::shown(under + ENAMEL_MIN_MM)
             ),

@@ -646,7 +646,7 @@ fn a_channel_s_stones_sit_in_grooves_in_two_rails_that_run_on_from_stone_to_ston
 }
 
 #[test]
-fn a_jhumka_s_ruby_kundans_sit_in_their_cups_the_foil_s_gap_off_all_round() {
+fn a_jhumka_s_ruby_kundans_sit_in_their_cups_their_clearance_off_all_round() {
     let (_, b) = built_set("earring-jhumka-kundan.toml", "kundan");
     let st = b.report.stones.as_ref().unwrap();
     assert_eq!(b.stones.len(), 10);
@@ -654,13 +654,13 @@ fn a_jhumka_s_ruby_kundans_sit_in_their_cups_the_foil_s_gap_off_all_round() {
     for (k, s) in b.stones.iter().enumerate() {
         let c = crate::check(&s.mesh);
         assert!(c.is_valid() && c.shells == 1, "stone {k}: {}", c.problems());
-        // The cup holds it its foil's gap (0.08 mm) off, its girdle that far off all
+        // The cup holds it its clearance (0.05 mm) off, its girdle that far off all
         // round, to within the sag of the outline's offset arcs, faceted to the
-        // tolerance (measured: 0.0785 to 0.0806 mm).
+        // tolerance (measured: 0.0490 to 0.0504 mm).
         let g = st.stones[k].metal_gap_mm.unwrap();
-        assert!((g - 0.08).abs() < 0.005, "stone {k}: {g} mm");
+        assert!((g - 0.05).abs() < 0.005, "stone {k}: {g} mm");
         let (lo, hi) = girdle_gaps(s, &b.mesh);
-        assert!(lo > 0.075 && hi < 0.085, "stone {k}: {lo} to {hi} mm");
+        assert!(lo > 0.048 && hi < 0.0505, "stone {k}: {lo} to {hi} mm");
     }
 }
 
@@ -676,13 +676,13 @@ fn a_choker_segment_s_kundans_sit_in_their_cups_a_phool_s_centre_and_ring_stones
         let c = crate::check(&s.mesh);
         assert!(c.is_valid() && c.shells == 1, "stone {k}: {}", c.problems());
         let (lo, hi) = girdle_gaps(s, &b.mesh);
-        assert!(lo > 0.075 && hi < 0.085, "stone {k}: {lo} to {hi} mm");
+        assert!(lo > 0.048 && hi < 0.0505, "stone {k}: {lo} to {hi} mm");
         // Enamelled behind: under the seat (its clearance under the stone) the cup's
         // floor, as thick as its wall (1 mm, the thinnest gold-cast), then the recess.
         let (at, t) = super::stones::metal_behind(&b.mesh, super::stones::lowest(s, 1.0), -s.up)
             .expect("metal behind the stone");
         assert!(
-            (at - 0.08).abs() < 1e-6,
+            (at - 0.05).abs() < 1e-6,
             "stone {k}: the seat {at} mm under it"
         );
         assert!((t - 1.0).abs() < 1e-6, "stone {k}: a floor of {t} mm");
@@ -693,8 +693,8 @@ fn a_choker_segment_s_kundans_sit_in_their_cups_a_phool_s_centre_and_ring_stones
 #[test]
 fn an_enamel_recess_takes_the_cup_s_outline_from_the_back_up_to_its_floor() {
     // On a flat plate 1.8 mm thick the recess under each cup is the seat's outline (the
-    // girdle grown by the foil's 0.08 mm) from the back up to the floor: 1.8 − (0.08 +
-    // 1.0 − 0.3) = 1.02 mm deep. Enamelled less closed, the metal taken is that prism.
+    // girdle grown by the cup's clearance, 0.05 mm) from the back up to the floor: 1.8 −
+    // (0.05 + 1.0 − 0.3) = 1.05 mm deep. Enamelled less closed, the metal taken is that prism.
     let text = |back: &str| {
         format!("[piece]\nkind = \"plate\"\nwidth_mm = 30\nheight_mm = 14\nthickness_mm = 1.8\n\n[[pattern]]\nstone = {{ cut = \"kundan\", unit = {{ name = \"keri\", size_mm = 5 }} }}\nsetting = {{ kind = \"kundan\", back = \"{back}\" }}\nlayout = \"grid\"\naround = 3\nacross = 1\n")
     };
@@ -712,14 +712,14 @@ fn an_enamel_recess_takes_the_cup_s_outline_from_the_back_up_to_its_floor() {
     let (closed, _) = volume("closed");
     let (enamel, girdle) = volume("enamel");
     // Steiner's formula: an outline grown by c gains its perimeter times c and a circle's
-    // area π c² (the keri's concave side curves less tightly than 0.08 mm).
+    // area π c² (the keri's concave side curves less tightly than 0.05 mm).
     let g = crate::geom::Outline::new(girdle);
     let perimeter: f64 = (0..g.points.len())
         .map(|i| g.points[i].distance(g.points[(i + 1) % g.points.len()]))
         .sum();
-    let c = 0.08;
+    let c = 0.05;
     let area = g.area() + perimeter * c + std::f64::consts::PI * c * c;
-    let expected = 3.0 * area * 1.02;
+    let expected = 3.0 * area * 1.05;
     let taken = closed - enamel;
     assert!(
         (taken / expected - 1.0).abs() < 0.01,
@@ -757,7 +757,7 @@ fn stones_in_clusters_and_enamelled_backs_are_refused_where_they_cannot_be() {
     // behind it.
     refused(
         &cluster("{ stone = { cut = \"kundan\", size_mm = 4 }, setting = { kind = \"kundan\", back = \"enamel\", wall_mm = 1.5, lift_mm = 0 } }"),
-        "cluster[0].centre.setting.back = \"enamel\": the 1.4 mm piece leaves a recess only 0 mm deep behind the cup's 1.5 mm floor, at least 0.2 mm is needed: make the piece 1.78 mm thick",
+        "cluster[0].centre.setting.back = \"enamel\": the 1.4 mm piece leaves no room for a recess behind the cup's 1.5 mm floor, at least 0.2 mm is needed: make the piece 1.75 mm thick",
     );
     refused(
         "[piece]\nkind = \"ring\"\nsize = \"US 7\"\nwidth_mm = 6\nthickness_mm = 1.8\n\n[[pattern]]\nstone = { cut = \"kundan\", size_mm = 3 }\nsetting = { kind = \"kundan\", back = \"enamel\" }\nlayout = \"grid\"\naround = 1\nacross = 1\n",
@@ -789,7 +789,7 @@ fn a_polki_ring_s_polkis_sit_in_their_cups_none_reaching_the_finger() {
         .all(|s| s.cut == "polki" && s.material == "diamond"));
     for (k, s) in b.stones.iter().enumerate() {
         let (lo, hi) = girdle_gaps(s, &b.mesh);
-        assert!(lo > 0.075 && hi < 0.085, "stone {k}: {lo} to {hi} mm");
+        assert!(lo > 0.048 && hi < 0.0505, "stone {k}: {lo} to {hi} mm");
     }
     let g = st.min_gap_mm.unwrap();
     assert!(g >= 0.15, "the closest two {g} mm apart");

@@ -249,15 +249,15 @@ impl Setting {
         }
     }
 
-    /// A kundan's cup for `stone` (a flat one): a 0.6 mm wall, 0.08 mm of foil round the
-    /// stone, the lip up three quarters of its bevel, the stone 0.3 mm over the face, closed
-    /// behind.
+    /// A kundan's cup for `stone` (a flat one): a 0.6 mm wall, 0.05 mm of room round the
+    /// stone and under it (the foil lies behind it), the lip up three quarters of its
+    /// bevel, the stone 0.3 mm over the face, closed behind.
     pub fn kundan(stone: &Stone) -> Setting {
         Setting {
             kind: Kind::Kundan,
             wall_mm: 0.6,
             over_mm: 0.75 * stone.crown_mm(),
-            clearance_mm: 0.08,
+            clearance_mm: 0.05,
             lift_mm: 0.3,
             back: Back::Closed,
             prongs: 0,
