@@ -95,7 +95,7 @@ pub(super) fn set_of(
             return Err(c.bad(
                 &sk("size_mm"),
                 "missing",
-                "give size_mm (the girdle's width, mm), or unit = { name = …, size_mm = … } for a kundan or polki of a unit's outline",
+                "give size_mm (the girdle's width, mm), or unit = { name = …, size_mm = … } for a kundan, polki or cabochon of a unit's outline",
             ))
         }
     };
@@ -209,6 +209,17 @@ fn setting_of(
             format!("{:?}", sf.kind),
             "allowed: \"bezel\", \"kundan\", \"prongs\", \"flush\", \"pave\", \"channel\"",
         ));
+    }
+    if let (Some((unit, _)), "prongs" | "flush" | "pave" | "channel") =
+        (&s.outline, sf.kind.as_str())
+    {
+        if s.cut.style == stone::Style::Cabochon {
+            return Err(c.bad(
+                &format!("{prefix}.setting.kind"),
+                format!("{:?}", sf.kind),
+                &format!("a cabochon cut to the {unit}'s outline is held by a bezel pressed over its dome: give setting = {{ kind = \"bezel\" }}, or a round or oval cabochon of size_mm"),
+            ));
+        }
     }
     let mut setting = if sf.kind == "kundan" {
         if s.cut.style != stone::Style::Flat {

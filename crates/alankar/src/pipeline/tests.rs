@@ -759,6 +759,28 @@ fn stones_in_clusters_and_enamelled_backs_are_refused_where_they_cannot_be() {
         &cluster("{ stone = { cut = \"kundan\", size_mm = 4 }, setting = { kind = \"kundan\", back = \"enamel\", wall_mm = 1.5, lift_mm = 0 } }"),
         "cluster[0].centre.setting.back = \"enamel\": the 1.4 mm piece leaves no room for a recess behind the cup's 1.5 mm floor, at least 0.2 mm is needed: make the piece 1.75 mm thick",
     );
+    // A unit's outline is cut as a kundan, a polki or a cabochon; a domed one is held by
+    // a bezel.
+    let one = |stone: &str, setting: &str| {
+        format!("{pendant}[[pattern]]\nstone = {stone}\nsetting = {{ kind = \"{setting}\" }}\nlayout = \"grid\"\naround = 1\nacross = 1\n")
+    };
+    refused(
+        &one("{ cut = \"round\", unit = { name = \"keri\", size_mm = 6 } }", "bezel"),
+        "pattern[0].stone.unit = \"keri\": a unit's outline is cut as a kundan, a polki or a cabochon",
+    );
+    refused(
+        &one("{ cut = \"cabochon\", unit = { name = \"keri\", size_mm = 6 } }", "prongs"),
+        "pattern[0].setting.kind = \"prongs\": a cabochon cut to the keri's outline is held by a bezel",
+    );
+    let b = build(&crate::design::parse(&one("{ cut = \"cabochon\", unit = { name = \"keri\", size_mm = 6 }, material = \"emerald\" }", "bezel"), "c.toml").unwrap())
+        .expect("a keri cabochon in a bezel builds");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    assert_eq!(b.stones.len(), 1);
+    let (lo, hi) = girdle_gaps(&b.stones[0], &b.mesh);
+    assert!(
+        lo > 0.048 && hi < 0.0505,
+        "the keri cabochon's girdle {lo} to {hi} mm off"
+    );
     refused(
         "[piece]\nkind = \"ring\"\nsize = \"US 7\"\nwidth_mm = 6\nthickness_mm = 1.8\n\n[[pattern]]\nstone = { cut = \"kundan\", size_mm = 3 }\nsetting = { kind = \"kundan\", back = \"enamel\" }\nlayout = \"grid\"\naround = 1\nacross = 1\n",
         "pattern[0].setting.back = \"enamel\": an enamel recess is cut into the back of a pendant, tikka, plate or stud; a ring's back is worn against the skin",

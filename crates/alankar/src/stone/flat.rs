@@ -15,6 +15,12 @@ use crate::mesh::Mesh;
 /// The triangles of the region the `rings` bound (inside an odd number of them), each
 /// counter-clockwise; `None` where the rings cross.
 fn region(rings: &[Vec<DVec2>]) -> Option<Vec<[DVec2; 3]>> {
+    refined(rings, |_| false)
+}
+
+/// The same, each triangle `split` asks to be split (a few rounds) split at its centroid,
+/// a point of the triangulation's own.
+fn refined(rings: &[Vec<DVec2>], split: impl Fn(&[DVec2; 3]) -> bool) -> Option<Vec<[DVec2; 3]>> {
     let mut cdt: ConstrainedDelaunayTriangulation<Point2<f64>> = Default::default();
     for ring in rings {
         let n = ring.len();
@@ -31,7 +37,7 @@ fn region(rings: &[Vec<DVec2>]) -> Option<Vec<[DVec2; 3]>> {
         }
     }
     let inside = |p: DVec2| crate::geom::inside_loops(p, rings);
-    Some(
+    let triangles = |cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>| -> Vec<[DVec2; 3]> {
         cdt.inner_faces()
             .map(|f| {
                 f.vertices().map(|v| {
@@ -40,8 +46,22 @@ fn region(rings: &[Vec<DVec2>]) -> Option<Vec<[DVec2; 3]>> {
                 })
             })
             .filter(|[a, b, c]| inside((*a + *b + *c) / 3.0))
-            .collect(),
-    )
+            .collect()
+    };
+    for _ in 0..3 {
+        let centres: Vec<DVec2> = triangles(&cdt)
+            .iter()
+            .filter(|t| split(t))
+            .map(|[a, b, c]| (*a + *b + *c) / 3.0)
+            .collect();
+        if centres.is_empty() {
+            break;
+        }
+        for p in centres {
+            cdt.insert(Point2::new(p.x, p.y)).ok()?;
+        }
+    }
+    Some(triangles(&cdt))
 }
 
 /// A mesh put together from triangles given by their corners, corners at the same place
@@ -123,33 +143,162 @@ pub(crate) fn bevelled(
     z1: f64,
     z2: f64,
 ) -> Option<Mesh> {
-    let back = region(&[outline.to_vec()])?;
-    let mut rings = vec![outline.to_vec()];
-    rings.extend(table.iter().cloned());
-    let bevel = region(&rings)?;
-    let on_table: crate::hash::HashSet<[u64; 2]> = table
-        .iter()
-        .flatten()
-        .map(|p| [p.x.to_bits(), p.y.to_bits()])
-        .collect();
-    let lift = |p: DVec2| {
-        p.extend(if on_table.contains(&[p.x.to_bits(), p.y.to_bits()]) {
-            z2
-        } else {
-            z1
-        })
-    };
+    terraced(outline, &[(table.to_vec(), z2)], z0, z1, None)
+}
+
+/// The closed solid over `outline`: its back at `z0`, its wall up to `z1`, then rising
+/// through each of `levels` (rings inside the rings before them, at a height) to the
+/// last, flat on top. Between two levels each triangle's corners take their own ring's
+/// height; where a ring holds none of the next level's (a lobe the drawing in left
+/// behind), it is flat at its height. With `between` (a point's height off the rings),
+/// a triangle whose corners all lie on one ring between two levels is split at points of
+/// that height, so the surface rises across the band rather than standing flat on it.
+/// `None` where rings cross.
+pub(crate) fn terraced(
+    outline: &[DVec2],
+    levels: &[(Vec<Vec<DVec2>>, f64)],
+    z0: f64,
+    z1: f64,
+    between: Option<&dyn Fn(DVec2) -> f64>,
+) -> Option<Mesh> {
+    let key = |p: &DVec2| [p.x.to_bits(), p.y.to_bits()];
+    // Each ring's points: their height and the ring's number.
+    let mut on: HashMap<[u64; 2], (f64, usize)> =
+        outline.iter().map(|p| (key(p), (z1, 0))).collect();
     let mut w = Welded::default();
-    w.face(&back, z0, false);
+    w.face(&region(&[outline.to_vec()])?, z0, false);
     w.wall(outline, z0, z1);
-    for &[a, b, c] in &bevel {
-        w.triangle(lift(a), lift(b), lift(c));
+    let (mut outer, mut top) = (vec![outline.to_vec()], z1);
+    let mut number = 0;
+    for (rings, z) in levels.iter().filter(|(rings, _)| !rings.is_empty()) {
+        for ring in rings {
+            number += 1;
+            on.extend(ring.iter().map(|p| (key(p), (*z, number))));
+        }
+        let mut both = outer.clone();
+        both.extend(rings.iter().cloned());
+        let one_ring = |t: &[DVec2; 3]| {
+            let ring = |p: &DVec2| on.get(&key(p)).map(|&(_, n)| n);
+            between.is_some()
+                && ring(&t[0]).is_some()
+                && ring(&t[0]) == ring(&t[1])
+                && ring(&t[1]) == ring(&t[2])
+        };
+        for [a, b, c] in refined(&both, one_ring)? {
+            let lift = |p: DVec2| {
+                p.extend(match (on.get(&key(&p)), between) {
+                    (Some(&(z, _)), _) => z,
+                    (None, Some(f)) => f(p),
+                    (None, None) => top,
+                })
+            };
+            w.triangle(lift(a), lift(b), lift(c));
+        }
+        (outer, top) = (rings.clone(), *z);
     }
-    for ring in table {
-        let top = region(std::slice::from_ref(ring))?;
-        w.face(&top, z2, true);
+    for ring in &outer {
+        w.face(&region(std::slice::from_ref(ring))?, top, true);
     }
     Some(w.mesh)
+}
+
+/// The closed cabochon over `outline` (counter-clockwise, simple, of any shape): its flat
+/// back at `z0`, its upright wall up to `z1`, then a dome whose section is a quarter
+/// ellipse `crown` mm high across the outline's reach in (its inradius: a point of the
+/// dome drawn in by a share of the reach stands as high as the ellipse there), its curve
+/// followed within `tol`; the whole grown `grow` mm every way along the ellipse's normal
+/// (a seat), its back and wall too. `None` where the outline encloses nothing.
+pub(crate) fn domed(
+    outline: &[DVec2],
+    z0: f64,
+    z1: f64,
+    crown: f64,
+    grow: f64,
+    tol: Tolerance,
+) -> Option<Mesh> {
+    let reach = inradius(outline, tol);
+    if reach <= 0.0 {
+        return None;
+    }
+    let base = offset(outline, grow, tol).into_iter().next()?;
+    let k = tol
+        .arc_segments(reach.max(crown), std::f64::consts::FRAC_PI_2)
+        .max(6);
+    // The angles of the ellipse's points, the last just short of its top (where the
+    // drawing in would leave nothing).
+    let mut angles: Vec<f64> = (1..k)
+        .map(|i| std::f64::consts::FRAC_PI_2 * i as f64 / k as f64)
+        .collect();
+    angles.push(0.02f64.acos());
+    let mut levels = Vec::new();
+    for a in angles {
+        let (cos, sin) = (a.cos(), a.sin());
+        let n = (crown * cos).hypot(reach * sin);
+        let inset = reach * (1.0 - cos) - grow * crown * cos / n;
+        let rings = offset(outline, -inset, tol);
+        if rings.is_empty() {
+            break;
+        }
+        levels.push((rings, z1 + crown * sin + grow * reach * sin / n));
+    }
+    // A point between two rings: the ellipse's height where it is drawn in as far as
+    // the point lies inside the outline (found along the ellipse by halving).
+    let between = |p: DVec2| {
+        let d = inside_by(outline, p);
+        let (mut lo, mut hi) = (0.0, std::f64::consts::FRAC_PI_2);
+        let at = |a: f64| {
+            let (cos, sin) = (f64::cos(a), f64::sin(a));
+            let n = (crown * cos).hypot(reach * sin);
+            (
+                reach * (1.0 - cos) - grow * crown * cos / n,
+                z1 + crown * sin + grow * reach * sin / n,
+            )
+        };
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            if at(mid).0 < d {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        at(0.5 * (lo + hi)).1
+    };
+    terraced(&base, &levels, z0 - grow, z1, Some(&between))
+}
+
+/// How far `p` lies inside `ring` (outside it, negative), mm.
+fn inside_by(ring: &[DVec2], p: DVec2) -> f64 {
+    let n = ring.len();
+    let d = (0..n)
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+            p.distance(a + ab * t)
+        })
+        .fold(f64::INFINITY, f64::min);
+    if crate::geom::inside_loops(p, std::slice::from_ref(&ring.to_vec())) {
+        d
+    } else {
+        -d
+    }
+}
+
+/// How far in from `ring` its farthest point lies, mm: the largest drawing in that leaves
+/// something, to a thousandth of the ring's size.
+pub(crate) fn inradius(ring: &[DVec2], tol: Tolerance) -> f64 {
+    let (lo, hi) = crate::geom::bounds(ring);
+    let (mut inside, mut outside) = (0.0, 0.5 * (hi - lo).min_element());
+    while outside - inside > 1e-3 * outside.max(1e-9) {
+        let mid = 0.5 * (inside + outside);
+        if offset(ring, -mid, tol).is_empty() {
+            outside = mid;
+        } else {
+            inside = mid;
+        }
+    }
+    inside
 }
 
 /// `ring` (counter-clockwise) moved out by `by` mm (in, for a negative `by`), its corners

@@ -347,8 +347,8 @@ pub struct Stone {
     pub density: f64,
     /// Its material (none for a density of its own).
     pub material: Option<&'static Material>,
-    /// A flat stone's own outline (a unit's: a jau kundan), counter-clockwise about its
-    /// centre, instead of its cut's girdle; with the unit's name.
+    /// A flat stone's or cabochon's own outline (a unit's: a jau kundan), counter-clockwise
+    /// about its centre, instead of its cut's girdle; with the unit's name.
     pub outline: Option<(String, std::sync::Arc<Vec<glam::DVec2>>)>,
 }
 
@@ -479,16 +479,17 @@ impl Stone {
         Ok(self)
     }
 
-    /// The same flat stone (a kundan, a polki) cut to `outline` (counter-clockwise about
-    /// its centre, simple), the unit `name`'s: its width and length the outline's.
+    /// The same flat stone (a kundan, a polki) or cabochon cut to `outline`
+    /// (counter-clockwise about its centre, simple), the unit `name`'s: its width and
+    /// length the outline's.
     pub fn cut_to(mut self, name: &str, outline: Vec<glam::DVec2>) -> Result<Stone, StoneError> {
-        if self.cut.style != Style::Flat {
+        if !matches!(self.cut.style, Style::Flat | Style::Cabochon) {
             return Err(StoneError::Setting {
-                key: "unit".into(),
+                key: "stone.unit".into(),
                 value: format!("{name:?}"),
                 why: format!(
-                    "only a flat stone (kundan, polki) is cut to a unit's outline, not a {}",
-                    self.cut.name
+                    "a unit's outline is cut as a kundan, a polki or a cabochon (cut = \"kundan\", \"polki\" or \"cabochon\"), not as a {}: give size_mm for a {}",
+                    self.cut.name, self.cut.name
                 ),
             });
         }
@@ -498,7 +499,7 @@ impl Stone {
             .into_iter()
             .next()
             .ok_or_else(|| StoneError::Setting {
-                key: "unit".into(),
+                key: "stone.unit".into(),
                 value: format!("{name:?}"),
                 why: "its outline encloses nothing".into(),
             })?;
@@ -645,6 +646,13 @@ impl Stone {
             length: shown(self.length_mm),
             why: why.to_string(),
         };
+        if self.outline.is_some() && self.cut.style == Style::Cabochon {
+            // A cabochon of a unit's outline: its dome rising from the girdle to the
+            // points farthest in.
+            let g = 0.5 * self.girdle_mm();
+            return flat::domed(&ring, -g, g, self.crown_mm(), 0.0, tol)
+                .ok_or_else(|| impossible("its outline encloses nothing"));
+        }
         if self.outline.is_some() {
             // A flat stone of a unit's outline: its table the outline drawn in by the
             // bevel's width.

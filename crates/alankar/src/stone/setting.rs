@@ -359,10 +359,10 @@ impl Set {
         self.stone.girdle(tol)
     }
 
-    /// A flat stone's (a kundan's, a polki's, of any outline) collar, seat and light
-    /// hole: slabs over its outline grown by the clearance and the wall, and the stone
-    /// itself grown by the clearance every way (its outline out, its back down, its bevel
-    /// and table up), its table's opening over it.
+    /// A flat stone's (a kundan's, a polki's, of any outline) or a cabochon's of a unit's
+    /// outline collar, seat and light hole: slabs over its outline grown by the clearance
+    /// and the wall, and the stone itself grown by the clearance every way (its outline
+    /// out, its back down, its bevel and table or its dome up), a table's opening over it.
     fn flat_bodies(
         &self,
         stone: Mesh,
@@ -389,16 +389,23 @@ impl Set {
         };
         let collar = super::flat::slab(&largest(c + set.wall_mm)?, self.face_z() - sink_mm, top)
             .ok_or_else(failed)?;
-        let table = super::flat::offset(&g, c - st.bevel_mm(), tol);
-        let seat =
-            super::flat::bevelled(&largest(c)?, &table, -half - c, half + c, half + crown + c)
-                .ok_or_else(failed)?;
-        let mut cut = vec![seat];
-        for ring in &table {
+        let mut cut = Vec::new();
+        if st.cut.style == Style::Cabochon {
+            // A domed stone: the seat its dome grown by the clearance, the collar's lip
+            // following it; no opening, the dome rising out of the seat.
+            cut.push(super::flat::domed(&g, -half, half, crown, c, tol).ok_or_else(failed)?);
+        } else {
+            let table = super::flat::offset(&g, c - st.bevel_mm(), tol);
             cut.push(
-                super::flat::slab(ring, half + crown, top.max(half + crown + c) + 1.0)
+                super::flat::bevelled(&largest(c)?, &table, -half - c, half + c, half + crown + c)
                     .ok_or_else(failed)?,
             );
+            for ring in &table {
+                cut.push(
+                    super::flat::slab(ring, half + crown, top.max(half + crown + c) + 1.0)
+                        .ok_or_else(failed)?,
+                );
+            }
         }
         if set.back == Back::Enamel {
             // Up to the cup's floor, a wall under the seat, and never up out of the face.
@@ -409,7 +416,13 @@ impl Set {
             );
         }
         if set.back == Back::Open {
-            for ring in super::flat::offset(&g, -(st.bevel_mm() + 0.2), tol) {
+            // Under the table, or the middle of a dome.
+            let inset = if st.cut.style == Style::Cabochon {
+                0.2 * st.width_mm.min(st.length_mm)
+            } else {
+                st.bevel_mm() + 0.2
+            };
+            for ring in super::flat::offset(&g, -inset, tol) {
                 cut.push(
                     super::flat::slab(&ring, self.face_z() - through_mm, 0.0).ok_or_else(failed)?,
                 );
@@ -432,7 +445,7 @@ impl Set {
         tol: Tolerance,
     ) -> Result<SetBodies, StoneError> {
         let stone = self.stone.mesh(tol)?;
-        if self.stone.cut.style == Style::Flat {
+        if self.stone.cut.style == Style::Flat || self.stone.outline.is_some() {
             return self.flat_bodies(stone, sink_mm, through_mm, tol);
         }
         let st = &self.stone;

@@ -145,3 +145,28 @@ fn bad_stones_are_refused_naming_the_key_the_value_and_what_is_allowed() {
         .to_string();
     assert!(e.contains("bevel"), "{e}");
 }
+
+#[test]
+fn a_cabochon_cut_to_a_circle_unit_is_the_round_cabochon_s_half_ellipsoid() {
+    // The dome over any outline rises as a quarter ellipse across the outline's reach in:
+    // over a circle that is the round cabochon's dome, of the same closed form.
+    let tol = Tolerance::new(0.002).unwrap();
+    let outline = crate::units::profile(&crate::units::UnitSpec::new("circle", 8.0))
+        .unwrap()
+        .outline(tol)
+        .points;
+    let s = Stone::new("cabochon", 8.0, None)
+        .unwrap()
+        .cut_to("circle", outline)
+        .unwrap();
+    let mesh = s.mesh(tol).unwrap();
+    let c = crate::check(&mesh);
+    assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
+    let (r, h, g) = (4.0, s.crown_mm(), s.girdle_mm());
+    let want = PI * r * r * g + 2.0 / 3.0 * PI * r * r * h;
+    let got = mesh.volume();
+    assert!((got - want).abs() < 0.005 * want, "{got} mm³, not {want}");
+    let (lo, hi) = mesh.bounds().unwrap();
+    assert!((hi.z - (0.5 * g + h)).abs() < 0.001 * h, "its top {}", hi.z);
+    assert!((lo.z + 0.5 * g).abs() < 1e-12);
+}

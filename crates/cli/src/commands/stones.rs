@@ -41,6 +41,7 @@ pub(crate) fn list_stones(png: Option<&Path>) -> Result<(), Failure> {
             c.material
         );
     }
+    say!("  a kundan, polki or cabochon may be cut to a unit's outline: unit = {{ name = \"jau\", size_mm = 5 }} in place of size_mm");
     say!(
         "parameters (fractions of the girdle's width, angles in degrees; size_mm {} to {}):",
         stone::SIZE_RANGE_MM.0,

@@ -73,6 +73,42 @@ fn a_kundan_of_any_unit_outline_sits_in_its_cup_clear_of_the_metal_under_its_lip
 }
 
 #[test]
+fn a_cabochon_of_any_unit_outline_sits_in_its_bezel_clear_of_the_metal_its_lip_over_the_dome() {
+    let tol = Tolerance::new(0.01).unwrap();
+    for unit in ["jau", "chand", "keri", "kamal", "heart"] {
+        let outline = crate::units::profile(&crate::units::UnitSpec::new(unit, 8.0))
+            .unwrap()
+            .outline(tol)
+            .points;
+        let stone = Stone::new("cabochon", 8.0, None)
+            .unwrap()
+            .cut_to(unit, outline)
+            .unwrap();
+        let set = Set {
+            written: String::new(),
+            setting: Setting::bezel(&stone),
+            stone,
+        };
+        let b = set.bodies(0.3, 3.0, tol).unwrap();
+        let collar = held(&b, unit);
+        // The collar stands over the girdle by its height, over the dome's edge.
+        let (_, hi) = collar.bounds().unwrap();
+        let over = hi.z - 0.5 * set.stone.girdle_mm();
+        assert!(
+            (over - set.setting.over_mm).abs() < 1e-9,
+            "{unit}: over {over}"
+        );
+        // The dome rises over the collar: its top the crown over the girdle.
+        let (_, top) = b.stone.bounds().unwrap();
+        let crown = top.z - 0.5 * set.stone.girdle_mm();
+        assert!(
+            crown > over && (crown - set.stone.crown_mm()).abs() < 0.01 * set.stone.crown_mm(),
+            "{unit}: crown {crown}"
+        );
+    }
+}
+
+#[test]
 fn prongs_hold_their_stone_clear_of_the_metal_their_tips_over_the_crown() {
     let tol = Tolerance::new(0.01).unwrap();
     for (cut, n) in [
