@@ -195,6 +195,28 @@ pub(super) fn enamel_room(
     Ok(())
 }
 
+/// Refuses a cabochon of a unit's outline in a setting other than a bezel.
+fn domed_in_a_bezel(
+    c: &Check,
+    prefix: &str,
+    s: &Stone,
+    sf: &SettingFile,
+) -> Result<(), DesignError> {
+    let unit = match (&s.outline, sf.kind.as_str()) {
+        (Some((unit, _)), "prongs" | "flush" | "pave" | "channel")
+            if s.cut.style == stone::Style::Cabochon =>
+        {
+            unit
+        }
+        _ => return Ok(()),
+    };
+    Err(c.bad(
+        &format!("{prefix}.setting.kind"),
+        format!("{:?}", sf.kind),
+        &format!("a cabochon cut to the {unit}'s outline is held by a bezel pressed over its dome: give setting = {{ kind = \"bezel\" }}, or a round or oval cabochon of size_mm"),
+    ))
+}
+
 /// Validates pattern `prefix`'s setting `sf` for `s`.
 fn setting_of(
     c: &Check,
@@ -210,17 +232,7 @@ fn setting_of(
             "allowed: \"bezel\", \"kundan\", \"prongs\", \"flush\", \"pave\", \"channel\"",
         ));
     }
-    if let (Some((unit, _)), "prongs" | "flush" | "pave" | "channel") =
-        (&s.outline, sf.kind.as_str())
-    {
-        if s.cut.style == stone::Style::Cabochon {
-            return Err(c.bad(
-                &format!("{prefix}.setting.kind"),
-                format!("{:?}", sf.kind),
-                &format!("a cabochon cut to the {unit}'s outline is held by a bezel pressed over its dome: give setting = {{ kind = \"bezel\" }}, or a round or oval cabochon of size_mm"),
-            ));
-        }
-    }
+    domed_in_a_bezel(c, prefix, s, sf)?;
     let mut setting = if sf.kind == "kundan" {
         if s.cut.style != stone::Style::Flat {
             return Err(c.bad(
