@@ -125,7 +125,11 @@ mod tests {
         assert_eq!(svg.matches(r#"<path class="stone""#).count(), 9);
         assert_eq!(svg.matches(r#"<text class="number""#).count(), 9);
         assert_eq!(svg.matches(r#"<text class="row""#).count(), 9);
-        assert!(svg.contains("9 stones, 2.025 ct"), "{svg}");
+        // The total the report gives (2.078 ct: each stone's carats from its mesh).
+        let total = format!("9 stones, {:.3} ct", report.carats);
+        assert!(svg.contains(&total), "{total}: {svg}");
+        let summed: f64 = report.stones.iter().map(|s| s.carats).sum();
+        assert!((summed - report.carats).abs() < 1e-9 && (2.0..2.2).contains(&summed));
         // Each stone's girdle drawn round its place at its size, its place where the
         // layout put it: on a pendant's sheet, its plan less its box's corner. The built
         // girdle's middle stands off the face along the dome's normal, so in plan it

@@ -115,11 +115,14 @@ pub const MIN_GAP_MM: f64 = 0.15;
 /// Sizes a stone's girdle may take, mm: a 0.5 mm melee to a 40 mm centre stone.
 pub const SIZE_RANGE_MM: (f64, f64) = (0.5, 40.0);
 
+/// Tolkowsky's table and angles, and the medium girdle (3% of the width) stones are cut
+/// with in the trade (his own was a knife's edge): so a 6.5 mm round weighs the trade's
+/// carat, and a 5 mm one its 0.46.
 const TOLKOWSKY: Proportions = Proportions {
     table: 0.53,
     crown_deg: 34.5,
     pavilion_deg: 40.75,
-    girdle: 0.02,
+    girdle: 0.03,
     height: 0.0,
 };
 

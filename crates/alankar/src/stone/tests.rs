@@ -49,7 +49,7 @@ fn every_cut_is_one_valid_closed_solid_of_its_size_and_depth() {
 #[test]
 fn a_tolkowsky_round_brilliant_of_six_and_a_half_mm_weighs_about_a_carat() {
     let s = Stone::new("round", 6.5, None).unwrap();
-    // Tolkowsky's crown of 16.2% and pavilion of 43.1% of the width, a 2% girdle.
+    // Tolkowsky's crown of 16.2% and pavilion of 43.1% of the width, a 3% girdle.
     assert!(
         (s.crown_mm() / 6.5 - 0.162).abs() < 0.001,
         "{}",
@@ -60,8 +60,10 @@ fn a_tolkowsky_round_brilliant_of_six_and_a_half_mm_weighs_about_a_carat() {
         "{}",
         s.pavilion_mm() / 6.5
     );
+    // Its depth with the medium girdle 62.2%: inside the 57.5-63% an excellent cut is
+    // graded within.
     let depth = s.depth_mm() / 6.5;
-    assert!((0.59..=0.62).contains(&depth), "depth {depth}");
+    assert!((0.59..=0.63).contains(&depth), "depth {depth}");
     let ct = s.carats(tol()).unwrap();
     // The trade's figure: 6.5 mm is a carat (6.4–6.5 mm round for 1.00 ct).
     assert!((ct - 1.0).abs() < 0.04, "{ct} ct");
@@ -74,6 +76,25 @@ fn a_tolkowsky_round_brilliant_of_six_and_a_half_mm_weighs_about_a_carat() {
         .carats(tol())
         .unwrap();
     assert!((half / ct - (5.2f64 / 6.5).powi(3)).abs() < 0.005, "{half}");
+    // The trade's chart for rounds (rounded as charts are): within 10% from 2 mm up, a
+    // carat at 6.5 mm within 5% (measured: 0.029, 0.099, 0.236, 0.460, 1.012 ct).
+    for (mm, chart) in [
+        (2.0, 0.03),
+        (3.0, 0.10),
+        (4.0, 0.25),
+        (5.0, 0.50),
+        (6.5, 1.00),
+    ] {
+        let got = Stone::new("round", mm, None)
+            .unwrap()
+            .carats(tol())
+            .unwrap();
+        let within = if mm == 6.5 { 0.05 } else { 0.10 };
+        assert!(
+            (got / chart - 1.0).abs() <= within,
+            "{mm} mm: {got} ct against the chart's {chart}"
+        );
+    }
 }
 
 #[test]
