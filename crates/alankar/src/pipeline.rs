@@ -303,7 +303,7 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     timings.total_ms = ms(t0);
     let mut report = Report::new(design, &written, checks, features, warnings, timings);
     report.construction = construction;
-    with_stones(&mut report, design, &mesh, &stones);
+    with_stones(&mut report, design, &mesh, &stones)?;
     Ok(Built {
         mesh,
         report,

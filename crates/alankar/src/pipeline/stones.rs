@@ -35,14 +35,23 @@ pub(super) fn set_stones(bodies: &[Body], shrinkage: f64) -> Vec<SetStone> {
         .collect()
 }
 
-/// The report told of the `stones` set in `design` (in `metal`), with what they warn of.
-pub(super) fn with_stones(report: &mut Report, design: &Design, metal: &Mesh, stones: &[SetStone]) {
+/// The report told of the `stones` set in `design` (in `metal`), with what they warn of;
+/// refused where a setting closed behind has no metal left behind its seat.
+pub(super) fn with_stones(
+    report: &mut Report,
+    design: &Design,
+    metal: &Mesh,
+    stones: &[SetStone],
+) -> Result<(), super::BuildError> {
     if !stones.is_empty() {
         let r = crate::stone::report::report(stones, metal, report.weight_g, design.shrinkage);
         report.warnings.extend(stone_warnings(design, &r));
-        report.warnings.extend(seat_warnings(design, metal, stones));
+        report
+            .warnings
+            .extend(seat_warnings(design, metal, stones)?);
         report.stones = Some(r);
     }
+    Ok(())
 }
 
 /// Stones closer together than a setter can work, settings thinner than the process
@@ -81,10 +90,15 @@ fn stone_warnings(design: &Design, r: &crate::stone::report::StonesReport) -> Ve
 }
 
 /// What the stones' seats warn of: a stone reaching inside a band's bore (into the
-/// finger), and a seat closed behind with less metal under it than the process casts, or
-/// none (the seat broke through the back or into the bore) — measured on `metal` along
-/// each stone's axis, from its lowest point down.
-fn seat_warnings(design: &Design, metal: &Mesh, stones: &[SetStone]) -> Vec<String> {
+/// finger), and a seat closed behind with less metal under it than the process casts —
+/// measured on `metal` along each stone's axis, from its lowest point down. A seat
+/// closed behind with none (it broke through the back or into the bore) is refused: the
+/// setting cannot be made as written.
+fn seat_warnings(
+    design: &Design,
+    metal: &Mesh,
+    stones: &[SetStone],
+) -> Result<Vec<String>, super::BuildError> {
     let mut out = Vec::new();
     let scale = design.shrinkage;
     let bore = 0.5 * design.piece.inner_diameter_mm() * scale;
@@ -114,9 +128,13 @@ fn seat_warnings(design: &Design, metal: &Mesh, stones: &[SetStone]) -> Vec<Stri
         let behind = metal_behind(metal, lowest(s, scale), -s.up)
             .and_then(|(at, t)| (at <= floor).then_some(t));
         match behind {
-            None => out.push(format!(
-                "stone {n}'s seat breaks through the back of the piece: its setting is closed behind, but no metal is left under it; set it higher (setting.lift_mm), set a smaller stone, or make the piece thicker"
-            )),
+            None => {
+                return Err(super::BuildError::Design(format!(
+                    "{}.setting: stone {n}'s seat breaks through the back of the {}: its setting is closed behind, but no metal is left under it; set it higher (setting.lift_mm), set a smaller stone, make the piece thicker, or give back = \"open\"",
+                    s.set.written,
+                    design.piece.kind()
+                )))
+            }
             Some(t) if t / scale < finest - 1e-9 => out.push(format!(
                 "only {:.2} mm of metal behind stone {n}'s seat, thinner than the {finest:.2} mm wall {} casts: set it higher (setting.lift_mm), set a smaller stone, or make the piece thicker",
                 t / scale,
@@ -125,7 +143,7 @@ fn seat_warnings(design: &Design, metal: &Mesh, stones: &[SetStone]) -> Vec<Stri
             Some(_) => {}
         }
     }
-    out
+    Ok(out)
 }
 
 /// The lowest point of set stone `s` on its axis (through its girdle's middle, along its

@@ -466,7 +466,8 @@ fn a_flush_stone_lies_sunk_under_the_face_held_by_a_lip_over_its_crown_all_round
 }
 
 #[test]
-fn a_stone_set_too_deep_in_a_ring_is_warned_of_where_it_reaches_the_finger() {
+fn a_stone_set_too_deep_in_a_ring_is_warned_of_where_it_reaches_the_finger_and_refused_closed_behind(
+) {
     // A 4 mm round (2.45 mm deep) in a bezel on a 1.6 mm ring, its girdle `lift` over
     // the face.
     let ring = |lift: f64, back: &str| {
@@ -490,15 +491,17 @@ fn a_stone_set_too_deep_in_a_ring_is_warned_of_where_it_reaches_the_finger() {
             .collect();
         (stones, behind)
     };
-    // Girdle on the face: the culet 0.12 mm inside the bore, the seat open to it.
-    let (w, behind) = built(0.0, "closed");
-    assert!(
-        behind.unwrap().0 > 10.0,
-        "{behind:?}: the ray crosses the finger"
+    // Girdle on the face: the culet 0.12 mm inside the bore, the seat open to it, so a
+    // setting closed behind cannot be made: refused.
+    let Err(e) =
+        crate::pipeline::build(&crate::design::parse(&ring(0.0, "closed"), "r.toml").unwrap())
+    else {
+        panic!("a closed seat through the back accepted");
+    };
+    assert_eq!(
+        e.to_string(),
+        "pattern[0].setting: stone 1's seat breaks through the back of the ring: its setting is closed behind, but no metal is left under it; set it higher (setting.lift_mm), set a smaller stone, make the piece thicker, or give back = \"open\""
     );
-    assert_eq!(w.len(), 2, "{w:?}");
-    assert!(w[0].starts_with("stone 1 reaches 0.12 mm inside the bore, into the finger"));
-    assert!(w[1].starts_with("stone 1's seat breaks through the back of the piece"));
     // Open behind, the seat may go through; the stone in the finger is still warned of.
     let (w, _) = built(0.0, "open");
     assert_eq!(w.len(), 1, "{w:?}");
