@@ -653,6 +653,21 @@ mod tests {
             e.contains("piece.thickness_mm = -1.6") && e.contains("0.3 to 10"),
             "{e}"
         );
+        // A kind the pieces lack is named as such, before any key it does not take (a
+        // stud's outline is not "a band's").
+        let stud = "[piece]\nkind = \"stud\"\noutline = { name = \"circle\", size_mm = 9 }\nthickness_mm = 1\n";
+        let e = err(stud);
+        assert!(
+            e.ends_with(
+                "piece.kind = \"stud\": an earring: kind = \"earring\" with style = \"stud\""
+            ),
+            "{e}"
+        );
+        let e = err(&stud.replace("\"stud\"", "\"bangel\""));
+        assert!(
+            e.contains("piece.kind = \"bangel\": allowed: \"bangle\"") && !e.contains("band"),
+            "{e}"
+        );
         let e = err(&GOOD.replace("size_mm = 3", "size_mm = nan"));
         assert!(e.contains("pattern[0].unit.size_mm = NaN"), "{e}");
         let e = err(&GOOD.replace("around = 24", "around = 0"));

@@ -299,7 +299,6 @@ pub(super) fn pendant(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
 /// A band: a bangle or kada (flat, comfort, D or round section) or a comfort-fit ring
 /// (with an optional raised top), sized by an Indian or US size or its inner diameter.
 pub(super) fn band(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
-    takes_only(c, p, &["size", "inner_diameter_mm", "width_mm", "section", "edge_mm", "comfort_mm", "top_mm", "top_width_mm"], "outline, dome_mm, bail_mm, profile_mm, style and height_mm shape pendants, plates and earrings, not bands")?;
     let is_ring = match p.kind.as_str() {
         "bangle" | "kada" => false,
         "ring" => true,
@@ -307,10 +306,14 @@ pub(super) fn band(c: &Check, p: &PieceFile) -> Result<Piece, DesignError> {
             return Err(c.bad(
                 "piece.kind",
                 format!("{other:?}"),
-                "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\", \"earring\", \"plate\", \"revolved\", \"nurbs\"",
+                &match other {
+                    "stud" | "jhumka" => format!("an earring: kind = \"earring\" with style = \"{other}\""),
+                    _ => "allowed: \"bangle\", \"kada\", \"ring\", \"pendant\", \"tikka\", \"earring\", \"plate\", \"revolved\", \"nurbs\"".to_string(),
+                },
             ))
         }
     };
+    takes_only(c, p, &["size", "inner_diameter_mm", "width_mm", "section", "edge_mm", "comfort_mm", "top_mm", "top_width_mm"], "outline, dome_mm, bail_mm, profile_mm, style and height_mm shape pendants, plates and earrings, not bands")?;
     if !is_ring && (p.edge_mm.is_some() || p.comfort_mm.is_some()) {
         return Err(c.bad(
             if p.edge_mm.is_some() {
