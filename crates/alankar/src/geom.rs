@@ -293,6 +293,27 @@ pub(crate) fn has_hairline(loops: &[Vec<DVec2>], gap: f64, turn: f64) -> bool {
     false
 }
 
+/// The polygon drawn in by `by` mm, its corners rounded (its largest piece; empty where
+/// nothing is left).
+pub(crate) fn inset_largest(outline: &[DVec2], by: f64) -> Vec<DVec2> {
+    use manifold_rust::cross_section::CrossSection;
+    use manifold_rust::linalg::Vec2 as MVec2;
+    if by <= 0.0 {
+        return outline.to_vec();
+    }
+    CrossSection::new(vec![outline.iter().map(|p| MVec2::new(p.x, p.y)).collect()])
+        .offset_with_params(-by, 1, 2.0, 32)
+        .to_polygons()
+        .into_iter()
+        .map(|ring| {
+            ring.iter()
+                .map(|p| DVec2::new(p.x, p.y))
+                .collect::<Vec<_>>()
+        })
+        .max_by(|a, b| crate::geom::signed_area(a).total_cmp(&crate::geom::signed_area(b)))
+        .unwrap_or_default()
+}
+
 /// Whether `p` lies inside the region bounded by `loops` (even-odd rule).
 pub(crate) fn inside_loops(p: DVec2, loops: &[Vec<DVec2>]) -> bool {
     let mut inside = false;

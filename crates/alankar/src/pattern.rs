@@ -146,12 +146,21 @@ pub enum Path {
         /// The sheet's length, mm.
         length: f64,
     },
+    /// A closed polyline (a pendant's outline drawn in: its border), counter-clockwise,
+    /// parametrised by its length on the sheet from its first point round to it again.
+    Loop {
+        /// Its corners, at least three.
+        points: Vec<DVec2>,
+    },
 }
 
 impl Path {
     /// Whether the path closes round a periodic sheet (its end is its start, one period on).
     pub fn wraps(&self) -> bool {
-        matches!(self, Path::Wave { .. } | Path::Border { .. })
+        matches!(
+            self,
+            Path::Wave { .. } | Path::Border { .. } | Path::Loop { .. }
+        )
     }
 
     /// The point at parameter `t` in 0..=1.
@@ -176,8 +185,25 @@ impl Path {
             ),
             Path::Spline { points } => catmull_rom(points, None, t),
             Path::Border { y, length } => DVec2::new(t * length, *y),
+            Path::Loop { points } => along_loop(points, t),
         }
     }
+}
+
+/// The point `t` (0..=1) of the way round the closed polyline `points`, by length.
+fn along_loop(points: &[DVec2], t: f64) -> DVec2 {
+    let n = points.len();
+    let edge = |i: usize| points[i].distance(points[(i + 1) % n]);
+    let total: f64 = (0..n).map(edge).sum();
+    let mut left = t.clamp(0.0, 1.0) * total;
+    for i in 0..n {
+        let e = edge(i);
+        if left <= e || i == n - 1 {
+            return points[i].lerp(points[(i + 1) % n], (left / e.max(1e-300)).min(1.0));
+        }
+        left -= e;
+    }
+    points.first().copied().unwrap_or(DVec2::ZERO)
 }
 
 /// Uniform Catmull–Rom through `points`, t over the whole chain. The ends are doubled,

@@ -209,6 +209,7 @@ pub(super) fn curve_layout(
     i: usize,
     pf: &PatternFile,
     sheet: &Sheet,
+    outline: Option<Vec<DVec2>>,
 ) -> Result<(Layout, usize), DesignError> {
     let key = |k: &str| format!("pattern[{i}].{k}");
     let flat = |a: DVec2, b: DVec2| a.distance(b);
@@ -219,7 +220,7 @@ pub(super) fn curve_layout(
             "curve = { kind = \"line\" | \"arc\" | \"wave\" | \"spline\" | \"border\", … }",
         )
     })?;
-    let path = curve(c, &key("curve"), cf, sheet)?;
+    let path = curve(c, &key("curve"), cf, sheet, outline)?;
     let spacing = match (pf.count, pf.spacing_mm) {
         (Some(_), None) => Spacing::Count(whole(c, &key("count"), pf.count, c.limits.motifs)?),
         (None, Some(s)) => Spacing::Pitch(c.in_range(&key("spacing_mm"), s, 0.05, 10_000.0)?),
@@ -413,7 +414,13 @@ pub(super) fn bubbles_layout(
     ))
 }
 
-fn curve(c: &Check, key: &str, cf: &CurveFile, sheet: &Sheet) -> Result<Path, DesignError> {
+fn curve(
+    c: &Check,
+    key: &str,
+    cf: &CurveFile,
+    sheet: &Sheet,
+    outline: Option<Vec<DVec2>>,
+) -> Result<Path, DesignError> {
     const FAR: f64 = 10_000.0;
     let width = sheet.size.y;
     Ok(match cf {
@@ -484,29 +491,71 @@ fn curve(c: &Check, key: &str, cf: &CurveFile, sheet: &Sheet) -> Result<Path, De
             Path::Spline { points }
         }
         CurveFile::Border { edge, offset_mm } => {
-            if !sheet.periodic_x {
-                return Err(c.bad(
-                    key,
-                    "\"border\"",
-                    "a border runs round a piece that closes on itself (a bangle)",
-                ));
-            }
-            let off = c.in_range(&format!("{key}.offset_mm"), *offset_mm, 0.0, width)?;
-            let y = match edge.as_str() {
-                "lower" => off,
-                "upper" => width - off,
-                o => {
-                    return Err(c.bad(
-                        &format!("{key}.edge"),
-                        format!("{o:?}"),
-                        "allowed: \"lower\", \"upper\"",
-                    ))
-                }
-            };
-            Path::Border {
-                y,
-                length: sheet.size.x,
-            }
+            border(c, key, edge.as_deref(), *offset_mm, sheet, outline)?
         }
+    })
+}
+
+/// A border `offset_mm` in from a band's lower or upper `edge`, or from the `outline` of a
+/// piece that has one.
+fn border(
+    c: &Check,
+    key: &str,
+    edge: Option<&str>,
+    offset_mm: f64,
+    sheet: &Sheet,
+    outline: Option<Vec<DVec2>>,
+) -> Result<Path, DesignError> {
+    let width = sheet.size.y;
+    if let Some(outline) = outline {
+        if let Some(e) = edge {
+            return Err(c.bad(
+                &format!("{key}.edge"),
+                format!("{e:?}"),
+                "a border on a piece with an outline follows the outline all round: leave edge out (it is for a band's \"lower\" or \"upper\" edge)",
+            ));
+        }
+        let (lo, hi) = crate::geom::bounds(&outline);
+        let reach = 0.5 * (hi - lo).min_element();
+        let off = c.in_range(&format!("{key}.offset_mm"), offset_mm, 0.0, reach)?;
+        let points = crate::geom::inset_largest(&outline, off);
+        if points.len() < 3 {
+            return Err(c.bad(
+                &format!("{key}.offset_mm"),
+                off,
+                "the outline drawn in so far leaves nothing to run round: a smaller offset_mm",
+            ));
+        }
+        return Ok(Path::Loop { points });
+    }
+    if !sheet.periodic_x {
+        return Err(c.bad(
+            key,
+            "\"border\"",
+            "a border runs round a band's edge or a piece's outline, and this piece has neither",
+        ));
+    }
+    let off = c.in_range(&format!("{key}.offset_mm"), offset_mm, 0.0, width)?;
+    let y = match edge {
+        Some("lower") => off,
+        Some("upper") => width - off,
+        Some(o) => {
+            return Err(c.bad(
+                &format!("{key}.edge"),
+                format!("{o:?}"),
+                "allowed: \"lower\", \"upper\"",
+            ))
+        }
+        None => {
+            return Err(c.bad(
+                &format!("{key}.edge"),
+                "missing",
+                "a border on a band runs along one of its edges: edge = \"lower\" or \"upper\"",
+            ))
+        }
+    };
+    Ok(Path::Border {
+        y,
+        length: sheet.size.x,
     })
 }

@@ -56,10 +56,11 @@ pub enum CurveFile {
         /// The points, mm.
         points_mm: Vec<[f64; 2]>,
     },
-    /// A border parallel to an edge, round the whole piece.
+    /// A border parallel to an edge, round the whole piece: a band's lower or upper edge,
+    /// or the outline of a piece that has one (a pendant's, a plate's).
     Border {
-        /// `"lower"` or `"upper"`.
-        edge: String,
+        /// `"lower"` or `"upper"` on a band; none on a piece with an outline.
+        edge: Option<String>,
         /// Distance from that edge, mm.
         offset_mm: f64,
     },
@@ -627,7 +628,7 @@ pub(super) fn pattern(
     let (layout, copies) = match pf.layout.as_str() {
         "grid" => grid_layout(c, i, pf, sheet, piece.rim_mm())?,
         "circular" => circular_layout(c, i, pf, sheet)?,
-        "curve" => curve_layout(c, i, pf, sheet)?,
+        "curve" => curve_layout(c, i, pf, sheet, piece.sheet_outline())?,
         _ => bubbles_layout(c, i, pf, sheet, piece)?,
     };
     let layout = pave_laid(c, i, pf, &item, layout)?;

@@ -159,7 +159,7 @@ fn region_of(piece: &Piece, margin: f64) -> Result<Region, String> {
                     DVec2::new(0.0, sheet.y),
                 ]
             });
-            let inset = inset_polygon(&outline, m);
+            let inset = crate::geom::inset_largest(&outline, m);
             if inset.len() < 3 {
                 return Err(format!("a margin of {m} mm leaves nothing of the face"));
             }
@@ -250,24 +250,4 @@ pub fn domain_of(piece: &Piece, ask: &PieceBubbles) -> Result<(Domain, Options),
         ..Options::uniform(h)
     };
     Ok((domain, options))
-}
-
-/// The polygon drawn in by `by` mm (its largest piece).
-fn inset_polygon(outline: &[DVec2], by: f64) -> Vec<DVec2> {
-    use manifold_rust::cross_section::CrossSection;
-    use manifold_rust::linalg::Vec2 as MVec2;
-    if by <= 0.0 {
-        return outline.to_vec();
-    }
-    CrossSection::new(vec![outline.iter().map(|p| MVec2::new(p.x, p.y)).collect()])
-        .offset_with_params(-by, 1, 2.0, 32)
-        .to_polygons()
-        .into_iter()
-        .map(|ring| {
-            ring.iter()
-                .map(|p| DVec2::new(p.x, p.y))
-                .collect::<Vec<_>>()
-        })
-        .max_by(|a, b| crate::geom::signed_area(a).total_cmp(&crate::geom::signed_area(b)))
-        .unwrap_or_default()
 }

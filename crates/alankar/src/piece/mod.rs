@@ -431,7 +431,17 @@ impl Piece {
     /// Where motifs may lie on the sheet, when that is not the whole sheet: a pendant's
     /// outline or a patch's sheet (less a rim), in sheet millimetres.
     pub fn sheet_domain(&self) -> Option<Vec<glam::DVec2>> {
-        let rim = Self::RIM_MM;
+        self.sheet_outline_within(Self::RIM_MM)
+    }
+
+    /// The face's own outline on the sheet, mm, counter-clockwise: a pendant's, tikka's,
+    /// plate's or stud's outline, or a patch's sheet; none for a piece that closes on
+    /// itself (a band, a ring, a jhumka: its sheet's edges are its rims).
+    pub fn sheet_outline(&self) -> Option<Vec<glam::DVec2>> {
+        self.sheet_outline_within(0.0)
+    }
+
+    fn sheet_outline_within(&self, rim: f64) -> Option<Vec<glam::DVec2>> {
         match self {
             Piece::Pendant(p) => Some(p.face_domain(rim)),
             Piece::Patch(_) => {

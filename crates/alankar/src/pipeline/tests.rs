@@ -848,3 +848,127 @@ fn an_open_back_s_light_hole_passes_through_the_piece_however_deep_it_is_under_t
         }
     }
 }
+
+/// The centres of the beads standing over the face at `face_z` within `reach` mm of the
+/// axis, recovered from `mesh`: its vertices more than `over` mm over the face, grouped
+/// where they lie within `join` mm of each other, and a sphere fitted to each group
+/// (least squares, exact for points on a sphere).
+fn bead_centres(mesh: &Mesh, face_z: f64, reach: f64, over: f64, join: f64) -> Vec<glam::DVec3> {
+    let high: Vec<glam::DVec3> = mesh
+        .vertices
+        .iter()
+        .copied()
+        .filter(|v| v.z > face_z + over && v.truncate().length() < reach)
+        .collect();
+    let mut group: Vec<usize> = (0..high.len()).collect();
+    fn root(g: &mut [usize], mut i: usize) -> usize {
+        while g[i] != i {
+            g[i] = g[g[i]];
+            i = g[i];
+        }
+        i
+    }
+    for i in 0..high.len() {
+        for j in i + 1..high.len() {
+            if high[i].distance(high[j]) < join {
+                let (a, b) = (root(&mut group, i), root(&mut group, j));
+                group[a] = b;
+            }
+        }
+    }
+    let mut groups: std::collections::BTreeMap<usize, Vec<glam::DVec3>> = Default::default();
+    for (i, p) in high.iter().enumerate() {
+        let r = root(&mut group, i);
+        groups.entry(r).or_default().push(*p);
+    }
+    groups
+        .values()
+        .map(|pts| {
+            // |p|² = 2c·p + k, linear in (c, k).
+            let mut ata = nalgebra::Matrix4::<f64>::zeros();
+            let mut atb = nalgebra::Vector4::<f64>::zeros();
+            for p in pts {
+                let row = nalgebra::Vector4::new(2.0 * p.x, 2.0 * p.y, 2.0 * p.z, 1.0);
+                ata += row * row.transpose();
+                atb += row * p.length_squared();
+            }
+            let x = ata
+                .lu()
+                .solve(&atb)
+                .unwrap_or_else(|| panic!("no sphere through {pts:?}"));
+            glam::DVec3::new(x[0], x[1], x[2])
+        })
+        .collect()
+}
+
+#[test]
+fn a_border_on_a_piece_with_an_outline_is_refused_where_it_cannot_run() {
+    let text = |curve: &str| {
+        format!("[piece]\nkind = \"pendant\"\noutline = {{ name = \"circle\", size_mm = 20 }}\nthickness_mm = 1.4\n\n[[pattern]]\nelement = {{ bead = {{ diameter_mm = 0.8 }} }}\nlayout = \"curve\"\ncurve = {curve}\nspacing_mm = 1\n")
+    };
+    let refused = |curve: &str, says: &str| match crate::design::parse(&text(curve), "b.toml") {
+        Err(e) => assert!(e.to_string().contains(says), "{curve}: {e}"),
+        Ok(_) => panic!("accepted: {curve}"),
+    };
+    refused(
+        "{ kind = \"border\", edge = \"lower\", offset_mm = 1 }",
+        "pattern[0].curve.edge = \"lower\": a border on a piece with an outline follows the outline all round: leave edge out",
+    );
+    refused(
+        "{ kind = \"border\", offset_mm = 12 }",
+        "pattern[0].curve.offset_mm = 12",
+    );
+    refused(
+        "{ kind = \"border\", offset_mm = -1 }",
+        "pattern[0].curve.offset_mm = -1",
+    );
+    // On a band the edge is still asked for.
+    let band = "[piece]\nkind = \"bangle\"\nsize = \"2-6\"\nwidth_mm = 10\nthickness_mm = 1.6\n\n[[pattern]]\nelement = { bead = { diameter_mm = 0.8 } }\nlayout = \"curve\"\ncurve = { kind = \"border\", offset_mm = 1 }\nspacing_mm = 1\n";
+    let e = crate::design::parse(band, "b.toml")
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        e.contains(
+            "pattern[0].curve.edge = missing: a border on a band runs along one of its edges"
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn milgrain_runs_round_a_pendant_s_outline_evenly_spaced_none_missing_at_the_seam() {
+    let d = bundled("pendant-milgrain.toml");
+    let b = build(&d).expect("builds");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    // 1 mm beads sunk 0.3: centres 0.2 mm over the 1.6 mm face, their caps 0.4 mm over
+    // their centres 0.6 mm across, 0.5 mm apart at the 1.1 mm pitch (the petals stand
+    // 0.4 mm, lower than the caps).
+    let (lo, hi) = b.mesh.bounds().unwrap();
+    assert!(
+        (lo.x + 17.0).abs() < 1e-6 && (hi.x - 17.0).abs() < 1e-6,
+        "centred: {lo} {hi}"
+    );
+    // (The bail stands past 16.5 mm from the middle.)
+    let centres = bead_centres(&b.mesh, 1.6, 16.5, 0.6, 0.35);
+    let middle = centres.iter().copied().sum::<glam::DVec3>() / centres.len() as f64;
+    // The loop 1.2 mm in from the 34 mm outline: 15.8 mm round, 99.27 mm long, so 90
+    // beads at 1.103 mm.
+    assert_eq!(centres.len(), 90);
+    let mut by_angle: Vec<(f64, glam::DVec3)> = centres
+        .iter()
+        .map(|c| ((c.y - middle.y).atan2(c.x - middle.x), *c))
+        .collect();
+    by_angle.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (k, (_, c)) in by_angle.iter().enumerate() {
+        let r = (c.truncate() - middle.truncate()).length();
+        assert!((r - 15.8).abs() < 0.01, "bead {k} {r} mm from the middle");
+        assert!((c.z - 1.8).abs() < 0.01, "bead {k}'s centre at z {}", c.z);
+        // Each to the next, the seam's pair (last to first) too: within 2% of the pitch.
+        let next = by_angle[(k + 1) % by_angle.len()].1;
+        let pitch = c.truncate().distance(next.truncate());
+        assert!(
+            (pitch / 1.1 - 1.0).abs() < 0.02,
+            "beads {k} and the next {pitch} mm apart"
+        );
+    }
+}

@@ -39,6 +39,7 @@ pub const EXAMPLES: &[(&str, &str)] = &[
     example!("pendant-koyali"),
     example!("pendant-kundan-keri"),
     example!("pendant-lotus"),
+    example!("pendant-milgrain"),
     example!("pendant-navratna"),
     example!("plate-kundan-choker"),
     example!("plate-necklace-segment"),

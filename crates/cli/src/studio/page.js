@@ -527,7 +527,13 @@ function newLayout(i, layout) {
   if (layout === "grid") { p.around = 24; p.across = 1; }
   if (layout === "bubbles") p.spacing_mm = Number((1.3 * size).toFixed(2));
   if (layout === "circular") { p.count = 8; p.radius_mm = Number((1.5 * size).toFixed(2)); }
-  if (layout === "curve") { p.curve = { kind: "border", edge: "lower", offset_mm: Number((0.8 * size).toFixed(2)) }; p.spacing_mm = Number((1.2 * size).toFixed(2)); }
+  if (layout === "curve") {
+    // A border: along a band's lower edge, or round a pendant's, plate's or stud's outline.
+    const outlined = ["pendant", "stud", "plate", "nurbs"].includes(familyOf(kindOf(S.model.piece)));
+    p.curve = outlined ? { kind: "border", offset_mm: Number((0.8 * size).toFixed(2)) }
+      : { kind: "border", edge: "lower", offset_mm: Number((0.8 * size).toFixed(2)) };
+    p.spacing_mm = Number((1.2 * size).toFixed(2));
+  }
 }
 
 // The settings that hold a cut: a flat stone (kundan, polki) in a bezel or a kundan's
