@@ -449,14 +449,19 @@ impl OnSheet<'_> {
             );
         }
         if self.domain.is_some() {
+            // "a bead 0.6 mm", not "a bead 0.6 mm (bead 0.6 mm)".
+            let what = if p.what == name {
+                String::new()
+            } else {
+                format!(" ({})", p.what)
+            };
             return format!(
-                "pattern[{i}]: a {name} ({}) {} runs off its outline; use {}, a larger outline, or off_edge = \"clip\" or \"drop\"",
-                p.what,
+                "pattern[{i}]: a {name}{what} {} runs off its outline; use {}, a larger outline, or off_edge = \"clip\" or \"drop\"",
                 self.where_from_centre(pl),
-                if grid {
-                    "fewer or smaller motifs"
-                } else {
-                    "a smaller radius or spacing, or smaller motifs"
+                match &p.layout {
+                    Layout::Grid { .. } => "fewer or smaller motifs",
+                    Layout::Curve { .. } => "a curve further in, or smaller motifs",
+                    _ => "a smaller radius or spacing, or smaller motifs",
                 }
             );
         }

@@ -6,7 +6,7 @@
 //!
 //! Uses `geom` only; the caller supplies the surface's metric as a function.
 
-use std::f64::consts::{FRAC_PI_2, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use glam::DVec2;
 
@@ -146,11 +146,14 @@ pub enum Path {
         /// The sheet's length, mm.
         length: f64,
     },
-    /// A closed polyline (a pendant's outline drawn in: its border), counter-clockwise,
-    /// parametrised by its length on the sheet from its first point round to it again.
-    Loop {
-        /// Its corners, at least three.
+    /// A polyline parametrised by its length on the sheet: closed (a pendant's outline
+    /// drawn in, its border; a unit's outline), from its first point round to it again, or
+    /// open (a spiral, a scroll), from its first point to its last.
+    Polyline {
+        /// Its corners: at least three closed, two open.
         points: Vec<DVec2>,
+        /// Whether its last point joins its first.
+        closed: bool,
     },
 }
 
@@ -159,7 +162,7 @@ impl Path {
     pub fn wraps(&self) -> bool {
         matches!(
             self,
-            Path::Wave { .. } | Path::Border { .. } | Path::Loop { .. }
+            Path::Wave { .. } | Path::Border { .. } | Path::Polyline { closed: true, .. }
         )
     }
 
@@ -185,25 +188,74 @@ impl Path {
             ),
             Path::Spline { points } => catmull_rom(points, None, t),
             Path::Border { y, length } => DVec2::new(t * length, *y),
-            Path::Loop { points } => along_loop(points, t),
+            Path::Polyline { points, closed } => along_polyline(points, *closed, t),
         }
     }
 }
 
-/// The point `t` (0..=1) of the way round the closed polyline `points`, by length.
-fn along_loop(points: &[DVec2], t: f64) -> DVec2 {
+/// The point `t` (0..=1) of the way along the polyline `points` (round it and back to
+/// its first point when `closed`), by length.
+fn along_polyline(points: &[DVec2], closed: bool, t: f64) -> DVec2 {
     let n = points.len();
+    let edges = if closed { n } else { n.saturating_sub(1) };
     let edge = |i: usize| points[i].distance(points[(i + 1) % n]);
-    let total: f64 = (0..n).map(edge).sum();
+    let total: f64 = (0..edges).map(edge).sum();
     let mut left = t.clamp(0.0, 1.0) * total;
-    for i in 0..n {
+    for i in 0..edges {
         let e = edge(i);
-        if left <= e || i == n - 1 {
+        if left <= e || i + 1 == edges {
             return points[i].lerp(points[(i + 1) % n], (left / e.max(1e-300)).min(1.0));
         }
         left -= e;
     }
     points.first().copied().unwrap_or(DVec2::ZERO)
+}
+
+/// An Archimedean spiral about `centre` from radius `inner` at angle `start` out to
+/// `outer` over `turns` (clockwise when `clockwise`), its chords within `tol` of it.
+pub(crate) fn spiral(
+    centre: DVec2,
+    (inner, outer): (f64, f64),
+    turns: f64,
+    start: f64,
+    clockwise: bool,
+    tol: crate::geom::Tolerance,
+) -> Vec<DVec2> {
+    let sweep = TAU * turns;
+    let n = tol.arc_segments(inner.max(outer), sweep).max(8);
+    let sign = if clockwise { -1.0 } else { 1.0 };
+    (0..=n)
+        .map(|k| {
+            let s = k as f64 / n as f64;
+            centre + (inner + (outer - inner) * s) * DVec2::from_angle(start + sign * sweep * s)
+        })
+        .collect()
+}
+
+/// An S-scroll `size` long end to end about `middle`, along the direction `angle`: a
+/// spiral of `turns` from the inside of its left eye out to the middle, then one winding
+/// the other way from the middle in to the inside of its right eye (each eye's inside a
+/// tenth of its outside), so the curve runs on through the middle without a corner.
+pub(crate) fn scroll(
+    middle: DVec2,
+    size: f64,
+    turns: f64,
+    angle: f64,
+    tol: crate::geom::Tolerance,
+) -> Vec<DVec2> {
+    let r = 0.25 * size;
+    let (inner, sweep) = (0.1 * r, TAU * turns);
+    // The left eye's spiral ends at the middle at angle 0 about its centre (−r, 0),
+    // winding counter-clockwise; the right's starts there at angle π about (r, 0),
+    // winding clockwise.
+    let left = spiral(DVec2::new(-r, 0.0), (inner, r), turns, -sweep, false, tol);
+    let right = spiral(DVec2::new(r, 0.0), (r, inner), turns, PI, true, tol);
+    // Scaled so the S measures `size` end to end.
+    let s: Vec<DVec2> = left.into_iter().chain(right.into_iter().skip(1)).collect();
+    let (lo, hi) = crate::geom::bounds(&s);
+    let k = size / (hi.x - lo.x).max(1e-12);
+    let turn = DVec2::from_angle(angle);
+    s.into_iter().map(|p| middle + turn.rotate(k * p)).collect()
 }
 
 /// Uniform Catmull–Rom through `points`, t over the whole chain. The ends are doubled,
@@ -449,5 +501,80 @@ mod tests {
         // 100/3 rounds to 33 copies that close up evenly round the period.
         assert_eq!(b.len(), 33);
         assert!((b[1].at.x - b[0].at.x - 100.0 / 33.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_spiral_runs_from_its_inner_radius_out_to_its_outer_over_its_turns() {
+        let tol = crate::geom::Tolerance::new(0.005).unwrap();
+        let c = DVec2::new(3.0, 4.0);
+        let pts = spiral(c, (0.5, 4.0), 2.5, 0.3, false, tol);
+        assert!((pts[0].distance(c) - 0.5).abs() < 1e-12);
+        assert!((pts.last().unwrap().distance(c) - 4.0).abs() < 1e-12);
+        // Its radius grows with its angle, evenly: 3.5 mm over 2.5 turns, counter-clockwise.
+        let mut turned = 0.0;
+        for w in pts.windows(2) {
+            let (a, b) = (w[0] - c, w[1] - c);
+            let step = a.angle_to(b);
+            assert!(step > 0.0, "it winds counter-clockwise");
+            turned += step;
+            let r = 0.5 + 3.5 * turned / (TAU * 2.5);
+            assert!((b.length() - r).abs() < 1e-9, "{} against {r}", b.length());
+        }
+        assert!((turned - TAU * 2.5).abs() < 1e-9);
+        // Its length on the sheet against the closed form of the Archimedean spiral
+        // r = a + bθ, ∫ √(r² + b²) dθ: short of it by its chords' shortfall (θ²/24 for
+        // chords of θ: 4e-4 at the outer turn).
+        let b = 3.5 / (TAU * 2.5);
+        let f = |r: f64| {
+            0.5 / b * (r * (r * r + b * b).sqrt() + b * b * (r + (r * r + b * b).sqrt()).ln())
+        };
+        let want = f(4.0) - f(0.5);
+        let path = Path::Polyline {
+            points: pts,
+            closed: false,
+        };
+        let got = path_length(&path, &|p, q| p.distance(q));
+        assert!(
+            got < want && got / want > 1.0 - 1e-3,
+            "{got} against {want}"
+        );
+    }
+
+    #[test]
+    fn a_scroll_is_two_spirals_winding_opposite_ways_through_its_middle_without_a_corner() {
+        let tol = crate::geom::Tolerance::new(0.005).unwrap();
+        let m = DVec2::new(10.0, 5.0);
+        let pts = scroll(m, 20.0, 1.5, 0.0, tol);
+        // 20 mm end to end, the same turned a half turn about its middle, through which
+        // it passes. Its eyes' centres R either side of the middle, their insides a tenth
+        // of R: the start, 1.5 turns in, R + R/10 left of the middle.
+        let (lo, hi) = crate::geom::bounds(&pts);
+        assert!((hi.x - lo.x - 20.0).abs() < 1e-9, "{}", hi.x - lo.x);
+        let n = pts.len();
+        for i in 0..n {
+            assert!(
+                (pts[i] - m + (pts[n - 1 - i] - m)).length() < 1e-9,
+                "not an S at {i}"
+            );
+        }
+        let eye = (m.x - pts[0].x) / 1.1;
+        assert!(
+            (pts[0].y - m.y).abs() < 1e-9 && eye > 5.0 && eye < 6.0,
+            "{eye}"
+        );
+        let (l, r) = (m - DVec2::new(eye, 0.0), m + DVec2::new(eye, 0.0));
+        assert!(pts.iter().any(|p| p.distance(m) < 1e-9));
+        // No corner anywhere: each chord turns from the last by a few degrees at most.
+        for w in pts.windows(3) {
+            let turn = (w[1] - w[0]).angle_to(w[2] - w[1]).abs();
+            assert!(turn < 0.2, "a corner of {turn} rad at {}", w[1]);
+        }
+        // Winding opposite ways: the left eye counter-clockwise, the right clockwise.
+        let k = pts.iter().position(|p| p.distance(m) < 1e-9).unwrap();
+        let winding = |c: DVec2, s: &[DVec2]| -> f64 {
+            s.windows(2).map(|w| (w[0] - c).angle_to(w[1] - c)).sum()
+        };
+        assert!((winding(l, &pts[..=k]) - TAU * 1.5).abs() < 1e-6);
+        assert!((winding(r, &pts[k..]) + TAU * 1.5).abs() < 1e-6);
     }
 }

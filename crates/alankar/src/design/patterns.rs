@@ -56,6 +56,46 @@ pub enum CurveFile {
         /// The points, mm.
         points_mm: Vec<[f64; 2]>,
     },
+    /// A unit's (or a sketch's) outline, closed, centred at `centre_mm` (the sheet's
+    /// middle unless given), turned by `rotate_deg`.
+    Outline {
+        /// The unit and its size.
+        unit: UnitSpec,
+        /// Where its origin goes, mm.
+        centre_mm: Option<[f64; 2]>,
+        /// Its turn, degrees.
+        rotate_deg: Option<f64>,
+    },
+    /// An Archimedean spiral about `centre_mm` (the sheet's middle unless given), from
+    /// `inner_mm` out to `outer_mm` over `turns`, counter-clockwise outward unless
+    /// `clockwise`.
+    Spiral {
+        /// Its centre, mm.
+        centre_mm: Option<[f64; 2]>,
+        /// Its radius at its start, mm.
+        inner_mm: f64,
+        /// Its radius at its end, mm.
+        outer_mm: f64,
+        /// Turns from start to end.
+        turns: f64,
+        /// The start's direction from the centre, degrees.
+        start_deg: Option<f64>,
+        /// Whether it winds clockwise on its way out.
+        clockwise: Option<bool>,
+    },
+    /// An S-scroll `size_mm` long: two spirals of `turns` each, winding opposite ways,
+    /// joined at the S's middle (`centre_mm`, the sheet's middle unless given), the S
+    /// along x turned by `rotate_deg`.
+    Scroll {
+        /// Its middle, mm.
+        centre_mm: Option<[f64; 2]>,
+        /// From one spiral's outside to the other's, mm.
+        size_mm: f64,
+        /// Turns of each spiral.
+        turns: f64,
+        /// Its turn, degrees.
+        rotate_deg: Option<f64>,
+    },
     /// A border parallel to an edge, round the whole piece: a band's lower or upper edge,
     /// or the outline of a piece that has one (a pendant's, a plate's).
     Border {

@@ -972,3 +972,76 @@ fn milgrain_runs_round_a_pendant_s_outline_evenly_spaced_none_missing_at_the_sea
         );
     }
 }
+
+#[test]
+fn beads_trace_a_scroll_a_spiral_and_a_unit_s_outline_at_their_pitch() {
+    let d = bundled("pendant-granulation-scroll.toml");
+    let b = build(&d).expect("builds");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    // Each curve's beads as many as its length at the pitch (the open curves a bead in
+    // the middle of each pitch's share, the closed ones evenly round).
+    let metric = |p: glam::DVec2, q: glam::DVec2| p.distance(q);
+    let mut placed = 0;
+    for p in &d.patterns {
+        let crate::design::Layout::Curve { path, spacing, .. } = &p.layout else {
+            panic!("a curve")
+        };
+        let crate::pattern::Spacing::Pitch(pitch) = spacing else {
+            panic!("a pitch")
+        };
+        let length = crate::pattern::path_length(path, &metric);
+        let n = crate::pattern::along(path, *spacing, true, 0.0, &metric).len();
+        let want = if path.wraps() {
+            (length / pitch).round()
+        } else {
+            (length / pitch).floor()
+        };
+        assert!(
+            (n as f64 - want).abs() <= 1.0,
+            "{n} beads along {length} mm at {pitch}"
+        );
+        placed += n;
+    }
+    assert_eq!(b.report.features.beads, placed);
+    // Bad curves named by their keys.
+    let text = |curve: &str| {
+        format!("[piece]\nkind = \"pendant\"\noutline = {{ name = \"circle\", size_mm = 20 }}\nthickness_mm = 1.4\n\n[[pattern]]\nelement = {{ bead = {{ diameter_mm = 0.6 }} }}\nlayout = \"curve\"\ncurve = {curve}\nspacing_mm = 0.8\n")
+    };
+    for (curve, says) in [
+        (
+            "{ kind = \"spiral\", inner_mm = 2, outer_mm = 2, turns = 2 }",
+            "pattern[0].curve.outer_mm = 2: a spiral's outer radius must differ from its inner_mm",
+        ),
+        (
+            "{ kind = \"spiral\", inner_mm = 0.5, outer_mm = 3, turns = 80 }",
+            "pattern[0].curve.turns = 80",
+        ),
+        (
+            "{ kind = \"scroll\", size_mm = -4, turns = 1 }",
+            "pattern[0].curve.size_mm = -4",
+        ),
+        (
+            "{ kind = \"outline\", unit = { name = \"lotus\", size_mm = 6 } }",
+            "pattern[0].curve.unit.name = \"lotus\"",
+        ),
+    ] {
+        match crate::design::parse(&text(curve), "c.toml") {
+            Err(e) => assert!(e.to_string().contains(says), "{curve}: {e}"),
+            Ok(_) => panic!("accepted: {curve}"),
+        }
+    }
+    // A spiral running off the piece: its beads refused there, as any motif's.
+    let off = text(
+        "{ kind = \"spiral\", centre_mm = [18, 10], inner_mm = 0.5, outer_mm = 6, turns = 2 }",
+    );
+    let Err(e) = build(&crate::design::parse(&off, "c.toml").unwrap()) else {
+        panic!("a spiral off the piece accepted")
+    };
+    assert!(
+        e.to_string()
+            .starts_with("pattern[0]: a bead 0.6 mm placed ")
+            && e.to_string()
+                .contains("runs off its outline; use a curve further in"),
+        "{e}"
+    );
+}

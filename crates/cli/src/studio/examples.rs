@@ -36,6 +36,7 @@ pub const EXAMPLES: &[(&str, &str)] = &[
     example!("kada-round-jau"),
     example!("pendant-bubbles-ful"),
     example!("pendant-bubbles-sunburst"),
+    example!("pendant-granulation-scroll"),
     example!("pendant-koyali"),
     example!("pendant-kundan-keri"),
     example!("pendant-lotus"),
