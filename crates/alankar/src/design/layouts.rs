@@ -490,78 +490,8 @@ fn curve(
                 .collect::<Result<Vec<_>, _>>()?;
             Path::Spline { points }
         }
-        CurveFile::Outline {
-            unit,
-            centre_mm,
-            rotate_deg,
-        } => {
-            let profile = super::patterns::unit_profile(c, &format!("{key}.unit"), unit)?;
-            let at = middle_or(c, &format!("{key}.centre_mm"), *centre_mm, sheet)?;
-            let turn =
-                DVec2::from_angle(degrees(c, &format!("{key}.rotate_deg"), *rotate_deg, 0.0)?);
-            let points = profile
-                .outline(crate::geom::Tolerance::new(0.005).unwrap_or_default())
-                .points
-                .iter()
-                .map(|p| at + turn.rotate(*p))
-                .collect();
-            Path::Polyline {
-                points,
-                closed: true,
-            }
-        }
-        CurveFile::Spiral {
-            centre_mm,
-            inner_mm,
-            outer_mm,
-            turns,
-            start_deg,
-            clockwise,
-        } => {
-            let at = middle_or(c, &format!("{key}.centre_mm"), *centre_mm, sheet)?;
-            let inner = c.in_range(&format!("{key}.inner_mm"), *inner_mm, 0.0, FAR)?;
-            let outer = c.in_range(&format!("{key}.outer_mm"), *outer_mm, 0.01, FAR)?;
-            if (outer - inner).abs() < 0.01 {
-                return Err(c.bad(
-                    &format!("{key}.outer_mm"),
-                    outer,
-                    "a spiral's outer radius must differ from its inner_mm",
-                ));
-            }
-            let turns = c.in_range(&format!("{key}.turns"), *turns, 0.1, 50.0)?;
-            let start = degrees(c, &format!("{key}.start_deg"), *start_deg, 0.0)?;
-            Path::Polyline {
-                points: pattern::spiral(
-                    at,
-                    (inner, outer),
-                    turns,
-                    start,
-                    clockwise.unwrap_or(false),
-                    crate::geom::Tolerance::new(0.005).unwrap_or_default(),
-                ),
-                closed: false,
-            }
-        }
-        CurveFile::Scroll {
-            centre_mm,
-            size_mm,
-            turns,
-            rotate_deg,
-        } => {
-            let at = middle_or(c, &format!("{key}.centre_mm"), *centre_mm, sheet)?;
-            let size = c.in_range(&format!("{key}.size_mm"), *size_mm, 0.5, FAR)?;
-            let turns = c.in_range(&format!("{key}.turns"), *turns, 0.25, 10.0)?;
-            let angle = degrees(c, &format!("{key}.rotate_deg"), *rotate_deg, 0.0)?;
-            Path::Polyline {
-                points: pattern::scroll(
-                    at,
-                    size,
-                    turns,
-                    angle,
-                    crate::geom::Tolerance::new(0.005).unwrap_or_default(),
-                ),
-                closed: false,
-            }
+        CurveFile::Outline { .. } | CurveFile::Spiral { .. } | CurveFile::Scroll { .. } => {
+            figure(c, key, cf, sheet)?
         }
         CurveFile::Border { edge, offset_mm } => {
             border(c, key, edge.as_deref(), *offset_mm, sheet, outline)?
@@ -649,4 +579,85 @@ fn middle_or(
         None if sheet.periodic_x => Ok(DVec2::new(0.0, 0.5 * sheet.size.y)),
         None => Ok(0.5 * sheet.size),
     }
+}
+
+/// A figure drawn as a curve: a unit's outline, a spiral or an S-scroll.
+fn figure(c: &Check, key: &str, cf: &CurveFile, sheet: &Sheet) -> Result<Path, DesignError> {
+    const FAR: f64 = 10_000.0;
+    Ok(match cf {
+        CurveFile::Outline {
+            unit,
+            centre_mm,
+            rotate_deg,
+        } => {
+            let profile = super::patterns::unit_profile(c, &format!("{key}.unit"), unit)?;
+            let at = middle_or(c, &format!("{key}.centre_mm"), *centre_mm, sheet)?;
+            let turn =
+                DVec2::from_angle(degrees(c, &format!("{key}.rotate_deg"), *rotate_deg, 0.0)?);
+            let points = profile
+                .outline(crate::geom::Tolerance::new(0.005).unwrap_or_default())
+                .points
+                .iter()
+                .map(|p| at + turn.rotate(*p))
+                .collect();
+            Path::Polyline {
+                points,
+                closed: true,
+            }
+        }
+        CurveFile::Spiral {
+            centre_mm,
+            inner_mm,
+            outer_mm,
+            turns,
+            start_deg,
+            clockwise,
+        } => {
+            let at = middle_or(c, &format!("{key}.centre_mm"), *centre_mm, sheet)?;
+            let inner = c.in_range(&format!("{key}.inner_mm"), *inner_mm, 0.0, FAR)?;
+            let outer = c.in_range(&format!("{key}.outer_mm"), *outer_mm, 0.01, FAR)?;
+            if (outer - inner).abs() < 0.01 {
+                return Err(c.bad(
+                    &format!("{key}.outer_mm"),
+                    outer,
+                    "a spiral's outer radius must differ from its inner_mm",
+                ));
+            }
+            let turns = c.in_range(&format!("{key}.turns"), *turns, 0.1, 50.0)?;
+            let start = degrees(c, &format!("{key}.start_deg"), *start_deg, 0.0)?;
+            Path::Polyline {
+                points: pattern::spiral(
+                    at,
+                    (inner, outer),
+                    turns,
+                    start,
+                    clockwise.unwrap_or(false),
+                    crate::geom::Tolerance::new(0.005).unwrap_or_default(),
+                ),
+                closed: false,
+            }
+        }
+        CurveFile::Scroll {
+            centre_mm,
+            size_mm,
+            turns,
+            rotate_deg,
+        } => {
+            let at = middle_or(c, &format!("{key}.centre_mm"), *centre_mm, sheet)?;
+            let size = c.in_range(&format!("{key}.size_mm"), *size_mm, 0.5, FAR)?;
+            let turns = c.in_range(&format!("{key}.turns"), *turns, 0.25, 10.0)?;
+            let angle = degrees(c, &format!("{key}.rotate_deg"), *rotate_deg, 0.0)?;
+            Path::Polyline {
+                points: pattern::scroll(
+                    at,
+                    size,
+                    turns,
+                    angle,
+                    crate::geom::Tolerance::new(0.005).unwrap_or_default(),
+                ),
+                closed: false,
+            }
+        }
+        _ => unreachable!("figure() is called for outlines, spirals and scrolls"),
+    })
 }
