@@ -339,6 +339,20 @@ try:
         wait.until(lambda d: built_or_failed() > before and value("piece.kind") == kind)
         report = driver.find_element(By.ID, "report").text
         check(not driver.find_element(By.ID, "error").text and "warning" not in report, f"kind {kind}: builds with no warning")
+    # A milgrain border from the controls on every kind: beads along a band's lower edge, or
+    # round a pendant's, stud's or plate's outline (no edge there); then undone.
+    for kind in ["ring", "pendant", "jhumka", "stud", "plate", "bangle"]:
+        for key, v in [("piece.kind", kind), ("pattern.0.motif", "bead"), ("pattern.0.layout", "curve")]:
+            before = built_or_failed()
+            set_value(key, v)
+            wait.until(lambda d: built_or_failed() > before)
+        text, err = design_text(), driver.find_element(By.ID, "error").text
+        outlined = kind in ("pendant", "stud", "plate")
+        check(not err and 'kind = "border"' in text and ("edge =" in text) != outlined and "bead" in text,
+              f"kind {kind}: a milgrain border from the controls builds ({err!r})")
+        for _ in range(2):
+            driver.find_element(By.ID, "undo").click()
+        wait.until(lambda d: 'kind = "border"' not in design_text() and "bead" not in design_text())
     # Variations to pick from: six appear, and picking one sets the controls from it.
     driver.find_element(By.ID, "vary").click()
     wait.until(lambda d: len(d.find_elements(By.CSS_SELECTOR, "#gallery figure")) == 6)

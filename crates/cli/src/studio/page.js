@@ -522,7 +522,7 @@ function newLayout(i, layout) {
   const stone = p.stone && (p.stone.size_mm || (p.stone.unit && p.stone.unit.size_mm));
   const size = (p.unit && p.unit.size_mm) || stone || 3;
   for (const k of ["around", "across", "stagger", "spacing_mm", "count", "radius_mm", "curve", "centre_mm",
-    "bubble_field", "min_mm", "seed", "orient", "start_deg", "face", "pitch_around_mm", "pitch_across_mm", "shift_around"]) delete p[k];
+    "bubble_field", "min_mm", "seed", "orient", "start_deg", "face", "pitch_around_mm", "pitch_across_mm", "shift_around", "margin_mm"]) delete p[k];
   p.layout = layout;
   if (layout === "grid") { p.around = 24; p.across = 1; }
   if (layout === "bubbles") p.spacing_mm = Number((1.3 * size).toFixed(2));
