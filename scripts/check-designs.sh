@@ -89,10 +89,11 @@ print(len(t.findall('.//s:path[@class=\"stone\"]', ns)), len(t.findall('.//s:tex
   said=$(./target/release/alankar flat "$design" --dxf "$out/$name.dxf") \
     || { echo "FAIL $name: alankar flat failed"; return 1; }
   loops=$(sed -n 's/.* \([0-9]*\) closed loops.*/\1/p' <<<"$said")
-  if line=$(python3 scripts/check-dxf.py "$out/$name.dxf" "$loops"); then
-    echo "ok   $name flat: $loops loops; $line"
+  beads=$(sed -n 's/.* \([0-9]*\) beads;.*/\1/p' <<<"$said")
+  if line=$(python3 scripts/check-dxf.py "$out/$name.dxf" "$loops" "$beads"); then
+    echo "ok   $name flat: $loops loops, $beads beads; $line"
   else
-    echo "FAIL $name flat: alankar drew '$loops' loops; $line"
+    echo "FAIL $name flat: alankar drew '$loops' loops and '$beads' beads; $line"
     fail=1
   fi
   return $fail

@@ -1,7 +1,8 @@
 //! The flat pattern: a design's motifs laid flat at true scale on its sheet (a bangle's
 //! outer face unrolled, cut at a seam no motif crosses where there is one), merged per
-//! operation, for makers who saw-pierce, laser-cut or photo-etch. Drawn as SVG and as DXF
-//! (closed polylines on a layer per operation, millimetres).
+//! operation, for makers who saw-pierce, laser-cut or photo-etch, with the beads where the
+//! goldsmith sets them. Drawn as SVG and as DXF (closed polylines on a layer per operation,
+//! the beads as circles on `BEADS`, millimetres).
 //!
 //! Uses [`crate::sheet`] (the same layout the 3D build uses) and [`crate::design`].
 
@@ -38,6 +39,9 @@ pub struct Flat {
     pub outline: Option<Vec<DVec2>>,
     /// The stones, in the order the build sets (and the report numbers) them.
     pub stones: Vec<FlatStone>,
+    /// The beads: where each one's centre lands on the sheet and its diameter, mm (a
+    /// granulation's or milgrain's grains, where the goldsmith sets them).
+    pub beads: Vec<(DVec2, f64)>,
 }
 
 /// A stone laid flat: where its girdle's middle lands on the sheet, its turn and size.
@@ -105,20 +109,30 @@ impl Flat {
             }
             _ => None,
         };
+        let on_sheet = |at: DVec2| {
+            let x = at.x - seam;
+            DVec2::new(if periodic { x.rem_euclid(period) } else { x }, at.y)
+        };
+        let beads = laid
+            .others
+            .iter()
+            .filter_map(|put| match &put.element {
+                crate::element::Element::Bead(b) => {
+                    Some((on_sheet(put.at), b.diameter_mm * put.scale))
+                }
+                _ => None,
+            })
+            .collect();
         let stones = laid
             .others
             .iter()
             .filter_map(|put| match &put.element {
-                crate::element::Element::Stone(set) => {
-                    let x = put.at.x - seam;
-                    let x = if periodic { x.rem_euclid(period) } else { x };
-                    Some(FlatStone {
-                        at: DVec2::new(x, put.at.y),
-                        angle: put.angle,
-                        scale: put.scale,
-                        set: set.clone(),
-                    })
-                }
+                crate::element::Element::Stone(set) => Some(FlatStone {
+                    at: on_sheet(put.at),
+                    angle: put.angle,
+                    scale: put.scale,
+                    set: set.clone(),
+                }),
                 _ => None,
             })
             .collect();
@@ -128,6 +142,7 @@ impl Flat {
             layers,
             outline,
             stones,
+            beads,
         })
     }
 
@@ -190,6 +205,16 @@ impl Flat {
                 );
             }
         }
+        for (at, d) in &self.beads {
+            let c = DVec2::new(at.x + margin, margin + self.size.y - at.y);
+            let _ = writeln!(
+                s,
+                r##"<circle class="bead" cx="{:.5}" cy="{:.5}" r="{:.5}" fill="#c8961e" stroke="#7a5a10" stroke-width="0.05"/>"##,
+                c.x,
+                c.y,
+                0.5 * d
+            );
+        }
         s.push_str("</svg>\n");
         s
     }
@@ -223,10 +248,11 @@ impl Flat {
         pair(0, "ENDTAB");
         pair(0, "TABLE");
         pair(2, "LAYER");
-        pair(70, &(self.layers.len() + 1).to_string());
         let names: Vec<&str> = std::iter::once("SHEET")
             .chain(self.layers.iter().map(|l| l.name))
+            .chain((!self.beads.is_empty()).then_some("BEADS"))
             .collect();
+        pair(70, &names.len().to_string());
         for (k, name) in names.iter().enumerate() {
             pair(0, "LAYER");
             pair(2, name);
@@ -265,6 +291,14 @@ impl Flat {
                 }
             }
         }
+        for (at, d) in &self.beads {
+            pair(0, "CIRCLE");
+            pair(8, "BEADS");
+            pair(10, &format!("{:.6}", at.x));
+            pair(20, &format!("{:.6}", at.y));
+            pair(30, "0.0");
+            pair(40, &format!("{:.6}", 0.5 * d));
+        }
         pair(0, "ENDSEC");
         pair(0, "EOF");
         s
@@ -288,4 +322,30 @@ pub(crate) fn shape_path(shape: &[Vec<DVec2>], pt: impl Fn(DVec2) -> String + Co
         .map(|r| ring_path(r, pt))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_milgrain_pendant_s_beads_lie_flat_where_they_are_set_drawn_and_written() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../designs/pendant-milgrain.toml");
+        let flat = Flat::of(&crate::design::load(&path).unwrap()).unwrap();
+        // Round the 34 mm outline drawn in 1.2 mm: 15.8 mm about the sheet's middle.
+        assert_eq!(flat.beads.len(), 90);
+        for (at, d) in &flat.beads {
+            assert!(
+                (at.distance(DVec2::splat(17.0)) - 15.8).abs() < 0.01,
+                "{at}"
+            );
+            assert!((d - 1.0).abs() < 1e-12);
+        }
+        let svg = flat.svg();
+        assert_eq!(svg.matches(r#"<circle class="bead""#).count(), 90);
+        let dxf = flat.dxf();
+        assert_eq!(dxf.matches("\nCIRCLE\n").count(), 90);
+        assert!(dxf.contains("\nLAYER\n2\nBEADS\n"));
+    }
 }

@@ -40,11 +40,12 @@ pub(crate) fn lay_flat(
         format!("unrolled (cut at {:.2} mm)", flat.seam)
     };
     say!(
-        "{}: {:.2} × {:.2} mm {how}, {} closed loops; shapes: {}",
+        "{}: {:.2} × {:.2} mm {how}, {} closed loops, {} beads; shapes: {}",
         path.display(),
         flat.size.x,
         flat.size.y,
         flat.loops(),
+        flat.beads.len(),
         layers.join(", ")
     );
     Ok(())
