@@ -34,28 +34,41 @@ fn held(b: &SetBodies, what: &str) -> Mesh {
     mesh
 }
 
+/// A `cut` of the unit `unit`'s outline at `size` mm in the setting `setting` makes for
+/// it, its bodies made, and the metal holding it ([`held`]) with how far that stands over
+/// the girdle.
+fn set_to_unit(
+    cut: &str,
+    unit: &str,
+    size: f64,
+    setting: fn(&Stone) -> Setting,
+    tol: Tolerance,
+) -> (Set, SetBodies, f64) {
+    let outline = crate::units::profile(&crate::units::UnitSpec::new(unit, size))
+        .unwrap()
+        .outline(tol)
+        .points;
+    let stone = Stone::new(cut, size, None)
+        .unwrap()
+        .cut_to(unit, outline)
+        .unwrap();
+    let set = Set {
+        written: String::new(),
+        setting: setting(&stone),
+        stone,
+    };
+    let b = set.bodies(0.3, 3.0, tol).unwrap();
+    let (_, hi) = held(&b, unit).bounds().unwrap();
+    let over = hi.z - 0.5 * set.stone.girdle_mm();
+    (set, b, over)
+}
+
 #[test]
 fn a_kundan_of_any_unit_outline_sits_in_its_cup_clear_of_the_metal_under_its_lip() {
     let tol = Tolerance::new(0.01).unwrap();
     for unit in ["jau", "chand", "keri", "kamal", "heart"] {
-        let outline = crate::units::profile(&crate::units::UnitSpec::new(unit, 6.0))
-            .unwrap()
-            .outline(tol)
-            .points;
-        let stone = Stone::new("kundan", 6.0, None)
-            .unwrap()
-            .cut_to(unit, outline)
-            .unwrap();
-        let set = Set {
-            written: String::new(),
-            setting: Setting::kundan(&stone),
-            stone,
-        };
-        let b = set.bodies(0.3, 3.0, tol).unwrap();
-        let cup = held(&b, unit);
+        let (set, b, over) = set_to_unit("kundan", unit, 6.0, Setting::kundan, tol);
         // The lip stands over the girdle, up the bevel.
-        let (_, hi) = cup.bounds().unwrap();
-        let over = hi.z - 0.5 * set.stone.girdle_mm();
         assert!(
             (over - set.setting.over_mm).abs() < 1e-9,
             "{unit}: over {over}"
@@ -76,24 +89,8 @@ fn a_kundan_of_any_unit_outline_sits_in_its_cup_clear_of_the_metal_under_its_lip
 fn a_cabochon_of_any_unit_outline_sits_in_its_bezel_clear_of_the_metal_its_lip_over_the_dome() {
     let tol = Tolerance::new(0.01).unwrap();
     for unit in ["jau", "chand", "keri", "kamal", "heart"] {
-        let outline = crate::units::profile(&crate::units::UnitSpec::new(unit, 8.0))
-            .unwrap()
-            .outline(tol)
-            .points;
-        let stone = Stone::new("cabochon", 8.0, None)
-            .unwrap()
-            .cut_to(unit, outline)
-            .unwrap();
-        let set = Set {
-            written: String::new(),
-            setting: Setting::bezel(&stone),
-            stone,
-        };
-        let b = set.bodies(0.3, 3.0, tol).unwrap();
-        let collar = held(&b, unit);
+        let (set, b, over) = set_to_unit("cabochon", unit, 8.0, Setting::bezel, tol);
         // The collar stands over the girdle by its height, over the dome's edge.
-        let (_, hi) = collar.bounds().unwrap();
-        let over = hi.z - 0.5 * set.stone.girdle_mm();
         assert!(
             (over - set.setting.over_mm).abs() < 1e-9,
             "{unit}: over {over}"
