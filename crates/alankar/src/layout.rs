@@ -448,13 +448,13 @@ impl OnSheet<'_> {
                 if self.domain.is_some() { "or move it in" } else { "or a wider band" }
             );
         }
+        // "a bead 0.6 mm", not "a bead 0.6 mm (bead 0.6 mm)".
+        let what = if p.what == name {
+            String::new()
+        } else {
+            format!(" ({})", p.what)
+        };
         if self.domain.is_some() {
-            // "a bead 0.6 mm", not "a bead 0.6 mm (bead 0.6 mm)".
-            let what = if p.what == name {
-                String::new()
-            } else {
-                format!(" ({})", p.what)
-            };
             return format!(
                 "pattern[{i}]: a {name}{what} {} runs off its outline; use {}, a larger outline, or off_edge = \"clip\" or \"drop\"",
                 self.where_from_centre(pl),
@@ -466,8 +466,7 @@ impl OnSheet<'_> {
             );
         }
         format!(
-            "pattern[{i}]: a {name} ({}) placed at {:.2} mm around, {:.2} mm across the {:.2} mm band spans {:.2}..{:.2} mm across and runs off its edge; use {}, a wider band, or off_edge = \"clip\" or \"drop\"",
-            p.what,
+            "pattern[{i}]: a {name}{what} placed at {:.2} mm around, {:.2} mm across the {:.2} mm band spans {:.2}..{:.2} mm across and runs off its edge; use {}, a wider band, or off_edge = \"clip\" or \"drop\"",
             pl.at.x,
             pl.at.y,
             self.sheet.size.y,

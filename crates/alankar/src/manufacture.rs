@@ -83,6 +83,19 @@ pub(crate) fn warnings(design: &Design, process: &Process) -> Vec<String> {
             }
             _ => {}
         }
+        if let Some(d) = pat.item.elements().iter().find_map(|(e, _)| match e {
+            crate::element::Element::Bead(b) if b.diameter_mm < process.min_feature_mm => {
+                Some(b.diameter_mm)
+            }
+            _ => None,
+        }) {
+            out.push(format!(
+                "pattern[{i}].element.bead.diameter_mm = {}: beads that fine are below the {:.2} mm detail {p} fills; make them at least {:.2} mm, or set the granulation by hand after casting",
+                crate::stone::shown(d),
+                process.min_feature_mm,
+                process.min_feature_mm
+            ));
+        }
         if matches!(pat.operation, Operation::Emboss { .. }) {
             continue;
         }

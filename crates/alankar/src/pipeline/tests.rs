@@ -1045,3 +1045,25 @@ fn beads_trace_a_scroll_a_spiral_and_a_unit_s_outline_at_their_pitch() {
         "{e}"
     );
 }
+
+#[test]
+fn a_bead_too_big_for_the_band_is_refused_and_one_too_fine_to_cast_warned_of() {
+    let bangle = |d: f64, offset: f64| {
+        format!("[piece]\nkind = \"bangle\"\nsize = \"2-6\"\nwidth_mm = 6\nthickness_mm = 1.6\n\n[[pattern]]\nelement = {{ bead = {{ diameter_mm = {d} }} }}\nlayout = \"curve\"\ncurve = {{ kind = \"border\", edge = \"lower\", offset_mm = {offset} }}\nspacing_mm = {}\n", d + 1.0)
+    };
+    let Err(e) = build(&crate::design::parse(&bangle(8.0, 3.0), "b.toml").unwrap()) else {
+        panic!("an 8 mm bead on a 6 mm band accepted")
+    };
+    assert!(
+        e.to_string()
+            .starts_with("pattern[0]: a bead 8 mm placed at ")
+            && e.to_string()
+                .contains("the 6.00 mm band spans -1.01..7.00 mm across and runs off its edge"),
+        "{e}"
+    );
+    let b = build(&crate::design::parse(&bangle(0.3, 1.0), "b.toml").unwrap()).expect("builds");
+    assert_eq!(
+        b.report.warnings,
+        ["pattern[0].element.bead.diameter_mm = 0.3: beads that fine are below the 0.50 mm detail gold-cast fills; make them at least 0.50 mm, or set the granulation by hand after casting"]
+    );
+}
