@@ -171,19 +171,8 @@ pub(super) fn circular_layout(
     sheet: &Sheet,
 ) -> Result<(Layout, usize), DesignError> {
     let key = |k: &str| format!("pattern[{i}].{k}");
-    // By default round the piece's middle: a plate's centre; on a band, where the
-    // seam crosses its middle line (any point round a band is as central).
-    let middle = if sheet.periodic_x {
-        [0.0, sheet.size.y / 2.0]
-    } else {
-        [sheet.size.x / 2.0, sheet.size.y / 2.0]
-    };
-    let centre = point(
-        c,
-        &key("centre_mm"),
-        pf.centre_mm.unwrap_or(middle),
-        10_000.0,
-    )?;
+    // By default round the piece's middle (any point round a band is as central).
+    let centre = middle_or(c, &key("centre_mm"), pf.centre_mm, sheet)?;
     let count = whole(c, &key("count"), pf.count, c.limits.motifs)?;
     let radius = c.in_range(
         &key("radius_mm"),
@@ -584,6 +573,8 @@ fn middle_or(
 /// A figure drawn as a curve: a unit's outline, a spiral or an S-scroll.
 fn figure(c: &Check, key: &str, cf: &CurveFile, sheet: &Sheet) -> Result<Path, DesignError> {
     const FAR: f64 = 10_000.0;
+    // Followed as closely as a unit's outline is for a stone cut to it.
+    let tol = crate::geom::Tolerance::new(0.005).unwrap_or_default();
     Ok(match cf {
         CurveFile::Outline {
             unit,
@@ -595,7 +586,7 @@ fn figure(c: &Check, key: &str, cf: &CurveFile, sheet: &Sheet) -> Result<Path, D
             let turn =
                 DVec2::from_angle(degrees(c, &format!("{key}.rotate_deg"), *rotate_deg, 0.0)?);
             let points = profile
-                .outline(crate::geom::Tolerance::new(0.005).unwrap_or_default())
+                .outline(tol)
                 .points
                 .iter()
                 .map(|p| at + turn.rotate(*p))
@@ -632,7 +623,7 @@ fn figure(c: &Check, key: &str, cf: &CurveFile, sheet: &Sheet) -> Result<Path, D
                     turns,
                     start,
                     clockwise.unwrap_or(false),
-                    crate::geom::Tolerance::new(0.005).unwrap_or_default(),
+                    tol,
                 ),
                 closed: false,
             }
@@ -648,13 +639,7 @@ fn figure(c: &Check, key: &str, cf: &CurveFile, sheet: &Sheet) -> Result<Path, D
             let turns = c.in_range(&format!("{key}.turns"), *turns, 0.25, 10.0)?;
             let angle = degrees(c, &format!("{key}.rotate_deg"), *rotate_deg, 0.0)?;
             Path::Polyline {
-                points: pattern::scroll(
-                    at,
-                    size,
-                    turns,
-                    angle,
-                    crate::geom::Tolerance::new(0.005).unwrap_or_default(),
-                ),
+                points: pattern::scroll(at, size, turns, angle, tol),
                 closed: false,
             }
         }

@@ -230,30 +230,30 @@ pub(crate) fn domed(
         .map(|i| std::f64::consts::FRAC_PI_2 * i as f64 / k as f64)
         .collect();
     angles.push(0.02f64.acos());
-    let mut levels = Vec::new();
-    for a in angles {
+    // The ellipse's point at angle `a`: how far it is drawn in from the outline, and its
+    // height (both moved `grow` out along its normal).
+    let at = |a: f64| {
         let (cos, sin) = (a.cos(), a.sin());
         let n = (crown * cos).hypot(reach * sin);
-        let inset = reach * (1.0 - cos) - grow * crown * cos / n;
+        (
+            reach * (1.0 - cos) - grow * crown * cos / n,
+            z1 + crown * sin + grow * reach * sin / n,
+        )
+    };
+    let mut levels = Vec::new();
+    for a in angles {
+        let (inset, z) = at(a);
         let rings = offset(outline, -inset, tol);
         if rings.is_empty() {
             break;
         }
-        levels.push((rings, z1 + crown * sin + grow * reach * sin / n));
+        levels.push((rings, z));
     }
     // A point between two rings: the ellipse's height where it is drawn in as far as
     // the point lies inside the outline (found along the ellipse by halving).
     let between = |p: DVec2| {
         let d = inside_by(outline, p);
         let (mut lo, mut hi) = (0.0, std::f64::consts::FRAC_PI_2);
-        let at = |a: f64| {
-            let (cos, sin) = (f64::cos(a), f64::sin(a));
-            let n = (crown * cos).hypot(reach * sin);
-            (
-                reach * (1.0 - cos) - grow * crown * cos / n,
-                z1 + crown * sin + grow * reach * sin / n,
-            )
-        };
         for _ in 0..40 {
             let mid = 0.5 * (lo + hi);
             if at(mid).0 < d {
@@ -271,14 +271,9 @@ pub(crate) fn domed(
 fn inside_by(ring: &[DVec2], p: DVec2) -> f64 {
     let n = ring.len();
     let d = (0..n)
-        .map(|i| {
-            let (a, b) = (ring[i], ring[(i + 1) % n]);
-            let ab = b - a;
-            let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-            p.distance(a + ab * t)
-        })
+        .map(|i| crate::geom::distance_to_segment(p, ring[i], ring[(i + 1) % n]))
         .fold(f64::INFINITY, f64::min);
-    if crate::geom::inside_loops(p, std::slice::from_ref(&ring.to_vec())) {
+    if crate::geom::inside_loops(p, &[ring.to_vec()]) {
         d
     } else {
         -d
