@@ -81,6 +81,11 @@ pub(crate) fn of(
                 let on = (surface, chart, through_mm, tol);
                 out.extend(stone(s, put, on, &mut cuts)?)
             }
+            Element::Wire(w) => out.push(Body {
+                mesh: wire(w, put, surface, chart, tol),
+                joins: Joins::Metal,
+                stone: None,
+            }),
         }
     }
     out.extend(pave_beads(puts, surface, chart, tol));
@@ -385,6 +390,33 @@ fn bead(b: &Bead, put: &Put, surface: &dyn Surface, chart: SheetChart, tol: Tole
     let centre = p + b.centre_mm() * put.scale * n;
     let e1 = n.any_orthonormal_vector();
     sphere(centre, [e1, n.cross(e1), n], radius, tol)
+}
+
+/// A wire at its place: its line taken onto the sheet (as it is, for a wire along a whole
+/// curve; about the place, turned and sized as the layout put it, for a figure), and
+/// swept on the face.
+fn wire(
+    w: &crate::wire::Wire,
+    put: &Put,
+    surface: &dyn Surface,
+    chart: SheetChart,
+    tol: Tolerance,
+) -> Mesh {
+    let (su, sv) = surface.partials(chart.to_uv(put.at));
+    let stretch = DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length());
+    let turn = DVec2::from_angle(put.angle);
+    let to_sheet = |q: DVec2| {
+        if w.along {
+            q
+        } else {
+            put.at + stretch * put.scale * turn.rotate(q)
+        }
+    };
+    let on_face = |q: DVec2| {
+        let uv = chart.to_uv(to_sheet(q));
+        (surface.point(uv), surface.normal(uv))
+    };
+    w.sweep(&on_face, tol)
 }
 
 /// A bead a setter raises from the metal, centred at `centre` on the face (its normal

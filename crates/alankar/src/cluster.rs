@@ -105,6 +105,12 @@ impl Item {
         out
     }
 
+    /// Whether it is a wire that runs the whole of its curve (laid on the sheet itself,
+    /// not about each copy's place).
+    pub fn runs_along(&self) -> bool {
+        matches!(self, Item::Element(Element::Wire(w)) if w.along)
+    }
+
     /// How many units the item puts down, without making them.
     pub fn count(&self) -> usize {
         match self {

@@ -7,6 +7,7 @@
 //! | [`Element::Relief`] (a unit's or sketch's outline) | a body raised, sunk or cut through the face, by its pattern's operation, built in 2D first (the sheet stage) | yes, or cuts it |
 //! | [`Element::Bead`] (a sphere) | a ball sunk into the face by its seat (on the face itself, or by the bodies stage for the kernel) | yes, after every cut, as a goldsmith solders granulation onto the finished sheet |
 //! | [`Element::Stone`] (a stone in its setting) | the setting's metal (joined after every cut), its seat (cut from piece and setting), the stone (a body apart) | the setting yes, the stone never |
+//! | [`Element::Wire`] (a section swept along a line: a curve layout's whole curve, or a figure at each copy) | a wire (round, half-round, square, rope) sitting on the face, sunk by its overlap | yes, after every cut, so it stands over a piercing as filigree does |
 //!
 //! Every element has a *footprint*: the outline on the face (mm, about its own origin,
 //! its up along +y) that must lie on the piece, what the off-edge policy judges.
@@ -34,6 +35,8 @@ pub enum Element {
     Bead(Bead),
     /// A stone in its setting.
     Stone(Arc<crate::stone::Set>),
+    /// A wire along its line.
+    Wire(Arc<crate::wire::Wire>),
 }
 
 /// A bead: a sphere of `diameter_mm`, sunk into the face by `seat` of its diameter, so
@@ -89,6 +92,7 @@ impl Element {
         match self {
             Element::Relief(p) => p.name.clone(),
             Element::Bead(b) => format!("bead {} mm", b.diameter_mm),
+            Element::Wire(w) => w.name(),
             Element::Stone(s) => match &s.stone.outline {
                 Some((unit, _)) => format!("{unit} {}", s.stone.cut.name),
                 None => format!(
@@ -117,6 +121,7 @@ impl Element {
                 )
             }
             Element::Stone(s) => Outline::new(s.footprint(tol)),
+            Element::Wire(w) => Outline::new(w.footprint()),
         }
     }
 
@@ -124,7 +129,7 @@ impl Element {
     pub fn relief(&self) -> Option<&Arc<Profile>> {
         match self {
             Element::Relief(p) => Some(p),
-            Element::Bead(_) | Element::Stone(_) => None,
+            Element::Bead(_) | Element::Stone(_) | Element::Wire(_) => None,
         }
     }
 

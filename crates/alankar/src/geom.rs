@@ -296,22 +296,39 @@ pub(crate) fn has_hairline(loops: &[Vec<DVec2>], gap: f64, turn: f64) -> bool {
 /// The polygon drawn in by `by` mm, its corners rounded (its largest piece; empty where
 /// nothing is left).
 pub(crate) fn inset_largest(outline: &[DVec2], by: f64) -> Vec<DVec2> {
-    use manifold_rust::cross_section::CrossSection;
-    use manifold_rust::linalg::Vec2 as MVec2;
     if by <= 0.0 {
         return outline.to_vec();
     }
-    CrossSection::new(vec![outline.iter().map(|p| MVec2::new(p.x, p.y)).collect()])
-        .offset_with_params(-by, 1, 2.0, 32)
+    offset_rings(outline, -by, 32)
+        .into_iter()
+        .next()
+        .unwrap_or_default()
+}
+
+/// `ring` (counter-clockwise) moved out by `by` mm (in, for a negative `by`), its corners
+/// rounded to `tol`: the rings of what is left, counter-clockwise, the largest first
+/// (drawn in, a narrow waist may part it in two; drawn in too far, nothing is left).
+pub(crate) fn offset(ring: &[DVec2], by: f64, tol: Tolerance) -> Vec<Vec<DVec2>> {
+    let turn = tol
+        .arc_segments(by.abs().max(0.05), std::f64::consts::TAU)
+        .clamp(16, 256) as i32;
+    offset_rings(ring, by, turn)
+}
+
+/// [`offset`] with a whole turn of a rounded corner in `turn` segments.
+fn offset_rings(ring: &[DVec2], by: f64, turn: i32) -> Vec<Vec<DVec2>> {
+    use manifold_rust::cross_section::CrossSection;
+    use manifold_rust::linalg::Vec2 as MVec2;
+    let region = CrossSection::new(vec![ring.iter().map(|p| MVec2::new(p.x, p.y)).collect()]);
+    let mut rings: Vec<Vec<DVec2>> = region
+        .offset_with_params(by, 1, 2.0, turn)
         .to_polygons()
         .into_iter()
-        .map(|ring| {
-            ring.iter()
-                .map(|p| DVec2::new(p.x, p.y))
-                .collect::<Vec<_>>()
-        })
-        .max_by(|a, b| crate::geom::signed_area(a).total_cmp(&crate::geom::signed_area(b)))
-        .unwrap_or_default()
+        .map(|r| r.iter().map(|p| DVec2::new(p.x, p.y)).collect::<Vec<_>>())
+        .filter(|r| signed_area(r) > 0.0)
+        .collect();
+    rings.sort_by(|a, b| signed_area(b).total_cmp(&signed_area(a)));
+    rings
 }
 
 /// Whether `p` lies inside the region bounded by `loops` (even-odd rule).

@@ -28,6 +28,10 @@ fn is_zero(n: &usize) -> bool {
     *n == 0
 }
 
+fn is_nothing(x: &f64) -> bool {
+    *x == 0.0
+}
+
 /// What was placed: elements by what they are (reliefs by operation, beads), clusters,
 /// and those clipped to the piece, dropped off it, or merged with others by the 2D union.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -45,6 +49,15 @@ pub struct Features {
     /// Stones set.
     #[serde(skip_serializing_if = "is_zero")]
     pub stones: usize,
+    /// Wires laid (each a whole line of wire: a curve's, or one figure).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub wires: usize,
+    /// Their length in all, mm (along their centre lines on the sheet).
+    #[serde(skip_serializing_if = "is_nothing")]
+    pub wire_mm: f64,
+    /// Their metal above the face, mm³ (each section's area above it times its length).
+    #[serde(skip_serializing_if = "is_nothing")]
+    pub wire_mm3: f64,
     /// Copies of clusters placed.
     pub clusters: usize,
     /// Motifs cut to the piece's edge.
@@ -231,7 +244,12 @@ impl OnSheet<'_> {
             // True size on a surface whose metric varies (a ring's dome): the copy's
             // millimetres become sheet units by the surface's stretch at its centre.
             let (su, sv) = surface.partials(chart.to_uv(pl.at));
-            let stretch = DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length());
+            // A wire along a whole curve is drawn on the sheet itself.
+            let stretch = if p.item.runs_along() {
+                DVec2::ONE
+            } else {
+                DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length())
+            };
             let to_sheet =
                 |pose: &Pose, q: DVec2| pl.at + stretch * pl.scale * (pose.apply(q) - pl.at);
             // A grid's cell on a shaped piece is placed whole, or left out whole.
@@ -320,6 +338,11 @@ impl OnSheet<'_> {
         match (element, p.operation) {
             (Element::Bead(_), _) => f.beads += 1,
             (Element::Stone(_), _) => f.stones += 1,
+            (Element::Wire(w), _) => {
+                f.wires += 1;
+                f.wire_mm += w.length_mm();
+                f.wire_mm3 += w.length_mm() * w.area_above_mm2();
+            }
             (Element::Relief(_), Operation::Emboss { .. }) => f.emboss += 1,
             (Element::Relief(_), Operation::Engrave { .. }) => f.engrave += 1,
             (Element::Relief(_), Operation::Pierce) => f.pierce += 1,

@@ -70,6 +70,7 @@ mod solid;
 pub mod stone;
 pub mod surface;
 pub mod units;
+pub mod wire;
 
 pub use check::{check, MeshChecks};
 pub use design::{load, parse, Design, DesignError};

@@ -166,6 +166,25 @@ impl Path {
         )
     }
 
+    /// The path as a polyline fine enough to follow (a polyline's own points), and where it
+    /// closes: the point after its last is its first moved by this (zero where it closes
+    /// on the sheet, a period along for a curve round a band); `None` for an open one.
+    pub fn polyline(&self) -> (Vec<DVec2>, Option<DVec2>) {
+        match self {
+            Path::Polyline { points, closed } => (points.clone(), closed.then_some(DVec2::ZERO)),
+            _ => {
+                const STEPS: usize = 2048;
+                let wraps = self.wraps();
+                let n = if wraps { STEPS } else { STEPS + 1 };
+                let points = (0..n)
+                    .map(|k| self.point(k as f64 / STEPS as f64))
+                    .collect();
+                let closes = wraps.then(|| self.point(1.0) - self.point(0.0));
+                (points, closes)
+            }
+        }
+    }
+
     /// The point at parameter `t` in 0..=1.
     pub fn point(&self, t: f64) -> DVec2 {
         match self {
@@ -289,6 +308,9 @@ pub enum Spacing {
     /// As many as fit at this arc-length pitch, mm (on a wrapping curve, the pitch is
     /// adjusted so they close up evenly).
     Pitch(f64),
+    /// One element that runs the whole curve (a wire), drawn on the sheet itself: placed
+    /// at the sheet's origin, unturned.
+    Whole,
 }
 
 /// The samples of a path with their arc length along it, measured by `metric` (the
@@ -324,9 +346,17 @@ pub(crate) fn along(
     angle: f64,
     metric: &dyn Fn(DVec2, DVec2) -> f64,
 ) -> Vec<Placement> {
+    if spacing == Spacing::Whole {
+        return vec![Placement {
+            at: DVec2::ZERO,
+            angle: 0.0,
+            scale: 1.0,
+        }];
+    }
     let table = arc_table(path, metric);
     let length = table.last().map_or(0.0, |&(_, s)| s);
     let stations: Vec<f64> = match spacing {
+        Spacing::Whole => Vec::new(),
         Spacing::Count(n) => (0..n)
             .map(|k| (k as f64 + 0.5) * length / n as f64)
             .collect(),

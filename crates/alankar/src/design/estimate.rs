@@ -43,6 +43,8 @@ pub(super) fn element_triangles_estimate(e: &crate::element::Element, tol: Toler
             let n = tol.arc_segments(0.5 * b.diameter_mm, std::f64::consts::TAU);
             2 * n * n
         }
+        // Its sweep, and as much again where the kernel joins it.
+        crate::element::Element::Wire(w) => 2 * w.triangles_estimate(tol),
         // The stone, its collar and its seat, and as much again where the kernel cuts.
         crate::element::Element::Stone(s) => {
             let n = tol.arc_segments(s.reach_mm(), std::f64::consts::TAU);

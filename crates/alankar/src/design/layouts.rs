@@ -199,6 +199,7 @@ pub(super) fn curve_layout(
     pf: &PatternFile,
     sheet: &Sheet,
     outline: Option<Vec<DVec2>>,
+    runs_whole: bool,
 ) -> Result<(Layout, usize), DesignError> {
     let key = |k: &str| format!("pattern[{i}].{k}");
     let flat = |a: DVec2, b: DVec2| a.distance(b);
@@ -211,6 +212,14 @@ pub(super) fn curve_layout(
     })?;
     let path = curve(c, &key("curve"), cf, sheet, outline)?;
     let spacing = match (pf.count, pf.spacing_mm) {
+        (None, None) if runs_whole => Spacing::Whole,
+        (count, _) if runs_whole => {
+            return Err(c.bad(
+                &key(if count.is_some() { "count" } else { "spacing_mm" }),
+                "given",
+                "a wire runs the whole curve: leave count and spacing_mm out (or give it a figure to draw at copies along the curve)",
+            ))
+        }
         (Some(_), None) => Spacing::Count(whole(c, &key("count"), pf.count, c.limits.motifs)?),
         (None, Some(s)) => Spacing::Pitch(c.in_range(&key("spacing_mm"), s, 0.05, 10_000.0)?),
         _ => {
@@ -234,6 +243,7 @@ pub(super) fn curve_layout(
     };
     let copies = match spacing {
         Spacing::Count(n) => n,
+        Spacing::Whole => 1,
         Spacing::Pitch(p) => {
             let length = pattern::path_length(&path, &flat);
             let n = length / p;
@@ -403,7 +413,7 @@ pub(super) fn bubbles_layout(
     ))
 }
 
-fn curve(
+pub(super) fn curve(
     c: &Check,
     key: &str,
     cf: &CurveFile,

@@ -108,7 +108,8 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
     let curvature = piece.surface().min_curvature_radius();
     for (i, pf) in raw.pattern.iter().enumerate() {
         let operation = operation(c, i, pf, thickness)?;
-        let mut pattern = patterns::pattern(c, i, pf, &clusters, &sheet, operation, &piece)?;
+        let mut pattern =
+            patterns::pattern(c, i, pf, &clusters, &sheet, operation, &piece, tolerance)?;
         if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &mut pattern.item
         {
             super::stones::cast_wall(s, pf.setting.as_ref(), process.min_wall_mm);
@@ -120,6 +121,11 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
             crate::cluster::Item::Element(crate::element::Element::Bead(b)) => {
                 pattern.operation = Operation::Emboss {
                     height_mm: b.height_mm(),
+                };
+            }
+            crate::cluster::Item::Element(crate::element::Element::Wire(w)) => {
+                pattern.operation = Operation::Emboss {
+                    height_mm: w.height_mm(),
                 };
             }
             // A setting stands on the face to its collar's top; a sunk stone to its
@@ -189,16 +195,22 @@ fn operation(
     thickness: f64,
 ) -> Result<Operation, DesignError> {
     let key = |k: &str| format!("pattern[{i}].{k}");
-    // A bead (given alone: with a unit or a cluster it is refused below) adds metal
-    // standing what its seat leaves above the face.
-    let bead = matches!(pf.element, Some(patterns::ElementFile::Bead { .. }))
-        && pf.unit.is_none()
-        && pf.cluster.is_none();
+    // A bead or a wire (given alone: with a unit or a cluster it is refused below) adds
+    // metal standing on the face.
+    let laid_on = match (&pf.element, pf.unit.is_none() && pf.cluster.is_none()) {
+        (Some(patterns::ElementFile::Bead { .. }), true) => Some(
+            "a bead is a ball set on the face: it takes no operation, height_mm, depth_mm or taper_deg (its diameter_mm and seat say how it stands)",
+        ),
+        (Some(patterns::ElementFile::Wire(_)), true) => Some(
+            "a wire is laid on the face: it takes no operation, height_mm, depth_mm or taper_deg (its section and diameter_mm say how it stands)",
+        ),
+        _ => None,
+    };
     if let Some(op) = set_operation(c, i, pf)? {
         return Ok(op);
     }
-    Ok(match (bead, pf.operation.as_deref()) {
-        (true, op) => {
+    Ok(match (laid_on, pf.operation.as_deref()) {
+        (Some(why), op) => {
             none_given(
                 c,
                 i,
@@ -208,18 +220,18 @@ fn operation(
                     ("depth_mm", pf.depth_mm.is_some()),
                     ("taper_deg", pf.taper_deg.is_some()),
                 ],
-                "a bead is a ball set on the face: it takes no operation, height_mm, depth_mm or taper_deg (its diameter_mm and seat say how it stands)",
+                why,
             )?;
             Operation::Emboss { height_mm: 0.0 }
         }
-        (false, None) => {
+        (None, None) => {
             return Err(c.bad(
                 &key("operation"),
                 "missing",
                 "give operation = \"emboss\", \"engrave\" or \"pierce\"",
             ))
         }
-        (false, Some("emboss")) => {
+        (None, Some("emboss")) => {
             if pf.depth_mm.is_some() {
                 return Err(c.bad(
                     &key("depth_mm"),
@@ -234,7 +246,7 @@ fn operation(
                 height_mm: c.in_range(&key("height_mm"), h, 0.01, 10.0)?,
             }
         }
-        (false, Some("engrave")) => {
+        (None, Some("engrave")) => {
             if pf.height_mm.is_some() {
                 return Err(c.bad(
                     &key("height_mm"),
@@ -257,7 +269,7 @@ fn operation(
             }
             Operation::Engrave { depth_mm: d }
         }
-        (false, Some("pierce")) => {
+        (None, Some("pierce")) => {
             if pf.height_mm.is_some() || pf.depth_mm.is_some() {
                 return Err(c.bad(
                     &key("operation"),
@@ -267,7 +279,7 @@ fn operation(
             }
             Operation::Pierce
         }
-        (false, Some(other)) => {
+        (None, Some(other)) => {
             return Err(c.bad(
                 &key("operation"),
                 format!("{other:?}"),

@@ -296,26 +296,7 @@ pub(crate) fn inradius(ring: &[DVec2], tol: Tolerance) -> f64 {
     inside
 }
 
-/// `ring` (counter-clockwise) moved out by `by` mm (in, for a negative `by`), its corners
-/// rounded to `tol`: the rings of what is left, counter-clockwise, the largest first
-/// (drawn in, a narrow waist may part it in two; drawn in too far, nothing is left).
-pub(crate) fn offset(ring: &[DVec2], by: f64, tol: Tolerance) -> Vec<Vec<DVec2>> {
-    use manifold_rust::cross_section::CrossSection;
-    use manifold_rust::linalg::Vec2 as MVec2;
-    let region = CrossSection::new(vec![ring.iter().map(|p| MVec2::new(p.x, p.y)).collect()]);
-    let turn = tol
-        .arc_segments(by.abs().max(0.05), std::f64::consts::TAU)
-        .clamp(16, 256) as i32;
-    let mut rings: Vec<Vec<DVec2>> = region
-        .offset_with_params(by, 1, 2.0, turn)
-        .to_polygons()
-        .into_iter()
-        .map(|r| r.iter().map(|p| DVec2::new(p.x, p.y)).collect::<Vec<_>>())
-        .filter(|r| crate::geom::signed_area(r) > 0.0)
-        .collect();
-    rings.sort_by(|a, b| crate::geom::signed_area(b).total_cmp(&crate::geom::signed_area(a)));
-    rings
-}
+pub(crate) use crate::geom::offset;
 
 #[cfg(test)]
 mod tests {
