@@ -89,11 +89,12 @@ print(len(t.findall('.//s:path[@class=\"stone\"]', ns)), len(t.findall('.//s:tex
   said=$(./target/release/alankar flat "$design" --dxf "$out/$name.dxf") \
     || { echo "FAIL $name: alankar flat failed"; return 1; }
   loops=$(sed -n 's/.* \([0-9]*\) closed loops.*/\1/p' <<<"$said")
-  beads=$(sed -n 's/.* \([0-9]*\) beads;.*/\1/p' <<<"$said")
-  if line=$(python3 scripts/check-dxf.py "$out/$name.dxf" "$loops" "$beads"); then
-    echo "ok   $name flat: $loops loops, $beads beads; $line"
+  beads=$(sed -n 's/.* \([0-9]*\) beads,.*/\1/p' <<<"$said")
+  wires=$(sed -n 's/.* \([0-9]*\) wires;.*/\1/p' <<<"$said")
+  if line=$(python3 scripts/check-dxf.py "$out/$name.dxf" "$loops" "$beads" "$wires"); then
+    echo "ok   $name flat: $loops loops, $beads beads, $wires wires; $line"
   else
-    echo "FAIL $name flat: alankar drew '$loops' loops and '$beads' beads; $line"
+    echo "FAIL $name flat: alankar drew '$loops' loops, '$beads' beads and '$wires' wires; $line"
     fail=1
   fi
   return $fail

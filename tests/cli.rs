@@ -685,7 +685,7 @@ fn flat_draws_svg_and_dxf_that_read_back_with_every_loop() {
     let text = String::from_utf8_lossy(&out.stdout);
     succeeded(&out);
     assert!(
-        text.contains("248 closed loops, 0 beads; shapes: emboss 224, pierce 24"),
+        text.contains("248 closed loops, 0 beads, 0 wires; shapes: emboss 224, pierce 24"),
         "{text}"
     );
     let loops = dxf_loops(&std::fs::read_to_string(s.path("b.dxf")).unwrap());

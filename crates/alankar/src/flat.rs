@@ -42,6 +42,21 @@ pub struct Flat {
     /// The beads: where each one's centre lands on the sheet and its diameter, mm (a
     /// granulation's or milgrain's grains, where the goldsmith sets them).
     pub beads: Vec<(DVec2, f64)>,
+    /// The wires' centre lines on the sheet, each drawn as the goldsmith bends it: its
+    /// points, whether it closes, and its width, mm (a line round a band is cut where the
+    /// sheet is, into one open run).
+    pub wires: Vec<FlatWire>,
+}
+
+/// A wire laid flat: its centre line.
+#[derive(Clone, Debug)]
+pub struct FlatWire {
+    /// Its points on the sheet, x measured from the seam, mm.
+    pub line: Vec<DVec2>,
+    /// Whether its last point joins its first.
+    pub closed: bool,
+    /// Its width across, mm.
+    pub width_mm: f64,
 }
 
 /// A stone laid flat: where its girdle's middle lands on the sheet, its turn and size.
@@ -136,6 +151,16 @@ impl Flat {
                 _ => None,
             })
             .collect();
+        let wires = laid
+            .others
+            .iter()
+            .flat_map(|put| match &put.element {
+                crate::element::Element::Wire(w) => {
+                    flat_wire(w, put, on_sheet, periodic.then_some(period))
+                }
+                _ => Vec::new(),
+            })
+            .collect();
         Ok(Flat {
             size: laid.size,
             seam,
@@ -143,7 +168,13 @@ impl Flat {
             outline,
             stones,
             beads,
+            wires,
         })
+    }
+
+    /// Wires drawn (a line cut at the seam counts once for each run).
+    pub fn wire_runs(&self) -> usize {
+        self.wires.len()
     }
 
     /// Closed loops in all layers (outer loops and holes).
@@ -215,6 +246,20 @@ impl Flat {
                 0.5 * d
             );
         }
+        for w in &self.wires {
+            let mut d = String::new();
+            for (k, p) in w.line.iter().enumerate() {
+                let _ = write!(d, "{} {}", if k == 0 { "M" } else { " L" }, pt(*p));
+            }
+            if w.closed {
+                d.push_str(" Z");
+            }
+            let _ = writeln!(
+                s,
+                r##"<path class="wire" d="{d}" fill="none" stroke="#a87d14" stroke-width="{:.4}" stroke-linejoin="round" stroke-linecap="round"/>"##,
+                w.width_mm
+            );
+        }
         s.push_str("</svg>\n");
         s
     }
@@ -251,6 +296,7 @@ impl Flat {
         let names: Vec<&str> = std::iter::once("SHEET")
             .chain(self.layers.iter().map(|l| l.name))
             .chain((!self.beads.is_empty()).then_some("BEADS"))
+            .chain((!self.wires.is_empty()).then_some("WIRE"))
             .collect();
         pair(70, &names.len().to_string());
         for (k, name) in names.iter().enumerate() {
@@ -265,11 +311,11 @@ impl Flat {
         pair(0, "SECTION");
         pair(2, "ENTITIES");
         let sheet = self.sheet_outline();
-        let mut polyline = |layer: &str, ring: &[DVec2]| {
+        let mut polyline = |layer: &str, ring: &[DVec2], closed: bool| {
             pair(0, "POLYLINE");
             pair(8, layer);
             pair(66, "1");
-            pair(70, "1");
+            pair(70, if closed { "1" } else { "0" });
             pair(10, "0.0");
             pair(20, "0.0");
             pair(30, "0.0");
@@ -283,13 +329,16 @@ impl Flat {
             pair(0, "SEQEND");
             pair(8, layer);
         };
-        polyline("SHEET", &sheet);
+        polyline("SHEET", &sheet, true);
         for layer in &self.layers {
             for shape in &layer.shapes {
                 for ring in shape {
-                    polyline(layer.name, ring);
+                    polyline(layer.name, ring, true);
                 }
             }
+        }
+        for w in &self.wires {
+            polyline("WIRE", &w.line, w.closed);
         }
         for (at, d) in &self.beads {
             pair(0, "CIRCLE");
@@ -303,6 +352,68 @@ impl Flat {
         pair(0, "EOF");
         s
     }
+}
+
+/// A wire's centre line at `put` on the sheet (`on_sheet` measuring from the seam, round a
+/// band of `period`): one closed or open line, or the runs a seam cuts it into.
+fn flat_wire(
+    w: &crate::wire::Wire,
+    put: &crate::layout::Put,
+    on_sheet: impl Fn(DVec2) -> DVec2,
+    period: Option<f64>,
+) -> Vec<FlatWire> {
+    let turn = DVec2::from_angle(put.angle);
+    if !w.along {
+        // A figure is drawn whole about its place, where its place lands.
+        let at = on_sheet(put.at);
+        return vec![FlatWire {
+            line: w
+                .line
+                .iter()
+                .map(|q| at + put.scale * turn.rotate(*q))
+                .collect(),
+            closed: w.closes.is_some(),
+            width_mm: w.diameter_mm * put.scale,
+        }];
+    }
+    let mut points: Vec<DVec2> = w.line.iter().map(|q| on_sheet(*q)).collect();
+    let mut closed = w.closes.is_some();
+    if let (Some(p), Some(first)) = (period, points.first().copied()) {
+        if closed && w.closes.is_some_and(|s| s.x.abs() > 0.5 * p) {
+            // Round the band: cut where it crosses the seam, so it runs end to end.
+            points.push(first);
+            closed = false;
+        }
+    }
+    let mut runs = vec![Vec::new()];
+    for q in points {
+        let jump = match (period, runs.last().and_then(|r: &Vec<DVec2>| r.last())) {
+            (Some(p), Some(prev)) => (q.x - prev.x).abs() > 0.5 * p,
+            _ => false,
+        };
+        if jump {
+            runs.push(Vec::new());
+        }
+        if let Some(r) = runs.last_mut() {
+            r.push(q);
+        }
+    }
+    let cut = runs.len() > 1;
+    if cut && w.closes.is_some() {
+        // A loop cut at the seam: its last run goes on into its first.
+        let first = runs.remove(0);
+        if let Some(last) = runs.last_mut() {
+            last.extend(first.into_iter().skip(1));
+        }
+    }
+    runs.into_iter()
+        .filter(|r| r.len() >= 2)
+        .map(|line| FlatWire {
+            line,
+            closed: closed && !cut,
+            width_mm: w.diameter_mm * put.scale,
+        })
+        .collect()
 }
 
 /// A closed ring as an SVG path's data, each point written by `pt`: `M a L b … Z`.

@@ -471,6 +471,23 @@ impl OnSheet<'_> {
                 if self.domain.is_some() { "or move it in" } else { "or a wider band" }
             );
         }
+        if let Element::Wire(w) = element {
+            if w.along {
+                let edge = if self.domain.is_some() {
+                    "the piece's outline".to_string()
+                } else {
+                    format!(
+                        "the {:.2} mm band's edge ({:.2}..{:.2} mm across)",
+                        self.sheet.size.y, lo.y, hi.y
+                    )
+                };
+                return format!(
+                    "pattern[{i}]: the {name} along the curve runs off {edge}: it is {:.2} mm wide, so its centre line must stay {:.2} mm in; draw the curve further in or use a thinner wire",
+                    w.diameter_mm,
+                    w.radius_mm()
+                );
+            }
+        }
         // "a bead 0.6 mm", not "a bead 0.6 mm (bead 0.6 mm)".
         let what = if p.what == name {
             String::new()

@@ -96,6 +96,20 @@ pub(crate) fn warnings(design: &Design, process: &Process) -> Vec<String> {
                 process.min_feature_mm
             ));
         }
+        if let Some(w) = pat.item.elements().iter().find_map(|(e, _)| match e {
+            crate::element::Element::Wire(w) if w.diameter_mm < process.min_feature_mm => {
+                Some(w.clone())
+            }
+            _ => None,
+        }) {
+            out.push(format!(
+                "pattern[{i}].element.wire.diameter_mm = {}: a {} is finer than the {:.2} mm detail {p} fills; make it at least {:.2} mm, or solder drawn wire on after casting",
+                crate::stone::shown(w.diameter_mm),
+                w.name(),
+                process.min_feature_mm,
+                process.min_feature_mm
+            ));
+        }
         if matches!(pat.operation, Operation::Emboss { .. }) {
             continue;
         }

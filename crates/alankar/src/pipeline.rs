@@ -741,3 +741,5 @@ use stones::{set_stones, with_stones};
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod wire_tests;

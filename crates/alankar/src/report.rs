@@ -87,6 +87,10 @@ pub struct Report {
     /// The stones set in it, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stones: Option<crate::stone::report::StonesReport>,
+    /// The wire's metal, g of the design's metal, if any (each section's area above the
+    /// face times its length; part of `weight_g`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wire_weight_g: Option<f64>,
 }
 
 impl Report {
@@ -120,6 +124,7 @@ impl Report {
             },
             triangles: written.triangles.len(),
             features_placed: features.placed,
+            wire_weight_g: (features.wires > 0).then(|| design.metal.weight_g(features.wire_mm3)),
             features,
             checks,
             tolerance_mm: design.tolerance.mm(),

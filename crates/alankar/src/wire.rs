@@ -463,7 +463,8 @@ impl Wire {
                 .collect()
         };
         match self.closes {
-            Some(_) => {
+            // A loop on the sheet: its outside (the wider of its two sides).
+            Some(shift) if shift == DVec2::ZERO => {
                 let (left, right) = (side(1.0), side(-1.0));
                 let spread = |ring: &[DVec2]| {
                     let (lo, hi) = crate::geom::bounds(ring);
@@ -474,6 +475,12 @@ impl Wire {
                 } else {
                     right
                 }
+            }
+            // Round a band: the strip between its two sides.
+            Some(_) => {
+                let mut out = side(1.0);
+                out.extend(side(-1.0).into_iter().rev());
+                out
             }
             None => {
                 let mut out = side(1.0);

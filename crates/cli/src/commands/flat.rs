@@ -40,12 +40,13 @@ pub(crate) fn lay_flat(
         format!("unrolled (cut at {:.2} mm)", flat.seam)
     };
     say!(
-        "{}: {:.2} × {:.2} mm {how}, {} closed loops, {} beads; shapes: {}",
+        "{}: {:.2} × {:.2} mm {how}, {} closed loops, {} beads, {} wires; shapes: {}",
         path.display(),
         flat.size.x,
         flat.size.y,
         flat.loops(),
         flat.beads.len(),
+        flat.wire_runs(),
         layers.join(", ")
     );
     Ok(())
