@@ -392,9 +392,8 @@ fn bead(b: &Bead, put: &Put, surface: &dyn Surface, chart: SheetChart, tol: Tole
     sphere(centre, [e1, n.cross(e1), n], radius, tol)
 }
 
-/// A wire at its place: its line taken onto the sheet (as it is, for a wire along a whole
-/// curve; about the place, turned and sized as the layout put it, for a figure), and
-/// swept on the face.
+/// A wire at its place, swept on the face along its line taken onto the sheet
+/// ([`wire_to_sheet`]).
 fn wire(
     w: &crate::wire::Wire,
     put: &Put,
@@ -402,21 +401,34 @@ fn wire(
     chart: SheetChart,
     tol: Tolerance,
 ) -> Mesh {
-    let (su, sv) = surface.partials(chart.to_uv(put.at));
-    let stretch = DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length());
-    let turn = DVec2::from_angle(put.angle);
-    let to_sheet = |q: DVec2| {
-        if w.along {
-            q
-        } else {
-            put.at + stretch * put.scale * turn.rotate(q)
-        }
-    };
+    let to_sheet = wire_to_sheet(w, put, surface, chart);
     let on_face = |q: DVec2| {
         let uv = chart.to_uv(to_sheet(q));
         (surface.point(uv), surface.normal(uv))
     };
     w.sweep(&on_face, tol)
+}
+
+/// Where a point of wire `w`'s line at `put` lands on the sheet: as it is, for a wire
+/// along a whole curve; about the place, turned and sized as the layout put it (true size
+/// by the surface's stretch there), for a figure.
+pub(crate) fn wire_to_sheet(
+    w: &crate::wire::Wire,
+    put: &Put,
+    surface: &dyn Surface,
+    chart: SheetChart,
+) -> impl Fn(DVec2) -> DVec2 {
+    let (su, sv) = surface.partials(chart.to_uv(put.at));
+    let stretch = DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length());
+    let turn = DVec2::from_angle(put.angle);
+    let (along, at, scale) = (w.along, put.at, put.scale);
+    move |q: DVec2| {
+        if along {
+            q
+        } else {
+            at + stretch * scale * turn.rotate(q)
+        }
+    }
 }
 
 /// A bead a setter raises from the metal, centred at `centre` on the face (its normal
@@ -490,6 +502,10 @@ pub(crate) fn bead_on_face(
     chart: SheetChart,
     tol: Tolerance,
 ) -> Option<(Vec<DVec2>, crate::solid::Ball)> {
+    if b.raised_mm > 0.0 {
+        // Off the face: the kernel joins it to what it rests on.
+        return None;
+    }
     let uv = chart.to_uv(put.at);
     let (p, up) = (surface.point(uv), surface.normal(uv));
     let plain = 0.5 * b.diameter_mm * put.scale;

@@ -22,9 +22,7 @@ use glam::DVec2;
 use crate::geom::{Outline, Tolerance};
 use crate::units::Profile;
 
-/// How deep a motif body reaches past the surface it joins or leaves, mm, so the boolean
-/// never meets coplanar faces. Larger than any facet's sag.
-pub const OVERLAP_MM: f64 = 0.05;
+pub use crate::geom::OVERLAP_MM;
 
 /// What a layout or a cluster places at each of its positions.
 #[derive(Clone, Debug)]
@@ -47,6 +45,9 @@ pub struct Bead {
     pub diameter_mm: f64,
     /// How deep it sits in the face, a share of its diameter.
     pub seat: f64,
+    /// How far it is raised off its seat along the normal, mm: 0 on the face; a
+    /// granulation pyramid's top bead rests on the three under it.
+    pub raised_mm: f64,
 }
 
 impl Bead {
@@ -60,7 +61,7 @@ impl Bead {
 
     /// How far the bead stands above the face, mm.
     pub fn height_mm(&self) -> f64 {
-        self.diameter_mm * (1.0 - self.seat)
+        self.diameter_mm * (1.0 - self.seat) + self.raised_mm
     }
 
     /// How deep it is sunk into the face, mm.
@@ -70,7 +71,7 @@ impl Bead {
 
     /// Its centre's height above the face, mm (negative: below it).
     pub fn centre_mm(&self) -> f64 {
-        self.diameter_mm * (0.5 - self.seat)
+        self.diameter_mm * (0.5 - self.seat) + self.raised_mm
     }
 
     /// The volume of the whole sphere, mm³.
@@ -149,6 +150,7 @@ mod tests {
         let b = Bead {
             diameter_mm: 2.0,
             seat: 0.25,
+            raised_mm: 0.0,
         };
         assert!((b.height_mm() - 1.5).abs() < 1e-12);
         assert!((b.centre_mm() - 0.5).abs() < 1e-12);
@@ -164,6 +166,7 @@ mod tests {
         let b = Element::Bead(Bead {
             diameter_mm: 1.0,
             seat: 0.3,
+            raised_mm: 0.0,
         });
         let o = b.footprint(Tolerance::new(0.01).unwrap());
         let (lo, hi) = o.bounds();

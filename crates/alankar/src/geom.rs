@@ -5,6 +5,10 @@
 
 use glam::DVec2;
 
+/// How deep a motif body reaches past the surface it joins or leaves, mm, so the boolean
+/// never meets coplanar faces. Larger than any facet's sag.
+pub const OVERLAP_MM: f64 = 0.05;
+
 /// A chordal tolerance in millimetres: the largest distance a faceted curve or surface
 /// may stray from the exact one. Always finite and strictly positive.
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]

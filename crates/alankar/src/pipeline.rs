@@ -429,9 +429,7 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             crate::element::Element::Bead(b) => {
                 bodies::bead_on_face(b, put, &surface, chart, design.tolerance)
             }
-            crate::element::Element::Relief(_)
-            | crate::element::Element::Stone(_)
-            | crate::element::Element::Wire(_) => None,
+            _ => None,
         })
         .collect();
     for (put, ball) in laid.others.iter().zip(balls) {

@@ -115,10 +115,8 @@ impl Wire {
     /// diameter (a solder's fillet holds it), a flat-bottomed one by the overlap.
     pub fn sunk_mm(&self) -> f64 {
         match self.section {
-            Section::Round | Section::Rope => {
-                (0.1 * self.diameter_mm).max(crate::element::OVERLAP_MM)
-            }
-            Section::HalfRound | Section::Square => crate::element::OVERLAP_MM,
+            Section::Round | Section::Rope => (0.1 * self.diameter_mm).max(crate::geom::OVERLAP_MM),
+            Section::HalfRound | Section::Square => crate::geom::OVERLAP_MM,
         }
     }
 

@@ -66,6 +66,8 @@ pub enum ItemFile {
     Unit(UnitSpec),
     /// A stone in its setting.
     Stone(Box<StoneCentre>),
+    /// A bead (`{ bead = { diameter_mm, seat, raised_mm } }`): granulation.
+    Element(super::patterns::ElementFile),
 }
 
 /// A stone in a cluster.
@@ -83,7 +85,14 @@ impl<'de> Deserialize<'de> for ItemFile {
         use serde::de::Error;
         let v = toml::Value::deserialize(d)?;
         let stone = v.as_table().is_some_and(|t| t.contains_key("stone"));
-        if stone {
+        let element = v
+            .as_table()
+            .is_some_and(|t| t.contains_key("bead") || t.contains_key("wire"));
+        if element {
+            v.try_into()
+                .map(ItemFile::Element)
+                .map_err(D::Error::custom)
+        } else if stone {
             v.try_into()
                 .map(|s| ItemFile::Stone(Box::new(s)))
                 .map_err(D::Error::custom)
@@ -218,6 +227,12 @@ impl Resolver<'_, '_> {
     fn item(&self, k: &str, f: &ItemFile) -> Result<Item, DesignError> {
         match f {
             ItemFile::Unit(u) => unit_item(self.c, k, u),
+            ItemFile::Element(super::patterns::ElementFile::Wire(_)) => Err(self.c.bad(
+                k,
+                "a wire",
+                "a wire is laid by a pattern (along its curve, or as a figure at its copies), not in a cluster",
+            )),
+            ItemFile::Element(e) => Ok(Item::Element(super::patterns::element(self.c, k, e)?)),
             ItemFile::Stone(s) => {
                 let mut set = super::stones::set_of(self.c, k, &s.stone, s.setting.as_ref())?;
                 super::stones::cast_wall(&mut set, s.setting.as_ref(), self.min_wall_mm);

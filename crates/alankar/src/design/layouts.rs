@@ -200,9 +200,9 @@ pub(super) fn curve_layout(
     sheet: &Sheet,
     outline: Option<Vec<DVec2>>,
     runs_whole: bool,
+    on_surface: &dyn Fn(DVec2, DVec2) -> f64,
 ) -> Result<(Layout, usize), DesignError> {
     let key = |k: &str| format!("pattern[{i}].{k}");
-    let flat = |a: DVec2, b: DVec2| a.distance(b);
     let cf = pf.curve.as_ref().ok_or_else(|| {
         c.bad(
             &key("curve"),
@@ -245,7 +245,8 @@ pub(super) fn curve_layout(
         Spacing::Count(n) => n,
         Spacing::Whole => 1,
         Spacing::Pitch(p) => {
-            let length = pattern::path_length(&path, &flat);
+            // Measured on the surface, as the layout spaces them.
+            let length = pattern::path_length(&path, on_surface);
             let n = length / p;
             if n > c.limits.motifs as f64 {
                 return Err(c.bad(

@@ -20,6 +20,7 @@ mod patterns;
 mod pieces;
 mod stones;
 mod validate;
+mod wires;
 
 use estimate::memory_mb;
 

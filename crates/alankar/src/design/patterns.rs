@@ -15,7 +15,7 @@ use super::layouts::{
 use super::{Check, DesignError, Operation};
 use crate::cluster::{Cluster, Item};
 use crate::element::{Bead, Element};
-use crate::pattern::{Path, Sheet, Spacing};
+use crate::pattern::{Path, Spacing};
 use crate::units::{self, Profile, UnitError, UnitSpec};
 
 /// A curve of a `layout = "curve"` pattern, on the sheet (x around, y across, mm).
@@ -117,28 +117,13 @@ pub enum ElementFile {
         /// How deep it sits in the face, a share of its diameter (0.2 to 0.5, default
         /// 0.3).
         seat: Option<f64>,
+        /// How far it is raised off its seat, mm (0 to its diameter: a pyramid's top
+        /// bead on the three under it).
+        raised_mm: Option<f64>,
     },
     /// A wire laid on the face: along a curve layout's whole curve, or as a figure at
     /// each copy of any other layout.
-    Wire(WireFile),
-}
-
-/// `element = { wire = { … } }`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WireFile {
-    /// `"round"` (default), `"half-round"`, `"square"` or `"rope"`.
-    pub section: Option<String>,
-    /// Its width across (a round wire's diameter, a square's side), mm.
-    pub diameter_mm: f64,
-    /// A rope's strands: 2 (default) or 3.
-    pub strands: Option<i64>,
-    /// A rope's lay: the length in which each strand makes one whole turn, mm (default
-    /// three diameters).
-    pub pitch_mm: Option<f64>,
-    /// The figure it draws at each copy (a unit's outline, a spiral, a scroll, …) about
-    /// the copy's place; none with `layout = "curve"`, whose whole curve it follows.
-    pub figure: Option<CurveFile>,
+    Wire(super::wires::WireFile),
 }
 
 /// One `[[pattern]]`.
@@ -608,10 +593,18 @@ fn item_of(
 
 /// An element that is not an outline, validated (a wire with no line yet: its pattern's
 /// layout gives it one, [`wire_laid`]).
-fn element(c: &Check, key: &str, e: &ElementFile) -> Result<Element, DesignError> {
+pub(super) fn element(c: &Check, key: &str, e: &ElementFile) -> Result<Element, DesignError> {
     match e {
-        ElementFile::Wire(w) => Ok(Element::Wire(Arc::new(wire(c, &format!("{key}.wire"), w)?))),
-        ElementFile::Bead { diameter_mm, seat } => {
+        ElementFile::Wire(w) => Ok(Element::Wire(Arc::new(super::wires::wire(
+            c,
+            &format!("{key}.wire"),
+            w,
+        )?))),
+        ElementFile::Bead {
+            diameter_mm,
+            seat,
+            raised_mm,
+        } => {
             let (lo, hi) = Bead::DIAMETER_RANGE_MM;
             let d = c.in_range(&format!("{key}.bead.diameter_mm"), *diameter_mm, lo, hi)?;
             let (lo, hi) = Bead::SEAT_RANGE;
@@ -623,151 +616,18 @@ fn element(c: &Check, key: &str, e: &ElementFile) -> Result<Element, DesignError
                     &format!("how deep the bead sits in the face, a share of its diameter from {lo} to {hi}"),
                 ));
             }
+            let raised_mm = c.in_range(
+                &format!("{key}.bead.raised_mm"),
+                raised_mm.unwrap_or(0.0),
+                0.0,
+                d,
+            )?;
             Ok(Element::Bead(Bead {
                 diameter_mm: d,
                 seat,
+                raised_mm,
             }))
         }
-    }
-}
-
-/// A wire's section and size, validated.
-fn wire(c: &Check, key: &str, w: &WireFile) -> Result<crate::wire::Wire, DesignError> {
-    use crate::wire::{Section, Wire};
-    let name = w.section.as_deref().unwrap_or("round");
-    let Some(&(_, section)) = Section::NAMES.iter().find(|(n, _)| *n == name) else {
-        return Err(c.bad(
-            &format!("{key}.section"),
-            format!("{name:?}"),
-            "allowed: \"round\", \"half-round\", \"square\", \"rope\"",
-        ));
-    };
-    let (lo, hi) = Wire::DIAMETER_RANGE_MM;
-    let d = c.in_range(&format!("{key}.diameter_mm"), w.diameter_mm, lo, hi)?;
-    let rope = section == Section::Rope;
-    for (k, given) in [
-        ("strands", w.strands.is_some()),
-        ("pitch_mm", w.pitch_mm.is_some()),
-    ] {
-        if given && !rope {
-            return Err(c.bad(
-                &format!("{key}.{k}"),
-                "given",
-                &format!(
-                    "a {name} wire has no strands or lay: they are a rope's (section = \"rope\")"
-                ),
-            ));
-        }
-    }
-    let strands = match w.strands {
-        None => 2,
-        Some(n @ 2..=3) => n as usize,
-        Some(n) => return Err(c.bad(&format!("{key}.strands"), n, "a rope of 2 or 3 strands")),
-    };
-    let (plo, phi) = Wire::PITCH_RANGE;
-    let pitch = match w.pitch_mm {
-        None => Wire::DEFAULT_PITCH * d,
-        Some(p) => c.in_range(&format!("{key}.pitch_mm"), p, plo * d, phi * d)?,
-    };
-    Ok(Wire {
-        section,
-        diameter_mm: d,
-        strands,
-        pitch_mm: pitch,
-        line: Vec::new(),
-        closes: None,
-        along: false,
-    })
-}
-
-/// Pattern `i`'s wire given its line: the whole of a curve layout's curve (laid on the
-/// sheet itself, the layout then placing it once), or its figure about each copy.
-fn wire_laid(
-    c: &Check,
-    i: usize,
-    pf: &PatternFile,
-    item: Item,
-    layout: Layout,
-    tol: crate::geom::Tolerance,
-) -> Result<(Item, Layout), DesignError> {
-    let Item::Element(Element::Wire(w)) = &item else {
-        return Ok((item, layout));
-    };
-    let Some(ElementFile::Wire(wf)) = &pf.element else {
-        return Ok((item, layout));
-    };
-    let key = format!("pattern[{i}].element.wire.figure");
-    let (wire, line, closes, key, layout) = match (layout, &wf.figure) {
-        (Layout::Curve { path, .. }, None) => {
-            let (line, closes) = path.polyline();
-            let mut wire = (**w).clone();
-            wire.along = true;
-            let layout = Layout::Curve {
-                path,
-                spacing: Spacing::Whole,
-                tangent: false,
-            };
-            (wire, line, closes, format!("pattern[{i}].curve"), layout)
-        }
-        (_, Some(CurveFile::Border { .. } | CurveFile::Wave { .. })) => {
-            return Err(c.bad(
-                &format!("{key}.kind"),
-                "a curve round the piece",
-                "a figure is drawn about each copy's place: \"outline\", \"spiral\", \"scroll\", \"line\", \"arc\" or \"spline\" (to run a wire round the piece, lay it by layout = \"curve\" with no figure)",
-            ))
-        }
-        (Layout::Bubbles { .. }, Some(_)) => {
-            return Err(c.bad(
-                &format!("pattern[{i}].layout"),
-                "\"bubbles\"",
-                "a wire's figure keeps its size: lay it by \"grid\", \"circular\" or \"curve\"",
-            ))
-        }
-        (layout, Some(cf)) => {
-            // The figure about the copy's own place, not the sheet's middle.
-            let own = Sheet {
-                size: DVec2::ZERO,
-                periodic_x: false,
-            };
-            let path = super::layouts::curve(c, &key, cf, &own, None)?;
-            let (line, closes) = path.polyline();
-            ((**w).clone(), line, closes, key, layout)
-        }
-        (_, None) => {
-            return Err(c.bad(
-                &key,
-                "missing",
-                "a wire laid by a grid or a circle draws a figure at each copy: give figure = { kind = \"outline\" | \"spiral\" | \"scroll\", … }, or lay it along a curve (layout = \"curve\")",
-            ))
-        }
-    };
-    let name = wire.name();
-    let half = wire.radius_mm();
-    let drawn = wire
-        .drawn(&line, closes, tol)
-        .map_err(|m| misfit(c, &key, &name, half, m))?;
-    Ok((Item::Element(Element::Wire(Arc::new(drawn))), layout))
-}
-
-/// Why a wire cannot follow its line, as the refusal of `key`.
-fn misfit(c: &Check, key: &str, name: &str, half: f64, m: crate::wire::Misfit) -> DesignError {
-    use crate::wire::Misfit;
-    match m {
-        Misfit::TooTight { radius_mm } => c.bad(
-            key,
-            format!("a bend of {radius_mm:.2} mm radius"),
-            &format!("a {name} bends no tighter than about its half-width, {half:.2} mm: a larger curve or a thinner wire"),
-        ),
-        Misfit::Bend { at, radius_mm } => c.bad(
-            key,
-            format!("a bend of {radius_mm:.2} mm radius at [{:.2}, {:.2}] mm", at.x, at.y),
-            &format!("a {name} bends no tighter than about its half-width, {half:.2} mm: ease the curve there or use a thinner wire"),
-        ),
-        Misfit::Crowded { at, gap_mm } => c.bad(
-            key,
-            format!("turns {gap_mm:.2} mm apart at [{:.2}, {:.2}] mm", at.x, at.y),
-            &format!("a {name} needs its turns more than {:.2} mm apart (its width): fewer turns, more room between them, or a thinner wire", 2.0 * half),
-        ),
     }
 }
 
@@ -807,11 +667,11 @@ pub(super) fn pattern(
     i: usize,
     pf: &PatternFile,
     clusters: &BTreeMap<String, Arc<Cluster>>,
-    sheet: &Sheet,
     operation: Operation,
     piece: &crate::piece::Piece,
     tol: crate::geom::Tolerance,
 ) -> Result<Pattern, DesignError> {
+    let sheet = &super::sheet_of(piece);
     let key = |k: &str| format!("pattern[{i}].{k}");
     let (item, what) = item_of(c, i, pf, clusters)?;
     let given = given_keys(pf);
@@ -835,12 +695,20 @@ pub(super) fn pattern(
         "curve" => {
             // A wire with no figure of its own runs the whole curve.
             let whole = matches!(&pf.element, Some(ElementFile::Wire(w)) if w.figure.is_none());
-            curve_layout(c, i, pf, sheet, piece.sheet_outline(), whole)?
+            let surface = piece.surface();
+            let chart = crate::surface::SheetChart::of(&surface);
+            let on_surface = |a: DVec2, b: DVec2| {
+                use crate::surface::Surface;
+                surface
+                    .point(chart.to_uv(a))
+                    .distance(surface.point(chart.to_uv(b)))
+            };
+            curve_layout(c, i, pf, sheet, piece.sheet_outline(), whole, &on_surface)?
         }
         _ => bubbles_layout(c, i, pf, sheet, piece)?,
     };
     let layout = pave_laid(c, i, pf, &item, layout)?;
-    let (item, layout) = wire_laid(c, i, pf, item, layout, tol)?;
+    let (item, layout) = super::wires::wire_laid(c, i, pf, item, layout, tol)?;
     let off_edge = off_edge_of(c, i, pf, &layout, piece)?;
     Ok(Pattern {
         unit: pf.unit.clone(),

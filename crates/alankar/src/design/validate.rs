@@ -4,8 +4,8 @@
 
 use super::estimate::{item_triangles_estimate, memory_mb};
 use super::{
-    patterns, pieces, sheet_of, Check, Design, DesignError, DesignFile, Estimate, Limits,
-    Operation, SketchFiles,
+    patterns, pieces, Check, Design, DesignError, DesignFile, Estimate, Limits, Operation,
+    SketchFiles,
 };
 use crate::geom::Tolerance;
 use crate::metal;
@@ -104,12 +104,11 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
     c.within_work("build.tolerance_mm", &tolerance.mm().to_string(), triangles)?;
     let (process, shrinkage) = making(c, &raw.build, &metal)?;
     let clusters = super::clusters::clusters(c, &raw.cluster, process.min_wall_mm)?;
-    let sheet = sheet_of(&piece);
     let curvature = piece.surface().min_curvature_radius();
+    let mut openworks = Vec::new();
     for (i, pf) in raw.pattern.iter().enumerate() {
         let operation = operation(c, i, pf, thickness)?;
-        let mut pattern =
-            patterns::pattern(c, i, pf, &clusters, &sheet, operation, &piece, tolerance)?;
+        let mut pattern = patterns::pattern(c, i, pf, &clusters, operation, &piece, tolerance)?;
         if let crate::cluster::Item::Element(crate::element::Element::Stone(s)) = &mut pattern.item
         {
             super::stones::cast_wall(s, pf.setting.as_ref(), process.min_wall_mm);
@@ -117,32 +116,7 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
         for s in pattern.item.stones() {
             super::stones::enamel_room(c, &s, &piece)?;
         }
-        match &pattern.item {
-            crate::cluster::Item::Element(crate::element::Element::Bead(b)) => {
-                pattern.operation = Operation::Emboss {
-                    height_mm: b.height_mm(),
-                };
-            }
-            crate::cluster::Item::Element(crate::element::Element::Wire(w)) => {
-                pattern.operation = Operation::Emboss {
-                    height_mm: w.height_mm(),
-                };
-            }
-            // A setting stands on the face to its collar's top; a sunk stone to its
-            // table's.
-            crate::cluster::Item::Element(crate::element::Element::Stone(s)) => {
-                let top = s.setting.lift_mm + s.stone.girdle_mm();
-                pattern.operation = Operation::Emboss {
-                    height_mm: match s.setting.kind {
-                        crate::stone::Kind::Flush | crate::stone::Kind::Pave => {
-                            (top + s.stone.crown_mm()).max(0.05)
-                        }
-                        _ => top + s.setting.over_mm,
-                    },
-                };
-            }
-            _ => {}
-        }
+        standing(&mut pattern);
         let n = pattern.count();
         features = features.saturating_add(n);
         if features > c.limits.motifs {
@@ -162,8 +136,16 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
             &format!("{} × {} copies = {n} motifs", pattern.what, pattern.copies),
             triangles,
         )?;
+        if pf.cluster.is_some() && pf.operation.is_none() {
+            laid_on_cluster(c, i, &mut pattern)?;
+        }
+        let openwork = super::wires::openwork(c, i, pf, &pattern)?;
         patterns.push(pattern);
+        openworks.extend(openwork);
     }
+    // Each wire's openwork after the patterns as written, so their numbers stay the
+    // user's.
+    patterns.extend(openworks);
     let min_gap_mm = match raw.build.min_gap_mm {
         None => crate::stone::MIN_GAP_MM,
         Some(v) => c.in_range("build.min_gap_mm", v, 0.0, 5.0)?,
@@ -183,6 +165,59 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
             memory_mb: memory_mb(triangles),
         },
     })
+}
+
+/// What a pattern of beads, wire or stones adds to the face: its operation an emboss as
+/// high as they stand.
+fn standing(pattern: &mut super::Pattern) {
+    match &pattern.item {
+        crate::cluster::Item::Element(crate::element::Element::Bead(b)) => {
+            pattern.operation = Operation::Emboss {
+                height_mm: b.height_mm(),
+            };
+        }
+        crate::cluster::Item::Element(crate::element::Element::Wire(w)) => {
+            pattern.operation = Operation::Emboss {
+                height_mm: w.height_mm(),
+            };
+        }
+        // A setting stands on the face to its collar's top; a sunk stone to its
+        // table's.
+        crate::cluster::Item::Element(crate::element::Element::Stone(s)) => {
+            let top = s.setting.lift_mm + s.stone.girdle_mm();
+            pattern.operation = Operation::Emboss {
+                height_mm: match s.setting.kind {
+                    crate::stone::Kind::Flush | crate::stone::Kind::Pave => {
+                        (top + s.stone.crown_mm()).max(0.05)
+                    }
+                    _ => top + s.setting.over_mm,
+                },
+            };
+        }
+        _ => {}
+    }
+}
+
+/// A cluster pattern `i` given no operation: one of beads (and stones) stands as high as
+/// its highest; one with an outline must say what is done with it.
+fn laid_on_cluster(c: &Check, i: usize, pattern: &mut super::Pattern) -> Result<(), DesignError> {
+    let mut height = 0.0f64;
+    for (e, _) in pattern.item.elements() {
+        match e {
+            crate::element::Element::Relief(_) => return Err(c.bad(
+                &format!("pattern[{i}].operation"),
+                "missing",
+                "the cluster has outlines: give operation = \"emboss\", \"engrave\" or \"pierce\"",
+            )),
+            crate::element::Element::Bead(b) => height = height.max(b.height_mm()),
+            crate::element::Element::Wire(w) => height = height.max(w.height_mm()),
+            crate::element::Element::Stone(s) => {
+                height = height.max(s.setting.lift_mm + s.stone.girdle_mm())
+            }
+        }
+    }
+    pattern.operation = Operation::Emboss { height_mm: height };
+    Ok(())
 }
 
 /// Pattern `i`'s operation: emboss (its height), engrave (its depth, leaving 0.1 mm of
@@ -224,6 +259,8 @@ fn operation(
             )?;
             Operation::Emboss { height_mm: 0.0 }
         }
+        // A cluster of beads and stones needs none: told once its items are known.
+        (None, None) if pf.cluster.is_some() => Operation::Emboss { height_mm: 0.0 },
         (None, None) => {
             return Err(c.bad(
                 &key("operation"),

@@ -174,6 +174,7 @@ fn beads_built_on_a_plates_face_weigh_what_the_kernels_union_does() {
     let bead = crate::element::Bead {
         diameter_mm: 1.2,
         seat: 0.25,
+        raised_mm: 0.0,
     };
     let standing = 40.0 * (bead.volume_mm3() - bead.sunk_volume_mm3());
     assert!(

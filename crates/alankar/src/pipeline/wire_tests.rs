@@ -5,6 +5,7 @@ use glam::DVec3;
 
 use super::build;
 use crate::mesh::Mesh;
+use crate::surface::Surface;
 
 fn design(text: &str) -> crate::design::Design {
     crate::design::parse(text, "wire.toml").expect("a valid design")
@@ -192,4 +193,179 @@ fn a_wire_s_width_across_is_its_diameter_on_a_bangle_s_curved_face() {
     );
     assert!(((z1 - z0) - 0.8).abs() < 0.02, "{} mm across", z1 - z0);
     assert_eq!(b.report.features.wires, 1);
+}
+
+/// The generalised winding number of `mesh` about `p`: 1 inside a closed outward solid, 0
+/// outside (each triangle's solid angle, Van Oosterom and Strackee).
+fn winding(mesh: &Mesh, p: DVec3) -> f64 {
+    let mut sum = 0.0;
+    for t in 0..mesh.triangles.len() {
+        let [a, b, c] = mesh.corners(t).map(|v| v - p);
+        let (la, lb, lc) = (a.length(), b.length(), c.length());
+        let num = a.dot(b.cross(c));
+        let den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+        sum += 2.0 * num.atan2(den);
+    }
+    sum / (4.0 * std::f64::consts::PI)
+}
+
+#[test]
+fn filigree_over_openwork_is_one_solid_its_scrolls_standing_over_the_holes() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
+    let text = std::fs::read_to_string(dir.join("earring-jhumka-filigree.toml")).unwrap();
+    let d = design(&text);
+    let closed = design(&text.replace("openwork = true", "openwork = false"));
+    let (b, c) = (build(&d).expect("builds"), build(&closed).expect("builds"));
+    for x in [&b, &c] {
+        assert!(
+            x.report.checks.is_valid() && x.report.checks.shells == 1,
+            "{:?}",
+            x.report.checks
+        );
+    }
+    // Six holes, each the inside of a 5 mm ring's centre line through the 1 mm wall:
+    // about 6 · π · 2.5² mm³ less (the wall meets them at a slant; the scrolls over
+    // them add back what they sink into the face elsewhere).
+    let holes = 6.0 * std::f64::consts::PI * 2.5 * 2.5;
+    let less = c.report.volume_mm3 - b.report.volume_mm3;
+    eprintln!("openwork: {less:.2} mm³ less, six discs of the wall {holes:.2} mm³");
+    assert!((less / holes - 1.0).abs() < 0.25, "{less} mm³ less");
+    // Under the scrolls' middles (a millimetre and more inside their rings' wire), the
+    // middle of the wall is open with the openwork and metal without it.
+    let placed = crate::layout::place(&d, d.tolerance).expect("placed");
+    let surface = d.piece.surface();
+    let chart = crate::surface::SheetChart::of(&surface);
+    let mut over = 0;
+    for put in placed.puts.iter().filter(|p| p.pattern == 3) {
+        let crate::element::Element::Wire(w) = &put.element else {
+            panic!("a scroll")
+        };
+        let to_sheet = crate::bodies::wire_to_sheet(w, put, &surface, chart);
+        for q in w.line.iter().step_by(7).filter(|q| q.length() < 1.4) {
+            let uv = chart.to_uv(to_sheet(*q));
+            let mid = surface.point(uv) - 0.5 * surface.normal(uv);
+            let (open, shut) = (winding(&b.mesh, mid), winding(&c.mesh, mid));
+            assert!(
+                open.abs() < 0.01 && (shut - 1.0).abs() < 0.01,
+                "{open} {shut} at {q}"
+            );
+            over += 1;
+        }
+    }
+    assert!(over >= 30, "{over} points tried");
+}
+
+/// The refusal of a plate design with `pattern` (its `[[pattern]]` table's lines).
+fn refused(pattern: &str) -> String {
+    let text = format!(
+        "[piece]\nkind = \"plate\"\nwidth_mm = 30\nheight_mm = 14\nthickness_mm = 1.2\ndome_mm = 0\nbail_mm = 0\nmetal = \"22k\"\n\n[[pattern]]\n{pattern}\n"
+    );
+    match crate::design::parse(&text, "wire.toml") {
+        Ok(d) => match build(&d) {
+            Ok(_) => panic!("built: {pattern}"),
+            Err(e) => e.to_string(),
+        },
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_wire_is_refused_naming_the_key_the_value_and_what_would_do() {
+    for (pattern, says) in [
+        (
+            "element = { wire = { section = \"twisted\", diameter_mm = 1 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            ["pattern[0].element.wire.section", "\"twisted\"", "\"half-round\""],
+        ),
+        (
+            "element = { wire = { diameter_mm = 9 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            ["pattern[0].element.wire.diameter_mm", "9", "from 0.2 to 5 mm"],
+        ),
+        (
+            "element = { wire = { diameter_mm = 1, pitch_mm = 3 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            ["pattern[0].element.wire.pitch_mm", "a round wire has no strands or lay", "rope"],
+        ),
+        (
+            "element = { wire = { section = \"rope\", diameter_mm = 1, strands = 5 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            ["pattern[0].element.wire.strands", "5", "2 or 3"],
+        ),
+        (
+            "element = { wire = { diameter_mm = 1 } }\nlayout = \"curve\"\ncount = 4\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            ["pattern[0].count", "given", "runs the whole curve"],
+        ),
+        (
+            "element = { wire = { diameter_mm = 0.6 } }\nlayout = \"curve\"\ncurve = { kind = \"spiral\", centre_mm = [15, 7], inner_mm = 0.5, outer_mm = 4, turns = 6 }",
+            ["pattern[0].curve", "turns 0.", "at least 0.61 mm apart"],
+        ),
+        (
+            "element = { wire = { diameter_mm = 0.6 } }\nlayout = \"grid\"\naround = 4\nacross = 1",
+            ["pattern[0].element.wire.figure", "missing", "kind = \"outline\""],
+        ),
+        (
+            "element = { wire = { diameter_mm = 0.6, openwork = true } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            ["pattern[0].element.wire.openwork", "true", "closed figure"],
+        ),
+        (
+            "element = { wire = { diameter_mm = 1.2 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 0.3], to_mm = [26, 0.3] }",
+            ["pattern[0]", "runs off the piece's outline", "0.60 mm in"],
+        ),
+        (
+            "element = { wire = { diameter_mm = 0.5 } }\noperation = \"emboss\"\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            ["pattern[0].operation", "a wire is laid on the face", "takes no operation"],
+        ),
+    ]
+    .map(|(p, s)| (p, s.to_vec()))
+    {
+        let e = refused(pattern);
+        for s in says {
+            assert!(e.contains(s), "{pattern}\n  said: {e}\n  not: {s}");
+        }
+        assert!(!e.contains("0000000"), "{e}");
+    }
+}
+
+#[test]
+fn a_pyramid_s_top_bead_rests_on_the_three_as_one_solid() {
+    let b = build(&design(
+        r#"
+        [piece]
+        kind = "plate"
+        width_mm = 12
+        height_mm = 12
+        thickness_mm = 1.2
+        dome_mm = 0
+        bail_mm = 0
+        metal = "22k"
+
+        [[cluster]]
+        name = "pyramid"
+        arrangement = "circular"
+        count = 3
+        radius_mm = 0.5
+        unit = { bead = { diameter_mm = 0.9 } }
+        centre = { bead = { diameter_mm = 0.9, raised_mm = 0.65 } }
+
+        [[pattern]]
+        cluster = "pyramid"
+        layout = "circular"
+        centre_mm = [6, 6]
+        count = 1
+        radius_mm = 0
+        "#,
+    ))
+    .expect("builds");
+    assert!(
+        b.report.checks.is_valid() && b.report.checks.shells == 1,
+        "{:?}",
+        b.report.checks
+    );
+    assert_eq!(b.report.features.beads, 4);
+    // The top bead's top: the face, its centre 0.18 mm over it (sunk 0.3 of 0.9 mm) and
+    // raised 0.65 mm, and its radius.
+    let (_, hi) = b.mesh.bounds().unwrap();
+    let top = 1.2 + 0.18 + 0.65 + 0.45;
+    assert!(
+        (hi.z - top).abs() < 0.01,
+        "its top at {} mm, not {top}",
+        hi.z
+    );
 }

@@ -26,7 +26,9 @@ pub const EXAMPLES: &[(&str, &str)] = &[
     example!("bangle-jau-lattice"),
     example!("bangle-milgrain"),
     example!("bangle-plain"),
+    example!("bangle-rope-granulation"),
     example!("earring-jhumka-bubbles"),
+    example!("earring-jhumka-filigree"),
     example!("earring-jhumka-kundan"),
     example!("earring-jhumka"),
     example!("earring-stud-rosette"),
@@ -40,6 +42,7 @@ pub const EXAMPLES: &[(&str, &str)] = &[
     example!("pendant-koyali"),
     example!("pendant-kundan-keri"),
     example!("pendant-lotus"),
+    example!("pendant-milgrain-rope"),
     example!("pendant-milgrain"),
     example!("pendant-navratna"),
     example!("plate-kundan-choker"),
@@ -52,6 +55,7 @@ pub const EXAMPLES: &[(&str, &str)] = &[
     example!("ring-solitaire"),
     example!("ring-us7-jau"),
     example!("tikka-bund"),
+    example!("tikka-half-round"),
 ];
 
 /// The sketches the bundled designs name, by the name their `file` keys give.

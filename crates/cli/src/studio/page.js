@@ -58,6 +58,9 @@ const HELP = {
   height: "Emboss: how high the motif stands; engrave: how deep it is cut, mm",
   bead: "Each bead's diameter, mm (0.3 to 10): a ball set on the face, joined once every cut is made",
   seat: "How deep each bead sits in the face, a share of its diameter (0.2 to 0.5)",
+  section: "The wire's section: round, half-round (flat side down), square, or a rope of strands twisted together",
+  wire: "The wire's width across, mm (0.2 to 5): laid on the face along the whole curve (a border) or drawn as a figure at each copy",
+  lay: "A rope's lay: the length along it in which each strand makes a whole turn, mm (1 to 20 times its width)",
   rotate_deg: "Every copy turned by this many degrees",
   taper_deg: "A draft on the motif's walls, degrees (0 to 30), for the mould",
   rows: "Rows of units in the cluster",
@@ -471,10 +474,10 @@ function renderPatterns(kept) {
       markTiles();
     });
     const clusters = (S.model.cluster || []).map((c) => [`cluster:${c.name}`, `rosette “${c.name}”`]);
-    const bead = !!(p.element && p.element.bead), stone = !!p.stone;
+    const bead = !!(p.element && p.element.bead), stone = !!p.stone, wire = !!(p.element && p.element.wire);
     field(fs, "motif", `${at}.motif`, {
-      id: `${at}.motif`, type: "select", options: [["unit", "a unit"], ["bead", "beads"], ["stone", "stones"], ...clusters], structural: true,
-      read: () => (bead ? "bead" : stone ? "stone" : p.cluster ? `cluster:${p.cluster}` : "unit"), help: HELP.motif,
+      id: `${at}.motif`, type: "select", options: [["unit", "a unit"], ["bead", "beads"], ["wire", "wire"], ["stone", "stones"], ...clusters], structural: true,
+      read: () => (bead ? "bead" : wire ? "wire" : stone ? "stone" : p.cluster ? `cluster:${p.cluster}` : "unit"), help: HELP.motif,
       write: (v) => newMotif(i, v),
     });
     if (stone) {
@@ -482,6 +485,19 @@ function renderPatterns(kept) {
     } else if (bead) {
       field(fs, "bead mm", `${at}.element.bead.diameter_mm`, { step: 0.1, help: HELP.bead });
       field(fs, "seat", `${at}.element.bead.seat`, { step: 0.05, help: HELP.seat });
+    } else if (wire) {
+      field(fs, "section", `${at}.element.wire.section`, {
+        type: "select", options: [["rope", "rope"], ["round", "round"], ["half-round", "half-round"], ["square", "square"]],
+        structural: true, help: HELP.section,
+        write: (v) => {
+          const w = p.element.wire;
+          w.section = v;
+          if (v === "rope") w.pitch_mm = Number((3 * w.diameter_mm).toFixed(2));
+          else { delete w.pitch_mm; delete w.strands; }
+        },
+      });
+      field(fs, "wire mm", `${at}.element.wire.diameter_mm`, { step: 0.1, help: HELP.wire });
+      field(fs, "lay mm", `${at}.element.wire.pitch_mm`, { step: 0.1, help: HELP.lay, applies: p.element.wire.section === "rope" });
     } else if (!p.cluster) {
       field(fs, "unit", `${at}.unit.name`, { type: "select", options: unitOptions(false), help: HELP.unit,
         write: (v) => { setAt(`${at}.unit.name`, v); markTiles(); } });
@@ -496,10 +512,11 @@ function renderPatterns(kept) {
     field(fs, "around", `${at}.around`, { type: "int", applies: grid });
     field(fs, "across", `${at}.across`, { type: "int", applies: grid });
     field(fs, "stagger rows", `${at}.stagger`, { type: "check", applies: grid });
-    field(fs, "spacing mm", `${at}.spacing_mm`, { step: 0.1, applies: bubbles || curve });
-    field(fs, "count", `${at}.count`, { type: "int", applies: circle || curve });
+    // A wire runs the whole curve: no count or spacing along it.
+    field(fs, "spacing mm", `${at}.spacing_mm`, { step: 0.1, applies: bubbles || (curve && !wire) });
+    field(fs, "count", `${at}.count`, { type: "int", applies: circle || (curve && !wire) });
     field(fs, "radius mm", `${at}.radius_mm`, { step: 0.1, applies: circle });
-    if (!bead && !stone) {
+    if (!bead && !stone && !wire) {
       const op = p.operation || "emboss";
       field(fs, "operation", `${at}.operation`, {
         type: "select", options: [["emboss", "emboss (raise)"], ["engrave", "engrave (cut in)"], ["pierce", "pierce (cut through)"]],
@@ -511,7 +528,7 @@ function renderPatterns(kept) {
       });
     }
     field(fs, "rotate °", `${at}.rotate_deg`, { step: 5 });
-    if (!bead && !stone) field(fs, "taper °", `${at}.taper_deg`, { step: 1 });
+    if (!bead && !stone && !wire) field(fs, "taper °", `${at}.taper_deg`, { step: 1 });
     kept.push(...keptNote(fs, p, PATTERN_SHOWN, `pattern ${i + 1}'s`));
     box.append(fs);
   });
@@ -520,7 +537,8 @@ function renderPatterns(kept) {
 function newLayout(i, layout) {
   const p = S.model.pattern[i];
   const stone = p.stone && (p.stone.size_mm || (p.stone.unit && p.stone.unit.size_mm));
-  const size = (p.unit && p.unit.size_mm) || stone || 3;
+  const wire = p.element && p.element.wire;
+  const size = (p.unit && p.unit.size_mm) || stone || (wire && 1.2) || 3;
   for (const k of ["around", "across", "stagger", "spacing_mm", "count", "radius_mm", "curve", "centre_mm",
     "bubble_field", "min_mm", "seed", "orient", "start_deg", "face", "pitch_around_mm", "pitch_across_mm", "shift_around", "margin_mm"]) delete p[k];
   p.layout = layout;
@@ -532,8 +550,12 @@ function newLayout(i, layout) {
     const outlined = ["pendant", "stud", "plate", "nurbs"].includes(familyOf(kindOf(S.model.piece)));
     p.curve = outlined ? { kind: "border", offset_mm: Number((0.8 * size).toFixed(2)) }
       : { kind: "border", edge: "lower", offset_mm: Number((0.8 * size).toFixed(2)) };
-    p.spacing_mm = Number((1.2 * size).toFixed(2));
+    if (!wire) p.spacing_mm = Number((1.2 * size).toFixed(2));
   }
+  // A wire follows a curve's whole length; laid by any other layout it draws a scroll at
+  // each copy.
+  if (wire && layout === "curve") delete wire.figure;
+  else if (wire) wire.figure = { kind: "scroll", size_mm: 4, turns: 1.25 };
 }
 
 // The settings that hold a cut: a flat stone (kundan, polki) in a bezel or a kundan's
@@ -583,17 +605,24 @@ function stoneFields(fs, at, p) {
 // cluster.
 function newMotif(i, v) {
   const p = S.model.pattern[i];
-  const wasBare = !!(p.element && p.element.bead) || !!p.stone;
+  const wasBare = !!p.element || !!p.stone;
   delete p.unit; delete p.cluster; delete p.element; delete p.stone; delete p.setting;
-  if (v === "bead" || v === "stone") {
+  if (v === "bead" || v === "stone" || v === "wire") {
     for (const k of ["operation", "height_mm", "depth_mm", "taper_deg"]) delete p[k];
     if (v === "bead") p.element = { bead: { diameter_mm: 1, seat: 0.3 } };
+    else if (v === "wire") {
+      // A rope border, round the piece.
+      p.element = { wire: { section: "rope", diameter_mm: 1, pitch_mm: 3 } };
+      newLayout(i, "curve");
+    }
     else { p.stone = { cut: "round", size_mm: 3, material: "diamond" }; p.setting = { kind: "bezel" }; }
-    return;
+  } else {
+    if (v === "unit") p.unit = { name: "heart", size_mm: 3 };
+    else p.cluster = v.slice(8);
+    if (wasBare) { p.operation = "emboss"; p.height_mm = 0.35; }
   }
-  if (v === "unit") p.unit = { name: "heart", size_mm: 3 };
-  else p.cluster = v.slice(8);
-  if (wasBare) { p.operation = "emboss"; p.height_mm = 0.35; }
+  // Copies along a curve need a spacing (a wire had none).
+  if (v !== "wire" && p.layout === "curve" && p.count === undefined && p.spacing_mm === undefined) p.spacing_mm = 3.6;
 }
 
 function newOperation(i, op) {
