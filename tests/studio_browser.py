@@ -307,7 +307,12 @@ try:
                 # Beads take no operation: their diameter and seat stand in its place.
                 ok &= value(f"pattern.{i}.motif") == "bead" and float(
                     value(f"pattern.{i}.element.bead.diameter_mm")) == float(p["element"]["bead"]["diameter_mm"])
-            else:
+            elif "wire" in p.get("element", {}):
+                # A wire takes no operation: its section and width stand in its place.
+                ok &= value(f"pattern.{i}.motif") == "wire" and value(f"pattern.{i}.element.wire.section") == p[
+                    "element"]["wire"].get("section", "round")
+            elif "operation" in p:
+                # (A cluster of beads takes none.)
                 ok &= value(f"pattern.{i}.operation") == p["operation"]
             if "unit" in p:
                 ok &= value(f"pattern.{i}.unit.name") == p["unit"]["name"]
