@@ -421,13 +421,13 @@ pub(crate) fn wire_to_sheet(
     let (su, sv) = surface.partials(chart.to_uv(put.at));
     let stretch = DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length());
     let turn = DVec2::from_angle(put.angle);
-    let (along, at, scale) = (w.along, put.at, put.scale);
+    let (along, at, scale, mirror) = (w.along, put.at, put.scale, put.mirror);
     move |q: DVec2| {
         if along {
-            q
-        } else {
-            at + stretch * scale * turn.rotate(q)
+            return q;
         }
+        let q = if mirror { DVec2::new(-q.x, q.y) } else { q };
+        at + stretch * scale * turn.rotate(q)
     }
 }
 

@@ -370,7 +370,14 @@ fn flat_wire(
             line: w
                 .line
                 .iter()
-                .map(|q| at + put.scale * turn.rotate(*q))
+                .map(|q| {
+                    let q = if put.mirror {
+                        DVec2::new(-q.x, q.y)
+                    } else {
+                        *q
+                    };
+                    at + put.scale * turn.rotate(q)
+                })
                 .collect(),
             closed: w.closes.is_some(),
             width_mm: w.diameter_mm * put.scale,

@@ -83,6 +83,9 @@ pub struct Put {
     pub angle: f64,
     /// Its size on the face over its own (1 but for bubbles, each sized to its bubble).
     pub scale: f64,
+    /// Whether it is mirrored left to right before it is turned (a cluster's mirrored
+    /// column): what a figure of wire follows.
+    pub mirror: bool,
 }
 
 /// Every element of a design on its sheet.
@@ -268,6 +271,7 @@ impl OnSheet<'_> {
                     at: to_sheet(&at, DVec2::ZERO),
                     angle: at.angle,
                     scale: pl.scale,
+                    mirror: at.mirror,
                 };
                 match self.fate(i, p, element, &pl, o)? {
                     Fate::Fits(o) => cell.push(put(vec![o])),

@@ -129,6 +129,7 @@ pub(super) fn clusters(
     c: &Check,
     files: &[ClusterFile],
     min_wall_mm: f64,
+    tol: crate::geom::Tolerance,
 ) -> Result<BTreeMap<String, Arc<Cluster>>, DesignError> {
     let mut index = BTreeMap::new();
     for (i, f) in files.iter().enumerate() {
@@ -150,6 +151,7 @@ pub(super) fn clusters(
         stack: Vec::new(),
         done: BTreeMap::new(),
         min_wall_mm,
+        tol,
     };
     for i in 0..files.len() {
         r.resolve(i)?;
@@ -167,6 +169,8 @@ struct Resolver<'a, 'c> {
     done: BTreeMap<String, Arc<Cluster>>,
     /// The process's thinnest wall: a walled setting's, unless given.
     min_wall_mm: f64,
+    /// The design's tolerance, which a wire's figure is followed to.
+    tol: crate::geom::Tolerance,
 }
 
 impl Resolver<'_, '_> {
@@ -227,11 +231,26 @@ impl Resolver<'_, '_> {
     fn item(&self, k: &str, f: &ItemFile) -> Result<Item, DesignError> {
         match f {
             ItemFile::Unit(u) => unit_item(self.c, k, u),
-            ItemFile::Element(super::patterns::ElementFile::Wire(_)) => Err(self.c.bad(
-                k,
-                "a wire",
-                "a wire is laid by a pattern (along its curve, or as a figure at its copies), not in a cluster",
-            )),
+            ItemFile::Element(super::patterns::ElementFile::Wire(wf)) => {
+                let key = format!("{k}.wire");
+                if wf.openwork == Some(true) {
+                    return Err(self.c.bad(
+                        &format!("{key}.openwork"),
+                        "true",
+                        "a cluster's wire stands on the face: openwork is a pattern's (lay the figure by a [[pattern]] with openwork = true)",
+                    ));
+                }
+                let Some(cf) = &wf.figure else {
+                    return Err(self.c.bad(
+                        &format!("{key}.figure"),
+                        "missing",
+                        "a wire in a cluster draws a figure at each place: figure = { kind = \"outline\" | \"spiral\" | \"scroll\", … }",
+                    ));
+                };
+                let w = super::wires::wire(self.c, &key, wf)?;
+                let w = super::wires::figure(self.c, &format!("{key}.figure"), w, cf, self.tol)?;
+                Ok(Item::Element(Element::Wire(Arc::new(w))))
+            }
             ItemFile::Element(e) => Ok(Item::Element(super::patterns::element(self.c, k, e)?)),
             ItemFile::Stone(s) => {
                 let mut set = super::stones::set_of(self.c, k, &s.stone, s.setting.as_ref())?;

@@ -103,7 +103,7 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
     let mut triangles = piece.base_mesh_triangles(tolerance);
     c.within_work("build.tolerance_mm", &tolerance.mm().to_string(), triangles)?;
     let (process, shrinkage) = making(c, &raw.build, &metal)?;
-    let clusters = super::clusters::clusters(c, &raw.cluster, process.min_wall_mm)?;
+    let clusters = super::clusters::clusters(c, &raw.cluster, process.min_wall_mm, tolerance)?;
     let curvature = piece.surface().min_curvature_radius();
     let mut openworks = Vec::new();
     for (i, pf) in raw.pattern.iter().enumerate() {

@@ -114,13 +114,6 @@ pub(super) fn wire_laid(
             };
             (wire, line, closes, format!("pattern[{i}].curve"), layout)
         }
-        (_, Some(CurveFile::Border { .. } | CurveFile::Wave { .. })) => {
-            return Err(c.bad(
-                &format!("{key}.kind"),
-                "a curve round the piece",
-                "a figure is drawn about each copy's place: \"outline\", \"spiral\", \"scroll\", \"line\", \"arc\" or \"spline\" (to run a wire round the piece, lay it by layout = \"curve\" with no figure)",
-            ))
-        }
         (Layout::Bubbles { .. }, Some(_)) => {
             return Err(c.bad(
                 &format!("pattern[{i}].layout"),
@@ -129,14 +122,8 @@ pub(super) fn wire_laid(
             ))
         }
         (layout, Some(cf)) => {
-            // The figure about the copy's own place, not the sheet's middle.
-            let own = Sheet {
-                size: DVec2::ZERO,
-                periodic_x: false,
-            };
-            let path = super::layouts::curve(c, &key, cf, &own, None)?;
-            let (line, closes) = path.polyline();
-            ((**w).clone(), line, closes, key, layout)
+            let wire = figure(c, &key, (**w).clone(), cf, tol)?;
+            return Ok((Item::Element(Element::Wire(Arc::new(wire))), layout));
         }
         (_, None) => {
             return Err(c.bad(
@@ -198,6 +185,33 @@ pub(super) fn openwork(
         operation: Operation::Pierce,
         ..pattern.clone()
     }))
+}
+
+/// Wire `w` drawing the figure `cf` (at `key`) about its own place: a unit's outline, a
+/// spiral, a scroll, a line, an arc or a spline; its line checked.
+pub(super) fn figure(
+    c: &Check,
+    key: &str,
+    w: crate::wire::Wire,
+    cf: &CurveFile,
+    tol: crate::geom::Tolerance,
+) -> Result<crate::wire::Wire, DesignError> {
+    if matches!(cf, CurveFile::Border { .. } | CurveFile::Wave { .. }) {
+        return Err(c.bad(
+            &format!("{key}.kind"),
+            "a curve round the piece",
+            "a figure is drawn about each copy's place: \"outline\", \"spiral\", \"scroll\", \"line\", \"arc\" or \"spline\" (to run a wire round the piece, lay it by layout = \"curve\" with no figure)",
+        ));
+    }
+    // The figure about the copy's own place, not the sheet's middle.
+    let own = Sheet {
+        size: DVec2::ZERO,
+        periodic_x: false,
+    };
+    let (line, closes) = super::layouts::curve(c, key, cf, &own, None)?.polyline();
+    let (name, half) = (w.name(), w.radius_mm());
+    w.drawn(&line, closes, tol)
+        .map_err(|m| misfit(c, key, &name, half, m))
 }
 
 /// Why a wire cannot follow its line, as the refusal of `key`.

@@ -369,3 +369,52 @@ fn a_pyramid_s_top_bead_rests_on_the_three_as_one_solid() {
         hi.z
     );
 }
+
+#[test]
+fn a_cluster_s_mirrored_column_mirrors_its_wire_figure() {
+    // Two spirals 4 mm apart, the second column mirrored: the pair stands as wide either
+    // side of its middle (unmirrored, a spiral's end, 1.6 mm out at 0°, would stand past
+    // its start's side).
+    let b = build(&design(
+        r#"
+        [piece]
+        kind = "plate"
+        width_mm = 20
+        height_mm = 12
+        thickness_mm = 1.2
+        dome_mm = 0
+        bail_mm = 0
+        metal = "22k"
+
+        [[cluster]]
+        name = "pair"
+        arrangement = "rectangular"
+        rows = 1
+        columns = 2
+        pitch_mm = [4, 4]
+        mirror_columns = true
+        unit = { wire = { diameter_mm = 0.5, figure = { kind = "spiral", inner_mm = 0.2, outer_mm = 1.6, turns = 2 } } }
+
+        [[pattern]]
+        cluster = "pair"
+        layout = "circular"
+        centre_mm = [10, 6]
+        count = 1
+        radius_mm = 0
+        "#,
+    ))
+    .expect("builds");
+    assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
+    assert_eq!(b.report.features.wires, 2);
+    let (lo, _) = b.mesh.bounds().unwrap();
+    let middle = lo.x + 10.0;
+    let (x0, x1) = above(&b.mesh, 0.01).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+        (l.min(v.x), h.max(v.x))
+    });
+    assert!(
+        ((middle - x0) - (x1 - middle)).abs() < 1e-4,
+        "{} and {} mm either side",
+        middle - x0,
+        x1 - middle
+    );
+}
