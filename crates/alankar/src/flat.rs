@@ -380,7 +380,7 @@ fn flat_wire(
                 })
                 .collect(),
             closed: w.closes.is_some(),
-            width_mm: w.diameter_mm * put.scale,
+            width_mm: w.diameter_mm,
         }];
     }
     let mut points: Vec<DVec2> = w.line.iter().map(|q| on_sheet(*q)).collect();
@@ -418,7 +418,7 @@ fn flat_wire(
         .map(|line| FlatWire {
             line,
             closed: closed && !cut,
-            width_mm: w.diameter_mm * put.scale,
+            width_mm: w.diameter_mm,
         })
         .collect()
 }

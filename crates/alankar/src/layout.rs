@@ -242,6 +242,7 @@ impl OnSheet<'_> {
         let mut cells_out = 0usize;
         let mut on_post = 0usize;
         let mut widest = 0.0f64;
+        let mut too_small = 0usize;
         for pl in placements {
             let copy = Pose::at(pl.at, pl.angle);
             // True size on a surface whose metric varies (a ring's dome): the copy's
@@ -273,6 +274,15 @@ impl OnSheet<'_> {
                     scale: pl.scale,
                     mirror: at.mirror,
                 };
+                // A wire's figure sized to a small bubble keeps its wire's width: left out
+                // where its turns would then run into each other.
+                if let Element::Wire(w) = element {
+                    if pl.scale != 1.0 && !w.fits_at(pl.scale) {
+                        self.placed.features.dropped += 1;
+                        too_small += 1;
+                        continue;
+                    }
+                }
                 match self.fate(i, p, element, &pl, o)? {
                     Fate::Fits(o) => cell.push(put(vec![o])),
                     Fate::CellOut => {
@@ -309,6 +319,11 @@ impl OnSheet<'_> {
             }
         }
         self.cells_left_out(i, p, cells, cells_out, on_post)?;
+        if too_small > 0 {
+            self.placed.warnings.push(format!(
+                "pattern[{i}]: {too_small} of the figures sized to the smallest bubbles would crowd their wire and are left out (a larger spacing_mm or min_mm, or a thinner wire)"
+            ));
+        }
         if let Layout::Grid { around, .. } = p.layout {
             let pitch = self.sheet.size.x / around as f64;
             if elements.len() == 1 && widest >= pitch {

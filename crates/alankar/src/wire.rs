@@ -218,6 +218,20 @@ impl Wire {
         crowded(&self.line, closed, self.length_mm(), self.diameter_mm)
     }
 
+    /// Whether the wire can follow its line drawn `scale` times its size, the wire as
+    /// thick (a figure sized to its bubble).
+    pub fn fits_at(&self, scale: f64) -> bool {
+        let line = self.line.iter().map(|p| scale * *p).collect();
+        let closes = self.closes.map(|s| scale * s);
+        Wire {
+            line,
+            closes,
+            ..self.clone()
+        }
+        .fits()
+        .is_ok()
+    }
+
     /// The steps along it, mm: fine enough for its bends and a rope's twist.
     fn step_mm(&self) -> f64 {
         let by_size = 0.4 * self.radius_mm();

@@ -114,13 +114,6 @@ pub(super) fn wire_laid(
             };
             (wire, line, closes, format!("pattern[{i}].curve"), layout)
         }
-        (Layout::Bubbles { .. }, Some(_)) => {
-            return Err(c.bad(
-                &format!("pattern[{i}].layout"),
-                "\"bubbles\"",
-                "a wire's figure keeps its size: lay it by \"grid\", \"circular\" or \"curve\"",
-            ))
-        }
         (layout, Some(cf)) => {
             let wire = figure(c, &key, (**w).clone(), cf, tol)?;
             return Ok((Item::Element(Element::Wire(Arc::new(wire))), layout));

@@ -150,3 +150,19 @@ fn a_corner_is_rounded_to_the_wire() {
     let c = crate::check::check(&w.sweep(&flat, tol()));
     assert!(c.is_valid() && c.shells == 1, "{c:?}");
 }
+
+#[test]
+fn a_figure_drawn_smaller_keeps_its_wire_and_may_crowd_it() {
+    // Turns 1 mm apart for a 0.6 mm wire: at half size they are 0.5 mm apart.
+    let spiral: Vec<DVec2> = (0..=2000)
+        .map(|k| {
+            let a = 3.0 * TAU * k as f64 / 2000.0;
+            (0.3 + a / TAU) * DVec2::from_angle(a)
+        })
+        .collect();
+    let w = wire(Section::Round, 0.6)
+        .drawn(&spiral, None, tol())
+        .unwrap();
+    assert!(w.fits_at(1.0) && w.fits_at(0.8));
+    assert!(!w.fits_at(0.5));
+}
