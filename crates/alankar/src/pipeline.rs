@@ -357,6 +357,24 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
         - laid.filled
 }
 
+/// Whether `laid` must be built by the kernel. A stone's seat is cut by it. A wire round
+/// a bangle or a ring is joined by it to the band it made: joined to the face-built band,
+/// the kernel's solid failed the check once simplified and the build ran twice (a 2-6
+/// bangle's ropes, 3.6 s against 1.6 s); on a plate or a bell the join holds, and is
+/// faster (180 against 390 ms).
+fn by_kernel_only(design: &Design, laid: &sheet::Laid) -> bool {
+    use crate::piece::Piece;
+    let band = matches!(
+        design.piece,
+        Piece::Bangle(_) | Piece::Ring(_) | Piece::ShapedBangle(_)
+    );
+    laid.others.iter().any(|p| match p.element {
+        crate::element::Element::Stone(_) => true,
+        crate::element::Element::Wire(_) => band,
+        _ => false,
+    })
+}
+
 /// A piece's relief built on its face ([`solid::band_relief`]): a straight band, a ring or
 /// a shaped bangle with flat edges, or a pendant's (tikka's, plate's, stud's) domed face
 /// ([`solid::plate_relief`]: its bail or post then joined by the kernel); with the
@@ -368,12 +386,7 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         Band(Box<dyn solid::Faces>, Vec<Mesh>),
         Plate(&'a crate::piece::Pendant),
     }
-    // A stone's seat is cut by the kernel.
-    if laid
-        .others
-        .iter()
-        .any(|p| matches!(p.element, crate::element::Element::Stone(_)))
-    {
+    if by_kernel_only(design, laid) {
         return None;
     }
     let plain = match &design.piece {
