@@ -360,16 +360,18 @@ try:
         wait.until(lambda d: 'kind = "border"' not in design_text() and "bead" not in design_text())
     # A rope border from the controls on every kind: the wire motif runs round the piece's
     # outline or along a band's lower edge, whole; then undone.
-    for kind in ["ring", "pendant", "jhumka", "stud", "plate", "bangle"]:
+    for kind in ["ring", "kada", "pendant", "tikka", "jhumka", "stud", "plate", "bangle"]:
         for key, v in [("piece.kind", kind), ("pattern.0.motif", "wire")]:
             before = built_or_failed()
             set_value(key, v)
             wait.until(lambda d: built_or_failed() > before)
         text, err = design_text(), driver.find_element(By.ID, "error").text
-        outlined = kind in ("pendant", "stud", "plate")
+        outlined = kind in ("pendant", "tikka", "stud", "plate")
         check(not err and 'kind = "border"' in text and ("edge =" in text) != outlined and 'section = "rope"' in text
               and "spacing_mm" not in text.split("[[pattern]]")[1],
               f"kind {kind}: a rope border from the controls builds ({err!r})")
+        if kind == "pendant":
+            driver.save_screenshot(os.path.join(args.shots, "studio-rope.png"))
         driver.find_element(By.ID, "undo").click()
         wait.until(lambda d: 'section = "rope"' not in design_text())
     # Variations to pick from: six appear, and picking one sets the controls from it.

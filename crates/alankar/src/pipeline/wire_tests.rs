@@ -103,6 +103,12 @@ fn a_wire_s_width_across_is_its_diameter_on_a_flat_plate() {
         );
         assert_eq!(b.report.features.wires, 1);
         assert!((b.report.features.wire_mm - 22.0).abs() < 1e-6);
+        if section == "square" {
+            // 0.5 × 0.5 mm over the face along 22 mm: 5.5 mm³ of 22k.
+            let want = crate::metal::metal("22k").unwrap().weight_g(5.5);
+            let got = b.report.wire_weight_g.unwrap();
+            assert!((got - want).abs() < 1e-9, "{got} g of wire, not {want}");
+        }
     }
 }
 
