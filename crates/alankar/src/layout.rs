@@ -224,7 +224,9 @@ enum Fate {
 
 impl OnSheet<'_> {
     /// Places pattern `i`.
-    fn pattern(&mut self, i: usize, p: &Pattern) -> Result<(), String> {
+    fn pattern(&mut self, index: usize, p: &Pattern) -> Result<(), String> {
+        // Messages name the pattern the user wrote (an openwork's, its wire's).
+        let i = p.added_for.unwrap_or(index);
         let elements = p.item.elements();
         let (surface, chart) = (self.surface, self.chart);
         // Arc lengths along curves are measured on the surface itself.
@@ -266,7 +268,7 @@ impl OnSheet<'_> {
                 let (lo, hi) = o.bounds();
                 widest = widest.max(hi.x - lo.x);
                 let put = |outlines| Put {
-                    pattern: i,
+                    pattern: index,
                     element: element.clone(),
                     outlines,
                     at: to_sheet(&at, DVec2::ZERO),
@@ -317,6 +319,10 @@ impl OnSheet<'_> {
                 cells_out += 1;
                 self.placed.features.dropped += elements.len();
             }
+        }
+        if p.added_for.is_some() {
+            // Its wire's pattern has told of the same copies.
+            return Ok(());
         }
         self.cells_left_out(i, p, cells, cells_out, on_post)?;
         if too_small > 0 {

@@ -334,6 +334,9 @@ pub struct Pattern {
     /// How many copies the layout makes (each one item); for bubbles, the count
     /// expected before they are packed (the face's area over a bubble's hexagon).
     pub copies: usize,
+    /// The pattern it was added for, when the design added it (a wire figure's
+    /// openwork): messages name that one.
+    pub added_for: Option<usize>,
 }
 
 impl Pattern {
@@ -719,6 +722,7 @@ pub(super) fn pattern(
         angle: degrees(c, &key("rotate_deg"), pf.rotate_deg, 0.0)?,
         off_edge,
         copies,
+        added_for: None,
         taper: match pf.taper_deg {
             None => 0.0,
             Some(t) if t.is_finite() && (0.0..=30.0).contains(&t) => t.to_radians(),

@@ -176,6 +176,7 @@ pub(super) fn openwork(
         what: format!("the openwork of pattern[{i}]"),
         unit: None,
         operation: Operation::Pierce,
+        added_for: Some(i),
         ..pattern.clone()
     }))
 }
