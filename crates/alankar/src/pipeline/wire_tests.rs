@@ -11,25 +11,18 @@ fn design(text: &str) -> crate::design::Design {
     crate::design::parse(text, "wire.toml").expect("a valid design")
 }
 
+/// A flat `width` × `height` mm plate of 22k, 1.2 mm thick, with `rest` (its clusters
+/// and patterns) after it.
+fn plate_text(width: f64, height: f64, rest: &str) -> String {
+    format!(
+        "[piece]\nkind = \"plate\"\nwidth_mm = {width}\nheight_mm = {height}\nthickness_mm = 1.2\ndome_mm = 0\nbail_mm = 0\nmetal = \"22k\"\n\n{rest}\n"
+    )
+}
+
 /// A flat 30 × 14 mm plate 1.2 mm thick with a wire along its middle, 4 mm to 26 mm.
 fn on_a_plate(wire: &str) -> crate::design::Design {
-    design(&format!(
-        r#"
-        [piece]
-        kind = "plate"
-        width_mm = 30
-        height_mm = 14
-        thickness_mm = 1.2
-        dome_mm = 0
-        bail_mm = 0
-        metal = "22k"
-
-        [[pattern]]
-        element = {{ wire = {{ {wire} }} }}
-        layout = "curve"
-        curve = {{ kind = "line", from_mm = [4, 7], to_mm = [26, 7] }}
-        "#
-    ))
+    let pattern = on_a_line(&format!("element = {{ wire = {{ {wire} }} }}"));
+    design(&plate_text(30.0, 14.0, &format!("[[pattern]]\n{pattern}")))
 }
 
 /// The vertices standing over the plate's 1.2 mm face by more than `over`.
@@ -263,9 +256,7 @@ fn filigree_over_openwork_is_one_solid_its_scrolls_standing_over_the_holes() {
 
 /// The refusal of a plate design with `pattern` (its `[[pattern]]` table's lines).
 fn refused(pattern: &str) -> String {
-    let text = format!(
-        "[piece]\nkind = \"plate\"\nwidth_mm = 30\nheight_mm = 14\nthickness_mm = 1.2\ndome_mm = 0\nbail_mm = 0\nmetal = \"22k\"\n\n[[pattern]]\n{pattern}\n"
-    );
+    let text = plate_text(30.0, 14.0, &format!("[[pattern]]\n{pattern}"));
     match crate::design::parse(&text, "wire.toml") {
         Ok(d) => match build(&d) {
             Ok(_) => panic!("built: {pattern}"),
@@ -275,53 +266,58 @@ fn refused(pattern: &str) -> String {
     }
 }
 
+/// A pattern's `element` (and keys) laid along the plate's middle, 4 mm to 26 mm.
+fn on_a_line(element: &str) -> String {
+    format!("{element}\nlayout = \"curve\"\ncurve = {{ kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }}")
+}
+
 #[test]
 fn bad_wire_is_refused_naming_the_key_the_value_and_what_would_do() {
     for (pattern, says) in [
         (
-            "element = { wire = { section = \"twisted\", diameter_mm = 1 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            on_a_line("element = { wire = { section = \"twisted\", diameter_mm = 1 } }"),
             ["pattern[0].element.wire.section", "\"twisted\"", "\"half-round\""],
         ),
         (
-            "element = { wire = { diameter_mm = 9 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            on_a_line("element = { wire = { diameter_mm = 9 } }"),
             ["pattern[0].element.wire.diameter_mm", "9", "from 0.2 to 5 mm"],
         ),
         (
-            "element = { wire = { diameter_mm = 1, pitch_mm = 3 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            on_a_line("element = { wire = { diameter_mm = 1, pitch_mm = 3 } }"),
             ["pattern[0].element.wire.pitch_mm", "a round wire has no strands or lay", "rope"],
         ),
         (
-            "element = { wire = { section = \"rope\", diameter_mm = 1, strands = 5 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            on_a_line("element = { wire = { section = \"rope\", diameter_mm = 1, strands = 5 } }"),
             ["pattern[0].element.wire.strands", "5", "2 or 3"],
         ),
         (
-            "element = { wire = { diameter_mm = 1 } }\nlayout = \"curve\"\ncount = 4\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            "element = { wire = { diameter_mm = 1 } }\nlayout = \"curve\"\ncount = 4\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }".to_string(),
             ["pattern[0].count", "given", "runs the whole curve"],
         ),
         (
-            "element = { wire = { diameter_mm = 0.6 } }\nlayout = \"curve\"\ncurve = { kind = \"spiral\", centre_mm = [15, 7], inner_mm = 0.5, outer_mm = 4, turns = 6 }",
+            "element = { wire = { diameter_mm = 0.6 } }\nlayout = \"curve\"\ncurve = { kind = \"spiral\", centre_mm = [15, 7], inner_mm = 0.5, outer_mm = 4, turns = 6 }".to_string(),
             ["pattern[0].curve", "turns 0.", "at least 0.61 mm apart"],
         ),
         (
-            "element = { wire = { diameter_mm = 0.6 } }\nlayout = \"grid\"\naround = 4\nacross = 1",
+            "element = { wire = { diameter_mm = 0.6 } }\nlayout = \"grid\"\naround = 4\nacross = 1".to_string(),
             ["pattern[0].element.wire.figure", "missing", "kind = \"outline\""],
         ),
         (
-            "element = { wire = { diameter_mm = 0.6, openwork = true } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            on_a_line("element = { wire = { diameter_mm = 0.6, openwork = true } }"),
             ["pattern[0].element.wire.openwork", "true", "closed figure"],
         ),
         (
-            "element = { wire = { diameter_mm = 1.2 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 0.3], to_mm = [26, 0.3] }",
+            "element = { wire = { diameter_mm = 1.2 } }\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 0.3], to_mm = [26, 0.3] }".to_string(),
             ["pattern[0]", "runs off the piece's outline", "0.60 mm in"],
         ),
         (
-            "element = { wire = { diameter_mm = 0.5 } }\noperation = \"emboss\"\nlayout = \"curve\"\ncurve = { kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }",
+            on_a_line("element = { wire = { diameter_mm = 0.5 } }\noperation = \"emboss\""),
             ["pattern[0].operation", "a wire is laid on the face", "takes no operation"],
         ),
     ]
     .map(|(p, s)| (p, s.to_vec()))
     {
-        let e = refused(pattern);
+        let e = refused(&pattern);
         for s in says {
             assert!(e.contains(s), "{pattern}\n  said: {e}\n  not: {s}");
         }
@@ -331,17 +327,10 @@ fn bad_wire_is_refused_naming_the_key_the_value_and_what_would_do() {
 
 #[test]
 fn a_pyramid_s_top_bead_rests_on_the_three_as_one_solid() {
-    let b = build(&design(
+    let b = build(&design(&plate_text(
+        12.0,
+        12.0,
         r#"
-        [piece]
-        kind = "plate"
-        width_mm = 12
-        height_mm = 12
-        thickness_mm = 1.2
-        dome_mm = 0
-        bail_mm = 0
-        metal = "22k"
-
         [[cluster]]
         name = "pyramid"
         arrangement = "circular"
@@ -357,7 +346,7 @@ fn a_pyramid_s_top_bead_rests_on_the_three_as_one_solid() {
         count = 1
         radius_mm = 0
         "#,
-    ))
+    )))
     .expect("builds");
     assert!(
         b.report.checks.is_valid() && b.report.checks.shells == 1,
@@ -381,17 +370,10 @@ fn a_cluster_s_mirrored_column_mirrors_its_wire_figure() {
     // Two spirals 4 mm apart, the second column mirrored: the pair stands as wide either
     // side of its middle (unmirrored, a spiral's end, 1.6 mm out at 0°, would stand past
     // its start's side).
-    let b = build(&design(
+    let b = build(&design(&plate_text(
+        20.0,
+        12.0,
         r#"
-        [piece]
-        kind = "plate"
-        width_mm = 20
-        height_mm = 12
-        thickness_mm = 1.2
-        dome_mm = 0
-        bail_mm = 0
-        metal = "22k"
-
         [[cluster]]
         name = "pair"
         arrangement = "rectangular"
@@ -408,7 +390,7 @@ fn a_cluster_s_mirrored_column_mirrors_its_wire_figure() {
         count = 1
         radius_mm = 0
         "#,
-    ))
+    )))
     .expect("builds");
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
     assert_eq!(b.report.features.wires, 2);

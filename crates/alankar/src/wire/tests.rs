@@ -104,16 +104,19 @@ fn a_closed_rope_s_lay_closes_on_itself() {
     assert!(c.is_valid(), "{c:?}");
 }
 
+/// Three turns of an Archimedean spiral `gap` mm apart from `inner` mm out.
+fn spiral(inner: f64, gap: f64) -> Vec<DVec2> {
+    (0..=2000)
+        .map(|k| {
+            let a = 3.0 * TAU * k as f64 / 2000.0;
+            (inner + gap * a / TAU) * DVec2::from_angle(a)
+        })
+        .collect()
+}
+
 #[test]
 fn a_spiral_s_eye_is_left_open_and_crowded_turns_refused() {
-    let spiral = |gap: f64| -> Vec<DVec2> {
-        (0..=2000)
-            .map(|k| {
-                let a = 3.0 * TAU * k as f64 / 2000.0;
-                (gap * a / TAU) * DVec2::from_angle(a)
-            })
-            .collect()
-    };
+    let spiral = |gap: f64| spiral(0.0, gap);
     // Turns 1 mm apart for a 0.6 mm wire: it starts past the eye, whose bends are tighter
     // than 0.35 mm.
     let w = wire(Section::Round, 0.6)
@@ -154,14 +157,8 @@ fn a_corner_is_rounded_to_the_wire() {
 #[test]
 fn a_figure_drawn_smaller_keeps_its_wire_and_may_crowd_it() {
     // Turns 1 mm apart for a 0.6 mm wire: at half size they are 0.5 mm apart.
-    let spiral: Vec<DVec2> = (0..=2000)
-        .map(|k| {
-            let a = 3.0 * TAU * k as f64 / 2000.0;
-            (0.3 + a / TAU) * DVec2::from_angle(a)
-        })
-        .collect();
     let w = wire(Section::Round, 0.6)
-        .drawn(&spiral, None, tol())
+        .drawn(&spiral(0.3, 1.0), None, tol())
         .unwrap();
     assert!(w.fits_at(1.0) && w.fits_at(0.8));
     assert!(!w.fits_at(0.5));
