@@ -418,8 +418,7 @@ pub(crate) fn wire_to_sheet(
     surface: &dyn Surface,
     chart: SheetChart,
 ) -> impl Fn(DVec2) -> DVec2 {
-    let (su, sv) = surface.partials(chart.to_uv(put.at));
-    let stretch = DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length());
+    let stretch = chart.stretch(surface, put.at);
     let turn = DVec2::from_angle(put.angle);
     let (along, at, scale, mirror) = (w.along, put.at, put.scale, put.mirror);
     move |q: DVec2| {

@@ -151,12 +151,17 @@ impl Flat {
                 _ => None,
             })
             .collect();
+        let surface = design.piece.surface();
+        let on = (
+            &surface as &dyn crate::surface::Surface,
+            crate::surface::SheetChart::of(&surface),
+        );
         let wires = laid
             .others
             .iter()
             .flat_map(|put| match &put.element {
                 crate::element::Element::Wire(w) => {
-                    flat_wire(w, put, on_sheet, periodic.then_some(period))
+                    flat_wire(w, put, on, on_sheet, periodic.then_some(period))
                 }
                 _ => Vec::new(),
             })
@@ -354,36 +359,28 @@ impl Flat {
     }
 }
 
-/// A wire's centre line at `put` on the sheet (`on_sheet` measuring from the seam, round a
-/// band of `period`): one closed or open line, or the runs a seam cuts it into.
+/// A wire's centre line at `put` on the sheet of `surface`, where the build lays it
+/// ([`crate::bodies::wire_to_sheet`]; `on_sheet` measuring from the seam, round a band of
+/// `period`): one closed or open line, or the runs a seam cuts it into.
 fn flat_wire(
     w: &crate::wire::Wire,
     put: &crate::layout::Put,
+    (surface, chart): (&dyn crate::surface::Surface, crate::surface::SheetChart),
     on_sheet: impl Fn(DVec2) -> DVec2,
     period: Option<f64>,
 ) -> Vec<FlatWire> {
-    let turn = DVec2::from_angle(put.angle);
+    // Where the build lays each point on the sheet.
+    let to_sheet = crate::bodies::wire_to_sheet(w, put, surface, chart);
     if !w.along {
         // A figure is drawn whole about its place, where its place lands.
-        let at = on_sheet(put.at);
+        let shift = on_sheet(put.at) - put.at;
         return vec![FlatWire {
-            line: w
-                .line
-                .iter()
-                .map(|q| {
-                    let q = if put.mirror {
-                        DVec2::new(-q.x, q.y)
-                    } else {
-                        *q
-                    };
-                    at + put.scale * turn.rotate(q)
-                })
-                .collect(),
+            line: w.line.iter().map(|q| to_sheet(*q) + shift).collect(),
             closed: w.closes.is_some(),
             width_mm: w.diameter_mm,
         }];
     }
-    let mut points: Vec<DVec2> = w.line.iter().map(|q| on_sheet(*q)).collect();
+    let mut points: Vec<DVec2> = w.line.iter().map(|q| on_sheet(to_sheet(*q))).collect();
     let mut closed = w.closes.is_some();
     if let (Some(p), Some(first)) = (period, points.first().copied()) {
         if closed && w.closes.is_some_and(|s| s.x.abs() > 0.5 * p) {

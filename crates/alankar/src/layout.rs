@@ -230,11 +230,7 @@ impl OnSheet<'_> {
         let elements = p.item.elements();
         let (surface, chart) = (self.surface, self.chart);
         // Arc lengths along curves are measured on the surface itself.
-        let on_surface = |a: DVec2, b: DVec2| {
-            surface
-                .point(chart.to_uv(a))
-                .distance(surface.point(chart.to_uv(b)))
-        };
+        let on_surface = |a: DVec2, b: DVec2| chart.distance(surface, a, b);
         let placements = copies(p, &self.design.piece, &self.sheet, &on_surface)
             .map_err(|why| format!("pattern[{i}]: the bubbles cannot be packed: {why}"))?;
         if matches!(p.item, Item::Cluster(_)) {
@@ -249,12 +245,11 @@ impl OnSheet<'_> {
             let copy = Pose::at(pl.at, pl.angle);
             // True size on a surface whose metric varies (a ring's dome): the copy's
             // millimetres become sheet units by the surface's stretch at its centre.
-            let (su, sv) = surface.partials(chart.to_uv(pl.at));
             // A wire along a whole curve is drawn on the sheet itself.
             let stretch = if p.item.runs_along() {
                 DVec2::ONE
             } else {
-                DVec2::new(chart.mm_per_u / su.length(), chart.mm_per_v / sv.length())
+                chart.stretch(surface, pl.at)
             };
             let to_sheet =
                 |pose: &Pose, q: DVec2| pl.at + stretch * pl.scale * (pose.apply(q) - pl.at);

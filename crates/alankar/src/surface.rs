@@ -156,6 +156,21 @@ impl SheetChart {
     pub fn to_uv(&self, p: DVec2) -> DVec2 {
         DVec2::new(p.x / self.mm_per_u, p.y / self.mm_per_v)
     }
+
+    /// The distance on `surface` between the points of sheet points `a` and `b`, mm (the
+    /// metric arc lengths along a curve are measured by).
+    pub fn distance(&self, surface: &dyn Surface, a: DVec2, b: DVec2) -> f64 {
+        surface
+            .point(self.to_uv(a))
+            .distance(surface.point(self.to_uv(b)))
+    }
+
+    /// Sheet millimetres per millimetre on `surface` at sheet point `at`, along x and y:
+    /// what makes a motif true size where the surface's metric varies (a ring's dome).
+    pub fn stretch(&self, surface: &dyn Surface, at: DVec2) -> DVec2 {
+        let (su, sv) = surface.partials(self.to_uv(at));
+        DVec2::new(self.mm_per_u / su.length(), self.mm_per_v / sv.length())
+    }
 }
 
 /// A reparametrisation by arc length: a curve's own parameter t ∈ [0, 1] as a smooth

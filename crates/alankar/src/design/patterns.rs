@@ -700,12 +700,7 @@ pub(super) fn pattern(
             let whole = matches!(&pf.element, Some(ElementFile::Wire(w)) if w.figure.is_none());
             let surface = piece.surface();
             let chart = crate::surface::SheetChart::of(&surface);
-            let on_surface = |a: DVec2, b: DVec2| {
-                use crate::surface::Surface;
-                surface
-                    .point(chart.to_uv(a))
-                    .distance(surface.point(chart.to_uv(b)))
-            };
+            let on_surface = |a: DVec2, b: DVec2| chart.distance(&surface, a, b);
             curve_layout(c, i, pf, sheet, piece.sheet_outline(), whole, &on_surface)?
         }
         _ => bubbles_layout(c, i, pf, sheet, piece)?,
