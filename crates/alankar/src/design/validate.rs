@@ -167,54 +167,50 @@ fn validate_rest(c: &Check, raw: &DesignFile, piece: Piece) -> Result<Design, De
     })
 }
 
+/// How high an element that is not an outline stands on the face, mm: a bead or a
+/// wire its top; a setting to its collar's top, a sunk stone to its table's. `None` for
+/// an outline, whose pattern's operation says.
+fn stands_mm(e: &crate::element::Element) -> Option<f64> {
+    use crate::element::Element;
+    Some(match e {
+        Element::Relief(_) => return None,
+        Element::Bead(b) => b.height_mm(),
+        Element::Wire(w) => w.height_mm(),
+        Element::Stone(s) => {
+            let top = s.setting.lift_mm + s.stone.girdle_mm();
+            match s.setting.kind {
+                crate::stone::Kind::Flush | crate::stone::Kind::Pave => {
+                    (top + s.stone.crown_mm()).max(0.05)
+                }
+                _ => top + s.setting.over_mm,
+            }
+        }
+    })
+}
+
 /// What a pattern of beads, wire or stones adds to the face: its operation an emboss as
 /// high as they stand.
 fn standing(pattern: &mut super::Pattern) {
-    match &pattern.item {
-        crate::cluster::Item::Element(crate::element::Element::Bead(b)) => {
-            pattern.operation = Operation::Emboss {
-                height_mm: b.height_mm(),
-            };
+    if let crate::cluster::Item::Element(e) = &pattern.item {
+        if let Some(height_mm) = stands_mm(e) {
+            pattern.operation = Operation::Emboss { height_mm };
         }
-        crate::cluster::Item::Element(crate::element::Element::Wire(w)) => {
-            pattern.operation = Operation::Emboss {
-                height_mm: w.height_mm(),
-            };
-        }
-        // A setting stands on the face to its collar's top; a sunk stone to its
-        // table's.
-        crate::cluster::Item::Element(crate::element::Element::Stone(s)) => {
-            let top = s.setting.lift_mm + s.stone.girdle_mm();
-            pattern.operation = Operation::Emboss {
-                height_mm: match s.setting.kind {
-                    crate::stone::Kind::Flush | crate::stone::Kind::Pave => {
-                        (top + s.stone.crown_mm()).max(0.05)
-                    }
-                    _ => top + s.setting.over_mm,
-                },
-            };
-        }
-        _ => {}
     }
 }
 
-/// A cluster pattern `i` given no operation: one of beads (and stones) stands as high as
-/// its highest; one with an outline must say what is done with it.
+/// A cluster pattern `i` given no operation: one of beads, wire and stones stands as high
+/// as its highest; one with an outline must say what is done with it.
 fn laid_on_cluster(c: &Check, i: usize, pattern: &mut super::Pattern) -> Result<(), DesignError> {
     let mut height = 0.0f64;
     for (e, _) in pattern.item.elements() {
-        match e {
-            crate::element::Element::Relief(_) => return Err(c.bad(
+        let Some(h) = stands_mm(&e) else {
+            return Err(c.bad(
                 &format!("pattern[{i}].operation"),
                 "missing",
                 "the cluster has outlines: give operation = \"emboss\", \"engrave\" or \"pierce\"",
-            )),
-            crate::element::Element::Bead(b) => height = height.max(b.height_mm()),
-            crate::element::Element::Wire(w) => height = height.max(w.height_mm()),
-            crate::element::Element::Stone(s) => {
-                height = height.max(s.setting.lift_mm + s.stone.girdle_mm())
-            }
-        }
+            ));
+        };
+        height = height.max(h);
     }
     pattern.operation = Operation::Emboss { height_mm: height };
     Ok(())
