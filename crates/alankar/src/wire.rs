@@ -355,6 +355,8 @@ impl Wire {
             vertices: Vec::with_capacity(stations * around + 2),
             triangles: Vec::new(),
         };
+        // Only a rope's section turns along it; any other is the same at every station.
+        let fixed = (self.section != Section::Rope).then(|| self.section_at(0.0, around));
         let mut s = 0.0;
         let mut frames = Vec::with_capacity(stations);
         for i in 0..stations {
@@ -372,7 +374,11 @@ impl Wire {
             let t = (d - d.dot(n) * n).normalize_or(n.any_orthonormal_vector());
             let across = t.cross(n);
             let twist = TAU * s / pitch;
-            for q in self.section_at(twist, around) {
+            let section = match &fixed {
+                Some(f) => std::borrow::Cow::Borrowed(f),
+                None => std::borrow::Cow::Owned(self.section_at(twist, around)),
+            };
+            for q in section.iter() {
                 mesh.vertices.push(p + q.x * across + q.y * n);
             }
             frames.push((p, n, t, across, twist));
