@@ -556,7 +556,7 @@ fn border(
             return Err(c.bad(
                 &format!("{key}.edge"),
                 "missing",
-                "a border on a band runs along one of its edges: edge = \"lower\" or \"upper\"",
+                "a border on a piece that closes round on itself (a band, a ring, a jhumka's or a revolved piece's wall) runs along one of its edges: edge = \"lower\" or \"upper\"",
             ))
         }
     };

@@ -930,7 +930,7 @@ fn a_border_on_a_piece_with_an_outline_is_refused_where_it_cannot_run() {
         .to_string();
     assert!(
         e.contains(
-            "pattern[0].curve.edge = missing: a border on a band runs along one of its edges"
+            "pattern[0].curve.edge = missing: a border on a piece that closes round on itself (a band, a ring, a jhumka's or a revolved piece's wall) runs along one of its edges"
         ),
         "{e}"
     );
