@@ -210,20 +210,17 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
     let mut construction = Construction::Booleans;
     let mut done = None;
     let mut stones = Vec::new();
-    if let Some(built) = on_face
+    if let Some(mut built) = on_face
         .then(|| self::on_face(design, &laid, &mut timings))
         .flatten()
     {
         timings.relief_ms = ms(t) - timings.union_2d_ms;
         let t = Instant::now();
-        let d = if built.others.is_empty() {
-            Some(finish::finished(built.mesh, design.shrinkage))
-        } else {
-            joined(&built.mesh, &built.others, design.shrinkage)
-        };
+        let d = joined(&mut built, design.shrinkage);
         timings.check_ms = ms(t);
         if let Some(d) = d.filter(|d| d.checks.is_valid()) {
             construction = Construction::Face;
+            stones = set_stones(&built.stones, design.shrinkage);
             features.merged = laid_outlines(&laid).saturating_sub(built.shapes);
             done = Some(d);
         }
@@ -357,8 +354,7 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
         - laid.filled
 }
 
-/// Whether `laid` must be built by the kernel. A stone's seat is cut by it. A wire round
-/// a bangle or a ring is joined by it to the band it made: joined to the face-built band,
+/// Whether `laid` must be built by the kernel alone. A wire round a bangle or a ring is joined by it to the band it made: joined to the face-built band,
 /// the kernel's solid failed the check once simplified and the build ran twice (a 2-6
 /// bangle's ropes, 3.6 s against 1.6 s); on a plate or a bell the join holds, and is
 /// faster (180 against 390 ms).
@@ -368,11 +364,10 @@ fn by_kernel_only(design: &Design, laid: &sheet::Laid) -> bool {
         design.piece,
         Piece::Bangle(_) | Piece::Ring(_) | Piece::ShapedBangle(_)
     );
-    laid.others.iter().any(|p| match p.element {
-        crate::element::Element::Stone(_) => true,
-        crate::element::Element::Wire(_) => band,
-        _ => false,
-    })
+    band && laid
+        .others
+        .iter()
+        .any(|p| matches!(p.element, crate::element::Element::Wire(_)))
 }
 
 /// A piece's relief built on its face ([`solid::band_relief`]): a straight band, a ring or
@@ -480,7 +475,6 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             )
         }
     };
-    let mut others = others;
     let rest = bodies::of(
         &rest,
         &surface,
@@ -488,10 +482,16 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         design.tolerance,
     )
     .ok()?;
-    others.extend(joined_metal(&rest).cloned());
     Some(OnFace {
         mesh,
         others,
+        ornament: joined_metal(&rest).cloned().collect(),
+        seats: rest
+            .iter()
+            .filter(|b| b.joins == bodies::Joins::Cut)
+            .map(|b| b.mesh.clone())
+            .collect(),
+        stones: rest,
         shapes,
     })
 }
@@ -502,44 +502,6 @@ fn joined_metal(bodies: &[Body]) -> impl Iterator<Item = &Mesh> {
         .iter()
         .filter(|b| b.joins == bodies::Joins::Metal)
         .map(|b| &b.mesh)
-}
-
-/// A piece's relief built on its face: the mesh, the bodies the kernel must still join
-/// to it (a pendant's bail, a stud's post), and how many shapes the 2D unions left.
-struct OnFace {
-    mesh: Mesh,
-    others: Vec<Mesh>,
-    shapes: usize,
-}
-
-/// A relief built on its face with the bodies that must meet it (a bail, a post) joined
-/// by the kernel, finished; `None` where the kernel refuses them.
-fn joined(mesh: &Mesh, others: &[Mesh], shrinkage: f64) -> Option<Finished> {
-    // Each body by the kernel on the end of the piece it meets; the whole where that
-    // cannot be, or its solid fails the check.
-    let at_ends = others
-        .iter()
-        .try_fold(mesh.clone(), |m, o| solid::union_at_end(&m, o));
-    if let Some(m) = at_ends {
-        let d = finish::finished(m, shrinkage);
-        if d.checks.is_valid() {
-            return Some(d);
-        }
-    }
-    let mut bodies = vec![Kernel::import(mesh, "the piece").ok()?];
-    for o in others {
-        bodies.push(Kernel::import(o, "the plain piece").ok()?);
-    }
-    let solid = Kernel::union_all(bodies).ok()??;
-    // The union of a relief with a loop or a post leaves few slivers, where they meet: as
-    // the kernel made it, it is finished and checked as any face-built relief is (its
-    // kernel simplification took a third of the build), and simplified only where that
-    // fails.
-    let plain = finish::finished(finish::fill_cavities(solid.mesh()).0, shrinkage);
-    if plain.checks.is_valid() {
-        return Some(plain);
-    }
-    finish::finished_kernel(&solid, shrinkage).ok()
 }
 
 /// The relief made by the boolean kernel: each group unioned in 2D on the sheet,
@@ -747,6 +709,8 @@ fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
+mod join;
+use join::{joined, OnFace};
 mod stones;
 use stones::{set_stones, with_stones};
 

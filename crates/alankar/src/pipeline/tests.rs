@@ -106,12 +106,27 @@ fn a_relief_built_on_its_face_agrees_with_the_booleans() {
         "bangle-jau-lattice.toml",
         "kada-round-jau.toml",
         "kada-dots.toml",
+        // Stones set and wires laid on a face-built piece: settings joined and seats
+        // cut by the kernel on the end they stand on (or the whole).
+        "ring-solitaire.toml",
+        "ring-polki.toml",
+        "ring-channel-princess.toml",
+        "pendant-kundan-keri.toml",
+        "pendant-navratna.toml",
+        "plate-kundan-choker.toml",
+        "earring-jhumka-kundan.toml",
+        "tikka-half-round.toml",
     ] {
         let d = bundled(name);
         let face = build(&d).expect("builds");
         let booleans = build_by_booleans(&d).expect("builds");
         assert_eq!(face.report.construction, Construction::Face, "{name}");
         assert_eq!(booleans.report.construction, Construction::Booleans);
+        // The same stones, each where the booleans set it.
+        assert_eq!(face.stones.len(), booleans.stones.len(), "{name}");
+        for (f, b) in face.stones.iter().zip(&booleans.stones) {
+            assert!(f.centre.distance(b.centre) < 1e-9, "{name}");
+        }
         let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
         // Each within the weight tolerance on the plain band and the chordal
         // tolerance over the motifs' tops (their facets differ): 1e-3 between them.

@@ -33,6 +33,24 @@ impl Kernel {
         Ok(Self(m))
     }
 
+    /// The corners of this solid's bounding box.
+    pub(crate) fn box_corners(&self) -> Vec<glam::DVec3> {
+        let b = self.0.bounding_box();
+        let (lo, hi) = (
+            glam::DVec3::new(b.min.x, b.min.y, b.min.z),
+            glam::DVec3::new(b.max.x, b.max.y, b.max.z),
+        );
+        (0..8)
+            .map(|k| {
+                glam::DVec3::new(
+                    if k & 1 == 0 { lo.x } else { hi.x },
+                    if k & 2 == 0 { lo.y } else { hi.y },
+                    if k & 4 == 0 { lo.z } else { hi.z },
+                )
+            })
+            .collect()
+    }
+
     /// This solid's mesh.
     pub(crate) fn mesh(&self) -> Mesh {
         let gl: MeshGLP<f64, u32> = self.0.get_mesh_glp(-1);

@@ -1,6 +1,6 @@
 //! A body joined to a solid where it meets only one end of it — a loop on a jhumka's
-//! crown, a bail on a pendant's top edge, a stud's post on its back — by the kernel on
-//! that end alone. The solid is cut by a plane across it short of the body; the end is
+//! crown, a bail on a pendant's top edge, a stud's post on its back, a setting on a
+//! ring's top — or cut from it there (a stone's seat), by the kernel on that end alone. The solid is cut by a plane across it short of the body; the end is
 //! closed by a lid on the plane, unioned with the body, and its lid taken off again; the
 //! joined end goes back on the rest along the cut, vertex for vertex (the kernel keeps
 //! the vertices of facets it does not cut). The kernel's time goes with its operands'
@@ -33,30 +33,62 @@ const ON_MM: f64 = 1e-9;
 /// end's own): the caller unions the whole.
 pub(crate) fn union_at_end(mesh: &Mesh, body: &Mesh) -> Option<Mesh> {
     let planes = cutting_planes(mesh, body)?;
+    let body = Kernel::import(body, "the joined body").ok()?;
     planes
         .iter()
-        .find_map(|&plane| union_past(mesh, body, plane))
+        .find_map(|&plane| changed_past(mesh, (Some(&body), None), plane))
 }
 
-/// `mesh` ∪ `body` by the kernel on `mesh`'s end past `plane` alone.
-fn union_past(mesh: &Mesh, body: &Mesh, plane: Plane) -> Option<Mesh> {
-    let cut = Cut::of(mesh, plane);
+/// `mesh` ∪ `join` − `cut` (the settings joined, the stones' seats cut), as
+/// [`union_at_end`] joins: by the kernel on the end of `mesh` past a plane short of the
+/// two's bounding boxes alone (in one import of the end: cut apart, a kundan pendant's
+/// settings and seats had each met a plane leaving two pieces of the end). None where it
+/// cannot.
+pub(crate) fn changed_at_end(
+    mesh: &Mesh,
+    join: Option<&Kernel>,
+    cut: Option<&Kernel>,
+) -> Option<Mesh> {
+    let corners = Mesh {
+        vertices: join
+            .iter()
+            .chain(&cut)
+            .flat_map(|k| k.box_corners())
+            .collect(),
+        triangles: Vec::new(),
+    };
+    cutting_planes(mesh, &corners)?
+        .iter()
+        .find_map(|&plane| changed_past(mesh, (join, cut), plane))
+}
+
+/// `mesh` with `join` joined to its end past `plane` and `cut` cut from it, by the
+/// kernel on that end alone.
+fn changed_past(
+    mesh: &Mesh,
+    (join, cut): (Option<&Kernel>, Option<&Kernel>),
+    plane: Plane,
+) -> Option<Mesh> {
+    let mesh_cut = Cut::of(mesh, plane);
     let end = Mesh {
-        vertices: cut.vertices.clone(),
-        triangles: [cut.end.as_slice(), &cut.lid()?].concat(),
+        vertices: mesh_cut.vertices.clone(),
+        triangles: [mesh_cut.end.as_slice(), &mesh_cut.lid()?].concat(),
     }
     .compacted();
-    let joined = Kernel::import(&end, "the piece's end")
-        .ok()?
-        .union(&Kernel::import(body, "the joined body").ok()?)
-        .ok()?
-        .mesh();
+    let mut end = Kernel::import(&end, "the piece's end").ok()?;
+    if let Some(j) = join {
+        end = end.union(j).ok()?;
+    }
+    if let Some(c) = cut {
+        end = end.difference(c).ok()?;
+    }
+    let changed = end.mesh();
     // A pocket sealed under the body would be a second shell, as would a piece of the
-    // end the body does not meet: the whole is unioned then.
-    if crate::check::shell_bounds(&joined).len() != 1 {
+    // end the body does not meet (or one a cut parts from it): the whole is done then.
+    if crate::check::shell_bounds(&changed).len() != 1 {
         return None;
     }
-    cut.put_back(&joined)
+    mesh_cut.put_back(&changed)
 }
 
 /// A plane across a mesh: its unit normal (toward the body), where along it, and two
@@ -379,6 +411,59 @@ mod tests {
         let above = torus(DVec3::new(0.0, 0.0, 9.0), DVec3::X, 2.0, 0.5, tol);
         assert!(plane_short_of(&block, &above, DVec3::Z).is_none());
         assert!(union_at_end(&block, &above).is_none());
+    }
+
+    #[test]
+    fn a_setting_joined_and_its_seat_cut_at_the_end_are_the_whole_changed() {
+        // A collet standing on the block's top, sunk 0.5 mm, and a seat through it
+        // reaching 1 mm into the block: both past a plane under the seat alone.
+        let (block, _) = block_and_loop();
+        let collet = cuboid(DVec3::new(-1.5, -1.5, 3.5), DVec3::new(1.5, 1.5, 5.0));
+        let seat = cuboid(DVec3::new(-1.0, -1.0, 3.0), DVec3::new(1.0, 1.0, 6.0));
+        let (j, c) = (
+            Kernel::import(&collet, "collet").unwrap(),
+            Kernel::import(&seat, "seat").unwrap(),
+        );
+        let at_end = changed_at_end(&block, Some(&j), Some(&c)).expect("changed at the top");
+        let checks = crate::check::check(&at_end);
+        assert!(
+            checks.is_valid() && checks.shells == 1,
+            "{}",
+            checks.problems()
+        );
+        // 320 of block, the collet's 9 mm² × 1 mm above it, less the seat's 4 mm² ×
+        // (1 mm in the block + 1 mm in the collet).
+        let exact = 320.0 + 9.0 - 8.0;
+        assert!(
+            (at_end.volume() - exact).abs() < 1e-9,
+            "{}",
+            at_end.volume()
+        );
+        // The bottom, far from the cut, is the block's own two triangles.
+        let bottom = at_end
+            .triangles
+            .iter()
+            .filter(|t| t.iter().all(|&i| at_end.vertices[i as usize].z == 0.0))
+            .count();
+        assert_eq!(bottom, 2);
+        // A seat through the block's bottom: no plane across the axis is short of it
+        // with any of the block past; a tilted one is (a top corner of the block past
+        // it, the seat's bottom short of it), and the end's change is exact.
+        let through = cuboid(DVec3::new(-1.0, -1.0, -1.0), DVec3::new(1.0, 1.0, 6.0));
+        let t = Kernel::import(&through, "through").unwrap();
+        let through_all = changed_at_end(&block, Some(&j), Some(&t)).expect("tilted");
+        let checks = crate::check::check(&through_all);
+        assert!(
+            checks.is_valid() && checks.shells == 1,
+            "{}",
+            checks.problems()
+        );
+        let exact = 320.0 + 9.0 - 4.0 * 4.0 - 4.0 * 1.0;
+        assert!(
+            (through_all.volume() - exact).abs() < 1e-9,
+            "{}",
+            through_all.volume()
+        );
     }
 
     /// A block with a tower at one corner as tall as the loop's foot, and the loop.
