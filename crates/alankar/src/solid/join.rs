@@ -382,12 +382,7 @@ mod tests {
         // The block's own volume and the loop's part above its top, more than the block.
         assert!(a > 320.0 && a < 320.0 + ring.volume());
         // The bottom, far from the cut, is the block's own two triangles.
-        let bottom = at_end
-            .triangles
-            .iter()
-            .filter(|t| t.iter().all(|&i| at_end.vertices[i as usize].z == 0.0))
-            .count();
-        assert_eq!(bottom, 2);
+        assert_eq!(on_the_bottom(&at_end), 2);
     }
 
     #[test]
@@ -424,46 +419,40 @@ mod tests {
             Kernel::import(&collet, "collet").unwrap(),
             Kernel::import(&seat, "seat").unwrap(),
         );
-        let at_end = changed_at_end(&block, Some(&j), Some(&c)).expect("changed at the top");
-        let checks = crate::check::check(&at_end);
-        assert!(
-            checks.is_valid() && checks.shells == 1,
-            "{}",
-            checks.problems()
-        );
         // 320 of block, the collet's 9 mm² × 1 mm above it, less the seat's 4 mm² ×
         // (1 mm in the block + 1 mm in the collet).
-        let exact = 320.0 + 9.0 - 8.0;
-        assert!(
-            (at_end.volume() - exact).abs() < 1e-9,
-            "{}",
-            at_end.volume()
-        );
+        let at_end = changed_to(&block, (&j, &c), 320.0 + 9.0 - 8.0);
         // The bottom, far from the cut, is the block's own two triangles.
-        let bottom = at_end
-            .triangles
-            .iter()
-            .filter(|t| t.iter().all(|&i| at_end.vertices[i as usize].z == 0.0))
-            .count();
-        assert_eq!(bottom, 2);
+        assert_eq!(on_the_bottom(&at_end), 2);
         // A seat through the block's bottom: no plane across the axis is short of it
         // with any of the block past; a tilted one is (a top corner of the block past
         // it, the seat's bottom short of it), and the end's change is exact.
         let through = cuboid(DVec3::new(-1.0, -1.0, -1.0), DVec3::new(1.0, 1.0, 6.0));
         let t = Kernel::import(&through, "through").unwrap();
-        let through_all = changed_at_end(&block, Some(&j), Some(&t)).expect("tilted");
-        let checks = crate::check::check(&through_all);
+        changed_to(&block, (&j, &t), 320.0 + 9.0 - 4.0 * 4.0 - 4.0 * 1.0);
+    }
+
+    /// How many of `mesh`'s triangles lie on z = 0.
+    fn on_the_bottom(mesh: &Mesh) -> usize {
+        let on = |i: &u32| mesh.vertices[*i as usize].z == 0.0;
+        mesh.triangles.iter().filter(|t| t.iter().all(on)).count()
+    }
+
+    /// `block` ∪ `join` − `cut` changed at its end: one valid shell of `exact` mm³.
+    fn changed_to(block: &Mesh, (join, cut): (&Kernel, &Kernel), exact: f64) -> Mesh {
+        let m = changed_at_end(block, Some(join), Some(cut)).expect("changed at an end");
+        let checks = crate::check::check(&m);
         assert!(
             checks.is_valid() && checks.shells == 1,
             "{}",
             checks.problems()
         );
-        let exact = 320.0 + 9.0 - 4.0 * 4.0 - 4.0 * 1.0;
         assert!(
-            (through_all.volume() - exact).abs() < 1e-9,
-            "{}",
-            through_all.volume()
+            (m.volume() - exact).abs() < 1e-9,
+            "{} against {exact}",
+            m.volume()
         );
+        m
     }
 
     /// A block with a tower at one corner as tall as the loop's foot, and the loop.
