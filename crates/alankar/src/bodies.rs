@@ -489,6 +489,62 @@ fn sphere_steps(radius: f64, tol: Tolerance) -> (usize, usize) {
     )
 }
 
+/// How far apart two beads' rings on the face must keep, mm: nearer, their outlines
+/// would meet in the face's triangulation.
+const RING_GAP_MM: f64 = 0.01;
+
+/// The beads of `puts` that stand on the face itself ([`bead_on_face`]: each ring with
+/// its ball), and the elements left for the kernel: every other body, a bead that does
+/// not meet the face in a ring, and one whose ring comes within [`RING_GAP_MM`] of a ring
+/// kept before it (granulation crowded where a figure turns back on itself: the kernel
+/// joins that ball over its neighbour).
+pub(crate) fn beads_on_face(
+    puts: &[Put],
+    surface: &dyn Surface,
+    chart: SheetChart,
+    tol: Tolerance,
+) -> (Vec<(Vec<DVec2>, crate::solid::Ball)>, Vec<Put>) {
+    use rayon::prelude::*;
+    let balls: Vec<_> = puts
+        .par_iter()
+        .map(|put| match &put.element {
+            Element::Bead(b) => bead_on_face(b, put, surface, chart, tol),
+            _ => None,
+        })
+        .collect();
+    // The rings kept, by grid cell of their middles, each as a disc about its place.
+    let reach = |ring: &[DVec2], at: DVec2| ring.iter().map(|p| p.distance(at)).fold(0.0, f64::max);
+    let cell = balls
+        .iter()
+        .zip(puts)
+        .filter_map(|(b, put)| b.as_ref().map(|(ring, _)| 2.0 * reach(ring, put.at)))
+        .fold(0.0, f64::max)
+        + RING_GAP_MM;
+    let key = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut kept: crate::hash::HashMap<(i64, i64), Vec<(DVec2, f64)>> = Default::default();
+    let (mut on_face, mut rest) = (Vec::new(), Vec::new());
+    for (put, ball) in puts.iter().zip(balls) {
+        let Some((ring, ball)) = ball else {
+            rest.push(put.clone());
+            continue;
+        };
+        let r = reach(&ring, put.at);
+        let (i, j) = key(put.at);
+        let crowded = (i - 1..=i + 1)
+            .flat_map(|x| (j - 1..=j + 1).map(move |y| (x, y)))
+            .filter_map(|c| kept.get(&c))
+            .flatten()
+            .any(|&(q, rq)| q.distance(put.at) < r + rq + RING_GAP_MM);
+        if crowded {
+            rest.push(put.clone());
+        } else {
+            kept.entry((i, j)).or_default().push((put.at, r));
+            on_face.push((ring, ball));
+        }
+    }
+    (on_face, rest)
+}
+
 /// A bead to be built on the face itself (`solid::cap`): where its ball meets the face,
 /// as an outline on the sheet (counter-clockwise, as many points as its sphere has
 /// round), and the ball (the faceted sphere's, of the exact sphere's volume, as

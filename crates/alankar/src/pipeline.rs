@@ -7,8 +7,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
-use rayon::prelude::*;
-
 use crate::bodies::{self, Body};
 use crate::design::Design;
 use crate::finish::{self, Finished};
@@ -428,27 +426,13 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         regions.extend(group.shapes.into_iter().map(|shape| Region { shape, rise }));
     }
     let shapes = regions.len();
-    // Beads stand on the face itself; any other body is joined by the kernel.
-    let mut rest = Vec::new();
-    let balls: Vec<_> = laid
-        .others
-        .par_iter()
-        .map(|put| match &put.element {
-            crate::element::Element::Bead(b) => {
-                bodies::bead_on_face(b, put, &surface, chart, design.tolerance)
-            }
-            _ => None,
-        })
-        .collect();
-    for (put, ball) in laid.others.iter().zip(balls) {
-        match ball {
-            Some((ring, ball)) => regions.push(Region {
-                shape: vec![ring],
-                rise: Rise::Bead(ball),
-            }),
-            None => rest.push(put.clone()),
-        }
-    }
+    // Beads stand on the face itself, each clear of those before it; any other body is
+    // joined by the kernel.
+    let (beads, rest) = bodies::beads_on_face(&laid.others, &surface, chart, tol);
+    regions.extend(beads.into_iter().map(|(ring, ball)| Region {
+        shape: vec![ring],
+        rise: Rise::Bead(ball),
+    }));
     timings.union_2d_ms = ms(t);
     let (mesh, others) = match plain {
         Plain::Band(faces, others) => (

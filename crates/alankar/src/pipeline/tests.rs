@@ -116,6 +116,9 @@ fn a_relief_built_on_its_face_agrees_with_the_booleans() {
         "plate-kundan-choker.toml",
         "earring-jhumka-kundan.toml",
         "tikka-half-round.toml",
+        // Granulation crowded at a figure's tip, and filigree over openwork.
+        "pendant-granulation-scroll.toml",
+        "earring-jhumka-filigree.toml",
     ] {
         let d = bundled(name);
         let face = build(&d).expect("builds");
@@ -202,6 +205,46 @@ fn beads_built_on_a_plates_face_weigh_what_the_kernels_union_does() {
     );
     // One shell, the plate and its 40 beads one solid; its beads' tops 1.2 × 0.75 mm
     // over the face.
+    assert_eq!(face.report.checks.shells, 1);
+    assert_eq!(euler(&face.mesh), euler(&booleans.mesh));
+}
+
+#[test]
+fn crowded_beads_are_joined_by_the_kernel_over_those_on_the_face() {
+    // 1 mm beads 0.6 mm apart along a line on a flat plate: each ring (0.92 mm across)
+    // crosses the one before it, so every other bead stands on the face and those
+    // between are joined over them by the kernel; the solid is the booleans' own.
+    let d = crate::design::parse(
+        r#"
+        [piece]
+        kind = "plate"
+        width_mm = 20
+        height_mm = 8
+        thickness_mm = 1.0
+        bail_mm = 0
+        metal = "22k"
+
+        [[pattern]]
+        element = { bead = { diameter_mm = 1.0 } }
+        layout = "curve"
+        curve = { kind = "line", from_mm = [4, 4], to_mm = [16, 4] }
+        spacing_mm = 0.6
+        "#,
+        "crowded.toml",
+    )
+    .expect("a valid design");
+    let face = build(&d).expect("builds");
+    let booleans = build_by_booleans(&d).expect("builds");
+    assert_eq!(face.report.construction, Construction::Face);
+    let n = face.report.features.placed as f64;
+    assert!(n > 15.0, "{n} beads");
+    let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
+    assert!(((a - b) / b).abs() < 1e-3, "{a} against {b} mm³");
+    // More than the plate (its corners rounded) by less than n whole beads, and by
+    // more than the half of them apart would add above the face.
+    let plain = 20.0 * 8.0 * 1.0;
+    let bead = std::f64::consts::PI / 6.0;
+    assert!(a - plain < n * bead && a - plain > 0.25 * n * bead, "{a}");
     assert_eq!(face.report.checks.shells, 1);
     assert_eq!(euler(&face.mesh), euler(&booleans.mesh));
 }
