@@ -522,6 +522,18 @@ pub(crate) fn beads_on_face(
         + RING_GAP_MM;
     let key = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
     let mut kept: crate::hash::HashMap<(i64, i64), Vec<(DVec2, f64)>> = Default::default();
+    // A raised bead (a pyramid's top) rests on those under it: they are the kernel's
+    // too, as it joins them (a sphere the kernel joins over a ball built on the face
+    // met it in slivers that crossed).
+    let raised: Vec<(DVec2, f64)> = puts
+        .iter()
+        .filter_map(|put| match &put.element {
+            Element::Bead(b) if b.raised_mm > 0.0 => {
+                Some((put.at, 0.5 * b.diameter_mm * put.scale))
+            }
+            _ => None,
+        })
+        .collect();
     let (mut on_face, mut rest) = (Vec::new(), Vec::new());
     for (put, ball) in puts.iter().zip(balls) {
         let Some((ring, ball)) = ball else {
@@ -534,6 +546,7 @@ pub(crate) fn beads_on_face(
             .flat_map(|x| (j - 1..=j + 1).map(move |y| (x, y)))
             .filter_map(|c| kept.get(&c))
             .flatten()
+            .chain(&raised)
             .any(|&(q, rq)| q.distance(put.at) < r + rq + RING_GAP_MM);
         if crowded {
             rest.push(put.clone());

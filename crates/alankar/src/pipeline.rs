@@ -352,10 +352,11 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
         - laid.filled
 }
 
-/// Whether `laid` must be built by the kernel alone. A wire round a bangle or a ring is joined by it to the band it made: joined to the face-built band,
-/// the kernel's solid failed the check once simplified and the build ran twice (a 2-6
-/// bangle's ropes, 3.6 s against 1.6 s); on a plate or a bell the join holds, and is
-/// faster (180 against 390 ms).
+/// Whether `laid` must be built by the kernel alone: a wire round a bangle or a ring.
+/// Running all round, it can only be joined to the whole of the face-built band, which
+/// takes as long as the booleans' whole build (the 2-6 bangle's ropes and pyramids, 1.6
+/// s either way), and where that join failed the build would run twice; on a plate or a
+/// bell the face path is faster (a milgrain pendant's rope, 180 against 390 ms).
 fn by_kernel_only(design: &Design, laid: &sheet::Laid) -> bool {
     use crate::piece::Piece;
     let band = matches!(

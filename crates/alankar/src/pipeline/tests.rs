@@ -209,12 +209,9 @@ fn beads_built_on_a_plates_face_weigh_what_the_kernels_union_does() {
     assert_eq!(euler(&face.mesh), euler(&booleans.mesh));
 }
 
-#[test]
-fn crowded_beads_are_joined_by_the_kernel_over_those_on_the_face() {
-    // 1 mm beads 0.6 mm apart along a line on a flat plate: each ring (0.92 mm across)
-    // crosses the one before it, so every other bead stands on the face and those
-    // between are joined over them by the kernel; the solid is the booleans' own.
-    let d = crate::design::parse(
+/// A flat 20 × 8 × 1 mm plate with no loops, and `ornament` (patterns and clusters).
+fn on_a_flat_plate(ornament: &str) -> Design {
+    let text = format!(
         r#"
         [piece]
         kind = "plate"
@@ -223,30 +220,76 @@ fn crowded_beads_are_joined_by_the_kernel_over_those_on_the_face() {
         thickness_mm = 1.0
         bail_mm = 0
         metal = "22k"
+        {ornament}
+        "#
+    );
+    crate::design::parse(&text, "plate.toml").expect("a valid design")
+}
 
+/// `d` built on its face: the same one-shell solid as the booleans build (volume
+/// within 1e-3, the same Euler characteristic).
+fn agrees_on_face(d: &Design) -> Built {
+    let face = build(d).expect("builds");
+    let booleans = build_by_booleans(d).expect("builds");
+    assert_eq!(face.report.construction, Construction::Face);
+    let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
+    assert!(((a - b) / b).abs() < 1e-3, "{a} against {b} mm³");
+    assert_eq!(face.report.checks.shells, 1);
+    assert_eq!(euler(&face.mesh), euler(&booleans.mesh));
+    face
+}
+
+/// A granulation pyramid: three 0.9 mm beads, a fourth raised on them.
+pub(super) const PYRAMID: &str = r#"
+        [[cluster]]
+        name = "pyramid"
+        arrangement = "circular"
+        count = 3
+        radius_mm = 0.5
+        unit = { bead = { diameter_mm = 0.9 } }
+        centre = { bead = { diameter_mm = 0.9, raised_mm = 0.65 } }
+"#;
+
+#[test]
+fn crowded_beads_are_joined_by_the_kernel_over_those_on_the_face() {
+    // 1 mm beads 0.6 mm apart along a line on a flat plate: each ring (0.92 mm across)
+    // crosses the one before it, so every other bead stands on the face and those
+    // between are joined over them by the kernel; the solid is the booleans' own.
+    let face = agrees_on_face(&on_a_flat_plate(
+        r#"
         [[pattern]]
         element = { bead = { diameter_mm = 1.0 } }
         layout = "curve"
         curve = { kind = "line", from_mm = [4, 4], to_mm = [16, 4] }
         spacing_mm = 0.6
         "#,
-        "crowded.toml",
-    )
-    .expect("a valid design");
-    let face = build(&d).expect("builds");
-    let booleans = build_by_booleans(&d).expect("builds");
-    assert_eq!(face.report.construction, Construction::Face);
+    ));
     let n = face.report.features.placed as f64;
     assert!(n > 15.0, "{n} beads");
-    let (a, b) = (face.report.volume_mm3, booleans.report.volume_mm3);
-    assert!(((a - b) / b).abs() < 1e-3, "{a} against {b} mm³");
     // More than the plate (its corners rounded) by less than n whole beads, and by
     // more than the half of them apart would add above the face.
-    let plain = 20.0 * 8.0 * 1.0;
+    let a = face.report.volume_mm3 - 20.0 * 8.0 * 1.0;
     let bead = std::f64::consts::PI / 6.0;
-    assert!(a - plain < n * bead && a - plain > 0.25 * n * bead, "{a}");
-    assert_eq!(face.report.checks.shells, 1);
-    assert_eq!(euler(&face.mesh), euler(&booleans.mesh));
+    assert!(a < n * bead && a > 0.25 * n * bead, "{a}");
+}
+
+#[test]
+fn a_pyramid_s_beads_are_the_kernel_s_on_a_face_built_plate() {
+    // Granulation pyramids on a flat plate: the three under a raised bead are joined
+    // by the kernel with it, as spheres (a sphere joined over balls built on the face
+    // met them in slivers that crossed, and the build went to the booleans).
+    let face = agrees_on_face(&on_a_flat_plate(&format!(
+        "{PYRAMID}
+        [[pattern]]
+        cluster = \"pyramid\"
+        layout = \"grid\"
+        around = 4
+        across = 1
+        "
+    )));
+    // Each pyramid's top 0.9 + 0.65 mm over the face, less its seat.
+    let top = face.report.size_mm[2];
+    assert!(top > 1.0 + 0.65 + 0.45 && top < 1.0 + 0.65 + 0.9, "{top}");
 }
 
 #[test]

@@ -330,15 +330,8 @@ fn a_pyramid_s_top_bead_rests_on_the_three_as_one_solid() {
     let b = build(&design(&plate_text(
         12.0,
         12.0,
-        r#"
-        [[cluster]]
-        name = "pyramid"
-        arrangement = "circular"
-        count = 3
-        radius_mm = 0.5
-        unit = { bead = { diameter_mm = 0.9 } }
-        centre = { bead = { diameter_mm = 0.9, raised_mm = 0.65 } }
-
+        &format!(
+            r#"{}
         [[pattern]]
         cluster = "pyramid"
         layout = "circular"
@@ -346,6 +339,8 @@ fn a_pyramid_s_top_bead_rests_on_the_three_as_one_solid() {
         count = 1
         radius_mm = 0
         "#,
+            super::tests::PYRAMID
+        ),
     )))
     .expect("builds");
     assert!(
