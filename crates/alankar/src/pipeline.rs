@@ -218,7 +218,7 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
         timings.check_ms = ms(t);
         if let Some(d) = d.filter(|d| d.checks.is_valid()) {
             construction = Construction::Face;
-            stones = set_stones(&built.stones, design.shrinkage);
+            stones = set_stones(&built.bodies, design.shrinkage);
             features.merged = laid_outlines(&laid).saturating_sub(built.shapes);
             done = Some(d);
         }
@@ -470,23 +470,30 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
     Some(OnFace {
         mesh,
         others,
-        ornament: joined_metal(&rest).cloned().collect(),
-        seats: rest
-            .iter()
-            .filter(|b| b.joins == bodies::Joins::Cut)
-            .map(|b| b.mesh.clone())
-            .collect(),
-        stones: rest,
+        bodies: rest,
         shapes,
     })
 }
 
-/// The meshes of `bodies` joined to the metal once its cuts are made.
-fn joined_metal(bodies: &[Body]) -> impl Iterator<Item = &Mesh> {
+/// The meshes of `bodies` that meet the piece as `joins` says: joined to the metal once
+/// its cuts are made, or cut from it last.
+fn meeting(bodies: &[Body], joins: bodies::Joins) -> impl Iterator<Item = &Mesh> {
     bodies
         .iter()
-        .filter(|b| b.joins == bodies::Joins::Metal)
+        .filter(move |b| b.joins == joins)
         .map(|b| &b.mesh)
+}
+
+/// `meshes` as one solid of the kernel (`what` they are, for its messages), those apart
+/// put together without a boolean; `None` for none.
+fn as_one<'a>(
+    meshes: impl Iterator<Item = &'a Mesh>,
+    what: &str,
+) -> Result<Option<Kernel>, SolidError> {
+    let bodies = meshes
+        .map(|m| Kernel::import(m, what))
+        .collect::<Result<Vec<_>, _>>()?;
+    Kernel::union_all(bodies)
 }
 
 /// The relief made by the boolean kernel: each group unioned in 2D on the sheet,
@@ -561,17 +568,12 @@ fn by_booleans(
     // Beads and settings are joined once every cut is made, and stones' seats cut last,
     // through the piece and the settings alike.
     let mut joined = vec![solid];
-    for b in joined_metal(bodies) {
+    for b in meeting(bodies, bodies::Joins::Metal) {
         joined.push(Kernel::import(b, "a bead or a setting")?);
     }
     let mut solid =
         Kernel::union_all(joined)?.ok_or_else(|| SolidError::Internal("no solid".into()))?;
-    let seats = bodies
-        .iter()
-        .filter(|b| b.joins == bodies::Joins::Cut)
-        .map(|b| Kernel::import(&b.mesh, "a stone's seat"))
-        .collect::<Result<Vec<_>, _>>()?;
-    if let Some(c) = Kernel::union_all(seats)? {
+    if let Some(c) = as_one(meeting(bodies, bodies::Joins::Cut), "a stone's seat")? {
         solid = solid.difference(&c)?;
     }
     timings.boolean_ms = ms(t);

@@ -1,19 +1,17 @@
 //! The bodies a relief built on its face still needs (a bail, a post, the ornament's
 //! wires and settings) joined to it by the kernel, and the stones' seats cut from it.
 
-use super::{finish, solid, Body, Finished, Kernel, Mesh};
+use super::{as_one, finish, meeting, solid, Body, Finished, Kernel, Mesh};
+use crate::bodies::Joins;
 
 /// A piece's relief built on its face: the mesh, the bodies the kernel must still join
-/// to it (the piece's own: a pendant's bail, a stud's post; and the ornament's: a wire, a
-/// raised bead), and how many shapes the 2D unions left.
+/// to it (the piece's own: a pendant's bail, a stud's post), the bodies the ornament's
+/// elements made that the face could not take (a wire, a raised bead, a stone with its
+/// setting and seat), and how many shapes the 2D unions left.
 pub(super) struct OnFace {
     pub mesh: Mesh,
     pub others: Vec<Mesh>,
-    pub ornament: Vec<Mesh>,
-    /// Cut from the piece once every body is joined: the stones' seats.
-    pub seats: Vec<Mesh>,
-    /// The bodies the ornament's elements made (its stones among them).
-    pub stones: Vec<Body>,
+    pub bodies: Vec<Body>,
     pub shapes: usize,
 }
 
@@ -22,7 +20,8 @@ pub(super) struct OnFace {
 /// last, finished (its mesh taken where there are none); `None` where the kernel refuses
 /// them.
 pub(super) fn joined(built: &mut OnFace, shrinkage: f64) -> Option<Finished> {
-    if built.others.is_empty() && built.ornament.is_empty() && built.seats.is_empty() {
+    let meets = |joins| meeting(&built.bodies, joins).next().is_some();
+    if built.others.is_empty() && !meets(Joins::Metal) && !meets(Joins::Cut) {
         return Some(finish::finished(std::mem::take(&mut built.mesh), shrinkage));
     }
     let mesh = &built.mesh;
@@ -30,8 +29,8 @@ pub(super) fn joined(built: &mut OnFace, shrinkage: f64) -> Option<Finished> {
     // without a boolean): each change below imports the piece's end again, and the nine
     // wires on a tikka's face had taken nine of them, each of half the piece (the build
     // 240-290 ms, now 150).
-    let ornament = as_one(&built.ornament, "the ornament")?;
-    let seats = as_one(&built.seats, "a stone's seat")?;
+    let ornament = as_one(meeting(&built.bodies, Joins::Metal), "the ornament").ok()?;
+    let seats = as_one(meeting(&built.bodies, Joins::Cut), "a stone's seat").ok()?;
     // Each body by the kernel on the end of the piece it meets, the ornament's with its
     // seats; the whole where that cannot be, or its solid fails the check.
     let at_ends = built
@@ -72,15 +71,4 @@ pub(super) fn joined(built: &mut OnFace, shrinkage: f64) -> Option<Finished> {
         return Some(plain);
     }
     finish::finished_kernel(&solid, shrinkage).ok()
-}
-
-/// `meshes` as one solid of the kernel (`what` they are, for its messages); `None`
-/// inside for none, `None` outside where the kernel refuses them.
-fn as_one(meshes: &[Mesh], what: &str) -> Option<Option<Kernel>> {
-    let bodies = meshes
-        .iter()
-        .map(|o| Kernel::import(o, what))
-        .collect::<Result<Vec<_>, _>>()
-        .ok()?;
-    Kernel::union_all(bodies).ok()
 }
