@@ -13,6 +13,17 @@ pub struct Mesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
+/// The axis-aligned bounds of `points` as (min, max); `None` for none.
+pub(crate) fn bounds_of(points: &[DVec3]) -> Option<(DVec3, DVec3)> {
+    if points.is_empty() {
+        return None;
+    }
+    Some(points.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    ))
+}
+
 impl Mesh {
     /// The corner positions of triangle `t`.
     pub fn corners(&self, t: usize) -> [DVec3; 3] {
@@ -47,13 +58,7 @@ impl Mesh {
 
     /// Axis-aligned bounds as (min, max); `None` for an empty mesh.
     pub fn bounds(&self) -> Option<(DVec3, DVec3)> {
-        if self.vertices.is_empty() {
-            return None;
-        }
-        Some(self.vertices.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-        ))
+        bounds_of(&self.vertices)
     }
 
     /// The mesh with its triangles wound so its normals point out (positive volume): for

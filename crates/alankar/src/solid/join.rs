@@ -1,7 +1,8 @@
 //! A body joined to a solid where it meets only one end of it — a loop on a jhumka's
 //! crown, a bail on a pendant's top edge, a stud's post on its back, a setting on a
-//! ring's top — or cut from it there (a stone's seat), by the kernel on that end alone. The solid is cut by a plane across it short of the body; the end is
-//! closed by a lid on the plane, unioned with the body, and its lid taken off again; the
+//! ring's top — or cut from it there (a stone's seat), by the kernel on that end alone.
+//! The solid is cut by a plane across it short of the body; the end is closed by a lid
+//! on the plane, unioned with the body (or cut by it), and its lid taken off again; the
 //! joined end goes back on the rest along the cut, vertex for vertex (the kernel keeps
 //! the vertices of facets it does not cut). The kernel's time goes with its operands'
 //! size: a jhumka of 47,000 triangles took 50 ms to import; its crown, a few hundred.
@@ -32,7 +33,7 @@ const ON_MM: f64 = 1e-9;
 /// it cannot (no such plane, the kernel refuses, or its solid along the cut is not the
 /// end's own): the caller unions the whole.
 pub(crate) fn union_at_end(mesh: &Mesh, body: &Mesh) -> Option<Mesh> {
-    let planes = cutting_planes(mesh, body)?;
+    let planes = cutting_planes(mesh, &body.vertices)?;
     let body = Kernel::import(body, "the joined body").ok()?;
     planes
         .iter()
@@ -49,14 +50,11 @@ pub(crate) fn changed_at_end(
     join: Option<&Kernel>,
     cut: Option<&Kernel>,
 ) -> Option<Mesh> {
-    let corners = Mesh {
-        vertices: join
-            .iter()
-            .chain(&cut)
-            .flat_map(|k| k.box_corners())
-            .collect(),
-        triangles: Vec::new(),
-    };
+    let corners: Vec<DVec3> = join
+        .iter()
+        .chain(&cut)
+        .flat_map(|k| k.box_corners())
+        .collect();
     cutting_planes(mesh, &corners)?
         .iter()
         .find_map(|&plane| changed_past(mesh, (join, cut), plane))
@@ -117,15 +115,15 @@ impl Plane {
 /// each of the two other axes, degrees.
 const TILTS_DEG: [f64; 5] = [0.0, -20.0, 20.0, -40.0, 40.0];
 
-/// The planes to cut `mesh` by, each clear of `body` by [`CLEAR_MM`] and of every vertex
+/// The planes to cut `mesh` by, each clear of `body` (its points) by [`CLEAR_MM`] and of every vertex
 /// of `mesh` by [`OFF_MM`], with some of `mesh` past it: of the one across the axis from
 /// `mesh`'s middle to `body`'s and those tilted from it ([`TILTS_DEG`]), the one leaving
 /// the fewest of `mesh`'s vertices past it (the kernel's time goes with them: a crescent
 /// pendant's bail met 8,000 triangles past the plane across its axis), then the one
 /// across the axis if that is another. None where no plane has any of `mesh` past it.
-fn cutting_planes(mesh: &Mesh, body: &Mesh) -> Option<Vec<Plane>> {
+fn cutting_planes(mesh: &Mesh, body: &[DVec3]) -> Option<Vec<Plane>> {
     let (lo, hi) = mesh.bounds()?;
-    let (blo, bhi) = body.bounds()?;
+    let (blo, bhi) = crate::mesh::bounds_of(body)?;
     let toward = (blo + bhi - lo - hi) / 2.0;
     let a = toward.abs();
     let (axis, u, v) = if a.x >= a.y && a.x >= a.z {
@@ -171,15 +169,11 @@ fn cutting_planes(mesh: &Mesh, body: &Mesh) -> Option<Vec<Plane>> {
     })
 }
 
-/// Where along the unit normal `n` a plane clear of `body` by [`CLEAR_MM`] and of every
+/// Where along the unit normal `n` a plane clear of `body` (its points) by [`CLEAR_MM`] and of every
 /// vertex of `mesh` by [`OFF_MM`] lies, and how many of `mesh`'s vertices lie past it;
 /// None where none does, or all do.
-fn plane_short_of(mesh: &Mesh, body: &Mesh, n: DVec3) -> Option<(usize, f64)> {
-    let nearest = body
-        .vertices
-        .iter()
-        .map(|v| v.dot(n))
-        .fold(f64::INFINITY, f64::min);
+fn plane_short_of(mesh: &Mesh, body: &[DVec3], n: DVec3) -> Option<(usize, f64)> {
+    let nearest = body.iter().map(|v| v.dot(n)).fold(f64::INFINITY, f64::min);
     let along: Vec<f64> = mesh.vertices.iter().map(|v| v.dot(n)).collect();
     let mut at = nearest - CLEAR_MM;
     for _ in 0..64 {
@@ -391,7 +385,7 @@ mod tests {
         let (block, _) = block_and_loop();
         let tol = Tolerance::new(0.01).unwrap();
         let ring = torus(DVec3::new(0.0, 0.0, 4.1 + 2.5), DVec3::X, 2.0, 0.5, tol);
-        let (past, at) = plane_short_of(&block, &ring, DVec3::Z).unwrap();
+        let (past, at) = plane_short_of(&block, &ring.vertices, DVec3::Z).unwrap();
         assert_eq!(past, 4);
         let lowest = ring
             .vertices
@@ -404,7 +398,7 @@ mod tests {
         // past a tilted one, a corner the loop does not meet (two shells): the caller
         // unions the whole.
         let above = torus(DVec3::new(0.0, 0.0, 9.0), DVec3::X, 2.0, 0.5, tol);
-        assert!(plane_short_of(&block, &above, DVec3::Z).is_none());
+        assert!(plane_short_of(&block, &above.vertices, DVec3::Z).is_none());
         assert!(union_at_end(&block, &above).is_none());
     }
 
@@ -476,8 +470,8 @@ mod tests {
         let (mesh, ring) = block_with_a_tower();
         // Across the axis, the tower's top is past the plane with the block's; tilted,
         // the fewest of the mesh's corners are: not the tower's.
-        let (across, _) = plane_short_of(&mesh, &ring, DVec3::Z).unwrap();
-        let best = cutting_planes(&mesh, &ring).unwrap()[0];
+        let (across, _) = plane_short_of(&mesh, &ring.vertices, DVec3::Z).unwrap();
+        let best = cutting_planes(&mesh, &ring.vertices).unwrap()[0];
         let past = |p: &Plane| mesh.vertices.iter().filter(|v| v.dot(p.dir) > p.at).count();
         assert!(past(&best) < across, "{} of {across}", past(&best));
         assert!(best.dir.z < 1.0 && best.dir.z > 0.7, "{}", best.dir);
