@@ -497,7 +497,7 @@ const RING_GAP_MM: f64 = 0.01;
 /// its ball), and the elements left for the kernel: every other body, a bead that does
 /// not meet the face in a ring, and one whose ring comes within [`RING_GAP_MM`] of a ring
 /// kept before it (granulation crowded where a figure turns back on itself: the kernel
-/// joins that ball over its neighbour).
+/// joins that ball over its neighbour) or of a raised bead's disc (a pyramid's three).
 pub(crate) fn beads_on_face(
     puts: &[Put],
     surface: &dyn Surface,
@@ -505,48 +505,48 @@ pub(crate) fn beads_on_face(
     tol: Tolerance,
 ) -> (Vec<(Vec<DVec2>, crate::solid::Ball)>, Vec<Put>) {
     use rayon::prelude::*;
+    // Each bead's ring on the face with its ball and how far the ring reaches from its
+    // place.
+    let reach = |ring: &[DVec2], at: DVec2| ring.iter().map(|p| p.distance(at)).fold(0.0, f64::max);
     let balls: Vec<_> = puts
         .par_iter()
         .map(|put| match &put.element {
-            Element::Bead(b) => bead_on_face(b, put, surface, chart, tol),
+            Element::Bead(b) => bead_on_face(b, put, surface, chart, tol).map(|(ring, ball)| {
+                let r = reach(&ring, put.at);
+                (ring, ball, r)
+            }),
             _ => None,
         })
         .collect();
-    // The rings kept, by grid cell of their middles, each as a disc about its place.
-    let reach = |ring: &[DVec2], at: DVec2| ring.iter().map(|p| p.distance(at)).fold(0.0, f64::max);
-    let cell = balls
-        .iter()
-        .zip(puts)
-        .filter_map(|(b, put)| b.as_ref().map(|(ring, _)| 2.0 * reach(ring, put.at)))
-        .fold(0.0, f64::max)
-        + RING_GAP_MM;
-    let key = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
-    let mut kept: crate::hash::HashMap<(i64, i64), Vec<(DVec2, f64)>> = Default::default();
     // A raised bead (a pyramid's top) rests on those under it: they are the kernel's
     // too, as it joins them (a sphere the kernel joins over a ball built on the face
-    // met it in slivers that crossed).
-    let raised: Vec<(DVec2, f64)> = puts
-        .iter()
-        .filter_map(|put| match &put.element {
-            Element::Bead(b) if b.raised_mm > 0.0 => {
-                Some((put.at, 0.5 * b.diameter_mm * put.scale))
-            }
-            _ => None,
-        })
-        .collect();
+    // met it in slivers that crossed). Its disc about its place is kept from the
+    // start, as a ring on the face is once kept.
+    let raised = puts.iter().filter_map(|put| match &put.element {
+        Element::Bead(b) if b.raised_mm > 0.0 => Some((put.at, 0.5 * b.diameter_mm * put.scale)),
+        _ => None,
+    });
+    let raised: Vec<(DVec2, f64)> = raised.collect();
+    // The discs kept, by grid cell of their middles; a cell as wide as any two of them
+    // and the gap, so a disc near enough to cross another is in a cell next to its.
+    let widest = balls.iter().flatten().map(|b| b.2);
+    let cell = 2.0 * widest.chain(raised.iter().map(|d| d.1)).fold(0.0, f64::max) + RING_GAP_MM;
+    let key = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut kept: crate::hash::HashMap<(i64, i64), Vec<(DVec2, f64)>> = Default::default();
+    for &(at, r) in &raised {
+        kept.entry(key(at)).or_default().push((at, r));
+    }
     let (mut on_face, mut rest) = (Vec::new(), Vec::new());
     for (put, ball) in puts.iter().zip(balls) {
-        let Some((ring, ball)) = ball else {
+        let Some((ring, ball, r)) = ball else {
             rest.push(put.clone());
             continue;
         };
-        let r = reach(&ring, put.at);
         let (i, j) = key(put.at);
         let crowded = (i - 1..=i + 1)
             .flat_map(|x| (j - 1..=j + 1).map(move |y| (x, y)))
             .filter_map(|c| kept.get(&c))
             .flatten()
-            .chain(&raised)
             .any(|&(q, rq)| q.distance(put.at) < r + rq + RING_GAP_MM);
         if crowded {
             rest.push(put.clone());
