@@ -267,6 +267,14 @@ fn refused(pattern: &str) -> String {
 }
 
 /// A pattern's `element` (and keys) laid along the plate's middle, 4 mm to 26 mm.
+/// A pattern placing `cluster` once, its middle at `centre` (sheet mm).
+fn once(cluster: &str, centre: [f64; 2]) -> String {
+    format!(
+        "\n[[pattern]]\ncluster = \"{cluster}\"\nlayout = \"circular\"\ncentre_mm = [{}, {}]\ncount = 1\nradius_mm = 0\n",
+        centre[0], centre[1]
+    )
+}
+
 fn on_a_line(element: &str) -> String {
     format!("{element}\nlayout = \"curve\"\ncurve = {{ kind = \"line\", from_mm = [4, 7], to_mm = [26, 7] }}")
 }
@@ -330,17 +338,7 @@ fn a_pyramid_s_top_bead_rests_on_the_three_as_one_solid() {
     let b = build(&design(&plate_text(
         12.0,
         12.0,
-        &format!(
-            r#"{}
-        [[pattern]]
-        cluster = "pyramid"
-        layout = "circular"
-        centre_mm = [6, 6]
-        count = 1
-        radius_mm = 0
-        "#,
-            super::tests::PYRAMID
-        ),
+        &format!("{}{}", super::tests::PYRAMID, once("pyramid", [6.0, 6.0])),
     )))
     .expect("builds");
     assert!(
@@ -368,7 +366,7 @@ fn a_cluster_s_mirrored_column_mirrors_its_wire_figure() {
     let b = build(&design(&plate_text(
         20.0,
         12.0,
-        r#"
+        &(r#"
         [[cluster]]
         name = "pair"
         arrangement = "rectangular"
@@ -377,14 +375,9 @@ fn a_cluster_s_mirrored_column_mirrors_its_wire_figure() {
         pitch_mm = [4, 4]
         mirror_columns = true
         unit = { wire = { diameter_mm = 0.5, figure = { kind = "spiral", inner_mm = 0.2, outer_mm = 1.6, turns = 2 } } }
-
-        [[pattern]]
-        cluster = "pair"
-        layout = "circular"
-        centre_mm = [10, 6]
-        count = 1
-        radius_mm = 0
-        "#,
+        "#
+        .to_string()
+            + &once("pair", [10.0, 6.0])),
     )))
     .expect("builds");
     assert!(b.report.checks.is_valid() && b.report.checks.shells == 1);
