@@ -409,6 +409,31 @@ fn wire(
     w.sweep(&on_face, tol)
 }
 
+/// A wire at its place standing on the face ([`crate::solid::stand`]): its part above
+/// the face with the rim where it enters it; `None` for any other element, or a wire
+/// that does not meet the face in loops.
+pub(crate) fn wire_stand(
+    put: &Put,
+    surface: &dyn Surface,
+    chart: SheetChart,
+    tol: Tolerance,
+) -> Option<crate::solid::Stand> {
+    let Element::Wire(w) = &put.element else {
+        return None;
+    };
+    let to_sheet = wire_to_sheet(w, put, surface, chart);
+    let on_face = |q: DVec2| {
+        let uv = chart.to_uv(to_sheet(q));
+        (surface.point(uv), surface.normal(uv))
+    };
+    let (mesh, station) = w.sweep_stations(&on_face, tol);
+    let guess: Vec<DVec2> = station
+        .iter()
+        .map(|&i| to_sheet(w.line[i as usize]))
+        .collect();
+    crate::solid::stand(&mesh, &guess, surface, chart)
+}
+
 /// Where a point of wire `w`'s line at `put` lands on the sheet: as it is, for a wire
 /// along a whole curve; about the place, turned and sized as the layout put it (true size
 /// by the surface's stretch there), for a figure.

@@ -13,6 +13,7 @@ use crate::finish::{self, Finished};
 use crate::mesh::Mesh;
 pub use crate::report::Construction;
 use crate::report::{Report, Timings};
+use crate::layout::Put;
 use crate::sheet;
 pub use crate::solid::SolidError;
 use crate::solid::{self, extrude_parts, Kernel};
@@ -215,6 +216,7 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
         timings.relief_ms = ms(t) - timings.union_2d_ms;
         let t = Instant::now();
         let d = joined(&mut built, design.shrinkage);
+        eprintln!("TRACE joined {:?}", d.as_ref().map(|d| d.checks.problems()));
         timings.check_ms = ms(t);
         if let Some(d) = d.filter(|d| d.checks.is_valid()) {
             construction = Construction::Face;
@@ -357,14 +359,13 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
 /// takes as long as the booleans' whole build (the 2-6 bangle's ropes and pyramids, 1.6
 /// s either way), and where that join failed the build would run twice; on a plate or a
 /// bell the face path is faster (a milgrain pendant's rope, 180 against 390 ms).
-fn by_kernel_only(design: &Design, laid: &sheet::Laid) -> bool {
+fn by_kernel_only(design: &Design, puts: &[Put]) -> bool {
     use crate::piece::Piece;
     let band = matches!(
         design.piece,
         Piece::Bangle(_) | Piece::Ring(_) | Piece::ShapedBangle(_)
     );
-    band && laid
-        .others
+    band && puts
         .iter()
         .any(|p| matches!(p.element, crate::element::Element::Wire(_)))
 }
@@ -379,9 +380,6 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
     enum Plain<'a> {
         Band(Box<dyn solid::Faces>, Vec<Mesh>),
         Plate(&'a crate::piece::Pendant),
-    }
-    if by_kernel_only(design, laid) {
-        return None;
     }
     let plain = match &design.piece {
         Piece::Bangle(band) => Plain::Band(Box::new(band.face_band(design.tolerance)), Vec::new()),
@@ -434,10 +432,36 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         shape: vec![ring],
         rise: Rise::Bead(ball),
     }));
+    // A band's wires stand on its face, cut where they enter it.
+    let mut stands = Vec::new();
+    let rest = if matches!(plain, Plain::Band(..)) {
+        let mut left = Vec::new();
+        for put in rest {
+            let st = bodies::wire_stand(&put, &surface, chart, tol);
+            eprintln!("TRACE stand {:?}", st.as_ref().map(|s| (s.loops.len(), s.mesh.triangles.len())));
+            match st {
+                Some(stand) => {
+                    let k = stands.len() as u32;
+                    regions.extend(stand.loops.iter().map(|l| Region {
+                        shape: vec![l.clone()],
+                        rise: Rise::Stand(k),
+                    }));
+                    stands.push(stand);
+                }
+                None if by_kernel_only(design, std::slice::from_ref(&put)) => return None,
+                None => left.push(put),
+            }
+        }
+        left
+    } else {
+        rest
+    };
     timings.union_2d_ms = ms(t);
+    eprintln!("TRACE regions {}", regions.len());
+    let dbg = std::env::var("DBG").is_ok();
     let (mesh, others) = match plain {
         Plain::Band(faces, others) => (
-            solid::band_relief_from(faces.as_ref(), &surface, chart, &regions, seam)?,
+            solid::band_relief_from(faces.as_ref(), &surface, chart, &regions, seam, &stands)?,
             others,
         ),
         Plain::Plate(p) => {
@@ -460,6 +484,18 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             )
         }
     };
+    if dbg {
+        let c = crate::check::check(&mesh);
+        eprintln!("TRACE face mesh {} tris: {}", mesh.triangles.len(), c.problems());
+        for (a, b) in crate::check::clash::clashes(&mesh).into_iter().take(12) {
+            let cen = |t: u32| { let t = mesh.triangles[t as usize]; t.iter().map(|&v| mesh.vertices[v as usize]).sum::<glam::DVec3>() / 3.0 };
+            let (ca, cb) = (cen(a), cen(b));
+            let ext = |t: u32| { let t = mesh.triangles[t as usize]; let p = t.map(|v| mesh.vertices[v as usize]); (p[1]-p[0]).length().max((p[2]-p[0]).length()) };
+            for t in [a, b] { let tr = mesh.triangles[t as usize]; for v in tr { let p = mesh.vertices[v as usize]; eprintln!("TRACE   v{v} ang {:.5} z {:.5} r {:.6}", p.y.atan2(p.x), p.z, p.truncate().length()); } }
+            eprintln!("TRACE clash {a} {b} at {:.3} {:.3} {:.3} r {:.4} | {:.3} {:.3} {:.3} r {:.4} sizes {:.4} {:.4}", ca.x, ca.y, ca.z, ca.truncate().length(), cb.x, cb.y, cb.z, cb.truncate().length(), ext(a), ext(b));
+        }
+        let mut f = std::fs::File::create("/tmp/face.stl").unwrap(); crate::export::write_stl(&mut f, &mesh).ok();
+    }
     let rest = bodies::of(
         &rest,
         &surface,

@@ -334,6 +334,16 @@ impl Wire {
     /// `on_face` (a sheet point to its point and outward normal on the face), faceted to
     /// `tol`.
     pub(crate) fn sweep(&self, on_face: &dyn Fn(DVec2) -> (DVec3, DVec3), tol: Tolerance) -> Mesh {
+        self.sweep_stations(on_face, tol).0
+    }
+
+    /// [`Wire::sweep`], with the point of its line each vertex was made at (its index in
+    /// the line).
+    pub(crate) fn sweep_stations(
+        &self,
+        on_face: &dyn Fn(DVec2) -> (DVec3, DVec3),
+        tol: Tolerance,
+    ) -> (Mesh, Vec<u32>) {
         let around = self.around(tol);
         let closed = self.closes.is_some();
         let mut line = self.line.clone();
@@ -387,17 +397,20 @@ impl Wire {
         for k in 0..stations - usize::from(!closed) {
             tube(&mut mesh, ring(k), ring((k + 1) % stations), around);
         }
+        let mut station: Vec<u32> = (0..stations * around).map(|k| (k / around) as u32).collect();
         if !closed {
             let (first, last) = (frames[0], frames[stations - 1]);
             self.end(&mut mesh, first, -1.0, ring(0), around, tol);
+            station.resize(mesh.vertices.len(), 0);
             self.end(&mut mesh, last, 1.0, ring(stations - 1), around, tol);
+            station.resize(mesh.vertices.len(), stations as u32 - 1);
         }
         if mesh.volume() < 0.0 {
             for t in &mut mesh.triangles {
                 t.swap(1, 2);
             }
         }
-        mesh
+        (mesh, station)
     }
 
     /// A round end on the ring starting at `start` (its frame `frame`, the wire leaving

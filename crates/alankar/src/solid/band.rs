@@ -18,6 +18,7 @@ use glam::{DVec2, DVec3};
 
 use super::cap::{Ball, Caps};
 use super::draft::Drafted;
+use super::stand::{self, Stand};
 use super::relief::{sharp_angle, Lift, Shape};
 
 mod drafts;
@@ -125,6 +126,9 @@ pub(crate) enum Rise {
     Through,
     /// The face stops, and this ball rises from the outline (where it meets the face).
     Bead(Ball),
+    /// The face stops, and the stand of this index (a body's part above the face) is
+    /// set in along the outline, its rim.
+    Stand(u32),
     /// Raised (or sunk) `by` mm as [`Rise::By`], its walls sloping from the outline on
     /// the face to its top (or floor) `inset` mm in, the slope followed within `tol` mm
     /// in triangles no longer than `max_edge`.
@@ -168,7 +172,7 @@ pub(crate) fn band_relief(
     chart: SheetChart,
     regions: &[Region],
 ) -> Option<Mesh> {
-    band_relief_from(faces, surface, chart, regions, None)
+    band_relief_from(faces, surface, chart, regions, None, &[])
 }
 
 /// [`band_relief`] with the sheet cut at `seam` where one is given: the regions then lie
@@ -182,9 +186,14 @@ pub(crate) fn band_relief_from(
     chart: SheetChart,
     regions: &[Region],
     seam: Option<f64>,
+    stands: &[Stand],
 ) -> Option<Mesh> {
-    let grid = Grid::of(faces, chart, regions, seam)?;
-    let mut placed = grid.place(faces, regions)?;
+    let grid = Grid::of(faces, chart, regions, seam);
+    eprintln!("TRACE grid {}", grid.is_some());
+    let grid = grid?;
+    let placed = grid.place(faces, regions);
+    eprintln!("TRACE placed {}", placed.is_some());
+    let mut placed = placed?;
     if seam.is_some() && !grid.seam_matched(&placed) {
         return None;
     }
@@ -198,6 +207,7 @@ pub(crate) fn band_relief_from(
         || Sheet::triangulated(&grid.columns, &grid.face_rows, &on_face),
         || Sheet::triangulated(&grid.fine, &grid.bore_rows, &on_bore),
     );
+    eprintln!("TRACE sheets {} {}", outer.is_some(), bore.is_some());
     let (outer, bore) = (outer?, bore?);
 
     let mut mesh = Mesh::default();
@@ -254,11 +264,20 @@ pub(crate) fn band_relief_from(
         .map(|(i, p)| ((p.x.to_bits(), p.y.to_bits()), inner[i]))
         .collect();
     let mut caps = Caps::default();
+    let mut stood = vec![Vec::new(); stands.len()];
     for &(a, b, region) in &outer.walls {
         let (fa, fb) = (foot[a as usize], foot[b as usize]);
-        if let Rise::Bead(ball) = &placed[region as usize].rise {
-            caps.wall(&mut mesh, ball, region, (a, b), (fa, fb));
-            continue;
+        match placed[region as usize].rise {
+            Rise::Bead(ball) => {
+                caps.wall(&mut mesh, &ball, region, (a, b), (fa, fb));
+                continue;
+            }
+            Rise::Stand(k) => {
+                let (pa, pb) = (outer.points[a as usize], outer.points[b as usize]);
+                stood.get_mut(k as usize)?.push((pa, pb, fa, fb));
+                continue;
+            }
+            _ => {}
         }
         // A tapered region's slope is its wall.
         if slopes[region as usize].is_some() {
@@ -278,6 +297,21 @@ pub(crate) fn band_relief_from(
         };
         mesh.triangles.push([fa, fb, tb]);
         mesh.triangles.push([fa, tb, ta]);
+    }
+    let period = grid.x_end - grid.x0;
+    for (stand, walls) in stands.iter().zip(&stood) {
+        // Each loop moved by the whole turns [`Grid::place`] moved its region by.
+        // and onto a facet line a hair off it, as [`split`] moves it.
+        let shift = |p: DVec2, l: usize| {
+            let (lo, _) = crate::geom::bounds(&stand.loops[l]);
+            let p = p + DVec2::new(-((lo.x - grid.x0) / period).floor() * period, 0.0);
+            let rows = &grid.face_rows;
+            let y = if rows.len() > 2 { snap(rows, p.y) } else { p.y };
+            DVec2::new(snap(&grid.columns, p.x), y)
+        };
+        let r = stand::set_in(&mut mesh, stand, walls, &shift);
+        eprintln!("TRACE set_in {} walls {}", r.is_some(), walls.len());
+        r?;
     }
     if !faces.edges_meet() {
         edges(
@@ -637,7 +671,7 @@ pub(super) fn region_lift(
 ) -> Option<(Lift, f64)> {
     let h = match rise {
         Rise::By(h) | Rise::Drafted { by: h, .. } => h,
-        Rise::Through | Rise::Bead(_) => return None,
+        Rise::Through | Rise::Bead(_) | Rise::Stand(_) => return None,
     };
     let sharp = sharp_angle(surface, h.abs());
     Some((

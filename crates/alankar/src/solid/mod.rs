@@ -10,6 +10,7 @@ mod draft;
 mod join;
 mod plate;
 mod relief;
+mod stand;
 
 pub(crate) use band::{band_relief, band_relief_from, Band, Faces, Region, Rise};
 pub(crate) use boolean::Kernel;
@@ -17,6 +18,7 @@ pub(crate) use cap::Ball;
 pub(crate) use draft::triangulate_following;
 pub(crate) use join::{changed_at_end, union_at_end};
 pub(crate) use plate::{plate_relief, Plate};
+pub(crate) use stand::{stand, Stand};
 pub(crate) use relief::{
     extrude, extrude_parts, extrude_wrapped, has_sharp_tips, near_focus, triangulate, Body, Cdt,
 };

@@ -130,7 +130,7 @@ fn built_from(regions: &[Region], seam: f64) -> Mesh {
     let (b, band) = reference();
     let surface = b.surface();
     let chart = SheetChart::of(&surface);
-    let mesh = band_relief_from(&band, &surface, chart, regions, Some(seam))
+    let mesh = band_relief_from(&band, &surface, chart, regions, Some(seam), &[])
         .expect("builds on the face from the seam");
     let c = check(&mesh);
     assert!(c.is_valid(), "{}", c.problems());

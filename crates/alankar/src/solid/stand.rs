@@ -1,0 +1,270 @@
+//! A body standing on the face (a wire), joined to it with no boolean. Each of the
+//! body's vertices is found on the sheet with its height over the face; the body is cut
+//! where it enters the face (its triangles split where an edge crosses height 0), the
+//! part under the face dropped (it lies in the metal) and the part above kept. The cut's
+//! edges (the rim) close in loops on the sheet — a rope's islands where a strand dips
+//! under — and each loop is a region's outline, where the face stops; the face's own
+//! vertices along the outline take the rim's place, and a kept triangle on the rim is
+//! fanned to every vertex the face put between its two rim corners (where the outline
+//! crosses a facet line).
+
+use crate::hash::{HashMap, HashSet};
+
+use glam::{DVec2, DVec3};
+
+use crate::mesh::Mesh;
+use crate::surface::{SheetChart, Surface};
+
+/// How near the face a vertex may lie before it is taken to lie under it, mm: a cut
+/// there would make an edge too short for a file's coordinates to keep.
+const OFF_MM: f64 = 1e-4;
+
+/// A body's part above the face, to be set into it along its rim.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Stand {
+    /// The part above the face; its rim vertices among its vertices.
+    pub mesh: Mesh,
+    /// Each rim vertex's sheet point and the loop it is on.
+    pub rim: HashMap<u32, (DVec2, usize)>,
+    /// The rim's edges as the kept triangles run them.
+    pub edges: HashSet<(u32, u32)>,
+    /// The rim's loops on the sheet, counter-clockwise: the regions' outlines.
+    pub loops: Vec<Vec<DVec2>>,
+}
+
+/// Where `x` lies over the face: its sheet point and its height along the face's normal
+/// there, found from the sheet point `guess` near it (Gauss-Newton on the surface).
+fn over_face(x: DVec3, guess: DVec2, surface: &dyn Surface, chart: SheetChart) -> (DVec2, f64) {
+    let mut uv = chart.to_uv(guess);
+    for _ in 0..8 {
+        let (su, sv) = surface.partials(uv);
+        let r = x - surface.point(uv);
+        let (a, b, c) = (su.dot(su), su.dot(sv), sv.dot(sv));
+        let det = a * c - b * b;
+        if det.abs() < 1e-30 {
+            break;
+        }
+        let (ru, rv) = (su.dot(r), sv.dot(r));
+        let d = DVec2::new(c * ru - b * rv, a * rv - b * ru) / det;
+        uv += d;
+        if d.length_squared() < 1e-28 {
+            break;
+        }
+    }
+    let h = (x - surface.point(uv)).dot(surface.normal(uv));
+    (chart.to_sheet(uv), h)
+}
+
+/// `body`'s part above the face of `surface` (each vertex's sheet point found from
+/// `guess` of it), with its rim; `None` where nothing of it is under the face (it would
+/// not meet it), all of it is, or its rim does not close in simple loops.
+pub(crate) fn stand(
+    body: &Mesh,
+    guess: &[DVec2],
+    surface: &dyn Surface,
+    chart: SheetChart,
+) -> Option<Stand> {
+    let at: Vec<(DVec2, f64)> = body
+        .vertices
+        .iter()
+        .zip(guess)
+        .map(|(&x, &g)| {
+            let (s, h) = over_face(x, g, surface, chart);
+            (s, if h.abs() < OFF_MM { -OFF_MM } else { h })
+        })
+        .collect();
+    if at.len() != body.vertices.len() || at.iter().all(|a| a.1 > 0.0) {
+        return None;
+    }
+    let mut vertices = body.vertices.clone();
+    let mut rim: HashMap<u32, (DVec2, usize)> = HashMap::default();
+    let mut crossings: HashMap<(u32, u32), u32> = HashMap::default();
+    let mut crossing = |vertices: &mut Vec<DVec3>, a: u32, b: u32| -> u32 {
+        let edge = (a.min(b), a.max(b));
+        *crossings.entry(edge).or_insert_with(|| {
+            let ((sa, ha), (sb, hb)) = (at[edge.0 as usize], at[edge.1 as usize]);
+            let s = sa.lerp(sb, ha / (ha - hb));
+            vertices.push(surface.point(chart.to_uv(s)));
+            let i = vertices.len() as u32 - 1;
+            rim.insert(i, (s, usize::MAX));
+            i
+        })
+    };
+    let mut kept = Vec::new();
+    let mut edges: HashSet<(u32, u32)> = HashSet::default();
+    for t in &body.triangles {
+        let above = t.map(|i| at[i as usize].1 > 0.0);
+        let n = above.iter().filter(|&&p| p).count();
+        if n == 3 {
+            kept.push(*t);
+        } else if n > 0 {
+            // The corner alone on its side, and the two edges from it that cross.
+            let k = (0..3).find(|&k| above[k] == (n == 1)).unwrap_or(0);
+            let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+            let (ab, ac) = (
+                crossing(&mut vertices, a, b),
+                crossing(&mut vertices, a, c),
+            );
+            if n == 1 {
+                kept.push([a, ab, ac]);
+                edges.insert((ab, ac));
+            } else {
+                kept.extend([[ab, b, c], [ab, c, ac]]);
+                edges.insert((ac, ab));
+            }
+        }
+    }
+    if kept.is_empty() {
+        return None;
+    }
+    let loops = loops_of(&edges, &mut rim)?;
+    // Only the vertices the kept part uses, renumbered.
+    let mut index = vec![u32::MAX; vertices.len()];
+    let mut mesh = Mesh::default();
+    for t in &mut kept {
+        for v in t.iter_mut() {
+            if index[*v as usize] == u32::MAX {
+                index[*v as usize] = mesh.vertices.len() as u32;
+                mesh.vertices.push(vertices[*v as usize]);
+            }
+            *v = index[*v as usize];
+        }
+    }
+    mesh.triangles = kept;
+    let at = |v: u32| index[v as usize];
+    Some(Stand {
+        mesh,
+        rim: rim.into_iter().map(|(v, r)| (at(v), r)).collect(),
+        edges: edges.into_iter().map(|(a, b)| (at(a), at(b))).collect(),
+        loops,
+    })
+}
+
+/// The rim's `edges` chained into loops on the sheet, each counter-clockwise, every rim
+/// vertex marked with its loop in `rim`; `None` where a vertex starts or ends other
+/// than one edge.
+fn loops_of(
+    edges: &HashSet<(u32, u32)>,
+    rim: &mut HashMap<u32, (DVec2, usize)>,
+) -> Option<Vec<Vec<DVec2>>> {
+    let mut next: HashMap<u32, u32> = HashMap::default();
+    for &(a, b) in edges {
+        if next.insert(a, b).is_some() {
+            return None;
+        }
+    }
+    let mut loops = Vec::new();
+    let mut starts: Vec<u32> = next.keys().copied().collect();
+    starts.sort_unstable();
+    for start in starts {
+        if rim.get(&start)?.1 != usize::MAX {
+            continue;
+        }
+        let mut ring = Vec::new();
+        let mut v = start;
+        loop {
+            let r = rim.get_mut(&v)?;
+            if r.1 != usize::MAX {
+                return None;
+            }
+            r.1 = loops.len();
+            ring.push(r.0);
+            v = *next.get(&v)?;
+            if v == start {
+                break;
+            }
+        }
+        if ring.len() < 3 {
+            return None;
+        }
+        if crate::geom::signed_area(&ring) < 0.0 {
+            ring.reverse();
+        }
+        loops.push(ring);
+    }
+    Some(loops)
+}
+
+/// Sets `stand` into `mesh` along its rim: `walls` are its regions' outline edges as the
+/// face made them (sheet points from and to, and the face's vertices there), each rim
+/// point where `placed` puts it on the sheet with its loop (the face moves a region by
+/// whole turns, and a point a hair off a facet line onto it). `None` where a rim vertex is not one of the face's, or the face's outline does
+/// not run from one rim corner to the next.
+pub(crate) fn set_in(
+    mesh: &mut Mesh,
+    stand: &Stand,
+    walls: &[(DVec2, DVec2, u32, u32)],
+    placed: &dyn Fn(DVec2, usize) -> DVec2,
+) -> Option<()> {
+    let key = |p: DVec2| (p.x.to_bits(), p.y.to_bits());
+    let mut foot: HashMap<(u64, u64), u32> = HashMap::default();
+    let mut next: HashMap<(u64, u64), (DVec2, u32)> = HashMap::default();
+    for &(a, b, fa, fb) in walls {
+        foot.insert(key(a), fa);
+        foot.insert(key(b), fb);
+        next.insert(key(a), (b, fb));
+    }
+    let placed = |v: u32| -> Option<DVec2> {
+        let (s, l) = *stand.rim.get(&v)?;
+        Some(placed(s, l))
+    };
+    // The face's vertices from rim vertex `a` to `b` along the outline, both left out.
+    let between = |a: u32, b: u32| -> Option<Vec<u32>> {
+        let (from, to) = (placed(a)?, placed(b)?);
+        let walk = |from: DVec2, to: DVec2| -> Option<Vec<u32>> {
+            let mut out = Vec::new();
+            let mut p = from;
+            for _ in 0..256 {
+                let &(q, f) = next.get(&key(p))?;
+                if key(q) == key(to) {
+                    return Some(out);
+                }
+                out.push(f);
+                p = q;
+            }
+            None
+        };
+        // The outline runs one way round: the short way from one corner to the other
+        // is the edge's.
+        let back = walk(to, from).map(|mut v| {
+            v.reverse();
+            v
+        });
+        match (walk(from, to), back) {
+            (Some(a), Some(b)) => Some(if a.len() <= b.len() { a } else { b }),
+            (a, b) => a.or(b),
+        }
+    };
+    let mut index = Vec::with_capacity(stand.mesh.vertices.len());
+    for (v, &x) in stand.mesh.vertices.iter().enumerate() {
+        index.push(match stand.rim.get(&(v as u32)) {
+            Some(_) => *foot.get(&key(placed(v as u32)?))?,
+            None => {
+                mesh.vertices.push(x);
+                mesh.vertices.len() as u32 - 1
+            }
+        });
+    }
+    let (mut found, mut fanned) = (0, 0);
+    for t in &stand.mesh.triangles {
+        let on_rim = (0..3).find(|&k| stand.edges.contains(&(t[k], t[(k + 1) % 3])));
+        let Some(k) = on_rim else {
+            let nr = t.iter().filter(|v| stand.rim.contains_key(v)).count();
+            if nr >= 2 { eprintln!("TRACE unfanned with {nr} rim vertices: {:?} edges {:?}", t, (0..3).map(|k| (stand.edges.contains(&(t[k], t[(k+1)%3])), stand.edges.contains(&(t[(k+1)%3], t[k])))).collect::<Vec<_>>()); }
+            mesh.triangles.push(t.map(|v| index[v as usize]));
+            continue;
+        };
+        let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+        let mut run = vec![index[a as usize]];
+        let bt = between(a, b)?;
+        found += 1;
+        if !bt.is_empty() { fanned += 1; }
+        run.extend(bt);
+        run.push(index[b as usize]);
+        for w in run.windows(2) {
+            mesh.triangles.push([w[0], w[1], index[c as usize]]);
+        }
+    }
+    eprintln!("TRACE rim tris {found} fanned {fanned} edges {}", stand.edges.len());
+    Some(())
+}
