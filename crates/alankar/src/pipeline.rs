@@ -458,6 +458,7 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
     };
     timings.union_2d_ms = ms(t);
     eprintln!("TRACE regions {}", regions.len());
+    { let p = surface.point(chart.to_uv(glam::DVec2::new(3.0, 1.3))); eprintln!("TRACE surface r {:.6} z {:.4}", p.truncate().length(), p.z); }
     let dbg = std::env::var("DBG").is_ok();
     let (mesh, others) = match plain {
         Plain::Band(faces, others) => (

@@ -235,6 +235,7 @@ pub(crate) fn set_in(
             (a, b) => a.or(b),
         }
     };
+    eprintln!("TRACE set_in starts pushing at {}", mesh.vertices.len());
     let mut index = Vec::with_capacity(stand.mesh.vertices.len());
     for (v, &x) in stand.mesh.vertices.iter().enumerate() {
         index.push(match stand.rim.get(&(v as u32)) {
@@ -257,6 +258,12 @@ pub(crate) fn set_in(
         let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
         let mut run = vec![index[a as usize]];
         let bt = between(a, b)?;
+        if bt.is_empty() {
+            let (pa, pb) = (placed(a)?, placed(b)?);
+            if (pa.x - pb.x).abs() > 0.0 && std::env::var("DBG2").is_ok() {
+                eprintln!("TRACE empty chain {:.6},{:.6} -> {:.6},{:.6} feet {} {}", pa.x, pa.y, pb.x, pb.y, index[a as usize], index[b as usize]);
+            }
+        }
         found += 1;
         if !bt.is_empty() { fanned += 1; }
         run.extend(bt);
