@@ -409,15 +409,14 @@ fn wire(
     w.sweep(&on_face, tol)
 }
 
-/// A wire at its place standing on the face ([`crate::solid::stand`]): its part above
-/// the face with the rim where it enters it; `None` for any other element, or a wire
-/// that does not meet the face in loops.
-pub(crate) fn wire_stand(
+/// A wire at its place to stand on the face ([`crate::solid::stand`]): its sweep, with
+/// the sheet point of the station each vertex was made at; `None` for any other element.
+pub(crate) fn wire_standing(
     put: &Put,
     surface: &dyn Surface,
     chart: SheetChart,
     tol: Tolerance,
-) -> Option<crate::solid::Stand> {
+) -> Option<crate::solid::Standing> {
     let Element::Wire(w) = &put.element else {
         return None;
     };
@@ -426,12 +425,12 @@ pub(crate) fn wire_stand(
         let uv = chart.to_uv(to_sheet(q));
         (surface.point(uv), surface.normal(uv))
     };
-    let (mesh, station) = w.sweep_stations(&on_face, tol);
-    let guess: Vec<DVec2> = station
+    let (body, station) = w.sweep_stations(&on_face, tol);
+    let guess = station
         .iter()
         .map(|&i| to_sheet(w.line[i as usize]))
         .collect();
-    crate::solid::stand(&mesh, &guess, surface, chart)
+    Some(crate::solid::Standing { body, guess })
 }
 
 /// Where a point of wire `w`'s line at `put` lands on the sheet: as it is, for a wire

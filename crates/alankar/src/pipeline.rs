@@ -10,10 +10,10 @@ use std::time::Instant;
 use crate::bodies::{self, Body};
 use crate::design::Design;
 use crate::finish::{self, Finished};
+use crate::layout::Put;
 use crate::mesh::Mesh;
 pub use crate::report::Construction;
 use crate::report::{Report, Timings};
-use crate::layout::Put;
 use crate::sheet;
 pub use crate::solid::SolidError;
 use crate::solid::{self, extrude_parts, Kernel};
@@ -216,7 +216,6 @@ fn build_at(design: &Design, on_face: bool, cancel: &Cancel) -> Result<Built, Bu
         timings.relief_ms = ms(t) - timings.union_2d_ms;
         let t = Instant::now();
         let d = joined(&mut built, design.shrinkage);
-        eprintln!("TRACE joined {:?}", d.as_ref().map(|d| d.checks.problems()));
         timings.check_ms = ms(t);
         if let Some(d) = d.filter(|d| d.checks.is_valid()) {
             construction = Construction::Face;
@@ -354,11 +353,12 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
         - laid.filled
 }
 
-/// Whether `laid` must be built by the kernel alone: a wire round a bangle or a ring.
-/// Running all round, it can only be joined to the whole of the face-built band, which
-/// takes as long as the booleans' whole build (the 2-6 bangle's ropes and pyramids, 1.6
-/// s either way), and where that join failed the build would run twice; on a plate or a
-/// bell the face path is faster (a milgrain pendant's rope, 180 against 390 ms).
+/// Whether wires of `puts` the face could not take (see [`wires_standing`]) send the
+/// build to the kernel alone: a wire round a bangle or a ring. Running all round, it can
+/// only be joined to the whole of the face-built band, which takes as long as the
+/// booleans' whole build (the 2-6 bangle's ropes and pyramids, 1.6 s either way), and
+/// where that join failed the build would run twice; on a plate or a bell the face path
+/// is faster (a milgrain pendant's rope, 180 against 390 ms).
 fn by_kernel_only(design: &Design, puts: &[Put]) -> bool {
     use crate::piece::Piece;
     let band = matches!(
@@ -432,39 +432,27 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         shape: vec![ring],
         rise: Rise::Bead(ball),
     }));
-    // A band's wires stand on its face, cut where they enter it.
-    let mut stands = Vec::new();
-    let rest = if matches!(plain, Plain::Band(..)) {
-        let mut left = Vec::new();
-        for put in rest {
-            let st = bodies::wire_stand(&put, &surface, chart, tol);
-            eprintln!("TRACE stand {:?}", st.as_ref().map(|s| (s.loops.len(), s.mesh.triangles.len())));
-            match st {
-                Some(stand) => {
-                    let k = stands.len() as u32;
-                    regions.extend(stand.loops.iter().map(|l| Region {
-                        shape: vec![l.clone()],
-                        rise: Rise::Stand(k),
-                    }));
-                    stands.push(stand);
-                }
-                None if by_kernel_only(design, std::slice::from_ref(&put)) => return None,
-                None => left.push(put),
-            }
-        }
-        left
-    } else {
-        rest
-    };
     timings.union_2d_ms = ms(t);
-    eprintln!("TRACE regions {}", regions.len());
-    { let p = surface.point(chart.to_uv(glam::DVec2::new(3.0, 1.3))); eprintln!("TRACE surface r {:.6} z {:.4}", p.truncate().length(), p.z); }
-    let dbg = std::env::var("DBG").is_ok();
-    let (mesh, others) = match plain {
-        Plain::Band(faces, others) => (
-            solid::band_relief_from(faces.as_ref(), &surface, chart, &regions, seam, &stands)?,
-            others,
-        ),
+    let (mesh, others, rest) = match plain {
+        Plain::Band(faces, others) => {
+            // A band's wires stand on its face where they can (with no seam for them, a
+            // filigree bell's, the kernel's as any other body, but round a bangle or a
+            // ring all the booleans').
+            let (stood, stands, wires, mut rest) = wires_standing(rest, (&surface, chart), tol);
+            let all = [regions.as_slice(), &stood].concat();
+            let build = |regions: &[Region], stands: &[solid::Standing]| {
+                solid::band_relief_from(faces.as_ref(), &surface, chart, regions, seam, stands)
+            };
+            let mesh = match build(&all, &stands) {
+                Some(mesh) => mesh,
+                None if stands.is_empty() || by_kernel_only(design, &wires) => return None,
+                None => {
+                    rest.extend(wires);
+                    build(&regions, &[])?
+                }
+            };
+            (mesh, others, rest)
+        }
         Plain::Plate(p) => {
             let face = p.face(tol).ok()?;
             let (lo, hi) = p.bounds();
@@ -482,21 +470,10 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             (
                 solid::plate_relief(&plate, &surface, chart, &regions)?,
                 others,
+                rest,
             )
         }
     };
-    if dbg {
-        let c = crate::check::check(&mesh);
-        eprintln!("TRACE face mesh {} tris: {}", mesh.triangles.len(), c.problems());
-        for (a, b) in crate::check::clash::clashes(&mesh).into_iter().take(12) {
-            let cen = |t: u32| { let t = mesh.triangles[t as usize]; t.iter().map(|&v| mesh.vertices[v as usize]).sum::<glam::DVec3>() / 3.0 };
-            let (ca, cb) = (cen(a), cen(b));
-            let ext = |t: u32| { let t = mesh.triangles[t as usize]; let p = t.map(|v| mesh.vertices[v as usize]); (p[1]-p[0]).length().max((p[2]-p[0]).length()) };
-            for t in [a, b] { let tr = mesh.triangles[t as usize]; for v in tr { let p = mesh.vertices[v as usize]; eprintln!("TRACE   v{v} ang {:.5} z {:.5} r {:.6}", p.y.atan2(p.x), p.z, p.truncate().length()); } }
-            eprintln!("TRACE clash {a} {b} at {:.3} {:.3} {:.3} r {:.4} | {:.3} {:.3} {:.3} r {:.4} sizes {:.4} {:.4}", ca.x, ca.y, ca.z, ca.truncate().length(), cb.x, cb.y, cb.z, cb.truncate().length(), ext(a), ext(b));
-        }
-        let mut f = std::fs::File::create("/tmp/face.stl").unwrap(); crate::export::write_stl(&mut f, &mesh).ok();
-    }
     let rest = bodies::of(
         &rest,
         &surface,
@@ -510,6 +487,39 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         bodies: rest,
         shapes,
     })
+}
+
+/// The wires of `puts` to stand on a band's face ([`solid::stand`]): the regions their
+/// loops bound on the surface (the seam's gap found among them; the face cuts each wire
+/// again as its facets stand), their bodies, the wires those are of, and the elements
+/// left for the kernel (every other, and a wire that does not meet the face in loops).
+fn wires_standing(
+    puts: Vec<Put>,
+    (surface, chart): (&dyn Surface, SheetChart),
+    tol: crate::geom::Tolerance,
+) -> (Vec<Region>, Vec<solid::Standing>, Vec<Put>, Vec<Put>) {
+    let on_surface = |s: glam::DVec2| surface.point(chart.to_uv(s));
+    let (mut regions, mut stands, mut wires, mut left) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for put in puts {
+        let standing = bodies::wire_standing(&put, surface, chart, tol);
+        let stand = standing
+            .as_ref()
+            .and_then(|s| solid::stand(s, surface, chart, &on_surface));
+        match standing.zip(stand) {
+            Some((standing, stand)) => {
+                let k = stands.len() as u32;
+                regions.extend(stand.shapes.into_iter().map(|shape| Region {
+                    shape,
+                    rise: Rise::Stand(k),
+                }));
+                stands.push(standing);
+                wires.push(put);
+            }
+            None => left.push(put),
+        }
+    }
+    (regions, stands, wires, left)
 }
 
 /// The meshes of `bodies` that meet the piece as `joins` says: joined to the metal once

@@ -397,7 +397,9 @@ impl Wire {
         for k in 0..stations - usize::from(!closed) {
             tube(&mut mesh, ring(k), ring((k + 1) % stations), around);
         }
-        let mut station: Vec<u32> = (0..stations * around).map(|k| (k / around) as u32).collect();
+        let mut station: Vec<u32> = (0..stations * around)
+            .map(|k| (k / around) as u32)
+            .collect();
         if !closed {
             let (first, last) = (frames[0], frames[stations - 1]);
             self.end(&mut mesh, first, -1.0, ring(0), around, tol);

@@ -119,6 +119,8 @@ fn a_relief_built_on_its_face_agrees_with_the_booleans() {
         // Granulation crowded at a figure's tip, and filigree over openwork.
         "pendant-granulation-scroll.toml",
         "earring-jhumka-filigree.toml",
+        // Ropes standing on a bangle's face, the pyramids beside them the kernel's.
+        "bangle-rope-granulation.toml",
     ] {
         let d = bundled(name);
         let face = build(&d).expect("builds");
@@ -228,7 +230,7 @@ fn on_a_flat_plate(ornament: &str) -> Design {
 
 /// `d` built on its face: the same one-shell solid as the booleans build (volume
 /// within 1e-3, the same Euler characteristic).
-fn agrees_on_face(d: &Design) -> Built {
+pub(super) fn agrees_on_face(d: &Design) -> Built {
     let face = build(d).expect("builds");
     let booleans = build_by_booleans(d).expect("builds");
     assert_eq!(face.report.construction, Construction::Face);

@@ -194,6 +194,55 @@ fn a_wire_s_width_across_is_its_diameter_on_a_bangle_s_curved_face() {
     assert_eq!(b.report.features.wires, 1);
 }
 
+#[test]
+fn a_rope_round_a_bangle_stands_on_its_face_an_island_where_each_strand_dips() {
+    // One two-strand rope 1.2 mm thick at a 3.6 mm lay round the 2-6 bangle's lower
+    // edge: it meets the face only where a strand dips under (a strand's bottom is
+    // 0.1 mm under the face when it hangs straight down, 0.1 mm over it when the two lie
+    // side by side), so once a half-lay: round(length × 2 / 3.6) islands, the lay
+    // fitted to close on itself. Built with no boolean, the booleans' own solid.
+    let d = design(
+        r#"
+        [piece]
+        kind = "bangle"
+        size = "2-6"
+        width_mm = 12
+        thickness_mm = 1.6
+        metal = "22k"
+
+        [[pattern]]
+        element = { wire = { section = "rope", diameter_mm = 1.2, pitch_mm = 3.6 } }
+        layout = "curve"
+        curve = { kind = "border", edge = "lower", offset_mm = 1.0 }
+        "#,
+    );
+    let built = super::tests::agrees_on_face(&d);
+    assert_eq!(built.report.checks.shells, 1);
+    let laid = crate::sheet::lay_out(&d, d.tolerance).expect("lays out");
+    let surface = d.piece.surface();
+    let chart = crate::surface::SheetChart::of(&surface);
+    let put = &laid.others[0];
+    let crate::element::Element::Wire(w) = &put.element else {
+        panic!("a wire");
+    };
+    let standing = crate::bodies::wire_standing(put, &surface, chart, d.tolerance).unwrap();
+    let on_surface = |s: glam::DVec2| surface.point(chart.to_uv(s));
+    let stand = crate::solid::stand(&standing, &surface, chart, &on_surface).unwrap();
+    let islands = (w.length_mm() * 2.0 / 3.6).round() as usize;
+    assert!(islands > 100, "{islands}");
+    assert_eq!(stand.shapes.len(), islands);
+    // Each island one outline, no holes, every rim vertex on the face.
+    assert!(stand.shapes.iter().all(|s| s.len() == 1));
+    let face = on_surface(glam::DVec2::new(0.0, 1.0)).truncate().length();
+    for &v in stand.rim.keys() {
+        let r = stand.mesh.vertices[v as usize].truncate().length();
+        assert!(
+            (r - face).abs() < 1e-9,
+            "a rim vertex {r} mm from the axis, the face {face}"
+        );
+    }
+}
+
 /// The generalised winding number of `mesh` about `p`: 1 inside a closed outward solid, 0
 /// outside (each triangle's solid angle, Van Oosterom and Strackee).
 fn winding(mesh: &Mesh, p: DVec3) -> f64 {

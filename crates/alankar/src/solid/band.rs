@@ -18,8 +18,8 @@ use glam::{DVec2, DVec3};
 
 use super::cap::{Ball, Caps};
 use super::draft::Drafted;
-use super::stand::{self, Stand};
 use super::relief::{sharp_angle, Lift, Shape};
+use super::stand::{self, Stand, Standing};
 
 mod drafts;
 mod edges;
@@ -186,14 +186,43 @@ pub(crate) fn band_relief_from(
     chart: SheetChart,
     regions: &[Region],
     seam: Option<f64>,
-    stands: &[Stand],
+    standing: &[Standing],
 ) -> Option<Mesh> {
-    let grid = Grid::of(faces, chart, regions, seam);
-    eprintln!("TRACE grid {}", grid.is_some());
-    let grid = grid?;
-    let placed = grid.place(faces, regions);
-    eprintln!("TRACE placed {}", placed.is_some());
-    let mut placed = placed?;
+    let grid = Grid::of(faces, chart, regions, seam)?;
+    // The bodies standing on the face cut where they enter it as its facets stand, the
+    // columns now fixed (their loops on the surface found the seam's gap), their loops
+    // in place of those.
+    let face = |u: f64, row: usize| faces.face_corner(u, row);
+    let period = grid.x_end - grid.x0;
+    let on_facets = |p: DVec2| {
+        let x = p.x - ((p.x - grid.x0) / period).floor() * period;
+        Facets {
+            columns: &grid.columns,
+            rows: &grid.face_rows,
+            corner: &face,
+            chart,
+        }
+        .point(DVec2::new(x, p.y))
+    };
+    let stands: Vec<Stand> = standing
+        .iter()
+        .map(|s| stand::stand(s, surface, chart, &on_facets))
+        .collect::<Option<_>>()?;
+    let cut: Vec<Region>;
+    let regions = if stands.is_empty() {
+        regions
+    } else {
+        let others = regions.iter().filter(|r| !matches!(r.rise, Rise::Stand(_)));
+        let loops = stands.iter().enumerate().flat_map(|(k, s)| {
+            s.shapes.iter().map(move |shape| Region {
+                shape: shape.clone(),
+                rise: Rise::Stand(k as u32),
+            })
+        });
+        cut = others.cloned().chain(loops).collect();
+        &cut
+    };
+    let mut placed = grid.place(faces, regions)?;
     if seam.is_some() && !grid.seam_matched(&placed) {
         return None;
     }
@@ -207,11 +236,9 @@ pub(crate) fn band_relief_from(
         || Sheet::triangulated(&grid.columns, &grid.face_rows, &on_face),
         || Sheet::triangulated(&grid.fine, &grid.bore_rows, &on_bore),
     );
-    eprintln!("TRACE sheets {} {}", outer.is_some(), bore.is_some());
     let (outer, bore) = (outer?, bore?);
 
     let mut mesh = Mesh::default();
-    let face = |u: f64, row: usize| faces.face_corner(u, row);
     let bore_corner = |u: f64, row: usize| faces.bore_corner(u, row);
     let facets = |columns, rows, corner| Facets {
         columns,
@@ -298,20 +325,17 @@ pub(crate) fn band_relief_from(
         mesh.triangles.push([fa, fb, tb]);
         mesh.triangles.push([fa, tb, ta]);
     }
-    let period = grid.x_end - grid.x0;
     for (stand, walls) in stands.iter().zip(&stood) {
         // Each loop moved by the whole turns [`Grid::place`] moved its region by.
         // and onto a facet line a hair off it, as [`split`] moves it.
         let shift = |p: DVec2, l: usize| {
-            let (lo, _) = crate::geom::bounds(&stand.loops[l]);
+            let (lo, _) = crate::geom::bounds(&stand.shapes[stand.shape_of[l]][0]);
             let p = p + DVec2::new(-((lo.x - grid.x0) / period).floor() * period, 0.0);
             let rows = &grid.face_rows;
             let y = if rows.len() > 2 { snap(rows, p.y) } else { p.y };
             DVec2::new(snap(&grid.columns, p.x), y)
         };
-        let r = stand::set_in(&mut mesh, stand, walls, &shift);
-        eprintln!("TRACE set_in {} walls {}", r.is_some(), walls.len());
-        r?;
+        stand::set_in(&mut mesh, stand, walls, &shift)?;
     }
     if !faces.edges_meet() {
         edges(

@@ -18,10 +18,10 @@ pub(crate) use cap::Ball;
 pub(crate) use draft::triangulate_following;
 pub(crate) use join::{changed_at_end, union_at_end};
 pub(crate) use plate::{plate_relief, Plate};
-pub(crate) use stand::{stand, Stand};
 pub(crate) use relief::{
     extrude, extrude_parts, extrude_wrapped, has_sharp_tips, near_focus, triangulate, Body, Cdt,
 };
+pub(crate) use stand::{stand, Standing};
 
 /// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an
 /// internal failure, not the user's doing.

@@ -17,7 +17,21 @@ use crate::surface::{SheetChart, Surface};
 
 /// How near the face a vertex may lie before it is taken to lie under it, mm: a cut
 /// there would make an edge too short for a file's coordinates to keep.
-const OFF_MM: f64 = 1e-4;
+const OFF_MM: f64 = 1e-2;
+
+/// A body to stand on the face: its mesh, and a sheet point near each of its vertices
+/// to find it on the sheet from.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Standing {
+    /// The closed body.
+    pub body: Mesh,
+    /// A sheet point near each vertex.
+    pub guess: Vec<DVec2>,
+}
+
+/// The longest edge of a rim, mm: far longer than a wire's cut makes one (its steps are
+/// a fraction of its width), far shorter than a turn round a band.
+const LONGEST_RIM_MM: f64 = 5.0;
 
 /// A body's part above the face, to be set into it along its rim.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -28,13 +42,22 @@ pub(crate) struct Stand {
     pub rim: HashMap<u32, (DVec2, usize)>,
     /// The rim's edges as the kept triangles run them.
     pub edges: HashSet<(u32, u32)>,
-    /// The rim's loops on the sheet, counter-clockwise: the regions' outlines.
-    pub loops: Vec<Vec<DVec2>>,
+    /// The regions the rim's loops bound on the sheet (each an outline counter-clockwise
+    /// and its holes clockwise: a closed wire's ring), and each loop's region.
+    pub shapes: Vec<Vec<Vec<DVec2>>>,
+    /// Each loop's region in `shapes`.
+    pub shape_of: Vec<usize>,
 }
 
-/// Where `x` lies over the face: its sheet point and its height along the face's normal
-/// there, found from the sheet point `guess` near it (Gauss-Newton on the surface).
-fn over_face(x: DVec3, guess: DVec2, surface: &dyn Surface, chart: SheetChart) -> (DVec2, f64) {
+/// Where `x` lies over the face: its sheet point (found from the sheet point `guess` near
+/// it, by Gauss-Newton on the surface) and its height along the surface's normal there
+/// over `face`'s point (the face as built: its facets stand a few µm off the surface).
+fn over_face(
+    x: DVec3,
+    guess: DVec2,
+    (surface, chart): (&dyn Surface, SheetChart),
+    face: &dyn Fn(DVec2) -> DVec3,
+) -> (DVec2, f64) {
     let mut uv = chart.to_uv(guess);
     for _ in 0..8 {
         let (su, sv) = surface.partials(uv);
@@ -51,25 +74,26 @@ fn over_face(x: DVec3, guess: DVec2, surface: &dyn Surface, chart: SheetChart) -
             break;
         }
     }
-    let h = (x - surface.point(uv)).dot(surface.normal(uv));
-    (chart.to_sheet(uv), h)
+    let s = chart.to_sheet(uv);
+    ((s), (x - face(s)).dot(surface.normal(uv)))
 }
 
-/// `body`'s part above the face of `surface` (each vertex's sheet point found from
-/// `guess` of it), with its rim; `None` where nothing of it is under the face (it would
-/// not meet it), all of it is, or its rim does not close in simple loops.
+/// The part of `standing` above the face of `surface` whose point at a sheet point is
+/// `face`'s, with its rim; `None` where nothing of it is under the face (it would not
+/// meet it), or its rim does not close in simple loops.
 pub(crate) fn stand(
-    body: &Mesh,
-    guess: &[DVec2],
+    standing: &Standing,
     surface: &dyn Surface,
     chart: SheetChart,
+    face: &dyn Fn(DVec2) -> DVec3,
 ) -> Option<Stand> {
+    let body = &standing.body;
     let at: Vec<(DVec2, f64)> = body
         .vertices
         .iter()
-        .zip(guess)
+        .zip(&standing.guess)
         .map(|(&x, &g)| {
-            let (s, h) = over_face(x, g, surface, chart);
+            let (s, h) = over_face(x, g, (surface, chart), face);
             (s, if h.abs() < OFF_MM { -OFF_MM } else { h })
         })
         .collect();
@@ -84,7 +108,7 @@ pub(crate) fn stand(
         *crossings.entry(edge).or_insert_with(|| {
             let ((sa, ha), (sb, hb)) = (at[edge.0 as usize], at[edge.1 as usize]);
             let s = sa.lerp(sb, ha / (ha - hb));
-            vertices.push(surface.point(chart.to_uv(s)));
+            vertices.push(face(s));
             let i = vertices.len() as u32 - 1;
             rim.insert(i, (s, usize::MAX));
             i
@@ -101,10 +125,7 @@ pub(crate) fn stand(
             // The corner alone on its side, and the two edges from it that cross.
             let k = (0..3).find(|&k| above[k] == (n == 1)).unwrap_or(0);
             let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
-            let (ab, ac) = (
-                crossing(&mut vertices, a, b),
-                crossing(&mut vertices, a, c),
-            );
+            let (ab, ac) = (crossing(&mut vertices, a, b), crossing(&mut vertices, a, c));
             if n == 1 {
                 kept.push([a, ab, ac]);
                 edges.insert((ab, ac));
@@ -118,6 +139,7 @@ pub(crate) fn stand(
         return None;
     }
     let loops = loops_of(&edges, &mut rim)?;
+    let (shapes, shape_of) = shapes_of(loops);
     // Only the vertices the kept part uses, renumbered.
     let mut index = vec![u32::MAX; vertices.len()];
     let mut mesh = Mesh::default();
@@ -136,7 +158,8 @@ pub(crate) fn stand(
         mesh,
         rim: rim.into_iter().map(|(v, r)| (at(v), r)).collect(),
         edges: edges.into_iter().map(|(a, b)| (at(a), at(b))).collect(),
-        loops,
+        shapes,
+        shape_of,
     })
 }
 
@@ -174,7 +197,10 @@ fn loops_of(
                 break;
             }
         }
-        if ring.len() < 3 {
+        // A loop that runs all round a band comes back a turn along the sheet: no
+        // outline of a region (the booleans' to join).
+        let closes = |i: usize| ring[i].distance(ring[(i + 1) % ring.len()]) < LONGEST_RIM_MM;
+        if ring.len() < 3 || !(0..ring.len()).all(closes) {
             return None;
         }
         if crate::geom::signed_area(&ring) < 0.0 {
@@ -183,6 +209,52 @@ fn loops_of(
         loops.push(ring);
     }
     Some(loops)
+}
+
+/// The counter-clockwise `loops` as regions: a loop inside an odd number of others a
+/// hole (turned clockwise) of the smallest holding it, any other an outline; with each
+/// loop's region.
+fn shapes_of(loops: Vec<Vec<DVec2>>) -> (Vec<Vec<Vec<DVec2>>>, Vec<usize>) {
+    let bounds: Vec<_> = loops.iter().map(|l| crate::geom::bounds(l)).collect();
+    let area: Vec<f64> = loops.iter().map(|l| crate::geom::signed_area(l)).collect();
+    let holding = |i: usize| -> Vec<usize> {
+        let p = loops[i][0];
+        (0..loops.len())
+            .filter(|&j| {
+                let (lo, hi) = bounds[j];
+                j != i
+                    && p.cmpge(lo).all()
+                    && p.cmple(hi).all()
+                    && crate::geom::inside_loops(p, std::slice::from_ref(&loops[j]))
+            })
+            .collect()
+    };
+    let held: Vec<Vec<usize>> = (0..loops.len()).map(holding).collect();
+    let mut shape_of = vec![usize::MAX; loops.len()];
+    let mut shapes: Vec<Vec<Vec<DVec2>>> = Vec::new();
+    for (i, h) in held.iter().enumerate() {
+        if h.len() % 2 == 0 {
+            shape_of[i] = shapes.len();
+            shapes.push(vec![loops[i].clone()]);
+        }
+    }
+    for (i, h) in held.iter().enumerate() {
+        if h.len() % 2 == 1 {
+            let parent = h
+                .iter()
+                .copied()
+                .min_by(|&a, &b| area[a].total_cmp(&area[b]))
+                .unwrap_or(i);
+            let k = shape_of[parent];
+            let mut hole = loops[i].clone();
+            hole.reverse();
+            shape_of[i] = k;
+            if let Some(shape) = shapes.get_mut(k) {
+                shape.push(hole);
+            }
+        }
+    }
+    (shapes, shape_of)
 }
 
 /// Sets `stand` into `mesh` along its rim: `walls` are its regions' outline edges as the
@@ -235,7 +307,6 @@ pub(crate) fn set_in(
             (a, b) => a.or(b),
         }
     };
-    eprintln!("TRACE set_in starts pushing at {}", mesh.vertices.len());
     let mut index = Vec::with_capacity(stand.mesh.vertices.len());
     for (v, &x) in stand.mesh.vertices.iter().enumerate() {
         index.push(match stand.rim.get(&(v as u32)) {
@@ -246,32 +317,19 @@ pub(crate) fn set_in(
             }
         });
     }
-    let (mut found, mut fanned) = (0, 0);
     for t in &stand.mesh.triangles {
         let on_rim = (0..3).find(|&k| stand.edges.contains(&(t[k], t[(k + 1) % 3])));
         let Some(k) = on_rim else {
-            let nr = t.iter().filter(|v| stand.rim.contains_key(v)).count();
-            if nr >= 2 { eprintln!("TRACE unfanned with {nr} rim vertices: {:?} edges {:?}", t, (0..3).map(|k| (stand.edges.contains(&(t[k], t[(k+1)%3])), stand.edges.contains(&(t[(k+1)%3], t[k])))).collect::<Vec<_>>()); }
             mesh.triangles.push(t.map(|v| index[v as usize]));
             continue;
         };
         let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
         let mut run = vec![index[a as usize]];
-        let bt = between(a, b)?;
-        if bt.is_empty() {
-            let (pa, pb) = (placed(a)?, placed(b)?);
-            if (pa.x - pb.x).abs() > 0.0 && std::env::var("DBG2").is_ok() {
-                eprintln!("TRACE empty chain {:.6},{:.6} -> {:.6},{:.6} feet {} {}", pa.x, pa.y, pb.x, pb.y, index[a as usize], index[b as usize]);
-            }
-        }
-        found += 1;
-        if !bt.is_empty() { fanned += 1; }
-        run.extend(bt);
+        run.extend(between(a, b)?);
         run.push(index[b as usize]);
         for w in run.windows(2) {
             mesh.triangles.push([w[0], w[1], index[c as usize]]);
         }
     }
-    eprintln!("TRACE rim tris {found} fanned {fanned} edges {}", stand.edges.len());
     Some(())
 }
