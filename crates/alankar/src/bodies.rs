@@ -409,6 +409,19 @@ fn wire(
     w.sweep(&on_face, tol)
 }
 
+/// The ball of bead `put` (of a [`Element::Bead`]; an empty mesh for any other).
+pub(crate) fn bead_mesh(
+    put: &Put,
+    surface: &dyn Surface,
+    chart: SheetChart,
+    tol: Tolerance,
+) -> Mesh {
+    match &put.element {
+        Element::Bead(b) => bead(b, put, surface, chart, tol),
+        _ => Mesh::default(),
+    }
+}
+
 /// A wire at its place to stand on the face ([`crate::solid::stand`]): its sweep, with
 /// the sheet point of the station each vertex was made at; `None` for any other element.
 pub(crate) fn wire_standing(

@@ -20,6 +20,7 @@ pub(crate) use join::{changed_at_end, union_at_end};
 pub(crate) use plate::{plate_relief, Plate};
 pub(crate) use relief::{
     extrude, extrude_parts, extrude_wrapped, has_sharp_tips, near_focus, triangulate, Body, Cdt,
+    Shape,
 };
 pub(crate) use stand::{stand, Standing};
 
