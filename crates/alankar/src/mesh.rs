@@ -138,6 +138,48 @@ impl Mesh {
     }
 }
 
+/// `meshes` in groups by index: two in one group where their bounding boxes meet, or
+/// where each meets one of a chain between them.
+pub(crate) fn touching(meshes: &[Mesh]) -> Vec<Vec<usize>> {
+    let boxes: Vec<Option<(DVec3, DVec3)>> = meshes.iter().map(|m| m.bounds()).collect();
+    let mut root: Vec<usize> = (0..meshes.len()).collect();
+    fn find(root: &mut [usize], mut i: usize) -> usize {
+        while root[i] != i {
+            root[i] = root[root[i]];
+            i = root[i];
+        }
+        i
+    }
+    // Swept along x: only those whose x-spans meet are compared.
+    let low_x = |i: usize| boxes[i].map_or(f64::INFINITY, |b| b.0.x);
+    let mut order: Vec<usize> = (0..meshes.len()).collect();
+    order.sort_by(|&a, &b| low_x(a).total_cmp(&low_x(b)));
+    for (k, &i) in order.iter().enumerate() {
+        let Some((lo, hi)) = boxes[i] else { continue };
+        for &j in &order[k + 1..] {
+            let Some((lj, hj)) = boxes[j] else { break };
+            if lj.x > hi.x {
+                break;
+            }
+            if lo.cmple(hj).all() && lj.cmple(hi).all() {
+                let (a, b) = (find(&mut root, i), find(&mut root, j));
+                root[a] = b;
+            }
+        }
+    }
+    let mut at: HashMap<usize, usize> = HashMap::default();
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for i in 0..meshes.len() {
+        let r = find(&mut root, i);
+        let g = *at.entry(r).or_insert_with(|| {
+            groups.push(Vec::new());
+            groups.len() - 1
+        });
+        groups[g].push(i);
+    }
+    groups
+}
+
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
@@ -182,46 +224,4 @@ pub(crate) mod tests {
         assert!((two.volume() - 7.0).abs() < 1e-12);
         assert_eq!(two.as_written().vertices.len(), 16);
     }
-}
-
-/// `meshes` in groups by index: two in one group where their bounding boxes meet, or
-/// where each meets one of a chain between them.
-pub(crate) fn touching(meshes: &[Mesh]) -> Vec<Vec<usize>> {
-    let boxes: Vec<Option<(DVec3, DVec3)>> = meshes.iter().map(|m| m.bounds()).collect();
-    let mut root: Vec<usize> = (0..meshes.len()).collect();
-    fn find(root: &mut [usize], mut i: usize) -> usize {
-        while root[i] != i {
-            root[i] = root[root[i]];
-            i = root[i];
-        }
-        i
-    }
-    // Swept along x: only those whose x-spans meet are compared.
-    let low_x = |i: usize| boxes[i].map_or(f64::INFINITY, |b| b.0.x);
-    let mut order: Vec<usize> = (0..meshes.len()).collect();
-    order.sort_by(|&a, &b| low_x(a).total_cmp(&low_x(b)));
-    for (k, &i) in order.iter().enumerate() {
-        let Some((lo, hi)) = boxes[i] else { continue };
-        for &j in &order[k + 1..] {
-            let Some((lj, hj)) = boxes[j] else { break };
-            if lj.x > hi.x {
-                break;
-            }
-            if lo.cmple(hj).all() && lj.cmple(hi).all() {
-                let (a, b) = (find(&mut root, i), find(&mut root, j));
-                root[a] = b;
-            }
-        }
-    }
-    let mut at: HashMap<usize, usize> = HashMap::default();
-    let mut groups: Vec<Vec<usize>> = Vec::new();
-    for i in 0..meshes.len() {
-        let r = find(&mut root, i);
-        let g = *at.entry(r).or_insert_with(|| {
-            groups.push(Vec::new());
-            groups.len() - 1
-        });
-        groups[g].push(i);
-    }
-    groups
 }

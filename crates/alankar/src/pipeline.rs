@@ -435,38 +435,8 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
     timings.union_2d_ms = ms(t);
     let (mesh, others, rest) = match plain {
         Plain::Band(faces, others) => {
-            // A band's wires stand on its face where they can (with no seam for them, a
-            // filigree bell's, the kernel's as any other body, but round a bangle or a
-            // ring all the booleans').
-            let (mut stood, mut stands, mut taken, rest) =
-                wires_standing(rest, (&surface, chart), tol);
-            let (beads, mut rest) = beads_standing(rest, (&surface, chart), tol);
-            for ((standing, shapes), puts) in beads {
-                let k = stands.len() as u32;
-                stood.extend(shapes.into_iter().map(|shape| Region {
-                    shape,
-                    rise: Rise::Stand(k),
-                }));
-                stands.push(standing);
-                taken.extend(puts);
-            }
-            let wires: Vec<Put> = taken
-                .iter()
-                .filter(|p| matches!(p.element, crate::element::Element::Wire(_)))
-                .cloned()
-                .collect();
-            let all = [regions.as_slice(), &stood].concat();
-            let build = |regions: &[Region], stands: &[solid::Standing]| {
-                solid::band_relief_from(faces.as_ref(), &surface, chart, regions, seam, stands)
-            };
-            let mesh = match build(&all, &stands) {
-                Some(mesh) => mesh,
-                None if stands.is_empty() || by_kernel_only(design, &wires) => return None,
-                None => {
-                    rest.extend(taken);
-                    build(&regions, &[])?
-                }
-            };
+            let on = (&surface as &dyn Surface, chart);
+            let (mesh, rest) = standing::band(design, faces.as_ref(), on, &regions, rest, seam)?;
             (mesh, others, rest)
         }
         Plain::Plate(p) => {
@@ -503,91 +473,6 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
         bodies: rest,
         shapes,
     })
-}
-
-/// The wires of `puts` to stand on a band's face ([`solid::stand`]): the regions their
-/// loops bound on the surface (the seam's gap found among them; the face cuts each wire
-/// again as its facets stand), their bodies, the wires those are of, and the elements
-/// left for the kernel (every other, and a wire that does not meet the face in loops).
-fn wires_standing(
-    puts: Vec<Put>,
-    (surface, chart): (&dyn Surface, SheetChart),
-    tol: crate::geom::Tolerance,
-) -> (Vec<Region>, Vec<solid::Standing>, Vec<Put>, Vec<Put>) {
-    let on_surface = |s: glam::DVec2| surface.point(chart.to_uv(s));
-    let (mut regions, mut stands, mut wires, mut left) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for put in puts {
-        let standing = bodies::wire_standing(&put, surface, chart, tol);
-        let stand = standing
-            .as_ref()
-            .and_then(|s| solid::stand(s, surface, chart, &on_surface));
-        match standing.zip(stand) {
-            Some((standing, stand)) => {
-                let k = stands.len() as u32;
-                regions.extend(stand.shapes.into_iter().map(|shape| Region {
-                    shape,
-                    rise: Rise::Stand(k),
-                }));
-                stands.push(standing);
-                wires.push(put);
-            }
-            None => left.push(put),
-        }
-    }
-    (regions, stands, wires, left)
-}
-
-/// The kernel's beads of `puts` (a granulation pyramid's, crowded granulation's) to
-/// stand on a band's face: those whose boxes meet made one solid by the kernel (a
-/// pyramid's four), each standing where it dips into the face ([`solid::stand`]) with the
-/// regions its loops bound there and the beads it is of; with the elements left (every
-/// other, and beads that do not reach the face).
-#[allow(clippy::type_complexity)]
-fn beads_standing(
-    puts: Vec<Put>,
-    (surface, chart): (&dyn Surface, SheetChart),
-    tol: crate::geom::Tolerance,
-) -> (
-    Vec<((solid::Standing, Vec<solid::Shape>), Vec<Put>)>,
-    Vec<Put>,
-) {
-    let on_surface = |s: glam::DVec2| surface.point(chart.to_uv(s));
-    let (beads, mut left): (Vec<Put>, Vec<Put>) = puts
-        .into_iter()
-        .partition(|p| matches!(p.element, crate::element::Element::Bead(_)));
-    let meshes: Vec<Mesh> = beads
-        .iter()
-        .map(|p| bodies::bead_mesh(p, surface, chart, tol))
-        .collect();
-    let mut out = Vec::new();
-    for group in crate::mesh::touching(&meshes) {
-        let one = if group.len() == 1 {
-            Some(meshes[group[0]].clone())
-        } else {
-            let parts: Option<Vec<Kernel>> = group
-                .iter()
-                .map(|&i| Kernel::import(&meshes[i], "a bead").ok())
-                .collect();
-            parts
-                .and_then(|p| Kernel::union_all(p).ok().flatten())
-                .map(|k| k.mesh())
-        };
-        let at = beads[group[0]].at;
-        let standing = one.map(|body| solid::Standing {
-            guess: vec![at; body.vertices.len()],
-            body,
-        });
-        let stand = standing
-            .as_ref()
-            .and_then(|s| solid::stand(s, surface, chart, &on_surface));
-        let puts = group.iter().map(|&i| beads[i].clone()).collect::<Vec<_>>();
-        match standing.zip(stand) {
-            Some((standing, stand)) => out.push(((standing, stand.shapes), puts)),
-            None => left.extend(puts),
-        }
-    }
-    (out, left)
 }
 
 /// The meshes of `bodies` that meet the piece as `joins` says: joined to the metal once
@@ -820,3 +705,5 @@ use stones::{set_stones, with_stones};
 mod tests;
 #[cfg(test)]
 mod wire_tests;
+
+mod standing;

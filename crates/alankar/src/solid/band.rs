@@ -189,39 +189,10 @@ pub(crate) fn band_relief_from(
     standing: &[Standing],
 ) -> Option<Mesh> {
     let grid = Grid::of(faces, chart, regions, seam)?;
-    // The bodies standing on the face cut where they enter it as its facets stand, the
-    // columns now fixed (their loops on the surface found the seam's gap), their loops
-    // in place of those.
     let face = |u: f64, row: usize| faces.face_corner(u, row);
-    let period = grid.x_end - grid.x0;
-    let on_facets = |p: DVec2| {
-        let x = p.x - ((p.x - grid.x0) / period).floor() * period;
-        Facets {
-            columns: &grid.columns,
-            rows: &grid.face_rows,
-            corner: &face,
-            chart,
-        }
-        .point(DVec2::new(x, p.y))
-    };
-    let stands: Vec<Stand> = standing
-        .iter()
-        .map(|s| stand::stand(s, surface, chart, &on_facets))
-        .collect::<Option<_>>()?;
-    let cut: Vec<Region>;
-    let regions = if stands.is_empty() {
-        regions
-    } else {
-        let others = regions.iter().filter(|r| !matches!(r.rise, Rise::Stand(_)));
-        let loops = stands.iter().enumerate().flat_map(|(k, s)| {
-            s.shapes.iter().map(move |shape| Region {
-                shape: shape.clone(),
-                rise: Rise::Stand(k as u32),
-            })
-        });
-        cut = others.cloned().chain(loops).collect();
-        &cut
-    };
+    let stands = grid.stands(standing, (surface, chart), &face)?;
+    let cut = (!stands.is_empty()).then(|| stand::with_stands(regions, &stands));
+    let regions = cut.as_deref().unwrap_or(regions);
     let mut placed = grid.place(faces, regions)?;
     if seam.is_some() && !grid.seam_matched(&placed) {
         return None;
@@ -258,20 +229,10 @@ pub(crate) fn band_relief_from(
     }
     let mut raised = Raised::of(&placed, surface, chart, &outer, (&foot, foot_base));
     raised.face(&mut mesh, &slopes)?;
-    // Each tapered region's own triangulation, set into the face along its outline.
     if slopes.iter().any(Option::is_some) {
-        let on_face: HashMap<(u64, u64), u32> = outer
-            .points
-            .iter()
-            .zip(&foot)
-            .map(|(p, &v)| ((p.x.to_bits(), p.y.to_bits()), v))
-            .collect();
         let facet = |p: DVec2| facets(&grid.columns, &grid.face_rows, &face).point(p);
-        for (d, lift) in slopes.iter().zip(&raised.lifts) {
-            if let (Some(d), Some((lift, _))) = (d, lift) {
-                drafts::set_in(&mut mesh, d, lift, (surface, chart), &on_face, &facet);
-            }
-        }
+        let on = (surface, chart, &facet as &dyn Fn(DVec2) -> DVec3);
+        set_tapered(&mut mesh, &slopes, &raised, (&outer, &foot), on);
     }
     // The bore, facing the axis, outside the piercings.
     for (t, &label) in bore.triangles.iter().zip(&bore.labels) {
@@ -325,18 +286,7 @@ pub(crate) fn band_relief_from(
         mesh.triangles.push([fa, fb, tb]);
         mesh.triangles.push([fa, tb, ta]);
     }
-    for (stand, walls) in stands.iter().zip(&stood) {
-        // Each loop moved by the whole turns [`Grid::place`] moved its region by.
-        // and onto a facet line a hair off it, as [`split`] moves it.
-        let shift = |p: DVec2, l: usize| {
-            let (lo, _) = crate::geom::bounds(&stand.shapes[stand.shape_of[l]][0]);
-            let p = p + DVec2::new(-((lo.x - grid.x0) / period).floor() * period, 0.0);
-            let rows = &grid.face_rows;
-            let y = if rows.len() > 2 { snap(rows, p.y) } else { p.y };
-            DVec2::new(snap(&grid.columns, p.x), y)
-        };
-        stand::set_in(&mut mesh, stand, walls, &shift)?;
-    }
+    grid.set_in(&mut mesh, &stands, &stood)?;
     if !faces.edges_meet() {
         edges(
             &mut mesh,
@@ -348,6 +298,29 @@ pub(crate) fn band_relief_from(
         )?;
     }
     Some(mesh.compacted())
+}
+
+/// Each tapered region's own triangulation (of `slopes`, lifted as `raised` lifts it)
+/// set into the face (`outer`'s points at their `foot` vertices) along its outline, on
+/// the facets `facet` finds a sheet point on.
+fn set_tapered(
+    mesh: &mut Mesh,
+    slopes: &[Option<Drafted>],
+    raised: &Raised,
+    (outer, foot): (&Sheet, &[u32]),
+    (surface, chart, facet): (&dyn Surface, SheetChart, &dyn Fn(DVec2) -> DVec3),
+) {
+    let on_face: HashMap<(u64, u64), u32> = outer
+        .points
+        .iter()
+        .zip(foot)
+        .map(|(p, &v)| ((p.x.to_bits(), p.y.to_bits()), v))
+        .collect();
+    for (d, lift) in slopes.iter().zip(&raised.lifts) {
+        if let (Some(d), Some((lift, _))) = (d, lift) {
+            drafts::set_in(mesh, d, lift, (surface, chart), &on_face, facet);
+        }
+    }
 }
 
 /// The facet lines of a band's two faces on its sheet: columns round (the face's every
@@ -425,6 +398,55 @@ impl Grid {
             face_rows,
             bore_rows,
         })
+    }
+
+    /// The bodies `standing` on the face cut where they enter it as its facets stand
+    /// (`corner`'s, at this grid's columns: their loops on the surface found its seam's
+    /// gap); `None` where one does not meet it in loops.
+    fn stands(
+        &self,
+        standing: &[Standing],
+        (surface, chart): (&dyn Surface, SheetChart),
+        corner: &dyn Fn(f64, usize) -> DVec3,
+    ) -> Option<Vec<Stand>> {
+        let period = self.x_end - self.x0;
+        let facets = Facets {
+            columns: &self.columns,
+            rows: &self.face_rows,
+            corner,
+            chart,
+        };
+        let on_facets = |p: DVec2| {
+            let x = p.x - ((p.x - self.x0) / period).floor() * period;
+            facets.point(DVec2::new(x, p.y))
+        };
+        standing
+            .iter()
+            .map(|s| stand::stand(s, surface, chart, &on_facets))
+            .collect()
+    }
+
+    /// Each of `stands` set into `mesh` along its regions' walls (`walls`, by stand),
+    /// each loop's points moved as [`Grid::place`] moved its region (by whole turns) and
+    /// onto a facet line a hair off it, as [`split`] moves it.
+    fn set_in(
+        &self,
+        mesh: &mut Mesh,
+        stands: &[Stand],
+        walls: &[Vec<(DVec2, DVec2, u32, u32)>],
+    ) -> Option<()> {
+        let period = self.x_end - self.x0;
+        for (stand, walls) in stands.iter().zip(walls) {
+            let placed = |p: DVec2, l: usize| {
+                let (lo, _) = crate::geom::bounds(&stand.shapes[stand.shape_of[l]][0]);
+                let p = p + DVec2::new(-((lo.x - self.x0) / period).floor() * period, 0.0);
+                let rows = &self.face_rows;
+                let y = if rows.len() > 2 { snap(rows, p.y) } else { p.y };
+                DVec2::new(snap(&self.columns, p.x), y)
+            };
+            stand::set_in(mesh, stand, walls, &placed)?;
+        }
+        Some(())
     }
 
     /// Every region in the window x0 .. x_end, split at the facet lines; `None` where one

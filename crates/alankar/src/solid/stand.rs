@@ -12,6 +12,7 @@ use crate::hash::{HashMap, HashSet};
 
 use glam::{DVec2, DVec3};
 
+use super::band::{Region, Rise};
 use crate::mesh::Mesh;
 use crate::surface::{SheetChart, Surface};
 
@@ -209,6 +210,19 @@ fn loops_of(
         loops.push(ring);
     }
     Some(loops)
+}
+
+/// `regions` with the stands' regions in place of those of their bodies on the surface
+/// (the `k`-th stand's [`Rise::Stand`] of `k`).
+pub(crate) fn with_stands(regions: &[Region], stands: &[Stand]) -> Vec<Region> {
+    let others = regions.iter().filter(|r| !matches!(r.rise, Rise::Stand(_)));
+    let loops = stands.iter().enumerate().flat_map(|(k, s)| {
+        s.shapes.iter().map(move |shape| Region {
+            shape: shape.clone(),
+            rise: Rise::Stand(k as u32),
+        })
+    });
+    others.cloned().chain(loops).collect()
 }
 
 /// The counter-clockwise `loops` as regions: a loop inside an odd number of others a
