@@ -8,9 +8,9 @@ use crate::surface::{SheetChart, Surface};
 
 /// A band's relief built on its face ([`solid::band_relief_from`], its sheet cut at
 /// `seam`) with `regions`, and the elements of `rest` that can stand on it standing
-/// there; with the elements left for the kernel. Where they cannot all stand (no seam for
-/// them: a filigree bell's), built without them, theirs then the kernel's as any other
-/// body's; but a wire round a bangle or a ring the booleans' ([`by_kernel_only`]).
+/// there, on a bangle or a ring; with the elements left for the kernel. Where they cannot
+/// all stand (no seam between them), built without them, theirs then the kernel's as any
+/// other body's; but a wire round a bangle or a ring the booleans' ([`by_kernel_only`]).
 pub(super) fn band(
     design: &Design,
     faces: &dyn solid::Faces,
@@ -19,6 +19,18 @@ pub(super) fn band(
     rest: Vec<Put>,
     seam: Option<f64>,
 ) -> Option<(Mesh, Vec<Put>)> {
+    // Only on a bangle or a ring: a bell's sheet has left no seam for a filigree
+    // jhumka's ropes and figures (the wires' cut on the surface, 170 ms, then lost).
+    use crate::piece::Piece;
+    if !matches!(
+        design.piece,
+        Piece::Bangle(_) | Piece::Ring(_) | Piece::ShapedBangle(_)
+    ) {
+        return Some((
+            solid::band_relief_from(faces, surface, chart, regions, seam, &[])?,
+            rest,
+        ));
+    }
     let tol = design.tolerance;
     let (mut stood, mut stands, mut taken, rest) = wires_standing(rest, (surface, chart), tol);
     let (beads, mut rest) = beads_standing(rest, (surface, chart), tol);
@@ -90,7 +102,7 @@ fn wires_standing(
 /// regions its loops bound there and the beads it is of; with the elements left (every
 /// other, and beads that do not reach the face).
 #[allow(clippy::type_complexity)]
-fn beads_standing(
+pub(super) fn beads_standing(
     puts: Vec<Put>,
     (surface, chart): (&dyn Surface, SheetChart),
     tol: crate::geom::Tolerance,

@@ -1171,3 +1171,43 @@ fn a_bead_too_big_for_the_band_is_refused_and_one_too_fine_to_cast_warned_of() {
         ["pattern[0].element.bead.diameter_mm = 0.3: beads that fine are below the 0.50 mm detail gold-cast fills; make them at least 0.50 mm, or set the granulation by hand after casting"]
     );
 }
+
+#[test]
+fn a_pyramid_on_a_bangle_stands_on_its_face_on_its_three_beads_rings() {
+    // Six pyramids round a 2-6 bangle: each made one solid by the kernel (its top bead
+    // resting on three), cut where its three beads dip into the face, three rings a
+    // pyramid (the top bead does not reach the face); built with no boolean joining them
+    // to the band, the booleans' own solid.
+    let d = crate::design::parse(
+        &format!(
+            r#"
+            [piece]
+            kind = "bangle"
+            size = "2-6"
+            width_mm = 12
+            thickness_mm = 1.6
+            metal = "22k"
+            {PYRAMID}
+            [[pattern]]
+            cluster = "pyramid"
+            layout = "grid"
+            around = 6
+            across = 1
+            "#
+        ),
+        "pyramids.toml",
+    )
+    .expect("a valid design");
+    let built = agrees_on_face(&d);
+    assert_eq!(built.report.features.placed, 24);
+    let laid = sheet::lay_out(&d, d.tolerance).expect("lays out");
+    let surface = d.piece.surface();
+    let chart = SheetChart::of(&surface);
+    let (_, rest) = bodies::beads_on_face(&laid.others, &surface, chart, d.tolerance);
+    let (stood, left) = standing::beads_standing(rest, (&surface, chart), d.tolerance);
+    assert!(left.is_empty());
+    assert_eq!(stood.len(), 6);
+    for ((_, shapes), puts) in &stood {
+        assert_eq!((shapes.len(), puts.len()), (3, 4));
+    }
+}
