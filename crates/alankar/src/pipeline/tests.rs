@@ -241,6 +241,16 @@ pub(super) fn agrees_on_face(d: &Design) -> Built {
     face
 }
 
+/// A 2-6 bangle of 22k, 12 mm wide and 1.6 mm thick.
+pub(super) const BANGLE_2_6: &str = r#"
+        [piece]
+        kind = "bangle"
+        size = "2-6"
+        width_mm = 12
+        thickness_mm = 1.6
+        metal = "22k"
+"#;
+
 /// A granulation pyramid: three 0.9 mm beads, a fourth raised on them.
 pub(super) const PYRAMID: &str = r#"
         [[cluster]]
@@ -1180,13 +1190,7 @@ fn a_pyramid_on_a_bangle_stands_on_its_face_on_its_three_beads_rings() {
     // to the band, the booleans' own solid.
     let d = crate::design::parse(
         &format!(
-            r#"
-            [piece]
-            kind = "bangle"
-            size = "2-6"
-            width_mm = 12
-            thickness_mm = 1.6
-            metal = "22k"
+            r#"{BANGLE_2_6}
             {PYRAMID}
             [[pattern]]
             cluster = "pyramid"

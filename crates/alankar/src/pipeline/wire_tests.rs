@@ -19,6 +19,11 @@ fn plate_text(width: f64, height: f64, rest: &str) -> String {
     )
 }
 
+/// The 2-6 bangle of 22k 12 mm wide with `ornament` (its patterns) on it.
+fn on_a_bangle(ornament: &str) -> crate::design::Design {
+    design(&format!("{}\n{ornament}", super::tests::BANGLE_2_6))
+}
+
 /// A flat 30 × 14 mm plate 1.2 mm thick with a wire along its middle, 4 mm to 26 mm.
 fn on_a_plate(wire: &str) -> crate::design::Design {
     let pattern = on_a_line(&format!("element = {{ wire = {{ {wire} }} }}"));
@@ -143,15 +148,8 @@ fn a_rope_s_lay_measured_on_the_mesh_is_the_pitch_asked() {
 
 #[test]
 fn a_wire_s_width_across_is_its_diameter_on_a_bangle_s_curved_face() {
-    let b = build(&design(
+    let b = build(&on_a_bangle(
         r#"
-        [piece]
-        kind = "bangle"
-        size = "2-6"
-        width_mm = 12
-        thickness_mm = 1.6
-        metal = "22k"
-
         [[pattern]]
         element = { wire = { section = "round", diameter_mm = 0.8 } }
         layout = "curve"
@@ -201,15 +199,8 @@ fn a_rope_round_a_bangle_stands_on_its_face_an_island_where_each_strand_dips() {
     // 0.1 mm under the face when it hangs straight down, 0.1 mm over it when the two lie
     // side by side), so once a half-lay: round(length × 2 / 3.6) islands, the lay
     // fitted to close on itself. Built with no boolean, the booleans' own solid.
-    let d = design(
+    let d = on_a_bangle(
         r#"
-        [piece]
-        kind = "bangle"
-        size = "2-6"
-        width_mm = 12
-        thickness_mm = 1.6
-        metal = "22k"
-
         [[pattern]]
         element = { wire = { section = "rope", diameter_mm = 1.2, pitch_mm = 3.6 } }
         layout = "curve"
