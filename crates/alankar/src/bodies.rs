@@ -401,12 +401,22 @@ fn wire(
     chart: SheetChart,
     tol: Tolerance,
 ) -> Mesh {
+    w.sweep(&wire_on_face(w, put, surface, chart), tol)
+}
+
+/// Where a point of wire `w`'s line at `put` lands on the face ([`wire_to_sheet`]): its
+/// point and outward normal there.
+fn wire_on_face<'a>(
+    w: &crate::wire::Wire,
+    put: &Put,
+    surface: &'a dyn Surface,
+    chart: SheetChart,
+) -> impl Fn(DVec2) -> (DVec3, DVec3) + 'a {
     let to_sheet = wire_to_sheet(w, put, surface, chart);
-    let on_face = |q: DVec2| {
+    move |q: DVec2| {
         let uv = chart.to_uv(to_sheet(q));
         (surface.point(uv), surface.normal(uv))
-    };
-    w.sweep(&on_face, tol)
+    }
 }
 
 /// The ball of bead `put` (of a [`Element::Bead`]; an empty mesh for any other).
@@ -433,17 +443,15 @@ pub(crate) fn wire_standing(
     let Element::Wire(w) = &put.element else {
         return None;
     };
+    let (body, station) = w.sweep_stations(&wire_on_face(w, put, surface, chart), tol);
     let to_sheet = wire_to_sheet(w, put, surface, chart);
-    let on_face = |q: DVec2| {
-        let uv = chart.to_uv(to_sheet(q));
-        (surface.point(uv), surface.normal(uv))
-    };
-    let (body, station) = w.sweep_stations(&on_face, tol);
-    let guess = station
+    let guess: Vec<DVec2> = station
         .iter()
         .map(|&i| to_sheet(w.line[i as usize]))
         .collect();
-    Some(crate::solid::Standing { body, guess })
+    Some(crate::solid::Standing::on_sheet(
+        body, &guess, surface, chart,
+    ))
 }
 
 /// Where a point of wire `w`'s line at `put` lands on the sheet: as it is, for a wire

@@ -2,7 +2,7 @@
 //! joining them: its wires, and the kernel's beads (a granulation pyramid's four made
 //! one first).
 
-use super::{bodies, by_kernel_only, Design, Kernel, Mesh, Put, Region, Rise};
+use super::{bodies, by_kernel_only, Design, Kernel, Mesh, Put, Region};
 use crate::solid;
 use crate::surface::{SheetChart, Surface};
 
@@ -32,14 +32,11 @@ pub(super) fn band(
         ));
     }
     let tol = design.tolerance;
-    let (mut stood, mut stands, mut taken, rest) = wires_standing(rest, (surface, chart), tol);
+    let (wires, rest) = wires_standing(rest, (surface, chart), tol);
     let (beads, mut rest) = beads_standing(rest, (surface, chart), tol);
-    for ((standing, shapes), puts) in beads {
-        let k = stands.len() as u32;
-        stood.extend(shapes.into_iter().map(|shape| Region {
-            shape,
-            rise: Rise::Stand(k),
-        }));
+    let (mut stood, mut stands, mut taken) = (Vec::new(), Vec::new(), Vec::new());
+    for (k, (standing, shapes, puts)) in wires.into_iter().chain(beads).enumerate() {
+        stood.extend(solid::regions_of(k, shapes));
         stands.push(standing);
         taken.extend(puts);
     }
@@ -63,54 +60,55 @@ pub(super) fn band(
     Some((mesh, rest))
 }
 
-/// The wires of `puts` to stand on a band's face ([`solid::stand`]): the regions their
-/// loops bound on the surface (the seam's gap found among them; the face cuts each wire
-/// again as its facets stand), their bodies, the wires those are of, and the elements
-/// left for the kernel (every other, and a wire that does not meet the face in loops).
-fn wires_standing(
+/// A body standing on a band's face, of the elements `puts`: where it is on the sheet,
+/// the regions its loops bound on the surface (the seam's gap found among them; the
+/// face cuts it again as its facets stand), and the elements it is of.
+type Stood = (solid::Standing, Vec<solid::Shape>, Vec<Put>);
+
+/// `standing` (of `puts`) cut on the surface: its regions there, or `puts` back in
+/// `left` where it does not meet the face in loops.
+fn cut_on_surface(
+    standing: solid::Standing,
     puts: Vec<Put>,
     (surface, chart): (&dyn Surface, SheetChart),
-    tol: crate::geom::Tolerance,
-) -> (Vec<Region>, Vec<solid::Standing>, Vec<Put>, Vec<Put>) {
+    left: &mut Vec<Put>,
+) -> Option<Stood> {
     let on_surface = |s: glam::DVec2| surface.point(chart.to_uv(s));
-    let (mut regions, mut stands, mut wires, mut left) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    match solid::stand(&standing, &on_surface) {
+        Some(stand) => Some((standing, stand.shapes, puts)),
+        None => {
+            left.extend(puts);
+            None
+        }
+    }
+}
+
+/// The wires of `puts` standing on a band's face, one body each; with the elements left
+/// for the kernel (every other, and a wire that does not meet the face in loops).
+fn wires_standing(
+    puts: Vec<Put>,
+    on: (&dyn Surface, SheetChart),
+    tol: crate::geom::Tolerance,
+) -> (Vec<Stood>, Vec<Put>) {
+    let (mut stood, mut left) = (Vec::new(), Vec::new());
     for put in puts {
-        let standing = bodies::wire_standing(&put, surface, chart, tol);
-        let stand = standing
-            .as_ref()
-            .and_then(|s| solid::stand(s, surface, chart, &on_surface));
-        match standing.zip(stand) {
-            Some((standing, stand)) => {
-                let k = stands.len() as u32;
-                regions.extend(stand.shapes.into_iter().map(|shape| Region {
-                    shape,
-                    rise: Rise::Stand(k),
-                }));
-                stands.push(standing);
-                wires.push(put);
-            }
+        match bodies::wire_standing(&put, on.0, on.1, tol) {
+            Some(standing) => stood.extend(cut_on_surface(standing, vec![put], on, &mut left)),
             None => left.push(put),
         }
     }
-    (regions, stands, wires, left)
+    (stood, left)
 }
 
-/// The kernel's beads of `puts` (a granulation pyramid's, crowded granulation's) to
-/// stand on a band's face: those whose boxes meet made one solid by the kernel (a
-/// pyramid's four), each standing where it dips into the face ([`solid::stand`]) with the
-/// regions its loops bound there and the beads it is of; with the elements left (every
-/// other, and beads that do not reach the face).
-#[allow(clippy::type_complexity)]
+/// The kernel's beads of `puts` (a granulation pyramid's, crowded granulation's)
+/// standing on a band's face: those whose boxes meet made one solid by the kernel (a
+/// pyramid's four); with the elements left (every other, and beads that do not reach the
+/// face).
 pub(super) fn beads_standing(
     puts: Vec<Put>,
     (surface, chart): (&dyn Surface, SheetChart),
     tol: crate::geom::Tolerance,
-) -> (
-    Vec<((solid::Standing, Vec<solid::Shape>), Vec<Put>)>,
-    Vec<Put>,
-) {
-    let on_surface = |s: glam::DVec2| surface.point(chart.to_uv(s));
+) -> (Vec<Stood>, Vec<Put>) {
     let (beads, mut left): (Vec<Put>, Vec<Put>) = puts
         .into_iter()
         .partition(|p| matches!(p.element, crate::element::Element::Bead(_)));
@@ -118,7 +116,7 @@ pub(super) fn beads_standing(
         .iter()
         .map(|p| bodies::bead_mesh(p, surface, chart, tol))
         .collect();
-    let mut out = Vec::new();
+    let mut stood = Vec::new();
     for group in crate::mesh::touching(&meshes) {
         let one = if group.len() == 1 {
             Some(meshes[group[0]].clone())
@@ -131,19 +129,14 @@ pub(super) fn beads_standing(
                 .and_then(|p| Kernel::union_all(p).ok().flatten())
                 .map(|k| k.mesh())
         };
-        let at = beads[group[0]].at;
-        let standing = one.map(|body| solid::Standing {
-            guess: vec![at; body.vertices.len()],
-            body,
-        });
-        let stand = standing
-            .as_ref()
-            .and_then(|s| solid::stand(s, surface, chart, &on_surface));
-        let puts = group.iter().map(|&i| beads[i].clone()).collect::<Vec<_>>();
-        match standing.zip(stand) {
-            Some((standing, stand)) => out.push(((standing, stand.shapes), puts)),
-            None => left.extend(puts),
-        }
+        let puts: Vec<Put> = group.iter().map(|&i| beads[i].clone()).collect();
+        let Some(body) = one else {
+            left.extend(puts);
+            continue;
+        };
+        let guess = vec![puts[0].at; body.vertices.len()];
+        let standing = solid::Standing::on_sheet(body, &guess, surface, chart);
+        stood.extend(cut_on_surface(standing, puts, (surface, chart), &mut left));
     }
-    (out, left)
+    (stood, left)
 }

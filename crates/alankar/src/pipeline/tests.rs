@@ -1211,7 +1211,7 @@ fn a_pyramid_on_a_bangle_stands_on_its_face_on_its_three_beads_rings() {
     let (stood, left) = standing::beads_standing(rest, (&surface, chart), d.tolerance);
     assert!(left.is_empty());
     assert_eq!(stood.len(), 6);
-    for ((_, shapes), puts) in &stood {
+    for (_, shapes, puts) in &stood {
         assert_eq!((shapes.len(), puts.len()), (3, 4));
     }
 }

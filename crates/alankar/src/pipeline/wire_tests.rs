@@ -218,7 +218,7 @@ fn a_rope_round_a_bangle_stands_on_its_face_an_island_where_each_strand_dips() {
     };
     let standing = crate::bodies::wire_standing(put, &surface, chart, d.tolerance).unwrap();
     let on_surface = |s: glam::DVec2| surface.point(chart.to_uv(s));
-    let stand = crate::solid::stand(&standing, &surface, chart, &on_surface).unwrap();
+    let stand = crate::solid::stand(&standing, &on_surface).unwrap();
     let islands = (w.length_mm() * 2.0 / 3.6).round() as usize;
     assert!(islands > 100, "{islands}");
     assert_eq!(stand.shapes.len(), islands);

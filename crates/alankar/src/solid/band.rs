@@ -190,7 +190,7 @@ pub(crate) fn band_relief_from(
 ) -> Option<Mesh> {
     let grid = Grid::of(faces, chart, regions, seam)?;
     let face = |u: f64, row: usize| faces.face_corner(u, row);
-    let stands = grid.stands(standing, (surface, chart), &face)?;
+    let stands = grid.stands(standing, chart, &face)?;
     let cut = (!stands.is_empty()).then(|| stand::with_stands(regions, &stands));
     let regions = cut.as_deref().unwrap_or(regions);
     let mut placed = grid.place(faces, regions)?;
@@ -406,23 +406,19 @@ impl Grid {
     fn stands(
         &self,
         standing: &[Standing],
-        (surface, chart): (&dyn Surface, SheetChart),
+        chart: SheetChart,
         corner: &dyn Fn(f64, usize) -> DVec3,
     ) -> Option<Vec<Stand>> {
-        let period = self.x_end - self.x0;
         let facets = Facets {
             columns: &self.columns,
             rows: &self.face_rows,
             corner,
             chart,
         };
-        let on_facets = |p: DVec2| {
-            let x = p.x - ((p.x - self.x0) / period).floor() * period;
-            facets.point(DVec2::new(x, p.y))
-        };
+        let on_facets = |p: DVec2| facets.point(p + self.turns(p.x));
         standing
             .iter()
-            .map(|s| stand::stand(s, surface, chart, &on_facets))
+            .map(|s| stand::stand(s, &on_facets))
             .collect()
     }
 
@@ -435,28 +431,29 @@ impl Grid {
         stands: &[Stand],
         walls: &[Vec<(DVec2, DVec2, u32, u32)>],
     ) -> Option<()> {
-        let period = self.x_end - self.x0;
         for (stand, walls) in stands.iter().zip(walls) {
             let placed = |p: DVec2, l: usize| {
                 let (lo, _) = crate::geom::bounds(&stand.shapes[stand.shape_of[l]][0]);
-                let p = p + DVec2::new(-((lo.x - self.x0) / period).floor() * period, 0.0);
-                let rows = &self.face_rows;
-                let y = if rows.len() > 2 { snap(rows, p.y) } else { p.y };
-                DVec2::new(snap(&self.columns, p.x), y)
+                snapped(p + self.turns(lo.x), &self.columns, &self.face_rows)
             };
             stand::set_in(mesh, stand, walls, &placed)?;
         }
         Some(())
     }
 
+    /// The whole turns along the sheet that move sheet x `x` into the window x0 .. x_end.
+    fn turns(&self, x: f64) -> DVec2 {
+        let period = self.x_end - self.x0;
+        DVec2::new(-((x - self.x0) / period).floor() * period, 0.0)
+    }
+
     /// Every region in the window x0 .. x_end, split at the facet lines; `None` where one
     /// runs onto an edge, or along a facet line.
     fn place(&self, faces: &dyn Faces, regions: &[Region]) -> Option<Vec<Placed>> {
-        let period = self.x_end - self.x0;
         let mut placed = Vec::with_capacity(regions.len());
         for r in regions {
             let (lo, _) = crate::geom::bounds(r.shape.first().map_or(&[][..], |l| l));
-            let shift = DVec2::new(-((lo.x - self.x0) / period).floor() * period, 0.0);
+            let shift = self.turns(lo.x);
             let moved: Shape = r
                 .shape
                 .iter()
@@ -587,6 +584,13 @@ fn snap(lines: &[f64], x: f64) -> f64 {
         .unwrap_or(x)
 }
 
+/// `p` moved onto the sorted `xs` (columns) and, where there are rows between the
+/// edges, `ys` within [`SNAP_MM`] of them ([`snap`]).
+fn snapped(p: DVec2, xs: &[f64], ys: &[f64]) -> DVec2 {
+    let y = if ys.len() > 2 { snap(ys, p.y) } else { p.y };
+    DVec2::new(snap(xs, p.x), y)
+}
+
 /// The closed `ring` with a point added wherever an edge crosses one of the sorted `xs`
 /// (columns) or `ys` (rows) strictly between its ends, each point a hair from a line
 /// first moved onto it (a crossing there would leave an edge too short to survive
@@ -594,13 +598,7 @@ fn snap(lines: &[f64], x: f64) -> f64 {
 fn split(ring: &[DVec2], xs: &[f64], ys: &[f64]) -> Option<Vec<DVec2>> {
     let on = |lines: &[f64], x: f64| lines.binary_search_by(|c| c.total_cmp(&x)).is_ok();
     let seam = |a: DVec2, b: DVec2| on_seam(xs, a, b);
-    let ring: Vec<DVec2> = ring
-        .iter()
-        .map(|&p| {
-            let y = if ys.len() > 2 { snap(ys, p.y) } else { p.y };
-            DVec2::new(snap(xs, p.x), y)
-        })
-        .collect();
+    let ring: Vec<DVec2> = ring.iter().map(|&p| snapped(p, xs, ys)).collect();
     let m = ring.len();
     let mut out = Vec::with_capacity(2 * m);
     let mut cuts: Vec<(f64, DVec2)> = Vec::new();

@@ -22,7 +22,7 @@ pub(crate) use relief::{
     extrude, extrude_parts, extrude_wrapped, has_sharp_tips, near_focus, triangulate, Body, Cdt,
     Shape,
 };
-pub(crate) use stand::{stand, Standing};
+pub(crate) use stand::{regions_of, stand, Standing};
 
 /// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an
 /// internal failure, not the user's doing.

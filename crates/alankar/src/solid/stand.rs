@@ -20,14 +20,33 @@ use crate::surface::{SheetChart, Surface};
 /// there would make an edge too short for a file's coordinates to keep.
 const OFF_MM: f64 = 1e-2;
 
-/// A body to stand on the face: its mesh, and a sheet point near each of its vertices
-/// to find it on the sheet from.
+/// A body to stand on the face: its mesh, and where each of its vertices lies on the
+/// sheet (found once: the face it is cut against changes, the sheet does not).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct Standing {
     /// The closed body.
     pub body: Mesh,
-    /// A sheet point near each vertex.
-    pub guess: Vec<DVec2>,
+    /// Each vertex's sheet point, with the surface's normal there.
+    sheet: Vec<(DVec2, DVec3)>,
+}
+
+impl Standing {
+    /// `body` found on the sheet of `surface`, each vertex from the sheet point `guess`
+    /// of it (Gauss-Newton on the surface); `guess` one a vertex.
+    pub(crate) fn on_sheet(
+        body: Mesh,
+        guess: &[DVec2],
+        surface: &dyn Surface,
+        chart: SheetChart,
+    ) -> Self {
+        let sheet = body
+            .vertices
+            .iter()
+            .zip(guess)
+            .map(|(&x, &g)| on_sheet(x, g, (surface, chart)))
+            .collect();
+        Standing { body, sheet }
+    }
 }
 
 /// The longest edge of a rim, mm: far longer than a wire's cut makes one (its steps are
@@ -50,15 +69,13 @@ pub(crate) struct Stand {
     pub shape_of: Vec<usize>,
 }
 
-/// Where `x` lies over the face: its sheet point (found from the sheet point `guess` near
-/// it, by Gauss-Newton on the surface) and its height along the surface's normal there
-/// over `face`'s point (the face as built: its facets stand a few µm off the surface).
-fn over_face(
+/// Where `x` lies on the sheet, found from the sheet point `guess` near it by
+/// Gauss-Newton on the surface, with the surface's normal there.
+fn on_sheet(
     x: DVec3,
     guess: DVec2,
     (surface, chart): (&dyn Surface, SheetChart),
-    face: &dyn Fn(DVec2) -> DVec3,
-) -> (DVec2, f64) {
+) -> (DVec2, DVec3) {
     let mut uv = chart.to_uv(guess);
     for _ in 0..8 {
         let (su, sv) = surface.partials(uv);
@@ -75,26 +92,21 @@ fn over_face(
             break;
         }
     }
-    let s = chart.to_sheet(uv);
-    ((s), (x - face(s)).dot(surface.normal(uv)))
+    (chart.to_sheet(uv), surface.normal(uv))
 }
 
-/// The part of `standing` above the face of `surface` whose point at a sheet point is
-/// `face`'s, with its rim; `None` where nothing of it is under the face (it would not
-/// meet it), or its rim does not close in simple loops.
-pub(crate) fn stand(
-    standing: &Standing,
-    surface: &dyn Surface,
-    chart: SheetChart,
-    face: &dyn Fn(DVec2) -> DVec3,
-) -> Option<Stand> {
+/// The part of `standing` above the face whose point at a sheet point is `face`'s (the
+/// face as built: its facets stand a few µm off the surface), each vertex's height
+/// taken along the surface's normal, with its rim; `None` where nothing of it is under
+/// the face (it would not meet it), or its rim does not close in simple loops.
+pub(crate) fn stand(standing: &Standing, face: &dyn Fn(DVec2) -> DVec3) -> Option<Stand> {
     let body = &standing.body;
     let at: Vec<(DVec2, f64)> = body
         .vertices
         .iter()
-        .zip(&standing.guess)
-        .map(|(&x, &g)| {
-            let (s, h) = over_face(x, g, (surface, chart), face);
+        .zip(&standing.sheet)
+        .map(|(&x, &(s, up))| {
+            let h = (x - face(s)).dot(up);
             (s, if h.abs() < OFF_MM { -OFF_MM } else { h })
         })
         .collect();
@@ -216,13 +228,22 @@ fn loops_of(
 /// (the `k`-th stand's [`Rise::Stand`] of `k`).
 pub(crate) fn with_stands(regions: &[Region], stands: &[Stand]) -> Vec<Region> {
     let others = regions.iter().filter(|r| !matches!(r.rise, Rise::Stand(_)));
-    let loops = stands.iter().enumerate().flat_map(|(k, s)| {
-        s.shapes.iter().map(move |shape| Region {
-            shape: shape.clone(),
-            rise: Rise::Stand(k as u32),
-        })
-    });
+    let loops = stands
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| regions_of(k, s.shapes.iter().cloned()));
     others.cloned().chain(loops).collect()
+}
+
+/// The `k`-th stand's regions, of its `shapes`.
+pub(crate) fn regions_of(
+    k: usize,
+    shapes: impl IntoIterator<Item = Vec<Vec<DVec2>>>,
+) -> impl Iterator<Item = Region> {
+    shapes.into_iter().map(move |shape| Region {
+        shape,
+        rise: Rise::Stand(k as u32),
+    })
 }
 
 /// The counter-clockwise `loops` as regions: a loop inside an odd number of others a
@@ -274,8 +295,9 @@ fn shapes_of(loops: Vec<Vec<DVec2>>) -> (Vec<Vec<Vec<DVec2>>>, Vec<usize>) {
 /// Sets `stand` into `mesh` along its rim: `walls` are its regions' outline edges as the
 /// face made them (sheet points from and to, and the face's vertices there), each rim
 /// point where `placed` puts it on the sheet with its loop (the face moves a region by
-/// whole turns, and a point a hair off a facet line onto it). `None` where a rim vertex is not one of the face's, or the face's outline does
-/// not run from one rim corner to the next.
+/// whole turns, and a point a hair off a facet line onto it). `None` where a rim vertex
+/// is not one of the face's, or the face's outline does not run from one rim corner to
+/// the next.
 pub(crate) fn set_in(
     mesh: &mut Mesh,
     stand: &Stand,
