@@ -353,7 +353,7 @@ fn laid_outlines(laid: &sheet::Laid) -> usize {
         - laid.filled
 }
 
-/// Whether wires of `puts` the face could not take (see [`wires_standing`]) send the
+/// Whether wires of `puts` the face could not take (see [`standing::bodies_standing`]) send the
 /// build to the kernel alone: a wire round a bangle or a ring. Running all round, it can
 /// only be joined to the whole of the face-built band, which takes as long as the
 /// booleans' whole build (the 2-6 bangle's ropes and pyramids, 1.6 s either way), and
@@ -453,11 +453,23 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             };
             let mut others = p.loop_meshes(tol);
             others.extend(p.post_mesh(tol));
-            (
-                solid::plate_relief(&plate, &surface, chart, &regions)?,
-                others,
-                rest,
-            )
+            let on = (&surface as &dyn Surface, chart);
+            let (found, mut rest) = standing::bodies_standing(rest, on, tol);
+            let (standing, taken): (Vec<_>, Vec<_>) = found.into_iter().unzip();
+            let relief = |standing: &[solid::Standing]| {
+                solid::plate_relief(&plate, &surface, chart, &regions, standing)
+            };
+            // Where the bodies cannot all stand, the plate without them, theirs the
+            // kernel's.
+            let mesh = match relief(&standing) {
+                Some(mesh) => mesh,
+                None if standing.is_empty() => return None,
+                None => {
+                    rest.extend(taken.into_iter().flatten());
+                    relief(&[])?
+                }
+            };
+            (mesh, others, rest)
         }
     };
     let rest = bodies::of(

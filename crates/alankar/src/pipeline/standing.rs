@@ -31,12 +31,15 @@ pub(super) fn band(
             rest,
         ));
     }
-    let tol = design.tolerance;
-    let (wires, rest) = wires_standing(rest, (surface, chart), tol);
-    let (beads, mut rest) = beads_standing(rest, (surface, chart), tol);
+    let (found, mut rest) = bodies_standing(rest, (surface, chart), design.tolerance);
     let (mut stood, mut stands, mut taken) = (Vec::new(), Vec::new(), Vec::new());
-    for (k, (standing, shapes, puts)) in wires.into_iter().chain(beads).enumerate() {
-        stood.extend(solid::regions_of(k, shapes));
+    for (standing, puts) in found {
+        let Some((standing, shapes, puts)) =
+            cut_on_surface(standing, puts, (surface, chart), &mut rest)
+        else {
+            continue;
+        };
+        stood.extend(solid::regions_of(stands.len(), shapes));
         stands.push(standing);
         taken.extend(puts);
     }
@@ -67,7 +70,7 @@ type Stood = (solid::Standing, Vec<solid::Shape>, Vec<Put>);
 
 /// `standing` (of `puts`) cut on the surface: its regions there, or `puts` back in
 /// `left` where it does not meet the face in loops.
-fn cut_on_surface(
+pub(super) fn cut_on_surface(
     standing: solid::Standing,
     puts: Vec<Put>,
     (surface, chart): (&dyn Surface, SheetChart),
@@ -83,40 +86,32 @@ fn cut_on_surface(
     }
 }
 
-/// The wires of `puts` standing on a band's face, one body each; with the elements left
-/// for the kernel (every other, and a wire that does not meet the face in loops).
-fn wires_standing(
-    puts: Vec<Put>,
-    on: (&dyn Surface, SheetChart),
-    tol: crate::geom::Tolerance,
-) -> (Vec<Stood>, Vec<Put>) {
-    let (mut stood, mut left) = (Vec::new(), Vec::new());
-    for put in puts {
-        match bodies::wire_standing(&put, on.0, on.1, tol) {
-            Some(standing) => stood.extend(cut_on_surface(standing, vec![put], on, &mut left)),
-            None => left.push(put),
-        }
-    }
-    (stood, left)
-}
-
-/// The kernel's beads of `puts` (a granulation pyramid's, crowded granulation's)
-/// standing on a band's face: those whose boxes meet made one solid by the kernel (a
-/// pyramid's four); with the elements left (every other, and beads that do not reach the
-/// face).
-pub(super) fn beads_standing(
+/// The bodies of `puts` that can stand on the face, each found on the sheet with the
+/// elements it is of: the wires, one body each, and the kernel's beads (a granulation
+/// pyramid's, crowded granulation's), those whose boxes meet made one solid by the
+/// kernel (a pyramid's four); with the elements left for the kernel.
+pub(super) fn bodies_standing(
     puts: Vec<Put>,
     (surface, chart): (&dyn Surface, SheetChart),
     tol: crate::geom::Tolerance,
-) -> (Vec<Stood>, Vec<Put>) {
-    let (beads, mut left): (Vec<Put>, Vec<Put>) = puts
-        .into_iter()
-        .partition(|p| matches!(p.element, crate::element::Element::Bead(_)));
+) -> (Vec<(solid::Standing, Vec<Put>)>, Vec<Put>) {
+    use crate::element::Element;
+    let (mut found, mut left) = (Vec::new(), Vec::new());
+    let mut beads = Vec::new();
+    for put in puts {
+        match put.element {
+            Element::Wire(_) => match bodies::wire_standing(&put, surface, chart, tol) {
+                Some(standing) => found.push((standing, vec![put])),
+                None => left.push(put),
+            },
+            Element::Bead(_) => beads.push(put),
+            _ => left.push(put),
+        }
+    }
     let meshes: Vec<Mesh> = beads
         .iter()
         .map(|p| bodies::bead_mesh(p, surface, chart, tol))
         .collect();
-    let mut stood = Vec::new();
     for group in crate::mesh::touching(&meshes) {
         let one = if group.len() == 1 {
             Some(meshes[group[0]].clone())
@@ -135,8 +130,10 @@ pub(super) fn beads_standing(
             continue;
         };
         let guess = vec![puts[0].at; body.vertices.len()];
-        let standing = solid::Standing::on_sheet(body, &guess, surface, chart);
-        stood.extend(cut_on_surface(standing, puts, (surface, chart), &mut left));
+        found.push((
+            solid::Standing::on_sheet(body, &guess, surface, chart),
+            puts,
+        ));
     }
-    (stood, left)
+    (found, left)
 }

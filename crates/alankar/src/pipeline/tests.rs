@@ -1208,10 +1208,13 @@ fn a_pyramid_on_a_bangle_stands_on_its_face_on_its_three_beads_rings() {
     let surface = d.piece.surface();
     let chart = SheetChart::of(&surface);
     let (_, rest) = bodies::beads_on_face(&laid.others, &surface, chart, d.tolerance);
-    let (stood, left) = standing::beads_standing(rest, (&surface, chart), d.tolerance);
+    let (found, left) = standing::bodies_standing(rest, (&surface, chart), d.tolerance);
     assert!(left.is_empty());
-    assert_eq!(stood.len(), 6);
-    for (_, shapes, puts) in &stood {
-        assert_eq!((shapes.len(), puts.len()), (3, 4));
+    assert_eq!(found.len(), 6);
+    for (body, puts) in found {
+        let mut lost = Vec::new();
+        let (_, shapes, puts) =
+            standing::cut_on_surface(body, puts, (&surface, chart), &mut lost).expect("stands");
+        assert_eq!((shapes.len(), puts.len(), lost.len()), (3, 4, 0));
     }
 }

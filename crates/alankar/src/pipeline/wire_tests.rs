@@ -234,6 +234,47 @@ fn a_rope_round_a_bangle_stands_on_its_face_an_island_where_each_strand_dips() {
     }
 }
 
+#[test]
+fn a_wire_round_a_domed_pendant_stands_on_its_face_in_one_ring_with_its_hole() {
+    // A 0.8 mm round wire 2 mm in from a 24 mm pendant's edge, domed 1.5 mm: one closed
+    // body meeting the face in a ring (its outline and its hole), set into the face's
+    // facets with no boolean (no body left for the kernel but the bail), the booleans'
+    // own solid.
+    let d = design(
+        r#"
+        [piece]
+        kind = "pendant"
+        outline = { name = "circle", size_mm = 24 }
+        thickness_mm = 1.4
+        dome_mm = 1.5
+        metal = "22k"
+
+        [[pattern]]
+        element = { wire = { section = "round", diameter_mm = 0.8 } }
+        layout = "curve"
+        curve = { kind = "border", offset_mm = 2 }
+        "#,
+    );
+    let built = super::tests::agrees_on_face(&d);
+    assert_eq!(built.report.checks.shells, 1);
+    let laid = crate::sheet::lay_out(&d, d.tolerance).expect("lays out");
+    let on_face = super::on_face(&d, &laid, &mut Default::default()).expect("on the face");
+    assert!(on_face.bodies.is_empty(), "{} left", on_face.bodies.len());
+    let surface = d.piece.surface();
+    let chart = crate::surface::SheetChart::of(&surface);
+    let (found, left) =
+        super::standing::bodies_standing(laid.others.clone(), (&surface, chart), d.tolerance);
+    assert_eq!((found.len(), left.len()), (1, 0));
+    let on_surface = |s: glam::DVec2| surface.point(chart.to_uv(s));
+    let stand = crate::solid::stand(&found[0].0, &on_surface).expect("meets the face");
+    assert_eq!(stand.shapes.len(), 1);
+    assert_eq!(stand.shapes[0].len(), 2);
+    // The ring's outline outside its hole: counter-clockwise, then clockwise.
+    let area = |l: &Vec<glam::DVec2>| crate::geom::signed_area(l);
+    assert!(area(&stand.shapes[0][0]) > -area(&stand.shapes[0][1]));
+    assert!(area(&stand.shapes[0][1]) < 0.0);
+}
+
 /// The generalised winding number of `mesh` about `p`: 1 inside a closed outward solid, 0
 /// outside (each triangle's solid angle, Van Oosterom and Strackee).
 fn winding(mesh: &Mesh, p: DVec3) -> f64 {

@@ -18,6 +18,7 @@ use spade::{ConstrainedDelaunayTriangulation, Point2, PositionInTriangulation, T
 
 use super::band::{label_faces, region_lift, Region, Rise, OUTSIDE};
 use super::relief::Lift;
+use super::stand::{self, Stand, Standing};
 use crate::geom::barycentric;
 use crate::mesh::Mesh;
 use crate::surface::{SheetChart, Surface};
@@ -43,20 +44,34 @@ pub(crate) struct Plate<'a> {
     pub to_sheet: &'a dyn Fn(DVec2) -> DVec2,
 }
 
-/// The plate with `regions` (sheet mm) raised, sunk or pierced, as one closed mesh;
-/// `None` where it cannot be built this way (see the module; tapered walls are the
-/// booleans' still on a plate).
+/// The plate with `regions` (sheet mm) raised, sunk or pierced, and the bodies
+/// `standing` on it set into its face ([`super::stand`]), as one closed mesh; `None`
+/// where it cannot be built this way (see the module; tapered walls are the booleans'
+/// still on a plate).
 pub(crate) fn plate_relief(
     plate: &Plate,
     surface: &dyn Surface,
     chart: SheetChart,
     regions: &[Region],
+    standing: &[Standing],
 ) -> Option<Mesh> {
     let n = plate.points.len();
     if plate.heights.len() != n || n < 3 || regions.iter().any(Region::is_tapered) {
         return None;
     }
     let (base, rim) = plain_face(plate)?;
+    // The standing bodies cut where they enter the face as its facets stand.
+    let on_facets = |s: DVec2| {
+        let q = (plate.to_plate)(s);
+        let h = height_at(&base, plate.points, plate.heights, q).unwrap_or(f64::NAN);
+        DVec3::new(q.x, q.y, h)
+    };
+    let stands: Vec<Stand> = standing
+        .iter()
+        .map(|s| stand::stand(s, &on_facets))
+        .collect::<Option<_>>()?;
+    let cut = (!stands.is_empty()).then(|| stand::with_stands(regions, &stands));
+    let regions = cut.as_deref().unwrap_or(regions);
     // The regions in the plate's plane, snapped onto the facets' corners.
     let near = Near::of(plate.points).with_edges(plate.triangles);
     let shapes: Vec<Vec<Vec<DVec2>>> = regions
@@ -101,7 +116,6 @@ pub(crate) fn plate_relief(
     }
     let height = heights(&base, &points, plate.heights)?;
     let faces = on_plate(&cdt, &labels, &rim, &height)?;
-
     let mut mesh = Mesh {
         vertices: points
             .iter()
@@ -110,61 +124,107 @@ pub(crate) fn plate_relief(
             .collect(),
         ..Default::default()
     };
-    // Each region's lift, and its top vertices as faces and walls ask for them (the
-    // face's own vertex `v` is the foot under the top).
-    let lifts: Vec<Option<(Lift, f64)>> = regions
-        .iter()
-        .map(|r| region_lift(&r.shape, r.rise, surface, chart))
-        .collect();
-    let mut top = vec![u32::MAX; points.len()];
-    let mut top_of = |mesh: &mut Mesh, v: u32, region: u32| -> Option<u32> {
-        let (lift, h) = lifts[region as usize].as_ref()?;
-        if top[v as usize] == u32::MAX {
-            let s = (plate.to_sheet)(points[v as usize]);
-            let offset = lift.point(surface, chart, s, *h) - surface.point(chart.to_uv(s));
-            let at = mesh.vertices[v as usize] + offset;
-            mesh.vertices.push(at);
-            top[v as usize] = mesh.vertices.len() as u32 - 1;
-        }
-        Some(top[v as usize])
+    let mut relief = Relief {
+        plate,
+        surface,
+        chart,
+        regions,
+        points: &points,
+        lifts: regions
+            .iter()
+            .map(|r| region_lift(&r.shape, r.rise, surface, chart))
+            .collect(),
+        top: vec![u32::MAX; points.len()],
     };
     for &(t, label) in &faces {
         if label == OUTSIDE {
             mesh.triangles.push(t);
-        } else if lifts[label as usize].is_some() {
+        } else if relief.lifts[label as usize].is_some() {
             let mut tri = [0; 3];
             for k in 0..3 {
-                tri[k] = top_of(&mut mesh, t[k], label)?;
+                tri[k] = relief.top(&mut mesh, t[k], label)?;
             }
             mesh.triangles.push(tri);
         }
     }
-    // Walls along every outline: to the region's height, a bead's ball, or (a
-    // piercing's) down to the back.
-    let (mut through, mut caps) = (Vec::new(), super::cap::Caps::default());
-    for &(a, b) in &outline_edges {
-        let left = side_label(&cdt, &labels, a, b)?;
-        let right = side_label(&cdt, &labels, b, a)?;
-        let (from, to, region) = match (left, right) {
-            (l, OUTSIDE) if l != OUTSIDE => (a, b, l),
-            (OUTSIDE, r) if r != OUTSIDE => (b, a, r),
-            _ => return None,
-        };
-        if let Rise::Bead(ball) = &regions[region as usize].rise {
-            caps.wall(&mut mesh, ball, region, (from, to), (from, to));
-        } else if lifts[region as usize].is_some() {
-            let (ta, tb) = (
-                top_of(&mut mesh, from, region)?,
-                top_of(&mut mesh, to, region)?,
-            );
-            mesh.triangles.push([from, to, tb]);
-            mesh.triangles.push([from, tb, ta]);
-        } else {
-            through.push((from, to));
-        }
-    }
+    let (through, stood) = relief.walls(&mut mesh, &cdt, &labels, &outline_edges, stands.len())?;
     with_back(&mut mesh, &points, &rim, &through)?;
+    for (stand, walls) in stands.iter().zip(&stood) {
+        stand::set_in(&mut mesh, stand, walls, &|s, _| {
+            near.on((plate.to_plate)(s))
+        })?;
+    }
     Some(mesh.compacted())
+}
+
+/// A plate's regions as its relief lifts them.
+struct Relief<'a> {
+    plate: &'a Plate<'a>,
+    surface: &'a dyn Surface,
+    chart: SheetChart,
+    regions: &'a [Region],
+    /// The face's points, plate mm.
+    points: &'a [DVec2],
+    /// Each region's lift and height (none for a piercing, a bead or a stand).
+    lifts: Vec<Option<(Lift, f64)>>,
+    /// Each face point's top vertex, once made (`u32::MAX` before).
+    top: Vec<u32>,
+}
+
+impl Relief<'_> {
+    /// The top vertex over the face's vertex `v` (the foot under it) in `region`, made
+    /// the first time it is asked for; `None` where the region is not lifted.
+    fn top(&mut self, mesh: &mut Mesh, v: u32, region: u32) -> Option<u32> {
+        let (lift, h) = self.lifts[region as usize].as_ref()?;
+        if self.top[v as usize] == u32::MAX {
+            let s = (self.plate.to_sheet)(self.points[v as usize]);
+            let (surface, chart) = (self.surface, self.chart);
+            let offset = lift.point(surface, chart, s, *h) - surface.point(chart.to_uv(s));
+            mesh.vertices.push(mesh.vertices[v as usize] + offset);
+            self.top[v as usize] = mesh.vertices.len() as u32 - 1;
+        }
+        Some(self.top[v as usize])
+    }
+
+    /// Walls along every outline: to the region's height or a bead's ball; with the
+    /// piercings' outline edges (each piercing on its left, its wall down to the back
+    /// still to make) and each of `stands` stands' (its region on their left: sheet
+    /// points from and to, and the face's vertices there).
+    #[allow(clippy::type_complexity)]
+    fn walls(
+        &mut self,
+        mesh: &mut Mesh,
+        cdt: &Cdt,
+        labels: &[u32],
+        outline_edges: &[(u32, u32)],
+        stands: usize,
+    ) -> Option<(Vec<(u32, u32)>, Vec<Vec<(DVec2, DVec2, u32, u32)>>)> {
+        let (mut through, mut caps) = (Vec::new(), super::cap::Caps::default());
+        let mut stood = vec![Vec::new(); stands];
+        for &(a, b) in outline_edges {
+            let left = side_label(cdt, labels, a, b)?;
+            let right = side_label(cdt, labels, b, a)?;
+            let (from, to, region) = match (left, right) {
+                (l, OUTSIDE) if l != OUTSIDE => (a, b, l),
+                (OUTSIDE, r) if r != OUTSIDE => (b, a, r),
+                _ => return None,
+            };
+            match &self.regions[region as usize].rise {
+                Rise::Bead(ball) => caps.wall(mesh, ball, region, (from, to), (from, to)),
+                Rise::Stand(k) => {
+                    let (pa, pb) = (self.points[from as usize], self.points[to as usize]);
+                    stood.get_mut(*k as usize)?.push((pa, pb, from, to));
+                }
+                _ if self.lifts[region as usize].is_some() => {
+                    let (ta, tb) = (self.top(mesh, from, region)?, self.top(mesh, to, region)?);
+                    mesh.triangles.push([from, to, tb]);
+                    mesh.triangles.push([from, tb, ta]);
+                }
+                _ => through.push((from, to)),
+            }
+        }
+        Some((through, stood))
+    }
 }
 
 /// The plain face triangulated again with its every edge a constraint (so its facets are
@@ -259,32 +319,36 @@ fn heights(base: &Cdt, points: &[DVec2], plain: &[f64]) -> Option<Vec<f64>> {
     let mut height: Vec<f64> = vec![f64::NAN; points.len()];
     height[..n].copy_from_slice(plain);
     for v in n..points.len() {
-        let p = points[v];
-        let (a, b) = match base.locate(pt(p)) {
-            PositionInTriangulation::OnFace(g) => {
-                let corners = base.face(g).vertices().map(|v| v.fix().index());
-                let [a, b, c] = corners.map(|i| points[i]);
-                let [ha, hb, hc] = corners.map(|i| plain[i]);
-                let (wb, wc) = barycentric(p, a, b, c)?;
-                height[v] = ha + wb * (hb - ha) + wc * (hc - ha);
-                continue;
-            }
-            PositionInTriangulation::OnEdge(e) => {
-                let [a, b] = base.directed_edge(e).vertices().map(|v| v.fix().index());
-                (a, b)
-            }
-            PositionInTriangulation::OnVertex(u) => (u.index(), u.index()),
-            _ => continue,
-        };
-        let (pa, pb) = (points[a], points[b]);
-        let s = if a == b {
-            0.0
-        } else {
-            ((p - pa).dot(pb - pa) / pa.distance_squared(pb)).clamp(0.0, 1.0)
-        };
-        height[v] = plain[a] + s * (plain[b] - plain[a]);
+        height[v] = height_at(base, &points[..n], plain, points[v])?;
     }
     Some(height)
+}
+
+/// The plain face's height at `p` on its facet (`points` and `plain` the base's points
+/// and heights): NaN off the plate; `None` on a facet too thin to place it in.
+fn height_at(base: &Cdt, points: &[DVec2], plain: &[f64], p: DVec2) -> Option<f64> {
+    let (a, b) = match base.locate(pt(p)) {
+        PositionInTriangulation::OnFace(g) => {
+            let corners = base.face(g).vertices().map(|v| v.fix().index());
+            let [a, b, c] = corners.map(|i| points[i]);
+            let [ha, hb, hc] = corners.map(|i| plain[i]);
+            let (wb, wc) = barycentric(p, a, b, c)?;
+            return Some(ha + wb * (hb - ha) + wc * (hc - ha));
+        }
+        PositionInTriangulation::OnEdge(e) => {
+            let [a, b] = base.directed_edge(e).vertices().map(|v| v.fix().index());
+            (a, b)
+        }
+        PositionInTriangulation::OnVertex(u) => (u.index(), u.index()),
+        _ => return Some(f64::NAN),
+    };
+    let (pa, pb) = (points[a], points[b]);
+    let s = if a == b {
+        0.0
+    } else {
+        ((p - pa).dot(pb - pa) / pa.distance_squared(pb)).clamp(0.0, 1.0)
+    };
+    Some(plain[a] + s * (plain[b] - plain[a]))
 }
 
 /// The faces of `cdt` on the plate, with their labels: those reached from inside the rim
@@ -477,17 +541,20 @@ impl<'a> Near<'a> {
             .any(|i| i != except && self.points[i].distance(p) < d)
     }
 
+    /// `p` moved onto a point within [`SNAP_MM`] of it, or else that far from a facet
+    /// edge it lies nearer to ([`Near::snapped`]'s move of a ring's point).
+    fn on(&self, p: DVec2) -> DVec2 {
+        self.in_box(p - SNAP_MM, p + SNAP_MM)
+            .map(|i| self.points[i])
+            .find(|q| q.distance(p) < SNAP_MM)
+            .unwrap_or_else(|| self.clear_of_edges(p))
+    }
+
     /// `ring` with each point within [`SNAP_MM`] of a point moved onto it (or else moved
     /// that far from a facet edge it lies nearer to), and each point within that of an
     /// edge put into the edge, in order along it.
     fn snapped(&self, ring: &[DVec2]) -> Vec<DVec2> {
-        let on = |p: DVec2| {
-            self.in_box(p - SNAP_MM, p + SNAP_MM)
-                .map(|i| self.points[i])
-                .find(|q| q.distance(p) < SNAP_MM)
-                .unwrap_or_else(|| self.clear_of_edges(p))
-        };
-        let ring: Vec<DVec2> = ring.iter().map(|&p| on(p)).collect();
+        let ring: Vec<DVec2> = ring.iter().map(|&p| self.on(p)).collect();
         let mut out = Vec::with_capacity(ring.len());
         for (k, &p) in ring.iter().enumerate() {
             let q = ring[(k + 1) % ring.len()];
@@ -622,7 +689,7 @@ mod tests {
             // Straddling the plain face's own diagonal: split where it crosses it.
             region(DVec2::new(4.5, 4.0), 1.5, Rise::By(0.2)),
         ];
-        let m = plate_relief(&plate, &surface, chart, &regions).expect("built on the face");
+        let m = plate_relief(&plate, &surface, chart, &regions, &[]).expect("built on the face");
         let c = check(&m.as_written());
         assert!(c.is_valid() && c.shells == 1, "{}", c.problems());
         let want = 100.0 + 4.0 * 0.5 - 4.0 * 1.0 - 9.0 * 0.3 + 2.25 * 0.2;
@@ -632,9 +699,9 @@ mod tests {
             region(DVec2::new(1.0, 1.0), 2.0, Rise::By(0.5)),
             region(DVec2::new(2.0, 2.0), 2.0, Rise::By(0.5)),
         ];
-        assert!(plate_relief(&plate, &surface, chart, &overlapping).is_none());
+        assert!(plate_relief(&plate, &surface, chart, &overlapping, &[]).is_none());
         // As is a square over the rim.
         let over = [region(DVec2::new(9.0, 4.0), 2.0, Rise::By(0.5))];
-        assert!(plate_relief(&plate, &surface, chart, &over).is_none());
+        assert!(plate_relief(&plate, &surface, chart, &over, &[]).is_none());
     }
 }

@@ -319,6 +319,10 @@ pub(crate) fn set_in(
     // The face's vertices from rim vertex `a` to `b` along the outline, both left out.
     let between = |a: u32, b: u32| -> Option<Vec<u32>> {
         let (from, to) = (placed(a)?, placed(b)?);
+        // Two rim corners moved onto one point: no edge of the face between them.
+        if key(from) == key(to) {
+            return None;
+        }
         let walk = |from: DVec2, to: DVec2| -> Option<Vec<u32>> {
             let mut out = Vec::new();
             let mut p = from;
