@@ -75,6 +75,10 @@ impl HeightField {
 
     /// The face's height at `p`, mm: [`Pendant::height_at`].
     pub(crate) fn height(&self, p: DVec2) -> f64 {
+        // A flat face (no dome) is its thickness everywhere, whatever the depth.
+        if self.dome == 0.0 {
+            return self.thickness;
+        }
         match &self.how {
             Rise::Depth {
                 edges,
@@ -103,9 +107,13 @@ impl HeightField {
         }
     }
 
-    /// The height and its gradient at `p` for a face that rises with the depth; `None`
-    /// for one that rises along rays (its normals come from its smooth radius).
+    /// The height and its gradient at `p` for a face that rises with the depth or is
+    /// flat; `None` for one that rises along rays (its normals come from its smooth
+    /// radius).
     pub(crate) fn height_and_slope(&self, p: DVec2) -> Option<(f64, DVec2)> {
+        if self.dome == 0.0 {
+            return Some((self.thickness, DVec2::ZERO));
+        }
         let Rise::Depth {
             edges,
             inside,
