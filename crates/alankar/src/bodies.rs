@@ -433,13 +433,14 @@ pub(crate) fn bead_mesh(
 }
 
 /// A wire at its place to stand on the face ([`crate::solid::stand`]): its sweep, with
-/// the sheet point of the station each vertex was made at; `None` for any other element.
-pub(crate) fn wire_standing(
+/// the sheet point of the station each vertex was made at (a guess of where it lies on
+/// the sheet); `None` for any other element.
+pub(crate) fn wire_to_stand(
     put: &Put,
     surface: &dyn Surface,
     chart: SheetChart,
     tol: Tolerance,
-) -> Option<crate::solid::Standing> {
+) -> Option<(Mesh, Vec<DVec2>)> {
     let Element::Wire(w) = &put.element else {
         return None;
     };
@@ -449,9 +450,7 @@ pub(crate) fn wire_standing(
         .iter()
         .map(|&i| to_sheet(w.line[i as usize]))
         .collect();
-    Some(crate::solid::Standing::on_sheet(
-        body, &guess, surface, chart,
-    ))
+    Some((body, guess))
 }
 
 /// Where a point of wire `w`'s line at `put` lands on the sheet: as it is, for a wire

@@ -454,18 +454,22 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             let mut others = p.loop_meshes(tol);
             others.extend(p.post_mesh(tol));
             let on = (&surface as &dyn Surface, chart);
-            let (found, mut rest) = standing::bodies_standing(rest, on, tol);
-            let (standing, taken): (Vec<_>, Vec<_>) = found.into_iter().unzip();
-            let relief = |standing: &[solid::Standing]| {
-                solid::plate_relief(&plate, &surface, chart, &regions, standing)
+            // A plate's face is a height over its plane: each vertex over its own point.
+            let found_on = |body, _: &[glam::DVec2]| {
+                solid::Standing::over_plane(body, &|q| chart.to_sheet((q - lo) / size))
+            };
+            let (found, mut rest) = standing::bodies_standing(rest, on, &found_on, tol);
+            let (stands, taken) = standing::plate(&plate, found, &mut rest);
+            let relief = |stands: &[solid::Stand]| {
+                solid::plate_relief(&plate, &surface, chart, &regions, stands)
             };
             // Where the bodies cannot all stand, the plate without them, theirs the
             // kernel's.
-            let mesh = match relief(&standing) {
+            let mesh = match relief(&stands) {
                 Some(mesh) => mesh,
-                None if standing.is_empty() => return None,
+                None if stands.is_empty() => return None,
                 None => {
-                    rest.extend(taken.into_iter().flatten());
+                    rest.extend(taken);
                     relief(&[])?
                 }
             };

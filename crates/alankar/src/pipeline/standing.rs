@@ -31,7 +31,9 @@ pub(super) fn band(
             rest,
         ));
     }
-    let (found, mut rest) = bodies_standing(rest, (surface, chart), design.tolerance);
+    let found_on =
+        |body, guess: &[glam::DVec2]| solid::Standing::on_sheet(body, guess, surface, chart);
+    let (found, mut rest) = bodies_standing(rest, (surface, chart), &found_on, design.tolerance);
     let (mut stood, mut stands, mut taken) = (Vec::new(), Vec::new(), Vec::new());
     for (standing, puts) in found {
         let Some((standing, shapes, puts)) =
@@ -86,13 +88,17 @@ pub(super) fn cut_on_surface(
     }
 }
 
-/// The bodies of `puts` that can stand on the face, each found on the sheet with the
-/// elements it is of: the wires, one body each, and the kernel's beads (a granulation
-/// pyramid's, crowded granulation's), those whose boxes meet made one solid by the
-/// kernel (a pyramid's four); with the elements left for the kernel.
+/// A body found on the sheet from a guess of each vertex's sheet point.
+pub(super) type FoundOn<'a> = dyn Fn(Mesh, &[glam::DVec2]) -> solid::Standing + 'a;
+
+/// The bodies of `puts` that can stand on the face, each found on the sheet by
+/// `found_on` with the elements it is of: the wires, one body each, and the kernel's
+/// beads (a granulation pyramid's, crowded granulation's), those whose boxes meet made
+/// one solid by the kernel (a pyramid's four); with the elements left for the kernel.
 pub(super) fn bodies_standing(
     puts: Vec<Put>,
     (surface, chart): (&dyn Surface, SheetChart),
+    found_on: &FoundOn,
     tol: crate::geom::Tolerance,
 ) -> (Vec<(solid::Standing, Vec<Put>)>, Vec<Put>) {
     use crate::element::Element;
@@ -100,8 +106,8 @@ pub(super) fn bodies_standing(
     let mut beads = Vec::new();
     for put in puts {
         match put.element {
-            Element::Wire(_) => match bodies::wire_standing(&put, surface, chart, tol) {
-                Some(standing) => found.push((standing, vec![put])),
+            Element::Wire(_) => match bodies::wire_to_stand(&put, surface, chart, tol) {
+                Some((body, guess)) => found.push((found_on(body, &guess), vec![put])),
                 None => left.push(put),
             },
             Element::Bead(_) => beads.push(put),
@@ -130,10 +136,39 @@ pub(super) fn bodies_standing(
             continue;
         };
         let guess = vec![puts[0].at; body.vertices.len()];
-        found.push((
-            solid::Standing::on_sheet(body, &guess, surface, chart),
-            puts,
-        ));
+        found.push((found_on(body, &guess), puts));
     }
     (found, left)
+}
+
+/// The bodies `found` standing on a plate, cut at its face ([`solid::plate_stands`]);
+/// with the elements they are of. The elements of those that cannot stand go to `left`:
+/// those whose footprints meet ([`solid::meeting`]: a wire's figure touching the border
+/// wire), one solid only the kernel makes, and those whose own footprint folds on itself
+/// (a wire's sweep round a sharp point).
+pub(super) fn plate(
+    plate: &solid::Plate,
+    found: Vec<(solid::Standing, Vec<Put>)>,
+    left: &mut Vec<Put>,
+) -> (Vec<solid::Stand>, Vec<Put>) {
+    let (standing, mut puts): (Vec<_>, Vec<_>) = found.into_iter().unzip();
+    let Some(stands) = solid::plate_stands(plate, &standing) else {
+        left.extend(puts.into_iter().flatten());
+        return (Vec::new(), Vec::new());
+    };
+    let (mut kept, mut taken) = (Vec::new(), Vec::new());
+    let mut stands: Vec<Option<solid::Stand>> = stands.into_iter().map(Some).collect();
+    let (groups, tangled) = solid::meeting(&stands.iter().flatten().cloned().collect::<Vec<_>>());
+    for group in groups {
+        if let ([one], false) = (&group[..], group.iter().any(|&i| tangled[i])) {
+            let one = *one;
+            kept.extend(stands[one].take());
+            taken.append(&mut puts[one]);
+        } else {
+            for i in group {
+                left.append(&mut puts[i]);
+            }
+        }
+    }
+    (kept, taken)
 }

@@ -1208,7 +1208,9 @@ fn a_pyramid_on_a_bangle_stands_on_its_face_on_its_three_beads_rings() {
     let surface = d.piece.surface();
     let chart = SheetChart::of(&surface);
     let (_, rest) = bodies::beads_on_face(&laid.others, &surface, chart, d.tolerance);
-    let (found, left) = standing::bodies_standing(rest, (&surface, chart), d.tolerance);
+    let found_on =
+        |body, guess: &[glam::DVec2]| solid::Standing::on_sheet(body, guess, &surface, chart);
+    let (found, left) = standing::bodies_standing(rest, (&surface, chart), &found_on, d.tolerance);
     assert!(left.is_empty());
     assert_eq!(found.len(), 6);
     for (body, puts) in found {

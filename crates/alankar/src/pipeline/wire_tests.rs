@@ -216,7 +216,8 @@ fn a_rope_round_a_bangle_stands_on_its_face_an_island_where_each_strand_dips() {
     let crate::element::Element::Wire(w) = &put.element else {
         panic!("a wire");
     };
-    let standing = crate::bodies::wire_standing(put, &surface, chart, d.tolerance).unwrap();
+    let (body, guess) = crate::bodies::wire_to_stand(put, &surface, chart, d.tolerance).unwrap();
+    let standing = crate::solid::Standing::on_sheet(body, &guess, &surface, chart);
     let on_surface = |s: glam::DVec2| surface.point(chart.to_uv(s));
     let stand = crate::solid::stand(&standing, &on_surface).unwrap();
     let islands = (w.length_mm() * 2.0 / 3.6).round() as usize;
@@ -262,8 +263,12 @@ fn a_wire_round_a_domed_pendant_stands_on_its_face_in_one_ring_with_its_hole() {
     assert!(on_face.bodies.is_empty(), "{} left", on_face.bodies.len());
     let surface = d.piece.surface();
     let chart = crate::surface::SheetChart::of(&surface);
+    let on = (&surface as &dyn crate::surface::Surface, chart);
+    let found_on = |body, guess: &[glam::DVec2]| {
+        crate::solid::Standing::on_sheet(body, guess, &surface, chart)
+    };
     let (found, left) =
-        super::standing::bodies_standing(laid.others.clone(), (&surface, chart), d.tolerance);
+        super::standing::bodies_standing(laid.others.clone(), on, &found_on, d.tolerance);
     assert_eq!((found.len(), left.len()), (1, 0));
     let on_surface = |s: glam::DVec2| surface.point(chart.to_uv(s));
     let stand = crate::solid::stand(&found[0].0, &on_surface).expect("meets the face");
@@ -273,6 +278,40 @@ fn a_wire_round_a_domed_pendant_stands_on_its_face_in_one_ring_with_its_hole() {
     let area = |l: &Vec<glam::DVec2>| crate::geom::signed_area(l);
     assert!(area(&stand.shapes[0][0]) > -area(&stand.shapes[0][1]));
     assert!(area(&stand.shapes[0][1]) < 0.0);
+}
+
+#[test]
+fn on_the_half_round_tikka_the_jau_clear_of_the_border_stand_and_those_touching_it_join_it() {
+    // The bundled tikka: its half-round border and eight jau of round wire, two of which
+    // (beside the drop's narrowing top) touch the border where they enter the face. Those
+    // three are joined to the piece by the kernel; the other six stand on the dome's
+    // facets. One valid shell, the booleans' own solid.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
+    let d = design(&std::fs::read_to_string(dir.join("tikka-half-round.toml")).unwrap());
+    let built = super::tests::agrees_on_face(&d);
+    assert!(built.report.checks.is_valid());
+    let laid = crate::sheet::lay_out(&d, d.tolerance).expect("lays out");
+    assert_eq!(laid.others.len(), 9);
+    let on_face = super::on_face(&d, &laid, &mut Default::default()).expect("on the face");
+    assert_eq!(on_face.bodies.len(), 3);
+}
+
+#[test]
+fn a_wire_over_a_ridge_of_the_facets_is_joined_by_the_kernel_not_stood() {
+    // The tikka's half-round border alone: at the drop's top its dome creases along the
+    // ray to the point, and the face there rises 0.03 mm over the chord between two of
+    // the wire's rim corners, more than a vertex may lie under it; the wire is joined by
+    // the kernel instead (stood, its triangles would pass under the ridge), and the piece
+    // is still built on its face, one valid shell.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
+    let text = std::fs::read_to_string(dir.join("tikka-half-round.toml")).unwrap();
+    let border = &text[..text.rfind("[[pattern]]").unwrap()];
+    let d = design(border);
+    let built = super::tests::agrees_on_face(&d);
+    assert!(built.report.checks.is_valid());
+    let laid = crate::sheet::lay_out(&d, d.tolerance).expect("lays out");
+    let on_face = super::on_face(&d, &laid, &mut Default::default()).expect("on the face");
+    assert_eq!((laid.others.len(), on_face.bodies.len()), (1, 1));
 }
 
 /// The generalised winding number of `mesh` about `p`: 1 inside a closed outward solid, 0

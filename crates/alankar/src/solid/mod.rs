@@ -17,12 +17,12 @@ pub(crate) use boolean::Kernel;
 pub(crate) use cap::Ball;
 pub(crate) use draft::triangulate_following;
 pub(crate) use join::{changed_at_end, union_at_end};
-pub(crate) use plate::{plate_relief, Plate};
+pub(crate) use plate::{plate_relief, plate_stands, Plate};
 pub(crate) use relief::{
     extrude, extrude_parts, extrude_wrapped, has_sharp_tips, near_focus, triangulate, Body, Cdt,
     Shape,
 };
-pub(crate) use stand::{regions_of, stand, Standing};
+pub(crate) use stand::{meeting, regions_of, stand, Stand, Standing};
 
 /// Why a solid could not be made. Every variant but [`SolidError::Invalid`] is an
 /// internal failure, not the user's doing.

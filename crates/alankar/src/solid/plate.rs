@@ -44,33 +44,45 @@ pub(crate) struct Plate<'a> {
     pub to_sheet: &'a dyn Fn(DVec2) -> DVec2,
 }
 
-/// The plate with `regions` (sheet mm) raised, sunk or pierced, and the bodies
-/// `standing` on it set into its face ([`super::stand`]), as one closed mesh; `None`
-/// where it cannot be built this way (see the module; tapered walls are the booleans'
-/// still on a plate).
+/// The bodies `standing` on the plate cut where they enter its face as its facets stand
+/// (each point's height on its facet of the plain face); `None` where one does not meet
+/// it in loops.
+pub(crate) fn plate_stands(plate: &Plate, standing: &[Standing]) -> Option<Vec<Stand>> {
+    let plain;
+    let base = match plate.base {
+        Some(base) => base,
+        None => {
+            plain = plain_face(plate)?.0;
+            &plain
+        }
+    };
+    let on_facets = |s: DVec2| {
+        let q = (plate.to_plate)(s);
+        let h = height_at(base, plate.points, plate.heights, q).unwrap_or(f64::NAN);
+        DVec3::new(q.x, q.y, h)
+    };
+    standing
+        .iter()
+        .map(|s| stand::stand(s, &on_facets))
+        .collect()
+}
+
+/// The plate with `regions` (sheet mm) raised, sunk or pierced, and `stands` (bodies cut
+/// at its face, [`plate_stands`]) set into it, as one closed mesh; `None` where it cannot
+/// be built this way (see the module; tapered walls are the booleans' still on a plate).
 pub(crate) fn plate_relief(
     plate: &Plate,
     surface: &dyn Surface,
     chart: SheetChart,
     regions: &[Region],
-    standing: &[Standing],
+    stands: &[Stand],
 ) -> Option<Mesh> {
     let n = plate.points.len();
     if plate.heights.len() != n || n < 3 || regions.iter().any(Region::is_tapered) {
         return None;
     }
     let (base, rim) = plain_face(plate)?;
-    // The standing bodies cut where they enter the face as its facets stand.
-    let on_facets = |s: DVec2| {
-        let q = (plate.to_plate)(s);
-        let h = height_at(&base, plate.points, plate.heights, q).unwrap_or(f64::NAN);
-        DVec3::new(q.x, q.y, h)
-    };
-    let stands: Vec<Stand> = standing
-        .iter()
-        .map(|s| stand::stand(s, &on_facets))
-        .collect::<Option<_>>()?;
-    let cut = (!stands.is_empty()).then(|| stand::with_stands(regions, &stands));
+    let cut = (!stands.is_empty()).then(|| stand::with_stands(regions, stands));
     let regions = cut.as_deref().unwrap_or(regions);
     // The regions in the plate's plane, snapped onto the facets' corners.
     let near = Near::of(plate.points).with_edges(plate.triangles);

@@ -32,22 +32,75 @@ pub(crate) struct Standing {
 
 impl Standing {
     /// `body` found on the sheet of `surface`, each vertex from the sheet point `guess`
-    /// of it (Gauss-Newton on the surface); `guess` one a vertex.
+    /// of it (Gauss-Newton on the surface); `guess` one a vertex. A vertex far over the
+    /// face at its guess (and every neighbour of it too) keeps its guess: it stands
+    /// above the face wherever it lies, and no cut is made beside it.
     pub(crate) fn on_sheet(
         body: Mesh,
         guess: &[DVec2],
         surface: &dyn Surface,
         chart: SheetChart,
     ) -> Self {
-        let sheet = body
+        use rayon::prelude::*;
+        // The surface at each distinct guess (a wire's station's, for its whole ring).
+        let mut at: HashMap<(u64, u64), (DVec3, DVec3)> = HashMap::default();
+        for g in guess {
+            at.entry((g.x.to_bits(), g.y.to_bits())).or_insert_with(|| {
+                let uv = chart.to_uv(*g);
+                (surface.point(uv), surface.normal(uv))
+            });
+        }
+        let curvature = 1.0 / surface.min_curvature_radius().max(1e-3);
+        let far: Vec<bool> = body
             .vertices
             .iter()
             .zip(guess)
-            .map(|(&x, &g)| on_sheet(x, g, (surface, chart)))
+            .map(|(&x, g)| {
+                let (p, n) = at[&(g.x.to_bits(), g.y.to_bits())];
+                let off = x - p;
+                let h = off.dot(n);
+                // Off its guess sideways by `side`, the surface curves away from the
+                // guess's tangent plane, and its normal turns, by some κ·side².
+                h > FAR_MM + 4.0 * curvature * (off - h * n).length_squared()
+            })
+            .collect();
+        let mut near = far.iter().map(|f| !f).collect::<Vec<bool>>();
+        for t in &body.triangles {
+            if t.iter().any(|&v| !far[v as usize]) {
+                for &v in t {
+                    near[v as usize] = true;
+                }
+            }
+        }
+        let sheet = (body.vertices.par_iter(), guess.par_iter(), near.par_iter())
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|(&x, &g, &near)| match near {
+                true => on_sheet(x, g, (surface, chart)),
+                false => (g, at[&(g.x.to_bits(), g.y.to_bits())].1),
+            })
             .collect();
         Standing { body, sheet }
     }
 }
+
+impl Standing {
+    /// `body` over a plate's face, a height over its plane z = 0: each vertex over its
+    /// own point of the plane, whose sheet point is `to_sheet`'s, straight up.
+    pub(crate) fn over_plane(body: Mesh, to_sheet: &dyn Fn(DVec2) -> DVec2) -> Self {
+        let sheet = body
+            .vertices
+            .iter()
+            .map(|x| (to_sheet(x.truncate()), DVec3::Z))
+            .collect();
+        Standing { body, sheet }
+    }
+}
+
+/// How far over the face at its guess a vertex stands to be taken as above it without
+/// finding it on the sheet, mm (more the farther it lies to the side): far more than the
+/// facets stand off the surface or [`OFF_MM`].
+const FAR_MM: f64 = 0.1;
 
 /// The longest edge of a rim, mm: far longer than a wire's cut makes one (its steps are
 /// a fraction of its width), far shorter than a turn round a band.
@@ -367,9 +420,199 @@ pub(crate) fn set_in(
         let mut run = vec![index[a as usize]];
         run.extend(between(a, b)?);
         run.push(index[b as usize]);
+        // Where the face bends between two rim corners (over a ridge of its facets) by
+        // more than a vertex may lie under it, the body's triangles there pass under it.
+        let (pa, pb) = (
+            mesh.vertices[run[0] as usize],
+            mesh.vertices[index[b as usize] as usize],
+        );
+        let off_chord =
+            |v: &u32| crate::geom::distance_to_segment_3d(mesh.vertices[*v as usize], pa, pb);
+        if run[1..run.len() - 1].iter().any(|v| off_chord(v) > OFF_MM) {
+            return None;
+        }
         for w in run.windows(2) {
             mesh.triangles.push([w[0], w[1], index[c as usize]]);
         }
     }
     Some(())
+}
+
+/// How near two stands' footprints may come and still be set in apart, mm: what the
+/// face's triangulation snaps an outline's point by, twice.
+const APART_MM: f64 = 2e-4;
+
+/// `stands` in groups by index whose footprints meet: an edge of one within
+/// [`APART_MM`] of an edge of another, or one lying in another's region (their bodies
+/// overlap where they enter the face, one solid only the kernel can make); each stand in
+/// one group, in order. With which stands' own loops come that near themselves other
+/// than at a corner (a wire's sweep folded round a sharp point): none a region.
+pub(crate) fn meeting(stands: &[Stand]) -> (Vec<Vec<usize>>, Vec<bool>) {
+    // Every rim edge on a grid of cells, with its stand, ring and place in the ring;
+    // pairs in a cell compared.
+    let edges: Vec<(usize, usize, usize, DVec2, DVec2)> = stands
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| {
+            s.shapes
+                .iter()
+                .flatten()
+                .enumerate()
+                .flat_map(move |(r, ring)| {
+                    (0..ring.len()).map(move |i| (k, r, i, ring[i], ring[(i + 1) % ring.len()]))
+                })
+        })
+        .collect();
+    let ring_len =
+        |k: usize, r: usize| stands[k].shapes.iter().flatten().nth(r).map_or(0, Vec::len);
+    let cell = edges.iter().map(|e| e.3.distance(e.4)).fold(0.05, f64::max);
+    let key = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::default();
+    for (i, &(.., a, b)) in edges.iter().enumerate() {
+        let (lo, hi) = (key(a.min(b) - APART_MM), key(a.max(b) + APART_MM));
+        for x in lo.0..=hi.0 {
+            for y in lo.1..=hi.1 {
+                cells.entry((x, y)).or_default().push(i);
+            }
+        }
+    }
+    let mut tangled = vec![false; stands.len()];
+    let mut root: Vec<usize> = (0..stands.len()).collect();
+    fn find(root: &mut [usize], mut i: usize) -> usize {
+        while root[i] != i {
+            root[i] = root[root[i]];
+            i = root[i];
+        }
+        i
+    }
+    let join = |root: &mut Vec<usize>, a: usize, b: usize| {
+        let (a, b) = (find(root, a), find(root, b));
+        root[a.max(b)] = a.min(b);
+    };
+    for list in cells.values() {
+        for (n, &i) in list.iter().enumerate() {
+            for &j in &list[n + 1..] {
+                let ((ki, ri, ei, a, b), (kj, rj, ej, c, d)) = (edges[i], edges[j]);
+                let near = || crate::geom::segment_distance(a, b, c, d) < APART_MM;
+                if ki != kj {
+                    if find(&mut root, ki) != find(&mut root, kj) && near() {
+                        join(&mut root, ki, kj);
+                    }
+                    continue;
+                }
+                // Edges of one ring side by side share a corner.
+                let m = ring_len(ki, ri);
+                let beside = ri == rj && ((ei + 1) % m == ej || (ej + 1) % m == ei);
+                if !tangled[ki] && !beside && near() {
+                    tangled[ki] = true;
+                }
+            }
+        }
+    }
+    // One footprint wholly in another's region.
+    let bounds: Vec<Option<(DVec2, DVec2)>> = stands
+        .iter()
+        .map(|s| {
+            let all: Vec<DVec2> = s.shapes.iter().flatten().flatten().copied().collect();
+            (!all.is_empty()).then(|| crate::geom::bounds(&all))
+        })
+        .collect();
+    for (i, s) in stands.iter().enumerate() {
+        let Some(&p) = s
+            .shapes
+            .first()
+            .and_then(|sh| sh.first())
+            .and_then(|r| r.first())
+        else {
+            continue;
+        };
+        for (j, other) in stands.iter().enumerate() {
+            let Some((lo, hi)) = bounds[j] else { continue };
+            if i != j
+                && p.cmpge(lo).all()
+                && p.cmple(hi).all()
+                && other
+                    .shapes
+                    .iter()
+                    .any(|shape| crate::geom::inside_loops(p, shape))
+            {
+                join(&mut root, i, j);
+            }
+        }
+    }
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut at: HashMap<usize, usize> = HashMap::default();
+    for i in 0..stands.len() {
+        let r = find(&mut root, i);
+        let g = *at.entry(r).or_insert_with(|| {
+            groups.push(Vec::new());
+            groups.len() - 1
+        });
+        groups[g].push(i);
+    }
+    (groups, tangled)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(lo: (f64, f64), side: f64) -> Vec<DVec2> {
+        let lo = DVec2::new(lo.0, lo.1);
+        [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+            .map(|(x, y)| lo + side * DVec2::new(x, y))
+            .to_vec()
+    }
+
+    fn footprint(shapes: Vec<Vec<Vec<DVec2>>>) -> Stand {
+        Stand {
+            shapes,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn stands_meet_where_their_footprints_cross_touch_or_hold_one_another() {
+        let stands = [
+            // 0: a 2 mm square; 1: one crossing its right edge; 2: one 0.1 µm clear of
+            // 1's right edge (nearer than the face's snap keeps apart); 3: one 0.5 mm
+            // clear of everything; 4: a ring (a square with a square hole) round 3, its
+            // hole 0.5 mm clear of it; 5: a square inside 0's outline.
+            footprint(vec![vec![square((0.0, 0.0), 2.0)]]),
+            footprint(vec![vec![square((1.5, 0.5), 1.0)]]),
+            footprint(vec![vec![square((2.5 + 1e-4, 0.5), 1.0)]]),
+            footprint(vec![vec![square((10.0, 10.0), 1.0)]]),
+            footprint(vec![vec![
+                square((9.0, 9.0), 3.0),
+                square((9.5, 9.5), 2.0).into_iter().rev().collect(),
+            ]]),
+            footprint(vec![vec![square((0.5, 0.5), 0.5)]]),
+        ];
+        let (groups, tangled) = meeting(&stands);
+        assert_eq!(groups, vec![vec![0, 1, 2, 5], vec![3], vec![4]]);
+        assert!(tangled.iter().all(|t| !t));
+    }
+
+    #[test]
+    fn a_footprint_folded_on_itself_is_tangled() {
+        // A bow tie (its two halves crossing at its middle), and a long thin loop whose
+        // two sides come 0.1 µm apart (a sweep's fold round a sharp point).
+        let bow = vec![(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)];
+        let pinched = vec![
+            (0.0, 3.0),
+            (1.0, 3.0),
+            (2.0, 3.5),
+            (1.0, 3.0001),
+            (0.0, 3.1),
+        ];
+        let ring = |p: Vec<(f64, f64)>| p.into_iter().map(|(x, y)| DVec2::new(x, y)).collect();
+        let stands = [
+            footprint(vec![vec![ring(bow)]]),
+            footprint(vec![vec![ring(pinched)]]),
+            footprint(vec![vec![square((5.0, 5.0), 1.0)]]),
+        ];
+        let (groups, tangled) = meeting(&stands);
+        assert_eq!(groups.len(), 3);
+        assert_eq!(tangled, vec![true, true, false]);
+    }
 }
