@@ -234,6 +234,48 @@ impl Bvh {
         }
     }
 
+    /// The least of `best` and `distance(k)` over the boxes `k` (by index as given) that
+    /// come nearer `p` than it: a node no nearer `p` than the best yet is passed over,
+    /// its nearer child met first. `distance(k)` is at least `p`'s distance to box `k`.
+    pub(crate) fn nearest(&self, p: DVec3, mut best: f64, distance: &dyn Fn(u32) -> f64) -> f64 {
+        // A cell's distance from p, rounded down (its f32 corners hold the box).
+        let apart = |c: &Cell| {
+            let q = p.as_vec3a();
+            let d = (c.0 - q).max(q - c.1).max(Vec3A::ZERO);
+            f64::from(d.length()) * (1.0 - 1e-6)
+        };
+        let mut stack = vec![(0.0, 0u32)];
+        while let Some((d, a)) = stack.pop() {
+            if d >= best {
+                continue;
+            }
+            let node = &self.nodes[a as usize];
+            match node.children {
+                Some((l, r)) => {
+                    let (dl, dr) = (
+                        apart(&self.nodes[l as usize].bounds),
+                        apart(&self.nodes[r as usize].bounds),
+                    );
+                    // The nearer child on top of the stack.
+                    let (near, far) = if dl <= dr {
+                        ((dl, l), (dr, r))
+                    } else {
+                        ((dr, r), (dl, l))
+                    };
+                    stack.extend([far, near]);
+                }
+                None => {
+                    for i in self.leaf(node) {
+                        if apart(&self.boxes[i]) < best {
+                            best = best.min(distance(self.order[i]));
+                        }
+                    }
+                }
+            }
+        }
+        best
+    }
+
     /// Whether any box overlaps `b`.
     pub(crate) fn meets(&self, b: &Box3) -> bool {
         let mut any = false;

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 
 use self::clash::{clashes_with, fans, Fan};
 
-mod bvh;
+pub(crate) mod bvh;
 pub(crate) mod clash;
 
 use crate::geom::orient2d;

@@ -83,9 +83,10 @@ pub struct StonesReport {
 /// scaled by `shrinkage` (the stones are weighed and measured at their true size).
 pub fn report(stones: &[SetStone], metal: &Mesh, metal_g: f64, shrinkage: f64) -> StonesReport {
     use rayon::prelude::*;
+    let tree = MetalTree::of(metal);
     let metal_gaps: Vec<Option<f64>> = stones
         .par_iter()
-        .map(|s| metal_gap(&s.mesh, metal).map(|g| g / shrinkage))
+        .map(|s| tree.gap(&s.mesh).map(|g| g / shrinkage))
         .collect();
     let entries: Vec<StoneEntry> = stones
         .iter()
@@ -196,37 +197,66 @@ pub fn gap(a: &Mesh, b: &Mesh) -> f64 {
 /// The gap between `stone` and the metal round it, mm: as [`gap`], over the metal within
 /// [`METAL_NEAR_MM`] of the stone's box; none where none is.
 pub fn metal_gap(stone: &Mesh, metal: &Mesh) -> Option<f64> {
-    let (lo, hi) = stone.bounds()?;
-    let near = (lo - METAL_NEAR_MM, hi + METAL_NEAR_MM);
-    // The metal's triangles near the stone, and each of their vertices once.
-    let mut triangles = Vec::new();
-    let mut kept = vec![false; metal.vertices.len()];
-    for t in &metal.triangles {
-        let c = t.map(|i| metal.vertices[i as usize]);
-        if boxes_distance(near, corner_box(&c)) == 0.0 {
-            triangles.push(c);
-            for &i in t {
-                kept[i as usize] = true;
-            }
+    MetalTree::of(metal).gap(stone)
+}
+
+/// A piece's metal with its triangles in a bounding-volume hierarchy, for the gap to each
+/// of many stones ([`metal_gap`]) without a pass over all of them for each.
+struct MetalTree<'a> {
+    metal: &'a Mesh,
+    tree: crate::check::bvh::Bvh,
+}
+
+impl<'a> MetalTree<'a> {
+    fn of(metal: &'a Mesh) -> Self {
+        let boxes = crate::check::clash::triangle_boxes(metal);
+        MetalTree {
+            metal,
+            tree: crate::check::bvh::Bvh::new(&boxes),
         }
     }
-    let points: Vec<DVec3> = metal
-        .vertices
-        .iter()
-        .zip(&kept)
-        .filter_map(|(v, &k)| k.then_some(*v))
-        .collect();
-    let pb = points
-        .iter()
-        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), p| {
-            (l.min(*p), h.max(*p))
-        });
-    if points.is_empty() {
-        return None;
+
+    /// [`metal_gap`] of `stone`.
+    fn gap(&self, stone: &Mesh) -> Option<f64> {
+        let metal = self.metal;
+        let (lo, hi) = stone.bounds()?;
+        // Each of the stone's vertices to its nearest triangle of the metal (none beyond
+        // METAL_NEAR_MM of the stone's box is nearer than that).
+        let to = |v: DVec3| {
+            move |t: u32| {
+                let [a, b, c] = metal.triangles[t as usize].map(|i| metal.vertices[i as usize]);
+                point_triangle(v, a, b, c)
+            }
+        };
+        let reach = METAL_NEAR_MM * (1.0 + 1e-9);
+        let best = stone
+            .vertices
+            .iter()
+            .fold(reach, |best, &v| self.tree.nearest(v, best, &to(v)));
+        // Then the metal's vertices to the stone's triangles: only those within the best
+        // yet of the stone's box can come nearer.
+        let within = (lo - best, hi + best);
+        let mut found = Vec::new();
+        self.tree.overlapping(&within, &mut |t| found.push(t));
+        let mut points: Vec<u32> = found
+            .iter()
+            .flat_map(|&t| metal.triangles[t as usize])
+            .filter(|&i| box_distance(metal.vertices[i as usize], (lo, hi)) < best)
+            .collect();
+        points.sort_unstable();
+        points.dedup();
+        let points: Vec<DVec3> = points.iter().map(|&i| metal.vertices[i as usize]).collect();
+        let pb = points
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), p| {
+                (l.min(*p), h.max(*p))
+            });
+        let best = match points.is_empty() {
+            true => best,
+            false => one_way(&points, pb, &corners(stone), best),
+        };
+        (best <= METAL_NEAR_MM).then_some(best)
     }
-    let best = one_way(&stone.vertices, (lo, hi), &triangles, f64::INFINITY);
-    let best = one_way(&points, pb, &corners(stone), best);
-    (best <= METAL_NEAR_MM).then_some(best)
 }
 
 /// The box round a triangle's corners.
