@@ -3,7 +3,7 @@
 //!
 //! Owns nothing of the pipeline; every other module may use it. Lengths are millimetres.
 
-use glam::{DVec2, DVec3};
+use glam::DVec2;
 
 /// How deep a motif body reaches past the surface it joins or leaves, mm, so the boolean
 /// never meets coplanar faces. Larger than any facet's sag.
@@ -205,18 +205,6 @@ pub(crate) fn barycentric(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> Option<(f64
 
 /// Distance from `p` to the straight segment `a`–`b`.
 pub fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let len2 = ab.length_squared();
-    let t = if len2 > 0.0 {
-        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(a + t * ab)
-}
-
-/// Distance from `p` to the straight segment `a`–`b` in space.
-pub(crate) fn distance_to_segment_3d(p: DVec3, a: DVec3, b: DVec3) -> f64 {
     let ab = b - a;
     let len2 = ab.length_squared();
     let t = if len2 > 0.0 {

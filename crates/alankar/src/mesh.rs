@@ -143,13 +143,6 @@ impl Mesh {
 pub(crate) fn touching(meshes: &[Mesh]) -> Vec<Vec<usize>> {
     let boxes: Vec<Option<(DVec3, DVec3)>> = meshes.iter().map(|m| m.bounds()).collect();
     let mut root: Vec<usize> = (0..meshes.len()).collect();
-    fn find(root: &mut [usize], mut i: usize) -> usize {
-        while root[i] != i {
-            root[i] = root[root[i]];
-            i = root[i];
-        }
-        i
-    }
     // Swept along x: only those whose x-spans meet are compared.
     let low_x = |i: usize| boxes[i].map_or(f64::INFINITY, |b| b.0.x);
     let mut order: Vec<usize> = (0..meshes.len()).collect();
@@ -167,10 +160,25 @@ pub(crate) fn touching(meshes: &[Mesh]) -> Vec<Vec<usize>> {
             }
         }
     }
+    groups(&mut root)
+}
+
+/// The root of `i` in the union-find forest `root` (each entry its parent, a root its
+/// own), the path to it halved on the way.
+pub(crate) fn find(root: &mut [usize], mut i: usize) -> usize {
+    while root[i] != i {
+        root[i] = root[root[i]];
+        i = root[i];
+    }
+    i
+}
+
+/// The union-find forest `root`'s sets, each in order, in the order of their first.
+pub(crate) fn groups(root: &mut [usize]) -> Vec<Vec<usize>> {
     let mut at: HashMap<usize, usize> = HashMap::default();
     let mut groups: Vec<Vec<usize>> = Vec::new();
-    for i in 0..meshes.len() {
-        let r = find(&mut root, i);
+    for i in 0..root.len() {
+        let r = find(root, i);
         let g = *at.entry(r).or_insert_with(|| {
             groups.push(Vec::new());
             groups.len() - 1

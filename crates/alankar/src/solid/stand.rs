@@ -426,8 +426,13 @@ pub(crate) fn set_in(
             mesh.vertices[run[0] as usize],
             mesh.vertices[index[b as usize] as usize],
         );
-        let off_chord =
-            |v: &u32| crate::geom::distance_to_segment_3d(mesh.vertices[*v as usize], pa, pb);
+        // (Each lies along the outline between the two, so beside their chord.)
+        let off_chord = |v: &u32| {
+            let along = (pb - pa).normalize_or_zero();
+            (mesh.vertices[*v as usize] - pa)
+                .reject_from_normalized(along)
+                .length()
+        };
         if run[1..run.len() - 1].iter().any(|v| off_chord(v) > OFF_MM) {
             return None;
         }
@@ -478,13 +483,7 @@ pub(crate) fn meeting(stands: &[Stand]) -> (Vec<Vec<usize>>, Vec<bool>) {
     }
     let mut tangled = vec![false; stands.len()];
     let mut root: Vec<usize> = (0..stands.len()).collect();
-    fn find(root: &mut [usize], mut i: usize) -> usize {
-        while root[i] != i {
-            root[i] = root[root[i]];
-            i = root[i];
-        }
-        i
-    }
+    use crate::mesh::find;
     let join = |root: &mut Vec<usize>, a: usize, b: usize| {
         let (a, b) = (find(root, a), find(root, b));
         root[a.max(b)] = a.min(b);
@@ -540,17 +539,7 @@ pub(crate) fn meeting(stands: &[Stand]) -> (Vec<Vec<usize>>, Vec<bool>) {
             }
         }
     }
-    let mut groups: Vec<Vec<usize>> = Vec::new();
-    let mut at: HashMap<usize, usize> = HashMap::default();
-    for i in 0..stands.len() {
-        let r = find(&mut root, i);
-        let g = *at.entry(r).or_insert_with(|| {
-            groups.push(Vec::new());
-            groups.len() - 1
-        });
-        groups[g].push(i);
-    }
-    (groups, tangled)
+    (crate::mesh::groups(&mut root), tangled)
 }
 
 #[cfg(test)]
