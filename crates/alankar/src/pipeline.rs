@@ -454,25 +454,7 @@ fn on_face(design: &Design, laid: &sheet::Laid, timings: &mut Timings) -> Option
             let mut others = p.loop_meshes(tol);
             others.extend(p.post_mesh(tol));
             let on = (&surface as &dyn Surface, chart);
-            // A plate's face is a height over its plane: each vertex over its own point.
-            let found_on = |body, _: &[glam::DVec2]| {
-                solid::Standing::over_plane(body, &|q| chart.to_sheet((q - lo) / size))
-            };
-            let (found, mut rest) = standing::bodies_standing(rest, on, &found_on, tol);
-            let (stands, taken) = standing::plate(&plate, found, &mut rest);
-            let relief = |stands: &[solid::Stand]| {
-                solid::plate_relief(&plate, &surface, chart, &regions, stands)
-            };
-            // Where the bodies cannot all stand, the plate without them, theirs the
-            // kernel's.
-            let mesh = match relief(&stands) {
-                Some(mesh) => mesh,
-                None if stands.is_empty() => return None,
-                None => {
-                    rest.extend(taken);
-                    relief(&[])?
-                }
-            };
+            let (mesh, rest) = standing::plate(&plate, on, &regions, rest, tol)?;
             (mesh, others, rest)
         }
     };

@@ -1,6 +1,6 @@
-//! The ornament's bodies that stand on a band's face ([`solid::stand`]), no boolean
-//! joining them: its wires, and the kernel's beads (a granulation pyramid's four made
-//! one first).
+//! The ornament's bodies that stand on a band's or a plate's face ([`solid::stand`]),
+//! no boolean joining them: its wires, and the kernel's beads (a granulation pyramid's
+//! four made one first).
 
 use super::{bodies, by_kernel_only, Design, Kernel, Mesh, Put, Region};
 use crate::solid;
@@ -141,12 +141,40 @@ pub(super) fn bodies_standing(
     (found, left)
 }
 
+/// A plate's relief ([`solid::plate_relief`]) with `regions`, and the elements of `rest`
+/// that can stand on it standing there ([`stands_on_plate`]); with the elements left for
+/// the kernel. Where they cannot all stand, built without them, theirs then the
+/// kernel's.
+pub(super) fn plate(
+    plate: &solid::Plate,
+    (surface, chart): (&dyn Surface, SheetChart),
+    regions: &[Region],
+    rest: Vec<Put>,
+    tol: crate::geom::Tolerance,
+) -> Option<(Mesh, Vec<Put>)> {
+    // A plate's face is a height over its plane: each vertex over its own point.
+    let found_on = |body, _: &[glam::DVec2]| solid::Standing::over_plane(body, plate.to_sheet);
+    let (found, mut rest) = bodies_standing(rest, (surface, chart), &found_on, tol);
+    let (stands, taken) = stands_on_plate(plate, found, &mut rest);
+    let relief =
+        |stands: &[solid::Stand]| solid::plate_relief(plate, surface, chart, regions, stands);
+    let mesh = match relief(&stands) {
+        Some(mesh) => mesh,
+        None if stands.is_empty() => return None,
+        None => {
+            rest.extend(taken);
+            relief(&[])?
+        }
+    };
+    Some((mesh, rest))
+}
+
 /// The bodies `found` standing on a plate, cut at its face ([`solid::plate_stands`]);
 /// with the elements they are of. The elements of those that cannot stand go to `left`:
 /// those whose footprints meet ([`solid::meeting`]: a wire's figure touching the border
 /// wire), one solid only the kernel makes, and those whose own footprint folds on itself
 /// (a wire's sweep round a sharp point).
-pub(super) fn plate(
+fn stands_on_plate(
     plate: &solid::Plate,
     found: Vec<(solid::Standing, Vec<Put>)>,
     left: &mut Vec<Put>,
@@ -156,14 +184,13 @@ pub(super) fn plate(
         left.extend(puts.into_iter().flatten());
         return (Vec::new(), Vec::new());
     };
-    let (mut kept, mut taken) = (Vec::new(), Vec::new());
+    let (groups, tangled) = solid::meeting(&stands);
     let mut stands: Vec<Option<solid::Stand>> = stands.into_iter().map(Some).collect();
-    let (groups, tangled) = solid::meeting(&stands.iter().flatten().cloned().collect::<Vec<_>>());
+    let (mut kept, mut taken) = (Vec::new(), Vec::new());
     for group in groups {
-        if let ([one], false) = (&group[..], group.iter().any(|&i| tangled[i])) {
-            let one = *one;
-            kept.extend(stands[one].take());
-            taken.append(&mut puts[one]);
+        if let ([one], false) = (&group[..], tangled[group[0]]) {
+            kept.extend(stands[*one].take());
+            taken.append(&mut puts[*one]);
         } else {
             for i in group {
                 left.append(&mut puts[i]);

@@ -82,9 +82,7 @@ impl Standing {
             .collect();
         Standing { body, sheet }
     }
-}
 
-impl Standing {
     /// `body` over a plate's face, a height over its plane z = 0: each vertex over its
     /// own point of the plane, whose sheet point is `to_sheet`'s, straight up.
     pub(crate) fn over_plane(body: Mesh, to_sheet: &dyn Fn(DVec2) -> DVec2) -> Self {
@@ -427,8 +425,8 @@ pub(crate) fn set_in(
             mesh.vertices[index[b as usize] as usize],
         );
         // (Each lies along the outline between the two, so beside their chord.)
+        let along = (pb - pa).normalize_or_zero();
         let off_chord = |v: &u32| {
-            let along = (pb - pa).normalize_or_zero();
             (mesh.vertices[*v as usize] - pa)
                 .reject_from_normalized(along)
                 .length()
@@ -453,9 +451,9 @@ const APART_MM: f64 = 2e-4;
 /// one group, in order. With which stands' own loops come that near themselves other
 /// than at a corner (a wire's sweep folded round a sharp point): none a region.
 pub(crate) fn meeting(stands: &[Stand]) -> (Vec<Vec<usize>>, Vec<bool>) {
-    // Every rim edge on a grid of cells, with its stand, ring and place in the ring;
-    // pairs in a cell compared.
-    let edges: Vec<(usize, usize, usize, DVec2, DVec2)> = stands
+    // Every rim edge on a grid of cells, with its stand, ring, place in the ring and
+    // the ring's length; pairs in a cell compared.
+    let edges: Vec<(usize, usize, usize, usize, DVec2, DVec2)> = stands
         .iter()
         .enumerate()
         .flat_map(|(k, s)| {
@@ -464,13 +462,12 @@ pub(crate) fn meeting(stands: &[Stand]) -> (Vec<Vec<usize>>, Vec<bool>) {
                 .flatten()
                 .enumerate()
                 .flat_map(move |(r, ring)| {
-                    (0..ring.len()).map(move |i| (k, r, i, ring[i], ring[(i + 1) % ring.len()]))
+                    let m = ring.len();
+                    (0..m).map(move |i| (k, r, i, m, ring[i], ring[(i + 1) % m]))
                 })
         })
         .collect();
-    let ring_len =
-        |k: usize, r: usize| stands[k].shapes.iter().flatten().nth(r).map_or(0, Vec::len);
-    let cell = edges.iter().map(|e| e.3.distance(e.4)).fold(0.05, f64::max);
+    let cell = edges.iter().map(|e| e.4.distance(e.5)).fold(0.05, f64::max);
     let key = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
     let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::default();
     for (i, &(.., a, b)) in edges.iter().enumerate() {
@@ -491,7 +488,7 @@ pub(crate) fn meeting(stands: &[Stand]) -> (Vec<Vec<usize>>, Vec<bool>) {
     for list in cells.values() {
         for (n, &i) in list.iter().enumerate() {
             for &j in &list[n + 1..] {
-                let ((ki, ri, ei, a, b), (kj, rj, ej, c, d)) = (edges[i], edges[j]);
+                let ((ki, ri, ei, m, a, b), (kj, rj, ej, _, c, d)) = (edges[i], edges[j]);
                 let near = || crate::geom::segment_distance(a, b, c, d) < APART_MM;
                 if ki != kj {
                     if find(&mut root, ki) != find(&mut root, kj) && near() {
@@ -500,7 +497,6 @@ pub(crate) fn meeting(stands: &[Stand]) -> (Vec<Vec<usize>>, Vec<bool>) {
                     continue;
                 }
                 // Edges of one ring side by side share a corner.
-                let m = ring_len(ki, ri);
                 let beside = ri == rj && ((ei + 1) % m == ej || (ej + 1) % m == ei);
                 if !tangled[ki] && !beside && near() {
                     tangled[ki] = true;
