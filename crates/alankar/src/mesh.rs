@@ -72,6 +72,20 @@ impl Mesh {
         self
     }
 
+    /// The generalised winding number of this mesh about `p`: 1 inside a closed outward
+    /// solid, 0 outside (each triangle's solid angle, Van Oosterom and Strackee).
+    pub(crate) fn winding(&self, p: DVec3) -> f64 {
+        let mut sum = 0.0;
+        for t in 0..self.triangles.len() {
+            let [a, b, c] = self.corners(t).map(|v| v - p);
+            let (la, lb, lc) = (a.length(), b.length(), c.length());
+            let num = a.dot(b.cross(c));
+            let den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+            sum += 2.0 * num.atan2(den);
+        }
+        sum / (4.0 * std::f64::consts::PI)
+    }
+
     /// Appends `other`'s triangles and vertices (a disjoint union when they do not meet).
     pub fn append(&mut self, other: &Mesh) {
         let base = self.vertices.len() as u32;

@@ -482,16 +482,34 @@ fn meeting(bodies: &[Body], joins: bodies::Joins) -> impl Iterator<Item = &Mesh>
         .map(|b| &b.mesh)
 }
 
-/// `meshes` as one solid of the kernel (`what` they are, for its messages), those apart
-/// put together without a boolean; `None` for none.
+/// `meshes` as one solid of the kernel (`what` they are, for its messages); `None` for
+/// none. Only those that share a point ([`crate::check::apart::meeting_groups`]) are
+/// unioned by it; the rest, and those unions, are put together as one mesh and taken in
+/// by the kernel once (a pavé's 180 beads and 90 seats are all apart: their unions had
+/// taken a third of its build).
 fn as_one<'a>(
     meshes: impl Iterator<Item = &'a Mesh>,
     what: &str,
 ) -> Result<Option<Kernel>, SolidError> {
-    let bodies = meshes
-        .map(|m| Kernel::import(m, what))
-        .collect::<Result<Vec<_>, _>>()?;
-    Kernel::union_all(bodies)
+    let meshes: Vec<&Mesh> = meshes.collect();
+    if meshes.is_empty() {
+        return Ok(None);
+    }
+    let mut apart = Mesh::default();
+    for group in crate::check::apart::meeting_groups(&meshes) {
+        if let [one] = group[..] {
+            apart.append(meshes[one]);
+            continue;
+        }
+        let bodies = group
+            .iter()
+            .map(|&i| Kernel::import(meshes[i], what))
+            .collect::<Result<Vec<_>, _>>()?;
+        if let Some(u) = Kernel::union_all(bodies)? {
+            apart.append(&u.mesh());
+        }
+    }
+    Kernel::import(&apart, what).map(Some)
 }
 
 /// The relief made by the boolean kernel: each group unioned in 2D on the sheet,

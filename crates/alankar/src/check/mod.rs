@@ -12,6 +12,7 @@ use rayon::prelude::*;
 
 use self::clash::{clashes_with, fans, Fan};
 
+pub(crate) mod apart;
 pub(crate) mod bvh;
 pub(crate) mod clash;
 

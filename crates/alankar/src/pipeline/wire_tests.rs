@@ -314,20 +314,6 @@ fn a_wire_over_a_ridge_of_the_facets_is_joined_by_the_kernel_not_stood() {
     assert_eq!((laid.others.len(), on_face.bodies.len()), (1, 1));
 }
 
-/// The generalised winding number of `mesh` about `p`: 1 inside a closed outward solid, 0
-/// outside (each triangle's solid angle, Van Oosterom and Strackee).
-fn winding(mesh: &Mesh, p: DVec3) -> f64 {
-    let mut sum = 0.0;
-    for t in 0..mesh.triangles.len() {
-        let [a, b, c] = mesh.corners(t).map(|v| v - p);
-        let (la, lb, lc) = (a.length(), b.length(), c.length());
-        let num = a.dot(b.cross(c));
-        let den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
-        sum += 2.0 * num.atan2(den);
-    }
-    sum / (4.0 * std::f64::consts::PI)
-}
-
 #[test]
 fn filigree_over_openwork_is_one_solid_its_scrolls_standing_over_the_holes() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
@@ -363,7 +349,7 @@ fn filigree_over_openwork_is_one_solid_its_scrolls_standing_over_the_holes() {
         for q in w.line.iter().step_by(7).filter(|q| q.length() < 1.4) {
             let uv = chart.to_uv(to_sheet(*q));
             let mid = surface.point(uv) - 0.5 * surface.normal(uv);
-            let (open, shut) = (winding(&b.mesh, mid), winding(&c.mesh, mid));
+            let (open, shut) = (b.mesh.winding(mid), c.mesh.winding(mid));
             assert!(
                 open.abs() < 0.01 && (shut - 1.0).abs() < 0.01,
                 "{open} {shut} at {q}"
