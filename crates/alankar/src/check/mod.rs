@@ -134,6 +134,19 @@ pub fn check(mesh: &Mesh) -> MeshChecks {
 
 /// [`check`], with the clashing pairs its self-intersection scan found.
 pub(super) fn check_and_clashes(mesh: &Mesh) -> (MeshChecks, Vec<(u32, u32)>) {
+    checked(mesh, None)
+}
+
+/// [`check`] of a mesh whose clashing pairs are known to be `clashes` (a search near
+/// every place it changed since a search of the whole: [`clash::clashes_near`]), so its
+/// triangles are not searched for them again.
+pub(crate) fn check_with_clashes(mesh: &Mesh, clashes: usize) -> MeshChecks {
+    checked(mesh, Some(clashes)).0
+}
+
+/// [`check`], with the clashing pairs found; `known`, how many clash where that is known
+/// (no pair is then given).
+fn checked(mesh: &Mesh, known: Option<usize>) -> (MeshChecks, Vec<(u32, u32)>) {
     let mut r = MeshChecks {
         triangles: mesh.triangles.len(),
         non_finite_vertices: mesh.vertices.par_iter().filter(|p| !p.is_finite()).count(),
@@ -171,7 +184,7 @@ pub(super) fn check_and_clashes(mesh: &Mesh) -> (MeshChecks, Vec<(u32, u32)>) {
     let (shells, pairs) = rayon::join(
         || shells(mesh),
         || {
-            if r.non_finite_vertices == 0 {
+            if r.non_finite_vertices == 0 && known.is_none() {
                 clashes_with(mesh, &fans)
             } else {
                 Vec::new()
@@ -179,7 +192,7 @@ pub(super) fn check_and_clashes(mesh: &Mesh) -> (MeshChecks, Vec<(u32, u32)>) {
         },
     );
     r.shells = shells;
-    r.self_intersections = pairs.len();
+    r.self_intersections = known.unwrap_or(pairs.len());
     (r, pairs)
 }
 

@@ -144,7 +144,9 @@ fn mend_slivers(mesh: Mesh, clashes: &[(u32, u32)], max_mm: f64) -> (Mesh, Vec<B
 /// stops being a manifold. The check's own clashes start the mending; after a round only
 /// the triangles near what it changed are tested again ([`check::clashes_near`]: a pair
 /// of triangles neither of which moved, nor clashed before, cannot clash now), and the
-/// mesh handed back is checked whole. The mesh is `None` where nothing was mended.
+/// mesh handed back is checked whole but for its clashes, which that search near the
+/// last changes has found (searched whole again where it met a pinched fan). The mesh is
+/// `None` where nothing was mended.
 pub(crate) fn check_mended(mesh: &Mesh, max_mm: f64, rounds: usize) -> (MeshChecks, Option<Mesh>) {
     let (checks, mut pairs) = check::check_and_clashes(mesh);
     if checks.self_intersections == 0 || !checks.manifold {
@@ -152,6 +154,8 @@ pub(crate) fn check_mended(mesh: &Mesh, max_mm: f64, rounds: usize) -> (MeshChec
     }
     let mut mesh = mesh.clone();
     let mut changed_any = false;
+    // Whether `pairs` are all the pairs that clash in `mesh` as it is now.
+    let mut current = true;
     for _ in 0..rounds {
         if pairs.is_empty() {
             break;
@@ -169,6 +173,7 @@ pub(crate) fn check_mended(mesh: &Mesh, max_mm: f64, rounds: usize) -> (MeshChec
         changed_any = true;
         near.extend(changed);
         let (found, pinched) = clash::clashes_near(&mesh, &near);
+        current = !pinched;
         if pinched {
             break;
         }
@@ -177,7 +182,12 @@ pub(crate) fn check_mended(mesh: &Mesh, max_mm: f64, rounds: usize) -> (MeshChec
     if !changed_any {
         return (checks, None);
     }
-    (check::check(&mesh), Some(mesh))
+    let checks = if current {
+        check::check_with_clashes(&mesh, pairs.len())
+    } else {
+        check::check(&mesh)
+    };
+    (checks, Some(mesh))
 }
 
 /// The triangles of `mesh` whose corners are exactly collinear (or repeated).
@@ -365,6 +375,8 @@ mod tests {
         // Nothing near a far box.
         let far = bounds([DVec3::splat(-5.0)]);
         assert!(clash::clashes_near(&m, &[far]).0.is_empty());
+        // Told the clashes found near the change, the check finds all else as a whole one.
+        assert_eq!(check::check_with_clashes(&m, near.len()), check::check(&m));
     }
 
     #[test]
