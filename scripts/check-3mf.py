@@ -54,7 +54,8 @@ def read_strict(path):
 
 
 def ours(folder):
-    names = sorted(f[:-4] for f in os.listdir(folder) if f.endswith(".3mf"))
+    # An assembly's 3MF (assembly-NAME.3mf) is read by check-assembly.py.
+    names = sorted(f[:-4] for f in os.listdir(folder) if f.endswith(".3mf") and not f.startswith("assembly-"))
     if not names:
         say(False, f"no 3MF files in {folder}")
     for name in names:

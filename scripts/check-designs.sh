@@ -100,6 +100,33 @@ print(len(t.findall('.//s:path[@class=\"stone\"]', ns)), len(t.findall('.//s:tex
   return $fail
 }
 
+# one_assembly FILE: builds an assembly (designs/assemblies/) as 3MF and STL; prusa-slicer
+# and admesh find the report's parts, each closed and manifold, in the STL, and
+# check-assembly.py reads the 3MF in lib3mf's strict mode and trimesh, and measures the
+# least gap between parts again.
+one_assembly() {
+  local file=$1 name parts info ad line
+  name=assembly-$(basename "$file" .toml)
+  ./target/release/alankar build "$file" -o "$out/$name.3mf" --report "$out/$name.json" >/dev/null \
+    && ./target/release/alankar build "$file" -o "$out/$name.stl" >/dev/null \
+    || { echo "FAIL $name: alankar build failed"; return 1; }
+  parts=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['parts'])" "$out/$name.json")
+  info=$(prusa-slicer --info "$out/$name.stl" 2>/dev/null || true)
+  # --exact for the facets (no near vertices merged); the parts counted without it (with
+  # it admesh counts none).
+  ad=$(admesh --exact "$out/$name.stl" 2>&1 || true)
+  ad+=$'\n'$(admesh "$out/$name.stl" 2>&1 | grep 'Number of parts' || true)
+  if line=$(python3 scripts/check-assembly.py "$out/$name.json" "$out/$name.3mf" "$out/$name.stl") \
+    && grep -q '^manifold = yes' <<<"$info" && grep -q "^number_of_parts = *$parts$" <<<"$info" \
+    && grep -q "Number of parts *: *$parts " <<<"$ad" && grep -q '^Total disconnected facets *: *0 ' <<<"$ad" \
+    && grep -q '^Degenerate facets *: *0$' <<<"$ad"; then
+    echo "ok   $name: $line; prusa-slicer manifold = yes, parts = $parts; admesh parts = $parts, disconnected 0, degenerate 0"
+  else
+    echo "FAIL $name: $line; prusa-slicer: $(grep -E '^(manifold|number_of_parts)' <<<"$info" | tr '\n' ' '); admesh: $(grep -E 'Number of parts|disconnected facets|Degenerate' <<<"$ad" | tr '\n' ' ')"
+    return 1
+  fi
+}
+
 # one_unit UNIT: every unit of the library, embossed and pierced (24 × 2 motifs of 3 mm
 # on a 2-6 band), each STL checked.
 one_unit() {
@@ -147,6 +174,7 @@ in_parallel() {
 
 fail=0
 in_parallel one_design designs/*.toml || fail=1
+in_parallel one_assembly designs/assemblies/*.toml || fail=1
 
 # Every design's 3MF read by lib3mf, the 3MF Consortium's reader, in strict mode: no
 # warning, one manifold and oriented object with the report's triangles and volume, its

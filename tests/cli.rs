@@ -1139,3 +1139,56 @@ fn gallery_makes_distinct_valid_variations_the_same_for_the_same_seed() {
     );
     assert!(!s.path("z").exists());
 }
+
+#[test]
+fn an_assembly_builds_into_a_3mf_of_its_parts_with_its_report_and_bill() {
+    let s = Scratch::new("assembly");
+    let chain = include_str!("../designs/assemblies/pajeb-chain.toml");
+    std::fs::write(s.path("chain.toml"), chain).unwrap();
+    let out = alankar(
+        &[
+            "build",
+            "chain.toml",
+            "--report",
+            "r.json",
+            "--parts",
+            "parts",
+        ],
+        &s.0,
+    );
+    succeeded(&out);
+    // An assembly's file is a 3MF unless asked otherwise: its parts as objects.
+    assert_eq!(s.files(), ["chain.3mf", "chain.toml", "parts", "r.json"]);
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(s.path("r.json")).unwrap()).unwrap();
+    assert_eq!(report["parts"], 66);
+    assert_eq!(report["bill"][0]["count"], 66);
+    assert_eq!(report["linked"], true);
+    assert!(report["least_gap_mm"].as_f64().unwrap() >= 0.25);
+    let bill: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(s.path("parts/bill.json")).unwrap()).unwrap();
+    assert_eq!(bill["parts"][0]["count"], 66);
+    assert_eq!(bill["parts"][0]["file"], "part-1.stl");
+    let mut f = std::fs::File::open(s.path("parts/part-1.stl")).unwrap();
+    let link = stl_io::read_stl(&mut f).unwrap();
+    assert_eq!(
+        link.faces.len() as u64,
+        report["bill"][0]["triangles"].as_u64().unwrap()
+    );
+    // A bad assembly is refused as a bad design is, naming the key; nothing written.
+    let tight = chain.replace("[4.0, 2.4]", "[2.0, 1.2]");
+    let err = refused("assembly-tight", &tight);
+    assert!(
+        err.contains("chain[0].inner_mm = [2, 1.2]: at least [2.35, 1.3] mm"),
+        "{err}"
+    );
+    // --parts is for an assembly.
+    std::fs::write(s.path("ref.toml"), REFERENCE).unwrap();
+    let out = alankar(
+        &["build", "ref.toml", "-o", "ref.stl", "--parts", "p"],
+        &s.0,
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--parts is for an assembly file"));
+    assert!(!s.path("ref.stl").exists() && !s.path("p").exists());
+}

@@ -8,6 +8,9 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
+mod parts;
+pub use parts::{row_affine, write_parts};
+
 use glam::DVec3;
 
 use crate::check::MeshChecks;
@@ -493,10 +496,12 @@ pub fn three_mf_parts(parts: &[Part], meta: &Meta) -> Result<Vec<u8>, String> {
             .replace('>', "&gt;")
             .replace('"', "&quot;")
     };
-    let size: usize = parts
+    let (objects, object_of) = parts::objects_of(parts);
+    let size: usize = objects
         .iter()
-        .map(|p| 64 * p.mesh.vertices.len() + 48 * p.mesh.triangles.len())
-        .sum();
+        .map(|&k| 64 * parts[k].mesh.vertices.len() + 48 * parts[k].mesh.triangles.len())
+        .sum::<usize>()
+        + 128 * parts.len();
     let mut xml = String::with_capacity(size + 2048);
     xml.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
@@ -515,7 +520,7 @@ pub fn three_mf_parts(parts: &[Part], meta: &Meta) -> Result<Vec<u8>, String> {
         let _ = writeln!(xml, " <metadata name=\"{k}\">{}</metadata>", esc(&v));
     }
     xml.push_str(" <resources>\n  <basematerials id=\"1\">\n");
-    for p in parts {
+    for p in objects.iter().map(|&k| &parts[k]) {
         let [r, g, b] = p.colour;
         let _ = writeln!(
             xml,
@@ -524,7 +529,7 @@ pub fn three_mf_parts(parts: &[Part], meta: &Meta) -> Result<Vec<u8>, String> {
         );
     }
     xml.push_str("  </basematerials>\n");
-    for (k, p) in parts.iter().enumerate() {
+    for (k, p) in objects.iter().map(|&k| &parts[k]).enumerate() {
         let _ = writeln!(
             xml,
             "  <object id=\"{}\" type=\"model\" name=\"{}\" pid=\"1\" pindex=\"{k}\">\n   <mesh>\n    <vertices>",
@@ -549,7 +554,7 @@ pub fn three_mf_parts(parts: &[Part], meta: &Meta) -> Result<Vec<u8>, String> {
         xml.push_str("    </triangles>\n   </mesh>\n  </object>\n");
     }
     xml.push_str(" </resources>\n <build>\n");
-    for (k, p) in parts.iter().enumerate() {
+    for (p, &k) in parts.iter().zip(&object_of) {
         match p.transform {
             None => {
                 let _ = writeln!(xml, "  <item objectid=\"{}\"/>", k + 2);
@@ -587,23 +592,7 @@ pub fn three_mf_parts(parts: &[Part], meta: &Meta) -> Result<Vec<u8>, String> {
 
 /// The parts drawn together as `meta` says, a PNG [`THUMBNAIL_PX`] square.
 fn thumbnail(parts: &[Part], meta: &Meta) -> Result<Vec<u8>, String> {
-    // Each part where its build item puts it, read's way: the same transform, one mesh.
-    let placed: Vec<crate::import::Body> = parts
-        .iter()
-        .map(|p| {
-            let mut mesh = p.mesh.clone();
-            if let Some(m) = &p.transform {
-                for v in &mut mesh.vertices {
-                    *v = crate::import::apply(m, *v);
-                }
-            }
-            crate::import::Body {
-                name: p.name.to_string(),
-                mesh,
-            }
-        })
-        .collect();
-    let all = crate::import::merged(&placed);
+    let all = crate::import::merged(&parts::placed(parts));
     let options = crate::render::Options {
         view: meta.view,
         finish: meta.finish,

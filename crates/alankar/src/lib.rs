@@ -40,6 +40,7 @@
 //! ```
 
 // The stages and what a program uses, each a public module; the rest is the crate's own.
+pub mod assembly;
 mod bodies;
 pub mod check;
 pub mod cluster;

@@ -103,6 +103,10 @@ enum Command {
         /// Write the STL as text instead of binary.
         #[arg(long)]
         ascii: bool,
+        /// For an assembly: each distinct part once in this folder (part-N.stl) with
+        /// the bill of parts (bill.json: each part's count and weight).
+        #[arg(long, value_name = "DIR")]
+        parts: Option<PathBuf>,
     },
     /// Draw a design or a mesh file, shaded in metal, to PNG.
     ///
@@ -338,6 +342,7 @@ fn main() -> ExitCode {
             preview,
             view,
             ascii,
+            parts,
         } => build(
             &design,
             output,
@@ -346,6 +351,7 @@ fn main() -> ExitCode {
                 stones: stones.as_deref(),
                 stone_map: stone_map.as_deref(),
                 preview: preview.as_deref(),
+                parts: parts.as_deref(),
             },
             view.as_deref(),
             ascii,

@@ -9,8 +9,11 @@ pub(crate) struct Extras<'a> {
     pub(crate) stones: Option<&'a Path>,
     pub(crate) stone_map: Option<&'a Path>,
     pub(crate) preview: Option<&'a Path>,
+    /// An assembly's distinct parts, each once, and its bill of parts.
+    pub(crate) parts: Option<&'a Path>,
 }
 
+/// Builds the design or the assembly at `path` and writes what is asked.
 pub(crate) fn build(
     path: &Path,
     output: Option<PathBuf>,
@@ -19,11 +22,43 @@ pub(crate) fn build(
     ascii: bool,
     limits: design::Limits,
 ) -> Result<(), Failure> {
+    let file = path.display().to_string();
+    let text = design::read_regular(path, design::MAX_DESIGN_BYTES).map_err(|message| {
+        Failure::Input(
+            design::DesignError::Read {
+                file: file.clone(),
+                message,
+            }
+            .into(),
+        )
+    })?;
+    if alankar::assembly::is_assembly(&text) {
+        return commands::assemble::assemble(path, &text, output, extras, view, ascii);
+    }
+    if extras.parts.is_some() {
+        return Err(input(anyhow::anyhow!(
+            "{file}: --parts is for an assembly file (one with an [assembly] table)"
+        )));
+    }
+    build_design(path, &text, output, extras, (view, ascii), limits)
+}
+
+/// Builds the design `text` (read from `path`) and writes what `extras` asks.
+fn build_design(
+    path: &Path,
+    text: &str,
+    output: Option<PathBuf>,
+    extras: Extras,
+    (view, ascii): (Option<&str>, bool),
+    limits: design::Limits,
+) -> Result<(), Failure> {
+    let file = path.display().to_string();
     let Extras {
         report,
         stones,
         stone_map,
         preview,
+        ..
     } = extras;
     let output = output.unwrap_or_else(|| {
         let stem = path.file_stem().unwrap_or_default().to_string_lossy();
@@ -37,7 +72,7 @@ pub(crate) fn build(
         .map(render::View::parse)
         .transpose()
         .map_err(|e| input(anyhow::anyhow!(e)))?;
-    let design = design::load_within(path, limits).map_err(|e| Failure::Input(e.into()))?;
+    let design = design::parse_within(text, &file, limits).map_err(|e| Failure::Input(e.into()))?;
     check_outputs(&design, &output, &extras, ascii)?;
     let built = build_or_fail(path, &design)?;
     let t = Instant::now();

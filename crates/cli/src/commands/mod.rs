@@ -1,5 +1,6 @@
 //! The CLI's commands, one file each; [`crate::main`] parses the flags and calls them.
 
+pub(crate) mod assemble;
 pub(crate) mod build;
 pub(crate) mod check;
 pub(crate) mod draw;

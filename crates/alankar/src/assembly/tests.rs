@@ -1,0 +1,153 @@
+use super::*;
+
+const PAJEB_CHAIN: &str = r#"
+[assembly]
+metal = "silver-925"
+
+[[chain]]
+link = "cable"
+wire_mm = 0.8
+inner_mm = [4.0, 2.4]
+length_mm = 250
+"#;
+
+fn refused(text: &str) -> String {
+    match parse(text, "a.toml") {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("accepted:\n{text}"),
+    }
+}
+
+#[test]
+fn a_chain_of_a_length_builds_its_links_apart_each_through_the_next() {
+    let a = parse(PAJEB_CHAIN, "pajeb-chain.toml").expect("valid");
+    assert_eq!(a.name, "pajeb-chain");
+    // 250 mm end to end: links of 5.6 mm outside at a 3.75 mm pitch.
+    let chain = a.chains[0];
+    assert_eq!(chain.count, 66);
+    let length = chain.length_mm(0.25);
+    assert!((length - 250.0).abs() <= 0.5 * 3.75, "{length}");
+    let built = build(&a).expect("builds");
+    let r = &built.report;
+    assert_eq!(
+        (built.parts.len(), built.placed.len(), r.parts),
+        (1, 66, 66)
+    );
+    assert!(built.parts[0].checks.is_valid() && built.parts[0].checks.shells == 1);
+    // Only neighbours come near: the next but one clears a link's end by 1.9 mm.
+    assert_eq!(r.pairs_measured, 65);
+    assert!(r.linked);
+    // The least gap: the clearance where two links cross, a little more on the mesh
+    // (its section is an inscribed polygon).
+    assert!(
+        r.least_gap_mm >= 0.25 && r.least_gap_mm < 0.25 + 0.02,
+        "{}",
+        r.least_gap_mm
+    );
+    // Weight: every link alike, of sterling silver.
+    assert_eq!(a.metal.key, "silver-925");
+    let each = built.parts[0].mesh.volume() * a.metal.density_g_cm3 / 1000.0;
+    assert!((r.weight_g - 66.0 * each).abs() < 1e-9, "{}", r.weight_g);
+    assert_eq!(r.bill[0].count, 66);
+    // The whole measures the chain's length end to end (the end links' facets drawn
+    // round their half circles, up to 0.008 mm out).
+    assert!((r.size_mm[0] - length).abs() < 0.02, "{:?}", r.size_mm);
+}
+
+#[test]
+fn a_link_moved_off_its_neighbour_is_refused_and_one_pushed_into_it_too() {
+    let a = parse(
+        &PAJEB_CHAIN.replace("length_mm = 250", "count = 4"),
+        "a.toml",
+    )
+    .unwrap();
+    let built = build(&a).expect("builds");
+    // Moved a pitch along: past its neighbour, through neither it nor the next.
+    let mut off = built.placed.clone();
+    off[3].pose = DAffine3::from_translation(DVec3::new(8.0, 0.0, 0.0)) * off[3].pose;
+    let e = neighbours(&a, &built.parts, &off).unwrap_err().to_string();
+    assert!(
+        e.contains("links 3 and 4 do not pass through each other"),
+        "{e}"
+    );
+    // Pulled 0.2 mm back toward the first: its far end closes on the third link, to
+    // the clearance less 0.2 mm (a little more on the facets).
+    let mut pushed = built.placed.clone();
+    pushed[1].pose = DAffine3::from_translation(DVec3::new(-0.2, 0.0, 0.0)) * pushed[1].pose;
+    let e = neighbours(&a, &built.parts, &pushed)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("parts 2 and 3 come 0.0"), "{e}");
+}
+
+#[test]
+fn a_round_link_chain_of_a_count_builds() {
+    let text = r#"
+[assembly]
+metal = "22k"
+clearance_mm = 0.3
+
+[[chain]]
+link = "round"
+wire_mm = 1.0
+inner_mm = 3.2
+count = 9
+"#;
+    let a = parse(text, "a.toml").unwrap();
+    let built = build(&a).expect("builds");
+    assert_eq!(built.placed.len(), 9);
+    assert!(
+        built.report.least_gap_mm >= 0.3,
+        "{}",
+        built.report.least_gap_mm
+    );
+    // Inside 3.2 less the clearance between centres.
+    let x: Vec<f64> = built.placed.iter().map(|p| p.pose.translation.x).collect();
+    assert!((x[1] - x[0] - 2.9).abs() < 1e-12);
+}
+
+#[test]
+fn bad_assemblies_are_refused_with_the_key_the_value_and_what_is_allowed() {
+    let e = refused(&PAJEB_CHAIN.replace("[4.0, 2.4]", "[2.0, 1.2]"));
+    assert!(
+        e.contains("chain[0].inner_mm = [2, 1.2]: at least [2.35, 1.3] mm, for a 0.8 mm wire"),
+        "{e}"
+    );
+    let e = refused(&PAJEB_CHAIN.replace("[4.0, 2.4]", "[2.4, 4.0]"));
+    assert!(
+        e.contains("the inside length (first) at least the width"),
+        "{e}"
+    );
+    let e = refused(&PAJEB_CHAIN.replace("[4.0, 2.4]", "3.0"));
+    assert!(e.contains("chain[0].inner_mm = 3: [length, width]"), "{e}");
+    let e = refused(&PAJEB_CHAIN.replace("wire_mm = 0.8", "wire_mm = -1"));
+    assert!(
+        e.contains("chain[0].wire_mm = -1: a number from 0.3 to 4 mm"),
+        "{e}"
+    );
+    let e = refused(&PAJEB_CHAIN.replace("wire_mm = 0.8", "wire_mm = nan"));
+    assert!(e.contains("chain[0].wire_mm = NaN"), "{e}");
+    let e = refused(&PAJEB_CHAIN.replace("\"cable\"", "\"curb\""));
+    assert!(e.contains("chain[0].link = \"curb\": \"cable\""), "{e}");
+    let e = refused(&PAJEB_CHAIN.replace("length_mm = 250", "length_mm = 250\ncount = 3"));
+    assert!(e.contains("either length_mm or count"), "{e}");
+    let e = refused(&PAJEB_CHAIN.replace("length_mm = 250", "length_mm = 1e9"));
+    assert!(
+        e.contains("chain[0].length_mm = 1000000000: from 9.35 mm"),
+        "{e}"
+    );
+    let e = refused(&PAJEB_CHAIN.replace("length_mm = 250", ""));
+    assert!(e.contains("chain[0] = no length"), "{e}");
+    let e = refused(&PAJEB_CHAIN.replace("silver-925", "brass"));
+    assert!(e.contains("assembly.metal = \"brass\": one of 24k"), "{e}");
+    let e = refused(&PAJEB_CHAIN.replace("[assembly]", "[assembly]\nclearance_mm = 0"));
+    assert!(
+        e.contains("assembly.clearance_mm = 0: a number from 0.05 to 2 mm"),
+        "{e}"
+    );
+    let e = refused(&PAJEB_CHAIN.replace("link =", "lnk ="));
+    assert!(e.contains("unknown field `lnk`"), "{e}");
+    let e = refused("[assembly]\n");
+    assert!(e.contains("chain = none: at least one [[chain]]"), "{e}");
+    assert!(is_assembly(PAJEB_CHAIN) && !is_assembly("[piece]\nkind = \"ring\"\n"));
+}
