@@ -1,9 +1,10 @@
 //! Pieces of many parts: an assembly file (its own `[assembly]` table) and what it builds.
-//! So far its chains: cable or round links of a wire, by length or count, laid straight
-//! as they hang, each link a part apart from the others, passing through its neighbours
-//! with a clearance so a chain printed in place moves. Each distinct part is built and
-//! checked once and placed as often as the assembly has it (a 3MF's build items place one
-//! object many times).
+//! So far its chains (cable or round links of a wire, by length or count, laid straight
+//! as they hang, each link passing through its neighbours with a clearance so a chain
+//! printed in place moves) and its rows of parts (a design with a loop at each end, a
+//! plate or necklace segment, placed end to end, each joined to the next by a jump ring
+//! through their loops). Each distinct part is built and checked once and placed as often
+//! as the assembly has it (a 3MF's build items place one object many times).
 //!
 //! ```toml
 //! [assembly]
@@ -15,23 +16,31 @@
 //! wire_mm = 0.8
 //! inner_mm = [4.0, 2.4]    # inside length × width
 //! length_mm = 250          # or count = 61
+//!
+//! [[part]]
+//! design = "../plate-necklace-segment.toml"   # beside the assembly file
+//! count = 5
+//! ring = { wire_mm = 0.8, inner_mm = 3.5 }     # a jump ring joining each to the next
 //! ```
 //!
-//! Uses `wire` (through [`chain`]), `check`, `stone` (the gap between two bodies),
-//! `metal`, `mesh`, `geom` and `input`.
+//! Uses `wire` (through [`chain`]), `design` and `pipeline` (a row's part), `piece` (its
+//! loops), `check`, `stone` (the gap between two bodies), `metal`, `mesh`, `geom` and
+//! `input`.
 
 use glam::{DAffine3, DVec3};
 use rayon::prelude::*;
-use serde::Deserialize;
 
 use crate::geom::Tolerance;
-use crate::input::InputError;
 use crate::mesh::Mesh;
 use crate::metal::Metal;
 
 pub mod chain;
+mod file;
+pub mod row;
 
 pub use chain::{Chain, Link, LinkKind};
+pub use file::{parse, parse_with, ReadDesign};
+pub use row::Row;
 
 /// The least gap between two parts when the file names none, mm: links printed in place
 /// move free of one another.
@@ -53,41 +62,6 @@ pub fn is_assembly(text: &str) -> bool {
         .is_ok_and(|t| t.contains_key("assembly"))
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct AssemblyFile {
-    assembly: AssemblyTable,
-    #[serde(default)]
-    chain: Vec<ChainFile>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct AssemblyTable {
-    name: Option<String>,
-    metal: Option<String>,
-    clearance_mm: Option<f64>,
-    tolerance_mm: Option<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ChainFile {
-    link: String,
-    wire_mm: f64,
-    inner_mm: Inner,
-    length_mm: Option<f64>,
-    count: Option<usize>,
-}
-
-/// A link's inside: one number (a round link's diameter) or length × width.
-#[derive(Deserialize)]
-#[serde(untagged)]
-enum Inner {
-    One(f64),
-    Two(Vec<f64>),
-}
-
 /// A validated assembly.
 #[derive(Clone, Debug)]
 pub struct Assembly {
@@ -101,211 +75,8 @@ pub struct Assembly {
     pub tolerance: Tolerance,
     /// Its chains, in file order.
     pub chains: Vec<Chain>,
-}
-
-/// Parses and validates assembly text; `file` names it in errors.
-pub fn parse(text: &str, file: &str) -> Result<Assembly, InputError> {
-    let raw: AssemblyFile = toml::from_str(text).map_err(|e| InputError::Parse {
-        file: file.to_string(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
-    let bad = |key: &str, value: String, allowed: String| InputError::Invalid {
-        file: file.to_string(),
-        key: key.to_string(),
-        value,
-        allowed,
-    };
-    let a = &raw.assembly;
-    let metal_key = a.metal.as_deref().unwrap_or("22k");
-    let metal = crate::metal::metal(metal_key).ok_or_else(|| {
-        let keys: Vec<&str> = crate::metal::METALS.iter().map(|m| m.key).collect();
-        bad(
-            "assembly.metal",
-            format!("{metal_key:?}"),
-            format!("one of {}", keys.join(", ")),
-        )
-    })?;
-    let clearance_mm = a.clearance_mm.unwrap_or(DEFAULT_CLEARANCE_MM);
-    in_range(clearance_mm, CLEARANCE_RANGE_MM)
-        .map_err(|allowed| bad("assembly.clearance_mm", shown(clearance_mm), allowed))?;
-    let tol_mm = a.tolerance_mm.unwrap_or(Tolerance::DEFAULT_MM);
-    let tolerance = Tolerance::new(tol_mm).ok_or_else(|| {
-        bad(
-            "assembly.tolerance_mm",
-            shown(tol_mm),
-            format!(
-                "a number from {} to {} mm",
-                Tolerance::MIN_MM,
-                Tolerance::MAX_MM
-            ),
-        )
-    })?;
-    if raw.chain.is_empty() {
-        return Err(bad(
-            "chain",
-            "none".into(),
-            "at least one [[chain]] (link, wire_mm, inner_mm, and length_mm or count)".into(),
-        ));
-    }
-    let mut chains = Vec::new();
-    for (i, c) in raw.chain.iter().enumerate() {
-        chains.push(chain_of(c, &format!("chain[{i}]"), clearance_mm, &bad)?);
-    }
-    let links: usize = chains.iter().map(|c| c.count).sum();
-    if links > MAX_LINKS {
-        return Err(bad(
-            "chain",
-            format!("{links} links in all"),
-            format!("at most {MAX_LINKS}"),
-        ));
-    }
-    let name = a.name.clone().unwrap_or_else(|| {
-        std::path::Path::new(file)
-            .file_stem()
-            .map_or("assembly".into(), |s| s.to_string_lossy().into_owned())
-    });
-    Ok(Assembly {
-        name,
-        metal,
-        clearance_mm,
-        tolerance,
-        chains,
-    })
-}
-
-/// A `[[chain]]` (at `at`) validated, its links passing each other with `clearance`.
-fn chain_of(
-    c: &ChainFile,
-    at: &str,
-    clearance: f64,
-    bad: &dyn Fn(&str, String, String) -> InputError,
-) -> Result<Chain, InputError> {
-    let key = |k: &str| format!("{at}.{k}");
-    let kind = LinkKind::NAMES
-        .iter()
-        .find(|(n, _)| *n == c.link)
-        .map(|&(_, k)| k)
-        .ok_or_else(|| {
-            bad(
-                &key("link"),
-                format!("{:?}", c.link),
-                "\"cable\" (an oval link) or \"round\"".into(),
-            )
-        })?;
-    in_range(c.wire_mm, WIRE_RANGE_MM).map_err(|a| bad(&key("wire_mm"), shown(c.wire_mm), a))?;
-    let (length, width) = match (&c.inner_mm, kind) {
-        (Inner::One(d), LinkKind::Round) => (*d, *d),
-        (Inner::Two(v), LinkKind::Cable) if v.len() == 2 => (v[0], v[1]),
-        (inner, _) => {
-            let given = match inner {
-                Inner::One(d) => shown(*d),
-                Inner::Two(v) => format!(
-                    "[{}]",
-                    v.iter().map(|x| shown(*x)).collect::<Vec<_>>().join(", ")
-                ),
-            };
-            let wanted = match kind {
-                LinkKind::Round => "one number for a round link: its inside diameter in mm",
-                LinkKind::Cable => "[length, width] for a cable link: its inside in mm",
-            };
-            return Err(bad(&key("inner_mm"), given, wanted.into()));
-        }
-    };
-    let (least_w, least_l) = Link::least_inside_mm(c.wire_mm, clearance);
-    let inner = || {
-        if kind == LinkKind::Round {
-            shown(length)
-        } else {
-            format!("[{}, {}]", shown(length), shown(width))
-        }
-    };
-    for v in [length, width] {
-        if !(v.is_finite() && v > 0.0 && v <= MAX_INSIDE_MM) {
-            return Err(bad(
-                &key("inner_mm"),
-                inner(),
-                format!("inside sizes above 0 and at most {MAX_INSIDE_MM} mm"),
-            ));
-        }
-    }
-    if width > length {
-        return Err(bad(
-            &key("inner_mm"),
-            inner(),
-            "the inside length (first) at least the width (second)".into(),
-        ));
-    }
-    if width < least_w - 1e-9 || length < least_l - 1e-9 {
-        let least = match kind {
-            LinkKind::Round => shown(least_l.max(least_w)),
-            LinkKind::Cable => format!("[{}, {}]", shown(least_l), shown(least_w)),
-        };
-        return Err(bad(
-            &key("inner_mm"),
-            inner(),
-            format!(
-                "at least {least} mm, for a {} mm wire to pass through its neighbour with the {} mm clearance (a larger inside, a finer wire or a smaller clearance_mm)",
-                shown(c.wire_mm),
-                shown(clearance)
-            ),
-        ));
-    }
-    let link = Link {
-        kind,
-        wire_mm: c.wire_mm,
-        inner_length_mm: length,
-        inner_width_mm: width,
-    };
-    let count = count_of(c, &link, (at, clearance), bad)?;
-    Ok(Chain { link, count })
-}
-
-/// How many links the `[[chain]]` `c` (at `at`) has: its count, or as many as make its
-/// length with `clearance` between neighbours.
-fn count_of(
-    c: &ChainFile,
-    link: &Link,
-    (at, clearance): (&str, f64),
-    bad: &dyn Fn(&str, String, String) -> InputError,
-) -> Result<usize, InputError> {
-    let key = |k: &str| format!("{at}.{k}");
-    Ok(match (c.length_mm, c.count) {
-        (Some(_), Some(_)) => {
-            return Err(bad(
-                &key("count"),
-                c.count.unwrap_or(0).to_string(),
-                "either length_mm or count, not both".into(),
-            ))
-        }
-        (None, None) => {
-            return Err(bad(
-                at,
-                "no length".into(),
-                "length_mm (end to end) or count (links)".into(),
-            ))
-        }
-        (Some(l), None) => {
-            let least = link.outer_length_mm() + link.pitch_mm(clearance);
-            if !(l.is_finite() && (least..=MAX_LENGTH_MM).contains(&l)) {
-                return Err(bad(
-                    &key("length_mm"),
-                    shown(l),
-                    format!("from {} mm (two links) to {MAX_LENGTH_MM} mm", shown(least)),
-                ));
-            }
-            Chain::count_for(link, l, clearance)
-        }
-        (None, Some(n)) => {
-            if !(2..=MAX_LINKS).contains(&n) {
-                return Err(bad(
-                    &key("count"),
-                    n.to_string(),
-                    format!("from 2 to {MAX_LINKS} links"),
-                ));
-            }
-            n
-        }
-    })
+    /// Its rows of parts joined by jump rings, in file order.
+    pub rows: Vec<Row>,
 }
 
 /// `Ok` where `v` lies in `range`, else what is allowed.
@@ -389,6 +160,8 @@ pub struct Report {
     pub parts: usize,
     /// Each chain's length end to end, pulled straight, mm.
     pub chain_lengths_mm: Vec<f64>,
+    /// Each row of parts' length, outside its first loop to outside its last, mm.
+    pub row_lengths_mm: Vec<f64>,
     /// The whole's weight, g.
     pub weight_g: f64,
     /// The heaviest part's name.
@@ -417,60 +190,98 @@ pub enum AssemblyError {
     Parts(String),
 }
 
-/// Builds `assembly`: each distinct link once, checked, placed along its chain; refused
-/// where two parts come closer than the clearance or a link does not pass through its
-/// neighbour (measured on the meshes).
+/// Builds `assembly`: each distinct part once (a link, a ring, a row's design), checked,
+/// placed along its chain or row; refused where two parts come closer than the
+/// clearance, a link does not pass through its neighbour or a ring through the loops it
+/// joins (measured on the meshes).
 pub fn build(assembly: &Assembly) -> Result<Built, AssemblyError> {
     let t0 = std::time::Instant::now();
-    let tol = assembly.tolerance;
     let c = assembly.clearance_mm;
     let mut parts: Vec<Part> = Vec::new();
     let mut placed = Vec::new();
-    let mut lengths = Vec::new();
-    // Side by side across y, a link's width and a clearance apart.
+    let (mut lengths, mut rows) = (Vec::new(), Vec::new());
+    // Side by side across y, a clearance and a little apart.
     let mut across = 0.0;
-    for (i, chain) in assembly.chains.iter().enumerate() {
-        let link = &chain.link;
-        let name = link_name(link);
-        let part = match parts.iter().position(|p| p.name == name) {
-            Some(k) => k,
-            None => {
-                let mesh = link.mesh(tol).ok_or_else(|| {
-                    AssemblyError::Part(format!("chain[{i}]: its link could not be swept"))
-                })?;
-                let checks = crate::check::check(&mesh.as_written());
-                if !checks.is_valid() || checks.shells != 1 {
-                    return Err(AssemblyError::Part(format!(
-                        "chain[{i}]: its link is not a valid solid: {}",
-                        checks.problems()
-                    )));
-                }
-                parts.push(Part { name, mesh, checks });
-                parts.len() - 1
-            }
-        };
-        let width = link.inner_width_mm + 2.0 * link.wire_mm;
-        let shift = DAffine3::from_translation(DVec3::new(0.0, across, 0.0));
-        placed.extend(chain.poses(c).into_iter().map(|pose| Placed {
+    let place = |placed: &mut Vec<Placed>, part: usize, poses: Vec<DAffine3>, y: f64| {
+        let shift = DAffine3::from_translation(DVec3::new(0.0, y, 0.0));
+        placed.extend(poses.into_iter().map(|pose| Placed {
             part,
             pose: shift * pose,
         }));
-        across += width + 2.0 * c + link.wire_mm;
+    };
+    for (i, chain) in assembly.chains.iter().enumerate() {
+        let link = &chain.link;
+        let part = link_part(&mut parts, link, &format!("chain[{i}]"), assembly.tolerance)?;
+        place(&mut placed, part, chain.poses(c), across);
+        across += link.inner_width_mm + 3.0 * link.wire_mm + 2.0 * c;
         lengths.push(chain.length_mm(c));
+    }
+    for (i, row) in assembly.rows.iter().enumerate() {
+        let what = format!("part[{i}] ({})", row.name);
+        let built = crate::pipeline::build(&row.design)
+            .map_err(|e| AssemblyError::Part(format!("{what}: {e}")))?;
+        if !built.stones.is_empty() {
+            return Err(AssemblyError::Part(format!(
+                "{what}: a part with stones is not yet placed in an assembly (its stones would be left out)"
+            )));
+        }
+        let (lo, hi) = built.mesh.bounds().unwrap_or_default();
+        parts.push(Part {
+            name: row.name.clone(),
+            checks: built.report.checks.clone(),
+            mesh: built.mesh,
+        });
+        let part = parts.len() - 1;
+        let ring = link_part(
+            &mut parts,
+            &row.ring,
+            &format!("{what}'s ring"),
+            assembly.tolerance,
+        )?;
+        let y = across - lo.y;
+        place(&mut placed, part, row.part_poses(), y);
+        place(&mut placed, ring, row.ring_poses(), y);
+        across = y + hi.y + 2.0 * c + 1.0;
+        rows.push(row.length_mm());
     }
     let (least_gap_mm, pairs_measured, linked) = neighbours(assembly, &parts, &placed)?;
     Ok(Built {
         report: report(
             assembly,
-            &parts,
-            &placed,
-            lengths,
+            (&parts, &placed),
+            (lengths, rows),
             (least_gap_mm, pairs_measured, linked),
             t0,
         ),
         parts,
         placed,
     })
+}
+
+/// The part that is `link` among `parts`, made and checked where it is not yet one
+/// (`what` it is of, for a refusal).
+fn link_part(
+    parts: &mut Vec<Part>,
+    link: &Link,
+    what: &str,
+    tol: Tolerance,
+) -> Result<usize, AssemblyError> {
+    let name = link_name(link);
+    if let Some(k) = parts.iter().position(|p| p.name == name) {
+        return Ok(k);
+    }
+    let mesh = link
+        .mesh(tol)
+        .ok_or_else(|| AssemblyError::Part(format!("{what}: its link could not be swept")))?;
+    let checks = crate::check::check(&mesh.as_written());
+    if !checks.is_valid() || checks.shells != 1 {
+        return Err(AssemblyError::Part(format!(
+            "{what}: its link is not a valid solid: {}",
+            checks.problems()
+        )));
+    }
+    parts.push(Part { name, mesh, checks });
+    Ok(parts.len() - 1)
 }
 
 /// A link's name in the bill.
@@ -570,6 +381,25 @@ fn neighbours(
         }
         first += chain.count;
     }
+    // Each row's rings, each through the right loop of one part and the left of the next.
+    for (i, row) in assembly.rows.iter().enumerate() {
+        let ring_line = row.ring.centre_line(tol);
+        let rings = first + row.count;
+        for k in 0..row.count - 1 {
+            let ring = &placed[rings + k].pose;
+            for (part, l) in [(first + k, &row.loops[0]), (first + k + 1, &row.loops[1])] {
+                let (line, pose) = Row::loop_line(l, &placed[part].pose, tol);
+                if !chain::linked(&ring_line, ring, &line, &pose) {
+                    return Err(AssemblyError::Parts(format!(
+                        "part[{i}]: ring {} does not pass through the loop of part {}",
+                        k + 1,
+                        part - first + 1
+                    )));
+                }
+            }
+        }
+        first += 2 * row.count - 1;
+    }
     Ok((least, pairs.len(), true))
 }
 
@@ -588,9 +418,8 @@ pub fn moved(mesh: &Mesh, pose: &DAffine3) -> Mesh {
 /// The report of an assembly built from `parts` at `placed`.
 fn report(
     assembly: &Assembly,
-    parts: &[Part],
-    placed: &[Placed],
-    chain_lengths_mm: Vec<f64>,
+    (parts, placed): (&[Part], &[Placed]),
+    (chain_lengths_mm, row_lengths_mm): (Vec<f64>, Vec<f64>),
     (least_gap_mm, pairs_measured, linked): (f64, usize, bool),
     t0: std::time::Instant,
 ) -> Report {
@@ -637,6 +466,7 @@ fn report(
         parts: placed.len(),
         bill,
         chain_lengths_mm,
+        row_lengths_mm,
         heaviest,
         least_gap_mm,
         pairs_measured,

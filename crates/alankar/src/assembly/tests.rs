@@ -1,4 +1,5 @@
 use super::*;
+use crate::input::InputError;
 
 const PAJEB_CHAIN: &str = r#"
 [assembly]
@@ -150,4 +151,80 @@ fn bad_assemblies_are_refused_with_the_key_the_value_and_what_is_allowed() {
     let e = refused("[assembly]\n");
     assert!(e.contains("chain = none: at least one [[chain]]"), "{e}");
     assert!(is_assembly(PAJEB_CHAIN) && !is_assembly("[piece]\nkind = \"ring\"\n"));
+}
+
+/// The necklace segments in a row, read from the bundled designs.
+fn segments(count: usize, ring: &str) -> Result<Assembly, InputError> {
+    let text = format!(
+        "[assembly]\nmetal = \"silver-925\"\n[[part]]\ndesign = \"plate-necklace-segment.toml\"\ncount = {count}\nring = {ring}\n"
+    );
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
+    parse(&text, &dir.join("necklace.toml").display().to_string())
+}
+
+#[test]
+fn plates_in_a_row_are_joined_each_to_the_next_by_a_ring_through_their_loops() {
+    let a = segments(3, "{ wire_mm = 0.8, inner_mm = 3.5 }").expect("valid");
+    let row = &a.rows[0];
+    // The segment's loops: 2 mm holes of 0.9 mm wire at its ends, 16 mm from its middle.
+    assert_eq!(row.loops[0].centre.x, 16.0);
+    assert_eq!(row.loops[1].centre.x, -16.0);
+    let built = build(&a).expect("builds");
+    let r = &built.report;
+    assert_eq!((r.parts, r.bill.len()), (3 + 2, 2));
+    assert_eq!((r.bill[0].count, r.bill[1].count), (3, 2));
+    // From part to part: its loops 32 mm apart and a ring's centre line across (3.5 +
+    // 0.8 mm); the row outside its end loops.
+    assert!((row.pitch_mm() - 36.3).abs() < 1e-12);
+    assert!((r.row_lengths_mm[0] - (2.0 * 36.3 + 32.0 + 2.0 * 1.9)).abs() < 1e-9);
+    // Each ring passes a loop's 1 mm hole radius with its 0.4 mm wire: 0.6 mm clear
+    // (less the facets), the least gap of all.
+    assert!(
+        r.least_gap_mm > 0.5 && r.least_gap_mm <= 0.6,
+        "{}",
+        r.least_gap_mm
+    );
+    // A ring moved off its loops: refused.
+    let mut off = built.placed.clone();
+    off[3].pose = DAffine3::from_translation(DVec3::new(0.0, 0.0, 3.0)) * off[3].pose;
+    let e = neighbours(&a, &built.parts, &off).unwrap_err().to_string();
+    assert!(
+        e.contains("ring 1 does not pass through the loop of part 1"),
+        "{e}"
+    );
+    // The parts' weight: the segment's own report's.
+    let one = crate::pipeline::build(&row.design).unwrap().report.weight_g;
+    assert!((r.bill[0].weight_g_each - one).abs() < 1e-9 * one);
+}
+
+#[test]
+fn rings_too_thick_for_the_loops_or_too_small_to_join_them_are_refused() {
+    let e = segments(3, "{ wire_mm = 1.8, inner_mm = 4 }")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("part[0].ring = { wire_mm = 1.8, inner_mm = 4 }: a wire of at most 1.5 mm, to pass through the parts' 2 mm loops"),
+        "{e}"
+    );
+    let e = segments(3, "{ wire_mm = 0.8, inner_mm = 2 }")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("an inside of at least 3.25 mm"), "{e}");
+    let e = segments(1, "{ wire_mm = 0.8, inner_mm = 3.5 }")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("part[0].count = 1: from 2 to 1000 parts"), "{e}");
+    let text = "[assembly]\n[[part]]\ndesign = \"nowhere.toml\"\ncount = 2\nring = { wire_mm = 0.8, inner_mm = 3.5 }\n";
+    let e = parse(text, "/tmp/a.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("part[0].design = \"nowhere.toml\": a design file beside the assembly"),
+        "{e}"
+    );
+    // A ring has no loop to join.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
+    let text = "[assembly]\n[[part]]\ndesign = \"ring-us7-jau.toml\"\ncount = 2\nring = { wire_mm = 0.8, inner_mm = 3.5 }\n";
+    let e = parse(text, &dir.join("a.toml").display().to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("a plate with a loop at each end"), "{e}");
 }

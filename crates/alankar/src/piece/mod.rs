@@ -20,7 +20,7 @@ mod sizes;
 pub(crate) use jhumka::revolve;
 pub use jhumka::{torus, BellFace, Jhumka};
 pub use patch::{Patch, PatchFace};
-pub use pendant::{DomeFace, Pendant};
+pub use pendant::{DomeFace, Loop, Pendant};
 pub use ring::{ProfileArc, RaisedTop, Ring, RingFace, RingFaces};
 pub use sizes::{ring_size_mm, RING_SIZES};
 

@@ -101,6 +101,20 @@ pub struct Pendant {
     pub pole: Option<(DVec2, f64)>,
 }
 
+/// A loop of wire on a piece, to hang it by or join it to the next part: a ring of
+/// `wire_mm` round a hole of radius `hole_mm` about `centre`, square to `axis`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Loop {
+    /// Its middle, mm.
+    pub centre: DVec3,
+    /// Its hole's axis (unit).
+    pub axis: DVec3,
+    /// Its hole's radius, mm.
+    pub hole_mm: f64,
+    /// Its wire's diameter, mm.
+    pub wire_mm: f64,
+}
+
 impl Pendant {
     /// Whether every edge of the outline turns counter-clockwise about the origin: the
     /// dome is defined along rays from the centre.
@@ -384,33 +398,49 @@ impl Pendant {
     /// pendant), or one at each end of a plate (holes along y, for the next link); each
     /// sunk a wire's width into the plate's edge.
     pub fn loop_meshes(&self, tol: Tolerance) -> Vec<Mesh> {
+        self.loops()
+            .iter()
+            .map(|l| {
+                super::torus(
+                    l.centre,
+                    l.axis,
+                    l.hole_mm + l.wire_mm / 2.0,
+                    l.wire_mm / 2.0,
+                    tol,
+                )
+            })
+            .collect()
+    }
+
+    /// Where its loops are ([`Pendant::loop_meshes`]): what an assembly's rings pass
+    /// through. A plate's two, at its right end (+x) then its left; none without a bail.
+    pub fn loops(&self) -> Vec<Loop> {
         if self.bail_mm <= 0.0 {
             return Vec::new();
         }
-        let tube = self.bail_wire_mm / 2.0;
-        let major = self.bail_mm / 2.0 + tube;
+        let hole_mm = self.bail_mm / 2.0;
         let z = self.thickness_mm / 2.0;
-        let out = major - tube;
+        let at = |centre: DVec2, axis| Loop {
+            centre: DVec3::new(centre.x, centre.y, z),
+            axis,
+            hole_mm,
+            wire_mm: self.bail_wire_mm,
+        };
         if self.loops_at_ends {
             [0.0, PI]
                 .iter()
                 .map(|&a| {
                     let dir = DVec2::from_angle(a);
-                    let at = dir * (self.radius_at(a) + out);
-                    super::torus(DVec3::new(at.x, at.y, z), DVec3::Y, major, tube, tol)
+                    at(dir * (self.radius_at(a) + hole_mm), DVec3::Y)
                 })
                 .collect()
         } else {
             // Straight above the centre (for an outline that is not star-shaped, above
             // the centre of its largest inscribed circle): where the ray up leaves it.
             let c = self.pole.map_or(DVec2::ZERO, |(c, _)| c);
-            let (x, at) = (c.x, c.y + self.exit_up(c) + out);
-            vec![super::torus(
-                DVec3::new(x, at, z),
+            vec![at(
+                DVec2::new(c.x, c.y + self.exit_up(c) + hole_mm),
                 DVec3::X,
-                major,
-                tube,
-                tol,
             )]
         }
     }

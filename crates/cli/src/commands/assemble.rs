@@ -71,7 +71,7 @@ pub(crate) fn assemble(
         export::write_bytes(rp, json.as_bytes()).map_err(unwritten)?;
     }
     say!(
-        "{}: {} parts ({} distinct), {:.2} g of {} in all, {:.1} × {:.1} × {:.1} mm; every part checked, the least gap between two {:.3} mm (clearance {} mm), every link through its neighbours",
+        "{}: {} parts ({} distinct), {:.2} g of {} in all, {:.1} × {:.1} × {:.1} mm; every part checked, the least gap between two {:.3} mm (clearance {} mm), every link and ring through its neighbours",
         output.display(),
         r.parts,
         r.bill.len(),
@@ -85,6 +85,9 @@ pub(crate) fn assemble(
     );
     for (k, l) in r.chain_lengths_mm.iter().enumerate() {
         say!("chain[{k}]: {:.1} mm end to end", l);
+    }
+    for (k, l) in r.row_lengths_mm.iter().enumerate() {
+        say!("part[{k}]: {:.1} mm from its first loop to its last", l);
     }
     for b in &r.bill {
         say!(
