@@ -22,17 +22,7 @@ fn main() {
         build.push(t.elapsed().as_secs_f64() * 1e3);
         let t = Instant::now();
         let meta = export::Meta::new("chain", built.report.metal, "bench");
-        let parts: Vec<export::Part> = built
-            .placed
-            .iter()
-            .map(|p| export::Part {
-                name: &built.parts[p.part].name,
-                mesh: &built.parts[p.part].mesh,
-                material: a.metal.name,
-                colour: meta.colour,
-                transform: Some(export::row_affine(&p.pose)),
-            })
-            .collect();
+        let parts = built.file_parts(a.metal.name, meta.colour);
         let bytes = export::three_mf_parts(&parts, &meta).expect("written");
         write.push(t.elapsed().as_secs_f64() * 1e3);
         last = Some((built, bytes.len()));

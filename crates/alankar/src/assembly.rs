@@ -128,6 +128,27 @@ pub struct Built {
     pub report: Report,
 }
 
+impl Built {
+    /// Each part placed as a file holds it ([`crate::export::write_parts`]): an item of its
+    /// distinct part's object, named as the bill names it, of `material` and `colour`.
+    pub fn file_parts<'a>(
+        &'a self,
+        material: &'a str,
+        colour: [u8; 3],
+    ) -> Vec<crate::export::Part<'a>> {
+        self.placed
+            .iter()
+            .map(|p| crate::export::Part {
+                name: &self.parts[p.part].name,
+                mesh: &self.parts[p.part].mesh,
+                material,
+                colour,
+                transform: Some(crate::export::row_affine(&p.pose)),
+            })
+            .collect()
+    }
+}
+
 /// One line of the bill of parts.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct BillLine {

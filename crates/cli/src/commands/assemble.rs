@@ -50,18 +50,7 @@ pub(crate) fn assemble(
         ),
     )
     .seen_from(view);
-    // Each part placed an item of its distinct part's object, named as the bill names it.
-    let parts: Vec<export::Part> = built
-        .placed
-        .iter()
-        .map(|p| export::Part {
-            name: &built.parts[p.part].name,
-            mesh: &built.parts[p.part].mesh,
-            material: a.metal.name,
-            colour: meta.colour,
-            transform: Some(export::row_affine(&p.pose)),
-        })
-        .collect();
+    let parts = built.file_parts(a.metal.name, meta.colour);
     export::write_parts(&output, format, &parts, &meta).map_err(unwritten)?;
     let write_ms = t.elapsed().as_secs_f64() * 1e3;
     if let Some(rp) = extras.report {
