@@ -53,6 +53,8 @@ fn main() {
     );
     println!(
         "chain {:.1} mm, {:.2} g, least gap {:.4} mm",
-        r.chain_lengths_mm[0], r.weight_g, r.least_gap_mm
+        r.chain_lengths_mm[0],
+        r.weight_g,
+        r.least_gap_mm.unwrap_or(f64::NAN)
     );
 }

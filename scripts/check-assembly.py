@@ -47,7 +47,7 @@ def main(report_path, mf_path, stl_path):
         v = o.GetVertices()
         vol = 0.0
         for t in o.GetTriangleIndices():
-            a, b, c = (np.array(v[i].Coordinates) for i in t.Indices)
+            a, b, c = (np.array(v[i].Coordinates, dtype=float) for i in t.Indices)
             vol += np.dot(a, np.cross(b, c)) / 6.0
         if not o.IsManifoldAndOriented() or abs(vol - line["volume_mm3"]) > 1e-5 * line["volume_mm3"]:
             problems.append(f"lib3mf: object {o.GetName()!r} volume {vol} against {line['volume_mm3']}")
@@ -79,11 +79,13 @@ def main(report_path, mf_path, stl_path):
             d = max(signed_distance(bodies[i], bodies[j].vertices).max(),
                     signed_distance(bodies[j], bodies[i].vertices).max())
             least = min(least, -d)
+    if (report["least_gap_mm"] is None) != (pairs == 0):
+        problems.append(f"the report's least gap {report['least_gap_mm']} with {pairs} near pairs")
     if least < clearance - 1e-6:
         problems.append(f"trimesh: two parts {least:.4f} mm apart, under the clearance {clearance}")
     line = (f"lib3mf strict {warnings} warnings, {len(objects)} objects, {n_items} items; trimesh "
             f"{len(bodies)} watertight bodies of the bill's volumes, STL {stl.volume:.3f} mm³; "
-            f"{pairs} near pairs, least gap {least:.4f} mm (report {report['least_gap_mm']:.4f}, clearance {clearance})")
+            f"{pairs} near pairs, least gap {least:.4f} mm (report {report['least_gap_mm']}, clearance {clearance})")
     if problems:
         print("; ".join(problems) + "; " + line)
         sys.exit(1)

@@ -77,7 +77,23 @@ pub struct Assembly {
     pub chains: Vec<Chain>,
     /// Its rows of parts joined by jump rings, in file order.
     pub rows: Vec<Row>,
+    /// Its pairs (a design and its mirror image), in file order.
+    pub pairs: Vec<Pair>,
 }
+
+/// A design and its mirror image side by side: a pair of earrings.
+#[derive(Clone, Debug)]
+pub struct Pair {
+    /// The design's name (its file's).
+    pub name: String,
+    /// The design: the right one; the left is its mirror image.
+    pub design: Box<crate::design::Design>,
+    /// The gap between the two, mm.
+    pub apart_mm: f64,
+}
+
+/// The gap between a pair's two when the file names none, mm.
+pub const DEFAULT_APART_MM: f64 = 10.0;
 
 /// `Ok` where `v` lies in `range`, else what is allowed.
 fn in_range(v: f64, (lo, hi): (f64, f64)) -> Result<(), String> {
@@ -188,8 +204,9 @@ pub struct Report {
     /// The heaviest part's name.
     pub heaviest: String,
     /// The least gap measured between two parts that come near each other, mm (each
-    /// vertex of one to the nearest triangle of the other, both ways).
-    pub least_gap_mm: f64,
+    /// vertex of one to the nearest triangle of the other, both ways); none where no two
+    /// come within the clearance and 0.1 mm of each other's boxes.
+    pub least_gap_mm: Option<f64>,
     /// Pairs of parts measured.
     pub pairs_measured: usize,
     /// Whether every link passes through each of its neighbours.
@@ -239,19 +256,9 @@ pub fn build(assembly: &Assembly) -> Result<Built, AssemblyError> {
     }
     for (i, row) in assembly.rows.iter().enumerate() {
         let what = format!("part[{i}] ({})", row.name);
-        let built = crate::pipeline::build(&row.design)
-            .map_err(|e| AssemblyError::Part(format!("{what}: {e}")))?;
-        if !built.stones.is_empty() {
-            return Err(AssemblyError::Part(format!(
-                "{what}: a part with stones is not yet placed in an assembly (its stones would be left out)"
-            )));
-        }
-        let (lo, hi) = built.mesh.bounds().unwrap_or_default();
-        parts.push(Part {
-            name: row.name.clone(),
-            checks: built.report.checks.clone(),
-            mesh: built.mesh,
-        });
+        let metal = metal_part(&row.design, &what, &row.name)?;
+        let (lo, hi) = metal.mesh.bounds().unwrap_or_default();
+        parts.push(metal);
         let part = parts.len() - 1;
         let ring = link_part(
             &mut parts,
@@ -265,6 +272,25 @@ pub fn build(assembly: &Assembly) -> Result<Built, AssemblyError> {
         across = y + hi.y + 2.0 * c + 1.0;
         rows.push(row.length_mm());
     }
+    for (i, pair) in assembly.pairs.iter().enumerate() {
+        let what = format!("pair[{i}] ({})", pair.name);
+        let right = metal_part(&pair.design, &what, &format!("{} (right)", pair.name))?;
+        let left = mirrored(&right.mesh);
+        let checks = crate::check::check(&left.as_written());
+        let (lo, hi) = right.mesh.bounds().unwrap_or_default();
+        let y = across - lo.y;
+        let half = 0.5 * pair.apart_mm;
+        parts.push(Part {
+            name: format!("{} (left, mirrored)", pair.name),
+            mesh: left,
+            checks,
+        });
+        let at = |x: f64| vec![DAffine3::from_translation(DVec3::new(x, 0.0, 0.0))];
+        place(&mut placed, parts.len() - 1, at(lo.x - half), y);
+        parts.push(right);
+        place(&mut placed, parts.len() - 1, at(half - lo.x), y);
+        across = y + hi.y + 2.0 * c + 1.0;
+    }
     let (least_gap_mm, pairs_measured, linked) = neighbours(assembly, &parts, &placed)?;
     Ok(Built {
         report: report(
@@ -277,6 +303,38 @@ pub fn build(assembly: &Assembly) -> Result<Built, AssemblyError> {
         parts,
         placed,
     })
+}
+
+/// `design` built into a part named `name` (`what` it is, for a refusal): its metal.
+fn metal_part(
+    design: &crate::design::Design,
+    what: &str,
+    name: &str,
+) -> Result<Part, AssemblyError> {
+    let built =
+        crate::pipeline::build(design).map_err(|e| AssemblyError::Part(format!("{what}: {e}")))?;
+    if !built.stones.is_empty() {
+        return Err(AssemblyError::Part(format!(
+            "{what}: a part with stones is not yet placed in an assembly (its stones would be left out)"
+        )));
+    }
+    Ok(Part {
+        name: name.to_string(),
+        checks: built.report.checks.clone(),
+        mesh: built.mesh,
+    })
+}
+
+/// `mesh`'s mirror image across x = 0, still outward.
+fn mirrored(mesh: &Mesh) -> Mesh {
+    Mesh {
+        vertices: mesh
+            .vertices
+            .iter()
+            .map(|v| DVec3::new(-v.x, v.y, v.z))
+            .collect(),
+        triangles: mesh.triangles.iter().map(|&[a, b, c]| [a, c, b]).collect(),
+    }
 }
 
 /// The part that is `link` among `parts`, made and checked where it is not yet one
@@ -489,7 +547,7 @@ fn report(
         chain_lengths_mm,
         row_lengths_mm,
         heaviest,
-        least_gap_mm,
+        least_gap_mm: least_gap_mm.is_finite().then_some(least_gap_mm),
         pairs_measured,
         linked,
         size_mm: (hi - lo).to_array(),

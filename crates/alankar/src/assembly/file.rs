@@ -6,8 +6,8 @@ use serde::Deserialize;
 use super::chain::{Chain, Link, LinkKind};
 use super::row::{self, Row};
 use super::{
-    in_range, shown, Assembly, CLEARANCE_RANGE_MM, DEFAULT_CLEARANCE_MM, MAX_INSIDE_MM,
-    MAX_LENGTH_MM, MAX_LINKS, WIRE_RANGE_MM,
+    in_range, shown, Assembly, Pair, CLEARANCE_RANGE_MM, DEFAULT_APART_MM, DEFAULT_CLEARANCE_MM,
+    MAX_INSIDE_MM, MAX_LENGTH_MM, MAX_LINKS, WIRE_RANGE_MM,
 };
 use crate::geom::Tolerance;
 use crate::input::InputError;
@@ -20,6 +20,15 @@ struct AssemblyFile {
     chain: Vec<ChainFile>,
     #[serde(default)]
     part: Vec<PartFile>,
+    #[serde(default)]
+    pair: Vec<PairFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PairFile {
+    design: String,
+    apart_mm: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -119,12 +128,32 @@ pub fn parse_with(text: &str, file: &str, read: &ReadDesign) -> Result<Assembly,
             ),
         )
     })?;
-    if raw.chain.is_empty() && raw.part.is_empty() {
+    if raw.chain.is_empty() && raw.part.is_empty() && raw.pair.is_empty() {
         return Err(bad(
             "chain",
             "none".into(),
-            "at least one [[chain]] (link, wire_mm, inner_mm, and length_mm or count) or [[part]] (design, count, ring)".into(),
+            "at least one [[chain]] (link, wire_mm, inner_mm, and length_mm or count), [[part]] (design, count, ring) or [[pair]] (design)".into(),
         ));
+    }
+    let mut pairs = Vec::new();
+    for (i, p) in raw.pair.iter().enumerate() {
+        let key = |k: &str| format!("pair[{i}].{k}");
+        let (path, text) = read(&p.design).map_err(|why| {
+            bad(
+                &key("design"),
+                format!("{:?}", p.design),
+                format!("a design file beside the assembly ({why})"),
+            )
+        })?;
+        let design = crate::design::parse_within(&text, &path, crate::design::Limits::default())?;
+        let apart_mm = p.apart_mm.unwrap_or(DEFAULT_APART_MM);
+        in_range(apart_mm, (clearance_mm, MAX_INSIDE_MM * 5.0))
+            .map_err(|allowed| bad(&key("apart_mm"), shown(apart_mm), allowed))?;
+        pairs.push(Pair {
+            name: stem(&p.design),
+            design: Box::new(design),
+            apart_mm,
+        });
     }
     let mut rows = Vec::new();
     for (i, p) in raw.part.iter().enumerate() {
@@ -154,7 +183,15 @@ pub fn parse_with(text: &str, file: &str, read: &ReadDesign) -> Result<Assembly,
         tolerance,
         chains,
         rows,
+        pairs,
     })
+}
+
+/// A design file's name without its folder and extension.
+fn stem(design: &str) -> String {
+    std::path::Path::new(design)
+        .file_stem()
+        .map_or("part".into(), |s| s.to_string_lossy().into_owned())
 }
 
 /// A `[[part]]` (at `at`) validated: its design read and validated, a plate with a loop
@@ -220,11 +257,8 @@ fn row_of(
             why,
         ));
     }
-    let name = std::path::Path::new(&p.design)
-        .file_stem()
-        .map_or("part".into(), |s| s.to_string_lossy().into_owned());
     Ok(Row {
-        name,
+        name: stem(&p.design),
         design: Box::new(design),
         loops: [right, left],
         count: p.count,

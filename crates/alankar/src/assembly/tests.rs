@@ -40,11 +40,8 @@ fn a_chain_of_a_length_builds_its_links_apart_each_through_the_next() {
     assert!(r.linked);
     // The least gap: the clearance where two links cross, a little more on the mesh
     // (its section is an inscribed polygon).
-    assert!(
-        r.least_gap_mm >= 0.25 && r.least_gap_mm < 0.25 + 0.02,
-        "{}",
-        r.least_gap_mm
-    );
+    let gap = r.least_gap_mm.expect("neighbours measured");
+    assert!((0.25..0.25 + 0.02).contains(&gap), "{gap}");
     // Weight: every link alike, of sterling silver.
     assert_eq!(a.metal.key, "silver-925");
     let each = built.parts[0].mesh.volume() * a.metal.density_g_cm3 / 1000.0;
@@ -97,11 +94,8 @@ count = 9
     let a = parse(text, "a.toml").unwrap();
     let built = build(&a).expect("builds");
     assert_eq!(built.placed.len(), 9);
-    assert!(
-        built.report.least_gap_mm >= 0.3,
-        "{}",
-        built.report.least_gap_mm
-    );
+    let gap = built.report.least_gap_mm.expect("neighbours measured");
+    assert!(gap >= 0.3, "{gap}");
     // Inside 3.2 less the clearance between centres.
     let x: Vec<f64> = built.placed.iter().map(|p| p.pose.translation.x).collect();
     assert!((x[1] - x[0] - 2.9).abs() < 1e-12);
@@ -179,11 +173,8 @@ fn plates_in_a_row_are_joined_each_to_the_next_by_a_ring_through_their_loops() {
     assert!((r.row_lengths_mm[0] - (2.0 * 36.3 + 32.0 + 2.0 * 1.9)).abs() < 1e-9);
     // Each ring passes a loop's 1 mm hole radius with its 0.4 mm wire: 0.6 mm clear
     // (less the facets), the least gap of all.
-    assert!(
-        r.least_gap_mm > 0.5 && r.least_gap_mm <= 0.6,
-        "{}",
-        r.least_gap_mm
-    );
+    let gap = r.least_gap_mm.expect("rings and loops measured");
+    assert!(gap > 0.5 && gap <= 0.6, "{gap}");
     // A ring moved off its loops: refused.
     let mut off = built.placed.clone();
     off[3].pose = DAffine3::from_translation(DVec3::new(0.0, 0.0, 3.0)) * off[3].pose;
@@ -227,4 +218,44 @@ fn rings_too_thick_for_the_loops_or_too_small_to_join_them_are_refused() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("a plate with a loop at each end"), "{e}");
+}
+
+#[test]
+fn a_pair_is_the_design_and_its_mirror_image_side_by_side() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/assemblies");
+    let file = dir.join("jhumka-pair.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let a = parse(&text, &file.display().to_string()).expect("valid");
+    let built = build(&a).expect("builds");
+    let r = &built.report;
+    assert_eq!((r.parts, r.bill.len()), (2, 2));
+    let (left, right) = (&built.parts[0], &built.parts[1]);
+    assert!(
+        left.checks.is_valid() && left.checks.shells == 1,
+        "{}",
+        left.checks.problems()
+    );
+    // The mirror image: each vertex's x turned, the same volume, the same weight.
+    assert_eq!(left.mesh.vertices[7].x, -right.mesh.vertices[7].x);
+    assert!((left.mesh.volume() - right.mesh.volume()).abs() < 1e-9 * right.mesh.volume());
+    assert!((r.bill[0].weight_g - r.bill[1].weight_g).abs() < 1e-9);
+    // 12 mm apart across x: nothing near enough to measure.
+    let placed: Vec<Mesh> = built
+        .placed
+        .iter()
+        .map(|p| moved(&built.parts[p.part].mesh, &p.pose))
+        .collect();
+    let (l, rr) = (placed[0].bounds().unwrap(), placed[1].bounds().unwrap());
+    assert!((rr.0.x - l.1.x - 12.0).abs() < 1e-9, "{} {}", rr.0.x, l.1.x);
+    assert_eq!((r.pairs_measured, r.least_gap_mm), (0, None));
+    let e = parse(
+        &text.replace("apart_mm = 12", "apart_mm = 0.1"),
+        &file.display().to_string(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("pair[0].apart_mm = 0.1: a number from 0.25 to 200 mm"),
+        "{e}"
+    );
 }

@@ -59,8 +59,13 @@ pub(crate) fn assemble(
             .map_err(Failure::Internal)?;
         export::write_bytes(rp, json.as_bytes()).map_err(unwritten)?;
     }
+    let gap = r
+        .least_gap_mm
+        .map_or("no two parts near each other".to_string(), |g| {
+            format!("the least gap between two {g:.3} mm")
+        });
     say!(
-        "{}: {} parts ({} distinct), {:.2} g of {} in all, {:.1} × {:.1} × {:.1} mm; every part checked, the least gap between two {:.3} mm (clearance {} mm), every link and ring through its neighbours",
+        "{}: {} parts ({} distinct), {:.2} g of {} in all, {:.1} × {:.1} × {:.1} mm; every part checked, {gap} (clearance {} mm), every link and ring through what it joins",
         output.display(),
         r.parts,
         r.bill.len(),
@@ -69,7 +74,6 @@ pub(crate) fn assemble(
         r.size_mm[0],
         r.size_mm[1],
         r.size_mm[2],
-        r.least_gap_mm,
         r.clearance_mm
     );
     for (k, l) in r.chain_lengths_mm.iter().enumerate() {
