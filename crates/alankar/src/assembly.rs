@@ -209,7 +209,8 @@ pub struct Report {
     pub least_gap_mm: Option<f64>,
     /// Pairs of parts measured.
     pub pairs_measured: usize,
-    /// Whether every link passes through each of its neighbours.
+    /// Whether every link passes through each of its neighbours and every ring through
+    /// the loops it joins: always, as an assembly where one does not is refused.
     pub linked: bool,
     /// The whole's bounds, mm.
     pub size_mm: [f64; 3],
@@ -291,13 +292,13 @@ pub fn build(assembly: &Assembly) -> Result<Built, AssemblyError> {
         place(&mut placed, parts.len() - 1, at(half - lo.x), y);
         across = y + hi.y + 2.0 * c + 1.0;
     }
-    let (least_gap_mm, pairs_measured, linked) = neighbours(assembly, &parts, &placed)?;
+    let (least_gap_mm, pairs_measured) = neighbours(assembly, &parts, &placed)?;
     Ok(Built {
         report: report(
             assembly,
             (&parts, &placed),
             (lengths, rows),
-            (least_gap_mm, pairs_measured, linked),
+            (least_gap_mm, pairs_measured),
             t0,
         ),
         parts,
@@ -380,51 +381,35 @@ fn link_name(link: &Link) -> String {
 }
 
 /// The least gap between the placed parts that come near one another (their boxes within
-/// the clearance and a little), how many pairs were measured, and whether each link
-/// passes through its neighbours in its chain; refused where two parts share a point,
-/// come closer than the clearance, or neighbours are not linked.
+/// the clearance and a little) and how many pairs were measured; refused where two parts
+/// share a point or come closer than the clearance, where a link does not pass through
+/// its neighbour in its chain, or a ring through the loops it joins.
 fn neighbours(
     assembly: &Assembly,
     parts: &[Part],
     placed: &[Placed],
-) -> Result<(f64, usize, bool), AssemblyError> {
+) -> Result<(f64, usize), AssemblyError> {
     let c = assembly.clearance_mm;
     let meshes: Vec<Mesh> = placed
         .par_iter()
         .map(|p| moved(&parts[p.part].mesh, &p.pose))
         .collect();
-    // Pairs whose boxes come within the clearance (and a margin): swept along x.
-    let boxes: Vec<(DVec3, DVec3)> = meshes
-        .iter()
-        .map(|m| m.bounds().unwrap_or_default())
-        .collect();
-    let reach = c + 0.1;
-    let mut order: Vec<usize> = (0..meshes.len()).collect();
-    order.sort_by(|&a, &b| boxes[a].0.x.total_cmp(&boxes[b].0.x));
+    // Pairs whose boxes come within the clearance (and a margin).
+    let boxes: Vec<Option<(DVec3, DVec3)>> = meshes.iter().map(Mesh::bounds).collect();
     let mut pairs = Vec::new();
-    for (k, &i) in order.iter().enumerate() {
-        for &j in &order[k + 1..] {
-            if boxes[j].0.x > boxes[i].1.x + reach {
-                break;
-            }
-            let near = (boxes[i].0 - boxes[j].1).max(boxes[j].0 - boxes[i].1);
-            if near.max_element() <= reach {
-                pairs.push((i.min(j), i.max(j)));
-            }
-        }
-    }
+    crate::mesh::near_pairs(&boxes, c + 0.1, |i, j| pairs.push((i.min(j), i.max(j))));
     let gaps: Vec<(usize, usize, f64, bool)> = pairs
         .par_iter()
         .map(|&(i, j)| {
             let (a, b) = (&meshes[i], &meshes[j]);
-            let meet = crate::check::apart::meeting_groups(&[a, b]).len() == 1;
+            let meet = crate::check::apart::meet(a, b);
             (i, j, crate::stone::report::gap(a, b), meet)
         })
         .collect();
     let mut least = f64::INFINITY;
     for &(i, j, gap, meet) in &gaps {
         if meet || gap < c - 1e-9 {
-            let at = 0.5 * (boxes[i].0 + boxes[i].1);
+            let at = boxes[i].map_or(DVec3::ZERO, |(lo, hi)| 0.5 * (lo + hi));
             return Err(AssemblyError::Parts(format!(
                 "parts {} and {} {} near ({:.2}, {:.2}, {:.2}) mm; the clearance is {} mm",
                 i + 1,
@@ -479,7 +464,7 @@ fn neighbours(
         }
         first += 2 * row.count - 1;
     }
-    Ok((least, pairs.len(), true))
+    Ok((least, pairs.len()))
 }
 
 /// `mesh` at `pose`.
@@ -499,7 +484,7 @@ fn report(
     assembly: &Assembly,
     (parts, placed): (&[Part], &[Placed]),
     (chain_lengths_mm, row_lengths_mm): (Vec<f64>, Vec<f64>),
-    (least_gap_mm, pairs_measured, linked): (f64, usize, bool),
+    (least_gap_mm, pairs_measured): (f64, usize),
     t0: std::time::Instant,
 ) -> Report {
     let density = assembly.metal.density_g_cm3 / 1000.0;
@@ -549,7 +534,7 @@ fn report(
         heaviest,
         least_gap_mm: least_gap_mm.is_finite().then_some(least_gap_mm),
         pairs_measured,
-        linked,
+        linked: true,
         size_mm: (hi - lo).to_array(),
         total_ms: t0.elapsed().as_secs_f64() * 1e3,
     }

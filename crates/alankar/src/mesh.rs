@@ -157,24 +157,38 @@ impl Mesh {
 pub(crate) fn touching(meshes: &[Mesh]) -> Vec<Vec<usize>> {
     let boxes: Vec<Option<(DVec3, DVec3)>> = meshes.iter().map(|m| m.bounds()).collect();
     let mut root: Vec<usize> = (0..meshes.len()).collect();
-    // Swept along x: only those whose x-spans meet are compared.
+    near_pairs(&boxes, 0.0, |i, j| {
+        let (a, b) = (find(&mut root, i), find(&mut root, j));
+        root[a] = b;
+    });
+    groups(&mut root)
+}
+
+/// Calls `visit(i, j)` for every two of `boxes` (by index; `None` for an empty mesh,
+/// never visited) that come within `reach` mm of each other along every axis (0: that
+/// overlap or touch). Swept along x: only those whose x-spans come that near are
+/// compared.
+pub(crate) fn near_pairs(
+    boxes: &[Option<(DVec3, DVec3)>],
+    reach: f64,
+    mut visit: impl FnMut(usize, usize),
+) {
     let low_x = |i: usize| boxes[i].map_or(f64::INFINITY, |b| b.0.x);
-    let mut order: Vec<usize> = (0..meshes.len()).collect();
+    let mut order: Vec<usize> = (0..boxes.len()).collect();
     order.sort_by(|&a, &b| low_x(a).total_cmp(&low_x(b)));
+    let r = DVec3::splat(reach);
     for (k, &i) in order.iter().enumerate() {
         let Some((lo, hi)) = boxes[i] else { continue };
         for &j in &order[k + 1..] {
             let Some((lj, hj)) = boxes[j] else { break };
-            if lj.x > hi.x {
+            if lj.x > hi.x + reach {
                 break;
             }
-            if lo.cmple(hj).all() && lj.cmple(hi).all() {
-                let (a, b) = (find(&mut root, i), find(&mut root, j));
-                root[a] = b;
+            if lo.cmple(hj + r).all() && lj.cmple(hi + r).all() {
+                visit(i, j);
             }
         }
     }
-    groups(&mut root)
 }
 
 /// The root of `i` in the union-find forest `root` (each entry its parent, a root its

@@ -5,7 +5,7 @@ use glam::DVec3;
 
 use super::bvh::Bvh;
 use super::clash::{triangles_meet, Box3};
-use crate::mesh::{find, groups, Mesh};
+use crate::mesh::{find, groups, near_pairs, Mesh};
 
 /// `meshes` (each closed and outward) in groups by index: two in one group where they
 /// share a point (a triangle of one meets a triangle of the other, or one holds the
@@ -14,31 +14,30 @@ use crate::mesh::{find, groups, Mesh};
 pub(crate) fn meeting_groups(meshes: &[&Mesh]) -> Vec<Vec<usize>> {
     let boxes: Vec<Option<Box3>> = meshes.iter().map(|m| m.bounds()).collect();
     let mut root: Vec<usize> = (0..meshes.len()).collect();
-    // Swept along x: only those whose x-spans meet are compared.
-    let low_x = |i: usize| boxes[i].map_or(f64::INFINITY, |b| b.0.x);
-    let mut order: Vec<usize> = (0..meshes.len()).collect();
-    order.sort_by(|&a, &b| low_x(a).total_cmp(&low_x(b)));
-    for (k, &i) in order.iter().enumerate() {
-        let Some(bi) = boxes[i] else { continue };
-        for &j in &order[k + 1..] {
-            let Some(bj) = boxes[j] else { break };
-            if bj.0.x > bi.1.x {
-                break;
-            }
-            if !(bi.0.cmple(bj.1).all() && bj.0.cmple(bi.1).all()) {
-                continue;
-            }
-            let (a, b) = (find(&mut root, i), find(&mut root, j));
-            if a != b && meet(meshes[i], meshes[j], (bi, bj)) {
+    near_pairs(&boxes, 0.0, |i, j| {
+        let (a, b) = (find(&mut root, i), find(&mut root, j));
+        if let (true, Some(bi), Some(bj)) = (a != b, boxes[i], boxes[j]) {
+            if meet_within(meshes[i], meshes[j], (bi, bj)) {
                 root[a] = b;
             }
         }
-    }
+    });
     groups(&mut root)
 }
 
+/// Whether closed meshes `a` and `b` share a point: a triangle of one meets a triangle of
+/// the other, or one holds the other.
+pub(crate) fn meet(a: &Mesh, b: &Mesh) -> bool {
+    match (a.bounds(), b.bounds()) {
+        (Some(ba), Some(bb)) if ba.0.cmple(bb.1).all() && bb.0.cmple(ba.1).all() => {
+            meet_within(a, b, (ba, bb))
+        }
+        _ => false,
+    }
+}
+
 /// Whether closed meshes `a` and `b` (their bounds `boxes`, which overlap) share a point.
-fn meet(a: &Mesh, b: &Mesh, boxes: (Box3, Box3)) -> bool {
+fn meet_within(a: &Mesh, b: &Mesh, boxes: (Box3, Box3)) -> bool {
     let (lo, hi) = (boxes.0 .0.max(boxes.1 .0), boxes.0 .1.min(boxes.1 .1));
     // Only triangles reaching into the two bounds' overlap can meet one another.
     let near = |m: &Mesh| -> Vec<(usize, Box3)> {
