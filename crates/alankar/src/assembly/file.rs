@@ -138,19 +138,12 @@ pub fn parse_with(text: &str, file: &str, read: &ReadDesign) -> Result<Assembly,
     let mut pairs = Vec::new();
     for (i, p) in raw.pair.iter().enumerate() {
         let key = |k: &str| format!("pair[{i}].{k}");
-        let (path, text) = read(&p.design).map_err(|why| {
-            bad(
-                &key("design"),
-                format!("{:?}", p.design),
-                format!("a design file beside the assembly ({why})"),
-            )
-        })?;
-        let design = crate::design::parse_within(&text, &path, crate::design::Limits::default())?;
+        let design = design_at(&p.design, &key("design"), read, &bad)?;
         let apart_mm = p.apart_mm.unwrap_or(DEFAULT_APART_MM);
         in_range(apart_mm, (clearance_mm, MAX_INSIDE_MM * 5.0))
             .map_err(|allowed| bad(&key("apart_mm"), shown(apart_mm), allowed))?;
         pairs.push(Pair {
-            name: stem(&p.design),
+            name: stem(&p.design, "part"),
             design: Box::new(design),
             apart_mm,
         });
@@ -171,11 +164,7 @@ pub fn parse_with(text: &str, file: &str, read: &ReadDesign) -> Result<Assembly,
             format!("at most {MAX_LINKS}"),
         ));
     }
-    let name = a.name.clone().unwrap_or_else(|| {
-        std::path::Path::new(file)
-            .file_stem()
-            .map_or("assembly".into(), |s| s.to_string_lossy().into_owned())
-    });
+    let name = a.name.clone().unwrap_or_else(|| stem(file, "assembly"));
     Ok(Assembly {
         name,
         metal,
@@ -187,11 +176,28 @@ pub fn parse_with(text: &str, file: &str, read: &ReadDesign) -> Result<Assembly,
     })
 }
 
-/// A design file's name without its folder and extension.
-fn stem(design: &str) -> String {
-    std::path::Path::new(design)
+/// A file's name without its folder and extension; `or` where it has none.
+fn stem(file: &str, or: &str) -> String {
+    std::path::Path::new(file)
         .file_stem()
-        .map_or("part".into(), |s| s.to_string_lossy().into_owned())
+        .map_or(or.into(), |s| s.to_string_lossy().into_owned())
+}
+
+/// The design a part names (`name`, at `key`), read by `read` and validated.
+fn design_at(
+    name: &str,
+    key: &str,
+    read: &ReadDesign,
+    bad: &dyn Fn(&str, String, String) -> InputError,
+) -> Result<crate::design::Design, InputError> {
+    let (path, text) = read(name).map_err(|why| {
+        bad(
+            key,
+            format!("{name:?}"),
+            format!("a design file beside the assembly ({why})"),
+        )
+    })?;
+    crate::design::parse_within(&text, &path, crate::design::Limits::default())
 }
 
 /// A `[[part]]` (at `at`) validated: its design read and validated, a plate with a loop
@@ -204,14 +210,7 @@ fn row_of(
     bad: &dyn Fn(&str, String, String) -> InputError,
 ) -> Result<Row, InputError> {
     let key = |k: &str| format!("{at}.{k}");
-    let (path, text) = read(&p.design).map_err(|why| {
-        bad(
-            &key("design"),
-            format!("{:?}", p.design),
-            format!("a design file beside the assembly ({why})"),
-        )
-    })?;
-    let design = crate::design::parse_within(&text, &path, crate::design::Limits::default())?;
+    let design = design_at(&p.design, &key("design"), read, bad)?;
     let loops = match &design.piece {
         crate::piece::Piece::Pendant(pd) if pd.loops_at_ends => pd.loops(),
         _ => Vec::new(),
@@ -258,7 +257,7 @@ fn row_of(
         ));
     }
     Ok(Row {
-        name: stem(&p.design),
+        name: stem(&p.design, "part"),
         design: Box::new(design),
         loops: [right, left],
         count: p.count,
